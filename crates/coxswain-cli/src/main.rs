@@ -1,0 +1,5 @@
+mod figures;
+mod report;
+mod trace;
+
+fn main(){}

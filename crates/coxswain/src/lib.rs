@@ -1,0 +1,109 @@
+//! # coxswain
+//!
+//! Trajectory-tracking control of underactuated marine surface vessels: the FT-ORDCL
+//! finite-time composite neural controller driven by online recorded data (Zhao, Yan and Gao,
+//! 2022) and its baseline FT-NN, the 3-DOF vessel model with uncertain dynamics and
+//! disturbances, a fixed-step closed-loop simulator and run metrics.
+//!
+//! This crate does no I/O. Data flows one way: scenario → [`sim::simulate`] (plant + reference
+//! + controller) → [`sim::StepObserver`]s (logs, [`metrics::MetricsAccumulator`]) → outputs.
+//! Equation numbers `(n)` are the paper's, as reconstructed in the project's SPEC.
+//!
+//! ```
+//! use coxswain::prelude::*;
+//!
+//! let plant_params = VesselParams::SUPPLY_VESSEL;
+//! let plant = Plant {
+//!     vessel: DiagonalVessel::new(plant_params),
+//!     environment: SinusoidalEnvironment::paper(PaperCase::Case1, &plant_params),
+//! };
+//! let config = SimConfig::new(10.0, 0.01);
+//! let mut controller = FtOrdcl::new(FtOrdclParams::reference(Scheme::FtOrdcl), config.step)?;
+//! let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), config.step, config.steps);
+//! let initial = VesselState { x: 20.0, y: 190.0, phi: -0.02 * std::f64::consts::PI, ..Default::default() };
+//! simulate(&plant, &Circle::PAPER, &mut controller, initial, &config, &mut metrics)?;
+//! assert!(metrics.finish().iae_z_e > 0.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod control;
+pub mod environment;
+pub mod guidance;
+pub mod metrics;
+pub mod rbf;
+pub mod reference;
+pub mod sim;
+pub mod vessel;
+
+/// The types most programs need.
+pub mod prelude {
+    pub use crate::control::{ControlError, ControlOutput, Controller, FtOrdcl, FtOrdclParams, Scheme};
+    pub use crate::environment::{Environment, PaperCase, SinusoidalEnvironment};
+    pub use crate::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
+    pub use crate::reference::{Circle, Reference, ReferenceSample};
+    pub use crate::sim::{Plant, SimConfig, SimError, StepObserver, StepRecord, simulate};
+    pub use crate::vessel::{DiagonalVessel, VesselModel, VesselParams, VesselState};
+}
+
+/// The paper's initial state (SPEC §9): `(20, 190, −0.02π, 0, 0, 0)`.
+pub const PAPER_INITIAL_STATE: vessel::VesselState = vessel::VesselState {
+    x: 20.0,
+    y: 190.0,
+    phi: -0.02 * std::f64::consts::PI,
+    u: 0.0,
+    v: 0.0,
+    r: 0.0,
+};
+
+/// One broken rule of a parameter: which field, its value, and the rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// The parameter's name (as in scenario files, relative to its table).
+    pub field: String,
+    /// The offending value.
+    pub value: f64,
+    /// The rule, phrased to follow "must".
+    pub rule: String,
+}
+
+impl Violation {
+    /// A violation of `rule` by `field = value`.
+    pub fn new(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            value,
+            rule: rule.into(),
+        }
+    }
+
+    /// Records a violation unless `value` is finite and > 0.
+    pub fn check_positive(out: &mut Vec<Self>, field: &str, value: f64) {
+        if !(value.is_finite() && value > 0.0) {
+            out.push(Self::new(field, value, "must be finite and > 0"));
+        }
+    }
+
+    /// Records a violation unless `value` is finite and ≥ 0.
+    pub fn check_non_negative(out: &mut Vec<Self>, field: &str, value: f64) {
+        if !(value.is_finite() && value >= 0.0) {
+            out.push(Self::new(field, value, "must be finite and >= 0"));
+        }
+    }
+
+    /// Records a violation unless `value` is finite.
+    pub fn check_finite(out: &mut Vec<Self>, field: &str, value: f64) {
+        if !value.is_finite() {
+            out.push(Self::new(field, value, "must be finite"));
+        }
+    }
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}: {}", self.field, self.value, self.rule)
+    }
+}
+
+pub(crate) fn join_violations(v: &[Violation]) -> String {
+    v.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+}

@@ -1,0 +1,300 @@
+//! The run metrics of SPEC §12, accumulated step by step (no trace is kept).
+//!
+//! With samples `t_k = k h`, `k = 0..=N`, and the trapezoid rule for every integral:
+//! - `iae_*`, `ise_*`, `itae_*`: `∫|e| dt`, `∫e² dt`, `∫t|e| dt` over the run, for `e = z_e`
+//!   and `e = θ_e`;
+//! - `ss_max_abs_*`: `max |e|` over the steady-state window, the samples with
+//!   `k ≥ N − round(W / h)` (`W` = 100 s by default; the whole run when it is shorter);
+//! - `settling_time_*`: the first sample time after which `|e|` stays within its band
+//!   (0.1 m for `z_e`, 0.01 rad for `θ_e` by default); `None` when the last sample is outside;
+//! - `rms_D_*_error`: `√(∫(D − D̂)² dt / (t_N − t_0'))` over the samples with
+//!   `k ≥ round(t_transient / h)` (50 s by default); `None` with fewer than two such samples;
+//! - `max_abs_tau_*` and `int_abs_tau_*`: `max |τ|` and `∫|τ| dt`.
+
+use std::ops::ControlFlow;
+
+use crate::Violation;
+use crate::sim::{StepObserver, StepRecord};
+
+/// The choices the metrics leave open, with SPEC §12's defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricsConfig {
+    /// Length `W` of the steady-state window at the end of the run (s).
+    pub steady_window: f64,
+    /// Settling band for `|z_e|` (m).
+    pub settle_band_z_e: f64,
+    /// Settling band for `|θ_e|` (rad).
+    pub settle_band_theta_e: f64,
+    /// Start of the estimation-error RMS (s).
+    pub transient: f64,
+}
+
+impl Default for MetricsConfig {
+    fn default() -> Self {
+        Self {
+            steady_window: 100.0,
+            settle_band_z_e: 0.1,
+            settle_band_theta_e: 0.01,
+            transient: 50.0,
+        }
+    }
+}
+
+impl MetricsConfig {
+    /// Every rule broken: all values finite and positive (the transient may be zero).
+    pub fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        Violation::check_positive(&mut out, "steady_window", self.steady_window);
+        Violation::check_positive(&mut out, "settle_band_z_e", self.settle_band_z_e);
+        Violation::check_positive(&mut out, "settle_band_theta_e", self.settle_band_theta_e);
+        Violation::check_non_negative(&mut out, "transient", self.transient);
+        out
+    }
+}
+
+/// The metrics of one run. Field names are the `summary.json` keys.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[allow(non_snake_case)]
+pub struct Metrics {
+    /// `∫|z_e| dt` (m·s).
+    pub iae_z_e: f64,
+    /// `∫z_e² dt` (m²·s).
+    pub ise_z_e: f64,
+    /// `∫t|z_e| dt` (m·s²).
+    pub itae_z_e: f64,
+    /// `∫|θ_e| dt` (rad·s).
+    pub iae_theta_e: f64,
+    /// `∫θ_e² dt` (rad²·s).
+    pub ise_theta_e: f64,
+    /// `∫t|θ_e| dt` (rad·s²).
+    pub itae_theta_e: f64,
+    /// Steady-state `max |z_e|` (m).
+    pub ss_max_abs_z_e: Option<f64>,
+    /// Steady-state `max |θ_e|` (rad).
+    pub ss_max_abs_theta_e: Option<f64>,
+    /// Settling time of `z_e` (s).
+    pub settling_time_z_e: Option<f64>,
+    /// Settling time of `θ_e` (s).
+    pub settling_time_theta_e: Option<f64>,
+    /// RMS of `D_u − D̂_u` after the transient (N).
+    pub rms_D_u_error: Option<f64>,
+    /// RMS of `D_r − D̂_r` after the transient (N·m).
+    pub rms_D_r_error: Option<f64>,
+    /// `max |τ_u|` (N).
+    pub max_abs_tau_u: f64,
+    /// `max |τ_r|` (N·m).
+    pub max_abs_tau_r: f64,
+    /// `∫|τ_u| dt` (N·s).
+    pub int_abs_tau_u: f64,
+    /// `∫|τ_r| dt` (N·m·s).
+    pub int_abs_tau_r: f64,
+}
+
+/// The metric keys, their units and a short label, in report order.
+pub const METRIC_INFO: [(&str, &str, &str); 16] = [
+    ("iae_z_e", "m·s", "IAE of z_e"),
+    ("ise_z_e", "m²·s", "ISE of z_e"),
+    ("itae_z_e", "m·s²", "ITAE of z_e"),
+    ("iae_theta_e", "rad·s", "IAE of θ_e"),
+    ("ise_theta_e", "rad²·s", "ISE of θ_e"),
+    ("itae_theta_e", "rad·s²", "ITAE of θ_e"),
+    ("ss_max_abs_z_e", "m", "steady-state max |z_e|"),
+    ("ss_max_abs_theta_e", "rad", "steady-state max |θ_e|"),
+    ("settling_time_z_e", "s", "settling time of z_e"),
+    ("settling_time_theta_e", "s", "settling time of θ_e"),
+    ("rms_D_u_error", "N", "RMS of D_u − D̂_u"),
+    ("rms_D_r_error", "N·m", "RMS of D_r − D̂_r"),
+    ("max_abs_tau_u", "N", "max |τ_u|"),
+    ("max_abs_tau_r", "N·m", "max |τ_r|"),
+    ("int_abs_tau_u", "N·s", "∫|τ_u| dt"),
+    ("int_abs_tau_r", "N·m·s", "∫|τ_r| dt"),
+];
+
+impl Metrics {
+    /// `(key, value)` for every metric, in the order of [`METRIC_INFO`].
+    pub fn entries(&self) -> [(&'static str, Option<f64>); 16] {
+        [
+            ("iae_z_e", Some(self.iae_z_e)),
+            ("ise_z_e", Some(self.ise_z_e)),
+            ("itae_z_e", Some(self.itae_z_e)),
+            ("iae_theta_e", Some(self.iae_theta_e)),
+            ("ise_theta_e", Some(self.ise_theta_e)),
+            ("itae_theta_e", Some(self.itae_theta_e)),
+            ("ss_max_abs_z_e", self.ss_max_abs_z_e),
+            ("ss_max_abs_theta_e", self.ss_max_abs_theta_e),
+            ("settling_time_z_e", self.settling_time_z_e),
+            ("settling_time_theta_e", self.settling_time_theta_e),
+            ("rms_D_u_error", self.rms_D_u_error),
+            ("rms_D_r_error", self.rms_D_r_error),
+            ("max_abs_tau_u", Some(self.max_abs_tau_u)),
+            ("max_abs_tau_r", Some(self.max_abs_tau_r)),
+            ("int_abs_tau_u", Some(self.int_abs_tau_u)),
+            ("int_abs_tau_r", Some(self.int_abs_tau_r)),
+        ]
+    }
+
+    /// The value of the metric `key`, if it is a metric and defined.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.entries()
+            .into_iter()
+            .find(|(k, _)| *k == key)
+            .and_then(|(_, v)| v)
+    }
+}
+
+/// Streaming trapezoid integral of a sampled signal.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Trapezoid {
+    previous: Option<(f64, f64)>,
+    first_t: Option<f64>,
+    /// The integral so far.
+    pub integral: f64,
+}
+
+impl Trapezoid {
+    /// Adds the sample `value` at time `t` (times increasing).
+    pub fn add(&mut self, t: f64, value: f64) {
+        if let Some((t0, v0)) = self.previous {
+            self.integral += 0.5 * (t - t0) * (v0 + value);
+        } else {
+            self.first_t = Some(t);
+        }
+        self.previous = Some((t, value));
+    }
+
+    /// The time span covered so far (0 with fewer than two samples).
+    pub fn span(&self) -> f64 {
+        match (self.first_t, self.previous) {
+            (Some(a), Some((b, _))) => b - a,
+            _ => 0.0,
+        }
+    }
+}
+
+/// Tracks the first time after which `|e|` stays within a band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Settling {
+    band: f64,
+    candidate: Option<f64>,
+}
+
+impl Settling {
+    fn add(&mut self, t: f64, value: f64) {
+        if value.abs() > self.band {
+            self.candidate = None;
+        } else if self.candidate.is_none() {
+            self.candidate = Some(t);
+        }
+    }
+}
+
+/// Accumulates [`Metrics`] from the steps of a run (a [`StepObserver`]).
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    steady_start: usize,
+    transient_start: usize,
+    integrals: [Trapezoid; 10],
+    d_u_error_sq: Trapezoid,
+    d_r_error_sq: Trapezoid,
+    ss_max: [Option<f64>; 2],
+    settling: [Settling; 2],
+    max_tau: [f64; 2],
+}
+
+impl MetricsAccumulator {
+    /// An accumulator for a run of `steps` steps of `step` seconds.
+    pub fn new(config: &MetricsConfig, step: f64, steps: usize) -> Self {
+        let window_steps = (config.steady_window / step).round() as usize;
+        Self {
+            steady_start: steps.saturating_sub(window_steps),
+            transient_start: (config.transient / step).round() as usize,
+            integrals: [Trapezoid::default(); 10],
+            d_u_error_sq: Trapezoid::default(),
+            d_r_error_sq: Trapezoid::default(),
+            ss_max: [None; 2],
+            settling: [
+                Settling {
+                    band: config.settle_band_z_e,
+                    candidate: None,
+                },
+                Settling {
+                    band: config.settle_band_theta_e,
+                    candidate: None,
+                },
+            ],
+            max_tau: [0.0; 2],
+        }
+    }
+
+    /// Adds one step.
+    pub fn add(&mut self, record: &StepRecord) {
+        let t = record.t;
+        let sig = &record.output.signals;
+        let (z, th) = (sig.tracking.z_e, sig.tracking.theta_e);
+        let (tu, tr) = (record.output.tau_u, record.output.tau_r);
+        let values = [
+            z.abs(),
+            z * z,
+            t * z.abs(),
+            th.abs(),
+            th * th,
+            t * th.abs(),
+            tu.abs(),
+            tr.abs(),
+            0.0,
+            0.0,
+        ];
+        for (acc, v) in self.integrals.iter_mut().zip(values) {
+            acc.add(t, v);
+        }
+        if record.k >= self.steady_start {
+            for (m, v) in self.ss_max.iter_mut().zip([z.abs(), th.abs()]) {
+                *m = Some(m.map_or(v, |m: f64| m.max(v)));
+            }
+        }
+        self.settling[0].add(t, z);
+        self.settling[1].add(t, th);
+        if record.k >= self.transient_start {
+            let eu = record.lumped[0] - sig.d_u_estimate();
+            let er = record.lumped[1] - sig.d_r_estimate();
+            self.d_u_error_sq.add(t, eu * eu);
+            self.d_r_error_sq.add(t, er * er);
+        }
+        self.max_tau[0] = self.max_tau[0].max(tu.abs());
+        self.max_tau[1] = self.max_tau[1].max(tr.abs());
+    }
+
+    /// The metrics of the steps added so far.
+    pub fn finish(&self) -> Metrics {
+        let rms = |acc: &Trapezoid| {
+            let span = acc.span();
+            (span > 0.0).then(|| (acc.integral / span).sqrt())
+        };
+        let i = &self.integrals;
+        Metrics {
+            iae_z_e: i[0].integral,
+            ise_z_e: i[1].integral,
+            itae_z_e: i[2].integral,
+            iae_theta_e: i[3].integral,
+            ise_theta_e: i[4].integral,
+            itae_theta_e: i[5].integral,
+            ss_max_abs_z_e: self.ss_max[0],
+            ss_max_abs_theta_e: self.ss_max[1],
+            settling_time_z_e: self.settling[0].candidate,
+            settling_time_theta_e: self.settling[1].candidate,
+            rms_D_u_error: rms(&self.d_u_error_sq),
+            rms_D_r_error: rms(&self.d_r_error_sq),
+            max_abs_tau_u: self.max_tau[0],
+            max_abs_tau_r: self.max_tau[1],
+            int_abs_tau_u: i[6].integral,
+            int_abs_tau_r: i[7].integral,
+        }
+    }
+}
+
+impl StepObserver for MetricsAccumulator {
+    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+        self.add(record);
+        ControlFlow::Continue(())
+    }
+}

@@ -1,0 +1,113 @@
+//! Desired trajectories (SPEC §3): position, velocity and acceleration at any time
+//! (Assumption 2 of the paper: the controller needs the first two derivatives).
+
+use crate::Violation;
+
+/// The desired point and its first two time derivatives at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReferenceSample {
+    /// `x_d` (m).
+    pub x_d: f64,
+    /// `y_d` (m).
+    pub y_d: f64,
+    /// `ẋ_d` (m/s).
+    pub x_d_dot: f64,
+    /// `ẏ_d` (m/s).
+    pub y_d_dot: f64,
+    /// `ẍ_d` (m/s²).
+    pub x_d_ddot: f64,
+    /// `ÿ_d` (m/s²).
+    pub y_d_ddot: f64,
+}
+
+/// A desired trajectory.
+pub trait Reference {
+    /// The desired point and its derivatives at time `t`.
+    fn sample(&self, t: f64) -> ReferenceSample;
+}
+
+/// SPEC §3: `x_d = R sin(ω t)`, `y_d = R cos(ω t)`: a circle about the origin travelled
+/// clockwise (for ω > 0) at speed `R ω`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    /// Radius `R` (m).
+    pub radius: f64,
+    /// Angular rate `ω` (rad/s).
+    pub angular_rate: f64,
+}
+
+impl Circle {
+    /// The paper's circle: R = 200 m, ω = 0.02 rad/s (4 m/s).
+    pub const PAPER: Self = Self {
+        radius: 200.0,
+        angular_rate: 0.02,
+    };
+
+    /// Every rule broken: the radius must be positive, the rate finite.
+    pub fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        Violation::check_positive(&mut out, "radius", self.radius);
+        Violation::check_finite(&mut out, "angular_rate", self.angular_rate);
+        out
+    }
+}
+
+impl Default for Circle {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+impl Reference for Circle {
+    fn sample(&self, t: f64) -> ReferenceSample {
+        let (s, c) = (self.angular_rate * t).sin_cos();
+        let rw = self.radius * self.angular_rate;
+        let rww = rw * self.angular_rate;
+        ReferenceSample {
+            x_d: self.radius * s,
+            y_d: self.radius * c,
+            x_d_dot: rw * c,
+            y_d_dot: -rw * s,
+            x_d_ddot: -rww * s,
+            y_d_ddot: -rww * c,
+        }
+    }
+}
+
+/// A straight line at constant velocity: `x_d = x0 + vx t`, `y_d = y0 + vy t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StraightLine {
+    /// Start point `(x0, y0)` (m).
+    pub start: [f64; 2],
+    /// Velocity `(vx, vy)` (m/s).
+    pub velocity: [f64; 2],
+}
+
+impl StraightLine {
+    /// Every rule broken: all values must be finite.
+    pub fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        for (name, value) in [
+            ("x0", self.start[0]),
+            ("y0", self.start[1]),
+            ("vx", self.velocity[0]),
+            ("vy", self.velocity[1]),
+        ] {
+            Violation::check_finite(&mut out, name, value);
+        }
+        out
+    }
+}
+
+impl Reference for StraightLine {
+    fn sample(&self, t: f64) -> ReferenceSample {
+        ReferenceSample {
+            x_d: self.start[0] + self.velocity[0] * t,
+            y_d: self.start[1] + self.velocity[1] * t,
+            x_d_dot: self.velocity[0],
+            y_d_dot: self.velocity[1],
+            x_d_ddot: 0.0,
+            y_d_ddot: 0.0,
+        }
+    }
+}
