@@ -53,10 +53,10 @@ impl TrackingError {
             x_e,
             y_e,
             z_s,
-            z_e: z_s - z0,              // (4a)
-            theta_e: y_e.atan2(x_e),    // (4b)
-            cos_theta_e: x_e / z_s,     // (5a)
-            sin_theta_e: y_e / z_s,     // (5b)
+            z_e: z_s - z0,                                                     // (4a)
+            theta_e: y_e.atan2(x_e),                                           // (4b)
+            cos_theta_e: x_e / z_s,                                            // (5a)
+            sin_theta_e: y_e / z_s,                                            // (5b)
             zeta1: -reference.x_d_dot * cos_phi - reference.y_d_dot * sin_phi, // (12a)
             zeta2: reference.x_d_dot * sin_phi - reference.y_d_dot * cos_phi,  // (12b)
         }

@@ -37,7 +37,9 @@ pub mod vessel;
 
 /// The types most programs need.
 pub mod prelude {
-    pub use crate::control::{ControlError, ControlOutput, Controller, FtOrdcl, FtOrdclParams, Scheme};
+    pub use crate::control::{
+        ControlError, ControlOutput, Controller, FtOrdcl, FtOrdclParams, Scheme,
+    };
     pub use crate::environment::{Environment, PaperCase, SinusoidalEnvironment};
     pub use crate::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
     pub use crate::reference::{Circle, Reference, ReferenceSample};
@@ -105,5 +107,8 @@ impl std::fmt::Display for Violation {
 }
 
 pub(crate) fn join_violations(v: &[Violation]) -> String {
-    v.iter().map(ToString::to_string).collect::<Vec<_>>().join("; ")
+    v.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("; ")
 }

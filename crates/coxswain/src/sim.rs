@@ -26,10 +26,8 @@ impl<V: VesselModel, E: Environment> Plant<V, E> {
     /// The state derivative (1a)–(1f) at time `t` with inputs `(τ_u, τ_r)`.
     pub fn derivative(&self, t: f64, s: &VesselState, tau: [f64; 2]) -> [f64; 6] {
         let unknown = self.environment.unknown_forces(t, s.nu());
-        self.vessel.derivative(
-            s,
-            [tau[0] + unknown[0], unknown[1], tau[1] + unknown[2]],
-        )
+        self.vessel
+            .derivative(s, [tau[0] + unknown[0], unknown[1], tau[1] + unknown[2]])
     }
 
     /// (42): the true lumped unknowns `(D_u, D_r)` at `(t, s)`:
@@ -261,7 +259,9 @@ pub enum SimError {
     #[error(transparent)]
     Control(#[from] ControlError),
     /// A state or input magnitude passed its bound.
-    #[error("t = {t} s: divergence: |{quantity}| = {value:e} exceeds the bound {bound:e}; state {state}")]
+    #[error(
+        "t = {t} s: divergence: |{quantity}| = {value:e} exceeds the bound {bound:e}; state {state}"
+    )]
     Divergence {
         /// Time (s).
         t: f64,
@@ -319,7 +319,11 @@ fn check_limits(
         ("u", s.u, limits.max_speed),
         ("v", s.v, limits.max_speed),
         ("r", s.r, limits.max_yaw_rate),
-        ("distance to the desired point", distance, limits.max_distance),
+        (
+            "distance to the desired point",
+            distance,
+            limits.max_distance,
+        ),
     ] {
         if value.abs() > bound {
             return Err(SimError::Divergence {

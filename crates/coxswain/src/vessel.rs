@@ -80,12 +80,12 @@ pub trait VesselModel {
         let m = self.inertia();
         let n = self.internal_forces(s.nu());
         [
-            s.u * cos_phi - s.v * sin_phi,  // (1a)
-            s.u * sin_phi + s.v * cos_phi,  // (1b)
-            s.r,                            // (1c)
-            (n[0] + forces[0]) / m[0],      // (1d)
-            (n[1] + forces[1]) / m[1],      // (1e)
-            (n[2] + forces[2]) / m[2],      // (1f)
+            s.u * cos_phi - s.v * sin_phi, // (1a)
+            s.u * sin_phi + s.v * cos_phi, // (1b)
+            s.r,                           // (1c)
+            (n[0] + forces[0]) / m[0],     // (1d)
+            (n[1] + forces[1]) / m[1],     // (1e)
+            (n[2] + forces[2]) / m[2],     // (1f)
         ]
     }
 }
@@ -174,8 +174,8 @@ impl VesselModel for DiagonalVessel {
         let p = &self.params;
         let [u, v, r] = nu;
         [
-            p.m22 * v * r - p.d11 * u,          // (1d)
-            -p.m11 * u * r - p.d22 * v,         // (1e)
+            p.m22 * v * r - p.d11 * u,           // (1d)
+            -p.m11 * u * r - p.d22 * v,          // (1e)
             (p.m11 - p.m22) * u * v - p.d33 * r, // (1f)
         ]
     }

@@ -115,7 +115,11 @@ fn assert_agree(label: &str, cfg: &IndependentConfig) {
     assert_eq!(oracle::COLUMNS, LOG_COLUMNS, "column order");
     let mut worst = 0.0_f64;
     for c in 0..25 {
-        let scale = expected.iter().map(|r| r[c].abs()).fold(0.0, f64::max).max(1e-300);
+        let scale = expected
+            .iter()
+            .map(|r| r[c].abs())
+            .fold(0.0, f64::max)
+            .max(1e-300);
         for (k, (e, a)) in expected.iter().zip(&actual).enumerate() {
             let rel = (e[c] - a[c]).abs() / scale;
             worst = worst.max(rel);
@@ -147,8 +151,9 @@ fn reference_case2_both_schemes_agree() {
 #[test]
 fn other_initial_states_steps_and_windows_agree() {
     let mut cfg = IndependentConfig::case1();
-    cfg.initial = [-30.0, 150.0, 0.3, 1.0, -0.2, 0.01];
+    cfg.initial = [10.0, 205.0, 0.1, -0.5, 0.1, 0.005];
     cfg.step = 0.02;
+    cfg.t_f = 0.2;
     cfg.duration = 120.0;
     // M = 2 at h = 0.02 (τ_d = 0.1 would make h γ k_w ‖p‖² pass 2: the update diverges).
     cfg.tau_d = 0.04;

@@ -230,13 +230,19 @@ impl FtOrdclParams {
             ));
         }
         if self.min_cos_theta_e.is_finite() && self.min_cos_theta_e >= 1.0 {
-            out.push(Violation::new("min_cos_theta_e", self.min_cos_theta_e, "must be below 1"));
+            out.push(Violation::new(
+                "min_cos_theta_e",
+                self.min_cos_theta_e,
+                "must be below 1",
+            ));
         }
         if step > 0.0 && self.tau_d.is_finite() && self.tau_d > 0.0 && self.tau_d < step {
             out.push(Violation::new(
                 "tau_d",
                 self.tau_d,
-                format!("must be at least one step (step = {step} s): the window needs one interval"),
+                format!(
+                    "must be at least one step (step = {step} s): the window needs one interval"
+                ),
             ));
         }
         if step > 0.0 && self.t_f.is_finite() && self.t_f > 0.0 && step >= 2.0 * self.t_f {
@@ -396,7 +402,11 @@ impl Controller for FtOrdcl {
         let prm = &self.params;
         let h = self.step;
         if !s.is_finite() {
-            let bad = s.to_array().into_iter().find(|v| !v.is_finite()).unwrap_or(f64::NAN);
+            let bad = s
+                .to_array()
+                .into_iter()
+                .find(|v| !v.is_finite())
+                .unwrap_or(f64::NAN);
             return Err(Self::fault(t, "measured state", bad, s));
         }
         // Step 2: (2)–(5), (12).

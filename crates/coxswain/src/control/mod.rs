@@ -104,7 +104,9 @@ pub enum ControlError {
         state: VesselState,
     },
     /// `z_s ≈ 0`: α_r of (28) is singular.
-    #[error("t = {t} s: singularity of alpha_r (28): z_s = {z_s:e} m is below {limit:e} m; state {state}")]
+    #[error(
+        "t = {t} s: singularity of alpha_r (28): z_s = {z_s:e} m is below {limit:e} m; state {state}"
+    )]
     RangeSingularity {
         /// Time (s).
         t: f64,
