@@ -1,5 +1,5 @@
-mod figures;
-mod report;
-mod trace;
+//! The `coxswain` binary: see `coxswain --help` and the README.
 
-fn main(){}
+fn main() -> std::process::ExitCode {
+    coxswain_cli::cli::main()
+}

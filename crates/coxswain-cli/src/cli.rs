@@ -1,0 +1,264 @@
+//! Command-line parsing and the subcommands' top level: exit codes 0 (success), 1 (a run
+//! failed: singularity, non-finite value, divergence), 2 (bad input: arguments, files, keys,
+//! values), 130 (interrupted).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::Ordering;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand, ValueEnum};
+use coxswain::control::Scheme;
+
+use crate::output::{open_csv, stability_warning_text, summary_json, to_pretty, write_atomic};
+use crate::runner::{self, INTERRUPTED, RunOutcome};
+use crate::scenario::{self, Scenario};
+
+/// Simulate, benchmark and reproduce trajectory-tracking controllers for underactuated marine
+/// surface vessels (FT-ORDCL and FT-NN).
+#[derive(Debug, Parser)]
+#[command(name = "coxswain", version, about, long_about = None)]
+pub struct Cli {
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// A controller scheme on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SchemeArg {
+    /// FT-ORDCL: composite learning from recorded data.
+    #[value(name = "ft-ordcl")]
+    FtOrdcl,
+    /// FT-NN: the baseline (k_wu = k_wr = 0).
+    #[value(name = "ft-nn")]
+    FtNn,
+}
+
+impl From<SchemeArg> for Scheme {
+    fn from(s: SchemeArg) -> Self {
+        match s {
+            SchemeArg::FtOrdcl => Scheme::FtOrdcl,
+            SchemeArg::FtNn => Scheme::FtNn,
+        }
+    }
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one scenario file; write DIR/timeseries.csv and DIR/summary.json.
+    Run {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Override the scenario's controller.scheme.
+        #[arg(long, value_enum)]
+        controller: Option<SchemeArg>,
+        /// Output directory (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// Keep every K-th row of the time series (metrics still use every step).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        log_every: u64,
+    },
+    /// Check scenario files without running them; print every problem.
+    Check {
+        /// The scenario files.
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+    },
+    /// Reproduce the paper: Case 1 and 2 with both schemes, Figures 1–14, metrics, report.
+    Reproduce {
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+}
+
+/// An error with its exit code.
+#[derive(Debug)]
+pub struct Failure {
+    /// 1 for a failed run, 2 for bad input, 130 for an interrupt.
+    pub code: u8,
+    /// What to print, one problem per line.
+    pub message: String,
+}
+
+impl Failure {
+    /// Bad input (exit code 2).
+    pub fn input(e: impl std::fmt::Display) -> Self {
+        Self {
+            code: 2,
+            message: e.to_string(),
+        }
+    }
+
+    /// Bad input with an anyhow chain (exit code 2).
+    pub fn input_chain(e: anyhow::Error) -> Self {
+        Self {
+            code: 2,
+            message: format!("{e:#}"),
+        }
+    }
+
+    /// Anything else that went wrong while writing outputs (exit code 1).
+    pub fn runtime(e: anyhow::Error) -> Self {
+        Self {
+            code: 1,
+            message: format!("{e:#}"),
+        }
+    }
+
+    /// The run was interrupted (exit code 130).
+    pub fn interrupted() -> Self {
+        Self {
+            code: 130,
+            message: "interrupted: no output was left under its final name".into(),
+        }
+    }
+}
+
+/// Parses the process arguments, runs the subcommand and maps the result to an exit code.
+pub fn main() -> ExitCode {
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    let cli = Cli::parse();
+    match dispatch(cli) {
+        Ok(code) => code,
+        Err(f) => {
+            for line in f.message.lines() {
+                eprintln!("error: {line}");
+            }
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
+    match cli.command {
+        Command::Run {
+            scenario,
+            controller,
+            out,
+            log_every,
+        } => run_command(&scenario, controller.map(Scheme::from), &out, log_every as usize),
+        Command::Check { scenarios } => {
+            let mut problems = Vec::new();
+            for path in &scenarios {
+                match scenario::load(path) {
+                    Ok(s) => println!("{}: ok ({}, {} steps)", path.display(), s.name, s.sim_config().steps),
+                    Err(e) => problems.push(e.to_string()),
+                }
+            }
+            if problems.is_empty() {
+                Ok(ExitCode::SUCCESS)
+            } else {
+                Err(Failure::input(problems.join("\n")))
+            }
+        }
+        Command::Reproduce { out } => crate::reproduce::reproduce(&out),
+    }
+}
+
+/// Creates the output directory (an input error when impossible).
+pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
+    if out.exists() && !out.is_dir() {
+        return Err(Failure::input(format!(
+            "--out {}: exists and is not a directory",
+            out.display()
+        )));
+    }
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("--out {}: cannot create the directory", out.display()))
+        .map_err(Failure::input_chain)
+}
+
+fn run_command(
+    path: &Path,
+    scheme: Option<Scheme>,
+    out: &Path,
+    log_every: usize,
+) -> Result<ExitCode, Failure> {
+    let mut scenario = scenario::load(path).map_err(Failure::input)?;
+    if let Some(s) = scheme {
+        scenario.scheme = s;
+    }
+    create_out_dir(out)?;
+    let outcome = run_to_dir(&scenario, out, log_every, coxswain::sim::Discard)?;
+    print_summary(&outcome);
+    if let Some(e) = &outcome.error {
+        eprintln!("error: run failed: {e}");
+        eprintln!(
+            "error: {} keeps the {} finite rows before the fault; summary.json says \"status\": \"failed\"",
+            out.join("timeseries.csv").display(),
+            outcome.rows
+        );
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `scenario` writing `DIR/timeseries.csv` (every `log_every`-th row) and
+/// `DIR/summary.json`, both atomically; `extra` sees every step too (a trace collector, a
+/// progress bar, or [`coxswain::sim::Discard`]).
+pub fn run_to_dir<O: coxswain::sim::StepObserver>(
+    scenario: &Scenario,
+    out: &Path,
+    log_every: usize,
+    extra: O,
+) -> Result<RunOutcome, Failure> {
+    let csv_path = out.join("timeseries.csv");
+    let (pending_csv, csv) = open_csv(&csv_path).map_err(Failure::input_chain)?;
+    let mut csv = coxswain::sim::Decimate {
+        every: log_every,
+        inner: csv,
+    };
+    let outcome = runner::execute(scenario, (&mut csv, extra)).map_err(Failure::input)?;
+    if outcome.interrupted {
+        return Err(Failure::interrupted());
+    }
+    csv.inner
+        .finish()
+        .with_context(|| format!("cannot write {}", csv_path.display()))
+        .map_err(Failure::runtime)?;
+    if let Some((t, value)) = outcome.stability_warning {
+        eprintln!("warning: {}: {}", scenario.name, stability_warning_text(t, value));
+    }
+    let summary = summary_json(&outcome, scenario.duration, scenario.step);
+    write_atomic(&out.join("summary.json"), &to_pretty(&summary)).map_err(Failure::runtime)?;
+    pending_csv.commit().map_err(Failure::runtime)?;
+    Ok(outcome)
+}
+
+fn fmt_opt(v: Option<f64>, unit: &str) -> String {
+    match v {
+        Some(x) => format!("{x:.4e} {unit}"),
+        None => "never".into(),
+    }
+}
+
+/// Prints the one-screen summary of a run.
+pub fn print_summary(o: &RunOutcome) {
+    let m = &o.metrics;
+    println!("{} with {}: {} ({} steps)", o.scenario, o.scheme.label(), o.status(), o.steps());
+    println!("  IAE z_e            {:.6} m·s      IAE theta_e  {:.6} rad·s", m.iae_z_e, m.iae_theta_e);
+    println!(
+        "  steady max |z_e|   {}      max |theta_e| {}",
+        fmt_opt(m.ss_max_abs_z_e, "m"),
+        fmt_opt(m.ss_max_abs_theta_e, "rad")
+    );
+    println!(
+        "  settling z_e       {}          theta_e      {}",
+        fmt_opt(m.settling_time_z_e, "s"),
+        fmt_opt(m.settling_time_theta_e, "s")
+    );
+    println!(
+        "  RMS D_u - D_u_hat  {}      D_r          {}",
+        fmt_opt(m.rms_D_u_error, "N"),
+        fmt_opt(m.rms_D_r_error, "N·m")
+    );
+    println!(
+        "  max |tau_u|        {:.4e} N      max |tau_r|  {:.4e} N·m",
+        m.max_abs_tau_u, m.max_abs_tau_r
+    );
+}

@@ -1,0 +1,12 @@
+//! The `coxswain` command-line tool: scenario files, runs, CSV/JSON outputs, figures, reports,
+//! sweeps. The simulation itself is the `coxswain` library crate; this crate only reads,
+//! writes and draws.
+
+pub mod cli;
+pub mod figures;
+pub mod output;
+pub mod report;
+pub mod reproduce;
+pub mod runner;
+pub mod scenario;
+pub mod trace;

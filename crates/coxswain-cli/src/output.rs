@@ -1,0 +1,215 @@
+//! Output files: the `timeseries.csv` writer, `summary.json`, and atomic placement
+//! (write to a temporary file in the target directory, rename into place when complete).
+
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use coxswain::sim::{LOG_COLUMNS, StepObserver, StepRecord};
+use serde_json::{Value, json};
+
+use crate::runner::RunOutcome;
+use crate::trace::Trace;
+
+/// A file being written under a temporary name next to its final path. Dropped without
+/// [`PendingFile::commit`], the temporary file is removed, so no half-written file ever
+/// stands under the final name.
+#[derive(Debug)]
+pub struct PendingFile {
+    temporary: PathBuf,
+    target: PathBuf,
+    committed: bool,
+}
+
+impl PendingFile {
+    /// Starts writing `target` (its directory must exist).
+    pub fn create(target: &Path) -> anyhow::Result<(Self, File)> {
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "output".into());
+        let temporary = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        let file = File::create(&temporary)
+            .with_context(|| format!("cannot create {}", temporary.display()))?;
+        Ok((
+            Self {
+                temporary,
+                target: target.to_path_buf(),
+                committed: false,
+            },
+            file,
+        ))
+    }
+
+    /// Renames the finished file into place.
+    pub fn commit(mut self) -> anyhow::Result<()> {
+        std::fs::rename(&self.temporary, &self.target).with_context(|| {
+            format!(
+                "cannot move {} to {}",
+                self.temporary.display(),
+                self.target.display()
+            )
+        })?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for PendingFile {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.temporary);
+        }
+    }
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let (pending, mut file) = PendingFile::create(path)?;
+    file.write_all(bytes)
+        .and_then(|_| file.sync_data())
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    drop(file);
+    pending.commit()
+}
+
+/// Streams steps as CSV rows (header [`LOG_COLUMNS`], shortest round-trip floats).
+pub struct CsvWriter<W: Write> {
+    out: W,
+    line: String,
+    error: Option<io::Error>,
+}
+
+impl<W: Write> CsvWriter<W> {
+    /// A writer that has written the header.
+    pub fn new(mut out: W) -> io::Result<Self> {
+        out.write_all(LOG_COLUMNS.join(",").as_bytes())?;
+        out.write_all(b"\n")?;
+        Ok(Self {
+            out,
+            line: String::with_capacity(25 * 24),
+            error: None,
+        })
+    }
+
+    /// Flushes and returns the sink, or the first write error.
+    pub fn finish(mut self) -> io::Result<W> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// Appends `value` in its shortest round-trip form.
+pub fn push_float(line: &mut String, buffer: &mut ryu::Buffer, value: f64) {
+    if value.is_finite() {
+        let s = buffer.format_finite(value);
+        line.push_str(s.strip_suffix(".0").unwrap_or(s));
+    } else {
+        // Never reached for logged rows (the simulator stops first); kept explicit.
+        line.push_str("");
+    }
+}
+
+impl<W: Write> StepObserver for CsvWriter<W> {
+    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+        let mut buffer = ryu::Buffer::new();
+        self.line.clear();
+        for (i, v) in record.log_row().into_iter().enumerate() {
+            if i > 0 {
+                self.line.push(',');
+            }
+            push_float(&mut self.line, &mut buffer, v);
+        }
+        self.line.push('\n');
+        match self.out.write_all(self.line.as_bytes()) {
+            Ok(()) => ControlFlow::Continue(()),
+            Err(e) => {
+                self.error = Some(e);
+                ControlFlow::Break(())
+            }
+        }
+    }
+}
+
+/// Collects the steps into an in-memory [`Trace`] (for figures).
+pub struct TraceCollector<'a>(pub &'a mut Trace);
+
+impl StepObserver for TraceCollector<'_> {
+    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+        self.0.push_row(&record.log_row());
+        ControlFlow::Continue(())
+    }
+}
+
+/// A JSON number, or null when undefined or non-finite.
+pub fn json_number(v: Option<f64>) -> Value {
+    match v {
+        Some(x) if x.is_finite() => json!(x),
+        _ => Value::Null,
+    }
+}
+
+/// The `metrics` object of `summary.json`.
+pub fn metrics_json(outcome: &RunOutcome) -> Value {
+    let mut m = serde_json::Map::new();
+    for (key, value) in outcome.metrics.entries() {
+        m.insert(key.to_string(), json_number(value));
+    }
+    Value::Object(m)
+}
+
+/// The whole `summary.json` of a run.
+pub fn summary_json(outcome: &RunOutcome, duration: f64, step: f64) -> Value {
+    let last_state = outcome.last.map(|(t, s)| {
+        json!({"t": t, "x": s.x, "y": s.y, "phi": s.phi, "u": s.u, "v": s.v, "r": s.r})
+    });
+    let mut warnings = Vec::new();
+    if let Some((t, value)) = outcome.stability_warning {
+        warnings.push(stability_warning_text(t, value));
+    }
+    json!({
+        "scenario": outcome.scenario,
+        "controller": outcome.scheme.name(),
+        "status": outcome.status(),
+        "error": outcome.error.as_ref().map(|e| e.to_string()),
+        "steps": outcome.steps(),
+        "metrics": metrics_json(outcome),
+        "rows": outcome.rows,
+        "duration": duration,
+        "step": step,
+        "last_state": last_state,
+        "max_weight_update_stability": json_number(Some(outcome.max_stability)),
+        "warnings": warnings,
+        "coxswain_version": env!("CARGO_PKG_VERSION"),
+    })
+}
+
+/// The warning printed once when `h γ k_w ‖p‖²` passes 1.
+pub fn stability_warning_text(t: f64, value: f64) -> String {
+    format!(
+        "at t = {t} s the weight-update stability number h*gamma*k_w*|p|^2 reached {value:.3} (> 1; the run fails at 2): consider a smaller step or tau_d, or a smaller gamma or k_w"
+    )
+}
+
+/// Pretty JSON with a trailing newline.
+pub fn to_pretty(v: &Value) -> Vec<u8> {
+    let mut s = serde_json::to_vec_pretty(v).expect("JSON values serialise");
+    s.push(b'\n');
+    s
+}
+
+/// A buffered CSV writer over a pending file.
+pub type FileCsv = CsvWriter<BufWriter<File>>;
+
+/// Opens `path` for a CSV time series, under a temporary name until committed.
+pub fn open_csv(path: &Path) -> anyhow::Result<(PendingFile, FileCsv)> {
+    let (pending, file) = PendingFile::create(path)?;
+    let writer = CsvWriter::new(BufWriter::with_capacity(1 << 16, file))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok((pending, writer))
+}

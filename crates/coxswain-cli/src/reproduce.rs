@@ -1,0 +1,359 @@
+//! `coxswain reproduce`: the paper's two cases with both schemes, Figures 1–14, the metrics
+//! table (`metrics.md`, `metrics.json`, the terminal) and `report.html`.
+
+use std::io::IsTerminal;
+use std::ops::ControlFlow;
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use coxswain::control::Scheme;
+use coxswain::metrics::METRIC_INFO;
+use coxswain::sim::{StepObserver, StepRecord};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use crate::cli::{Failure, create_out_dir, run_to_dir};
+use crate::output::{TraceCollector, json_number, to_pretty, write_atomic};
+use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
+use crate::runner::RunOutcome;
+use crate::scenario::{self, Scenario};
+use crate::trace::Trace;
+
+/// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
+pub const CASE_FILES: [(u32, &str, &str); 2] = [
+    (1, "scenarios/case1.toml", include_str!("../../../scenarios/case1.toml")),
+    (2, "scenarios/case2.toml", include_str!("../../../scenarios/case2.toml")),
+];
+
+/// One finished run of the reproduction.
+pub struct CaseRun {
+    /// 1 or 2.
+    pub case: u32,
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its outcome.
+    pub outcome: RunOutcome,
+    /// Every logged step.
+    pub trace: Trace,
+}
+
+struct Tick<'a>(&'a ProgressBar);
+
+impl StepObserver for Tick<'_> {
+    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+        if record.k % 1000 == 0 {
+            self.0.inc(1000);
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) if b != 0.0 && (a / b).is_finite() => Some(a / b),
+        _ => None,
+    }
+}
+
+/// The metrics table of one case: every metric of SPEC §12, both schemes and their ratio.
+pub fn metric_rows(ordcl: &RunOutcome, nn: &RunOutcome) -> Vec<MetricRow> {
+    METRIC_INFO
+        .iter()
+        .map(|(key, unit, label)| MetricRow {
+            key: key.to_string(),
+            label: label.to_string(),
+            unit: unit.to_string(),
+            ordcl: ordcl.metrics.get(key),
+            nn: nn.metrics.get(key),
+        })
+        .collect()
+}
+
+fn fmt(v: Option<f64>) -> String {
+    match v {
+        None => "—".into(),
+        Some(x) if x == 0.0 => "0".into(),
+        Some(x) if (1e-3..1e5).contains(&x.abs()) => format!("{x:.4}"),
+        Some(x) => format!("{x:.4e}"),
+    }
+}
+
+/// `metrics.md`: one table per case.
+pub fn metrics_markdown(cases: &[(u32, Vec<MetricRow>)]) -> String {
+    let mut s = String::from("# Metrics: FT-ORDCL vs FT-NN (SPEC §12)\n\n");
+    s.push_str("Ratio = FT-ORDCL / FT-NN (below 1: FT-ORDCL is smaller).\n");
+    for (case, rows) in cases {
+        s.push_str(&format!(
+            "\n## Case {case}\n\n| metric | unit | FT-ORDCL | FT-NN | ratio |\n|---|---|---:|---:|---:|\n"
+        ));
+        for r in rows {
+            s.push_str(&format!(
+                "| {} (`{}`) | {} | {} | {} | {} |\n",
+                r.label,
+                r.key,
+                r.unit,
+                fmt(r.ordcl),
+                fmt(r.nn),
+                fmt(ratio(r.ordcl, r.nn))
+            ));
+        }
+    }
+    s
+}
+
+/// `metrics.json`: `{"case1": {"iae_z_e": {"unit", "ft-ordcl", "ft-nn", "ratio"}, …}, …}`.
+pub fn metrics_json(cases: &[(u32, Vec<MetricRow>)]) -> Value {
+    let mut top = serde_json::Map::new();
+    for (case, rows) in cases {
+        let mut m = serde_json::Map::new();
+        for r in rows {
+            m.insert(
+                r.key.clone(),
+                json!({
+                    "unit": r.unit,
+                    "ft-ordcl": json_number(r.ordcl),
+                    "ft-nn": json_number(r.nn),
+                    "ratio": json_number(ratio(r.ordcl, r.nn)),
+                }),
+            );
+        }
+        top.insert(format!("case{case}"), Value::Object(m));
+    }
+    Value::Object(top)
+}
+
+fn window_max(trace: &Trace, column: &str, from: f64, to: f64) -> f64 {
+    trace
+        .col("t")
+        .iter()
+        .zip(trace.col(column))
+        .filter(|(t, _)| **t >= from && **t <= to)
+        .map(|(_, v)| v.abs())
+        .fold(0.0, f64::max)
+}
+
+fn window_mean(trace: &Trace, column: &str, from: f64) -> f64 {
+    let (sum, n) = trace
+        .col("t")
+        .iter()
+        .zip(trace.col(column))
+        .filter(|(t, _)| **t >= from)
+        .fold((0.0, 0usize), |(s, n), (_, v)| (s + v, n + 1));
+    if n == 0 { f64::NAN } else { sum / n as f64 }
+}
+
+/// The paper's claims (SPEC §10–11), each checked against the numbers of one case.
+pub fn claims(case: u32, ordcl: &CaseRun, nn: &CaseRun) -> Vec<Claim> {
+    let (a, b) = (&ordcl.outcome.metrics, &nn.outcome.metrics);
+    let both_completed = ordcl.outcome.error.is_none() && nn.outcome.error.is_none();
+    let mut out = Vec::new();
+    let lt = |x: Option<f64>, y: Option<f64>| matches!((x, y), (Some(x), Some(y)) if x < y);
+    let track = |m: &coxswain::metrics::Metrics| {
+        m.ss_max_abs_z_e.is_some_and(|z| z < 1.0) && m.ss_max_abs_theta_e.is_some_and(|t| t < 0.05)
+    };
+    out.push(Claim {
+        text: format!("Case {case}: both schemes track the circle (steady max |z_e| < 1 m and |θ_e| < 0.05 rad over the last 100 s)."),
+        confirmed: both_completed && track(a) && track(b),
+        evidence: format!(
+            "FT-ORDCL {} m / {} rad, FT-NN {} m / {} rad",
+            fmt(a.ss_max_abs_z_e), fmt(a.ss_max_abs_theta_e), fmt(b.ss_max_abs_z_e), fmt(b.ss_max_abs_theta_e)
+        ),
+    });
+    let faster = lt(a.settling_time_z_e, b.settling_time_z_e)
+        || (a.settling_time_z_e.is_some() && b.settling_time_z_e.is_none());
+    out.push(Claim {
+        text: format!("Case {case}: FT-ORDCL converges faster (z_e settles into ±0.1 m earlier, smaller IAE of z_e)."),
+        confirmed: faster && a.iae_z_e < b.iae_z_e,
+        evidence: format!(
+            "settling time {} s vs {} s; IAE {} vs {} m·s",
+            fmt(a.settling_time_z_e), fmt(b.settling_time_z_e), fmt(Some(a.iae_z_e)), fmt(Some(b.iae_z_e))
+        ),
+    });
+    out.push(Claim {
+        text: format!("Case {case}: FT-ORDCL tracks more accurately (smaller steady-state |z_e| and |θ_e|)."),
+        confirmed: lt(a.ss_max_abs_z_e, b.ss_max_abs_z_e) && lt(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e),
+        evidence: format!(
+            "steady max |z_e| ratio {}, |θ_e| ratio {} (FT-ORDCL / FT-NN)",
+            fmt(ratio(a.ss_max_abs_z_e, b.ss_max_abs_z_e)), fmt(ratio(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e))
+        ),
+    });
+    out.push(Claim {
+        text: format!("Case {case}: FT-ORDCL estimates D_u and D_r more precisely (smaller RMS estimation errors after 50 s)."),
+        confirmed: lt(a.rms_D_u_error, b.rms_D_u_error) && lt(a.rms_D_r_error, b.rms_D_r_error),
+        evidence: format!(
+            "RMS D_u error {} vs {} N; RMS D_r error {} vs {} N·m",
+            fmt(a.rms_D_u_error), fmt(b.rms_D_u_error), fmt(a.rms_D_r_error), fmt(b.rms_D_r_error)
+        ),
+    });
+    let horizon = ordcl.scenario.duration;
+    let bounded = |r: &CaseRun| {
+        ["W_u_norm", "W_r_norm", "tau_u", "tau_r"].iter().all(|c| {
+            let late = window_max(&r.trace, c, horizon - horizon / 3.0, horizon);
+            let middle = window_max(&r.trace, c, horizon / 3.0, horizon - horizon / 3.0);
+            late.is_finite() && late <= 1.05 * middle.max(f64::MIN_POSITIVE)
+        })
+    };
+    out.push(Claim {
+        text: format!("Case {case}: weights and inputs stay bounded (no max of ‖Ŵ‖ or |τ| over the last third of the run exceeds the middle third's by more than 5 %)."),
+        confirmed: both_completed && bounded(ordcl) && bounded(nn),
+        evidence: format!(
+            "FT-ORDCL max ‖Ŵ_u‖ {} , max |τ_u| {} N; FT-NN max ‖Ŵ_u‖ {}, max |τ_u| {} N",
+            fmt(Some(window_max(&ordcl.trace, "W_u_norm", 0.0, horizon))), fmt(Some(a.max_abs_tau_u)),
+            fmt(Some(window_max(&nn.trace, "W_u_norm", 0.0, horizon))), fmt(Some(b.max_abs_tau_u))
+        ),
+    });
+    let z_ratio = ratio(b.ss_max_abs_z_e, a.ss_max_abs_z_e);
+    let d_ratio = ratio(b.rms_D_u_error, a.rms_D_u_error);
+    out.push(Claim {
+        text: format!("Case {case} (SPEC §11): FT-ORDCL's steady z_e and D̂_u error are roughly two orders of magnitude smaller than FT-NN's (ratio ≥ 30)."),
+        confirmed: z_ratio.is_some_and(|r| r >= 30.0) && d_ratio.is_some_and(|r| r >= 30.0),
+        evidence: format!("FT-NN / FT-ORDCL: steady max |z_e| {}×, RMS D_u error {}×", fmt(z_ratio), fmt(d_ratio)),
+    });
+    let speed = match ordcl.scenario.reference {
+        scenario::ReferenceSpec::Circle(c) => c.radius * c.angular_rate,
+        scenario::ReferenceSpec::Line(l) => l.velocity[0].hypot(l.velocity[1]),
+    };
+    let mean_u = window_mean(&ordcl.trace, "u", horizon - 100.0);
+    out.push(Claim {
+        text: format!("Case {case} (SPEC §11): the vessel settles sailing astern at the reference speed (mean u over the last 100 s within 0.1 m/s of −{speed} m/s)."),
+        confirmed: (mean_u + speed).abs() < 0.1,
+        evidence: format!("FT-ORDCL mean u = {mean_u:.4} m/s"),
+    });
+    out
+}
+
+/// Runs the reproduction into `out`.
+pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
+    let started = Instant::now();
+    let mut scenarios = Vec::new();
+    for (case, file, text) in CASE_FILES {
+        let stem = Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned());
+        let s = scenario::from_str(text, file, stem.as_deref().unwrap_or("case"))
+            .map_err(Failure::input)?;
+        for scheme in Scheme::ALL {
+            let mut s = s.clone();
+            s.scheme = scheme;
+            scenarios.push((case, s));
+        }
+    }
+    create_out_dir(out)?;
+    let total: u64 = scenarios.iter().map(|(_, s)| s.sim_config().steps as u64 + 1).sum();
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% eta {eta}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+
+    let runs: Vec<Result<CaseRun, Failure>> = scenarios
+        .into_par_iter()
+        .map(|(case, scenario)| {
+            let dir = out.join(format!("{}-{}", scenario.name, scenario.scheme.name()));
+            create_out_dir(&dir)?;
+            let mut trace = Trace::new(scenario.name.clone(), scenario.scheme.name());
+            let outcome = run_to_dir(
+                &scenario,
+                &dir,
+                1,
+                (TraceCollector(&mut trace), Tick(&bar)),
+            )?;
+            Ok(CaseRun {
+                case,
+                scenario,
+                outcome,
+                trace,
+            })
+        })
+        .collect();
+    bar.finish_and_clear();
+    let runs = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let simulated = started.elapsed();
+    let mut any_failed = false;
+    for r in &runs {
+        if let Some(e) = &r.outcome.error {
+            any_failed = true;
+            eprintln!("error: {} with {}: run failed: {e}", r.scenario.name, r.scheme_label());
+        }
+    }
+
+    let figures_dir = out.join("figures");
+    create_out_dir(&figures_dir)?;
+    let pairs: Vec<(&CaseRun, &CaseRun)> = [1u32, 2]
+        .iter()
+        .map(|case| {
+            let find = |scheme| {
+                runs.iter()
+                    .find(|r| r.case == *case && r.scenario.scheme == scheme)
+                    .expect("every case runs both schemes")
+            };
+            (find(Scheme::FtOrdcl), find(Scheme::FtNn))
+        })
+        .collect();
+    let figures: Vec<anyhow::Result<Vec<crate::figures::FigureInfo>>> = pairs
+        .par_iter()
+        .map(|(a, b)| {
+            let first = if a.case == 1 { 1 } else { 7 };
+            crate::figures::render_case(a.case, &a.trace, &b.trace, &figures_dir, first, 12 + a.case)
+        })
+        .collect();
+    let mut sections = Vec::new();
+    let mut tables = Vec::new();
+    let mut all_claims = Vec::new();
+    for ((a, b), figs) in pairs.iter().zip(figures) {
+        let figs = figs.context("cannot render the figures").map_err(Failure::runtime)?;
+        let rows = metric_rows(&a.outcome, &b.outcome);
+        tables.push((a.case, rows.clone()));
+        all_claims.extend(claims(a.case, a, b));
+        sections.push(CaseSection {
+            case: a.case,
+            scenario_name: a.scenario.name.clone(),
+            scenario_toml: CASE_FILES[(a.case - 1) as usize].2.to_string(),
+            metrics: rows,
+            figures: figs,
+        });
+    }
+    let markdown = metrics_markdown(&tables);
+    write_atomic(&out.join("metrics.md"), markdown.as_bytes()).map_err(Failure::runtime)?;
+    write_atomic(&out.join("metrics.json"), &to_pretty(&metrics_json(&tables)))
+        .map_err(Failure::runtime)?;
+    let report = ReportInput {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        cases: sections,
+        claims: all_claims.clone(),
+    };
+    write_report(&report, &out.join("report.html"))
+        .context("cannot write report.html")
+        .map_err(Failure::runtime)?;
+
+    println!("{markdown}");
+    println!("## The paper's claims\n");
+    for c in &all_claims {
+        println!(
+            "- [{}] {} ({})",
+            if c.confirmed { "confirmed" } else { "NOT confirmed" },
+            c.text,
+            c.evidence
+        );
+    }
+    println!(
+        "\nwrote {} (4 runs in {:.0} ms, everything in {:.0} ms)",
+        out.display(),
+        simulated.as_secs_f64() * 1e3,
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(if any_failed { ExitCode::from(1) } else { ExitCode::SUCCESS })
+}
+
+impl CaseRun {
+    fn scheme_label(&self) -> &'static str {
+        self.scenario.scheme.label()
+    }
+}

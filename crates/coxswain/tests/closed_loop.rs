@@ -1,0 +1,82 @@
+//! The reference closed loop (SPEC §9) of the library: both cases, both schemes, 300 s.
+//!
+//! Measured (and matched by the independent implementation): steady-state max |z_e| over the
+//! last 100 s is 2.2e-3 / 2.7e-3 m for FT-ORDCL and 0.24 / 0.29 m for FT-NN (Cases 1 / 2);
+//! max |θ_e| 1.9e-4 / 2.3e-4 vs 3.3e-3 / 4.0e-3 rad; RMS D_u error after 50 s 25 / 31 vs
+//! 2487 / 2999 N. The bands below leave a factor ≥ 1.7 of margin on the worse scheme and
+//! assert the paper's ordering with a factor of 10 (SPEC §11 says "two orders of magnitude").
+
+use coxswain::prelude::*;
+use coxswain::sim::LOG_COLUMNS;
+use std::ops::ControlFlow;
+
+struct Rows(Vec<[f64; 25]>);
+
+impl StepObserver for Rows {
+    fn observe(&mut self, r: &StepRecord) -> ControlFlow<()> {
+        self.0.push(r.log_row());
+        ControlFlow::Continue(())
+    }
+}
+
+fn run(case: PaperCase, scheme: Scheme) -> (Metrics, Vec<[f64; 25]>) {
+    let pp = VesselParams::SUPPLY_VESSEL;
+    let plant = Plant {
+        vessel: DiagonalVessel::new(pp),
+        environment: SinusoidalEnvironment::paper(case, &pp),
+    };
+    let config = SimConfig::new(300.0, 0.01);
+    let mut c = FtOrdcl::new(FtOrdclParams::reference(scheme), config.step).unwrap();
+    let mut m = MetricsAccumulator::new(&MetricsConfig::default(), config.step, config.steps);
+    let mut rows = Rows(Vec::new());
+    let n = simulate(
+        &plant,
+        &Circle::PAPER,
+        &mut c,
+        coxswain::PAPER_INITIAL_STATE,
+        &config,
+        (&mut m, &mut rows),
+    )
+    .expect("the reference run completes");
+    assert_eq!(n, 30_001);
+    (m.finish(), rows.0)
+}
+
+#[test]
+fn both_cases_both_schemes_track_and_ft_ordcl_is_better() {
+    for case in [PaperCase::Case1, PaperCase::Case2] {
+        let (a, rows_a) = run(case, Scheme::FtOrdcl);
+        let (b, _) = run(case, Scheme::FtNn);
+        for (label, m) in [("ft-ordcl", &a), ("ft-nn", &b)] {
+            let z = m.ss_max_abs_z_e.unwrap();
+            let t = m.ss_max_abs_theta_e.unwrap();
+            assert!(z < 0.5, "{case:?} {label}: steady max |z_e| = {z}");
+            assert!(t < 0.01, "{case:?} {label}: steady max |θ_e| = {t}");
+        }
+        let (za, zb) = (a.ss_max_abs_z_e.unwrap(), b.ss_max_abs_z_e.unwrap());
+        assert!(za * 10.0 < zb, "{case:?}: steady |z_e| {za} vs {zb}");
+        let (da, db) = (a.rms_D_u_error.unwrap(), b.rms_D_u_error.unwrap());
+        assert!(da * 10.0 < db, "{case:?}: RMS D_u error {da} vs {db}");
+        let (ra, rb) = (a.rms_D_r_error.unwrap(), b.rms_D_r_error.unwrap());
+        assert!(ra < rb, "{case:?}: RMS D_r error {ra} vs {rb}");
+        // FT-ORDCL settles into the ±0.1 m band; SPEC §11: it ends sailing astern at ≈ 4 m/s.
+        assert!(a.settling_time_z_e.is_some_and(|t| t < 200.0), "{a:?}");
+        let u = LOG_COLUMNS.iter().position(|c| *c == "u").unwrap();
+        let last = rows_a.last().unwrap();
+        assert!((last[u] + 4.0).abs() < 0.05, "final u = {}", last[u]);
+        assert!(rows_a.iter().all(|r| r.iter().all(|v| v.is_finite())));
+    }
+}
+
+#[test]
+fn two_runs_are_bit_identical() {
+    let (m1, r1) = run(PaperCase::Case2, Scheme::FtOrdcl);
+    let (m2, r2) = run(PaperCase::Case2, Scheme::FtOrdcl);
+    assert_eq!(m1, m2);
+    assert_eq!(r1.len(), r2.len());
+    for (a, b) in r1.iter().zip(&r2) {
+        for (x, y) in a.iter().zip(b) {
+            assert_eq!(x.to_bits(), y.to_bits());
+        }
+    }
+}
