@@ -73,6 +73,11 @@ pub enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Robustness sweep: many runs of a base scenario with drawn values, every variant on the
+    /// same draws; writes runs.csv, summary.json/md, plots and report.html (docs/sweeps.md).
+    Sweep(crate::sweep::SweepArgs),
+    /// Combine the outputs of `sweep --shard I/N` into what one machine would have written.
+    Merge(crate::sweep::MergeArgs),
 }
 
 /// An error with its exit code.
@@ -141,12 +146,22 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             controller,
             out,
             log_every,
-        } => run_command(&scenario, controller.map(Scheme::from), &out, log_every as usize),
+        } => run_command(
+            &scenario,
+            controller.map(Scheme::from),
+            &out,
+            log_every as usize,
+        ),
         Command::Check { scenarios } => {
             let mut problems = Vec::new();
             for path in &scenarios {
                 match scenario::load(path) {
-                    Ok(s) => println!("{}: ok ({}, {} steps)", path.display(), s.name, s.sim_config().steps),
+                    Ok(s) => println!(
+                        "{}: ok ({}, {} steps)",
+                        path.display(),
+                        s.name,
+                        s.sim_config().steps
+                    ),
                     Err(e) => problems.push(e.to_string()),
                 }
             }
@@ -157,6 +172,8 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             }
         }
         Command::Reproduce { out } => crate::reproduce::reproduce(&out),
+        Command::Sweep(args) => crate::sweep::sweep_command(&args),
+        Command::Merge(args) => crate::sweep::merge_command(&args),
     }
 }
 
@@ -222,7 +239,11 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
         .with_context(|| format!("cannot write {}", csv_path.display()))
         .map_err(Failure::runtime)?;
     if let Some((t, value)) = outcome.stability_warning {
-        eprintln!("warning: {}: {}", scenario.name, stability_warning_text(t, value));
+        eprintln!(
+            "warning: {}: {}",
+            scenario.name,
+            stability_warning_text(t, value)
+        );
     }
     let summary = summary_json(&outcome, scenario.duration, scenario.step);
     write_atomic(&out.join("summary.json"), &to_pretty(&summary)).map_err(Failure::runtime)?;
@@ -240,8 +261,17 @@ fn fmt_opt(v: Option<f64>, unit: &str) -> String {
 /// Prints the one-screen summary of a run.
 pub fn print_summary(o: &RunOutcome) {
     let m = &o.metrics;
-    println!("{} with {}: {} ({} steps)", o.scenario, o.scheme.label(), o.status(), o.steps());
-    println!("  IAE z_e            {:.6} m·s      IAE theta_e  {:.6} rad·s", m.iae_z_e, m.iae_theta_e);
+    println!(
+        "{} with {}: {} ({} steps)",
+        o.scenario,
+        o.scheme.label(),
+        o.status(),
+        o.steps()
+    );
+    println!(
+        "  IAE z_e            {:.6} m·s      IAE theta_e  {:.6} rad·s",
+        m.iae_z_e, m.iae_theta_e
+    );
     println!(
         "  steady max |z_e|   {}      max |theta_e| {}",
         fmt_opt(m.ss_max_abs_z_e, "m"),

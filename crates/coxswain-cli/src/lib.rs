@@ -9,4 +9,5 @@ pub mod report;
 pub mod reproduce;
 pub mod runner;
 pub mod scenario;
+pub mod sweep;
 pub mod trace;

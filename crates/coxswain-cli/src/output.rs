@@ -165,9 +165,9 @@ pub fn metrics_json(outcome: &RunOutcome) -> Value {
 
 /// The whole `summary.json` of a run.
 pub fn summary_json(outcome: &RunOutcome, duration: f64, step: f64) -> Value {
-    let last_state = outcome.last.map(|(t, s)| {
-        json!({"t": t, "x": s.x, "y": s.y, "phi": s.phi, "u": s.u, "v": s.v, "r": s.r})
-    });
+    let last_state = outcome.last.map(
+        |(t, s)| json!({"t": t, "x": s.x, "y": s.y, "phi": s.phi, "u": s.u, "v": s.v, "r": s.r}),
+    );
     let mut warnings = Vec::new();
     if let Some((t, value)) = outcome.stability_warning {
         warnings.push(stability_warning_text(t, value));

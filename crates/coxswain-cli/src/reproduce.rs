@@ -24,8 +24,16 @@ use crate::trace::Trace;
 
 /// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
 pub const CASE_FILES: [(u32, &str, &str); 2] = [
-    (1, "scenarios/case1.toml", include_str!("../../../scenarios/case1.toml")),
-    (2, "scenarios/case2.toml", include_str!("../../../scenarios/case2.toml")),
+    (
+        1,
+        "scenarios/case1.toml",
+        include_str!("../../../scenarios/case1.toml"),
+    ),
+    (
+        2,
+        "scenarios/case2.toml",
+        include_str!("../../../scenarios/case2.toml"),
+    ),
 ];
 
 /// One finished run of the reproduction.
@@ -75,7 +83,7 @@ pub fn metric_rows(ordcl: &RunOutcome, nn: &RunOutcome) -> Vec<MetricRow> {
 fn fmt(v: Option<f64>) -> String {
     match v {
         None => "—".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) if (1e-3..1e5).contains(&x.abs()) => format!("{x:.4}"),
         Some(x) => format!("{x:.4e}"),
     }
@@ -173,11 +181,15 @@ pub fn claims(case: u32, ordcl: &CaseRun, nn: &CaseRun) -> Vec<Claim> {
         ),
     });
     out.push(Claim {
-        text: format!("Case {case}: FT-ORDCL tracks more accurately (smaller steady-state |z_e| and |θ_e|)."),
-        confirmed: lt(a.ss_max_abs_z_e, b.ss_max_abs_z_e) && lt(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e),
+        text: format!(
+            "Case {case}: FT-ORDCL tracks more accurately (smaller steady-state |z_e| and |θ_e|)."
+        ),
+        confirmed: lt(a.ss_max_abs_z_e, b.ss_max_abs_z_e)
+            && lt(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e),
         evidence: format!(
             "steady max |z_e| ratio {}, |θ_e| ratio {} (FT-ORDCL / FT-NN)",
-            fmt(ratio(a.ss_max_abs_z_e, b.ss_max_abs_z_e)), fmt(ratio(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e))
+            fmt(ratio(a.ss_max_abs_z_e, b.ss_max_abs_z_e)),
+            fmt(ratio(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e))
         ),
     });
     out.push(Claim {
@@ -230,7 +242,9 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
     let started = Instant::now();
     let mut scenarios = Vec::new();
     for (case, file, text) in CASE_FILES {
-        let stem = Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned());
+        let stem = Path::new(file)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned());
         let s = scenario::from_str(text, file, stem.as_deref().unwrap_or("case"))
             .map_err(Failure::input)?;
         for scheme in Scheme::ALL {
@@ -240,7 +254,10 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
         }
     }
     create_out_dir(out)?;
-    let total: u64 = scenarios.iter().map(|(_, s)| s.sim_config().steps as u64 + 1).sum();
+    let total: u64 = scenarios
+        .iter()
+        .map(|(_, s)| s.sim_config().steps as u64 + 1)
+        .sum();
     let bar = if std::io::stderr().is_terminal() {
         let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
         bar.set_style(
@@ -259,12 +276,7 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
             let dir = out.join(format!("{}-{}", scenario.name, scenario.scheme.name()));
             create_out_dir(&dir)?;
             let mut trace = Trace::new(scenario.name.clone(), scenario.scheme.name());
-            let outcome = run_to_dir(
-                &scenario,
-                &dir,
-                1,
-                (TraceCollector(&mut trace), Tick(&bar)),
-            )?;
+            let outcome = run_to_dir(&scenario, &dir, 1, (TraceCollector(&mut trace), Tick(&bar)))?;
             Ok(CaseRun {
                 case,
                 scenario,
@@ -280,7 +292,11 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
     for r in &runs {
         if let Some(e) = &r.outcome.error {
             any_failed = true;
-            eprintln!("error: {} with {}: run failed: {e}", r.scenario.name, r.scheme_label());
+            eprintln!(
+                "error: {} with {}: run failed: {e}",
+                r.scenario.name,
+                r.scheme_label()
+            );
         }
     }
 
@@ -301,20 +317,29 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
         .par_iter()
         .map(|(a, b)| {
             let first = if a.case == 1 { 1 } else { 7 };
-            crate::figures::render_case(a.case, &a.trace, &b.trace, &figures_dir, first, 12 + a.case)
+            crate::figures::render_case(
+                a.case,
+                &a.trace,
+                &b.trace,
+                &figures_dir,
+                first,
+                12 + a.case,
+            )
         })
         .collect();
     let mut sections = Vec::new();
     let mut tables = Vec::new();
     let mut all_claims = Vec::new();
     for ((a, b), figs) in pairs.iter().zip(figures) {
-        let figs = figs.context("cannot render the figures").map_err(Failure::runtime)?;
+        let figs = figs
+            .context("cannot render the figures")
+            .map_err(Failure::runtime)?;
         let rows = metric_rows(&a.outcome, &b.outcome);
         tables.push((a.case, rows.clone()));
         all_claims.extend(claims(a.case, a, b));
         sections.push(CaseSection {
             case: a.case,
-            scenario_name: a.scenario.name.clone(),
+            scenario_name: CASE_FILES[(a.case - 1) as usize].1.to_string(),
             scenario_toml: CASE_FILES[(a.case - 1) as usize].2.to_string(),
             metrics: rows,
             figures: figs,
@@ -322,8 +347,11 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
     }
     let markdown = metrics_markdown(&tables);
     write_atomic(&out.join("metrics.md"), markdown.as_bytes()).map_err(Failure::runtime)?;
-    write_atomic(&out.join("metrics.json"), &to_pretty(&metrics_json(&tables)))
-        .map_err(Failure::runtime)?;
+    write_atomic(
+        &out.join("metrics.json"),
+        &to_pretty(&metrics_json(&tables)),
+    )
+    .map_err(Failure::runtime)?;
     let report = ReportInput {
         version: env!("CARGO_PKG_VERSION").to_string(),
         cases: sections,
@@ -338,7 +366,11 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
     for c in &all_claims {
         println!(
             "- [{}] {} ({})",
-            if c.confirmed { "confirmed" } else { "NOT confirmed" },
+            if c.confirmed {
+                "confirmed"
+            } else {
+                "NOT confirmed"
+            },
             c.text,
             c.evidence
         );
@@ -349,7 +381,11 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
         simulated.as_secs_f64() * 1e3,
         started.elapsed().as_secs_f64() * 1e3
     );
-    Ok(if any_failed { ExitCode::from(1) } else { ExitCode::SUCCESS })
+    Ok(if any_failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 impl CaseRun {

@@ -43,7 +43,11 @@ pub struct RunOutcome {
 impl RunOutcome {
     /// `completed` or `failed`.
     pub fn status(&self) -> &'static str {
-        if self.error.is_none() { "completed" } else { "failed" }
+        if self.error.is_none() {
+            "completed"
+        } else {
+            "failed"
+        }
     }
 
     /// Steps completed: rows − 1 (the planned `N` for a completed run).
@@ -111,8 +115,8 @@ pub fn execute<O: StepObserver>(
     );
     let (rows, last, max_stability, stability_warning) =
         (watch.rows, watch.last, watch.max_stability, watch.warning);
-    let interrupted = matches!(result, Err(SimError::Stopped { .. }))
-        && INTERRUPTED.load(Ordering::Relaxed);
+    let interrupted =
+        matches!(result, Err(SimError::Stopped { .. })) && INTERRUPTED.load(Ordering::Relaxed);
     Ok(RunOutcome {
         scenario: scenario.name.clone(),
         scheme: scenario.scheme,

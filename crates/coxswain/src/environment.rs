@@ -15,10 +15,78 @@ pub trait Environment {
     fn disturbance(&self, t: f64) -> [f64; 3];
 
     /// `f(ν) + τ_e(t)`, the unknown body force.
+    ///
+    /// An implementation that overrides this must keep it equal to
+    /// `unknown_forces_with_disturbance(ν, disturbance(t))`: the simulator uses that form.
     fn unknown_forces(&self, t: f64, nu: [f64; 3]) -> [f64; 3] {
+        self.unknown_forces_with_disturbance(nu, self.disturbance(t))
+    }
+
+    /// `f(ν) + d` for a disturbance `d = τ_e(t)` already evaluated: [`Environment::unknown_forces`]
+    /// without evaluating `τ_e` again. The simulator evaluates `τ_e` once per distinct stage
+    /// time (see [`Environment::stage_disturbances`]) and passes it here.
+    fn unknown_forces_with_disturbance(&self, nu: [f64; 3], disturbance: [f64; 3]) -> [f64; 3] {
         let f = self.uncertain_dynamics(nu);
-        let d = self.disturbance(t);
+        let d = disturbance;
         [f[0] + d[0], f[1] + d[1], f[2] + d[2]]
+    }
+
+    /// The evaluator of `τ_e` at the stage times of the RK4 steps of length `h` of one run,
+    /// which the simulator creates once per run (see [`StageDisturbances`]).
+    ///
+    /// The default, [`EachStageTime`], calls [`Environment::disturbance`] once per distinct
+    /// time. An environment may return an evaluator that shares work between the times; its
+    /// values must agree with `disturbance` to rounding.
+    fn stage_disturbances(&self, h: f64) -> impl StageDisturbances + '_
+    where
+        Self: Sized,
+    {
+        EachStageTime::new(self, h)
+    }
+}
+
+/// `τ_e` at the distinct stage times of consecutive RK4 steps of a fixed length `h`.
+pub trait StageDisturbances {
+    /// `[τ_e(t), τ_e(t + h/2), τ_e(t + h)]` for the step from `t`, the times as
+    /// [`crate::sim::rk4_distinct_times`] computes them (stages 2 and 3 share `t + h/2`).
+    fn at_step(&mut self, t: f64) -> [[f64; 3]; 3];
+}
+
+/// The default [`StageDisturbances`]: [`Environment::disturbance`] at each distinct stage time,
+/// with the values of `t + h` kept for the next step, whose `t` is usually the same number
+/// (three evaluations for the first step, mostly two after it; the values are exactly those
+/// of `disturbance`).
+#[derive(Debug, Clone)]
+pub struct EachStageTime<'a, E> {
+    environment: &'a E,
+    h: f64,
+    /// The last step's end time and `τ_e` there.
+    last_end: Option<(f64, [f64; 3])>,
+}
+
+impl<'a, E: Environment> EachStageTime<'a, E> {
+    /// The evaluator for `environment` and steps of length `h`.
+    pub fn new(environment: &'a E, h: f64) -> Self {
+        Self {
+            environment,
+            h,
+            last_end: None,
+        }
+    }
+}
+
+impl<E: Environment> StageDisturbances for EachStageTime<'_, E> {
+    fn at_step(&mut self, t: f64) -> [[f64; 3]; 3] {
+        let [_, t_half, t_end] = crate::sim::rk4_distinct_times(t, self.h);
+        let env = self.environment;
+        let start = match self.last_end {
+            // The same time to the last bit, so the same value.
+            Some((last, d)) if last.to_bits() == t.to_bits() => d,
+            _ => env.disturbance(t),
+        };
+        let end = env.disturbance(t_end);
+        self.last_end = Some((t_end, end));
+        [start, env.disturbance(t_half), end]
     }
 }
 
@@ -232,6 +300,157 @@ impl SinusoidalEnvironment {
     }
 }
 
+/// One sinusoid `a sin(ωt + ψ)` or `a cos(ωt + ψ)` of a [`SinusoidalStages`], written as
+/// `a (sin ωt · P + cos ωt · Q)`: `(P, Q) = (cos ψ, sin ψ)` for a sine,
+/// `(−sin ψ, cos ψ)` for a cosine. (For a cosine this is `−sin ωt sin ψ + cos ωt cos ψ`, the
+/// same two products and the same sum as `cos ωt cos ψ − sin ωt sin ψ`.)
+#[derive(Debug, Clone, Copy, Default)]
+struct StageTerm {
+    amplitude: f64,
+    p: f64,
+    q: f64,
+    /// Index of the term's angular frequency in [`SinusoidalStages::frequencies`].
+    frequency: usize,
+}
+
+/// One distinct angular frequency `ω` of a [`SinusoidalStages`], with the rotations by
+/// `ω h/2` and `ω h` as `(cos, sin)`.
+#[derive(Debug, Clone, Copy, Default)]
+struct StageFrequency {
+    omega: f64,
+    half: (f64, f64),
+    full: (f64, f64),
+}
+
+/// How many consecutive steps a [`SinusoidalStages`] advances its sines by rotation before it
+/// evaluates them afresh with `sin_cos`.
+pub const REANCHOR_PERIOD: usize = 32;
+
+/// The [`StageDisturbances`] of a [`SinusoidalEnvironment`], without a `sin`, `cos` per term:
+///
+/// - each term by the angle-addition formulas `sin(ωt + ψ) = sin ωt cos ψ + cos ωt sin ψ`,
+///   `cos(ωt + ψ) = cos ωt cos ψ − sin ωt sin ψ`, so one `(sin ωt, cos ωt)` serves every term of
+///   the same frequency (three for the paper's six terms), with `cos ψ`, `sin ψ` computed once
+///   per run;
+/// - the stage times `t + h/2` and `t + h` by rotating `(sin ωt, cos ωt)` by `ω h/2` and `ω h`
+///   (their `sin`, `cos` computed once per run);
+/// - consecutive steps chained: when a step starts where the previous one ended (`t` equal to
+///   the previous `t + h` to rounding), its `(sin ωt, cos ωt)` are the previous step's rotated
+///   end values. Every [`REANCHOR_PERIOD`] steps, or when `t` is not the previous end, they are
+///   computed afresh by `sin_cos`, so the rounding of the rotations (about one ulp each, in
+///   amplitude and phase) cannot accumulate beyond some tens of ulps.
+///
+/// The values agree with [`SinusoidalEnvironment::disturbance`] to rounding: the direct form
+/// itself rounds `ω t + ψ` before the sine, an error of about `ulp(ω t)` (10⁻¹⁴ rad at
+/// `ω t ≈ 100`). A step costs three `sin_cos` every [`REANCHOR_PERIOD`] steps and some forty
+/// multiplications, instead of 12 to 18 `sin` or `cos`.
+#[derive(Debug, Clone)]
+pub struct SinusoidalStages {
+    terms: [[StageTerm; 2]; 3],
+    bias: [f64; 3],
+    frequencies: [StageFrequency; 6],
+    distinct: usize,
+    h: f64,
+    /// `(sin ωt, cos ωt)` of each frequency at the end of the last step.
+    end_trig: [(f64, f64); 6],
+    /// Scratch: `(sin ωt, cos ωt)` of each frequency at the three times of the current step.
+    trig: [[(f64, f64); 3]; 6],
+    /// The end time of the last step and the number of chained steps since the last exact
+    /// evaluation.
+    chain: Option<(f64, usize)>,
+}
+
+impl SinusoidalStages {
+    /// The evaluator of `environment`'s disturbance for RK4 steps of length `h`.
+    pub fn new(environment: &SinusoidalEnvironment, h: f64) -> Self {
+        let mut frequencies = [StageFrequency::default(); 6];
+        let mut distinct = 0;
+        let terms = environment.disturbance.map(|axis| {
+            axis.terms.map(|term| {
+                let omega = term.angular_frequency;
+                let known = frequencies[..distinct]
+                    .iter()
+                    .position(|f| f.omega.to_bits() == omega.to_bits());
+                let frequency = known.unwrap_or_else(|| {
+                    let (sin_half, cos_half) = (omega * (0.5 * h)).sin_cos();
+                    let (sin_full, cos_full) = (omega * h).sin_cos();
+                    frequencies[distinct] = StageFrequency {
+                        omega,
+                        half: (cos_half, sin_half),
+                        full: (cos_full, sin_full),
+                    };
+                    distinct += 1;
+                    distinct - 1
+                });
+                let (sin_phase, cos_phase) = term.phase.sin_cos();
+                let (p, q) = match term.wave {
+                    Wave::Sin => (cos_phase, sin_phase),
+                    Wave::Cos => (-sin_phase, cos_phase),
+                };
+                StageTerm {
+                    amplitude: term.amplitude,
+                    p,
+                    q,
+                    frequency,
+                }
+            })
+        });
+        Self {
+            terms,
+            bias: environment.disturbance.map(|axis| axis.bias),
+            frequencies,
+            distinct,
+            h,
+            end_trig: [(0.0, 0.0); 6],
+            trig: [[(0.0, 0.0); 3]; 6],
+            chain: None,
+        }
+    }
+}
+
+impl StageDisturbances for SinusoidalStages {
+    fn at_step(&mut self, t: f64) -> [[f64; 3]; 3] {
+        // Chain on from the last step, or evaluate afresh.
+        let chained = match self.chain {
+            Some((end, n))
+                if n < REANCHOR_PERIOD && (t - end).abs() <= 4.0 * f64::EPSILON * t.abs() =>
+            {
+                self.chain = Some((t + self.h, n + 1));
+                true
+            }
+            _ => {
+                self.chain = Some((t + self.h, 0));
+                false
+            }
+        };
+        // (sin ωt, cos ωt) of each frequency at t, t + h/2 and t + h.
+        let frequencies = self.frequencies[..self.distinct].iter();
+        for ((f, end), trig) in frequencies.zip(&mut self.end_trig).zip(&mut self.trig) {
+            let (s, c) = if chained {
+                *end
+            } else {
+                (f.omega * t).sin_cos()
+            };
+            let rotate = |(cr, sr): (f64, f64)| (s * cr + c * sr, c * cr - s * sr);
+            *trig = [(s, c), rotate(f.half), rotate(f.full)];
+            *end = trig[2];
+        }
+        let trig = &self.trig;
+        let term = |term: &StageTerm, time: usize| {
+            let (s, c) = trig[term.frequency][time];
+            term.amplitude * (s * term.p + c * term.q)
+        };
+        let mut out = [[0.0; 3]; 3];
+        for (time, out) in out.iter_mut().enumerate() {
+            for ((out, [first, second]), bias) in out.iter_mut().zip(&self.terms).zip(self.bias) {
+                // First term + second term + bias, as `AxisDisturbance::at` sums them.
+                *out = term(first, time) + term(second, time) + bias;
+            }
+        }
+        out
+    }
+}
+
 impl Environment for SinusoidalEnvironment {
     /// SPEC §2: `f_i = c_i |ν_i| ν_i`.
     fn uncertain_dynamics(&self, nu: [f64; 3]) -> [f64; 3] {
@@ -248,5 +467,86 @@ impl Environment for SinusoidalEnvironment {
             self.disturbance[1].at(t),
             self.disturbance[2].at(t),
         ]
+    }
+
+    /// [`SinusoidalStages`]: three `sin_cos` per step for the paper's cases.
+    fn stage_disturbances(&self, h: f64) -> impl StageDisturbances + '_ {
+        SinusoidalStages::new(self, h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vessel::VesselParams;
+
+    /// The largest `|stages − direct|` over a run of `steps` steps of `h`, relative to the
+    /// axis's scale `Σ|a| + |bias|`.
+    fn worst_stage_error(env: &SinusoidalEnvironment, h: f64, steps: usize) -> f64 {
+        let mut stages = env.stage_disturbances(h);
+        let scale = env
+            .disturbance
+            .map(|d| d.terms.iter().map(|t| t.amplitude.abs()).sum::<f64>() + d.bias.abs());
+        let mut worst = 0.0_f64;
+        for k in 0..steps {
+            let t = k as f64 * h;
+            let got = stages.at_step(t);
+            let times = crate::sim::rk4_distinct_times(t, h);
+            for (g, time) in got.iter().zip(times) {
+                let want = env.disturbance(time);
+                for axis in 0..3 {
+                    worst = worst.max((g[axis] - want[axis]).abs() / scale[axis]);
+                }
+            }
+        }
+        worst
+    }
+
+    /// The default evaluator gives the bits of `disturbance` at each stage time, in order or
+    /// not.
+    #[test]
+    fn each_stage_time_is_disturbance_bit_for_bit() {
+        let env = SinusoidalEnvironment::paper(PaperCase::Case1, &VesselParams::SUPPLY_VESSEL);
+        let h = 0.01;
+        let mut stages = EachStageTime::new(&env, h);
+        for k in (0..3_000).chain([17, 5, 2_000, 2_001]) {
+            let t = k as f64 * h;
+            let got = stages.at_step(t);
+            for (g, time) in got.iter().zip(crate::sim::rk4_distinct_times(t, h)) {
+                let want = env.disturbance(time);
+                assert_eq!(g.map(f64::to_bits), want.map(f64::to_bits), "t = {t}");
+            }
+        }
+    }
+
+    /// Out-of-order calls are evaluated afresh, so they agree as well as sequential ones.
+    #[test]
+    fn stage_disturbances_called_out_of_order_still_agree() {
+        let env = SinusoidalEnvironment::paper(PaperCase::Case2, &VesselParams::SUPPLY_VESSEL);
+        let h = 0.01;
+        let mut stages = env.stage_disturbances(h);
+        for k in [0, 1, 2, 3, 40, 41, 7, 8, 29_999, 100, 101, 102] {
+            let t = k as f64 * h;
+            let got = stages.at_step(t);
+            for (g, time) in got.iter().zip(crate::sim::rk4_distinct_times(t, h)) {
+                let want = env.disturbance(time);
+                for axis in 0..3 {
+                    assert!((g[axis] - want[axis]).abs() <= 1e-13 * 4e5, "t = {t}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn stage_disturbances_agree_with_direct_evaluation_to_rounding() {
+        let p = VesselParams::SUPPLY_VESSEL;
+        for case in [PaperCase::Case1, PaperCase::Case2] {
+            let env = SinusoidalEnvironment::paper(case, &p);
+            for h in [0.01, 0.003, 0.05] {
+                let worst = worst_stage_error(&env, h, (300.0 / h) as usize);
+                eprintln!("{case:?} h = {h}: worst {worst:e}");
+                assert!(worst < 1e-13, "{case:?} h = {h}: {worst:e}");
+            }
+        }
     }
 }

@@ -48,7 +48,7 @@ impl TrackingError {
         let dy = state.y - reference.y_d;
         let x_e = dx * cos_phi + dy * sin_phi; // (2a)
         let y_e = -dx * sin_phi + dy * cos_phi; // (2b)
-        let z_s = x_e.hypot(y_e); // (4a)
+        let z_s = range(x_e, y_e); // (4a)
         Self {
             x_e,
             y_e,
@@ -77,5 +77,36 @@ impl TrackingError {
     /// (27): `θ̇_e = −r + (−u sin θ_e + v cos θ_e − ζ1 sin θ_e + ζ2 cos θ_e) / z_s`.
     pub fn theta_e_rate(&self, state: &VesselState) -> f64 {
         -state.r + self.bearing_rate_numerator(state) / self.z_s
+    }
+}
+
+/// `√(x² + y²)`: by the plain formula (one rounding more than `hypot`, at a fraction of its
+/// cost) while the sum of squares is far from under- and overflow, else by `hypot`.
+#[inline]
+fn range(x: f64, y: f64) -> f64 {
+    let sum = x * x + y * y;
+    if sum > 1e-280 && sum < 1e280 {
+        sum.sqrt()
+    } else {
+        x.hypot(y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::range;
+
+    #[test]
+    fn range_is_hypot_to_an_ulp_and_safe_at_the_extremes() {
+        for i in 0..1_000 {
+            let (x, y) = (0.37 * i as f64 - 150.0, 200.0 - 0.41 * i as f64);
+            let (r, h) = (range(x, y), x.hypot(y));
+            assert!((r - h).abs() <= 2.3e-16 * h, "{x}, {y}: {r} vs {h}");
+        }
+        assert_eq!(range(3e200, 4e200), 3e200_f64.hypot(4e200));
+        assert_eq!(range(3e-200, 4e-200), 3e-200_f64.hypot(4e-200));
+        assert_eq!(range(0.0, 0.0), 0.0);
+        assert!(range(f64::NAN, 1.0).is_nan());
+        assert_eq!(range(f64::INFINITY, 1.0), f64::INFINITY);
     }
 }

@@ -5,8 +5,8 @@
 //! 2022) and its baseline FT-NN, the 3-DOF vessel model with uncertain dynamics and
 //! disturbances, a fixed-step closed-loop simulator and run metrics.
 //!
-//! This crate does no I/O. Data flows one way: scenario → [`sim::simulate`] (plant + reference
-//! + controller) → [`sim::StepObserver`]s (logs, [`metrics::MetricsAccumulator`]) → outputs.
+//! This crate does no I/O. Data flows one way: scenario → [`sim::simulate`] (plant, reference
+//! and controller) → [`sim::StepObserver`]s (logs, [`metrics::MetricsAccumulator`]) → outputs.
 //! Equation numbers `(n)` are the paper's, as reconstructed in the project's SPEC.
 //!
 //! ```

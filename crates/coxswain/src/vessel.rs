@@ -77,6 +77,19 @@ pub trait VesselModel {
     /// `forces = (τ_u + f_u + τ_eu, f_v + τ_ev, τ_r + f_r + τ_er)`.
     fn derivative(&self, s: &VesselState, forces: [f64; 3]) -> [f64; 6] {
         let (sin_phi, cos_phi) = s.phi.sin_cos();
+        self.derivative_with_heading_trig(s, forces, sin_phi, cos_phi)
+    }
+
+    /// [`VesselModel::derivative`] with `sin φ`, `cos φ` of the state's heading already
+    /// computed (the simulator's RK4 stages get them without trigonometry, see
+    /// [`crate::sim::Plant::rk4_step`]).
+    fn derivative_with_heading_trig(
+        &self,
+        s: &VesselState,
+        forces: [f64; 3],
+        sin_phi: f64,
+        cos_phi: f64,
+    ) -> [f64; 6] {
         let m = self.inertia();
         let n = self.internal_forces(s.nu());
         [

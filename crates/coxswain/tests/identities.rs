@@ -51,8 +51,14 @@ fn polar_form_5_reconstructs_body_frame_errors() {
         let te = r.output.signals.tracking;
         let (s, c) = te.theta_e.sin_cos();
         // (5a), (5b): x_e = z_s cos θ_e, y_e = z_s sin θ_e; z_s ~ 10–30 m here.
-        assert!((te.x_e - te.z_s * c).abs() < 1e-12 * (1.0 + te.z_s), "{te:?}");
-        assert!((te.y_e - te.z_s * s).abs() < 1e-12 * (1.0 + te.z_s), "{te:?}");
+        assert!(
+            (te.x_e - te.z_s * c).abs() < 1e-12 * (1.0 + te.z_s),
+            "{te:?}"
+        );
+        assert!(
+            (te.y_e - te.z_s * s).abs() < 1e-12 * (1.0 + te.z_s),
+            "{te:?}"
+        );
         assert!((te.z_e - (te.z_s - 10.0)).abs() < 1e-12 * te.z_s);
         // (2): the body-frame error is the earth-frame error rotated by −φ (norm preserved).
         let d = (r.state.x - r.reference.x_d).hypot(r.state.y - r.reference.y_d);
@@ -82,8 +88,14 @@ fn error_dynamics_11_and_27_match_finite_differences() {
             scale[0] = scale[0].max(z_dot.abs());
             scale[1] = scale[1].max(t_dot.abs());
         }
-        assert!(worst[0] < 1e-4 * (1.0 + scale[0]), "(11) {case:?}: {worst:?} {scale:?}");
-        assert!(worst[1] < 1e-4 * (1.0 + scale[1]), "(27) {case:?}: {worst:?} {scale:?}");
+        assert!(
+            worst[0] < 1e-4 * (1.0 + scale[0]),
+            "(11) {case:?}: {worst:?} {scale:?}"
+        );
+        assert!(
+            worst[1] < 1e-4 * (1.0 + scale[1]),
+            "(27) {case:?}: {worst:?} {scale:?}"
+        );
     }
 }
 
@@ -97,12 +109,18 @@ fn closed_loop_error_equations_14_and_29_hold_with_the_virtual_controls() {
         // (14): ż_e = −k_z1 S(z_e) − k_z2 z_e + u_e cos θ_e, with ż_e from (11).
         let lhs = te.z_e_rate(&r.state);
         let rhs = -p.k_z1 * smooth_sign(te.z_e, p.iota_z) - p.k_z2 * te.z_e + sig.u_e * c;
-        assert!((lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()), "(14): {lhs} vs {rhs}");
+        assert!(
+            (lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()),
+            "(14): {lhs} vs {rhs}"
+        );
         // (29): θ̇_e = −r_e − k_θ1 S(θ_e) − k_θ2 θ_e, with θ̇_e from (27).
         let lhs = te.theta_e_rate(&r.state);
-        let rhs = -sig.r_e - p.k_theta1 * smooth_sign(te.theta_e, p.iota_theta)
-            - p.k_theta2 * te.theta_e;
-        assert!((lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()), "(29): {lhs} vs {rhs}");
+        let rhs =
+            -sig.r_e - p.k_theta1 * smooth_sign(te.theta_e, p.iota_theta) - p.k_theta2 * te.theta_e;
+        assert!(
+            (lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()),
+            "(29): {lhs} vs {rhs}"
+        );
     }
 }
 

@@ -135,7 +135,10 @@ fn rk4_is_fourth_order_on_a_known_solution() {
     let (e1, e2, e3) = (err(16), err(32), err(64));
     // Halving h divides the error by 2⁴ = 16 for a fourth-order method.
     for ratio in [e1 / e2, e2 / e3] {
-        assert!((13.0..19.0).contains(&ratio), "ratio {ratio} ({e1}, {e2}, {e3})");
+        assert!(
+            (13.0..19.0).contains(&ratio),
+            "ratio {ratio} ({e1}, {e2}, {e3})"
+        );
     }
     // And against the closed form of the pure rotation ẏ = (y2, −y1): y = (cos t, −sin t).
     let g = |_: f64, y: &[f64; 2]| [y[1], -y[0]];

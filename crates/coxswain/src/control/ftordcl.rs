@@ -259,9 +259,36 @@ impl FtOrdclParams {
             v.field = format!("rbf.{}", v.field);
             out.push(v);
         }
+        // Sizes: the basis and the window are allocated once, at construction.
+        let nodes: f64 = self.rbf.centers.iter().map(|c| c.len() as f64).product();
+        if nodes > MAX_RBF_NODES as f64 {
+            out.push(Violation::new(
+                "rbf",
+                nodes,
+                format!("the centre grid len(centers_u) * len(centers_v) * len(centers_r) must have at most {MAX_RBF_NODES} nodes"),
+            ));
+        } else if step > 0.0 && self.tau_d.is_finite() && self.tau_d >= step {
+            let values = ((self.tau_d / step).round() + 1.0) * nodes;
+            if values > MAX_WINDOW_VALUES as f64 {
+                out.push(Violation::new(
+                    "tau_d",
+                    self.tau_d,
+                    format!("the recorded-data window (round(tau_d / step) + 1) * nodes = {values} values must hold at most {MAX_WINDOW_VALUES}: use a shorter tau_d or a coarser grid"),
+                ));
+            }
+        }
         out
     }
 }
+
+/// The most RBF nodes a controller may have (`len(centers_u) · len(centers_v) · len(centers_r)`;
+/// the reference grid has 45): bounds the memory and time of a step.
+pub const MAX_RBF_NODES: usize = 100_000;
+
+/// The most values the recorded-data window may hold, `(round(τ_d / h) + 1) · N` (the reference
+/// configuration holds 270): 2²⁴ values, 128 MiB. Larger windows are refused rather than left to
+/// overflow or exhaust memory at construction.
+pub const MAX_WINDOW_VALUES: usize = 1 << 24;
 
 /// The range rule of one scalar parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -384,12 +411,36 @@ impl FtOrdcl {
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// The sums over the basis nodes that one step needs.
+#[derive(Debug, Clone, Copy, Default)]
+struct NodeSums {
+    w_u_phi: f64,
+    w_r_phi: f64,
+    w_u_sq: f64,
+    w_r_sq: f64,
+    w_u_p: f64,
+    w_r_p: f64,
+    p_sq: f64,
 }
 
-fn norm(a: &[f64]) -> f64 {
-    dot(a, a).sqrt()
+impl NodeSums {
+    /// All seven sums in one pass, each accumulated in node order (so each is rounded exactly
+    /// as its own loop would round it). The sums are independent, so their additions overlap
+    /// instead of each waiting on the previous one.
+    #[inline(always)]
+    fn of(phi: &[f64], p: &[f64], w_u: &[f64], w_r: &[f64]) -> Self {
+        let mut acc = Self::default();
+        for (((&phi, &p), &wu), &wr) in phi.iter().zip(p).zip(w_u).zip(w_r) {
+            acc.w_u_phi += wu * phi;
+            acc.w_r_phi += wr * phi;
+            acc.w_u_sq += wu * wu;
+            acc.w_r_sq += wr * wr;
+            acc.w_u_p += wu * p;
+            acc.w_r_p += wr * p;
+            acc.p_sq += p * p;
+        }
+        acc
+    }
 }
 
 impl Controller for FtOrdcl {
@@ -398,6 +449,18 @@ impl Controller for FtOrdcl {
         t: f64,
         s: &VesselState,
         reference: &ReferenceSample,
+    ) -> Result<ControlOutput, ControlError> {
+        let (sin_phi, cos_phi) = s.phi.sin_cos();
+        self.step_with_heading_trig(t, s, reference, sin_phi, cos_phi)
+    }
+
+    fn step_with_heading_trig(
+        &mut self,
+        t: f64,
+        s: &VesselState,
+        reference: &ReferenceSample,
+        sin_phi: f64,
+        cos_phi: f64,
     ) -> Result<ControlOutput, ControlError> {
         let prm = &self.params;
         let h = self.step;
@@ -410,8 +473,9 @@ impl Controller for FtOrdcl {
             return Err(Self::fault(t, "measured state", bad, s));
         }
         // Step 2: (2)–(5), (12).
-        let te = TrackingError::new(s, reference, prm.z0);
-        if !(te.z_s >= prm.min_z_s) {
+        let te = TrackingError::with_heading_trig(s, reference, prm.z0, sin_phi, cos_phi);
+        // NaN counts as below the limit (`min_z_s` is finite: checked at construction).
+        if te.z_s.is_nan() || te.z_s < prm.min_z_s {
             return Err(ControlError::RangeSingularity {
                 t,
                 z_s: te.z_s,
@@ -420,7 +484,7 @@ impl Controller for FtOrdcl {
             });
         }
         let (cos_t, sin_t) = (te.cos_theta_e, te.sin_theta_e);
-        if !(cos_t.abs() >= prm.min_cos_theta_e) {
+        if cos_t.is_nan() || cos_t.abs() < prm.min_cos_theta_e {
             return Err(ControlError::BearingSingularity {
                 t,
                 cos_theta_e: cos_t,
@@ -451,10 +515,14 @@ impl Controller for FtOrdcl {
         let u_e = s.u - alpha_u;
         let r_e = s.r - alpha_r;
 
-        // Step 3: basis, observers (25a), (40a), control laws (18), (33).
+        // Step 3: basis, observers (25a), (40a), control laws (18), (33). The basis is recorded
+        // in the window at once (step 4), so that one pass over the nodes gives every sum of
+        // the step, each accumulated in node order: `Ŵ_uᵀΦ`, `Ŵ_rᵀΦ`, `‖Ŵ_u‖²`, `‖Ŵ_r‖²` (the
+        // weights before this step's update), and `Ŵ_uᵀp`, `Ŵ_rᵀp`, `‖p‖²` of (20), (35).
         self.basis.evaluate(s.nu(), &mut self.phi);
-        let network_u = dot(&self.w_u, &self.phi);
-        let network_r = dot(&self.w_r, &self.phi);
+        let pending = self.window.push_basis(&self.phi, h, &mut self.p);
+        let sums = NodeSums::of(&self.phi, &self.p, &self.w_u, &self.w_r);
+        let (network_u, network_r) = (sums.w_u_phi, sums.w_r_phi);
         let (d_u_hat, d_r_hat) = if prm.observer {
             (ch.observer_u.estimate(s.u), ch.observer_r.estimate(s.r))
         } else {
@@ -467,27 +535,25 @@ impl Controller for FtOrdcl {
         // (33): yaw control law.
         let tau_r = -prm.k_r1 * s_r - prm.k_r2 * r_e - network_r - d_r_hat + prm.m33 * alpha_r_dot;
 
-        // Step 4: record the sample; (21), (22), (20) and (36), (37), (35) over the window.
+        // Step 4: record the sample's scalars; (21), (22), (20) and (36), (37), (35) over the
+        // window.
         let integrand_u = network_u + d_u_hat + prm.k_u1 * s_u + prm.k_u2 * u_e;
         let integrand_r = network_r + d_r_hat + prm.k_r1 * s_r + prm.k_r2 * r_e;
-        self.window.push(
-            &self.phi,
-            WindowSample {
-                integrand_u,
-                integrand_r,
-                u_e,
-                r_e,
-            },
-        );
-        let wi = self.window.integrals(h, &mut self.p);
+        let wi = pending.push_scalars(WindowSample {
+            integrand_u,
+            integrand_r,
+            u_e,
+            r_e,
+        });
+        let p_sq = sums.p_sq;
         let a_u = prm.m11 * (u_e - wi.oldest_u_e) + wi.integrand_u; // (22)
         let a_r = prm.m33 * (r_e - wi.oldest_r_e) + wi.integrand_r; // (37)
-        let e_u = a_u - dot(&self.w_u, &self.p); // (20)
-        let e_r = a_r - dot(&self.w_r, &self.p); // (35)
-        let p_sq = dot(&self.p, &self.p);
+        let e_u = a_u - sums.w_u_p; // (20)
+        let e_r = a_r - sums.w_r_p; // (35)
         let stability_u = h * prm.gamma_u * prm.k_wu * p_sq;
         let stability_r = h * prm.gamma_r * prm.k_wr * p_sq;
 
+        let (w_u_norm, w_r_norm) = (sums.w_u_sq.sqrt(), sums.w_r_sq.sqrt());
         for (quantity, value) in [
             ("alpha_u", alpha_u),
             ("alpha_r", alpha_r),
@@ -495,6 +561,8 @@ impl Controller for FtOrdcl {
             ("tau_r", tau_r),
             ("E_u", e_u),
             ("E_r", e_r),
+            ("W_u_norm", w_u_norm),
+            ("W_r_norm", w_r_norm),
         ] {
             if !value.is_finite() {
                 return Err(Self::fault(t, quantity, value, s));
@@ -531,8 +599,8 @@ impl Controller for FtOrdcl {
             network_r,
             d_u_hat,
             d_r_hat,
-            w_u_norm: norm(&self.w_u),
-            w_r_norm: norm(&self.w_r),
+            w_u_norm,
+            w_r_norm,
             e_u,
             e_r,
             stability_u,
@@ -541,11 +609,17 @@ impl Controller for FtOrdcl {
 
         // Step 6: forward Euler of (24), (39), (25b), (40b) and the filters.
         let (gu, gr) = (h * prm.gamma_u, h * prm.gamma_r);
-        for ((w, phi), p) in self.w_u.iter_mut().zip(&self.phi).zip(&self.p) {
-            *w += gu * (u_e * phi + prm.k_wu * p * e_u - prm.vartheta_u * *w); // (24)
-        }
-        for ((w, phi), p) in self.w_r.iter_mut().zip(&self.phi).zip(&self.p) {
-            *w += gr * (r_e * phi + prm.k_wr * p * e_r - prm.vartheta_r * *w); // (39)
+        let (k_wu, k_wr, vartheta_u, vartheta_r) =
+            (prm.k_wu, prm.k_wr, prm.vartheta_u, prm.vartheta_r);
+        for (((wu, wr), phi), p) in self
+            .w_u
+            .iter_mut()
+            .zip(self.w_r.iter_mut())
+            .zip(&self.phi)
+            .zip(&self.p)
+        {
+            *wu += gu * (u_e * phi + k_wu * p * e_u - vartheta_u * *wu); // (24)
+            *wr += gr * (r_e * phi + k_wr * p * e_r - vartheta_r * *wr); // (39)
         }
         ch.observer_u.advance(h, network_u, d_u_hat, tau_u, u_e); // (25b)
         ch.observer_r.advance(h, network_r, d_r_hat, tau_r, r_e); // (40b)

@@ -165,4 +165,19 @@ pub trait Controller {
         measured: &VesselState,
         reference: &ReferenceSample,
     ) -> Result<ControlOutput, ControlError>;
+
+    /// [`Controller::step`] for a caller that has already computed `sin φ`, `cos φ` of the
+    /// measured heading (the simulator computes them once per step for the controller and the
+    /// plant). The result must be that of `step`; the default ignores the two values.
+    fn step_with_heading_trig(
+        &mut self,
+        t: f64,
+        measured: &VesselState,
+        reference: &ReferenceSample,
+        sin_phi: f64,
+        cos_phi: f64,
+    ) -> Result<ControlOutput, ControlError> {
+        let _ = (sin_phi, cos_phi);
+        self.step(t, measured, reference)
+    }
 }

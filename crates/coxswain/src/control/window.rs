@@ -85,7 +85,21 @@ impl RecordedWindow {
     }
 
     fn oldest(&self) -> usize {
-        (self.newest + self.capacity + 1 - self.len) % self.capacity
+        // (newest + capacity + 1 − len) mod capacity, without a division.
+        let mut i = self.newest + 1 + (self.capacity - self.len);
+        while i >= self.capacity {
+            i -= self.capacity;
+        }
+        i
+    }
+
+    /// The slot after `slot` in the ring.
+    fn next_slot(&self, slot: usize) -> usize {
+        if slot + 1 == self.capacity {
+            0
+        } else {
+            slot + 1
+        }
     }
 
     fn phi_at(&self, slot: usize) -> &[f64] {
@@ -126,28 +140,101 @@ impl RecordedWindow {
     /// Recomputes the running sums exactly from the buffer (in order, oldest first).
     pub fn resum(&mut self) {
         self.pushes_since_resum = 0;
-        self.phi_sum.fill(0.0);
-        self.integrand_sum = [0.0; 2];
-        let oldest = self.oldest();
-        for i in 0..self.len {
-            let slot = (oldest + i) % self.capacity;
-            let sample = self.scalars[slot];
-            self.integrand_sum[0] += sample.integrand_u;
-            self.integrand_sum[1] += sample.integrand_r;
-            let range = slot * self.nodes..(slot + 1) * self.nodes;
-            for (s, v) in self.phi_sum.iter_mut().zip(&self.phi[range]) {
+        self.resum_basis();
+        self.resum_scalars();
+    }
+
+    /// The first half of a split push, for callers whose sample depends on `p`: records the
+    /// basis `phi` (length N) of the current step and writes `p = ∫ Φ dτ` (21) over the window
+    /// that includes it. [`PendingScalars::push_scalars`] then records the sample's scalars and
+    /// returns the scalar integrals. The two halves give, to the last bit, what
+    /// [`RecordedWindow::push`] followed by [`RecordedWindow::integrals`] gives, in one pass over
+    /// the nodes once the window is full. Allocates nothing.
+    ///
+    /// Until the scalars are pushed the new slot holds zero scalars (so dropping the
+    /// [`PendingScalars`] leaves a consistent window that recorded a zero sample).
+    pub fn push_basis(&mut self, phi: &[f64], step: f64, p: &mut [f64]) -> PendingScalars<'_> {
+        debug_assert_eq!(phi.len(), self.nodes);
+        debug_assert_eq!(p.len(), self.nodes);
+        let n = self.nodes;
+        let slot = self.next_slot(self.newest);
+        let full = self.len == self.capacity;
+        if full {
+            let old = self.scalars[slot];
+            self.integrand_sum[0] -= old.integrand_u;
+            self.integrand_sum[1] -= old.integrand_r;
+        } else {
+            self.len += 1;
+        }
+        self.newest = slot;
+        self.scalars[slot] = WindowSample::default();
+        self.pushes_since_resum += 1;
+        let resum_due = self.pushes_since_resum >= RESUM_PERIOD;
+        if full && !resum_due {
+            // The hot path: the new sample replaces the oldest in `slot`, and the oldest after
+            // the push is in the slot that follows (capacity ≥ 2). Per node, the operations and
+            // their order are those of `push` then `integrals`.
+            let oldest = self.next_slot(slot);
+            let (new_row, old_row) = if slot < oldest {
+                let (lo, hi) = self.phi.split_at_mut(oldest * n);
+                (&mut lo[slot * n..(slot + 1) * n], &hi[..n])
+            } else {
+                let (lo, hi) = self.phi.split_at_mut(slot * n);
+                (&mut hi[..n], &lo[oldest * n..(oldest + 1) * n])
+            };
+            for ((((p, s), row), o), &v) in p
+                .iter_mut()
+                .zip(&mut self.phi_sum)
+                .zip(new_row)
+                .zip(old_row)
+                .zip(phi)
+            {
+                *s -= *row;
+                *s += v;
+                *row = v;
+                *p = step * (*s - 0.5 * (o + v));
+            }
+        } else {
+            let row = slot * n..(slot + 1) * n;
+            if full {
+                for (s, o) in self.phi_sum.iter_mut().zip(&self.phi[row.clone()]) {
+                    *s -= o;
+                }
+            }
+            self.phi[row].copy_from_slice(phi);
+            for (s, v) in self.phi_sum.iter_mut().zip(phi) {
                 *s += v;
             }
+            if resum_due {
+                self.resum_basis();
+            }
+            self.basis_integral(step, p);
+        }
+        PendingScalars {
+            window: self,
+            resum_due,
+            step,
         }
     }
 
-    /// The window integrals for sample spacing `step`: writes `p = ∫ Φ dτ` (21) into `p`
-    /// (length N) and returns the scalar integrals and the oldest velocity errors.
-    /// Zero integrals while fewer than two samples exist.
-    pub fn integrals(&self, step: f64, p: &mut [f64]) -> WindowIntegrals {
-        debug_assert_eq!(p.len(), self.nodes);
+    /// `p = ∫ Φ dτ` (21) from the running sums; zero with fewer than two samples.
+    fn basis_integral(&self, step: f64, p: &mut [f64]) {
         if self.len < 2 {
             p.fill(0.0);
+            return;
+        }
+        let (oldest, newest) = (self.oldest(), self.newest);
+        let phi_old = self.phi_at(oldest);
+        let phi_new = self.phi_at(newest);
+        for (((p, s), o), n) in p.iter_mut().zip(&self.phi_sum).zip(phi_old).zip(phi_new) {
+            *p = step * (s - 0.5 * (o + n));
+        }
+    }
+
+    /// The scalar integrals from the running sums, as [`RecordedWindow::integrals`] returns
+    /// them.
+    fn scalar_integrals(&self, step: f64) -> WindowIntegrals {
+        if self.len < 2 {
             let s = self.scalars[self.newest];
             return WindowIntegrals {
                 integrand_u: 0.0,
@@ -157,11 +244,6 @@ impl RecordedWindow {
             };
         }
         let (oldest, newest) = (self.oldest(), self.newest);
-        let phi_old = self.phi_at(oldest);
-        let phi_new = self.phi_at(newest);
-        for (((p, s), o), n) in p.iter_mut().zip(&self.phi_sum).zip(phi_old).zip(phi_new) {
-            *p = step * (s - 0.5 * (o + n));
-        }
         let (so, sn) = (self.scalars[oldest], self.scalars[newest]);
         WindowIntegrals {
             integrand_u: step * (self.integrand_sum[0] - 0.5 * (so.integrand_u + sn.integrand_u)),
@@ -169,5 +251,133 @@ impl RecordedWindow {
             oldest_u_e: so.u_e,
             oldest_r_e: so.r_e,
         }
+    }
+
+    /// Recomputes the running basis sums exactly from the buffer (in order, oldest first).
+    fn resum_basis(&mut self) {
+        self.phi_sum.fill(0.0);
+        let oldest = self.oldest();
+        for i in 0..self.len {
+            let slot = (oldest + i) % self.capacity;
+            let range = slot * self.nodes..(slot + 1) * self.nodes;
+            for (s, v) in self.phi_sum.iter_mut().zip(&self.phi[range]) {
+                *s += v;
+            }
+        }
+    }
+
+    /// Recomputes the running scalar sums exactly from the buffer (in order, oldest first).
+    fn resum_scalars(&mut self) {
+        self.integrand_sum = [0.0; 2];
+        let oldest = self.oldest();
+        for i in 0..self.len {
+            let sample = self.scalars[(oldest + i) % self.capacity];
+            self.integrand_sum[0] += sample.integrand_u;
+            self.integrand_sum[1] += sample.integrand_r;
+        }
+    }
+
+    /// The window integrals for sample spacing `step`: writes `p = ∫ Φ dτ` (21) into `p`
+    /// (length N) and returns the scalar integrals and the oldest velocity errors.
+    /// Zero integrals while fewer than two samples exist.
+    pub fn integrals(&self, step: f64, p: &mut [f64]) -> WindowIntegrals {
+        debug_assert_eq!(p.len(), self.nodes);
+        self.basis_integral(step, p);
+        self.scalar_integrals(step)
+    }
+}
+
+/// The second half of [`RecordedWindow::push_basis`]: the basis of the current step is
+/// recorded and `p` written; the sample's scalars remain to be pushed.
+#[derive(Debug)]
+#[must_use = "push the sample's scalars with `push_scalars`"]
+pub struct PendingScalars<'a> {
+    window: &'a mut RecordedWindow,
+    resum_due: bool,
+    step: f64,
+}
+
+impl PendingScalars<'_> {
+    /// Records the scalars of the current step's sample and returns the scalar window
+    /// integrals, as [`RecordedWindow::integrals`] would.
+    pub fn push_scalars(self, sample: WindowSample) -> WindowIntegrals {
+        let w = self.window;
+        w.scalars[w.newest] = sample;
+        w.integrand_sum[0] += sample.integrand_u;
+        w.integrand_sum[1] += sample.integrand_r;
+        if self.resum_due {
+            w.pushes_since_resum = 0;
+            w.resum_scalars();
+        }
+        w.scalar_integrals(self.step)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic, irregular sample sequence for `nodes` nodes.
+    fn sample(k: usize, nodes: usize) -> (Vec<f64>, WindowSample) {
+        let x = k as f64;
+        let phi = (0..nodes)
+            .map(|i| (0.37 * x + 1.3 * i as f64).sin().abs() * 0.9 + 1e-3 * i as f64)
+            .collect();
+        let scalars = WindowSample {
+            integrand_u: 1e4 * (0.11 * x).sin() + 3e3,
+            integrand_r: -2e6 * (0.07 * x).cos(),
+            u_e: (0.5 * x).sin(),
+            r_e: 1e-3 * (0.3 * x).cos(),
+        };
+        (phi, scalars)
+    }
+
+    /// The split push gives the bits of `push` then `integrals`, while the window fills, runs
+    /// full and passes re-summations.
+    #[test]
+    fn split_push_matches_push_then_integrals_bit_for_bit() {
+        for (intervals, nodes) in [(1, 3), (2, 45), (5, 45), (16, 7)] {
+            let mut reference = RecordedWindow::new(intervals, nodes);
+            let mut split = RecordedWindow::new(intervals, nodes);
+            let (mut p_ref, mut p_split) = (vec![0.0; nodes], vec![0.0; nodes]);
+            for k in 0..3 * RESUM_PERIOD + 7 {
+                let (phi, scalars) = sample(k, nodes);
+                reference.push(&phi, scalars);
+                let want = reference.integrals(0.01, &mut p_ref);
+                let got = split
+                    .push_basis(&phi, 0.01, &mut p_split)
+                    .push_scalars(scalars);
+                assert_eq!(got, want, "M = {intervals}, k = {k}");
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&p_split), bits(&p_ref), "M = {intervals}, k = {k}");
+                assert_eq!(split.len(), reference.len());
+            }
+        }
+    }
+
+    /// Dropping the pending scalars records a zero sample and leaves the sums consistent.
+    #[test]
+    fn dropped_pending_scalars_leave_a_zero_sample() {
+        let nodes = 4;
+        let mut window = RecordedWindow::new(3, nodes);
+        let mut p = vec![0.0; nodes];
+        for k in 0..10 {
+            let (phi, scalars) = sample(k, nodes);
+            window.push(&phi, scalars);
+        }
+        let (phi, _) = sample(10, nodes);
+        let _ = window.push_basis(&phi, 0.01, &mut p);
+        let after_drop = window.integrals(0.01, &mut p);
+        let mut exact = window.clone();
+        exact.resum();
+        let resummed = exact.integrals(0.01, &mut p);
+        // Running and fresh sums differ by rounding only.
+        for (a, b) in [
+            (after_drop.integrand_u, resummed.integrand_u),
+            (after_drop.integrand_r, resummed.integrand_r),
+        ] {
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+        }
+        assert_eq!(window.scalars[window.newest], WindowSample::default());
     }
 }

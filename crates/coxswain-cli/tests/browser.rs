@@ -1,0 +1,476 @@
+//! The report of `coxswain reproduce`, opened in headless Chromium as a person would open it.
+//!
+//! The test takes the report from `$COXSWAIN_REPORT_HTML` if set, otherwise it runs
+//! `coxswain reproduce --out <temp>` and uses `<temp>/report.html`. It writes a small wrapper page
+//! into a temporary folder that loads the report in an iframe (same origin for Chromium under
+//! `--allow-file-access-from-files`) and, once it has loaded, writes what it found into its own
+//! DOM, which `--dump-dom` prints: for every figure, whether its image is complete, its natural
+//! and displayed size and how much of it is ink (drawn into a canvas); every reference the page
+//! would load from elsewhere; and, for each figure, a comparison of the PNG shown with the SVG
+//! file the figure links to (both drawn into canvases, compared block by block). Chromium's
+//! console messages (`--enable-logging=stderr`) must not include any from the page.
+//!
+//! Chromium (Debian package `chromium`) must be installed: without it the test fails, unless
+//! `COXSWAIN_SKIP_BROWSER=1`, which makes it print that it was skipped and pass.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+/// The figures of `coxswain reproduce`, by the `id` of their `<figure>` in the report.
+const STEMS: [&str; 14] = [
+    "fig01-case1-paths",
+    "fig02-case1-errors",
+    "fig03-case1-D_u",
+    "fig04-case1-D_r",
+    "fig05-case1-weights",
+    "fig06-case1-inputs",
+    "fig07-case2-paths",
+    "fig08-case2-errors",
+    "fig09-case2-D_u",
+    "fig10-case2-D_r",
+    "fig11-case2-weights",
+    "fig12-case2-inputs",
+    "fig13-case1-velocities",
+    "fig14-case2-velocities",
+];
+
+/// How long Chromium may take before the test gives up on it.
+const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// The page that loads the report in an iframe and reports on it. `REPORT_URL` is replaced.
+const WRAPPER: &str = r##"<!DOCTYPE html>
+<html><head><meta charset="utf-8"><link rel="icon" href="data:,"><title>coxswain browser test</title></head>
+<body>
+<pre id="result">pending</pre>
+<iframe id="report" src="REPORT_URL" style="width:1280px;height:1000px;border:0"></iframe>
+<script>
+"use strict";
+const out = { status: "started", problems: [], figures: [], media: 0, counts: {} };
+let pending = 0;
+function publish() { document.getElementById("result").textContent = JSON.stringify(out); }
+function finishIfDone() { if (pending === 0) { out.status = "done"; publish(); } }
+function problem(p) { out.problems.push(p); }
+
+// Ink per block of 8×8 pixels (0 = white, 1 = black), and the overall ink fraction.
+function inkMap(img) {
+  const w = img.naturalWidth, h = img.naturalHeight;
+  const c = document.createElement("canvas");
+  c.width = w; c.height = h;
+  const g = c.getContext("2d");
+  g.fillStyle = "#fff"; g.fillRect(0, 0, w, h);
+  g.drawImage(img, 0, 0, w, h);
+  const d = g.getImageData(0, 0, w, h).data;
+  const B = 8, bw = Math.ceil(w / B), bh = Math.ceil(h / B);
+  const map = new Float64Array(bw * bh), n = new Float64Array(bw * bh);
+  let inked = 0;
+  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+    const i = 4 * (y * w + x);
+    const ink = 1 - (0.299 * d[i] + 0.587 * d[i + 1] + 0.114 * d[i + 2]) / 255;
+    if (ink > 0.1) inked++;
+    const k = Math.floor(y / B) * bw + Math.floor(x / B);
+    map[k] += ink; n[k] += 1;
+  }
+  for (let k = 0; k < map.length; k++) map[k] /= n[k];
+  return { map, w, h, inkFraction: inked / (w * h) };
+}
+
+function compare(a, b) {
+  let sa = 0, sb = 0, diff = 0;
+  const n = a.length;
+  for (let k = 0; k < n; k++) { sa += a[k]; sb += b[k]; diff += Math.abs(a[k] - b[k]); }
+  const ma = sa / n, mb = sb / n;
+  let cov = 0, va = 0, vb = 0;
+  for (let k = 0; k < n; k++) { const x = a[k] - ma, y = b[k] - mb; cov += x * y; va += x * x; vb += y * y; }
+  return { meanAbsDiff: diff / n, correlation: cov / Math.sqrt(va * vb) };
+}
+
+function check(frame) {
+  const doc = frame.contentDocument, win = frame.contentWindow;
+  if (!doc) { problem("cannot read the report's document (not same-origin: is --allow-file-access-from-files set?)"); return; }
+  out.title = doc.title;
+  out.url = doc.URL;
+  out.counts = {
+    metricsTables: doc.querySelectorAll("table.metrics").length,
+    scenarios: doc.querySelectorAll("pre.scenario").length,
+    claims: doc.querySelectorAll("tr.claim").length,
+    cases: doc.querySelectorAll("section.case").length,
+    scripts: doc.querySelectorAll("script").length,
+    version: (doc.getElementById("version") || {}).textContent || null,
+  };
+  // Nothing may be loaded from elsewhere.
+  for (const el of doc.querySelectorAll("[src]")) {
+    const s = el.getAttribute("src");
+    if (!s.startsWith("data:")) problem("<" + el.tagName.toLowerCase() + "> loads " + s.slice(0, 100));
+  }
+  for (const el of doc.querySelectorAll("link[href]")) {
+    const s = el.getAttribute("href");
+    if (!s.startsWith("data:")) problem("<link rel=" + el.rel + "> loads " + s.slice(0, 100));
+  }
+  for (const sheet of doc.styleSheets) {
+    if (sheet.href) problem("external style sheet " + sheet.href);
+    for (const rule of sheet.cssRules) {
+      for (const m of rule.cssText.matchAll(/url\(\s*["']?([^"')]*)/g)) {
+        if (!m[1].startsWith("data:")) problem("CSS loads " + m[1].slice(0, 100));
+      }
+      if (/@import/.test(rule.cssText)) problem("CSS @import: " + rule.cssText.slice(0, 100));
+    }
+  }
+  out.media = doc.querySelectorAll("img, svg").length;
+  for (const fig of doc.querySelectorAll("figure")) {
+    const rec = { id: fig.id, items: [], caption: (fig.querySelector("figcaption") || {}).textContent || "" };
+    out.figures.push(rec);
+    for (const m of fig.querySelectorAll("img, svg")) {
+      const r = m.getBoundingClientRect(), cs = win.getComputedStyle(m);
+      const item = { tag: m.tagName.toLowerCase(), shownWidth: r.width, shownHeight: r.height,
+                     display: cs.display, visibility: cs.visibility, opacity: cs.opacity };
+      rec.items.push(item);
+      if (item.tag === "img") {
+        item.complete = m.complete;
+        item.naturalWidth = m.naturalWidth;
+        item.naturalHeight = m.naturalHeight;
+        if (m.complete && m.naturalWidth > 0) {
+          const shown = inkMap(m);
+          item.inkFraction = shown.inkFraction;
+          const link = Array.from(fig.querySelectorAll("a[href]")).find(a => /\.svg$/i.test(a.getAttribute("href")));
+          if (link) {
+            item.svg = link.href;
+            pending++;
+            const vector = new Image();
+            vector.onload = () => {
+              try {
+                const v = inkMap(vector);
+                item.svgWidth = v.w; item.svgHeight = v.h; item.svgInkFraction = v.inkFraction;
+                if (v.w === shown.w && v.h === shown.h) Object.assign(item, compare(shown.map, v.map));
+              } catch (e) { problem(fig.id + ": comparing with its SVG: " + e); }
+              pending--; finishIfDone();
+            };
+            vector.onerror = () => { problem(fig.id + ": its SVG " + link.href + " does not load"); pending--; finishIfDone(); };
+            vector.src = link.href;
+          }
+        }
+      } else {
+        const b = m.getBBox();
+        item.bboxWidth = b.width; item.bboxHeight = b.height;
+      }
+    }
+  }
+}
+
+document.getElementById("report").addEventListener("load", (ev) => {
+  try { check(ev.target); } catch (e) { problem("wrapper exception: " + e); }
+  finishIfDone();
+});
+publish();
+</script>
+</body></html>
+"##;
+
+fn find_chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("COXSWAIN_CHROMIUM") {
+        return Some(PathBuf::from(p));
+    }
+    let names = [
+        "chromium",
+        "chromium-browser",
+        "google-chrome",
+        "google-chrome-stable",
+    ];
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    for dir in std::env::split_paths(&path) {
+        for name in names {
+            let candidate = dir.join(name);
+            if candidate.is_file() {
+                return Some(candidate);
+            }
+        }
+    }
+    None
+}
+
+/// `file://` URL of an absolute path (percent-encoding what a URL path may not hold).
+fn file_url(path: &Path) -> String {
+    let mut url = String::from("file://");
+    for b in path.to_string_lossy().bytes() {
+        if b.is_ascii_alphanumeric() || b"/-_.~".contains(&b) {
+            url.push(b as char);
+        } else {
+            url.push_str(&format!("%{b:02X}"));
+        }
+    }
+    url
+}
+
+/// The report to check: `$COXSWAIN_REPORT_HTML`, or a fresh `coxswain reproduce` into `temp`.
+fn report_path(temp: &Path) -> PathBuf {
+    if let Some(p) = std::env::var_os("COXSWAIN_REPORT_HTML") {
+        let p = PathBuf::from(p);
+        assert!(
+            p.is_file(),
+            "COXSWAIN_REPORT_HTML={} is not a file",
+            p.display()
+        );
+        return p;
+    }
+    let out = temp.join("reproduce");
+    let started = Instant::now();
+    let result = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("reproduce")
+        .arg("--out")
+        .arg(&out)
+        .stdin(Stdio::null())
+        .output()
+        .expect("running coxswain reproduce");
+    assert!(
+        result.status.success(),
+        "coxswain reproduce --out {} failed ({}):\n{}\n{}",
+        out.display(),
+        result.status,
+        String::from_utf8_lossy(&result.stdout),
+        String::from_utf8_lossy(&result.stderr)
+    );
+    eprintln!("coxswain reproduce took {:?}", started.elapsed());
+    out.join("report.html")
+}
+
+/// Runs Chromium to completion (killing it, and the processes it started, after
+/// [`CHROMIUM_TIMEOUT`]); returns (stdout, stderr).
+fn run_chromium(chromium: &Path, profile: &Path, url: &str, logs: &Path) -> (String, String) {
+    let stdout_path = logs.join("chromium-stdout.html");
+    let stderr_path = logs.join("chromium-stderr.txt");
+    let mut command = Command::new(chromium);
+    command
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-dev-shm-usage",
+            "--disable-quic",
+            "--disable-extensions",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-default-apps",
+            "--no-first-run",
+            "--no-default-browser-check",
+            "--mute-audio",
+            "--hide-scrollbars",
+            "--window-size=1400,1100",
+            "--allow-file-access-from-files",
+            "--enable-logging=stderr",
+            "--log-level=0",
+            "--virtual-time-budget=30000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg("--dump-dom")
+        .arg(url)
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&stdout_path).unwrap())
+        .stderr(std::fs::File::create(&stderr_path).unwrap());
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::CommandExt;
+        // Its own process group, so that a timeout can end the renderer and helpers too.
+        command.process_group(0);
+    }
+    let mut child = command
+        .spawn()
+        .unwrap_or_else(|e| panic!("starting {}: {e}", chromium.display()));
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > CHROMIUM_TIMEOUT {
+            #[cfg(unix)]
+            {
+                let _ = Command::new("kill")
+                    .arg("-KILL")
+                    .arg(format!("-{}", child.id()))
+                    .status();
+            }
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!(
+                "chromium did not finish within {CHROMIUM_TIMEOUT:?}; its stderr:\n{}",
+                std::fs::read_to_string(&stderr_path).unwrap_or_default()
+            );
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    let stdout = std::fs::read_to_string(&stdout_path).unwrap_or_default();
+    let stderr = std::fs::read_to_string(&stderr_path).unwrap_or_default();
+    assert!(
+        status.success(),
+        "chromium exited with {status}; stderr:\n{stderr}"
+    );
+    eprintln!("chromium took {:?}", started.elapsed());
+    (stdout, stderr)
+}
+
+/// The JSON the wrapper wrote into `<pre id="result">`.
+fn result_json(dom: &str) -> Value {
+    let start = dom
+        .find("<pre id=\"result\">")
+        .unwrap_or_else(|| panic!("no result element in the dumped DOM:\n{dom}"));
+    let rest = &dom[start + "<pre id=\"result\">".len()..];
+    let end = rest.find("</pre>").expect("unterminated result element");
+    let text = rest[..end]
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&nbsp;", "\u{a0}")
+        .replace("&amp;", "&");
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("result is not JSON ({e}): {text}"))
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
+}
+
+#[test]
+fn report_displays_in_chromium() {
+    if std::env::var("COXSWAIN_SKIP_BROWSER").as_deref() == Ok("1") {
+        eprintln!("browser test skipped (COXSWAIN_SKIP_BROWSER=1)");
+        return;
+    }
+    let chromium = find_chromium().unwrap_or_else(|| {
+        panic!(
+            "headless Chromium is needed for this test and was not found on PATH (chromium, \
+             chromium-browser, google-chrome) nor in $COXSWAIN_CHROMIUM. Install it \
+             (Debian: apt-get install -y chromium), or set COXSWAIN_SKIP_BROWSER=1 to skip."
+        )
+    });
+    let temp = tempfile::tempdir().unwrap();
+    let report = report_path(temp.path())
+        .canonicalize()
+        .expect("the report's absolute path");
+    let wrapper = temp.path().join("wrapper.html");
+    std::fs::write(&wrapper, WRAPPER.replace("REPORT_URL", &file_url(&report))).unwrap();
+    let profile = temp.path().join("profile");
+    std::fs::create_dir_all(&profile).unwrap();
+
+    let (dom, stderr) = run_chromium(&chromium, &profile, &file_url(&wrapper), temp.path());
+    let result = result_json(&dom);
+
+    // Console: Chromium logs every console message of the pages as "...:CONSOLE...] "message",
+    // source: URL (line)". The report has no script, so any message from a file page is a fault
+    // (an uncaught error, a refused load, ...).
+    let console: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains("CONSOLE") || l.contains("Uncaught"))
+        .collect();
+    for line in &console {
+        eprintln!("console: {line}");
+    }
+    let from_pages: Vec<&&str> = console
+        .iter()
+        .filter(|l| l.contains("source: file://") || l.contains("Uncaught"))
+        .collect();
+    assert!(
+        from_pages.is_empty(),
+        "the page logged to the console:\n{}",
+        from_pages
+            .iter()
+            .map(|l| l.to_string())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+
+    let status = result["status"].as_str().unwrap_or("");
+    let problems: Vec<&str> = result["problems"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    assert!(
+        problems.is_empty(),
+        "problems found in the page: {problems:#?}"
+    );
+    assert_eq!(
+        status, "done",
+        "the wrapper page did not finish (did the report load?): {result:#}"
+    );
+    let counts = &result["counts"];
+    assert_eq!(counts["scripts"], 0, "the report has scripts: {counts}");
+    assert!(
+        counts["version"].as_str().is_some_and(|v| !v.is_empty()),
+        "no version shown: {counts}"
+    );
+    assert!(
+        counts["claims"].as_u64().unwrap_or(0) > 0,
+        "no claims: {counts}"
+    );
+    let cases = counts["cases"].as_u64().unwrap_or(0);
+    assert!(cases > 0, "no case sections: {counts}");
+    assert_eq!(counts["metricsTables"].as_u64(), Some(cases), "{counts}");
+    assert_eq!(counts["scenarios"].as_u64(), Some(cases), "{counts}");
+
+    // Every figure is there and displayed.
+    let figures = result["figures"].as_array().expect("figures");
+    let ids: Vec<&str> = figures.iter().filter_map(|f| f["id"].as_str()).collect();
+    let mut sorted = ids.clone();
+    sorted.sort_unstable();
+    assert_eq!(sorted, STEMS, "the report's figures");
+    let mut media = 0;
+    for fig in figures {
+        let id = fig["id"].as_str().unwrap();
+        let items = fig["items"].as_array().unwrap();
+        assert!(!items.is_empty(), "{id}: no <img> or <svg>");
+        assert!(
+            fig["caption"].as_str().is_some_and(|c| c.len() > 60),
+            "{id}: no caption"
+        );
+        for item in items {
+            media += 1;
+            assert!(
+                num(item, "shownWidth") > 100.0 && num(item, "shownHeight") > 50.0,
+                "{id}: not displayed at a visible size: {item}"
+            );
+            assert_ne!(item["display"], "none", "{id}: {item}");
+            assert_eq!(item["visibility"], "visible", "{id}: {item}");
+            assert_ne!(item["opacity"], "0", "{id}: {item}");
+            if item["tag"] == "img" {
+                assert_eq!(item["complete"], true, "{id}: image not loaded: {item}");
+                assert!(
+                    num(item, "naturalWidth") >= 800.0 && num(item, "naturalHeight") >= 500.0,
+                    "{id}: image has no (or a tiny) natural size: {item}"
+                );
+                // A figure, not a blank: some ink, but not a black page.
+                let ink = num(item, "inkFraction");
+                assert!(
+                    (0.01..0.6).contains(&ink),
+                    "{id}: ink fraction {ink}: {item}"
+                );
+                // The SVG beside it looks the same.
+                if item.get("svg").is_some() {
+                    assert_eq!(item["svgWidth"], item["naturalWidth"], "{id}: {item}");
+                    assert_eq!(item["svgHeight"], item["naturalHeight"], "{id}: {item}");
+                    let corr = num(item, "correlation");
+                    let diff = num(item, "meanAbsDiff");
+                    eprintln!("{id}: PNG vs SVG correlation {corr:.4}, mean |Δink| {diff:.4}");
+                    assert!(
+                        corr > 0.98 && diff < 0.01,
+                        "{id}: the PNG and the SVG differ: {item}"
+                    );
+                }
+            } else {
+                assert!(
+                    num(item, "bboxWidth") > 0.0 && num(item, "bboxHeight") > 0.0,
+                    "{id}: empty SVG: {item}"
+                );
+            }
+        }
+    }
+    assert_eq!(
+        result["media"].as_u64(),
+        Some(media),
+        "images outside figures"
+    );
+    eprintln!(
+        "{} figures displayed from {} ({} console lines)",
+        figures.len(),
+        report.display(),
+        console.len()
+    );
+}

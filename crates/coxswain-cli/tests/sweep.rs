@@ -1,0 +1,429 @@
+//! `coxswain sweep` / `coxswain merge`: determinism across runs and thread counts, shards merged
+//! byte-identical to one process, `--rerun K` reproducing row K, bad files rejected with exit
+//! code 2 and nothing written, invalid draws and divergences counted, not fatal.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use coxswain_cli::sweep::Sweep;
+use coxswain_cli::sweep::table::{Manifest, parse_runs_csv};
+
+fn coxswain(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .args(args)
+        .output()
+        .expect("the coxswain binary runs")
+}
+
+fn base_scenario() -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case1.toml");
+    root.canonicalize().unwrap().display().to_string()
+}
+
+/// A short sweep (20 s runs) in a temporary directory; `extra_vary` is added to `[vary]`.
+fn sweep_file(dir: &Path, runs: usize, extra_vary: &str) -> PathBuf {
+    let text = format!(
+        r#"base = "{base}"
+runs = {runs}
+seed = 3
+[base_overrides]
+duration = 20.0
+metrics = {{ steady_window = 5.0, transient = 5.0 }}
+[vary]
+disturbance_scale = {{ uniform = [0.5, 1.5] }}
+disturbance_phase = {{ uniform = [0.0, 6.283185307179586] }}
+uncertainty_scale = {{ uniform = [0.0, 2.0] }}
+m22 = {{ relative_uniform = 0.1 }}
+d11 = {{ relative_normal = 0.1 }}
+initial.x = {{ normal = [20.0, 2.0] }}
+{extra_vary}
+[variants]
+ft-ordcl = {{ scheme = "ft-ordcl" }}
+ft-nn = {{ scheme = "ft-nn" }}
+"#,
+        base = base_scenario()
+    );
+    let path = dir.join("test-sweep.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn same_sweep_twice_and_any_thread_count_give_identical_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = sweep_file(dir.path(), 5, "");
+    let s = sweep.to_str().unwrap();
+    let outs: Vec<PathBuf> = ["a", "b", "c"].iter().map(|n| dir.path().join(n)).collect();
+    ok(&coxswain(&[
+        "sweep",
+        s,
+        "--out",
+        outs[0].to_str().unwrap(),
+        "--threads",
+        "1",
+    ]));
+    ok(&coxswain(&[
+        "sweep",
+        s,
+        "--out",
+        outs[1].to_str().unwrap(),
+        "--threads",
+        "2",
+    ]));
+    ok(&coxswain(&["sweep", s, "--out", outs[2].to_str().unwrap()]));
+    let first = read(&outs[0].join("runs.csv"));
+    assert_eq!(first.lines().count(), 1 + 5 * 2, "{first}");
+    for o in &outs[1..] {
+        assert_eq!(read(&o.join("runs.csv")), first);
+        assert_eq!(
+            read(&o.join("summary.json")),
+            read(&outs[0].join("summary.json"))
+        );
+    }
+    for f in [
+        "summary.md",
+        "report.html",
+        "manifest.json",
+        "plots/iae_z_e.svg",
+        "plots/iae_z_e.png",
+    ] {
+        assert!(outs[0].join(f).is_file(), "{f} missing");
+    }
+    // The drawn values differ between runs (a stream per run) and are shared by the variants.
+    let rows: Vec<Vec<&str>> = first
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows[0][2..8], rows[1][2..8]);
+    assert_ne!(rows[0][2..8], rows[2][2..8]);
+    // Every metric column is in the header.
+    let header = first.lines().next().unwrap();
+    for (key, _, _) in coxswain::metrics::METRIC_INFO {
+        assert!(header.split(',').any(|c| c == key), "{key} not in {header}");
+    }
+}
+
+#[test]
+fn three_shards_merged_equal_one_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = sweep_file(dir.path(), 7, "");
+    let s = sweep.to_str().unwrap();
+    let whole = dir.path().join("whole");
+    ok(&coxswain(&["sweep", s, "--out", whole.to_str().unwrap()]));
+    let mut shards = Vec::new();
+    for i in 0..3 {
+        let d = dir.path().join(format!("shard{i}"));
+        ok(&coxswain(&[
+            "sweep",
+            s,
+            "--out",
+            d.to_str().unwrap(),
+            "--shard",
+            &format!("{i}/3"),
+        ]));
+        assert!(
+            !d.join("summary.json").exists(),
+            "a shard writes runs.csv and manifest.json only"
+        );
+        shards.push(d.to_str().unwrap().to_string());
+    }
+    let merged = dir.path().join("merged");
+    // Shards given in any order.
+    let mut args = vec!["merge", &shards[2], &shards[0], &shards[1], "--out"];
+    args.push(merged.to_str().unwrap());
+    ok(&coxswain(&args));
+    for f in [
+        "runs.csv",
+        "summary.json",
+        "summary.md",
+        "manifest.json",
+        "report.html",
+    ] {
+        assert_eq!(read(&merged.join(f)), read(&whole.join(f)), "{f} differs");
+    }
+
+    // A missing shard, a duplicated shard, and a shard of another sweep are errors (exit 2).
+    let bad = dir.path().join("bad");
+    let o = coxswain(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing"));
+    let o = coxswain(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        &shards[2],
+        &shards[1],
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("present 2 times"));
+    let other_dir = tempfile::tempdir().unwrap();
+    let other = sweep_file(other_dir.path(), 7, "d22 = { relative_normal = 0.05 }");
+    let od = other_dir.path().join("o");
+    ok(&coxswain(&[
+        "sweep",
+        other.to_str().unwrap(),
+        "--out",
+        od.to_str().unwrap(),
+        "--shard",
+        "2/3",
+    ]));
+    let o = coxswain(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        od.to_str().unwrap(),
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different sweep"));
+    assert!(!bad.exists(), "a failed merge writes nothing");
+}
+
+#[test]
+fn rerun_reproduces_the_row_of_the_full_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = sweep_file(dir.path(), 4, "");
+    let s = sweep.to_str().unwrap();
+    let whole = dir.path().join("whole");
+    ok(&coxswain(&[
+        "sweep",
+        s,
+        "--out",
+        whole.to_str().unwrap(),
+        "--threads",
+        "2",
+    ]));
+    let all = read(&whole.join("runs.csv"));
+    let k = 2;
+    let re = dir.path().join("re");
+    let o = coxswain(&[
+        "sweep",
+        s,
+        "--rerun",
+        &k.to_string(),
+        "--out",
+        re.to_str().unwrap(),
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{o:?}");
+    let rerun = read(&re.join(format!("run-{k}.csv")));
+    let expected: Vec<&str> = all
+        .lines()
+        .filter(|l| l.starts_with(&format!("{k},")))
+        .collect();
+    let got: Vec<&str> = rerun.lines().skip(1).collect();
+    assert_eq!(got, expected);
+    for v in ["ft-ordcl", "ft-nn"] {
+        let d = re.join(format!("run-{k}-{v}"));
+        let ts = read(&d.join("timeseries.csv"));
+        assert!(ts.lines().count() > 100, "the time series is written");
+        let summary: serde_json::Value =
+            serde_json::from_str(&read(&d.join("summary.json"))).unwrap();
+        let row = expected
+            .iter()
+            .find(|l| l.split(',').nth(1) == Some(v))
+            .unwrap();
+        let iae_col = all
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == "iae_z_e")
+            .unwrap();
+        let iae: f64 = row.split(',').nth(iae_col).unwrap().parse().unwrap();
+        assert_eq!(summary["metrics"]["iae_z_e"].as_f64(), Some(iae));
+    }
+    let o = coxswain(&[
+        "sweep",
+        s,
+        "--rerun",
+        "4",
+        "--out",
+        dir.path().join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn bad_sweep_files_exit_2_with_one_line_per_problem_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.toml");
+    std::fs::write(
+        &path,
+        format!(
+            r#"base = "{}"
+runs = 0
+colour = "red"
+[vary]
+m11 = {{ relative_normal = -0.1 }}
+m12 = {{ uniform = [0, 1] }}
+d11 = {{ uniform = [2.0, 1.0] }}
+disturbance_phase = {{ relative_normal = 0.1 }}
+initial.x = {{ gaussian = [1, 2] }}
+[variants]
+a = {{ scheme = "ft-xx" }}
+b = {{ k_z1 = -1.0 }}
+c = {{ gain = 3.0 }}
+"#,
+            base_scenario()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = coxswain(&[
+        "sweep",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    for needle in [
+        "key `runs` = 0",
+        "key `colour`",
+        "key `vary.m11.relative_normal` = -0.1",
+        "key `vary.m12`",
+        "key `vary.d11.uniform`",
+        "key `vary.disturbance_phase`",
+        "key `vary.initial.x.gaussian`",
+        "key `variants.a.scheme`",
+        "key `variants.b.k_z1`",
+        "key `variants.c.gain`",
+    ] {
+        assert!(err.contains(needle), "{needle:?} not in\n{err}");
+    }
+    assert!(err.lines().all(|l| l.starts_with("error: ")), "{err}");
+    assert!(
+        err.lines().filter(|l| l.contains("bad.toml: ")).count() >= 10,
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing is written for a bad sweep file");
+
+    // A missing base file names the key and the resolved path.
+    std::fs::write(&path, "base = \"nowhere.toml\"\nruns = 1\n").unwrap();
+    let o = coxswain(&[
+        "sweep",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("key `base`"));
+    // A bad --shard.
+    let good = sweep_file(dir.path(), 2, "");
+    let o = coxswain(&[
+        "sweep",
+        good.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--shard",
+        "3/3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!out.exists());
+}
+
+#[test]
+fn invalid_draws_and_divergences_are_counted_not_fatal() {
+    let dir = tempfile::tempdir().unwrap();
+    // m11 ~ base (1 + 3 N): many draws are negative masses.
+    let sweep = sweep_file(dir.path(), 6, "m11 = { relative_normal = 3.0 }");
+    let out = dir.path().join("out");
+    ok(&coxswain(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let csv = read(&out.join("runs.csv"));
+    let invalid = csv
+        .lines()
+        .filter(|l| l.contains(",failed,invalid draw: key `vessel.m11`"))
+        .count();
+    assert!(invalid >= 2, "expected some negative-mass draws:\n{csv}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    let failed: u64 = summary["variants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["failed"].as_u64().unwrap())
+        .sum();
+    let failed_rows = csv.lines().filter(|l| l.contains(",failed,")).count() as u64;
+    assert_eq!(failed, failed_rows);
+    assert!(failed_rows < 12, "some runs complete");
+}
+
+#[test]
+fn draws_depend_on_seed_and_index_only_and_plant_errors_leave_the_controller_nominal() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = sweep_file(
+        dir.path(),
+        50,
+        "m11 = { relative_normal = 0.1 }\nm33 = { uniform = [5e7, 7e7] }",
+    );
+    let sweep = Sweep::load(&path).unwrap();
+    assert_eq!(sweep.draw(17), sweep.draw(17));
+    assert_ne!(sweep.draw(17), sweep.draw(18));
+    let names: Vec<&str> = sweep.vary.iter().map(|(k, _)| k.name()).collect();
+    assert_eq!(
+        names,
+        [
+            "disturbance_scale",
+            "disturbance_phase",
+            "uncertainty_scale",
+            "m11",
+            "m22",
+            "m33",
+            "d11",
+            "initial.x"
+        ],
+        "drawn in the fixed documented order, whatever the file order"
+    );
+    let draws = sweep.draw(5);
+    for (k, d) in sweep.vary.iter().zip(&draws) {
+        if k.0.name() == "m33" {
+            assert!((5e7..7e7).contains(d));
+        }
+    }
+    let s = sweep.scenario(0, 5, &draws);
+    assert_eq!(s.vessel.m11, draws[3]);
+    assert_eq!(s.vessel.m33, draws[5]);
+    assert_eq!(
+        s.controller.m11, sweep.base.vessel.m11,
+        "the controller keeps the nominal m11"
+    );
+    assert_eq!(s.controller.m33, sweep.base.vessel.m33);
+    assert_eq!(s.duration, 20.0, "[base_overrides] applies");
+    assert_eq!(s.disturbance.disturbance_scale, [draws[0]; 3]);
+
+    // Reading runs.csv back gives the same rows (shortest round-trip floats).
+    let rows: Vec<_> = (0..3).flat_map(|k| sweep.run(k)).collect();
+    let m: Manifest = sweep.manifest(0, 1);
+    let text = coxswain_cli::sweep::table::runs_csv(&m, &rows);
+    let back = parse_runs_csv(&m, &text, "runs.csv").unwrap();
+    assert_eq!(coxswain_cli::sweep::table::runs_csv(&m, &back), text);
+}

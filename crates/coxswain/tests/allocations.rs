@@ -1,0 +1,215 @@
+//! Allocation-freedom of the hot paths: after construction, a controller step, a plant RK4 step
+//! and a whole `simulate` run allocate nothing on the heap.
+//!
+//! This file is its own test binary, so its counting global allocator affects nobody else. The
+//! counter and its on/off switch are thread-local: libtest runs the tests below on parallel
+//! threads, and each counts only what its own thread allocates while it measures.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+
+use coxswain::PAPER_INITIAL_STATE;
+use coxswain::environment::StageDisturbances;
+use coxswain::prelude::*;
+use coxswain::sim::Discard;
+
+/// The system allocator, counting the allocations (and reallocations) of threads that measure.
+struct CountingAllocator;
+
+thread_local! {
+    static MEASURING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn note_allocation() {
+    // `try_with`: the thread-locals may already be gone while a thread shuts down.
+    let measuring = MEASURING.try_with(Cell::get).unwrap_or(false);
+    if measuring {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+    }
+}
+
+// SAFETY: every call is forwarded unchanged to `System`; the counting touches only
+// const-initialised thread-locals, which never allocate.
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note_allocation();
+        // SAFETY: the caller upholds `GlobalAlloc::alloc`'s contract, which `System` shares.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note_allocation();
+        // SAFETY: as for `alloc`.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note_allocation();
+        // SAFETY: as for `alloc`; `ptr` came from this allocator, that is from `System`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: as for `realloc`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+/// Runs `f` and returns how many heap allocations this thread made during it, with its result.
+fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    ALLOCATIONS.with(|n| n.set(0));
+    MEASURING.with(|m| m.set(true));
+    let result = f();
+    MEASURING.with(|m| m.set(false));
+    (ALLOCATIONS.with(Cell::get), result)
+}
+
+const STEP: f64 = 0.01;
+
+fn plant(case: PaperCase) -> Plant<DiagonalVessel, SinusoidalEnvironment> {
+    let params = VesselParams::SUPPLY_VESSEL;
+    Plant {
+        vessel: DiagonalVessel::new(params),
+        environment: SinusoidalEnvironment::paper(case, &params),
+    }
+}
+
+fn new_controller(scheme: Scheme) -> FtOrdcl {
+    FtOrdcl::new(FtOrdclParams::reference(scheme), STEP).expect("valid parameters")
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    // Without this, a broken counter would pass every test below.
+    let (n, v) = allocations_in(|| black_box(vec![1.0_f64; 64]));
+    assert_eq!(v.len(), 64);
+    assert!(n >= 1, "an allocation went uncounted");
+    let (n, _) = allocations_in(|| {
+        let mut v: Vec<f64> = Vec::with_capacity(1);
+        v.extend_from_slice(&[1.0; 100]);
+        black_box(v)
+    });
+    assert!(n >= 2, "a reallocation went uncounted ({n})");
+}
+
+/// Controller and plant stepped by hand, from the first step on: the window fills, runs full,
+/// and passes a re-summation (every `RESUM_PERIOD` = 1024 pushes) within the 3,000 steps.
+#[test]
+fn controller_and_plant_steps_allocate_nothing() {
+    for (case, scheme) in [
+        (PaperCase::Case1, Scheme::FtOrdcl),
+        (PaperCase::Case2, Scheme::FtNn),
+    ] {
+        let plant = plant(case);
+        let mut controller = new_controller(scheme);
+        let mut state = PAPER_INITIAL_STATE;
+        let (n, ()) = allocations_in(|| {
+            for k in 0..3_000 {
+                let t = k as f64 * STEP;
+                let reference = Circle::PAPER.sample(t);
+                let out = controller
+                    .step(t, &state, &reference)
+                    .expect("the run completes");
+                state = plant.rk4_step(t, &state, [out.tau_u, out.tau_r], STEP);
+            }
+        });
+        assert_eq!(n, 0, "{case:?} {scheme:?}: {n} allocations in 3,000 steps");
+        assert!(state.is_finite());
+    }
+}
+
+/// The simulator's own per-step path: the heading shared with the controller, the stage
+/// disturbances of a run, the RK4 step with them.
+#[test]
+fn simulator_step_parts_allocate_nothing() {
+    let plant = plant(PaperCase::Case1);
+    let mut controller = new_controller(Scheme::FtOrdcl);
+    let mut state = PAPER_INITIAL_STATE;
+    let (n, ()) = allocations_in(|| {
+        let mut stages = plant.environment.stage_disturbances(STEP);
+        for k in 0..3_000 {
+            let t = k as f64 * STEP;
+            let reference = Circle::PAPER.sample(t);
+            let (sin_phi, cos_phi) = state.phi.sin_cos();
+            let out = controller
+                .step_with_heading_trig(t, &state, &reference, sin_phi, cos_phi)
+                .expect("the run completes");
+            let disturbances = stages.at_step(t);
+            black_box(plant.lumped_unknowns_with_disturbance(&state, disturbances[0]));
+            let tau = [out.tau_u, out.tau_r];
+            state = plant.rk4_step_with_disturbances(&state, tau, STEP, &disturbances);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 3,000 steps");
+}
+
+/// Whole runs: `simulate` allocates nothing, whatever the number of steps, with the `Discard`
+/// observer and with a metrics accumulator built beforehand.
+#[test]
+fn simulate_allocates_nothing() {
+    let plant = plant(PaperCase::Case1);
+    for steps in [1_000, 10_000] {
+        let config = SimConfig::new(steps as f64 * STEP, STEP);
+        let mut controller = new_controller(Scheme::FtOrdcl);
+        let (n, observed) = allocations_in(|| {
+            simulate(
+                &plant,
+                &Circle::PAPER,
+                &mut controller,
+                PAPER_INITIAL_STATE,
+                &config,
+                Discard,
+            )
+            .map_err(|e| e.time())
+        });
+        assert_eq!(observed, Ok(steps + 1));
+        assert_eq!(n, 0, "Discard, {steps} steps: {n} allocations");
+
+        let mut controller = new_controller(Scheme::FtOrdcl);
+        let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), STEP, config.steps);
+        let (n, observed) = allocations_in(|| {
+            simulate(
+                &plant,
+                &Circle::PAPER,
+                &mut controller,
+                PAPER_INITIAL_STATE,
+                &config,
+                &mut metrics,
+            )
+            .map_err(|e| e.time())
+        });
+        assert_eq!(observed, Ok(steps + 1));
+        assert_eq!(n, 0, "metrics, {steps} steps: {n} allocations");
+        assert!(metrics.finish().iae_z_e > 0.0);
+    }
+}
+
+/// A controller reset and run again still allocates nothing per step (the reset itself
+/// rebuilds the window, so it is left outside the measurement).
+#[test]
+fn steps_after_a_reset_allocate_nothing() {
+    let plant = plant(PaperCase::Case1);
+    let mut controller = new_controller(Scheme::FtOrdcl);
+    let config = SimConfig::new(20.0, STEP);
+    let run = |controller: &mut FtOrdcl| {
+        simulate(
+            &plant,
+            &Circle::PAPER,
+            controller,
+            PAPER_INITIAL_STATE,
+            &config,
+            Discard,
+        )
+        .map_err(|e| e.time())
+    };
+    assert!(run(&mut controller).is_ok());
+    controller.reset();
+    let (n, observed) = allocations_in(|| run(&mut controller));
+    assert!(observed.is_ok());
+    assert_eq!(n, 0, "{n} allocations after a reset");
+}

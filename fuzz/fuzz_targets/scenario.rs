@@ -1,0 +1,39 @@
+//! Fuzz target: scenario text → `coxswain_cli::scenario::from_str` (parser and validator);
+//! when the text is a valid scenario, a short run of it (at most 1 s and 200 steps) through
+//! `coxswain_cli::runner::execute`, so the simulator is fuzzed on valid configurations too.
+//! Nothing reachable from a scenario file may panic, and no logged value may be non-finite.
+
+#![no_main]
+
+use std::ops::ControlFlow;
+
+use coxswain::sim::{StepObserver, StepRecord};
+use libfuzzer_sys::fuzz_target;
+
+/// Panics on a non-finite logged value (the simulator must stop with an error first).
+struct AssertFinite;
+
+impl StepObserver for AssertFinite {
+    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+        let row = record.log_row();
+        assert!(
+            row.iter().all(|v| v.is_finite()),
+            "non-finite logged value at t = {}: {row:?}",
+            record.t
+        );
+        ControlFlow::Continue(())
+    }
+}
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(mut scenario) = coxswain_cli::scenario::from_str(text, "fuzz.toml", "fuzz") else {
+        return;
+    };
+    scenario.duration = scenario.duration.min(1.0).min(200.0 * scenario.step);
+    let outcome = coxswain_cli::runner::execute(&scenario, AssertFinite)
+        .expect("a validated scenario's controller parameters are valid");
+    assert!(outcome.rows <= scenario.sim_config().steps + 1);
+});
