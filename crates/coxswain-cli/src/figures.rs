@@ -36,7 +36,8 @@ use crate::trace::Trace;
 static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
 /// The font family name the figures ask plotters for; registered to [`DEJAVU_SANS`].
-const FAMILY: &str = "sans-serif";
+/// The plotters font family under which the embedded font is registered.
+pub(crate) const FAMILY: &str = "sans-serif";
 
 /// One figure written by [`render_case`].
 #[derive(Debug, Clone, PartialEq)]
@@ -116,7 +117,8 @@ fn font() -> &'static FontRef<'static> {
 }
 
 /// Registers the embedded font with plotters (once) under the family name the figures use.
-fn register_fonts() -> Result<()> {
+/// The sweep plots use it too.
+pub(crate) fn register_fonts() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         [FAMILY, "DejaVu Sans"].iter().all(|name| {

@@ -237,8 +237,48 @@ pub fn claims(case: u32, ordcl: &CaseRun, nn: &CaseRun) -> Vec<Claim> {
     out
 }
 
-/// Runs the reproduction into `out`.
+/// What a reproduction wrote, for the terminal.
+pub struct Reproduction {
+    /// `metrics.md`'s text.
+    pub markdown: String,
+    /// The paper's claims, checked.
+    pub claims: Vec<Claim>,
+    /// Whether any of the four runs failed.
+    pub any_failed: bool,
+    /// Wall time of the four runs (s).
+    pub simulation_seconds: f64,
+    /// Wall time of everything (s).
+    pub total_seconds: f64,
+}
+
+/// Runs the reproduction into `out`, then prints the metrics table and the claims.
 pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
+    let r = reproduce_quiet(out)?;
+    println!("{}", r.markdown);
+    println!("## The paper's claims\n");
+    for c in &r.claims {
+        let verdict = if c.confirmed {
+            "confirmed"
+        } else {
+            "NOT confirmed"
+        };
+        println!("- [{verdict}] {} ({})", c.text, c.evidence);
+    }
+    println!(
+        "\nwrote {} (4 runs in {:.0} ms, everything in {:.0} ms)",
+        out.display(),
+        r.simulation_seconds * 1e3,
+        r.total_seconds * 1e3
+    );
+    Ok(if r.any_failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// Runs the reproduction into `out` and writes every file, printing nothing on stdout.
+pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
     let started = Instant::now();
     let mut scenarios = Vec::new();
     for (case, file, text) in CASE_FILES {
@@ -361,30 +401,12 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
         .context("cannot write report.html")
         .map_err(Failure::runtime)?;
 
-    println!("{markdown}");
-    println!("## The paper's claims\n");
-    for c in &all_claims {
-        println!(
-            "- [{}] {} ({})",
-            if c.confirmed {
-                "confirmed"
-            } else {
-                "NOT confirmed"
-            },
-            c.text,
-            c.evidence
-        );
-    }
-    println!(
-        "\nwrote {} (4 runs in {:.0} ms, everything in {:.0} ms)",
-        out.display(),
-        simulated.as_secs_f64() * 1e3,
-        started.elapsed().as_secs_f64() * 1e3
-    );
-    Ok(if any_failed {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
+    Ok(Reproduction {
+        markdown,
+        claims: all_claims,
+        any_failed,
+        simulation_seconds: simulated.as_secs_f64(),
+        total_seconds: started.elapsed().as_secs_f64(),
     })
 }
 

@@ -7,7 +7,6 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 use anyhow::{Result, anyhow};
 use coxswain::metrics::METRIC_INFO;
@@ -17,9 +16,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::table::{MAIN_METRICS, Manifest, Summary, fmt_num, metric_index};
 use crate::output::write_atomic;
 
-/// The embedded DejaVu Sans (the same file as the figures'; license in `assets/`).
-static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-const FAMILY: &str = "coxswain-sweep-sans";
+use crate::figures::{FAMILY, register_fonts as register_font};
 const W: u32 = 760;
 const H: u32 = 440;
 const PALETTE: [(u8, u8, u8); 6] = [
@@ -30,19 +27,6 @@ const PALETTE: [(u8, u8, u8); 6] = [
     (255, 127, 14),
     (140, 86, 75),
 ];
-
-fn register_font() -> Result<()> {
-    static OK: OnceLock<bool> = OnceLock::new();
-    if *OK.get_or_init(|| {
-        plotters::style::register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok()
-    }) {
-        Ok(())
-    } else {
-        Err(anyhow!(
-            "the embedded DejaVu Sans font could not be registered"
-        ))
-    }
-}
 
 #[derive(Debug, Clone, Copy)]
 enum Anchor {

@@ -1,0 +1,55 @@
+//! End-to-end benchmarks of the command's work: a 300-s Case-1 run writing its CSV, and the
+//! whole of `coxswain reproduce` (4 runs, 14 figures × 2 formats, metrics, report).
+//!
+//! `cargo bench -p coxswain-cli --bench cli`
+
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::time::Duration;
+
+use coxswain_cli::output::CsvWriter;
+use coxswain_cli::{reproduce, runner, scenario};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn case1() -> scenario::Scenario {
+    let (_, file, text) = reproduce::CASE_FILES[0];
+    scenario::from_str(text, file, "case1").expect("the shipped scenario is valid")
+}
+
+fn bench_csv(c: &mut Criterion) {
+    let scenario = case1();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let path = dir.path().join("timeseries.csv");
+    let mut group = c.benchmark_group("cli");
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(5));
+    group.bench_function("case1_run_300s_csv", |b| {
+        b.iter(|| {
+            let file = BufWriter::with_capacity(1 << 16, File::create(&path).unwrap());
+            let mut csv = CsvWriter::new(file).unwrap();
+            let outcome = runner::execute(&scenario, &mut csv).unwrap();
+            csv.finish().unwrap();
+            outcome.rows
+        })
+    });
+    group.finish();
+}
+
+fn bench_reproduce(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let mut group = c.benchmark_group("cli");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(20));
+    group.bench_function("reproduce", |b| {
+        b.iter(|| reproduce::reproduce_quiet(dir.path()).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_csv, bench_reproduce);
+criterion_main!(benches);

@@ -1,0 +1,95 @@
+//! `coxswain reproduce` into a temporary directory: every file is written, the PNGs decode at
+//! their size, the SVGs parse, and metrics.json agrees with the four summaries.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+
+const FIGURES: [&str; 14] = [
+    "fig01-case1-paths",
+    "fig02-case1-errors",
+    "fig03-case1-D_u",
+    "fig04-case1-D_r",
+    "fig05-case1-weights",
+    "fig06-case1-inputs",
+    "fig07-case2-paths",
+    "fig08-case2-errors",
+    "fig09-case2-D_u",
+    "fig10-case2-D_r",
+    "fig11-case2-weights",
+    "fig12-case2-inputs",
+    "fig13-case1-velocities",
+    "fig14-case2-velocities",
+];
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn reproduce_writes_every_file_consistently() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .args(["reproduce", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("| steady-state max |z_e|"),
+        "the table is printed"
+    );
+    assert!(!stdout.contains("NOT confirmed"), "{stdout}");
+
+    let metrics = json(&out.join("metrics.json"));
+    for case in ["case1", "case2"] {
+        let a = json(&out.join(format!("{case}-ft-ordcl/summary.json")));
+        let b = json(&out.join(format!("{case}-ft-nn/summary.json")));
+        assert_eq!(a["status"], "completed");
+        assert_eq!(b["controller"], "ft-nn");
+        for (key, m) in metrics[case].as_object().unwrap() {
+            assert_eq!(m["ft-ordcl"], a["metrics"][key], "{case} {key}");
+            assert_eq!(m["ft-nn"], b["metrics"][key], "{case} {key}");
+            if let (Some(x), Some(y)) = (m["ft-ordcl"].as_f64(), m["ft-nn"].as_f64()) {
+                assert_eq!(m["ratio"].as_f64(), Some(x / y), "{case} {key}");
+            }
+            assert!(m["unit"].is_string());
+        }
+        assert_eq!(metrics[case].as_object().unwrap().len(), 16);
+        for scheme in ["ft-ordcl", "ft-nn"] {
+            let csv = std::fs::read_to_string(out.join(format!("{case}-{scheme}/timeseries.csv")))
+                .unwrap();
+            assert_eq!(csv.lines().count(), 1 + 30_001);
+        }
+    }
+    let md = std::fs::read_to_string(out.join("metrics.md")).unwrap();
+    assert!(md.contains("## Case 1") && md.contains("## Case 2") && md.contains("rms_D_u_error"));
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(html.contains(env!("CARGO_PKG_VERSION")));
+
+    for stem in FIGURES {
+        let png = out.join("figures").join(format!("{stem}.png"));
+        let decoder =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        // Figure sizes (figures.rs): paths 1200×800, velocities 1200×1100, the rest 1200×900.
+        let expected_height = if stem.ends_with("paths") {
+            800
+        } else if stem.ends_with("velocities") {
+            1100
+        } else {
+            900
+        };
+        assert_eq!((info.width, info.height), (1200, expected_height), "{stem}");
+        assert!(buf.iter().any(|&b| b != 255), "{stem} is not blank");
+        let svg = std::fs::read_to_string(out.join("figures").join(format!("{stem}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        assert!(html.contains(stem), "the report shows {stem}");
+    }
+}
