@@ -193,7 +193,7 @@ impl Settling {
 pub struct MetricsAccumulator {
     steady_start: usize,
     transient_start: usize,
-    integrals: [Trapezoid; 10],
+    integrals: [Trapezoid; 8],
     d_u_error_sq: Trapezoid,
     d_r_error_sq: Trapezoid,
     ss_max: [Option<f64>; 2],
@@ -208,7 +208,7 @@ impl MetricsAccumulator {
         Self {
             steady_start: steps.saturating_sub(window_steps),
             transient_start: (config.transient / step).round() as usize,
-            integrals: [Trapezoid::default(); 10],
+            integrals: [Trapezoid::default(); 8],
             d_u_error_sq: Trapezoid::default(),
             d_r_error_sq: Trapezoid::default(),
             ss_max: [None; 2],
@@ -241,8 +241,6 @@ impl MetricsAccumulator {
             t * th.abs(),
             tu.abs(),
             tr.abs(),
-            0.0,
-            0.0,
         ];
         for (acc, v) in self.integrals.iter_mut().zip(values) {
             acc.add(t, v);

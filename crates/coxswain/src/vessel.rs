@@ -58,7 +58,8 @@ impl std::fmt::Display for VesselState {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "(x, y, phi, u, v, r) = ({}, {}, {}, {}, {}, {})",
+            // `{:?}`: shortest round-trip, with an exponent for very large or small values.
+            "(x, y, phi, u, v, r) = ({:?}, {:?}, {:?}, {:?}, {:?}, {:?})",
             self.x, self.y, self.phi, self.u, self.v, self.r
         )
     }
