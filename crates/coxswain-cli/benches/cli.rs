@@ -7,12 +7,11 @@
 #![allow(missing_docs)]
 
 use std::fs::File;
-use std::io::BufWriter;
 use std::time::Duration;
 
 use coxswain_cli::output::CsvWriter;
 use coxswain_cli::{reproduce, runner, scenario};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
 fn case1() -> scenario::Scenario {
     let (_, file, text) = reproduce::CASE_FILES[0];
@@ -27,10 +26,27 @@ fn bench_csv(c: &mut Criterion) {
     group
         .sample_size(20)
         .measurement_time(Duration::from_secs(5));
+    // A fresh file each time, as `coxswain run` writes one (removing the previous output is
+    // set-up, not timed).
     group.bench_function("case1_run_300s_csv", |b| {
+        b.iter_batched(
+            || {
+                let _ = std::fs::remove_file(&path);
+            },
+            |()| {
+                let file = File::create(&path).unwrap();
+                let mut csv = CsvWriter::new(file).unwrap();
+                let outcome = runner::execute(&scenario, &mut csv).unwrap();
+                csv.finish().unwrap();
+                outcome.rows
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    // The same without the file system: formatting cost alone.
+    group.bench_function("case1_run_300s_csv_to_sink", |b| {
         b.iter(|| {
-            let file = BufWriter::with_capacity(1 << 16, File::create(&path).unwrap());
-            let mut csv = CsvWriter::new(file).unwrap();
+            let mut csv = CsvWriter::new(std::io::sink()).unwrap();
             let outcome = runner::execute(&scenario, &mut csv).unwrap();
             csv.finish().unwrap();
             outcome.rows

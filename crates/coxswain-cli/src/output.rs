@@ -2,7 +2,7 @@
 //! (write to a temporary file in the target directory, rename into place when complete).
 
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
@@ -75,37 +75,46 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     pending.commit()
 }
 
-/// Streams steps as CSV rows (header [`LOG_COLUMNS`], shortest round-trip floats).
+/// How many bytes [`CsvWriter`] gathers before it writes them to its sink.
+const CSV_CHUNK: usize = 1 << 16;
+
+/// Streams steps as CSV rows (header [`LOG_COLUMNS`], shortest round-trip floats). Rows are
+/// formatted straight into one chunk buffer that goes to the sink in 64 KiB writes, so the
+/// sink needs no buffering of its own.
 pub struct CsvWriter<W: Write> {
     out: W,
-    line: String,
+    chunk: String,
+    buffer: zmij::Buffer,
     error: Option<io::Error>,
 }
 
 impl<W: Write> CsvWriter<W> {
     /// A writer that has written the header.
-    pub fn new(mut out: W) -> io::Result<Self> {
-        out.write_all(LOG_COLUMNS.join(",").as_bytes())?;
-        out.write_all(b"\n")?;
+    pub fn new(out: W) -> io::Result<Self> {
+        let mut chunk = String::with_capacity(CSV_CHUNK + 4096);
+        chunk.push_str(&LOG_COLUMNS.join(","));
+        chunk.push('\n');
         Ok(Self {
             out,
-            line: String::with_capacity(25 * 24),
+            chunk,
+            buffer: zmij::Buffer::new(),
             error: None,
         })
     }
 
-    /// Flushes and returns the sink, or the first write error.
+    /// Writes what is gathered, flushes and returns the sink, or the first write error.
     pub fn finish(mut self) -> io::Result<W> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
+        self.out.write_all(self.chunk.as_bytes())?;
         self.out.flush()?;
         Ok(self.out)
     }
 }
 
-/// Appends `value` in its shortest round-trip form.
-pub fn push_float(line: &mut String, buffer: &mut ryu::Buffer, value: f64) {
+/// Appends `value` in its shortest round-trip form (`12000`, `0.01`, `1e-7`).
+pub fn push_float(line: &mut String, buffer: &mut zmij::Buffer, value: f64) {
     if value.is_finite() {
         let s = buffer.format_finite(value);
         line.push_str(s.strip_suffix(".0").unwrap_or(s));
@@ -117,16 +126,19 @@ pub fn push_float(line: &mut String, buffer: &mut ryu::Buffer, value: f64) {
 
 impl<W: Write> StepObserver for CsvWriter<W> {
     fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
-        let mut buffer = ryu::Buffer::new();
-        self.line.clear();
         for (i, v) in record.log_row().into_iter().enumerate() {
             if i > 0 {
-                self.line.push(',');
+                self.chunk.push(',');
             }
-            push_float(&mut self.line, &mut buffer, v);
+            push_float(&mut self.chunk, &mut self.buffer, v);
         }
-        self.line.push('\n');
-        match self.out.write_all(self.line.as_bytes()) {
+        self.chunk.push('\n');
+        if self.chunk.len() < CSV_CHUNK {
+            return ControlFlow::Continue(());
+        }
+        let written = self.out.write_all(self.chunk.as_bytes());
+        self.chunk.clear();
+        match written {
             Ok(()) => ControlFlow::Continue(()),
             Err(e) => {
                 self.error = Some(e);
@@ -203,13 +215,13 @@ pub fn to_pretty(v: &Value) -> Vec<u8> {
     s
 }
 
-/// A buffered CSV writer over a pending file.
-pub type FileCsv = CsvWriter<BufWriter<File>>;
+/// A CSV writer over a pending file.
+pub type FileCsv = CsvWriter<File>;
 
 /// Opens `path` for a CSV time series, under a temporary name until committed.
 pub fn open_csv(path: &Path) -> anyhow::Result<(PendingFile, FileCsv)> {
     let (pending, file) = PendingFile::create(path)?;
-    let writer = CsvWriter::new(BufWriter::with_capacity(1 << 16, file))
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let writer =
+        CsvWriter::new(file).with_context(|| format!("cannot write {}", path.display()))?;
     Ok((pending, writer))
 }

@@ -167,7 +167,7 @@ fn quote(s: &str) -> String {
 pub fn runs_csv(m: &Manifest, rows: &[Row]) -> String {
     let mut out = m.header();
     out.push('\n');
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     for r in rows {
         write!(out, "{},{}", r.run, quote(&r.variant)).expect("writing to a String");
         for &d in &r.draws {
