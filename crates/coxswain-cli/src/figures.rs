@@ -183,6 +183,43 @@ enum Kind {
     Velocities,
 }
 
+/// The file stems of the figures `coxswain reproduce` writes, in number order (a contract:
+/// the unit tests check it against what [`render_case`] writes).
+pub const REPRODUCE_STEMS: [&str; 14] = [
+    "fig01-case1-paths",
+    "fig02-case1-errors",
+    "fig03-case1-D_u",
+    "fig04-case1-D_r",
+    "fig05-case1-weights",
+    "fig06-case1-inputs",
+    "fig07-case2-paths",
+    "fig08-case2-errors",
+    "fig09-case2-D_u",
+    "fig10-case2-D_r",
+    "fig11-case2-weights",
+    "fig12-case2-inputs",
+    "fig13-case1-velocities",
+    "fig14-case2-velocities",
+];
+
+/// The pixel size (width, height) of the figure with file stem `stem`, PNG and SVG alike.
+pub fn figure_size(stem: &str) -> Option<(u32, u32)> {
+    KINDS
+        .into_iter()
+        .find(|k| stem.ends_with(&format!("-{}", k.slug())))
+        .map(Kind::size)
+}
+
+const KINDS: [Kind; 7] = [
+    Kind::Paths,
+    Kind::Errors,
+    Kind::Du,
+    Kind::Dr,
+    Kind::Weights,
+    Kind::Inputs,
+    Kind::Velocities,
+];
+
 impl Kind {
     fn slug(self) -> &'static str {
         match self {
@@ -1840,6 +1877,16 @@ fn xml_escape(s: &str) -> String {
     out
 }
 
+/// The `points` attribute of a polyline or polygon: pixel centres, space-separated.
+fn svg_points(points: impl IntoIterator<Item = BackendCoord>) -> String {
+    let mut out = String::new();
+    for (x, y) in points {
+        let _ = write!(out, "{},{} ", x as f64 + HALF, y as f64 + HALF);
+    }
+    out.truncate(out.trim_end().len());
+    out
+}
+
 fn svg_color(c: BackendColor) -> String {
     let (r, g, b) = c.rgb;
     format!("#{r:02x}{g:02x}{b:02x}")
@@ -1974,15 +2021,12 @@ impl DrawingBackend for SvgBackend<'_> {
         if c.alpha == 0.0 {
             return Ok(());
         }
-        let mut points = String::new();
-        for (x, y) in path {
-            let _ = write!(points, "{},{} ", x as f64 + HALF, y as f64 + HALF);
-        }
+        let points = svg_points(path);
         let _ = writeln!(
             self.doc.body,
             "<polyline points=\"{}\" fill=\"none\" stroke=\"{}\"{} stroke-width=\"{}\" \
              stroke-linejoin=\"round\" stroke-linecap=\"round\"/>",
-            points.trim_end(),
+            points,
             svg_color(c),
             svg_opacity("stroke-opacity", c),
             style.stroke_width()
@@ -2033,14 +2077,11 @@ impl DrawingBackend for SvgBackend<'_> {
         if c.alpha == 0.0 {
             return Ok(());
         }
-        let mut points = String::new();
-        for (x, y) in vert {
-            let _ = write!(points, "{},{} ", x as f64 + HALF, y as f64 + HALF);
-        }
+        let points = svg_points(vert);
         let _ = writeln!(
             self.doc.body,
             "<polygon points=\"{}\" fill=\"{}\"{}/>",
-            points.trim_end(),
+            points,
             svg_color(c),
             svg_opacity("fill-opacity", c)
         );
@@ -2184,13 +2225,7 @@ pub(crate) mod tests {
     }
 
     fn expected_size(stem: &str) -> (u32, u32) {
-        if stem.ends_with("paths") {
-            (1200, 800)
-        } else if stem.ends_with("velocities") {
-            (1200, 1100)
-        } else {
-            (1200, 900)
-        }
+        figure_size(stem).expect("a figure stem")
     }
 
     fn check_svg(path: &Path, expect: (u32, u32)) -> String {

@@ -158,6 +158,20 @@ impl StepObserver for TraceCollector<'_> {
     }
 }
 
+/// A number for tables and terminals: four significant digits, scientific notation outside
+/// [10⁻³, 10⁵), "–" when undefined.
+pub fn format_significant(x: Option<f64>) -> String {
+    match x {
+        None => "–".into(),
+        Some(0.0) => "0".into(),
+        Some(x) if (1e-3..1e5).contains(&x.abs()) => {
+            let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+            format!("{x:.digits$}")
+        }
+        Some(x) => format!("{x:.3e}"),
+    }
+}
+
 /// A JSON number, or null when undefined or non-finite.
 pub fn json_number(v: Option<f64>) -> Value {
     match v {

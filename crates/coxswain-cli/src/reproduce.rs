@@ -16,7 +16,9 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::cli::{Failure, create_out_dir, run_to_dir};
-use crate::output::{TraceCollector, json_number, to_pretty, write_atomic};
+use crate::output::{
+    TraceCollector, format_significant as fmt, json_number, to_pretty, write_atomic,
+};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::runner::RunOutcome;
 use crate::scenario::{self, Scenario};
@@ -78,15 +80,6 @@ pub fn metric_rows(ordcl: &RunOutcome, nn: &RunOutcome) -> Vec<MetricRow> {
             nn: nn.metrics.get(key),
         })
         .collect()
-}
-
-fn fmt(v: Option<f64>) -> String {
-    match v {
-        None => "—".into(),
-        Some(0.0) => "0".into(),
-        Some(x) if (1e-3..1e5).contains(&x.abs()) => format!("{x:.4}"),
-        Some(x) => format!("{x:.4e}"),
-    }
 }
 
 /// `metrics.md`: one table per case.

@@ -20,22 +20,7 @@ use std::time::{Duration, Instant};
 use serde_json::Value;
 
 /// The figures of `coxswain reproduce`, by the `id` of their `<figure>` in the report.
-const STEMS: [&str; 14] = [
-    "fig01-case1-paths",
-    "fig02-case1-errors",
-    "fig03-case1-D_u",
-    "fig04-case1-D_r",
-    "fig05-case1-weights",
-    "fig06-case1-inputs",
-    "fig07-case2-paths",
-    "fig08-case2-errors",
-    "fig09-case2-D_u",
-    "fig10-case2-D_r",
-    "fig11-case2-weights",
-    "fig12-case2-inputs",
-    "fig13-case1-velocities",
-    "fig14-case2-velocities",
-];
+use coxswain_cli::figures::REPRODUCE_STEMS as STEMS;
 
 /// How long Chromium may take before the test gives up on it.
 const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);

@@ -6,22 +6,7 @@ use std::process::Command;
 
 use serde_json::Value;
 
-const FIGURES: [&str; 14] = [
-    "fig01-case1-paths",
-    "fig02-case1-errors",
-    "fig03-case1-D_u",
-    "fig04-case1-D_r",
-    "fig05-case1-weights",
-    "fig06-case1-inputs",
-    "fig07-case2-paths",
-    "fig08-case2-errors",
-    "fig09-case2-D_u",
-    "fig10-case2-D_r",
-    "fig11-case2-weights",
-    "fig12-case2-inputs",
-    "fig13-case1-velocities",
-    "fig14-case2-velocities",
-];
+use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size};
 
 fn json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -70,22 +55,14 @@ fn reproduce_writes_every_file_consistently() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains(env!("CARGO_PKG_VERSION")));
 
-    for stem in FIGURES {
+    for stem in REPRODUCE_STEMS {
         let png = out.join("figures").join(format!("{stem}.png"));
         let decoder =
             png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
         let mut reader = decoder.read_info().unwrap();
         let mut buf = vec![0; reader.output_buffer_size()];
         let info = reader.next_frame(&mut buf).unwrap();
-        // Figure sizes (figures.rs): paths 1200×800, velocities 1200×1100, the rest 1200×900.
-        let expected_height = if stem.ends_with("paths") {
-            800
-        } else if stem.ends_with("velocities") {
-            1100
-        } else {
-            900
-        };
-        assert_eq!((info.width, info.height), (1200, expected_height), "{stem}");
+        assert_eq!(Some((info.width, info.height)), figure_size(stem), "{stem}");
         assert!(buf.iter().any(|&b| b != 255), "{stem} is not blank");
         let svg = std::fs::read_to_string(out.join("figures").join(format!("{stem}.svg"))).unwrap();
         let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{stem}: {e}"));

@@ -13,7 +13,7 @@ use coxswain::metrics::METRIC_INFO;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::table::{MAIN_METRICS, Manifest, Summary, fmt_num, metric_index};
+use super::table::{MAIN_METRICS, Manifest, Summary, fmt_num, median_p5_p95, metric_index};
 use crate::output::write_atomic;
 
 use crate::figures::{FAMILY, register_fonts as register_font};
@@ -385,13 +385,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         for key in MAIN_METRICS {
             match &v.stats[metric_index(key)] {
                 Some(st) => {
-                    let _ = write!(
-                        o,
-                        "<td>{} [{}, {}]</td>",
-                        fmt_num(Some(st.median)),
-                        fmt_num(Some(st.p5)),
-                        fmt_num(Some(st.p95))
-                    );
+                    let _ = write!(o, "<td>{}</td>", median_p5_p95(st));
                 }
                 None => o.push_str("<td>–</td>"),
             }

@@ -523,17 +523,16 @@ pub fn metric_index(key: &str) -> usize {
         .expect("a metric key")
 }
 
-/// A number for the tables: 4 significant digits.
-pub fn fmt_num(x: Option<f64>) -> String {
-    match x {
-        None => "–".into(),
-        Some(0.0) => "0".into(),
-        Some(x) if (1e-3..1e5).contains(&x.abs()) => {
-            let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
-            format!("{x:.digits$}")
-        }
-        Some(x) => format!("{x:.3e}"),
-    }
+pub use crate::output::format_significant as fmt_num;
+
+/// A statistic as "median [p5, p95]".
+pub fn median_p5_p95(st: &Stats) -> String {
+    format!(
+        "{} [{}, {}]",
+        fmt_num(Some(st.median)),
+        fmt_num(Some(st.p5)),
+        fmt_num(Some(st.p95))
+    )
 }
 
 fn pct(x: Option<f64>) -> String {
@@ -573,13 +572,7 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
         for key in MAIN_METRICS {
             match &v.stats[metric_index(key)] {
                 Some(st) => {
-                    let _ = write!(
-                        w,
-                        " {} [{}, {}] |",
-                        fmt_num(Some(st.median)),
-                        fmt_num(Some(st.p5)),
-                        fmt_num(Some(st.p95))
-                    );
+                    let _ = write!(w, " {} |", median_p5_p95(st));
                 }
                 None => w.push_str(" – |"),
             }
