@@ -50,6 +50,23 @@ fn reproduce_writes_every_file_consistently() {
             assert_eq!(csv.lines().count(), 1 + 30_001);
         }
     }
+    // The four runs go in parallel; each equals, byte for byte, the same scenario run alone.
+    let alone = dir.path().join("alone");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case2.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("run")
+        .arg(&scenario)
+        .args(["--controller", "ft-nn", "--out"])
+        .arg(&alone)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    for file in ["timeseries.csv", "summary.json"] {
+        let a = std::fs::read(alone.join(file)).unwrap();
+        let b = std::fs::read(out.join("case2-ft-nn").join(file)).unwrap();
+        assert!(a == b, "{file} differs between reproduce and run");
+    }
+
     let md = std::fs::read_to_string(out.join("metrics.md")).unwrap();
     assert!(md.contains("## Case 1") && md.contains("## Case 2") && md.contains("rms_D_u_error"));
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
