@@ -251,10 +251,11 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
     Ok(outcome)
 }
 
-fn fmt_opt(v: Option<f64>, unit: &str) -> String {
+/// A metric with its unit (four significant digits), or `none` when it is undefined.
+fn fmt_opt(v: Option<f64>, unit: &str, none: &str) -> String {
     match v {
-        Some(x) => format!("{x:.4e} {unit}"),
-        None => "never".into(),
+        Some(_) => format!("{} {unit}", crate::output::format_significant(v)),
+        None => none.into(),
     }
 }
 
@@ -268,27 +269,37 @@ pub fn print_summary(o: &RunOutcome) {
         o.status(),
         o.steps()
     );
-    println!(
-        "  IAE z_e            {:.6} m·s      IAE theta_e  {:.6} rad·s",
-        m.iae_z_e, m.iae_theta_e
+    let row = |label: &str, a: String, b: String| println!("  {label:<24}{a:<20}{b}");
+    row("", "z_e".into(), "theta_e".into());
+    row(
+        "IAE",
+        fmt_opt(Some(m.iae_z_e), "m·s", "—"),
+        fmt_opt(Some(m.iae_theta_e), "rad·s", "—"),
     );
-    println!(
-        "  steady max |z_e|   {}      max |theta_e| {}",
-        fmt_opt(m.ss_max_abs_z_e, "m"),
-        fmt_opt(m.ss_max_abs_theta_e, "rad")
+    row(
+        "steady-state max |e|",
+        fmt_opt(m.ss_max_abs_z_e, "m", "—"),
+        fmt_opt(m.ss_max_abs_theta_e, "rad", "—"),
     );
-    println!(
-        "  settling z_e       {}          theta_e      {}",
-        fmt_opt(m.settling_time_z_e, "s"),
-        fmt_opt(m.settling_time_theta_e, "s")
+    row(
+        "settling time",
+        fmt_opt(m.settling_time_z_e, "s", "never"),
+        fmt_opt(m.settling_time_theta_e, "s", "never"),
     );
-    println!(
-        "  RMS D_u - D_u_hat  {}      D_r          {}",
-        fmt_opt(m.rms_D_u_error, "N"),
-        fmt_opt(m.rms_D_r_error, "N·m")
+    row("", "surge".into(), "yaw".into());
+    row(
+        "RMS of D - D_hat",
+        fmt_opt(m.rms_D_u_error, "N", "—"),
+        fmt_opt(m.rms_D_r_error, "N·m", "—"),
     );
-    println!(
-        "  max |tau_u|        {:.4e} N      max |tau_r|  {:.4e} N·m",
-        m.max_abs_tau_u, m.max_abs_tau_r
+    row(
+        "max |tau|",
+        fmt_opt(Some(m.max_abs_tau_u), "N", "—"),
+        fmt_opt(Some(m.max_abs_tau_r), "N·m", "—"),
+    );
+    row(
+        "integral of |tau| dt",
+        fmt_opt(Some(m.int_abs_tau_u), "N·s", "—"),
+        fmt_opt(Some(m.int_abs_tau_r), "N·m·s", "—"),
     );
 }

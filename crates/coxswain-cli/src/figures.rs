@@ -4,7 +4,7 @@
 //!
 //! Every figure is described once as data (panels, series already decimated, decorations) and then
 //! drawn twice from that description: into a PNG through plotters' bitmap backend, and into an SVG
-//! through [`SvgBackend`], a small plotters backend of this module that writes the text as glyph
+//! through `SvgBackend`, a small plotters backend of this module that writes the text as glyph
 //! outlines of the embedded DejaVu Sans, placed exactly where the bitmap backend puts its pixels.
 //! So the two files look the same, and neither rendering nor viewing needs a system font.
 //!

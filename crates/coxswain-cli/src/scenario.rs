@@ -187,18 +187,18 @@ pub fn load(path: &std::path::Path) -> Result<Scenario, ScenarioError> {
 /// Parses and checks scenario text; `file` names it in errors, `default_name` is the name
 /// used when the file has no `name` key.
 pub fn from_str(text: &str, file: &str, default_name: &str) -> Result<Scenario, ScenarioError> {
-    let scenario = parse(text, default_name).map_err(|problems| ScenarioError {
+    let fail = |problems| ScenarioError {
         file: file.into(),
         problems,
-    })?;
-    let problems = scenario.violations();
+    };
+    let (scenario, mut problems) = parse_collecting(text, default_name).map_err(fail)?;
+    // The range rules run even when some keys had type or name problems: those keys keep
+    // their (valid) defaults, so every other broken rule of the file is reported at once.
+    problems.extend(scenario.violations());
     if problems.is_empty() {
         Ok(scenario)
     } else {
-        Err(ScenarioError {
-            file: file.into(),
-            problems,
-        })
+        Err(fail(problems))
     }
 }
 
@@ -211,6 +211,18 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 /// The first pass: TOML syntax, known keys and value types; defaults filled in.
 pub fn parse(text: &str, default_name: &str) -> Result<Scenario, Vec<Problem>> {
+    match parse_collecting(text, default_name)? {
+        (s, problems) if problems.is_empty() => Ok(s),
+        (_, problems) => Err(problems),
+    }
+}
+
+/// The first pass, keeping going past key problems: the scenario (keys with problems keep
+/// their defaults) and the problems found. Fails only on a TOML syntax error.
+fn parse_collecting(
+    text: &str,
+    default_name: &str,
+) -> Result<(Scenario, Vec<Problem>), Vec<Problem>> {
     let table: Table = match text.parse::<Table>() {
         Ok(t) => t,
         Err(e) => {
@@ -235,11 +247,7 @@ pub fn parse(text: &str, default_name: &str) -> Result<Scenario, Vec<Problem>> {
         ..Scenario::default()
     };
     s.apply(&mut r, table);
-    if r.problems.is_empty() {
-        Ok(s)
-    } else {
-        Err(r.problems)
-    }
+    Ok((s, r.problems))
 }
 
 /// Takes typed values out of TOML tables, collecting problems.
@@ -750,7 +758,21 @@ impl Scenario {
         let step = if step_ok { self.step } else { 0.0 };
         let controller_problems = self.controller.violations(step);
         let controller_ok = controller_problems.is_empty();
-        push_all(&mut out, "controller", controller_problems);
+        // The nominal m11, m33 default to the vessel's: a broken value there is reported once,
+        // under `vessel.*`.
+        let inherited = |v: &coxswain::Violation| match v.field.as_str() {
+            "m11" => v.value.to_bits() == self.vessel.m11.to_bits(),
+            "m33" => v.value.to_bits() == self.vessel.m33.to_bits(),
+            _ => false,
+        };
+        push_all(
+            &mut out,
+            "controller",
+            controller_problems
+                .into_iter()
+                .filter(|v| !inherited(v))
+                .collect(),
+        );
         push_all(&mut out, "metrics", self.metrics.violations());
         for (key, v) in [
             ("max_speed", self.limits.max_speed),

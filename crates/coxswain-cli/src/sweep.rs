@@ -702,7 +702,7 @@ pub struct SweepArgs {
     /// (combine the shards with `coxswain merge`).
     #[arg(long, value_name = "I/N", conflicts_with = "rerun")]
     pub shard: Option<String>,
-    /// Re-run run K alone with every variant, writing DIR/run-K-<variant>/ time series.
+    /// Re-run run K alone with every variant, writing `DIR/run-K-<variant>/` time series.
     #[arg(long, value_name = "K")]
     pub rerun: Option<usize>,
 }

@@ -526,6 +526,26 @@ fn every_problem_of_a_file_is_reported_one_line_each() {
         "must be a number",
     );
     assert_eq!(lines.len(), 3, "{lines:#?}");
+    // Type, name and range problems together: all four, and the vessel's broken m11 once
+    // (the controller's nominal m11 inherits it but is not reported a second time).
+    let lines = rejects(
+        "step = -0.01\ncontoller = 3\n[controller]\nk_z1 = -1\ntau_d = \"x\"\n[vessel]\nm11 = 0\n",
+        "controller.tau_d",
+        "\"x\"",
+        "must be a number",
+    );
+    for wanted in [
+        "key `contoller` = 3: unknown key",
+        "key `step` = -0.01: must be finite and > 0",
+        "key `vessel.m11` = 0: must be finite and > 0",
+        "key `controller.k_z1` = -1: must be finite and >= 0",
+    ] {
+        assert!(
+            lines.iter().any(|l| l.contains(wanted)),
+            "{wanted} missing from {lines:#?}"
+        );
+    }
+    assert_eq!(lines.len(), 5, "{lines:#?}");
 }
 
 #[test]

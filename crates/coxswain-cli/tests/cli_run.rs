@@ -100,7 +100,7 @@ fn shipped_scenarios_write_both_files_with_the_contracted_columns_and_keys() {
         assert_eq!(metrics["ss_max_abs_z_e"].as_f64(), Some(ss));
         let stdout = String::from_utf8_lossy(&o.stdout);
         assert!(
-            stdout.contains("completed") && stdout.contains("steady max |z_e|"),
+            stdout.contains("completed") && stdout.contains("steady-state max |e|"),
             "{stdout}"
         );
     }
