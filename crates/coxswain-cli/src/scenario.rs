@@ -82,6 +82,8 @@ pub struct Scenario {
     pub duration: f64,
     /// Step `h` (s): controller period and RK4 step.
     pub step: f64,
+    /// RK4 steps per controller period (`plant_substeps`, ≥ 1; SPEC §9: 1).
+    pub plant_substeps: i64,
     /// The initial state (`[initial]`).
     pub initial: VesselState,
     /// The plant's vessel parameters (`[vessel]`).
@@ -107,6 +109,7 @@ impl Default for Scenario {
             name: "scenario".into(),
             duration: 300.0,
             step: 0.01,
+            plant_substeps: 1,
             initial: coxswain::PAPER_INITIAL_STATE,
             vessel: VesselParams::SUPPLY_VESSEL,
             disturbance: DisturbanceSpec::default(),
@@ -375,10 +378,14 @@ impl Reader {
     }
 }
 
-const TOP_KEYS: [&str; 10] = [
+/// The largest number of RK4 steps per controller period.
+pub const MAX_PLANT_SUBSTEPS: i64 = 1000;
+
+const TOP_KEYS: [&str; 11] = [
     "name",
     "duration",
     "step",
+    "plant_substeps",
     "initial",
     "vessel",
     "disturbance",
@@ -396,6 +403,9 @@ impl Scenario {
         }
         r.number(&mut t, "", "duration", &mut self.duration);
         r.number(&mut t, "", "step", &mut self.step);
+        if let Some(n) = r.integer(&mut t, "", "plant_substeps") {
+            self.plant_substeps = n;
+        }
 
         let mut sub = r.table(&mut t, "", "initial");
         let mut a = self.initial.to_array();
@@ -650,6 +660,7 @@ impl Scenario {
     pub fn sim_config(&self) -> SimConfig {
         SimConfig {
             limits: self.limits,
+            plant_substeps: self.plant_substeps.clamp(1, MAX_PLANT_SUBSTEPS) as usize,
             ..SimConfig::new(self.duration, self.step)
         }
     }
@@ -707,6 +718,13 @@ impl Scenario {
                 self.duration,
                 &format!("must be at most 1e9 steps of {} s", self.step),
             );
+        }
+        if !(1..=MAX_PLANT_SUBSTEPS).contains(&self.plant_substeps) {
+            out.push(Problem {
+                key: "plant_substeps".into(),
+                value: self.plant_substeps.to_string(),
+                rule: format!("must be an integer from 1 to {MAX_PLANT_SUBSTEPS}"),
+            });
         }
         for (key, v) in ["x", "y", "phi", "u", "v", "r"]
             .iter()

@@ -221,6 +221,22 @@ fn non_positive_step_and_duration() {
 }
 
 #[test]
+fn plant_substeps_must_be_a_positive_integer() {
+    rejects(
+        "plant_substeps = 0\n",
+        "plant_substeps",
+        "0",
+        "must be an integer from 1 to 1000",
+    );
+    rejects(
+        "plant_substeps = 2.5\n",
+        "plant_substeps",
+        "2.5",
+        "must be an integer",
+    );
+}
+
+#[test]
 fn step_must_not_exceed_duration() {
     rejects(
         "duration = 1\nstep = 2\n",

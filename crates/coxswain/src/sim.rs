@@ -258,10 +258,13 @@ impl Default for DivergenceLimits {
 /// The timing of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimConfig {
-    /// Step `h` (s): controller period and RK4 step.
+    /// Step `h` (s): the controller period (and the RK4 step when `plant_substeps` is 1).
     pub step: f64,
     /// Number of steps `N`: samples `k = 0..=N`, horizon `N h`.
     pub steps: usize,
+    /// RK4 steps of `h / n` per controller period, the inputs held over all of them
+    /// (SPEC §9's reference: 1, one RK4 step per period).
+    pub plant_substeps: usize,
     /// Divergence bounds.
     pub limits: DivergenceLimits,
 }
@@ -272,6 +275,7 @@ impl SimConfig {
         Self {
             step,
             steps: (duration / step).round() as usize,
+            plant_substeps: 1,
             limits: DivergenceLimits::default(),
         }
     }
@@ -583,8 +587,23 @@ where
         }
         if k < config.steps {
             let tau = [output.tau_u, output.tau_r];
-            state =
-                plant.rk4_step_with_heading_trig(&state, sin_phi, cos_phi, tau, h, &disturbances);
+            if config.plant_substeps <= 1 {
+                state = plant.rk4_step_with_heading_trig(
+                    &state,
+                    sin_phi,
+                    cos_phi,
+                    tau,
+                    h,
+                    &disturbances,
+                );
+            } else {
+                // Zero-order hold over n RK4 steps of h / n, τ_e at each stage's own time.
+                let n = config.plant_substeps;
+                let dt = h / n as f64;
+                for j in 0..n {
+                    state = plant.rk4_step(t + j as f64 * dt, &state, tau, dt);
+                }
+            }
         }
     }
     Ok(config.steps + 1)

@@ -80,3 +80,45 @@ fn two_runs_are_bit_identical() {
         }
     }
 }
+
+#[test]
+fn plant_substeps_refine_the_plant_integration_only() {
+    // With the inputs held, n RK4 steps of h/n integrate the same ODE more finely. RK4's
+    // global error is O(h⁴): at h = 0.01 s against plant time constants ≥ 1 s it is ~1e-10
+    // of the signals, so refining changes z_e by far less than 1e-6 m — but not by nothing,
+    // which shows the substeps really run.
+    let pp = VesselParams::SUPPLY_VESSEL;
+    let plant = Plant {
+        vessel: DiagonalVessel::new(pp),
+        environment: SinusoidalEnvironment::paper(PaperCase::Case1, &pp),
+    };
+    let run = |substeps: usize| {
+        let config = SimConfig {
+            plant_substeps: substeps,
+            ..SimConfig::new(60.0, 0.01)
+        };
+        let mut c = FtOrdcl::new(FtOrdclParams::reference(Scheme::FtOrdcl), config.step).unwrap();
+        let mut rows = Rows(Vec::new());
+        simulate(
+            &plant,
+            &Circle::PAPER,
+            &mut c,
+            coxswain::PAPER_INITIAL_STATE,
+            &config,
+            &mut rows,
+        )
+        .unwrap();
+        rows.0
+    };
+    let (one, eight) = (run(1), run(8));
+    assert_eq!(one.len(), eight.len());
+    let z = LOG_COLUMNS.iter().position(|c| *c == "z_e").unwrap();
+    let worst = one
+        .iter()
+        .zip(&eight)
+        .map(|(a, b)| (a[z] - b[z]).abs())
+        .fold(0.0, f64::max);
+    assert!(worst > 0.0 && worst < 1e-6, "max |Δz_e| = {worst}");
+    // The controller still runs at t_k = k h: the time column is unchanged.
+    assert!(one.iter().zip(&eight).all(|(a, b)| a[0] == b[0]));
+}
