@@ -383,12 +383,8 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
             v.runs
         );
         for key in MAIN_METRICS {
-            match &v.stats[metric_index(key)] {
-                Some(st) => {
-                    let _ = write!(o, "<td>{}</td>", median_p5_p95(st));
-                }
-                None => o.push_str("<td>–</td>"),
-            }
+            let cell = median_p5_p95(v.stats[metric_index(key)].as_ref());
+            let _ = write!(o, "<td>{cell}</td>");
         }
         o.push_str("</tr>\n");
     }

@@ -525,14 +525,17 @@ pub fn metric_index(key: &str) -> usize {
 
 pub use crate::output::format_significant as fmt_num;
 
-/// A statistic as "median [p5, p95]".
-pub fn median_p5_p95(st: &Stats) -> String {
-    format!(
-        "{} [{}, {}]",
-        fmt_num(Some(st.median)),
-        fmt_num(Some(st.p5)),
-        fmt_num(Some(st.p95))
-    )
+/// A statistic as "median [p5, p95]", or "–" when no run defines it.
+pub fn median_p5_p95(st: Option<&Stats>) -> String {
+    match st {
+        Some(st) => format!(
+            "{} [{}, {}]",
+            fmt_num(Some(st.median)),
+            fmt_num(Some(st.p5)),
+            fmt_num(Some(st.p95))
+        ),
+        None => "–".into(),
+    }
 }
 
 fn pct(x: Option<f64>) -> String {
@@ -570,12 +573,11 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
     for v in &s.variants {
         let _ = write!(w, "| {} | {} / {} |", v.name, v.failed, v.runs);
         for key in MAIN_METRICS {
-            match &v.stats[metric_index(key)] {
-                Some(st) => {
-                    let _ = write!(w, " {} |", median_p5_p95(st));
-                }
-                None => w.push_str(" – |"),
-            }
+            let _ = write!(
+                w,
+                " {} |",
+                median_p5_p95(v.stats[metric_index(key)].as_ref())
+            );
         }
         w.push('\n');
     }
