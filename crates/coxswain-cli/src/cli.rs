@@ -17,7 +17,7 @@ use crate::scenario::{self, Scenario};
 /// Simulate, benchmark and reproduce trajectory-tracking controllers for underactuated marine
 /// surface vessels (FT-ORDCL and FT-NN).
 #[derive(Debug, Parser)]
-#[command(name = "coxswain", version, about, long_about = None)]
+#[command(name = "coxswain", version)]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
