@@ -607,12 +607,24 @@ impl Scenario {
                 ),
             }
         }
-        let mut known: Vec<&str> = vec!["scheme", "observer", "rbf"];
+        let mut known: Vec<&str> = vec![
+            "scheme",
+            "observer",
+            "rbf",
+            "initial_weights_u",
+            "initial_weights_r",
+        ];
         for (key, value) in self.controller.scalars_mut() {
             r.number(&mut t, P, key, value);
             known.push(key);
         }
         r.boolean(&mut t, P, "observer", &mut self.controller.observer);
+        if let Some(w) = r.numbers(&mut t, P, "initial_weights_u") {
+            self.controller.initial_weights_u = w;
+        }
+        if let Some(w) = r.numbers(&mut t, P, "initial_weights_r") {
+            self.controller.initial_weights_r = w;
+        }
         let mut rbf = r.table(&mut t, P, "rbf");
         const Q: &str = "controller.rbf";
         let b = &mut self.controller.rbf;

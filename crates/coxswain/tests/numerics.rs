@@ -180,3 +180,45 @@ fn zero_order_hold_keeps_the_input_constant_over_a_step() {
     assert_eq!(plant.environment.disturbance(0.25), [0.0; 3]);
     assert_eq!(plant.vessel.inertia(), [params.m11, params.m22, params.m33]);
 }
+
+#[test]
+fn initial_weights_and_observer_estimates_are_configurable() {
+    use coxswain::control::{Controller, FtOrdcl, FtOrdclParams, Scheme};
+    use coxswain::reference::{Circle, Reference};
+    let state = coxswain::PAPER_INITIAL_STATE;
+    let reference = Circle::PAPER.sample(0.0);
+    let h = 0.01;
+    let mut reference_params = FtOrdclParams::reference(Scheme::FtOrdcl);
+    let default = FtOrdcl::new(reference_params.clone(), h)
+        .unwrap()
+        .step(0.0, &state, &reference)
+        .unwrap();
+    // SPEC §9: Ŵ(0) = 0 and d̂(0) = 0, so D̂(0) = 0.
+    assert_eq!(
+        (default.signals.d_u_estimate(), default.signals.w_u_norm),
+        (0.0, 0.0)
+    );
+
+    // Ŵ_u(0) = 1 on every node: ‖Ŵ_u‖ = √45 and Ŵ_uᵀΦ = ΣΦ; d̂_u(0) = 500 N, d̂_r(0) = −7 N·m.
+    reference_params.initial_weights_u = vec![1.0; 45];
+    reference_params.initial_d_u_hat = 500.0;
+    reference_params.initial_d_r_hat = -7.0;
+    let mut c = FtOrdcl::new(reference_params.clone(), h).unwrap();
+    let out = c.step(0.0, &state, &reference).unwrap();
+    let phi_sum: f64 = c.basis_values().iter().sum();
+    assert!((out.signals.w_u_norm - 45f64.sqrt()).abs() < 1e-12);
+    assert_eq!(out.signals.w_r_norm, 0.0);
+    assert!((out.signals.network_u - phi_sum).abs() < 1e-12);
+    assert_eq!((out.signals.d_u_hat, out.signals.d_r_hat), (500.0, -7.0));
+    // Both lower τ by exactly what they add to the estimate, (18) and (33).
+    assert!((out.tau_u - (default.tau_u - phi_sum - 500.0)).abs() < 1e-9);
+    assert!((out.tau_r - (default.tau_r + 7.0)).abs() < 1e-6);
+    // reset() returns to the configured initial weights.
+    c.reset();
+    assert_eq!(c.weights_u(), &[1.0; 45][..]);
+
+    // A weight vector of the wrong length is rejected with its rule.
+    reference_params.initial_weights_r = vec![0.0; 3];
+    let err = FtOrdcl::new(reference_params, h).unwrap_err();
+    assert!(err.to_string().contains("initial_weights_r"), "{err}");
+}

@@ -112,6 +112,14 @@ pub struct FtOrdclParams {
     /// The run stops when `h γ k_w ‖p‖²` reaches this (forward Euler of (24), (39) is stable
     /// below 2).
     pub stability_limit: f64,
+    /// `Ŵ_u(0)`, one value per RBF node; empty for SPEC §9's zero weights.
+    pub initial_weights_u: Vec<f64>,
+    /// `Ŵ_r(0)`, one value per RBF node; empty for SPEC §9's zero weights.
+    pub initial_weights_r: Vec<f64>,
+    /// `d̂_u(0)` (N): the observer starts at `σ_u(0) = m11 u(0) − d̂_u(0)` (SPEC §9: 0).
+    pub initial_d_u_hat: f64,
+    /// `d̂_r(0)` (N·m): `σ_r(0) = m33 r(0) − d̂_r(0)` (SPEC §9: 0).
+    pub initial_d_r_hat: f64,
 }
 
 impl Default for FtOrdclParams {
@@ -153,6 +161,10 @@ impl FtOrdclParams {
             min_cos_theta_e: 1e-6,
             min_z_s: 1e-6,
             stability_limit: 2.0,
+            initial_weights_u: Vec::new(),
+            initial_weights_r: Vec::new(),
+            initial_d_u_hat: 0.0,
+            initial_d_r_hat: 0.0,
         };
         p.apply_scheme(scheme);
         p
@@ -167,7 +179,7 @@ impl FtOrdclParams {
     }
 
     /// The scalar parameters by their scenario-file names, for reading and writing by name.
-    pub fn scalars_mut(&mut self) -> [(&'static str, &mut f64); 26] {
+    pub fn scalars_mut(&mut self) -> [(&'static str, &mut f64); 28] {
         [
             ("z0", &mut self.z0),
             ("k_z1", &mut self.k_z1),
@@ -195,6 +207,8 @@ impl FtOrdclParams {
             ("min_cos_theta_e", &mut self.min_cos_theta_e),
             ("min_z_s", &mut self.min_z_s),
             ("stability_limit", &mut self.stability_limit),
+            ("initial_d_u_hat", &mut self.initial_d_u_hat),
+            ("initial_d_r_hat", &mut self.initial_d_r_hat),
         ]
     }
 
@@ -203,6 +217,7 @@ impl FtOrdclParams {
         match name {
             "z0" | "iota_z" | "iota_theta" | "iota_u" | "iota_r" | "tau_d" | "t_f" | "m11"
             | "m33" | "min_cos_theta_e" | "min_z_s" | "stability_limit" => ScalarRule::Positive,
+            "initial_d_u_hat" | "initial_d_r_hat" => ScalarRule::Finite,
             _ => ScalarRule::NonNegative,
         }
     }
@@ -220,6 +235,23 @@ impl FtOrdclParams {
             match Self::scalar_rule(name) {
                 ScalarRule::Positive => Violation::check_positive(&mut out, name, *value),
                 ScalarRule::NonNegative => Violation::check_non_negative(&mut out, name, *value),
+                ScalarRule::Finite => Violation::check_finite(&mut out, name, *value),
+            }
+        }
+        let nodes = self.rbf.len();
+        for (name, weights) in [
+            ("initial_weights_u", &self.initial_weights_u),
+            ("initial_weights_r", &self.initial_weights_r),
+        ] {
+            if !weights.is_empty() && weights.len() != nodes {
+                out.push(Violation::new(
+                    name,
+                    weights.len() as f64,
+                    format!("must list one value per RBF node ({nodes}), or none for zeros"),
+                ));
+            }
+            for &w in weights {
+                Violation::check_finite(&mut out, name, w);
             }
         }
         if self.stability_limit.is_finite() && self.stability_limit > 2.0 {
@@ -297,6 +329,8 @@ pub enum ScalarRule {
     Positive,
     /// Finite and ≥ 0.
     NonNegative,
+    /// Finite.
+    Finite,
 }
 
 /// The error of building a controller from parameters that break rules.
@@ -345,7 +379,7 @@ impl FtOrdcl {
         let basis = RbfBasis::new(params.rbf.clone());
         let n = basis.len();
         let window = RecordedWindow::new(params.window_intervals(step), n);
-        Ok(Self {
+        let mut controller = Self {
             params,
             step,
             basis,
@@ -355,7 +389,9 @@ impl FtOrdcl {
             w_u: vec![0.0; n],
             w_r: vec![0.0; n],
             channels: None,
-        })
+        };
+        controller.load_initial_weights();
+        Ok(controller)
     }
 
     /// The parameters.
@@ -396,9 +432,22 @@ impl FtOrdcl {
     /// Forgets all learned and recorded state, as at construction.
     pub fn reset(&mut self) {
         self.window = RecordedWindow::new(self.window.intervals(), self.basis.len());
-        self.w_u.fill(0.0);
-        self.w_r.fill(0.0);
         self.channels = None;
+        self.load_initial_weights();
+    }
+
+    /// Sets `Ŵ_u`, `Ŵ_r` to their configured initial values (zeros when none are given).
+    fn load_initial_weights(&mut self) {
+        for (w, initial) in [
+            (&mut self.w_u, &self.params.initial_weights_u),
+            (&mut self.w_r, &self.params.initial_weights_r),
+        ] {
+            if initial.is_empty() {
+                w.fill(0.0);
+            } else {
+                w.copy_from_slice(initial);
+            }
+        }
     }
 
     fn fault(t: f64, quantity: &'static str, value: f64, state: &VesselState) -> ControlError {
@@ -507,8 +556,8 @@ impl Controller for FtOrdcl {
         let ch = self.channels.get_or_insert_with(|| Channels {
             filter_u: DerivativeFilter::new(prm.t_f, alpha_u),
             filter_r: DerivativeFilter::new(prm.t_f, alpha_r),
-            observer_u: DisturbanceObserver::new(prm.m11, s.u),
-            observer_r: DisturbanceObserver::new(prm.m33, s.r),
+            observer_u: DisturbanceObserver::with_estimate(prm.m11, s.u, prm.initial_d_u_hat),
+            observer_r: DisturbanceObserver::with_estimate(prm.m33, s.r, prm.initial_d_r_hat),
         });
         let alpha_u_dot = ch.filter_u.rate(alpha_u);
         let alpha_r_dot = ch.filter_r.rate(alpha_r);

@@ -21,6 +21,14 @@ impl DisturbanceObserver {
         }
     }
 
+    /// An observer whose initial estimate is `d_hat`: `σ(0) = m ν(0) − d̂(0)`.
+    pub fn with_estimate(mass: f64, initial_velocity: f64, d_hat: f64) -> Self {
+        Self {
+            mass,
+            sigma: mass * initial_velocity - d_hat,
+        }
+    }
+
     /// The observer state `σ`.
     pub fn sigma(&self) -> f64 {
         self.sigma
