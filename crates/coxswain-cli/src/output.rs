@@ -113,14 +113,12 @@ impl<W: Write> CsvWriter<W> {
     }
 }
 
-/// Appends `value` in its shortest round-trip form (`12000`, `0.01`, `1e-7`).
+/// Appends `value` in its shortest round-trip form (`12000`, `0.01`, `1e-7`). A non-finite
+/// value (never a logged one: the simulator stops first) leaves the field empty, never `NaN`.
 pub fn push_float(line: &mut String, buffer: &mut zmij::Buffer, value: f64) {
     if value.is_finite() {
         let s = buffer.format_finite(value);
         line.push_str(s.strip_suffix(".0").unwrap_or(s));
-    } else {
-        // Never reached for logged rows (the simulator stops first); kept explicit.
-        line.push_str("");
     }
 }
 

@@ -13,7 +13,9 @@ use coxswain::metrics::METRIC_INFO;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::table::{MAIN_METRICS, Manifest, Summary, fmt_num, median_p5_p95, metric_index};
+use super::table::{
+    MAIN_METRICS, Manifest, Summary, fmt_num, median_p5_p95, metric_index, stats_cells,
+};
 use crate::output::write_atomic;
 
 use crate::figures::{FAMILY, register_fonts as register_font};
@@ -428,18 +430,10 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
     for v in &s.variants {
         for ((key, unit, _), st) in METRIC_INFO.iter().zip(&v.stats) {
-            let cells = match st {
-                Some(st) => format!(
-                    "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>",
-                    st.n,
-                    fmt_num(Some(st.mean)),
-                    fmt_num(st.std),
-                    fmt_num(Some(st.median)),
-                    fmt_num(Some(st.p5)),
-                    fmt_num(Some(st.p95))
-                ),
-                None => "<td>0</td><td>–</td><td>–</td><td>–</td><td>–</td><td>–</td>".into(),
-            };
+            let cells: String = stats_cells(st.as_ref())
+                .iter()
+                .map(|c| format!("<td>{c}</td>"))
+                .collect();
             let _ = writeln!(
                 o,
                 "<tr><td>{}</td><td><code>{key}</code> ({})</td>{cells}</tr>",

@@ -525,6 +525,29 @@ pub fn metric_index(key: &str) -> usize {
 
 pub use crate::output::format_significant as fmt_num;
 
+/// The cells n, mean, std, median, p5, p95 of a statistic ("0" and "–" when no run defines
+/// it), for the Markdown and HTML tables alike.
+pub fn stats_cells(st: Option<&Stats>) -> [String; 6] {
+    match st {
+        Some(st) => [
+            st.n.to_string(),
+            fmt_num(Some(st.mean)),
+            fmt_num(st.std),
+            fmt_num(Some(st.median)),
+            fmt_num(Some(st.p5)),
+            fmt_num(Some(st.p95)),
+        ],
+        None => [
+            "0".into(),
+            "–".into(),
+            "–".into(),
+            "–".into(),
+            "–".into(),
+            "–".into(),
+        ],
+    }
+}
+
 /// A statistic as "median [p5, p95]", or "–" when no run defines it.
 pub fn median_p5_p95(st: Option<&Stats>) -> String {
     match st {
@@ -609,24 +632,12 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
     );
     for v in &s.variants {
         for ((key, unit, _), st) in METRIC_INFO.iter().zip(&v.stats) {
-            match st {
-                Some(st) => {
-                    let _ = writeln!(
-                        w,
-                        "| {} | {key} ({unit}) | {} | {} | {} | {} | {} | {} |",
-                        v.name,
-                        st.n,
-                        fmt_num(Some(st.mean)),
-                        fmt_num(st.std),
-                        fmt_num(Some(st.median)),
-                        fmt_num(Some(st.p5)),
-                        fmt_num(Some(st.p95))
-                    );
-                }
-                None => {
-                    let _ = writeln!(w, "| {} | {key} ({unit}) | 0 | – | – | – | – | – |", v.name);
-                }
-            }
+            let _ = writeln!(
+                w,
+                "| {} | {key} ({unit}) | {} |",
+                v.name,
+                stats_cells(st.as_ref()).join(" | ")
+            );
         }
     }
     let failed: Vec<String> = s
