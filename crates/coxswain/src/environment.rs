@@ -4,7 +4,8 @@
 //! [`SinusoidalEnvironment`]: quadratic uncertain drag and sums of sinusoids plus a bias.
 
 use crate::Violation;
-use crate::vessel::VesselParams;
+use crate::integrate::rk4_distinct_times;
+use crate::vessel::VesselSpec;
 
 /// What the plant adds to the vessel model that the controller does not know.
 pub trait Environment {
@@ -48,7 +49,7 @@ pub trait Environment {
 /// `τ_e` at the distinct stage times of consecutive RK4 steps of a fixed length `h`.
 pub trait StageDisturbances {
     /// `[τ_e(t), τ_e(t + h/2), τ_e(t + h)]` for the step from `t`, the times as
-    /// [`crate::sim::rk4_distinct_times`] computes them (stages 2 and 3 share `t + h/2`).
+    /// [`rk4_distinct_times`] computes them (stages 2 and 3 share `t + h/2`).
     fn at_step(&mut self, t: f64) -> [[f64; 3]; 3];
 }
 
@@ -77,7 +78,7 @@ impl<'a, E: Environment> EachStageTime<'a, E> {
 
 impl<E: Environment> StageDisturbances for EachStageTime<'_, E> {
     fn at_step(&mut self, t: f64) -> [[f64; 3]; 3] {
-        let [_, t_half, t_end] = crate::sim::rk4_distinct_times(t, self.h);
+        let [_, t_half, t_end] = rk4_distinct_times(t, self.h);
         let env = self.environment;
         let start = match self.last_end {
             // The same time to the last bit, so the same value.
@@ -216,10 +217,11 @@ impl SinusoidalEnvironment {
         disturbance: [AxisDisturbance::ZERO; 3],
     };
 
-    /// SPEC §2 Case 1 for a plant with the given parameters:
-    /// `f_u = 0.2 d11|u|u`, `f_v = 0.2 d22|v|v`, `f_r = 0.2|r|r` (as printed: no d33), and
-    /// the three sinusoidal disturbances.
-    pub fn case1(plant: &VesselParams) -> Self {
+    /// SPEC §2 Case 1 for a plant with the given data:
+    /// `f_u = 0.2 d11|u|u`, `f_v = 0.2 d22|v|v`, `f_r = 0.2|r|r` (as printed: no d33), with
+    /// `d11`, `d22` the diagonal of the plant's linear damping, and the three sinusoidal
+    /// disturbances.
+    pub fn case1(plant: &VesselSpec) -> Self {
         use std::f64::consts::{FRAC_PI_4, FRAC_PI_6};
         let term = |wave, amplitude, angular_frequency, phase| Sinusoid {
             wave,
@@ -228,7 +230,11 @@ impl SinusoidalEnvironment {
             phase,
         };
         Self {
-            drag: [0.2 * plant.d11, 0.2 * plant.d22, 0.2],
+            drag: [
+                0.2 * plant.linear_damping[0][0],
+                0.2 * plant.linear_damping[1][1],
+                0.2,
+            ],
             disturbance: [
                 AxisDisturbance {
                     terms: [
@@ -256,7 +262,7 @@ impl SinusoidalEnvironment {
     }
 
     /// The environment of one of the paper's cases.
-    pub fn paper(case: PaperCase, plant: &VesselParams) -> Self {
+    pub fn paper(case: PaperCase, plant: &VesselSpec) -> Self {
         match case {
             PaperCase::None => Self::NONE,
             PaperCase::Case1 => Self::case1(plant),
@@ -480,6 +486,10 @@ mod tests {
     use super::*;
     use crate::vessel::VesselParams;
 
+    fn supply() -> VesselSpec {
+        VesselSpec::diagonal(&VesselParams::SUPPLY_VESSEL)
+    }
+
     /// The largest `|stages − direct|` over a run of `steps` steps of `h`, relative to the
     /// axis's scale `Σ|a| + |bias|`.
     fn worst_stage_error(env: &SinusoidalEnvironment, h: f64, steps: usize) -> f64 {
@@ -491,7 +501,7 @@ mod tests {
         for k in 0..steps {
             let t = k as f64 * h;
             let got = stages.at_step(t);
-            let times = crate::sim::rk4_distinct_times(t, h);
+            let times = rk4_distinct_times(t, h);
             for (g, time) in got.iter().zip(times) {
                 let want = env.disturbance(time);
                 for axis in 0..3 {
@@ -506,13 +516,13 @@ mod tests {
     /// not.
     #[test]
     fn each_stage_time_is_disturbance_bit_for_bit() {
-        let env = SinusoidalEnvironment::paper(PaperCase::Case1, &VesselParams::SUPPLY_VESSEL);
+        let env = SinusoidalEnvironment::paper(PaperCase::Case1, &supply());
         let h = 0.01;
         let mut stages = EachStageTime::new(&env, h);
         for k in (0..3_000).chain([17, 5, 2_000, 2_001]) {
             let t = k as f64 * h;
             let got = stages.at_step(t);
-            for (g, time) in got.iter().zip(crate::sim::rk4_distinct_times(t, h)) {
+            for (g, time) in got.iter().zip(rk4_distinct_times(t, h)) {
                 let want = env.disturbance(time);
                 assert_eq!(g.map(f64::to_bits), want.map(f64::to_bits), "t = {t}");
             }
@@ -522,13 +532,13 @@ mod tests {
     /// Out-of-order calls are evaluated afresh, so they agree as well as sequential ones.
     #[test]
     fn stage_disturbances_called_out_of_order_still_agree() {
-        let env = SinusoidalEnvironment::paper(PaperCase::Case2, &VesselParams::SUPPLY_VESSEL);
+        let env = SinusoidalEnvironment::paper(PaperCase::Case2, &supply());
         let h = 0.01;
         let mut stages = env.stage_disturbances(h);
         for k in [0, 1, 2, 3, 40, 41, 7, 8, 29_999, 100, 101, 102] {
             let t = k as f64 * h;
             let got = stages.at_step(t);
-            for (g, time) in got.iter().zip(crate::sim::rk4_distinct_times(t, h)) {
+            for (g, time) in got.iter().zip(rk4_distinct_times(t, h)) {
                 let want = env.disturbance(time);
                 for axis in 0..3 {
                     assert!((g[axis] - want[axis]).abs() <= 1e-13 * 4e5, "t = {t}");
@@ -539,7 +549,7 @@ mod tests {
 
     #[test]
     fn stage_disturbances_agree_with_direct_evaluation_to_rounding() {
-        let p = VesselParams::SUPPLY_VESSEL;
+        let p = supply();
         for case in [PaperCase::Case1, PaperCase::Case2] {
             let env = SinusoidalEnvironment::paper(case, &p);
             for h in [0.01, 0.003, 0.05] {

@@ -2,26 +2,28 @@
 //!
 //! Trajectory-tracking control of underactuated marine surface vessels: the FT-ORDCL
 //! finite-time composite neural controller driven by online recorded data (Zhao, Yan and Gao,
-//! 2022) and its baseline FT-NN, the 3-DOF vessel model with uncertain dynamics and
-//! disturbances, a fixed-step closed-loop simulator and run metrics.
+//! 2022) and its baseline FT-NN, vessels in Fossen's form with uncertain dynamics and
+//! disturbances, a fixed-step closed-loop simulator, a log schema and run metrics.
 //!
-//! This crate does no I/O. Data flows one way: scenario → [`sim::simulate`] (plant, reference
-//! and controller) → [`sim::StepObserver`]s (logs, [`metrics::MetricsAccumulator`]) → outputs.
-//! Equation numbers `(n)` are the paper's, as reconstructed in the project's SPEC.
+//! This crate does no I/O. Data flows one way: checked parameters → [`sim::simulate`] (plant,
+//! reference, tracking task and controller) → [`sim::StepObserver`]s (logs through
+//! [`log::LogSchema`], [`metrics::MetricsAccumulator`]) → outputs. Equation numbers `(n)` are
+//! the paper's, as reconstructed in the project's SPEC (`docs/spec.md`).
 //!
 //! ```
 //! use coxswain::prelude::*;
 //!
-//! let plant_params = VesselParams::SUPPLY_VESSEL;
+//! let vessel = Vessel::supply();
 //! let plant = Plant {
-//!     vessel: DiagonalVessel::new(plant_params),
-//!     environment: SinusoidalEnvironment::paper(PaperCase::Case1, &plant_params),
+//!     vessel,
+//!     environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
 //! };
 //! let config = SimConfig::new(10.0, 0.01);
-//! let mut controller = FtOrdcl::new(FtOrdclParams::reference(Scheme::FtOrdcl), config.step)?;
+//! let params = FtOrdclParams::reference(Scheme::FtOrdcl).check(config.step)?;
+//! let mut controller = FtOrdcl::new(params);
 //! let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), config.step, config.steps);
-//! let initial = VesselState { x: 20.0, y: 190.0, phi: -0.02 * std::f64::consts::PI, ..Default::default() };
-//! simulate(&plant, &Circle::PAPER, &mut controller, initial, &config, &mut metrics)?;
+//! let end = simulate(&plant, &Circle::PAPER, &mut controller, PAPER_INITIAL_STATE, &config, &mut metrics)?;
+//! assert!(end.is_completed());
 //! assert!(metrics.finish().iae_z_e > 0.0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -29,7 +31,10 @@
 pub mod control;
 pub mod environment;
 pub mod guidance;
+pub mod integrate;
+pub mod log;
 pub mod metrics;
+pub mod params;
 pub mod rbf;
 pub mod reference;
 pub mod sim;
@@ -37,14 +42,20 @@ pub mod vessel;
 
 /// The types most programs need.
 pub mod prelude {
+    pub use crate::PAPER_INITIAL_STATE;
     pub use crate::control::{
-        ControlError, ControlOutput, Controller, FtOrdcl, FtOrdclParams, Scheme,
+        Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, FtOrdcl,
+        FtOrdclParams, Scheme,
     };
     pub use crate::environment::{Environment, PaperCase, SinusoidalEnvironment};
+    pub use crate::guidance::{TrackingError, TrackingTask};
+    pub use crate::log::LogSchema;
     pub use crate::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
     pub use crate::reference::{Circle, Reference, ReferenceSample};
-    pub use crate::sim::{Plant, SimConfig, SimError, StepObserver, StepRecord, simulate};
-    pub use crate::vessel::{DiagonalVessel, VesselModel, VesselParams, VesselState};
+    pub use crate::sim::{
+        Plant, SimConfig, SimError, StepObserver, StepRecord, Termination, simulate,
+    };
+    pub use crate::vessel::{Measurement, Vessel, VesselParams, VesselSpec, VesselState};
 }
 
 /// The paper's initial state (SPEC §9): `(20, 190, −0.02π, 0, 0, 0)`.

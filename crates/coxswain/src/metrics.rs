@@ -8,7 +8,8 @@
 //! - `settling_time_*`: the first sample time after which `|e|` stays within its band
 //!   (0.1 m for `z_e`, 0.01 rad for `θ_e` by default); `None` when the last sample is outside;
 //! - `rms_D_*_error`: `√(∫(D − D̂)² dt / (t_N − t_0'))` over the samples with
-//!   `k ≥ round(t_transient / h)` (50 s by default); `None` with fewer than two such samples;
+//!   `k ≥ round(t_transient / h)` (50 s by default); `None` with fewer than two such samples
+//!   or for a controller that gives no estimate `D̂`;
 //! - `max_abs_tau_*` and `int_abs_tau_*`: `max |τ|` and `∫|τ| dt`.
 
 use std::ops::ControlFlow;
@@ -90,56 +91,153 @@ pub struct Metrics {
     pub int_abs_tau_r: f64,
 }
 
-/// The metric keys, their units and a short label, in report order.
-pub const METRIC_INFO: [(&str, &str, &str); 16] = [
-    ("iae_z_e", "m·s", "IAE of z_e"),
-    ("ise_z_e", "m²·s", "ISE of z_e"),
-    ("itae_z_e", "m·s²", "ITAE of z_e"),
-    ("iae_theta_e", "rad·s", "IAE of θ_e"),
-    ("ise_theta_e", "rad²·s", "ISE of θ_e"),
-    ("itae_theta_e", "rad·s²", "ITAE of θ_e"),
-    ("ss_max_abs_z_e", "m", "steady-state max |z_e|"),
-    ("ss_max_abs_theta_e", "rad", "steady-state max |θ_e|"),
-    ("settling_time_z_e", "s", "settling time of z_e"),
-    ("settling_time_theta_e", "s", "settling time of θ_e"),
-    ("rms_D_u_error", "N", "RMS of D_u − D̂_u"),
-    ("rms_D_r_error", "N·m", "RMS of D_r − D̂_r"),
-    ("max_abs_tau_u", "N", "max |τ_u|"),
-    ("max_abs_tau_r", "N·m", "max |τ_r|"),
-    ("int_abs_tau_u", "N·s", "∫|τ_u| dt"),
-    ("int_abs_tau_r", "N·m·s", "∫|τ_r| dt"),
+/// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
+/// where its value is in [`Metrics`]. Tables, JSON, docs and sweeps all read [`METRICS`].
+#[derive(Debug, Clone, Copy)]
+pub struct MetricDef {
+    /// The key.
+    pub key: &'static str,
+    /// The unit.
+    pub unit: &'static str,
+    /// A short label for tables and figures.
+    pub label: &'static str,
+    /// The definition, for the documentation.
+    pub doc: &'static str,
+    /// The value in a [`Metrics`] (`None` when undefined for the run).
+    pub value: fn(&Metrics) -> Option<f64>,
+}
+
+/// Every metric, in report order.
+pub const METRICS: &[MetricDef] = &[
+    MetricDef {
+        key: "iae_z_e",
+        unit: "m·s",
+        label: "IAE of z_e",
+        doc: "∫|z_e| dt over the run (trapezoid rule).",
+        value: |m| Some(m.iae_z_e),
+    },
+    MetricDef {
+        key: "ise_z_e",
+        unit: "m²·s",
+        label: "ISE of z_e",
+        doc: "∫z_e² dt over the run.",
+        value: |m| Some(m.ise_z_e),
+    },
+    MetricDef {
+        key: "itae_z_e",
+        unit: "m·s²",
+        label: "ITAE of z_e",
+        doc: "∫t|z_e| dt over the run.",
+        value: |m| Some(m.itae_z_e),
+    },
+    MetricDef {
+        key: "iae_theta_e",
+        unit: "rad·s",
+        label: "IAE of θ_e",
+        doc: "∫|θ_e| dt over the run.",
+        value: |m| Some(m.iae_theta_e),
+    },
+    MetricDef {
+        key: "ise_theta_e",
+        unit: "rad²·s",
+        label: "ISE of θ_e",
+        doc: "∫θ_e² dt over the run.",
+        value: |m| Some(m.ise_theta_e),
+    },
+    MetricDef {
+        key: "itae_theta_e",
+        unit: "rad·s²",
+        label: "ITAE of θ_e",
+        doc: "∫t|θ_e| dt over the run.",
+        value: |m| Some(m.itae_theta_e),
+    },
+    MetricDef {
+        key: "ss_max_abs_z_e",
+        unit: "m",
+        label: "steady-state max |z_e|",
+        doc: "max |z_e| over the steady-state window, the last `metrics.steady_window` seconds (the whole run when shorter).",
+        value: |m| m.ss_max_abs_z_e,
+    },
+    MetricDef {
+        key: "ss_max_abs_theta_e",
+        unit: "rad",
+        label: "steady-state max |θ_e|",
+        doc: "max |θ_e| over the steady-state window.",
+        value: |m| m.ss_max_abs_theta_e,
+    },
+    MetricDef {
+        key: "settling_time_z_e",
+        unit: "s",
+        label: "settling time of z_e",
+        doc: "The first sample time after which |z_e| stays within `metrics.settle_band_z_e`; null when the last sample is outside.",
+        value: |m| m.settling_time_z_e,
+    },
+    MetricDef {
+        key: "settling_time_theta_e",
+        unit: "s",
+        label: "settling time of θ_e",
+        doc: "The same for |θ_e| and `metrics.settle_band_theta_e`.",
+        value: |m| m.settling_time_theta_e,
+    },
+    MetricDef {
+        key: "rms_D_u_error",
+        unit: "N",
+        label: "RMS of D_u − D̂_u",
+        doc: "√(∫(D_u − D̂_u)² dt / span) over the samples from `metrics.transient` on; null for a controller that gives no estimate, or with fewer than two samples.",
+        value: |m| m.rms_D_u_error,
+    },
+    MetricDef {
+        key: "rms_D_r_error",
+        unit: "N·m",
+        label: "RMS of D_r − D̂_r",
+        doc: "The same for D_r − D̂_r.",
+        value: |m| m.rms_D_r_error,
+    },
+    MetricDef {
+        key: "max_abs_tau_u",
+        unit: "N",
+        label: "max |τ_u|",
+        doc: "max |τ_u| over the run.",
+        value: |m| Some(m.max_abs_tau_u),
+    },
+    MetricDef {
+        key: "max_abs_tau_r",
+        unit: "N·m",
+        label: "max |τ_r|",
+        doc: "max |τ_r| over the run.",
+        value: |m| Some(m.max_abs_tau_r),
+    },
+    MetricDef {
+        key: "int_abs_tau_u",
+        unit: "N·s",
+        label: "∫|τ_u| dt",
+        doc: "∫|τ_u| dt over the run.",
+        value: |m| Some(m.int_abs_tau_u),
+    },
+    MetricDef {
+        key: "int_abs_tau_r",
+        unit: "N·m·s",
+        label: "∫|τ_r| dt",
+        doc: "∫|τ_r| dt over the run.",
+        value: |m| Some(m.int_abs_tau_r),
+    },
 ];
 
 impl Metrics {
-    /// `(key, value)` for every metric, in the order of [`METRIC_INFO`].
-    pub fn entries(&self) -> [(&'static str, Option<f64>); 16] {
-        [
-            ("iae_z_e", Some(self.iae_z_e)),
-            ("ise_z_e", Some(self.ise_z_e)),
-            ("itae_z_e", Some(self.itae_z_e)),
-            ("iae_theta_e", Some(self.iae_theta_e)),
-            ("ise_theta_e", Some(self.ise_theta_e)),
-            ("itae_theta_e", Some(self.itae_theta_e)),
-            ("ss_max_abs_z_e", self.ss_max_abs_z_e),
-            ("ss_max_abs_theta_e", self.ss_max_abs_theta_e),
-            ("settling_time_z_e", self.settling_time_z_e),
-            ("settling_time_theta_e", self.settling_time_theta_e),
-            ("rms_D_u_error", self.rms_D_u_error),
-            ("rms_D_r_error", self.rms_D_r_error),
-            ("max_abs_tau_u", Some(self.max_abs_tau_u)),
-            ("max_abs_tau_r", Some(self.max_abs_tau_r)),
-            ("int_abs_tau_u", Some(self.int_abs_tau_u)),
-            ("int_abs_tau_r", Some(self.int_abs_tau_r)),
-        ]
+    /// `(key, value)` for every metric, in the order of [`METRICS`].
+    pub fn entries(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
+        METRICS.iter().map(move |d| (d.key, (d.value)(self)))
     }
 
     /// The value of the metric `key`, if it is a metric and defined.
     pub fn get(&self, key: &str) -> Option<f64> {
-        self.entries()
-            .into_iter()
-            .find(|(k, _)| *k == key)
-            .and_then(|(_, v)| v)
+        metric(key).and_then(|d| (d.value)(self))
     }
+}
+
+/// The definition of the metric `key`.
+pub fn metric(key: &str) -> Option<&'static MetricDef> {
+    METRICS.iter().find(|d| d.key == key)
 }
 
 /// Streaming trapezoid integral of a sampled signal.
@@ -227,10 +325,9 @@ impl MetricsAccumulator {
     }
 
     /// Adds one step.
-    pub fn add(&mut self, record: &StepRecord) {
+    pub fn add(&mut self, record: &StepRecord<'_>) {
         let t = record.t;
-        let sig = &record.output.signals;
-        let (z, th) = (sig.tracking.z_e, sig.tracking.theta_e);
+        let (z, th) = (record.tracking.z_e, record.tracking.theta_e);
         let (tu, tr) = (record.output.tau_u, record.output.tau_r);
         let values = [
             z.abs(),
@@ -252,9 +349,11 @@ impl MetricsAccumulator {
         }
         self.settling[0].add(t, z);
         self.settling[1].add(t, th);
-        if record.k >= self.transient_start {
-            let eu = record.lumped[0] - sig.d_u_estimate();
-            let er = record.lumped[1] - sig.d_r_estimate();
+        if let Some(estimate) = record.output.estimate
+            && record.k >= self.transient_start
+        {
+            let eu = record.lumped[0] - estimate[0];
+            let er = record.lumped[1] - estimate[1];
             self.d_u_error_sq.add(t, eu * eu);
             self.d_r_error_sq.add(t, er * er);
         }
@@ -291,7 +390,7 @@ impl MetricsAccumulator {
 }
 
 impl StepObserver for MetricsAccumulator {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         self.add(record);
         ControlFlow::Continue(())
     }

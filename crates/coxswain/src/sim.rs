@@ -1,38 +1,42 @@
 //! The fixed-step closed-loop simulator of SPEC §9.
 //!
-//! Per step `k` (at `t_k = k h`, never accumulated): measure the state and the reference, run
-//! the controller, hand the step to the [`StepObserver`], then advance the plant by classical
-//! RK4 over `[t_k, t_k + h]` with the inputs held (zero-order hold), `f` and `τ_e` evaluated at
-//! each stage's own time and state. The simulator keeps nothing of the run: observers stream it
-//! (CSV writers, metric accumulators, decimators), so memory does not grow with the duration,
-//! and after construction a run allocates nothing (`tests/allocations.rs`).
+//! Per step `k` (at `t_k = k h`, never accumulated): measure the state and the reference,
+//! compute the tracking task's errors once (the controller gets them and the metrics score
+//! them), run the controller, hand the step to the [`StepObserver`], then advance the plant by
+//! classical RK4 over `[t_k, t_k + h]` with the inputs held (zero-order hold), `f` and `τ_e`
+//! evaluated at each stage's own time and state. The simulator keeps nothing of the run:
+//! observers stream it (CSV writers, metric accumulators, decimators), so memory does not grow
+//! with the duration, and after construction a run allocates nothing (`tests/allocations.rs`).
 //!
 //! What a step evaluates once (the values are those of the plain formulas to rounding):
 //! - `τ_e` at the three distinct stage times `t_k`, `t_k + h/2` (stages 2 and 3), `t_k + h`,
 //!   by the environment's [`StageDisturbances`] for the run, which also serves the logged
 //!   `D_u`, `D_r` at `t_k` ([`SinusoidalEnvironment`](crate::environment::SinusoidalEnvironment)'s
 //!   shares its sines between terms, stage times and steps);
-//! - `sin φ`, `cos φ` of the measured heading, for the controller
-//!   ([`Controller::step_with_heading_trig`]) and RK4 stage 1; the later stages rotate them by
-//!   their small heading increment ([`Plant::rk4_step_with_disturbances`]).
+//! - `sin φ`, `cos φ` of the measured heading ([`Measurement`]), for the guidance, the
+//!   controller and RK4 stage 1; the later stages rotate them by their small heading increment
+//!   ([`crate::integrate::sin_cos_near`]).
 
 use std::ops::ControlFlow;
 
-use crate::control::{ControlError, ControlOutput, Controller};
+use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, StageDisturbances};
+use crate::guidance::{TrackingError, TrackingTask};
+use crate::integrate::{RK4_STAGE_TIME, rk4_distinct_times, rk4_staged, sin_cos_near};
 use crate::reference::{Reference, ReferenceSample};
-use crate::vessel::{VesselModel, VesselState};
+use crate::vessel::{Measurement, Vessel, VesselState};
 
-/// The true plant: a vessel model and what it does not know (uncertainty and disturbance).
+/// The true plant: a vessel and what the controller does not know of it (uncertainty and
+/// disturbance).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plant<V, E> {
-    /// The vessel model.
-    pub vessel: V,
+pub struct Plant<E> {
+    /// The vessel (Fossen form).
+    pub vessel: Vessel,
     /// Uncertain dynamics and disturbances.
     pub environment: E,
 }
 
-impl<V: VesselModel, E: Environment> Plant<V, E> {
+impl<E: Environment> Plant<E> {
     /// The state derivative (1a)–(1f) at time `t` with inputs `(τ_u, τ_r)`.
     pub fn derivative(&self, t: f64, s: &VesselState, tau: [f64; 2]) -> [f64; 6] {
         let unknown = self.environment.unknown_forces(t, s.nu());
@@ -69,7 +73,8 @@ impl<V: VesselModel, E: Environment> Plant<V, E> {
             .derivative_with_heading_trig(s, forces, sin_phi, cos_phi)
     }
 
-    /// (42): the true lumped unknowns `(D_u, D_r)` at `(t, s)`:
+    /// (42): the true lumped unknowns `(D_u, D_r)` at `(t, s)`, the surge and yaw rows of
+    /// `−C(ν)ν − D(ν)ν + f + τ_e`; for the paper's vessel
     /// `D_u = m22 v r − d11 u + f_u + τ_eu`, `D_r = (m11 − m22) u v − d33 r + f_r + τ_er`.
     pub fn lumped_unknowns(&self, t: f64, s: &VesselState) -> [f64; 2] {
         self.lumped_unknowns_with_disturbance(s, self.environment.disturbance(t))
@@ -153,79 +158,6 @@ impl<V: VesselModel, E: Environment> Plant<V, E> {
     }
 }
 
-/// `(sin φ, cos φ)` from `(sin φ0, cos φ0)` for an angle `φ` near `φ0`: with `δ = φ − φ0`,
-/// `sin φ = sin φ0 + (sin φ0 (cos δ − 1) + cos φ0 sin δ)` and
-/// `cos φ = cos φ0 + (cos φ0 (cos δ − 1) − sin φ0 sin δ)`, where `sin δ` and `cos δ − 1` are
-/// their Taylor series to `δ⁷` and `δ⁸` (truncation below 10⁻¹⁹ relative for `|δ| ≤ 1/32`).
-/// The result agrees with `φ.sin_cos()` to about one ulp; for `|δ| > 1/32` (or a non-finite
-/// `δ`) it is `φ.sin_cos()`.
-fn sin_cos_near(phi0: f64, sin0: f64, cos0: f64, phi: f64) -> (f64, f64) {
-    let delta = phi - phi0;
-    if delta.is_nan() || delta.abs() > 1.0 / 32.0 {
-        return phi.sin_cos();
-    }
-    // Horner in δ² with the coefficients 1/3!, 1/5!, … as constants (no division).
-    const S3: f64 = -1.0 / 6.0;
-    const S5: f64 = 1.0 / 120.0;
-    const S7: f64 = -1.0 / 5040.0;
-    const C4: f64 = 1.0 / 24.0;
-    const C6: f64 = -1.0 / 720.0;
-    const C8: f64 = 1.0 / 40320.0;
-    let d2 = delta * delta;
-    let sin_d = delta + delta * d2 * (S3 + d2 * (S5 + d2 * S7));
-    let cos_d_m1 = d2 * (-0.5 + d2 * (C4 + d2 * (C6 + d2 * C8)));
-    (
-        sin0 + (sin0 * cos_d_m1 + cos0 * sin_d),
-        cos0 + (cos0 * cos_d_m1 - sin0 * sin_d),
-    )
-}
-
-/// The distinct stage times of a classical RK4 step over `[t, t + h]`: `[t, t + h/2, t + h]`,
-/// computed exactly as [`rk4`] computes them (`t + 0.5 h` and `t + h`).
-pub fn rk4_distinct_times(t: f64, h: f64) -> [f64; 3] {
-    [t, t + 0.5 * h, t + h]
-}
-
-/// Which of [`rk4_distinct_times`] each of the four RK4 stages uses.
-const RK4_STAGE_TIME: [usize; 4] = [0, 1, 1, 2];
-
-/// One classical fourth-order Runge–Kutta step of `ẏ = f(t, y)` from `(t, y)` over `h`.
-pub fn rk4<const N: usize>(
-    mut f: impl FnMut(f64, &[f64; N]) -> [f64; N],
-    t: f64,
-    y: [f64; N],
-    h: f64,
-) -> [f64; N] {
-    let times = rk4_distinct_times(t, h);
-    rk4_staged(|stage, y| f(times[RK4_STAGE_TIME[stage]], y), y, h)
-}
-
-/// The RK4 step of [`rk4`] with the right-hand side given per stage (`0..4`) instead of per
-/// time: `f(stage, y)`, stage `i` at time `rk4_distinct_times(t, h)[RK4_STAGE_TIME[i]]`.
-#[inline(always)]
-fn rk4_staged<const N: usize>(
-    mut f: impl FnMut(usize, &[f64; N]) -> [f64; N],
-    y: [f64; N],
-    h: f64,
-) -> [f64; N] {
-    let offset = |y: &[f64; N], k: &[f64; N], c: f64| -> [f64; N] {
-        let mut out = *y;
-        for i in 0..N {
-            out[i] += c * k[i];
-        }
-        out
-    };
-    let k1 = f(0, &y);
-    let k2 = f(1, &offset(&y, &k1, 0.5 * h));
-    let k3 = f(2, &offset(&y, &k2, 0.5 * h));
-    let k4 = f(3, &offset(&y, &k3, h));
-    let mut out = y;
-    for i in 0..N {
-        out[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    out
-}
-
 /// Bounds beyond which a run is declared divergent before it overflows.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DivergenceLimits {
@@ -267,16 +199,19 @@ pub struct SimConfig {
     pub plant_substeps: usize,
     /// Divergence bounds.
     pub limits: DivergenceLimits,
+    /// The tracking task every controller is scored on.
+    pub task: TrackingTask,
 }
 
 impl SimConfig {
-    /// `N = round(duration / step)` steps of `step`.
+    /// `N = round(duration / step)` steps of `step`, the paper's task, default limits.
     pub fn new(duration: f64, step: f64) -> Self {
         Self {
             step,
             steps: (duration / step).round() as usize,
             plant_substeps: 1,
             limits: DivergenceLimits::default(),
+            task: TrackingTask::PAPER,
         }
     }
 
@@ -293,84 +228,47 @@ impl SimConfig {
 
 /// Everything of one step that a log, a metric or a figure may need.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepRecord {
+pub struct StepRecord<'a> {
     /// Step index `k`.
     pub k: usize,
     /// Time `t_k = k h` (s).
     pub t: f64,
-    /// The measured (true) state at `t_k`.
+    /// The true state at `t_k`.
     pub state: VesselState,
     /// The reference at `t_k`.
     pub reference: ReferenceSample,
+    /// The tracking task's errors of the true state at `t_k` (what the metrics score).
+    pub tracking: TrackingError,
     /// The controller's output at `t_k`.
     pub output: ControlOutput,
     /// The true lumped unknowns `(D_u, D_r)` of (42) at `t_k`.
     pub lumped: [f64; 2],
-}
-
-/// The columns of [`StepRecord::log_row`], in order: the `timeseries.csv` header.
-pub const LOG_COLUMNS: [&str; 25] = [
-    "t", "x", "y", "phi", "u", "v", "r", "x_d", "y_d", "z_e", "theta_e", "u_e", "r_e", "alpha_u",
-    "alpha_r", "tau_u", "tau_r", "D_u", "D_u_hat", "D_r", "D_r_hat", "W_u_norm", "W_r_norm", "E_u",
-    "E_r",
-];
-
-impl StepRecord {
-    /// The logged values of the step, in the order of [`LOG_COLUMNS`].
-    pub fn log_row(&self) -> [f64; 25] {
-        let s = &self.state;
-        let sig = &self.output.signals;
-        [
-            self.t,
-            s.x,
-            s.y,
-            s.phi,
-            s.u,
-            s.v,
-            s.r,
-            self.reference.x_d,
-            self.reference.y_d,
-            sig.tracking.z_e,
-            sig.tracking.theta_e,
-            sig.u_e,
-            sig.r_e,
-            sig.alpha_u,
-            sig.alpha_r,
-            self.output.tau_u,
-            self.output.tau_r,
-            self.lumped[0],
-            sig.d_u_estimate(),
-            self.lumped[1],
-            sig.d_r_estimate(),
-            sig.w_u_norm,
-            sig.w_r_norm,
-            sig.e_u,
-            sig.e_r,
-        ]
-    }
+    /// The controller's diagnostics, one per channel it declares.
+    pub diagnostics: &'a [f64],
 }
 
 /// Receives every step of a run as it happens.
 pub trait StepObserver {
-    /// Called once per step, in order; `Break` stops the run.
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()>;
+    /// Called once per step, in order; `Break` stops the run (a normal stop, reported as
+    /// [`Termination::Stopped`], not an error).
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()>;
 }
 
 impl<O: StepObserver + ?Sized> StepObserver for &mut O {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         (**self).observe(record)
     }
 }
 
 impl<A: StepObserver, B: StepObserver> StepObserver for (A, B) {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         self.0.observe(record)?;
         self.1.observe(record)
     }
 }
 
 impl<A: StepObserver, B: StepObserver, C: StepObserver> StepObserver for (A, B, C) {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         self.0.observe(record)?;
         self.1.observe(record)?;
         self.2.observe(record)
@@ -382,7 +280,7 @@ impl<A: StepObserver, B: StepObserver, C: StepObserver> StepObserver for (A, B, 
 pub struct Discard;
 
 impl StepObserver for Discard {
-    fn observe(&mut self, _: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
         ControlFlow::Continue(())
     }
 }
@@ -397,7 +295,7 @@ pub struct Decimate<O> {
 }
 
 impl<O: StepObserver> StepObserver for Decimate<O> {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         if record.k % self.every.max(1) == 0 {
             self.inner.observe(record)
         } else {
@@ -448,28 +346,47 @@ pub enum SimError {
         /// The state at `t`.
         state: VesselState,
     },
-    /// An observer asked to stop.
-    #[error("t = {t} s: the run was stopped by its output")]
-    Stopped {
-        /// Time (s).
-        t: f64,
+}
+
+/// How a run that met no fault ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Termination {
+    /// Every step `k = 0..=N` was observed.
+    Completed {
+        /// The number of steps observed, `N + 1`.
+        observed: usize,
     },
+    /// An observer stopped the run after step `t` (an interrupt, a full disk, enough data).
+    Stopped {
+        /// The time of the last observed step (s).
+        t: f64,
+        /// The number of steps observed.
+        observed: usize,
+    },
+}
+
+impl Termination {
+    /// The number of steps observed.
+    pub fn observed(&self) -> usize {
+        match self {
+            Self::Completed { observed } | Self::Stopped { observed, .. } => *observed,
+        }
+    }
+
+    /// Whether every planned step was observed.
+    pub fn is_completed(&self) -> bool {
+        matches!(self, Self::Completed { .. })
+    }
 }
 
 impl SimError {
     /// The time of the fault (s).
     pub fn time(&self) -> f64 {
         match self {
-            Self::Control(e) => match e {
-                ControlError::BearingSingularity { t, .. }
-                | ControlError::RangeSingularity { t, .. }
-                | ControlError::NonFinite { t, .. }
-                | ControlError::UnstableUpdate { t, .. } => *t,
-            },
+            Self::Control(e) => e.time(),
             Self::Divergence { t, .. }
             | Self::NonFiniteState { t, .. }
-            | Self::NonFinitePlant { t, .. }
-            | Self::Stopped { t } => *t,
+            | Self::NonFinitePlant { t, .. } => *t,
         }
     }
 }
@@ -518,19 +435,22 @@ fn check_limits(
 }
 
 /// Runs the closed loop from `initial` for `config.steps` steps, streaming each step
-/// (`k = 0..=N`) to `observer`. Returns the number of steps observed (`N + 1`) or the fault
-/// that stopped the run; the observer has then seen every step before the fault.
+/// (`k = 0..=N`) to `observer`. Returns how the run ended, or the fault that stopped it; the
+/// observer has then seen every step before the fault.
+///
+/// The controller's diagnostics are written into one buffer sized once, before the first step;
+/// every value of them, the inputs and the estimate is checked to be finite before the step is
+/// observed.
 #[allow(clippy::result_large_err)] // a public signature: once per run, not per step
-pub fn simulate<V, E, R, C, O>(
-    plant: &Plant<V, E>,
+pub fn simulate<E, R, C, O>(
+    plant: &Plant<E>,
     reference: &R,
     controller: &mut C,
     initial: VesselState,
     config: &SimConfig,
     mut observer: O,
-) -> Result<usize, SimError>
+) -> Result<Termination, SimError>
 where
-    V: VesselModel,
     E: Environment,
     R: Reference + ?Sized,
     C: Controller + ?Sized,
@@ -538,29 +458,24 @@ where
 {
     let h = config.step;
     let mut stages = plant.environment.stage_disturbances(h);
+    let mut diagnostics = vec![0.0; controller.channels().len()];
     let mut state = initial;
     for k in 0..=config.steps {
         let t = config.time(k);
         let reference_sample = reference.sample(t);
         check_limits(t, &state, &reference_sample, &config.limits)?;
-        // sin φ, cos φ of the measured heading: for the controller and RK4 stage 1.
-        let (sin_phi, cos_phi) = state.phi.sin_cos();
-        let output =
-            controller.step_with_heading_trig(t, &state, &reference_sample, sin_phi, cos_phi)?;
-        for (quantity, value, bound) in [
-            ("tau_u", output.tau_u, config.limits.max_tau_u),
-            ("tau_r", output.tau_r, config.limits.max_tau_r),
-        ] {
-            if value.abs() > bound {
-                return Err(SimError::Divergence {
-                    t,
-                    quantity,
-                    value: value.abs(),
-                    bound,
-                    state,
-                });
-            }
-        }
+        // The measurement (exact: SPEC §9) and the task's errors, computed once for the
+        // controller, the metrics and RK4 stage 1.
+        let measurement = Measurement::new(state);
+        let tracking = config.task.errors(&measurement, &reference_sample);
+        let input = ControlInput {
+            t,
+            measurement,
+            reference: reference_sample,
+            tracking,
+        };
+        let output = controller.step(&input, &mut diagnostics)?;
+        check_output(t, &state, &output, &diagnostics, controller, &config.limits)?;
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
         let disturbances = stages.at_step(t);
         let lumped = plant.lumped_unknowns_with_disturbance(&state, disturbances[0]);
@@ -579,19 +494,21 @@ where
             t,
             state,
             reference: reference_sample,
+            tracking,
             output,
             lumped,
+            diagnostics: &diagnostics,
         };
         if observer.observe(&record).is_break() {
-            return Err(SimError::Stopped { t });
+            return Ok(Termination::Stopped { t, observed: k + 1 });
         }
         if k < config.steps {
             let tau = [output.tau_u, output.tau_r];
             if config.plant_substeps <= 1 {
                 state = plant.rk4_step_with_heading_trig(
                     &state,
-                    sin_phi,
-                    cos_phi,
+                    measurement.sin_phi,
+                    measurement.cos_phi,
                     tau,
                     h,
                     &disturbances,
@@ -606,49 +523,66 @@ where
             }
         }
     }
-    Ok(config.steps + 1)
+    Ok(Termination::Completed {
+        observed: config.steps + 1,
+    })
+}
+
+/// The inputs' bounds, and that everything the controller returned is finite.
+#[allow(clippy::result_large_err)]
+fn check_output<C: Controller + ?Sized>(
+    t: f64,
+    state: &VesselState,
+    output: &ControlOutput,
+    diagnostics: &[f64],
+    controller: &C,
+    limits: &DivergenceLimits,
+) -> Result<(), SimError> {
+    for (quantity, value, bound) in [
+        ("tau_u", output.tau_u, limits.max_tau_u),
+        ("tau_r", output.tau_r, limits.max_tau_r),
+    ] {
+        if !value.is_finite() {
+            return Err(ControlError::non_finite(t, quantity, value, state).into());
+        }
+        if value.abs() > bound {
+            return Err(SimError::Divergence {
+                t,
+                quantity,
+                value: value.abs(),
+                bound,
+                state: *state,
+            });
+        }
+    }
+    if let Some(estimate) = output.estimate {
+        for (quantity, value) in [("D_u_hat", estimate[0]), ("D_r_hat", estimate[1])] {
+            if !value.is_finite() {
+                return Err(ControlError::non_finite(t, quantity, value, state).into());
+            }
+        }
+    }
+    if let Some(i) = diagnostics.iter().position(|v| !v.is_finite()) {
+        let name = controller
+            .channels()
+            .get(i)
+            .map_or("a diagnostic", |c| c.name);
+        return Err(ControlError::non_finite(t, name, diagnostics[i], state).into());
+    }
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::environment::{PaperCase, SinusoidalEnvironment};
-    use crate::vessel::{DiagonalVessel, VesselParams};
+    use crate::integrate::rk4;
 
-    #[test]
-    fn sin_cos_near_agrees_with_sin_cos_to_an_ulp() {
-        let mut worst = 0.0_f64;
-        for i in 0..2_000 {
-            let phi0 = -7.0 + 0.007 * i as f64;
-            let (sin0, cos0) = phi0.sin_cos();
-            for delta in [
-                0.0,
-                1e-9,
-                -3e-5,
-                2e-4,
-                -1e-3,
-                0.01,
-                -0.03,
-                1.0 / 32.0,
-                0.05,
-                -0.4,
-            ] {
-                let phi = phi0 + delta;
-                let (s, c) = sin_cos_near(phi0, sin0, cos0, phi);
-                let (s_ref, c_ref) = phi.sin_cos();
-                worst = worst.max((s - s_ref).abs()).max((c - c_ref).abs());
-            }
-        }
-        // |sin|, |cos| ≤ 1: an ulp of 1 is 2.2e-16; allow two.
-        assert!(worst <= 4.5e-16, "worst {worst:e}");
-        assert!(sin_cos_near(0.0, 0.0, 1.0, f64::NAN).0.is_nan());
-    }
-
-    fn case_plant(case: PaperCase) -> Plant<DiagonalVessel, SinusoidalEnvironment> {
-        let params = VesselParams::SUPPLY_VESSEL;
+    fn case_plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
+        let vessel = Vessel::supply();
         Plant {
-            vessel: DiagonalVessel::new(params),
-            environment: SinusoidalEnvironment::paper(case, &params),
+            vessel,
+            environment: SinusoidalEnvironment::paper(case, vessel.spec()),
         }
     }
 

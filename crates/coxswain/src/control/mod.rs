@@ -1,75 +1,44 @@
-//! Controllers: the [`Controller`] seam, the smooth function of SPEC §5, and FT-ORDCL / FT-NN
-//! with their parts (recorded-data window, disturbance observers, α̇ filters).
+//! Controllers: the [`Controller`] seam and the controllers shipped with coxswain.
 //!
-//! A controller sees only what a vessel computer sees: the measured state, the reference and the
-//! time. It never sees the uncertain dynamics or the disturbance; those live in the plant.
+//! A controller is a component. Once per period it receives a [`ControlInput`] (the time, the
+//! measurement, the reference sample and the tracking task's errors, which the simulator
+//! computes once for every controller) and returns its inputs, a [`ControlOutput`], plus one
+//! value per diagnostic [`Channel`] it declares (named, with units, like python-control's
+//! named outputs). Nothing outside a controller knows its diagnostics' names: logs, traces
+//! and watches read them through the declarations. A controller never sees the uncertain
+//! dynamics or the disturbance; those live in the plant.
+//!
+//! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
+//! - [`filter`]: the α̇ differentiating filter of SPEC §9, shared by controllers that use the
+//!   virtual controls (13), (28) of [`crate::guidance`].
 
 pub mod filter;
 pub mod ftordcl;
-pub mod observer;
-pub mod window;
 
-use crate::guidance::TrackingError;
+use crate::guidance::{GuidanceError, TrackingError};
 use crate::reference::ReferenceSample;
-use crate::vessel::VesselState;
+use crate::vessel::{Measurement, VesselState};
 
+pub use crate::guidance::smooth_sign;
 pub use ftordcl::{FtOrdcl, FtOrdclParams, InvalidParams, Scheme};
 
-/// (SPEC §5) `S_ι(x) = x / √(x² + ι²)`, the smooth stand-in for `sign(x)`
-/// (Lemma 3: `0 < |x| − x S_ι(x) < ι` for `x ≠ 0`).
-#[inline]
-pub fn smooth_sign(x: f64, iota: f64) -> f64 {
-    x / (x * x + iota * iota).sqrt()
-}
-
-/// The internal signals of one FT-ORDCL step, for logs and figures.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Signals {
-    /// The transformed tracking errors (2)–(5), (12).
+/// Everything a controller receives at `t_k`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlInput {
+    /// The time `t_k = k h` (s).
+    pub t: f64,
+    /// The measured state, with its heading's trigonometry.
+    pub measurement: Measurement,
+    /// The desired point and its derivatives at `t_k`.
+    pub reference: ReferenceSample,
+    /// The tracking task's errors (2)–(5), (12) of the measurement.
     pub tracking: TrackingError,
-    /// (13): surge virtual control `α_u` (m/s).
-    pub alpha_u: f64,
-    /// (28): yaw virtual control `α_r` (rad/s).
-    pub alpha_r: f64,
-    /// The filtered `α̇_u` (m/s²).
-    pub alpha_u_dot: f64,
-    /// The filtered `α̇_r` (rad/s²).
-    pub alpha_r_dot: f64,
-    /// `u_e = u − α_u` (m/s).
-    pub u_e: f64,
-    /// `r_e = r − α_r` (rad/s).
-    pub r_e: f64,
-    /// `Ŵ_uᵀ Φ` (N).
-    pub network_u: f64,
-    /// `Ŵ_rᵀ Φ` (N·m).
-    pub network_r: f64,
-    /// Observer estimate `d̂_u` (25a) (N).
-    pub d_u_hat: f64,
-    /// Observer estimate `d̂_r` (40a) (N·m).
-    pub d_r_hat: f64,
-    /// `‖Ŵ_u‖` before this step's update.
-    pub w_u_norm: f64,
-    /// `‖Ŵ_r‖` before this step's update.
-    pub w_r_norm: f64,
-    /// Prediction error `E_u` (20) (N·s).
-    pub e_u: f64,
-    /// Prediction error `E_r` (35) (N·m·s).
-    pub e_r: f64,
-    /// `h γ_u k_wu ‖p_u‖²`: forward Euler of (24) is stable below 2.
-    pub stability_u: f64,
-    /// `h γ_r k_wr ‖p_r‖²`: forward Euler of (39) is stable below 2.
-    pub stability_r: f64,
 }
 
-impl Signals {
-    /// (42a): the estimate `D̂_u = Ŵ_uᵀΦ + d̂_u` of the lumped surge unknown.
-    pub fn d_u_estimate(&self) -> f64 {
-        self.network_u + self.d_u_hat
-    }
-
-    /// (42b): the estimate `D̂_r = Ŵ_rᵀΦ + d̂_r` of the lumped yaw unknown.
-    pub fn d_r_estimate(&self) -> f64 {
-        self.network_r + self.d_r_hat
+impl ControlInput {
+    /// The measured state.
+    pub fn state(&self) -> &VesselState {
+        &self.measurement.state
     }
 }
 
@@ -80,43 +49,60 @@ pub struct ControlOutput {
     pub tau_u: f64,
     /// Yaw moment `τ_r` (N·m), held over the next period.
     pub tau_r: f64,
-    /// The internal signals of the step.
-    pub signals: Signals,
+    /// The controller's estimate `(D̂_u, D̂_r)` of the lumped unknowns (42) (N, N·m), for a
+    /// controller that models them ([`Controller::estimates_unknowns`]); the simulator logs it
+    /// beside the plant's true values and the metrics score it.
+    pub estimate: Option<[f64; 2]>,
+}
+
+/// Where a diagnostic channel goes in a log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChannelGroup {
+    /// A signal about what the controller tracks (velocity errors, virtual controls): logged
+    /// right after the tracking errors.
+    Tracking,
+    /// Internal state (weights, prediction errors, integrators): logged after the plant's
+    /// columns.
+    Internal,
+    /// Watched, not logged: a number the run's summary reports the largest value of, with a
+    /// warning above a level (see [`Watch`]).
+    Monitor,
+}
+
+/// A level above which a channel is worth a warning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Watch {
+    /// The warning is given once, the first time the value exceeds this.
+    pub warn_above: f64,
+    /// The quantity as the warning names it.
+    pub label: &'static str,
+    /// Why the level matters (in the warning's parentheses).
+    pub note: &'static str,
+    /// What to change.
+    pub advice: &'static str,
+}
+
+/// One named diagnostic output of a controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Channel {
+    /// The name, also the log's column name (letters, digits, `_`).
+    pub name: &'static str,
+    /// The unit (`1` for a pure number).
+    pub unit: &'static str,
+    /// What it is, citing the equation.
+    pub doc: &'static str,
+    /// Where it is logged.
+    pub group: ChannelGroup,
+    /// A warning level, if any.
+    pub watch: Option<Watch>,
 }
 
 /// A numerical fault met by a controller step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
-    /// `cos θ_e ≈ 0`: α_u of (13) is singular.
-    #[error(
-        "t = {t} s: singularity of alpha_u (13): |cos(theta_e)| = {cos_theta_e:e} is below {limit:e} (theta_e = {theta_e} rad); state {state}"
-    )]
-    BearingSingularity {
-        /// Time (s).
-        t: f64,
-        /// The value of `cos θ_e`.
-        cos_theta_e: f64,
-        /// The value of `θ_e` (rad).
-        theta_e: f64,
-        /// The configured bound.
-        limit: f64,
-        /// The measured state.
-        state: VesselState,
-    },
-    /// `z_s ≈ 0`: α_r of (28) is singular.
-    #[error(
-        "t = {t} s: singularity of alpha_r (28): z_s = {z_s:e} m is below {limit:e} m; state {state}"
-    )]
-    RangeSingularity {
-        /// Time (s).
-        t: f64,
-        /// The value of `z_s` (m).
-        z_s: f64,
-        /// The configured bound (m).
-        limit: f64,
-        /// The measured state.
-        state: VesselState,
-    },
+    /// The virtual controls (13), (28) are singular.
+    #[error(transparent)]
+    Guidance(#[from] GuidanceError),
     /// A quantity is NaN or infinite.
     #[error("t = {t} s: {quantity} is not finite ({value}); state {state}")]
     NonFinite {
@@ -155,29 +141,68 @@ pub enum ControlError {
     },
 }
 
+impl ControlError {
+    /// The time of the fault (s).
+    pub fn time(&self) -> f64 {
+        match self {
+            Self::Guidance(e) => e.time(),
+            Self::NonFinite { t, .. } | Self::UnstableUpdate { t, .. } => *t,
+        }
+    }
+
+    /// A non-finite `value` of `quantity` at `t` in state `state`.
+    pub fn non_finite(t: f64, quantity: &'static str, value: f64, state: &VesselState) -> Self {
+        Self::NonFinite {
+            t,
+            quantity,
+            value,
+            state: *state,
+        }
+    }
+}
+
 /// A trajectory-tracking controller: called once per period with measurements only.
 pub trait Controller {
-    /// Computes the inputs of step `t_k` from the measured state and the reference, then
-    /// advances the controller's own state to `t_k + h`.
+    /// The diagnostic channels [`Controller::step`] writes, in order.
+    fn channels(&self) -> &[Channel];
+
+    /// Whether [`ControlOutput::estimate`] is given (the controller models the lumped
+    /// unknowns (42)). The default: no.
+    fn estimates_unknowns(&self) -> bool {
+        false
+    }
+
+    /// Computes the inputs of step `t_k` from `input`, writes one value per channel into
+    /// `diagnostics` (which has exactly `channels().len()` entries), then advances the
+    /// controller's own state to `t_k + h`.
     fn step(
         &mut self,
-        t: f64,
-        measured: &VesselState,
-        reference: &ReferenceSample,
+        input: &ControlInput,
+        diagnostics: &mut [f64],
     ) -> Result<ControlOutput, ControlError>;
 
-    /// [`Controller::step`] for a caller that has already computed `sin φ`, `cos φ` of the
-    /// measured heading (the simulator computes them once per step for the controller and the
-    /// plant). The result must be that of `step`; the default ignores the two values.
-    fn step_with_heading_trig(
+    /// Forgets everything learned and recorded, as at construction.
+    fn reset(&mut self);
+}
+
+impl<C: Controller + ?Sized> Controller for Box<C> {
+    fn channels(&self) -> &[Channel] {
+        (**self).channels()
+    }
+
+    fn estimates_unknowns(&self) -> bool {
+        (**self).estimates_unknowns()
+    }
+
+    fn step(
         &mut self,
-        t: f64,
-        measured: &VesselState,
-        reference: &ReferenceSample,
-        sin_phi: f64,
-        cos_phi: f64,
+        input: &ControlInput,
+        diagnostics: &mut [f64],
     ) -> Result<ControlOutput, ControlError> {
-        let _ = (sin_phi, cos_phi);
-        self.step(t, measured, reference)
+        (**self).step(input, diagnostics)
+    }
+
+    fn reset(&mut self) {
+        (**self).reset()
     }
 }

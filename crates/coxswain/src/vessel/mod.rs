@@ -1,10 +1,18 @@
-//! The 3-DOF surface-vessel model (SPEC §1, equations (1a)–(1f)).
+//! The 3-DOF surface vessel in Fossen's form (WORLD §1; SPEC §1, equations (1a)–(1f)):
 //!
-//! The state is `η = (x, y, φ)` in the earth frame and `ν = (u, v, r)` in the body frame. The
-//! model is split into what every diagonal 3-DOF vessel shares (the kinematics (1a)–(1c) and the
-//! structure "inertia × acceleration = internal forces + inputs + unknowns") and what a particular
-//! vessel defines (its inertia and its internal Coriolis and damping forces), so that another
-//! vessel is added by implementing [`VesselModel`] without touching the simulator.
+//! ```text
+//! η̇ = R(φ) ν,    M ν̇ + C(ν) ν + D(ν) ν = τ + τ_e(t) + f(ν)
+//! ```
+//!
+//! with `η = (x, y, φ)` in the earth frame and `ν = (u, v, r)` in the body frame. A vessel is
+//! data: a [`VesselSpec`] (inertia `M`, linear damping `D_L`, the nonlinear damping
+//! coefficients) checked into a [`Vessel`]. The paper's supply vessel is
+//! [`VesselParams::SUPPLY_VESSEL`] (diagonal `M` and `D`); a vessel with a coupled,
+//! non-diagonal inertia is just other data.
+
+mod fossen;
+
+pub use fossen::{InvalidVessel, NonlinearDamping, Vessel, VesselSpec};
 
 use crate::Violation;
 
@@ -65,46 +73,34 @@ impl std::fmt::Display for VesselState {
     }
 }
 
-/// A vessel with diagonal inertia whose body-frame dynamics read
-/// `M ν̇ = n(ν) + (τ_u, 0, τ_r) + f + τ_e` (the structure of (1d)–(1f)).
-pub trait VesselModel {
-    /// The diagonal inertia `(m11, m22, m33)` (kg, kg, kg·m²).
-    fn inertia(&self) -> [f64; 3];
+/// What a controller measures at one instant: the state and the trigonometry of its heading,
+/// computed once per step and shared by everything that needs it (guidance, controller, the
+/// plant's first RK4 stage).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// The measured state.
+    pub state: VesselState,
+    /// `sin φ` of the measured heading.
+    pub sin_phi: f64,
+    /// `cos φ` of the measured heading.
+    pub cos_phi: f64,
+}
 
-    /// The known internal forces `n(ν)`: Coriolis and damping terms of (1d)–(1f) (N, N, N·m).
-    fn internal_forces(&self, nu: [f64; 3]) -> [f64; 3];
-
-    /// The time derivative of the state, (1a)–(1f), for the total external body force
-    /// `forces = (τ_u + f_u + τ_eu, f_v + τ_ev, τ_r + f_r + τ_er)`.
-    fn derivative(&self, s: &VesselState, forces: [f64; 3]) -> [f64; 6] {
-        let (sin_phi, cos_phi) = s.phi.sin_cos();
-        self.derivative_with_heading_trig(s, forces, sin_phi, cos_phi)
-    }
-
-    /// [`VesselModel::derivative`] with `sin φ`, `cos φ` of the state's heading already
-    /// computed (the simulator's RK4 stages get them without trigonometry, see
-    /// [`crate::sim::Plant::rk4_step`]).
-    fn derivative_with_heading_trig(
-        &self,
-        s: &VesselState,
-        forces: [f64; 3],
-        sin_phi: f64,
-        cos_phi: f64,
-    ) -> [f64; 6] {
-        let m = self.inertia();
-        let n = self.internal_forces(s.nu());
-        [
-            s.u * cos_phi - s.v * sin_phi, // (1a)
-            s.u * sin_phi + s.v * cos_phi, // (1b)
-            s.r,                           // (1c)
-            (n[0] + forces[0]) / m[0],     // (1d)
-            (n[1] + forces[1]) / m[1],     // (1e)
-            (n[2] + forces[2]) / m[2],     // (1f)
-        ]
+impl Measurement {
+    /// The measurement of `state`, with its heading's `sin_cos`.
+    #[inline]
+    pub fn new(state: VesselState) -> Self {
+        let (sin_phi, cos_phi) = state.phi.sin_cos();
+        Self {
+            state,
+            sin_phi,
+            cos_phi,
+        }
     }
 }
 
-/// Parameters of the diagonal 3-DOF model (1d)–(1f): inertia and linear damping.
+/// Parameters of the diagonal 3-DOF model (1d)–(1f): inertia and linear damping (the
+/// scenario's `[vessel]` keys; [`VesselSpec::diagonal`] makes the Fossen-form data).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VesselParams {
     /// Surge inertia `m11` (kg).
@@ -162,35 +158,5 @@ impl VesselParams {
 impl Default for VesselParams {
     fn default() -> Self {
         Self::SUPPLY_VESSEL
-    }
-}
-
-/// The paper's vessel: diagonal inertia, linear damping, and the Coriolis terms of (1d)–(1f).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DiagonalVessel {
-    /// The model parameters.
-    pub params: VesselParams,
-}
-
-impl DiagonalVessel {
-    /// A vessel with the given parameters.
-    pub fn new(params: VesselParams) -> Self {
-        Self { params }
-    }
-}
-
-impl VesselModel for DiagonalVessel {
-    fn inertia(&self) -> [f64; 3] {
-        [self.params.m11, self.params.m22, self.params.m33]
-    }
-
-    fn internal_forces(&self, nu: [f64; 3]) -> [f64; 3] {
-        let p = &self.params;
-        let [u, v, r] = nu;
-        [
-            p.m22 * v * r - p.d11 * u,           // (1d)
-            -p.m11 * u * r - p.d22 * v,          // (1e)
-            (p.m11 - p.m22) * u * v - p.d33 * r, // (1f)
-        ]
     }
 }

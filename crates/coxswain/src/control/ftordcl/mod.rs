@@ -1,0 +1,386 @@
+//! FT-ORDCL: the finite-time composite neural controller driven by online recorded data
+//! (SPEC §5–9), and its baseline FT-NN (the same controller with `k_wu = k_wr = 0`).
+//!
+//! - [`params`]: [`FtOrdclParams`], their key definitions and rules, [`Scheme`];
+//! - [`window`]: the recorded-data window of (21), (22), (36), (37);
+//! - [`observer`]: the disturbance observers (25), (40).
+
+pub mod observer;
+pub mod params;
+pub mod window;
+
+use self::observer::DisturbanceObserver;
+use self::window::{RecordedWindow, WindowSample};
+use super::filter::DerivativeFilter;
+use super::{Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, Watch};
+use crate::guidance::smooth_sign;
+use crate::rbf::RbfBasis;
+
+pub use params::{
+    FtOrdclParams, InvalidParams, MAX_RBF_NODES, MAX_WINDOW_VALUES, Scheme, ValidFtOrdclParams,
+};
+
+/// FT-ORDCL's diagnostic channels, in the order [`Controller::step`] writes them.
+pub const CHANNELS: &[Channel] = &[
+    Channel {
+        name: "u_e",
+        unit: "m/s",
+        doc: "Surge velocity error u_e = u − α_u.",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "r_e",
+        unit: "rad/s",
+        doc: "Yaw-rate error r_e = r − α_r.",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "alpha_u",
+        unit: "m/s",
+        doc: "Surge virtual control α_u (13).",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "alpha_r",
+        unit: "rad/s",
+        doc: "Yaw virtual control α_r (28).",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "W_u_norm",
+        unit: "N",
+        doc: "‖Ŵ_u‖, the surge weights' norm before the step's update (24).",
+        group: ChannelGroup::Internal,
+        watch: None,
+    },
+    Channel {
+        name: "W_r_norm",
+        unit: "N·m",
+        doc: "‖Ŵ_r‖, the yaw weights' norm before the step's update (39).",
+        group: ChannelGroup::Internal,
+        watch: None,
+    },
+    Channel {
+        name: "E_u",
+        unit: "N·s",
+        doc: "Prediction error E_u (20) of the recorded data.",
+        group: ChannelGroup::Internal,
+        watch: None,
+    },
+    Channel {
+        name: "E_r",
+        unit: "N·m·s",
+        doc: "Prediction error E_r (35) of the recorded data.",
+        group: ChannelGroup::Internal,
+        watch: None,
+    },
+    Channel {
+        name: "weight_update_stability",
+        unit: "1",
+        doc: "The larger of h·γ_u·k_wu·‖p_u‖² and h·γ_r·k_wr·‖p_r‖²: forward Euler of (24), (39) is stable below 2.",
+        group: ChannelGroup::Monitor,
+        watch: Some(Watch {
+            warn_above: 1.0,
+            label: "weight-update stability number h*gamma*k_w*|p|^2",
+            note: "the run fails at 2",
+            advice: "consider a smaller step or tau_d, or a smaller gamma or k_w",
+        }),
+    },
+];
+
+/// The state that (24), (25), (39), (40) and the filters advance, set from the first measurement.
+#[derive(Debug, Clone, Copy)]
+struct Channels {
+    filter_u: DerivativeFilter,
+    filter_r: DerivativeFilter,
+    observer_u: DisturbanceObserver,
+    observer_r: DisturbanceObserver,
+}
+
+/// The FT-ORDCL controller (FT-NN when `k_wu = k_wr = 0`).
+///
+/// Call [`Controller::step`] once per period `h` at `t_k = k h`; the first call initialises the
+/// filters (`a(0) = α(0)`) and observers (`d̂(0) = 0`) from the measurement. One step allocates
+/// nothing: the basis, the window and both weight vectors are sized at construction.
+#[derive(Debug, Clone)]
+pub struct FtOrdcl {
+    params: FtOrdclParams,
+    step: f64,
+    basis: RbfBasis,
+    window: RecordedWindow,
+    phi: Vec<f64>,
+    p: Vec<f64>,
+    w_u: Vec<f64>,
+    w_r: Vec<f64>,
+    channels: Option<Channels>,
+}
+
+impl FtOrdcl {
+    /// A controller from checked parameters.
+    pub fn new(valid: ValidFtOrdclParams) -> Self {
+        let step = valid.step();
+        let params = valid.params().clone();
+        let basis = RbfBasis::new(params.rbf.clone());
+        let n = basis.len();
+        let window = RecordedWindow::new(params.window_intervals(step), n);
+        let mut controller = Self {
+            params,
+            step,
+            basis,
+            window,
+            phi: vec![0.0; n],
+            p: vec![0.0; n],
+            w_u: vec![0.0; n],
+            w_r: vec![0.0; n],
+            channels: None,
+        };
+        controller.load_initial_weights();
+        controller
+    }
+
+    /// Checks `params` for period `step` and builds the controller.
+    pub fn from_params(params: FtOrdclParams, step: f64) -> Result<Self, InvalidParams> {
+        Ok(Self::new(params.check(step)?))
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &FtOrdclParams {
+        &self.params
+    }
+
+    /// The controller period `h` (s).
+    pub fn period(&self) -> f64 {
+        self.step
+    }
+
+    /// The surge weights `Ŵ_u`.
+    pub fn weights_u(&self) -> &[f64] {
+        &self.w_u
+    }
+
+    /// The yaw weights `Ŵ_r`.
+    pub fn weights_r(&self) -> &[f64] {
+        &self.w_r
+    }
+
+    /// The basis `Φ` of the last step.
+    pub fn basis_values(&self) -> &[f64] {
+        &self.phi
+    }
+
+    /// The window integral `p = ∫ Φ dτ` (21) of the last step.
+    pub fn window_basis_integral(&self) -> &[f64] {
+        &self.p
+    }
+
+    /// The recorded-data window.
+    pub fn window(&self) -> &RecordedWindow {
+        &self.window
+    }
+
+    /// Sets `Ŵ_u`, `Ŵ_r` to their configured initial values (zeros when none are given).
+    fn load_initial_weights(&mut self) {
+        for (w, initial) in [
+            (&mut self.w_u, &self.params.initial_weights_u),
+            (&mut self.w_r, &self.params.initial_weights_r),
+        ] {
+            if initial.is_empty() {
+                w.fill(0.0);
+            } else {
+                w.copy_from_slice(initial);
+            }
+        }
+    }
+}
+
+/// The sums over the basis nodes that one step needs.
+#[derive(Debug, Clone, Copy, Default)]
+struct NodeSums {
+    w_u_phi: f64,
+    w_r_phi: f64,
+    w_u_sq: f64,
+    w_r_sq: f64,
+    w_u_p: f64,
+    w_r_p: f64,
+    p_sq: f64,
+}
+
+impl NodeSums {
+    /// All seven sums in one pass, each accumulated in node order (so each is rounded exactly
+    /// as its own loop would round it). The sums are independent, so their additions overlap
+    /// instead of each waiting on the previous one.
+    #[inline(always)]
+    fn of(phi: &[f64], p: &[f64], w_u: &[f64], w_r: &[f64]) -> Self {
+        let mut acc = Self::default();
+        for (((&phi, &p), &wu), &wr) in phi.iter().zip(p).zip(w_u).zip(w_r) {
+            acc.w_u_phi += wu * phi;
+            acc.w_r_phi += wr * phi;
+            acc.w_u_sq += wu * wu;
+            acc.w_r_sq += wr * wr;
+            acc.w_u_p += wu * p;
+            acc.w_r_p += wr * p;
+            acc.p_sq += p * p;
+        }
+        acc
+    }
+}
+
+impl Controller for FtOrdcl {
+    fn channels(&self) -> &[Channel] {
+        CHANNELS
+    }
+
+    fn estimates_unknowns(&self) -> bool {
+        true
+    }
+
+    fn reset(&mut self) {
+        self.window = RecordedWindow::new(self.window.intervals(), self.basis.len());
+        self.channels = None;
+        self.load_initial_weights();
+    }
+
+    fn step(
+        &mut self,
+        input: &ControlInput,
+        diagnostics: &mut [f64],
+    ) -> Result<ControlOutput, ControlError> {
+        let prm = &self.params;
+        let h = self.step;
+        let (t, s) = (input.t, input.state());
+        if !s.is_finite() {
+            let bad = s
+                .to_array()
+                .into_iter()
+                .find(|v| !v.is_finite())
+                .unwrap_or(f64::NAN);
+            return Err(ControlError::non_finite(t, "measured state", bad, s));
+        }
+        // Step 2: the task's errors (2)–(5), (12), then the virtual controls (13), (28).
+        let (alpha_u, alpha_r) = prm.guidance.evaluate(t, s, &input.tracking)?;
+        let ch = self.channels.get_or_insert_with(|| Channels {
+            filter_u: DerivativeFilter::new(prm.t_f, alpha_u),
+            filter_r: DerivativeFilter::new(prm.t_f, alpha_r),
+            observer_u: DisturbanceObserver::with_estimate(prm.m11, s.u, prm.initial_d_u_hat),
+            observer_r: DisturbanceObserver::with_estimate(prm.m33, s.r, prm.initial_d_r_hat),
+        });
+        let alpha_u_dot = ch.filter_u.rate(alpha_u);
+        let alpha_r_dot = ch.filter_r.rate(alpha_r);
+        let u_e = s.u - alpha_u;
+        let r_e = s.r - alpha_r;
+
+        // Step 3: basis, observers (25a), (40a), control laws (18), (33). The basis is recorded
+        // in the window at once (step 4), so that one pass over the nodes gives every sum of
+        // the step, each accumulated in node order: `Ŵ_uᵀΦ`, `Ŵ_rᵀΦ`, `‖Ŵ_u‖²`, `‖Ŵ_r‖²` (the
+        // weights before this step's update), and `Ŵ_uᵀp`, `Ŵ_rᵀp`, `‖p‖²` of (20), (35).
+        self.basis.evaluate(s.nu(), &mut self.phi);
+        let pending = self.window.push_basis(&self.phi, h, &mut self.p);
+        let sums = NodeSums::of(&self.phi, &self.p, &self.w_u, &self.w_r);
+        let (network_u, network_r) = (sums.w_u_phi, sums.w_r_phi);
+        let (d_u_hat, d_r_hat) = if prm.observer {
+            (ch.observer_u.estimate(s.u), ch.observer_r.estimate(s.r))
+        } else {
+            (0.0, 0.0)
+        };
+        let s_u = smooth_sign(u_e, prm.iota_u);
+        let s_r = smooth_sign(r_e, prm.iota_r);
+        // (18): surge control law.
+        let tau_u = -prm.k_u1 * s_u - prm.k_u2 * u_e - network_u - d_u_hat + prm.m11 * alpha_u_dot;
+        // (33): yaw control law.
+        let tau_r = -prm.k_r1 * s_r - prm.k_r2 * r_e - network_r - d_r_hat + prm.m33 * alpha_r_dot;
+
+        // Step 4: record the sample's scalars; (21), (22), (20) and (36), (37), (35) over the
+        // window.
+        let integrand_u = network_u + d_u_hat + prm.k_u1 * s_u + prm.k_u2 * u_e;
+        let integrand_r = network_r + d_r_hat + prm.k_r1 * s_r + prm.k_r2 * r_e;
+        let wi = pending.push_scalars(WindowSample {
+            integrand_u,
+            integrand_r,
+            u_e,
+            r_e,
+        });
+        let p_sq = sums.p_sq;
+        let a_u = prm.m11 * (u_e - wi.oldest_u_e) + wi.integrand_u; // (22)
+        let a_r = prm.m33 * (r_e - wi.oldest_r_e) + wi.integrand_r; // (37)
+        let e_u = a_u - sums.w_u_p; // (20)
+        let e_r = a_r - sums.w_r_p; // (35)
+        let stability_u = h * prm.gamma_u * prm.k_wu * p_sq;
+        let stability_r = h * prm.gamma_r * prm.k_wr * p_sq;
+
+        let (w_u_norm, w_r_norm) = (sums.w_u_sq.sqrt(), sums.w_r_sq.sqrt());
+        for (quantity, value) in [
+            ("alpha_u", alpha_u),
+            ("alpha_r", alpha_r),
+            ("tau_u", tau_u),
+            ("tau_r", tau_r),
+            ("E_u", e_u),
+            ("E_r", e_r),
+            ("W_u_norm", w_u_norm),
+            ("W_r_norm", w_r_norm),
+        ] {
+            if !value.is_finite() {
+                return Err(ControlError::non_finite(t, quantity, value, s));
+            }
+        }
+        for (network, value, gamma, k_w) in [
+            ("W_u", stability_u, prm.gamma_u, prm.k_wu),
+            ("W_r", stability_r, prm.gamma_r, prm.k_wr),
+        ] {
+            if value >= prm.stability_limit {
+                return Err(ControlError::UnstableUpdate {
+                    t,
+                    network,
+                    value,
+                    limit: prm.stability_limit,
+                    step: h,
+                    gamma,
+                    k_w,
+                    tau_d: prm.tau_d,
+                    state: *s,
+                });
+            }
+        }
+
+        diagnostics.copy_from_slice(&[
+            u_e,
+            r_e,
+            alpha_u,
+            alpha_r,
+            w_u_norm,
+            w_r_norm,
+            e_u,
+            e_r,
+            stability_u.max(stability_r),
+        ]);
+
+        // Step 6: forward Euler of (24), (39), (25b), (40b) and the filters.
+        let (gu, gr) = (h * prm.gamma_u, h * prm.gamma_r);
+        let (k_wu, k_wr, vartheta_u, vartheta_r) =
+            (prm.k_wu, prm.k_wr, prm.vartheta_u, prm.vartheta_r);
+        for (((wu, wr), phi), p) in self
+            .w_u
+            .iter_mut()
+            .zip(self.w_r.iter_mut())
+            .zip(&self.phi)
+            .zip(&self.p)
+        {
+            *wu += gu * (u_e * phi + k_wu * p * e_u - vartheta_u * *wu); // (24)
+            *wr += gr * (r_e * phi + k_wr * p * e_r - vartheta_r * *wr); // (39)
+        }
+        ch.observer_u.advance(h, network_u, d_u_hat, tau_u, u_e); // (25b)
+        ch.observer_r.advance(h, network_r, d_r_hat, tau_r, r_e); // (40b)
+        ch.filter_u.advance(alpha_u, h);
+        ch.filter_r.advance(alpha_r, h);
+
+        Ok(ControlOutput {
+            tau_u,
+            tau_r,
+            // (42): D̂_u = Ŵ_uᵀΦ + d̂_u, D̂_r = Ŵ_rᵀΦ + d̂_r.
+            estimate: Some([network_u + d_u_hat, network_r + d_r_hat]),
+        })
+    }
+}

@@ -1,0 +1,220 @@
+//! The time-series log of a run: one definition per column.
+//!
+//! A run's columns are the simulator's own, which every run has, interleaved with what the
+//! controller declares ([`Channel`]s and whether it estimates the lumped unknowns), in blocks:
+//!
+//! 1. time, true state, reference point, the task's errors: `t x y phi u v r x_d y_d z_e theta_e`;
+//! 2. the controller's [`ChannelGroup::Tracking`] channels (FT-ORDCL: `u_e r_e alpha_u alpha_r`);
+//! 3. the inputs `tau_u tau_r`;
+//! 4. the lumped unknowns, each followed by the controller's estimate when it gives one:
+//!    `D_u [D_u_hat] D_r [D_r_hat]`;
+//! 5. the controller's [`ChannelGroup::Internal`] channels (FT-ORDCL: `W_u_norm W_r_norm E_u E_r`).
+//!
+//! For FT-ORDCL and FT-NN this is exactly the 25 columns of `timeseries.csv` since the first
+//! release. [`ChannelGroup::Monitor`] channels are not logged.
+
+use crate::control::{Channel, ChannelGroup, Controller};
+use crate::sim::StepRecord;
+
+/// Where a column's value comes from.
+#[derive(Clone, Copy)]
+enum Source {
+    /// A field of the step record.
+    Record(fn(&StepRecord<'_>) -> f64),
+    /// Component `i` of the controller's estimate of the lumped unknowns.
+    Estimate(usize),
+    /// The controller's diagnostic `i`.
+    Diagnostic(usize),
+}
+
+/// One logged column.
+#[derive(Clone, Copy)]
+pub struct Column {
+    /// The name (the CSV header).
+    pub name: &'static str,
+    /// The unit.
+    pub unit: &'static str,
+    /// What it is.
+    pub doc: &'static str,
+    source: Source,
+}
+
+impl std::fmt::Debug for Column {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Column")
+            .field("name", &self.name)
+            .field("unit", &self.unit)
+            .finish()
+    }
+}
+
+impl Column {
+    /// The column's value in `record`.
+    #[inline]
+    pub fn value(&self, record: &StepRecord<'_>) -> f64 {
+        match self.source {
+            Source::Record(f) => f(record),
+            Source::Estimate(i) => record.output.estimate.map_or(f64::NAN, |e| e[i]),
+            Source::Diagnostic(i) => record.diagnostics[i],
+        }
+    }
+}
+
+const fn record(
+    name: &'static str,
+    unit: &'static str,
+    doc: &'static str,
+    f: fn(&StepRecord<'_>) -> f64,
+) -> Column {
+    Column {
+        name,
+        unit,
+        doc,
+        source: Source::Record(f),
+    }
+}
+
+/// Block 1: time, true state, reference point, the task's errors.
+pub const STATE_COLUMNS: &[Column] = &[
+    record("t", "s", "Time t_k = k h.", |r| r.t),
+    record("x", "m", "True earth-frame position x.", |r| r.state.x),
+    record("y", "m", "True earth-frame position y.", |r| r.state.y),
+    record("phi", "rad", "True heading φ (not wrapped).", |r| {
+        r.state.phi
+    }),
+    record("u", "m/s", "True surge velocity u.", |r| r.state.u),
+    record("v", "m/s", "True sway velocity v.", |r| r.state.v),
+    record("r", "rad/s", "True yaw rate r.", |r| r.state.r),
+    record("x_d", "m", "Desired point x_d.", |r| r.reference.x_d),
+    record("y_d", "m", "Desired point y_d.", |r| r.reference.y_d),
+    record(
+        "z_e",
+        "m",
+        "Distance error z_e = z_s − z0 (4a) of the true state.",
+        |r| r.tracking.z_e,
+    ),
+    record(
+        "theta_e",
+        "rad",
+        "Bearing error θ_e (4b) of the true state.",
+        |r| r.tracking.theta_e,
+    ),
+];
+
+/// Block 3: the inputs.
+pub const INPUT_COLUMNS: &[Column] = &[
+    record(
+        "tau_u",
+        "N",
+        "Surge force τ_u commanded at t_k (held over the period).",
+        |r| r.output.tau_u,
+    ),
+    record("tau_r", "N·m", "Yaw moment τ_r commanded at t_k.", |r| {
+        r.output.tau_r
+    }),
+];
+
+/// Block 4: the true lumped unknowns (42) and, for a controller that estimates them, its
+/// estimates.
+pub const UNKNOWN_COLUMNS: [(Column, Column); 2] = [
+    (
+        record(
+            "D_u",
+            "N",
+            "True lumped surge unknown D_u (42a) at t_k.",
+            |r| r.lumped[0],
+        ),
+        Column {
+            name: "D_u_hat",
+            unit: "N",
+            doc: "The controller's estimate D̂_u (FT-ORDCL: Ŵ_uᵀΦ + d̂_u); only for a controller that estimates.",
+            source: Source::Estimate(0),
+        },
+    ),
+    (
+        record(
+            "D_r",
+            "N·m",
+            "True lumped yaw unknown D_r (42b) at t_k.",
+            |r| r.lumped[1],
+        ),
+        Column {
+            name: "D_r_hat",
+            unit: "N·m",
+            doc: "The controller's estimate D̂_r (FT-ORDCL: Ŵ_rᵀΦ + d̂_r); only for a controller that estimates.",
+            source: Source::Estimate(1),
+        },
+    ),
+];
+
+/// The columns of one run, in order.
+#[derive(Debug, Clone)]
+pub struct LogSchema {
+    columns: Vec<Column>,
+}
+
+impl LogSchema {
+    /// The schema for a controller with diagnostic `channels` that does (`estimates`) or does
+    /// not estimate the lumped unknowns.
+    pub fn new(channels: &[Channel], estimates: bool) -> Self {
+        let diagnostic = |group: ChannelGroup| {
+            channels
+                .iter()
+                .enumerate()
+                .filter(move |(_, c)| c.group == group)
+                .map(|(i, c)| Column {
+                    name: c.name,
+                    unit: c.unit,
+                    doc: c.doc,
+                    source: Source::Diagnostic(i),
+                })
+        };
+        let mut columns: Vec<Column> = STATE_COLUMNS.to_vec();
+        columns.extend(diagnostic(ChannelGroup::Tracking));
+        columns.extend_from_slice(INPUT_COLUMNS);
+        for (truth, estimate) in UNKNOWN_COLUMNS {
+            columns.push(truth);
+            if estimates {
+                columns.push(estimate);
+            }
+        }
+        columns.extend(diagnostic(ChannelGroup::Internal));
+        Self { columns }
+    }
+
+    /// The schema for `controller`.
+    pub fn for_controller<C: Controller + ?Sized>(controller: &C) -> Self {
+        Self::new(controller.channels(), controller.estimates_unknowns())
+    }
+
+    /// The columns, in order.
+    pub fn columns(&self) -> &[Column] {
+        &self.columns
+    }
+
+    /// The column names, in order (the CSV header).
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.columns.iter().map(|c| c.name)
+    }
+
+    /// The number of columns.
+    pub fn len(&self) -> usize {
+        self.columns.len()
+    }
+
+    /// Whether there is no column (never: `t` is always logged).
+    pub fn is_empty(&self) -> bool {
+        self.columns.is_empty()
+    }
+
+    /// The index of the column called `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c.name == name)
+    }
+
+    /// The values of `record`, in column order.
+    #[inline]
+    pub fn values<'a>(&'a self, record: &'a StepRecord<'_>) -> impl Iterator<Item = f64> + 'a {
+        self.columns.iter().map(move |c| c.value(record))
+    }
+}
