@@ -7,15 +7,15 @@ use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 
 use anyhow::Context;
-use clap::{Parser, Subcommand, ValueEnum};
-use coxswain::control::Scheme;
+use clap::builder::PossibleValuesParser;
+use clap::{Parser, Subcommand};
 
-use crate::output::{open_csv, stability_warning_text, summary_json, to_pretty, write_atomic};
+use crate::output::{open_csv, summary_json, to_pretty, write_atomic};
 use crate::runner::{self, INTERRUPTED, RunOutcome};
-use crate::scenario::{self, Scenario};
+use crate::scenario::{self, CheckedScenario, controllers};
 
-/// Simulate, benchmark and reproduce trajectory-tracking controllers for underactuated marine
-/// surface vessels (FT-ORDCL and FT-NN).
+/// Simulate, compare and reproduce trajectory-tracking controllers for underactuated marine
+/// surface vessels (FT-ORDCL, FT-NN, PID and your own).
 #[derive(Debug, Parser)]
 #[command(name = "coxswain", version)]
 pub struct Cli {
@@ -24,24 +24,9 @@ pub struct Cli {
     pub command: Command,
 }
 
-/// A controller scheme on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SchemeArg {
-    /// FT-ORDCL: composite learning from recorded data.
-    #[value(name = "ft-ordcl")]
-    FtOrdcl,
-    /// FT-NN: the baseline (k_wu = k_wr = 0).
-    #[value(name = "ft-nn")]
-    FtNn,
-}
-
-impl From<SchemeArg> for Scheme {
-    fn from(s: SchemeArg) -> Self {
-        match s {
-            SchemeArg::FtOrdcl => Scheme::FtOrdcl,
-            SchemeArg::FtNn => Scheme::FtNn,
-        }
-    }
+/// The registered schemes, for `--controller`.
+fn scheme_parser() -> PossibleValuesParser {
+    PossibleValuesParser::new(controllers::CONTROLLERS.iter().map(|k| k.scheme))
 }
 
 /// The subcommands.
@@ -52,8 +37,8 @@ pub enum Command {
         /// The scenario file (TOML).
         scenario: PathBuf,
         /// Override the scenario's controller.scheme.
-        #[arg(long, value_enum)]
-        controller: Option<SchemeArg>,
+        #[arg(long, value_parser = scheme_parser())]
+        controller: Option<String>,
         /// Output directory (created if missing).
         #[arg(long)]
         out: PathBuf,
@@ -146,12 +131,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             controller,
             out,
             log_every,
-        } => run_command(
-            &scenario,
-            controller.map(Scheme::from),
-            &out,
-            log_every as usize,
-        ),
+        } => run_command(&scenario, controller.as_deref(), &out, log_every as usize),
         Command::Check { scenarios } => {
             let mut problems = Vec::new();
             for path in &scenarios {
@@ -190,15 +170,37 @@ pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
         .map_err(Failure::input_chain)
 }
 
+/// `scenario` run with the registered scheme `name` instead of its own.
+pub fn with_scheme(
+    scenario: CheckedScenario,
+    name: &str,
+    file: &str,
+) -> Result<CheckedScenario, Failure> {
+    let kind = controllers::kind(name).ok_or_else(|| {
+        Failure::input(format!(
+            "--controller {name:?}: {}",
+            controllers::scheme_rule()
+        ))
+    })?;
+    let mut s = scenario.into_inner();
+    s.set_scheme(kind);
+    s.check().map_err(|problems| {
+        Failure::input(scenario::ScenarioError {
+            file: file.into(),
+            problems,
+        })
+    })
+}
+
 fn run_command(
     path: &Path,
-    scheme: Option<Scheme>,
+    scheme: Option<&str>,
     out: &Path,
     log_every: usize,
 ) -> Result<ExitCode, Failure> {
     let mut scenario = scenario::load(path).map_err(Failure::input)?;
-    if let Some(s) = scheme {
-        scenario.scheme = s;
+    if let Some(name) = scheme {
+        scenario = with_scheme(scenario, name, &path.display().to_string())?;
     }
     create_out_dir(out)?;
     let outcome = run_to_dir(&scenario, out, log_every, coxswain::sim::Discard)?;
@@ -219,13 +221,14 @@ fn run_command(
 /// `DIR/summary.json`, both atomically; `extra` sees every step too (a trace collector, a
 /// progress bar, or [`coxswain::sim::Discard`]).
 pub fn run_to_dir<O: coxswain::sim::StepObserver>(
-    scenario: &Scenario,
+    scenario: &CheckedScenario,
     out: &Path,
     log_every: usize,
     extra: O,
 ) -> Result<RunOutcome, Failure> {
     let csv_path = out.join("timeseries.csv");
-    let (pending_csv, csv) = open_csv(&csv_path).map_err(Failure::input_chain)?;
+    let (pending_csv, csv) =
+        open_csv(&csv_path, scenario.log_schema()).map_err(Failure::input_chain)?;
     let mut csv = coxswain::sim::Decimate {
         every: log_every,
         inner: csv,
@@ -238,12 +241,8 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
         .finish()
         .with_context(|| format!("cannot write {}", csv_path.display()))
         .map_err(Failure::runtime)?;
-    if let Some((t, value)) = outcome.stability_warning {
-        eprintln!(
-            "warning: {}: {}",
-            scenario.name,
-            stability_warning_text(t, value)
-        );
+    for warning in outcome.warnings() {
+        eprintln!("warning: {}: {warning}", scenario.name);
     }
     let summary = summary_json(&outcome, scenario.duration, scenario.step);
     write_atomic(&out.join("summary.json"), &to_pretty(&summary)).map_err(Failure::runtime)?;
@@ -265,7 +264,7 @@ pub fn print_summary(o: &RunOutcome) {
     println!(
         "{} with {}: {} ({} steps)",
         o.scenario,
-        o.scheme.label(),
+        o.label,
         o.status(),
         o.steps()
     );

@@ -7,11 +7,11 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use coxswain::sim::{LOG_COLUMNS, StepObserver, StepRecord};
+use coxswain::log::LogSchema;
+use coxswain::sim::{StepObserver, StepRecord};
 use serde_json::{Value, json};
 
 use crate::runner::RunOutcome;
-use crate::trace::Trace;
 
 /// A file being written under a temporary name next to its final path. Dropped without
 /// [`PendingFile::commit`], the temporary file is removed, so no half-written file ever
@@ -78,24 +78,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// How many bytes [`CsvWriter`] gathers before it writes them to its sink.
 const CSV_CHUNK: usize = 1 << 16;
 
-/// Streams steps as CSV rows (header [`LOG_COLUMNS`], shortest round-trip floats). Rows are
+/// Streams steps as CSV rows (the header and values of a [`LogSchema`], shortest round-trip
+/// floats). Rows are
 /// formatted straight into one chunk buffer that goes to the sink in 64 KiB writes, so the
 /// sink needs no buffering of its own.
 pub struct CsvWriter<W: Write> {
     out: W,
+    schema: LogSchema,
     chunk: String,
     buffer: zmij::Buffer,
     error: Option<io::Error>,
 }
 
 impl<W: Write> CsvWriter<W> {
-    /// A writer that has written the header.
-    pub fn new(out: W) -> io::Result<Self> {
+    /// A writer of the columns of `schema` that has written the header.
+    pub fn new(out: W, schema: LogSchema) -> io::Result<Self> {
         let mut chunk = String::with_capacity(CSV_CHUNK + 4096);
-        chunk.push_str(&LOG_COLUMNS.join(","));
+        chunk.push_str(&schema.names().collect::<Vec<_>>().join(","));
         chunk.push('\n');
         Ok(Self {
             out,
+            schema,
             chunk,
             buffer: zmij::Buffer::new(),
             error: None,
@@ -123,8 +126,8 @@ pub fn push_float(line: &mut String, buffer: &mut zmij::Buffer, value: f64) {
 }
 
 impl<W: Write> StepObserver for CsvWriter<W> {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
-        for (i, v) in record.log_row().into_iter().enumerate() {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        for (i, v) in self.schema.values(record).enumerate() {
             if i > 0 {
                 self.chunk.push(',');
             }
@@ -143,16 +146,6 @@ impl<W: Write> StepObserver for CsvWriter<W> {
                 ControlFlow::Break(())
             }
         }
-    }
-}
-
-/// Collects the steps into an in-memory [`Trace`] (for figures).
-pub struct TraceCollector<'a>(pub &'a mut Trace);
-
-impl StepObserver for TraceCollector<'_> {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
-        self.0.push_row(&record.log_row());
-        ControlFlow::Continue(())
     }
 }
 
@@ -192,13 +185,9 @@ pub fn summary_json(outcome: &RunOutcome, duration: f64, step: f64) -> Value {
     let last_state = outcome.last.map(
         |(t, s)| json!({"t": t, "x": s.x, "y": s.y, "phi": s.phi, "u": s.u, "v": s.v, "r": s.r}),
     );
-    let mut warnings = Vec::new();
-    if let Some((t, value)) = outcome.stability_warning {
-        warnings.push(stability_warning_text(t, value));
-    }
-    json!({
+    let mut summary = json!({
         "scenario": outcome.scenario,
-        "controller": outcome.scheme.name(),
+        "controller": outcome.scheme,
         "status": outcome.status(),
         "error": outcome.error.as_ref().map(|e| e.to_string()),
         "steps": outcome.steps(),
@@ -207,17 +196,17 @@ pub fn summary_json(outcome: &RunOutcome, duration: f64, step: f64) -> Value {
         "duration": duration,
         "step": step,
         "last_state": last_state,
-        "max_weight_update_stability": json_number(Some(outcome.max_stability)),
-        "warnings": warnings,
+        "warnings": outcome.warnings(),
         "coxswain_version": env!("CARGO_PKG_VERSION"),
-    })
-}
-
-/// The warning printed once when `h γ k_w ‖p‖²` passes 1.
-pub fn stability_warning_text(t: f64, value: f64) -> String {
-    format!(
-        "at t = {t} s the weight-update stability number h*gamma*k_w*|p|^2 reached {value:.3} (> 1; the run fails at 2): consider a smaller step or tau_d, or a smaller gamma or k_w"
-    )
+    });
+    // The largest value of each watched controller channel (FT-ORDCL:
+    // `max_weight_update_stability`).
+    if let Value::Object(map) = &mut summary {
+        for m in &outcome.monitors {
+            map.insert(format!("max_{}", m.name), json_number(Some(m.max)));
+        }
+    }
+    summary
 }
 
 /// Pretty JSON with a trailing newline.
@@ -230,10 +219,11 @@ pub fn to_pretty(v: &Value) -> Vec<u8> {
 /// A CSV writer over a pending file.
 pub type FileCsv = CsvWriter<File>;
 
-/// Opens `path` for a CSV time series, under a temporary name until committed.
-pub fn open_csv(path: &Path) -> anyhow::Result<(PendingFile, FileCsv)> {
+/// Opens `path` for a CSV time series of the columns of `schema`, under a temporary name until
+/// committed.
+pub fn open_csv(path: &Path, schema: LogSchema) -> anyhow::Result<(PendingFile, FileCsv)> {
     let (pending, file) = PendingFile::create(path)?;
     let writer =
-        CsvWriter::new(file).with_context(|| format!("cannot write {}", path.display()))?;
+        CsvWriter::new(file, schema).with_context(|| format!("cannot write {}", path.display()))?;
     Ok((pending, writer))
 }

@@ -8,21 +8,19 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
-use coxswain::control::Scheme;
-use coxswain::metrics::METRIC_INFO;
+use coxswain::metrics::METRICS;
+use coxswain::reference::Reference;
 use coxswain::sim::{StepObserver, StepRecord};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::cli::{Failure, create_out_dir, run_to_dir};
-use crate::output::{
-    TraceCollector, format_significant as fmt, json_number, to_pretty, write_atomic,
-};
+use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::runner::RunOutcome;
-use crate::scenario::{self, Scenario};
-use crate::trace::Trace;
+use crate::scenario::{self, CheckedScenario};
+use crate::trace::{Trace, TraceCollector};
 
 /// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
 pub const CASE_FILES: [(u32, &str, &str); 2] = [
@@ -43,7 +41,7 @@ pub struct CaseRun {
     /// 1 or 2.
     pub case: u32,
     /// The scenario.
-    pub scenario: Scenario,
+    pub scenario: CheckedScenario,
     /// Its outcome.
     pub outcome: RunOutcome,
     /// Every logged step.
@@ -53,7 +51,7 @@ pub struct CaseRun {
 struct Tick<'a>(&'a ProgressBar);
 
 impl StepObserver for Tick<'_> {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         if record.k % 1000 == 0 {
             self.0.inc(1000);
         }
@@ -70,8 +68,9 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 
 /// The metrics table of one case: every metric of SPEC §12, both schemes and their ratio.
 pub fn metric_rows(ordcl: &RunOutcome, nn: &RunOutcome) -> Vec<MetricRow> {
-    METRIC_INFO
+    METRICS
         .iter()
+        .map(|d| (d.key, d.unit, d.label))
         .map(|(key, unit, label)| MetricRow {
             key: key.to_string(),
             label: label.to_string(),
@@ -217,10 +216,8 @@ pub fn claims(case: u32, ordcl: &CaseRun, nn: &CaseRun) -> Vec<Claim> {
         confirmed: z_ratio.is_some_and(|r| r >= 30.0) && d_ratio.is_some_and(|r| r >= 30.0),
         evidence: format!("FT-NN / FT-ORDCL: steady max |z_e| {}×, RMS D_u error {}×", fmt(z_ratio), fmt(d_ratio)),
     });
-    let speed = match ordcl.scenario.reference {
-        scenario::ReferenceSpec::Circle(c) => c.radius * c.angular_rate,
-        scenario::ReferenceSpec::Line(l) => l.velocity[0].hypot(l.velocity[1]),
-    };
+    let end = ordcl.scenario.reference.sample(horizon);
+    let speed = end.x_d_dot.hypot(end.y_d_dot);
     let mean_u = window_mean(&ordcl.trace, "u", horizon - 100.0);
     out.push(Claim {
         text: format!("Case {case} (SPEC §11): the vessel settles sailing astern at the reference speed (mean u over the last 100 s within 0.1 m/s of −{speed} m/s)."),
@@ -280,10 +277,8 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
             .map(|s| s.to_string_lossy().into_owned());
         let s = scenario::from_str(text, file, stem.as_deref().unwrap_or("case"))
             .map_err(Failure::input)?;
-        for scheme in Scheme::ALL {
-            let mut s = s.clone();
-            s.scheme = scheme;
-            scenarios.push((case, s));
+        for scheme in ["ft-ordcl", "ft-nn"] {
+            scenarios.push((case, crate::cli::with_scheme(s.clone(), scheme, file)?));
         }
     }
     create_out_dir(out)?;
@@ -306,9 +301,10 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
     let runs: Vec<Result<CaseRun, Failure>> = scenarios
         .into_par_iter()
         .map(|(case, scenario)| {
-            let dir = out.join(format!("{}-{}", scenario.name, scenario.scheme.name()));
+            let scheme = scenario.controller.kind().scheme;
+            let dir = out.join(format!("{}-{scheme}", scenario.name));
             create_out_dir(&dir)?;
-            let mut trace = Trace::new(scenario.name.clone(), scenario.scheme.name());
+            let mut trace = Trace::new(scenario.name.clone(), scheme, scenario.log_schema());
             let outcome = run_to_dir(&scenario, &dir, 1, (TraceCollector(&mut trace), Tick(&bar)))?;
             Ok(CaseRun {
                 case,
@@ -340,10 +336,10 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
         .map(|case| {
             let find = |scheme| {
                 runs.iter()
-                    .find(|r| r.case == *case && r.scenario.scheme == scheme)
+                    .find(|r| r.case == *case && r.scenario.controller.kind().scheme == scheme)
                     .expect("every case runs both schemes")
             };
-            (find(Scheme::FtOrdcl), find(Scheme::FtNn))
+            (find("ft-ordcl"), find("ft-nn"))
         })
         .collect();
     let figures: Vec<anyhow::Result<Vec<crate::figures::FigureInfo>>> = pairs
@@ -405,6 +401,6 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
 
 impl CaseRun {
     fn scheme_label(&self) -> &'static str {
-        self.scenario.scheme.label()
+        self.scenario.controller.kind().label
     }
 }

@@ -1,32 +1,69 @@
-//! Running one scenario: plant, reference and controller built from a checked [`Scenario`],
+//! Running one scenario: plant, reference and controller built from a [`CheckedScenario`],
 //! every step streamed to the caller's observer, and the outcome summarised.
 
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use coxswain::control::{FtOrdcl, InvalidParams, Scheme};
+use coxswain::control::{ChannelGroup, InvalidParams, Watch};
+use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, simulate};
-use coxswain::vessel::{DiagonalVessel, VesselState};
+use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, Termination, simulate};
+use coxswain::vessel::{InvalidVessel, VesselState};
 
-use crate::scenario::Scenario;
+use crate::scenario::CheckedScenario;
 
-/// Set by the Ctrl-C handler: running simulations stop at their next step.
+/// Set by the signal handler: running simulations stop at their next step.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// The weight-update stability number above which a run warns (it fails at 2).
-pub const STABILITY_WARNING: f64 = 1.0;
+/// Why a checked scenario could not be set up (never, for a scenario that passed its checks:
+/// the rules of the parts are part of the scenario's).
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    /// The controller's parameters.
+    #[error(transparent)]
+    Controller(#[from] InvalidParams),
+    /// The vessel's data.
+    #[error(transparent)]
+    Vessel(#[from] InvalidVessel),
+}
+
+/// The largest value a watched controller channel took, and its first warning.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Monitor {
+    /// The channel's name.
+    pub name: &'static str,
+    /// Its warning level and texts.
+    pub watch: Watch,
+    /// The largest value over the run (0 before any step).
+    pub max: f64,
+    /// The first time the value exceeded the warning level, with the value.
+    pub warning: Option<(f64, f64)>,
+}
+
+impl Monitor {
+    /// The warning's text, if the level was exceeded.
+    pub fn warning_text(&self) -> Option<String> {
+        let (t, value) = self.warning?;
+        let w = &self.watch;
+        Some(format!(
+            "at t = {t} s the {} reached {value:.3} (> {}; {}): {}",
+            w.label, w.warn_above, w.note, w.advice
+        ))
+    }
+}
 
 /// What a run did.
 #[derive(Debug, Clone)]
 pub struct RunOutcome {
     /// The scenario's name.
     pub scenario: String,
-    /// The scheme run.
-    pub scheme: Scheme,
+    /// The scheme run (`ft-ordcl`, `pid`, …).
+    pub scheme: &'static str,
+    /// Its display label.
+    pub label: &'static str,
     /// The fault that stopped the run, if any.
     pub error: Option<SimError>,
-    /// Whether the run was stopped by an interrupt (Ctrl-C).
+    /// Whether the run was stopped by an interrupt.
     pub interrupted: bool,
     /// Number of steps `k` observed (rows of the full time series).
     pub rows: usize,
@@ -34,10 +71,10 @@ pub struct RunOutcome {
     pub metrics: Metrics,
     /// The last good (observed) step's time and state.
     pub last: Option<(f64, VesselState)>,
-    /// The largest `h γ k_w ‖p‖²` of either network over the run.
-    pub max_stability: f64,
-    /// The first time the stability number exceeded [`STABILITY_WARNING`], with its value.
-    pub stability_warning: Option<(f64, f64)>,
+    /// The controller's watched channels.
+    pub monitors: Vec<Monitor>,
+    /// The columns of the run's time series.
+    pub schema: LogSchema,
 }
 
 impl RunOutcome {
@@ -54,56 +91,83 @@ impl RunOutcome {
     pub fn steps(&self) -> usize {
         self.rows.saturating_sub(1)
     }
+
+    /// The warnings of the run, one line each.
+    pub fn warnings(&self) -> Vec<String> {
+        self.monitors
+            .iter()
+            .filter_map(Monitor::warning_text)
+            .collect()
+    }
 }
 
-struct Watch<'a, O> {
+struct Watching<'a, O> {
     inner: O,
     metrics: &'a mut MetricsAccumulator,
     rows: usize,
     last: Option<(f64, VesselState)>,
-    max_stability: f64,
-    warning: Option<(f64, f64)>,
+    /// `(diagnostic index, monitor)` for each watched channel.
+    monitors: Vec<(usize, Monitor)>,
 }
 
-impl<O: StepObserver> StepObserver for Watch<'_, O> {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+impl<O: StepObserver> StepObserver for Watching<'_, O> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         if INTERRUPTED.load(Ordering::Relaxed) {
             return ControlFlow::Break(());
         }
         self.metrics.add(record);
         self.rows += 1;
         self.last = Some((record.t, record.state));
-        let sig = &record.output.signals;
-        let stability = sig.stability_u.max(sig.stability_r);
-        self.max_stability = self.max_stability.max(stability);
-        if stability > STABILITY_WARNING && self.warning.is_none() {
-            self.warning = Some((record.t, stability));
+        for (i, m) in &mut self.monitors {
+            let value = record.diagnostics[*i];
+            m.max = m.max.max(value);
+            if value > m.watch.warn_above && m.warning.is_none() {
+                m.warning = Some((record.t, value));
+            }
         }
         self.inner.observe(record)
     }
 }
 
-/// Runs `scenario` with its scheme (or `scheme` when given), streaming every step to
-/// `observer`. Fails only when the controller parameters are invalid (a checked scenario's
-/// never are).
+/// Runs `scenario`, streaming every step to `observer`.
 pub fn execute<O: StepObserver>(
-    scenario: &Scenario,
+    scenario: &CheckedScenario,
     observer: O,
-) -> Result<RunOutcome, InvalidParams> {
+) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();
-    let mut controller = FtOrdcl::new(scenario.controller_params(), config.step)?;
+    let mut controller = scenario.controller.params().build(config.step)?;
+    let vessel = scenario.vessel_spec().check()?;
     let plant = Plant {
-        vessel: DiagonalVessel::new(scenario.vessel),
-        environment: scenario.disturbance.environment(&scenario.vessel),
+        vessel,
+        environment: scenario.disturbance.environment(vessel.spec()),
     };
+    let schema = LogSchema::for_controller(&controller);
+    let monitors = controller
+        .channels()
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.group == ChannelGroup::Monitor)
+        .filter_map(|(i, c)| {
+            c.watch.map(|watch| {
+                (
+                    i,
+                    Monitor {
+                        name: c.name,
+                        watch,
+                        max: 0.0,
+                        warning: None,
+                    },
+                )
+            })
+        })
+        .collect();
     let mut metrics = MetricsAccumulator::new(&scenario.metrics, config.step, config.steps);
-    let mut watch = Watch {
+    let mut watch = Watching {
         inner: observer,
         metrics: &mut metrics,
         rows: 0,
         last: None,
-        max_stability: 0.0,
-        warning: None,
+        monitors,
     };
     let result = simulate(
         &plant,
@@ -113,19 +177,21 @@ pub fn execute<O: StepObserver>(
         &config,
         &mut watch,
     );
-    let (rows, last, max_stability, stability_warning) =
-        (watch.rows, watch.last, watch.max_stability, watch.warning);
+    let (rows, last) = (watch.rows, watch.last);
+    let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
     let interrupted =
-        matches!(result, Err(SimError::Stopped { .. })) && INTERRUPTED.load(Ordering::Relaxed);
+        matches!(result, Ok(Termination::Stopped { .. })) && INTERRUPTED.load(Ordering::Relaxed);
+    let kind = scenario.controller.kind();
     Ok(RunOutcome {
         scenario: scenario.name.clone(),
-        scheme: scenario.scheme,
+        scheme: kind.scheme,
+        label: kind.label,
         error: result.err(),
         interrupted,
         rows,
         metrics: metrics.finish(),
         last,
-        max_stability,
-        stability_warning,
+        monitors,
+        schema,
     })
 }

@@ -14,6 +14,7 @@
 
 pub mod plot;
 pub mod table;
+pub mod vary;
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -31,139 +32,7 @@ use crate::cli::{Failure, create_out_dir, run_to_dir};
 use crate::runner::{self, INTERRUPTED};
 use crate::scenario::{self, Problem, Reader, Scenario, ScenarioError};
 use table::{Manifest, Row};
-
-/// A quantity a sweep can vary, in the fixed order in which values are drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum VaryKey {
-    /// Factor on every `τ_e` amplitude (multiplies the base scenario's scales).
-    DisturbanceScale,
-    /// Added to the phase of every `τ_e` sinusoid (rad).
-    DisturbancePhase,
-    /// Factor on `f_u`, `f_v`, `f_r` (multiplies the base scenario's scales).
-    UncertaintyScale,
-    /// Plant `m11` (kg); the controller keeps its nominal value.
-    M11,
-    /// Plant `m22` (kg).
-    M22,
-    /// Plant `m33` (kg·m²); the controller keeps its nominal value.
-    M33,
-    /// Plant `d11` (kg/s).
-    D11,
-    /// Plant `d22` (kg/s).
-    D22,
-    /// Plant `d33` (kg·m²/s).
-    D33,
-    /// Initial `x` (m).
-    InitialX,
-    /// Initial `y` (m).
-    InitialY,
-    /// Initial heading `φ` (rad).
-    InitialPhi,
-    /// Initial surge velocity `u` (m/s).
-    InitialU,
-    /// Initial sway velocity `v` (m/s).
-    InitialV,
-    /// Initial yaw rate `r` (rad/s).
-    InitialR,
-}
-
-impl VaryKey {
-    /// Every key, in drawing order.
-    pub const ALL: [Self; 15] = [
-        Self::DisturbanceScale,
-        Self::DisturbancePhase,
-        Self::UncertaintyScale,
-        Self::M11,
-        Self::M22,
-        Self::M33,
-        Self::D11,
-        Self::D22,
-        Self::D33,
-        Self::InitialX,
-        Self::InitialY,
-        Self::InitialPhi,
-        Self::InitialU,
-        Self::InitialV,
-        Self::InitialR,
-    ];
-
-    /// The key as written in `[vary]` and as the `runs.csv` column name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::DisturbanceScale => "disturbance_scale",
-            Self::DisturbancePhase => "disturbance_phase",
-            Self::UncertaintyScale => "uncertainty_scale",
-            Self::M11 => "m11",
-            Self::M22 => "m22",
-            Self::M33 => "m33",
-            Self::D11 => "d11",
-            Self::D22 => "d22",
-            Self::D33 => "d33",
-            Self::InitialX => "initial.x",
-            Self::InitialY => "initial.y",
-            Self::InitialPhi => "initial.phi",
-            Self::InitialU => "initial.u",
-            Self::InitialV => "initial.v",
-            Self::InitialR => "initial.r",
-        }
-    }
-
-    /// The key named `name`.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|k| k.name() == name)
-    }
-
-    /// The base value the `relative_*` distributions multiply: 1 for the scales, 0 for the
-    /// phase, the base scenario's value otherwise.
-    pub fn base_value(self, s: &Scenario) -> f64 {
-        let init = s.initial.to_array();
-        match self {
-            Self::DisturbanceScale | Self::UncertaintyScale => 1.0,
-            Self::DisturbancePhase => 0.0,
-            Self::M11 => s.vessel.m11,
-            Self::M22 => s.vessel.m22,
-            Self::M33 => s.vessel.m33,
-            Self::D11 => s.vessel.d11,
-            Self::D22 => s.vessel.d22,
-            Self::D33 => s.vessel.d33,
-            Self::InitialX => init[0],
-            Self::InitialY => init[1],
-            Self::InitialPhi => init[2],
-            Self::InitialU => init[3],
-            Self::InitialV => init[4],
-            Self::InitialR => init[5],
-        }
-    }
-
-    /// Applies the drawn `value` to `s`: plant parameters and initial state are replaced, the
-    /// scales multiply the base scenario's, the phase is added to its phase shift. The
-    /// controller's nominal `m11`, `m33` are left alone.
-    pub fn apply(self, s: &mut Scenario, value: f64) {
-        let mut init = s.initial.to_array();
-        match self {
-            Self::DisturbanceScale => {
-                s.disturbance.disturbance_scale = s.disturbance.disturbance_scale.map(|x| x * value)
-            }
-            Self::UncertaintyScale => {
-                s.disturbance.uncertainty_scale = s.disturbance.uncertainty_scale.map(|x| x * value)
-            }
-            Self::DisturbancePhase => s.disturbance.phase_shift += value,
-            Self::M11 => s.vessel.m11 = value,
-            Self::M22 => s.vessel.m22 = value,
-            Self::M33 => s.vessel.m33 = value,
-            Self::D11 => s.vessel.d11 = value,
-            Self::D22 => s.vessel.d22 = value,
-            Self::D33 => s.vessel.d33 = value,
-            Self::InitialX => init[0] = value,
-            Self::InitialY => init[1] = value,
-            Self::InitialPhi => init[2] = value,
-            Self::InitialU => init[3] = value,
-            Self::InitialV => init[4] = value,
-            Self::InitialR => init[5] = value,
-        }
-        s.initial = coxswain::vessel::VesselState::from_array(init);
-    }
-}
+pub use vary::VaryKey;
 
 /// A distribution of a varied quantity.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -219,7 +88,7 @@ pub struct Sweep {
     pub runs: usize,
     /// The seed (`seed`).
     pub seed: u64,
-    /// What varies, in drawing order ([`VaryKey::ALL`] order, whatever the file order).
+    /// What varies, in drawing order ([`VaryKey::all`] order, whatever the file order).
     pub vary: Vec<(VaryKey, Dist)>,
     /// The variants, in file order.
     pub variants: Vec<Variant>,
@@ -327,12 +196,7 @@ fn parse_dist(r: &mut Reader, key: &str, v: Value) -> Option<Dist> {
         ("relative_uniform", Dist::RelativeUniform),
     ] {
         if t.contains_key(name) {
-            let mut x = f64::NAN;
-            let before = r.problems.len();
-            r.number(&mut t, key, name, &mut x);
-            if r.problems.len() > before {
-                return None;
-            }
+            let x = r.number(&mut t, key, name)?;
             if !(x.is_finite() && x >= 0.0) {
                 r.problem(
                     format!("{key}.{name}"),
@@ -444,26 +308,13 @@ impl Sweep {
                 other => vary_table.push(("initial".into(), other)),
             }
         }
-        let mut vary = Vec::new();
+        let mut vary_dists = Vec::new();
         for (key, v) in vary_table {
             let full = format!("vary.{key}");
-            match VaryKey::from_name(&key) {
-                Some(k) => {
-                    if let Some(d) = parse_dist(&mut r, &full, v) {
-                        vary.push((k, d));
-                    }
-                }
-                None => r.problem(
-                    full,
-                    v.to_string(),
-                    format!(
-                        "unknown key (expected one of: {})",
-                        VaryKey::ALL.map(VaryKey::name).join(", ")
-                    ),
-                ),
+            if let Some(d) = parse_dist(&mut r, &full, v) {
+                vary_dists.push((key, d));
             }
         }
-        vary.sort_by_key(|(k, _)| *k);
 
         let mut variant_tables: Vec<(String, Table)> = Vec::new();
         let order = variant_order(text);
@@ -529,16 +380,32 @@ impl Sweep {
             }
         }
         let mut variants = Vec::new();
+        let mut vary = Vec::new();
         if let Some(mut b) = base {
             let mut or = Reader::default();
             b.apply(&mut or, overrides);
+            let offered = VaryKey::all(&b);
+            for (key, d) in vary_dists {
+                match offered.iter().find(|k| k.name() == key) {
+                    Some(k) => vary.push((k.clone(), d)),
+                    None => {
+                        let names: Vec<&str> = offered.iter().map(VaryKey::name).collect();
+                        problems.push(problem(
+                            &format!("vary.{key}"),
+                            String::new(),
+                            format!("unknown key (expected one of: {})", names.join(", ")),
+                        ));
+                    }
+                }
+            }
+            vary.sort_by_key(|(k, _)| k.rank());
             let n = problems.len();
             problems.extend(or.problems.into_iter().map(|mut p| {
                 p.key = format!("base_overrides.{}", p.key);
                 p
             }));
             if problems.len() == n {
-                for p in b.violations() {
+                for p in b.clone().check().err().unwrap_or_default() {
                     problems.push(problem(
                         &format!("base_overrides.{}", p.key),
                         p.value,
@@ -562,9 +429,7 @@ impl Sweep {
                 let mut s = b.clone();
                 s.name = format!("{}-{vname}", b.name);
                 let mut vr = Reader::default();
-                let mut wrapper = Table::new();
-                wrapper.insert("controller".into(), Value::Table(vt));
-                s.apply(&mut vr, wrapper);
+                s.apply_controller(&mut vr, vt, "controller");
                 let rename = |key: String| {
                     format!(
                         "variants.{vname}.{}",
@@ -572,7 +437,7 @@ impl Sweep {
                     )
                 };
                 if vr.problems.is_empty() {
-                    for p in s.violations() {
+                    for p in s.clone().check().err().unwrap_or_default() {
                         problems.push(problem(&rename(p.key), p.value, p.rule));
                     }
                 } else {
@@ -644,9 +509,9 @@ impl Sweep {
             .map(|i| {
                 let s = self.scenario(i, run, &draws);
                 let name = self.variants[i].name.clone();
-                match invalid_draw(&s) {
-                    Some(e) => Row::failed(run, name, draws.clone(), e),
-                    None => match runner::execute(&s, Discard) {
+                match checked_draw(s) {
+                    Err(e) => Row::failed(run, name, draws.clone(), e),
+                    Ok(s) => match runner::execute(&s, Discard) {
                         Ok(o) => Row::from_outcome(run, name, draws.clone(), &o),
                         Err(e) => Row::failed(run, name, draws.clone(), e.to_string()),
                     },
@@ -676,15 +541,12 @@ impl Sweep {
     }
 }
 
-/// The error of a drawn scenario that breaks a rule, if it does.
-fn invalid_draw(s: &Scenario) -> Option<String> {
-    let v = s.violations();
-    if v.is_empty() {
-        None
-    } else {
+/// A drawn scenario, checked; or why it breaks a rule.
+fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, String> {
+    s.check().map_err(|v| {
         let parts: Vec<String> = v.iter().map(ToString::to_string).collect();
-        Some(format!("invalid draw: {}", parts.join("; ")))
-    }
+        format!("invalid draw: {}", parts.join("; "))
+    })
 }
 
 /// `coxswain sweep` arguments.
@@ -822,9 +684,9 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
     let mut rows = Vec::new();
     for (i, v) in sweep.variants.iter().enumerate() {
         let s = sweep.scenario(i, k, &draws);
-        let row = match invalid_draw(&s) {
-            Some(e) => Row::failed(k, v.name.clone(), draws.clone(), e),
-            None => {
+        let row = match checked_draw(s) {
+            Err(e) => Row::failed(k, v.name.clone(), draws.clone(), e),
+            Ok(s) => {
                 let dir = out.join(format!("run-{k}-{}", v.name));
                 create_out_dir(&dir)?;
                 let o = run_to_dir(&s, &dir, 1, Discard)?;

@@ -1,44 +1,52 @@
 //! An in-memory time series of one run, column by column, as `timeseries.csv` holds it.
 
-/// The columns of `timeseries.csv`, in order. This list is a contract (issue 2): names and order
-/// are relied on by users and tools.
-pub const COLUMNS: [&str; 25] = [
-    "t", "x", "y", "phi", "u", "v", "r", "x_d", "y_d", "z_e", "theta_e", "u_e", "r_e", "alpha_u",
-    "alpha_r", "tau_u", "tau_r", "D_u", "D_u_hat", "D_r", "D_r_hat", "W_u_norm", "W_r_norm", "E_u",
-    "E_r",
-];
+use std::ops::ControlFlow;
 
-/// One run's logged signals, stored column-major.
-#[derive(Debug, Clone, PartialEq)]
+use coxswain::log::LogSchema;
+use coxswain::sim::{StepObserver, StepRecord};
+
+/// One run's logged signals, stored column-major, in the run's [`LogSchema`] order.
+#[derive(Debug, Clone)]
 pub struct Trace {
     /// Scenario name.
     pub scenario: String,
-    /// Controller name (`ft-ordcl` or `ft-nn`).
+    /// Controller name (the scheme, or a label for a comparison).
     pub controller: String,
-    /// One vector per entry of [`COLUMNS`], all of the same length.
-    pub columns: Vec<Vec<f64>>,
+    schema: LogSchema,
+    columns: Vec<Vec<f64>>,
 }
 
 impl Trace {
-    /// An empty trace for the named run.
-    pub fn new(scenario: impl Into<String>, controller: impl Into<String>) -> Self {
+    /// An empty trace for the named run with the columns of `schema`.
+    pub fn new(
+        scenario: impl Into<String>,
+        controller: impl Into<String>,
+        schema: LogSchema,
+    ) -> Self {
+        let columns = vec![Vec::new(); schema.len()];
         Self {
             scenario: scenario.into(),
             controller: controller.into(),
-            columns: vec![Vec::new(); COLUMNS.len()],
+            schema,
+            columns,
         }
     }
 
-    /// Appends one row, in the order of [`COLUMNS`].
-    pub fn push_row(&mut self, row: &[f64; 25]) {
-        for (column, value) in self.columns.iter_mut().zip(row) {
-            column.push(*value);
+    /// Appends one step.
+    pub fn push(&mut self, record: &StepRecord<'_>) {
+        for (column, value) in self.columns.iter_mut().zip(self.schema.values(record)) {
+            column.push(value);
         }
+    }
+
+    /// The column names, in order.
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.schema.names()
     }
 
     /// Number of rows.
     pub fn len(&self) -> usize {
-        self.columns[0].len()
+        self.columns.first().map_or(0, Vec::len)
     }
 
     /// Whether the trace has no rows.
@@ -46,15 +54,27 @@ impl Trace {
         self.len() == 0
     }
 
-    /// The column called `name`.
+    /// The column called `name`, or `None` when this run does not log it.
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        self.schema.index(name).map(|i| self.columns[i].as_slice())
+    }
+
+    /// The column called `name`, which every run logs (the simulator's own columns).
     ///
     /// # Panics
-    /// If `name` is not one of [`COLUMNS`]: that is a programming error, never user input.
+    /// If this run has no such column: a programming error, never user input.
     pub fn col(&self, name: &str) -> &[f64] {
-        let index = COLUMNS
-            .iter()
-            .position(|c| *c == name)
-            .unwrap_or_else(|| panic!("unknown trace column {name:?}"));
-        &self.columns[index]
+        self.get(name)
+            .unwrap_or_else(|| panic!("unknown trace column {name:?}"))
+    }
+}
+
+/// Collects the steps into an in-memory [`Trace`] (for figures).
+pub struct TraceCollector<'a>(pub &'a mut Trace);
+
+impl StepObserver for TraceCollector<'_> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        self.0.push(record);
+        ControlFlow::Continue(())
     }
 }

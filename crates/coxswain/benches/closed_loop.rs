@@ -19,33 +19,56 @@ use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 
 const STEP: f64 = 0.01;
 
-fn case1_plant() -> Plant<DiagonalVessel, SinusoidalEnvironment> {
-    let params = VesselParams::SUPPLY_VESSEL;
+fn case1_plant() -> Plant<SinusoidalEnvironment> {
+    let vessel = Vessel::supply();
     Plant {
-        vessel: DiagonalVessel::new(params),
-        environment: SinusoidalEnvironment::paper(PaperCase::Case1, &params),
+        vessel,
+        environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
     }
 }
 
 fn reference_controller() -> FtOrdcl {
-    FtOrdcl::new(FtOrdclParams::reference(Scheme::FtOrdcl), STEP).expect("valid parameters")
+    FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), STEP).expect("valid parameters")
 }
 
-/// One measurement of the closed loop: time, state, reference.
-type Measurement = (f64, VesselState, ReferenceSample);
+/// One sample of the closed loop: time, measured state, reference.
+type Sample = (f64, VesselState, ReferenceSample);
+
+/// The controller's input as the simulator builds it: the measurement of `state` (its
+/// heading's `sin_cos`) and the task's errors (2)–(5), (12) relative to `reference`.
+#[inline]
+fn control_input(
+    task: &TrackingTask,
+    t: f64,
+    state: &VesselState,
+    reference: &ReferenceSample,
+) -> ControlInput {
+    let measurement = Measurement::new(*state);
+    ControlInput {
+        t,
+        measurement,
+        reference: *reference,
+        tracking: task.errors(&measurement, reference),
+    }
+}
 
 /// The closed loop of the reference configuration stepped by hand up to `t = k0 h`; returns
-/// the controller as it is then and the measurements of the `n` steps that follow.
-fn steady_segment(k0: usize, n: usize) -> (FtOrdcl, Vec<Measurement>) {
+/// the controller as it is then and the samples of the `n` steps that follow.
+fn steady_segment(k0: usize, n: usize) -> (FtOrdcl, Vec<Sample>) {
     let plant = case1_plant();
+    let task = TrackingTask::PAPER;
     let mut controller = reference_controller();
+    let mut diagnostics = vec![0.0; controller.channels().len()];
     let mut state = PAPER_INITIAL_STATE;
-    let step = |controller: &mut FtOrdcl, k: usize, state: &mut VesselState| {
+    let mut step = |controller: &mut FtOrdcl, k: usize, state: &mut VesselState| {
         let t = k as f64 * STEP;
         let reference = Circle::PAPER.sample(t);
         let measured = *state;
         let out = controller
-            .step(t, &measured, &reference)
+            .step(
+                &control_input(&task, t, &measured, &reference),
+                &mut diagnostics,
+            )
             .expect("the run completes");
         *state = plant.rk4_step(t, &measured, [out.tau_u, out.tau_r], STEP);
         (t, measured, reference)
@@ -70,16 +93,26 @@ fn configure(c: &mut Criterion) -> BenchmarkGroup<'_, WallTime> {
 }
 
 /// One FT-ORDCL step (45 RBF nodes, M = 5) on the measurements of the settled closed loop
-/// (t ≥ 200 s), replayed in a cycle of 10 s.
+/// (t ≥ 200 s), replayed in a cycle of 10 s. Each iteration builds the controller's input as
+/// the simulator does (the heading's `sin_cos` and the task's errors), which the controller
+/// step computed itself before the tracking task moved to the simulator.
 fn controller_step(c: &mut Criterion) {
     let (mut controller, samples) = steady_segment(20_000, 1_000);
+    let task = TrackingTask::PAPER;
+    let mut diagnostics = vec![0.0; controller.channels().len()];
     let mut i = 0;
     let mut group = configure(c);
     group.bench_function("controller_step", |b| {
         b.iter(|| {
             let (t, s, reference) = &samples[i];
             i = (i + 1) % samples.len();
-            let out = controller.step(black_box(*t), black_box(s), black_box(reference));
+            let input = control_input(
+                black_box(&task),
+                black_box(*t),
+                black_box(s),
+                black_box(reference),
+            );
+            let out = controller.step(&input, black_box(&mut diagnostics));
             black_box(out.expect("the run completes"))
         })
     });

@@ -2,6 +2,7 @@
 //! (Assumption 2 of the paper: the controller needs the first two derivatives).
 
 use crate::Violation;
+use crate::params::{Field, Param, Parameters, Rule};
 
 /// The desired point and its first two time derivatives at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -52,6 +53,31 @@ impl Circle {
     }
 }
 
+impl Parameters for Circle {
+    const GROUPS: &'static [&'static [Param<Self>]] = &[&[
+        Param {
+            key: "radius",
+            unit: "m",
+            doc: "Radius R of the circle x_d = R sin(ω t), y_d = R cos(ω t) (SPEC §3).",
+            rule: Rule::Positive,
+            field: Field::Number {
+                get: |c| c.radius,
+                set: |c, v| c.radius = v,
+            },
+        },
+        Param {
+            key: "angular_rate",
+            unit: "rad/s",
+            doc: "Angular rate ω (> 0: clockwise; speed R ω).",
+            rule: Rule::Finite,
+            field: Field::Number {
+                get: |c| c.angular_rate,
+                set: |c, v| c.angular_rate = v,
+            },
+        },
+    ]];
+}
+
 impl Default for Circle {
     fn default() -> Self {
         Self::PAPER
@@ -81,6 +107,41 @@ pub struct StraightLine {
     pub start: [f64; 2],
     /// Velocity `(vx, vy)` (m/s).
     pub velocity: [f64; 2],
+}
+
+impl Default for StraightLine {
+    /// From the origin along x at 4 m/s (the paper's speed).
+    fn default() -> Self {
+        Self {
+            start: [0.0, 0.0],
+            velocity: [4.0, 0.0],
+        }
+    }
+}
+
+/// A number key of [`StraightLine`].
+macro_rules! line_key {
+    ($key:literal, $unit:literal, $doc:literal, $($place:tt)+) => {
+        Param {
+            key: $key,
+            unit: $unit,
+            doc: $doc,
+            rule: Rule::Finite,
+            field: Field::Number {
+                get: |l: &StraightLine| l.$($place)+,
+                set: |l: &mut StraightLine, v| l.$($place)+ = v,
+            },
+        }
+    };
+}
+
+impl Parameters for StraightLine {
+    const GROUPS: &'static [&'static [Param<Self>]] = &[&[
+        line_key!("x0", "m", "Start x_d(0).", start[0]),
+        line_key!("y0", "m", "Start y_d(0).", start[1]),
+        line_key!("vx", "m/s", "Velocity ẋ_d.", velocity[0]),
+        line_key!("vy", "m/s", "Velocity ẏ_d.", velocity[1]),
+    ]];
 }
 
 impl StraightLine {

@@ -12,24 +12,15 @@
 
 mod common;
 
+use common::Rows;
 use common::independent::{self as oracle, IndependentConfig};
 use coxswain::environment::{AxisDisturbance, SinusoidalEnvironment};
+use coxswain::params::{Field, Parameters};
 use coxswain::prelude::*;
 use coxswain::rbf::RbfParams;
-use coxswain::sim::LOG_COLUMNS;
-use std::ops::ControlFlow;
 
-struct Rows(Vec<[f64; 25]>);
-
-impl StepObserver for Rows {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
-        self.0.push(record.log_row());
-        ControlFlow::Continue(())
-    }
-}
-
-/// The library's run of the configuration that `cfg` describes.
-fn library_run(cfg: &IndependentConfig) -> Vec<[f64; 25]> {
+/// The library's run of the configuration that `cfg` describes: its log schema and rows.
+fn library_run(cfg: &IndependentConfig) -> Rows {
     let plant_params = VesselParams {
         m11: cfg.m11,
         m22: cfg.m22,
@@ -38,7 +29,8 @@ fn library_run(cfg: &IndependentConfig) -> Vec<[f64; 25]> {
         d22: cfg.d22,
         d33: cfg.d33,
     };
-    let base = SinusoidalEnvironment::case1(&plant_params);
+    let spec = VesselSpec::diagonal(&plant_params);
+    let base = SinusoidalEnvironment::case1(&spec);
     let environment = SinusoidalEnvironment {
         drag: [
             base.drag[0] * cfg.f_scale[0],
@@ -50,13 +42,16 @@ fn library_run(cfg: &IndependentConfig) -> Vec<[f64; 25]> {
             .map(|d: AxisDisturbance| d.scaled(cfg.dist_scale)),
     };
     let plant = Plant {
-        vessel: DiagonalVessel::new(plant_params),
+        vessel: spec.check().expect("valid vessel"),
         environment,
     };
     let mut p = FtOrdclParams::reference(Scheme::FtOrdcl);
-    for (name, value) in p.scalars_mut() {
-        let v = match name {
-            "z0" => cfg.z0,
+    let mut set = Vec::new();
+    for param in <FtOrdclParams as Parameters>::params() {
+        let Field::Number { set: set_value, .. } = &param.field else {
+            continue;
+        };
+        let v = match param.key {
             "k_z1" => cfg.k_z1,
             "k_z2" => cfg.k_z2,
             "iota_z" => cfg.iota_z,
@@ -81,21 +76,25 @@ fn library_run(cfg: &IndependentConfig) -> Vec<[f64; 25]> {
             "m33" => cfg.ctrl_m33,
             _ => continue,
         };
-        *value = v;
+        set_value(&mut p, v);
+        set.push(param.key);
     }
+    // Every number of the oracle's controller reached a key (none silently missing).
+    assert_eq!(set.len(), 22, "keys set: {set:?}");
     p.rbf = RbfParams {
         input_scale: cfg.input_scale,
         centers: cfg.centers.clone(),
         width: cfg.width,
     };
-    let config = SimConfig::new(cfg.duration, cfg.step);
-    let mut controller = FtOrdcl::new(p, config.step).expect("valid parameters");
+    let mut config = SimConfig::new(cfg.duration, cfg.step);
+    config.task.z0 = cfg.z0;
+    let mut controller = FtOrdcl::from_params(p, config.step).expect("valid parameters");
     let reference = Circle {
         radius: cfg.radius,
         angular_rate: cfg.angular_rate,
     };
-    let mut rows = Rows(Vec::new());
-    simulate(
+    let mut rows = Rows::for_controller(&controller);
+    let end = simulate(
         &plant,
         &reference,
         &mut controller,
@@ -104,15 +103,18 @@ fn library_run(cfg: &IndependentConfig) -> Vec<[f64; 25]> {
         &mut rows,
     )
     .expect("the run completes");
-    rows.0
+    assert!(end.is_completed(), "{end:?}");
+    rows
 }
 
 /// Asserts that every column agrees to `1e-9` of its largest magnitude (see the module doc).
 fn assert_agree(label: &str, cfg: &IndependentConfig) {
     let expected = oracle::simulate(cfg);
-    let actual = library_run(cfg);
+    let run = library_run(cfg);
+    let names = run.names();
+    assert_eq!(names, oracle::COLUMNS, "column order");
+    let actual = &run.rows;
     assert_eq!(expected.len(), actual.len(), "{label}: row count");
-    assert_eq!(oracle::COLUMNS, LOG_COLUMNS, "column order");
     let mut worst = 0.0_f64;
     for c in 0..25 {
         let scale = expected
@@ -120,13 +122,14 @@ fn assert_agree(label: &str, cfg: &IndependentConfig) {
             .map(|r| r[c].abs())
             .fold(0.0, f64::max)
             .max(1e-300);
-        for (k, (e, a)) in expected.iter().zip(&actual).enumerate() {
+        for (k, (e, a)) in expected.iter().zip(actual).enumerate() {
+            assert_eq!(a.len(), 25, "{label}: row {k} length");
             let rel = (e[c] - a[c]).abs() / scale;
             worst = worst.max(rel);
             assert!(
                 rel <= 1e-9,
                 "{label}: column {} at row {k} (t = {}): oracle {} vs library {} (relative {rel:e})",
-                LOG_COLUMNS[c],
+                names[c],
                 e[0],
                 e[c],
                 a[c]

@@ -1,5 +1,6 @@
-//! Allocation-freedom of the hot paths: after construction, a controller step, a plant RK4 step
-//! and a whole `simulate` run allocate nothing on the heap.
+//! Allocation-freedom of the hot paths: after construction, a controller step and a plant RK4
+//! step allocate nothing on the heap, and a whole `simulate` run allocates only once per run
+//! (its diagnostics buffer), whatever its number of steps.
 //!
 //! This file is its own test binary, so its counting global allocator affects nobody else. The
 //! counter and its on/off switch are thread-local: libtest runs the tests below on parallel
@@ -71,16 +72,29 @@ fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
 
 const STEP: f64 = 0.01;
 
-fn plant(case: PaperCase) -> Plant<DiagonalVessel, SinusoidalEnvironment> {
-    let params = VesselParams::SUPPLY_VESSEL;
+fn plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
+    let vessel = Vessel::supply();
     Plant {
-        vessel: DiagonalVessel::new(params),
-        environment: SinusoidalEnvironment::paper(case, &params),
+        vessel,
+        environment: SinusoidalEnvironment::paper(case, vessel.spec()),
     }
 }
 
 fn new_controller(scheme: Scheme) -> FtOrdcl {
-    FtOrdcl::new(FtOrdclParams::reference(scheme), STEP).expect("valid parameters")
+    FtOrdcl::from_params(FtOrdclParams::reference(scheme), STEP).expect("valid parameters")
+}
+
+/// The controller's input at `t` for the measured `state`, as the simulator builds it: the
+/// measurement (with its heading's `sin_cos`), the reference sample and the task's errors.
+fn control_input(t: f64, state: VesselState) -> ControlInput {
+    let measurement = Measurement::new(state);
+    let reference = Circle::PAPER.sample(t);
+    ControlInput {
+        t,
+        measurement,
+        reference,
+        tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+    }
 }
 
 #[test]
@@ -98,7 +112,9 @@ fn the_counter_sees_allocations() {
 }
 
 /// Controller and plant stepped by hand, from the first step on: the window fills, runs full,
-/// and passes a re-summation (every `RESUM_PERIOD` = 1024 pushes) within the 3,000 steps.
+/// and passes a re-summation (every `RESUM_PERIOD` = 1024 pushes) within the 3,000 steps. The
+/// controller's input (measurement, reference, the task's errors) is built in the measured
+/// loop too; only the diagnostics buffer is made before it.
 #[test]
 fn controller_and_plant_steps_allocate_nothing() {
     for (case, scheme) in [
@@ -107,37 +123,39 @@ fn controller_and_plant_steps_allocate_nothing() {
     ] {
         let plant = plant(case);
         let mut controller = new_controller(scheme);
+        let mut diagnostics = vec![0.0; controller.channels().len()];
         let mut state = PAPER_INITIAL_STATE;
         let (n, ()) = allocations_in(|| {
             for k in 0..3_000 {
                 let t = k as f64 * STEP;
-                let reference = Circle::PAPER.sample(t);
+                let input = control_input(t, state);
                 let out = controller
-                    .step(t, &state, &reference)
+                    .step(&input, &mut diagnostics)
                     .expect("the run completes");
                 state = plant.rk4_step(t, &state, [out.tau_u, out.tau_r], STEP);
             }
         });
         assert_eq!(n, 0, "{case:?} {scheme:?}: {n} allocations in 3,000 steps");
         assert!(state.is_finite());
+        assert!(diagnostics.iter().all(|v| v.is_finite()));
     }
 }
 
-/// The simulator's own per-step path: the heading shared with the controller, the stage
-/// disturbances of a run, the RK4 step with them.
+/// The simulator's own per-step path: the measurement shared by the task and the controller,
+/// the stage disturbances of a run, the lumped unknowns, the RK4 step with the disturbances.
 #[test]
 fn simulator_step_parts_allocate_nothing() {
     let plant = plant(PaperCase::Case1);
     let mut controller = new_controller(Scheme::FtOrdcl);
+    let mut diagnostics = vec![0.0; controller.channels().len()];
     let mut state = PAPER_INITIAL_STATE;
     let (n, ()) = allocations_in(|| {
         let mut stages = plant.environment.stage_disturbances(STEP);
         for k in 0..3_000 {
             let t = k as f64 * STEP;
-            let reference = Circle::PAPER.sample(t);
-            let (sin_phi, cos_phi) = state.phi.sin_cos();
+            let input = control_input(t, state);
             let out = controller
-                .step_with_heading_trig(t, &state, &reference, sin_phi, cos_phi)
+                .step(&input, &mut diagnostics)
                 .expect("the run completes");
             let disturbances = stages.at_step(t);
             black_box(plant.lumped_unknowns_with_disturbance(&state, disturbances[0]));
@@ -148,15 +166,17 @@ fn simulator_step_parts_allocate_nothing() {
     assert_eq!(n, 0, "{n} allocations in 3,000 steps");
 }
 
-/// Whole runs: `simulate` allocates nothing, whatever the number of steps, with the `Discard`
-/// observer and with a metrics accumulator built beforehand.
+/// Whole runs: `simulate` allocates as many times for 10,000 steps as for 1,000, that is
+/// nothing per step, with the `Discard` observer and with a metrics accumulator built
+/// beforehand. What it does allocate is once per run: the controller's diagnostics buffer.
 #[test]
-fn simulate_allocates_nothing() {
+fn simulate_allocates_nothing_per_step() {
     let plant = plant(PaperCase::Case1);
+    let mut per_run = Vec::new();
     for steps in [1_000, 10_000] {
         let config = SimConfig::new(steps as f64 * STEP, STEP);
         let mut controller = new_controller(Scheme::FtOrdcl);
-        let (n, observed) = allocations_in(|| {
+        let (n, end) = allocations_in(|| {
             simulate(
                 &plant,
                 &Circle::PAPER,
@@ -167,12 +187,17 @@ fn simulate_allocates_nothing() {
             )
             .map_err(|e| e.time())
         });
-        assert_eq!(observed, Ok(steps + 1));
-        assert_eq!(n, 0, "Discard, {steps} steps: {n} allocations");
+        assert_eq!(
+            end,
+            Ok(Termination::Completed {
+                observed: steps + 1
+            })
+        );
+        per_run.push(("Discard", steps, n));
 
         let mut controller = new_controller(Scheme::FtOrdcl);
         let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), STEP, config.steps);
-        let (n, observed) = allocations_in(|| {
+        let (n, end) = allocations_in(|| {
             simulate(
                 &plant,
                 &Circle::PAPER,
@@ -183,14 +208,30 @@ fn simulate_allocates_nothing() {
             )
             .map_err(|e| e.time())
         });
-        assert_eq!(observed, Ok(steps + 1));
-        assert_eq!(n, 0, "metrics, {steps} steps: {n} allocations");
+        assert_eq!(
+            end,
+            Ok(Termination::Completed {
+                observed: steps + 1
+            })
+        );
+        per_run.push(("metrics", steps, n));
         assert!(metrics.finish().iae_z_e > 0.0);
+    }
+    let (_, _, first) = per_run[0];
+    for &(observer, steps, n) in &per_run {
+        assert_eq!(
+            n, first,
+            "{observer}, {steps} steps: {n} allocations vs {first} ({per_run:?})"
+        );
+        // Once per run: the diagnostics buffer, nothing else.
+        assert!(n <= 1, "{observer}, {steps} steps: {n} allocations per run");
     }
 }
 
 /// A controller reset and run again still allocates nothing per step (the reset itself
-/// rebuilds the window, so it is left outside the measurement).
+/// rebuilds the window, so it is left outside the measurement): a run after a reset allocates
+/// what a run of a fresh controller does (the simulator's diagnostics buffer), and 3,000 steps
+/// by hand after a reset allocate nothing.
 #[test]
 fn steps_after_a_reset_allocate_nothing() {
     let plant = plant(PaperCase::Case1);
@@ -207,9 +248,25 @@ fn steps_after_a_reset_allocate_nothing() {
         )
         .map_err(|e| e.time())
     };
-    assert!(run(&mut controller).is_ok());
+    let (fresh, observed) = allocations_in(|| run(&mut controller));
+    assert!(observed.is_ok_and(|end| end.is_completed()));
     controller.reset();
     let (n, observed) = allocations_in(|| run(&mut controller));
-    assert!(observed.is_ok());
-    assert_eq!(n, 0, "{n} allocations after a reset");
+    assert!(observed.is_ok_and(|end| end.is_completed()));
+    assert_eq!(n, fresh, "{n} allocations after a reset, {fresh} before");
+    assert!(n <= 1, "{n} allocations per run");
+
+    controller.reset();
+    let mut diagnostics = vec![0.0; controller.channels().len()];
+    let mut state = PAPER_INITIAL_STATE;
+    let (n, ()) = allocations_in(|| {
+        for k in 0..3_000 {
+            let t = k as f64 * STEP;
+            let out = controller
+                .step(&control_input(t, state), &mut diagnostics)
+                .expect("the run completes");
+            state = plant.rk4_step(t, &state, [out.tau_u, out.tau_r], STEP);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in 3,000 steps after a reset");
 }

@@ -6,30 +6,18 @@
 //! 2487 / 2999 N. The bands below leave a factor ≥ 1.7 of margin on the worse scheme and
 //! assert the paper's ordering with a factor of 10 (SPEC §11 says "two orders of magnitude").
 
+mod common;
+
+use common::{Rows, supply_plant};
 use coxswain::prelude::*;
-use coxswain::sim::LOG_COLUMNS;
-use std::ops::ControlFlow;
 
-struct Rows(Vec<[f64; 25]>);
-
-impl StepObserver for Rows {
-    fn observe(&mut self, r: &StepRecord) -> ControlFlow<()> {
-        self.0.push(r.log_row());
-        ControlFlow::Continue(())
-    }
-}
-
-fn run(case: PaperCase, scheme: Scheme) -> (Metrics, Vec<[f64; 25]>) {
-    let pp = VesselParams::SUPPLY_VESSEL;
-    let plant = Plant {
-        vessel: DiagonalVessel::new(pp),
-        environment: SinusoidalEnvironment::paper(case, &pp),
-    };
+fn run(case: PaperCase, scheme: Scheme) -> (Metrics, Rows) {
+    let plant = supply_plant(case);
     let config = SimConfig::new(300.0, 0.01);
-    let mut c = FtOrdcl::new(FtOrdclParams::reference(scheme), config.step).unwrap();
+    let mut c = FtOrdcl::from_params(FtOrdclParams::reference(scheme), config.step).unwrap();
     let mut m = MetricsAccumulator::new(&MetricsConfig::default(), config.step, config.steps);
-    let mut rows = Rows(Vec::new());
-    let n = simulate(
+    let mut rows = Rows::for_controller(&c);
+    let end = simulate(
         &plant,
         &Circle::PAPER,
         &mut c,
@@ -38,8 +26,9 @@ fn run(case: PaperCase, scheme: Scheme) -> (Metrics, Vec<[f64; 25]>) {
         (&mut m, &mut rows),
     )
     .expect("the reference run completes");
-    assert_eq!(n, 30_001);
-    (m.finish(), rows.0)
+    assert_eq!(end, Termination::Completed { observed: 30_001 });
+    assert_eq!(rows.rows.len(), 30_001);
+    (m.finish(), rows)
 }
 
 #[test]
@@ -61,10 +50,16 @@ fn both_cases_both_schemes_track_and_ft_ordcl_is_better() {
         assert!(ra < rb, "{case:?}: RMS D_r error {ra} vs {rb}");
         // FT-ORDCL settles into the ±0.1 m band; SPEC §11: it ends sailing astern at ≈ 4 m/s.
         assert!(a.settling_time_z_e.is_some_and(|t| t < 200.0), "{a:?}");
-        let u = LOG_COLUMNS.iter().position(|c| *c == "u").unwrap();
-        let last = rows_a.last().unwrap();
+        let u = rows_a.col("u");
+        let last = rows_a.rows.last().unwrap();
         assert!((last[u] + 4.0).abs() < 0.05, "final u = {}", last[u]);
-        assert!(rows_a.iter().all(|r| r.iter().all(|v| v.is_finite())));
+        assert_eq!(rows_a.schema.len(), 25);
+        assert!(
+            rows_a
+                .rows
+                .iter()
+                .all(|r| r.len() == 25 && r.iter().all(|v| v.is_finite()))
+        );
     }
 }
 
@@ -73,8 +68,10 @@ fn two_runs_are_bit_identical() {
     let (m1, r1) = run(PaperCase::Case2, Scheme::FtOrdcl);
     let (m2, r2) = run(PaperCase::Case2, Scheme::FtOrdcl);
     assert_eq!(m1, m2);
-    assert_eq!(r1.len(), r2.len());
-    for (a, b) in r1.iter().zip(&r2) {
+    assert_eq!(r1.names(), r2.names());
+    assert_eq!(r1.rows.len(), r2.rows.len());
+    for (a, b) in r1.rows.iter().zip(&r2.rows) {
+        assert_eq!(a.len(), b.len());
         for (x, y) in a.iter().zip(b) {
             assert_eq!(x.to_bits(), y.to_bits());
         }
@@ -87,19 +84,16 @@ fn plant_substeps_refine_the_plant_integration_only() {
     // global error is O(h⁴): at h = 0.01 s against plant time constants ≥ 1 s it is ~1e-10
     // of the signals, so refining changes z_e by far less than 1e-6 m — but not by nothing,
     // which shows the substeps really run.
-    let pp = VesselParams::SUPPLY_VESSEL;
-    let plant = Plant {
-        vessel: DiagonalVessel::new(pp),
-        environment: SinusoidalEnvironment::paper(PaperCase::Case1, &pp),
-    };
+    let plant = supply_plant(PaperCase::Case1);
     let run = |substeps: usize| {
         let config = SimConfig {
             plant_substeps: substeps,
             ..SimConfig::new(60.0, 0.01)
         };
-        let mut c = FtOrdcl::new(FtOrdclParams::reference(Scheme::FtOrdcl), config.step).unwrap();
-        let mut rows = Rows(Vec::new());
-        simulate(
+        let mut c =
+            FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), config.step).unwrap();
+        let mut rows = Rows::for_controller(&c);
+        let end = simulate(
             &plant,
             &Circle::PAPER,
             &mut c,
@@ -108,11 +102,14 @@ fn plant_substeps_refine_the_plant_integration_only() {
             &mut rows,
         )
         .unwrap();
-        rows.0
+        assert!(end.is_completed(), "{end:?}");
+        rows
     };
     let (one, eight) = (run(1), run(8));
+    let z = one.col("z_e");
+    let t = one.col("t");
+    let (one, eight) = (one.rows, eight.rows);
     assert_eq!(one.len(), eight.len());
-    let z = LOG_COLUMNS.iter().position(|c| *c == "z_e").unwrap();
     let worst = one
         .iter()
         .zip(&eight)
@@ -120,5 +117,5 @@ fn plant_substeps_refine_the_plant_integration_only() {
         .fold(0.0, f64::max);
     assert!(worst > 0.0 && worst < 1e-6, "max |Δz_e| = {worst}");
     // The controller still runs at t_k = k h: the time column is unchanged.
-    assert!(one.iter().zip(&eight).all(|(a, b)| a[0] == b[0]));
+    assert!(one.iter().zip(&eight).all(|(a, b)| a[t] == b[t]));
 }

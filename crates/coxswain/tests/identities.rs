@@ -8,31 +8,21 @@
 //! error, five orders tighter than any sign or factor slip (which moves rates by O(1)).
 //! The first second is skipped: the α̇ filter's start-up makes ż_e steep there.
 
+mod common;
+
+use common::{Keep, KeptRecord, supply_plant};
 use coxswain::control::smooth_sign;
 use coxswain::guidance::TrackingError;
 use coxswain::prelude::*;
-use std::ops::ControlFlow;
 
-struct Keep(Vec<StepRecord>);
-
-impl StepObserver for Keep {
-    fn observe(&mut self, r: &StepRecord) -> ControlFlow<()> {
-        self.0.push(*r);
-        ControlFlow::Continue(())
-    }
-}
-
-fn trajectory(case: PaperCase, duration: f64) -> (Vec<StepRecord>, FtOrdclParams, f64) {
-    let pp = VesselParams::SUPPLY_VESSEL;
-    let plant = Plant {
-        vessel: DiagonalVessel::new(pp),
-        environment: SinusoidalEnvironment::paper(case, &pp),
-    };
+fn trajectory(case: PaperCase, duration: f64) -> (Keep, FtOrdclParams, f64) {
+    let plant = supply_plant(case);
     let config = SimConfig::new(duration, 0.01);
+    assert_eq!(config.task.z0, 10.0);
     let params = FtOrdclParams::reference(Scheme::FtOrdcl);
-    let mut c = FtOrdcl::new(params.clone(), config.step).unwrap();
-    let mut keep = Keep(Vec::new());
-    simulate(
+    let mut c = FtOrdcl::from_params(params.clone(), config.step).unwrap();
+    let mut keep = Keep::for_controller(&c);
+    let end = simulate(
         &plant,
         &Circle::PAPER,
         &mut c,
@@ -41,14 +31,15 @@ fn trajectory(case: PaperCase, duration: f64) -> (Vec<StepRecord>, FtOrdclParams
         &mut keep,
     )
     .unwrap();
-    (keep.0, params, config.step)
+    assert!(end.is_completed(), "{end:?}");
+    (keep, params, config.step)
 }
 
 #[test]
 fn polar_form_5_reconstructs_body_frame_errors() {
-    let (records, _, _) = trajectory(PaperCase::Case1, 60.0);
-    for r in &records {
-        let te = r.output.signals.tracking;
+    let (keep, _, _) = trajectory(PaperCase::Case1, 60.0);
+    for r in &keep.records {
+        let te = r.tracking;
         let (s, c) = te.theta_e.sin_cos();
         // (5a), (5b): x_e = z_s cos θ_e, y_e = z_s sin θ_e; z_s ~ 10–30 m here.
         assert!(
@@ -66,21 +57,22 @@ fn polar_form_5_reconstructs_body_frame_errors() {
     }
 }
 
-fn central_rate(records: &[StepRecord], k: usize, h: f64, f: impl Fn(&StepRecord) -> f64) -> f64 {
+fn central_rate(records: &[KeptRecord], k: usize, h: f64, f: impl Fn(&KeptRecord) -> f64) -> f64 {
     (f(&records[k + 1]) - f(&records[k - 1])) / (2.0 * h)
 }
 
 #[test]
 fn error_dynamics_11_and_27_match_finite_differences() {
     for case in [PaperCase::Case1, PaperCase::Case2] {
-        let (records, _, h) = trajectory(case, 120.0);
+        let (keep, _, h) = trajectory(case, 120.0);
+        let records = &keep.records;
         let mut worst = [0.0_f64; 2];
         let mut scale = [0.0_f64; 2];
         for k in 100..records.len() - 1 {
             let r = &records[k];
             let te = TrackingError::new(&r.state, &r.reference, 10.0);
-            let fd_z = central_rate(&records, k, h, |r| r.output.signals.tracking.z_e);
-            let fd_t = central_rate(&records, k, h, |r| r.output.signals.tracking.theta_e);
+            let fd_z = central_rate(records, k, h, |r| r.tracking.z_e);
+            let fd_t = central_rate(records, k, h, |r| r.tracking.theta_e);
             let z_dot = te.z_e_rate(&r.state); // (11)
             let t_dot = te.theta_e_rate(&r.state); // (27)
             worst[0] = worst[0].max((fd_z - z_dot).abs());
@@ -101,14 +93,16 @@ fn error_dynamics_11_and_27_match_finite_differences() {
 
 #[test]
 fn closed_loop_error_equations_14_and_29_hold_with_the_virtual_controls() {
-    let (records, p, _) = trajectory(PaperCase::Case1, 60.0);
-    for r in &records {
-        let sig = &r.output.signals;
-        let te = sig.tracking;
+    let (keep, p, _) = trajectory(PaperCase::Case1, 60.0);
+    let g = &p.guidance;
+    let (u_e, r_e) = (keep.channel("u_e"), keep.channel("r_e"));
+    for r in &keep.records {
+        let (u_e, r_e) = (r.diagnostics[u_e], r.diagnostics[r_e]);
+        let te = r.tracking;
         let (c, _) = (te.cos_theta_e, te.sin_theta_e);
         // (14): ż_e = −k_z1 S(z_e) − k_z2 z_e + u_e cos θ_e, with ż_e from (11).
         let lhs = te.z_e_rate(&r.state);
-        let rhs = -p.k_z1 * smooth_sign(te.z_e, p.iota_z) - p.k_z2 * te.z_e + sig.u_e * c;
+        let rhs = -g.k_z1 * smooth_sign(te.z_e, g.iota_z) - g.k_z2 * te.z_e + u_e * c;
         assert!(
             (lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()),
             "(14): {lhs} vs {rhs}"
@@ -116,7 +110,7 @@ fn closed_loop_error_equations_14_and_29_hold_with_the_virtual_controls() {
         // (29): θ̇_e = −r_e − k_θ1 S(θ_e) − k_θ2 θ_e, with θ̇_e from (27).
         let lhs = te.theta_e_rate(&r.state);
         let rhs =
-            -sig.r_e - p.k_theta1 * smooth_sign(te.theta_e, p.iota_theta) - p.k_theta2 * te.theta_e;
+            -r_e - g.k_theta1 * smooth_sign(te.theta_e, g.iota_theta) - g.k_theta2 * te.theta_e;
         assert!(
             (lhs - rhs).abs() < 1e-9 * (1.0 + lhs.abs()),
             "(29): {lhs} vs {rhs}"

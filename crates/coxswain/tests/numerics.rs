@@ -1,12 +1,15 @@
 //! The numerical building blocks: S_ι and Lemma 3, the RBF basis, the recorded-data window,
 //! RK4's order and the zero-order hold.
 
+mod common;
+
+use coxswain::control::ftordcl::window::{RecordedWindow, WindowSample};
 use coxswain::control::smooth_sign;
-use coxswain::control::window::{RecordedWindow, WindowSample};
 use coxswain::environment::{Environment, SinusoidalEnvironment};
+use coxswain::integrate::rk4;
 use coxswain::rbf::{RbfBasis, RbfParams};
-use coxswain::sim::{Plant, rk4};
-use coxswain::vessel::{DiagonalVessel, VesselModel, VesselParams, VesselState};
+use coxswain::sim::Plant;
+use coxswain::vessel::{Vessel, VesselParams, VesselState};
 
 #[test]
 fn smooth_sign_is_odd_bounded_and_obeys_lemma_3() {
@@ -160,7 +163,7 @@ fn zero_order_hold_keeps_the_input_constant_over_a_step() {
     // x = a h. That identity holds only if all four stages see the same τ_u.
     let params = VesselParams::SUPPLY_VESSEL;
     let plant = Plant {
-        vessel: DiagonalVessel::new(params),
+        vessel: Vessel::supply(),
         environment: SinusoidalEnvironment::NONE,
     };
     let tau_u = 1e5;
@@ -178,38 +181,68 @@ fn zero_order_hold_keeps_the_input_constant_over_a_step() {
     let plant_derivative = plant.derivative(0.25, &VesselState::default(), [tau_u, 0.0]);
     assert!((plant_derivative[3] - tau_u / params.m11).abs() < 1e-15);
     assert_eq!(plant.environment.disturbance(0.25), [0.0; 3]);
-    assert_eq!(plant.vessel.inertia(), [params.m11, params.m22, params.m33]);
+    assert_eq!(
+        plant.vessel.mass(),
+        &[
+            [params.m11, 0.0, 0.0],
+            [0.0, params.m22, 0.0],
+            [0.0, 0.0, params.m33]
+        ]
+    );
 }
 
 #[test]
 fn initial_weights_and_observer_estimates_are_configurable() {
-    use coxswain::control::{Controller, FtOrdcl, FtOrdclParams, Scheme};
+    use common::ftordcl_channel;
+    use coxswain::control::{ControlInput, ControlOutput, Controller, FtOrdcl, FtOrdclParams};
+    use coxswain::control::{Scheme, ftordcl::CHANNELS};
+    use coxswain::guidance::TrackingTask;
     use coxswain::reference::{Circle, Reference};
-    let state = coxswain::PAPER_INITIAL_STATE;
+    use coxswain::vessel::Measurement;
+    let measurement = Measurement::new(coxswain::PAPER_INITIAL_STATE);
     let reference = Circle::PAPER.sample(0.0);
+    let input = ControlInput {
+        t: 0.0,
+        measurement,
+        reference,
+        tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+    };
+    let first_step = |c: &mut FtOrdcl| -> (ControlOutput, Vec<f64>) {
+        let mut diagnostics = vec![f64::NAN; CHANNELS.len()];
+        let out = c.step(&input, &mut diagnostics).unwrap();
+        (out, diagnostics)
+    };
+    let (w_u_norm, w_r_norm) = (ftordcl_channel("W_u_norm"), ftordcl_channel("W_r_norm"));
     let h = 0.01;
     let mut reference_params = FtOrdclParams::reference(Scheme::FtOrdcl);
-    let default = FtOrdcl::new(reference_params.clone(), h)
-        .unwrap()
-        .step(0.0, &state, &reference)
-        .unwrap();
+    let (default, default_diagnostics) =
+        first_step(&mut FtOrdcl::from_params(reference_params.clone(), h).unwrap());
     // SPEC §9: Ŵ(0) = 0 and d̂(0) = 0, so D̂(0) = 0.
     assert_eq!(
-        (default.signals.d_u_estimate(), default.signals.w_u_norm),
-        (0.0, 0.0)
+        (default.estimate, default_diagnostics[w_u_norm]),
+        (Some([0.0, 0.0]), 0.0)
     );
 
-    // Ŵ_u(0) = 1 on every node: ‖Ŵ_u‖ = √45 and Ŵ_uᵀΦ = ΣΦ; d̂_u(0) = 500 N, d̂_r(0) = −7 N·m.
+    // d̂_u(0) = 500 N, d̂_r(0) = −7 N·m alone: with Ŵ(0) = 0, D̂(0) = Ŵᵀ Φ + d̂ = d̂ exactly.
+    let mut observer_params = reference_params.clone();
+    observer_params.initial_d_u_hat = 500.0;
+    observer_params.initial_d_r_hat = -7.0;
+    let (observer_only, _) = first_step(&mut FtOrdcl::from_params(observer_params, h).unwrap());
+    assert_eq!(observer_only.estimate, Some([500.0, -7.0]));
+
+    // Ŵ_u(0) = 1 on every node: ‖Ŵ_u‖ = √45 and Ŵ_uᵀΦ = ΣΦ; with d̂_u(0) = 500 N,
+    // d̂_r(0) = −7 N·m too, D̂_u(0) = ΣΦ + 500 and D̂_r(0) = 0 + (−7).
     reference_params.initial_weights_u = vec![1.0; 45];
     reference_params.initial_d_u_hat = 500.0;
     reference_params.initial_d_r_hat = -7.0;
-    let mut c = FtOrdcl::new(reference_params.clone(), h).unwrap();
-    let out = c.step(0.0, &state, &reference).unwrap();
+    let mut c = FtOrdcl::from_params(reference_params.clone(), h).unwrap();
+    let (out, diagnostics) = first_step(&mut c);
     let phi_sum: f64 = c.basis_values().iter().sum();
-    assert!((out.signals.w_u_norm - 45f64.sqrt()).abs() < 1e-12);
-    assert_eq!(out.signals.w_r_norm, 0.0);
-    assert!((out.signals.network_u - phi_sum).abs() < 1e-12);
-    assert_eq!((out.signals.d_u_hat, out.signals.d_r_hat), (500.0, -7.0));
+    assert!((diagnostics[w_u_norm] - 45f64.sqrt()).abs() < 1e-12);
+    assert_eq!(diagnostics[w_r_norm], 0.0);
+    let [d_u_estimate, d_r_estimate] = out.estimate.unwrap();
+    assert!(((d_u_estimate - 500.0) - phi_sum).abs() < 1e-12);
+    assert_eq!(d_r_estimate, -7.0);
     // Both lower τ by exactly what they add to the estimate, (18) and (33).
     assert!((out.tau_u - (default.tau_u - phi_sum - 500.0)).abs() < 1e-9);
     assert!((out.tau_r - (default.tau_r + 7.0)).abs() < 1e-6);
@@ -219,6 +252,6 @@ fn initial_weights_and_observer_estimates_are_configurable() {
 
     // A weight vector of the wrong length is rejected with its rule.
     reference_params.initial_weights_r = vec![0.0; 3];
-    let err = FtOrdcl::new(reference_params, h).unwrap_err();
+    let err = FtOrdcl::from_params(reference_params, h).unwrap_err();
     assert!(err.to_string().contains("initial_weights_r"), "{err}");
 }

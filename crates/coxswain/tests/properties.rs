@@ -1,17 +1,22 @@
 //! Property tests: the controller never panics and returns finite outputs or a typed error;
 //! the vessel model conserves what it must (speed under rotation, energy without inputs).
 
-use coxswain::control::{ControlError, Controller, FtOrdcl, FtOrdclParams, Scheme, Signals};
+use coxswain::control::ftordcl::CHANNELS;
+use coxswain::control::{
+    ControlError, ControlInput, ControlOutput, Controller, FtOrdcl, FtOrdclParams, Scheme,
+};
 use coxswain::environment::SinusoidalEnvironment;
+use coxswain::guidance::{GuidanceError, TrackingError, TrackingTask};
 use coxswain::reference::ReferenceSample;
 use coxswain::sim::Plant;
-use coxswain::vessel::{DiagonalVessel, VesselModel, VesselParams, VesselState};
+use coxswain::vessel::{Measurement, Vessel, VesselParams, VesselSpec, VesselState};
 use proptest::prelude::*;
 
 const EPS: f64 = f64::EPSILON;
 
-/// Valid controller parameters around the reference ones, and a valid step for them.
-fn params() -> impl Strategy<Value = (FtOrdclParams, f64)> {
+/// Valid controller parameters around the reference ones, a valid step for them, and the
+/// tracking task (its `z0`).
+fn params() -> impl Strategy<Value = (FtOrdclParams, f64, TrackingTask)> {
     (
         (0.1f64..100.0, 0.0f64..1.0, 0.0f64..5.0, 0.01f64..2.0),
         (0.0f64..0.1, 0.0f64..5.0, 0.01f64..2.0),
@@ -31,13 +36,12 @@ fn params() -> impl Strategy<Value = (FtOrdclParams, f64)> {
                 let (h, m, tf_factor, observer, ft_nn) = w;
                 let mut p =
                     FtOrdclParams::reference(if ft_nn { Scheme::FtNn } else { Scheme::FtOrdcl });
-                p.z0 = z0;
-                p.k_z1 = k_z1;
-                p.k_z2 = k_z2;
-                p.iota_z = iota_z;
-                p.k_theta1 = k_t1;
-                p.k_theta2 = k_t2;
-                p.iota_theta = iota_t;
+                p.guidance.k_z1 = k_z1;
+                p.guidance.k_z2 = k_z2;
+                p.guidance.iota_z = iota_z;
+                p.guidance.k_theta1 = k_t1;
+                p.guidance.k_theta2 = k_t2;
+                p.guidance.iota_theta = iota_t;
                 p.k_u1 = k_u1;
                 p.k_u2 = k_u2;
                 p.k_r1 = k_r1;
@@ -51,7 +55,7 @@ fn params() -> impl Strategy<Value = (FtOrdclParams, f64)> {
                 p.tau_d = m as f64 * h;
                 p.t_f = tf_factor * h;
                 p.observer = observer;
-                (p, h)
+                (p, h, TrackingTask { z0 })
             },
         )
 }
@@ -92,8 +96,34 @@ fn reference() -> impl Strategy<Value = ReferenceSample> {
     })
 }
 
-fn signals_finite(s: &Signals) -> bool {
-    let t = &s.tracking;
+/// The controller's input at `t`, as the simulator builds it: the measurement of `state` and
+/// the task's errors relative to `reference`.
+fn control_input(
+    task: &TrackingTask,
+    t: f64,
+    state: &VesselState,
+    reference: &ReferenceSample,
+) -> ControlInput {
+    let measurement = Measurement::new(*state);
+    ControlInput {
+        t,
+        measurement,
+        reference: *reference,
+        tracking: task.errors(&measurement, reference),
+    }
+}
+
+/// Everything a step that succeeded gives or was given: the tracking errors it accepted, its
+/// inputs, its estimate `D̂ = Ŵᵀ Φ + d̂` (42), its diagnostics (u_e, r_e, α_u, α_r, ‖Ŵ_u‖, ‖Ŵ_r‖,
+/// E_u, E_r, the weight-update stability number) and the state it advanced to (weights, basis,
+/// window integral).
+fn step_finite(
+    t: &TrackingError,
+    out: &ControlOutput,
+    diagnostics: &[f64],
+    controller: &FtOrdcl,
+) -> bool {
+    let estimate = out.estimate.unwrap_or([f64::NAN; 2]);
     [
         t.x_e,
         t.y_e,
@@ -104,26 +134,17 @@ fn signals_finite(s: &Signals) -> bool {
         t.sin_theta_e,
         t.zeta1,
         t.zeta2,
-        s.alpha_u,
-        s.alpha_r,
-        s.alpha_u_dot,
-        s.alpha_r_dot,
-        s.u_e,
-        s.r_e,
-        s.network_u,
-        s.network_r,
-        s.d_u_hat,
-        s.d_r_hat,
-        s.w_u_norm,
-        s.w_r_norm,
-        s.e_u,
-        s.e_r,
-        s.stability_u,
-        s.stability_r,
-        s.d_u_estimate(),
-        s.d_r_estimate(),
+        out.tau_u,
+        out.tau_r,
+        estimate[0],
+        estimate[1],
     ]
     .iter()
+    .chain(diagnostics)
+    .chain(controller.weights_u())
+    .chain(controller.weights_r())
+    .chain(controller.basis_values())
+    .chain(controller.window_basis_integral())
     .all(|v| v.is_finite())
 }
 
@@ -134,20 +155,32 @@ proptest! {
     /// typed error, and never panics; after an error the run would stop, so the test does.
     #[test]
     fn controller_steps_are_finite_or_typed_errors(
-        (params, h) in params(),
+        (params, h, task) in params(),
         steps in proptest::collection::vec((state(), reference()), 1..12),
     ) {
         prop_assert!(params.violations(h).is_empty(), "{:?}", params.violations(h));
-        let mut c = FtOrdcl::new(params, h).unwrap();
+        prop_assert!(task.violations().is_empty(), "{:?}", task.violations());
+        let mut c = FtOrdcl::from_params(params, h).unwrap();
+        prop_assert_eq!(c.channels(), CHANNELS);
+        let mut diagnostics = vec![f64::NAN; CHANNELS.len()];
         for (k, (s, r)) in steps.iter().enumerate() {
-            match c.step(k as f64 * h, s, r) {
+            let input = control_input(&task, k as f64 * h, s, r);
+            match c.step(&input, &mut diagnostics) {
                 Ok(out) => {
                     prop_assert!(out.tau_u.is_finite() && out.tau_r.is_finite());
-                    prop_assert!(signals_finite(&out.signals), "{:?}", out.signals);
+                    prop_assert!(
+                        step_finite(&input.tracking, &out, &diagnostics, &c),
+                        "{:?} {:?} {:?}",
+                        input.tracking,
+                        out,
+                        diagnostics
+                    );
                 }
                 Err(
-                    ControlError::BearingSingularity { .. }
-                    | ControlError::RangeSingularity { .. }
+                    ControlError::Guidance(
+                        GuidanceError::BearingSingularity { .. }
+                        | GuidanceError::RangeSingularity { .. },
+                    )
                     | ControlError::NonFinite { .. }
                     | ControlError::UnstableUpdate { .. },
                 ) => break,
@@ -165,7 +198,7 @@ proptest! {
         v in -50.0f64..50.0,
         r in -1.0f64..1.0,
     ) {
-        let vessel = DiagonalVessel::new(VesselParams::SUPPLY_VESSEL);
+        let vessel = Vessel::supply();
         let s = VesselState { x: 1.0, y: 2.0, phi, u, v, r };
         let d = vessel.derivative(&s, [0.0; 3]);
         let earth = d[0].hypot(d[1]);
@@ -190,7 +223,7 @@ proptest! {
         prop_assert!((terms[0] + terms[1] + terms[2]).abs() <= 8.0 * EPS * scale);
 
         let p = VesselParams { m11, m22, m33, d11, d22, d33 };
-        let n = DiagonalVessel::new(p).internal_forces([u, v, r]);
+        let n = VesselSpec::diagonal(&p).check().unwrap().internal_forces([u, v, r]);
         let power = u * n[0] + v * n[1] + r * n[2];
         let damping = -(d11 * u * u + d22 * v * v + d33 * r * r);
         let scale = scale + damping.abs();
@@ -216,7 +249,10 @@ proptest! {
     ) {
         // Damping as a rate d/m in (0.001, 1) 1/s.
         let p = VesselParams { m11, m22, m33, d11: fd11 * m11, d22: fd22 * m22, d33: fd33 * m33 };
-        let plant = Plant { vessel: DiagonalVessel::new(p), environment: SinusoidalEnvironment::NONE };
+        let plant = Plant {
+            vessel: VesselSpec::diagonal(&p).check().unwrap(),
+            environment: SinusoidalEnvironment::NONE,
+        };
         let energy = |s: &VesselState| 0.5 * (m11 * s.u * s.u + m22 * s.v * s.v + m33 * s.r * s.r);
         let mut s = VesselState { x: 0.0, y: 0.0, phi: 0.3, u, v, r };
         for k in 0..steps {
@@ -241,7 +277,8 @@ proptest! {
 /// A non-finite measurement is a typed error, not a panic or a non-finite output.
 #[test]
 fn non_finite_measurement_is_a_typed_error() {
-    let mut c = FtOrdcl::new(FtOrdclParams::default(), 0.01).unwrap();
+    let mut c = FtOrdcl::from_params(FtOrdclParams::default(), 0.01).unwrap();
+    let mut diagnostics = vec![0.0; CHANNELS.len()];
     let s = VesselState {
         x: f64::NAN,
         ..coxswain::PAPER_INITIAL_STATE
@@ -250,8 +287,9 @@ fn non_finite_measurement_is_a_typed_error() {
         y_d: 200.0,
         ..Default::default()
     };
+    let input = control_input(&TrackingTask::PAPER, 0.0, &s, &r);
     assert!(matches!(
-        c.step(0.0, &s, &r),
+        c.step(&input, &mut diagnostics),
         Err(ControlError::NonFinite {
             quantity: "measured state",
             ..
@@ -262,7 +300,8 @@ fn non_finite_measurement_is_a_typed_error() {
 /// The vessel on the desired point is the range singularity of (28).
 #[test]
 fn vessel_on_the_desired_point_is_a_range_singularity() {
-    let mut c = FtOrdcl::new(FtOrdclParams::default(), 0.01).unwrap();
+    let mut c = FtOrdcl::from_params(FtOrdclParams::default(), 0.01).unwrap();
+    let mut diagnostics = vec![0.0; CHANNELS.len()];
     let s = VesselState {
         x: 0.0,
         y: 200.0,
@@ -272,9 +311,12 @@ fn vessel_on_the_desired_point_is_a_range_singularity() {
         y_d: 200.0,
         ..Default::default()
     };
+    let input = control_input(&TrackingTask::PAPER, 0.0, &s, &r);
     assert!(matches!(
-        c.step(0.0, &s, &r),
-        Err(ControlError::RangeSingularity { .. })
+        c.step(&input, &mut diagnostics),
+        Err(ControlError::Guidance(
+            GuidanceError::RangeSingularity { .. }
+        ))
     ));
 }
 
@@ -287,10 +329,10 @@ fn oversized_window_or_grid_is_invalid_not_a_panic() {
         tau_d: 1e300,
         ..FtOrdclParams::default()
     };
-    let e = FtOrdcl::new(p, 0.01).unwrap_err();
+    let e = FtOrdcl::from_params(p, 0.01).unwrap_err();
     assert!(e.0.iter().any(|v| v.field == "tau_d"), "{e}");
     let mut p = FtOrdclParams::default();
     p.rbf.centers = [vec![0.0; 100], vec![0.0; 100], vec![0.0; 11]];
-    let e = FtOrdcl::new(p, 0.01).unwrap_err();
+    let e = FtOrdcl::from_params(p, 0.01).unwrap_err();
     assert!(e.0.iter().any(|v| v.field == "rbf"), "{e}");
 }

@@ -9,12 +9,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, anyhow};
-use coxswain::metrics::METRIC_INFO;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::table::{
-    MAIN_METRICS, Manifest, Summary, fmt_num, median_p5_p95, metric_index, stats_cells,
+    MAIN_METRICS, Manifest, Summary, fmt_num, median_p5_p95, metric_index, metric_info,
+    metric_info_at, stats_cells,
 };
 use crate::output::write_atomic;
 
@@ -79,7 +79,7 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
 
 fn box_plot(metric: &str, s: &Summary) -> Option<(String, Vec<Shape>)> {
     let k = metric_index(metric);
-    let (_, unit, label) = METRIC_INFO[k];
+    let (_, unit, label) = metric_info_at(k);
     let all: Vec<f64> = s
         .variants
         .iter()
@@ -367,7 +367,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         "<h2>Main metrics: median [p5, p95]</h2>\n<table><tr><th>variant</th><th>failed</th>",
     );
     for key in MAIN_METRICS {
-        let (_, unit, label) = METRIC_INFO[metric_index(key)];
+        let (_, unit, label) = metric_info_at(metric_index(key));
         let _ = write!(
             o,
             "<th>{} ({})<br><code>{key}</code></th>",
@@ -429,7 +429,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     }
     o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
     for v in &s.variants {
-        for ((key, unit, _), st) in METRIC_INFO.iter().zip(&v.stats) {
+        for ((key, unit, _), st) in metric_info().zip(&v.stats) {
             let cells: String = stats_cells(st.as_ref())
                 .iter()
                 .map(|c| format!("<td>{c}</td>"))

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use coxswain::metrics::METRIC_INFO;
+use coxswain::metrics::METRICS;
 use serde_json::{Value, json};
 
 use crate::output::{json_number, push_float, to_pretty, write_atomic};
@@ -25,8 +25,8 @@ pub struct Row {
     pub error: String,
     /// Steps completed.
     pub steps: usize,
-    /// The 16 metrics in [`METRIC_INFO`] order; all `None` for a failed run.
-    pub metrics: [Option<f64>; 16],
+    /// The 16 metrics in [`METRICS`] order; all `None` for a failed run.
+    pub metrics: Vec<Option<f64>>,
 }
 
 impl Row {
@@ -38,7 +38,7 @@ impl Row {
             draws,
             error: error.replace(['\n', '\r'], " "),
             steps: 0,
-            metrics: [None; 16],
+            metrics: vec![None; METRICS.len()],
         }
     }
 
@@ -58,7 +58,8 @@ impl Row {
                 metrics: o
                     .metrics
                     .entries()
-                    .map(|(_, v)| v.filter(|x| x.is_finite())),
+                    .map(|(_, v)| v.filter(|x| x.is_finite()))
+                    .collect(),
             },
         }
     }
@@ -150,7 +151,7 @@ impl Manifest {
         let mut cols: Vec<&str> = vec!["run", "variant"];
         cols.extend(self.vary.iter().map(String::as_str));
         cols.extend(["status", "error", "steps"]);
-        cols.extend(METRIC_INFO.iter().map(|(k, _, _)| *k));
+        cols.extend(METRICS.iter().map(|d| d.key));
         cols.join(",")
     }
 }
@@ -176,10 +177,10 @@ pub fn runs_csv(m: &Manifest, rows: &[Row]) -> String {
         }
         write!(out, ",{},{},{}", r.status(), quote(&r.error), r.steps)
             .expect("writing to a String");
-        for v in r.metrics {
+        for v in &r.metrics {
             out.push(',');
             if let Some(x) = v {
-                push_float(&mut out, &mut buf, x);
+                push_float(&mut out, &mut buf, *x);
             }
         }
         out.push('\n');
@@ -251,7 +252,7 @@ pub fn parse_runs_csv(m: &Manifest, text: &str, file: &str) -> Result<Vec<Row>, 
             ));
         }
         let steps = f[4 + nd].parse().map_err(|_| bad("bad steps"))?;
-        let mut metrics = [None; 16];
+        let mut metrics = vec![None; METRICS.len()];
         for (slot, s) in metrics.iter_mut().zip(&f[5 + nd..]) {
             *slot = num(s)?;
         }
@@ -339,7 +340,7 @@ pub struct VariantSummary {
     pub failed: usize,
     /// The failed run indices.
     pub failed_runs: Vec<usize>,
-    /// Per metric ([`METRIC_INFO`] order): the statistics over completed runs.
+    /// Per metric ([`METRICS`] order): the statistics over completed runs.
     pub stats: Vec<Option<Stats>>,
     /// Per metric: the values over completed runs (for the plots).
     pub values: Vec<Vec<f64>>,
@@ -380,20 +381,20 @@ pub fn summarize(m: &Manifest, rows: &[Row]) -> Summary {
             failed: 0,
             failed_runs: Vec::new(),
             stats: Vec::new(),
-            values: vec![Vec::new(); 16],
+            values: vec![Vec::new(); METRICS.len()],
         })
         .collect();
     // by_run[run][variant] = metrics of completed runs.
-    let mut by_run: std::collections::BTreeMap<usize, Vec<Option<[Option<f64>; 16]>>> =
+    let mut by_run: std::collections::BTreeMap<usize, Vec<Option<Vec<Option<f64>>>>> =
         std::collections::BTreeMap::new();
     for r in rows {
         let Some(i) = idx(&r.variant) else { continue };
         let v = &mut variants[i];
         v.runs += 1;
         if r.completed() {
-            for (vals, x) in v.values.iter_mut().zip(r.metrics) {
+            for (vals, x) in v.values.iter_mut().zip(&r.metrics) {
                 if let Some(x) = x {
-                    vals.push(x);
+                    vals.push(*x);
                 }
             }
         } else {
@@ -401,7 +402,7 @@ pub fn summarize(m: &Manifest, rows: &[Row]) -> Summary {
             v.failed_runs.push(r.run);
         }
         by_run.entry(r.run).or_insert_with(|| vec![None; nv])[i] =
-            r.completed().then_some(r.metrics);
+            r.completed().then(|| r.metrics.clone());
     }
     for v in &mut variants {
         v.stats = v.values.iter().map(|vals| Stats::of(vals)).collect();
@@ -414,7 +415,7 @@ pub fn summarize(m: &Manifest, rows: &[Row]) -> Summary {
                     let (mut n, mut wa, mut wb, mut ratios) = (0usize, 0usize, 0usize, Vec::new());
                     for per in by_run.values() {
                         if let (Some(Some(ma)), Some(Some(mb))) =
-                            (per[a].map(|m| m[k]), per[b].map(|m| m[k]))
+                            (per[a].as_ref().map(|m| m[k]), per[b].as_ref().map(|m| m[k]))
                         {
                             n += 1;
                             wa += usize::from(ma < mb);
@@ -447,7 +448,7 @@ pub fn summary_json(m: &Manifest, s: &Summary) -> Value {
         .iter()
         .map(|v| {
             let mut metrics = serde_json::Map::new();
-            for ((key, unit, _), st) in METRIC_INFO.iter().zip(&v.stats) {
+            for ((key, unit, _), st) in metric_info().zip(&v.stats) {
                 let value = match st {
                     None => json!({"unit": unit, "n": 0}),
                     Some(st) => json!({
@@ -479,7 +480,7 @@ pub fn summary_json(m: &Manifest, s: &Summary) -> Value {
         .iter()
         .map(|(a, b, stats)| {
             let mut metrics = serde_json::Map::new();
-            for ((key, _, _), p) in METRIC_INFO.iter().zip(stats) {
+            for ((key, _, _), p) in metric_info().zip(stats) {
                 metrics.insert(
                     key.to_string(),
                     json!({
@@ -515,11 +516,22 @@ pub const MAIN_METRICS: [&str; 6] = [
     "max_abs_tau_u",
 ];
 
-/// The index of metric `key` in [`METRIC_INFO`].
+/// `(key, unit, label)` of every metric, in [`METRICS`] order.
+pub fn metric_info() -> impl Iterator<Item = (&'static str, &'static str, &'static str)> {
+    METRICS.iter().map(|d| (d.key, d.unit, d.label))
+}
+
+/// `(key, unit, label)` of metric `i` of [`METRICS`].
+pub fn metric_info_at(i: usize) -> (&'static str, &'static str, &'static str) {
+    let d = &METRICS[i];
+    (d.key, d.unit, d.label)
+}
+
+/// The index of metric `key` in [`METRICS`].
 pub fn metric_index(key: &str) -> usize {
-    METRIC_INFO
+    METRICS
         .iter()
-        .position(|(k, _, _)| *k == key)
+        .position(|d| d.key == key)
         .expect("a metric key")
 }
 
@@ -588,7 +600,7 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
     let mut head = "| variant | failed |".to_string();
     let mut rule = "|---|---|".to_string();
     for key in MAIN_METRICS {
-        let (_, unit, _) = METRIC_INFO[metric_index(key)];
+        let (_, unit, _) = metric_info_at(metric_index(key));
         let _ = write!(head, " {key} ({unit}) |");
         rule.push_str("---|");
     }
@@ -631,7 +643,7 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
         "| variant | metric | n | mean | std | median | p5 | p95 |\n|---|---|---|---|---|---|---|---|"
     );
     for v in &s.variants {
-        for ((key, unit, _), st) in METRIC_INFO.iter().zip(&v.stats) {
+        for ((key, unit, _), st) in metric_info().zip(&v.stats) {
             let _ = writeln!(
                 w,
                 "| {} | {key} ({unit}) | {} |",

@@ -15,7 +15,9 @@
 pub mod filter;
 pub mod ftordcl;
 
+use crate::Violation;
 use crate::guidance::{GuidanceError, TrackingError};
+use crate::params::Parameters;
 use crate::reference::ReferenceSample;
 use crate::vessel::{Measurement, VesselState};
 
@@ -205,4 +207,24 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
     fn reset(&mut self) {
         (**self).reset()
     }
+}
+
+/// A controller's parameter set: its keys ([`Parameters`]), its rules and how it becomes a
+/// controller. A scenario reader needs nothing else to offer a controller by name.
+pub trait ControllerParams: Parameters + Clone + Default + std::fmt::Debug + Send + Sync {
+    /// The controller these parameters make.
+    type Controller: Controller + Send + 'static;
+
+    /// The diagnostic channels the controller declares.
+    const CHANNELS: &'static [Channel];
+
+    /// Whether the controller estimates the lumped unknowns ([`Controller::estimates_unknowns`]).
+    const ESTIMATES_UNKNOWNS: bool;
+
+    /// Every rule the parameters break for controller period `step` (range rules of every key
+    /// and cross-field rules).
+    fn violations(&self, step: f64) -> Vec<Violation>;
+
+    /// The controller for period `step`, or every broken rule.
+    fn build(&self, step: f64) -> Result<Self::Controller, InvalidParams>;
 }

@@ -12,7 +12,11 @@ pub mod window;
 use self::observer::DisturbanceObserver;
 use self::window::{RecordedWindow, WindowSample};
 use super::filter::DerivativeFilter;
-use super::{Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, Watch};
+use super::{
+    Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
+    Watch,
+};
+use crate::Violation;
 use crate::guidance::smooth_sign;
 use crate::rbf::RbfBasis;
 
@@ -226,6 +230,20 @@ impl NodeSums {
             acc.p_sq += p * p;
         }
         acc
+    }
+}
+
+impl ControllerParams for FtOrdclParams {
+    type Controller = FtOrdcl;
+    const CHANNELS: &'static [Channel] = CHANNELS;
+    const ESTIMATES_UNKNOWNS: bool = true;
+
+    fn violations(&self, step: f64) -> Vec<Violation> {
+        FtOrdclParams::violations(self, step)
+    }
+
+    fn build(&self, step: f64) -> Result<FtOrdcl, InvalidParams> {
+        FtOrdcl::from_params(self.clone(), step)
     }
 }
 

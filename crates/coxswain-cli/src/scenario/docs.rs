@@ -1,0 +1,303 @@
+//! `docs/scenario.md` and `docs/outputs.md`, generated from the definitions: the core key
+//! registry, every registered controller's and path's key list, the log schema and the
+//! metric list. A test fails when the files in the repository differ from what this writes.
+
+use std::fmt::Write as _;
+
+use coxswain::control::{ChannelGroup, Controller};
+use coxswain::log::LogSchema;
+use coxswain::metrics::METRICS;
+
+use super::controllers::{CONTROLLERS, ControllerConfig};
+use super::erased::KeyDoc;
+use super::keys::{self, Key};
+use super::paths::{PATHS, PathConfig};
+use super::{MAX_RBF_NODES, Scenario};
+
+const INTRO: &str = "# Scenario files: every key, its default and its rule
+
+<!-- Generated from the key definitions (`coxswain_cli::scenario::docs`); do not edit by hand:
+run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test docs` after changing a definition. -->
+
+A scenario is a TOML file. Every key is optional: a missing key takes the default below, which
+is SPEC §9's reference configuration (Case 1, FT-ORDCL). `scenarios/case1.toml` and
+`scenarios/case2.toml` write every common key out.
+
+`coxswain check FILE…` and `coxswain run FILE --out DIR` read a file in two passes:
+
+1. **parse**: TOML syntax, known keys, value types; defaults filled in;
+2. **check**: every range rule and cross-field rule below. Only a checked scenario runs.
+
+Each pass reports **every** problem of the file at once, one line each, on stderr:
+
+```
+error: FILE: key `controller.tau_d` = 0.005: must be at least one step (step = 0.01 s): the window needs one interval
+error: FILE: key `vessel.d11` = -1: must be finite and >= 0
+```
+
+(file, dotted key, the value as written or computed, the rule). Syntax errors give the line
+and column: `error: FILE: invalid TOML at line 3, column 8: …`. A file with any problem exits
+with code 2 and writes nothing: the `--out` directory is not even created. Type and
+unknown-key problems come first, then the range problems of every key that was read (a key
+with a type problem keeps its default for the range pass, so it adds no second line). Unknown
+keys, in every table, are errors that list the known ones.
+
+Conventions: *number* accepts a TOML float or integer; `inf`, `-inf`, `nan` are TOML floats
+and are rejected wherever the rule says *finite*.
+";
+
+const STARTUP: &str = "
+**Start-up rules** (for a controller that uses the virtual controls (13), (28); checked once
+everything else is valid, reported under the key `initial`): the initial distance to the
+desired point `z_s(0)` must exceed `controller.min_z_s` (α_r of (28) divides by `z_s`); the
+initial bearing error must satisfy `|θ_e(0)| < π/2` (α_u of (13) divides by `cos θ_e`: the
+desired point must start behind the vessel's beam line; with the paper's position `(20, 190)`
+and the circle, `phi = π − 0.0628` gives `θ_e(0) ≈ 2.74` rad and is rejected); and
+`|cos θ_e(0)| ≥ controller.min_cos_theta_e`.
+";
+
+const STABILITY: &str = "
+### The weight-update stability number (FT-ORDCL, FT-NN)
+
+The weights (24), (39) are advanced by forward Euler, which is stable only while
+`h · γ · k_w · ‖p‖² < 2` (`p` is the window integral (21) of the basis, so `‖p‖` grows with
+`tau_d`). It is checked every step for both networks: a warning is printed once on stderr (and
+kept in `summary.json`'s `warnings`) when it passes 1, and the run **fails** (exit code 1) when
+it reaches `stability_limit`, naming `h`, `gamma`, `k_w` and `tau_d`. With the paper's gains,
+`step = 0.02, tau_d = 0.1` fails at `t = 0.06` s; the reference `step = 0.01, tau_d = 0.05`
+peaks near 0.78. It depends on the run, so it is not a file rule.
+";
+
+const FAULTS: &str = "
+## Faults during a run
+
+Whatever the limits, a run also fails (exit code 1) on a singularity (`z_s` or `|cos θ_e|`
+below its minimum), on any non-finite state, control, estimate or logged value, and on an
+unstable weight update. A failed run keeps `timeseries.csv` with every row up to the last good
+step (all finite: the CSV never contains `NaN` or `inf`) and `summary.json` with
+`\"status\": \"failed\"`, the `\"error\"` text (time, quantity, state) and the `\"last_state\"`.
+
+Exit codes: 0 success, 1 a run failed, 2 bad input (arguments, files, keys, values), 130
+interrupted (Ctrl-C: no output file is left under its final name, and no temporary file).
+";
+
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+fn header(out: &mut String) {
+    out.push_str("\n| key | type | default | unit | rule | meaning |\n| --- | --- | --- | --- | --- | --- |\n");
+}
+
+fn row(out: &mut String, key: &str, d: &KeyDoc) {
+    let unit = if d.unit.is_empty() { "" } else { d.unit };
+    let _ = writeln!(
+        out,
+        "| `{key}` | {} | `{}` | {} | {} | {} |",
+        d.type_name,
+        cell(&d.default),
+        cell(unit),
+        cell(&d.rule),
+        cell(d.doc)
+    );
+}
+
+fn core_docs(list: &'static [Key]) -> Vec<KeyDoc> {
+    let defaults = Scenario::default();
+    list.iter()
+        .map(|k| KeyDoc {
+            key: k.param.key,
+            type_name: k.param.field.type_name(),
+            unit: k.param.unit,
+            default: if k.param.key == "name" {
+                "the file stem".into()
+            } else {
+                k.param.field.show(&defaults)
+            },
+            rule: k.param.rule.text(),
+            doc: k.param.doc,
+        })
+        .collect()
+}
+
+/// The text of `docs/scenario.md`.
+pub fn scenario_markdown() -> String {
+    let mut out = String::from(INTRO);
+    for (section, heading, list) in keys::SECTIONS {
+        if section.is_empty() {
+            let _ = writeln!(out, "\n## {heading}");
+        } else {
+            let _ = writeln!(out, "\n## `[{section}]`: {heading}");
+        }
+        header(&mut out);
+        if *section == "disturbance" {
+            out.push_str("| `case` | integer | `1` |  | must be 0 (none), 1 or 2 (SPEC §2) | The paper's case: 0 none, 1 Case 1, 2 Case 2 (f × 1.1, τ_e × 1.2). |\n");
+        }
+        for d in core_docs(list) {
+            row(&mut out, d.key, &d);
+        }
+        match *section {
+            "initial" => out.push_str(STARTUP),
+            "vessel" => out.push_str(
+                "\nThe controller's nominal `controller.m11`, `controller.m33` follow `vessel.m11`, \
+                 `vessel.m33` unless `[controller]` sets them; a broken vessel value is reported \
+                 once, under `vessel.*`.\n",
+            ),
+            "limits" => out.push_str(
+                "\nA run whose state or input passes one of these fails with a divergence error \
+                 (exit code 1) before it can overflow.\n",
+            ),
+            _ => {}
+        }
+    }
+
+    out.push_str("\n## `[reference]`: the desired trajectory\n");
+    header(&mut out);
+    let kinds: Vec<String> = PATHS.iter().map(|k| format!("`\"{}\"`", k.name)).collect();
+    let _ = writeln!(
+        out,
+        "| `kind` | string | `\"{}\"` |  | one of {} | The path; each kind has the keys below, unknown for the others. |",
+        PATHS[0].name,
+        kinds.join(", ")
+    );
+    for kind in PATHS {
+        let _ = writeln!(out, "\n### `kind = \"{}\"`\n\n{}", kind.name, kind.doc);
+        header(&mut out);
+        for d in PathConfig::docs(kind) {
+            row(&mut out, d.key, &d);
+        }
+    }
+
+    out.push_str("\n## `[controller]`: the controller\n");
+    header(&mut out);
+    let schemes: Vec<String> = CONTROLLERS
+        .iter()
+        .map(|k| format!("`\"{}\"`", k.scheme))
+        .collect();
+    let _ = writeln!(
+        out,
+        "| `scheme` | string | `\"{}\"` |  | one of {} | The controller; `run --controller` and `compare --controllers` choose it too. |",
+        CONTROLLERS[0].scheme,
+        schemes.join(", ")
+    );
+    for d in core_docs(keys::CONTROLLER) {
+        row(&mut out, d.key, &d);
+    }
+    out.push_str(
+        "\nThe other keys belong to the scheme's family. Switching the scheme from outside the \
+         file (`--controller`, a sweep variant, `compare`) keeps the file's keys within a family \
+         (FT-ORDCL ⇄ FT-NN) and gives the scheme's fixed keys its values; another family starts \
+         from its defaults. A file that names a scheme and sets one of its fixed keys to another \
+         value is an error naming both keys.\n",
+    );
+    let mut seen: Vec<std::any::TypeId> = Vec::new();
+    for kind in CONTROLLERS {
+        let defaults = (kind.defaults)();
+        let _ = writeln!(
+            out,
+            "\n### `scheme = \"{}\"`: {}\n\n{}",
+            kind.scheme, kind.label, kind.doc
+        );
+        if !kind.fixed.is_empty() {
+            let fixed: Vec<String> = kind
+                .fixed
+                .iter()
+                .map(|k| {
+                    format!(
+                        "`{k} = {}`",
+                        defaults
+                            .number(k)
+                            .map_or("?".into(), super::erased::shown_number)
+                    )
+                })
+                .collect();
+            let _ = writeln!(out, "\nFixed by the scheme: {}.", fixed.join(", "));
+        }
+        let family = defaults.as_any().type_id();
+        if seen.contains(&family) {
+            out.push_str("\nThe same keys as the scheme above.\n");
+            continue;
+        }
+        seen.push(family);
+        header(&mut out);
+        for d in ControllerConfig::docs(kind) {
+            let key = match d.key.split_once('.') {
+                Some((table, key)) => format!("{table}.{key}` (in `[controller.{table}]`)`"),
+                None => d.key.to_string(),
+            };
+            let key = key.replace("`)`", ")");
+            row(&mut out, &key, &d);
+        }
+        if kind.scheme == "ft-ordcl" {
+            let _ = writeln!(
+                out,
+                "\nThe RBF grid has `len(centers_u) · len(centers_v) · len(centers_r)` nodes, at most {MAX_RBF_NODES}."
+            );
+            out.push_str(STABILITY);
+        }
+    }
+    out.push_str(FAULTS);
+    out
+}
+
+/// The text of `docs/outputs.md`: the time-series columns of each scheme and the metrics.
+pub fn outputs_markdown() -> String {
+    let mut out = String::from(
+        "# Outputs: time-series columns and metrics
+
+<!-- Generated from the log schema and the metric definitions (`coxswain_cli::scenario::docs`);
+do not edit by hand: run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test docs`. -->
+
+## `timeseries.csv`
+
+One row per step `k = 0..=N` (every `--log-every`-th), shortest round-trip floats, never `NaN`
+or `inf`. The simulator's columns come first and are the same for every controller; the
+controller's own diagnostics are declared by the controller: its tracking signals after the
+tracking errors, its internal state after the plant's columns, and `D_u_hat`, `D_r_hat` only
+for a controller that estimates the lumped unknowns. Metrics and the tracking errors are always
+computed from the true state.
+",
+    );
+    for kind in CONTROLLERS {
+        let params = (kind.defaults)();
+        let Ok(controller) = params.build(0.01) else {
+            continue;
+        };
+        let schema = LogSchema::for_controller(&controller);
+        let _ = writeln!(out, "\n### `{}` ({} columns)\n", kind.scheme, schema.len());
+        let names: Vec<String> = schema.names().map(|n| format!("`{n}`")).collect();
+        let _ = writeln!(out, "{}\n", names.join(", "));
+        out.push_str("| column | unit | meaning |\n| --- | --- | --- |\n");
+        for c in schema.columns() {
+            let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
+        }
+        let monitors: Vec<_> = controller
+            .channels()
+            .iter()
+            .filter(|c| c.group == ChannelGroup::Monitor)
+            .collect();
+        for m in monitors {
+            let _ = writeln!(
+                out,
+                "\nNot logged, watched: `{}` ({}): {} `summary.json` reports its largest value as `max_{}`.",
+                m.name, m.unit, m.doc, m.name
+            );
+        }
+    }
+    out.push_str(
+        "\n## Metrics (`summary.json` → `metrics`)\n\nDefined once (SPEC §12), the same for every \
+         controller; integrals by the trapezoid rule over the samples `t_k = k h`. `null` when \
+         undefined.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
+    );
+    for m in METRICS {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} |",
+            m.key,
+            cell(m.unit),
+            cell(m.label),
+            cell(m.doc)
+        );
+    }
+    out
+}

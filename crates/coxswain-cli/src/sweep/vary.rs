@@ -1,0 +1,147 @@
+//! What a sweep can vary: every number key of the scenario registry, by its short `[vary]`
+//! name where it has one (`disturbance_scale`, `m11`, `initial.x`, …, the names of the first
+//! release) and by its dotted key otherwise (`reference.radius`, `controller.k_z1`, …).
+//!
+//! Values are drawn in a fixed order whatever the file's order: the short-named keys in
+//! registry order (disturbance, vessel, initial state), then the others in registry order.
+
+use coxswain::params::Field;
+
+use crate::scenario::Scenario;
+use crate::scenario::keys::{self, How, Key};
+
+/// Where a varied value goes.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    /// A core scenario key.
+    Core(&'static Key),
+    /// A number key of the controller family (`controller.<key>`): variants whose family
+    /// lacks it are left alone.
+    Controller(&'static str),
+    /// A number key of the path (`reference.<key>`).
+    Reference(&'static str),
+}
+
+/// One quantity a sweep varies.
+#[derive(Debug, Clone)]
+pub struct VaryKey {
+    name: String,
+    target: Target,
+    how: How,
+    rank: usize,
+}
+
+impl PartialEq for VaryKey {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
+
+impl VaryKey {
+    /// Every key `base` offers, in drawing order.
+    pub fn all(base: &Scenario) -> Vec<Self> {
+        let mut out: Vec<Self> = Vec::new();
+        let mut push = |name: String, target, how| {
+            let rank = out.len();
+            out.push(Self {
+                name,
+                target,
+                how,
+                rank,
+            });
+        };
+        for key in keys::vary_order() {
+            if let Some((name, how)) = key.vary {
+                push(name.to_string(), Target::Core(key), how);
+            }
+        }
+        for (section, key) in keys::all() {
+            if key.vary.is_none() && matches!(key.param.field, Field::Number { .. }) {
+                push(keys::dotted(section, key), Target::Core(key), How::Replace);
+            }
+        }
+        let reference = base.reference.params();
+        for name in reference.names() {
+            if reference.number(name).is_some() {
+                push(
+                    format!("reference.{name}"),
+                    Target::Reference(name),
+                    How::Replace,
+                );
+            }
+        }
+        let controller = base.controller.params();
+        for d in controller.docs() {
+            if controller.number(d.key).is_some() {
+                push(
+                    format!("controller.{}", d.key),
+                    Target::Controller(d.key),
+                    How::Replace,
+                );
+            }
+        }
+        out
+    }
+
+    /// The key called `name` in `base`.
+    pub fn from_name(name: &str, base: &Scenario) -> Option<Self> {
+        Self::all(base).into_iter().find(|k| k.name == name)
+    }
+
+    /// The name in `[vary]` and in the `runs.csv` header.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The position in drawing order.
+    pub fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// The base value the `relative_*` distributions multiply: 1 for a scale, 0 for a shift,
+    /// the scenario's value otherwise.
+    pub fn base_value(&self, s: &Scenario) -> f64 {
+        match self.how {
+            How::Scale => 1.0,
+            How::Shift => 0.0,
+            How::Replace => self.value(s).unwrap_or(f64::NAN),
+        }
+    }
+
+    fn value(&self, s: &Scenario) -> Option<f64> {
+        match self.target {
+            Target::Core(key) => match key.param.field {
+                Field::Number { get, .. } => Some(get(s)),
+                _ => None,
+            },
+            Target::Controller(k) => s.controller.params().number(k),
+            Target::Reference(k) => s.reference.params().number(k),
+        }
+    }
+
+    /// Applies the drawn `value` to `s`: replaced, multiplied (a scale) or added (a shift).
+    /// Plant parameters change the plant only: the controller keeps its nominal inertia.
+    pub fn apply(&self, s: &mut Scenario, value: f64) {
+        let Some(current) = self.value(s) else {
+            return;
+        };
+        let new = match self.how {
+            How::Replace => value,
+            How::Scale => current * value,
+            How::Shift => current + value,
+        };
+        match self.target {
+            Target::Core(key) => {
+                if let Field::Number { set, .. } = key.param.field {
+                    set(s, new);
+                }
+            }
+            Target::Controller(k) => {
+                s.controller.set_number(k, new);
+            }
+            Target::Reference(k) => {
+                s.reference.params_mut().set_number(k, new);
+            }
+        }
+    }
+}
