@@ -14,6 +14,7 @@
 
 pub mod filter;
 pub mod ftordcl;
+pub mod pid;
 
 use crate::guidance::{GuidanceError, TrackingError};
 use crate::reference::ReferenceSample;
@@ -21,6 +22,7 @@ use crate::vessel::{Measurement, VesselState};
 
 pub use crate::guidance::smooth_sign;
 pub use ftordcl::{FtOrdcl, FtOrdclParams, InvalidParams, Scheme};
+pub use pid::{Pid, PidParams};
 
 /// Everything a controller receives at `t_k`.
 #[derive(Debug, Clone, Copy, PartialEq)]
