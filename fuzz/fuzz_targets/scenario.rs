@@ -7,15 +7,16 @@
 
 use std::ops::ControlFlow;
 
+use coxswain::log::LogSchema;
 use coxswain::sim::{StepObserver, StepRecord};
 use libfuzzer_sys::fuzz_target;
 
 /// Panics on a non-finite logged value (the simulator must stop with an error first).
-struct AssertFinite;
+struct AssertFinite(LogSchema);
 
 impl StepObserver for AssertFinite {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
-        let row = record.log_row();
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        let row: Vec<f64> = self.0.values(record).collect();
         assert!(
             row.iter().all(|v| v.is_finite()),
             "non-finite logged value at t = {}: {row:?}",
@@ -29,11 +30,16 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(mut scenario) = coxswain_cli::scenario::from_str(text, "fuzz.toml", "fuzz") else {
+    let Ok(scenario) = coxswain_cli::scenario::from_str(text, "fuzz.toml", "fuzz") else {
         return;
     };
+    let mut scenario = scenario.into_inner();
     scenario.duration = scenario.duration.min(1.0).min(200.0 * scenario.step);
-    let outcome = coxswain_cli::runner::execute(&scenario, AssertFinite)
-        .expect("a validated scenario's controller parameters are valid");
+    // A shortened run is checked again (a step longer than 1 s no longer fits).
+    let Ok(scenario) = scenario.check() else {
+        return;
+    };
+    let outcome = coxswain_cli::runner::execute(&scenario, AssertFinite(scenario.log_schema()))
+        .expect("a checked scenario's parts are valid");
     assert!(outcome.rows <= scenario.sim_config().steps + 1);
 });

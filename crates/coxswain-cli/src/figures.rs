@@ -2141,13 +2141,17 @@ impl DrawingBackend for SvgBackend<'_> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::trace::COLUMNS;
+    const COLUMNS: [&str; 25] = [
+        "t", "x", "y", "phi", "u", "v", "r", "x_d", "y_d", "z_e", "theta_e", "u_e", "r_e",
+        "alpha_u", "alpha_r", "tau_u", "tau_r", "D_u", "D_u_hat", "D_r", "D_r_hat", "W_u_norm",
+        "W_r_norm", "E_u", "E_r",
+    ];
 
     /// A synthetic run shaped like the reference runs: a 200 m circle travelled clockwise at
     /// 4 m/s, the vessel sailing astern with the desired point z0 = 10 m behind it, exponentially
     /// decaying errors, and a steady error of size `steady` (FT-ORDCL ~1e-3, FT-NN ~1e-1).
     pub(crate) fn synthetic_trace(controller: &str, steady: f64, rows: usize) -> Trace {
-        let mut trace = Trace::new("synthetic", controller);
+        let mut trace = Trace::new("synthetic", controller, COLUMNS);
         let h = 300.0 / (rows - 1) as f64;
         for k in 0..rows {
             let t = k as f64 * h;
@@ -2201,7 +2205,7 @@ pub(crate) mod tests {
                 steady * (0.1 * t).cos(),
             ];
             assert_eq!(row.len(), COLUMNS.len());
-            trace.push_row(&row);
+            trace.push_row(row);
         }
         trace
     }
@@ -2367,13 +2371,14 @@ pub(crate) mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut ordcl = synthetic_trace("ft-ordcl", 1e-3, 2001);
         // Poison some samples: NaN and infinities must be skipped, not drawn.
-        for c in 0..COLUMNS.len() {
-            ordcl.columns[c][500] = f64::NAN;
+        for (c, name) in COLUMNS.iter().enumerate() {
+            let column = ordcl.get_mut(name).unwrap();
+            column[500] = f64::NAN;
             if c > 0 {
-                ordcl.columns[c][900] = f64::INFINITY;
+                column[900] = f64::INFINITY;
             }
         }
-        let empty = Trace::new("synthetic", "ft-nn");
+        let empty = Trace::new("synthetic", "ft-nn", COLUMNS);
         let figs = render_case(1, &ordcl, &empty, dir.path(), 1, 13).unwrap();
         assert_eq!(figs.len(), 7);
         for fig in &figs {
@@ -2381,11 +2386,11 @@ pub(crate) mod tests {
             png_size(&fig.png_path);
         }
         // A run of one sample, and a run where everything is NaN.
-        let mut one = Trace::new("synthetic", "ft-ordcl");
-        one.push_row(&[0.0; 25]);
-        let mut nan = Trace::new("synthetic", "ft-nn");
-        nan.push_row(&[f64::NAN; 25]);
-        nan.push_row(&[f64::NAN; 25]);
+        let mut one = Trace::new("synthetic", "ft-ordcl", COLUMNS);
+        one.push_row([0.0; 25]);
+        let mut nan = Trace::new("synthetic", "ft-nn", COLUMNS);
+        nan.push_row([f64::NAN; 25]);
+        nan.push_row([f64::NAN; 25]);
         let figs = render_case(2, &one, &nan, dir.path(), 7, 14).unwrap();
         assert_eq!(figs.len(), 7);
     }

@@ -304,8 +304,10 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
             let scheme = scenario.controller.kind().scheme;
             let dir = out.join(format!("{}-{scheme}", scenario.name));
             create_out_dir(&dir)?;
-            let mut trace = Trace::new(scenario.name.clone(), scheme, scenario.log_schema());
-            let outcome = run_to_dir(&scenario, &dir, 1, (TraceCollector(&mut trace), Tick(&bar)))?;
+            let schema = scenario.log_schema();
+            let mut trace = Trace::for_schema(scenario.name.clone(), scheme, &schema);
+            let collector = TraceCollector::new(&mut trace, schema);
+            let outcome = run_to_dir(&scenario, &dir, 1, (collector, Tick(&bar)))?;
             Ok(CaseRun {
                 case,
                 scenario,

@@ -5,43 +5,52 @@ use std::ops::ControlFlow;
 use coxswain::log::LogSchema;
 use coxswain::sim::{StepObserver, StepRecord};
 
-/// One run's logged signals, stored column-major, in the run's [`LogSchema`] order.
-#[derive(Debug, Clone)]
+/// One run's logged signals, stored column-major.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
     /// Scenario name.
     pub scenario: String,
     /// Controller name (the scheme, or a label for a comparison).
     pub controller: String,
-    schema: LogSchema,
+    names: Vec<&'static str>,
     columns: Vec<Vec<f64>>,
 }
 
 impl Trace {
-    /// An empty trace for the named run with the columns of `schema`.
+    /// An empty trace for the named run with the columns `names`.
     pub fn new(
         scenario: impl Into<String>,
         controller: impl Into<String>,
-        schema: LogSchema,
+        names: impl IntoIterator<Item = &'static str>,
     ) -> Self {
-        let columns = vec![Vec::new(); schema.len()];
+        let names: Vec<&'static str> = names.into_iter().collect();
         Self {
             scenario: scenario.into(),
             controller: controller.into(),
-            schema,
-            columns,
+            columns: vec![Vec::new(); names.len()],
+            names,
         }
     }
 
-    /// Appends one step.
-    pub fn push(&mut self, record: &StepRecord<'_>) {
-        for (column, value) in self.columns.iter_mut().zip(self.schema.values(record)) {
+    /// An empty trace with the columns of `schema`.
+    pub fn for_schema(
+        scenario: impl Into<String>,
+        controller: impl Into<String>,
+        schema: &LogSchema,
+    ) -> Self {
+        Self::new(scenario, controller, schema.names())
+    }
+
+    /// Appends one row, one value per column in order.
+    pub fn push_row(&mut self, row: impl IntoIterator<Item = f64>) {
+        for (column, value) in self.columns.iter_mut().zip(row) {
             column.push(value);
         }
     }
 
     /// The column names, in order.
-    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
-        self.schema.names()
+    pub fn names(&self) -> &[&'static str] {
+        &self.names
     }
 
     /// Number of rows.
@@ -56,7 +65,14 @@ impl Trace {
 
     /// The column called `name`, or `None` when this run does not log it.
     pub fn get(&self, name: &str) -> Option<&[f64]> {
-        self.schema.index(name).map(|i| self.columns[i].as_slice())
+        let i = self.names.iter().position(|n| *n == name)?;
+        Some(&self.columns[i])
+    }
+
+    /// The column called `name`, to change (tests, synthetic data).
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut Vec<f64>> {
+        let i = self.names.iter().position(|n| *n == name)?;
+        Some(&mut self.columns[i])
     }
 
     /// The column called `name`, which every run logs (the simulator's own columns).
@@ -69,12 +85,22 @@ impl Trace {
     }
 }
 
-/// Collects the steps into an in-memory [`Trace`] (for figures).
-pub struct TraceCollector<'a>(pub &'a mut Trace);
+/// Collects the steps of a run into an in-memory [`Trace`] (for figures).
+pub struct TraceCollector<'a> {
+    trace: &'a mut Trace,
+    schema: LogSchema,
+}
+
+impl<'a> TraceCollector<'a> {
+    /// A collector of the columns of `schema` (the trace's own) into `trace`.
+    pub fn new(trace: &'a mut Trace, schema: LogSchema) -> Self {
+        Self { trace, schema }
+    }
+}
 
 impl StepObserver for TraceCollector<'_> {
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        self.0.push(record);
+        self.trace.push_row(self.schema.values(record));
         ControlFlow::Continue(())
     }
 }

@@ -193,10 +193,10 @@ fn bad_enumerations() {
         "must be \"circle\" or \"line\"",
     );
     rejects(
-        "[controller]\nscheme = \"pid\"\n",
+        "[controller]\nscheme = \"lqr\"\n",
         "controller.scheme",
-        "\"pid\"",
-        "must be \"ft-ordcl\" or \"ft-nn\"",
+        "\"lqr\"",
+        "must be \"ft-ordcl\", \"ft-nn\" or \"pid\"",
     );
 }
 
@@ -435,7 +435,7 @@ fn rbf_rules() {
     );
     rejects(
         "[controller.rbf]\ninput_scale = [2.5, 0, 0.1]\n",
-        "controller.rbf.input_scale_v",
+        "controller.rbf.input_scale",
         "0",
         "must be finite and > 0",
     );

@@ -59,7 +59,8 @@ fn run(text: &str, extra: &[&str]) -> Run {
 fn finite_rows(csv: &str) -> Vec<Vec<f64>> {
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    assert_eq!(header, coxswain::sim::LOG_COLUMNS.join(","));
+    let schema = coxswain::log::LogSchema::new(coxswain::control::ftordcl::CHANNELS, true);
+    assert_eq!(header, schema.names().collect::<Vec<_>>().join(","));
     let lower = csv.to_ascii_lowercase();
     assert!(
         !lower.contains("nan") && !lower.contains("inf"),

@@ -6,14 +6,16 @@
 use std::ops::ControlFlow;
 use std::path::Path;
 
+use coxswain::log::LogSchema;
 use coxswain::sim::{StepObserver, StepRecord};
 
-struct AssertFinite;
+/// Panics on a non-finite logged value.
+struct AssertFinite(LogSchema);
 
 impl StepObserver for AssertFinite {
-    fn observe(&mut self, record: &StepRecord) -> ControlFlow<()> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         assert!(
-            record.log_row().iter().all(|v| v.is_finite()),
+            self.0.values(record).all(|v| v.is_finite()),
             "t = {}",
             record.t
         );
@@ -26,10 +28,14 @@ fn exercise(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    if let Ok(mut s) = coxswain_cli::scenario::from_str(text, "regression.toml", "regression") {
+    if let Ok(s) = coxswain_cli::scenario::from_str(text, "regression.toml", "regression") {
+        let mut s = s.into_inner();
         s.duration = s.duration.min(1.0).min(200.0 * s.step);
-        let outcome = coxswain_cli::runner::execute(&s, AssertFinite).unwrap();
-        assert!(outcome.rows <= s.sim_config().steps + 1);
+        // A shortened run is checked again (a step longer than 1 s no longer fits).
+        if let Ok(s) = s.check() {
+            let outcome = coxswain_cli::runner::execute(&s, AssertFinite(s.log_schema())).unwrap();
+            assert!(outcome.rows <= s.sim_config().steps + 1);
+        }
     }
 }
 

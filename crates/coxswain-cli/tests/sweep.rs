@@ -113,7 +113,7 @@ fn same_sweep_twice_and_any_thread_count_give_identical_outputs() {
     assert_ne!(rows[0][2..8], rows[2][2..8]);
     // Every metric column is in the header.
     let header = first.lines().next().unwrap();
-    for (key, _, _) in coxswain::metrics::METRIC_INFO {
+    for key in coxswain::metrics::METRICS.iter().map(|d| d.key) {
         assert!(header.split(',').any(|c| c == key), "{key} not in {header}");
     }
 }
@@ -412,13 +412,15 @@ fn draws_depend_on_seed_and_index_only_and_plant_errors_leave_the_controller_nom
     let s = sweep.scenario(0, 5, &draws);
     assert_eq!(s.vessel.m11, draws[3]);
     assert_eq!(s.vessel.m33, draws[5]);
+    let nominal = |s: &coxswain_cli::scenario::Scenario, key| s.controller.params().number(key);
     assert_eq!(
-        s.controller.m11, sweep.base.vessel.m11,
+        nominal(&s, "m11"),
+        Some(sweep.base.vessel.m11),
         "the controller keeps the nominal m11"
     );
-    assert_eq!(s.controller.m33, sweep.base.vessel.m33);
+    assert_eq!(nominal(&s, "m33"), Some(sweep.base.vessel.m33));
     assert_eq!(s.duration, 20.0, "[base_overrides] applies");
-    assert_eq!(s.disturbance.disturbance_scale, [draws[0]; 3]);
+    assert_eq!(s.disturbance.disturbance_scale, draws[0]);
 
     // Reading runs.csv back gives the same rows (shortest round-trip floats).
     let rows: Vec<_> = (0..3).flat_map(|k| sweep.run(k)).collect();

@@ -9,6 +9,7 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use coxswain::Violation;
+use coxswain::control::pid::PidParams;
 use coxswain::control::{
     Channel, Controller, ControllerParams, FtOrdclParams, InvalidParams, Scheme,
 };
@@ -78,23 +79,31 @@ fn defaults_of<P: ControllerParams>() -> Box<dyn DynController> {
     Box::new(Typed(P::default()))
 }
 
-/// Every registered scheme, in documentation order.
+/// Every registered scheme, in documentation order (one line each).
+#[rustfmt::skip]
 pub static CONTROLLERS: &[ControllerKind] = &[
-    ControllerKind {
-        scheme: "ft-ordcl",
-        label: "FT-ORDCL",
-        doc: "Finite-time composite neural control from online recorded data (SPEC §5–9).",
-        fixed: &[],
-        defaults: defaults_of::<FtOrdclParams>,
-    },
-    ControllerKind {
-        scheme: "ft-nn",
-        label: "FT-NN",
-        doc: "The paper's baseline: FT-ORDCL without the recorded-data term (k_wu = k_wr = 0).",
-        fixed: &["k_wu", "k_wr"],
-        defaults: || Box::new(Typed(FtOrdclParams::reference(Scheme::FtNn))),
-    },
+    ControllerKind::of::<FtOrdclParams>("ft-ordcl", "FT-ORDCL", "Finite-time composite neural control from online recorded data (SPEC §5–9)."),
+    ControllerKind { fixed: &["k_wu", "k_wr"], defaults: || Box::new(Typed(FtOrdclParams::reference(Scheme::FtNn))), ..ControllerKind::of::<FtOrdclParams>("ft-nn", "FT-NN", "The paper's baseline: FT-ORDCL without the recorded-data term (k_wu = k_wr = 0).",) },
+    ControllerKind::of::<PidParams>("pid", "PID", "The virtual controls (13), (28) with PI velocity loops and anti-windup: what the network and observer buy.",),
 ];
+
+impl ControllerKind {
+    /// The scheme `scheme` of the parameter type `P`, with `P::default()` as its defaults and
+    /// no fixed keys: one line registers a controller.
+    pub const fn of<P: ControllerParams>(
+        scheme: &'static str,
+        label: &'static str,
+        doc: &'static str,
+    ) -> Self {
+        Self {
+            scheme,
+            label,
+            doc,
+            fixed: &[],
+            defaults: defaults_of::<P>,
+        }
+    }
+}
 
 /// The scheme called `name`.
 pub fn kind(name: &str) -> Option<&'static ControllerKind> {

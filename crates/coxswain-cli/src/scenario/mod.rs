@@ -454,6 +454,10 @@ impl Scenario {
             }
             push_all(&mut out, section, vs);
         }
+        // The plant's Fossen-form data (positive definite inertia), once its keys are valid.
+        if out.iter().all(|p| !p.key.starts_with("vessel.")) {
+            push_all(&mut out, "vessel", self.vessel_spec().violations());
+        }
         let step_ok = self.step.is_finite() && self.step > 0.0;
         if step_ok && self.duration.is_finite() && self.duration > 0.0 {
             if self.step > self.duration {

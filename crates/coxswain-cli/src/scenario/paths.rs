@@ -56,7 +56,8 @@ where
     Box::new(Typed(P::default()))
 }
 
-/// Every registered path kind, in documentation order.
+/// Every registered path kind, in documentation order (one line each).
+#[rustfmt::skip]
 pub static PATHS: &[PathKind] = &[
     PathKind {
         name: "circle",

@@ -60,7 +60,8 @@
 
 use super::filter::DerivativeFilter;
 use super::{
-    Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, InvalidParams,
+    Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
+    InvalidParams,
 };
 use crate::Violation;
 use crate::guidance::{VirtualControlGains, virtual_control_params};
@@ -351,6 +352,20 @@ impl Pid {
     /// The integrators `(∫u_e dt, ∫r_e dt)` (m, rad) that the next step will use.
     pub fn integrators(&self) -> [f64; 2] {
         [self.int_u_e, self.int_r_e]
+    }
+}
+
+impl ControllerParams for PidParams {
+    type Controller = Pid;
+    const CHANNELS: &'static [Channel] = CHANNELS;
+    const ESTIMATES_UNKNOWNS: bool = false;
+
+    fn violations(&self, step: f64) -> Vec<Violation> {
+        PidParams::violations(self, step)
+    }
+
+    fn build(&self, step: f64) -> Result<Pid, InvalidParams> {
+        Pid::from_params(*self, step)
     }
 }
 

@@ -114,14 +114,20 @@ impl VesselSpec {
                 ));
             }
         }
-        // Sylvester's criterion: every leading principal minor > 0.
-        let minors = [m[0][0], m[0][0] * m[1][1] - m[0][1] * m[1][0], det3(m)];
-        if let Some(k) = minors.iter().position(|d| d.is_nan() || *d <= 0.0) {
+        // Positive definite: every pivot of M = L D Lᵀ is > 0 (pivots, unlike leading minors,
+        // do not underflow for small but valid masses).
+        let d1 = m[0][0];
+        let l21 = m[1][0] / d1;
+        let l31 = m[2][0] / d1;
+        let d2 = m[1][1] - l21 * m[1][0];
+        let l32 = (m[2][1] - l31 * m[1][0]) / d2;
+        let d3 = m[2][2] - l31 * m[2][0] - l32 * l32 * d2;
+        if let Some(k) = [d1, d2, d3].iter().position(|d| d.is_nan() || *d <= 0.0) {
             out.push(Violation::new(
                 "mass",
-                minors[k],
+                [d1, d2, d3][k],
                 format!(
-                    "M must be positive definite: its leading {0}x{0} minor is not > 0",
+                    "M must be positive definite: pivot {} of its LDLᵀ factorisation is not > 0",
                     k + 1
                 ),
             ));
@@ -148,6 +154,7 @@ impl VesselSpec {
     }
 }
 
+/// The determinant of a 3×3 matrix (cofactor expansion along the first row).
 fn det3(m: &[[f64; 3]; 3]) -> f64 {
     m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
         - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
