@@ -13,7 +13,7 @@ use coxswain_cli::output::CsvWriter;
 use coxswain_cli::{reproduce, runner, scenario};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
-fn case1() -> scenario::Scenario {
+fn case1() -> scenario::CheckedScenario {
     let (_, file, text) = reproduce::CASE_FILES[0];
     scenario::from_str(text, file, "case1").expect("the shipped scenario is valid")
 }
@@ -35,7 +35,7 @@ fn bench_csv(c: &mut Criterion) {
             },
             |()| {
                 let file = File::create(&path).unwrap();
-                let mut csv = CsvWriter::new(file).unwrap();
+                let mut csv = CsvWriter::new(file, scenario.log_schema()).unwrap();
                 let outcome = runner::execute(&scenario, &mut csv).unwrap();
                 csv.finish().unwrap();
                 outcome.rows
@@ -46,7 +46,7 @@ fn bench_csv(c: &mut Criterion) {
     // The same without the file system: formatting cost alone.
     group.bench_function("case1_run_300s_csv_to_sink", |b| {
         b.iter(|| {
-            let mut csv = CsvWriter::new(std::io::sink()).unwrap();
+            let mut csv = CsvWriter::new(std::io::sink(), scenario.log_schema()).unwrap();
             let outcome = runner::execute(&scenario, &mut csv).unwrap();
             csv.finish().unwrap();
             outcome.rows
