@@ -611,3 +611,51 @@ fn shipped_scenarios_are_valid() {
         }
     }
 }
+
+/// FT-NN is FT-ORDCL with `k_wu = k_wr = 0`: a file that names the scheme and sets a fixed key
+/// to another value is an error naming both keys.
+#[test]
+fn ft_nn_with_a_recorded_data_weight_is_a_contradiction() {
+    let lines = rejects(
+        "[controller]\nscheme = \"ft-nn\"\nk_wu = 50\nk_wr = 0\n",
+        "controller.k_wu",
+        "50",
+        "must be 0 with controller.scheme = \"ft-nn\"",
+    );
+    assert_eq!(
+        lines.len(),
+        1,
+        "k_wr = 0 agrees with the scheme: {lines:#?}"
+    );
+    let lines = rejects(
+        "[controller]\nscheme = \"ft-nn\"\nk_wu = 1\nk_wr = 2\n",
+        "controller.k_wr",
+        "2",
+        "must be 0 with controller.scheme = \"ft-nn\"",
+    );
+    assert_eq!(lines.len(), 2, "{lines:#?}");
+}
+
+/// Switching the scheme from outside the file keeps the file's keys and gives the new
+/// scheme's fixed keys its values: the shipped scenario (which writes `k_wu = 50` out) runs as
+/// FT-NN with `--controller ft-nn`.
+#[test]
+fn switching_the_scheme_from_the_command_line_is_no_contradiction() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("s.toml");
+    std::fs::write(
+        &scenario,
+        "duration = 1\n[controller]\nscheme = \"ft-ordcl\"\nk_wu = 50\nk_wr = 50\n",
+    )
+    .unwrap();
+    let o = Command::new(BIN)
+        .arg("run")
+        .arg(&scenario)
+        .args(["--controller", "ft-nn", "--out"])
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
+    assert!(summary.contains("\"controller\": \"ft-nn\""), "{summary}");
+}

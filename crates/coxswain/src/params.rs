@@ -97,14 +97,18 @@ impl<P> Field<P> {
     }
 }
 
-/// A number as a TOML file would hold it: shortest round-trip digits, `inf`, `-inf`, `nan`.
+/// A number as a TOML file may hold it, exactly (shortest round-trip digits): plain within
+/// `[10⁻³, 10⁵)` (`0.02`, `6500`), with an exponent outside (`3.18e6`, `1e-4`), and `inf`,
+/// `-inf`, `nan`.
 pub fn show_number(v: f64) -> String {
     if v.is_nan() {
         "nan".into()
     } else if v.is_infinite() {
         if v > 0.0 { "inf".into() } else { "-inf".into() }
+    } else if v == 0.0 || (1e-3..1e5).contains(&v.abs()) {
+        format!("{v}")
     } else {
-        format!("{v:?}")
+        format!("{v:e}")
     }
 }
 

@@ -253,13 +253,12 @@ impl ControllerConfig {
                 if set.contains(key) && want.is_some() && want != got {
                     r.problem(
                         super::reader::join(prefix, key),
-                        super::erased::shown_number(got.unwrap_or(f64::NAN)),
+                        got.unwrap_or(f64::NAN).to_string(),
                         format!(
-                            "must be {} with {} = {:?} ({}); remove it, or choose another scheme",
-                            super::erased::shown_number(want.unwrap_or(f64::NAN)),
+                            "must be {} with {} = {:?} (the scheme fixes it); remove it, or choose another scheme",
+                            want.unwrap_or(f64::NAN),
                             super::reader::join(prefix, "scheme"),
                             self.kind.scheme,
-                            self.kind.doc
                         ),
                     );
                     if let Some(v) = want {

@@ -202,14 +202,7 @@ pub fn scenario_markdown() -> String {
             let fixed: Vec<String> = kind
                 .fixed
                 .iter()
-                .map(|k| {
-                    format!(
-                        "`{k} = {}`",
-                        defaults
-                            .number(k)
-                            .map_or("?".into(), super::erased::shown_number)
-                    )
-                })
+                .map(|k| format!("`{k} = {}`", defaults.number(k).unwrap_or(f64::NAN)))
                 .collect();
             let _ = writeln!(out, "\nFixed by the scheme: {}.", fixed.join(", "));
         }
@@ -258,11 +251,22 @@ for a controller that estimates the lumped unknowns. Metrics and the tracking er
 computed from the true state.
 ",
     );
+    let mut seen: Vec<std::any::TypeId> = Vec::new();
     for kind in CONTROLLERS {
         let params = (kind.defaults)();
         let Ok(controller) = params.build(0.01) else {
             continue;
         };
+        let family = params.as_any().type_id();
+        if seen.contains(&family) {
+            let _ = writeln!(
+                out,
+                "\n### `{}`\n\nThe same columns as the scheme above.",
+                kind.scheme
+            );
+            continue;
+        }
+        seen.push(family);
         let schema = LogSchema::for_controller(&controller);
         let _ = writeln!(out, "\n### `{}` ({} columns)\n", kind.scheme, schema.len());
         let names: Vec<String> = schema.names().map(|n| format!("`{n}`")).collect();
