@@ -22,10 +22,7 @@ fn check(file: &str, generated: &str) {
             .lines()
             .zip(generated.lines())
             .position(|(a, b)| a != b)
-            .map_or_else(
-                || on_disk.lines().count().min(generated.lines().count()),
-                |i| i,
-            );
+            .unwrap_or_else(|| on_disk.lines().count().min(generated.lines().count()));
         panic!(
             "docs/{file} differs from what the definitions generate (first difference at line {}): \
              run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test docs` and review the diff",
