@@ -129,6 +129,7 @@ impl<E: Environment> Plant<E> {
     }
 
     /// [`Plant::rk4_step_with_disturbances`] with `sin φ`, `cos φ` of `s` already computed.
+    #[inline(always)]
     fn rk4_step_with_heading_trig(
         &self,
         s: &VesselState,

@@ -255,7 +255,7 @@ impl Vessel {
     /// the right-hand sides of (1d)–(1f). Otherwise `−C(ν)ν` is evaluated as
     /// `(a r, −b r, (m11 − m22) u v + m12 (v² − u²) + (m13 v − m23 u) r)` (the same expression
     /// expanded) and `D(ν) ν` as the matrix product.
-    #[inline]
+    #[inline(always)]
     pub fn internal_forces(&self, nu: [f64; 3]) -> [f64; 3] {
         let m = &self.spec.mass;
         let [u, v, r] = nu;
@@ -285,7 +285,7 @@ impl Vessel {
     }
 
     /// `ν̇ = M⁻¹ rhs` for the body force `rhs` (N, N, N·m).
-    #[inline]
+    #[inline(always)]
     pub fn accelerations(&self, rhs: [f64; 3]) -> [f64; 3] {
         match &self.inverse {
             None => {
@@ -304,7 +304,7 @@ impl Vessel {
     }
 
     /// [`Vessel::derivative`] with `sin φ`, `cos φ` of the state's heading already computed.
-    #[inline]
+    #[inline(always)]
     pub fn derivative_with_heading_trig(
         &self,
         s: &VesselState,
