@@ -3,8 +3,8 @@
 //! Both live in the plant: a controller never sees them. The paper's two cases are instances of
 //! [`SinusoidalEnvironment`]: quadratic uncertain drag and sums of sinusoids plus a bias.
 
-use crate::Violation;
 use crate::integrate::rk4_distinct_times;
+use crate::params::Violation;
 use crate::vessel::VesselSpec;
 
 /// What the plant adds to the vessel model that the controller does not know.

@@ -6,7 +6,7 @@
 //! once, hands it to the controller as part of its input, and the metrics score that same
 //! error, whatever the controller.
 
-use crate::Violation;
+use crate::params::Violation;
 use crate::reference::ReferenceSample;
 use crate::vessel::{Measurement, VesselState};
 

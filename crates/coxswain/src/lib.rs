@@ -40,6 +40,9 @@ pub mod reference;
 pub mod sim;
 pub mod vessel;
 
+pub use params::Violation;
+pub use vessel::PAPER_INITIAL_STATE;
+
 /// The types most programs need.
 pub mod prelude {
     pub use crate::PAPER_INITIAL_STATE;
@@ -56,70 +59,4 @@ pub mod prelude {
         Plant, SimConfig, SimError, StepObserver, StepRecord, Termination, simulate,
     };
     pub use crate::vessel::{Measurement, Vessel, VesselParams, VesselSpec, VesselState};
-}
-
-/// The paper's initial state (SPEC §9): `(20, 190, −0.02π, 0, 0, 0)`.
-pub const PAPER_INITIAL_STATE: vessel::VesselState = vessel::VesselState {
-    x: 20.0,
-    y: 190.0,
-    phi: -0.02 * std::f64::consts::PI,
-    u: 0.0,
-    v: 0.0,
-    r: 0.0,
-};
-
-/// One broken rule of a parameter: which field, its value, and the rule.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Violation {
-    /// The parameter's name (as in scenario files, relative to its table).
-    pub field: String,
-    /// The offending value.
-    pub value: f64,
-    /// The rule, phrased to follow "must".
-    pub rule: String,
-}
-
-impl Violation {
-    /// A violation of `rule` by `field = value`.
-    pub fn new(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            value,
-            rule: rule.into(),
-        }
-    }
-
-    /// Records a violation unless `value` is finite and > 0.
-    pub fn check_positive(out: &mut Vec<Self>, field: &str, value: f64) {
-        if !(value.is_finite() && value > 0.0) {
-            out.push(Self::new(field, value, "must be finite and > 0"));
-        }
-    }
-
-    /// Records a violation unless `value` is finite and ≥ 0.
-    pub fn check_non_negative(out: &mut Vec<Self>, field: &str, value: f64) {
-        if !(value.is_finite() && value >= 0.0) {
-            out.push(Self::new(field, value, "must be finite and >= 0"));
-        }
-    }
-
-    /// Records a violation unless `value` is finite.
-    pub fn check_finite(out: &mut Vec<Self>, field: &str, value: f64) {
-        if !value.is_finite() {
-            out.push(Self::new(field, value, "must be finite"));
-        }
-    }
-}
-
-impl std::fmt::Display for Violation {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {}: {}", self.field, self.value, self.rule)
-    }
-}
-
-pub(crate) fn join_violations(v: &[Violation]) -> String {
-    v.iter()
-        .map(ToString::to_string)
-        .collect::<Vec<_>>()
-        .join("; ")
 }

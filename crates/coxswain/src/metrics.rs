@@ -14,7 +14,7 @@
 
 use std::ops::ControlFlow;
 
-use crate::Violation;
+use crate::params::Violation;
 use crate::sim::{StepObserver, StepRecord};
 
 /// The choices the metrics leave open, with SPEC §12's defaults.

@@ -25,8 +25,6 @@
 //! assert_eq!(violations[0].to_string(), "k = -1: must be finite and >= 0");
 //! ```
 
-use crate::Violation;
-
 /// How a parameter is stored and read.
 pub enum Field<P: 'static> {
     /// A floating-point number (integers in a file are accepted).
@@ -231,4 +229,61 @@ pub trait Parameters: Sized + 'static {
     fn param(key: &str) -> Option<&'static Param<Self>> {
         Self::params().find(|p| p.key == key)
     }
+}
+
+/// One broken rule of a parameter: which field, its value, and the rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Violation {
+    /// The parameter's name (as in scenario files, relative to its table).
+    pub field: String,
+    /// The offending value.
+    pub value: f64,
+    /// The rule, phrased to follow "must".
+    pub rule: String,
+}
+
+impl Violation {
+    /// A violation of `rule` by `field = value`.
+    pub fn new(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {
+        Self {
+            field: field.into(),
+            value,
+            rule: rule.into(),
+        }
+    }
+
+    /// Records a violation unless `value` is finite and > 0.
+    pub fn check_positive(out: &mut Vec<Self>, field: &str, value: f64) {
+        if !(value.is_finite() && value > 0.0) {
+            out.push(Self::new(field, value, "must be finite and > 0"));
+        }
+    }
+
+    /// Records a violation unless `value` is finite and ≥ 0.
+    pub fn check_non_negative(out: &mut Vec<Self>, field: &str, value: f64) {
+        if !(value.is_finite() && value >= 0.0) {
+            out.push(Self::new(field, value, "must be finite and >= 0"));
+        }
+    }
+
+    /// Records a violation unless `value` is finite.
+    pub fn check_finite(out: &mut Vec<Self>, field: &str, value: f64) {
+        if !value.is_finite() {
+            out.push(Self::new(field, value, "must be finite"));
+        }
+    }
+}
+
+impl std::fmt::Display for Violation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}: {}", self.field, self.value, self.rule)
+    }
+}
+
+/// The violations joined by `; `, for one-line error messages.
+pub(crate) fn join_violations(v: &[Violation]) -> String {
+    v.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("; ")
 }

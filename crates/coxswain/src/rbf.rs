@@ -10,7 +10,7 @@
 //! Node order: the surge index varies slowest, the yaw index fastest:
 //! node `h = (i · n_v + j) · n_r + k`.
 
-use crate::Violation;
+use crate::params::Violation;
 
 /// The configuration of an RBF basis: input scaling, centre grid and width.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,7 +1,7 @@
 //! Desired trajectories (SPEC §3): position, velocity and acceleration at any time
 //! (Assumption 2 of the paper: the controller needs the first two derivatives).
 
-use crate::Violation;
+use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule};
 
 /// The desired point and its first two time derivatives at one instant.

@@ -11,8 +11,9 @@ use coxswain::metrics::METRICS;
 use super::controllers::{CONTROLLERS, ControllerConfig};
 use super::erased::KeyDoc;
 use super::keys::{self, Key};
+use super::model::Scenario;
 use super::paths::{PATHS, PathConfig};
-use super::{MAX_RBF_NODES, Scenario};
+use coxswain::control::ftordcl::MAX_RBF_NODES;
 
 const INTRO: &str = "# Scenario files: every key, its default and its rule
 

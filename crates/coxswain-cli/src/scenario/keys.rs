@@ -4,7 +4,7 @@
 
 use coxswain::params::{Field, Param, Rule};
 
-use super::Scenario;
+use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
 
 /// How a sweep's drawn value changes a key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -98,7 +98,7 @@ pub static TOP: &[Key] = &[
             doc: "RK4 steps of step / n per controller period, the inputs held over all of them (SPEC §9's reference: 1).",
             rule: Rule::IntegerRange {
                 min: 1,
-                max: super::MAX_PLANT_SUBSTEPS,
+                max: MAX_PLANT_SUBSTEPS,
             },
             field: Field::Integer {
                 get: |s| s.plant_substeps,

@@ -4,7 +4,7 @@
 use coxswain::params::{Field, Param};
 use toml::{Table, Value};
 
-use super::Problem;
+use super::problem::Problem;
 
 /// A value as shown in a problem line: TOML syntax, cut after about 60 characters.
 pub fn shown(v: &Value) -> String {

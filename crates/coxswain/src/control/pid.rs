@@ -58,13 +58,13 @@
 //! `τ_r` is 2.8 × FT-ORDCL's: at t = 0.11 s, `m33 α̇_r` (−6.0·10⁶ N·m), `−k_pr r_e`
 //! (−5.0·10⁶) and the clamped integrator term (−1.9·10⁶) add up as the vessel starts to turn.
 
-use super::filter::DerivativeFilter;
-use super::{
+use crate::control::controller::{
     Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
     InvalidParams,
 };
-use crate::Violation;
+use crate::control::filter::DerivativeFilter;
 use crate::guidance::{VirtualControlGains, virtual_control_params};
+use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule, rule_violations};
 use crate::vessel::VesselParams;
 

@@ -1,7 +1,7 @@
 //! Fossen-form vessel data (WORLD §1): `M ν̇ + C(ν) ν + D(ν) ν = τ + τ_e + f(ν)`.
 
-use super::{VesselParams, VesselState};
-use crate::Violation;
+use super::state::{VesselParams, VesselState};
+use crate::params::Violation;
 
 /// The nonlinear hydrodynamic damping coefficients of WORLD §1.2, with the signs of the
 /// published hydrodynamic derivatives (negative for damping). They enter `D(ν)` as
@@ -181,7 +181,7 @@ fn inverse3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
 
 /// The error of checking vessel data that breaks rules.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid vessel: {}", crate::join_violations(.0))]
+#[error("invalid vessel: {}", crate::params::join_violations(.0))]
 pub struct InvalidVessel(pub Vec<Violation>);
 
 /// A checked vessel: `M` symmetric positive definite, every coefficient finite.

@@ -11,18 +11,16 @@ pub mod window;
 
 use self::observer::DisturbanceObserver;
 use self::window::{RecordedWindow, WindowSample};
-use super::filter::DerivativeFilter;
-use super::{
+use crate::control::controller::{
     Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    Watch,
+    InvalidParams, Watch,
 };
-use crate::Violation;
+use crate::control::filter::DerivativeFilter;
 use crate::guidance::smooth_sign;
+use crate::params::Violation;
 use crate::rbf::RbfBasis;
 
-pub use params::{
-    FtOrdclParams, InvalidParams, MAX_RBF_NODES, MAX_WINDOW_VALUES, Scheme, ValidFtOrdclParams,
-};
+pub use params::{FtOrdclParams, MAX_RBF_NODES, MAX_WINDOW_VALUES, Scheme, ValidFtOrdclParams};
 
 /// FT-ORDCL's diagnostic channels, in the order [`Controller::step`] writes them.
 pub const CHANNELS: &[Channel] = &[

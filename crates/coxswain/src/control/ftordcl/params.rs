@@ -1,8 +1,9 @@
 //! FT-ORDCL's parameters (SPEC §9's reference values as defaults), their key definitions and
 //! their rules, and the two schemes of the paper.
 
-use crate::Violation;
+use crate::control::controller::InvalidParams;
 use crate::guidance::{VirtualControlGains, virtual_control_params};
+use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule, rule_violations};
 use crate::rbf::RbfParams;
 use crate::vessel::VesselParams;
@@ -468,7 +469,7 @@ impl FtOrdclParams {
     }
 
     /// Checks the parameters for controller period `step`: the only way to make a
-    /// [`ValidFtOrdclParams`], and so an [`super::FtOrdcl`].
+    /// [`ValidFtOrdclParams`], and so an [`FtOrdcl`](crate::control::FtOrdcl).
     pub fn check(self, step: f64) -> Result<ValidFtOrdclParams, InvalidParams> {
         let mut violations = self.violations(step);
         if !(step.is_finite() && step > 0.0) {
@@ -509,8 +510,3 @@ pub const MAX_RBF_NODES: usize = 100_000;
 /// configuration holds 270): 2²⁴ values, 128 MiB. Larger windows are refused rather than left to
 /// overflow or exhaust memory at construction.
 pub const MAX_WINDOW_VALUES: usize = 1 << 24;
-
-/// The error of checking parameters that break rules.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("invalid controller parameters: {}", crate::join_violations(.0))]
-pub struct InvalidParams(pub Vec<Violation>);

@@ -1,0 +1,145 @@
+//! The second pass: every range and cross-field rule; the only way to a [`CheckedScenario`].
+
+use std::f64::consts::FRAC_PI_2;
+
+use super::controllers;
+use super::keys;
+use super::model::{CheckedScenario, Scenario};
+use super::problem::Problem;
+use super::reader;
+
+impl Scenario {
+    /// The second pass: every range and cross-field rule; the only way to a
+    /// [`CheckedScenario`].
+    pub fn check(self) -> Result<CheckedScenario, Vec<Problem>> {
+        let problems = self.violations();
+        if problems.is_empty() {
+            Ok(CheckedScenario(self))
+        } else {
+            Err(problems)
+        }
+    }
+
+    /// Every range and cross-field rule this scenario breaks.
+    // `!(a > b)` is deliberate here: a NaN must break these rules, as it breaks `a > b`.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn violations(&self) -> Vec<Problem> {
+        let mut out = Vec::new();
+        let num = |out: &mut Vec<Problem>, key: &str, v: f64, rule: &str| {
+            out.push(Problem {
+                key: key.into(),
+                value: v.to_string(),
+                rule: rule.into(),
+            })
+        };
+        let push_all = |out: &mut Vec<Problem>, prefix: &str, vs: Vec<coxswain::Violation>| {
+            for v in vs {
+                out.push(Problem {
+                    key: reader::join(prefix, &v.field),
+                    value: v.value.to_string(),
+                    rule: v.rule,
+                });
+            }
+        };
+        if self.name.is_empty() {
+            out.push(Problem {
+                key: "name".into(),
+                value: "\"\"".into(),
+                rule: "must not be empty".into(),
+            });
+        }
+        for (section, _, list) in keys::SECTIONS {
+            let mut vs = Vec::new();
+            for key in *list {
+                key.param.check(self, &mut vs);
+            }
+            push_all(&mut out, section, vs);
+        }
+        // The plant's Fossen-form data (positive definite inertia), once its keys are valid.
+        if out.iter().all(|p| !p.key.starts_with("vessel.")) {
+            push_all(&mut out, "vessel", self.vessel_spec().violations());
+        }
+        let step_ok = self.step.is_finite() && self.step > 0.0;
+        if step_ok && self.duration.is_finite() && self.duration > 0.0 {
+            if self.step > self.duration {
+                num(
+                    &mut out,
+                    "step",
+                    self.step,
+                    &format!("must not exceed duration = {} s", self.duration),
+                );
+            } else if self.duration / self.step > 1e9 {
+                num(
+                    &mut out,
+                    "duration",
+                    self.duration,
+                    &format!("must be at most 1e9 steps of {} s", self.step),
+                );
+            }
+        }
+        push_all(&mut out, "reference", self.reference.params().violations());
+        let mut task = Vec::new();
+        for key in keys::CONTROLLER {
+            key.param.check(self, &mut task);
+        }
+        push_all(&mut out, "controller", task);
+        let step = if step_ok { self.step } else { 0.0 };
+        let controller_problems = self.controller.params().violations(step);
+        let controller_ok = controller_problems.is_empty();
+        // The nominal m11, m33 default to the vessel's: a broken value there is reported once,
+        // under `vessel.*`.
+        let inherited = |v: &coxswain::Violation| {
+            controllers::INHERITED.contains(&v.field.as_str())
+                && !self.controller.is_explicit(&v.field)
+        };
+        push_all(
+            &mut out,
+            "controller",
+            controller_problems
+                .into_iter()
+                .filter(|v| !inherited(v))
+                .collect(),
+        );
+        // Start-up rules: α_u (13) needs |θ_e| < π/2 and α_r (28) needs z_s > 0 at t = 0.
+        if out.is_empty()
+            && controller_ok
+            && let Some(limits) = self.startup_limits()
+        {
+            let te = self.initial_tracking();
+            if !(te.z_s > limits.1) {
+                num(
+                    &mut out,
+                    "initial",
+                    te.z_s,
+                    "the initial distance z_s to the desired point must be > 0 (alpha_r of (28) is singular at z_s = 0); move the vessel or the reference",
+                );
+            } else if !(te.theta_e.abs() < FRAC_PI_2) {
+                num(
+                    &mut out,
+                    "initial",
+                    te.theta_e,
+                    "the initial |theta_e| must be < pi/2 (alpha_u of (13) divides by cos theta_e): the desired point must start behind the vessel's beam line; change initial.phi or the position",
+                );
+            } else if !(te.cos_theta_e.abs() >= limits.0) {
+                num(
+                    &mut out,
+                    "initial",
+                    te.theta_e,
+                    &format!(
+                        "the initial |cos theta_e| = {} must be >= controller.min_cos_theta_e = {} (alpha_u of (13) divides by cos theta_e)",
+                        te.cos_theta_e.abs(),
+                        limits.0
+                    ),
+                );
+            }
+        }
+        out
+    }
+
+    /// The singularity bounds `(min_cos_theta_e, min_z_s)` of a controller that uses the
+    /// virtual controls (13), (28); `None` for one that does not.
+    fn startup_limits(&self) -> Option<(f64, f64)> {
+        let p = self.controller.params();
+        Some((p.number("min_cos_theta_e")?, p.number("min_z_s")?))
+    }
+}

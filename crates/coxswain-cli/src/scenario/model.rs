@@ -1,0 +1,180 @@
+//! The scenario's types: [`Scenario`] (well typed, defaults filled in) and
+//! [`CheckedScenario`] (every rule holds; the only kind that runs).
+
+use coxswain::environment::{PaperCase, SinusoidalEnvironment};
+use coxswain::guidance::{TrackingError, TrackingTask};
+use coxswain::metrics::MetricsConfig;
+use coxswain::reference::Reference;
+use coxswain::sim::{DivergenceLimits, SimConfig};
+use coxswain::vessel::{VesselParams, VesselSpec, VesselState};
+
+use super::controllers::{self, ControllerConfig, ControllerKind};
+use super::erased;
+use super::paths::{self, PathConfig};
+
+/// The largest number of RK4 steps per controller period.
+pub const MAX_PLANT_SUBSTEPS: i64 = 1000;
+
+/// The plant's uncertainty and disturbance: a paper case and per-term modifications.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisturbanceSpec {
+    /// The paper's case (SPEC §2).
+    pub case: PaperCase,
+    /// Factor on `f_u`, `f_v`, `f_r` (`uncertainty_scale`).
+    pub uncertainty_scale: f64,
+    /// Per-axis factors on `f_u`, `f_v`, `f_r` (`f_*_scale`).
+    pub f_scale: [f64; 3],
+    /// Factor on every coefficient of `τ_e` (`disturbance_scale`).
+    pub disturbance_scale: f64,
+    /// Per-axis factors on `τ_eu`, `τ_ev`, `τ_er` (`tau_e*_scale`).
+    pub tau_scale: [f64; 3],
+    /// Added to the phase of every disturbance sinusoid (rad).
+    pub phase_shift: f64,
+}
+
+impl Default for DisturbanceSpec {
+    fn default() -> Self {
+        Self {
+            case: PaperCase::Case1,
+            uncertainty_scale: 1.0,
+            f_scale: [1.0; 3],
+            disturbance_scale: 1.0,
+            tau_scale: [1.0; 3],
+            phase_shift: 0.0,
+        }
+    }
+}
+
+impl DisturbanceSpec {
+    /// The environment for a plant with vessel data `plant`.
+    pub fn environment(&self, plant: &VesselSpec) -> SinusoidalEnvironment {
+        SinusoidalEnvironment::paper(self.case, plant)
+            .with_uncertainty_scale(self.f_scale.map(|p| p * self.uncertainty_scale))
+            .with_disturbance_scale(self.tau_scale.map(|p| p * self.disturbance_scale))
+            .with_phase_shift(self.phase_shift)
+    }
+}
+
+/// A scenario with every default filled in, well typed but not yet checked: call
+/// [`Scenario::check`] (or use [`load`], [`from_str`]) to run it.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The scenario's name (`name`; the file stem by default).
+    pub name: String,
+    /// Horizon `T` (s).
+    pub duration: f64,
+    /// Step `h` (s): controller period and RK4 step.
+    pub step: f64,
+    /// RK4 steps per controller period (`plant_substeps`, ≥ 1; SPEC §9: 1).
+    pub plant_substeps: i64,
+    /// The initial state (`[initial]`).
+    pub initial: VesselState,
+    /// The plant's vessel parameters (`[vessel]`).
+    pub vessel: VesselParams,
+    /// Uncertainty and disturbance (`[disturbance]`).
+    pub disturbance: DisturbanceSpec,
+    /// The desired trajectory (`[reference]`).
+    pub reference: PathConfig,
+    /// The tracking task (`controller.z0`).
+    pub task: TrackingTask,
+    /// The controller (`[controller]`).
+    pub controller: ControllerConfig,
+    /// Metric choices (`[metrics]`).
+    pub metrics: MetricsConfig,
+    /// Divergence bounds (`[limits]`).
+    pub limits: DivergenceLimits,
+}
+
+impl Default for Scenario {
+    /// SPEC §9's reference configuration, Case 1, FT-ORDCL.
+    fn default() -> Self {
+        let vessel = VesselParams::SUPPLY_VESSEL;
+        Self {
+            name: "scenario".into(),
+            duration: 300.0,
+            step: 0.01,
+            plant_substeps: 1,
+            initial: coxswain::PAPER_INITIAL_STATE,
+            vessel,
+            disturbance: DisturbanceSpec::default(),
+            reference: PathConfig::new(&paths::PATHS[0]),
+            task: TrackingTask::PAPER,
+            controller: ControllerConfig::new(
+                &controllers::CONTROLLERS[0],
+                [vessel.m11, vessel.m33],
+            ),
+            metrics: MetricsConfig::default(),
+            limits: DivergenceLimits::default(),
+        }
+    }
+}
+
+/// A scenario that passed every rule: the only kind that runs.
+#[derive(Debug, Clone)]
+pub struct CheckedScenario(pub(super) Scenario);
+
+impl std::ops::Deref for CheckedScenario {
+    type Target = Scenario;
+
+    fn deref(&self) -> &Scenario {
+        &self.0
+    }
+}
+
+impl CheckedScenario {
+    /// The scenario, to change and check again.
+    pub fn into_inner(self) -> Scenario {
+        self.0
+    }
+}
+
+impl Scenario {
+    /// The plant's inertia `(m11, m33)`, which the controller's nominal values follow.
+    pub fn plant_inertia(&self) -> [f64; 2] {
+        [self.vessel.m11, self.vessel.m33]
+    }
+
+    /// Switches the controller to scheme `kind` (as `run --controller` does): within a family
+    /// the file's keys are kept and the scheme's fixed keys take its values; another family
+    /// starts from its defaults.
+    pub fn set_scheme(&mut self, kind: &'static ControllerKind) {
+        let inertia = self.plant_inertia();
+        self.controller.switch(kind, inertia);
+    }
+
+    /// The simulator timing of this scenario.
+    pub fn sim_config(&self) -> SimConfig {
+        SimConfig {
+            limits: self.limits,
+            plant_substeps: self.plant_substeps.clamp(1, MAX_PLANT_SUBSTEPS) as usize,
+            task: self.task,
+            ..SimConfig::new(self.duration, self.step)
+        }
+    }
+
+    /// The columns of this scenario's time series.
+    pub fn log_schema(&self) -> coxswain::log::LogSchema {
+        let p = self.controller.params();
+        coxswain::log::LogSchema::new(p.channels(), p.estimates())
+    }
+
+    /// The plant's vessel data in Fossen's form.
+    pub fn vessel_spec(&self) -> VesselSpec {
+        VesselSpec::diagonal(&self.vessel)
+    }
+
+    /// The initial tracking error, for the start-up rules.
+    pub fn initial_tracking(&self) -> TrackingError {
+        TrackingError::new(&self.initial, &self.reference.sample(0.0), self.task.z0)
+    }
+
+    /// The value of the TOML `table` keys as a scenario would be written (for reports).
+    pub fn controller_toml(&self) -> String {
+        format!(
+            "scheme = {:?}\nz0 = {}\n{}",
+            self.controller.kind().scheme,
+            erased::shown_number(self.task.z0),
+            self.controller.params().to_toml()
+        )
+    }
+}

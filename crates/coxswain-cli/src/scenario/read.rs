@@ -1,0 +1,142 @@
+//! The first pass: TOML syntax, known keys and value types; defaults filled in; every problem
+//! collected.
+
+use coxswain::environment::PaperCase;
+use coxswain::params::Param;
+use toml::Table;
+
+use super::keys;
+use super::model::Scenario;
+use super::paths::{self, PathConfig};
+use super::problem::Problem;
+use super::reader::{self, Reader};
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// TOML syntax: the table, or the one problem.
+pub fn parse_table(text: &str) -> Result<Table, Vec<Problem>> {
+    text.parse::<Table>().map_err(|e| {
+        let place = e
+            .span()
+            .map(|s| {
+                let (l, c) = line_col(text, s.start);
+                format!(" at line {l}, column {c}")
+            })
+            .unwrap_or_default();
+        let message = e.message().replace('\n', " ");
+        vec![Problem {
+            key: String::new(),
+            value: String::new(),
+            rule: format!("invalid TOML{place}: {}", message.trim()),
+        }]
+    })
+}
+
+/// The first pass: TOML syntax, known keys and value types; defaults filled in.
+pub fn parse(text: &str, default_name: &str) -> Result<Scenario, Vec<Problem>> {
+    let table = parse_table(text)?;
+    match parse_collecting(table, default_name) {
+        (s, problems) if problems.is_empty() => Ok(s),
+        (_, problems) => Err(problems),
+    }
+}
+
+/// The first pass over a table, keeping going past key problems: the scenario (keys with
+/// problems keep their defaults) and the problems found.
+pub(super) fn parse_collecting(table: Table, default_name: &str) -> (Scenario, Vec<Problem>) {
+    let mut r = Reader::default();
+    let mut s = Scenario {
+        name: default_name.into(),
+        ..Scenario::default()
+    };
+    s.apply(&mut r, table);
+    (s, r.problems)
+}
+
+/// The params of a key list, for the reader.
+fn params_of(keys: &'static [keys::Key]) -> Vec<&'static Param<Scenario>> {
+    keys.iter().map(|k| &k.param).collect()
+}
+
+fn names_of(keys: &'static [keys::Key]) -> impl Iterator<Item = &'static str> {
+    keys.iter().map(|k| k.param.key)
+}
+
+impl Scenario {
+    /// Applies the keys of a scenario table onto `self` (which holds the defaults).
+    pub fn apply(&mut self, r: &mut Reader, mut t: Table) {
+        let mut top_known: Vec<&str> = names_of(keys::TOP).collect();
+        r.apply(&mut t, "", params_of(keys::TOP), self);
+        for (section, _, list) in &keys::SECTIONS[1..] {
+            top_known.push(section);
+            let mut sub = r.table(&mut t, "", section);
+            let mut known: Vec<&str> = names_of(list).collect();
+            if *section == "disturbance" {
+                known.insert(0, "case");
+                self.apply_case(r, &mut sub);
+            }
+            r.apply(&mut sub, section, params_of(list), self);
+            if *section == "vessel" {
+                self.controller.inherit(self.plant_inertia());
+            }
+            r.unknown(sub, section, &known);
+        }
+        top_known.extend(["reference", "controller"]);
+        let sub = r.table(&mut t, "", "reference");
+        self.apply_reference(r, sub);
+        let sub = r.table(&mut t, "", "controller");
+        self.apply_controller(r, sub, "controller");
+        r.unknown(t, "", &top_known);
+    }
+
+    fn apply_case(&mut self, r: &mut Reader, t: &mut Table) {
+        if let Some(case) = t.remove("case") {
+            match case.as_integer().and_then(PaperCase::from_number) {
+                Some(c) => self.disturbance.case = c,
+                None => r.problem(
+                    "disturbance.case".into(),
+                    reader::shown(&case),
+                    "must be 0 (none), 1 or 2 (SPEC §2)",
+                ),
+            }
+        }
+    }
+
+    fn apply_reference(&mut self, r: &mut Reader, mut t: Table) {
+        const P: &str = "reference";
+        if let Some(name) = r.string(&mut t, P, "kind") {
+            match paths::kind(&name) {
+                Some(k) if k.name != self.reference.kind().name => {
+                    self.reference = PathConfig::new(k)
+                }
+                Some(_) => {}
+                None => r.problem(
+                    "reference.kind".into(),
+                    format!("{name:?}"),
+                    paths::kind_rule(),
+                ),
+            }
+        }
+        self.reference.params_mut().apply(r, &mut t, P);
+        let mut known = vec!["kind"];
+        known.extend(self.reference.params().names());
+        r.unknown(t, P, &known);
+    }
+
+    /// Applies a `[controller]` table (of the file, a sweep variant or a controller file):
+    /// `scheme`, the family's keys, `z0`; unknown keys are problems under `prefix`.
+    pub fn apply_controller(&mut self, r: &mut Reader, mut t: Table, prefix: &str) {
+        let inertia = self.plant_inertia();
+        self.controller.apply_layer(r, &mut t, prefix, inertia);
+        r.apply(&mut t, prefix, params_of(keys::CONTROLLER), self);
+        let mut known = vec!["scheme"];
+        known.extend(names_of(keys::CONTROLLER));
+        known.extend(self.controller.params().names());
+        r.unknown(t, prefix, &known);
+    }
+}

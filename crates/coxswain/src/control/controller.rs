@@ -1,0 +1,218 @@
+//! The controller seam: [`Controller`], what it receives and returns, its declared diagnostic
+//! channels, its faults, and [`ControllerParams`] (a parameter set that builds a controller).
+
+use crate::guidance::{GuidanceError, TrackingError};
+use crate::params::Parameters;
+use crate::params::Violation;
+use crate::reference::ReferenceSample;
+use crate::vessel::{Measurement, VesselState};
+
+/// Everything a controller receives at `t_k`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlInput {
+    /// The time `t_k = k h` (s).
+    pub t: f64,
+    /// The measured state, with its heading's trigonometry.
+    pub measurement: Measurement,
+    /// The desired point and its derivatives at `t_k`.
+    pub reference: ReferenceSample,
+    /// The tracking task's errors (2)–(5), (12) of the measurement.
+    pub tracking: TrackingError,
+}
+
+impl ControlInput {
+    /// The measured state.
+    pub fn state(&self) -> &VesselState {
+        &self.measurement.state
+    }
+}
+
+/// What a controller returns for one step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput {
+    /// Surge force `τ_u` (N), held over the next period.
+    pub tau_u: f64,
+    /// Yaw moment `τ_r` (N·m), held over the next period.
+    pub tau_r: f64,
+    /// The controller's estimate `(D̂_u, D̂_r)` of the lumped unknowns (42) (N, N·m), for a
+    /// controller that models them ([`Controller::estimates_unknowns`]); the simulator logs it
+    /// beside the plant's true values and the metrics score it.
+    pub estimate: Option<[f64; 2]>,
+}
+
+/// Where a diagnostic channel goes in a log.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChannelGroup {
+    /// A signal about what the controller tracks (velocity errors, virtual controls): logged
+    /// right after the tracking errors.
+    Tracking,
+    /// Internal state (weights, prediction errors, integrators): logged after the plant's
+    /// columns.
+    Internal,
+    /// Watched, not logged: a number the run's summary reports the largest value of, with a
+    /// warning above a level (see [`Watch`]).
+    Monitor,
+}
+
+/// A level above which a channel is worth a warning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Watch {
+    /// The warning is given once, the first time the value exceeds this.
+    pub warn_above: f64,
+    /// The quantity as the warning names it.
+    pub label: &'static str,
+    /// Why the level matters (in the warning's parentheses).
+    pub note: &'static str,
+    /// What to change.
+    pub advice: &'static str,
+}
+
+/// One named diagnostic output of a controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Channel {
+    /// The name, also the log's column name (letters, digits, `_`).
+    pub name: &'static str,
+    /// The unit (`1` for a pure number).
+    pub unit: &'static str,
+    /// What it is, citing the equation.
+    pub doc: &'static str,
+    /// Where it is logged.
+    pub group: ChannelGroup,
+    /// A warning level, if any.
+    pub watch: Option<Watch>,
+}
+
+/// A numerical fault met by a controller step.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControlError {
+    /// The virtual controls (13), (28) are singular.
+    #[error(transparent)]
+    Guidance(#[from] GuidanceError),
+    /// A quantity is NaN or infinite.
+    #[error("t = {t} s: {quantity} is not finite ({value}); state {state}")]
+    NonFinite {
+        /// Time (s).
+        t: f64,
+        /// Which quantity.
+        quantity: &'static str,
+        /// Its value.
+        value: f64,
+        /// The measured state.
+        state: VesselState,
+    },
+    /// Forward Euler of a weight update (24)/(39) would diverge.
+    #[error(
+        "t = {t} s: the forward-Euler update of {network} is unstable: h*gamma*k_w*|p|^2 = {value} reached {limit} (h = {step} s, gamma = {gamma}, k_w = {k_w}, tau_d = {tau_d} s); use a smaller step or tau_d, or a smaller gamma or k_w; state {state}"
+    )]
+    UnstableUpdate {
+        /// Time (s).
+        t: f64,
+        /// `W_u` or `W_r`.
+        network: &'static str,
+        /// The value of `h γ k_w ‖p‖²`.
+        value: f64,
+        /// The configured limit (2 by default).
+        limit: f64,
+        /// `h` (s).
+        step: f64,
+        /// `γ`.
+        gamma: f64,
+        /// `k_w`.
+        k_w: f64,
+        /// `τ_d` (s).
+        tau_d: f64,
+        /// The measured state.
+        state: VesselState,
+    },
+}
+
+impl ControlError {
+    /// The time of the fault (s).
+    pub fn time(&self) -> f64 {
+        match self {
+            Self::Guidance(e) => e.time(),
+            Self::NonFinite { t, .. } | Self::UnstableUpdate { t, .. } => *t,
+        }
+    }
+
+    /// A non-finite `value` of `quantity` at `t` in state `state`.
+    pub fn non_finite(t: f64, quantity: &'static str, value: f64, state: &VesselState) -> Self {
+        Self::NonFinite {
+            t,
+            quantity,
+            value,
+            state: *state,
+        }
+    }
+}
+
+/// A trajectory-tracking controller: called once per period with measurements only.
+pub trait Controller {
+    /// The diagnostic channels [`Controller::step`] writes, in order.
+    fn channels(&self) -> &[Channel];
+
+    /// Whether [`ControlOutput::estimate`] is given (the controller models the lumped
+    /// unknowns (42)). The default: no.
+    fn estimates_unknowns(&self) -> bool {
+        false
+    }
+
+    /// Computes the inputs of step `t_k` from `input`, writes one value per channel into
+    /// `diagnostics` (which has exactly `channels().len()` entries), then advances the
+    /// controller's own state to `t_k + h`.
+    fn step(
+        &mut self,
+        input: &ControlInput,
+        diagnostics: &mut [f64],
+    ) -> Result<ControlOutput, ControlError>;
+
+    /// Forgets everything learned and recorded, as at construction.
+    fn reset(&mut self);
+}
+
+impl<C: Controller + ?Sized> Controller for Box<C> {
+    fn channels(&self) -> &[Channel] {
+        (**self).channels()
+    }
+
+    fn estimates_unknowns(&self) -> bool {
+        (**self).estimates_unknowns()
+    }
+
+    fn step(
+        &mut self,
+        input: &ControlInput,
+        diagnostics: &mut [f64],
+    ) -> Result<ControlOutput, ControlError> {
+        (**self).step(input, diagnostics)
+    }
+
+    fn reset(&mut self) {
+        (**self).reset()
+    }
+}
+
+/// A controller's parameter set: its keys ([`Parameters`]), its rules and how it becomes a
+/// controller. A scenario reader needs nothing else to offer a controller by name.
+pub trait ControllerParams: Parameters + Clone + Default + std::fmt::Debug + Send + Sync {
+    /// The controller these parameters make.
+    type Controller: Controller + Send + 'static;
+
+    /// The diagnostic channels the controller declares.
+    const CHANNELS: &'static [Channel];
+
+    /// Whether the controller estimates the lumped unknowns ([`Controller::estimates_unknowns`]).
+    const ESTIMATES_UNKNOWNS: bool;
+
+    /// Every rule the parameters break for controller period `step` (range rules of every key
+    /// and cross-field rules).
+    fn violations(&self, step: f64) -> Vec<Violation>;
+
+    /// The controller for period `step`, or every broken rule.
+    fn build(&self, step: f64) -> Result<Self::Controller, InvalidParams>;
+}
+
+/// The error of checking controller parameters that break rules: every broken rule.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid controller parameters: {}", crate::params::join_violations(.0))]
+pub struct InvalidParams(pub Vec<Violation>);
