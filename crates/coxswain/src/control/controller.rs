@@ -147,6 +147,49 @@ impl ControlError {
 }
 
 /// A trajectory-tracking controller: called once per period with measurements only.
+///
+/// A controller of your own needs only this trait. It sees the measurement, the reference
+/// sample and the task's errors; it declares its diagnostics as [`Channel`]s, and the
+/// simulator, the logs and the metrics treat it like any other:
+///
+/// ```
+/// use coxswain::control::{Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller};
+/// use coxswain::prelude::*;
+///
+/// /// Full ahead, rudder proportional to the bearing error.
+/// struct Helmsman { gain: f64 }
+///
+/// const CHANNELS: &[Channel] = &[Channel {
+///     name: "rudder_demand",
+///     unit: "N·m",
+///     doc: "The yaw moment before saturation.",
+///     group: ChannelGroup::Internal,
+///     watch: None,
+/// }];
+///
+/// impl Controller for Helmsman {
+///     fn channels(&self) -> &[Channel] { CHANNELS }
+///     fn step(&mut self, input: &ControlInput, diagnostics: &mut [f64]) -> Result<ControlOutput, ControlError> {
+///         let tau_r = (-self.gain * input.tracking.theta_e).clamp(-1e6, 1e6);
+///         diagnostics[0] = -self.gain * input.tracking.theta_e;
+///         Ok(ControlOutput { tau_u: 5e4, tau_r, estimate: None })
+///     }
+///     fn reset(&mut self) {}
+/// }
+///
+/// let vessel = Vessel::supply();
+/// let plant = Plant { vessel, environment: SinusoidalEnvironment::NONE };
+/// let config = SimConfig::new(20.0, 0.01);
+/// let mut helmsman = Helmsman { gain: 1e6 };
+/// let schema = LogSchema::for_controller(&helmsman);
+/// assert_eq!(schema.names().last(), Some("rudder_demand"));
+/// let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), config.step, config.steps);
+/// let end = simulate(&plant, &Circle::PAPER, &mut helmsman, PAPER_INITIAL_STATE, &config, &mut metrics)?;
+/// assert!(end.is_completed());
+/// // Scored like every controller; no estimate of the unknowns, so no estimation error.
+/// assert!(metrics.finish().rms_D_u_error.is_none());
+/// # Ok::<(), coxswain::sim::SimError>(())
+/// ```
 pub trait Controller {
     /// The diagnostic channels [`Controller::step`] writes, in order.
     fn channels(&self) -> &[Channel];
