@@ -9,6 +9,7 @@ use std::sync::atomic::Ordering;
 use anyhow::Context;
 use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
+use coxswain::control::Controller;
 
 use crate::output::{open_csv, summary_json, to_pretty, write_atomic};
 use crate::runner::{self, INTERRUPTED, RunOutcome};
@@ -52,6 +53,9 @@ pub enum Command {
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
+    /// Compare controllers on one scenario: every run's files, figures, one metrics table
+    /// (metrics.md, metrics.json) and report.html.
+    Compare(crate::compare::CompareArgs),
     /// Reproduce the paper: Case 1 and 2 with both schemes, Figures 1–14, metrics, report.
     Reproduce {
         /// Output directory.
@@ -151,6 +155,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
                 Err(Failure::input(problems.join("\n")))
             }
         }
+        Command::Compare(args) => crate::compare::compare_command(&args),
         Command::Reproduce { out } => crate::reproduce::reproduce(&out),
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),
@@ -226,14 +231,38 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
     log_every: usize,
     extra: O,
 ) -> Result<RunOutcome, Failure> {
+    let mut controller = scenario
+        .controller
+        .params()
+        .build(scenario.sim_config().step)
+        .map_err(Failure::input)?;
+    run_to_dir_with(scenario, &mut controller, None, out, log_every, extra)
+}
+
+/// [`run_to_dir`] with `controller` instead of the scenario's own: the CSV's columns are the
+/// controller's ([`coxswain::log::LogSchema::for_controller`]), and `name`, when given, is the
+/// `controller` of `summary.json` and the run's label (otherwise the scenario's scheme's).
+pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
+    scenario: &CheckedScenario,
+    controller: &mut dyn Controller,
+    name: Option<&str>,
+    out: &Path,
+    log_every: usize,
+    extra: O,
+) -> Result<RunOutcome, Failure> {
     let csv_path = out.join("timeseries.csv");
-    let (pending_csv, csv) =
-        open_csv(&csv_path, scenario.log_schema()).map_err(Failure::input_chain)?;
+    let schema = coxswain::log::LogSchema::for_controller(controller);
+    let (pending_csv, csv) = open_csv(&csv_path, schema).map_err(Failure::input_chain)?;
     let mut csv = coxswain::sim::Decimate {
         every: log_every,
         inner: csv,
     };
-    let outcome = runner::execute(scenario, (&mut csv, extra)).map_err(Failure::input)?;
+    let mut outcome =
+        runner::execute_with(scenario, controller, (&mut csv, extra)).map_err(Failure::input)?;
+    if let Some(name) = name {
+        outcome.scheme = name.to_owned();
+        outcome.label = name.to_owned();
+    }
     if outcome.interrupted {
         return Err(Failure::interrupted());
     }

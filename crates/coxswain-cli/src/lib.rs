@@ -3,6 +3,7 @@
 //! writes and draws.
 
 pub mod cli;
+pub mod compare;
 pub mod figures;
 pub mod output;
 pub mod report;

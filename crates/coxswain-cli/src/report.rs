@@ -73,11 +73,11 @@ pub fn write_report(input: &ReportInput, path: &Path) -> Result<()> {
         std::fs::create_dir_all(base)
             .with_context(|| format!("creating the report folder {}", base.display()))?;
     }
-    std::fs::write(path, html).with_context(|| format!("writing {}", path.display()))?;
-    Ok(())
+    crate::output::write_atomic(path, html.as_bytes())
 }
 
-const CSS: &str = r#"
+/// The report pages' style sheet (inlined into each page).
+pub(crate) const CSS: &str = r#"
 :root { --ink: #1b1f24; --muted: #57606a; --line: #d0d7de; --soft: #f6f8fa;
         --ordcl: #0072b2; --nn: #d55e00; --ok: #1a7f37; --ok-bg: #dafbe1; --no: #cf222e; --no-bg: #ffebe9; }
 * { box-sizing: border-box; }
@@ -258,7 +258,9 @@ fn render_metrics(h: &mut String, metrics: &[MetricRow]) {
     );
 }
 
-fn render_figure(h: &mut String, fig: &FigureInfo, base: &Path) -> Result<()> {
+/// Appends `fig` as a `<figure>` with its PNG inlined and links to its files relative to
+/// `base`, the page's folder.
+pub(crate) fn render_figure(h: &mut String, fig: &FigureInfo, base: &Path) -> Result<()> {
     let png = std::fs::read(&fig.png_path)
         .with_context(|| format!("reading the figure {}", fig.png_path.display()))?;
     let Some((w, hgt)) = png_dimensions(&png) else {
@@ -345,7 +347,7 @@ fn ratio(ordcl: Option<f64>, nn: Option<f64>) -> Option<f64> {
 
 /// A value for the tables (HTML): "—" when missing, "∞"/"NaN" when not finite, otherwise
 /// [`format_number`].
-fn format_value(v: Option<f64>) -> String {
+pub(crate) fn format_value(v: Option<f64>) -> String {
     match v {
         None => "—".to_owned(),
         Some(v) if v.is_nan() => "NaN".to_owned(),
@@ -374,7 +376,7 @@ fn format_number(v: f64) -> String {
 }
 
 /// Escapes text for HTML element content and attribute values.
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {

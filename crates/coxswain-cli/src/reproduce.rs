@@ -1,8 +1,6 @@
 //! `coxswain reproduce`: the paper's two cases with both schemes, Figures 1–14, the metrics
 //! table (`metrics.md`, `metrics.json`, the terminal) and `report.html`.
 
-use std::io::IsTerminal;
-use std::ops::ControlFlow;
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -10,17 +8,17 @@ use std::time::Instant;
 use anyhow::Context;
 use coxswain::metrics::METRICS;
 use coxswain::reference::Reference;
-use coxswain::sim::{StepObserver, StepRecord};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::cli::{Failure, create_out_dir, run_to_dir};
+use crate::cli::{Failure, create_out_dir};
+use crate::compare::table::md_cell;
+use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames, compare};
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::runner::RunOutcome;
-use crate::scenario::{self, CheckedScenario};
-use crate::trace::{Trace, TraceCollector};
+use crate::scenario;
+use crate::trace::Trace;
 
 /// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
 pub const CASE_FILES: [(u32, &str, &str); 2] = [
@@ -36,28 +34,8 @@ pub const CASE_FILES: [(u32, &str, &str); 2] = [
     ),
 ];
 
-/// One finished run of the reproduction.
-pub struct CaseRun {
-    /// 1 or 2.
-    pub case: u32,
-    /// The scenario.
-    pub scenario: CheckedScenario,
-    /// Its outcome.
-    pub outcome: RunOutcome,
-    /// Every logged step.
-    pub trace: Trace,
-}
-
-struct Tick<'a>(&'a ProgressBar);
-
-impl StepObserver for Tick<'_> {
-    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if record.k % 1000 == 0 {
-            self.0.inc(1000);
-        }
-        ControlFlow::Continue(())
-    }
-}
+/// The reproduction's schemes, in column order: FT-ORDCL against its baseline FT-NN.
+pub const SCHEMES: [&str; 2] = ["ft-ordcl", "ft-nn"];
 
 fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     match (a, b) {
@@ -92,9 +70,9 @@ pub fn metrics_markdown(cases: &[(u32, Vec<MetricRow>)]) -> String {
         for r in rows {
             s.push_str(&format!(
                 "| {} (`{}`) | {} | {} | {} | {} |\n",
-                r.label,
-                r.key,
-                r.unit,
+                md_cell(&r.label),
+                md_cell(&r.key),
+                md_cell(&r.unit),
                 fmt(r.ordcl),
                 fmt(r.nn),
                 fmt(ratio(r.ordcl, r.nn))
@@ -146,7 +124,7 @@ fn window_mean(trace: &Trace, column: &str, from: f64) -> f64 {
 }
 
 /// The paper's claims (SPEC §10–11), each checked against the numbers of one case.
-pub fn claims(case: u32, ordcl: &CaseRun, nn: &CaseRun) -> Vec<Claim> {
+pub fn claims(case: u32, ordcl: &ComparedRun, nn: &ComparedRun) -> Vec<Claim> {
     let (a, b) = (&ordcl.outcome.metrics, &nn.outcome.metrics);
     let both_completed = ordcl.outcome.error.is_none() && nn.outcome.error.is_none();
     let mut out = Vec::new();
@@ -193,7 +171,7 @@ pub fn claims(case: u32, ordcl: &CaseRun, nn: &CaseRun) -> Vec<Claim> {
         ),
     });
     let horizon = ordcl.scenario.duration;
-    let bounded = |r: &CaseRun| {
+    let bounded = |r: &ComparedRun| {
         ["W_u_norm", "W_r_norm", "tau_u", "tau_r"].iter().all(|c| {
             let late = window_max(&r.trace, c, horizon - horizon / 3.0, horizon);
             let middle = window_max(&r.trace, c, horizon / 3.0, horizon - horizon / 3.0);
@@ -267,113 +245,84 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
     })
 }
 
-/// Runs the reproduction into `out` and writes every file, printing nothing on stdout.
+/// Runs the reproduction into `out` and writes every file, printing nothing on stdout: Case 1
+/// and Case 2 each a [`compare`] of FT-ORDCL with FT-NN (run folders `case{N}-{scheme}`, the
+/// paper's figure numbers), the two comparisons in parallel; then the per-case metrics tables,
+/// the claims and the report.
 pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
     let started = Instant::now();
-    let mut scenarios = Vec::new();
+    let mut cases = Vec::new();
     for (case, file, text) in CASE_FILES {
         let stem = Path::new(file)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned());
         let s = scenario::from_str(text, file, stem.as_deref().unwrap_or("case"))
             .map_err(Failure::input)?;
-        for scheme in ["ft-ordcl", "ft-nn"] {
-            scenarios.push((case, crate::cli::with_scheme(s.clone(), scheme, file)?));
-        }
+        let entries = SCHEMES
+            .iter()
+            .map(|scheme| Entry::scheme(&s, scheme, file))
+            .collect::<Result<Vec<_>, _>>()?;
+        cases.push((case, s, entries));
     }
     create_out_dir(out)?;
-    let total: u64 = scenarios
+    let total: u64 = cases
         .iter()
-        .map(|(_, s)| s.sim_config().steps as u64 + 1)
+        .map(|(_, s, e)| e.len() as u64 * (s.sim_config().steps as u64 + 1))
         .sum();
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-        bar.set_style(
-            ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% eta {eta}")
-                .expect("valid template")
-                .progress_chars("=> "),
-        );
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
-
-    let runs: Vec<Result<CaseRun, Failure>> = scenarios
+    let bar = crate::compare::progress_bar(total);
+    let comparisons: Vec<Result<(u32, Comparison), Failure>> = cases
         .into_par_iter()
-        .map(|(case, scenario)| {
-            let scheme = scenario.controller.kind().scheme;
-            let dir = out.join(format!("{}-{scheme}", scenario.name));
-            create_out_dir(&dir)?;
-            let schema = scenario.log_schema();
-            let mut trace = Trace::for_schema(scenario.name.clone(), scheme, &schema);
-            let collector = TraceCollector::new(&mut trace, schema);
-            let outcome = run_to_dir(&scenario, &dir, 1, (collector, Tick(&bar)))?;
-            Ok(CaseRun {
-                case,
-                scenario,
-                outcome,
-                trace,
-            })
+        .map(|(case, s, entries)| {
+            let options = CompareOptions {
+                dir_prefix: format!("{}-", s.name),
+                figures: FigureNames::Paper {
+                    case,
+                    first_number: if case == 1 { 1 } else { 7 },
+                    velocity_number: 12 + case,
+                },
+                summary_files: false,
+                progress: Some(bar.clone()),
+                ..CompareOptions::default()
+            };
+            compare(&s, entries, out, &options).map(|c| (case, c))
         })
         .collect();
     bar.finish_and_clear();
-    let runs = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let simulated = started.elapsed();
+    let comparisons = comparisons.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let simulated = comparisons
+        .iter()
+        .map(|(_, c)| c.simulation_seconds)
+        .fold(0.0, f64::max);
     let mut any_failed = false;
-    for r in &runs {
-        if let Some(e) = &r.outcome.error {
+    for (_, c) in &comparisons {
+        for r in c.failed() {
             any_failed = true;
-            eprintln!(
-                "error: {} with {}: run failed: {e}",
-                r.scenario.name,
-                r.scheme_label()
-            );
+            if let Some(e) = &r.outcome.error {
+                eprintln!(
+                    "error: {} with {}: run failed: {e}",
+                    r.scenario.name,
+                    r.scenario.controller.kind().label
+                );
+            }
         }
     }
 
-    let figures_dir = out.join("figures");
-    create_out_dir(&figures_dir)?;
-    let pairs: Vec<(&CaseRun, &CaseRun)> = [1u32, 2]
-        .iter()
-        .map(|case| {
-            let find = |scheme| {
-                runs.iter()
-                    .find(|r| r.case == *case && r.scenario.controller.kind().scheme == scheme)
-                    .expect("every case runs both schemes")
-            };
-            (find("ft-ordcl"), find("ft-nn"))
-        })
-        .collect();
-    let figures: Vec<anyhow::Result<Vec<crate::figures::FigureInfo>>> = pairs
-        .par_iter()
-        .map(|(a, b)| {
-            let first = if a.case == 1 { 1 } else { 7 };
-            crate::figures::render_case(
-                a.case,
-                &a.trace,
-                &b.trace,
-                &figures_dir,
-                first,
-                12 + a.case,
-            )
-        })
-        .collect();
     let mut sections = Vec::new();
     let mut tables = Vec::new();
     let mut all_claims = Vec::new();
-    for ((a, b), figs) in pairs.iter().zip(figures) {
-        let figs = figs
-            .context("cannot render the figures")
-            .map_err(Failure::runtime)?;
+    for (case, c) in comparisons {
+        let [a, b] = &c.runs[..] else {
+            unreachable!("every case runs both schemes")
+        };
         let rows = metric_rows(&a.outcome, &b.outcome);
-        tables.push((a.case, rows.clone()));
-        all_claims.extend(claims(a.case, a, b));
+        tables.push((case, rows.clone()));
+        all_claims.extend(claims(case, a, b));
         sections.push(CaseSection {
-            case: a.case,
-            scenario_name: CASE_FILES[(a.case - 1) as usize].1.to_string(),
-            scenario_toml: CASE_FILES[(a.case - 1) as usize].2.to_string(),
+            case,
+            scenario_name: CASE_FILES[(case - 1) as usize].1.to_string(),
+            scenario_toml: CASE_FILES[(case - 1) as usize].2.to_string(),
             metrics: rows,
-            figures: figs,
+            figures: c.figures,
         });
     }
     let markdown = metrics_markdown(&tables);
@@ -396,13 +345,7 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
         markdown,
         claims: all_claims,
         any_failed,
-        simulation_seconds: simulated.as_secs_f64(),
+        simulation_seconds: simulated,
         total_seconds: started.elapsed().as_secs_f64(),
     })
-}
-
-impl CaseRun {
-    fn scheme_label(&self) -> &'static str {
-        self.scenario.controller.kind().label
-    }
 }

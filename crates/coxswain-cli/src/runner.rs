@@ -4,7 +4,7 @@
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use coxswain::control::{ChannelGroup, InvalidParams, Watch};
+use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
 use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, Termination, simulate};
@@ -57,10 +57,11 @@ impl Monitor {
 pub struct RunOutcome {
     /// The scenario's name.
     pub scenario: String,
-    /// The scheme run (`ft-ordcl`, `pid`, …).
-    pub scheme: &'static str,
+    /// The scheme run (`ft-ordcl`, `pid`, …), or the name of a controller given by the caller
+    /// (`summary.json`'s `controller`).
+    pub scheme: String,
     /// Its display label.
-    pub label: &'static str,
+    pub label: String,
     /// The fault that stopped the run, if any.
     pub error: Option<SimError>,
     /// Whether the run was stopped by an interrupt.
@@ -129,19 +130,35 @@ impl<O: StepObserver> StepObserver for Watching<'_, O> {
     }
 }
 
-/// Runs `scenario`, streaming every step to `observer`.
+/// Runs `scenario` with the controller its `[controller]` table describes, streaming every
+/// step to `observer`.
 pub fn execute<O: StepObserver>(
     scenario: &CheckedScenario,
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
+    let mut controller = scenario
+        .controller
+        .params()
+        .build(scenario.sim_config().step)?;
+    execute_with(scenario, &mut controller, observer)
+}
+
+/// Runs `scenario` (plant, reference, task, timing, metrics) with `controller` instead of the
+/// scenario's own, streaming every step to `observer`. The outcome's schema is the
+/// controller's ([`LogSchema::for_controller`]); its `scheme` and `label` are the scenario's
+/// scheme's, for the caller to rename when the controller is another.
+pub fn execute_with<O: StepObserver>(
+    scenario: &CheckedScenario,
+    controller: &mut dyn Controller,
+    observer: O,
+) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();
-    let mut controller = scenario.controller.params().build(config.step)?;
     let vessel = scenario.vessel_spec().check()?;
     let plant = Plant {
         vessel,
         environment: scenario.disturbance.environment(vessel.spec()),
     };
-    let schema = LogSchema::for_controller(&controller);
+    let schema = LogSchema::for_controller(controller);
     let monitors = controller
         .channels()
         .iter()
@@ -172,7 +189,7 @@ pub fn execute<O: StepObserver>(
     let result = simulate(
         &plant,
         &scenario.reference,
-        &mut controller,
+        controller,
         scenario.initial,
         &config,
         &mut watch,
@@ -184,8 +201,8 @@ pub fn execute<O: StepObserver>(
     let kind = scenario.controller.kind();
     Ok(RunOutcome {
         scenario: scenario.name.clone(),
-        scheme: kind.scheme,
-        label: kind.label,
+        scheme: kind.scheme.to_owned(),
+        label: kind.label.to_owned(),
         error: result.err(),
         interrupted,
         rows,

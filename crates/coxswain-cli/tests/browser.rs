@@ -1,7 +1,9 @@
-//! The report of `coxswain reproduce`, opened in headless Chromium as a person would open it.
+//! The reports of `coxswain reproduce` and `coxswain compare`, opened in headless Chromium as a
+//! person would open them.
 //!
-//! The test takes the report from `$COXSWAIN_REPORT_HTML` if set, otherwise it runs
-//! `coxswain reproduce --out <temp>` and uses `<temp>/report.html`. It writes a small wrapper page
+//! The reproduce test takes the report from `$COXSWAIN_REPORT_HTML` if set, otherwise it runs
+//! `coxswain reproduce --out <temp>` and uses `<temp>/report.html`; the compare test runs
+//! `coxswain compare scenarios/case1.toml --controllers ft-ordcl,ft-nn,pid`. Each writes a small wrapper page
 //! into a temporary folder that loads the report in an iframe (same origin for Chromium under
 //! `--allow-file-access-from-files`) and, once it has loaded, writes what it found into its own
 //! DOM, which `--dump-dom` prints: for every figure, whether its image is complete, its natural
@@ -83,6 +85,11 @@ function check(frame) {
     claims: doc.querySelectorAll("tr.claim").length,
     cases: doc.querySelectorAll("section.case").length,
     scripts: doc.querySelectorAll("script").length,
+    controllers: doc.querySelectorAll("pre.controller").length,
+    runs: doc.querySelectorAll("tr.run").length,
+    // Per metrics table: its header cells, and each body row's cells.
+    metricColumns: Array.from(doc.querySelectorAll("table.metrics")).map(t => t.querySelectorAll("thead th").length),
+    metricRowCells: Array.from(doc.querySelectorAll("table.metrics tbody tr")).map(r => r.querySelectorAll("td").length),
     version: (doc.getElementById("version") || {}).textContent || null,
   };
   // Nothing may be loaded from elsewhere.
@@ -314,29 +321,133 @@ fn num(v: &Value, key: &str) -> f64 {
     v.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
 }
 
-#[test]
-fn report_displays_in_chromium() {
+/// The output of `coxswain compare scenarios/case1.toml --controllers CONTROLLERS` in `temp`:
+/// the report and the figure stems written.
+fn compare_report(temp: &Path, controllers: &str) -> (PathBuf, Vec<String>) {
+    let out = temp.join("compare");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case1.toml");
+    let result = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("compare")
+        .arg(&scenario)
+        .args(["--controllers", controllers, "--out"])
+        .arg(&out)
+        .stdin(Stdio::null())
+        .output()
+        .expect("running coxswain compare");
+    assert!(
+        result.status.success(),
+        "coxswain compare failed ({}):\n{}",
+        result.status,
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let mut stems: Vec<String> = std::fs::read_dir(out.join("figures"))
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "png").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    stems.sort_unstable();
+    (out.join("report.html"), stems)
+}
+
+/// Chromium, or `None` when the browser tests are skipped.
+fn chromium_or_skip() -> Option<PathBuf> {
     if std::env::var("COXSWAIN_SKIP_BROWSER").as_deref() == Ok("1") {
         eprintln!("browser test skipped (COXSWAIN_SKIP_BROWSER=1)");
-        return;
+        return None;
     }
-    let chromium = find_chromium().unwrap_or_else(|| {
+    Some(find_chromium().unwrap_or_else(|| {
         panic!(
             "headless Chromium is needed for this test and was not found on PATH (chromium, \
              chromium-browser, google-chrome) nor in $COXSWAIN_CHROMIUM. Install it \
              (Debian: apt-get install -y chromium), or set COXSWAIN_SKIP_BROWSER=1 to skip."
         )
-    });
+    }))
+}
+
+#[test]
+fn report_displays_in_chromium() {
+    let Some(chromium) = chromium_or_skip() else {
+        return;
+    };
     let temp = tempfile::tempdir().unwrap();
-    let report = report_path(temp.path())
-        .canonicalize()
-        .expect("the report's absolute path");
-    let wrapper = temp.path().join("wrapper.html");
+    let report = report_path(temp.path());
+    let result = open_in_chromium(&chromium, &report, temp.path());
+    let counts = &result["counts"];
+    assert!(
+        counts["claims"].as_u64().unwrap_or(0) > 0,
+        "no claims: {counts}"
+    );
+    let cases = counts["cases"].as_u64().unwrap_or(0);
+    assert!(cases > 0, "no case sections: {counts}");
+    assert_eq!(counts["metricsTables"].as_u64(), Some(cases), "{counts}");
+    assert_eq!(counts["scenarios"].as_u64(), Some(cases), "{counts}");
+    // Metric, unit, FT-ORDCL, FT-NN, ratio.
+    assert!(
+        counts["metricColumns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|n| n == 5),
+        "{counts}"
+    );
+    assert!(
+        counts["metricRowCells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|n| n == 5),
+        "{counts}"
+    );
+    check_figures(&result, &STEMS, &report);
+}
+
+#[test]
+fn compare_report_displays_in_chromium() {
+    let Some(chromium) = chromium_or_skip() else {
+        return;
+    };
+    // Three controllers, and the paper's two (whose figures this branch draws already).
+    for (controllers, n) in [("ft-ordcl,ft-nn,pid", 3), ("ft-ordcl,ft-nn", 2)] {
+        let temp = tempfile::tempdir().unwrap();
+        let (report, stems) = compare_report(temp.path(), controllers);
+        if n == 2 {
+            assert!(!stems.is_empty(), "{controllers}: no figures written");
+        }
+        let result = open_in_chromium(&chromium, &report, temp.path());
+        let counts = &result["counts"];
+        assert_eq!(counts["claims"], 0, "{counts}");
+        assert_eq!(counts["metricsTables"], 1, "{counts}");
+        assert_eq!(counts["scenarios"], 1, "{counts}");
+        assert_eq!(counts["controllers"], n, "{counts}");
+        assert_eq!(counts["runs"], n, "{counts}");
+        // Metric, unit, a column per controller, a ratio per controller after the first.
+        let columns = 1 + 1 + n + (n - 1);
+        assert_eq!(
+            counts["metricColumns"],
+            serde_json::json!([columns]),
+            "{counts}"
+        );
+        let cells = counts["metricRowCells"].as_array().unwrap();
+        assert_eq!(cells.len(), coxswain::metrics::METRICS.len(), "{counts}");
+        assert!(cells.iter().all(|c| c == columns), "{counts}");
+        let stems: Vec<&str> = stems.iter().map(String::as_str).collect();
+        check_figures(&result, &stems, &report);
+    }
+}
+
+/// Opens `report` in Chromium through the wrapper page; checks that the page logged nothing
+/// to the console, loads nothing from elsewhere, has no script and shows its version; returns
+/// what the wrapper found.
+fn open_in_chromium(chromium: &Path, report: &Path, temp: &Path) -> Value {
+    let report = report.canonicalize().expect("the report's absolute path");
+    let wrapper = temp.join("wrapper.html");
     std::fs::write(&wrapper, WRAPPER.replace("REPORT_URL", &file_url(&report))).unwrap();
-    let profile = temp.path().join("profile");
+    let profile = temp.join("profile");
     std::fs::create_dir_all(&profile).unwrap();
 
-    let (dom, stderr) = run_chromium(&chromium, &profile, &file_url(&wrapper), temp.path());
+    let (dom, stderr) = run_chromium(chromium, &profile, &file_url(&wrapper), temp);
     let result = result_json(&dom);
 
     // Console: Chromium logs every console message of the pages as "...:CONSOLE...] "message",
@@ -382,21 +493,19 @@ fn report_displays_in_chromium() {
         counts["version"].as_str().is_some_and(|v| !v.is_empty()),
         "no version shown: {counts}"
     );
-    assert!(
-        counts["claims"].as_u64().unwrap_or(0) > 0,
-        "no claims: {counts}"
-    );
-    let cases = counts["cases"].as_u64().unwrap_or(0);
-    assert!(cases > 0, "no case sections: {counts}");
-    assert_eq!(counts["metricsTables"].as_u64(), Some(cases), "{counts}");
-    assert_eq!(counts["scenarios"].as_u64(), Some(cases), "{counts}");
+    eprintln!("{} console lines", console.len());
+    result
+}
 
+/// Checks that the report's figures are exactly `stems`, each displayed at a visible size, its
+/// image loaded at its natural size, inked, and like its SVG.
+fn check_figures(result: &Value, stems: &[&str], report: &Path) {
     // Every figure is there and displayed.
     let figures = result["figures"].as_array().expect("figures");
     let ids: Vec<&str> = figures.iter().filter_map(|f| f["id"].as_str()).collect();
     let mut sorted = ids.clone();
     sorted.sort_unstable();
-    assert_eq!(sorted, STEMS, "the report's figures");
+    assert_eq!(sorted, stems, "the report's figures");
     let mut media = 0;
     for fig in figures {
         let id = fig["id"].as_str().unwrap();
@@ -453,9 +562,8 @@ fn report_displays_in_chromium() {
         "images outside figures"
     );
     eprintln!(
-        "{} figures displayed from {} ({} console lines)",
+        "{} figures displayed from {}",
         figures.len(),
-        report.display(),
-        console.len()
+        report.display()
     );
 }

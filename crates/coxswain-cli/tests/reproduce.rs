@@ -1,12 +1,15 @@
 //! `coxswain reproduce` into a temporary directory: every file is written, the PNGs decode at
 //! their size, the SVGs parse, and metrics.json agrees with the four summaries.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
 use serde_json::Value;
 
 use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size};
+use coxswain_cli::output::format_significant;
 
 fn json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -24,7 +27,7 @@ fn reproduce_writes_every_file_consistently() {
     assert_eq!(o.status.code(), Some(0), "{o:?}");
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
-        stdout.contains("| steady-state max |z_e|"),
+        stdout.contains("| steady-state max \\|z_e\\| (`ss_max_abs_z_e`) |"),
         "the table is printed"
     );
     assert!(!stdout.contains("NOT confirmed"), "{stdout}");
@@ -69,6 +72,43 @@ fn reproduce_writes_every_file_consistently() {
 
     let md = std::fs::read_to_string(out.join("metrics.md")).unwrap();
     assert!(md.contains("## Case 1") && md.contains("## Case 2") && md.contains("rms_D_u_error"));
+    // A valid GFM table per case: five cells in every row (a `|` inside a label is escaped),
+    // each value in its scheme's column.
+    let tables = common::checked_md_tables(&md, 5);
+    assert_eq!(tables.len(), 2);
+    for (table, case) in tables.iter().zip(["case1", "case2"]) {
+        assert_eq!(
+            table.header,
+            ["metric", "unit", "FT-ORDCL", "FT-NN", "ratio"]
+        );
+        assert_eq!(table.rows.len(), 16);
+        for row in &table.rows {
+            let key = row[0].rsplit(['(', ')']).nth(1).unwrap();
+            let m = &metrics[case][key];
+            assert_eq!(row[1], m["unit"].as_str().unwrap(), "{case} {key}");
+            assert_eq!(
+                row[2],
+                format_significant(m["ft-ordcl"].as_f64()),
+                "{case} {key}"
+            );
+            assert_eq!(
+                row[3],
+                format_significant(m["ft-nn"].as_f64()),
+                "{case} {key}"
+            );
+            assert_eq!(
+                row[4],
+                format_significant(m["ratio"].as_f64()),
+                "{case} {key}"
+            );
+        }
+        let ss = table
+            .rows
+            .iter()
+            .find(|r| r[0].contains("ss_max_abs_z_e"))
+            .unwrap();
+        assert_eq!(ss[0], "steady-state max |z_e| (ss_max_abs_z_e)");
+    }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains(env!("CARGO_PKG_VERSION")));
 

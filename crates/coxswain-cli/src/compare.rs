@@ -1,0 +1,484 @@
+//! `coxswain compare`: one scenario under N ≥ 1 controllers, run in parallel, each writing
+//! what `coxswain run` writes into its own folder; then the figures of all runs together, one
+//! metrics table (`metrics.md`, `metrics.json`, the terminal) and `report.html`.
+//!
+//! [`compare`] is the library entry point: an [`Entry`] is a registered scheme, a controller
+//! file layered on the scenario's `[controller]`, or any [`Controller`] a caller builds.
+//! `coxswain reproduce` is two comparisons (Case 1 and Case 2, FT-ORDCL against FT-NN) plus the
+//! paper's claims.
+
+// ------------------------------------------------------------------------------------------------
+// TEMPORARY SHIM, to be deleted when the N-run figures are merged: it stands in for
+// `crate::figures::{FigureRun, Naming, render_runs}` with the same signature. It draws through
+// `render_case` (the two-run figures of this branch) when there are exactly two runs labelled
+// FT-ORDCL and FT-NN, in that order, that log the FT-ORDCL signals (`render_case` names its
+// legend so and reads those columns), and otherwise draws nothing. On merging, delete this
+// module and import those three names from `crate::figures` instead.
+mod figures_shim {
+    use crate::figures::{FigureInfo, render_case};
+    use crate::trace::Trace;
+
+    /// One run to draw.
+    pub struct FigureRun<'a> {
+        pub label: &'a str,
+        pub trace: &'a Trace,
+    }
+
+    /// How the figures are named: the paper's numbering, or plain stems.
+    pub enum Naming {
+        Paper {
+            case: u32,
+            first_number: u32,
+            velocity_number: u32,
+        },
+        Plain,
+    }
+
+    impl Naming {
+        pub fn plain() -> Self {
+            Naming::Plain
+        }
+    }
+
+    pub fn render_runs(
+        runs: &[FigureRun<'_>],
+        dir: &std::path::Path,
+        naming: &Naming,
+    ) -> anyhow::Result<Vec<FigureInfo>> {
+        let [a, b] = runs else { return Ok(Vec::new()) };
+        let logged = ["D_u_hat", "D_r_hat", "W_u_norm", "W_r_norm"]
+            .iter()
+            .all(|c| a.trace.get(c).is_some() && b.trace.get(c).is_some());
+        if !(logged
+            && a.label.eq_ignore_ascii_case("ft-ordcl")
+            && b.label.eq_ignore_ascii_case("ft-nn"))
+        {
+            return Ok(Vec::new());
+        }
+        let (case, first, velocities) = match naming {
+            Naming::Paper {
+                case,
+                first_number,
+                velocity_number,
+            } => (*case, *first_number, *velocity_number),
+            Naming::Plain => (1, 1, 7),
+        };
+        render_case(case, a.trace, b.trace, dir, first, velocities)
+    }
+}
+// END OF THE TEMPORARY SHIM.
+// ------------------------------------------------------------------------------------------------
+
+mod entry;
+pub mod report;
+pub mod table;
+
+use std::io::IsTerminal;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use coxswain::control::Controller;
+use coxswain::log::LogSchema;
+use coxswain::sim::{StepObserver, StepRecord};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use crate::cli::{Failure, create_out_dir, run_to_dir_with};
+use crate::figures::FigureInfo;
+use crate::output::{to_pretty, write_atomic};
+use crate::runner::RunOutcome;
+use crate::scenario::{self, CheckedScenario};
+use crate::trace::{Trace, TraceCollector};
+
+use entry::Source;
+pub use entry::{ControllerFactory, Entry, label_problems};
+use figures_shim::{FigureRun, Naming, render_runs};
+use table::MetricsTable;
+
+/// How a comparison names its figures.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum FigureNames {
+    /// Stems `paths`, `errors`, `D_u`, `D_r`, `weights`, `inputs`, `velocities`.
+    Plain,
+    /// The paper's: `fig{NN}-case{case}-…`, the first six numbered from `first_number`, the
+    /// body velocities `velocity_number` (as `coxswain reproduce` writes them).
+    Paper {
+        /// The case (1 or 2).
+        case: u32,
+        /// The number of the paths figure; the next five follow it.
+        first_number: u32,
+        /// The number of the body-velocity figure.
+        velocity_number: u32,
+    },
+}
+
+impl FigureNames {
+    fn naming(&self) -> Naming {
+        match *self {
+            FigureNames::Plain => Naming::plain(),
+            FigureNames::Paper {
+                case,
+                first_number,
+                velocity_number,
+            } => Naming::Paper {
+                case,
+                first_number,
+                velocity_number,
+            },
+        }
+    }
+}
+
+/// The scenario file of a comparison, for its report.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ScenarioSource {
+    /// The file, as named on the command line.
+    pub file: String,
+    /// Its text.
+    pub text: String,
+}
+
+/// What a comparison writes besides the runs, and how.
+#[derive(Debug, Clone)]
+pub struct CompareOptions {
+    /// Keep every `log_every`-th row of each `timeseries.csv` (≥ 1; the metrics and figures
+    /// still use every step).
+    pub log_every: usize,
+    /// Each run's folder is `OUT/<dir_prefix><label>` (`reproduce`: `case1-`).
+    pub dir_prefix: String,
+    /// How the figures in `OUT/figures/` are named.
+    pub figures: FigureNames,
+    /// Whether to write `metrics.md`, `metrics.json` and `report.html` (`reproduce` writes its
+    /// own).
+    pub summary_files: bool,
+    /// The scenario file, shown in the report.
+    pub source: Option<ScenarioSource>,
+    /// A progress bar to advance by the runs' steps (hidden when `None`).
+    pub progress: Option<ProgressBar>,
+}
+
+impl Default for CompareOptions {
+    /// Every row, plain figure names, every file, no progress bar.
+    fn default() -> Self {
+        Self {
+            log_every: 1,
+            dir_prefix: String::new(),
+            figures: FigureNames::Plain,
+            summary_files: true,
+            source: None,
+            progress: None,
+        }
+    }
+}
+
+/// One run of a comparison.
+pub struct ComparedRun {
+    /// The entry's label.
+    pub label: String,
+    /// The scenario as run (with the entry's controller for a scheme or a controller file).
+    pub scenario: CheckedScenario,
+    /// The controller's resolved parameters as TOML (`None` for a custom controller without a
+    /// description).
+    pub parameters: Option<String>,
+    /// What the run did.
+    pub outcome: RunOutcome,
+    /// Every step's logged signals.
+    pub trace: Trace,
+    /// The folder holding its `timeseries.csv` and `summary.json`.
+    pub dir: PathBuf,
+}
+
+/// A finished comparison.
+pub struct Comparison {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The runs, in the entries' order.
+    pub runs: Vec<ComparedRun>,
+    /// The figures written, in display order.
+    pub figures: Vec<FigureInfo>,
+    /// Wall time of the runs (s).
+    pub simulation_seconds: f64,
+}
+
+impl Comparison {
+    /// The metrics table: every metric, a column per run in order.
+    pub fn table(&self) -> MetricsTable {
+        let metrics: Vec<_> = self.runs.iter().map(|r| &r.outcome.metrics).collect();
+        let labels = self.runs.iter().map(|r| r.label.clone()).collect();
+        MetricsTable::new(&self.scenario, labels, &metrics)
+    }
+
+    /// The runs that failed.
+    pub fn failed(&self) -> impl Iterator<Item = &ComparedRun> {
+        self.runs.iter().filter(|r| r.outcome.error.is_some())
+    }
+}
+
+/// A run ready to go: every controller is built before anything is written.
+struct Prepared {
+    label: String,
+    scenario: CheckedScenario,
+    controller: Box<dyn Controller + Send>,
+    parameters: Option<String>,
+    custom: bool,
+}
+
+/// Advances a progress bar every 1000 steps.
+struct Tick<'a>(&'a ProgressBar);
+
+impl StepObserver for Tick<'_> {
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        if record.k % 1000 == 0 {
+            self.0.inc(1000);
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+/// A progress bar of `total` steps on stderr when it is a terminal, otherwise hidden.
+pub fn progress_bar(total: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% eta {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+/// Runs `scenario` under every entry, in parallel, into `out`: `OUT/<prefix><label>/` with
+/// `timeseries.csv` and `summary.json` (what `coxswain run` writes), `OUT/figures/`, and,
+/// with [`CompareOptions::summary_files`], `metrics.md`, `metrics.json` and `report.html`.
+///
+/// Bad input (no entries, a bad or repeated label, a controller that cannot be built) is an
+/// error before anything is written. A failed run is not an error: its files are written
+/// and its outcome says so ([`Comparison::failed`]).
+pub fn compare(
+    scenario: &CheckedScenario,
+    entries: Vec<Entry>,
+    out: &Path,
+    options: &CompareOptions,
+) -> Result<Comparison, Failure> {
+    let mut problems = label_problems(entries.iter().map(Entry::label));
+    if entries.is_empty() {
+        problems.push("--controllers: no controllers to compare".into());
+    }
+    if options.log_every == 0 {
+        problems.push("--log-every: must be at least 1".into());
+    }
+    let mut prepared = Vec::with_capacity(entries.len());
+    for entry in entries {
+        match prepare(scenario, entry) {
+            Ok(p) => prepared.push(p),
+            Err(e) => problems.push(e),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(Failure::input(problems.join("\n")));
+    }
+    create_out_dir(out)?;
+    let started = Instant::now();
+    let progress = options.progress.clone().unwrap_or_else(ProgressBar::hidden);
+    let runs: Vec<Result<ComparedRun, Failure>> = prepared
+        .into_par_iter()
+        .map(|p| run_one(p, out, options, &progress))
+        .collect();
+    let runs = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let simulation_seconds = started.elapsed().as_secs_f64();
+
+    let figures_dir = out.join("figures");
+    create_out_dir(&figures_dir)?;
+    let figure_runs: Vec<FigureRun<'_>> = runs
+        .iter()
+        .map(|r| FigureRun {
+            label: &r.label,
+            trace: &r.trace,
+        })
+        .collect();
+    let figures = render_runs(&figure_runs, &figures_dir, &options.figures.naming())
+        .context("cannot render the figures")
+        .map_err(Failure::runtime)?;
+    let comparison = Comparison {
+        scenario: scenario.name.clone(),
+        runs,
+        figures,
+        simulation_seconds,
+    };
+    if options.summary_files {
+        let table = comparison.table();
+        write_atomic(&out.join("metrics.md"), table.markdown().as_bytes())
+            .map_err(Failure::runtime)?;
+        write_atomic(&out.join("metrics.json"), &to_pretty(&table.json()))
+            .map_err(Failure::runtime)?;
+        report::write_compare_report(
+            &comparison,
+            options.source.as_ref(),
+            &out.join("report.html"),
+        )
+        .context("cannot write report.html")
+        .map_err(Failure::runtime)?;
+    }
+    Ok(comparison)
+}
+
+/// Builds the entry's controller (a problem line when it cannot be built).
+fn prepare(scenario: &CheckedScenario, entry: Entry) -> Result<Prepared, String> {
+    let label = entry.label;
+    match entry.source {
+        Source::Scenario(s) => {
+            let step = s.sim_config().step;
+            match s.controller.params().build(step) {
+                Ok(controller) => Ok(Prepared {
+                    parameters: Some(s.controller_toml()),
+                    label,
+                    scenario: *s,
+                    controller,
+                    custom: false,
+                }),
+                Err(e) => Err(format!("{label}: {e}")),
+            }
+        }
+        Source::Custom { build, parameters } => match build(scenario) {
+            Ok(controller) => Ok(Prepared {
+                label,
+                scenario: scenario.clone(),
+                controller,
+                parameters,
+                custom: true,
+            }),
+            Err(e) => Err(format!("{label}: cannot build the controller: {e:#}")),
+        },
+    }
+}
+
+fn run_one(
+    mut p: Prepared,
+    out: &Path,
+    options: &CompareOptions,
+    progress: &ProgressBar,
+) -> Result<ComparedRun, Failure> {
+    let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
+    create_out_dir(&dir)?;
+    let schema = LogSchema::for_controller(&*p.controller);
+    let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
+    let collector = TraceCollector::new(&mut trace, schema);
+    let name = p.custom.then_some(p.label.as_str());
+    let outcome = run_to_dir_with(
+        &p.scenario,
+        &mut *p.controller,
+        name,
+        &dir,
+        options.log_every,
+        (collector, Tick(progress)),
+    )?;
+    Ok(ComparedRun {
+        label: p.label,
+        scenario: p.scenario,
+        parameters: p.parameters,
+        outcome,
+        trace,
+        dir,
+    })
+}
+
+/// The arguments of `coxswain compare`.
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// The controllers, comma-separated, in column order: registered schemes (ft-ordcl, ft-nn,
+    /// pid) or LABEL=FILE.toml (a controller file: the keys of a controller table at its top
+    /// level, applied on top of the scenario's).
+    #[arg(long, required = true, value_delimiter = ',')]
+    pub controllers: Vec<String>,
+    /// Output directory (created if missing).
+    #[arg(long, default_value = "compare")]
+    pub out: PathBuf,
+    /// Keep every K-th row of each time series (metrics and figures still use every step).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub log_every: u64,
+}
+
+/// `coxswain compare`: checks the scenario and every entry (all problems at once, nothing
+/// written on bad input), runs the comparison, prints the metrics table and a summary line.
+/// Exit code 1 when a run failed.
+pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
+    let started = Instant::now();
+    let file = args.scenario.display().to_string();
+    let text = std::fs::read_to_string(&args.scenario).ok();
+    let scenario = scenario::load(&args.scenario).map_err(Failure::input)?;
+    let mut problems = Vec::new();
+    let mut entries = Vec::new();
+    for spec in &args.controllers {
+        match Entry::parse(spec, &scenario, &file) {
+            Ok(e) => entries.push(e),
+            Err(f) => problems.push(f.message),
+        }
+    }
+    if args.controllers.is_empty() {
+        problems.push("--controllers: no controllers to compare".into());
+    }
+    // The labels of every item, parsed or not, so that all problems are reported at once.
+    let labels = args
+        .controllers
+        .iter()
+        .map(|spec| {
+            spec.split_once('=')
+                .map_or(spec.as_str(), |(l, _)| l)
+                .trim()
+        })
+        .filter(|l| !l.is_empty());
+    problems.extend(label_problems(labels));
+    if !problems.is_empty() {
+        return Err(Failure::input(problems.join("\n")));
+    }
+    let total: u64 = entries.len() as u64 * (scenario.sim_config().steps as u64 + 1);
+    let bar = progress_bar(total);
+    let options = CompareOptions {
+        log_every: args.log_every as usize,
+        source: text.map(|text| ScenarioSource {
+            file: file.clone(),
+            text,
+        }),
+        progress: Some(bar.clone()),
+        ..CompareOptions::default()
+    };
+    let result = compare(&scenario, entries, &args.out, &options);
+    bar.finish_and_clear();
+    let c = result?;
+    println!("{}", c.table().markdown());
+    let failed: Vec<&ComparedRun> = c.failed().collect();
+    for r in &failed {
+        if let Some(e) = &r.outcome.error {
+            eprintln!("error: {} with {}: run failed: {e}", c.scenario, r.label);
+            eprintln!(
+                "error: {} keeps the {} finite rows before the fault",
+                r.dir.join("timeseries.csv").display(),
+                r.outcome.rows
+            );
+        }
+    }
+    println!(
+        "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \
+         everything in {:.0} ms)",
+        c.runs.len(),
+        c.scenario,
+        c.runs.len() - failed.len(),
+        failed.len(),
+        args.out.display(),
+        c.runs.len(),
+        c.simulation_seconds * 1e3,
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
