@@ -1,18 +1,19 @@
-//! Command-line parsing and the subcommands' top level: exit codes 0 (success), 1 (a run
-//! failed: singularity, non-finite value, divergence), 2 (bad input: arguments, files, keys,
-//! values), 130 (interrupted).
+//! Command-line parsing and the dispatch to the subcommands; the exit codes are
+//! [`Failure`]'s: 0 (success), 1 (a run failed: singularity, non-finite value, divergence),
+//! 2 (bad input: arguments, files, keys, values), 130 (interrupted).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 
-use anyhow::Context;
 use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
 
-use crate::output::{open_csv, summary_json, to_pretty, write_atomic};
-use crate::runner::{self, INTERRUPTED, RunOutcome};
-use crate::scenario::{self, CheckedScenario, controllers};
+pub use crate::failure::Failure;
+use crate::rundir::run_command;
+pub use crate::rundir::{create_out_dir, run_to_dir, with_scheme};
+use crate::runner::INTERRUPTED;
+use crate::scenario::{self, controllers};
 
 /// Simulate, compare and reproduce trajectory-tracking controllers for underactuated marine
 /// surface vessels (FT-ORDCL, FT-NN, PID and your own).
@@ -65,49 +66,6 @@ pub enum Command {
     Merge(crate::sweep::MergeArgs),
 }
 
-/// An error with its exit code.
-#[derive(Debug)]
-pub struct Failure {
-    /// 1 for a failed run, 2 for bad input, 130 for an interrupt.
-    pub code: u8,
-    /// What to print, one problem per line.
-    pub message: String,
-}
-
-impl Failure {
-    /// Bad input (exit code 2).
-    pub fn input(e: impl std::fmt::Display) -> Self {
-        Self {
-            code: 2,
-            message: e.to_string(),
-        }
-    }
-
-    /// Bad input with an anyhow chain (exit code 2).
-    pub fn input_chain(e: anyhow::Error) -> Self {
-        Self {
-            code: 2,
-            message: format!("{e:#}"),
-        }
-    }
-
-    /// Anything else that went wrong while writing outputs (exit code 1).
-    pub fn runtime(e: anyhow::Error) -> Self {
-        Self {
-            code: 1,
-            message: format!("{e:#}"),
-        }
-    }
-
-    /// The run was interrupted (exit code 130).
-    pub fn interrupted() -> Self {
-        Self {
-            code: 130,
-            message: "interrupted: no output was left under its final name".into(),
-        }
-    }
-}
-
 /// Parses the process arguments, runs the subcommand and maps the result to an exit code.
 pub fn main() -> ExitCode {
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
@@ -155,150 +113,4 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),
     }
-}
-
-/// Creates the output directory (an input error when impossible).
-pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
-    if out.exists() && !out.is_dir() {
-        return Err(Failure::input(format!(
-            "--out {}: exists and is not a directory",
-            out.display()
-        )));
-    }
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("--out {}: cannot create the directory", out.display()))
-        .map_err(Failure::input_chain)
-}
-
-/// `scenario` run with the registered scheme `name` instead of its own.
-pub fn with_scheme(
-    scenario: CheckedScenario,
-    name: &str,
-    file: &str,
-) -> Result<CheckedScenario, Failure> {
-    let kind = controllers::kind(name).ok_or_else(|| {
-        Failure::input(format!(
-            "--controller {name:?}: {}",
-            controllers::scheme_rule()
-        ))
-    })?;
-    let mut s = scenario.into_inner();
-    s.set_scheme(kind);
-    s.check().map_err(|problems| {
-        Failure::input(scenario::ScenarioError {
-            file: file.into(),
-            problems,
-        })
-    })
-}
-
-fn run_command(
-    path: &Path,
-    scheme: Option<&str>,
-    out: &Path,
-    log_every: usize,
-) -> Result<ExitCode, Failure> {
-    let mut scenario = scenario::load(path).map_err(Failure::input)?;
-    if let Some(name) = scheme {
-        scenario = with_scheme(scenario, name, &path.display().to_string())?;
-    }
-    create_out_dir(out)?;
-    let outcome = run_to_dir(&scenario, out, log_every, coxswain::sim::Discard)?;
-    print_summary(&outcome);
-    if let Some(e) = &outcome.error {
-        eprintln!("error: run failed: {e}");
-        eprintln!(
-            "error: {} keeps the {} finite rows before the fault; summary.json says \"status\": \"failed\"",
-            out.join("timeseries.csv").display(),
-            outcome.rows
-        );
-        return Ok(ExitCode::from(1));
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-/// Runs `scenario` writing `DIR/timeseries.csv` (every `log_every`-th row) and
-/// `DIR/summary.json`, both atomically; `extra` sees every step too (a trace collector, a
-/// progress bar, or [`coxswain::sim::Discard`]).
-pub fn run_to_dir<O: coxswain::sim::StepObserver>(
-    scenario: &CheckedScenario,
-    out: &Path,
-    log_every: usize,
-    extra: O,
-) -> Result<RunOutcome, Failure> {
-    let csv_path = out.join("timeseries.csv");
-    let (pending_csv, csv) =
-        open_csv(&csv_path, scenario.log_schema()).map_err(Failure::input_chain)?;
-    let mut csv = coxswain::sim::Decimate {
-        every: log_every,
-        inner: csv,
-    };
-    let outcome = runner::execute(scenario, (&mut csv, extra)).map_err(Failure::input)?;
-    if outcome.interrupted {
-        return Err(Failure::interrupted());
-    }
-    csv.inner
-        .finish()
-        .with_context(|| format!("cannot write {}", csv_path.display()))
-        .map_err(Failure::runtime)?;
-    for warning in outcome.warnings() {
-        eprintln!("warning: {}: {warning}", scenario.name);
-    }
-    let summary = summary_json(&outcome, scenario.duration, scenario.step);
-    write_atomic(&out.join("summary.json"), &to_pretty(&summary)).map_err(Failure::runtime)?;
-    pending_csv.commit().map_err(Failure::runtime)?;
-    Ok(outcome)
-}
-
-/// A metric with its unit (four significant digits), or `none` when it is undefined.
-fn fmt_opt(v: Option<f64>, unit: &str, none: &str) -> String {
-    match v {
-        Some(_) => format!("{} {unit}", crate::output::format_significant(v)),
-        None => none.into(),
-    }
-}
-
-/// Prints the one-screen summary of a run.
-pub fn print_summary(o: &RunOutcome) {
-    let m = &o.metrics;
-    println!(
-        "{} with {}: {} ({} steps)",
-        o.scenario,
-        o.label,
-        o.status(),
-        o.steps()
-    );
-    let row = |label: &str, a: String, b: String| println!("  {label:<24}{a:<20}{b}");
-    row("", "z_e".into(), "theta_e".into());
-    row(
-        "IAE",
-        fmt_opt(Some(m.iae_z_e), "m·s", "—"),
-        fmt_opt(Some(m.iae_theta_e), "rad·s", "—"),
-    );
-    row(
-        "steady-state max |e|",
-        fmt_opt(m.ss_max_abs_z_e, "m", "—"),
-        fmt_opt(m.ss_max_abs_theta_e, "rad", "—"),
-    );
-    row(
-        "settling time",
-        fmt_opt(m.settling_time_z_e, "s", "never"),
-        fmt_opt(m.settling_time_theta_e, "s", "never"),
-    );
-    row("", "surge".into(), "yaw".into());
-    row(
-        "RMS of D - D_hat",
-        fmt_opt(m.rms_D_u_error, "N", "—"),
-        fmt_opt(m.rms_D_r_error, "N·m", "—"),
-    );
-    row(
-        "max |tau|",
-        fmt_opt(Some(m.max_abs_tau_u), "N", "—"),
-        fmt_opt(Some(m.max_abs_tau_r), "N·m", "—"),
-    );
-    row(
-        "integral of |tau| dt",
-        fmt_opt(Some(m.int_abs_tau_u), "N·s", "—"),
-        fmt_opt(Some(m.int_abs_tau_r), "N·m·s", "—"),
-    );
 }

@@ -3,10 +3,12 @@
 //! writes and draws.
 
 pub mod cli;
+pub mod failure;
 pub mod figures;
 pub mod output;
 pub mod report;
 pub mod reproduce;
+pub mod rundir;
 pub mod runner;
 pub mod scenario;
 pub mod sweep;

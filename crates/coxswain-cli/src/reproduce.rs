@@ -15,9 +15,10 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::cli::{Failure, create_out_dir, run_to_dir};
+use crate::failure::Failure;
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
+use crate::rundir::{create_out_dir, run_to_dir};
 use crate::runner::RunOutcome;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};

@@ -28,7 +28,8 @@ use rand_distr::StandardNormal;
 use rayon::prelude::*;
 use toml::{Table, Value};
 
-use crate::cli::{Failure, create_out_dir, run_to_dir};
+use crate::failure::Failure;
+use crate::rundir::{create_out_dir, run_to_dir};
 use crate::runner::{self, INTERRUPTED};
 use crate::scenario::{self, Problem, Reader, Scenario, ScenarioError};
 use table::{Manifest, Row};
