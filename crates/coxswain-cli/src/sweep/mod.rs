@@ -17,6 +17,7 @@
 
 pub mod file;
 pub mod plot;
+pub mod stats;
 pub mod table;
 pub mod vary;
 
@@ -25,15 +26,17 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 
+use anyhow::Context;
 use coxswain::sim::Discard;
 use rayon::prelude::*;
 
 use crate::failure::Failure;
+use crate::output::{to_pretty, write_atomic};
 use crate::rundir::{create_out_dir, run_to_dir};
 use crate::runner::INTERRUPTED;
 use file::checked_draw;
 pub use file::{Dist, Sweep, Variant, fnv1a};
-use table::Row;
+use table::{Manifest, Row, runs_csv};
 pub use vary::VaryKey;
 
 /// `coxswain sweep` arguments.
@@ -141,9 +144,9 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
     let elapsed = start.elapsed().as_secs_f64();
     let manifest = sweep.manifest(index, count);
     if count == 1 {
-        table::write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+        write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     } else {
-        table::write_shard(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+        write_shard(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     }
     let failed = rows.iter().filter(|r| !r.completed()).count();
     println!(
@@ -154,7 +157,7 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
         args.out.display()
     );
     if count == 1 {
-        print!("{}", table::console_summary(&manifest, &rows));
+        print!("{}", stats::console_summary(&manifest, &rows));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -193,9 +196,8 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
         rows.push(row);
     }
     let manifest = sweep.manifest(0, 1);
-    let csv = table::runs_csv(&manifest, &rows);
-    crate::output::write_atomic(&out.join(format!("run-{k}.csv")), csv.as_bytes())
-        .map_err(Failure::runtime)?;
+    let csv = runs_csv(&manifest, &rows);
+    write_atomic(&out.join(format!("run-{k}.csv")), csv.as_bytes()).map_err(Failure::runtime)?;
     for ((key, _), x) in sweep.vary.iter().zip(&draws) {
         println!("  {} = {x}", key.name());
     }
@@ -210,7 +212,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
     create_out_dir(&args.out)?;
-    table::write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+    write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     let failed = rows.iter().filter(|r| !r.completed()).count();
     println!(
         "{}: merged {} shard(s), {} runs x {} variants ({failed} failed) -> {}",
@@ -220,6 +222,29 @@ pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
         manifest.variants.len(),
         args.out.display()
     );
-    print!("{}", table::console_summary(&manifest, &rows));
+    print!("{}", stats::console_summary(&manifest, &rows));
     Ok(ExitCode::SUCCESS)
+}
+
+/// Writes a shard's `runs.csv` and `manifest.json`.
+pub fn write_shard(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
+    write_atomic(&dir.join("runs.csv"), runs_csv(m, rows).as_bytes())?;
+    write_atomic(&dir.join("manifest.json"), &to_pretty(&m.to_json()))
+}
+
+/// Writes every output of a whole sweep: `runs.csv`, `manifest.json`, `summary.json`,
+/// `summary.md`, `plots/*.{svg,png}` and `report.html`.
+pub fn write_all(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
+    let s = stats::summarize(m, rows);
+    let plots = plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
+    write_atomic(
+        &dir.join("summary.json"),
+        &to_pretty(&stats::summary_json(m, &s)),
+    )?;
+    write_atomic(&dir.join("summary.md"), stats::summary_md(m, &s).as_bytes())?;
+    write_atomic(
+        &dir.join("report.html"),
+        plot::report_html(m, &s, &plots).as_bytes(),
+    )?;
+    write_shard(dir, m, rows)
 }
