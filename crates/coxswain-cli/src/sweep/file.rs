@@ -77,6 +77,33 @@ pub struct Sweep {
     pub hash: String,
 }
 
+/// Why a sweep file cannot be run: every problem of it and of its base scenario, one line
+/// each, prefixed with the file it is in. Displayed as those lines joined by `\n`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}", .lines.join("\n"))]
+pub struct SweepFileError {
+    /// The problems: the sweep file's (in file order), then the base scenario's.
+    pub lines: Vec<String>,
+}
+
+/// A drawn scenario that breaks a rule of the scenario file (counted as a failed run).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid draw: {}", join_problems(.problems))]
+pub struct InvalidDraw {
+    /// The broken rules, at least one.
+    pub problems: Vec<Problem>,
+}
+
+fn join_problems(problems: &[Problem]) -> String {
+    let parts: Vec<String> = problems.iter().map(ToString::to_string).collect();
+    parts.join("; ")
+}
+
+/// The lines of `e`'s message (split at `\n` only, so joining them gives it back).
+fn lines_of(e: impl std::fmt::Display) -> Vec<String> {
+    e.to_string().split('\n').map(String::from).collect()
+}
+
 const TOP_KEYS: [&str; 7] = [
     "name",
     "base",
@@ -200,10 +227,11 @@ fn parse_dist(r: &mut Reader, key: &str, v: Value) -> Option<Dist> {
 impl Sweep {
     /// Reads and checks the sweep file at `path` and its base scenario. The error holds every
     /// problem, one line each, prefixed with the file it is in.
-    pub fn load(path: &Path) -> Result<Self, String> {
+    pub fn load(path: &Path) -> Result<Self, SweepFileError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("{file}: cannot read the sweep file: {e}"))?;
+        let text = std::fs::read_to_string(path).map_err(|e| SweepFileError {
+            lines: vec![format!("{file}: cannot read the sweep file: {e}")],
+        })?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -219,20 +247,19 @@ impl Sweep {
         file: &str,
         default_name: &str,
         dir: &Path,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, SweepFileError> {
         let fail = |problems: Vec<Problem>| {
-            ScenarioError {
+            lines_of(ScenarioError {
                 file: file.into(),
                 problems,
-            }
-            .to_string()
+            })
         };
-        let mut t: Table = text.parse::<Table>().map_err(|e| {
-            fail(vec![problem(
+        let mut t: Table = text.parse::<Table>().map_err(|e| SweepFileError {
+            lines: fail(vec![problem(
                 "",
                 "",
                 format!("invalid TOML: {}", e.message().replace('\n', " ").trim()),
-            )])
+            )]),
         })?;
         let mut r = Reader::default();
         let name = r
@@ -347,13 +374,10 @@ impl Sweep {
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_else(|| "scenario".into());
                     match scenario::parse(&bt, &stem) {
-                        Err(p) => other_files.push(
-                            ScenarioError {
-                                file: base_file.display().to_string(),
-                                problems: p,
-                            }
-                            .to_string(),
-                        ),
+                        Err(p) => other_files.extend(lines_of(ScenarioError {
+                            file: base_file.display().to_string(),
+                            problems: p,
+                        })),
                         Ok(s) => base = Some(s),
                     }
                     base_text = bt;
@@ -437,10 +461,10 @@ impl Sweep {
         if !problems.is_empty() || !other_files.is_empty() {
             let mut lines = Vec::new();
             if !problems.is_empty() {
-                lines.push(fail(problems));
+                lines.extend(fail(problems));
             }
             lines.extend(other_files);
-            return Err(lines.join("\n"));
+            return Err(SweepFileError { lines });
         }
         let base = base.expect("no problems means the base scenario was read");
         let hash = fnv1a(&[
@@ -491,7 +515,7 @@ impl Sweep {
                 let s = self.scenario(i, run, &draws);
                 let name = self.variants[i].name.clone();
                 match checked_draw(s) {
-                    Err(e) => Row::failed(run, name, draws.clone(), e),
+                    Err(e) => Row::failed(run, name, draws.clone(), e.to_string()),
                     Ok(s) => match runner::execute(&s, Discard) {
                         Ok(o) => Row::from_outcome(run, name, draws.clone(), &o),
                         Err(e) => Row::failed(run, name, draws.clone(), e.to_string()),
@@ -523,9 +547,6 @@ impl Sweep {
 }
 
 /// A drawn scenario, checked; or why it breaks a rule.
-pub(super) fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, String> {
-    s.check().map_err(|v| {
-        let parts: Vec<String> = v.iter().map(ToString::to_string).collect();
-        format!("invalid draw: {}", parts.join("; "))
-    })
+pub(super) fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, InvalidDraw> {
+    s.check().map_err(|problems| InvalidDraw { problems })
 }

@@ -35,7 +35,8 @@ use crate::output::{to_pretty, write_atomic};
 use crate::rundir::{create_out_dir, run_to_dir};
 use crate::runner::INTERRUPTED;
 use file::checked_draw;
-pub use file::{Dist, Sweep, Variant, fnv1a};
+pub use file::{Dist, InvalidDraw, Sweep, SweepFileError, Variant, fnv1a};
+pub use table::MergeError;
 use table::{Manifest, Row, runs_csv};
 pub use vary::VaryKey;
 
@@ -70,9 +71,17 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
+/// A `--shard` value that is not `I/N` with `0 <= I < N`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("--shard {shard}: must be I/N with integers 0 <= I < N")]
+pub struct ShardError {
+    /// The value given.
+    pub shard: String,
+}
+
 /// Parses `I/N` with `0 <= I < N`.
-pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let bad = || format!("--shard {s}: must be I/N with integers 0 <= I < N");
+pub fn parse_shard(s: &str) -> Result<(usize, usize), ShardError> {
+    let bad = || ShardError { shard: s.into() };
     let (i, n) = s.split_once('/').ok_or_else(bad)?;
     let i: usize = i.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
@@ -175,7 +184,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
     for (i, v) in sweep.variants.iter().enumerate() {
         let s = sweep.scenario(i, k, &draws);
         let row = match checked_draw(s) {
-            Err(e) => Row::failed(k, v.name.clone(), draws.clone(), e),
+            Err(e) => Row::failed(k, v.name.clone(), draws.clone(), e.to_string()),
             Ok(s) => {
                 let dir = out.join(format!("run-{k}-{}", v.name));
                 create_out_dir(&dir)?;

@@ -215,25 +215,41 @@ fn split_csv(line: &str) -> Vec<String> {
     fields
 }
 
-/// Parses `runs.csv` text written for manifest `m`; `file` names it in errors.
-pub fn parse_runs_csv(m: &Manifest, text: &str, file: &str) -> Result<Vec<Row>, String> {
+/// Why shard outputs cannot be merged (or a `runs.csv` read back): every problem, one line
+/// each. Displayed as those lines joined by `\n`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}", .lines.join("\n"))]
+pub struct MergeError {
+    /// The problems, in the order the shards were given, then the missing or repeated runs.
+    pub lines: Vec<String>,
+}
+
+impl MergeError {
+    fn line(line: String) -> Self {
+        Self { lines: vec![line] }
+    }
+}
+
+/// Parses `runs.csv` text written for manifest `m`; `file` names it in errors (the first
+/// problem found, one line).
+pub fn parse_runs_csv(m: &Manifest, text: &str, file: &str) -> Result<Vec<Row>, MergeError> {
     let mut lines = text.lines();
     let header = lines.next().unwrap_or("");
     if header != m.header() {
-        return Err(format!(
+        return Err(MergeError::line(format!(
             "{file}: the header does not match the manifest's (expected `{}`)",
             m.header()
-        ));
+        )));
     }
     let nd = m.vary.len();
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
-        let bad = |what: &str| format!("{file}: line {}: {what}", i + 2);
+        let bad = |what: &str| MergeError::line(format!("{file}: line {}: {what}", i + 2));
         let f = split_csv(line);
         if f.len() != 2 + nd + 3 + 16 {
             return Err(bad("wrong number of fields"));
         }
-        let num = |s: &str| -> Result<Option<f64>, String> {
+        let num = |s: &str| -> Result<Option<f64>, MergeError> {
             if s.is_empty() {
                 Ok(None)
             } else {
@@ -276,7 +292,7 @@ pub fn parse_runs_csv(m: &Manifest, text: &str, file: &str) -> Result<Vec<Row>, 
 /// Reads shard directories and combines them into the rows one machine would have written.
 /// Fails (one line per problem) when the shards come from different sweeps, or a run is
 /// missing or present twice.
-pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<Row>), String> {
+pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<Row>), MergeError> {
     let mut problems = Vec::new();
     let mut first: Option<Manifest> = None;
     let mut rows = Vec::new();
@@ -320,12 +336,12 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<Row>), String> {
             Err(e) => problems.push(format!("{}: cannot read: {e}", cpath.display())),
             Ok(t) => match parse_runs_csv(&m, &t, &cpath.display().to_string()) {
                 Ok(r) => rows.extend(r),
-                Err(e) => problems.push(e),
+                Err(e) => problems.extend(e.lines),
             },
         }
     }
     let Some(mut m) = first else {
-        return Err(problems.join("\n"));
+        return Err(MergeError { lines: problems });
     };
     let nv = m.variants.len();
     let vidx = |name: &str| m.variants.iter().position(|v| v == name);
@@ -364,7 +380,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<Row>), String> {
         ));
     }
     if !problems.is_empty() {
-        return Err(problems.join("\n"));
+        return Err(MergeError { lines: problems });
     }
     rows.sort_by_key(|r| (r.run, vidx(&r.variant)));
     m.shard_index = 0;
