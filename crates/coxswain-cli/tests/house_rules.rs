@@ -2,7 +2,9 @@
 //!
 //! - no source file over [`MAX_LINES`] lines, but those listed in [`LONG_FILES`] (each of which
 //!   must still be over the limit, so the list only shrinks);
-//! - no cycle of references between two or more files.
+//! - no cycle of references between two or more files;
+//! - no `Result<_, String>`: an error is a type of its own (`thiserror`), whose `Display` may
+//!   well be the same text.
 //!
 //! References are found textually, with comments and string literals blanked out. A reference
 //! is a path that starts with `crate::`, `$crate::` or `super::`, in a `use` declaration or in
@@ -64,10 +66,22 @@ fn a_planted_cycle_and_a_long_file_are_reported() {
         "use crate::Thing;\n// crate::a::A\n/* crate::b::B */\nconst S: &str = \"crate::a::A\";\n\
          #[cfg(test)]\nmod tests {\n    use super::*;\n}\n",
     );
-    write("long.rs", &"//\n".repeat(MAX_LINES + 1));
+    write(
+        "long.rs",
+        &format!(
+            "pub fn g() -> Result<Vec<Option<u8>>, String> {{\n    Ok(Vec::new())\n}}\n             pub fn h() -> Result<String, std::io::Error> {{\n    Ok(String::new())\n}}\n{}",
+            "//\n".repeat(MAX_LINES)
+        ),
+    );
     let problems = check(dir.path(), &[]);
     let text = problems.join("\n");
-    assert_eq!(problems.len(), 2, "{text}");
+    assert_eq!(problems.len(), 3, "{text}");
+    assert!(
+        text.contains(
+            "crates/demo/src/long.rs:1: Result<Vec<Option<u8>>, String>: make the error a type"
+        ),
+        "{text}"
+    );
     assert!(
         text.contains("cycle between crates/demo/src/a.rs, crates/demo/src/b/mod.rs:"),
         "{text}"
@@ -83,7 +97,7 @@ fn a_planted_cycle_and_a_long_file_are_reported() {
     assert!(
         text.contains(&format!(
             "crates/demo/src/long.rs: {} lines (at most {MAX_LINES})",
-            MAX_LINES + 1
+            MAX_LINES + 6
         )),
         "{text}"
     );
@@ -98,7 +112,7 @@ fn a_planted_cycle_and_a_long_file_are_reported() {
             .any(|p| p.starts_with("crates/demo/src/a.rs: 2 lines, listed as over")),
         "{problems:?}"
     );
-    assert_eq!(problems.len(), 2, "{problems:?}");
+    assert_eq!(problems.len(), 3, "{problems:?}");
 }
 
 /// Every broken rule under `root`, one line each (a cycle takes one line per reference in it);
@@ -117,6 +131,14 @@ fn check(root: &Path, long_files: &[&str]) -> Vec<String> {
             problems.push(format!(
                 "{}: {} lines, listed as over {MAX_LINES}: remove it from the list",
                 f.name, f.lines
+            ));
+        }
+    }
+    for f in &files {
+        for (line, written) in string_errors(&f.code) {
+            problems.push(format!(
+                "{}:{line}: {written}: make the error a type",
+                f.name
             ));
         }
     }
@@ -142,6 +164,51 @@ fn check(root: &Path, long_files: &[&str]) -> Vec<String> {
         problems.push(lines.join("\n"));
     }
     problems
+}
+
+/// Every `Result<T, String>` in `code`: its line and the type as written (spaces squeezed).
+fn string_errors(code: &str) -> Vec<(usize, String)> {
+    let c: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while let Some(k) =
+        (i..c.len()).find(|&k| c[k..].starts_with(&['R', 'e', 's', 'u', 'l', 't', '<']))
+    {
+        i = k + 7;
+        if k > 0 && (c[k - 1].is_alphanumeric() || c[k - 1] == '_') {
+            continue;
+        }
+        // The arguments, split at the commas outside nested `<…>`, `(…)`, `[…]`.
+        let (mut depth, mut j, mut args, mut arg) = (0usize, i, Vec::new(), String::new());
+        while j < c.len() {
+            match c[j] {
+                '<' | '(' | '[' => depth += 1,
+                '>' | ')' | ']' if depth == 0 => break,
+                '>' | ')' | ']' => depth -= 1,
+                ',' if depth == 0 => {
+                    args.push(std::mem::take(&mut arg));
+                    j += 1;
+                    continue;
+                }
+                _ => {}
+            }
+            arg.push(c[j]);
+            j += 1;
+        }
+        args.push(arg);
+        let error = args
+            .get(1)
+            .map(|a| a.split_whitespace().collect::<String>());
+        if matches!(error.as_deref(), Some("String" | "std::string::String")) {
+            let line = c[..k].iter().filter(|&&ch| ch == '\n').count() + 1;
+            let written: String = c[k..=j.min(c.len() - 1)].iter().collect();
+            out.push((
+                line,
+                written.split_whitespace().collect::<Vec<_>>().join(" "),
+            ));
+        }
+    }
+    out
 }
 
 /// One source file.
