@@ -9,7 +9,7 @@
 //! - [`Sweep::draw`] draws run `k`'s values from `ChaCha8Rng` seeded with `seed` on stream `k`,
 //!   so a run depends on `(seed, k)` alone, whatever the thread count or shard;
 //! - [`Sweep::run`] runs one index with every variant and returns one [`Row`] per variant;
-//! - [`file`] is the sweep file ([`Sweep`], [`Dist`], [`Variant`]), [`vary`] what it may vary;
+//! - [`mod@file`] is the sweep file ([`Sweep`], [`Dist`], [`Variant`]), [`vary`] what it may vary;
 //! - [`table`] writes and reads `runs.csv` and `manifest.json` and merges shards;
 //! - [`plot`] draws the box plots and the HTML report.
 //!
