@@ -437,8 +437,9 @@ mod tests {
         spec.mass[1][2] = 20.0;
         spec.mass[2][1] = 20.0;
         let err = spec.check().unwrap_err().to_string();
+        // Pivot 3 of LDLᵀ: m33 − m23² / m22 = 2.76 − 400 / 33.8 < 0.
         assert!(
-            err.contains("positive definite") && err.contains("3x3"),
+            err.contains("positive definite") && err.contains("pivot 3"),
             "{err}"
         );
         let mut spec = coupled_spec();
