@@ -66,41 +66,24 @@ fn a_planted_cycle_and_a_long_file_are_reported() {
         "use crate::Thing;\n// crate::a::A\n/* crate::b::B */\nconst S: &str = \"crate::a::A\";\n\
          #[cfg(test)]\nmod tests {\n    use super::*;\n}\n",
     );
-    write(
-        "long.rs",
-        &format!(
-            "pub fn g() -> Result<Vec<Option<u8>>, String> {{\n    Ok(Vec::new())\n}}\n             pub fn h() -> Result<String, std::io::Error> {{\n    Ok(String::new())\n}}\n{}",
-            "//\n".repeat(MAX_LINES)
-        ),
-    );
+    let long = "pub fn g() -> Result<Vec<Option<u8>>, String> {\n    Ok(Vec::new())\n}\n\
+                pub fn h() -> Result<String, std::io::Error> {\n    Ok(String::new())\n}\n";
+    write("long.rs", &format!("{long}{}", "//\n".repeat(MAX_LINES)));
     let problems = check(dir.path(), &[]);
     let text = problems.join("\n");
     assert_eq!(problems.len(), 3, "{text}");
-    assert!(
-        text.contains(
-            "crates/demo/src/long.rs:1: Result<Vec<Option<u8>>, String>: make the error a type"
-        ),
-        "{text}"
-    );
-    assert!(
-        text.contains("cycle between crates/demo/src/a.rs, crates/demo/src/b/mod.rs:"),
-        "{text}"
-    );
-    assert!(
-        text.contains("crates/demo/src/a.rs:1 uses crate::b::B (crates/demo/src/b/mod.rs)"),
-        "{text}"
-    );
-    assert!(
-        text.contains("crates/demo/src/b/mod.rs:3 uses crate::A (crates/demo/src/a.rs)"),
-        "{text}"
-    );
-    assert!(
-        text.contains(&format!(
+    for want in [
+        "crates/demo/src/long.rs:1: Result<Vec<Option<u8>>, String>: make the error a type",
+        "cycle between crates/demo/src/a.rs, crates/demo/src/b/mod.rs:",
+        "crates/demo/src/a.rs:1 uses crate::b::B (crates/demo/src/b/mod.rs)",
+        "crates/demo/src/b/mod.rs:3 uses crate::A (crates/demo/src/a.rs)",
+        &format!(
             "crates/demo/src/long.rs: {} lines (at most {MAX_LINES})",
             MAX_LINES + 6
-        )),
-        "{text}"
-    );
+        ),
+    ] {
+        assert!(text.contains(want), "{want:?} not in\n{text}");
+    }
     // An exception that is no longer needed is reported too.
     let problems = check(
         dir.path(),
