@@ -86,9 +86,10 @@ use coxswain::sim::{StepObserver, StepRecord};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use crate::cli::{Failure, create_out_dir, run_to_dir_with};
+use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
+use crate::rundir::{create_out_dir, run_to_dir_with};
 use crate::runner::RunOutcome;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
@@ -276,7 +277,7 @@ pub fn compare(
     for entry in entries {
         match prepare(scenario, entry) {
             Ok(p) => prepared.push(p),
-            Err(e) => problems.push(e),
+            Err(e) => problems.push(format!("{e:#}")),
         }
     }
     if !problems.is_empty() {
@@ -328,7 +329,7 @@ pub fn compare(
 }
 
 /// Builds the entry's controller (a problem line when it cannot be built).
-fn prepare(scenario: &CheckedScenario, entry: Entry) -> Result<Prepared, String> {
+fn prepare(scenario: &CheckedScenario, entry: Entry) -> anyhow::Result<Prepared> {
     let label = entry.label;
     match entry.source {
         Source::Scenario(s) => {
@@ -341,7 +342,7 @@ fn prepare(scenario: &CheckedScenario, entry: Entry) -> Result<Prepared, String>
                     controller,
                     custom: false,
                 }),
-                Err(e) => Err(format!("{label}: {e}")),
+                Err(e) => Err(anyhow::anyhow!("{label}: {e}")),
             }
         }
         Source::Custom { build, parameters } => match build(scenario) {
@@ -352,7 +353,9 @@ fn prepare(scenario: &CheckedScenario, entry: Entry) -> Result<Prepared, String>
                 parameters,
                 custom: true,
             }),
-            Err(e) => Err(format!("{label}: cannot build the controller: {e:#}")),
+            Err(e) => Err(anyhow::anyhow!(
+                "{label}: cannot build the controller: {e:#}"
+            )),
         },
     }
 }

@@ -4,10 +4,12 @@
 
 pub mod cli;
 pub mod compare;
+pub mod failure;
 pub mod figures;
 pub mod output;
 pub mod report;
 pub mod reproduce;
+pub mod rundir;
 pub mod runner;
 pub mod scenario;
 pub mod sweep;

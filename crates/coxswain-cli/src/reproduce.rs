@@ -11,11 +11,12 @@ use coxswain::reference::Reference;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::cli::{Failure, create_out_dir};
 use crate::compare::table::md_cell;
 use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames, compare};
+use crate::failure::Failure;
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
+use crate::rundir::create_out_dir;
 use crate::runner::RunOutcome;
 use crate::scenario;
 use crate::trace::Trace;

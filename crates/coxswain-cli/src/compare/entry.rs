@@ -5,7 +5,8 @@ use std::path::Path;
 
 use coxswain::control::Controller;
 
-use crate::cli::{Failure, with_scheme};
+use crate::failure::Failure;
+use crate::rundir::with_scheme;
 use crate::scenario::{self, CheckedScenario, Problem, Reader, ScenarioError, controllers};
 
 /// Builds a controller for the compared scenario (read its step with
