@@ -57,4 +57,14 @@ impl Trace {
             .unwrap_or_else(|| panic!("unknown trace column {name:?}"));
         &self.columns[index]
     }
+
+    /// The column called `name`, or `None` if the trace does not have it: `name` is not one of
+    /// [`COLUMNS`], or the trace holds no vector for it, or that vector is empty while the trace
+    /// has rows (a signal its controller does not compute).
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        let index = COLUMNS.iter().position(|c| *c == name)?;
+        let column = self.columns.get(index)?;
+        let rows = self.columns.first().map_or(0, Vec::len);
+        (!column.is_empty() || rows == 0).then_some(column.as_slice())
+    }
 }
