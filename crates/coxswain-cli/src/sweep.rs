@@ -20,6 +20,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::Ordering;
 
+use anyhow::Context as _;
 use coxswain::sim::Discard;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -792,7 +793,7 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
     let elapsed = start.elapsed().as_secs_f64();
     let manifest = sweep.manifest(index, count);
     if count == 1 {
-        table::write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+        write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     } else {
         table::write_shard(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     }
@@ -861,7 +862,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
     create_out_dir(&args.out)?;
-    table::write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+    write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     let failed = rows.iter().filter(|r| !r.completed()).count();
     println!(
         "{}: merged {} shard(s), {} runs x {} variants ({failed} failed) -> {}",
@@ -873,4 +874,22 @@ pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     );
     print!("{}", table::console_summary(&manifest, &rows));
     Ok(ExitCode::SUCCESS)
+}
+
+/// Writes every output of a whole sweep: `runs.csv`, `manifest.json`, `summary.json`,
+/// `summary.md`, `plots/*.{svg,png,pdf}` and `report.html`.
+fn write_all(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
+    use crate::output::{to_pretty, write_atomic};
+    let s = table::summarize(m, rows);
+    let plots = plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
+    write_atomic(
+        &dir.join("summary.json"),
+        &to_pretty(&table::summary_json(m, &s)),
+    )?;
+    write_atomic(&dir.join("summary.md"), table::summary_md(m, &s).as_bytes())?;
+    write_atomic(
+        &dir.join("report.html"),
+        plot::report_html(m, &s, &plots).as_bytes(),
+    )?;
+    table::write_shard(dir, m, rows)
 }

@@ -5,7 +5,6 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use coxswain::metrics::METRIC_INFO;
 use serde_json::{Value, json};
 
@@ -693,21 +692,6 @@ pub fn console_summary(m: &Manifest, rows: &[Row]) -> String {
 pub fn write_shard(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
     write_atomic(&dir.join("runs.csv"), runs_csv(m, rows).as_bytes())?;
     write_atomic(&dir.join("manifest.json"), &to_pretty(&m.to_json()))
-}
-
-/// Writes every output of a whole sweep: `runs.csv`, `manifest.json`, `summary.json`,
-/// `summary.md`, `plots/*.{svg,png}` and `report.html`.
-pub fn write_all(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
-    let s = summarize(m, rows);
-    let plots =
-        super::plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
-    write_atomic(&dir.join("summary.json"), &to_pretty(&summary_json(m, &s)))?;
-    write_atomic(&dir.join("summary.md"), summary_md(m, &s).as_bytes())?;
-    write_atomic(
-        &dir.join("report.html"),
-        super::plot::report_html(m, &s, &plots).as_bytes(),
-    )?;
-    write_shard(dir, m, rows)
 }
 
 /// Reads shard directories and combines them into the rows one machine would have written.
