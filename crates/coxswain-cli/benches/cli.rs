@@ -1,5 +1,5 @@
 //! End-to-end benchmarks of the command's work: a 300-s Case-1 run writing its CSV, and the
-//! whole of `coxswain reproduce` (4 runs, 14 figures × 2 formats, metrics, report).
+//! whole of `coxswain reproduce` (4 runs, 14 figures × 3 formats, metrics, report).
 //!
 //! `cargo bench -p coxswain-cli --bench cli`
 

@@ -276,12 +276,16 @@ fn render_figure(h: &mut String, fig: &FigureInfo, base: &Path) -> Result<()> {
         fig.number,
         escape(&fig.caption)
     );
-    let links: Vec<String> = [(&fig.svg_path, "SVG"), (&fig.png_path, "PNG")]
-        .into_iter()
-        .filter_map(|(p, name)| {
-            relative_link(p, base).map(|href| format!("<a href=\"{}\">{name}</a>", escape(&href)))
-        })
-        .collect();
+    let links: Vec<String> = [
+        (&fig.svg_path, "SVG"),
+        (&fig.png_path, "PNG"),
+        (&fig.pdf_path, "PDF"),
+    ]
+    .into_iter()
+    .filter_map(|(p, name)| {
+        relative_link(p, base).map(|href| format!("<a href=\"{}\">{name}</a>", escape(&href)))
+    })
+    .collect();
     if !links.is_empty() {
         let _ = write!(h, " <span class=\"files\">[{}]</span>", links.join(" · "));
     }
@@ -542,9 +546,10 @@ mod tests {
                 assert_eq!(png, std::fs::read(&fig.png_path).unwrap());
                 let end = rest.find("</figure>").unwrap();
                 assert!(rest[..end].contains(&escape(&fig.caption)));
-                assert!(
-                    rest[..end].contains(&format!("<a href=\"figures/{}.svg\">SVG</a>", fig.stem))
-                );
+                for (ext, name) in [("svg", "SVG"), ("pdf", "PDF")] {
+                    let link = format!("<a href=\"figures/{}.{ext}\">{name}</a>", fig.stem);
+                    assert!(rest[..end].contains(&link), "{link}");
+                }
             }
         }
         // Version, scenarios (escaped, verbatim), metrics, claims.
@@ -587,6 +592,7 @@ mod tests {
                     caption: "c".into(),
                     svg_path: dir.path().join("nope.svg"),
                     png_path: dir.path().join("nope.png"),
+                    pdf_path: dir.path().join("nope.pdf"),
                 }],
             }],
             claims: vec![],

@@ -1,12 +1,13 @@
-//! `coxswain reproduce` into a temporary directory: every file is written, the PNGs decode at
-//! their size, the SVGs parse, and metrics.json agrees with the four summaries.
+//! `coxswain reproduce` into a temporary directory: every file is written, the SVGs parse at
+//! their size, each PNG holds exactly the pixels of its SVG rendered again, each PDF is one
+//! page, and metrics.json agrees with the four summaries.
 
 use std::path::Path;
 use std::process::Command;
 
 use serde_json::Value;
 
-use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size};
+use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size, rasterize};
 
 fn json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -72,18 +73,61 @@ fn reproduce_writes_every_file_consistently() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains(env!("CARGO_PKG_VERSION")));
 
+    let figures = out.join("figures");
+    let mut names: Vec<String> = std::fs::read_dir(&figures)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    let mut expected: Vec<String> = REPRODUCE_STEMS
+        .iter()
+        .flat_map(|stem| ["pdf", "png", "svg"].map(|ext| format!("{stem}.{ext}")))
+        .collect();
+    expected.sort();
+    assert_eq!(
+        names, expected,
+        "exactly the figure files, no temporary ones left"
+    );
     for stem in REPRODUCE_STEMS {
-        let png = out.join("figures").join(format!("{stem}.png"));
-        let decoder =
-            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
-        let mut reader = decoder.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!(Some((info.width, info.height)), figure_size(stem), "{stem}");
-        assert!(buf.iter().any(|&b| b != 255), "{stem} is not blank");
-        let svg = std::fs::read_to_string(out.join("figures").join(format!("{stem}.svg"))).unwrap();
+        let size = figure_size(stem).unwrap();
+        let svg = std::fs::read_to_string(figures.join(format!("{stem}.svg"))).unwrap();
         let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{stem}: {e}"));
-        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "svg");
+        assert_eq!(root.attribute("width"), Some(size.0.to_string().as_str()));
+        assert_eq!(root.attribute("height"), Some(size.1.to_string().as_str()));
+
+        let (width, height, pixels) = decode_png(&figures.join(format!("{stem}.png")));
+        assert_eq!((width, height), size, "{stem}");
+        assert!(pixels.iter().any(|&b| b != 255), "{stem} is not blank");
+        let again = rasterize(&svg).unwrap();
+        assert_eq!((again.width, again.height), size, "{stem}");
+        assert!(
+            again.data == pixels,
+            "{stem}.png differs from {stem}.svg rendered again"
+        );
+
+        let pdf = lopdf::Document::load(figures.join(format!("{stem}.pdf")))
+            .unwrap_or_else(|e| panic!("{stem}.pdf: {e}"));
+        assert_eq!(pdf.get_pages().len(), 1, "{stem}.pdf");
         assert!(html.contains(stem), "the report shows {stem}");
     }
+}
+
+/// The pixels of a PNG file as RGBA (an RGB file gets opaque alpha).
+fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let buf = &buf[..info.buffer_size()];
+    let rgba = match info.color_type {
+        png::ColorType::Rgb => buf
+            .chunks_exact(3)
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect(),
+        png::ColorType::Rgba => buf.to_vec(),
+        other => panic!("{}: unexpected colour type {other:?}", path.display()),
+    };
+    (info.width, info.height, rgba)
 }

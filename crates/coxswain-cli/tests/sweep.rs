@@ -100,6 +100,7 @@ fn same_sweep_twice_and_any_thread_count_give_identical_outputs() {
         "manifest.json",
         "plots/iae_z_e.svg",
         "plots/iae_z_e.png",
+        "plots/iae_z_e.pdf",
     ] {
         assert!(outs[0].join(f).is_file(), "{f} missing");
     }

@@ -1,5 +1,6 @@
-//! The sweep's box plots (one per main metric, one box per variant; SVG and PNG drawn from the
-//! same list of shapes) and the self-contained `report.html`.
+//! The sweep's box plots (one per main metric, one box per variant) and the self-contained
+//! `report.html`. The plots are drawn as the figures are: one SVG scene, from which the PNG is
+//! rendered and the PDF converted, with the same embedded font.
 //!
 //! A box spans the 25th–75th percentiles with a line at the median; the whiskers reach the 5th
 //! and 95th percentiles; the runs outside them are dots. The value axis is logarithmic when
@@ -8,41 +9,36 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result};
 use coxswain::metrics::METRIC_INFO;
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::table::{
     MAIN_METRICS, Manifest, Summary, fmt_num, median_p5_p95, metric_index, stats_cells,
 };
-use crate::output::write_atomic;
+use crate::figures::axes::{Axis, superscript};
+use crate::figures::font::cap_height;
+use crate::figures::render::write_svg_png_pdf;
+use crate::figures::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_width};
 
-use crate::figures::{FAMILY, register_fonts as register_font};
 const W: u32 = 760;
-const H: u32 = 440;
-const PALETTE: [(u8, u8, u8); 6] = [
-    (31, 119, 180),
-    (214, 39, 40),
-    (44, 160, 44),
-    (148, 103, 189),
-    (255, 127, 14),
-    (140, 86, 75),
+const H: u32 = 460;
+const INK: Rgb = Rgb::hex(0x282828);
+const MUTED: Rgb = Rgb::hex(0x666666);
+const GRID: Rgb = Rgb::hex(0xE1E1E1);
+/// The box colours: the Okabe–Ito palette, as the figures' runs.
+const PALETTE: [Rgb; 6] = [
+    Rgb::hex(0x0072B2),
+    Rgb::hex(0xD55E00),
+    Rgb::hex(0x009E73),
+    Rgb::hex(0xCC79A7),
+    Rgb::hex(0xE69F00),
+    Rgb::hex(0x56B4E9),
 ];
-
-#[derive(Debug, Clone, Copy)]
-enum Anchor {
-    Middle,
-    End,
-}
-
-#[derive(Debug, Clone)]
-enum Shape {
-    Line(f64, f64, f64, f64, (u8, u8, u8), u32),
-    Rect(f64, f64, f64, f64, (u8, u8, u8)),
-    Dot(f64, f64, (u8, u8, u8)),
-    Text(f64, f64, String, u32, Anchor),
-}
+const TITLE_FONT: f64 = 17.0;
+const AXIS_FONT: f64 = 14.0;
+const TICK_FONT: f64 = 13.0;
+const NAME_FONT: f64 = 14.0;
+const COUNT_FONT: f64 = 12.0;
 
 /// One written plot.
 #[derive(Debug, Clone)]
@@ -51,33 +47,78 @@ pub struct PlotInfo {
     pub metric: String,
     /// The title shown above the plot.
     pub title: String,
+    /// What the plot shows beyond its title: how to read the boxes, the runs behind them, the
+    /// scale.
+    pub caption: String,
     /// The SVG text (also inlined in the report).
     pub svg: String,
     /// The SVG file.
     pub svg_path: PathBuf,
-    /// The PNG file.
+    /// The PNG file (rendered from the SVG).
     pub png_path: PathBuf,
+    /// The PDF file (converted from the SVG).
+    pub pdf_path: PathBuf,
 }
 
-fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let span = (hi - lo).max(f64::MIN_POSITIVE);
-    let raw = span / 5.0;
-    let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| span / s <= 6.0)
-        .unwrap_or(10.0 * mag);
-    let mut t = (lo / step).ceil() * step;
-    let mut out = Vec::new();
-    while t <= hi + 1e-9 * span {
-        out.push(if t.abs() < 1e-12 * span { 0.0 } else { t });
-        t += step;
+/// A tick label of a logarithmic axis (`m` × 10^`e`, m = 1, 2 or 5): plain between 0.001 and
+/// 100 000, `m×10ᵉ` outside.
+fn log_label(m: f64, e: i32) -> String {
+    let v = m * 10f64.powi(e);
+    if (1e-3..1e5).contains(&v) {
+        let decimals = (-e).max(0) as usize;
+        return format!("{v:.decimals$}");
     }
-    out
+    let power = format!("10{}", superscript(&e.to_string()));
+    if m == 1.0 {
+        power
+    } else {
+        format!("{m}×{power}")
+    }
 }
 
-fn box_plot(metric: &str, s: &Summary) -> Option<(String, Vec<Shape>)> {
+/// The value axis: its ticks with their labels, and the 0–1 position of a value on it.
+struct ValueAxis {
+    ticks: Vec<(f64, String)>,
+    position: Box<dyn Fn(f64) -> f64>,
+}
+
+fn value_axis(lo: f64, hi: f64, log: bool) -> ValueAxis {
+    if log {
+        let (a, b) = (
+            lo.log10().floor(),
+            hi.log10().ceil().max(lo.log10().floor() + 1.0),
+        );
+        let decades = (b - a) as i32;
+        let mantissas: &[f64] = if decades <= 2 {
+            &[1.0, 2.0, 5.0]
+        } else {
+            &[1.0]
+        };
+        let mut ticks = Vec::new();
+        for e in a as i32..=b as i32 {
+            for m in mantissas {
+                let v = m * 10f64.powi(e);
+                if v <= 10f64.powf(b) * 1.0001 {
+                    ticks.push((v, log_label(*m, e)));
+                }
+            }
+        }
+        ValueAxis {
+            ticks,
+            position: Box::new(move |v: f64| (v.log10() - a) / (b - a)),
+        }
+    } else {
+        let axis = Axis::padded(lo, hi, "");
+        let (lo, hi) = (axis.lo, axis.hi);
+        ValueAxis {
+            ticks: axis.ticks.iter().map(|&t| (t, axis.format(t))).collect(),
+            position: Box::new(move |v: f64| (v - lo) / (hi - lo)),
+        }
+    }
+}
+
+/// The plot of `metric`: (title, caption, SVG), or `None` if no variant has a value.
+fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
     let k = metric_index(metric);
     let (_, unit, label) = METRIC_INFO[k];
     let all: Vec<f64> = s
@@ -88,261 +129,158 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, Vec<Shape>)> {
     if all.is_empty() {
         return None;
     }
-    let (mut lo, mut hi) = all
+    let (lo, hi) = all
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))
         });
     let log = lo > 0.0 && hi / lo > 30.0;
-    let title = format!("{label} ({unit}){}", if log { ", log scale" } else { "" });
-    let (fy, ticks): (Box<dyn Fn(f64) -> f64>, Vec<f64>) = if log {
-        let (a, b) = (lo.log10().floor(), hi.log10().ceil());
-        lo = 10f64.powf(a);
-        hi = 10f64.powf(b);
-        let decades = (b - a) as i32;
-        let mut t = Vec::new();
-        for e in a as i32..=b as i32 {
-            for m in if decades <= 2 {
-                &[1.0, 2.0, 5.0][..]
-            } else {
-                &[1.0][..]
-            } {
-                let v = m * 10f64.powi(e);
-                if v <= hi * 1.0001 {
-                    t.push(v);
-                }
-            }
-        }
-        (Box::new(|x: f64| x.log10()), t)
-    } else {
-        if hi - lo < 1e-12 * hi.abs().max(1.0) {
-            lo -= 0.5 * lo.abs().max(1e-9);
-            hi += 0.5 * hi.abs().max(1e-9);
-        }
-        let pad = 0.05 * (hi - lo);
-        lo -= pad;
-        hi += pad;
-        (Box::new(|x: f64| x), nice_ticks(lo, hi))
-    };
-    let (left, right, top, bottom) = (100.0, 20.0, 44.0, 56.0);
-    let (pw, ph) = (W as f64 - left - right, H as f64 - top - bottom);
-    let (flo, fhi) = (fy(lo), fy(hi));
-    let y = |v: f64| top + ph * (1.0 - (fy(v) - flo) / (fhi - flo));
-    let grid = (225, 225, 225);
-    let ink = (40, 40, 40);
-    let mut shapes = vec![Shape::Text(
-        W as f64 / 2.0,
-        22.0,
-        title.clone(),
-        17,
-        Anchor::Middle,
-    )];
-    for &t in &ticks {
-        let yy = y(t);
-        shapes.push(Shape::Line(left, yy, left + pw, yy, grid, 1));
-        let label = if t != 0.0 && !(1e-3..1e5).contains(&t.abs()) {
-            format!("{t:e}")
-        } else if log {
-            format!("{t}")
+    let axis = value_axis(lo, hi, log);
+    let title = format!("{label} by variant");
+    let completed: usize = s.variants.iter().map(|v| v.values[k].len()).sum();
+    let runs: usize = s.variants.iter().map(|v| v.runs).sum();
+    let caption = format!(
+        "{completed} of {runs} runs, completed with the metric defined, over {} variants. Box: \
+         25th–75th percentile; thick line: median; whiskers: 5th and 95th percentiles; dots: the \
+         runs beyond them.{}",
+        s.variants.len(),
+        if log {
+            format!(
+                " Logarithmic axis: the values span a factor of {}.",
+                fmt_num(Some(hi / lo))
+            )
         } else {
-            let step = ticks.get(1).map_or(1.0, |t1| t1 - ticks[0]);
-            let digits = (-step.log10().floor()).max(0.0) as usize;
-            format!("{t:.digits$}")
-        };
-        shapes.push(Shape::Text(left - 8.0, yy, label, 13, Anchor::End));
+            String::new()
+        }
+    );
+
+    let tick = TextStyle::new(TICK_FONT, INK).markup(Markup::Plain);
+    let widest = axis
+        .ticks
+        .iter()
+        .map(|(_, l)| text_width(l, &tick))
+        .fold(0.0, f64::max);
+    let (left, right, top, bottom) = ((widest + 44.0).max(80.0), 20.0, 44.0, 78.0);
+    let (pw, ph) = (f64::from(W) - left - right, f64::from(H) - top - bottom);
+    let y = |v: f64| top + ph * (1.0 - (axis.position)(v));
+    let crisp = |v: f64| v.floor() + 0.5;
+    let mut scene = Scene::new(W, H, &format!("{metric}-"));
+    scene.text(
+        f64::from(W) / 2.0,
+        14.0 + cap_height(TITLE_FONT),
+        &title,
+        &TextStyle::new(TITLE_FONT, INK).anchor(Anchor::Middle),
+    );
+    let grid = Stroke::solid(GRID, 1.0);
+    let ink = Stroke::solid(INK, 1.0);
+    for (t, text) in &axis.ticks {
+        let yy = crisp(y(*t));
+        scene.line(left, yy, left + pw, yy, &grid);
+        scene.line(left - 5.0, yy, left, yy, &ink);
+        scene.text(
+            left - 8.0,
+            yy + cap_height(TICK_FONT) / 2.0,
+            text,
+            &tick.anchor(Anchor::End),
+        );
     }
-    shapes.push(Shape::Line(left, top, left, top + ph, ink, 1));
-    shapes.push(Shape::Line(left, top + ph, left + pw, top + ph, ink, 1));
-    let n = s.variants.len() as f64;
-    let slot = pw / n;
+    scene.text(
+        6.0 + 0.76 * AXIS_FONT,
+        top + ph / 2.0,
+        &format!("{label} [{unit}]{}", if log { ", log scale" } else { "" }),
+        &TextStyle::new(AXIS_FONT, INK)
+            .anchor(Anchor::Middle)
+            .rotate(-90.0),
+    );
+    scene.line(crisp(left), top, crisp(left), top + ph, &ink);
+    scene.line(left, crisp(top + ph), left + pw, crisp(top + ph), &ink);
+    let slot = pw / s.variants.len() as f64;
+    let name = TextStyle::new(NAME_FONT, INK)
+        .anchor(Anchor::Middle)
+        .markup(Markup::Plain);
+    let count = TextStyle::new(COUNT_FONT, MUTED)
+        .anchor(Anchor::Middle)
+        .markup(Markup::Plain);
     for (i, v) in s.variants.iter().enumerate() {
         let c = PALETTE[i % PALETTE.len()];
         let cx = left + slot * (i as f64 + 0.5);
         let hw = (slot * 0.3).min(60.0);
-        let caption = format!(
-            "{} (n = {}, failed {})",
-            v.name,
-            v.values[k].len(),
-            v.failed
+        scene.text(cx, top + ph + 22.0, &v.name, &name);
+        scene.text(
+            cx,
+            top + ph + 40.0,
+            &format!("n = {}, failed {}", v.values[k].len(), v.failed),
+            &count,
         );
-        shapes.push(Shape::Text(
-            cx,
-            top + ph + 18.0,
-            v.name.clone(),
-            14,
-            Anchor::Middle,
-        ));
-        shapes.push(Shape::Text(
-            cx,
-            top + ph + 36.0,
-            caption[v.name.len() + 1..].to_string(),
-            12,
-            Anchor::Middle,
-        ));
         let Some(st) = v.stats[k] else { continue };
-        shapes.push(Shape::Line(cx, y(st.p5), cx, y(st.q1), ink, 1));
-        shapes.push(Shape::Line(cx, y(st.q3), cx, y(st.p95), ink, 1));
-        for p in [st.p5, st.p95] {
-            shapes.push(Shape::Line(
-                cx - hw / 2.0,
-                y(p),
-                cx + hw / 2.0,
-                y(p),
-                ink,
-                1,
-            ));
+        scene.begin_group("box");
+        for (a, b) in [(st.p5, st.q1), (st.q3, st.p95)] {
+            scene.line(crisp(cx), y(a), crisp(cx), y(b), &ink);
         }
-        shapes.push(Shape::Rect(cx - hw, y(st.q3), cx + hw, y(st.q1), c));
-        shapes.push(Shape::Line(
+        for p in [st.p5, st.p95] {
+            scene.line(cx - hw / 2.0, crisp(y(p)), cx + hw / 2.0, crisp(y(p)), &ink);
+        }
+        scene.rect_with_opacity(
+            cx - hw,
+            y(st.q3),
+            2.0 * hw,
+            (y(st.q1) - y(st.q3)).max(0.5),
+            Some(c),
+            0.45,
+            Some(&Stroke::solid(c, 1.0)),
+        );
+        scene.line(
             cx - hw,
             y(st.median),
             cx + hw,
             y(st.median),
-            ink,
-            3,
-        ));
+            &Stroke::solid(INK, 3.0),
+        );
         for &x in &v.values[k] {
             if x < st.p5 || x > st.p95 {
-                shapes.push(Shape::Dot(cx, y(x), c));
+                scene.circle(cx, y(x), 2.5, c);
             }
         }
+        scene.end_group();
     }
-    Some((title, shapes))
+    scene.text(
+        f64::from(W) / 2.0,
+        f64::from(H) - 10.0,
+        "box: 25th–75th percentile · thick line: median · whiskers: 5th and 95th percentiles · \
+         dots: runs beyond",
+        &count,
+    );
+    let svg = scene.finish(&title, &caption);
+    Some((title, caption, svg))
+}
+
+/// Draws the box plot of every main metric that has values into `dir` (created if missing) as
+/// `<metric>.svg`, `<metric>.png` and `<metric>.pdf`, each written atomically.
+pub fn render_all(dir: &Path, s: &Summary) -> Result<Vec<PlotInfo>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut out = Vec::new();
+    for metric in MAIN_METRICS {
+        let Some((title, caption, svg)) = box_plot(metric, s) else {
+            continue;
+        };
+        let files = write_svg_png_pdf(&svg, &dir.join(metric), &title)?;
+        out.push(PlotInfo {
+            metric: metric.into(),
+            title,
+            caption,
+            svg,
+            svg_path: files.svg,
+            png_path: files.png,
+            pdf_path: files.pdf,
+        });
+    }
+    Ok(out)
 }
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
-}
-
-fn svg(shapes: &[Shape]) -> String {
-    let mut o = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{W}\" height=\"{H}\" viewBox=\"0 0 {W} {H}\" font-family=\"DejaVu Sans, sans-serif\">\n<rect width=\"{W}\" height=\"{H}\" fill=\"white\"/>\n"
-    );
-    let rgb = |(r, g, b): (u8, u8, u8)| format!("rgb({r},{g},{b})");
-    for s in shapes {
-        let _ = match s {
-            Shape::Line(x1, y1, x2, y2, c, w) => writeln!(
-                o,
-                "<line x1=\"{x1:.2}\" y1=\"{y1:.2}\" x2=\"{x2:.2}\" y2=\"{y2:.2}\" stroke=\"{}\" stroke-width=\"{w}\"/>",
-                rgb(*c)
-            ),
-            Shape::Rect(x1, y1, x2, y2, c) => writeln!(
-                o,
-                "<rect x=\"{x1:.2}\" y=\"{y1:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{}\" fill-opacity=\"0.45\" stroke=\"{}\"/>",
-                x2 - x1,
-                (y2 - y1).max(0.5),
-                rgb(*c),
-                rgb(*c)
-            ),
-            Shape::Dot(x, y, c) => writeln!(
-                o,
-                "<circle cx=\"{x:.2}\" cy=\"{y:.2}\" r=\"2.5\" fill=\"{}\"/>",
-                rgb(*c)
-            ),
-            Shape::Text(x, y, t, size, a) => writeln!(
-                o,
-                "<text x=\"{x:.2}\" y=\"{y:.2}\" font-size=\"{size}\" text-anchor=\"{}\" dominant-baseline=\"central\" fill=\"rgb(40,40,40)\">{}</text>",
-                match a {
-                    Anchor::Middle => "middle",
-                    Anchor::End => "end",
-                },
-                esc(t)
-            ),
-        };
-    }
-    o.push_str("</svg>\n");
-    o
-}
-
-fn png(shapes: &[Shape], title: &str, path: &Path) -> Result<()> {
-    register_font()?;
-    let mut buf = vec![255u8; (W * H * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
-        let c = |(r, g, b): (u8, u8, u8)| RGBColor(r, g, b);
-        let p = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
-        let e = |e: DrawingAreaErrorKind<_>| anyhow!("drawing {}: {e:?}", path.display());
-        for s in shapes {
-            match s {
-                Shape::Line(x1, y1, x2, y2, col, w) => root
-                    .draw(&PathElement::new(
-                        vec![p(*x1, *y1), p(*x2, *y2)],
-                        c(*col).stroke_width(*w),
-                    ))
-                    .map_err(e)?,
-                Shape::Rect(x1, y1, x2, y2, col) => {
-                    root.draw(&Rectangle::new(
-                        [p(*x1, *y1), p(*x2, *y2)],
-                        c(*col).mix(0.45).filled(),
-                    ))
-                    .map_err(e)?;
-                    root.draw(&Rectangle::new(
-                        [p(*x1, *y1), p(*x2, *y2)],
-                        c(*col).stroke_width(1),
-                    ))
-                    .map_err(e)?
-                }
-                Shape::Dot(x, y, col) => root
-                    .draw(&Circle::new(p(*x, *y), 2, c(*col).filled()))
-                    .map_err(e)?,
-                Shape::Text(x, y, t, size, a) => {
-                    let h = match a {
-                        Anchor::Middle => HPos::Center,
-                        Anchor::End => HPos::Right,
-                    };
-                    let style = (FAMILY, *size as f64)
-                        .into_font()
-                        .color(&RGBColor(40, 40, 40))
-                        .pos(Pos::new(h, VPos::Center));
-                    root.draw(&Text::new(t.clone(), p(*x, *y), style))
-                        .map_err(e)?
-                }
-            }
-        }
-        root.present().map_err(e)?;
-    }
-    let mut bytes = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut bytes, W, H);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Fast);
-        enc.add_text_chunk(
-            "Title".to_owned(),
-            title.chars().filter(char::is_ascii).collect(),
-        )?;
-        let mut w = enc.write_header()?;
-        w.write_image_data(&buf)?;
-        w.finish()?;
-    }
-    write_atomic(path, &bytes)
-}
-
-/// Draws the box plot of every main metric that has values into `dir` (created if missing) as
-/// `<metric>.svg` and `<metric>.png`.
-pub fn render_all(dir: &Path, s: &Summary) -> Result<Vec<PlotInfo>> {
-    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
-    let mut out = Vec::new();
-    for metric in MAIN_METRICS {
-        let Some((title, shapes)) = box_plot(metric, s) else {
-            continue;
-        };
-        let text = svg(&shapes);
-        let svg_path = dir.join(format!("{metric}.svg"));
-        let png_path = dir.join(format!("{metric}.png"));
-        write_atomic(&svg_path, text.as_bytes())?;
-        png(&shapes, &title, &png_path)?;
-        out.push(PlotInfo {
-            metric: metric.into(),
-            title,
-            svg: text,
-            svg_path,
-            png_path,
-        });
-    }
-    Ok(out)
 }
 
 /// The self-contained report: the summary tables and the plots inlined as SVG.
@@ -422,9 +360,10 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     for p in plots {
         let _ = writeln!(
             o,
-            "<figure>{}<figcaption>{}</figcaption></figure>",
+            "<figure>{}<figcaption><strong>{}.</strong> {}</figcaption></figure>",
             p.svg,
-            esc(&p.title)
+            esc(&p.title),
+            esc(&p.caption)
         );
     }
     o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
@@ -444,4 +383,100 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     }
     o.push_str("</table>\n</body></html>\n");
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::table::{Stats, VariantSummary};
+    use super::*;
+
+    fn summary(values: &[&[f64]]) -> Summary {
+        let k = metric_index("iae_z_e");
+        let variants = values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let mut stats = vec![None; METRIC_INFO.len()];
+                let mut all = vec![Vec::new(); METRIC_INFO.len()];
+                stats[k] = Stats::of(v);
+                all[k] = v.to_vec();
+                VariantSummary {
+                    name: format!("variant_{i}"),
+                    runs: v.len() + 1,
+                    failed: 1,
+                    failed_runs: vec![v.len()],
+                    stats,
+                    values: all,
+                }
+            })
+            .collect();
+        Summary {
+            variants,
+            pairs: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn log_tick_labels_are_short() {
+        assert_eq!(log_label(1.0, 1), "10");
+        assert_eq!(log_label(2.0, -2), "0.02");
+        assert_eq!(log_label(5.0, 4), "50000");
+        assert_eq!(log_label(1.0, -5), "10⁻⁵");
+        assert_eq!(log_label(5.0, 6), "5×10⁶");
+    }
+
+    #[test]
+    fn a_box_plot_names_its_metric_and_unit_and_says_more_than_its_title() {
+        let dir = tempfile::tempdir().unwrap();
+        let s = summary(&[&[1.0, 2.0, 3.0, 4.0, 50.0], &[100.0, 200.0, 300.0]]);
+        let plots = render_all(dir.path(), &s).unwrap();
+        assert_eq!(plots.len(), 1, "only iae_z_e has values");
+        let p = &plots[0];
+        assert_eq!(p.metric, "iae_z_e");
+        assert_eq!(p.title, "IAE of z_e by variant");
+        assert!(p.caption.contains("8 of 10 runs") && p.caption.contains("Logarithmic"));
+        assert!(!p.caption.contains(&p.title));
+        for path in [&p.svg_path, &p.png_path, &p.pdf_path] {
+            assert!(path.is_file(), "{}", path.display());
+        }
+        assert_eq!(std::fs::read_to_string(&p.svg_path).unwrap(), p.svg);
+        let doc = roxmltree::Document::parse(&p.svg).unwrap();
+        let texts: Vec<String> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .map(|t| {
+                t.children()
+                    .map(|c| match c.has_tag_name("tspan") {
+                        true => format!("_{}", c.text().unwrap_or("")),
+                        false => c.text().unwrap_or("").to_owned(),
+                    })
+                    .collect()
+            })
+            .collect();
+        // The value axis names the metric and its unit; the variants keep their underscores.
+        assert!(
+            texts.contains(&"IAE of z_e [m·s], log scale".to_owned()),
+            "{texts:?}"
+        );
+        assert!(texts.contains(&"variant_0".to_owned()), "{texts:?}");
+        let again = crate::figures::rasterize(&p.svg).unwrap();
+        assert_eq!((again.width, again.height), (W, H));
+        let html = report_html(&manifest(), &s, &plots);
+        assert!(html.contains(&esc(&p.caption)) && html.contains("<svg "));
+    }
+
+    fn manifest() -> Manifest {
+        Manifest {
+            sweep: "t".into(),
+            sweep_file: "t.toml".into(),
+            base_file: "b.toml".into(),
+            hash: "0".into(),
+            runs: 5,
+            seed: 1,
+            vary: Vec::new(),
+            variants: vec!["variant_0".into(), "variant_1".into()],
+            shard_index: 0,
+            shard_count: 1,
+        }
+    }
 }

@@ -1,0 +1,479 @@
+//! A figure described as data (title, legend, a grid of panels with their series and marks)
+//! and its drawing into an SVG [`Scene`]: the layout of the title, the legend rows and the
+//! panels, then per panel the grid lines, the series clipped to the plotting area, the marks,
+//! the frame, the tick labels and the axis labels.
+
+use super::axes::{Axis, equalize};
+use super::font::cap_height;
+use super::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_width};
+
+/// The colour of text, axes and reference curves.
+pub(crate) const INK: Rgb = Rgb::hex(0x111111);
+const MUTED: Rgb = Rgb::hex(0x666666);
+const GRID_BOLD: Rgb = Rgb::hex(0xDDDDDD);
+const GRID_LIGHT: Rgb = Rgb::hex(0xF1F1F1);
+
+const TITLE_FONT: f64 = 26.0;
+const LEGEND_FONT: f64 = 18.0;
+const CAPTION_FONT: f64 = 19.0;
+const TICK_FONT: f64 = 15.0;
+const DESC_FONT: f64 = 17.0;
+const NOTE_FONT: f64 = 14.0;
+
+const OUTER_MARGIN: f64 = 8.0;
+const TITLE_HEIGHT: f64 = 40.0;
+const LEGEND_ROW: f64 = 30.0;
+const CAPTION_HEIGHT: f64 = 30.0;
+const X_LABEL_AREA: f64 = 50.0;
+const PLOT_MARGIN_RIGHT: f64 = 20.0;
+const PLOT_MARGIN_TOP: f64 = 6.0;
+const PLOT_MARGIN_BOTTOM: f64 = 6.0;
+/// The narrowest room left of a plotting area for its tick labels and axis label.
+const Y_LABEL_MIN: f64 = 60.0;
+/// The room usually left of a plotting area (for the decimation, before the layout).
+const Y_LABEL_TYPICAL: f64 = 96.0;
+/// The legend's line samples: four whole dashes of the longest pattern.
+const LEGEND_SAMPLE: f64 = 47.0;
+const LEGEND_GAP: f64 = 8.0;
+const LEGEND_SPACING: f64 = 30.0;
+
+/// A figure: title, legend, and a grid of panels.
+pub(crate) struct Figure {
+    pub stem: String,
+    pub title: String,
+    pub caption: String,
+    /// The title as drawn (e.g. with the figure's number).
+    pub heading: String,
+    pub size: (u32, u32),
+    pub legend: Vec<LegendEntry>,
+    pub rows: usize,
+    /// Width of each column as a fraction of the figure.
+    pub col_fracs: Vec<f64>,
+    /// Row-major.
+    pub panels: Vec<Panel>,
+}
+
+/// What a legend entry shows beside its label.
+pub(crate) enum Symbol {
+    Line(Stroke),
+    Ship(Rgb),
+    Dot,
+}
+
+/// One entry of the legend.
+pub(crate) struct LegendEntry {
+    pub label: String,
+    /// [`Markup::Plain`] for a run's label as given, [`Markup::Math`] for the figure's own.
+    pub markup: Markup,
+    pub symbol: Symbol,
+}
+
+/// The class of a run's series in the SVG (a reference curve has [`REFERENCE`]).
+pub(crate) const RUN: &str = "series";
+/// The class of a reference curve (desired path, true value) in the SVG.
+pub(crate) const REFERENCE: &str = "reference";
+
+/// A curve: pieces of (x, y) in data units, one style.
+pub(crate) struct Series {
+    pub segments: Vec<Vec<(f64, f64)>>,
+    pub stroke: Stroke,
+    /// [`RUN`] or [`REFERENCE`].
+    pub class: &'static str,
+}
+
+/// A decoration in data units.
+pub(crate) enum Mark {
+    Ship {
+        x: f64,
+        y: f64,
+        phi: f64,
+        length: f64,
+        color: Rgb,
+    },
+    Dot {
+        x: f64,
+        y: f64,
+    },
+    Label {
+        x: f64,
+        y: f64,
+        text: String,
+    },
+}
+
+/// One plot of a figure.
+pub(crate) struct Panel {
+    pub caption: String,
+    pub x: Axis,
+    pub y: Axis,
+    /// In drawing order (the last on top).
+    pub series: Vec<Series>,
+    pub marks: Vec<Mark>,
+    pub equal_aspect: bool,
+    /// The labels of the runs left out for want of the panel's signals.
+    pub missing: Vec<String>,
+}
+
+impl Panel {
+    /// Whether any run is drawn in it.
+    pub(crate) fn has_runs(&self) -> bool {
+        self.series.iter().any(|s| s.class == RUN)
+    }
+}
+
+/// The approximate pixel width of the plotting area of a panel in a column of `frac` of
+/// `width`: the number of columns the time series are decimated to.
+pub(crate) fn plot_columns(width: u32, frac: f64) -> usize {
+    ((f64::from(width) * frac - Y_LABEL_TYPICAL - PLOT_MARGIN_RIGHT) as usize).max(50)
+}
+
+/// The outline of a ship-shaped polygon (pointed bow) of length `length`, centred at (x, y) and
+/// pointing along `phi` (radians, counter-clockwise from +x), in the same units as x and y.
+pub(crate) fn ship_outline(x: f64, y: f64, phi: f64, length: f64) -> Vec<(f64, f64)> {
+    let (l, b) = (length, length * 0.36);
+    let body = [
+        (0.5 * l, 0.0),
+        (0.2 * l, 0.5 * b),
+        (-0.5 * l, 0.5 * b),
+        (-0.5 * l, -0.5 * b),
+        (0.2 * l, -0.5 * b),
+    ];
+    let (s, c) = phi.sin_cos();
+    body.iter()
+        .map(|&(bx, by)| (x + bx * c - by * s, y + bx * s + by * c))
+        .collect()
+}
+
+/// A vessel outline: filled nearly white with a tint of its colour, so that it stands out from
+/// the path it lies on, and outlined in the colour.
+fn draw_ship(scene: &mut Scene, points: &[(f64, f64)], color: Rgb) {
+    scene.polygon(
+        points,
+        Some(color.tint(0.75)),
+        Some(&Stroke::solid(color, 2.0)),
+    );
+}
+
+/// The middle of a 1-px line near `v`, so that it covers one pixel column or row exactly.
+fn crisp(v: f64) -> f64 {
+    v.floor() + 0.5
+}
+
+fn style(size: f64) -> TextStyle {
+    TextStyle::new(size, INK)
+}
+
+/// The figure as an SVG document.
+pub(crate) fn draw(fig: &Figure) -> String {
+    let (w, h) = (f64::from(fig.size.0), f64::from(fig.size.1));
+    let mut scene = Scene::new(fig.size.0, fig.size.1, &fig.stem);
+    scene.text(
+        w / 2.0,
+        OUTER_MARGIN + 6.0 + cap_height(TITLE_FONT),
+        &fig.heading,
+        &style(TITLE_FONT).anchor(Anchor::Middle),
+    );
+    let legend_top = OUTER_MARGIN + TITLE_HEIGHT;
+    let rows = draw_legend(&mut scene, &fig.legend, legend_top, w);
+    let grid_top = legend_top + rows as f64 * LEGEND_ROW + 4.0;
+    let (grid_left, grid_right, grid_bottom) = (OUTER_MARGIN, w - OUTER_MARGIN, h - OUTER_MARGIN);
+    let grid_w = grid_right - grid_left;
+    let row_h = (grid_bottom - grid_top) / fig.rows.max(1) as f64;
+    let cols = fig.col_fracs.len().max(1);
+    let mut edges = vec![grid_left];
+    let mut acc = 0.0;
+    for (c, frac) in fig.col_fracs.iter().enumerate() {
+        acc += frac;
+        edges.push(if c + 1 == cols {
+            grid_right
+        } else {
+            (grid_left + grid_w * acc).round()
+        });
+    }
+    // One room for the y labels per column, so that the plots of a column line up.
+    let mut y_areas = vec![Y_LABEL_MIN; cols];
+    for (i, panel) in fig.panels.iter().enumerate() {
+        let c = i % cols;
+        y_areas[c] = y_areas[c].max(y_label_room(&panel.y));
+    }
+    for (i, panel) in fig.panels.iter().enumerate() {
+        let (r, c) = (i / cols, i % cols);
+        let cell = Rect {
+            left: edges[c],
+            right: edges[c + 1],
+            top: grid_top + row_h * r as f64,
+            bottom: grid_top + row_h * (r + 1) as f64,
+        };
+        draw_panel(&mut scene, panel, &cell, y_areas[c]);
+    }
+    scene.finish(&fig.heading, &fig.caption)
+}
+
+/// The room a y axis needs left of the plotting area: its widest tick label, the axis label
+/// (rotated) and gaps.
+fn y_label_room(axis: &Axis) -> f64 {
+    let tick = style(TICK_FONT).markup(Markup::Plain);
+    let widest = axis
+        .ticks
+        .iter()
+        .map(|&v| text_width(&axis.format(v), &tick))
+        .fold(0.0, f64::max);
+    widest + 40.0
+}
+
+/// Lays the legend out in rows centred under the title (as many as its entries need) and draws
+/// it; returns the number of rows.
+fn draw_legend(scene: &mut Scene, entries: &[LegendEntry], top: f64, width: f64) -> usize {
+    let label_style = style(LEGEND_FONT);
+    let widths: Vec<f64> = entries
+        .iter()
+        .map(|e| LEGEND_SAMPLE + LEGEND_GAP + text_width(&e.label, &label_style.markup(e.markup)))
+        .collect();
+    let available = width - 2.0 * OUTER_MARGIN;
+    let mut rows: Vec<Vec<usize>> = Vec::new();
+    let mut used = 0.0;
+    for (i, &ew) in widths.iter().enumerate() {
+        match rows.last_mut() {
+            Some(row) if used + LEGEND_SPACING + ew <= available => {
+                row.push(i);
+                used += LEGEND_SPACING + ew;
+            }
+            _ => {
+                rows.push(vec![i]);
+                used = ew;
+            }
+        }
+    }
+    for (r, row) in rows.iter().enumerate() {
+        let total: f64 =
+            row.iter().map(|&i| widths[i]).sum::<f64>() + LEGEND_SPACING * (row.len() as f64 - 1.0);
+        let cy = top + LEGEND_ROW * (r as f64 + 0.5);
+        let mut x = ((width - total) / 2.0).round();
+        for &i in row {
+            let entry = &entries[i];
+            scene.begin_group("legend-entry");
+            let mid = x + LEGEND_SAMPLE / 2.0;
+            match &entry.symbol {
+                Symbol::Line(stroke) => scene.line(x, cy, x + LEGEND_SAMPLE, cy, stroke),
+                Symbol::Ship(color) => {
+                    let outline = ship_outline(mid, cy, 0.0, LEGEND_SAMPLE * 0.7);
+                    draw_ship(scene, &outline, *color);
+                }
+                Symbol::Dot => scene.circle(mid, cy, 4.0, INK),
+            }
+            scene.text(
+                x + LEGEND_SAMPLE + LEGEND_GAP,
+                cy + cap_height(LEGEND_FONT) / 2.0,
+                &entry.label,
+                &label_style.markup(entry.markup),
+            );
+            scene.end_group();
+            x += widths[i] + LEGEND_SPACING;
+        }
+    }
+    rows.len()
+}
+
+/// A rectangle in pixels.
+struct Rect {
+    left: f64,
+    right: f64,
+    top: f64,
+    bottom: f64,
+}
+
+/// The mapping from data units to the pixels of a plotting area.
+struct Frame<'a> {
+    plot: Rect,
+    x: &'a Axis,
+    y: &'a Axis,
+}
+
+impl Frame<'_> {
+    fn px(&self, x: f64) -> f64 {
+        let f = self.x.fraction(x).clamp(-1.0, 2.0);
+        self.plot.left + f * (self.plot.right - self.plot.left)
+    }
+
+    fn py(&self, y: f64) -> f64 {
+        let f = self.y.fraction(y).clamp(-1.0, 2.0);
+        self.plot.bottom - f * (self.plot.bottom - self.plot.top)
+    }
+
+    fn point(&self, (x, y): (f64, f64)) -> (f64, f64) {
+        (self.px(x), self.py(y))
+    }
+}
+
+fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
+    let mut plot = Rect {
+        left: cell.left + y_area,
+        right: cell.right - PLOT_MARGIN_RIGHT,
+        top: cell.top + PLOT_MARGIN_TOP,
+        bottom: cell.bottom - X_LABEL_AREA - PLOT_MARGIN_BOTTOM,
+    };
+    if !panel.caption.is_empty() {
+        let caption = style(CAPTION_FONT).anchor(Anchor::Middle);
+        let half = text_width(&panel.caption, &caption) / 2.0;
+        let centre = ((plot.left + plot.right) / 2.0)
+            .min(cell.right - half)
+            .max(cell.left + half);
+        scene.text(
+            centre,
+            cell.top + 6.0 + cap_height(CAPTION_FONT),
+            &panel.caption,
+            &caption,
+        );
+        plot.top += CAPTION_HEIGHT;
+    }
+    let size = (plot.right - plot.left, plot.bottom - plot.top);
+    let (xa, ya) = if panel.equal_aspect {
+        equalize(&panel.x, &panel.y, size)
+    } else {
+        (panel.x.clone(), panel.y.clone())
+    };
+    let frame = Frame {
+        plot,
+        x: &xa,
+        y: &ya,
+    };
+    let plot = &frame.plot;
+    let (left, right, top, bottom) = (
+        crisp(plot.left),
+        crisp(plot.right),
+        crisp(plot.top),
+        crisp(plot.bottom),
+    );
+
+    // Grid: light lines at the minor ticks, bold ones at the major ticks.
+    for (values_x, values_y, color) in [
+        (&xa.minor, &ya.minor, GRID_LIGHT),
+        (&xa.ticks, &ya.ticks, GRID_BOLD),
+    ] {
+        let grid = Stroke::solid(color, 1.0);
+        for &v in values_x {
+            let x = crisp(frame.px(v));
+            if x > left && x < right {
+                scene.line(x, top, x, bottom, &grid);
+            }
+        }
+        for &v in values_y {
+            let y = crisp(frame.py(v));
+            if y > top && y < bottom {
+                scene.line(left, y, right, y, &grid);
+            }
+        }
+    }
+
+    // Series and marks, clipped to the plotting area.
+    scene.begin_clip(
+        plot.left,
+        plot.top,
+        plot.right - plot.left,
+        plot.bottom - plot.top,
+    );
+    for series in &panel.series {
+        scene.begin_group(series.class);
+        for segment in &series.segments {
+            let points: Vec<(f64, f64)> = segment.iter().map(|&p| frame.point(p)).collect();
+            scene.polyline(&points, &series.stroke);
+        }
+        scene.end_group();
+    }
+    for mark in &panel.marks {
+        match mark {
+            Mark::Ship {
+                x,
+                y,
+                phi,
+                length,
+                color,
+            } => {
+                let outline: Vec<(f64, f64)> = ship_outline(*x, *y, *phi, *length)
+                    .into_iter()
+                    .map(|p| frame.point(p))
+                    .collect();
+                draw_ship(scene, &outline, *color);
+            }
+            Mark::Dot { x, y } => {
+                let (px, py) = frame.point((*x, *y));
+                scene.circle(px, py, 4.0, INK);
+            }
+            Mark::Label { .. } => {}
+        }
+    }
+    scene.end_group();
+    let label = style(TICK_FONT).anchor(Anchor::Middle);
+    for mark in &panel.marks {
+        if let Mark::Label { x, y, text } = mark {
+            let (px, py) = frame.point((*x, *y));
+            let half = text_width(text, &label) / 2.0;
+            scene.text(
+                px.clamp(plot.left + half, (plot.right - half).max(plot.left + half)),
+                py.clamp(plot.top + 10.0, plot.bottom - 4.0) + cap_height(TICK_FONT) / 2.0,
+                text,
+                &label,
+            );
+        }
+    }
+    let note = style(NOTE_FONT).markup(Markup::Plain);
+    if !panel.has_runs() {
+        scene.text(
+            (plot.left + plot.right) / 2.0,
+            (plot.top + plot.bottom) / 2.0,
+            "no run recorded these signals",
+            &TextStyle {
+                color: MUTED,
+                ..note.anchor(Anchor::Middle)
+            },
+        );
+    } else if !panel.missing.is_empty() {
+        scene.text(
+            plot.right - 8.0,
+            plot.top + 8.0 + cap_height(NOTE_FONT),
+            &format!("not recorded by {}", panel.missing.join(", ")),
+            &TextStyle {
+                color: MUTED,
+                ..note.anchor(Anchor::End)
+            },
+        );
+    }
+
+    // Frame, tick marks, tick labels, axis labels.
+    let ink = Stroke::solid(INK, 1.0);
+    scene.rect(left, top, right - left, bottom - top, None, Some(&ink));
+    let tick = style(TICK_FONT).markup(Markup::Plain);
+    for &v in &xa.ticks {
+        let x = crisp(frame.px(v));
+        scene.line(x, bottom, x, bottom + 5.0, &ink);
+        scene.text(
+            x,
+            plot.bottom + 8.0 + cap_height(TICK_FONT),
+            &xa.format(v),
+            &tick.anchor(Anchor::Middle),
+        );
+    }
+    for &v in &ya.ticks {
+        let y = crisp(frame.py(v));
+        scene.line(left - 5.0, y, left, y, &ink);
+        scene.text(
+            plot.left - 8.0,
+            y + cap_height(TICK_FONT) / 2.0,
+            &ya.format(v),
+            &tick.anchor(Anchor::End),
+        );
+    }
+    let desc = style(DESC_FONT).anchor(Anchor::Middle);
+    scene.text(
+        (plot.left + plot.right) / 2.0,
+        plot.bottom + 46.0,
+        &xa.label,
+        &desc,
+    );
+    scene.text(
+        cell.left + 4.0 + 0.76 * DESC_FONT,
+        (plot.top + plot.bottom) / 2.0,
+        &ya.label,
+        &desc.rotate(-90.0),
+    );
+}

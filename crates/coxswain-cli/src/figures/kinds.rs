@@ -1,0 +1,507 @@
+//! The seven figures (paths, tracking errors, D_u, D_r, weight norms, control inputs, body
+//! velocities): their panels, titles, captions and legends, and how they are named.
+
+use super::data::Runs;
+use super::draw::{Figure, LegendEntry, Panel, Symbol, plot_columns};
+use super::panels::{
+    OUTLINE_TIMES, estimate_panel, log_panel, paths_panel, reference_stroke, time_panel,
+    zoom_caption,
+};
+use super::scene::Markup;
+
+/// How the figures of a set of runs are named and numbered.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Naming {
+    /// The paper's numbering, as `coxswain reproduce` writes it: stems
+    /// `fig{NN}-case{case}-{paths,errors,D_u,D_r,weights,inputs,velocities}`, the first six
+    /// numbered from `first_number` on and the velocities `velocity_number`, titles starting
+    /// `Case {case}:` and drawn after `Fig. {number}`. The captions say what to look for in
+    /// the comparison of FT-ORDCL (the first run) with FT-NN (the second).
+    Paper {
+        /// The case (1 or 2).
+        case: u32,
+        /// The number of the paths figure; the next five follow it.
+        first_number: u32,
+        /// The number of the body-velocity figure.
+        velocity_number: u32,
+    },
+    /// Stems `paths`, `errors`, `D_u`, `D_r`, `weights`, `inputs`, `velocities`, numbered 1–7
+    /// in that order, with titles that start with `subject` if given (e.g. a scenario name).
+    Plain {
+        /// What the runs have in common, shown before each title.
+        subject: Option<String>,
+    },
+}
+
+/// The kinds of figure, in the order they are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    Paths,
+    Errors,
+    Du,
+    Dr,
+    Weights,
+    Inputs,
+    Velocities,
+}
+
+/// Every kind, in order.
+pub(crate) const KINDS: [Kind; 7] = [
+    Kind::Paths,
+    Kind::Errors,
+    Kind::Du,
+    Kind::Dr,
+    Kind::Weights,
+    Kind::Inputs,
+    Kind::Velocities,
+];
+
+impl Kind {
+    /// The end of the file stem.
+    pub(crate) fn slug(self) -> &'static str {
+        match self {
+            Kind::Paths => "paths",
+            Kind::Errors => "errors",
+            Kind::Du => "D_u",
+            Kind::Dr => "D_r",
+            Kind::Weights => "weights",
+            Kind::Inputs => "inputs",
+            Kind::Velocities => "velocities",
+        }
+    }
+
+    /// The picture's size in pixels.
+    pub(crate) fn size(self) -> (u32, u32) {
+        match self {
+            Kind::Paths => (1200, 800),
+            Kind::Velocities => (1200, 1100),
+            _ => (1200, 900),
+        }
+    }
+
+    fn position(self) -> u32 {
+        KINDS.iter().position(|&k| k == self).unwrap_or(0) as u32
+    }
+
+    /// The title, without the case or subject.
+    fn title(self) -> &'static str {
+        match self {
+            Kind::Paths => "desired and actual paths in the x–y plane",
+            Kind::Errors => "tracking errors z_e and θ_e",
+            Kind::Du => "lumped surge uncertainty D_u and its estimates",
+            Kind::Dr => "lumped yaw uncertainty D_r and its estimates",
+            Kind::Weights => "norms of the neural-network weights ‖Ŵ_u‖ and ‖Ŵ_r‖",
+            Kind::Inputs => "control inputs τ_u and τ_r",
+            Kind::Velocities => "body-frame velocities u, v and r",
+        }
+    }
+}
+
+impl Naming {
+    /// The number of the figure of `kind`.
+    pub(crate) fn number(&self, kind: Kind) -> u32 {
+        match self {
+            Naming::Paper {
+                first_number,
+                velocity_number,
+                ..
+            } => match kind {
+                Kind::Velocities => *velocity_number,
+                k => first_number + k.position(),
+            },
+            Naming::Plain { .. } => kind.position() + 1,
+        }
+    }
+
+    fn stem(&self, kind: Kind) -> String {
+        match self {
+            Naming::Paper { case, .. } => {
+                format!("fig{:02}-case{case}-{}", self.number(kind), kind.slug())
+            }
+            Naming::Plain { .. } => kind.slug().to_owned(),
+        }
+    }
+
+    fn title(&self, kind: Kind) -> String {
+        match self {
+            Naming::Paper { case, .. } => format!("Case {case}: {}", kind.title()),
+            Naming::Plain {
+                subject: Some(subject),
+            } => format!("{subject}: {}", kind.title()),
+            Naming::Plain { subject: None } => {
+                let t = kind.title();
+                let mut chars = t.chars();
+                chars.next().map_or_else(String::new, |c| {
+                    c.to_uppercase().chain(chars).collect::<String>()
+                })
+            }
+        }
+    }
+
+    fn heading(&self, kind: Kind, title: &str) -> String {
+        match self {
+            // En spaces: SVG keeps them (it collapses runs of ordinary spaces).
+            Naming::Paper { .. } => format!("Fig. {}\u{2002}·\u{2002}{title}", self.number(kind)),
+            Naming::Plain { .. } => title.to_owned(),
+        }
+    }
+
+    fn is_paper(&self) -> bool {
+        matches!(self, Naming::Paper { .. })
+    }
+}
+
+/// "A", "A and B", "A, B and C".
+fn join_labels(labels: &[&str]) -> String {
+    match labels {
+        [] => String::new(),
+        [one] => (*one).to_owned(),
+        [init @ .., last] => format!("{} and {last}", init.join(", ")),
+    }
+}
+
+/// Builds the figure of `kind`, or `None` if no run has any of its signals.
+pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figure> {
+    let size = kind.size();
+    let full = runs.full_window();
+    let zoom = runs.zoom_window();
+    let zoom_len = format!("{:.0} s", zoom.1 - zoom.0);
+    let wide = plot_columns(size.0, 1.0);
+    let left = plot_columns(size.0, 0.58);
+    let right = plot_columns(size.0, 0.42);
+    let two_cols = vec![0.58, 0.42];
+    let labels = runs.labels();
+    let all = join_labels(&labels);
+    let first = labels.first().copied().unwrap_or("");
+    let paper = naming.is_paper();
+    let mut extras = Vec::new();
+    let (mut caption, rows, col_fracs, mut panels) = match kind {
+        Kind::Paths => {
+            let (panel, ship_length) = paths_panel(runs);
+            let times: Vec<String> = OUTLINE_TIMES.iter().map(|t| format!("{t:.0}")).collect();
+            let desired = if paper {
+                "the circle x_d = 200 sin 0.02t, y_d = 200 cos 0.02t, travelled clockwise"
+            } else {
+                "as the first run logged it"
+            };
+            let mut caption = format!(
+                "The desired path (dashed: {desired}) and the paths of {all} from the same \
+                 initial state, on axes of equal scale. Vessel outlines ({ship_length:.0} m long, \
+                 not to scale, bow pointed) show position and heading φ at t = {} and {} s \
+                 ({first}'s drawn over the others'); the black dots mark the desired point at \
+                 those instants.",
+                times[..times.len() - 1].join(", "),
+                times[times.len() - 1],
+            );
+            if paper {
+                caption.push_str(
+                    " Look for: both paths converge onto the circle within the first tens of \
+                     seconds; in steady state the vessel sails astern (its bow points against the \
+                     direction of travel) with the desired point about z0 = 10 m behind it on its \
+                     centre line (SPEC §11), which is what the published equations do.",
+                );
+            }
+            extras.push(LegendEntry {
+                label: "desired path".to_owned(),
+                markup: Markup::Math,
+                symbol: Symbol::Line(reference_stroke()),
+            });
+            if let Some(run) = runs.runs.first() {
+                extras.push(LegendEntry {
+                    label: "vessel outline".to_owned(),
+                    markup: Markup::Math,
+                    symbol: Symbol::Ship(run.stroke.color),
+                });
+            }
+            extras.push(LegendEntry {
+                label: "desired point".to_owned(),
+                markup: Markup::Math,
+                symbol: Symbol::Dot,
+            });
+            (caption, 1, vec![1.0], vec![panel])
+        }
+        Kind::Errors => {
+            let mut caption = format!(
+                "Left: the distance error z_e = z_s − z0 and the angle error θ_e over the whole \
+                 run, showing the transient from the initial state. Right: |z_e| and |θ_e| over \
+                 the last {zoom_len} on a logarithmic scale, so that the steady state of every run \
+                 is readable although the curves overlap at full scale (dips to the lower edge are \
+                 zero crossings)."
+            );
+            if paper {
+                caption.push_str(
+                    " Look for: both errors converge for both schemes; FT-ORDCL converges \
+                     faster, and its steady-state |z_e| should be roughly two orders of magnitude \
+                     below FT-NN's (SPEC §11).",
+                );
+            }
+            let abs = |name: &'static str| {
+                move |run: &super::data::Run<'_>| run.get(name).map(<[f64]>::to_vec)
+            };
+            let panels = vec![
+                time_panel(
+                    runs,
+                    "z_e",
+                    full,
+                    left,
+                    "(a) z_e, whole run".into(),
+                    "z_e [m]",
+                ),
+                log_panel(
+                    runs,
+                    abs("z_e"),
+                    zoom,
+                    right,
+                    zoom_caption('b', "|z_e|, log scale", zoom),
+                    "|z_e| [m]",
+                ),
+                time_panel(
+                    runs,
+                    "theta_e",
+                    full,
+                    left,
+                    "(c) θ_e, whole run".into(),
+                    "θ_e [rad]",
+                ),
+                log_panel(
+                    runs,
+                    abs("theta_e"),
+                    zoom,
+                    right,
+                    zoom_caption('d', "|θ_e|, log scale", zoom),
+                    "|θ_e| [rad]",
+                ),
+            ];
+            (caption, 2, two_cols, panels)
+        }
+        Kind::Du | Kind::Dr => {
+            let (d, d_hat, column, unit, channel) = if kind == Kind::Du {
+                ("D_u", "D\u{302}_u", "D_u_hat", "N", "surge")
+            } else {
+                ("D_r", "D\u{302}_r", "D_r_hat", "N·m", "yaw")
+            };
+            let y_label = format!("{d} [{unit}]");
+            let (top, truth_run) = estimate_panel(
+                runs,
+                (d, column),
+                full,
+                wide,
+                format!("(a) {d} (dashed: true value) and the estimates {d_hat}, whole run"),
+                &y_label,
+            );
+            let bottom = log_panel(
+                runs,
+                move |run| {
+                    let (truth, estimate) = (run.get(d)?, run.get(column)?);
+                    Some(truth.iter().zip(estimate).map(|(a, b)| a - b).collect())
+                },
+                zoom,
+                wide,
+                zoom_caption(
+                    'b',
+                    &format!("estimation error |{d} − {d_hat}|, log scale"),
+                    zoom,
+                ),
+                &format!("|{d} − {d_hat}| [{unit}]"),
+            );
+            let truth = truth_run.as_ref().map_or_else(String::new, |r| {
+                format!(" (dashed black: its true value in the {r} run)")
+            });
+            let mut caption = format!(
+                "Top: the lumped {channel} uncertainty {d}{truth} and each run's estimate {d_hat} \
+                 = Ŵᵀ Φ + d̂ (network plus disturbance observer) over the whole run. Bottom: the \
+                 estimation error |{d} − {d_hat}| over the last {zoom_len} on a logarithmic scale."
+            );
+            if paper {
+                caption.push_str(&format!(
+                    " The FT-NN run's true {d} is nearly the same as FT-ORDCL's. Look for: both \
+                     estimates follow {d} after the transient; FT-ORDCL's estimation error should \
+                     be much smaller than FT-NN's (for D_u roughly two orders of magnitude, SPEC \
+                     §11), the effect of the recorded-data term."
+                ));
+            }
+            if truth_run.is_some() {
+                extras.push(LegendEntry {
+                    label: format!("true {d}"),
+                    markup: Markup::Math,
+                    symbol: Symbol::Line(reference_stroke()),
+                });
+            }
+            (caption, 2, vec![1.0], vec![top, bottom])
+        }
+        Kind::Weights => {
+            let mut caption = "The Euclidean norms of the weight vectors of the surge and yaw \
+                               networks over the whole run."
+                .to_owned();
+            if paper {
+                caption.push_str(
+                    " Both start at zero. Look for: the weights stay bounded for both schemes; \
+                     with the recorded-data term FT-ORDCL's weights settle to values that explain \
+                     the recorded data, whereas FT-NN's are driven by the tracking errors alone.",
+                );
+            }
+            let panels = vec![
+                time_panel(
+                    runs,
+                    "W_u_norm",
+                    full,
+                    wide,
+                    "(a) ‖Ŵ_u‖, surge network".into(),
+                    "‖Ŵ_u‖",
+                ),
+                time_panel(
+                    runs,
+                    "W_r_norm",
+                    full,
+                    wide,
+                    "(b) ‖Ŵ_r‖, yaw network".into(),
+                    "‖Ŵ_r‖",
+                ),
+            ];
+            (caption, 2, vec![1.0], panels)
+        }
+        Kind::Inputs => {
+            let mut caption = format!(
+                "Left: the surge force τ_u and the yaw moment τ_r over the whole run, with the \
+                 transient. Right: the same over the last {zoom_len}, where the runs' inputs \
+                 overlap at full scale."
+            );
+            if paper {
+                caption.push_str(
+                    " Look for: both inputs stay bounded and are of similar size for the two \
+                     schemes; they oscillate with the periodic disturbances in steady state.",
+                );
+            }
+            let panels = vec![
+                time_panel(
+                    runs,
+                    "tau_u",
+                    full,
+                    left,
+                    "(a) τ_u, whole run".into(),
+                    "τ_u [N]",
+                ),
+                time_panel(
+                    runs,
+                    "tau_u",
+                    zoom,
+                    right,
+                    zoom_caption('b', "τ_u", zoom),
+                    "τ_u [N]",
+                ),
+                time_panel(
+                    runs,
+                    "tau_r",
+                    full,
+                    left,
+                    "(c) τ_r, whole run".into(),
+                    "τ_r [N·m]",
+                ),
+                time_panel(
+                    runs,
+                    "tau_r",
+                    zoom,
+                    right,
+                    zoom_caption('d', "τ_r", zoom),
+                    "τ_r [N·m]",
+                ),
+            ];
+            (caption, 2, two_cols, panels)
+        }
+        Kind::Velocities => {
+            let mut caption = format!(
+                "Surge velocity u, sway velocity v and yaw rate r over the whole run (left) and \
+                 over the last {zoom_len} (right)."
+            );
+            if paper {
+                caption.push_str(
+                    " Not one of the paper's figures. Look for: u settles near −4 m/s, i.e. the \
+                     vessel sails astern along the 200 m circle at the desired 4 m/s (SPEC §11), r \
+                     near ±0.02 rad/s (the circle's turn rate), and the unactuated sway v stays \
+                     small and bounded.",
+                );
+            }
+            let panels = vec![
+                time_panel(runs, "u", full, left, "(a) u, whole run".into(), "u [m/s]"),
+                time_panel(
+                    runs,
+                    "u",
+                    zoom,
+                    right,
+                    zoom_caption('b', "u", zoom),
+                    "u [m/s]",
+                ),
+                time_panel(runs, "v", full, left, "(c) v, whole run".into(), "v [m/s]"),
+                time_panel(
+                    runs,
+                    "v",
+                    zoom,
+                    right,
+                    zoom_caption('d', "v", zoom),
+                    "v [m/s]",
+                ),
+                time_panel(
+                    runs,
+                    "r",
+                    full,
+                    left,
+                    "(e) r, whole run".into(),
+                    "r [rad/s]",
+                ),
+                time_panel(
+                    runs,
+                    "r",
+                    zoom,
+                    right,
+                    zoom_caption('f', "r", zoom),
+                    "r [rad/s]",
+                ),
+            ];
+            (caption, 3, two_cols, panels)
+        }
+    };
+    if !panels.iter().any(Panel::has_runs) {
+        return None;
+    }
+    // The runs left out of every panel, for want of the figure's signals.
+    let absent: Vec<&str> = labels
+        .iter()
+        .copied()
+        .filter(|label| panels.iter().all(|p| p.missing.iter().any(|m| m == label)))
+        .collect();
+    for panel in &mut panels {
+        panel.missing.retain(|m| !absent.contains(&m.as_str()));
+    }
+    if !absent.is_empty() {
+        caption.push_str(&format!(
+            " Not shown: {} (the run does not record these signals).",
+            join_labels(&absent)
+        ));
+    }
+    let mut legend: Vec<LegendEntry> = runs
+        .runs
+        .iter()
+        .map(|run| LegendEntry {
+            label: if absent.contains(&run.label) {
+                format!("{} (not recorded)", run.label)
+            } else {
+                run.label.to_owned()
+            },
+            markup: Markup::Plain,
+            symbol: Symbol::Line(run.stroke.clone()),
+        })
+        .collect();
+    legend.extend(extras);
+    let title = naming.title(kind);
+    Some(Figure {
+        stem: naming.stem(kind),
+        heading: naming.heading(kind, &title),
+        title,
+        caption,
+        size,
+        legend,
+        rows,
+        col_fracs,
+        panels,
+    })
+}

@@ -1,0 +1,302 @@
+//! The panels the figures are made of: a signal against time (linear or log scale, whole run
+//! or the last 100 s), a lumped uncertainty with its estimates, and the paths in the plane.
+//!
+//! Every panel draws the runs that have its signals and names the others as missing; the first
+//! run lies on top.
+
+use super::axes::Axis;
+use super::data::{
+    Run, Runs, decimate_distance, decimate_min_max, finite_segments, index_at, value_range,
+    windowed,
+};
+use super::draw::{INK, Mark, Panel, REFERENCE, RUN, Series};
+use super::scene::Stroke;
+
+/// The times (s) at which the path panel draws the vessel outlines.
+pub(crate) const OUTLINE_TIMES: [f64; 6] = [0.0, 25.0, 50.0, 100.0, 200.0, 300.0];
+
+/// The dash pattern of reference curves (desired path, true values).
+const REFERENCE_DASH: [f64; 2] = [10.0, 7.0];
+
+/// A thin dashed black line: the style of reference curves.
+pub(crate) fn reference_stroke() -> Stroke {
+    Stroke::dashed(INK, 1.0, &REFERENCE_DASH)
+}
+
+/// The time series `column` of a run over `window`, decimated to `columns` pixel columns; `None`
+/// if the run does not have it.
+fn time_series(run: &Run<'_>, column: &str, window: (f64, f64), columns: usize) -> Option<Series> {
+    let (t, y) = (run.get("t")?, run.get(column)?);
+    Some(Series {
+        segments: windowed(t, y, window, |v| v)
+            .iter()
+            .map(|s| decimate_min_max(s, window.0, window.1, columns))
+            .collect(),
+        stroke: run.stroke.clone(),
+        class: RUN,
+    })
+}
+
+/// A panel of one column against time over `window`, every run that has it, linear scale.
+pub(crate) fn time_panel(
+    runs: &Runs<'_>,
+    column: &str,
+    window: (f64, f64),
+    columns: usize,
+    caption: String,
+    y_label: &str,
+) -> Panel {
+    let mut series = Vec::new();
+    let mut missing = Vec::new();
+    for run in runs.drawing_order() {
+        match time_series(run, column, window, columns) {
+            Some(s) => series.push(s),
+            None => missing.insert(0, run.label.to_owned()),
+        }
+    }
+    let (lo, hi) = value_range(series.iter().flat_map(|s| &s.segments)).unwrap_or((0.0, 1.0));
+    Panel {
+        caption,
+        x: Axis::linear(window.0, window.1, 6.0, "t [s]"),
+        y: Axis::padded(lo, hi, y_label),
+        series,
+        marks: Vec::new(),
+        equal_aspect: false,
+        missing,
+    }
+}
+
+/// A panel of log10 |values| against time over `window`. `values(run)` gives the quantity per
+/// sample, `None` for a run without it. The lower end is the 2nd percentile of the values (at
+/// most 10⁶ below the top); smaller values (e.g. zero crossings) are drawn on the lower edge.
+pub(crate) fn log_panel(
+    runs: &Runs<'_>,
+    values: impl Fn(&Run<'_>) -> Option<Vec<f64>>,
+    window: (f64, f64),
+    columns: usize,
+    caption: String,
+    y_label: &str,
+) -> Panel {
+    let mut raw = Vec::new();
+    let mut missing = Vec::new();
+    for run in runs.drawing_order() {
+        match (run.get("t"), values(run)) {
+            (Some(t), Some(v)) => raw.push((run, windowed(t, &v, window, f64::abs))),
+            _ => missing.insert(0, run.label.to_owned()),
+        }
+    }
+    let mut positive: Vec<f64> = raw
+        .iter()
+        .flat_map(|(_, segments)| segments.iter().flatten())
+        .map(|&(_, y)| y)
+        .filter(|&y| y > 0.0)
+        .collect();
+    positive.sort_unstable_by(f64::total_cmp);
+    let (lo_exp, hi_exp) = match positive.last() {
+        Some(&top) => {
+            let p2 = positive[positive.len() / 50];
+            let hi_exp = top.log10().ceil() as i32;
+            let lo_exp = (p2.log10().floor() as i32).max(hi_exp - 6).min(hi_exp - 1);
+            (lo_exp, hi_exp)
+        }
+        None => (-3, 0),
+    };
+    let floor = f64::from(lo_exp);
+    let series = raw
+        .into_iter()
+        .map(|(run, segments)| Series {
+            segments: segments
+                .iter()
+                .map(|seg| {
+                    let logged: Vec<(f64, f64)> = seg
+                        .iter()
+                        .map(|&(t, y)| {
+                            let l = if y > 0.0 { y.log10() } else { floor };
+                            (t, l.clamp(floor, f64::from(hi_exp)))
+                        })
+                        .collect();
+                    decimate_min_max(&logged, window.0, window.1, columns)
+                })
+                .collect(),
+            stroke: run.stroke.clone(),
+            class: RUN,
+        })
+        .collect();
+    Panel {
+        caption,
+        x: Axis::linear(window.0, window.1, 6.0, "t [s]"),
+        y: Axis::log(lo_exp, hi_exp, y_label),
+        series,
+        marks: Vec::new(),
+        equal_aspect: false,
+        missing,
+    }
+}
+
+/// The caption of a panel of the last part of the run.
+pub(crate) fn zoom_caption(letter: char, what: &str, window: (f64, f64)) -> String {
+    format!(
+        "({letter}) {what}, last {:.0} s (t = {:.0}–{:.0} s)",
+        window.1 - window.0,
+        window.0,
+        window.1
+    )
+}
+
+/// The estimates `estimate` of every run over `window`, with the true value `truth` of the
+/// first run that has it dashed black on top; the label of that run, if any.
+pub(crate) fn estimate_panel(
+    runs: &Runs<'_>,
+    (truth, estimate): (&str, &str),
+    window: (f64, f64),
+    columns: usize,
+    caption: String,
+    y_label: &str,
+) -> (Panel, Option<String>) {
+    let mut panel = time_panel(runs, estimate, window, columns, caption, y_label);
+    let source = runs
+        .runs
+        .iter()
+        .find_map(|run| Some((run, run.get("t")?, run.get(truth)?)));
+    let Some((run, t, d)) = source else {
+        return (panel, None);
+    };
+    let segments: Vec<Vec<(f64, f64)>> = windowed(t, d, window, |v| v)
+        .iter()
+        .map(|s| decimate_min_max(s, window.0, window.1, columns))
+        .collect();
+    let all: Vec<&Vec<(f64, f64)>> = panel
+        .series
+        .iter()
+        .flat_map(|s| &s.segments)
+        .chain(&segments)
+        .collect();
+    let (lo, hi) = value_range(all).unwrap_or((0.0, 1.0));
+    panel.y = Axis::padded(lo, hi, y_label);
+    panel.series.push(Series {
+        segments,
+        stroke: reference_stroke(),
+        class: REFERENCE,
+    });
+    (panel, Some(run.label.to_owned()))
+}
+
+/// The path panel: the desired path (of the first run that logged it), every run's path, its
+/// vessel outlines at [`OUTLINE_TIMES`] and the desired points then; and the drawn vessel
+/// length (m).
+pub(crate) fn paths_panel(runs: &Runs<'_>) -> (Panel, f64) {
+    let reference = runs
+        .runs
+        .iter()
+        .find_map(|run| Some((run.get("t")?, run.get("x_d")?, run.get("y_d")?)));
+    let reference_segments = reference.map_or_else(Vec::new, |(_, x, y)| finite_segments(x, y));
+    let mut missing = Vec::new();
+    let mut paths = Vec::new();
+    for run in runs.drawing_order() {
+        match (run.get("x"), run.get("y")) {
+            (Some(x), Some(y)) => paths.push((run, finite_segments(x, y))),
+            _ => missing.insert(0, run.label.to_owned()),
+        }
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    let all = reference_segments
+        .iter()
+        .chain(paths.iter().flat_map(|(_, s)| s));
+    for &(x, y) in all.flatten() {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if x0 > x1 {
+        (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
+    }
+    let span = (x1 - x0).max(y1 - y0).max(1e-6);
+    let tolerance = span / 1500.0;
+    // About 35 px long on the drawing: big enough to show the heading.
+    let ship_length = (span / 20.0).round().max(1.0);
+    let centre = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+
+    let mut series: Vec<Series> = paths
+        .iter()
+        .map(|(run, segments)| Series {
+            segments: segments
+                .iter()
+                .map(|s| decimate_distance(s, tolerance))
+                .collect(),
+            stroke: run.stroke.clone(),
+            class: RUN,
+        })
+        .collect();
+    // The reference last, thin, so that it stays visible where the paths lie on it.
+    series.push(Series {
+        segments: reference_segments
+            .iter()
+            .map(|s| decimate_distance(s, tolerance))
+            .collect(),
+        stroke: reference_stroke(),
+        class: REFERENCE,
+    });
+
+    let mut marks = Vec::new();
+    for &t in &OUTLINE_TIMES {
+        for run in runs.drawing_order() {
+            let (Some(ts), Some(xs), Some(ys), Some(phis)) =
+                (run.get("t"), run.get("x"), run.get("y"), run.get("phi"))
+            else {
+                continue;
+            };
+            if let Some(i) = index_at(ts, t) {
+                let (x, y, phi) = (xs[i], ys[i], phis[i]);
+                if x.is_finite() && y.is_finite() && phi.is_finite() {
+                    marks.push(Mark::Ship {
+                        x,
+                        y,
+                        phi,
+                        length: ship_length,
+                        color: run.stroke.color,
+                    });
+                }
+            }
+        }
+        let Some((ts, xs, ys)) = reference else {
+            continue;
+        };
+        if let Some(i) = index_at(ts, t) {
+            let (x, y) = (xs[i], ys[i]);
+            if x.is_finite() && y.is_finite() {
+                marks.push(Mark::Dot { x, y });
+                let (dx, dy) = (x - centre.0, y - centre.1);
+                let d = dx.hypot(dy);
+                let (ux, uy) = if d > span * 1e-3 {
+                    (dx / d, dy / d)
+                } else {
+                    (0.0, 1.0)
+                };
+                let off = span * 0.075;
+                marks.push(Mark::Label {
+                    x: x + ux * off,
+                    y: y + uy * off,
+                    text: format!("t = {t:.0} s"),
+                });
+            }
+        }
+    }
+    // Room for the labels outside the curves.
+    let pad = span * 0.14;
+    let panel = Panel {
+        caption: String::new(),
+        x: Axis::linear(x0 - pad, x1 + pad, 6.0, "x [m]"),
+        y: Axis::linear(y0 - pad, y1 + pad, 6.0, "y [m]"),
+        series,
+        marks,
+        equal_aspect: true,
+        missing,
+    };
+    (panel, ship_length)
+}

@@ -1,0 +1,146 @@
+//! From an SVG document to its files: the SVG itself, a PNG rendered from that very text by
+//! resvg, and a one-page PDF converted from the same parsed tree by svg2pdf.
+//!
+//! The font database holds the embedded DejaVu Sans and nothing else (no system fonts are
+//! looked up), so the PNG and the PDF come out the same on every machine.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
+
+use anyhow::{Context, Result, anyhow};
+use resvg::tiny_skia;
+use resvg::usvg::{self, fontdb};
+
+use super::font::{DEJAVU_SANS, FAMILY};
+use crate::output::write_atomic;
+
+/// The resolution the PDF page assumes for the picture's pixels: CSS pixels, 96 per inch, so a
+/// 1200 px wide figure is a page 12.5 in (317.5 mm) wide.
+const PDF_DPI: f32 = 96.0;
+
+/// The font database: the embedded font only.
+fn font_database() -> Arc<fontdb::Database> {
+    static DB: OnceLock<Arc<fontdb::Database>> = OnceLock::new();
+    DB.get_or_init(|| {
+        let mut db = fontdb::Database::new();
+        db.load_font_data(DEJAVU_SANS.to_vec());
+        db.set_sans_serif_family(FAMILY);
+        db.set_serif_family(FAMILY);
+        db.set_monospace_family(FAMILY);
+        Arc::new(db)
+    })
+    .clone()
+}
+
+/// Parses `svg` with the embedded font (text becomes outlines of it).
+fn parse(svg: &str) -> Result<usvg::Tree> {
+    let options = usvg::Options {
+        fontdb: font_database(),
+        font_family: FAMILY.to_owned(),
+        ..usvg::Options::default()
+    };
+    usvg::Tree::from_str(svg, &options).context("parsing the SVG")
+}
+
+fn rasterize_tree(tree: &usvg::Tree) -> Result<tiny_skia::Pixmap> {
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| {
+        anyhow!(
+            "cannot allocate a {}×{} picture",
+            size.width(),
+            size.height()
+        )
+    })?;
+    resvg::render(tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    Ok(pixmap)
+}
+
+/// A rendered picture: `width × height` pixels, row by row, 4 bytes (R, G, B, A) each,
+/// alpha premultiplied.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rgba {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The pixels.
+    pub data: Vec<u8>,
+}
+
+/// Renders an SVG document as the PNG files of the figures and plots are rendered: resvg with
+/// the embedded font only. (The figures' PNG files hold exactly these pixels.)
+pub fn rasterize(svg: &str) -> Result<Rgba> {
+    let pixmap = rasterize_tree(&parse(svg)?)?;
+    Ok(Rgba {
+        width: pixmap.width(),
+        height: pixmap.height(),
+        data: pixmap.take(),
+    })
+}
+
+/// Encodes an opaque picture as an 8-bit RGB PNG with a `Title` text chunk.
+fn encode_png(pixmap: &tiny_skia::Pixmap, title: &str) -> Result<Vec<u8>> {
+    let rgb: Vec<u8> = pixmap
+        .data()
+        .chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    let mut bytes = Vec::with_capacity(rgb.len() / 8);
+    let mut encoder = png::Encoder::new(&mut bytes, pixmap.width(), pixmap.height());
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    // Fast in debug builds (the tests), where the default compression is slow.
+    encoder.set_compression(if cfg!(debug_assertions) {
+        png::Compression::Fast
+    } else {
+        png::Compression::Default
+    });
+    encoder.set_filter(png::FilterType::Paeth);
+    encoder.add_itxt_chunk("Title".to_owned(), title.to_owned())?;
+    encoder.add_text_chunk("Software".to_owned(), "coxswain".to_owned())?;
+    let mut writer = encoder.write_header()?;
+    writer.write_image_data(&rgb)?;
+    writer.finish()?;
+    Ok(bytes)
+}
+
+fn to_pdf(tree: &usvg::Tree) -> Result<Vec<u8>> {
+    svg2pdf::to_pdf(
+        tree,
+        svg2pdf::ConversionOptions::default(),
+        svg2pdf::PageOptions { dpi: PDF_DPI },
+    )
+    .map_err(|e| anyhow!("converting to PDF: {e}"))
+}
+
+/// The three files of one picture.
+pub(crate) struct Written {
+    pub svg: PathBuf,
+    pub png: PathBuf,
+    pub pdf: PathBuf,
+}
+
+/// Writes `svg` as `<base>.svg`, renders it to `<base>.png` and converts it to `<base>.pdf`,
+/// each file atomically. `title` goes into the PNG's metadata.
+pub(crate) fn write_svg_png_pdf(svg: &str, base: &Path, title: &str) -> Result<Written> {
+    let with = |ext: &str| {
+        let mut name = base.as_os_str().to_owned();
+        name.push(".");
+        name.push(ext);
+        PathBuf::from(name)
+    };
+    let written = Written {
+        svg: with("svg"),
+        png: with("png"),
+        pdf: with("pdf"),
+    };
+    let tree = parse(svg).with_context(|| format!("drawing {}", written.svg.display()))?;
+    write_atomic(&written.svg, svg.as_bytes())?;
+    let pixmap = rasterize_tree(&tree)?;
+    let png = encode_png(&pixmap, title)
+        .with_context(|| format!("encoding {}", written.png.display()))?;
+    write_atomic(&written.png, &png)?;
+    let pdf = to_pdf(&tree).with_context(|| format!("writing {}", written.pdf.display()))?;
+    write_atomic(&written.pdf, &pdf)?;
+    Ok(written)
+}
