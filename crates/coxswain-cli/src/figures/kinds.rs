@@ -235,7 +235,7 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                      below FT-NN's (SPEC §11).",
                 );
             }
-            let abs = |name: &'static str| {
+            let column = |name: &'static str| {
                 move |run: &super::data::Run<'_>| run.get(name).map(<[f64]>::to_vec)
             };
             let panels = vec![
@@ -249,7 +249,7 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                 ),
                 log_panel(
                     runs,
-                    abs("z_e"),
+                    column("z_e"),
                     zoom,
                     right,
                     zoom_caption('b', "|z_e|, log scale", zoom),
@@ -265,7 +265,7 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                 ),
                 log_panel(
                     runs,
-                    abs("theta_e"),
+                    column("theta_e"),
                     zoom,
                     right,
                     zoom_caption('d', "|θ_e|, log scale", zoom),
