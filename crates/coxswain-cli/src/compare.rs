@@ -7,68 +7,6 @@
 //! `coxswain reproduce` is two comparisons (Case 1 and Case 2, FT-ORDCL against FT-NN) plus the
 //! paper's claims.
 
-// ------------------------------------------------------------------------------------------------
-// TEMPORARY SHIM, to be deleted when the N-run figures are merged: it stands in for
-// `crate::figures::{FigureRun, Naming, render_runs}` with the same signature. It draws through
-// `render_case` (the two-run figures of this branch) when there are exactly two runs labelled
-// FT-ORDCL and FT-NN, in that order, that log the FT-ORDCL signals (`render_case` names its
-// legend so and reads those columns), and otherwise draws nothing. On merging, delete this
-// module and import those three names from `crate::figures` instead.
-mod figures_shim {
-    use crate::figures::{FigureInfo, render_case};
-    use crate::trace::Trace;
-
-    /// One run to draw.
-    pub struct FigureRun<'a> {
-        pub label: &'a str,
-        pub trace: &'a Trace,
-    }
-
-    /// How the figures are named: the paper's numbering, or plain stems.
-    pub enum Naming {
-        Paper {
-            case: u32,
-            first_number: u32,
-            velocity_number: u32,
-        },
-        Plain,
-    }
-
-    impl Naming {
-        pub fn plain() -> Self {
-            Naming::Plain
-        }
-    }
-
-    pub fn render_runs(
-        runs: &[FigureRun<'_>],
-        dir: &std::path::Path,
-        naming: &Naming,
-    ) -> anyhow::Result<Vec<FigureInfo>> {
-        let [a, b] = runs else { return Ok(Vec::new()) };
-        let logged = ["D_u_hat", "D_r_hat", "W_u_norm", "W_r_norm"]
-            .iter()
-            .all(|c| a.trace.get(c).is_some() && b.trace.get(c).is_some());
-        if !(logged
-            && a.label.eq_ignore_ascii_case("ft-ordcl")
-            && b.label.eq_ignore_ascii_case("ft-nn"))
-        {
-            return Ok(Vec::new());
-        }
-        let (case, first, velocities) = match naming {
-            Naming::Paper {
-                case,
-                first_number,
-                velocity_number,
-            } => (*case, *first_number, *velocity_number),
-            Naming::Plain => (1, 1, 7),
-        };
-        render_case(case, a.trace, b.trace, dir, first, velocities)
-    }
-}
-// END OF THE TEMPORARY SHIM.
-// ------------------------------------------------------------------------------------------------
-
 mod entry;
 pub mod report;
 pub mod table;
@@ -94,9 +32,9 @@ use crate::runner::RunOutcome;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 
+use crate::figures::{FigureRun, Naming, render_runs};
 use entry::Source;
 pub use entry::{ControllerFactory, Entry, label_problems};
-use figures_shim::{FigureRun, Naming, render_runs};
 use table::MetricsTable;
 
 /// How a comparison names its figures.
@@ -117,9 +55,11 @@ pub enum FigureNames {
 }
 
 impl FigureNames {
-    fn naming(&self) -> Naming {
+    fn naming(&self, scenario: &str) -> Naming {
         match *self {
-            FigureNames::Plain => Naming::plain(),
+            FigureNames::Plain => Naming::Plain {
+                subject: Some(scenario.to_string()),
+            },
             FigureNames::Paper {
                 case,
                 first_number,
@@ -302,9 +242,13 @@ pub fn compare(
             trace: &r.trace,
         })
         .collect();
-    let figures = render_runs(&figure_runs, &figures_dir, &options.figures.naming())
-        .context("cannot render the figures")
-        .map_err(Failure::runtime)?;
+    let figures = render_runs(
+        &figure_runs,
+        &figures_dir,
+        &options.figures.naming(&scenario.name),
+    )
+    .context("cannot render the figures")
+    .map_err(Failure::runtime)?;
     let comparison = Comparison {
         scenario: scenario.name.clone(),
         runs,

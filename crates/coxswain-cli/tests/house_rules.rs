@@ -25,10 +25,7 @@ const MAX_LINES: usize = 800;
 
 /// Source files allowed over [`MAX_LINES`] for now, with the reason; remove an entry as soon as
 /// its file is split.
-const LONG_FILES: &[(&str, &str)] = &[(
-    "crates/coxswain-cli/src/figures.rs",
-    "the fourteen figures and their SVG writer, not yet split up",
-)];
+const LONG_FILES: &[(&str, &str)] = &[];
 
 #[test]
 fn the_workspace_follows_the_house_rules() {
@@ -721,7 +718,9 @@ impl Graph {
             }
         };
         for (raw, leaf, public) in &s.uses {
-            if !public && counted(&leaf.path) {
+            // Every private `use` counts, bare child paths (`use table::Row` in a parent) too,
+            // so a parent that imports from a child which imports from it is a cycle.
+            if !public {
                 add(raw, leaf.target());
             }
         }
