@@ -26,6 +26,7 @@ pub trait Environment {
     /// `f(ν) + d` for a disturbance `d = τ_e(t)` already evaluated: [`Environment::unknown_forces`]
     /// without evaluating `τ_e` again. The simulator evaluates `τ_e` once per distinct stage
     /// time (see [`Environment::stage_disturbances`]) and passes it here.
+    #[inline(always)]
     fn unknown_forces_with_disturbance(&self, nu: [f64; 3], disturbance: [f64; 3]) -> [f64; 3] {
         let f = self.uncertain_dynamics(nu);
         let d = disturbance;
@@ -459,6 +460,7 @@ impl StageDisturbances for SinusoidalStages {
 
 impl Environment for SinusoidalEnvironment {
     /// SPEC §2: `f_i = c_i |ν_i| ν_i`.
+    #[inline(always)]
     fn uncertain_dynamics(&self, nu: [f64; 3]) -> [f64; 3] {
         [
             self.drag[0] * nu[0].abs() * nu[0],

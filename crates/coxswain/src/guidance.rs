@@ -30,7 +30,7 @@ impl TrackingTask {
     pub const PAPER: Self = Self { z0: 10.0 };
 
     /// The errors of `measurement` relative to `reference`: (2)–(5), (12).
-    #[inline]
+    #[inline(always)]
     pub fn errors(&self, measurement: &Measurement, reference: &ReferenceSample) -> TrackingError {
         TrackingError::with_heading_trig(
             &measurement.state,
@@ -89,6 +89,7 @@ impl TrackingError {
     }
 
     /// As [`TrackingError::new`] with `sin φ`, `cos φ` already computed.
+    #[inline]
     pub fn with_heading_trig(
         state: &VesselState,
         reference: &ReferenceSample,

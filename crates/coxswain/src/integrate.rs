@@ -7,6 +7,7 @@
 
 /// The distinct stage times of a classical RK4 step over `[t, t + h]`: `[t, t + h/2, t + h]`,
 /// computed exactly as [`rk4`] computes them (`t + 0.5 h` and `t + h`).
+#[inline]
 pub fn rk4_distinct_times(t: f64, h: f64) -> [f64; 3] {
     [t, t + 0.5 * h, t + h]
 }
@@ -57,6 +58,7 @@ pub fn rk4_staged<const N: usize>(
 /// their Taylor series to `δ⁷` and `δ⁸` (truncation below 10⁻¹⁹ relative for `|δ| ≤ 1/32`).
 /// The result agrees with `φ.sin_cos()` to about one ulp; for `|δ| > 1/32` (or a non-finite
 /// `δ`) it is `φ.sin_cos()`.
+#[inline]
 pub fn sin_cos_near(phi0: f64, sin0: f64, cos0: f64, phi: f64) -> (f64, f64) {
     let delta = phi - phi0;
     if delta.is_nan() || delta.abs() > 1.0 / 32.0 {

@@ -257,16 +257,25 @@ impl Vessel {
     /// expanded) and `D(ν) ν` as the matrix product.
     #[inline(always)]
     pub fn internal_forces(&self, nu: [f64; 3]) -> [f64; 3] {
+        if self.coupled {
+            return self.coupled_internal_forces(nu);
+        }
+        let m = &self.spec.mass;
+        let d = &self.spec.linear_damping;
+        let [u, v, r] = nu;
+        [
+            m[1][1] * v * r - d[0][0] * u,             // (1d)
+            -m[0][0] * u * r - d[1][1] * v,            // (1e)
+            (m[0][0] - m[1][1]) * u * v - d[2][2] * r, // (1f)
+        ]
+    }
+
+    /// [`Vessel::internal_forces`] in the general Fossen form (kept out of line, so that the
+    /// diagonal path inlined into every RK4 stage stays small).
+    #[inline(never)]
+    fn coupled_internal_forces(&self, nu: [f64; 3]) -> [f64; 3] {
         let m = &self.spec.mass;
         let [u, v, r] = nu;
-        if !self.coupled {
-            let d = &self.spec.linear_damping;
-            return [
-                m[1][1] * v * r - d[0][0] * u,             // (1d)
-                -m[0][0] * u * r - d[1][1] * v,            // (1e)
-                (m[0][0] - m[1][1]) * u * v - d[2][2] * r, // (1f)
-            ];
-        }
         let a = m[1][0] * u + m[1][1] * v + m[1][2] * r;
         let b = m[0][0] * u + m[0][1] * v + m[0][2] * r;
         let coriolis = [
