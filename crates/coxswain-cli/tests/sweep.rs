@@ -430,3 +430,45 @@ fn draws_depend_on_seed_and_index_only_and_plant_errors_leave_the_controller_nom
     let back = parse_runs_csv(&m, &text, "runs.csv").unwrap();
     assert_eq!(coxswain_cli::sweep::table::runs_csv(&m, &back), text);
 }
+
+/// Every number key of the registry can be varied by its dotted name, controller and path
+/// keys included, after the short-named keys in drawing order; a controller key is applied to
+/// every variant whose family has it.
+#[test]
+fn any_number_key_can_be_varied_by_its_dotted_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = sweep_file(
+        dir.path(),
+        4,
+        "controller.k_u2 = { uniform = [5e3, 8e3] }\nreference = { radius = { uniform = [150.0, 250.0] } }\nlimits.max_speed = { uniform = [50.0, 60.0] }",
+    );
+    let sweep = Sweep::load(&path).unwrap();
+    let names: Vec<&str> = sweep.vary.iter().map(|(k, _)| k.name()).collect();
+    // The short names first (registry order), then core dotted keys, the path's, the controller's.
+    assert_eq!(
+        names,
+        [
+            "disturbance_scale",
+            "disturbance_phase",
+            "uncertainty_scale",
+            "m22",
+            "d11",
+            "initial.x",
+            "limits.max_speed",
+            "reference.radius",
+            "controller.k_u2",
+        ]
+    );
+    let draws = sweep.draw(2);
+    for variant in 0..2 {
+        let s = sweep.scenario(variant, 2, &draws);
+        assert_eq!(s.controller.params().number("k_u2"), Some(draws[8]));
+        assert_eq!(s.reference.params().number("radius"), Some(draws[7]));
+        assert_eq!(s.limits.max_speed, draws[6]);
+    }
+    // Unknown dotted names are errors listing what can be varied.
+    let bad = sweep_file(dir.path(), 4, "controller.k_zz = { uniform = [0, 1] }");
+    let err = Sweep::load(&bad).unwrap_err().to_string();
+    assert!(err.contains("key `vary.controller.k_zz`"), "{err}");
+    assert!(err.contains("controller.k_u2"), "{err}");
+}

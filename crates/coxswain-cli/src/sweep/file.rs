@@ -154,6 +154,9 @@ fn variant_order(text: &str) -> Vec<String> {
     Vec::new()
 }
 
+/// The distribution names of a `[vary]` entry.
+const DISTRIBUTIONS: [&str; 4] = ["uniform", "normal", "relative_normal", "relative_uniform"];
+
 fn parse_dist(r: &mut Reader, key: &str, v: Value) -> Option<Dist> {
     let shown = v.to_string();
     let Value::Table(mut t) = v else {
@@ -304,18 +307,22 @@ impl Sweep {
         let variants_table = r.table(&mut t, "", "variants");
         r.unknown(t, "", &TOP_KEYS);
 
-        // [vary]: flatten `initial = { x = … }` into `initial.x`.
-        if let Some(pos) = vary_table.iter().position(|(k, _)| k == "initial") {
-            let (_, v) = vary_table.remove(pos);
+        // [vary]: a table that is not a distribution is a table of keys (`initial = { x = … }`,
+        // `controller = { k_z1 = … }`): flatten it into dotted names (`initial.x`).
+        let mut flat = Vec::new();
+        while let Some((key, v)) = vary_table.pop() {
             match v {
-                Value::Table(sub) => {
-                    for (k, v) in sub {
-                        vary_table.push((format!("initial.{k}"), v));
-                    }
+                Value::Table(sub)
+                    if !sub.is_empty()
+                        && !sub.keys().any(|k| DISTRIBUTIONS.contains(&k.as_str())) =>
+                {
+                    vary_table.extend(sub.into_iter().map(|(k, v)| (format!("{key}.{k}"), v)));
                 }
-                other => vary_table.push(("initial".into(), other)),
+                other => flat.push((key, other)),
             }
         }
+        flat.reverse();
+        let vary_table = flat;
         let mut vary_dists = Vec::new();
         for (key, v) in vary_table {
             let full = format!("vary.{key}");
