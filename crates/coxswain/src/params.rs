@@ -160,6 +160,24 @@ impl Rule {
     }
 }
 
+/// A number [`Param`] of the field `$field` of struct `$P`:
+/// `number_param!(FtOrdclParams, k_u1, "N", Rule::NonNegative, "…")`.
+macro_rules! number_param {
+    ($P:ty, $field:ident, $unit:expr, $rule:expr, $doc:expr) => {
+        $crate::params::Param {
+            key: stringify!($field),
+            unit: $unit,
+            doc: $doc,
+            rule: $rule,
+            field: $crate::params::Field::Number {
+                get: |p: &$P| p.$field,
+                set: |p: &mut $P, v| p.$field = v,
+            },
+        }
+    };
+}
+pub(crate) use number_param;
+
 /// One named parameter of a parameter struct `P`.
 pub struct Param<P: 'static> {
     /// The key, relative to its table (`k_z1`; a dotted key such as `rbf.width` lives in a

@@ -82,6 +82,40 @@ pub struct Channel {
     pub watch: Option<Watch>,
 }
 
+/// The four signals of a controller built on the shared virtual controls (13), (28) of
+/// [`crate::guidance`], in the order FT-ORDCL and the PID log them: `u_e`, `r_e`, `alpha_u`,
+/// `alpha_r`. Such a controller lists them first in its channels.
+pub const VIRTUAL_CONTROL_CHANNELS: [Channel; 4] = [
+    Channel {
+        name: "u_e",
+        unit: "m/s",
+        doc: "Surge velocity error u_e = u − α_u.",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "r_e",
+        unit: "rad/s",
+        doc: "Yaw-rate error r_e = r − α_r.",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "alpha_u",
+        unit: "m/s",
+        doc: "Surge virtual control α_u (13).",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+    Channel {
+        name: "alpha_r",
+        unit: "rad/s",
+        doc: "Yaw virtual control α_r (28).",
+        group: ChannelGroup::Tracking,
+        watch: None,
+    },
+];
+
 /// A numerical fault met by a controller step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {

@@ -60,12 +60,12 @@
 
 use crate::control::controller::{
     Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    InvalidParams,
+    InvalidParams, VIRTUAL_CONTROL_CHANNELS,
 };
 use crate::control::filter::DerivativeFilter;
 use crate::guidance::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
-use crate::params::{Field, Param, Parameters, Rule, rule_violations};
+use crate::params::{Param, Parameters, Rule, rule_violations};
 use crate::vessel::VesselParams;
 
 /// Every number of the PID baseline; the defaults are documented in the [module docs](self).
@@ -115,17 +115,8 @@ impl Default for PidParams {
 
 /// A number parameter of [`PidParams`]: `number!(field, unit, rule, doc)`.
 macro_rules! number {
-    ($field:ident, $unit:expr, $rule:expr, $doc:expr) => {
-        Param {
-            key: stringify!($field),
-            unit: $unit,
-            doc: $doc,
-            rule: $rule,
-            field: Field::Number {
-                get: |p: &PidParams| p.$field,
-                set: |p: &mut PidParams, v| p.$field = v,
-            },
-        }
+    ($($arg:tt)*) => {
+        crate::params::number_param!(PidParams, $($arg)*)
     };
 }
 
@@ -257,34 +248,10 @@ impl ValidPidParams {
 
 /// The PID's diagnostic channels, in the order [`Controller::step`] writes them.
 pub const CHANNELS: &[Channel] = &[
-    Channel {
-        name: "u_e",
-        unit: "m/s",
-        doc: "Surge velocity error u_e = u − α_u.",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
-    Channel {
-        name: "r_e",
-        unit: "rad/s",
-        doc: "Yaw-rate error r_e = r − α_r.",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
-    Channel {
-        name: "alpha_u",
-        unit: "m/s",
-        doc: "Surge virtual control α_u (13).",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
-    Channel {
-        name: "alpha_r",
-        unit: "rad/s",
-        doc: "Yaw virtual control α_r (28).",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
+    VIRTUAL_CONTROL_CHANNELS[0],
+    VIRTUAL_CONTROL_CHANNELS[1],
+    VIRTUAL_CONTROL_CHANNELS[2],
+    VIRTUAL_CONTROL_CHANNELS[3],
     Channel {
         name: "int_u_e",
         unit: "m",

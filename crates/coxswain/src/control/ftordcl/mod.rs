@@ -13,7 +13,7 @@ use self::observer::DisturbanceObserver;
 use self::window::{RecordedWindow, WindowSample};
 use crate::control::controller::{
     Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    InvalidParams, Watch,
+    InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
 };
 use crate::control::filter::DerivativeFilter;
 use crate::guidance::smooth_sign;
@@ -24,34 +24,10 @@ pub use params::{FtOrdclParams, MAX_RBF_NODES, MAX_WINDOW_VALUES, Scheme, ValidF
 
 /// FT-ORDCL's diagnostic channels, in the order [`Controller::step`] writes them.
 pub const CHANNELS: &[Channel] = &[
-    Channel {
-        name: "u_e",
-        unit: "m/s",
-        doc: "Surge velocity error u_e = u − α_u.",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
-    Channel {
-        name: "r_e",
-        unit: "rad/s",
-        doc: "Yaw-rate error r_e = r − α_r.",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
-    Channel {
-        name: "alpha_u",
-        unit: "m/s",
-        doc: "Surge virtual control α_u (13).",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
-    Channel {
-        name: "alpha_r",
-        unit: "rad/s",
-        doc: "Yaw virtual control α_r (28).",
-        group: ChannelGroup::Tracking,
-        watch: None,
-    },
+    VIRTUAL_CONTROL_CHANNELS[0],
+    VIRTUAL_CONTROL_CHANNELS[1],
+    VIRTUAL_CONTROL_CHANNELS[2],
+    VIRTUAL_CONTROL_CHANNELS[3],
     Channel {
         name: "W_u_norm",
         unit: "N",

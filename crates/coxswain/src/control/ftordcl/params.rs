@@ -111,17 +111,8 @@ impl Default for FtOrdclParams {
 
 /// A number parameter of [`FtOrdclParams`]: `number!(field, unit, rule, doc)`.
 macro_rules! number {
-    ($field:ident, $unit:expr, $rule:expr, $doc:expr) => {
-        Param {
-            key: stringify!($field),
-            unit: $unit,
-            doc: $doc,
-            rule: $rule,
-            field: Field::Number {
-                get: |p: &FtOrdclParams| p.$field,
-                set: |p: &mut FtOrdclParams, v| p.$field = v,
-            },
-        }
+    ($($arg:tt)*) => {
+        crate::params::number_param!(FtOrdclParams, $($arg)*)
     };
 }
 
