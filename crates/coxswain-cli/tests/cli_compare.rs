@@ -54,7 +54,21 @@ fn three_controllers_write_every_file() {
     for file in ["metrics.md", "metrics.json", "report.html"] {
         assert!(out.join(file).is_file(), "{file}");
     }
-    assert!(out.join("figures").is_dir());
+    // Every figure of the paper's set, for three runs: SVG, the PNG rendered from it, PDF.
+    let stems = common::check_figures(&out.join("figures"));
+    assert_eq!(
+        stems,
+        [
+            "D_r",
+            "D_u",
+            "errors",
+            "inputs",
+            "paths",
+            "velocities",
+            "weights"
+        ],
+        "the PID's missing estimates leave D_u, D_r and weights to the runs that have them"
+    );
     let labels = ["ft-ordcl", "ft-nn", "pid"];
     let summaries: Vec<Value> = labels
         .iter()

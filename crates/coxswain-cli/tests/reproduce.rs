@@ -137,7 +137,7 @@ fn reproduce_writes_every_file_consistently() {
         assert_eq!(root.attribute("width"), Some(size.0.to_string().as_str()));
         assert_eq!(root.attribute("height"), Some(size.1.to_string().as_str()));
 
-        let (width, height, pixels) = decode_png(&figures.join(format!("{stem}.png")));
+        let (width, height, pixels) = common::decode_png(&figures.join(format!("{stem}.png")));
         assert_eq!((width, height), size, "{stem}");
         assert!(pixels.iter().any(|&b| b != 255), "{stem} is not blank");
         let again = rasterize(&svg).unwrap();
@@ -152,22 +152,4 @@ fn reproduce_writes_every_file_consistently() {
         assert_eq!(pdf.get_pages().len(), 1, "{stem}.pdf");
         assert!(html.contains(stem), "the report shows {stem}");
     }
-}
-
-/// The pixels of a PNG file as RGBA (an RGB file gets opaque alpha).
-fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    let buf = &buf[..info.buffer_size()];
-    let rgba = match info.color_type {
-        png::ColorType::Rgb => buf
-            .chunks_exact(3)
-            .flat_map(|p| [p[0], p[1], p[2], 255])
-            .collect(),
-        png::ColorType::Rgba => buf.to_vec(),
-        other => panic!("{}: unexpected colour type {other:?}", path.display()),
-    };
-    (info.width, info.height, rgba)
 }

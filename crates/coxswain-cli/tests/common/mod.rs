@@ -82,3 +82,56 @@ pub fn checked_md_tables(md: &str, columns: usize) -> Vec<MdTable> {
     }
     tables
 }
+
+/// The pixels of a PNG file as RGBA (an RGB file gets opaque alpha).
+pub fn decode_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let buf = &buf[..info.buffer_size()];
+    let rgba = match info.color_type {
+        png::ColorType::Rgb => buf
+            .chunks_exact(3)
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect(),
+        png::ColorType::Rgba => buf.to_vec(),
+        other => panic!("{}: unexpected colour type {other:?}", path.display()),
+    };
+    (info.width, info.height, rgba)
+}
+
+/// Checks every figure written into `figures`: each stem has an SVG that parses at the size
+/// `figure_size` gives, a PNG holding exactly the pixels of that SVG rendered again (the same
+/// renderer and embedded font), and a one-page PDF. Returns the stems, sorted.
+pub fn check_figures(figures: &std::path::Path) -> Vec<String> {
+    use coxswain_cli::figures::{figure_size, rasterize};
+    let mut stems: Vec<String> = std::fs::read_dir(figures)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            name.strip_suffix(".svg").map(str::to_owned)
+        })
+        .collect();
+    stems.sort();
+    for stem in &stems {
+        let size = figure_size(stem).unwrap_or_else(|| panic!("{stem}: no size"));
+        let svg = std::fs::read_to_string(figures.join(format!("{stem}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        assert_eq!(
+            doc.root_element().attribute("width"),
+            Some(size.0.to_string().as_str())
+        );
+        let (width, height, pixels) = decode_png(&figures.join(format!("{stem}.png")));
+        assert_eq!((width, height), size, "{stem}");
+        let again = rasterize(&svg).unwrap();
+        assert!(
+            again.data == pixels,
+            "{stem}.png differs from {stem}.svg rendered again"
+        );
+        let pdf = lopdf::Document::load(figures.join(format!("{stem}.pdf")))
+            .unwrap_or_else(|e| panic!("{stem}.pdf: {e}"));
+        assert_eq!(pdf.get_pages().len(), 1, "{stem}.pdf");
+    }
+    stems
+}
