@@ -95,7 +95,7 @@ impl<E: Environment> Plant<E> {
         [n[0] + unknown[0], n[2] + unknown[2]]
     }
 
-    /// One RK4 step of length `h` from `(t, s)` with `τ` held constant: [`rk4`] of
+    /// One RK4 step of length `h` from `(t, s)` with `τ` held constant: [`rk4`](crate::integrate::rk4) of
     /// [`Plant::derivative`], to rounding. Evaluates `τ_e` three times, at `t`, at `t + h/2`
     /// (shared by stages 2 and 3) and at `t + h`, and the heading's `sin_cos` once (see
     /// [`Plant::rk4_step_with_disturbances`]).

@@ -56,7 +56,7 @@ impl DisturbanceSpec {
 }
 
 /// A scenario with every default filled in, well typed but not yet checked: call
-/// [`Scenario::check`] (or use [`load`], [`from_str`]) to run it.
+/// [`Scenario::check`] (or use [`load`](super::load), [`from_str`](super::from_str)) to run it.
 #[derive(Debug, Clone)]
 pub struct Scenario {
     /// The scenario's name (`name`; the file stem by default).

@@ -87,7 +87,7 @@ impl Measurement {
 }
 
 /// Parameters of the diagonal 3-DOF model (1d)–(1f): inertia and linear damping (the
-/// scenario's `[vessel]` keys; [`VesselSpec::diagonal`] makes the Fossen-form data).
+/// scenario's `[vessel]` keys; [`VesselSpec::diagonal`](super::VesselSpec::diagonal) makes the Fossen-form data).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VesselParams {
     /// Surge inertia `m11` (kg).
