@@ -169,6 +169,15 @@ impl ControlError {
         }
     }
 
+    /// `Err(NonFinite)` naming the first non-finite component of the measured state `state`
+    /// at `t` (a controller checks its measurement before using it).
+    pub fn check_measured_state(t: f64, state: &VesselState) -> Result<(), Self> {
+        match state.to_array().into_iter().find(|v| !v.is_finite()) {
+            Some(bad) => Err(Self::non_finite(t, "measured state", bad, state)),
+            None => Ok(()),
+        }
+    }
+
     /// A non-finite `value` of `quantity` at `t` in state `state`.
     pub fn non_finite(t: f64, quantity: &'static str, value: f64, state: &VesselState) -> Self {
         Self::NonFinite {
@@ -287,6 +296,23 @@ pub trait ControllerParams: Parameters + Clone + Default + std::fmt::Debug + Sen
 
     /// The controller for period `step`, or every broken rule.
     fn build(&self, step: f64) -> Result<Self::Controller, InvalidParams>;
+}
+
+/// The end of a controller's `check(step)`: `violations` plus the period's own rule (`step`
+/// finite and > 0); `Ok(valid())` when there is none, else every broken rule.
+pub fn checked_for_period<T>(
+    mut violations: Vec<Violation>,
+    step: f64,
+    valid: impl FnOnce() -> T,
+) -> Result<T, InvalidParams> {
+    if !(step.is_finite() && step > 0.0) {
+        violations.push(Violation::new("step", step, "must be finite and > 0"));
+    }
+    if violations.is_empty() {
+        Ok(valid())
+    } else {
+        Err(InvalidParams(violations))
+    }
 }
 
 /// The error of checking controller parameters that break rules: every broken rule.

@@ -60,7 +60,7 @@
 
 use crate::control::controller::{
     Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    InvalidParams, VIRTUAL_CONTROL_CHANNELS,
+    InvalidParams, VIRTUAL_CONTROL_CHANNELS, checked_for_period,
 };
 use crate::control::filter::DerivativeFilter;
 use crate::guidance::{VirtualControlGains, virtual_control_params};
@@ -215,15 +215,10 @@ impl PidParams {
     /// Checks the parameters for controller period `step`: the only way to make a
     /// [`ValidPidParams`], and so a [`Pid`]. The error lists every rule broken.
     pub fn check(self, step: f64) -> Result<ValidPidParams, InvalidParams> {
-        let mut violations = self.violations(step);
-        if !(step.is_finite() && step > 0.0) {
-            violations.push(Violation::new("step", step, "must be finite and > 0"));
-        }
-        if violations.is_empty() {
-            Ok(ValidPidParams { params: self, step })
-        } else {
-            Err(InvalidParams(violations))
-        }
+        checked_for_period(self.violations(step), step, || ValidPidParams {
+            params: self,
+            step,
+        })
     }
 }
 
@@ -360,14 +355,7 @@ impl Controller for Pid {
         let prm = &self.params;
         let h = self.step;
         let (t, s) = (input.t, input.state());
-        if !s.is_finite() {
-            let bad = s
-                .to_array()
-                .into_iter()
-                .find(|v| !v.is_finite())
-                .unwrap_or(f64::NAN);
-            return Err(ControlError::non_finite(t, "measured state", bad, s));
-        }
+        ControlError::check_measured_state(t, s)?;
         // The shared guidance: virtual controls (13), (28), then α̇ from the filters.
         let (alpha_u, alpha_r) = prm.guidance.evaluate(t, s, &input.tracking)?;
         let filters = self.filters.get_or_insert_with(|| Filters {

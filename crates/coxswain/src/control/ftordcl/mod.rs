@@ -244,14 +244,7 @@ impl Controller for FtOrdcl {
         let prm = &self.params;
         let h = self.step;
         let (t, s) = (input.t, input.state());
-        if !s.is_finite() {
-            let bad = s
-                .to_array()
-                .into_iter()
-                .find(|v| !v.is_finite())
-                .unwrap_or(f64::NAN);
-            return Err(ControlError::non_finite(t, "measured state", bad, s));
-        }
+        ControlError::check_measured_state(t, s)?;
         // Step 2: the task's errors (2)–(5), (12), then the virtual controls (13), (28).
         let (alpha_u, alpha_r) = prm.guidance.evaluate(t, s, &input.tracking)?;
         let ch = self.channels.get_or_insert_with(|| Channels {

@@ -1,7 +1,7 @@
 //! FT-ORDCL's parameters (SPEC §9's reference values as defaults), their key definitions and
 //! their rules, and the two schemes of the paper.
 
-use crate::control::controller::InvalidParams;
+use crate::control::controller::{InvalidParams, checked_for_period};
 use crate::guidance::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule, rule_violations};
@@ -462,15 +462,10 @@ impl FtOrdclParams {
     /// Checks the parameters for controller period `step`: the only way to make a
     /// [`ValidFtOrdclParams`], and so an [`FtOrdcl`](crate::control::FtOrdcl).
     pub fn check(self, step: f64) -> Result<ValidFtOrdclParams, InvalidParams> {
-        let mut violations = self.violations(step);
-        if !(step.is_finite() && step > 0.0) {
-            violations.push(Violation::new("step", step, "must be finite and > 0"));
-        }
-        if violations.is_empty() {
-            Ok(ValidFtOrdclParams { params: self, step })
-        } else {
-            Err(InvalidParams(violations))
-        }
+        checked_for_period(self.violations(step), step, || ValidFtOrdclParams {
+            params: self,
+            step,
+        })
     }
 }
 
