@@ -20,7 +20,7 @@ pub struct FigureRun<'a> {
 
 /// The run colours: the Okabe–Ito palette (distinguishable with the common colour-vision
 /// deficiencies) without its black, kept for reference curves, and its yellow, too pale on white.
-const PALETTE: [Rgb; 6] = [
+pub(crate) const PALETTE: [Rgb; 6] = [
     Rgb::hex(0x0072B2),
     Rgb::hex(0xD55E00),
     Rgb::hex(0x009E73),

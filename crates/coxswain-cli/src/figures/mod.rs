@@ -14,7 +14,7 @@
 //! this one, which draws a set of runs' figures in parallel.
 
 pub(crate) mod axes;
-mod data;
+pub(crate) mod data;
 mod draw;
 pub(crate) mod font;
 mod kinds;

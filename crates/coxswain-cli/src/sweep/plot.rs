@@ -17,6 +17,7 @@ use super::stats::{
 };
 use super::table::Manifest;
 use crate::figures::axes::{Axis, superscript};
+use crate::figures::data::PALETTE; // the box colours are the figures' run colours
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_width};
@@ -26,15 +27,6 @@ const H: u32 = 460;
 const INK: Rgb = Rgb::hex(0x282828);
 const MUTED: Rgb = Rgb::hex(0x666666);
 const GRID: Rgb = Rgb::hex(0xE1E1E1);
-/// The box colours: the Okabe–Ito palette, as the figures' runs.
-const PALETTE: [Rgb; 6] = [
-    Rgb::hex(0x0072B2),
-    Rgb::hex(0xD55E00),
-    Rgb::hex(0x009E73),
-    Rgb::hex(0xCC79A7),
-    Rgb::hex(0xE69F00),
-    Rgb::hex(0x56B4E9),
-];
 const TITLE_FONT: f64 = 17.0;
 const AXIS_FONT: f64 = 14.0;
 const TICK_FONT: f64 = 13.0;
