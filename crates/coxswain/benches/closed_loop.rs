@@ -137,7 +137,7 @@ fn plant_rk4_step(c: &mut Criterion) {
     let mut k = 20_000_usize;
     group.bench_function("plant_rk4_step_staged", |b| {
         b.iter(|| {
-            let disturbances = stages.at_step(k as f64 * STEP);
+            let disturbances = stages.at_step(&plant.environment, k as f64 * STEP);
             k += 1;
             black_box(plant.rk4_step_with_disturbances(
                 black_box(&s),

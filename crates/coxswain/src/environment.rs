@@ -33,54 +33,51 @@ pub trait Environment {
         [f[0] + d[0], f[1] + d[1], f[2] + d[2]]
     }
 
-    /// The evaluator of `τ_e` at the stage times of the RK4 steps of length `h` of one run,
-    /// which the simulator creates once per run (see [`StageDisturbances`]).
+    /// The evaluator of `τ_e` at the stage times of consecutive RK4 steps (see
+    /// [`StageDisturbances`]), which a simulation creates once per run and owns.
     ///
-    /// The default, [`EachStageTime`], calls [`Environment::disturbance`] once per distinct
-    /// time. An environment may return an evaluator that shares work between the times; its
-    /// values must agree with `disturbance` to rounding.
-    fn stage_disturbances(&self, h: f64) -> impl StageDisturbances + '_
-    where
-        Self: Sized,
-    {
-        EachStageTime::new(self, h)
-    }
+    /// [`EachStageTime`] calls [`Environment::disturbance`] once per distinct time; an
+    /// environment may use an evaluator that shares work between the times, whose values
+    /// agree with `disturbance` to rounding. A new environment without such sharing writes
+    /// `type Stages = EachStageTime;` and `EachStageTime::new(h)`.
+    type Stages: StageDisturbances<Self> + Clone + std::fmt::Debug;
+
+    /// The [`Environment::Stages`] evaluator for steps of length `h`, fresh (before the first
+    /// step of a run).
+    fn stage_disturbances(&self, h: f64) -> Self::Stages;
 }
 
-/// `τ_e` at the distinct stage times of consecutive RK4 steps of a fixed length `h`.
-pub trait StageDisturbances {
-    /// `[τ_e(t), τ_e(t + h/2), τ_e(t + h)]` for the step from `t`, the times as
-    /// [`rk4_distinct_times`] computes them (stages 2 and 3 share `t + h/2`).
-    fn at_step(&mut self, t: f64) -> [[f64; 3]; 3];
+/// `τ_e` at the distinct stage times of consecutive RK4 steps of a fixed length `h`, for the
+/// environment `E` it was created by ([`Environment::stage_disturbances`]). It keeps only
+/// what it shares between steps (never the environment itself), so a simulation can own it
+/// beside its plant.
+pub trait StageDisturbances<E: ?Sized> {
+    /// `[τ_e(t), τ_e(t + h/2), τ_e(t + h)]` of `environment` for the step from `t`, the times
+    /// as [`rk4_distinct_times`] computes them (stages 2 and 3 share `t + h/2`).
+    fn at_step(&mut self, environment: &E, t: f64) -> [[f64; 3]; 3];
 }
 
-/// The default [`StageDisturbances`]: [`Environment::disturbance`] at each distinct stage time,
+/// The plain [`StageDisturbances`]: [`Environment::disturbance`] at each distinct stage time,
 /// with the values of `t + h` kept for the next step, whose `t` is usually the same number
 /// (three evaluations for the first step, mostly two after it; the values are exactly those
 /// of `disturbance`).
 #[derive(Debug, Clone)]
-pub struct EachStageTime<'a, E> {
-    environment: &'a E,
+pub struct EachStageTime {
     h: f64,
     /// The last step's end time and `τ_e` there.
     last_end: Option<(f64, [f64; 3])>,
 }
 
-impl<'a, E: Environment> EachStageTime<'a, E> {
-    /// The evaluator for `environment` and steps of length `h`.
-    pub fn new(environment: &'a E, h: f64) -> Self {
-        Self {
-            environment,
-            h,
-            last_end: None,
-        }
+impl EachStageTime {
+    /// The evaluator for steps of length `h`.
+    pub fn new(h: f64) -> Self {
+        Self { h, last_end: None }
     }
 }
 
-impl<E: Environment> StageDisturbances for EachStageTime<'_, E> {
-    fn at_step(&mut self, t: f64) -> [[f64; 3]; 3] {
+impl<E: Environment + ?Sized> StageDisturbances<E> for EachStageTime {
+    fn at_step(&mut self, env: &E, t: f64) -> [[f64; 3]; 3] {
         let [_, t_half, t_end] = rk4_distinct_times(t, self.h);
-        let env = self.environment;
         let start = match self.last_end {
             // The same time to the last bit, so the same value.
             Some((last, d)) if last.to_bits() == t.to_bits() => d,
@@ -415,8 +412,8 @@ impl SinusoidalStages {
     }
 }
 
-impl StageDisturbances for SinusoidalStages {
-    fn at_step(&mut self, t: f64) -> [[f64; 3]; 3] {
+impl StageDisturbances<SinusoidalEnvironment> for SinusoidalStages {
+    fn at_step(&mut self, _: &SinusoidalEnvironment, t: f64) -> [[f64; 3]; 3] {
         // Chain on from the last step, or evaluate afresh.
         let chained = match self.chain {
             Some((end, n))
@@ -478,7 +475,9 @@ impl Environment for SinusoidalEnvironment {
     }
 
     /// [`SinusoidalStages`]: three `sin_cos` per step for the paper's cases.
-    fn stage_disturbances(&self, h: f64) -> impl StageDisturbances + '_ {
+    type Stages = SinusoidalStages;
+
+    fn stage_disturbances(&self, h: f64) -> SinusoidalStages {
         SinusoidalStages::new(self, h)
     }
 }
@@ -502,7 +501,7 @@ mod tests {
         let mut worst = 0.0_f64;
         for k in 0..steps {
             let t = k as f64 * h;
-            let got = stages.at_step(t);
+            let got = stages.at_step(env, t);
             let times = rk4_distinct_times(t, h);
             for (g, time) in got.iter().zip(times) {
                 let want = env.disturbance(time);
@@ -520,10 +519,10 @@ mod tests {
     fn each_stage_time_is_disturbance_bit_for_bit() {
         let env = SinusoidalEnvironment::paper(PaperCase::Case1, &supply());
         let h = 0.01;
-        let mut stages = EachStageTime::new(&env, h);
+        let mut stages = EachStageTime::new(h);
         for k in (0..3_000).chain([17, 5, 2_000, 2_001]) {
             let t = k as f64 * h;
-            let got = stages.at_step(t);
+            let got = stages.at_step(&env, t);
             for (g, time) in got.iter().zip(rk4_distinct_times(t, h)) {
                 let want = env.disturbance(time);
                 assert_eq!(g.map(f64::to_bits), want.map(f64::to_bits), "t = {t}");
@@ -539,7 +538,7 @@ mod tests {
         let mut stages = env.stage_disturbances(h);
         for k in [0, 1, 2, 3, 40, 41, 7, 8, 29_999, 100, 101, 102] {
             let t = k as f64 * h;
-            let got = stages.at_step(t);
+            let got = stages.at_step(&env, t);
             for (g, time) in got.iter().zip(rk4_distinct_times(t, h)) {
                 let want = env.disturbance(time);
                 for axis in 0..3 {

@@ -56,7 +56,7 @@ pub mod prelude {
     pub use crate::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
     pub use crate::reference::{Circle, Reference, ReferenceSample};
     pub use crate::sim::{
-        Plant, SimConfig, SimError, StepObserver, StepRecord, Termination, simulate,
+        Plant, SimConfig, SimError, Simulation, StepObserver, StepRecord, Termination, simulate,
     };
     pub use crate::vessel::{Measurement, Vessel, VesselParams, VesselSpec, VesselState};
 }

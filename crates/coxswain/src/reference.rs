@@ -27,6 +27,20 @@ pub trait Reference {
     fn sample(&self, t: f64) -> ReferenceSample;
 }
 
+impl<R: Reference + ?Sized> Reference for &R {
+    #[inline(always)]
+    fn sample(&self, t: f64) -> ReferenceSample {
+        (**self).sample(t)
+    }
+}
+
+impl<R: Reference + ?Sized> Reference for Box<R> {
+    #[inline(always)]
+    fn sample(&self, t: f64) -> ReferenceSample {
+        (**self).sample(t)
+    }
+}
+
 /// SPEC §3: `x_d = R sin(ω t)`, `y_d = R cos(ω t)`: a circle about the origin travelled
 /// clockwise (for ω > 0) at speed `R ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]

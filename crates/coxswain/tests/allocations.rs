@@ -103,7 +103,7 @@ fn simulator_step_parts_allocate_nothing() {
             let out = controller
                 .step(&input, &mut diagnostics)
                 .expect("the run completes");
-            let disturbances = stages.at_step(t);
+            let disturbances = stages.at_step(&plant.environment, t);
             black_box(plant.lumped_unknowns_with_disturbance(&state, disturbances[0]));
             let tau = [out.tau_u, out.tau_r];
             state = plant.rk4_step_with_disturbances(&state, tau, STEP, &disturbances);

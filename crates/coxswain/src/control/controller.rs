@@ -278,6 +278,28 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
     }
 }
 
+impl<C: Controller + ?Sized> Controller for &mut C {
+    fn channels(&self) -> &[Channel] {
+        (**self).channels()
+    }
+
+    fn estimates_unknowns(&self) -> bool {
+        (**self).estimates_unknowns()
+    }
+
+    fn step(
+        &mut self,
+        input: &ControlInput,
+        diagnostics: &mut [f64],
+    ) -> Result<ControlOutput, ControlError> {
+        (**self).step(input, diagnostics)
+    }
+
+    fn reset(&mut self) {
+        (**self).reset()
+    }
+}
+
 /// A controller's parameter set: its keys ([`Parameters`]), its rules and how it becomes a
 /// controller. A scenario reader needs nothing else to offer a controller by name.
 pub trait ControllerParams: Parameters + Clone + Default + std::fmt::Debug + Send + Sync {

@@ -1,0 +1,188 @@
+//! The true plant: a vessel in Fossen's form and its environment, with the RK4 step the
+//! simulator advances it by.
+
+use crate::environment::Environment;
+use crate::integrate::{RK4_STAGE_TIME, rk4_distinct_times, rk4_staged, sin_cos_near};
+use crate::vessel::{Vessel, VesselState};
+
+/// The true plant: a vessel and what the controller does not know of it (uncertainty and
+/// disturbance).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plant<E> {
+    /// The vessel (Fossen form).
+    pub vessel: Vessel,
+    /// Uncertain dynamics and disturbances.
+    pub environment: E,
+}
+
+impl<E: Environment> Plant<E> {
+    /// The state derivative (1a)–(1f) at time `t` with inputs `(τ_u, τ_r)`.
+    pub fn derivative(&self, t: f64, s: &VesselState, tau: [f64; 2]) -> [f64; 6] {
+        let unknown = self.environment.unknown_forces(t, s.nu());
+        self.vessel
+            .derivative(s, [tau[0] + unknown[0], unknown[1], tau[1] + unknown[2]])
+    }
+
+    /// [`Plant::derivative`] with the disturbance `τ_e(t)` already evaluated
+    /// ([`Environment::disturbance`]): the same value, without evaluating `τ_e` again.
+    pub fn derivative_with_disturbance(
+        &self,
+        s: &VesselState,
+        tau: [f64; 2],
+        disturbance: [f64; 3],
+    ) -> [f64; 6] {
+        let (sin_phi, cos_phi) = s.phi.sin_cos();
+        self.derivative_with_disturbance_and_heading(s, tau, disturbance, sin_phi, cos_phi)
+    }
+
+    /// [`Plant::derivative_with_disturbance`] with `sin φ`, `cos φ` already computed too.
+    #[inline(always)]
+    fn derivative_with_disturbance_and_heading(
+        &self,
+        s: &VesselState,
+        tau: [f64; 2],
+        disturbance: [f64; 3],
+        sin_phi: f64,
+        cos_phi: f64,
+    ) -> [f64; 6] {
+        let unknown = self
+            .environment
+            .unknown_forces_with_disturbance(s.nu(), disturbance);
+        let forces = [tau[0] + unknown[0], unknown[1], tau[1] + unknown[2]];
+        self.vessel
+            .derivative_with_heading_trig(s, forces, sin_phi, cos_phi)
+    }
+
+    /// (42): the true lumped unknowns `(D_u, D_r)` at `(t, s)`, the surge and yaw rows of
+    /// `−C(ν)ν − D(ν)ν + f + τ_e`; for the paper's vessel
+    /// `D_u = m22 v r − d11 u + f_u + τ_eu`, `D_r = (m11 − m22) u v − d33 r + f_r + τ_er`.
+    pub fn lumped_unknowns(&self, t: f64, s: &VesselState) -> [f64; 2] {
+        self.lumped_unknowns_with_disturbance(s, self.environment.disturbance(t))
+    }
+
+    /// [`Plant::lumped_unknowns`] with the disturbance `τ_e(t)` already evaluated.
+    pub fn lumped_unknowns_with_disturbance(
+        &self,
+        s: &VesselState,
+        disturbance: [f64; 3],
+    ) -> [f64; 2] {
+        let nu = s.nu();
+        let n = self.vessel.internal_forces(nu);
+        let unknown = self
+            .environment
+            .unknown_forces_with_disturbance(nu, disturbance);
+        [n[0] + unknown[0], n[2] + unknown[2]]
+    }
+
+    /// One RK4 step of length `h` from `(t, s)` with `τ` held constant: [`rk4`](crate::integrate::rk4) of
+    /// [`Plant::derivative`], to rounding. Evaluates `τ_e` three times, at `t`, at `t + h/2`
+    /// (shared by stages 2 and 3) and at `t + h`, and the heading's `sin_cos` once (see
+    /// [`Plant::rk4_step_with_disturbances`]).
+    pub fn rk4_step(&self, t: f64, s: &VesselState, tau: [f64; 2], h: f64) -> VesselState {
+        let [t0, t_half, t_end] = rk4_distinct_times(t, h);
+        let env = &self.environment;
+        let disturbances = [
+            env.disturbance(t0),
+            env.disturbance(t_half),
+            env.disturbance(t_end),
+        ];
+        self.rk4_step_with_disturbances(s, tau, h, &disturbances)
+    }
+
+    /// [`Plant::rk4_step`] from `(t, s)` with the disturbance already evaluated at the three
+    /// distinct stage times [`rk4_distinct_times`]`(t, h)`:
+    /// `disturbances = [τ_e(t), τ_e(t + h/2), τ_e(t + h)]`.
+    ///
+    /// The heading's `sin φ`, `cos φ` are computed once, at the start; each later stage's, at
+    /// `φ + δ` with the small stage increment `δ`, by the angle-addition formulas with short
+    /// series for `sin δ` and `cos δ − 1` (exact to about one ulp for `|δ| ≤ 1/32`, `sin_cos`
+    /// beyond): the same values to rounding, without three of the four `sin_cos` of the step.
+    pub fn rk4_step_with_disturbances(
+        &self,
+        s: &VesselState,
+        tau: [f64; 2],
+        h: f64,
+        disturbances: &[[f64; 3]; 3],
+    ) -> VesselState {
+        let (sin_phi, cos_phi) = s.phi.sin_cos();
+        self.rk4_step_with_heading_trig(s, sin_phi, cos_phi, tau, h, disturbances)
+    }
+
+    /// [`Plant::rk4_step_with_disturbances`] with `sin φ`, `cos φ` of `s` already computed.
+    #[inline(always)]
+    pub(super) fn rk4_step_with_heading_trig(
+        &self,
+        s: &VesselState,
+        sin0: f64,
+        cos0: f64,
+        tau: [f64; 2],
+        h: f64,
+        disturbances: &[[f64; 3]; 3],
+    ) -> VesselState {
+        let y0 = s.to_array();
+        let y = rk4_staged(
+            #[inline(always)]
+            |stage, y| {
+                let d = disturbances[RK4_STAGE_TIME[stage]];
+                let (sin_phi, cos_phi) = if stage == 0 {
+                    (sin0, cos0)
+                } else {
+                    sin_cos_near(y0[2], sin0, cos0, y[2])
+                };
+                let state = VesselState::from_array(*y);
+                self.derivative_with_disturbance_and_heading(&state, tau, d, sin_phi, cos_phi)
+            },
+            y0,
+            h,
+        );
+        VesselState::from_array(y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::environment::{PaperCase, SinusoidalEnvironment};
+    use crate::integrate::rk4;
+
+    fn case_plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
+        let vessel = Vessel::supply();
+        Plant {
+            vessel,
+            environment: SinusoidalEnvironment::paper(case, vessel.spec()),
+        }
+    }
+
+    /// The plant's RK4 step agrees to rounding with the plain RK4 of `Plant::derivative`
+    /// (one `τ_e` and one `sin_cos` per stage).
+    #[test]
+    fn plant_rk4_step_agrees_with_plain_rk4_of_the_derivative() {
+        let plant = case_plant(PaperCase::Case2);
+        let mut s = VesselState {
+            x: 20.0,
+            y: 190.0,
+            phi: -0.06,
+            u: -3.9,
+            v: 0.2,
+            r: 0.02,
+        };
+        let tau = [2.0e4, -3.0e5];
+        for k in 0..2_000 {
+            let t = k as f64 * 0.01;
+            let plain = VesselState::from_array(rk4(
+                |t, y| plant.derivative(t, &VesselState::from_array(*y), tau),
+                t,
+                s.to_array(),
+                0.01,
+            ));
+            let fast = plant.rk4_step(t, &s, tau, 0.01);
+            for (a, b) in fast.to_array().into_iter().zip(plain.to_array()) {
+                assert!(
+                    (a - b).abs() <= 1e-14 * b.abs().max(1e-3),
+                    "k = {k}: {a} vs {b}"
+                );
+            }
+            s = plain;
+        }
+    }
+}

@@ -1,0 +1,424 @@
+//! The steppable closed loop ([`Simulation`]) and the whole-run driver [`simulate`] built on it.
+
+use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
+use crate::environment::{Environment, StageDisturbances};
+use crate::guidance::TrackingError;
+use crate::reference::{Reference, ReferenceSample};
+use crate::vessel::{Measurement, VesselState};
+
+use super::config::{DivergenceLimits, SimConfig};
+use super::plant::Plant;
+use super::record::{SimError, StepObserver, StepRecord, Termination};
+
+// `SimError` is large (its `ControlError` carries the state); a step returns `Ok(())`.
+#[allow(clippy::result_large_err)]
+fn check_limits(
+    t: f64,
+    s: &VesselState,
+    reference: &ReferenceSample,
+    limits: &DivergenceLimits,
+) -> Result<(), SimError> {
+    if !s.is_finite() {
+        return Err(SimError::NonFiniteState { t, state: *s });
+    }
+    let (dx, dy) = (s.x - reference.x_d, s.y - reference.y_d);
+    // `hypot` only when the distance may be near its bound: below half of it (by the squares,
+    // with a margin far beyond their rounding) the check passes whatever `hypot` returns.
+    let bound = limits.max_distance;
+    let distance = if bound >= 0.0 && dx * dx + dy * dy <= 0.25 * (bound * bound) {
+        0.0
+    } else {
+        dx.hypot(dy)
+    };
+    for (quantity, value, bound) in [
+        ("u", s.u, limits.max_speed),
+        ("v", s.v, limits.max_speed),
+        ("r", s.r, limits.max_yaw_rate),
+        (
+            "distance to the desired point",
+            distance,
+            limits.max_distance,
+        ),
+    ] {
+        if value.abs() > bound {
+            return Err(SimError::Divergence {
+                t,
+                quantity,
+                value: value.abs(),
+                bound,
+                state: *s,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The closed loop as a stepper (argmin's executor, rapier's explicit `step`): it owns the
+/// plant, the reference, the controller and the state, and each [`Simulation::step`] takes one
+/// controller period of SPEC §9.
+///
+/// A step at `t_k = k h` (never accumulated) checks the state against the divergence bounds,
+/// measures (exactly: SPEC §9), computes the tracking task's errors once (the controller gets
+/// them and the metrics score them), runs the controller (or takes the caller's input,
+/// [`Simulation::step_with_input`]), checks that what it returned is finite and bounded,
+/// evaluates the true lumped unknowns (42), and advances the plant by RK4 over
+/// `[t_k, t_k + h]` with the input held (zero-order hold), `τ_e` at each stage's own time. It
+/// returns the [`StepRecord`] of `t_k` and allocates nothing.
+///
+/// After construction nothing of the run is kept but the state: a step's record is the
+/// caller's to stream ([`simulate`] hands each to a [`StepObserver`]). The horizon
+/// `config.steps` is where [`simulate`] stops ([`Simulation::is_finished`]); a stepper may go
+/// on beyond it. After a fault every further step returns that fault until
+/// [`Simulation::reset`].
+///
+/// ```
+/// use coxswain::prelude::*;
+///
+/// let vessel = Vessel::supply();
+/// let plant = Plant {
+///     vessel,
+///     environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
+/// };
+/// let config = SimConfig::new(1.0, 0.01);
+/// let params = FtOrdclParams::reference(Scheme::FtOrdcl).check(config.step)?;
+/// let mut sim = Simulation::new(plant, Circle::PAPER, FtOrdcl::new(params), PAPER_INITIAL_STATE, config);
+/// while !sim.is_finished() {
+///     let record = sim.step()?;
+///     assert!(record.output.tau_u.is_finite());
+/// }
+/// assert_eq!(sim.k(), 101);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Simulation<E: Environment, R, C> {
+    plant: Plant<E>,
+    reference: R,
+    controller: C,
+    config: SimConfig,
+    stages: E::Stages,
+    /// The controller's diagnostics of the last step, one per channel it declares.
+    diagnostics: Vec<f64>,
+    state: VesselState,
+    k: usize,
+    fault: Option<SimError>,
+}
+
+impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
+    /// A simulation at `k = 0` from `initial`. Sizes the diagnostics buffer once, from the
+    /// controller's declared channels.
+    pub fn new(
+        plant: Plant<E>,
+        reference: R,
+        controller: C,
+        initial: VesselState,
+        config: SimConfig,
+    ) -> Self {
+        let stages = plant.environment.stage_disturbances(config.step);
+        let diagnostics = vec![0.0; controller.channels().len()];
+        Self {
+            plant,
+            reference,
+            controller,
+            config,
+            stages,
+            diagnostics,
+            state: initial,
+            k: 0,
+            fault: None,
+        }
+    }
+
+    /// Back to `k = 0` from `initial`: the controller reset ([`Controller::reset`]), the
+    /// disturbance evaluator fresh, a fault forgotten. Allocates nothing.
+    pub fn reset(&mut self, initial: VesselState) {
+        self.controller.reset();
+        self.stages = self.plant.environment.stage_disturbances(self.config.step);
+        self.diagnostics.fill(0.0);
+        self.state = initial;
+        self.k = 0;
+        self.fault = None;
+    }
+
+    /// The index `k` of the next step.
+    pub fn k(&self) -> usize {
+        self.k
+    }
+
+    /// The time `t_k = k h` of the next step (s).
+    pub fn t(&self) -> f64 {
+        self.config.time(self.k)
+    }
+
+    /// The true state at [`Simulation::t`].
+    pub fn state(&self) -> &VesselState {
+        &self.state
+    }
+
+    /// The reference at [`Simulation::t`].
+    pub fn reference_sample(&self) -> ReferenceSample {
+        self.reference.sample(self.t())
+    }
+
+    /// The tracking task's errors of the true state at [`Simulation::t`].
+    pub fn tracking_error(&self) -> TrackingError {
+        let measurement = Measurement::new(self.state);
+        self.config
+            .task
+            .errors(&measurement, &self.reference_sample())
+    }
+
+    /// Whether the steps `k = 0..=N` of the configured horizon have all been taken.
+    pub fn is_finished(&self) -> bool {
+        self.k > self.config.steps
+    }
+
+    /// The fault that stopped the simulation, if any.
+    pub fn fault(&self) -> Option<&SimError> {
+        self.fault.as_ref()
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &Plant<E> {
+        &self.plant
+    }
+
+    /// The reference.
+    pub fn reference(&self) -> &R {
+        &self.reference
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &C {
+        &self.controller
+    }
+
+    /// The controller, mutably (to tune or inspect it between steps).
+    pub fn controller_mut(&mut self) -> &mut C {
+        &mut self.controller
+    }
+
+    /// The timing, bounds and tracking task.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The controller's diagnostics of the last step, one per [`Controller::channels`] entry.
+    pub fn diagnostics(&self) -> &[f64] {
+        &self.diagnostics
+    }
+
+    /// One step with the controller acting: the record of `t_k`; the plant is advanced to
+    /// `t_{k+1}`.
+    #[allow(clippy::result_large_err)] // the error carries the state; a step returns `Ok`
+    #[inline]
+    pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
+        self.advance(None)
+    }
+
+    /// One step with the caller as the controller: `τ = (τ_u, τ_r)` held over
+    /// `[t_k, t_{k+1})`, checked like a controller's output. The scenario's controller does
+    /// not run: the record has no estimate and no diagnostics (an empty slice).
+    #[allow(clippy::result_large_err)]
+    #[inline]
+    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
+        self.advance(Some(tau))
+    }
+
+    #[allow(clippy::result_large_err)]
+    #[inline(always)]
+    fn advance(&mut self, input: Option<[f64; 2]>) -> Result<StepRecord<'_>, SimError> {
+        if let Some(fault) = &self.fault {
+            return Err(fault.clone());
+        }
+        // A fault is kept (for the steps after it) where it is found.
+        macro_rules! check {
+            ($result:expr) => {
+                match $result {
+                    Ok(value) => value,
+                    Err(e) => {
+                        let e = SimError::from(e);
+                        self.fault = Some(e.clone());
+                        return Err(e);
+                    }
+                }
+            };
+        }
+        let (k, h) = (self.k, self.config.step);
+        let t = self.config.time(k);
+        let state = self.state;
+        let reference = self.reference.sample(t);
+        check!(check_limits(t, &state, &reference, &self.config.limits));
+        // The measurement (exact: SPEC §9) and the task's errors, computed once for the
+        // controller, the metrics and RK4 stage 1.
+        let measurement = Measurement::new(state);
+        let tracking = self.config.task.errors(&measurement, &reference);
+        let output = match input {
+            None => {
+                let control_input = ControlInput {
+                    t,
+                    measurement,
+                    reference,
+                    tracking,
+                };
+                let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
+                check!(check_output(
+                    t,
+                    &state,
+                    &output,
+                    &self.diagnostics,
+                    &self.controller,
+                    &self.config.limits,
+                ));
+                output
+            }
+            Some([tau_u, tau_r]) => {
+                let output = ControlOutput {
+                    tau_u,
+                    tau_r,
+                    estimate: None,
+                };
+                check!(check_output(
+                    t,
+                    &state,
+                    &output,
+                    &[],
+                    &self.controller,
+                    &self.config.limits
+                ));
+                output
+            }
+        };
+        // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
+        let disturbances = self.stages.at_step(&self.plant.environment, t);
+        let lumped = self
+            .plant
+            .lumped_unknowns_with_disturbance(&state, disturbances[0]);
+        for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
+            if !value.is_finite() {
+                check!(Err(SimError::NonFinitePlant {
+                    t,
+                    quantity,
+                    value,
+                    state,
+                }));
+            }
+        }
+        let tau = [output.tau_u, output.tau_r];
+        let plant = &self.plant;
+        self.state = if self.config.plant_substeps <= 1 {
+            plant.rk4_step_with_heading_trig(
+                &state,
+                measurement.sin_phi,
+                measurement.cos_phi,
+                tau,
+                h,
+                &disturbances,
+            )
+        } else {
+            // Zero-order hold over n RK4 steps of h / n, τ_e at each stage's own time.
+            let n = self.config.plant_substeps;
+            let dt = h / n as f64;
+            let mut s = state;
+            for j in 0..n {
+                s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
+            }
+            s
+        };
+        self.k = k + 1;
+        Ok(StepRecord {
+            k,
+            t,
+            state,
+            reference,
+            tracking,
+            output,
+            lumped,
+            diagnostics: match input {
+                None => &self.diagnostics,
+                Some(_) => &[],
+            },
+        })
+    }
+}
+
+/// Runs the closed loop from `initial` for `config.steps` steps, streaming each step
+/// (`k = 0..=N`) to `observer`: a [`Simulation`] stepped to its horizon. Returns how the run
+/// ended, or the fault that stopped it; the observer has then seen every step before the
+/// fault.
+///
+/// The controller's diagnostics are written into one buffer sized once, before the first step;
+/// every value of them, the inputs and the estimate is checked to be finite before the step is
+/// observed.
+#[allow(clippy::result_large_err)] // a public signature: once per run, not per step
+pub fn simulate<E, R, C, O>(
+    plant: &Plant<E>,
+    reference: &R,
+    controller: &mut C,
+    initial: VesselState,
+    config: &SimConfig,
+    mut observer: O,
+) -> Result<Termination, SimError>
+where
+    E: Environment + Clone,
+    R: Reference + ?Sized,
+    C: Controller + ?Sized,
+    O: StepObserver,
+{
+    let mut sim = Simulation::new(plant.clone(), reference, controller, initial, *config);
+    for _ in 0..=config.steps {
+        let record = sim.step()?;
+        if observer.observe(&record).is_break() {
+            return Ok(Termination::Stopped {
+                t: record.t,
+                observed: record.k + 1,
+            });
+        }
+    }
+    Ok(Termination::Completed {
+        observed: config.steps + 1,
+    })
+}
+
+/// The inputs' bounds, and that everything the controller returned is finite.
+#[allow(clippy::result_large_err)]
+fn check_output<C: Controller + ?Sized>(
+    t: f64,
+    state: &VesselState,
+    output: &ControlOutput,
+    diagnostics: &[f64],
+    controller: &C,
+    limits: &DivergenceLimits,
+) -> Result<(), SimError> {
+    for (quantity, value, bound) in [
+        ("tau_u", output.tau_u, limits.max_tau_u),
+        ("tau_r", output.tau_r, limits.max_tau_r),
+    ] {
+        if !value.is_finite() {
+            return Err(ControlError::non_finite(t, quantity, value, state).into());
+        }
+        if value.abs() > bound {
+            return Err(SimError::Divergence {
+                t,
+                quantity,
+                value: value.abs(),
+                bound,
+                state: *state,
+            });
+        }
+    }
+    if let Some(estimate) = output.estimate {
+        for (quantity, value) in [("D_u_hat", estimate[0]), ("D_r_hat", estimate[1])] {
+            if !value.is_finite() {
+                return Err(ControlError::non_finite(t, quantity, value, state).into());
+            }
+        }
+    }
+    if let Some(i) = diagnostics.iter().position(|v| !v.is_finite()) {
+        let name = controller
+            .channels()
+            .get(i)
+            .map_or("a diagnostic", |c| c.name);
+        return Err(ControlError::non_finite(t, name, diagnostics[i], state).into());
+    }
+    Ok(())
+}
