@@ -212,7 +212,14 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     #[allow(clippy::result_large_err)] // the error carries the state; a step returns `Ok`
     #[inline]
     pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
-        self.advance(None)
+        let record = self.advance(None, |r| StepRecord {
+            diagnostics: &[],
+            ..*r
+        })?;
+        Ok(StepRecord {
+            diagnostics: &self.diagnostics,
+            ..record
+        })
     }
 
     /// One step with the caller as the controller: `τ = (τ_u, τ_r)` held over
@@ -220,13 +227,31 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// not run: the record has no estimate and no diagnostics (an empty slice).
     #[allow(clippy::result_large_err)]
     #[inline]
-    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
-        self.advance(Some(tau))
+    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'static>, SimError> {
+        self.advance(Some(tau), |r| StepRecord {
+            diagnostics: &[],
+            ..*r
+        })
+    }
+
+    /// [`Simulation::step`] with the record handed to `observer` where it is made (no copy of
+    /// it is returned): what [`simulate`] steps by.
+    #[allow(clippy::result_large_err)]
+    #[inline]
+    pub fn step_into<O: StepObserver + ?Sized>(
+        &mut self,
+        observer: &mut O,
+    ) -> Result<std::ops::ControlFlow<()>, SimError> {
+        self.advance(None, |r| observer.observe(r))
     }
 
     #[allow(clippy::result_large_err)]
     #[inline(always)]
-    fn advance(&mut self, input: Option<[f64; 2]>) -> Result<StepRecord<'_>, SimError> {
+    fn advance<T>(
+        &mut self,
+        input: Option<[f64; 2]>,
+        visit: impl FnOnce(&StepRecord<'_>) -> T,
+    ) -> Result<T, SimError> {
         if let Some(fault) = &self.fault {
             return Err(fault.clone());
         }
@@ -325,7 +350,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             s
         };
         self.k = k + 1;
-        Ok(StepRecord {
+        Ok(visit(&StepRecord {
             k,
             t,
             state,
@@ -337,7 +362,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 None => &self.diagnostics,
                 Some(_) => &[],
             },
-        })
+        }))
     }
 }
 
@@ -365,12 +390,11 @@ where
     O: StepObserver,
 {
     let mut sim = Simulation::new(plant.clone(), reference, controller, initial, *config);
-    for _ in 0..=config.steps {
-        let record = sim.step()?;
-        if observer.observe(&record).is_break() {
+    for k in 0..=config.steps {
+        if sim.step_into(&mut observer)?.is_break() {
             return Ok(Termination::Stopped {
-                t: record.t,
-                observed: record.k + 1,
+                t: config.time(k),
+                observed: k + 1,
             });
         }
     }
