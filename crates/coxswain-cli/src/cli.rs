@@ -1,19 +1,19 @@
 //! Command-line parsing and the dispatch to the subcommands; the exit codes are
 //! [`Failure`]'s: 0 (success), 1 (a run failed: singularity, non-finite value, divergence),
-//! 2 (bad input: arguments, files, keys, values), 130 (interrupted).
+//! 2 (bad input: arguments, files, keys, values, an output directory in use), 130/143/129
+//! (stopped by SIGINT/SIGTERM/SIGHUP), 141 (standard output closed).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::Ordering;
 
 use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
 
 pub use crate::failure::Failure;
 use crate::rundir::run_command;
-pub use crate::rundir::{create_out_dir, run_to_dir, run_to_dir_with, with_scheme};
-use crate::runner::INTERRUPTED;
+pub use crate::rundir::{claim_out_dir, create_out_dir, run_to_dir, run_to_dir_with, with_scheme};
 use crate::scenario::{self, controllers};
+use crate::{say, signals, warn_line};
 
 /// Simulate, compare and reproduce trajectory-tracking controllers for underactuated marine
 /// surface vessels (FT-ORDCL, FT-NN, PID and your own).
@@ -71,13 +71,21 @@ pub enum Command {
 
 /// Parses the process arguments, runs the subcommand and maps the result to an exit code.
 pub fn main() -> ExitCode {
-    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+    if let Err(e) = signals::install() {
+        warn_line!("warning: cannot install the signal handlers: {e}");
+    }
     let cli = Cli::parse();
-    match dispatch(cli) {
+    // A signal that arrived after the last simulation step (while figures or reports were
+    // written) still ends the process with its code, once every file is complete.
+    let result = dispatch(cli).and_then(|code| match signals::received() {
+        Some(_) => Err(Failure::interrupted()),
+        None => Ok(code),
+    });
+    match result {
         Ok(code) => code,
         Err(f) => {
             for line in f.message.lines() {
-                eprintln!("error: {line}");
+                warn_line!("error: {line}");
             }
             ExitCode::from(f.code)
         }
@@ -97,7 +105,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             let mut problems = Vec::new();
             for path in &scenarios {
                 match scenario::load(path) {
-                    Ok(s) => println!(
+                    Ok(s) => say!(
                         "{}: ok ({}, {} steps)",
                         path.display(),
                         s.name,

@@ -27,10 +27,11 @@ use rayon::prelude::*;
 use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
-use crate::rundir::{create_out_dir, run_to_dir_with};
+use crate::rundir::{claim_out_dir, create_out_dir, kept_rows, run_to_dir_with};
 use crate::runner::RunOutcome;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
+use crate::{say, signals, warn_line};
 
 use crate::figures::{FigureRun, Naming, render_runs};
 use entry::Source;
@@ -230,6 +231,10 @@ pub fn compare(
         .into_par_iter()
         .map(|p| run_one(p, out, options, &progress))
         .collect();
+    if signals::stop_requested() {
+        // Every run has stopped: say what the finished ones kept.
+        return Err(Failure::interrupted());
+    }
     let runs = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
     let simulation_seconds = started.elapsed().as_secs_f64();
 
@@ -385,6 +390,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
+    let _lock = claim_out_dir(&args.out, "--out")?;
     let total: u64 = entries.len() as u64 * (scenario.sim_config().steps as u64 + 1);
     let bar = progress_bar(total);
     let options = CompareOptions {
@@ -399,19 +405,18 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     let result = compare(&scenario, entries, &args.out, &options);
     bar.finish_and_clear();
     let c = result?;
-    println!("{}", c.table().markdown());
+    say!("{}", c.table().markdown());
     let failed: Vec<&ComparedRun> = c.failed().collect();
     for r in &failed {
         if let Some(e) = &r.outcome.error {
-            eprintln!("error: {} with {}: run failed: {e}", c.scenario, r.label);
-            eprintln!(
-                "error: {} keeps the {} finite rows before the fault",
-                r.dir.join("timeseries.csv").display(),
-                r.outcome.rows
+            warn_line!("error: {} with {}: run failed: {e}", c.scenario, r.label);
+            warn_line!(
+                "error: {}",
+                kept_rows(&r.dir.join("timeseries.csv"), &r.outcome, options.log_every)
             );
         }
     }
-    println!(
+    say!(
         "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \
          everything in {:.0} ms)",
         c.runs.len(),

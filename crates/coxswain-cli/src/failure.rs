@@ -1,13 +1,20 @@
 //! The error every subcommand ends with, and its exit code: 0 (success), 1 (a run failed:
-//! singularity, non-finite value, divergence), 2 (bad input: arguments, files, keys, values),
-//! 130 (interrupted).
+//! singularity, non-finite value, divergence), 2 (bad input: arguments, files, keys, values,
+//! an output directory in use), 128 + the signal's number when stopped by a signal (130
+//! SIGINT, 143 SIGTERM, 129 SIGHUP), 141 when standard output was closed (a closed pipe).
+
+use crate::signals;
+
+/// The exit code when standard output is a closed pipe: 128 + SIGPIPE (13), what a shell
+/// reports for a process ended by SIGPIPE.
+pub const CLOSED_PIPE: u8 = 141;
 
 /// An error with its exit code.
 #[derive(Debug)]
 pub struct Failure {
-    /// 1 for a failed run, 2 for bad input, 130 for an interrupt.
+    /// 1 for a failed run, 2 for bad input, 128 + N for signal N, 141 for a closed pipe.
     pub code: u8,
-    /// What to print, one problem per line.
+    /// What to print, one problem per line (nothing when empty).
     pub message: String,
 }
 
@@ -36,11 +43,62 @@ impl Failure {
         }
     }
 
-    /// The run was interrupted (exit code 130).
+    /// Stopped by a signal (exit code 128 + its number): which signal, and what was kept
+    /// ([`signals::kept_sentence`]).
     pub fn interrupted() -> Self {
+        Self::interrupted_with("")
+    }
+
+    /// [`Failure::interrupted`] with a further sentence (e.g. how to resume a sweep).
+    pub fn interrupted_with(note: &str) -> Self {
+        let sig = signals::received().unwrap_or(signal_hook::consts::SIGINT);
+        let mut message = format!(
+            "interrupted by {}: stopped at the next step; {}",
+            signals::name(sig),
+            signals::kept_sentence()
+        );
+        if !note.is_empty() {
+            message.push_str("; ");
+            message.push_str(note);
+        }
         Self {
-            code: 130,
-            message: "interrupted: no output was left under its final name".into(),
+            code: (128 + sig) as u8,
+            message,
         }
     }
+
+    /// Standard output is a closed pipe: stop quietly (exit code [`CLOSED_PIPE`], no message).
+    pub fn closed_pipe() -> Self {
+        Self {
+            code: CLOSED_PIPE,
+            message: String::new(),
+        }
+    }
+}
+
+/// Writes a line to standard output; a closed pipe (or any write error) becomes
+/// [`Failure::closed_pipe`], so the subcommand stops writing and unwinds.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::failure::write_stdout(format_args!("{}\n", format_args!($($arg)*)))?
+    };
+}
+
+/// Writes to standard output (see [`say!`]).
+pub fn write_stdout(args: std::fmt::Arguments<'_>) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(args)
+        .and_then(|()| out.flush())
+        .map_err(|_| Failure::closed_pipe())
+}
+
+/// Writes a line to standard error, ignoring a closed pipe (never a panic).
+#[macro_export]
+macro_rules! warn_line {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
 }

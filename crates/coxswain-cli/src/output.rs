@@ -30,7 +30,10 @@ impl PendingFile {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "output".into());
-        let temporary = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        if let Some(dir) = target.parent() {
+            crate::stale::clean_once(dir);
+        }
+        let temporary = target.with_file_name(crate::stale::temp_name(&name));
         let file = File::create(&temporary)
             .with_context(|| format!("cannot create {}", temporary.display()))?;
         Ok((
@@ -53,6 +56,7 @@ impl PendingFile {
             )
         })?;
         self.committed = true;
+        crate::signals::record_kept(&self.target);
         Ok(())
     }
 }
@@ -190,7 +194,7 @@ pub fn summary_json(outcome: &RunOutcome, duration: f64, step: f64) -> Value {
         "controller": outcome.scheme,
         "status": outcome.status(),
         "error": outcome.error.as_ref().map(|e| e.to_string()),
-        "steps": outcome.steps(),
+        "steps": outcome.steps,
         "metrics": metrics_json(outcome),
         "rows": outcome.rows,
         "duration": duration,

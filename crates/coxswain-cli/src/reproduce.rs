@@ -16,10 +16,11 @@ use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames
 use crate::failure::Failure;
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
-use crate::rundir::create_out_dir;
+use crate::rundir::claim_out_dir;
 use crate::runner::RunOutcome;
 use crate::scenario;
 use crate::trace::Trace;
+use crate::{say, signals, warn_line};
 
 /// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
 pub const CASE_FILES: [(u32, &str, &str); 2] = [
@@ -223,17 +224,17 @@ pub struct Reproduction {
 /// Runs the reproduction into `out`, then prints the metrics table and the claims.
 pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
     let r = reproduce_quiet(out)?;
-    println!("{}", r.markdown);
-    println!("## The paper's claims\n");
+    say!("{}", r.markdown);
+    say!("## The paper's claims\n");
     for c in &r.claims {
         let verdict = if c.confirmed {
             "confirmed"
         } else {
             "NOT confirmed"
         };
-        println!("- [{verdict}] {} ({})", c.text, c.evidence);
+        say!("- [{verdict}] {} ({})", c.text, c.evidence);
     }
-    println!(
+    say!(
         "\nwrote {} (4 runs in {:.0} ms, everything in {:.0} ms)",
         out.display(),
         r.simulation_seconds * 1e3,
@@ -265,7 +266,7 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
             .collect::<Result<Vec<_>, _>>()?;
         cases.push((case, s, entries));
     }
-    create_out_dir(out)?;
+    let _lock = claim_out_dir(out, "--out")?;
     let total: u64 = cases
         .iter()
         .map(|(_, s, e)| e.len() as u64 * (s.sim_config().steps as u64 + 1))
@@ -289,6 +290,9 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
         })
         .collect();
     bar.finish_and_clear();
+    if signals::stop_requested() {
+        return Err(Failure::interrupted());
+    }
     let comparisons = comparisons.into_iter().collect::<Result<Vec<_>, _>>()?;
     let simulated = comparisons
         .iter()
@@ -299,7 +303,7 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
         for r in c.failed() {
             any_failed = true;
             if let Some(e) = &r.outcome.error {
-                eprintln!(
+                warn_line!(
                     "error: {} with {}: run failed: {e}",
                     r.scenario.name,
                     r.scenario.controller.kind().label

@@ -2,6 +2,7 @@
 //! with it (the output directory, the scheme override, `timeseries.csv` + `summary.json`, the
 //! console summary).
 
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -9,9 +10,11 @@ use anyhow::Context;
 use coxswain::control::Controller;
 
 use crate::failure::Failure;
+use crate::lock::OutLock;
 use crate::output::{open_csv, summary_json, to_pretty, write_atomic};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario, controllers};
+use crate::{say, warn_line};
 
 /// Creates the output directory (an input error when impossible).
 pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
@@ -24,6 +27,71 @@ pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("--out {}: cannot create the directory", out.display()))
         .map_err(Failure::input_chain)
+}
+
+/// Creates the output directory `out` (named `flag` in errors) and takes its lock
+/// ([`OutLock`]): a second process aiming at it fails at once (exit code 2).
+pub fn claim_out_dir(out: &Path, flag: &str) -> Result<OutLock, Failure> {
+    create_out_dir(out)?;
+    OutLock::acquire(out, flag)
+}
+
+/// An upper bound of the bytes of one `timeseries.csv` row of `columns` columns: a shortest
+/// round-trip `f64` has at most 17 significant digits, a sign, a point and an exponent such
+/// as `e-308` (24 characters), and each field is followed by a comma or the newline.
+pub fn csv_row_bytes_bound(columns: usize) -> u64 {
+    columns as u64 * 25
+}
+
+/// The data rows of a run of `steps` steps logged every `log_every`-th step: `k = 0, K, 2K, …
+/// <= steps`.
+pub fn csv_rows(steps: usize, log_every: usize) -> u64 {
+    (steps / log_every.max(1)) as u64 + 1
+}
+
+/// Refuses (exit code 2) a time series whose estimated size (rows × the bound of a row's
+/// bytes) exceeds the free space of the file system holding `csv`, suggesting `--log-every`.
+fn check_free_space(
+    csv: &Path,
+    steps: usize,
+    log_every: usize,
+    columns: usize,
+) -> Result<(), Failure> {
+    let dir = csv.parent().unwrap_or(Path::new("."));
+    let Ok(st) = rustix::fs::statvfs(dir) else {
+        return Ok(());
+    };
+    let free = st.f_bavail.saturating_mul(st.f_frsize);
+    let rows = csv_rows(steps, log_every);
+    let per_row = csv_row_bytes_bound(columns);
+    let estimate = rows.saturating_mul(per_row);
+    if estimate <= free {
+        return Ok(());
+    }
+    // The smallest K whose estimate fits.
+    let fit_rows = (free / per_row).max(2);
+    let k = (steps as u64)
+        .div_ceil(fit_rows - 1)
+        .max(log_every as u64 + 1);
+    Err(Failure::input(format!(
+        "{}: the time series would take up to {estimate} bytes ({rows} rows × {per_row} bytes), \
+         more than the {free} bytes free on its file system; keep fewer rows with --log-every {k} \
+         (or more), or write elsewhere with --out",
+        csv.display()
+    )))
+}
+
+/// Counts the rows that reach the CSV writer.
+struct Counted<O> {
+    inner: O,
+    rows: usize,
+}
+
+impl<O: coxswain::sim::StepObserver> coxswain::sim::StepObserver for Counted<O> {
+    fn observe(&mut self, record: &coxswain::sim::StepRecord<'_>) -> ControlFlow<()> {
+        self.rows += 1;
+        self.inner.observe(record)
+    }
 }
 
 /// `scenario` run with the registered scheme `name` instead of its own.
@@ -60,19 +128,33 @@ pub fn run_command(
     if let Some(name) = scheme {
         scenario = with_scheme(scenario, name, &path.display().to_string())?;
     }
-    create_out_dir(out)?;
+    let _lock = claim_out_dir(out, "--out")?;
     let outcome = run_to_dir(&scenario, out, log_every, coxswain::sim::Discard)?;
-    print_summary(&outcome);
+    print_summary(&outcome)?;
     if let Some(e) = &outcome.error {
-        eprintln!("error: run failed: {e}");
-        eprintln!(
-            "error: {} keeps the {} finite rows before the fault; summary.json says \"status\": \"failed\"",
-            out.join("timeseries.csv").display(),
-            outcome.rows
+        warn_line!("error: run failed: {e}");
+        warn_line!(
+            "error: {}; summary.json says \"status\": \"failed\"",
+            kept_rows(&out.join("timeseries.csv"), &outcome, log_every)
         );
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What a failed run's CSV keeps: its rows and the steps simulated.
+pub fn kept_rows(csv: &Path, o: &RunOutcome, log_every: usize) -> String {
+    let every = if log_every > 1 {
+        format!(", logged every {log_every}")
+    } else {
+        String::new()
+    };
+    format!(
+        "{} keeps the {} finite rows before the fault ({} steps simulated{every})",
+        csv.display(),
+        o.rows,
+        o.steps
+    )
 }
 
 /// Runs `scenario` writing `DIR/timeseries.csv` (every `log_every`-th row) and
@@ -105,13 +187,23 @@ pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
 ) -> Result<RunOutcome, Failure> {
     let csv_path = out.join("timeseries.csv");
     let schema = coxswain::log::LogSchema::for_controller(controller);
+    check_free_space(
+        &csv_path,
+        scenario.sim_config().steps,
+        log_every,
+        schema.len(),
+    )?;
     let (pending_csv, csv) = open_csv(&csv_path, schema).map_err(Failure::input_chain)?;
     let mut csv = coxswain::sim::Decimate {
         every: log_every,
-        inner: csv,
+        inner: Counted {
+            inner: csv,
+            rows: 0,
+        },
     };
     let mut outcome =
         runner::execute_with(scenario, controller, (&mut csv, extra)).map_err(Failure::input)?;
+    outcome.rows = csv.inner.rows;
     if let Some(name) = name {
         outcome.scheme = name.to_owned();
         outcome.label = name.to_owned();
@@ -120,11 +212,12 @@ pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
         return Err(Failure::interrupted());
     }
     csv.inner
+        .inner
         .finish()
         .with_context(|| format!("cannot write {}", csv_path.display()))
         .map_err(Failure::runtime)?;
     for warning in outcome.warnings() {
-        eprintln!("warning: {}: {warning}", scenario.name);
+        warn_line!("warning: {}: {warning}", scenario.name);
     }
     let summary = summary_json(&outcome, scenario.duration, scenario.step);
     write_atomic(&out.join("summary.json"), &to_pretty(&summary)).map_err(Failure::runtime)?;
@@ -140,47 +233,50 @@ fn fmt_opt(v: Option<f64>, unit: &str, none: &str) -> String {
     }
 }
 
-/// Prints the one-screen summary of a run.
-pub fn print_summary(o: &RunOutcome) {
+/// Prints the one-screen summary of a run (a closed pipe stops it: [`Failure::closed_pipe`]).
+pub fn print_summary(o: &RunOutcome) -> Result<(), Failure> {
     let m = &o.metrics;
-    println!(
+    say!(
         "{} with {}: {} ({} steps)",
         o.scenario,
         o.label,
         o.status(),
-        o.steps()
+        o.steps
     );
-    let row = |label: &str, a: String, b: String| println!("  {label:<24}{a:<20}{b}");
-    row("", "z_e".into(), "theta_e".into());
+    let row = |label: &str, a: String, b: String| {
+        crate::failure::write_stdout(format_args!("  {label:<24}{a:<20}{b}\n"))
+    };
+    row("", "z_e".into(), "theta_e".into())?;
     row(
         "IAE",
         fmt_opt(Some(m.iae_z_e), "m·s", "—"),
         fmt_opt(Some(m.iae_theta_e), "rad·s", "—"),
-    );
+    )?;
     row(
         "steady-state max |e|",
         fmt_opt(m.ss_max_abs_z_e, "m", "—"),
         fmt_opt(m.ss_max_abs_theta_e, "rad", "—"),
-    );
+    )?;
     row(
         "settling time",
         fmt_opt(m.settling_time_z_e, "s", "never"),
         fmt_opt(m.settling_time_theta_e, "s", "never"),
-    );
-    row("", "surge".into(), "yaw".into());
+    )?;
+    row("", "surge".into(), "yaw".into())?;
     row(
         "RMS of D - D_hat",
         fmt_opt(m.rms_D_u_error, "N", "—"),
         fmt_opt(m.rms_D_r_error, "N·m", "—"),
-    );
+    )?;
     row(
         "max |tau|",
         fmt_opt(Some(m.max_abs_tau_u), "N", "—"),
         fmt_opt(Some(m.max_abs_tau_r), "N·m", "—"),
-    );
+    )?;
     row(
         "integral of |tau| dt",
         fmt_opt(Some(m.int_abs_tau_u), "N·s", "—"),
         fmt_opt(Some(m.int_abs_tau_r), "N·m·s", "—"),
-    );
+    )?;
+    Ok(())
 }

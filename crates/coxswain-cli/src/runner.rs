@@ -2,7 +2,6 @@
 //! every step streamed to the caller's observer, and the outcome summarised.
 
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
 use coxswain::log::LogSchema;
@@ -11,9 +10,6 @@ use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, Termination, simu
 use coxswain::vessel::{InvalidVessel, VesselState};
 
 use crate::scenario::CheckedScenario;
-
-/// Set by the signal handler: running simulations stop at their next step.
-pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// Why a checked scenario could not be set up (never, for a scenario that passed its checks:
 /// the rules of the parts are part of the scenario's).
@@ -64,9 +60,13 @@ pub struct RunOutcome {
     pub label: String,
     /// The fault that stopped the run, if any.
     pub error: Option<SimError>,
-    /// Whether the run was stopped by an interrupt.
+    /// Whether the run was stopped by a signal ([`crate::signals`]).
     pub interrupted: bool,
-    /// Number of steps `k` observed (rows of the full time series).
+    /// Steps simulated: the last good step's index `k` (the planned `N` for a completed run).
+    pub steps: usize,
+    /// Data rows of the run's `timeseries.csv`: with `--log-every K`, the steps `k` that are
+    /// multiples of `K`, for `k = 0..=steps` (`steps + 1` without decimation, and for a run
+    /// that writes no CSV).
     pub rows: usize,
     /// Metrics over the observed steps.
     pub metrics: Metrics,
@@ -86,11 +86,6 @@ impl RunOutcome {
         } else {
             "failed"
         }
-    }
-
-    /// Steps completed: rows − 1 (the planned `N` for a completed run).
-    pub fn steps(&self) -> usize {
-        self.rows.saturating_sub(1)
     }
 
     /// The warnings of the run, one line each.
@@ -113,7 +108,7 @@ struct Watching<'a, O> {
 
 impl<O: StepObserver> StepObserver for Watching<'_, O> {
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if INTERRUPTED.load(Ordering::Relaxed) {
+        if crate::signals::stop_requested() {
             return ControlFlow::Break(());
         }
         self.metrics.add(record);
@@ -197,7 +192,7 @@ pub fn execute_with<O: StepObserver>(
     let (rows, last) = (watch.rows, watch.last);
     let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
     let interrupted =
-        matches!(result, Ok(Termination::Stopped { .. })) && INTERRUPTED.load(Ordering::Relaxed);
+        matches!(result, Ok(Termination::Stopped { .. })) && crate::signals::stop_requested();
     let kind = scenario.controller.kind();
     Ok(RunOutcome {
         scenario: scenario.name.clone(),
@@ -205,6 +200,7 @@ pub fn execute_with<O: StepObserver>(
         label: kind.label.to_owned(),
         error: result.err(),
         interrupted,
+        steps: rows.saturating_sub(1),
         rows,
         metrics: metrics.finish(),
         last,

@@ -74,7 +74,7 @@ fn render(c: &Comparison, source: Option<&ScenarioSource>, base: &Path) -> Resul
             escape(&r.label),
             escape(&o.scheme),
             o.status(),
-            o.steps(),
+            o.steps,
             o.error
                 .as_ref()
                 .map_or_else(String::new, |e| escape(&e.to_string()))

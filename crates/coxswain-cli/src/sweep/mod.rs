@@ -13,32 +13,45 @@
 //! - [`table`] writes and reads `runs.csv` and `manifest.json` and merges shards;
 //! - [`plot`] draws the box plots and the HTML report.
 //!
+//! - [`stream`] runs a shard's indices in bounded memory into the progress log of [`resume`];
+//! - [`spill`] and [`stats`] summarise any number of runs in bounded memory.
+//!
 //! This module holds the commands: it runs the indices, then writes the outputs.
 
 pub mod file;
 pub mod plot;
+pub mod resume;
+pub mod spill;
 pub mod stats;
+pub mod stream;
 pub mod table;
 pub mod vary;
 
-use std::io::IsTerminal;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::Ordering;
 
 use anyhow::Context;
 use coxswain::sim::Discard;
-use rayon::prelude::*;
 
 use crate::failure::Failure;
-use crate::output::{to_pretty, write_atomic};
-use crate::rundir::{create_out_dir, run_to_dir};
-use crate::runner::INTERRUPTED;
+use crate::output::{PendingFile, to_pretty, write_atomic};
+use crate::rundir::{claim_out_dir, create_out_dir, run_to_dir};
+use crate::{say, warn_line};
 use file::checked_draw;
 pub use file::{Dist, InvalidDraw, Sweep, SweepFileError, Variant, fnv1a};
+use resume::ProgressLog;
+use stats::{Summarizer, Summary};
+use stream::{Ended, run_positions, shard_len};
 pub use table::MergeError;
 use table::{Manifest, Row, runs_csv};
 pub use vary::VaryKey;
+
+/// The most runs a sweep may have (`runs`): 10⁷. Memory does not grow with the runs except
+/// for the box plots' dots and the failed runs' indices (see [`stats::Summarizer`]), which
+/// this keeps under 100 MB with two variants; runs.csv takes about 300 bytes per run and
+/// variant.
+pub const MAX_RUNS: usize = 10_000_000;
 
 /// `coxswain sweep` arguments.
 #[derive(Debug, clap::Args)]
@@ -52,9 +65,18 @@ pub struct SweepArgs {
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub threads: Option<u64>,
     /// Run only the runs with index % N == I and write runs.csv + manifest.json for them
-    /// (combine the shards with `coxswain merge`).
-    #[arg(long, value_name = "I/N", conflicts_with = "rerun")]
+    /// (combine the shards with `coxswain merge`). `auto` takes I and N from a Slurm job
+    /// array (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT) or from a
+    /// Kubernetes Indexed Job (JOB_COMPLETION_INDEX, with N from --shards).
+    #[arg(long, value_name = "I/N|auto", conflicts_with = "rerun")]
     pub shard: Option<String>,
+    /// The shard count N for `--shard auto` in a Kubernetes Indexed Job (its `completions`);
+    /// under Slurm, when given, it must equal SLURM_ARRAY_TASK_COUNT.
+    #[arg(long, value_name = "N", requires = "shard", value_parser = clap::value_parser!(u64).range(1..))]
+    pub shards: Option<u64>,
+    /// Discard a previous partial result in --out (its progress.log) and start over.
+    #[arg(long, conflicts_with = "rerun")]
+    pub fresh: bool,
     /// Re-run run K alone with every variant, writing `DIR/run-K-<variant>/` time series.
     #[arg(long, value_name = "K")]
     pub rerun: Option<usize>,
@@ -71,17 +93,27 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
-/// A `--shard` value that is not `I/N` with `0 <= I < N`.
+/// A `--shard` value that is not `I/N` with `0 <= I < N`, or an `auto` that cannot be
+/// resolved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("--shard {shard}: must be I/N with integers 0 <= I < N")]
-pub struct ShardError {
-    /// The value given.
-    pub shard: String,
+pub enum ShardError {
+    /// Not `I/N` with `0 <= I < N` (nor `auto`).
+    #[error("--shard {shard}: must be I/N with integers 0 <= I < N, or auto")]
+    Syntax {
+        /// The value given.
+        shard: String,
+    },
+    /// `--shard auto` found no scheduler's variables, or bad ones.
+    #[error("--shard auto: {0}")]
+    Auto(String),
+    /// `--shards` without `--shard auto`.
+    #[error("--shards {0}: only with --shard auto")]
+    ShardsWithoutAuto(u64),
 }
 
 /// Parses `I/N` with `0 <= I < N`.
 pub fn parse_shard(s: &str) -> Result<(usize, usize), ShardError> {
-    let bad = || ShardError { shard: s.into() };
+    let bad = || ShardError::Syntax { shard: s.into() };
     let (i, n) = s.split_once('/').ok_or_else(bad)?;
     let i: usize = i.trim().parse().map_err(|_| bad())?;
     let n: usize = n.trim().parse().map_err(|_| bad())?;
@@ -91,84 +123,183 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), ShardError> {
     Ok((i, n))
 }
 
-/// Runs `indices` (in parallel on `threads` threads, default all cores) with a progress bar on
-/// a terminal; rows sorted by run index then variant order.
-pub fn run_indices(
-    sweep: &Sweep,
-    indices: &[usize],
-    threads: Option<usize>,
-) -> Result<Vec<Row>, Failure> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| Failure::runtime(anyhow::anyhow!("cannot start the worker threads: {e}")))?;
-    let target = if std::io::stderr().is_terminal() {
-        indicatif::ProgressDrawTarget::stderr()
-    } else {
-        indicatif::ProgressDrawTarget::hidden()
+/// Resolves `--shard` (`I/N` or `auto`) and `--shards`; `env` reads an environment variable.
+/// `auto`: under Slurm (SLURM_ARRAY_TASK_ID set), I = SLURM_ARRAY_TASK_ID −
+/// SLURM_ARRAY_TASK_MIN (0 when unset) and N = SLURM_ARRAY_TASK_COUNT (a contiguous array
+/// such as `--array=0-3`); in a Kubernetes Indexed Job, I = JOB_COMPLETION_INDEX and N =
+/// `--shards`.
+pub fn resolve_shard(
+    shard: &str,
+    shards: Option<u64>,
+    env: impl Fn(&str) -> Option<String>,
+) -> Result<(usize, usize), ShardError> {
+    if shard.trim() != "auto" {
+        if let Some(n) = shards {
+            return Err(ShardError::ShardsWithoutAuto(n));
+        }
+        return parse_shard(shard);
+    }
+    let auto = |m: String| ShardError::Auto(m);
+    let number = |name: &str| -> Result<Option<usize>, ShardError> {
+        match env(name) {
+            None => Ok(None),
+            Some(v) => v
+                .trim()
+                .parse()
+                .map(Some)
+                .map_err(|_| auto(format!("{name}={v:?} is not a non-negative integer"))),
+        }
     };
-    let bar = indicatif::ProgressBar::with_draw_target(Some(indices.len() as u64), target);
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} runs  elapsed {elapsed_precise}  ETA {eta_precise}",
-    ) {
-        bar.set_style(style);
+    let (i, n) = if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+        let n = number("SLURM_ARRAY_TASK_COUNT")?.ok_or_else(|| {
+            auto("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not".into())
+        })?;
+        let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+        if let Some(s) = shards
+            && s as usize != n
+        {
+            return Err(auto(format!(
+                "--shards {s} differs from SLURM_ARRAY_TASK_COUNT={n}"
+            )));
+        }
+        let i = id.checked_sub(min).filter(|&i| i < n).ok_or_else(|| {
+            auto(format!(
+                "SLURM_ARRAY_TASK_ID={id} with SLURM_ARRAY_TASK_MIN={min} and SLURM_ARRAY_TASK_COUNT={n}: the array must be contiguous, such as --array=0-{}",
+                n.saturating_sub(1)
+            ))
+        })?;
+        (i, n)
+    } else if let Some(i) = number("JOB_COMPLETION_INDEX")? {
+        let n = shards.ok_or_else(|| {
+            auto("JOB_COMPLETION_INDEX is set: give the shard count (the Job's completions) with --shards N".into())
+        })? as usize;
+        if i >= n {
+            return Err(auto(format!(
+                "JOB_COMPLETION_INDEX={i} is not below --shards {n}"
+            )));
+        }
+        (i, n)
+    } else {
+        return Err(auto(
+            "neither SLURM_ARRAY_TASK_ID (a Slurm job array) nor JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) is set"
+                .into(),
+        ));
+    };
+    if n == 0 {
+        return Err(auto("the shard count is 0".into()));
     }
-    let rows: Vec<Vec<Row>> = pool.install(|| {
-        indices
-            .par_iter()
-            .map(|&k| {
-                let rows = if INTERRUPTED.load(Ordering::Relaxed) {
-                    Vec::new()
-                } else {
-                    sweep.run(k)
-                };
-                bar.inc(1);
-                rows
-            })
-            .collect()
-    });
-    bar.finish_and_clear();
-    if INTERRUPTED.load(Ordering::Relaxed) {
-        return Err(Failure::interrupted());
-    }
-    Ok(rows.into_iter().flatten().collect())
+    Ok((i, n))
+}
+
+/// The worker threads: `--threads`, or one per core.
+fn thread_count(threads: Option<u64>) -> usize {
+    threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, usize::from),
+        |n| n as usize,
+    )
 }
 
 /// `coxswain sweep`.
 pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
     let sweep = Sweep::load(&args.sweep).map_err(Failure::input)?;
     let shard = match &args.shard {
-        Some(s) => Some(parse_shard(s).map_err(Failure::input)?),
+        Some(s) => {
+            Some(resolve_shard(s, args.shards, |k| std::env::var(k).ok()).map_err(Failure::input)?)
+        }
         None => None,
     };
-    let threads = args.threads.map(|n| n as usize);
+    if sweep.runs > MAX_RUNS {
+        return Err(Failure::input(format!(
+            "{}: key `runs` = {}: must be at most {MAX_RUNS} (split a larger study into several sweeps with different seeds)",
+            sweep.file, sweep.runs
+        )));
+    }
     if let Some(k) = args.rerun {
         return rerun(&sweep, k, &args.out);
     }
     let (index, count) = shard.unwrap_or((0, 1));
-    create_out_dir(&args.out)?;
-    let indices: Vec<usize> = (0..sweep.runs).filter(|k| k % count == index).collect();
-    let start = std::time::Instant::now();
-    let rows = run_indices(&sweep, &indices, threads)?;
-    let elapsed = start.elapsed().as_secs_f64();
+    let _lock = claim_out_dir(&args.out, "--out")?;
     let manifest = sweep.manifest(index, count);
-    if count == 1 {
-        write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
-    } else {
-        write_shard(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+    let total = shard_len(sweep.runs, index, count);
+    let nv = sweep.variants.len();
+    let mut log = ProgressLog::open(&args.out, &manifest, args.fresh).map_err(Failure::input)?;
+    check_log(&log, &manifest, (index, count), nv).map_err(Failure::input_chain)?;
+    let resumed = log.done;
+    if resumed > 0 && resumed < total {
+        warn_line!(
+            "resuming {}: {resumed} of {total} runs already done",
+            log.path().display()
+        );
     }
-    let failed = rows.iter().filter(|r| !r.completed()).count();
-    println!(
-        "{}: {} runs x {} variants in {elapsed:.1} s ({failed} failed) -> {}",
+    let start = std::time::Instant::now();
+    let ended = run_positions(
+        &sweep,
+        &manifest,
+        (index, count),
+        total,
+        &mut log,
+        thread_count(args.threads),
+    )
+    .map_err(Failure::runtime)?;
+    if let Ended::Interrupted = ended {
+        return Err(Failure::interrupted_with(&format!(
+            "{} records {} of {total} runs: run the same command again to resume (--fresh starts over)",
+            log.path().display(),
+            log.done
+        )));
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    let (summary, failed) = write_outputs(&args.out, &manifest, count == 1, |f| {
+        log.for_each_run(&manifest, |rows| rows.into_iter().try_for_each(&mut *f))
+    })
+    .map_err(Failure::runtime)?;
+    std::fs::remove_file(log.path())
+        .with_context(|| format!("cannot remove {}", log.path().display()))
+        .map_err(Failure::runtime)?;
+    say!(
+        "{}: {} runs x {} variants in {elapsed:.1} s ({failed} failed{}) -> {}",
         sweep.name,
-        indices.len(),
-        sweep.variants.len(),
+        total,
+        nv,
+        if resumed > 0 {
+            format!(", {resumed} runs from an earlier attempt")
+        } else {
+            String::new()
+        },
         args.out.display()
     );
-    if count == 1 {
-        print!("{}", stats::console_summary(&manifest, &rows));
+    if let Some(s) = summary {
+        crate::failure::write_stdout(format_args!("{}", stats::console_summary(&s)))?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Checks that the progress log holds runs `index, index + count, …` in order, each with
+/// every variant.
+fn check_log(
+    log: &ProgressLog,
+    m: &Manifest,
+    (index, count): (usize, usize),
+    nv: usize,
+) -> anyhow::Result<()> {
+    let mut p = 0usize;
+    log.for_each_run(m, |rows| {
+        let run = index + p * count;
+        let ok = rows.len() == nv
+            && rows
+                .iter()
+                .zip(&m.variants)
+                .all(|(r, v)| r.run == run && r.variant == *v);
+        anyhow::ensure!(
+            ok,
+            "{}: line {}: expected run {run} with variants {}: the log is damaged; discard it with --fresh",
+            log.path().display(),
+            p + 2,
+            m.variants.join(", ")
+        );
+        p += 1;
+        Ok(())
+    })
 }
 
 fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
@@ -178,7 +309,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
             sweep.runs
         )));
     }
-    create_out_dir(out)?;
+    let _lock = claim_out_dir(out, "--out")?;
     let draws = sweep.draw(k);
     let mut rows = Vec::new();
     for (i, v) in sweep.variants.iter().enumerate() {
@@ -192,7 +323,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
                 Row::from_outcome(k, v.name.clone(), draws.clone(), &o)
             }
         };
-        println!(
+        say!(
             "run {k} {}: {}{}",
             v.name,
             row.status(),
@@ -208,7 +339,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
     let csv = runs_csv(&manifest, &rows);
     write_atomic(&out.join(format!("run-{k}.csv")), csv.as_bytes()).map_err(Failure::runtime)?;
     for ((key, _), x) in sweep.vary.iter().zip(&draws) {
-        println!("  {} = {x}", key.name());
+        say!("  {} = {x}", key.name());
     }
     if rows.iter().all(Row::completed) {
         Ok(ExitCode::SUCCESS)
@@ -220,10 +351,12 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 /// `coxswain merge`.
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
-    create_out_dir(&args.out)?;
-    write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
-    let failed = rows.iter().filter(|r| !r.completed()).count();
-    println!(
+    let _lock = claim_out_dir(&args.out, "--out")?;
+    let (summary, failed) = write_outputs(&args.out, &manifest, true, |f| {
+        rows.iter().cloned().try_for_each(&mut *f)
+    })
+    .map_err(Failure::runtime)?;
+    say!(
         "{}: merged {} shard(s), {} runs x {} variants ({failed} failed) -> {}",
         manifest.sweep,
         args.dirs.len(),
@@ -231,7 +364,9 @@ pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
         manifest.variants.len(),
         args.out.display()
     );
-    print!("{}", stats::console_summary(&manifest, &rows));
+    if let Some(s) = summary {
+        crate::failure::write_stdout(format_args!("{}", stats::console_summary(&s)))?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -244,16 +379,71 @@ pub fn write_shard(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()>
 /// Writes every output of a whole sweep: `runs.csv`, `manifest.json`, `summary.json`,
 /// `summary.md`, `plots/*.{svg,png}` and `report.html`.
 pub fn write_all(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
-    let s = stats::summarize(m, rows);
-    let plots = plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
-    write_atomic(
-        &dir.join("summary.json"),
-        &to_pretty(&stats::summary_json(m, &s)),
-    )?;
-    write_atomic(&dir.join("summary.md"), stats::summary_md(m, &s).as_bytes())?;
-    write_atomic(
-        &dir.join("report.html"),
-        plot::report_html(m, &s, &plots).as_bytes(),
-    )?;
-    write_shard(dir, m, rows)
+    write_outputs(dir, m, true, |f| rows.iter().cloned().try_for_each(&mut *f)).map(|_| ())
+}
+
+/// A source of rows in run order: it calls its argument on each.
+type RowSink<'a> = &'a mut dyn FnMut(Row) -> anyhow::Result<()>;
+
+/// Writes a shard's outputs (`runs.csv`, `manifest.json`) or, with `whole`, every output of
+/// a sweep, reading the rows once from `rows` (sorted by run, then variant) and holding none
+/// of them: `runs.csv` is streamed to its temporary file and the summary's values spilled
+/// ([`Summarizer::spilled`]). `runs.csv` and `manifest.json` are placed last. Returns the
+/// summary (of a whole sweep) and the number of failed rows.
+pub fn write_outputs(
+    dir: &Path,
+    m: &Manifest,
+    whole: bool,
+    rows: impl FnOnce(RowSink<'_>) -> anyhow::Result<()>,
+) -> anyhow::Result<(Option<Summary>, usize)> {
+    let csv_path = dir.join("runs.csv");
+    let (pending, file) = PendingFile::create(&csv_path)?;
+    let mut csv = BufWriter::with_capacity(1 << 16, file);
+    let mut summarizer = if whole {
+        Some(Summarizer::spilled(m, dir).context("cannot write the summary's temporary files")?)
+    } else {
+        None
+    };
+    let mut failed = 0usize;
+    let write_err =
+        |e| anyhow::Error::new(e).context(format!("cannot write {}", csv_path.display()));
+    writeln!(csv, "{}", m.header()).map_err(write_err)?;
+    rows(&mut |r: Row| {
+        failed += usize::from(!r.completed());
+        writeln!(csv, "{}", table::runs_csv_line(m, &r)).map_err(write_err)?;
+        if let Some(s) = &mut summarizer {
+            s.add(&r)
+                .context("cannot write the summary's temporary files")?;
+        }
+        Ok(())
+    })?;
+    let file = csv
+        .into_inner()
+        .map_err(|e| anyhow::Error::new(e.into_error()))
+        .and_then(|f| f.sync_data().map(|()| f).map_err(anyhow::Error::new))
+        .with_context(|| format!("cannot write {}", csv_path.display()))?;
+    drop(file);
+    let summary = match summarizer {
+        None => None,
+        Some(s) => {
+            let s = s
+                .finish()
+                .context("cannot read the summary's temporary files")?;
+            let plots =
+                plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
+            write_atomic(
+                &dir.join("summary.json"),
+                &to_pretty(&stats::summary_json(m, &s)),
+            )?;
+            write_atomic(&dir.join("summary.md"), stats::summary_md(m, &s).as_bytes())?;
+            write_atomic(
+                &dir.join("report.html"),
+                plot::report_html(m, &s, &plots).as_bytes(),
+            )?;
+            Some(s)
+        }
+    };
+    pending.commit()?;
+    write_atomic(&dir.join("manifest.json"), &to_pretty(&m.to_json()))?;
+    Ok((summary, failed))
 }

@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use super::stats::{
-    MAIN_METRICS, Summary, fmt_num, median_p5_p95, metric_index, metric_info, metric_info_at,
-    stats_cells,
+    MAIN_METRICS, Stats, Summary, fmt_num, median_p5_p95, metric_index, metric_info,
+    metric_info_at, stats_cells,
 };
 use super::table::Manifest;
 use crate::figures::axes::{Axis, superscript};
@@ -114,23 +114,19 @@ fn value_axis(lo: f64, hi: f64, log: bool) -> ValueAxis {
 fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
     let k = metric_index(metric);
     let (_, unit, label) = metric_info_at(k);
-    let all: Vec<f64> = s
-        .variants
-        .iter()
-        .flat_map(|v| v.values[k].iter().copied())
-        .collect();
+    let all: Vec<Stats> = s.variants.iter().filter_map(|v| v.stats[k]).collect();
     if all.is_empty() {
         return None;
     }
     let (lo, hi) = all
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), st| {
+            (a.min(st.min), b.max(st.max))
         });
     let log = lo > 0.0 && hi / lo > 30.0;
     let axis = value_axis(lo, hi, log);
     let title = format!("{label} by variant");
-    let completed: usize = s.variants.iter().map(|v| v.values[k].len()).sum();
+    let completed: usize = all.iter().map(|st| st.n).sum();
     let runs: usize = s.variants.iter().map(|v| v.runs).sum();
     let caption = format!(
         "{completed} of {runs} runs, completed with the metric defined, over {} variants. Box: \
@@ -202,7 +198,11 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
         scene.text(
             cx,
             top + ph + 40.0,
-            &format!("n = {}, failed {}", v.values[k].len(), v.failed),
+            &format!(
+                "n = {}, failed {}",
+                v.stats[k].map_or(0, |st| st.n),
+                v.failed
+            ),
             &count,
         );
         let Some(st) = v.stats[k] else { continue };
@@ -229,9 +229,13 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
             y(st.median),
             &Stroke::solid(INK, 3.0),
         );
-        for &x in &v.values[k] {
-            if x < st.p5 || x > st.p95 {
-                scene.circle(cx, y(x), 2.5, c);
+        // One dot per quarter pixel: more would draw over each other (and a dot per run
+        // would grow the plot with the sweep).
+        let mut drawn = std::collections::HashSet::new();
+        for &x in &v.beyond[k] {
+            let yy = y(x);
+            if drawn.insert((yy * 4.0).round() as i64) {
+                scene.circle(cx, yy, 2.5, c);
             }
         }
         scene.end_group();
@@ -380,7 +384,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::super::stats::{Stats, VariantSummary};
+    use super::super::stats::VariantSummary;
     use super::*;
 
     fn summary(values: &[&[f64]]) -> Summary {
@@ -390,16 +394,22 @@ mod tests {
             .enumerate()
             .map(|(i, v)| {
                 let mut stats = vec![None; coxswain::metrics::METRICS.len()];
-                let mut all = vec![Vec::new(); coxswain::metrics::METRICS.len()];
+                let mut beyond = vec![Vec::new(); coxswain::metrics::METRICS.len()];
                 stats[k] = Stats::of(v);
-                all[k] = v.to_vec();
+                if let Some(st) = stats[k] {
+                    beyond[k] = v
+                        .iter()
+                        .copied()
+                        .filter(|&x| x < st.p5 || x > st.p95)
+                        .collect();
+                }
                 VariantSummary {
                     name: format!("variant_{i}"),
                     runs: v.len() + 1,
                     failed: 1,
                     failed_runs: vec![v.len()],
                     stats,
-                    values: all,
+                    beyond,
                 }
             })
             .collect();

@@ -7,6 +7,9 @@ use std::fmt::Write as _;
 use coxswain::metrics::METRICS;
 use serde_json::{Value, json};
 
+use std::path::Path;
+
+use super::spill::{Column, IN_MEMORY, order_statistics};
 use super::table::{Manifest, Row};
 pub use crate::output::format_significant as fmt_num;
 use crate::output::json_number;
@@ -85,8 +88,9 @@ pub struct VariantSummary {
     pub failed_runs: Vec<usize>,
     /// Per metric ([`METRICS`] order): the statistics over completed runs.
     pub stats: Vec<Option<Stats>>,
-    /// Per metric: the values over completed runs (for the plots).
-    pub values: Vec<Vec<f64>>,
+    /// Per metric: the values beyond the 5th and 95th percentiles, in run order (the dots of
+    /// the box plots; kept for [`MAIN_METRICS`] only, empty for the others).
+    pub beyond: Vec<Vec<f64>>,
 }
 
 /// A paired comparison of two variants on one metric.
@@ -111,77 +115,251 @@ pub struct Summary {
     pub pairs: Vec<(usize, usize, Vec<PairStat>)>,
 }
 
-/// Computes the summary of `rows` (sorted by run then variant).
+/// Computes the summary of `rows` (sorted by run then variant), in memory.
 pub fn summarize(m: &Manifest, rows: &[Row]) -> Summary {
-    let nv = m.variants.len();
-    let idx = |name: &str| m.variants.iter().position(|v| v == name);
-    let mut variants: Vec<VariantSummary> = m
-        .variants
-        .iter()
-        .map(|name| VariantSummary {
-            name: name.clone(),
-            runs: 0,
-            failed: 0,
-            failed_runs: Vec::new(),
-            stats: Vec::new(),
-            values: vec![Vec::new(); METRICS.len()],
-        })
-        .collect();
-    // by_run[run][variant] = metrics of completed runs.
-    let mut by_run: std::collections::BTreeMap<usize, Vec<Option<Vec<Option<f64>>>>> =
-        std::collections::BTreeMap::new();
+    let mut s = Summarizer::in_memory(m);
     for r in rows {
-        let Some(i) = idx(&r.variant) else { continue };
-        let v = &mut variants[i];
+        s.add(r).expect("in-memory columns cannot fail");
+    }
+    s.finish().expect("in-memory columns cannot fail")
+}
+
+/// The summary of rows given one at a time, sorted by run then variant, in memory that does
+/// not grow with the number of runs when spilled ([`Summarizer::spilled`]): the metrics go to
+/// one column file per metric (8 bytes per run and variant), read back one metric at a time;
+/// what stays in memory is the failed run indices and the box plots' dots (the values
+/// beyond the 5th and 95th percentiles of the [`MAIN_METRICS`]: 10 % of the completed runs,
+/// 8 bytes each, per main metric and variant).
+pub struct Summarizer {
+    names: Vec<String>,
+    variants: Vec<VariantSummary>,
+    /// One column per metric: per run, every variant's value (`NaN` when not completed or
+    /// undefined).
+    columns: Vec<Column>,
+    /// The run being gathered and its values (`variant * 16 + metric`).
+    current: Option<usize>,
+    pending: Vec<f64>,
+}
+
+impl Summarizer {
+    fn with_columns(m: &Manifest, columns: Vec<Column>) -> Self {
+        let nv = m.variants.len();
+        Self {
+            names: m.variants.clone(),
+            variants: m
+                .variants
+                .iter()
+                .map(|name| VariantSummary {
+                    name: name.clone(),
+                    runs: 0,
+                    failed: 0,
+                    failed_runs: Vec::new(),
+                    stats: Vec::new(),
+                    beyond: vec![Vec::new(); METRICS.len()],
+                })
+                .collect(),
+            columns,
+            current: None,
+            pending: vec![f64::NAN; nv * METRICS.len()],
+        }
+    }
+
+    /// A summarizer keeping its columns in memory.
+    pub fn in_memory(m: &Manifest) -> Self {
+        let columns = METRICS.iter().map(|_| Column::Memory(Vec::new())).collect();
+        Self::with_columns(m, columns)
+    }
+
+    /// A summarizer spilling its columns to temporary files in `dir`.
+    pub fn spilled(m: &Manifest, dir: &Path) -> std::io::Result<Self> {
+        let columns = METRICS
+            .iter()
+            .map(|d| Column::in_dir(dir, &format!("stats-{}", d.key)))
+            .collect::<std::io::Result<_>>()?;
+        Ok(Self::with_columns(m, columns))
+    }
+
+    fn flush_run(&mut self) -> std::io::Result<()> {
+        if self.current.take().is_none() {
+            return Ok(());
+        }
+        let nv = self.variants.len();
+        let nm = METRICS.len();
+        for (k, column) in self.columns.iter_mut().enumerate() {
+            for i in 0..nv {
+                column.push(self.pending[i * nm + k])?;
+            }
+        }
+        self.pending.iter_mut().for_each(|x| *x = f64::NAN);
+        Ok(())
+    }
+
+    /// Adds one row (rows sorted by run, then variant).
+    pub fn add(&mut self, r: &Row) -> std::io::Result<()> {
+        let Some(i) = self.names.iter().position(|v| *v == r.variant) else {
+            return Ok(());
+        };
+        if self.current != Some(r.run) {
+            self.flush_run()?;
+            self.current = Some(r.run);
+        }
+        let v = &mut self.variants[i];
         v.runs += 1;
         if r.completed() {
-            for (vals, x) in v.values.iter_mut().zip(&r.metrics) {
-                if let Some(x) = x {
-                    vals.push(*x);
-                }
+            let nm = METRICS.len();
+            for (k, x) in r.metrics.iter().enumerate() {
+                self.pending[i * nm + k] = x.unwrap_or(f64::NAN);
             }
         } else {
             v.failed += 1;
             v.failed_runs.push(r.run);
         }
-        by_run.entry(r.run).or_insert_with(|| vec![None; nv])[i] =
-            r.completed().then(|| r.metrics.clone());
+        Ok(())
     }
-    for v in &mut variants {
-        v.stats = v.values.iter().map(|vals| Stats::of(vals)).collect();
-    }
-    let mut pairs = Vec::new();
-    for a in 0..nv {
-        for b in a + 1..nv {
-            let stats = (0..16)
-                .map(|k| {
-                    let (mut n, mut wa, mut wb, mut ratios) = (0usize, 0usize, 0usize, Vec::new());
-                    for per in by_run.values() {
-                        if let (Some(Some(ma)), Some(Some(mb))) =
-                            (per[a].as_ref().map(|m| m[k]), per[b].as_ref().map(|m| m[k]))
-                        {
-                            n += 1;
-                            wa += usize::from(ma < mb);
-                            wb += usize::from(mb < ma);
-                            if mb != 0.0 {
-                                ratios.push(ma / mb);
-                            }
+
+    /// Computes the statistics, one metric at a time.
+    pub fn finish(mut self) -> std::io::Result<Summary> {
+        self.flush_run()?;
+        let nv = self.variants.len();
+        let mut pair_stats: Vec<(usize, usize, Vec<PairStat>)> = (0..nv)
+            .flat_map(|a| (a + 1..nv).map(move |b| (a, b, Vec::new())))
+            .collect();
+        for k in 0..METRICS.len() {
+            let column = &mut self.columns[k];
+            let main = MAIN_METRICS.contains(&METRICS[k].key);
+            for i in 0..nv {
+                let st = variant_stats(column, nv, i)?;
+                if main && let Some(st) = st {
+                    let mut beyond = Vec::new();
+                    each_of(column, nv, i, |x| {
+                        if x < st.p5 || x > st.p95 {
+                            beyond.push(x);
                         }
-                    }
-                    ratios.retain(|x: &f64| x.is_finite());
-                    ratios.sort_by(f64::total_cmp);
-                    PairStat {
-                        n,
-                        win_rate_a: (n > 0).then(|| wa as f64 / n as f64),
-                        win_rate_b: (n > 0).then(|| wb as f64 / n as f64),
-                        median_ratio: (!ratios.is_empty()).then(|| quantile(&ratios, 0.5)),
-                    }
-                })
-                .collect();
-            pairs.push((a, b, stats));
+                    })?;
+                    self.variants[i].beyond[k] = beyond;
+                }
+                self.variants[i].stats.push(st);
+            }
+            for (a, b, stats) in &mut pair_stats {
+                stats.push(pair_stat(column, nv, *a, *b)?);
+            }
         }
+        Ok(Summary {
+            variants: self.variants,
+            pairs: pair_stats,
+        })
     }
-    Summary { variants, pairs }
+}
+
+/// Calls `f` on variant `i`'s defined values of a column, in run order.
+fn each_of(
+    column: &mut Column,
+    nv: usize,
+    i: usize,
+    mut f: impl FnMut(f64),
+) -> std::io::Result<()> {
+    let mut j = 0usize;
+    column.for_each(|x| {
+        if j % nv == i && !x.is_nan() {
+            f(x);
+        }
+        j += 1;
+    })
+}
+
+/// [`Stats::of`] variant `i`'s values of a column, without holding them: the sums in run
+/// order (so the same rounding), then the order statistics ([`order_statistics`]).
+fn variant_stats(column: &mut Column, nv: usize, i: usize) -> std::io::Result<Option<Stats>> {
+    let (mut n, mut sum) = (0usize, 0.0);
+    each_of(column, nv, i, |x| {
+        n += 1;
+        sum += x;
+    })?;
+    if n == 0 {
+        return Ok(None);
+    }
+    let mean = sum / n as f64;
+    let mut squares = 0.0;
+    each_of(column, nv, i, |x| squares += (x - mean) * (x - mean))?;
+    let std = (n > 1).then(|| (squares / (n - 1) as f64).sqrt());
+    let ps = [0.05, 0.25, 0.5, 0.75, 0.95];
+    let mut ranks = vec![0, n - 1];
+    for p in ps {
+        let (lo, hi) = quantile_ranks(n, p);
+        ranks.extend([lo, hi]);
+    }
+    let at = order_statistics(n, &ranks, IN_MEMORY, |f| each_of(column, nv, i, f))?;
+    let q = |j: usize| quantile_of(n, ps[j], at[2 + 2 * j], at[3 + 2 * j]);
+    Ok(Some(Stats {
+        n,
+        mean,
+        std,
+        min: at[0],
+        p5: q(0),
+        q1: q(1),
+        median: q(2),
+        q3: q(3),
+        p95: q(4),
+        max: at[1],
+    }))
+}
+
+/// The order statistics [`quantile`] interpolates between, for `n` values.
+fn quantile_ranks(n: usize, p: f64) -> (usize, usize) {
+    let lo = ((n - 1) as f64 * p).floor() as usize;
+    (lo, (lo + 1).min(n - 1))
+}
+
+/// [`quantile`] from its two order statistics.
+fn quantile_of(n: usize, p: f64, lo_value: f64, hi_value: f64) -> f64 {
+    let h = (n - 1) as f64 * p;
+    lo_value + (h - h.floor()) * (hi_value - lo_value)
+}
+
+/// The paired comparison of variants `a` and `b` on one column.
+fn pair_stat(column: &mut Column, nv: usize, a: usize, b: usize) -> std::io::Result<PairStat> {
+    // Each run's (a, b) values, in run order, to `f`.
+    let pairs = |column: &mut Column, f: &mut dyn FnMut(f64, f64)| {
+        let (mut j, mut ma) = (0usize, f64::NAN);
+        column.for_each(|x| {
+            if j % nv == a {
+                ma = x;
+            } else if j % nv == b && !ma.is_nan() && !x.is_nan() {
+                f(ma, x);
+            }
+            if j % nv == nv - 1 {
+                ma = f64::NAN;
+            }
+            j += 1;
+        })
+    };
+    let (mut n, mut wa, mut wb, mut finite) = (0usize, 0usize, 0usize, 0usize);
+    pairs(column, &mut |ma, mb| {
+        n += 1;
+        wa += usize::from(ma < mb);
+        wb += usize::from(mb < ma);
+        finite += usize::from(mb != 0.0 && (ma / mb).is_finite());
+    })?;
+    let median_ratio = if finite == 0 {
+        None
+    } else {
+        let (lo, hi) = quantile_ranks(finite, 0.5);
+        let at = order_statistics(finite, &[lo, hi], IN_MEMORY, |f| {
+            pairs(column, &mut |ma, mb| {
+                let r = ma / mb;
+                if mb != 0.0 && r.is_finite() {
+                    f(r);
+                }
+            })
+        })?;
+        Some(quantile_of(finite, 0.5, at[0], at[1]))
+    };
+    Ok(PairStat {
+        n,
+        win_rate_a: (n > 0).then(|| wa as f64 / n as f64),
+        win_rate_b: (n > 0).then(|| wb as f64 / n as f64),
+        median_ratio,
+    })
 }
 
 /// `summary.json`.
@@ -428,8 +606,7 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
 }
 
 /// A few lines for the terminal: per variant, failures and the median of the main metrics.
-pub fn console_summary(m: &Manifest, rows: &[Row]) -> String {
-    let s = summarize(m, rows);
+pub fn console_summary(s: &Summary) -> String {
     let mut o = String::new();
     for v in &s.variants {
         let _ = write!(o, "  {:<16} failed {:>4}/{:<5}", v.name, v.failed, v.runs);

@@ -41,7 +41,8 @@ impl Row {
             run,
             variant,
             draws,
-            error: error.replace(['\n', '\r'], " "),
+            // One line of runs.csv, one field of the progress log's tab-joined line.
+            error: error.replace(['\n', '\r', '\t'], " "),
             steps: 0,
             metrics: vec![None; METRICS.len()],
         }
@@ -51,7 +52,7 @@ impl Row {
     pub fn from_outcome(run: usize, variant: String, draws: Vec<f64>, o: &RunOutcome) -> Self {
         match &o.error {
             Some(e) => Self {
-                steps: o.steps(),
+                steps: o.steps,
                 ..Self::failed(run, variant, draws, e.to_string())
             },
             None => Self {
@@ -59,7 +60,7 @@ impl Row {
                 variant,
                 draws,
                 error: String::new(),
-                steps: o.steps(),
+                steps: o.steps,
                 metrics: o
                     .metrics
                     .entries()
@@ -173,24 +174,34 @@ fn quote(s: &str) -> String {
 pub fn runs_csv(m: &Manifest, rows: &[Row]) -> String {
     let mut out = m.header();
     out.push('\n');
-    let mut buf = zmij::Buffer::new();
     for r in rows {
-        write!(out, "{},{}", r.run, quote(&r.variant)).expect("writing to a String");
-        for &d in &r.draws {
-            out.push(',');
-            push_float(&mut out, &mut buf, d);
-        }
-        write!(out, ",{},{},{}", r.status(), quote(&r.error), r.steps)
-            .expect("writing to a String");
-        for v in &r.metrics {
-            out.push(',');
-            if let Some(x) = v {
-                push_float(&mut out, &mut buf, *x);
-            }
-        }
+        push_row(&mut out, r);
         out.push('\n');
     }
     out
+}
+
+/// One `runs.csv` line of `r` (without its newline).
+pub fn runs_csv_line(_m: &Manifest, r: &Row) -> String {
+    let mut out = String::new();
+    push_row(&mut out, r);
+    out
+}
+
+fn push_row(out: &mut String, r: &Row) {
+    let mut buf = zmij::Buffer::new();
+    write!(out, "{},{}", r.run, quote(&r.variant)).expect("writing to a String");
+    for &d in &r.draws {
+        out.push(',');
+        push_float(out, &mut buf, d);
+    }
+    write!(out, ",{},{},{}", r.status(), quote(&r.error), r.steps).expect("writing to a String");
+    for v in &r.metrics {
+        out.push(',');
+        if let Some(x) = v {
+            push_float(out, &mut buf, *x);
+        }
+    }
 }
 
 /// Splits one CSV line (fields may be double-quoted, `""` inside quotes is a quote).
@@ -241,10 +252,20 @@ pub fn parse_runs_csv(m: &Manifest, text: &str, file: &str) -> Result<Vec<Row>, 
             m.header()
         )));
     }
+    parse_rows(m, lines, 2, file)
+}
+
+/// Parses `runs.csv` data lines (the first being line `first` of `file`, for errors).
+pub fn parse_rows<'a>(
+    m: &Manifest,
+    lines: impl Iterator<Item = &'a str>,
+    first: usize,
+    file: &str,
+) -> Result<Vec<Row>, MergeError> {
     let nd = m.vary.len();
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
-        let bad = |what: &str| MergeError::line(format!("{file}: line {}: {what}", i + 2));
+        let bad = |what: &str| MergeError::line(format!("{file}: line {}: {what}", i + first));
         let f = split_csv(line);
         if f.len() != 2 + nd + 3 + 16 {
             return Err(bad("wrong number of fields"));

@@ -1,0 +1,94 @@
+//! Exclusive output directories: a subcommand that writes into `--out` holds an advisory lock
+//! (flock, through [`std::fs::File::try_lock`]) on `OUT/.coxswain.lock` for its whole life,
+//! with its PID written in the file. A second process aiming at the same directory fails at
+//! once (exit code 2), naming the holder's PID. The lock goes with the process, however it
+//! ends (the kernel releases a dead process's flocks); the file itself stays, empty.
+
+use std::fs::{File, OpenOptions};
+use std::io::{Read, Seek, Write};
+use std::path::{Path, PathBuf};
+
+use crate::failure::Failure;
+
+/// The lock file's name inside an output directory.
+pub const LOCK_FILE: &str = ".coxswain.lock";
+
+/// A held lock on an output directory (released when dropped).
+#[derive(Debug)]
+pub struct OutLock {
+    file: File,
+    path: PathBuf,
+}
+
+impl OutLock {
+    /// Locks the existing directory `dir` (named `flag` in errors, e.g. `--out`), or fails
+    /// with exit code 2 naming the process that holds it.
+    pub fn acquire(dir: &Path, flag: &str) -> Result<Self, Failure> {
+        let path = dir.join(LOCK_FILE);
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| {
+                Failure::input(format!(
+                    "{flag} {}: cannot open the lock file {}: {e}",
+                    dir.display(),
+                    path.display()
+                ))
+            })?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let mut holder = String::new();
+                let _ = file.read_to_string(&mut holder);
+                let holder = holder.trim();
+                let who = if holder.is_empty() {
+                    "another coxswain process".to_string()
+                } else {
+                    format!("coxswain process {holder}")
+                };
+                return Err(Failure::input(format!(
+                    "{flag} {}: in use by {who} (it holds {}); wait for it to finish or choose another directory",
+                    dir.display(),
+                    path.display()
+                )));
+            }
+            Err(std::fs::TryLockError::Error(e)) => {
+                return Err(Failure::input(format!(
+                    "{flag} {}: cannot lock {}: {e}",
+                    dir.display(),
+                    path.display()
+                )));
+            }
+        }
+        let pid = std::process::id().to_string();
+        let written = file
+            .set_len(0)
+            .and_then(|()| file.rewind())
+            .and_then(|()| file.write_all(pid.as_bytes()))
+            .and_then(|()| file.flush());
+        if let Err(e) = written {
+            return Err(Failure::input(format!(
+                "{flag} {}: cannot write {}: {e}",
+                dir.display(),
+                path.display()
+            )));
+        }
+        Ok(Self { file, path })
+    }
+
+    /// The lock file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for OutLock {
+    fn drop(&mut self) {
+        // Empty the PID before the kernel releases the lock, so no one reads a stale holder.
+        let _ = self.file.set_len(0);
+        let _ = self.file.unlock();
+    }
+}
