@@ -1,8 +1,11 @@
 //! Exclusive output directories: a subcommand that writes into `--out` holds an advisory lock
 //! (flock, through [`std::fs::File::try_lock`]) on `OUT/.coxswain.lock` for its whole life,
 //! with its PID written in the file. A second process aiming at the same directory fails at
-//! once (exit code 2), naming the holder's PID. The lock goes with the process, however it
-//! ends (the kernel releases a dead process's flocks); the file itself stays, empty.
+//! once (exit code 2), naming the holder's PID. The holder removes the file before it
+//! releases the lock; a process killed outright leaves it, but not its lock (the kernel
+//! releases a dead process's flocks), and the next process takes it over. A process that
+//! locks a file just unlinked by its holder sees that the path no longer names what it
+//! locked, and starts again.
 
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, Write};
@@ -24,6 +27,16 @@ impl OutLock {
     /// Locks the existing directory `dir` (named `flag` in errors, e.g. `--out`), or fails
     /// with exit code 2 naming the process that holds it.
     pub fn acquire(dir: &Path, flag: &str) -> Result<Self, Failure> {
+        loop {
+            if let Some(lock) = Self::try_acquire(dir, flag)? {
+                return Ok(lock);
+            }
+        }
+    }
+
+    /// One attempt: `None` when the file locked was unlinked meanwhile.
+    fn try_acquire(dir: &Path, flag: &str) -> Result<Option<Self>, Failure> {
+        use std::os::unix::fs::MetadataExt;
         let path = dir.join(LOCK_FILE);
         let mut file = OpenOptions::new()
             .read(true)
@@ -63,6 +76,12 @@ impl OutLock {
                 )));
             }
         }
+        let same =
+            |a: &std::fs::Metadata, b: &std::fs::Metadata| a.dev() == b.dev() && a.ino() == b.ino();
+        match (file.metadata(), std::fs::metadata(&path)) {
+            (Ok(a), Ok(b)) if same(&a, &b) => {}
+            _ => return Ok(None),
+        }
         let pid = std::process::id().to_string();
         let written = file
             .set_len(0)
@@ -76,7 +95,7 @@ impl OutLock {
                 path.display()
             )));
         }
-        Ok(Self { file, path })
+        Ok(Some(Self { file, path }))
     }
 
     /// The lock file.
@@ -87,8 +106,8 @@ impl OutLock {
 
 impl Drop for OutLock {
     fn drop(&mut self) {
-        // Empty the PID before the kernel releases the lock, so no one reads a stale holder.
-        let _ = self.file.set_len(0);
+        // Removed while still held: whoever opened it meanwhile sees the unlinked file.
+        let _ = std::fs::remove_file(&self.path);
         let _ = self.file.unlock();
     }
 }
