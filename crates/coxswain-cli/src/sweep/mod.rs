@@ -70,8 +70,8 @@ pub struct SweepArgs {
     /// Kubernetes Indexed Job (JOB_COMPLETION_INDEX, with N from --shards).
     #[arg(long, value_name = "I/N|auto", conflicts_with = "rerun")]
     pub shard: Option<String>,
-    /// The shard count N for `--shard auto` in a Kubernetes Indexed Job (its `completions`);
-    /// under Slurm, when given, it must equal SLURM_ARRAY_TASK_COUNT.
+    /// The shard count N for `--shard auto` in a Kubernetes Indexed Job (its `completions`),
+    /// or under Slurm for a shard submitted alone (then I = SLURM_ARRAY_TASK_ID).
     #[arg(long, value_name = "N", requires = "shard", value_parser = clap::value_parser!(u64).range(1..))]
     pub shards: Option<u64>,
     /// Discard a previous partial result in --out (its progress.log) and start over.
@@ -126,8 +126,9 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), ShardError> {
 /// Resolves `--shard` (`I/N` or `auto`) and `--shards`; `env` reads an environment variable.
 /// `auto`: under Slurm (SLURM_ARRAY_TASK_ID set), I = SLURM_ARRAY_TASK_ID −
 /// SLURM_ARRAY_TASK_MIN (0 when unset) and N = SLURM_ARRAY_TASK_COUNT (a contiguous array
-/// such as `--array=0-3`); in a Kubernetes Indexed Job, I = JOB_COMPLETION_INDEX and N =
-/// `--shards`.
+/// such as `--array=0-3`), or, with `--shards N`, I = SLURM_ARRAY_TASK_ID (one shard
+/// submitted again alone, `--array=2`); in a Kubernetes Indexed Job, I =
+/// JOB_COMPLETION_INDEX and N = `--shards`.
 pub fn resolve_shard(
     shard: &str,
     shards: Option<u64>,
@@ -151,33 +152,26 @@ pub fn resolve_shard(
         }
     };
     let (i, n) = if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
-        let n = number("SLURM_ARRAY_TASK_COUNT")?.ok_or_else(|| {
-            auto("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not".into())
-        })?;
-        let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
-        if let Some(s) = shards
-            && s as usize != n
-        {
-            return Err(auto(format!(
-                "--shards {s} differs from SLURM_ARRAY_TASK_COUNT={n}"
-            )));
+        if let Some(n) = shards {
+            // One shard re-submitted by hand (`--array=2`): the task ID is the shard.
+            (id, n as usize)
+        } else {
+            let n = number("SLURM_ARRAY_TASK_COUNT")?.ok_or_else(|| {
+                auto("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not".into())
+            })?;
+            let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+            let i = id.checked_sub(min).filter(|&i| i < n).ok_or_else(|| {
+                auto(format!(
+                    "SLURM_ARRAY_TASK_ID={id} with SLURM_ARRAY_TASK_MIN={min} and SLURM_ARRAY_TASK_COUNT={n}: the array must be contiguous, such as --array=0-{}",
+                    n.saturating_sub(1)
+                ))
+            })?;
+            (i, n)
         }
-        let i = id.checked_sub(min).filter(|&i| i < n).ok_or_else(|| {
-            auto(format!(
-                "SLURM_ARRAY_TASK_ID={id} with SLURM_ARRAY_TASK_MIN={min} and SLURM_ARRAY_TASK_COUNT={n}: the array must be contiguous, such as --array=0-{}",
-                n.saturating_sub(1)
-            ))
-        })?;
-        (i, n)
     } else if let Some(i) = number("JOB_COMPLETION_INDEX")? {
         let n = shards.ok_or_else(|| {
             auto("JOB_COMPLETION_INDEX is set: give the shard count (the Job's completions) with --shards N".into())
         })? as usize;
-        if i >= n {
-            return Err(auto(format!(
-                "JOB_COMPLETION_INDEX={i} is not below --shards {n}"
-            )));
-        }
         (i, n)
     } else {
         return Err(auto(
@@ -185,8 +179,8 @@ pub fn resolve_shard(
                 .into(),
         ));
     };
-    if n == 0 {
-        return Err(auto("the shard count is 0".into()));
+    if i >= n {
+        return Err(auto(format!("shard {i} is not below the shard count {n}")));
     }
     Ok((i, n))
 }
