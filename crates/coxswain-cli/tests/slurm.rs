@@ -381,6 +381,16 @@ fn a_job_array_and_its_merge_match_one_process_even_with_a_requeued_shard() {
         .output()
         .unwrap();
     ok(&o, "scontrol requeue");
+    // A requeued job waits before it is eligible again (Slurm sets its begin time some time
+    // ahead); make it eligible as soon as it is pending.
+    let _ = wait_for(Duration::from_secs(60), || {
+        cluster
+            .cmd("scontrol")
+            .args(["update", &format!("JobId={job}_1"), "StartTime=now"])
+            .output()
+            .map(|o| o.status.success())
+            .unwrap_or(false)
+    });
     cluster.wait_idle(Duration::from_secs(600));
     let task_out = std::fs::read_to_string(dir.join(format!("coxswain-sweep-{job}_1.out")))
         .unwrap_or_default();
