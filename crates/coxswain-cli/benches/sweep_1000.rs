@@ -7,7 +7,9 @@
 use std::path::Path;
 use std::time::Instant;
 
-use coxswain_cli::sweep::{Sweep, run_indices};
+use coxswain_cli::sweep::Sweep;
+use coxswain_cli::sweep::resume::ProgressLog;
+use coxswain_cli::sweep::stream::run_positions;
 
 const SWEEP: &str = r#"
 base = "scenarios/case1.toml"
@@ -31,10 +33,19 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let sweep = Sweep::from_str(SWEEP, "sweep_1000", "sweep_1000", &root).expect("valid sweep");
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let indices: Vec<usize> = (0..sweep.runs).collect();
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let manifest = sweep.manifest(0, 1);
+    let mut log = ProgressLog::open(dir.path(), &manifest, true).expect("the progress log");
     let start = Instant::now();
-    let rows = run_indices(&sweep, &indices, None).expect("the sweep runs");
+    run_positions(&sweep, &manifest, (0, 1), sweep.runs, &mut log, threads)
+        .expect("the sweep runs");
     let elapsed = start.elapsed().as_secs_f64();
+    let mut rows = Vec::new();
+    log.for_each_run(&manifest, |r| {
+        rows.extend(r);
+        Ok(())
+    })
+    .expect("the log reads back");
     let failed = rows.iter().filter(|r| !r.completed()).count();
     println!(
         "sweep_1000: {} runs of 300 s ({} failed) in {elapsed:.2} s on {threads} threads ({:.1} ms per run per thread)",

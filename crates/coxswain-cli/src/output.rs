@@ -184,6 +184,33 @@ pub fn metrics_json(outcome: &RunOutcome) -> Value {
     Value::Object(m)
 }
 
+/// The keys of a run's `summary.json`, with their meaning (docs/outputs.md is generated from
+/// this list; a test checks [`summary_json`] writes exactly these, plus one `max_<channel>`
+/// per watched channel).
+pub const SUMMARY_KEYS: [(&str, &str); 12] = [
+    ("scenario", "the scenario's name"),
+    ("controller", "the scheme (or the caller's controller name)"),
+    ("status", "`completed` or `failed`"),
+    (
+        "error",
+        "the fault's message (time, quantity, state), or null",
+    ),
+    (
+        "steps",
+        "steps simulated: the last good step's index k (N for a completed run)",
+    ),
+    ("metrics", "the metrics below, null when undefined"),
+    (
+        "rows",
+        "data rows in timeseries.csv: k = 0, K, 2K, … <= steps with --log-every K (steps + 1 without it)",
+    ),
+    ("duration", "the scenario's duration (s)"),
+    ("step", "the step h (s)"),
+    ("last_state", "t, x, y, phi, u, v, r of the last good step"),
+    ("warnings", "the run's warnings, one string each"),
+    ("coxswain_version", "the version that wrote the file"),
+];
+
 /// The whole `summary.json` of a run.
 pub fn summary_json(outcome: &RunOutcome, duration: f64, step: f64) -> Value {
     let last_state = outcome.last.map(

@@ -415,3 +415,52 @@ fn a_long_sweep_of_short_runs_stays_under_100_mb() {
     );
     assert!(runs_csv > 100 * 1024 * 1024, "runs.csv {runs_csv} bytes");
 }
+
+#[test]
+fn summary_rows_count_the_csv_rows_and_steps_the_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    // 1 s at h = 0.01: 100 steps; every 7th row: k = 0, 7, …, 98, 15 rows.
+    std::fs::write(&file, "duration = 1\n").unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(BIN)
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--log-every",
+            "7",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let csv_rows = std::fs::read_to_string(out.join("timeseries.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(csv_rows, 15);
+    assert_eq!(summary["rows"], 15);
+    assert_eq!(summary["steps"], 100);
+    let keys: Vec<&str> = summary
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    for (key, _) in coxswain_cli::output::SUMMARY_KEYS {
+        assert!(keys.contains(&key), "{key} missing from {keys:?}");
+    }
+    for key in keys {
+        assert!(
+            coxswain_cli::output::SUMMARY_KEYS
+                .iter()
+                .any(|(k, _)| *k == key)
+                || key.starts_with("max_"),
+            "{key} is not documented in SUMMARY_KEYS"
+        );
+    }
+}

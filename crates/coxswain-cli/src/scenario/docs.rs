@@ -78,8 +78,10 @@ unstable weight update. A failed run keeps `timeseries.csv` with every row up to
 step (all finite: the CSV never contains `NaN` or `inf`) and `summary.json` with
 `\"status\": \"failed\"`, the `\"error\"` text (time, quantity, state) and the `\"last_state\"`.
 
-Exit codes: 0 success, 1 a run failed, 2 bad input (arguments, files, keys, values), 130
-interrupted (Ctrl-C: no output file is left under its final name, and no temporary file).
+Exit codes: 0 success, 1 a run failed, 2 bad input (arguments, files, keys, values, an
+output directory in use), 130/143/129 stopped by SIGINT/SIGTERM/SIGHUP at the next step (no
+temporary file is left; the message names the files that were finished), 141 standard output
+closed (`… | head -0`: nothing more is written).
 ";
 
 fn cell(s: &str) -> String {
@@ -288,6 +290,10 @@ computed from the true state.
                 m.name, m.unit, m.doc, m.name
             );
         }
+    }
+    out.push_str("\n## `summary.json`\n\n| key | meaning |\n| --- | --- |\n");
+    for (key, doc) in crate::output::SUMMARY_KEYS {
+        let _ = writeln!(out, "| `{key}` | {} |", cell(doc));
     }
     out.push_str(
         "\n## Metrics (`summary.json` → `metrics`)\n\nDefined once (SPEC §12), the same for every \

@@ -204,7 +204,11 @@ mod tests {
             .map(|_| {
                 state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
                 let m = (state >> 40) as f64 / (1u64 << 24) as f64 - 0.3;
-                if state % 7 == 0 { 0.25 } else { m * 1e3 }
+                if state.is_multiple_of(7) {
+                    0.25
+                } else {
+                    m * 1e3
+                }
             })
             .collect();
         let mut sorted = values.clone();

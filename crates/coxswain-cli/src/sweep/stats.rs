@@ -224,9 +224,8 @@ impl Summarizer {
         let mut pair_stats: Vec<(usize, usize, Vec<PairStat>)> = (0..nv)
             .flat_map(|a| (a + 1..nv).map(move |b| (a, b, Vec::new())))
             .collect();
-        for k in 0..METRICS.len() {
-            let column = &mut self.columns[k];
-            let main = MAIN_METRICS.contains(&METRICS[k].key);
+        for (k, (column, def)) in self.columns.iter_mut().zip(METRICS).enumerate() {
+            let main = MAIN_METRICS.contains(&def.key);
             for i in 0..nv {
                 let st = variant_stats(column, nv, i)?;
                 if main && let Some(st) = st {
