@@ -464,3 +464,35 @@ fn summary_rows_count_the_csv_rows_and_steps_the_steps() {
         );
     }
 }
+
+#[test]
+fn run_refuses_a_time_series_larger_than_the_free_space() {
+    let dir = tempfile::tempdir().unwrap();
+    // The longest run a scenario allows: 1e9 steps of 0.01 s, 1e9 + 1 rows of 25 columns;
+    // the bound of a row is 25 bytes per column (24 characters of a shortest round-trip f64
+    // and a separator), 625 GB in all.
+    let file = dir.path().join("huge.toml");
+    std::fs::write(&file, "duration = 1e7\n").unwrap();
+    let estimate = (1e9 as u64 + 1) * 25 * 25;
+    let st = rustix::fs::statvfs(dir.path()).unwrap();
+    let free = st.f_bavail * st.f_frsize;
+    assert!(
+        free < estimate,
+        "this test needs less than {estimate} bytes free in the temporary directory ({free})"
+    );
+    let out = dir.path().join("out");
+    let o = Command::new(BIN)
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(&format!("up to {estimate} bytes")), "{err}");
+    assert!(err.contains("--log-every"), "{err}");
+    assert_eq!(files(&out), Vec::<String>::new());
+}
