@@ -29,6 +29,7 @@
 //! ```
 
 pub mod control;
+pub mod current;
 pub mod environment;
 pub mod guidance;
 pub mod integrate;

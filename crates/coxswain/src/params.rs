@@ -57,6 +57,16 @@ pub enum Field<P: 'static> {
         /// Writes the values (the reader has checked the length).
         set: fn(&mut P, Vec<f64>),
     },
+    /// A list of rows of exactly `width` numbers each (a table of data: waypoints `[x, y]`, a
+    /// schedule `[t, τ_u, τ_r]`), written in a file as an array of arrays.
+    Rows {
+        /// The number of values in every row.
+        width: usize,
+        /// Reads the rows.
+        get: fn(&P) -> Vec<Vec<f64>>,
+        /// Writes the rows (the reader has checked every row's width).
+        set: fn(&mut P, Vec<Vec<f64>>),
+    },
     /// A string.
     Text {
         /// Reads the value.
@@ -76,6 +86,7 @@ impl<P> Field<P> {
             Self::Flag { .. } => "boolean".into(),
             Self::Numbers { len: None, .. } => "array of numbers".into(),
             Self::Numbers { len: Some(n), .. } => format!("array of {n} numbers"),
+            Self::Rows { width, .. } => format!("array of rows of {width} numbers"),
             Self::Text { .. } => "string".into(),
         }
     }
@@ -89,6 +100,16 @@ impl<P> Field<P> {
             Self::Numbers { get, .. } => {
                 let items: Vec<String> = get(p).into_iter().map(show_number).collect();
                 format!("[{}]", items.join(", "))
+            }
+            Self::Rows { get, .. } => {
+                let rows: Vec<String> = get(p)
+                    .into_iter()
+                    .map(|row| {
+                        let items: Vec<String> = row.into_iter().map(show_number).collect();
+                        format!("[{}]", items.join(", "))
+                    })
+                    .collect();
+                format!("[{}]", rows.join(", "))
             }
             Self::Text { get, .. } => format!("{:?}", get(p)),
         }
@@ -212,6 +233,11 @@ impl<P> Param<P> {
             }
             Field::Numbers { get, .. } => {
                 if let Some(&v) = get(p).iter().find(|v| !self.rule.admits(**v)) {
+                    out.push(Violation::new(self.key, v, text()));
+                }
+            }
+            Field::Rows { get, .. } => {
+                if let Some(&v) = get(p).iter().flatten().find(|v| !self.rule.admits(**v)) {
                     out.push(Violation::new(self.key, v, text()));
                 }
             }

@@ -163,6 +163,35 @@ impl Reader {
                 set(target, numbers)
             }
             (Field::Numbers { .. }, _) => return bad(self, "must be an array of numbers"),
+            (Field::Rows { width, set, .. }, Value::Array(items)) => {
+                let rows: Option<Vec<Vec<f64>>> = items
+                    .iter()
+                    .map(|row| match row {
+                        Value::Array(row) if row.len() == *width => row
+                            .iter()
+                            .map(|item| match item {
+                                Value::Float(f) => Some(*f),
+                                Value::Integer(i) => Some(*i as f64),
+                                _ => None,
+                            })
+                            .collect(),
+                        _ => None,
+                    })
+                    .collect();
+                let Some(rows) = rows else {
+                    return bad(
+                        self,
+                        &format!("must be an array of rows of {width} numbers each, [[…], …]"),
+                    );
+                };
+                set(target, rows)
+            }
+            (Field::Rows { width, .. }, _) => {
+                return bad(
+                    self,
+                    &format!("must be an array of rows of {width} numbers each, [[…], …]"),
+                );
+            }
         }
         true
     }

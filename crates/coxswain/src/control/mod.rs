@@ -9,12 +9,14 @@
 //! dynamics or the disturbance; those live in the plant.
 //!
 //! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
+//! - [`pid`]: the PID baseline; [`open_loop`]: scheduled inputs (WORLD §6).
 //! - [`filter`]: the α̇ differentiating filter of SPEC §9, shared by controllers that use the
 //!   virtual controls (13), (28) of [`crate::guidance`].
 
 mod controller;
 pub mod filter;
 pub mod ftordcl;
+pub mod open_loop;
 pub mod pid;
 
 pub use crate::guidance::smooth_sign;
@@ -23,4 +25,5 @@ pub use controller::{
     InvalidParams, Watch,
 };
 pub use ftordcl::{FtOrdcl, FtOrdclParams, Scheme};
+pub use open_loop::{OpenLoop, OpenLoopParams};
 pub use pid::{Pid, PidParams};

@@ -71,6 +71,54 @@ pub struct VesselSpec {
 }
 
 impl VesselSpec {
+    /// The paper's supply vessel (SPEC §1, WORLD §1.1): [`VesselParams::SUPPLY_VESSEL`] on the
+    /// diagonal, no coupling, linear damping only.
+    pub fn supply() -> Self {
+        Self::diagonal(&VesselParams::SUPPLY_VESSEL)
+    }
+
+    /// CyberShip II (WORLD §1.2; Skjetne, Fossen and Kokotović 2004), the 1:70 model of a
+    /// supply ship (L = 1.255 m), from its published parameters: `m = 23.8 kg`,
+    /// `I_z = 1.76 kg·m²`, `x_g = 0.046 m`, `X_u̇ = −2`, `Y_v̇ = −10`, `Y_ṙ = N_v̇ = 0`,
+    /// `N_ṙ = −1`, so `m11 = m − X_u̇ = 25.8`, `m22 = m − Y_v̇ = 33.8`,
+    /// `m23 = m32 = m x_g − Y_ṙ = 1.0948`, `m33 = I_z − N_ṙ = 2.76`; the linear damping
+    /// `d11 = −X_u = 0.72253`, `d22 = −Y_v = 0.88965`, `d23 = −Y_r = 7.25`,
+    /// `d32 = −N_v = −0.0313`, `d33 = −N_r = 1.9`, and the nonlinear coefficients of the table.
+    ///
+    /// The published linear damping is not symmetric, and its symmetric part is indefinite
+    /// (`4 d22 d33 = 6.76 < (d23 + d32)² = 52.1`): near rest, with sway and yaw of opposite
+    /// signs, `νᵀ D(ν) ν` is slightly negative (at most −0.024 W, for `|v| < 0.17 m/s`,
+    /// `|r| < 0.37 rad/s`); the nonlinear sway damping makes it dissipative beyond.
+    pub fn cybership2() -> Self {
+        let (m, i_z, x_g) = (23.8, 1.76, 0.046);
+        let (x_u_dot, y_v_dot, y_r_dot, n_r_dot) = (-2.0, -10.0, 0.0, -1.0);
+        let m23 = m * x_g - y_r_dot;
+        Self {
+            mass: [
+                [m - x_u_dot, 0.0, 0.0],
+                [0.0, m - y_v_dot, m23],
+                [0.0, m23, i_z - n_r_dot],
+            ],
+            linear_damping: [
+                [0.72253, 0.0, 0.0],
+                [0.0, 0.88965, 7.250],
+                [0.0, -0.03130, 1.900],
+            ],
+            nonlinear: NonlinearDamping {
+                x_abs_u_u: -1.32742,
+                x_uuu: -5.86643,
+                y_abs_v_v: -36.47287,
+                y_abs_r_v: -0.805,
+                y_abs_v_r: -0.845,
+                y_abs_r_r: -3.450,
+                n_abs_v_v: 3.95645,
+                n_abs_r_v: 0.130,
+                n_abs_v_r: 0.080,
+                n_abs_r_r: -0.750,
+            },
+        }
+    }
+
     /// The diagonal model (1d)–(1f): `M = diag(m11, m22, m33)`, `D = diag(d11, d22, d33)`.
     pub fn diagonal(p: &VesselParams) -> Self {
         Self {
@@ -202,9 +250,16 @@ pub struct Vessel {
 impl Vessel {
     /// The paper's supply vessel (SPEC §1).
     pub fn supply() -> Self {
-        VesselSpec::diagonal(&VesselParams::SUPPLY_VESSEL)
+        VesselSpec::supply()
             .check()
             .expect("the supply vessel's data are valid")
+    }
+
+    /// CyberShip II (WORLD §1.2): [`VesselSpec::cybership2`].
+    pub fn cybership2() -> Self {
+        VesselSpec::cybership2()
+            .check()
+            .expect("CyberShip II's data are valid")
     }
 
     /// The data the vessel was checked from.

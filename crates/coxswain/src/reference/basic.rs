@@ -1,31 +1,8 @@
-//! Desired trajectories (SPEC §3): position, velocity and acceleration at any time
-//! (Assumption 2 of the paper: the controller needs the first two derivatives).
+//! The first release's paths: SPEC §3's circle and a straight line.
 
+use super::sample::{Reference, ReferenceSample};
 use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule};
-
-/// The desired point and its first two time derivatives at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ReferenceSample {
-    /// `x_d` (m).
-    pub x_d: f64,
-    /// `y_d` (m).
-    pub y_d: f64,
-    /// `ẋ_d` (m/s).
-    pub x_d_dot: f64,
-    /// `ẏ_d` (m/s).
-    pub y_d_dot: f64,
-    /// `ẍ_d` (m/s²).
-    pub x_d_ddot: f64,
-    /// `ÿ_d` (m/s²).
-    pub y_d_ddot: f64,
-}
-
-/// A desired trajectory.
-pub trait Reference {
-    /// The desired point and its derivatives at time `t`.
-    fn sample(&self, t: f64) -> ReferenceSample;
-}
 
 /// SPEC §3: `x_d = R sin(ω t)`, `y_d = R cos(ω t)`: a circle about the origin travelled
 /// clockwise (for ω > 0) at speed `R ω`.

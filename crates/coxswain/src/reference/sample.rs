@@ -1,0 +1,25 @@
+//! What a path gives: the desired point and its first two time derivatives.
+
+/// The desired point and its first two time derivatives at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReferenceSample {
+    /// `x_d` (m).
+    pub x_d: f64,
+    /// `y_d` (m).
+    pub y_d: f64,
+    /// `ẋ_d` (m/s).
+    pub x_d_dot: f64,
+    /// `ẏ_d` (m/s).
+    pub y_d_dot: f64,
+    /// `ẍ_d` (m/s²).
+    pub x_d_ddot: f64,
+    /// `ÿ_d` (m/s²).
+    pub y_d_ddot: f64,
+}
+
+/// A desired trajectory.
+pub trait Reference {
+    /// The desired point and its derivatives at time `t`.
+    fn sample(&self, t: f64) -> ReferenceSample;
+}
+
