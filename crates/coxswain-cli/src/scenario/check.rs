@@ -55,10 +55,15 @@ impl Scenario {
             }
             push_all(&mut out, section, vs);
         }
-        // The plant's Fossen-form data (positive definite inertia), once its keys are valid.
-        if out.iter().all(|p| !p.key.starts_with("vessel.")) {
-            push_all(&mut out, "vessel", self.vessel_spec().violations());
+        // The vessel's rules between keys, and its Fossen-form data (symmetric, positive
+        // definite inertia) once its keys are valid.
+        let vessel_keys_ok = out.iter().all(|p| !p.key.starts_with("vessel."));
+        if let Some(file) = &self.vessel.file {
+            for p in out.iter_mut().filter(|p| p.key.starts_with("vessel.")) {
+                p.rule = format!("{} (in the vessel file {file})", p.rule);
+            }
         }
+        out.extend(self.vessel.problems(vessel_keys_ok));
         let step_ok = self.step.is_finite() && self.step > 0.0;
         if step_ok && self.duration.is_finite() && self.duration > 0.0 {
             if self.step > self.duration {

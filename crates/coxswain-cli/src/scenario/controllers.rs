@@ -9,6 +9,7 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use coxswain::Violation;
+use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
 use coxswain::control::{
     Channel, Controller, ControllerParams, FtOrdclParams, InvalidParams, Scheme,
@@ -85,6 +86,7 @@ pub static CONTROLLERS: &[ControllerKind] = &[
     ControllerKind::of::<FtOrdclParams>("ft-ordcl", "FT-ORDCL", "Finite-time composite neural control from online recorded data (SPEC §5–9)."),
     ControllerKind { fixed: &["k_wu", "k_wr"], defaults: || Box::new(Typed(FtOrdclParams::reference(Scheme::FtNn))), ..ControllerKind::of::<FtOrdclParams>("ft-nn", "FT-NN", "The paper's baseline: FT-ORDCL without the recorded-data term (k_wu = k_wr = 0).",) },
     ControllerKind::of::<PidParams>("pid", "PID", "The virtual controls (13), (28) with PI velocity loops and anti-windup: what the network and observer buy.",),
+    ControllerKind::of::<OpenLoopParams>("open-loop", "open loop", "Piecewise-constant inputs from a schedule (WORLD §6), for manoeuvring tests; it ignores the measurement.",),
 ];
 
 impl ControllerKind {

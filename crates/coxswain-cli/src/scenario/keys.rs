@@ -2,6 +2,7 @@
 //! default, unit, rule, doc). The reader, the range checks, `docs/scenario.md` and the sweep's
 //! `[vary]` keys all come from these lists and from the controller and path registries.
 
+use coxswain::current::Current;
 use coxswain::params::{Field, Param, Rule};
 
 use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
@@ -182,63 +183,143 @@ pub static DISTURBANCE: &[Key] = &[
     ),
 ];
 
-/// `[vessel]`: the plant's supply-vessel parameters (SPEC §1). The controller's nominal
-/// `m11`, `m33` follow them unless `[controller]` sets its own.
+/// A diagonal key of `[vessel]`: `diagonal!(vary name, unit, rule, doc, matrix, index)`
+/// (matrix 0 is `M`, 1 is `D_L`).
+macro_rules! diagonal {
+    ($key:literal, $unit:literal, $rule:expr, $doc:literal, $matrix:literal, $i:literal) => {
+        Key {
+            param: Param {
+                key: $key,
+                unit: $unit,
+                doc: $doc,
+                rule: $rule,
+                field: Field::Number {
+                    get: |s: &Scenario| s.vessel.diagonal($matrix, $i),
+                    set: |s: &mut Scenario, v| s.vessel.set_diagonal($matrix, $i, v),
+                },
+            },
+            vary: Some(($key, How::Replace)),
+        }
+    };
+}
+
+/// A nonlinear damping coefficient of `[vessel]` (WORLD §1.2, the published derivative's sign).
+macro_rules! nonlinear {
+    ($key:literal, $unit:literal, $doc:literal, $field:ident) => {
+        Key {
+            param: Param {
+                key: $key,
+                unit: $unit,
+                doc: $doc,
+                rule: Rule::Finite,
+                field: Field::Number {
+                    get: |s: &Scenario| s.vessel.spec.nonlinear.$field,
+                    set: |s: &mut Scenario, v| {
+                        s.vessel.set_nonlinear($key, |n, v| n.$field = v, v)
+                    },
+                },
+            },
+            vary: None,
+        }
+    };
+}
+
+/// A 3×3 matrix of `[vessel]`: `matrix!(key, unit, doc, index)` (0 is `M`, 1 is `D_L`).
+macro_rules! matrix {
+    ($key:literal, $unit:literal, $doc:literal, $m:literal) => {
+        Key {
+            param: Param {
+                key: $key,
+                unit: $unit,
+                doc: $doc,
+                rule: Rule::Finite,
+                field: Field::Rows {
+                    width: 3,
+                    get: |s: &Scenario| s.vessel.rows($m),
+                    set: |s: &mut Scenario, rows| s.vessel.set_rows($m, rows),
+                },
+            },
+            vary: None,
+        }
+    };
+}
+
+/// `[vessel]`: the plant's vessel (WORLD §1): a model, then any of its data. The controller's
+/// nominal `m11`, `m33` follow `M11`, `M33` unless `[controller]` sets its own. Instead of
+/// the table, `vessel = "FILE"` reads these keys from a vessel file.
 pub static VESSEL: &[Key] = &[
-    varied!(
-        "m11",
-        How::Replace,
-        "m11",
-        "kg",
-        Rule::Positive,
-        "Surge inertia m11 (1d).",
-        vessel.m11
+    Key {
+        param: Param {
+            key: "model",
+            unit: "",
+            doc: "The vessel the other keys start from: \"supply\" (SPEC §1), \"cybership2\" (WORLD §1.2) or \"custom\" (WORLD §1.3: mass and linear_damping required, nonlinear coefficients 0 unless given).",
+            rule: Rule::Any,
+            field: Field::Text {
+                get: |s| s.vessel.model.clone(),
+                set: |s, v| s.vessel.set_model(v),
+            },
+        },
+        vary: None,
+    },
+    matrix!(
+        "mass",
+        "kg, kg·m, kg·m²",
+        "The inertia M (rigid body + added mass), rows [[m11, m12, m13], [m21, m22, m23], [m31, m32, m33]]: symmetric, positive definite (WORLD §1.3). Not together with m11, m22, m33.",
+        0
     ),
-    varied!(
-        "m22",
-        How::Replace,
-        "m22",
-        "kg",
-        Rule::Positive,
-        "Sway inertia m22 (1e).",
-        vessel.m22
+    matrix!(
+        "linear_damping",
+        "kg/s, kg·m/s, kg·m²/s",
+        "The linear damping D_L, rows [[d11, d12, d13], …] (WORLD §1.3; need not be symmetric). Not together with d11, d22, d33.",
+        1
     ),
-    varied!(
-        "m33",
-        How::Replace,
-        "m33",
-        "kg·m²",
-        Rule::Positive,
-        "Yaw inertia m33 (1f).",
-        vessel.m33
-    ),
-    varied!(
-        "d11",
-        How::Replace,
-        "d11",
-        "kg/s",
-        Rule::NonNegative,
-        "Surge damping d11.",
-        vessel.d11
-    ),
-    varied!(
-        "d22",
-        How::Replace,
-        "d22",
-        "kg/s",
-        Rule::NonNegative,
-        "Sway damping d22.",
-        vessel.d22
-    ),
-    varied!(
-        "d33",
-        How::Replace,
-        "d33",
-        "kg·m²/s",
-        Rule::NonNegative,
-        "Yaw damping d33.",
-        vessel.d33
-    ),
+    diagonal!("m11", "kg", Rule::Positive, "Surge inertia M11 (1d).", 0, 0),
+    diagonal!("m22", "kg", Rule::Positive, "Sway inertia M22 (1e).", 0, 1),
+    diagonal!("m33", "kg·m²", Rule::Positive, "Yaw inertia M33 (1f).", 0, 2),
+    diagonal!("d11", "kg/s", Rule::NonNegative, "Surge damping D_L,11.", 1, 0),
+    diagonal!("d22", "kg/s", Rule::NonNegative, "Sway damping D_L,22.", 1, 1),
+    diagonal!("d33", "kg·m²/s", Rule::NonNegative, "Yaw damping D_L,33.", 1, 2),
+    nonlinear!("x_abs_u_u", "kg/m", "X_|u|u: d11 += −X_|u|u |u| (WORLD §1.2).", x_abs_u_u),
+    nonlinear!("x_uuu", "kg·s/m²", "X_uuu: d11 += −X_uuu u².", x_uuu),
+    nonlinear!("y_abs_v_v", "kg/m", "Y_|v|v: d22 += −Y_|v|v |v|.", y_abs_v_v),
+    nonlinear!("y_abs_r_v", "kg", "Y_|r|v: d22 += −Y_|r|v |r|.", y_abs_r_v),
+    nonlinear!("y_abs_v_r", "kg", "Y_|v|r: d23 += −Y_|v|r |v|.", y_abs_v_r),
+    nonlinear!("y_abs_r_r", "kg·m", "Y_|r|r: d23 += −Y_|r|r |r|.", y_abs_r_r),
+    nonlinear!("n_abs_v_v", "kg", "N_|v|v: d32 += −N_|v|v |v|.", n_abs_v_v),
+    nonlinear!("n_abs_r_v", "kg·m", "N_|r|v: d32 += −N_|r|v |r|.", n_abs_r_v),
+    nonlinear!("n_abs_v_r", "kg·m", "N_|v|r: d33 += −N_|v|r |v|.", n_abs_v_r),
+    nonlinear!("n_abs_r_r", "kg·m²", "N_|r|r: d33 += −N_|r|r |r|.", n_abs_r_r),
+];
+
+/// `[current]`: a constant ocean current in the earth frame (WORLD §2); speed 0 (the
+/// default) is no current, bit for bit.
+pub static CURRENT: &[Key] = &[
+    Key {
+        param: Param {
+            key: "speed",
+            unit: "m/s",
+            doc: "Speed V of the current V_c = V (cos β, sin β) (relative-velocity model, WORLD §2).",
+            rule: Rule::NonNegative,
+            field: Field::Number {
+                get: |s| s.current.speed(),
+                set: |s, v| s.current = Current::new(v, s.current.direction()),
+            },
+        },
+        vary: Some(("current_speed", How::Replace)),
+    },
+    Key {
+        param: Param {
+            key: "direction",
+            unit: "rad",
+            doc: "Direction β the current flows towards, from the x axis towards y (as the heading φ).",
+            rule: Rule::Finite,
+            field: Field::Number {
+                get: |s| s.current.direction(),
+                set: |s, v| s.current = Current::new(s.current.speed(), v),
+            },
+        },
+        vary: Some(("current_direction", How::Replace)),
+    },
 ];
 
 /// `[initial]`: the initial state (SPEC §9).
@@ -383,7 +464,8 @@ pub static LIMITS: &[Key] = &[
 pub static SECTIONS: &[(&str, &str, &[Key])] = &[
     ("", "Top level", TOP),
     ("initial", "the initial state (SPEC §9)", INITIAL),
-    ("vessel", "the plant's vessel (SPEC §1)", VESSEL),
+    ("vessel", "the plant's vessel (WORLD §1)", VESSEL),
+    ("current", "the ocean current (WORLD §2)", CURRENT),
     (
         "disturbance",
         "uncertainty and disturbance (SPEC §2)",
@@ -394,9 +476,10 @@ pub static SECTIONS: &[(&str, &str, &[Key])] = &[
 ];
 
 /// The order in which a sweep draws its varied keys: the short-named core keys, disturbance
-/// first (the order of the first release, so seeded sweeps draw as they always did).
+/// first (the order of the first release, so seeded sweeps draw as they always did; keys
+/// added since come after).
 pub fn vary_order() -> impl Iterator<Item = &'static Key> {
-    [DISTURBANCE, VESSEL, INITIAL]
+    [DISTURBANCE, VESSEL, INITIAL, CURRENT]
         .into_iter()
         .flatten()
         .filter(|k| k.vary.is_some())

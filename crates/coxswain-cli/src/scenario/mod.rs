@@ -21,11 +21,12 @@ pub mod paths;
 mod problem;
 mod read;
 pub mod reader;
+pub mod vessel;
 
 pub use coxswain::control::ftordcl::{MAX_RBF_NODES, MAX_WINDOW_VALUES};
 pub use model::{CheckedScenario, DisturbanceSpec, MAX_PLANT_SUBSTEPS, Scenario};
 pub use problem::{Problem, ScenarioError};
-pub use read::{parse, parse_table};
+pub use read::{parse, parse_in, parse_table};
 pub use reader::Reader;
 
 /// Reads, parses and checks the scenario file at `path`.
@@ -58,7 +59,11 @@ pub fn from_str(
         problems,
     };
     let table = parse_table(text).map_err(fail)?;
-    let (scenario, mut problems) = read::parse_collecting(table, default_name);
+    // A vessel file is relative to the scenario file's directory.
+    let dir = std::path::Path::new(file)
+        .parent()
+        .unwrap_or(std::path::Path::new(""));
+    let (scenario, mut problems) = read::parse_collecting(table, default_name, dir);
     // The range rules run even when some keys had type or name problems: those keys keep
     // their (valid) defaults, so every other broken rule of the file is reported at once.
     match scenario.check() {

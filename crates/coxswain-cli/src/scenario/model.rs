@@ -6,11 +6,13 @@ use coxswain::guidance::{TrackingError, TrackingTask};
 use coxswain::metrics::MetricsConfig;
 use coxswain::reference::Reference;
 use coxswain::sim::{DivergenceLimits, SimConfig};
-use coxswain::vessel::{VesselParams, VesselSpec, VesselState};
+use coxswain::current::Current;
+use coxswain::vessel::{VesselSpec, VesselState};
 
 use super::controllers::{self, ControllerConfig, ControllerKind};
 use super::erased;
 use super::paths::{self, PathConfig};
+use super::vessel::VesselConfig;
 
 /// The largest number of RK4 steps per controller period.
 pub const MAX_PLANT_SUBSTEPS: i64 = 1000;
@@ -69,8 +71,10 @@ pub struct Scenario {
     pub plant_substeps: i64,
     /// The initial state (`[initial]`).
     pub initial: VesselState,
-    /// The plant's vessel parameters (`[vessel]`).
-    pub vessel: VesselParams,
+    /// The plant's vessel (`[vessel]` or a vessel file).
+    pub vessel: VesselConfig,
+    /// The ocean current (`[current]`; speed 0: none).
+    pub current: Current,
     /// Uncertainty and disturbance (`[disturbance]`).
     pub disturbance: DisturbanceSpec,
     /// The desired trajectory (`[reference]`).
@@ -88,7 +92,8 @@ pub struct Scenario {
 impl Default for Scenario {
     /// SPEC §9's reference configuration, Case 1, FT-ORDCL.
     fn default() -> Self {
-        let vessel = VesselParams::SUPPLY_VESSEL;
+        let vessel = VesselConfig::default();
+        let inertia = vessel.inertia();
         Self {
             name: "scenario".into(),
             duration: 300.0,
@@ -96,13 +101,11 @@ impl Default for Scenario {
             plant_substeps: 1,
             initial: coxswain::PAPER_INITIAL_STATE,
             vessel,
+            current: Current::new(0.0, 0.0),
             disturbance: DisturbanceSpec::default(),
             reference: PathConfig::new(&paths::PATHS[0]),
             task: TrackingTask::PAPER,
-            controller: ControllerConfig::new(
-                &controllers::CONTROLLERS[0],
-                [vessel.m11, vessel.m33],
-            ),
+            controller: ControllerConfig::new(&controllers::CONTROLLERS[0], inertia),
             metrics: MetricsConfig::default(),
             limits: DivergenceLimits::default(),
         }
@@ -129,9 +132,25 @@ impl CheckedScenario {
 }
 
 impl Scenario {
-    /// The plant's inertia `(m11, m33)`, which the controller's nominal values follow.
+    /// The plant's inertia `(M11, M33)`, which the controller's nominal values follow.
     pub fn plant_inertia(&self) -> [f64; 2] {
-        [self.vessel.m11, self.vessel.m33]
+        self.vessel.inertia()
+    }
+
+    /// The current, if any: `None` at speed 0 (the plain model of WORLD §1, bit for bit).
+    pub fn current(&self) -> Option<Current> {
+        (self.current.speed() != 0.0).then_some(self.current)
+    }
+
+    /// The controller's nominal inertia `(m̂11, m̂33)`, for the logged `D_u`, `D_r` (WORLD §1):
+    /// the controller's `m11`, `m33` keys, or the plant's for a controller without them.
+    pub fn nominal_inertia(&self) -> [f64; 2] {
+        let p = self.controller.params();
+        let plant = self.plant_inertia();
+        [
+            p.number("m11").unwrap_or(plant[0]),
+            p.number("m33").unwrap_or(plant[1]),
+        ]
     }
 
     /// Switches the controller to scheme `kind` (as `run --controller` does): within a family
@@ -160,7 +179,7 @@ impl Scenario {
 
     /// The plant's vessel data in Fossen's form.
     pub fn vessel_spec(&self) -> VesselSpec {
-        VesselSpec::diagonal(&self.vessel)
+        self.vessel.spec
     }
 
     /// The initial tracking error, for the start-up rules.

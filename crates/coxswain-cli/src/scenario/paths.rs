@@ -3,8 +3,9 @@
 use std::fmt::Debug;
 
 use coxswain::Violation;
-use coxswain::params::{Parameters, rule_violations};
-use coxswain::reference::{Circle, Reference, ReferenceSample, StraightLine};
+use coxswain::reference::{
+    Circle, Lemniscate, PathParams, Reference, ReferenceSample, StraightLine, Waypoints,
+};
 
 use super::erased::{DynKeys, KeyDoc, Typed};
 
@@ -20,14 +21,10 @@ pub trait DynPath: DynKeys {
 
 impl<P> DynPath for Typed<P>
 where
-    P: Parameters + Reference + Clone + Default + Debug + Send + Sync,
+    P: PathParams + Clone + Default + Debug + Send + Sync,
 {
     fn violations(&self) -> Vec<Violation> {
-        let mut out = Vec::new();
-        for group in P::GROUPS {
-            rule_violations(group, &self.0, &mut out);
-        }
-        out
+        PathParams::violations(&self.0)
     }
 
     fn sample(&self, t: f64) -> ReferenceSample {
@@ -51,7 +48,7 @@ pub struct PathKind {
 
 fn defaults_of<P>() -> Box<dyn DynPath>
 where
-    P: Parameters + Reference + Clone + Default + Debug + Send + Sync,
+    P: PathParams + Clone + Default + Debug + Send + Sync,
 {
     Box::new(Typed(P::default()))
 }
@@ -68,6 +65,16 @@ pub static PATHS: &[PathKind] = &[
         name: "line",
         doc: "A straight line at constant velocity: x_d = x0 + vx t, y_d = y0 + vy t.",
         defaults: defaults_of::<StraightLine>,
+    },
+    PathKind {
+        name: "lemniscate",
+        doc: "WORLD §5's figure eight of Gerono: x_d = x0 + A sin(ω t), y_d = y0 + A sin(ω t) cos(ω t).",
+        defaults: defaults_of::<Lemniscate>,
+    },
+    PathKind {
+        name: "waypoints",
+        doc: "WORLD §5's route: the C² cubic spline through the waypoints by cumulative chord length s, traversed at s = U t (natural ends, holding the last point after the end; periodic when closed).",
+        defaults: defaults_of::<Waypoints>,
     },
 ];
 

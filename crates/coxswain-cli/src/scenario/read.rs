@@ -2,6 +2,8 @@
 //! collected.
 
 use coxswain::environment::PaperCase;
+use std::path::Path;
+
 use coxswain::params::Param;
 use toml::Table;
 
@@ -10,6 +12,7 @@ use super::model::Scenario;
 use super::paths::{self, PathConfig};
 use super::problem::Problem;
 use super::reader::{self, Reader};
+use super::vessel;
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
@@ -37,10 +40,16 @@ pub fn parse_table(text: &str) -> Result<Table, Vec<Problem>> {
     })
 }
 
-/// The first pass: TOML syntax, known keys and value types; defaults filled in.
+/// The first pass: TOML syntax, known keys and value types; defaults filled in (a vessel file
+/// relative to the working directory).
 pub fn parse(text: &str, default_name: &str) -> Result<Scenario, Vec<Problem>> {
+    parse_in(text, default_name, Path::new(""))
+}
+
+/// [`parse`] of a scenario file in directory `dir` (where its vessel file is).
+pub fn parse_in(text: &str, default_name: &str, dir: &Path) -> Result<Scenario, Vec<Problem>> {
     let table = parse_table(text)?;
-    match parse_collecting(table, default_name) {
+    match parse_collecting(table, default_name, dir) {
         (s, problems) if problems.is_empty() => Ok(s),
         (_, problems) => Err(problems),
     }
@@ -48,8 +57,15 @@ pub fn parse(text: &str, default_name: &str) -> Result<Scenario, Vec<Problem>> {
 
 /// The first pass over a table, keeping going past key problems: the scenario (keys with
 /// problems keep their defaults) and the problems found.
-pub(super) fn parse_collecting(table: Table, default_name: &str) -> (Scenario, Vec<Problem>) {
-    let mut r = Reader::default();
+pub(super) fn parse_collecting(
+    table: Table,
+    default_name: &str,
+    dir: &Path,
+) -> (Scenario, Vec<Problem>) {
+    let mut r = Reader {
+        dir: dir.to_path_buf(),
+        ..Reader::default()
+    };
     let mut s = Scenario {
         name: default_name.into(),
         ..Scenario::default()
@@ -74,7 +90,12 @@ impl Scenario {
         r.apply(&mut t, "", params_of(keys::TOP), self);
         for (section, _, list) in &keys::SECTIONS[1..] {
             top_known.push(section);
-            let mut sub = r.table(&mut t, "", section);
+            let before = r.problems.len();
+            let mut sub = if *section == "vessel" {
+                self.vessel_table(r, &mut t)
+            } else {
+                r.table(&mut t, "", section)
+            };
             let mut known: Vec<&str> = names_of(list).collect();
             if *section == "disturbance" {
                 known.insert(0, "case");
@@ -85,6 +106,13 @@ impl Scenario {
                 self.controller.inherit(self.plant_inertia());
             }
             r.unknown(sub, section, &known);
+            if *section == "vessel"
+                && let Some(file) = &self.vessel.file
+            {
+                for p in &mut r.problems[before..] {
+                    p.rule = format!("{} (in the vessel file {file})", p.rule);
+                }
+            }
         }
         top_known.extend(["reference", "controller"]);
         let sub = r.table(&mut t, "", "reference");
@@ -92,6 +120,35 @@ impl Scenario {
         let sub = r.table(&mut t, "", "controller");
         self.apply_controller(r, sub, "controller");
         r.unknown(t, "", &top_known);
+    }
+
+    /// The `[vessel]` table, or the table of the vessel file `vessel = "FILE"` names (its
+    /// problems then name the file).
+    fn vessel_table(&mut self, r: &mut Reader, t: &mut Table) -> Table {
+        let Some(toml::Value::String(name)) = t.get("vessel").cloned() else {
+            return r.table(t, "", "vessel");
+        };
+        t.remove("vessel");
+        let file = vessel::read_file(&r.dir, &name).and_then(|(shown, text)| {
+            let table = parse_table(&text).map_err(|p| Problem {
+                key: "vessel".into(),
+                value: format!("{name:?}"),
+                rule: p
+                    .first()
+                    .map_or(String::new(), |p| format!("{shown}: {}", p.rule)),
+            })?;
+            Ok((shown, table))
+        });
+        match file {
+            Ok((shown, table)) => {
+                self.vessel.file = Some(shown);
+                table
+            }
+            Err(p) => {
+                r.problems.push(p);
+                Table::new()
+            }
+        }
     }
 
     fn apply_case(&mut self, r: &mut Reader, t: &mut Table) {

@@ -33,6 +33,8 @@ pub fn join(prefix: &str, key: &str) -> String {
 pub struct Reader {
     /// The problems found so far.
     pub problems: Vec<Problem>,
+    /// The directory of the file being read (files it names are relative to it).
+    pub dir: std::path::PathBuf,
 }
 
 impl Reader {

@@ -380,7 +380,8 @@ impl Sweep {
                         .file_stem()
                         .map(|s| s.to_string_lossy().into_owned())
                         .unwrap_or_else(|| "scenario".into());
-                    match scenario::parse(&bt, &stem) {
+                    let base_dir = base_file.parent().unwrap_or(Path::new(""));
+                    match scenario::parse_in(&bt, &stem, base_dir) {
                         Err(p) => other_files.extend(lines_of(ScenarioError {
                             file: base_file.display().to_string(),
                             problems: p,

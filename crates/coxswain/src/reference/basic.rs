@@ -1,6 +1,6 @@
 //! The first release's paths: SPEC §3's circle and a straight line.
 
-use super::sample::{Reference, ReferenceSample};
+use super::sample::{PathParams, Reference, ReferenceSample};
 use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule};
 
@@ -149,3 +149,7 @@ impl Reference for StraightLine {
         }
     }
 }
+
+impl PathParams for Circle {}
+
+impl PathParams for StraightLine {}

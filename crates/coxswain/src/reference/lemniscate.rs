@@ -1,6 +1,6 @@
 //! The lemniscate of Gerono (WORLD §5): a figure eight.
 
-use super::sample::{Reference, ReferenceSample};
+use super::sample::{PathParams, Reference, ReferenceSample};
 use crate::params::{Field, Param, Parameters, Rule};
 
 /// WORLD §5: `x_d = x0 + A sin(ω t)`, `y_d = y0 + A sin(ω t) cos(ω t)`: a figure eight about
@@ -100,3 +100,5 @@ impl Reference for Lemniscate {
         }
     }
 }
+
+impl PathParams for Lemniscate {}

@@ -15,5 +15,5 @@ mod waypoints;
 
 pub use basic::{Circle, StraightLine};
 pub use lemniscate::Lemniscate;
-pub use sample::{Reference, ReferenceSample};
+pub use sample::{PathParams, Reference, ReferenceSample};
 pub use waypoints::Waypoints;

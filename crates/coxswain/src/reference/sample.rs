@@ -1,5 +1,7 @@
 //! What a path gives: the desired point and its first two time derivatives.
 
+use crate::params::{Parameters, Violation, rule_violations};
+
 /// The desired point and its first two time derivatives at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ReferenceSample {
@@ -23,3 +25,17 @@ pub trait Reference {
     fn sample(&self, t: f64) -> ReferenceSample;
 }
 
+
+/// A path's parameter set: its keys and every rule it breaks (a scenario reader needs nothing
+/// else to offer a path by name).
+pub trait PathParams: Parameters + Reference {
+    /// Every rule broken. The default: the range rule of every key; a path with rules between
+    /// its keys (such as [`Waypoints`](super::Waypoints)) adds them.
+    fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        for group in Self::GROUPS {
+            rule_violations(group, self, &mut out);
+        }
+        out
+    }
+}

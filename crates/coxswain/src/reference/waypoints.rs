@@ -1,7 +1,7 @@
 //! A route through waypoints (WORLD §5): a C² cubic spline by cumulative chord length,
 //! traversed at a constant rate.
 
-use super::sample::{Reference, ReferenceSample};
+use super::sample::{PathParams, Reference, ReferenceSample};
 use super::spline::CubicSpline;
 use crate::params::{Field, Param, Parameters, Rule, Violation};
 
@@ -236,5 +236,12 @@ impl Reference for Waypoints {
             x_d_ddot: uu * px.second,
             y_d_ddot: uu * py.second,
         }
+    }
+}
+
+impl PathParams for Waypoints {
+    /// [`Waypoints::violations`]: the points' rules (which include their finiteness) and `U`.
+    fn violations(&self) -> Vec<Violation> {
+        Waypoints::violations(self)
     }
 }
