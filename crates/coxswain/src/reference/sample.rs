@@ -25,6 +25,20 @@ pub trait Reference {
     fn sample(&self, t: f64) -> ReferenceSample;
 }
 
+impl<R: Reference + ?Sized> Reference for &R {
+    #[inline(always)]
+    fn sample(&self, t: f64) -> ReferenceSample {
+        (**self).sample(t)
+    }
+}
+
+impl<R: Reference + ?Sized> Reference for Box<R> {
+    #[inline(always)]
+    fn sample(&self, t: f64) -> ReferenceSample {
+        (**self).sample(t)
+    }
+}
+
 
 /// A path's parameter set: its keys and every rule it breaks (a scenario reader needs nothing
 /// else to offer a path by name).
