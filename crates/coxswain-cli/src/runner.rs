@@ -154,10 +154,8 @@ pub fn execute_with<O: StepObserver>(
 ) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();
     let vessel = scenario.vessel_spec().check()?;
-    let plant = Plant {
-        vessel,
-        environment: scenario.disturbance.environment(vessel.spec()),
-    };
+    let mut plant = Plant::new(vessel, scenario.disturbance.environment(vessel.spec()));
+    plant.current = scenario.current();
     let schema = LogSchema::for_controller(controller);
     let monitors = controller
         .channels()

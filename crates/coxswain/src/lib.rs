@@ -14,10 +14,7 @@
 //! use coxswain::prelude::*;
 //!
 //! let vessel = Vessel::supply();
-//! let plant = Plant {
-//!     vessel,
-//!     environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
-//! };
+//! let plant = Plant::new(vessel, SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()));
 //! let config = SimConfig::new(10.0, 0.01);
 //! let params = FtOrdclParams::reference(Scheme::FtOrdcl).check(config.step)?;
 //! let mut controller = FtOrdcl::new(params);

@@ -41,10 +41,7 @@ fn library_run(cfg: &IndependentConfig) -> Rows {
             .disturbance
             .map(|d: AxisDisturbance| d.scaled(cfg.dist_scale)),
     };
-    let plant = Plant {
-        vessel: spec.check().expect("valid vessel"),
-        environment,
-    };
+    let plant = Plant::new(spec.check().expect("valid vessel"), environment);
     let mut p = FtOrdclParams::reference(Scheme::FtOrdcl);
     let mut set = Vec::new();
     for param in <FtOrdclParams as Parameters>::params() {

@@ -20,10 +20,7 @@ const STEP: f64 = 0.01;
 
 fn plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
     let vessel = Vessel::supply();
-    Plant {
-        vessel,
-        environment: SinusoidalEnvironment::paper(case, vessel.spec()),
-    }
+    Plant::new(vessel, SinusoidalEnvironment::paper(case, vessel.spec()))
 }
 
 fn new_controller(scheme: Scheme) -> FtOrdcl {

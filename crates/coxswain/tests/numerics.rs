@@ -162,10 +162,7 @@ fn zero_order_hold_keeps_the_input_constant_over_a_step() {
     // u(h) = τ_u/d11 (1 − e^{−a h}), a = d11/m11: u_rk4 = τ_u/d11 (x − x²/2 + x³/6 − x⁴/24),
     // x = a h. That identity holds only if all four stages see the same τ_u.
     let params = VesselParams::SUPPLY_VESSEL;
-    let plant = Plant {
-        vessel: Vessel::supply(),
-        environment: SinusoidalEnvironment::NONE,
-    };
+    let plant = Plant::new(Vessel::supply(), SinusoidalEnvironment::NONE);
     let tau_u = 1e5;
     let h = 0.5;
     let s = plant.rk4_step(0.0, &VesselState::default(), [tau_u, 0.0], h);

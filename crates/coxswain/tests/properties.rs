@@ -249,10 +249,7 @@ proptest! {
     ) {
         // Damping as a rate d/m in (0.001, 1) 1/s.
         let p = VesselParams { m11, m22, m33, d11: fd11 * m11, d22: fd22 * m22, d33: fd33 * m33 };
-        let plant = Plant {
-            vessel: VesselSpec::diagonal(&p).check().unwrap(),
-            environment: SinusoidalEnvironment::NONE,
-        };
+        let plant = Plant::new(VesselSpec::diagonal(&p).check().unwrap(), SinusoidalEnvironment::NONE);
         let energy = |s: &VesselState| 0.5 * (m11 * s.u * s.u + m22 * s.v * s.v + m33 * s.r * s.r);
         let mut s = VesselState { x: 0.0, y: 0.0, phi: 0.3, u, v, r };
         for k in 0..steps {

@@ -167,6 +167,7 @@ impl Scenario {
             limits: self.limits,
             plant_substeps: self.plant_substeps.clamp(1, MAX_PLANT_SUBSTEPS) as usize,
             task: self.task,
+            nominal_inertia: Some(self.nominal_inertia()),
             ..SimConfig::new(self.duration, self.step)
         }
     }

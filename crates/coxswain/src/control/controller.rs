@@ -221,7 +221,7 @@ impl ControlError {
 /// }
 ///
 /// let vessel = Vessel::supply();
-/// let plant = Plant { vessel, environment: SinusoidalEnvironment::NONE };
+/// let plant = Plant::new(vessel, SinusoidalEnvironment::NONE);
 /// let config = SimConfig::new(20.0, 0.01);
 /// let mut helmsman = Helmsman { gain: 1e6 };
 /// let schema = LogSchema::for_controller(&helmsman);

@@ -45,6 +45,11 @@ pub struct SimConfig {
     pub limits: DivergenceLimits,
     /// The tracking task every controller is scored on.
     pub task: TrackingTask,
+    /// The controller's nominal inertia `(m̂11, m̂33)` for the logged lumped unknowns
+    /// `D_u = m̂11 u̇ − τ_u`, `D_r = m̂33 ṙ − τ_r` (WORLD §1; see
+    /// [`Plant::lumped_unknowns_for`](super::Plant::lumped_unknowns_for)); `None`: the plant's
+    /// own `M11`, `M33`.
+    pub nominal_inertia: Option<[f64; 2]>,
 }
 
 impl SimConfig {
@@ -56,6 +61,7 @@ impl SimConfig {
             plant_substeps: 1,
             limits: DivergenceLimits::default(),
             task: TrackingTask::PAPER,
+            nominal_inertia: None,
         }
     }
 

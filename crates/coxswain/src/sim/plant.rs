@@ -1,23 +1,49 @@
 //! The true plant: a vessel in Fossen's form and its environment, with the RK4 step the
 //! simulator advances it by.
 
+use crate::current::Current;
 use crate::environment::Environment;
 use crate::integrate::{RK4_STAGE_TIME, rk4_distinct_times, rk4_staged, sin_cos_near};
 use crate::vessel::{Vessel, VesselState};
 
-/// The true plant: a vessel and what the controller does not know of it (uncertainty and
-/// disturbance).
+/// The true plant: a vessel, what the controller does not know of it (uncertainty and
+/// disturbance), and the water it moves in (a current, or none).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plant<E> {
     /// The vessel (Fossen form).
     pub vessel: Vessel,
     /// Uncertain dynamics and disturbances.
     pub environment: E,
+    /// The ocean current (WORLD §2), or none: the plain model of WORLD §1, evaluated by the
+    /// same expressions as before the current existed.
+    pub current: Option<Current>,
+}
+
+impl<E> Plant<E> {
+    /// The plant of `vessel` in `environment`, without a current.
+    pub fn new(vessel: Vessel, environment: E) -> Self {
+        Self {
+            vessel,
+            environment,
+            current: None,
+        }
+    }
+
+    /// The same plant in the current `current` (WORLD §2).
+    pub fn with_current(self, current: Current) -> Self {
+        Self {
+            current: Some(current),
+            ..self
+        }
+    }
 }
 
 impl<E: Environment> Plant<E> {
     /// The state derivative (1a)–(1f) at time `t` with inputs `(τ_u, τ_r)`.
     pub fn derivative(&self, t: f64, s: &VesselState, tau: [f64; 2]) -> [f64; 6] {
+        if self.current.is_some() {
+            return self.derivative_with_disturbance(s, tau, self.environment.disturbance(t));
+        }
         let unknown = self.environment.unknown_forces(t, s.nu());
         self.vessel
             .derivative(s, [tau[0] + unknown[0], unknown[1], tau[1] + unknown[2]])
@@ -45,6 +71,9 @@ impl<E: Environment> Plant<E> {
         sin_phi: f64,
         cos_phi: f64,
     ) -> [f64; 6] {
+        if let Some(current) = &self.current {
+            return self.derivative_in_current(current, s, tau, disturbance, sin_phi, cos_phi);
+        }
         let unknown = self
             .environment
             .unknown_forces_with_disturbance(s.nu(), disturbance);
@@ -53,11 +82,73 @@ impl<E: Environment> Plant<E> {
             .derivative_with_heading_trig(s, forces, sin_phi, cos_phi)
     }
 
+    /// The relative-velocity model of WORLD §2: with `ν_r = ν − ν_c`,
+    /// `ν̇ = M⁻¹ (τ + τ_e + f(ν_r) − C(ν_r) ν_r − D(ν_r) ν_r) − S(r) ν_c`,
+    /// `S(r) ν_c = (−r v_c, r u_c, 0)`, and `η̇ = R(φ) ν` over ground.
+    #[inline(never)]
+    fn derivative_in_current(
+        &self,
+        current: &Current,
+        s: &VesselState,
+        tau: [f64; 2],
+        disturbance: [f64; 3],
+        sin_phi: f64,
+        cos_phi: f64,
+    ) -> [f64; 6] {
+        let [u_c, v_c, _] = current.body_velocity(sin_phi, cos_phi);
+        let nu_r = [s.u - u_c, s.v - v_c, s.r];
+        let unknown = self
+            .environment
+            .unknown_forces_with_disturbance(nu_r, disturbance);
+        let n = self.vessel.internal_forces(nu_r);
+        let a = self.vessel.accelerations([
+            n[0] + tau[0] + unknown[0],
+            n[1] + unknown[1],
+            n[2] + tau[1] + unknown[2],
+        ]);
+        [
+            s.u * cos_phi - s.v * sin_phi, // (1a)
+            s.u * sin_phi + s.v * cos_phi, // (1b)
+            s.r,                           // (1c)
+            a[0] + s.r * v_c,
+            a[1] - s.r * u_c,
+            a[2],
+        ]
+    }
+
     /// (42): the true lumped unknowns `(D_u, D_r)` at `(t, s)`, the surge and yaw rows of
     /// `−C(ν)ν − D(ν)ν + f + τ_e`; for the paper's vessel
     /// `D_u = m22 v r − d11 u + f_u + τ_eu`, `D_r = (m11 − m22) u v − d33 r + f_r + τ_er`.
+    ///
+    /// This is what a controller with the plant's own diagonal inertia misses, for a diagonal
+    /// vessel without current; [`Plant::lumped_unknowns_for`] is the general form of WORLD §1.
     pub fn lumped_unknowns(&self, t: f64, s: &VesselState) -> [f64; 2] {
         self.lumped_unknowns_with_disturbance(s, self.environment.disturbance(t))
+    }
+
+    /// WORLD §1's lumped unknowns for a controller of nominal inertia `nominal = (m̂11, m̂33)`
+    /// under the held input `τ`: `D_u = m̂11 u̇ − τ_u`, `D_r = m̂33 ṙ − τ_r`, with `u̇`, `ṙ` the
+    /// plant's true accelerations at `(s, τ)` (`disturbance = τ_e(t)`). For a diagonal vessel
+    /// without current and `m̂ = (m11, m33)` it is (42) by (42)'s own expressions
+    /// ([`Plant::lumped_unknowns_with_disturbance`]; equal in exact arithmetic), so the paper's
+    /// runs log the same bits.
+    pub fn lumped_unknowns_for(
+        &self,
+        s: &VesselState,
+        tau: [f64; 2],
+        disturbance: [f64; 3],
+        nominal: [f64; 2],
+    ) -> [f64; 2] {
+        let m = self.vessel.mass();
+        if self.current.is_none()
+            && self.vessel.is_diagonal()
+            && nominal[0] == m[0][0]
+            && nominal[1] == m[2][2]
+        {
+            return self.lumped_unknowns_with_disturbance(s, disturbance);
+        }
+        let d = self.derivative_with_disturbance(s, tau, disturbance);
+        [nominal[0] * d[3] - tau[0], nominal[1] * d[5] - tau[1]]
     }
 
     /// [`Plant::lumped_unknowns`] with the disturbance `τ_e(t)` already evaluated.
@@ -147,10 +238,7 @@ mod tests {
 
     fn case_plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
         let vessel = Vessel::supply();
-        Plant {
-            vessel,
-            environment: SinusoidalEnvironment::paper(case, vessel.spec()),
-        }
+        Plant::new(vessel, SinusoidalEnvironment::paper(case, vessel.spec()))
     }
 
     /// The plant's RK4 step agrees to rounding with the plain RK4 of `Plant::derivative`

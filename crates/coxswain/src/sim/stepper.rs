@@ -75,10 +75,7 @@ fn check_limits(
 /// use coxswain::prelude::*;
 ///
 /// let vessel = Vessel::supply();
-/// let plant = Plant {
-///     vessel,
-///     environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
-/// };
+/// let plant = Plant::new(vessel, SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()));
 /// let config = SimConfig::new(1.0, 0.01);
 /// let params = FtOrdclParams::reference(Scheme::FtOrdcl).check(config.step)?;
 /// let mut sim = Simulation::new(plant, Circle::PAPER, FtOrdcl::new(params), PAPER_INITIAL_STATE, config);
@@ -290,9 +287,12 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         };
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
         let disturbances = self.stages.at_step(&self.plant.environment, t);
+        let tau = [output.tau_u, output.tau_r];
+        let m = self.plant.vessel.mass();
+        let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
         let lumped = self
             .plant
-            .lumped_unknowns_with_disturbance(&state, disturbances[0]);
+            .lumped_unknowns_for(&state, tau, disturbances[0], nominal);
         for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
             if !value.is_finite() {
                 check!(Err(SimError::NonFinitePlant {
@@ -303,7 +303,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 }));
             }
         }
-        let tau = [output.tau_u, output.tau_r];
         let plant = &self.plant;
         self.state = if self.config.plant_substeps <= 1 {
             plant.rk4_step_with_heading_trig(

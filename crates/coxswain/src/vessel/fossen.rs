@@ -267,6 +267,12 @@ impl Vessel {
         &self.spec
     }
 
+    /// Whether `M` and `D_L` are diagonal and the damping linear: the paper's expressions
+    /// (1d)–(1f) apply.
+    pub fn is_diagonal(&self) -> bool {
+        !self.coupled
+    }
+
     /// The inertia `M`.
     pub fn mass(&self) -> &[[f64; 3]; 3] {
         &self.spec.mass

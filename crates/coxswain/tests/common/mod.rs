@@ -16,10 +16,7 @@ use coxswain::vessel::{Vessel, VesselState};
 /// The supply vessel in one of the paper's cases.
 pub fn supply_plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
     let vessel = Vessel::supply();
-    Plant {
-        vessel,
-        environment: SinusoidalEnvironment::paper(case, vessel.spec()),
-    }
+    Plant::new(vessel, SinusoidalEnvironment::paper(case, vessel.spec()))
 }
 
 /// The index of FT-ORDCL's diagnostic channel `name` in [`coxswain::control::ftordcl::CHANNELS`]
