@@ -190,13 +190,13 @@ fn bad_enumerations() {
         "[reference]\nkind = \"spiral\"\n",
         "reference.kind",
         "\"spiral\"",
-        "must be \"circle\" or \"line\"",
+        "must be \"circle\", \"line\", \"lemniscate\" or \"waypoints\"",
     );
     rejects(
         "[controller]\nscheme = \"lqr\"\n",
         "controller.scheme",
         "\"lqr\"",
-        "must be \"ft-ordcl\", \"ft-nn\" or \"pid\"",
+        "must be \"ft-ordcl\", \"ft-nn\", \"pid\" or \"open-loop\"",
     );
 }
 

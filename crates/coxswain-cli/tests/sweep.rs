@@ -411,15 +411,15 @@ fn draws_depend_on_seed_and_index_only_and_plant_errors_leave_the_controller_nom
         }
     }
     let s = sweep.scenario(0, 5, &draws);
-    assert_eq!(s.vessel.m11, draws[3]);
-    assert_eq!(s.vessel.m33, draws[5]);
+    assert_eq!(s.vessel.spec.mass[0][0], draws[3]);
+    assert_eq!(s.vessel.spec.mass[2][2], draws[5]);
     let nominal = |s: &coxswain_cli::scenario::Scenario, key| s.controller.params().number(key);
     assert_eq!(
         nominal(&s, "m11"),
-        Some(sweep.base.vessel.m11),
+        Some(sweep.base.vessel.spec.mass[0][0]),
         "the controller keeps the nominal m11"
     );
-    assert_eq!(nominal(&s, "m33"), Some(sweep.base.vessel.m33));
+    assert_eq!(nominal(&s, "m33"), Some(sweep.base.vessel.spec.mass[2][2]));
     assert_eq!(s.duration, 20.0, "[base_overrides] applies");
     assert_eq!(s.disturbance.disturbance_scale, draws[0]);
 

@@ -140,9 +140,24 @@ pub fn scenario_markdown() -> String {
         match *section {
             "initial" => out.push_str(STARTUP),
             "vessel" => out.push_str(
-                "\nThe controller's nominal `controller.m11`, `controller.m33` follow `vessel.m11`, \
-                 `vessel.m33` unless `[controller]` sets them; a broken vessel value is reported \
-                 once, under `vessel.*`.\n",
+                "\n`model` comes first: the other keys change the model's data (`m11` … `d33` its \
+                 diagonals, `mass` and `linear_damping` whole matrices, not both for one matrix; \
+                 `model = \"custom\"` needs both matrices). Every value must be finite, `M` \
+                 symmetric and positive definite (WORLD §1.3); each broken rule names its key and \
+                 value. Instead of the table, `vessel = \"vessels/my_boat.toml\"` reads the same \
+                 keys from a vessel file, its path relative to the scenario file's directory \
+                 (`vessels/supply.toml` and `vessels/cybership2.toml` are shipped); its problems \
+                 name the file. The controller's nominal `controller.m11`, `controller.m33` \
+                 follow `M11`, `M33` unless `[controller]` sets them; a broken vessel value is \
+                 reported once, under `vessel.*`. The logged `D_u`, `D_r` are WORLD §1's \
+                 `m̂11 u̇ − τ_u`, `m̂33 ṙ − τ_r` with the controller's nominal inertia (the \
+                 plant's for a controller without one): (42) itself for a diagonal vessel with \
+                 `m̂ = m` and no current.\n",
+            ),
+            "current" => out.push_str(
+                "\nWith a current the plant follows WORLD §2's relative-velocity model; the \
+                 controller still measures the velocity over ground. Speed 0 is the plain model, \
+                 bit for bit.\n",
             ),
             "limits" => out.push_str(
                 "\nA run whose state or input passes one of these fails with a divergence error \
