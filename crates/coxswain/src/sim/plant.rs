@@ -100,12 +100,12 @@ impl<E: Environment> Plant<E> {
         let unknown = self
             .environment
             .unknown_forces_with_disturbance(nu_r, disturbance);
+        // Summed as the plain model sums them, so that V = 0 gives its bits.
+        let forces = [tau[0] + unknown[0], unknown[1], tau[1] + unknown[2]];
         let n = self.vessel.internal_forces(nu_r);
-        let a = self.vessel.accelerations([
-            n[0] + tau[0] + unknown[0],
-            n[1] + unknown[1],
-            n[2] + tau[1] + unknown[2],
-        ]);
+        let a = self
+            .vessel
+            .accelerations([n[0] + forces[0], n[1] + forces[1], n[2] + forces[2]]);
         [
             s.u * cos_phi - s.v * sin_phi, // (1a)
             s.u * sin_phi + s.v * cos_phi, // (1b)
@@ -129,7 +129,7 @@ impl<E: Environment> Plant<E> {
     /// WORLD §1's lumped unknowns for a controller of nominal inertia `nominal = (m̂11, m̂33)`
     /// under the held input `τ`: `D_u = m̂11 u̇ − τ_u`, `D_r = m̂33 ṙ − τ_r`, with `u̇`, `ṙ` the
     /// plant's true accelerations at `(s, τ)` (`disturbance = τ_e(t)`). For a diagonal vessel
-    /// without current and `m̂ = (m11, m33)` it is (42) by (42)'s own expressions
+    /// without current (or one of speed 0) and `m̂ = (m11, m33)` it is (42) by (42)'s own expressions
     /// ([`Plant::lumped_unknowns_with_disturbance`]; equal in exact arithmetic), so the paper's
     /// runs log the same bits.
     pub fn lumped_unknowns_for(
@@ -140,7 +140,7 @@ impl<E: Environment> Plant<E> {
         nominal: [f64; 2],
     ) -> [f64; 2] {
         let m = self.vessel.mass();
-        if self.current.is_none()
+        if self.current.is_none_or(|c| c.speed() == 0.0)
             && self.vessel.is_diagonal()
             && nominal[0] == m[0][0]
             && nominal[1] == m[2][2]
