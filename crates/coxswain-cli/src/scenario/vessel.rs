@@ -198,7 +198,9 @@ impl VesselConfig {
                 }
             }
         }
-        if !out.is_empty() || !keys_ok {
+        // The data rules need 3×3 matrices and valid keys (a missing matrix or a conflict
+        // does not hide them).
+        if self.rows != [3, 3] || !keys_ok {
             return out;
         }
         for v in self.spec.violations() {
