@@ -58,24 +58,49 @@ fn a_mass_matrix_that_is_not_positive_definite_or_not_symmetric_is_refused() {
     // Pivot 3 of LDLᵀ: 2.76 − 20² / 33.8 < 0.
     has(
         &lines,
-        &["key `vessel.mass` = [[25.8, 0, 0], [0, 33.8, 20], [0, 20, 2.76]]", "positive definite", "pivot 3"],
+        &[
+            "key `vessel.mass` = [[25.8, 0, 0], [0, 33.8, 20], [0, 20, 2.76]]",
+            "positive definite",
+            "pivot 3",
+        ],
     );
     let lines = rejected(
         "[vessel]\nmodel = \"custom\"\nmass = [[25.8, 0.5, 0], [0, 33.8, 1.0948], [0, 2, 2.76]]\nlinear_damping = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n",
         &[],
     );
-    has(&lines, &["key `vessel.mass`", "m21 = 0: must equal m12 = 0.5"]);
-    has(&lines, &["key `vessel.mass`", "m32 = 2: must equal m23 = 1.0948"]);
+    has(
+        &lines,
+        &["key `vessel.mass`", "m21 = 0: must equal m12 = 0.5"],
+    );
+    has(
+        &lines,
+        &["key `vessel.mass`", "m32 = 2: must equal m23 = 1.0948"],
+    );
     // Every problem at once: the matrix shape, a missing matrix, a conflict.
     let lines = rejected(
         "[vessel]\nmodel = \"custom\"\nmass = [[1, 0, 0], [0, 1, 0]]\nm11 = 3\n",
         &[],
     );
     has(&lines, &["key `vessel.mass` = 2 rows", "exactly 3 rows"]);
-    has(&lines, &["key `vessel.linear_damping`", "required with model = \"custom\""]);
-    has(&lines, &["key `vessel.m11` = 3", "conflicts with vessel.mass"]);
+    has(
+        &lines,
+        &[
+            "key `vessel.linear_damping`",
+            "required with model = \"custom\"",
+        ],
+    );
+    has(
+        &lines,
+        &["key `vessel.m11` = 3", "conflicts with vessel.mass"],
+    );
     let lines = rejected("[vessel]\nmodel = \"yacht\"\n", &[]);
-    has(&lines, &["key `vessel.model` = \"yacht\"", "\"supply\", \"cybership2\", \"custom\""]);
+    has(
+        &lines,
+        &[
+            "key `vessel.model` = \"yacht\"",
+            "\"supply\", \"cybership2\", \"custom\"",
+        ],
+    );
 }
 
 #[test]
@@ -84,14 +109,32 @@ fn a_waypoint_route_of_one_point_or_with_repeated_points_is_refused() {
         "[reference]\nkind = \"waypoints\"\npoints = [[1, 2]]\nspeed = 0\n",
         &[],
     );
-    has(&lines, &["key `reference.points` = 1", "at least 2 waypoints"]);
-    has(&lines, &["key `reference.speed` = 0", "must be finite and > 0"]);
+    has(
+        &lines,
+        &["key `reference.points` = 1", "at least 2 waypoints"],
+    );
+    has(
+        &lines,
+        &["key `reference.speed` = 0", "must be finite and > 0"],
+    );
     let lines = rejected(
         "[reference]\nkind = \"waypoints\"\npoints = [[0, 0], [5, 0], [5, 0], [9, 9], [9, 9]]\n",
         &[],
     );
-    has(&lines, &["key `reference.points` = 3", "waypoint 3 repeats waypoint 2"]);
-    has(&lines, &["key `reference.points` = 5", "waypoint 5 repeats waypoint 4"]);
+    has(
+        &lines,
+        &[
+            "key `reference.points` = 3",
+            "waypoint 3 repeats waypoint 2",
+        ],
+    );
+    has(
+        &lines,
+        &[
+            "key `reference.points` = 5",
+            "waypoint 5 repeats waypoint 4",
+        ],
+    );
     let lines = rejected(
         "[reference]\nkind = \"waypoints\"\npoints = [[0, 0], [5]]\n",
         &[],
@@ -105,16 +148,37 @@ fn a_bad_schedule_a_missing_vessel_file_and_a_bad_current_are_refused() {
         "[controller]\nscheme = \"open-loop\"\nschedule = [[1, 2, 0], [1, 2, 0.1]]\n[current]\nspeed = -1\n",
         &[],
     );
-    has(&lines, &["key `controller.schedule` = 1", "first row's time must be 0"]);
-    has(&lines, &["key `controller.schedule` = 1", "row 2 must exceed row 1's"]);
-    has(&lines, &["key `current.speed` = -1", "must be finite and >= 0"]);
+    has(
+        &lines,
+        &[
+            "key `controller.schedule` = 1",
+            "first row's time must be 0",
+        ],
+    );
+    has(
+        &lines,
+        &["key `controller.schedule` = 1", "row 2 must exceed row 1's"],
+    );
+    has(
+        &lines,
+        &["key `current.speed` = -1", "must be finite and >= 0"],
+    );
     let lines = rejected("vessel = \"vessels/none.toml\"\n", &[]);
     assert_eq!(lines.len(), 1, "{lines:#?}");
-    has(&lines, &["key `vessel` = \"vessels/none.toml\"", "cannot read the vessel file"]);
+    has(
+        &lines,
+        &[
+            "key `vessel` = \"vessels/none.toml\"",
+            "cannot read the vessel file",
+        ],
+    );
     // A problem inside a vessel file names the file.
     let lines = rejected(
         "vessel = \"boat.toml\"\n",
-        &[("boat.toml", "model = \"custom\"\nmass = [[1, 0, 0], [0, 1, 0], [0, 0, -1]]\nlinear_damping = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\nd44 = 1\n")],
+        &[(
+            "boat.toml",
+            "model = \"custom\"\nmass = [[1, 0, 0], [0, 1, 0], [0, 0, -1]]\nlinear_damping = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\nd44 = 1\n",
+        )],
     );
     has(&lines, &["key `vessel.d44`", "unknown key", "boat.toml"]);
 }
@@ -130,11 +194,22 @@ fn the_shipped_vessel_files_are_the_built_in_vessels() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("s.toml");
         let vessel = repo().join(file);
-        std::fs::write(&path, format!("vessel = {:?}\n", vessel.display().to_string())).unwrap();
+        std::fs::write(
+            &path,
+            format!("vessel = {:?}\n", vessel.display().to_string()),
+        )
+        .unwrap();
         let s = scenario::load(&path).unwrap();
         assert_eq!(s.vessel.spec, want, "{file}");
         let named = scenario::from_str(
-            &format!("[vessel]\nmodel = {:?}\n", if file.contains("supply") { "supply" } else { "cybership2" }),
+            &format!(
+                "[vessel]\nmodel = {:?}\n",
+                if file.contains("supply") {
+                    "supply"
+                } else {
+                    "cybership2"
+                }
+            ),
             "x.toml",
             "x",
         )
@@ -157,11 +232,29 @@ fn the_supply_vessel_file_runs_bit_for_bit_as_the_default() {
     let b = dir.path().join("b.toml");
     std::fs::write(&a, base).unwrap();
     let vessel = repo().join("vessels/supply.toml");
-    std::fs::write(&b, format!("{base}vessel = {:?}\n[current]\nspeed = 0\ndirection = 1\n", vessel.display().to_string())).unwrap();
+    std::fs::write(
+        &b,
+        format!(
+            "{base}vessel = {:?}\n[current]\nspeed = 0\ndirection = 1\n",
+            vessel.display().to_string()
+        ),
+    )
+    .unwrap();
     let run = |f: &Path, out: &str| {
         let out = dir.path().join(out);
-        let o = Command::new(BIN).arg("run").arg(f).arg("--out").arg(&out).output().unwrap();
-        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let o = Command::new(BIN)
+            .arg("run")
+            .arg(f)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         std::fs::read(out.join("timeseries.csv")).unwrap()
     };
     assert!(run(&a, "a") == run(&b, "b"));

@@ -21,7 +21,10 @@ const STEP: f64 = 0.01;
 
 fn case1_plant() -> Plant<SinusoidalEnvironment> {
     let vessel = Vessel::supply();
-    Plant::new(vessel, SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()))
+    Plant::new(
+        vessel,
+        SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
+    )
 }
 
 fn reference_controller() -> FtOrdcl {

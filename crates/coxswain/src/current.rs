@@ -54,7 +54,11 @@ impl Current {
     #[inline(always)]
     pub fn body_velocity(&self, sin_phi: f64, cos_phi: f64) -> [f64; 3] {
         let [vx, vy] = self.velocity;
-        [vx * cos_phi + vy * sin_phi, -vx * sin_phi + vy * cos_phi, 0.0]
+        [
+            vx * cos_phi + vy * sin_phi,
+            -vx * sin_phi + vy * cos_phi,
+            0.0,
+        ]
     }
 
     /// Every rule broken: the speed finite and ≥ 0, the direction finite.

@@ -121,7 +121,7 @@ pub const UNKNOWN_COLUMNS: [(Column, Column); 2] = [
         record(
             "D_u",
             "N",
-            "True lumped surge unknown D_u (42a) at t_k.",
+            "True lumped surge unknown D_u at t_k: m̂11 u̇ − τ_u for the controller's nominal m̂11 (WORLD §1), (42a) for the supply vessel.",
             |r| r.lumped[0],
         ),
         Column {
@@ -135,7 +135,7 @@ pub const UNKNOWN_COLUMNS: [(Column, Column); 2] = [
         record(
             "D_r",
             "N·m",
-            "True lumped yaw unknown D_r (42b) at t_k.",
+            "True lumped yaw unknown D_r at t_k: m̂33 ṙ − τ_r (WORLD §1), (42b) for the supply vessel.",
             |r| r.lumped[1],
         ),
         Column {

@@ -43,7 +43,13 @@ fn lemniscate_derivatives_match_finite_differences() {
 
 fn route(closed: bool) -> Waypoints {
     Waypoints::new(
-        vec![[0.0, 0.0], [10.0, 1.0], [14.0, 8.0], [4.0, 12.0], [-3.0, 6.0]],
+        vec![
+            [0.0, 0.0],
+            [10.0, 1.0],
+            [14.0, 8.0],
+            [4.0, 12.0],
+            [-3.0, 6.0],
+        ],
         0.7,
         closed,
     )
@@ -92,7 +98,10 @@ fn waypoint_spline_passes_through_the_points_and_is_c2_at_knots() {
             }
             let t = s / u;
             let at = w.sample(t);
-            assert!((at.x_d - p[0]).abs() < 1e-9 && (at.y_d - p[1]).abs() < 1e-9, "{i}");
+            assert!(
+                (at.x_d - p[0]).abs() < 1e-9 && (at.y_d - p[1]).abs() < 1e-9,
+                "{i}"
+            );
             if i > 0 && i + 1 < pts.len() {
                 // C²: velocity and acceleration continuous across the knot.
                 let (l, r) = (w.sample(t - 1e-9), w.sample(t + 1e-9));
@@ -141,15 +150,24 @@ fn bad_routes_name_every_problem() {
             .join("; ")
     };
     let one = text(Waypoints::new(vec![[1.0, 2.0]], 0.0, false));
-    assert!(one.contains("points = 1: must hold at least 2 waypoints"), "{one}");
+    assert!(
+        one.contains("points = 1: must hold at least 2 waypoints"),
+        "{one}"
+    );
     assert!(one.contains("speed = 0: must be finite and > 0"), "{one}");
     let repeated = text(Waypoints::new(
         vec![[0.0, 0.0], [5.0, 0.0], [5.0, 0.0], [5.0, 5.0], [5.0, 5.0]],
         1.0,
         false,
     ));
-    assert!(repeated.contains("waypoint 3 repeats waypoint 2"), "{repeated}");
-    assert!(repeated.contains("waypoint 5 repeats waypoint 4"), "{repeated}");
+    assert!(
+        repeated.contains("waypoint 3 repeats waypoint 2"),
+        "{repeated}"
+    );
+    assert!(
+        repeated.contains("waypoint 5 repeats waypoint 4"),
+        "{repeated}"
+    );
     let closing = text(Waypoints::new(
         vec![[0.0, 0.0], [5.0, 0.0], [5.0, 5.0], [0.0, 0.0]],
         1.0,

@@ -95,7 +95,15 @@ fn open_loop_end<E: Environment + Clone>(
         radius: 1e3,
         angular_rate: 0.0,
     };
-    let end = simulate(plant, &far, &mut controller, initial, &config, Last(observer)).unwrap();
+    let end = simulate(
+        plant,
+        &far,
+        &mut controller,
+        initial,
+        &config,
+        Last(observer),
+    )
+    .unwrap();
     assert!(end.is_completed());
     last
 }
@@ -110,7 +118,10 @@ fn cybership2_steady_turn_is_the_equilibrium_of_its_equations() {
     let want = newton_equilibrium([2.0, 0.0, 0.1], [0.3, -0.3, 0.2]);
     let residual = cs2_internal(want);
     assert!((residual[0] - 2.0).abs() < 1e-12 && residual[1].abs() < 1e-12);
-    assert!((residual[2] - 0.1).abs() < 1e-12, "Newton did not converge: {residual:?}");
+    assert!(
+        (residual[2] - 0.1).abs() < 1e-12,
+        "Newton did not converge: {residual:?}"
+    );
     for (got, want) in end.nu().into_iter().zip(want) {
         assert!((got - want).abs() < 1e-6, "{:?} vs {want:?}", end.nu());
     }
@@ -161,13 +172,18 @@ fn cybership2_coriolis_does_no_work_and_damping_dissipates_outside_a_box_near_re
         ];
         let c = prod(vessel.coriolis(nu), nu);
         let scale = nu.iter().map(|x| x * x).sum::<f64>() * 34.0;
-        assert!(c.abs() <= 1e-14 * scale.max(1e-300), "νᵀCν = {c:e} at {nu:?}");
+        assert!(
+            c.abs() <= 1e-14 * scale.max(1e-300),
+            "νᵀCν = {c:e} at {nu:?}"
+        );
         let d = prod(vessel.damping(nu), nu);
         // The same power from the table, independently.
         let f = cs2_internal(nu);
-        let independent: f64 =
-            (0..3).map(|i| nu[i] * f[i]).sum::<f64>() - c;
-        assert!((d - independent).abs() <= 1e-12 * scale.max(1.0), "{d} vs {independent}");
+        let independent: f64 = (0..3).map(|i| nu[i] * f[i]).sum::<f64>() - c;
+        assert!(
+            (d - independent).abs() <= 1e-12 * scale.max(1.0),
+            "{d} vs {independent}"
+        );
         let near_rest = nu[1].abs() < 0.163 && nu[2].abs() < 0.36 && nu[1] * nu[2] < 0.0;
         if !near_rest {
             outside += 1;
@@ -196,10 +212,18 @@ fn case1_bits(plant: &Plant<SinusoidalEnvironment>) -> Vec<u64> {
         }
     }
     let config = SimConfig::new(30.0, 0.01);
-    let mut c = FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), config.step)
-        .unwrap();
+    let mut c =
+        FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), config.step).unwrap();
     let mut bits = Bits(Vec::new());
-    simulate(plant, &Circle::PAPER, &mut c, PAPER_INITIAL_STATE, &config, &mut bits).unwrap();
+    simulate(
+        plant,
+        &Circle::PAPER,
+        &mut c,
+        PAPER_INITIAL_STATE,
+        &config,
+        &mut bits,
+    )
+    .unwrap();
     bits.0
 }
 
@@ -209,7 +233,10 @@ fn case1_bits(plant: &Plant<SinusoidalEnvironment>) -> Vec<u64> {
 #[test]
 fn a_current_of_speed_zero_is_the_plain_model_bit_for_bit() {
     let vessel = Vessel::supply();
-    let plain = Plant::new(vessel, SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()));
+    let plain = Plant::new(
+        vessel,
+        SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
+    );
     let want = case1_bits(&plain);
     for direction in [0.0, 0.7, -2.5, std::f64::consts::PI] {
         let still = plain.with_current(Current::new(0.0, direction));
@@ -262,8 +289,15 @@ fn the_open_loop_schedule_is_what_the_simulator_applies() {
     }
     let mut inputs = Inputs(Vec::new());
     let config = SimConfig::new(1.0, 0.1);
-    simulate(&plant, &Circle::PAPER, &mut c, VesselState::default(), &config, &mut inputs)
-        .unwrap();
+    simulate(
+        &plant,
+        &Circle::PAPER,
+        &mut c,
+        VesselState::default(),
+        &config,
+        &mut inputs,
+    )
+    .unwrap();
     for (t, tau_u, tau_r) in inputs.0 {
         let want = if t < 0.5 { (1.0, 0.0) } else { (-1.0, 0.25) };
         assert_eq!((tau_u, tau_r), want, "t = {t}");

@@ -214,9 +214,7 @@ macro_rules! nonlinear {
                 rule: Rule::Finite,
                 field: Field::Number {
                     get: |s: &Scenario| s.vessel.spec.nonlinear.$field,
-                    set: |s: &mut Scenario, v| {
-                        s.vessel.set_nonlinear($key, |n, v| n.$field = v, v)
-                    },
+                    set: |s: &mut Scenario, v| s.vessel.set_nonlinear($key, |n, v| n.$field = v, v),
                 },
             },
             vary: None,
@@ -275,20 +273,78 @@ pub static VESSEL: &[Key] = &[
     ),
     diagonal!("m11", "kg", Rule::Positive, "Surge inertia M11 (1d).", 0, 0),
     diagonal!("m22", "kg", Rule::Positive, "Sway inertia M22 (1e).", 0, 1),
-    diagonal!("m33", "kg·m²", Rule::Positive, "Yaw inertia M33 (1f).", 0, 2),
-    diagonal!("d11", "kg/s", Rule::NonNegative, "Surge damping D_L,11.", 1, 0),
-    diagonal!("d22", "kg/s", Rule::NonNegative, "Sway damping D_L,22.", 1, 1),
-    diagonal!("d33", "kg·m²/s", Rule::NonNegative, "Yaw damping D_L,33.", 1, 2),
-    nonlinear!("x_abs_u_u", "kg/m", "X_|u|u: d11 += −X_|u|u |u| (WORLD §1.2).", x_abs_u_u),
+    diagonal!(
+        "m33",
+        "kg·m²",
+        Rule::Positive,
+        "Yaw inertia M33 (1f).",
+        0,
+        2
+    ),
+    diagonal!(
+        "d11",
+        "kg/s",
+        Rule::NonNegative,
+        "Surge damping D_L,11.",
+        1,
+        0
+    ),
+    diagonal!(
+        "d22",
+        "kg/s",
+        Rule::NonNegative,
+        "Sway damping D_L,22.",
+        1,
+        1
+    ),
+    diagonal!(
+        "d33",
+        "kg·m²/s",
+        Rule::NonNegative,
+        "Yaw damping D_L,33.",
+        1,
+        2
+    ),
+    nonlinear!(
+        "x_abs_u_u",
+        "kg/m",
+        "X_|u|u: d11 += −X_|u|u |u| (WORLD §1.2).",
+        x_abs_u_u
+    ),
     nonlinear!("x_uuu", "kg·s/m²", "X_uuu: d11 += −X_uuu u².", x_uuu),
-    nonlinear!("y_abs_v_v", "kg/m", "Y_|v|v: d22 += −Y_|v|v |v|.", y_abs_v_v),
+    nonlinear!(
+        "y_abs_v_v",
+        "kg/m",
+        "Y_|v|v: d22 += −Y_|v|v |v|.",
+        y_abs_v_v
+    ),
     nonlinear!("y_abs_r_v", "kg", "Y_|r|v: d22 += −Y_|r|v |r|.", y_abs_r_v),
     nonlinear!("y_abs_v_r", "kg", "Y_|v|r: d23 += −Y_|v|r |v|.", y_abs_v_r),
-    nonlinear!("y_abs_r_r", "kg·m", "Y_|r|r: d23 += −Y_|r|r |r|.", y_abs_r_r),
+    nonlinear!(
+        "y_abs_r_r",
+        "kg·m",
+        "Y_|r|r: d23 += −Y_|r|r |r|.",
+        y_abs_r_r
+    ),
     nonlinear!("n_abs_v_v", "kg", "N_|v|v: d32 += −N_|v|v |v|.", n_abs_v_v),
-    nonlinear!("n_abs_r_v", "kg·m", "N_|r|v: d32 += −N_|r|v |r|.", n_abs_r_v),
-    nonlinear!("n_abs_v_r", "kg·m", "N_|v|r: d33 += −N_|v|r |v|.", n_abs_v_r),
-    nonlinear!("n_abs_r_r", "kg·m²", "N_|r|r: d33 += −N_|r|r |r|.", n_abs_r_r),
+    nonlinear!(
+        "n_abs_r_v",
+        "kg·m",
+        "N_|r|v: d32 += −N_|r|v |r|.",
+        n_abs_r_v
+    ),
+    nonlinear!(
+        "n_abs_v_r",
+        "kg·m",
+        "N_|v|r: d33 += −N_|v|r |v|.",
+        n_abs_v_r
+    ),
+    nonlinear!(
+        "n_abs_r_r",
+        "kg·m²",
+        "N_|r|r: d33 += −N_|r|r |r|.",
+        n_abs_r_r
+    ),
 ];
 
 /// `[current]`: a constant ocean current in the earth frame (WORLD §2); speed 0 (the

@@ -1,12 +1,12 @@
 //! The scenario's types: [`Scenario`] (well typed, defaults filled in) and
 //! [`CheckedScenario`] (every rule holds; the only kind that runs).
 
+use coxswain::current::Current;
 use coxswain::environment::{PaperCase, SinusoidalEnvironment};
 use coxswain::guidance::{TrackingError, TrackingTask};
 use coxswain::metrics::MetricsConfig;
 use coxswain::reference::Reference;
 use coxswain::sim::{DivergenceLimits, SimConfig};
-use coxswain::current::Current;
 use coxswain::vessel::{VesselSpec, VesselState};
 
 use super::controllers::{self, ControllerConfig, ControllerKind};

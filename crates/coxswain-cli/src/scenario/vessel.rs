@@ -139,7 +139,12 @@ impl VesselConfig {
     }
 
     /// Sets a nonlinear coefficient (its key marks it given).
-    pub fn set_nonlinear(&mut self, key: &'static str, set: fn(&mut NonlinearDamping, f64), v: f64) {
+    pub fn set_nonlinear(
+        &mut self,
+        key: &'static str,
+        set: fn(&mut NonlinearDamping, f64),
+        v: f64,
+    ) {
         set(&mut self.spec.nonlinear, v);
         self.mark(key);
     }
@@ -181,9 +186,10 @@ impl VesselConfig {
                 out.push(Problem {
                     key: format!("vessel.{name}"),
                     value: String::new(),
-                    rule: place(format!(
+                    rule: place(
                         "is required with model = \"custom\" (a 3×3 matrix, [[…], […], […]])"
-                    )),
+                            .to_string(),
+                    ),
                 });
             }
             for (i, key) in DIAGONAL_KEYS[matrix].into_iter().enumerate() {

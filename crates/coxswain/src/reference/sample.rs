@@ -39,7 +39,6 @@ impl<R: Reference + ?Sized> Reference for Box<R> {
     }
 }
 
-
 /// A path's parameter set: its keys and every rule it breaks (a scenario reader needs nothing
 /// else to offer a path by name).
 pub trait PathParams: Parameters + Reference {

@@ -88,7 +88,11 @@ impl Waypoints {
                 n as f64,
                 format!(
                     "must hold at least {min} waypoints{} (it holds {n})",
-                    if self.closed { " for a closed route" } else { "" }
+                    if self.closed {
+                        " for a closed route"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }
