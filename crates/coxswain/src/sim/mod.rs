@@ -10,10 +10,10 @@
 //!
 //! What a step evaluates once (the values are those of the plain formulas to rounding):
 //! - `τ_e` at the three distinct stage times `t_k`, `t_k + h/2` (stages 2 and 3), `t_k + h`,
-//!   by the environment's [`StageDisturbances`] for the run, which also serves the logged
+//!   by the environment's [`StageDisturbances`](crate::environment::StageDisturbances) for the run, which also serves the logged
 //!   `D_u`, `D_r` at `t_k` ([`SinusoidalEnvironment`](crate::environment::SinusoidalEnvironment)'s
 //!   shares its sines between terms, stage times and steps);
-//! - `sin φ`, `cos φ` of the measured heading ([`Measurement`]), for the guidance, the
+//! - `sin φ`, `cos φ` of the measured heading ([`Measurement`](crate::vessel::Measurement)), for the guidance, the
 //!   controller and RK4 stage 1; the later stages rotate them by their small heading increment
 //!   ([`crate::integrate::sin_cos_near`]).
 
