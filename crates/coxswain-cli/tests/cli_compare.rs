@@ -195,7 +195,9 @@ fn bad_input_is_refused_with_every_problem() {
     let dir = tempfile::tempdir().unwrap();
     let err = refused("ft-ordcl,lqr", dir.path());
     assert!(
-        err.contains("--controllers \"lqr\": must be \"ft-ordcl\", \"ft-nn\" or \"pid\""),
+        err.contains(
+            "--controllers \"lqr\": must be \"ft-ordcl\", \"ft-nn\", \"pid\" or \"open-loop\""
+        ),
         "{err}"
     );
     let err = refused("ft-ordcl,ft-nn,ft-ordcl", dir.path());
