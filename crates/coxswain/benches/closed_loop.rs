@@ -21,10 +21,10 @@ const STEP: f64 = 0.01;
 
 fn case1_plant() -> Plant<SinusoidalEnvironment> {
     let vessel = Vessel::supply();
-    Plant {
+    Plant::new(
         vessel,
-        environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
-    }
+        SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
+    )
 }
 
 fn reference_controller() -> FtOrdcl {
