@@ -28,6 +28,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod actuator;
 pub mod control;
 pub mod environment;
 pub mod guidance;
@@ -37,6 +38,7 @@ pub mod metrics;
 pub mod params;
 pub mod rbf;
 pub mod reference;
+pub mod sensor;
 pub mod sim;
 pub mod vessel;
 

@@ -1,0 +1,283 @@
+//! The sensor model of WORLD §4: what the controller sees of the true state `x(t)`,
+//!
+//! ```text
+//! y_k = x(t_k − d h) + b + n_k,   sampled every s controller periods and held in between,
+//! ```
+//!
+//! channel by channel over `(x, y, φ, u, v, r)`:
+//! - `n_k`: Gaussian white noise of standard deviation `σ_i`, drawn per channel from its own
+//!   ChaCha8 stream (seed `seed`, stream `i`, `i = 0..6` in channel order), so a run is a
+//!   function of its seed, and the noise of one channel does not change when another's `σ`
+//!   does; a channel with `σ_i = 0` draws nothing;
+//! - `b`: a constant bias per channel;
+//! - `d`: a delay in whole controller periods; before `t = d h` the first sample, `x(t_0)`, is
+//!   the delayed value;
+//! - `s`: the sample period in controller periods; samples are taken at `k = 0, s, 2s, …`, each
+//!   drawing its own noise, and held until the next.
+//!
+//! The heading is measured continuously with the true one, not wrapped: the guidance and the
+//! controllers use `φ` only through `sin φ` and `cos φ` (the errors (2), (4b) are formed in
+//! the body frame), so a measured heading is as good as any of its `2π` equivalents, and a
+//! noise draw near `±π` makes no jump of `2π` in the log.
+//!
+//! The delay line is a ring buffer of `d + 1` states sized once, at construction; a step
+//! allocates nothing.
+
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::SeedableRng;
+use rand_distr::{Distribution, StandardNormal};
+
+use crate::params::Violation;
+use crate::vessel::VesselState;
+
+/// The names of the six channels, in state order.
+pub const CHANNELS: [&str; 6] = ["x", "y", "phi", "u", "v", "r"];
+
+/// The largest delay, in controller periods (the delay line holds `d + 1` states).
+pub const MAX_DELAY_PERIODS: usize = 1_000_000;
+
+/// The sensor data of WORLD §4, unchecked: [`SensorSpec::check`] makes the [`Sensor`] that
+/// runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorSpec {
+    /// Standard deviation `σ` of the noise per channel `(x, y, φ, u, v, r)` (m, m, rad, m/s,
+    /// m/s, rad/s; ≥ 0).
+    pub noise_std: [f64; 6],
+    /// Bias `b` per channel (the same units).
+    pub bias: [f64; 6],
+    /// Delay `d` in controller periods.
+    pub delay: usize,
+    /// Sample period `s` in controller periods (≥ 1).
+    pub sample_every: usize,
+    /// The seed of the noise streams.
+    pub seed: u64,
+}
+
+impl Default for SensorSpec {
+    /// An exact sensor: no noise, no bias, no delay, a sample every period, seed 0.
+    fn default() -> Self {
+        Self {
+            noise_std: [0.0; 6],
+            bias: [0.0; 6],
+            delay: 0,
+            sample_every: 1,
+            seed: 0,
+        }
+    }
+}
+
+impl SensorSpec {
+    /// Every rule the data breaks: `σ` finite and `≥ 0`, the bias finite, the delay at most
+    /// [`MAX_DELAY_PERIODS`], the sample period at least one period. Fields are named
+    /// `noise_<channel>`, `bias_<channel>`, `delay`, `sample_every`.
+    // `!(a >= b)`: a NaN must break the rules.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        for (i, channel) in CHANNELS.iter().enumerate() {
+            Violation::check_non_negative(
+                &mut out,
+                &format!("noise_{channel}"),
+                self.noise_std[i],
+            );
+        }
+        for (i, channel) in CHANNELS.iter().enumerate() {
+            Violation::check_finite(&mut out, &format!("bias_{channel}"), self.bias[i]);
+        }
+        if self.delay > MAX_DELAY_PERIODS {
+            out.push(Violation::new(
+                "delay",
+                self.delay as f64,
+                format!("must be at most {MAX_DELAY_PERIODS} controller periods"),
+            ));
+        }
+        if self.sample_every == 0 {
+            out.push(Violation::new(
+                "sample_every",
+                0.0,
+                "must be at least 1 controller period",
+            ));
+        }
+        out
+    }
+
+    /// Checks the data; the only way to make a [`Sensor`]. Allocates its delay line.
+    pub fn check(self) -> Result<Sensor, InvalidSensor> {
+        let violations = self.violations();
+        if !violations.is_empty() {
+            return Err(InvalidSensor(violations));
+        }
+        Ok(Sensor {
+            spec: self,
+            history: vec![VesselState::default(); self.delay + 1].into_boxed_slice(),
+            streams: streams(self.seed),
+            held: VesselState::default(),
+            next: 0,
+        })
+    }
+}
+
+/// The six noise streams of `seed`: ChaCha8 seeded from `seed`, on streams 0 to 5.
+fn streams(seed: u64) -> [ChaCha8Rng; 6] {
+    std::array::from_fn(|i| {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(i as u64);
+        rng
+    })
+}
+
+/// The error of checking sensor data that breaks rules: every broken rule.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("invalid sensor: {}", crate::params::join_violations(.0))]
+pub struct InvalidSensor(pub Vec<Violation>);
+
+/// A checked sensor and its state: the delay line, the noise streams and the held sample.
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    spec: SensorSpec,
+    /// `x(t_j)` at slot `j mod (d + 1)`.
+    history: Box<[VesselState]>,
+    streams: [ChaCha8Rng; 6],
+    held: VesselState,
+    /// The step index the next [`Sensor::measure`] expects.
+    next: usize,
+}
+
+impl Sensor {
+    /// The checked data.
+    pub fn spec(&self) -> &SensorSpec {
+        &self.spec
+    }
+
+    /// Back to the start of a run: the delay line forgotten, the noise streams at their start.
+    pub fn reset(&mut self) {
+        self.streams = streams(self.spec.seed);
+        self.held = VesselState::default();
+        self.next = 0;
+    }
+
+    /// The measurement `y_k` at step `k` of the true state `truth = x(t_k)`. Steps come in
+    /// order from 0 after construction or [`Sensor::reset`]; a step out of order starts the
+    /// run afresh (`k = 0`) or repeats the last measurement (the same `k`).
+    pub fn measure(&mut self, k: usize, truth: &VesselState) -> VesselState {
+        if k == 0 && self.next != 0 {
+            self.reset();
+        }
+        if k + 1 == self.next {
+            return self.held;
+        }
+        let len = self.history.len();
+        self.history[k % len] = *truth;
+        self.next = k + 1;
+        if k % self.spec.sample_every == 0 {
+            let d = self.spec.delay;
+            let delayed = if k >= d {
+                self.history[(k - d) % len]
+            } else {
+                // Before t = d h: the first sample, x(t_0) (still in slot 0, as k < d + 1).
+                self.history[0]
+            };
+            let mut y = delayed.to_array();
+            for (i, value) in y.iter_mut().enumerate() {
+                *value += self.spec.bias[i];
+                let sigma = self.spec.noise_std[i];
+                if sigma > 0.0 {
+                    let n: f64 = StandardNormal.sample(&mut self.streams[i]);
+                    *value += sigma * n;
+                }
+            }
+            self.held = VesselState::from_array(y);
+        }
+        self.held
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(k: usize) -> VesselState {
+        let t = k as f64;
+        VesselState {
+            x: t,
+            y: 2.0 * t,
+            phi: 0.1 * t,
+            u: 1.0,
+            v: -t,
+            r: 0.01,
+        }
+    }
+
+    #[test]
+    fn an_exact_sensor_returns_the_truth() {
+        let mut s = SensorSpec::default().check().unwrap();
+        for k in 0..10 {
+            assert_eq!(s.measure(k, &state(k)), state(k));
+        }
+    }
+
+    #[test]
+    fn delay_bias_and_sample_and_hold() {
+        let mut s = SensorSpec {
+            bias: [1.0, 0.0, 0.0, 0.0, 0.0, -0.5],
+            delay: 2,
+            sample_every: 3,
+            ..SensorSpec::default()
+        }
+        .check()
+        .unwrap();
+        // Samples at k = 0, 3, 6, 9 of x(t_{k-2}) (x(t_0) before t = 2 h), held in between.
+        let expected_source = [0, 0, 0, 1, 1, 1, 4, 4, 4, 7];
+        for k in 0..10 {
+            let y = s.measure(k, &state(k));
+            let x = state(expected_source[k]);
+            assert_eq!(y.x, x.x + 1.0, "k = {k}");
+            assert_eq!(y.v, x.v, "k = {k}");
+            assert_eq!(y.r, x.r - 0.5, "k = {k}");
+        }
+        // Asking again for the same step repeats it; k = 0 starts afresh.
+        assert_eq!(s.measure(9, &state(100)).x, 8.0);
+        assert_eq!(s.measure(0, &state(5)).x, 6.0);
+    }
+
+    #[test]
+    fn the_noise_is_seeded_per_channel() {
+        let noisy = |seed, sigma_x| {
+            let mut s = SensorSpec {
+                noise_std: [sigma_x, 0.0, 0.01, 0.0, 0.0, 0.0],
+                seed,
+                ..SensorSpec::default()
+            }
+            .check()
+            .unwrap();
+            (0..100)
+                .map(|k| s.measure(k, &VesselState::default()))
+                .collect::<Vec<_>>()
+        };
+        let a = noisy(7, 0.5);
+        assert_eq!(a, noisy(7, 0.5));
+        assert_ne!(a, noisy(8, 0.5));
+        // Another σ on x leaves φ's noise as it was.
+        let b = noisy(7, 2.0);
+        assert!(a.iter().zip(&b).all(|(a, b)| a.phi == b.phi));
+        assert!(a.iter().zip(&b).all(|(a, b)| 4.0 * a.x == b.x));
+        assert!(a.iter().all(|m| m.y == 0.0 && m.u == 0.0));
+    }
+
+    #[test]
+    fn bad_data_names_every_broken_rule() {
+        let v = SensorSpec {
+            noise_std: [-1.0, 0.0, f64::NAN, 0.0, 0.0, 0.0],
+            bias: [0.0, f64::INFINITY, 0.0, 0.0, 0.0, 0.0],
+            delay: MAX_DELAY_PERIODS + 1,
+            sample_every: 0,
+            seed: 1,
+        }
+        .violations();
+        let fields: Vec<&str> = v.iter().map(|v| v.field.as_str()).collect();
+        assert_eq!(
+            fields,
+            ["noise_x", "noise_phi", "bias_y", "delay", "sample_every"]
+        );
+    }
+}
