@@ -19,7 +19,6 @@ use std::time::Instant;
 
 use anyhow::Context;
 use coxswain::control::Controller;
-use coxswain::log::LogSchema;
 use coxswain::sim::{StepObserver, StepRecord};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
@@ -28,7 +27,7 @@ use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
 use crate::rundir::{create_out_dir, run_to_dir_with};
-use crate::runner::RunOutcome;
+use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 
@@ -312,7 +311,7 @@ fn run_one(
 ) -> Result<ComparedRun, Failure> {
     let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
     create_out_dir(&dir)?;
-    let schema = LogSchema::for_controller(&*p.controller);
+    let schema = runner::log_schema(&p.scenario, &*p.controller);
     let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
     let collector = TraceCollector::new(&mut trace, schema);
     let name = p.custom.then_some(p.label.as_str());

@@ -174,7 +174,7 @@ pub fn json_number(v: Option<f64>) -> Value {
 /// The `metrics` object of `summary.json`.
 pub fn metrics_json(outcome: &RunOutcome) -> Value {
     let mut m = serde_json::Map::new();
-    for (key, value) in outcome.metrics.entries() {
+    for (key, value) in outcome.metrics.reported() {
         m.insert(key.to_string(), json_number(value));
     }
     Value::Object(m)

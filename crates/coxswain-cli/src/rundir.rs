@@ -104,7 +104,7 @@ pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
     extra: O,
 ) -> Result<RunOutcome, Failure> {
     let csv_path = out.join("timeseries.csv");
-    let schema = coxswain::log::LogSchema::for_controller(controller);
+    let schema = runner::log_schema(scenario, controller);
     let (pending_csv, csv) = open_csv(&csv_path, schema).map_err(Failure::input_chain)?;
     let mut csv = coxswain::sim::Decimate {
         every: log_every,

@@ -7,7 +7,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, Termination, simulate};
+use coxswain::actuator::InvalidActuator;
+use coxswain::sensor::InvalidSensor;
+use coxswain::sim::{Plant, SimError, Simulation, StepObserver, StepRecord, Termination};
 use coxswain::vessel::{InvalidVessel, VesselState};
 
 use crate::scenario::CheckedScenario;
@@ -25,6 +27,12 @@ pub enum SetupError {
     /// The vessel's data.
     #[error(transparent)]
     Vessel(#[from] InvalidVessel),
+    /// The actuator's data.
+    #[error(transparent)]
+    Actuator(#[from] InvalidActuator),
+    /// The sensor's data.
+    #[error(transparent)]
+    Sensor(#[from] InvalidSensor),
 }
 
 /// The largest value a watched controller channel took, and its first warning.
@@ -130,6 +138,16 @@ impl<O: StepObserver> StepObserver for Watching<'_, O> {
     }
 }
 
+/// The columns of `controller`'s run of `scenario`: the controller's
+/// ([`LogSchema::for_controller`]) with those of the scenario's actuator and sensor models.
+pub fn log_schema(scenario: &CheckedScenario, controller: &dyn Controller) -> LogSchema {
+    LogSchema::with_world(
+        controller.channels(),
+        controller.estimates_unknowns(),
+        scenario.world_columns(),
+    )
+}
+
 /// Runs `scenario` with the controller its `[controller]` table describes, streaming every
 /// step to `observer`.
 pub fn execute<O: StepObserver>(
@@ -158,7 +176,15 @@ pub fn execute_with<O: StepObserver>(
         vessel,
         environment: scenario.disturbance.environment(vessel.spec()),
     };
-    let schema = LogSchema::for_controller(controller);
+    let schema = log_schema(scenario, controller);
+    let actuator = scenario
+        .actuator
+        .map(|a| a.check(scenario.integration_step()))
+        .transpose()?;
+    let sensor = scenario
+        .sensor
+        .map(|s| s.spec(config.step).check())
+        .transpose()?;
     let monitors = controller
         .channels()
         .iter()
@@ -186,14 +212,20 @@ pub fn execute_with<O: StepObserver>(
         last: None,
         monitors,
     };
-    let result = simulate(
-        &plant,
+    let mut sim = Simulation::new(
+        plant,
         &scenario.reference,
         controller,
         scenario.initial,
-        &config,
-        &mut watch,
+        config,
     );
+    if let Some(a) = actuator {
+        sim = sim.with_actuator(a);
+    }
+    if let Some(s) = sensor {
+        sim = sim.with_sensor(s);
+    }
+    let result = sim.run(&mut watch);
     let (rows, last) = (watch.rows, watch.last);
     let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
     let interrupted =

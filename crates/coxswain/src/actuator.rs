@@ -234,10 +234,46 @@ impl Actuator {
         ]
     }
 
-    /// Sets the lag's applied input at the end of a period (the plant integration's result).
+    /// Sets the lag's applied input (the end of a period's integration).
     pub fn set_applied(&mut self, applied: [f64; 2]) {
         self.applied = applied;
     }
+
+    /// One classical RK4 step of length `h` of the lag from its applied input towards
+    /// `target` (the step the plant takes with it: the lag does not depend on the vessel's
+    /// state, so RK4 of the vessel and the lag together is RK4 of the lag alone, whose stage
+    /// values the vessel's stages then see). Returns the applied input at each of the four
+    /// stages and at the end of the step, and advances the lag's state to the latter.
+    ///
+    /// For `h ≤ T_a` (the checked rule) every stage value and the end value lie between the
+    /// start value and `target`, so the applied input never leaves the saturation limits: with
+    /// `z = h / T_a ≤ 1` the stage fractions of `target − τ_applied` are `0`, `z/2`,
+    /// `z/2 (1 − z/2)`, `z (1 − z/2 + z²/4)`, and the step's is `z − z²/2 + z³/6 − z⁴/24`,
+    /// all in `[0, 1]`.
+    #[inline(always)]
+    pub fn lag_step(&mut self, target: [f64; 2], h: f64) -> [[f64; 2]; 4] {
+        let mut stages = [[0.0; 2]; 4];
+        self.applied = crate::integrate::rk4_staged(
+            #[inline(always)]
+            |stage, applied| {
+                stages[stage] = *applied;
+                self.lag_rate(target, *applied)
+            },
+            self.applied,
+            h,
+        );
+        stages
+    }
+}
+
+/// What the actuator did at one step, for the logs and metrics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorSample {
+    /// The input applied to the plant at `t_k` (N, N·m): with a lag its state at the start of
+    /// the period, else the saturated, rate-limited command held over the period.
+    pub applied: [f64; 2],
+    /// Whether the saturation clipped the command `τ_u`, `τ_r` at `t_k`.
+    pub saturated: [bool; 2],
 }
 
 #[cfg(test)]

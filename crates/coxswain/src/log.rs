@@ -3,9 +3,12 @@
 //! A run's columns are the simulator's own, which every run has, interleaved with what the
 //! controller declares ([`Channel`]s and whether it estimates the lumped unknowns), in blocks:
 //!
-//! 1. time, true state, reference point, the task's errors: `t x y phi u v r x_d y_d z_e theta_e`;
+//! 1. time, true state, reference point, the task's errors: `t x y phi u v r x_d y_d z_e theta_e`,
+//!    then, for a run with a sensor model (WORLD §4), the measured state
+//!    `x_meas y_meas phi_meas u_meas v_meas r_meas`;
 //! 2. the controller's [`ChannelGroup::Tracking`] channels (FT-ORDCL: `u_e r_e alpha_u alpha_r`);
-//! 3. the inputs `tau_u tau_r`;
+//! 3. the inputs `tau_u tau_r` (the command), then, for a run with an actuator (WORLD §3), the
+//!    applied input `tau_u_applied tau_r_applied`;
 //! 4. the lumped unknowns, each followed by the controller's estimate when it gives one:
 //!    `D_u [D_u_hat] D_r [D_r_hat]`;
 //! 5. the controller's [`ChannelGroup::Internal`] channels (FT-ORDCL: `W_u_norm W_r_norm E_u E_r`).
@@ -101,6 +104,59 @@ pub const STATE_COLUMNS: &[Column] = &[
     ),
 ];
 
+/// Block 1's measured state, for a run with a sensor model (WORLD §4).
+pub const MEASURED_COLUMNS: &[Column] = &[
+    record(
+        "x_meas",
+        "m",
+        "Measured x the controller saw at t_k (WORLD §4: delayed, biased, noisy, sampled and held).",
+        |r| r.measured.map_or(r.state.x, |m| m.x),
+    ),
+    record("y_meas", "m", "Measured y.", |r| {
+        r.measured.map_or(r.state.y, |m| m.y)
+    }),
+    record(
+        "phi_meas",
+        "rad",
+        "Measured heading φ (continuous with the true heading, not wrapped).",
+        |r| r.measured.map_or(r.state.phi, |m| m.phi),
+    ),
+    record("u_meas", "m/s", "Measured surge velocity u.", |r| {
+        r.measured.map_or(r.state.u, |m| m.u)
+    }),
+    record("v_meas", "m/s", "Measured sway velocity v.", |r| {
+        r.measured.map_or(r.state.v, |m| m.v)
+    }),
+    record("r_meas", "rad/s", "Measured yaw rate r.", |r| {
+        r.measured.map_or(r.state.r, |m| m.r)
+    }),
+];
+
+/// Block 3's applied input, for a run with an actuator (WORLD §3).
+pub const APPLIED_COLUMNS: &[Column] = &[
+    record(
+        "tau_u_applied",
+        "N",
+        "Surge force applied to the plant at t_k (WORLD §3: saturated, rate-limited; with a lag its state at t_k, varying over the period).",
+        |r| r.actuator.map_or(r.output.tau_u, |a| a.applied[0]),
+    ),
+    record(
+        "tau_r_applied",
+        "N·m",
+        "Yaw moment applied to the plant at t_k.",
+        |r| r.actuator.map_or(r.output.tau_r, |a| a.applied[1]),
+    ),
+];
+
+/// What a run has beyond the paper's ideal world, for its columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct WorldColumns {
+    /// An actuator chain: log the applied input.
+    pub actuator: bool,
+    /// A sensor model: log the measured state.
+    pub sensor: bool,
+}
+
 /// Block 3: the inputs.
 pub const INPUT_COLUMNS: &[Column] = &[
     record(
@@ -157,6 +213,11 @@ impl LogSchema {
     /// The schema for a controller with diagnostic `channels` that does (`estimates`) or does
     /// not estimate the lumped unknowns.
     pub fn new(channels: &[Channel], estimates: bool) -> Self {
+        Self::with_world(channels, estimates, WorldColumns::default())
+    }
+
+    /// [`LogSchema::new`] for a run with the actuator and sensor models of `world`.
+    pub fn with_world(channels: &[Channel], estimates: bool, world: WorldColumns) -> Self {
         let diagnostic = |group: ChannelGroup| {
             channels
                 .iter()
@@ -170,8 +231,14 @@ impl LogSchema {
                 })
         };
         let mut columns: Vec<Column> = STATE_COLUMNS.to_vec();
+        if world.sensor {
+            columns.extend_from_slice(MEASURED_COLUMNS);
+        }
         columns.extend(diagnostic(ChannelGroup::Tracking));
         columns.extend_from_slice(INPUT_COLUMNS);
+        if world.actuator {
+            columns.extend_from_slice(APPLIED_COLUMNS);
+        }
         for (truth, estimate) in UNKNOWN_COLUMNS {
             columns.push(truth);
             if estimates {

@@ -10,7 +10,15 @@
 //! - `rms_D_*_error`: `√(∫(D − D̂)² dt / (t_N − t_0'))` over the samples with
 //!   `k ≥ round(t_transient / h)` (50 s by default); `None` with fewer than two such samples
 //!   or for a controller that gives no estimate `D̂`;
-//! - `max_abs_tau_*` and `int_abs_tau_*`: `max |τ|` and `∫|τ| dt`.
+//! - `max_abs_tau_*` and `int_abs_tau_*`: `max |τ|` and `∫|τ| dt` of the command;
+//!
+//! and, only for a run whose world has the model they measure ([`WORLD_METRICS`]):
+//! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
+//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped.
+//!
+//! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
+//! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
+//! outputs of a run in the paper's ideal world are those of the first release.
 
 use std::ops::ControlFlow;
 
@@ -89,6 +97,10 @@ pub struct Metrics {
     pub int_abs_tau_u: f64,
     /// `∫|τ_r| dt` (N·m·s).
     pub int_abs_tau_r: f64,
+    /// Time the saturation clipped `τ_u` (s); `None` for a run without an actuator.
+    pub time_saturated_u: Option<f64>,
+    /// Time the saturation clipped `τ_r` (s); `None` for a run without an actuator.
+    pub time_saturated_r: Option<f64>,
 }
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
@@ -223,10 +235,42 @@ pub const METRICS: &[MetricDef] = &[
     },
 ];
 
+/// The metrics of the models beyond the paper (WORLD), in report order: each is reported only
+/// for a run that has its model (its value is then always defined), and left out otherwise.
+pub const WORLD_METRICS: &[MetricDef] = &[
+    MetricDef {
+        key: "time_saturated_u",
+        unit: "s",
+        label: "time τ_u saturated",
+        doc: "Only with an [actuator]: h times the number of periods [t_k, t_k+1), k < N, whose command τ_u lay outside [tau_u_min, tau_u_max] (WORLD §3).",
+        value: |m| m.time_saturated_u,
+    },
+    MetricDef {
+        key: "time_saturated_r",
+        unit: "s",
+        label: "time τ_r saturated",
+        doc: "Only with an [actuator]: the same for τ_r and ±tau_r_max.",
+        value: |m| m.time_saturated_r,
+    },
+];
+
 impl Metrics {
-    /// `(key, value)` for every metric, in the order of [`METRICS`].
+    /// `(key, value)` for every metric of [`METRICS`], in that order (the metrics every run
+    /// reports).
     pub fn entries(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
         METRICS.iter().map(move |d| (d.key, (d.value)(self)))
+    }
+
+    /// The metrics of [`WORLD_METRICS`] this run has (its models), in that order.
+    pub fn world(&self) -> impl Iterator<Item = &'static MetricDef> + '_ {
+        WORLD_METRICS.iter().filter(|d| (d.value)(self).is_some())
+    }
+
+    /// `(key, value)` for every metric this run reports: [`Metrics::entries`], then those of
+    /// [`Metrics::world`] (`summary.json`'s `metrics`).
+    pub fn reported(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
+        self.entries()
+            .chain(self.world().map(|d| (d.key, (d.value)(self))))
     }
 
     /// The value of the metric `key`, if it is a metric and defined.
@@ -235,9 +279,12 @@ impl Metrics {
     }
 }
 
-/// The definition of the metric `key`.
+/// The definition of the metric `key` (of [`METRICS`] or [`WORLD_METRICS`]).
 pub fn metric(key: &str) -> Option<&'static MetricDef> {
-    METRICS.iter().find(|d| d.key == key)
+    METRICS
+        .iter()
+        .chain(WORLD_METRICS)
+        .find(|d| d.key == key)
 }
 
 /// Streaming trapezoid integral of a sampled signal.
@@ -297,6 +344,11 @@ pub struct MetricsAccumulator {
     ss_max: [Option<f64>; 2],
     settling: [Settling; 2],
     max_tau: [f64; 2],
+    /// The last step `N` (its command is never applied).
+    last_step: usize,
+    step: f64,
+    /// Periods whose command was clipped, per input; `None` until a step with an actuator.
+    saturated_periods: Option<[usize; 2]>,
 }
 
 impl MetricsAccumulator {
@@ -321,6 +373,9 @@ impl MetricsAccumulator {
                 },
             ],
             max_tau: [0.0; 2],
+            last_step: steps,
+            step,
+            saturated_periods: None,
         }
     }
 
@@ -359,6 +414,14 @@ impl MetricsAccumulator {
         }
         self.max_tau[0] = self.max_tau[0].max(tu.abs());
         self.max_tau[1] = self.max_tau[1].max(tr.abs());
+        if let Some(actuator) = record.actuator {
+            let periods = self.saturated_periods.get_or_insert([0; 2]);
+            if record.k < self.last_step {
+                for (n, saturated) in periods.iter_mut().zip(actuator.saturated) {
+                    *n += usize::from(saturated);
+                }
+            }
+        }
     }
 
     /// The metrics of the steps added so far.
@@ -385,6 +448,8 @@ impl MetricsAccumulator {
             max_abs_tau_r: self.max_tau[1],
             int_abs_tau_u: i[6].integral,
             int_abs_tau_r: i[7].integral,
+            time_saturated_u: self.saturated_periods.map(|n| n[0] as f64 * self.step),
+            time_saturated_r: self.saturated_periods.map(|n| n[1] as f64 * self.step),
         }
     }
 }

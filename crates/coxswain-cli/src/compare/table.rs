@@ -2,7 +2,7 @@
 //! order, and each later controller's ratio to the first; as GitHub-flavoured Markdown
 //! (`metrics.md`, the terminal) and JSON (`metrics.json`).
 
-use coxswain::metrics::{METRICS, Metrics};
+use coxswain::metrics::{METRICS, Metrics, WORLD_METRICS};
 use serde_json::{Value, json};
 
 use crate::output::{format_significant, json_number};
@@ -40,7 +40,8 @@ pub struct MetricsTable {
     pub scenario: String,
     /// The controllers' labels, in order (at least one).
     pub labels: Vec<String>,
-    /// One line per metric of [`METRICS`], in that order.
+    /// One line per metric of [`METRICS`], in that order, then one per metric of
+    /// [`WORLD_METRICS`] that a run has.
     pub lines: Vec<MetricLine>,
 }
 
@@ -63,8 +64,13 @@ pub fn md_cell(text: &str) -> String {
 impl MetricsTable {
     /// The table of `metrics`, one per label, in order.
     pub fn new(scenario: &str, labels: Vec<String>, metrics: &[&Metrics]) -> Self {
+        // The world models' metrics (WORLD_METRICS) only where a run has the model.
+        let world = WORLD_METRICS
+            .iter()
+            .filter(|d| metrics.iter().any(|m| (d.value)(m).is_some()));
         let lines = METRICS
             .iter()
+            .chain(world)
             .map(|d| MetricLine {
                 key: d.key,
                 label: d.label,

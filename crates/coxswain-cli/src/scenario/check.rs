@@ -4,6 +4,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::controllers;
 use super::keys;
+use super::{actuator, sensor};
 use super::model::{CheckedScenario, Scenario};
 use super::problem::Problem;
 use super::reader;
@@ -76,6 +77,10 @@ impl Scenario {
                     &format!("must be at most 1e9 steps of {} s", self.step),
                 );
             }
+        }
+        if step_ok {
+            actuator::violations(self, self.integration_step(), &mut out);
+            sensor::violations(self, self.step, &mut out);
         }
         push_all(&mut out, "reference", self.reference.params().violations());
         let mut task = Vec::new();

@@ -4,37 +4,9 @@
 
 use coxswain::params::{Field, Param, Rule};
 
+pub use super::key::{How, Key};
 use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
-
-/// How a sweep's drawn value changes a key.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum How {
-    /// The drawn value replaces the key's value; `relative_*` distributions multiply the
-    /// base scenario's value.
-    Replace,
-    /// The drawn value multiplies the key's value (a scale; relative base 1).
-    Scale,
-    /// The drawn value is added to the key's value (a shift; relative base 0).
-    Shift,
-}
-
-/// A core scenario key: its definition (the key relative to its table) and, if a sweep may
-/// vary it under a short name, that name and how the draw applies.
-pub struct Key {
-    /// The definition (its key is the full dotted key).
-    pub param: Param<Scenario>,
-    /// The sweep's `[vary]` name and rule, for the keys a sweep offers by a short name.
-    pub vary: Option<(&'static str, How)>,
-}
-
-impl std::fmt::Debug for Key {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Key")
-            .field("key", &self.param.key)
-            .field("vary", &self.vary)
-            .finish()
-    }
-}
+use super::{actuator, sensor};
 
 /// A number key of [`Scenario`]: `num!("key", unit, rule, doc, field path…)`.
 macro_rules! num {
@@ -391,6 +363,16 @@ pub static SECTIONS: &[(&str, &str, &[Key])] = &[
     ),
     ("metrics", "metric choices (SPEC §12)", METRICS),
     ("limits", "divergence bounds", LIMITS),
+    (
+        "actuator",
+        "the actuator chain (WORLD §3; the table's presence configures it)",
+        actuator::KEYS,
+    ),
+    (
+        "sensor",
+        "the sensor model (WORLD §4; the table's presence configures it)",
+        sensor::KEYS,
+    ),
 ];
 
 /// The order in which a sweep draws its varied keys: the short-named core keys, disturbance

@@ -11,16 +11,20 @@
 //! parameter list (registered in [`controllers`]), each path's likewise ([`paths`]);
 //! [`docs`] generates `docs/scenario.md` from them.
 
+pub mod actuator;
 mod check;
 pub mod controllers;
 pub mod docs;
 pub mod erased;
+pub mod key;
 pub mod keys;
 mod model;
 pub mod paths;
 mod problem;
 mod read;
 pub mod reader;
+pub mod sensor;
+pub mod world;
 
 pub use coxswain::control::ftordcl::{MAX_RBF_NODES, MAX_WINDOW_VALUES};
 pub use model::{CheckedScenario, DisturbanceSpec, MAX_PLANT_SUBSTEPS, Scenario};

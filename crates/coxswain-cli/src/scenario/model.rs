@@ -1,6 +1,7 @@
 //! The scenario's types: [`Scenario`] (well typed, defaults filled in) and
 //! [`CheckedScenario`] (every rule holds; the only kind that runs).
 
+use coxswain::actuator::ActuatorSpec;
 use coxswain::environment::{PaperCase, SinusoidalEnvironment};
 use coxswain::guidance::{TrackingError, TrackingTask};
 use coxswain::metrics::MetricsConfig;
@@ -11,6 +12,7 @@ use coxswain::vessel::{VesselParams, VesselSpec, VesselState};
 use super::controllers::{self, ControllerConfig, ControllerKind};
 use super::erased;
 use super::paths::{self, PathConfig};
+use super::world::SensorConfig;
 
 /// The largest number of RK4 steps per controller period.
 pub const MAX_PLANT_SUBSTEPS: i64 = 1000;
@@ -83,6 +85,10 @@ pub struct Scenario {
     pub metrics: MetricsConfig,
     /// Divergence bounds (`[limits]`).
     pub limits: DivergenceLimits,
+    /// The actuator chain (`[actuator]`, WORLD §3); `None`: the command is applied as it is.
+    pub actuator: Option<ActuatorSpec>,
+    /// The sensor model (`[sensor]`, WORLD §4); `None`: the controller measures the truth.
+    pub sensor: Option<SensorConfig>,
 }
 
 impl Default for Scenario {
@@ -105,6 +111,8 @@ impl Default for Scenario {
             ),
             metrics: MetricsConfig::default(),
             limits: DivergenceLimits::default(),
+            actuator: None,
+            sensor: None,
         }
     }
 }
@@ -155,7 +163,20 @@ impl Scenario {
     /// The columns of this scenario's time series.
     pub fn log_schema(&self) -> coxswain::log::LogSchema {
         let p = self.controller.params();
-        coxswain::log::LogSchema::new(p.channels(), p.estimates())
+        coxswain::log::LogSchema::with_world(p.channels(), p.estimates(), self.world_columns())
+    }
+
+    /// Which world models' columns the time series has (WORLD §3, §4).
+    pub fn world_columns(&self) -> coxswain::log::WorldColumns {
+        coxswain::log::WorldColumns {
+            actuator: self.actuator.is_some(),
+            sensor: self.sensor.is_some(),
+        }
+    }
+
+    /// The plant's RK4 step: the step over the plant substeps (s).
+    pub fn integration_step(&self) -> f64 {
+        self.step / self.plant_substeps.clamp(1, MAX_PLANT_SUBSTEPS) as f64
     }
 
     /// The plant's vessel data in Fossen's form.

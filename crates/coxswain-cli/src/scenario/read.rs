@@ -74,7 +74,18 @@ impl Scenario {
         r.apply(&mut t, "", params_of(keys::TOP), self);
         for (section, _, list) in &keys::SECTIONS[1..] {
             top_known.push(section);
+            let present = t.contains_key(*section);
             let mut sub = r.table(&mut t, "", section);
+            // A world table configures its model by being there, with or without keys.
+            match *section {
+                "actuator" if present => {
+                    self.actuator.get_or_insert_with(Default::default);
+                }
+                "sensor" if present => {
+                    self.sensor.get_or_insert_with(Default::default);
+                }
+                _ => {}
+            }
             let mut known: Vec<&str> = names_of(list).collect();
             if *section == "disturbance" {
                 known.insert(0, "case");

@@ -119,6 +119,43 @@ impl<E: Environment> Plant<E> {
         h: f64,
         disturbances: &[[f64; 3]; 3],
     ) -> VesselState {
+        self.rk4_step_with_stage_inputs(s, sin0, cos0, &[tau; 4], h, disturbances)
+    }
+
+    /// One RK4 step of length `h` from `(t, s)` with the input of each of the four stages
+    /// given (`inputs[i]` at stage `i`): the plant's step under an actuator lag (WORLD §3,
+    /// [`Actuator::lag_step`](crate::actuator::Actuator::lag_step)), whose applied input varies
+    /// within the step. With the same input at every stage it is [`Plant::rk4_step`].
+    pub fn rk4_step_with_inputs(
+        &self,
+        t: f64,
+        s: &VesselState,
+        inputs: &[[f64; 2]; 4],
+        h: f64,
+    ) -> VesselState {
+        let [t0, t_half, t_end] = rk4_distinct_times(t, h);
+        let env = &self.environment;
+        let disturbances = [
+            env.disturbance(t0),
+            env.disturbance(t_half),
+            env.disturbance(t_end),
+        ];
+        let (sin_phi, cos_phi) = s.phi.sin_cos();
+        self.rk4_step_with_stage_inputs(s, sin_phi, cos_phi, inputs, h, &disturbances)
+    }
+
+    /// [`Plant::rk4_step_with_inputs`] with `sin φ`, `cos φ` of `s` and the disturbance at the
+    /// three distinct stage times already computed.
+    #[inline(always)]
+    pub(super) fn rk4_step_with_stage_inputs(
+        &self,
+        s: &VesselState,
+        sin0: f64,
+        cos0: f64,
+        inputs: &[[f64; 2]; 4],
+        h: f64,
+        disturbances: &[[f64; 3]; 3],
+    ) -> VesselState {
         let y0 = s.to_array();
         let y = rk4_staged(
             #[inline(always)]
@@ -130,6 +167,7 @@ impl<E: Environment> Plant<E> {
                     sin_cos_near(y0[2], sin0, cos0, y[2])
                 };
                 let state = VesselState::from_array(*y);
+                let tau = inputs[stage];
                 self.derivative_with_disturbance_and_heading(&state, tau, d, sin_phi, cos_phi)
             },
             y0,

@@ -2,6 +2,7 @@
 
 use std::ops::ControlFlow;
 
+use crate::actuator::ActuatorSample;
 use crate::control::{ControlError, ControlOutput};
 use crate::guidance::TrackingError;
 use crate::reference::ReferenceSample;
@@ -26,6 +27,12 @@ pub struct StepRecord<'a> {
     pub lumped: [f64; 2],
     /// The controller's diagnostics, one per channel it declares.
     pub diagnostics: &'a [f64],
+    /// What the actuator applied at `t_k` (WORLD §3), when the run has one; without one the
+    /// applied input is the command, `output`.
+    pub actuator: Option<ActuatorSample>,
+    /// What the controller measured at `t_k` (WORLD §4), when the run has a sensor model;
+    /// without one the measurement is the true `state`.
+    pub measured: Option<VesselState>,
 }
 
 /// Receives every step of a run as it happens.

@@ -1,9 +1,11 @@
 //! The steppable closed loop ([`Simulation`]) and the whole-run driver [`simulate`] built on it.
 
+use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, StageDisturbances};
 use crate::guidance::TrackingError;
 use crate::reference::{Reference, ReferenceSample};
+use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
 
 use super::config::{DivergenceLimits, SimConfig};
@@ -65,6 +67,14 @@ fn check_limits(
 /// `[t_k, t_k + h]` with the input held (zero-order hold), `τ_e` at each stage's own time. It
 /// returns the [`StepRecord`] of `t_k` and allocates nothing.
 ///
+/// The world between the controller and the plant is ideal unless configured: with a
+/// [`Sensor`] ([`Simulation::with_sensor`], WORLD §4) the controller gets the sensor's
+/// measurement and its own tracking errors of it, while the record's errors (what the metrics
+/// score) stay those of the true state; with an [`Actuator`] ([`Simulation::with_actuator`],
+/// WORLD §3) the command passes saturation and rate limit, and a lag is integrated with the
+/// plant ([`Actuator::lag_step`]), so each RK4 stage sees its own applied input. Without them a
+/// step is SPEC §9's, bit for bit.
+///
 /// After construction nothing of the run is kept but the state: a step's record is the
 /// caller's to stream ([`simulate`] hands each to a [`StepObserver`]). The horizon
 /// `config.steps` is where [`simulate`] stops ([`Simulation::is_finished`]); a stepper may go
@@ -101,6 +111,8 @@ pub struct Simulation<E: Environment, R, C> {
     state: VesselState,
     k: usize,
     fault: Option<SimError>,
+    actuator: Option<Actuator>,
+    sensor: Option<Sensor>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -125,7 +137,35 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             state: initial,
             k: 0,
             fault: None,
+            actuator: None,
+            sensor: None,
         }
+    }
+
+    /// The simulation with the actuator chain `actuator` (WORLD §3) between the controller's
+    /// command and the plant, from its initial applied input.
+    pub fn with_actuator(mut self, mut actuator: Actuator) -> Self {
+        actuator.reset();
+        self.actuator = Some(actuator);
+        self
+    }
+
+    /// The simulation with the controller measuring through `sensor` (WORLD §4), from the
+    /// start of its noise streams.
+    pub fn with_sensor(mut self, mut sensor: Sensor) -> Self {
+        sensor.reset();
+        self.sensor = Some(sensor);
+        self
+    }
+
+    /// The actuator chain, if any (its state: the last command and the applied input).
+    pub fn actuator(&self) -> Option<&Actuator> {
+        self.actuator.as_ref()
+    }
+
+    /// The sensor, if any.
+    pub fn sensor(&self) -> Option<&Sensor> {
+        self.sensor.as_ref()
     }
 
     /// Back to `k = 0` from `initial`: the controller reset ([`Controller::reset`]), the
@@ -137,6 +177,31 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         self.state = initial;
         self.k = 0;
         self.fault = None;
+        if let Some(a) = &mut self.actuator {
+            a.reset();
+        }
+        if let Some(s) = &mut self.sensor {
+            s.reset();
+        }
+    }
+
+    /// Steps from [`Simulation::k`] to the end of the configured horizon, streaming each
+    /// step's record to `observer` (what [`simulate`] does from `k = 0`). Returns how the run
+    /// ended, or the fault that stopped it; the observer has then seen every step before it.
+    #[allow(clippy::result_large_err)] // once per run
+    pub fn run<O: StepObserver>(&mut self, mut observer: O) -> Result<Termination, SimError> {
+        while !self.is_finished() {
+            let record = self.step()?;
+            if observer.observe(&record).is_break() {
+                return Ok(Termination::Stopped {
+                    t: record.t,
+                    observed: record.k + 1,
+                });
+            }
+        }
+        Ok(Termination::Completed {
+            observed: self.config.steps + 1,
+        })
     }
 
     /// The index `k` of the next step.
@@ -248,17 +313,26 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         let state = self.state;
         let reference = self.reference.sample(t);
         check!(check_limits(t, &state, &reference, &self.config.limits));
-        // The measurement (exact: SPEC §9) and the task's errors, computed once for the
-        // controller, the metrics and RK4 stage 1.
-        let measurement = Measurement::new(state);
-        let tracking = self.config.task.errors(&measurement, &reference);
+        // The true state's heading trigonometry and the task's errors, computed once for the
+        // metrics, RK4 stage 1 and (measuring exactly: SPEC §9) the controller.
+        let truth = Measurement::new(state);
+        let tracking = self.config.task.errors(&truth, &reference);
+        // What the controller sees: the truth, or the sensor's measurement and its errors.
+        let (measurement, seen_tracking, measured) = match &mut self.sensor {
+            None => (truth, tracking, None),
+            Some(sensor) => {
+                let y = sensor.measure(k, &state);
+                let m = Measurement::new(y);
+                (m, self.config.task.errors(&m, &reference), Some(y))
+            }
+        };
         let output = match input {
             None => {
                 let control_input = ControlInput {
                     t,
                     measurement,
                     reference,
-                    tracking,
+                    tracking: seen_tracking,
                 };
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
                 check!(check_output(
@@ -305,24 +379,67 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         }
         let tau = [output.tau_u, output.tau_r];
         let plant = &self.plant;
-        self.state = if self.config.plant_substeps <= 1 {
-            plant.rk4_step_with_heading_trig(
-                &state,
-                measurement.sin_phi,
-                measurement.cos_phi,
-                tau,
-                h,
-                &disturbances,
-            )
-        } else {
-            // Zero-order hold over n RK4 steps of h / n, τ_e at each stage's own time.
-            let n = self.config.plant_substeps;
-            let dt = h / n as f64;
-            let mut s = state;
-            for j in 0..n {
-                s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
+        let n = self.config.plant_substeps;
+        // The input held over the period (zero-order hold), over n RK4 steps of h / n when
+        // n > 1, τ_e at each stage's own time.
+        let held = |tau: [f64; 2]| {
+            if n <= 1 {
+                plant.rk4_step_with_heading_trig(
+                    &state,
+                    truth.sin_phi,
+                    truth.cos_phi,
+                    tau,
+                    h,
+                    &disturbances,
+                )
+            } else {
+                let dt = h / n as f64;
+                let mut s = state;
+                for j in 0..n {
+                    s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
+                }
+                s
             }
-            s
+        };
+        let actuator = match &mut self.actuator {
+            None => {
+                self.state = held(tau);
+                None
+            }
+            Some(a) => {
+                let command = a.command(tau, h);
+                let applied = if a.has_lag() {
+                    // The lag integrated with the plant: each stage sees its own input.
+                    let applied = a.applied();
+                    self.state = if n <= 1 {
+                        let inputs = a.lag_step(command.target, h);
+                        plant.rk4_step_with_stage_inputs(
+                            &state,
+                            truth.sin_phi,
+                            truth.cos_phi,
+                            &inputs,
+                            h,
+                            &disturbances,
+                        )
+                    } else {
+                        let dt = h / n as f64;
+                        let mut s = state;
+                        for j in 0..n {
+                            let inputs = a.lag_step(command.target, dt);
+                            s = plant.rk4_step_with_inputs(t + j as f64 * dt, &s, &inputs, dt);
+                        }
+                        s
+                    };
+                    applied
+                } else {
+                    self.state = held(command.target);
+                    command.target
+                };
+                Some(ActuatorSample {
+                    applied,
+                    saturated: command.saturated,
+                })
+            }
         };
         self.k = k + 1;
         Ok(StepRecord {
@@ -337,6 +454,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 None => &self.diagnostics,
                 Some(_) => &[],
             },
+            actuator,
+            measured,
         })
     }
 }
@@ -356,7 +475,7 @@ pub fn simulate<E, R, C, O>(
     controller: &mut C,
     initial: VesselState,
     config: &SimConfig,
-    mut observer: O,
+    observer: O,
 ) -> Result<Termination, SimError>
 where
     E: Environment + Clone,
@@ -364,19 +483,7 @@ where
     C: Controller + ?Sized,
     O: StepObserver,
 {
-    let mut sim = Simulation::new(plant.clone(), reference, controller, initial, *config);
-    for _ in 0..=config.steps {
-        let record = sim.step()?;
-        if observer.observe(&record).is_break() {
-            return Ok(Termination::Stopped {
-                t: record.t,
-                observed: record.k + 1,
-            });
-        }
-    }
-    Ok(Termination::Completed {
-        observed: config.steps + 1,
-    })
+    Simulation::new(plant.clone(), reference, controller, initial, *config).run(observer)
 }
 
 /// The inputs' bounds, and that everything the controller returned is finite.
