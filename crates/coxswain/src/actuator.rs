@@ -206,9 +206,16 @@ impl Actuator {
             saturated[i] = cmd < lo || cmd > hi;
             let sat = if saturated[i] { cmd.clamp(lo, hi) } else { cmd };
             target[i] = if rates[i].is_finite() {
+                // τ_{k−1} + clamp(τ_sat − τ_{k−1}, ±ρ h), reaching τ_sat exactly when it is
+                // within ρ h (so a target never passes the limits by a rounding).
                 let step = rates[i] * h;
                 let previous = self.previous[i];
-                previous + (sat - previous).clamp(-step, step)
+                let change = sat - previous;
+                if change.abs() <= step {
+                    sat
+                } else {
+                    previous + step.copysign(change)
+                }
             } else {
                 sat
             };

@@ -216,3 +216,56 @@ fn steps_after_a_reset_allocate_nothing() {
     });
     assert_eq!(n, 0, "{n} allocations in 3,000 steps after a reset");
 }
+
+/// A run with the actuator chain (saturation, rate limit, lag) and the sensor model (noise on
+/// every channel, a delay of 5 periods, a sample every 2) allocates nothing once built: its
+/// delay line and noise streams are sized at construction, and `run` from `k = 0` to the
+/// horizon allocates nothing, for 1,000 steps as for 2,500.
+#[test]
+fn actuators_and_sensors_allocate_nothing_per_step() {
+    use coxswain::actuator::ActuatorSpec;
+    use coxswain::sensor::SensorSpec;
+    use coxswain::sim::Simulation;
+
+    // Limits above FT-ORDCL's unsaturated peaks (2.8e5 N, 4.7e6 N·m), a rate limit and a lag
+    // well within its dynamics. With the noise as well FT-ORDCL diverges after about 30 s
+    // (README, "Actuators and sensors"): the runs here stop at 10 and 25 s.
+    let actuator = ActuatorSpec {
+        tau_u_min: -4.0e5,
+        tau_u_max: 4.0e5,
+        tau_r_max: 1.0e7,
+        rate_u: 1.0e6,
+        rate_r: 2.0e7,
+        time_constant: 0.1,
+        initial: [0.0; 2],
+    };
+    let sensor = SensorSpec {
+        noise_std: [0.5, 0.5, 0.01, 0.05, 0.05, 0.001],
+        bias: [0.1; 6],
+        delay: 5,
+        sample_every: 2,
+        seed: 11,
+    };
+    for steps in [1_000, 2_500] {
+        let config = SimConfig::new(steps as f64 * STEP, STEP);
+        let mut sim = Simulation::new(
+            plant(PaperCase::Case1),
+            Circle::PAPER,
+            new_controller(Scheme::FtOrdcl),
+            PAPER_INITIAL_STATE,
+            config,
+        )
+        .with_actuator(actuator.check(STEP).expect("valid actuator"))
+        .with_sensor(sensor.check().expect("valid sensor"));
+        let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), STEP, config.steps);
+        let (n, end) = allocations_in(|| sim.run(&mut metrics).map_err(|e| e.time()));
+        assert_eq!(
+            end,
+            Ok(Termination::Completed {
+                observed: steps + 1
+            })
+        );
+        assert_eq!(n, 0, "{steps} steps: {n} allocations");
+        assert!(metrics.finish().time_saturated_u.is_some());
+    }
+}
