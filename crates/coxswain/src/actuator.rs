@@ -113,6 +113,8 @@ impl ActuatorSpec {
                 ),
             ));
         }
+        // The initial input against the limits, once the limits themselves are valid.
+        let limits_ok = out.iter().all(|v| !v.field.starts_with("tau_"));
         let limits = [
             ("initial_tau_u", self.tau_u_min, self.tau_u_max),
             ("initial_tau_r", -self.tau_r_max, self.tau_r_max),
@@ -120,7 +122,7 @@ impl ActuatorSpec {
         for ((field, lo, hi), value) in limits.into_iter().zip(self.initial) {
             if !value.is_finite() {
                 out.push(Violation::new(field, value, "must be finite"));
-            } else if !(value >= lo && value <= hi) {
+            } else if limits_ok && !(value >= lo && value <= hi) {
                 out.push(Violation::new(
                     field,
                     value,
@@ -351,7 +353,7 @@ mod tests {
             rate_u: 0.0,
             rate_r: f64::NAN,
             time_constant: 0.001,
-            initial: [0.0, 1e9],
+            initial: [0.0, f64::NAN],
         };
         let v = bad.violations(0.01);
         let fields: Vec<&str> = v.iter().map(|v| v.field.as_str()).collect();
@@ -372,6 +374,12 @@ mod tests {
                 .any(|v| v.field == "tau_u_min" && v.rule.contains("tau_u_max"))
         );
         assert!(bad.check(0.01).is_err());
+        // With valid limits, an initial input beyond them is named.
+        let beyond = ActuatorSpec {
+            initial: [2.0e5, 0.0],
+            ..spec()
+        };
+        assert_eq!(beyond.violations(0.01)[0].field, "initial_tau_u");
         // A lag as long as the RK4 step is fine.
         assert!(
             ActuatorSpec {

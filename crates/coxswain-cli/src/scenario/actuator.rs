@@ -14,9 +14,10 @@ use super::problem::Problem;
 /// problem already is left out.
 pub fn violations(s: &Scenario, integration_step: f64, out: &mut Vec<Problem>) {
     let Some(actuator) = &s.actuator else { return };
+    let reported: Vec<String> = out.iter().map(|p| p.key.clone()).collect();
     for v in actuator.violations(integration_step) {
         let key = format!("actuator.{}", v.field);
-        if out.iter().all(|p| p.key != key) {
+        if !reported.contains(&key) {
             out.push(Problem {
                 key,
                 value: v.value.to_string(),
