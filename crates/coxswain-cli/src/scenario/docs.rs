@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 
 use coxswain::control::{ChannelGroup, Controller};
 use coxswain::log::LogSchema;
-use coxswain::metrics::METRICS;
+use coxswain::log::{APPLIED_COLUMNS, MEASURED_COLUMNS};
+use coxswain::metrics::{METRICS, WORLD_METRICS};
 
 use super::controllers::{CONTROLLERS, ControllerConfig};
 use super::erased::KeyDoc;
@@ -147,6 +148,20 @@ pub fn scenario_markdown() -> String {
             "limits" => out.push_str(
                 "\nA run whose state or input passes one of these fails with a divergence error \
                  (exit code 1) before it can overflow.\n",
+            ),
+            "actuator" => out.push_str(
+                "\nThe stages act in the order saturation, rate limit, lag (`docs/world.md`); \
+                 an absent `[actuator]` table applies the command as it is (today's runs, bit \
+                 for bit), an empty one configures an actuator with every stage off (the same \
+                 run, with the applied-input columns and the `time_saturated_*` metrics). The \
+                 divergence bounds `limits.max_tau_*` apply to the command.\n",
+            ),
+            "sensor" => out.push_str(
+                "\nAn absent `[sensor]` table lets the controller measure the true state (today's \
+                 runs, bit for bit); an empty one configures an exact sensor (the same run, with \
+                 the measured columns). The controller gets the measurement and the tracking \
+                 errors of the measurement; the logged errors and the metrics are the true \
+                 state's (`docs/world.md`).\n",
             ),
             _ => {}
         }
@@ -290,11 +305,35 @@ computed from the true state.
         }
     }
     out.push_str(
+        "\n### The world models' columns\n\nA run with a `[sensor]` table has the measured state \
+         right after `theta_e`; one with an `[actuator]` table has the applied input right after \
+         `tau_r`, for every controller.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
+    );
+    for c in MEASURED_COLUMNS.iter().chain(APPLIED_COLUMNS) {
+        let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
+    }
+    out.push_str(
         "\n## Metrics (`summary.json` → `metrics`)\n\nDefined once (SPEC §12), the same for every \
          controller; integrals by the trapezoid rule over the samples `t_k = k h`. `null` when \
          undefined.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
     );
     for m in METRICS {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} |",
+            m.key,
+            cell(m.unit),
+            cell(m.label),
+            cell(m.doc)
+        );
+    }
+    out.push_str(
+        "\n### The world models' metrics\n\nReported (after the metrics above, in `summary.json`, \
+         `metrics.md` and `metrics.json`) only for a run that has the model they measure; a run \
+         without it has no such key (not `null`).\n\n| key | unit | label | definition |\n\
+         | --- | --- | --- | --- |\n",
+    );
+    for m in WORLD_METRICS {
         let _ = writeln!(
             out,
             "| `{}` | {} | {} | {} |",
