@@ -107,10 +107,20 @@ impl SensorSpec {
         if !violations.is_empty() {
             return Err(InvalidSensor(violations));
         }
+        let mut noisy = [0; 6];
+        let mut noisy_len = 0;
+        for (i, sigma) in self.noise_std.iter().enumerate() {
+            if *sigma > 0.0 {
+                noisy[noisy_len] = i;
+                noisy_len += 1;
+            }
+        }
         Ok(Sensor {
             spec: self,
             history: vec![VesselState::default(); self.delay + 1].into_boxed_slice(),
             streams: streams(self.seed),
+            noisy,
+            noisy_len,
             held: VesselState::default(),
             next: 0,
         })
@@ -138,6 +148,9 @@ pub struct Sensor {
     /// `x(t_j)` at slot `j mod (d + 1)`.
     history: Box<[VesselState]>,
     streams: [ChaCha8Rng; 6],
+    /// The channels with `σ > 0`, in channel order: `noisy[..noisy_len]`.
+    noisy: [usize; 6],
+    noisy_len: usize,
     held: VesselState,
     /// The step index the next [`Sensor::measure`] expects.
     next: usize,
@@ -159,32 +172,38 @@ impl Sensor {
     /// The measurement `y_k` at step `k` of the true state `truth = x(t_k)`. Steps come in
     /// order from 0 after construction or [`Sensor::reset`]; a step out of order starts the
     /// run afresh (`k = 0`) or repeats the last measurement (the same `k`).
+    #[inline]
     pub fn measure(&mut self, k: usize, truth: &VesselState) -> VesselState {
-        if k == 0 && self.next != 0 {
-            self.reset();
+        if k != self.next {
+            if k == 0 {
+                self.reset();
+            } else if k + 1 == self.next {
+                return self.held;
+            }
         }
-        if k + 1 == self.next {
-            return self.held;
-        }
-        let len = self.history.len();
-        self.history[k % len] = *truth;
         self.next = k + 1;
-        if k % self.spec.sample_every == 0 {
-            let d = self.spec.delay;
-            let delayed = if k >= d {
+        let d = self.spec.delay;
+        let len = self.history.len();
+        if d > 0 {
+            self.history[k % len] = *truth;
+        }
+        let every = self.spec.sample_every;
+        if every == 1 || k % every == 0 {
+            let delayed = if d == 0 {
+                *truth
+            } else if k >= d {
                 self.history[(k - d) % len]
             } else {
                 // Before t = d h: the first sample, x(t_0) (still in slot 0, as k < d + 1).
                 self.history[0]
             };
             let mut y = delayed.to_array();
-            for (i, value) in y.iter_mut().enumerate() {
-                *value += self.spec.bias[i];
-                let sigma = self.spec.noise_std[i];
-                if sigma > 0.0 {
-                    let n: f64 = StandardNormal.sample(&mut self.streams[i]);
-                    *value += sigma * n;
-                }
+            for (value, bias) in y.iter_mut().zip(&self.spec.bias) {
+                *value += bias;
+            }
+            for &i in &self.noisy[..self.noisy_len] {
+                let n: f64 = StandardNormal.sample(&mut self.streams[i]);
+                y[i] += self.spec.noise_std[i] * n;
             }
             self.held = VesselState::from_array(y);
         }

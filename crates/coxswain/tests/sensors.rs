@@ -210,13 +210,23 @@ fn the_controller_sees_only_the_measurement() {
         truths.push(truth);
         let seen = sim.controller().seen.unwrap();
         assert_eq!(seen.measurement.state, measured);
+        // The measured heading's sin, cos agree with `sin_cos` to about an ulp (the simulator
+        // rotates the true heading's by the small difference), and so do the errors.
         let task = TrackingTask::PAPER;
-        assert_eq!(
-            seen.tracking,
-            task.errors(&Measurement::new(measured), &reference)
-        );
+        let (sin_phi, cos_phi) = measured.phi.sin_cos();
+        assert!((seen.measurement.sin_phi - sin_phi).abs() <= 4.5e-16);
+        assert!((seen.measurement.cos_phi - cos_phi).abs() <= 4.5e-16);
+        let expected = task.errors(&Measurement::new(measured), &reference);
+        for (a, b) in [
+            (seen.tracking.z_e, expected.z_e),
+            (seen.tracking.theta_e, expected.theta_e),
+            (seen.tracking.x_e, expected.x_e),
+            (seen.tracking.y_e, expected.y_e),
+        ] {
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+        }
         assert_eq!(tracking, task.errors(&Measurement::new(truth), &reference));
-        assert_ne!(seen.tracking, tracking);
+        assert!((seen.tracking.z_e - tracking.z_e).abs() > 1e-6);
         // Sampled at even k, of x(t_{k−3}) (x(t_0) before t = 3 h), held at odd k; the noise
         // on x is within 6 σ of the delayed truth plus the bias.
         if k % 2 == 0 {
