@@ -175,3 +175,52 @@ fn the_same_seed_writes_the_same_bytes_and_another_seed_others() {
     assert_eq!(a, bytes(&text));
     assert_ne!(a, bytes(&text.replace("seed = 1", "seed = 2")));
 }
+
+/// The shipped `sweeps/realistic.toml`, cut to 2 runs of 20 s (its CI cost): it reads, runs
+/// every variant on the same draws, and draws each varied key within its range.
+#[test]
+fn the_realistic_sweep_runs_with_few_draws() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("sweeps/realistic.toml")).unwrap();
+    assert!(text.contains("runs = 100"));
+    let base = root.join("scenarios/case1.toml");
+    let text = text
+        .replace("runs = 100", "runs = 2")
+        .replace("\"../scenarios/case1.toml\"", &format!("{:?}", base.display().to_string()))
+        .replace("[base_overrides]\n", "[base_overrides]\nduration = 20.0\n");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("realistic.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(BIN)
+        .arg("sweep")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 2 * 3);
+    let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(variants, ["ft-ordcl", "ft-nn", "pid", "ft-ordcl", "ft-nn", "pid"]);
+    for (key, lo, hi) in [
+        ("current_speed", 0.0, 0.5),
+        ("current_direction", 0.0, std::f64::consts::TAU),
+        ("actuator.tau_u_max", 1.5e5, 5.6e5),
+        ("actuator.tau_u_min", -5.6e5, -1.0e5),
+        ("actuator.tau_r_max", 3.0e6, 9.4e6),
+        ("sensor.noise_scale", 0.0, 1.0),
+    ] {
+        let i = header.iter().position(|h| *h == key).unwrap();
+        for row in &rows {
+            let v: f64 = row[i].parse().unwrap();
+            assert!((lo..=hi).contains(&v), "{key} = {v}");
+        }
+        // The same draws for every variant of a run.
+        assert!(rows[0][i] == rows[1][i] && rows[1][i] == rows[2][i]);
+    }
+}
