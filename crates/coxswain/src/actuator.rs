@@ -144,6 +144,11 @@ impl ActuatorSpec {
             spec: self,
             previous: self.initial,
             applied: self.initial,
+            rate_of_lag: if self.time_constant > 0.0 {
+                1.0 / self.time_constant
+            } else {
+                0.0
+            },
         })
     }
 }
@@ -169,6 +174,8 @@ pub struct Actuator {
     spec: ActuatorSpec,
     previous: [f64; 2],
     applied: [f64; 2],
+    /// `1 / T_a` (0 without a lag), so the lag's eight stage rates of a step multiply.
+    rate_of_lag: f64,
 }
 
 impl Actuator {
@@ -233,13 +240,13 @@ impl Actuator {
     }
 
     /// The lag's state derivative `(τ_k − τ_applied) / T_a` at applied input `applied`
-    /// (WORLD §3, stage 3).
+    /// (WORLD §3, stage 3), as `(τ_k − τ_applied) · (1 / T_a)` (to rounding).
     #[inline(always)]
     pub fn lag_rate(&self, target: [f64; 2], applied: [f64; 2]) -> [f64; 2] {
-        let t_a = self.spec.time_constant;
+        let rate = self.rate_of_lag;
         [
-            (target[0] - applied[0]) / t_a,
-            (target[1] - applied[1]) / t_a,
+            (target[0] - applied[0]) * rate,
+            (target[1] - applied[1]) * rate,
         ]
     }
 

@@ -123,6 +123,8 @@ impl SensorSpec {
             noisy_len,
             held: VesselState::default(),
             next: 0,
+            slot: 0,
+            until_sample: 0,
         })
     }
 }
@@ -154,6 +156,10 @@ pub struct Sensor {
     held: VesselState,
     /// The step index the next [`Sensor::measure`] expects.
     next: usize,
+    /// The delay line's slot of the last step measured (`k mod (d + 1)`, kept by counting).
+    slot: usize,
+    /// Steps until the next sample (0: this one).
+    until_sample: usize,
 }
 
 impl Sensor {
@@ -167,6 +173,8 @@ impl Sensor {
         self.streams = streams(self.spec.seed);
         self.held = VesselState::default();
         self.next = 0;
+        self.slot = 0;
+        self.until_sample = 0;
     }
 
     /// The measurement `y_k` at step `k` of the true state `truth = x(t_k)`. Steps come in
@@ -184,15 +192,24 @@ impl Sensor {
         self.next = k + 1;
         let d = self.spec.delay;
         let len = self.history.len();
+        // Slot j mod (d + 1) holds x(t_j): k's slot follows k − 1's, and k − d's is the slot
+        // after k's (the oldest), without a division per step.
+        let next_slot = |slot: usize| if slot + 1 == len { 0 } else { slot + 1 };
         if d > 0 {
-            self.history[k % len] = *truth;
+            self.slot = if k == 0 { 0 } else { next_slot(self.slot) };
+            self.history[self.slot] = *truth;
         }
-        let every = self.spec.sample_every;
-        if every == 1 || k % every == 0 {
+        let sample = self.until_sample == 0;
+        self.until_sample = if sample {
+            self.spec.sample_every - 1
+        } else {
+            self.until_sample - 1
+        };
+        if sample {
             let delayed = if d == 0 {
                 *truth
             } else if k >= d {
-                self.history[(k - d) % len]
+                self.history[next_slot(self.slot)]
             } else {
                 // Before t = d h: the first sample, x(t_0) (still in slot 0, as k < d + 1).
                 self.history[0]
