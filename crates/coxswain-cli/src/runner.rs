@@ -4,10 +4,10 @@
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use coxswain::actuator::InvalidActuator;
 use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::actuator::InvalidActuator;
 use coxswain::sensor::InvalidSensor;
 use coxswain::sim::{Plant, SimError, Simulation, StepObserver, StepRecord, Termination};
 use coxswain::vessel::{InvalidVessel, VesselState};

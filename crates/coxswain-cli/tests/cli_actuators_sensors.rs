@@ -49,10 +49,18 @@ fn bad_actuator_and_sensor_values_are_all_named_and_nothing_is_written() {
     let err = stderr(&o);
     for (key, value, rule) in [
         ("actuator.tau_u_min", "200000", "must be <= 0"),
-        ("actuator.tau_u_min", "200000", "must not exceed tau_u_max = 100000"),
+        (
+            "actuator.tau_u_min",
+            "200000",
+            "must not exceed tau_u_max = 100000",
+        ),
         ("actuator.tau_r_max", "-3000000", "must be > 0"),
         ("actuator.rate_u", "-1", "must be > 0"),
-        ("actuator.time_constant", "0.001", "at least the plant's RK4 step 0.01 s"),
+        (
+            "actuator.time_constant",
+            "0.001",
+            "at least the plant's RK4 step 0.01 s",
+        ),
         ("sensor.noise_x", "-0.5", "must be finite and >= 0"),
         (
             "sensor.sample_period",
@@ -127,7 +135,11 @@ fn a_configured_model_adds_its_columns_and_metrics_and_only_then() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let plain = header(&out);
     assert_eq!(plain.len(), 25);
-    assert!(!plain.iter().any(|c| c.ends_with("_applied") || c.ends_with("_meas")));
+    assert!(
+        !plain
+            .iter()
+            .any(|c| c.ends_with("_applied") || c.ends_with("_meas"))
+    );
     assert!(!metrics(&out).contains_key("time_saturated_u"));
     assert_eq!(metrics(&out).len(), 16);
 
@@ -147,8 +159,8 @@ fn a_configured_model_adds_its_columns_and_metrics_and_only_then() {
 
     // The saturated scenario's limits clip FT-ORDCL's start (peaks 2.8e5 N, 4.7e6 N·m).
     let dir = tempfile::tempdir().unwrap();
-    let saturated = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios/case1-saturated.toml");
+    let saturated =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case1-saturated.toml");
     let text = std::fs::read_to_string(saturated)
         .unwrap()
         .replace("duration = 300.0", "duration = 5.0");
@@ -186,7 +198,10 @@ fn the_realistic_sweep_runs_with_few_draws() {
     let base = root.join("scenarios/case1.toml");
     let text = text
         .replace("runs = 100", "runs = 2")
-        .replace("\"../scenarios/case1.toml\"", &format!("{:?}", base.display().to_string()))
+        .replace(
+            "\"../scenarios/case1.toml\"",
+            &format!("{:?}", base.display().to_string()),
+        )
         .replace("[base_overrides]\n", "[base_overrides]\nduration = 20.0\n");
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("realistic.toml");
@@ -206,7 +221,10 @@ fn the_realistic_sweep_runs_with_few_draws() {
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 2 * 3);
     let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
-    assert_eq!(variants, ["ft-ordcl", "ft-nn", "pid", "ft-ordcl", "ft-nn", "pid"]);
+    assert_eq!(
+        variants,
+        ["ft-ordcl", "ft-nn", "pid", "ft-ordcl", "ft-nn", "pid"]
+    );
     for (key, lo, hi) in [
         ("current_speed", 0.0, 0.5),
         ("current_direction", 0.0, std::f64::consts::TAU),

@@ -281,10 +281,7 @@ impl Metrics {
 
 /// The definition of the metric `key` (of [`METRICS`] or [`WORLD_METRICS`]).
 pub fn metric(key: &str) -> Option<&'static MetricDef> {
-    METRICS
-        .iter()
-        .chain(WORLD_METRICS)
-        .find(|d| d.key == key)
+    METRICS.iter().chain(WORLD_METRICS).find(|d| d.key == key)
 }
 
 /// Streaming trapezoid integral of a sampled signal.

@@ -75,11 +75,7 @@ impl SensorSpec {
     pub fn violations(&self) -> Vec<Violation> {
         let mut out = Vec::new();
         for (i, channel) in CHANNELS.iter().enumerate() {
-            Violation::check_non_negative(
-                &mut out,
-                &format!("noise_{channel}"),
-                self.noise_std[i],
-            );
+            Violation::check_non_negative(&mut out, &format!("noise_{channel}"), self.noise_std[i]);
         }
         for (i, channel) in CHANNELS.iter().enumerate() {
             Violation::check_finite(&mut out, &format!("bias_{channel}"), self.bias[i]);

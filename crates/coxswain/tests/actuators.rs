@@ -299,7 +299,10 @@ fn every_stage_off_is_bit_identical_to_no_actuator() {
         let (a, b) = (off.col(input), off.col(applied));
         assert!(off.rows.iter().all(|r| r[a].to_bits() == r[b].to_bits()));
         // The applied columns come right after the command's.
-        assert_eq!(b, off.col("tau_r") + 1 + usize::from(applied == "tau_r_applied"));
+        assert_eq!(
+            b,
+            off.col("tau_r") + 1 + usize::from(applied == "tau_r_applied")
+        );
     }
 }
 

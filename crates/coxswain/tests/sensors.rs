@@ -78,7 +78,12 @@ fn the_same_seed_gives_the_same_run_and_another_seed_another() {
     assert_eq!(differing, a.rows.len());
     // And the controller, fed other measurements, acts otherwise.
     let tau_u = a.col("tau_u");
-    assert!(a.rows.iter().zip(&b.rows).any(|(a, b)| a[tau_u] != b[tau_u]));
+    assert!(
+        a.rows
+            .iter()
+            .zip(&b.rows)
+            .any(|(a, b)| a[tau_u] != b[tau_u])
+    );
 }
 
 /// An exact sensor (no noise, bias or delay, a sample every period) is the truth: the run is

@@ -4,10 +4,10 @@ use std::f64::consts::FRAC_PI_2;
 
 use super::controllers;
 use super::keys;
-use super::{actuator, sensor};
 use super::model::{CheckedScenario, Scenario};
 use super::problem::Problem;
 use super::reader;
+use super::{actuator, sensor};
 
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a

@@ -2,12 +2,12 @@
 //! [`CheckedScenario`] (every rule holds; the only kind that runs).
 
 use coxswain::actuator::ActuatorSpec;
+use coxswain::current::Current;
 use coxswain::environment::{PaperCase, SinusoidalEnvironment};
 use coxswain::guidance::{TrackingError, TrackingTask};
 use coxswain::metrics::MetricsConfig;
 use coxswain::reference::Reference;
 use coxswain::sim::{DivergenceLimits, SimConfig};
-use coxswain::current::Current;
 use coxswain::vessel::{VesselSpec, VesselState};
 
 use super::controllers::{self, ControllerConfig, ControllerKind};

@@ -135,8 +135,20 @@ pub static KEYS: &[Key] = &[
         "Constant bias on φ.",
         bias[2]
     ),
-    sensor!("bias_u", "m/s", Rule::Finite, "Constant bias on u.", bias[3]),
-    sensor!("bias_v", "m/s", Rule::Finite, "Constant bias on v.", bias[4]),
+    sensor!(
+        "bias_u",
+        "m/s",
+        Rule::Finite,
+        "Constant bias on u.",
+        bias[3]
+    ),
+    sensor!(
+        "bias_v",
+        "m/s",
+        Rule::Finite,
+        "Constant bias on v.",
+        bias[4]
+    ),
     sensor!(
         "bias_r",
         "rad/s",
