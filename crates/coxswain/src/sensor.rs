@@ -260,9 +260,9 @@ mod tests {
         .unwrap();
         // Samples at k = 0, 3, 6, 9 of x(t_{k-2}) (x(t_0) before t = 2 h), held in between.
         let expected_source = [0, 0, 0, 1, 1, 1, 4, 4, 4, 7];
-        for k in 0..10 {
+        for (k, source) in expected_source.into_iter().enumerate() {
             let y = s.measure(k, &state(k));
-            let x = state(expected_source[k]);
+            let x = state(source);
             assert_eq!(y.x, x.x + 1.0, "k = {k}");
             assert_eq!(y.v, x.v, "k = {k}");
             assert_eq!(y.r, x.r - 0.5, "k = {k}");

@@ -76,8 +76,8 @@ fn the_applied_input_never_leaves_its_limits_in_a_closed_loop() {
         while !sim.is_finished() {
             let Ok(record) = sim.step() else { break };
             let a = record.actuator.expect("an actuator is configured");
-            for i in 0..2 {
-                assert!(within(a.applied[i], limits[i]), "k = {}: {a:?}", record.k);
+            for (value, limit) in a.applied.into_iter().zip(limits) {
+                assert!(within(value, limit), "k = {}: {a:?}", record.k);
             }
             clipped += usize::from(a.saturated[0]);
         }
@@ -138,18 +138,13 @@ proptest! {
         let limits = a.limits();
         for (u, r) in commands {
             let command = a.command([u, r], STEP);
-            for i in 0..2 {
-                prop_assert!(within(command.target[i], limits[i]));
-            }
+            let inside = |values: [f64; 2]| values.into_iter().zip(limits).all(|(v, l)| within(v, l));
+            prop_assert!(inside(command.target));
             if a.has_lag() {
                 for stage in a.lag_step(command.target, STEP) {
-                    for i in 0..2 {
-                        prop_assert!(within(stage[i], limits[i]), "{stage:?} {limits:?}");
-                    }
+                    prop_assert!(inside(stage), "{stage:?} {limits:?}");
                 }
-                for i in 0..2 {
-                    prop_assert!(within(a.applied()[i], limits[i]));
-                }
+                prop_assert!(inside(a.applied()));
             }
         }
     }

@@ -44,7 +44,7 @@ pub fn whole_steps(value: f64, step: f64, max: usize) -> Option<usize> {
 
 impl SensorConfig {
     /// The library's sensor data for controller period `step` (the times rounded to whole
-    /// periods; [`Scenario::check`] has made sure they are whole).
+    /// periods; [`Scenario::check`](super::Scenario::check) has made sure they are whole).
     pub fn spec(&self, step: f64) -> SensorSpec {
         let periods = |v: f64| whole_steps(v, step, usize::MAX).unwrap_or(0);
         SensorSpec {
