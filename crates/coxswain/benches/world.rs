@@ -2,9 +2,10 @@
 //! 20 s (2,001 steps) in the paper's ideal world, and with the actuator chain (saturation,
 //! rate limit, lag) and the sensor model (noise on every channel, a delay, sample-and-hold)
 //! configured. The budget: at most 15 % more per step. Instruction counts (callgrind,
-//! release build, the marginal cost of 1,000 more steps): 5,429 per step in the ideal world,
-//! 6,157 with this configuration (+13.4 %), of which the sensor's six draws and the controller's
-//! own tracking errors of the measurement are the most.
+//! release build, the marginal cost of 1,000 more steps): 5,426 per step in the ideal world,
+//! 6,166 with this configuration (+13.6 %), of which the sensor's six draws and the controller's
+//! own tracking errors of the measurement are the most; wall times on a loaded machine showed
+//! +30 % (docs/world.md).
 //!
 //! `cargo bench -p coxswain --bench world` (add `-- --quick` for a short run). Each run
 //! starts from `Simulation::reset`, so the iterations time stepping only.
