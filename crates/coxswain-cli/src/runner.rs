@@ -3,10 +3,12 @@
 
 use std::ops::ControlFlow;
 
+use coxswain::actuator::InvalidActuator;
 use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, Termination, simulate};
+use coxswain::sensor::InvalidSensor;
+use coxswain::sim::{Plant, SimError, Simulation, StepObserver, StepRecord, Termination};
 use coxswain::vessel::{InvalidVessel, VesselState};
 
 use crate::scenario::CheckedScenario;
@@ -21,6 +23,12 @@ pub enum SetupError {
     /// The vessel's data.
     #[error(transparent)]
     Vessel(#[from] InvalidVessel),
+    /// The actuator's data.
+    #[error(transparent)]
+    Actuator(#[from] InvalidActuator),
+    /// The sensor's data.
+    #[error(transparent)]
+    Sensor(#[from] InvalidSensor),
 }
 
 /// The largest value a watched controller channel took, and its first warning.
@@ -125,6 +133,16 @@ impl<O: StepObserver> StepObserver for Watching<'_, O> {
     }
 }
 
+/// The columns of `controller`'s run of `scenario`: the controller's
+/// ([`LogSchema::for_controller`]) with those of the scenario's actuator and sensor models.
+pub fn log_schema(scenario: &CheckedScenario, controller: &dyn Controller) -> LogSchema {
+    LogSchema::with_world(
+        controller.channels(),
+        controller.estimates_unknowns(),
+        scenario.world_columns(),
+    )
+}
+
 /// Runs `scenario` with the controller its `[controller]` table describes, streaming every
 /// step to `observer`.
 pub fn execute<O: StepObserver>(
@@ -151,7 +169,15 @@ pub fn execute_with<O: StepObserver>(
     let vessel = scenario.vessel_spec().check()?;
     let mut plant = Plant::new(vessel, scenario.disturbance.environment(vessel.spec()));
     plant.current = scenario.current();
-    let schema = LogSchema::for_controller(controller);
+    let schema = log_schema(scenario, controller);
+    let actuator = scenario
+        .actuator
+        .map(|a| a.check(scenario.integration_step()))
+        .transpose()?;
+    let sensor = scenario
+        .sensor
+        .map(|s| s.spec(config.step).check())
+        .transpose()?;
     let monitors = controller
         .channels()
         .iter()
@@ -179,14 +205,20 @@ pub fn execute_with<O: StepObserver>(
         last: None,
         monitors,
     };
-    let result = simulate(
-        &plant,
+    let mut sim = Simulation::new(
+        plant,
         &scenario.reference,
         controller,
         scenario.initial,
-        &config,
-        &mut watch,
+        config,
     );
+    if let Some(a) = actuator {
+        sim = sim.with_actuator(a);
+    }
+    if let Some(s) = sensor {
+        sim = sim.with_sensor(s);
+    }
+    let result = sim.run(&mut watch);
     let (rows, last) = (watch.rows, watch.last);
     let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
     let interrupted =

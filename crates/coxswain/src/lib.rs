@@ -25,6 +25,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod actuator;
 pub mod control;
 pub mod current;
 pub mod environment;
@@ -35,6 +36,7 @@ pub mod metrics;
 pub mod params;
 pub mod rbf;
 pub mod reference;
+pub mod sensor;
 pub mod sim;
 pub mod vessel;
 

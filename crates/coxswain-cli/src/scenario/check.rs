@@ -7,6 +7,7 @@ use super::keys;
 use super::model::{CheckedScenario, Scenario};
 use super::problem::Problem;
 use super::reader;
+use super::{actuator, sensor};
 
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a
@@ -81,6 +82,10 @@ impl Scenario {
                     &format!("must be at most 1e9 steps of {} s", self.step),
                 );
             }
+        }
+        if step_ok {
+            actuator::violations(self, self.integration_step(), &mut out);
+            sensor::violations(self, self.step, &mut out);
         }
         push_all(&mut out, "reference", self.reference.params().violations());
         let mut task = Vec::new();
