@@ -61,6 +61,9 @@ pub enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// The figures' width (`--figure-width`).
+        #[command(flatten)]
+        figures: crate::figures::FigureArgs,
     },
     /// Robustness sweep: many runs of a base scenario with drawn values, every variant on the
     /// same draws; writes runs.csv, summary.json/md, plots and report.html (docs/sweeps.md).
@@ -113,7 +116,9 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             }
         }
         Command::Compare(args) => crate::compare::compare_command(&args),
-        Command::Reproduce { out } => crate::reproduce::reproduce(&out),
+        Command::Reproduce { out, figures } => {
+            crate::reproduce::reproduce(&out, figures.figure_width)
+        }
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),
     }

@@ -32,7 +32,7 @@ use crate::runner::RunOutcome;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 
-use crate::figures::{FigureRun, Naming, render_runs};
+use crate::figures::{FigureArgs, FigureRun, FigureWidth, Naming, render_runs_at};
 use entry::Source;
 pub use entry::{ControllerFactory, Entry, label_problems};
 use table::MetricsTable;
@@ -99,6 +99,8 @@ pub struct CompareOptions {
     pub source: Option<ScenarioSource>,
     /// A progress bar to advance by the runs' steps (hidden when `None`).
     pub progress: Option<ProgressBar>,
+    /// The figures' width (`None`: each its default, 3.5 or 7 in).
+    pub figure_width: Option<FigureWidth>,
 }
 
 impl Default for CompareOptions {
@@ -111,6 +113,7 @@ impl Default for CompareOptions {
             summary_files: true,
             source: None,
             progress: None,
+            figure_width: None,
         }
     }
 }
@@ -242,10 +245,11 @@ pub fn compare(
             trace: &r.trace,
         })
         .collect();
-    let figures = render_runs(
+    let figures = render_runs_at(
         &figure_runs,
         &figures_dir,
         &options.figures.naming(&scenario.name),
+        options.figure_width,
     )
     .context("cannot render the figures")
     .map_err(Failure::runtime)?;
@@ -350,6 +354,9 @@ pub struct CompareArgs {
     /// Keep every K-th row of each time series (metrics and figures still use every step).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub log_every: u64,
+    /// The figures' width (`--figure-width`).
+    #[command(flatten)]
+    pub figures: FigureArgs,
 }
 
 /// `coxswain compare`: checks the scenario and every entry (all problems at once, nothing
@@ -394,6 +401,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
             text,
         }),
         progress: Some(bar.clone()),
+        figure_width: args.figures.figure_width,
         ..CompareOptions::default()
     };
     let result = compare(&scenario, entries, &args.out, &options);

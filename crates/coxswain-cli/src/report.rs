@@ -110,8 +110,8 @@ td.unit { color: var(--muted); white-space: nowrap; }
 .claims td:first-child { width: 9.5rem; }
 .evidence { color: var(--muted); }
 figure { margin: 1.6rem 0 2.2rem; }
-figure img { display: block; width: 100%; max-width: 1200px; height: auto; border: 1px solid var(--line); border-radius: 4px; background: #fff; }
-figcaption { margin-top: .55rem; color: var(--ink); font-size: .95rem; max-width: 1200px; }
+figure img { display: block; box-sizing: content-box; border: 1px solid var(--line); border-radius: 4px; background: #fff; }
+figcaption { margin-top: .55rem; color: var(--ink); font-size: .95rem; max-width: 62rem; }
 figcaption .fignum { font-weight: 700; }
 figcaption .files { color: var(--muted); white-space: nowrap; }
 .note { color: var(--muted); font-size: .9rem; }

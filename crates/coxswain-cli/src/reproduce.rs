@@ -11,6 +11,7 @@ use coxswain::reference::Reference;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
+use crate::figures::FigureWidth;
 use crate::compare::table::md_cell;
 use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames, compare};
 use crate::failure::Failure;
@@ -183,7 +184,7 @@ pub fn claims(case: u32, ordcl: &ComparedRun, nn: &ComparedRun) -> Vec<Claim> {
         text: format!("Case {case}: weights and inputs stay bounded (no max of ‖Ŵ‖ or |τ| over the last third of the run exceeds the middle third's by more than 5 %)."),
         confirmed: both_completed && bounded(ordcl) && bounded(nn),
         evidence: format!(
-            "FT-ORDCL max ‖Ŵ_u‖ {} , max |τ_u| {} N; FT-NN max ‖Ŵ_u‖ {}, max |τ_u| {} N",
+            "FT-ORDCL max ‖Ŵ_u‖ {} N, max |τ_u| {} N; FT-NN max ‖Ŵ_u‖ {} N, max |τ_u| {} N",
             fmt(Some(window_max(&ordcl.trace, "W_u_norm", 0.0, horizon))), fmt(Some(a.max_abs_tau_u)),
             fmt(Some(window_max(&nn.trace, "W_u_norm", 0.0, horizon))), fmt(Some(b.max_abs_tau_u))
         ),
@@ -220,9 +221,10 @@ pub struct Reproduction {
     pub total_seconds: f64,
 }
 
-/// Runs the reproduction into `out`, then prints the metrics table and the claims.
-pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
-    let r = reproduce_quiet(out)?;
+/// Runs the reproduction into `out` (the figures `width` wide, `None`: each its default), then
+/// prints the metrics table and the claims.
+pub fn reproduce(out: &Path, width: Option<FigureWidth>) -> Result<ExitCode, Failure> {
+    let r = reproduce_quiet_at(out, width)?;
     println!("{}", r.markdown);
     println!("## The paper's claims\n");
     for c in &r.claims {
@@ -251,6 +253,11 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
 /// paper's figure numbers), the two comparisons in parallel; then the per-case metrics tables,
 /// the claims and the report.
 pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
+    reproduce_quiet_at(out, None)
+}
+
+/// [`reproduce_quiet`] with the figures `width` wide (`None`: each its default, 3.5 or 7 in).
+pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Reproduction, Failure> {
     let started = Instant::now();
     let mut cases = Vec::new();
     for (case, file, text) in CASE_FILES {
@@ -283,6 +290,7 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
                 },
                 summary_files: false,
                 progress: Some(bar.clone()),
+                figure_width: width,
                 ..CompareOptions::default()
             };
             compare(&s, entries, out, &options).map(|c| (case, c))

@@ -1,9 +1,10 @@
-//! The reports of `coxswain reproduce` and `coxswain compare`, opened in headless Chromium as a
-//! person would open them.
+//! The reports of `coxswain reproduce`, `coxswain compare` and `coxswain sweep` (every HTML page
+//! coxswain writes), opened in headless Chromium as a person would open them.
 //!
 //! The reproduce test takes the report from `$COXSWAIN_REPORT_HTML` if set, otherwise it runs
 //! `coxswain reproduce --out <temp>` and uses `<temp>/report.html`; the compare test runs
-//! `coxswain compare scenarios/case1.toml --controllers ft-ordcl,ft-nn,pid`. Each writes a small wrapper page
+//! `coxswain compare scenarios/case1.toml --controllers ft-ordcl,ft-nn,pid`; the sweep test runs a
+small sweep of Case 1 (four 20-s runs, two variants). Each writes a small wrapper page
 //! into a temporary folder that loads the report in an iframe (same origin for Chromium under
 //! `--allow-file-access-from-files`) and, once it has loaded, writes what it found into its own
 //! DOM, which `--dump-dom` prints: for every figure, whether its image is complete, its natural
@@ -12,8 +13,10 @@
 //! file the figure links to (both drawn into canvases, compared block by block). Chromium's
 //! console messages (`--enable-logging=stderr`) must not include any from the page.
 //!
-//! Chromium (Debian package `chromium`) must be installed: without it the test fails, unless
-//! `COXSWAIN_SKIP_BROWSER=1`, which makes it print that it was skipped and pass.
+//! Chromium (Debian package `chromium`) is optional: without it each test prints "browser test
+//! skipped: chromium not found (install it with …)" and passes, unless
+//! `COXSWAIN_REQUIRE_BROWSER=1` (set by `.ci/run`), which makes a missing Chromium a failure.
+//! `COXSWAIN_SKIP_BROWSER=1` skips the tests even when Chromium is there.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -146,6 +149,9 @@ function check(frame) {
       } else {
         const b = m.getBBox();
         item.bboxWidth = b.width; item.bboxHeight = b.height;
+        // An inline SVG's own size: its width and height attributes.
+        item.naturalWidth = m.width.baseVal.value;
+        item.naturalHeight = m.height.baseVal.value;
       }
     }
   }
@@ -351,20 +357,41 @@ fn compare_report(temp: &Path, controllers: &str) -> (PathBuf, Vec<String>) {
     (out.join("report.html"), stems)
 }
 
-/// Chromium, or `None` when the browser tests are skipped.
+/// Chromium, or `None` when the browser tests are skipped: with `COXSWAIN_SKIP_BROWSER=1`, or
+/// when no Chromium is found and `COXSWAIN_REQUIRE_BROWSER=1` is not set (`.ci/run` sets it, so
+/// that CI never skips). The notice goes to the process's stderr directly, past the test
+/// harness's capture, so that `cargo test` shows it.
 fn chromium_or_skip() -> Option<PathBuf> {
+    use std::io::Write as _;
+    let notice = |text: &str| {
+        let _ = writeln!(std::io::stderr(), "{text}");
+    };
     if std::env::var("COXSWAIN_SKIP_BROWSER").as_deref() == Ok("1") {
-        eprintln!("browser test skipped (COXSWAIN_SKIP_BROWSER=1)");
+        notice("browser test skipped (COXSWAIN_SKIP_BROWSER=1)");
         return None;
     }
-    Some(find_chromium().unwrap_or_else(|| {
-        panic!(
-            "headless Chromium is needed for this test and was not found on PATH (chromium, \
-             chromium-browser, google-chrome) nor in $COXSWAIN_CHROMIUM. Install it \
-             (Debian: apt-get install -y chromium), or set COXSWAIN_SKIP_BROWSER=1 to skip."
-        )
-    }))
+    let found = find_chromium();
+    let required = std::env::var("COXSWAIN_REQUIRE_BROWSER").as_deref() == Ok("1");
+    match found {
+        Some(path) => Some(path),
+        None if required => panic!(
+            "headless Chromium is required (COXSWAIN_REQUIRE_BROWSER=1) and was not found on \
+             PATH (chromium, chromium-browser, google-chrome) nor in $COXSWAIN_CHROMIUM. {INSTALL}"
+        ),
+        None => {
+            notice(&format!(
+                "browser test skipped: chromium not found ({INSTALL} Set \
+                 COXSWAIN_REQUIRE_BROWSER=1 to make this a failure.)"
+            ));
+            None
+        }
+    }
 }
+
+/// How to get Chromium.
+const INSTALL: &str = "install it with `apt-get install chromium` on Debian or Ubuntu, \
+                       `dnf install chromium` on Fedora, `brew install --cask chromium` on macOS, \
+                       or point $COXSWAIN_CHROMIUM at a Chrome or Chromium binary.";
 
 #[test]
 fn report_displays_in_chromium() {
@@ -435,6 +462,70 @@ fn compare_report_displays_in_chromium() {
         let stems: Vec<&str> = stems.iter().map(String::as_str).collect();
         check_figures(&result, &stems, &report);
     }
+}
+
+#[test]
+fn sweep_report_displays_in_chromium() {
+    let Some(chromium) = chromium_or_skip() else {
+        return;
+    };
+    let temp = tempfile::tempdir().unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case1.toml");
+    let sweep = temp.path().join("small.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "base = {:?}\nruns = 4\nseed = 5\n[base_overrides]\nduration = 20.0\n\
+             metrics = {{ steady_window = 5.0, transient = 5.0 }}\n[vary]\n\
+             disturbance_scale = {{ uniform = [0.5, 1.5] }}\n[variants]\n\
+             ft-ordcl = {{ scheme = \"ft-ordcl\" }}\nft-nn = {{ scheme = \"ft-nn\" }}\n",
+            base.canonicalize().unwrap().display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = temp.path().join("sweep");
+    let result = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("sweep")
+        .arg(&sweep)
+        .arg("--out")
+        .arg(&out)
+        .stdin(Stdio::null())
+        .output()
+        .expect("running coxswain sweep");
+    assert!(
+        result.status.success(),
+        "coxswain sweep failed ({}):\n{}",
+        result.status,
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let mut stems: Vec<String> = std::fs::read_dir(out.join("plots"))
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.unwrap().path();
+            (p.extension()? == "svg").then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    stems.sort_unstable();
+    assert!(!stems.is_empty(), "no plots written");
+    let report = out.join("report.html");
+    let result = open_in_chromium(&chromium, &report, temp.path());
+    let counts = &result["counts"];
+    assert_eq!(counts["claims"], 0, "{counts}");
+    assert_eq!(counts["metricsTables"], 1, "{counts}");
+    // Variant, failed, one column per main metric; a row per variant.
+    let columns = 2 + coxswain_cli::sweep::stats::MAIN_METRICS.len();
+    assert_eq!(
+        counts["metricColumns"],
+        serde_json::json!([columns]),
+        "{counts}"
+    );
+    assert_eq!(
+        counts["metricRowCells"],
+        serde_json::json!([columns, columns]),
+        "{counts}"
+    );
+    let stems: Vec<&str> = stems.iter().map(String::as_str).collect();
+    check_figures(&result, &stems, &report);
 }
 
 /// Opens `report` in Chromium through the wrapper page; checks that the page logged nothing
@@ -524,12 +615,19 @@ fn check_figures(result: &Value, stems: &[&str], report: &Path) {
             assert_ne!(item["display"], "none", "{id}: {item}");
             assert_eq!(item["visibility"], "visible", "{id}: {item}");
             assert_ne!(item["opacity"], "0", "{id}: {item}");
+            // Shown at its own size, neither scaled down nor blown up (a figure is drawn for
+            // its print size: 3.5 in is 336 CSS pixels).
+            assert!(
+                num(item, "naturalWidth") >= 300.0 && num(item, "naturalHeight") >= 200.0,
+                "{id}: no (or a tiny) natural size: {item}"
+            );
+            assert!(
+                (num(item, "shownWidth") - num(item, "naturalWidth")).abs() < 0.5
+                    && (num(item, "shownHeight") - num(item, "naturalHeight")).abs() < 0.5,
+                "{id}: not displayed at its natural size: {item}"
+            );
             if item["tag"] == "img" {
                 assert_eq!(item["complete"], true, "{id}: image not loaded: {item}");
-                assert!(
-                    num(item, "naturalWidth") >= 800.0 && num(item, "naturalHeight") >= 500.0,
-                    "{id}: image has no (or a tiny) natural size: {item}"
-                );
                 // A figure, not a blank: some ink, but not a black page.
                 let ink = num(item, "inkFraction");
                 assert!(

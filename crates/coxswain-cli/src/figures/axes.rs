@@ -1,5 +1,16 @@
 //! Axes: ranges, "nice" tick positions (major ticks with labels, minor ticks for light grid
 //! lines), tick labels, logarithmic decades, and equal scales for a map-like panel.
+//!
+//! **One tick format, everywhere** (figures and sweep plots): a linear axis labels its ticks
+//! with plain decimals, never an exponent. When its largest tick is 1000 or more, or below 0.01,
+//! the axis is scaled by a power of 1000 and says so in its unit: an SI prefix (`[N]` becomes
+//! `[kN]`, `[N·m]` `[MN·m]`, `[m]` `[mm]`), or, for a unit that takes no prefix (one starting
+//! with a power such as `m²·s`, or none), a factor (`[×10³ m²·s]`). A logarithmic axis labels
+//! its decades 10ⁿ in the plain unit. Numbers quoted in captions use the same prefixes
+//! ([`quantity`]).
+//!
+//! **Robust ranges**: a linear axis of time series leaves out a brief transient (see
+//! [`robust_limits`]); the panel marks what it left out.
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Scale {
@@ -17,8 +28,94 @@ pub(crate) struct Axis {
     pub hi: f64,
     pub ticks: Vec<f64>,
     pub minor: Vec<f64>,
+    /// The quantity and its plain unit, e.g. `D_u [N]`.
     pub label: String,
     pub scale: Scale,
+}
+
+/// The SI prefixes of the powers of 1000 from 10⁻¹² to 10¹².
+const PREFIXES: [(i32, &str); 8] = [
+    (-12, "p"),
+    (-9, "n"),
+    (-6, "µ"),
+    (-3, "m"),
+    (3, "k"),
+    (6, "M"),
+    (9, "G"),
+    (12, "T"),
+];
+
+/// The units an SI prefix may go before (as their first factor, with no power after it).
+const PREFIXABLE: [&str; 4] = ["N", "m", "s", "rad"];
+
+/// The power of 1000 (as an exponent of 10) that brings `max_abs` into [1, 1000), or 0 when it
+/// lies in [0.01, 1000) already (or is zero or not finite).
+pub(crate) fn engineering_exponent(max_abs: f64) -> i32 {
+    if !(max_abs.is_finite() && max_abs > 0.0) || (0.01..1000.0).contains(&max_abs) {
+        return 0;
+    }
+    // A hair of tolerance so that 1000 (computed as 999.9999…) counts as 10³.
+    3 * ((max_abs.log10() + 1e-9) / 3.0).floor() as i32
+}
+
+/// `unit` scaled by 10^`exp`: with an SI prefix where one applies (`N` → `kN`, `N·m` → `MN·m`,
+/// `m/s` → `mm/s`), otherwise with a factor (`×10³ m²·s`, `×10³` for no unit).
+pub(crate) fn scaled_unit(unit: &str, exp: i32) -> String {
+    if exp == 0 {
+        return unit.to_owned();
+    }
+    let first = unit.split(['·', '/']).next().unwrap_or("");
+    let prefix = PREFIXES.iter().find(|(e, _)| *e == exp).map(|(_, p)| *p);
+    match prefix {
+        Some(p) if PREFIXABLE.contains(&first) => format!("{p}{unit}"),
+        _ if unit.is_empty() => format!("×10{}", superscript(&exp.to_string())),
+        _ => format!("×10{} {unit}", superscript(&exp.to_string())),
+    }
+}
+
+/// Splits `"D_u [N]"` into `("D_u", "N")`; a label without a bracketed unit has none.
+pub(crate) fn split_unit(label: &str) -> (&str, &str) {
+    match (label.rfind(" ["), label.strip_suffix(']')) {
+        (Some(i), Some(_)) => (&label[..i], &label[i + 2..label.len() - 1]),
+        _ => (label, ""),
+    }
+}
+
+/// A value with its unit for a caption or note: three significant digits, scaled as an axis
+/// would scale it (`2.8e5` N is `280 kN`, `0.00221` m is `2.21 mm`), the minus sign U+2212.
+pub(crate) fn quantity(v: f64, unit: &str) -> String {
+    quantity_scaled(v, unit, engineering_exponent(v.abs()))
+}
+
+/// `v` in `unit` scaled by 10^`exp` (a multiple of 3), with three significant digits (more
+/// where the scale needs them to show the value's integer part).
+pub(crate) fn quantity_scaled(v: f64, unit: &str, exp: i32) -> String {
+    if !v.is_finite() {
+        return "undefined".to_owned();
+    }
+    let m = v / 10f64.powi(exp);
+    let digits = if m == 0.0 {
+        0
+    } else {
+        (2 - m.abs().log10().floor() as i32).max(0) as usize
+    };
+    let number = format!("{m:.digits$}").replace('-', "−");
+    let unit = scaled_unit(unit, exp);
+    if unit.is_empty() {
+        number
+    } else {
+        format!("{number} {unit}")
+    }
+}
+
+/// A ratio for a caption, to two significant digits (three from 100 on): `109×`, `13×`,
+/// `0.68×`, `0.024×`.
+pub(crate) fn times(ratio: f64) -> String {
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return "undefined".to_owned();
+    }
+    let digits = (1 - ratio.log10().floor() as i32).max(0) as usize;
+    format!("{ratio:.digits$}×")
 }
 
 /// A "nice" step (1, 2 or 5 × 10^k) for about `target` intervals over `span`.
@@ -133,14 +230,32 @@ impl Axis {
         if f.is_finite() { f } else { 0.5 }
     }
 
+    /// The power of ten the tick labels are scaled by (see the module's documentation).
+    pub(crate) fn exponent(&self) -> i32 {
+        match self.scale {
+            Scale::Log => 0,
+            Scale::Linear { .. } => {
+                engineering_exponent(self.ticks.iter().fold(0f64, |m, t| m.max(t.abs())))
+            }
+        }
+    }
+
     /// The tick label of `v`.
     pub(crate) fn format(&self, v: f64) -> String {
         match self.scale {
             Scale::Log => format!("10{}", superscript(&format!("{}", v.round() as i64))),
-            Scale::Linear { step } => {
-                let max = self.ticks.iter().fold(0f64, |m, t| m.max(t.abs()));
-                format_tick(v, step, max)
-            }
+            Scale::Linear { step } => format_tick(v, step, self.exponent()),
+        }
+    }
+
+    /// The label as drawn: the quantity and its unit, scaled as the tick labels are.
+    pub(crate) fn title(&self) -> String {
+        let (quantity, unit) = split_unit(&self.label);
+        let unit = scaled_unit(unit, self.exponent());
+        if unit.is_empty() {
+            quantity.to_owned()
+        } else {
+            format!("{quantity} [{unit}]")
         }
     }
 }
@@ -168,23 +283,69 @@ pub(crate) fn superscript(s: &str) -> String {
         .collect()
 }
 
-/// A tick label: fixed notation with as many decimals as the step needs, or `m×10ᵉ` with one
-/// exponent for the whole axis when its largest tick is ≥ 10⁶ or < 10⁻³.
-pub(crate) fn format_tick(v: f64, step: f64, max_abs_tick: f64) -> String {
+/// A tick label: `v` / 10^`exp` in fixed notation with as many decimals as the step needs.
+pub(crate) fn format_tick(v: f64, step: f64, exp: i32) -> String {
     if v.abs() < step * 1e-6 {
         return "0".to_owned();
     }
-    let step_exp = step.log10().floor() as i32;
-    let text = if !(1e-3..1e6).contains(&max_abs_tick) {
-        let e = max_abs_tick.log10().floor() as i32;
-        let decimals = (e - step_exp).max(0) as usize;
-        let m = v / 10f64.powi(e);
-        format!("{m:.decimals$}×10{}", superscript(&e.to_string()))
-    } else {
-        let decimals = (-step_exp).max(0) as usize;
-        format!("{v:.decimals$}")
-    };
-    text.replace('-', "−")
+    let scale = 10f64.powi(exp);
+    let step_exp = (step / scale).log10().floor() as i32;
+    let decimals = (-step_exp).max(0) as usize;
+    format!("{:.decimals$}", v / scale).replace('-', "−")
+}
+
+/// The range a linear axis shows of some values, robust to brief transients: see
+/// [`robust_limits`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Limits {
+    pub lo: f64,
+    pub hi: f64,
+    /// Whether values below `lo` are left off the axis (and marked as off scale).
+    pub clipped_lo: bool,
+    /// Whether values above `hi` are left off the axis.
+    pub clipped_hi: bool,
+}
+
+/// The fraction of the samples at each end that the core of an axis's range leaves out: 1 %.
+const TAIL: f64 = 0.01;
+/// How far beyond the core an axis always reaches, as a fraction of the core's span.
+const REACH: f64 = 0.5;
+/// The most samples, as a fraction of all, that an axis may leave off at one end: 0.2 % (0.6 s
+/// of a 300-s run at h = 0.01 s), so that only a brief transient (fig 3a's D̂_u drop to −134 kN
+/// over t = 0.03–0.09 s, 6 samples) is left off, never a decay from the initial state.
+const BRIEF: f64 = 0.002;
+/// A side is clipped only if that hides more than this fraction of the range kept.
+const WORTH_CLIPPING: f64 = 0.25;
+
+/// The range of `values` (finite; reordered) an axis should show. The core is the 1st–99th
+/// percentile; every value within half the core's span of it is shown. A side is clipped only if
+/// the values further out are few (at most 0.2 % of them: a brief excursion) and showing them
+/// would add more than a quarter to the range; otherwise the range is the values' full range.
+/// `None` if there are no values.
+pub(crate) fn robust_limits(values: &mut [f64]) -> Option<Limits> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_unstable_by(f64::total_cmp);
+    let n = values.len();
+    let tail = (n as f64 * TAIL) as usize;
+    let (min, max) = (values[0], values[n - 1]);
+    let (q_lo, q_hi) = (values[tail], values[n - 1 - tail]);
+    let reach = (q_hi - q_lo) * REACH;
+    // The first value within reach below, one past the last within reach above.
+    let first = values.partition_point(|&v| v < q_lo - reach);
+    let end = values.partition_point(|&v| v <= q_hi + reach);
+    let (lo, hi) = (values[first], values[end - 1]);
+    let kept = (hi - lo).max(f64::MIN_POSITIVE);
+    let brief = n as f64 * BRIEF;
+    let clipped_lo = (first as f64) <= brief && lo - min > WORTH_CLIPPING * kept;
+    let clipped_hi = ((n - end) as f64) <= brief && max - hi > WORTH_CLIPPING * kept;
+    Some(Limits {
+        lo: if clipped_lo { lo } else { min },
+        hi: if clipped_hi { hi } else { max },
+        clipped_lo,
+        clipped_hi,
+    })
 }
 
 /// Widens the smaller span of a data box so that one unit is as long on both axes.

@@ -210,19 +210,6 @@ pub(crate) fn decimate_distance(points: &[(f64, f64)], tolerance: f64) -> Vec<(f
     out
 }
 
-pub(crate) fn value_range<'b>(
-    segments: impl IntoIterator<Item = &'b Vec<(f64, f64)>>,
-) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for seg in segments {
-        for &(_, y) in seg {
-            lo = lo.min(y);
-            hi = hi.max(y);
-        }
-    }
-    (lo <= hi).then_some((lo, hi))
-}
-
 /// The samples of `y` against `t` within `window`, mapped by `map`, as finite pieces.
 pub(crate) fn windowed(
     t: &[f64],

@@ -3,7 +3,7 @@
 //! panels, then per panel the grid lines, the series clipped to the plotting area, the marks,
 //! the frame, the tick labels and the axis labels.
 
-use super::axes::{Axis, equalize};
+use super::axes::{Axis, equalize, quantity as axes_quantity, split_unit};
 use super::font::cap_height;
 use super::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_width};
 
@@ -44,7 +44,10 @@ pub(crate) struct Figure {
     pub caption: String,
     /// The title as drawn (e.g. with the figure's number).
     pub heading: String,
+    /// In drawing units.
     pub size: (u32, u32),
+    /// In CSS pixels: the document's, the PNG's and (at 96 to the inch) the PDF page's size.
+    pub px: (u32, u32),
     pub legend: Vec<LegendEntry>,
     pub rows: usize,
     /// Width of each column as a fraction of the figure.
@@ -101,11 +104,23 @@ pub(crate) enum Mark {
     },
 }
 
+/// Where a run leaves a clipped y axis (see `axes::robust_limits`): the point (data units) of
+/// its furthest excursion beyond the top or the bottom, marked on that edge in its colour.
+pub(crate) struct Overflow {
+    /// Beyond the top (or the bottom).
+    pub above: bool,
+    pub x: f64,
+    pub y: f64,
+    pub color: Rgb,
+}
+
 /// One plot of a figure.
 pub(crate) struct Panel {
     pub caption: String,
     pub x: Axis,
     pub y: Axis,
+    /// The runs' excursions beyond a clipped y axis.
+    pub overflow: Vec<Overflow>,
     /// In drawing order (the last on top).
     pub series: Vec<Series>,
     pub marks: Vec<Mark>,
@@ -166,12 +181,20 @@ fn style(size: f64) -> TextStyle {
 /// The figure as an SVG document.
 pub(crate) fn draw(fig: &Figure) -> String {
     let (w, h) = (f64::from(fig.size.0), f64::from(fig.size.1));
-    let mut scene = Scene::new(fig.size.0, fig.size.1, &fig.stem);
+    let mut scene = Scene::scaled(fig.size.0, fig.size.1, fig.px, &fig.stem);
+    // The title's font shrinks (to 60 % at most) where the figure is too narrow for it.
+    let room = w - 2.0 * OUTER_MARGIN;
+    let natural = text_width(&fig.heading, &style(TITLE_FONT));
+    let title_font = if natural > room {
+        (TITLE_FONT * room / natural).max(TITLE_FONT * 0.6)
+    } else {
+        TITLE_FONT
+    };
     scene.text(
         w / 2.0,
         OUTER_MARGIN + 6.0 + cap_height(TITLE_FONT),
         &fig.heading,
-        &style(TITLE_FONT).anchor(Anchor::Middle),
+        &style(title_font).anchor(Anchor::Middle),
     );
     let legend_top = OUTER_MARGIN + TITLE_HEIGHT;
     let rows = draw_legend(&mut scene, &fig.legend, legend_top, w);
@@ -221,14 +244,9 @@ fn y_label_room(axis: &Axis) -> f64 {
     widest + 40.0
 }
 
-/// Lays the legend out in rows centred under the title (as many as its entries need) and draws
-/// it; returns the number of rows.
-fn draw_legend(scene: &mut Scene, entries: &[LegendEntry], top: f64, width: f64) -> usize {
-    let label_style = style(LEGEND_FONT);
-    let widths: Vec<f64> = entries
-        .iter()
-        .map(|e| LEGEND_SAMPLE + LEGEND_GAP + text_width(&e.label, &label_style.markup(e.markup)))
-        .collect();
+/// The legend's rows (indices of entries of the widths `widths`) in a figure `width` wide:
+/// entries fill a row from left to right while they fit.
+fn legend_layout(widths: &[f64], width: f64) -> Vec<Vec<usize>> {
     let available = width - 2.0 * OUTER_MARGIN;
     let mut rows: Vec<Vec<usize>> = Vec::new();
     let mut used = 0.0;
@@ -244,6 +262,39 @@ fn draw_legend(scene: &mut Scene, entries: &[LegendEntry], top: f64, width: f64)
             }
         }
     }
+    rows
+}
+
+/// The height (drawing units) of a figure `width` units wide whose legend shows `labels`
+/// (math markup), with `rows` rows of panels, each with a caption if `captions`, whose
+/// plotting areas are `plot_ratio × width` high.
+pub(crate) fn figure_height(
+    width: f64,
+    labels: &[&str],
+    rows: usize,
+    captions: bool,
+    plot_ratio: f64,
+) -> f64 {
+    let label_style = style(LEGEND_FONT);
+    let widths: Vec<f64> = labels
+        .iter()
+        .map(|l| LEGEND_SAMPLE + LEGEND_GAP + text_width(l, &label_style))
+        .collect();
+    let legend_rows = legend_layout(&widths, width).len() as f64;
+    let caption = if captions { CAPTION_HEIGHT } else { 0.0 };
+    let row = X_LABEL_AREA + PLOT_MARGIN_TOP + PLOT_MARGIN_BOTTOM + caption + plot_ratio * width;
+    2.0 * OUTER_MARGIN + TITLE_HEIGHT + LEGEND_ROW * legend_rows + 4.0 + rows as f64 * row
+}
+
+/// Lays the legend out in rows centred under the title (as many as its entries need) and draws
+/// it; returns the number of rows.
+fn draw_legend(scene: &mut Scene, entries: &[LegendEntry], top: f64, width: f64) -> usize {
+    let label_style = style(LEGEND_FONT);
+    let widths: Vec<f64> = entries
+        .iter()
+        .map(|e| LEGEND_SAMPLE + LEGEND_GAP + text_width(&e.label, &label_style.markup(e.markup)))
+        .collect();
+    let rows = legend_layout(&widths, width);
     for (r, row) in rows.iter().enumerate() {
         let total: f64 =
             row.iter().map(|&i| widths[i]).sum::<f64>() + LEGEND_SPACING * (row.len() as f64 - 1.0);
@@ -463,17 +514,84 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
             &tick.anchor(Anchor::End),
         );
     }
+    draw_overflow(scene, panel, &frame, &xa, &ya);
     let desc = style(DESC_FONT).anchor(Anchor::Middle);
     scene.text(
         (plot.left + plot.right) / 2.0,
         plot.bottom + 46.0,
-        &xa.label,
+        &xa.title(),
         &desc,
     );
     scene.text(
         cell.left + 4.0 + 0.76 * DESC_FONT,
         (plot.top + plot.bottom) / 2.0,
-        &ya.label,
+        &ya.title(),
         &desc.rotate(-90.0),
     );
+}
+
+/// The marks of a clipped axis: on the edge a run leaves, a triangle in its colour pointing out
+/// at the time of its furthest excursion, and beside the furthest of them a note with its value
+/// and time (e.g. "off scale: −134 kN at t = 0.06 s").
+fn draw_overflow(scene: &mut Scene, panel: &Panel, frame: &Frame<'_>, xa: &Axis, ya: &Axis) {
+    let plot = &frame.plot;
+    let (size, note) = (9.0, style(NOTE_FONT).markup(Markup::Math));
+    for above in [true, false] {
+        let marks: Vec<&Overflow> = panel.overflow.iter().filter(|o| o.above == above).collect();
+        let Some(furthest) = marks.iter().max_by(|a, b| {
+            let key = |o: &Overflow| if above { o.y } else { -o.y };
+            key(a).total_cmp(&key(b))
+        }) else {
+            continue;
+        };
+        let edge = if above { plot.top } else { plot.bottom };
+        let out = if above { -1.0 } else { 1.0 };
+        scene.begin_group("overflow");
+        for o in &marks {
+            let x = frame.px(o.x).clamp(plot.left + size, plot.right - size);
+            scene.polygon(
+                &[
+                    (x - size / 2.0, edge - out * size),
+                    (x + size / 2.0, edge - out * size),
+                    (x, edge),
+                ],
+                Some(o.color),
+                None,
+            );
+        }
+        let (_, unit) = split_unit(&ya.label);
+        let (time, time_unit) = split_unit(&xa.label);
+        let text = format!(
+            "off scale: {} at {time} = {} {time_unit}",
+            axes_quantity(furthest.y, unit),
+            short(furthest.x)
+        );
+        let width = text_width(&text, &note);
+        let x = (frame.px(furthest.x) + size)
+            .min(plot.right - 4.0 - width)
+            .max(plot.left + 4.0);
+        let y = if above {
+            plot.top + size + 4.0 + cap_height(NOTE_FONT)
+        } else {
+            plot.bottom - size - 6.0
+        };
+        scene.rect_with_opacity(
+            x - 2.0,
+            y - cap_height(NOTE_FONT) - 3.0,
+            width + 4.0,
+            cap_height(NOTE_FONT) + 6.0,
+            Some(super::scene::WHITE),
+            0.85,
+            None,
+        );
+        scene.text(x, y, &text, &note);
+        scene.end_group();
+    }
+}
+
+/// A time or other abscissa for a note: at most three decimals, no trailing zeros.
+fn short(v: f64) -> String {
+    let s = format!("{:.3}", v);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.replace('-', "−")
 }

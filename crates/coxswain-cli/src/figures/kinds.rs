@@ -1,8 +1,11 @@
 //! The seven figures (paths, tracking errors, D_u, D_r, weight norms, control inputs, body
 //! velocities): their panels, titles, captions and legends, and how they are named.
 
-use super::data::Runs;
-use super::draw::{Figure, LegendEntry, Panel, Symbol, plot_columns};
+use super::data::{Run, Runs};
+use super::numbers::{mean, peak, per_run, rms_difference};
+use super::draw::{Figure, LegendEntry, Panel, Symbol, figure_height, plot_columns};
+use super::scene::UNITS_PER_PX;
+use super::size::FigureWidth;
 use super::panels::{
     OUTLINE_TIMES, estimate_panel, log_panel, paths_panel, reference_stroke, time_panel,
     zoom_caption,
@@ -70,13 +73,53 @@ impl Kind {
         }
     }
 
-    /// The picture's size in pixels.
-    pub(crate) fn size(self) -> (u32, u32) {
+    /// The width the figure takes by default: one column for the map, two for the figures of
+    /// time series (side-by-side panels, long panel captions, or a long title).
+    pub(crate) fn default_width(self) -> FigureWidth {
         match self {
-            Kind::Paths => (1200, 800),
-            Kind::Velocities => (1200, 1100),
-            _ => (1200, 900),
+            Kind::Paths => FigureWidth::SINGLE_COLUMN,
+            _ => FigureWidth::DOUBLE_COLUMN,
         }
+    }
+
+    /// The rows of panels, and the height of a plotting area as a fraction of the width.
+    fn grid(self) -> (usize, f64) {
+        match self {
+            Kind::Paths => (1, 0.72),
+            Kind::Velocities => (3, 0.21),
+            _ => (2, 0.26),
+        }
+    }
+
+    /// The legend a figure of the paper's two runs shows (for its height: a legend with more
+    /// entries than this takes room from the panels).
+    fn nominal_legend(self) -> Vec<&'static str> {
+        let mut labels = vec!["FT-ORDCL", "FT-NN"];
+        match self {
+            Kind::Paths => labels.extend(["desired path", "vessel outline", "desired point"]),
+            Kind::Du => labels.push("true D_u"),
+            Kind::Dr => labels.push("true D_r"),
+            _ => {}
+        }
+        labels
+    }
+
+    /// The size (drawing units, CSS pixels) of the figure `width` wide (default: its own).
+    pub(crate) fn size(self, width: Option<FigureWidth>) -> ((u32, u32), (u32, u32)) {
+        let px_w = width.unwrap_or(self.default_width()).px();
+        let units_w = f64::from(px_w) * UNITS_PER_PX;
+        let (rows, ratio) = self.grid();
+        let units_h = figure_height(
+            units_w,
+            &self.nominal_legend(),
+            rows,
+            self != Kind::Paths,
+            ratio,
+        );
+        // Even pixel counts, so that the drawing units (1.5 per pixel) are whole.
+        let px_h = 2 * (units_h / UNITS_PER_PX / 2.0).round() as u32;
+        let units = |px: u32| (f64::from(px) * UNITS_PER_PX).round() as u32;
+        ((units(px_w), units(px_h)), (px_w, px_h))
     }
 
     fn position(self) -> u32 {
@@ -161,8 +204,13 @@ fn join_labels(labels: &[&str]) -> String {
 }
 
 /// Builds the figure of `kind`, or `None` if no run has any of its signals.
-pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figure> {
-    let size = kind.size();
+pub(crate) fn build(
+    kind: Kind,
+    runs: &Runs<'_>,
+    naming: &Naming,
+    width: Option<FigureWidth>,
+) -> Option<Figure> {
+    let (size, px) = kind.size(width);
     let full = runs.full_window();
     let zoom = runs.zoom_window();
     let zoom_len = format!("{:.0} s", zoom.1 - zoom.0);
@@ -228,11 +276,20 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                  is readable although the curves overlap at full scale (dips to the lower edge are \
                  zero crossings)."
             );
+            let window = |column: &'static str| move |r: &Run<'_>| peak(r, column, zoom).map(|p| p.0);
+            if let (Some(z), Some(theta)) = (
+                per_run(runs, "m", window("z_e")),
+                per_run(runs, "rad", window("theta_e")),
+            ) {
+                caption.push_str(&format!(
+                    " Over the last {zoom_len}, max |z_e| is {z}, and max |θ_e| is {theta}."
+                ));
+            }
             if paper {
                 caption.push_str(
                     " Look for: both errors converge for both schemes; FT-ORDCL converges \
-                     faster, and its steady-state |z_e| should be roughly two orders of magnitude \
-                     below FT-NN's (SPEC §11).",
+                     faster, and SPEC §11 expects its steady-state |z_e| to be about two orders \
+                     of magnitude below FT-NN's.",
                 );
             }
             let column = |name: &'static str| {
@@ -312,12 +369,17 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                  = Ŵᵀ Φ + d̂ (network plus disturbance observer) over the whole run. Bottom: the \
                  estimation error |{d} − {d_hat}| over the last {zoom_len} on a logarithmic scale."
             );
+            if let Some(rms) = per_run(runs, unit, |r| rms_difference(r, d, column, zoom)) {
+                caption.push_str(&format!(
+                    " RMS of {d} − {d_hat} over the last {zoom_len} (each run against its own \
+                     {d}): {rms}."
+                ));
+            }
             if paper {
                 caption.push_str(&format!(
                     " The FT-NN run's true {d} is nearly the same as FT-ORDCL's. Look for: both \
-                     estimates follow {d} after the transient; FT-ORDCL's estimation error should \
-                     be much smaller than FT-NN's (for D_u roughly two orders of magnitude, SPEC \
-                     §11), the effect of the recorded-data term."
+                     estimates follow {d} after the transient; FT-ORDCL's estimation error is \
+                     the smaller, the effect of the recorded-data term."
                 ));
             }
             if truth_run.is_some() {
@@ -333,6 +395,13 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
             let mut caption = "The Euclidean norms of the weight vectors of the surge and yaw \
                                networks over the whole run."
                 .to_owned();
+            let largest = |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
+            if let (Some(u), Some(r)) = (
+                per_run(runs, "N", largest("W_u_norm")),
+                per_run(runs, "N·m", largest("W_r_norm")),
+            ) {
+                caption.push_str(&format!(" Largest ‖Ŵ_u‖: {u}; largest ‖Ŵ_r‖: {r}."));
+            }
             if paper {
                 caption.push_str(
                     " Both start at zero. Look for: the weights stay bounded for both schemes; \
@@ -347,7 +416,7 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                     full,
                     wide,
                     "(a) ‖Ŵ_u‖, surge network".into(),
-                    "‖Ŵ_u‖",
+                    "‖Ŵ_u‖ [N]",
                 ),
                 time_panel(
                     runs,
@@ -355,7 +424,7 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                     full,
                     wide,
                     "(b) ‖Ŵ_r‖, yaw network".into(),
-                    "‖Ŵ_r‖",
+                    "‖Ŵ_r‖ [N·m]",
                 ),
             ];
             (caption, 2, vec![1.0], panels)
@@ -366,6 +435,13 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                  transient. Right: the same over the last {zoom_len}, where the runs' inputs \
                  overlap at full scale."
             );
+            let largest = |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
+            if let (Some(u), Some(r)) = (
+                per_run(runs, "N", largest("tau_u")),
+                per_run(runs, "N·m", largest("tau_r")),
+            ) {
+                caption.push_str(&format!(" Peak |τ_u|: {u}; peak |τ_r|: {r}."));
+            }
             if paper {
                 caption.push_str(
                     " Look for: both inputs stay bounded and are of similar size for the two \
@@ -413,6 +489,9 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
                 "Surge velocity u, sway velocity v and yaw rate r over the whole run (left) and \
                  over the last {zoom_len} (right)."
             );
+            if let Some(u) = per_run(runs, "m/s", |r| mean(r, "u", zoom)) {
+                caption.push_str(&format!(" Mean u over the last {zoom_len}: {u}."));
+            }
             if paper {
                 caption.push_str(
                     " Not one of the paper's figures. Look for: u settles near −4 m/s, i.e. the \
@@ -499,6 +578,7 @@ pub(crate) fn build(kind: Kind, runs: &Runs<'_>, naming: &Naming) -> Option<Figu
         title,
         caption,
         size,
+        px,
         legend,
         rows,
         col_fracs,

@@ -11,16 +11,19 @@
 //! `scene` (the SVG writer), `axes` (ranges, ticks, labels), `data` (the runs and their
 //! samples), `draw` (the layout of a figure into a scene), `panels` (the panels the figures are
 //! made of), `kinds` (the seven figures and their naming), `render` (SVG → PNG and PDF), and
-//! this one, which draws a set of runs' figures in parallel.
+//! this one, which draws a set of runs' figures in parallel. `size` (the printed width,
+//! `--figure-width`) stands apart, used by `kinds` and by the sweep's plots.
 
 pub(crate) mod axes;
 pub(crate) mod data;
 mod draw;
 pub(crate) mod font;
 mod kinds;
+mod numbers;
 mod panels;
 pub(crate) mod render;
 pub(crate) mod scene;
+pub mod size;
 
 #[cfg(test)]
 pub(crate) mod tests;
@@ -33,6 +36,7 @@ use rayon::prelude::*;
 pub use data::FigureRun;
 pub use kinds::Naming;
 pub use render::{Rgba, rasterize};
+pub use size::{FigureArgs, FigureWidth};
 
 use crate::trace::Trace;
 
@@ -77,12 +81,18 @@ pub const REPRODUCE_STEMS: [&str; 14] = [
 ];
 
 /// The pixel size (width, height) of the figure with file stem `stem` (a paper stem such as
-/// `fig01-case1-paths` or a plain one such as `paths`), PNG and SVG alike.
+/// `fig01-case1-paths` or a plain one such as `paths`) at its default width, PNG and SVG
+/// alike (the SVG's `width` and `height`; the PDF page at 96 pixels to the inch).
 pub fn figure_size(stem: &str) -> Option<(u32, u32)> {
+    figure_size_at(stem, None)
+}
+
+/// The pixel size of the figure `stem` drawn `width` wide (`None`: its default width).
+pub fn figure_size_at(stem: &str, width: Option<FigureWidth>) -> Option<(u32, u32)> {
     kinds::KINDS
         .into_iter()
         .find(|k| stem == k.slug() || stem.ends_with(&format!("-{}", k.slug())))
-        .map(kinds::Kind::size)
+        .map(|k| k.size(width).1)
 }
 
 /// Draws the figures of `runs` (at least one; the first is drawn on top, each in its own colour
@@ -92,6 +102,17 @@ pub fn figure_size(stem: &str) -> Option<(u32, u32)> {
 /// of that panel; a figure none of whose runs has its signals is not written and not listed.
 /// The figures are drawn in parallel.
 pub fn render_runs(runs: &[FigureRun<'_>], dir: &Path, naming: &Naming) -> Result<Vec<FigureInfo>> {
+    render_runs_at(runs, dir, naming, None)
+}
+
+/// [`render_runs`] with every figure `width` wide (`None`: each its default width, 3.5 or
+/// 7 in; see [`size`]).
+pub fn render_runs_at(
+    runs: &[FigureRun<'_>],
+    dir: &Path,
+    naming: &Naming,
+    width: Option<FigureWidth>,
+) -> Result<Vec<FigureInfo>> {
     if runs.is_empty() {
         bail!("no runs to draw figures of");
     }
@@ -101,7 +122,7 @@ pub fn render_runs(runs: &[FigureRun<'_>], dir: &Path, naming: &Naming) -> Resul
     let written: Vec<Option<FigureInfo>> = kinds::KINDS
         .par_iter()
         .map(|&kind| {
-            let Some(figure) = kinds::build(kind, &data, naming) else {
+            let Some(figure) = kinds::build(kind, &data, naming, width) else {
                 return Ok(None);
             };
             let svg = draw::draw(&figure);
@@ -134,6 +155,19 @@ pub fn render_case(
     first_number: u32,
     velocity_number: u32,
 ) -> Result<Vec<FigureInfo>> {
+    render_case_at(case, ordcl, nn, figures_dir, (first_number, velocity_number), None)
+}
+
+/// [`render_case`] with every figure `width` wide (`None`: each its default width);
+/// `numbers` is (`first_number`, `velocity_number`).
+pub fn render_case_at(
+    case: u32,
+    ordcl: &Trace,
+    nn: &Trace,
+    figures_dir: &Path,
+    (first_number, velocity_number): (u32, u32),
+    width: Option<FigureWidth>,
+) -> Result<Vec<FigureInfo>> {
     let runs = [
         FigureRun {
             label: "FT-ORDCL",
@@ -149,5 +183,5 @@ pub fn render_case(
         first_number,
         velocity_number,
     };
-    render_runs(&runs, figures_dir, &naming)
+    render_runs_at(&runs, figures_dir, &naming, width)
 }

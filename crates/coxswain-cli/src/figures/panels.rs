@@ -4,12 +4,9 @@
 //! Every panel draws the runs that have its signals and names the others as missing; the first
 //! run lies on top.
 
-use super::axes::Axis;
-use super::data::{
-    Run, Runs, decimate_distance, decimate_min_max, finite_segments, index_at, value_range,
-    windowed,
-};
-use super::draw::{INK, Mark, Panel, REFERENCE, RUN, Series};
+use super::axes::{Axis, robust_limits};
+use super::data::{Run, Runs, decimate_distance, decimate_min_max, finite_segments, index_at, windowed};
+use super::draw::{INK, Mark, Overflow, Panel, REFERENCE, RUN, Series};
 use super::scene::Stroke;
 
 /// The times (s) at which the path panel draws the vessel outlines.
@@ -23,18 +20,62 @@ pub(crate) fn reference_stroke() -> Stroke {
     Stroke::dashed(INK, 1.0, &REFERENCE_DASH)
 }
 
-/// The time series `column` of a run over `window`, decimated to `columns` pixel columns; `None`
-/// if the run does not have it.
-fn time_series(run: &Run<'_>, column: &str, window: (f64, f64), columns: usize) -> Option<Series> {
+/// The time series `column` of a run over `window`: its finite pieces as logged, and decimated
+/// to `columns` pixel columns; `None` if the run does not have it.
+fn time_series(
+    run: &Run<'_>,
+    column: &str,
+    window: (f64, f64),
+    columns: usize,
+) -> Option<(Vec<Vec<(f64, f64)>>, Series)> {
     let (t, y) = (run.get("t")?, run.get(column)?);
-    Some(Series {
-        segments: windowed(t, y, window, |v| v)
+    let raw = windowed(t, y, window, |v| v);
+    let series = Series {
+        segments: raw
             .iter()
             .map(|s| decimate_min_max(s, window.0, window.1, columns))
             .collect(),
         stroke: run.stroke.clone(),
         class: RUN,
-    })
+    };
+    Some((raw, series))
+}
+
+/// A linear y axis for samples `raw` (every piece of every curve of a panel, as logged), robust
+/// to brief transients ([`robust_limits`]), with a 5 % margin.
+fn robust_axis<'b>(raw: impl IntoIterator<Item = &'b Vec<(f64, f64)>>, label: &str) -> Axis {
+    let mut values: Vec<f64> = raw.into_iter().flatten().map(|&(_, y)| y).collect();
+    match robust_limits(&mut values) {
+        Some(l) => Axis::padded(l.lo, l.hi, label),
+        None => Axis::padded(0.0, 1.0, label),
+    }
+}
+
+/// Where each series leaves `axis` furthest, above its top or below its bottom.
+fn overflows(series: &[Series], axis: &Axis) -> Vec<Overflow> {
+    let mut out = Vec::new();
+    for s in series {
+        let points = || s.segments.iter().flatten();
+        let below = points().min_by(|a, b| a.1.total_cmp(&b.1));
+        let above = points().max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some(&(x, y)) = below.filter(|p| p.1 < axis.lo) {
+            out.push(Overflow {
+                above: false,
+                x,
+                y,
+                color: s.stroke.color,
+            });
+        }
+        if let Some(&(x, y)) = above.filter(|p| p.1 > axis.hi) {
+            out.push(Overflow {
+                above: true,
+                x,
+                y,
+                color: s.stroke.color,
+            });
+        }
+    }
+    out
 }
 
 /// A panel of one column against time over `window`, every run that has it, linear scale.
@@ -46,19 +87,24 @@ pub(crate) fn time_panel(
     caption: String,
     y_label: &str,
 ) -> Panel {
+    let mut raw = Vec::new();
     let mut series = Vec::new();
     let mut missing = Vec::new();
     for run in runs.drawing_order() {
         match time_series(run, column, window, columns) {
-            Some(s) => series.push(s),
+            Some((r, s)) => {
+                raw.extend(r);
+                series.push(s);
+            }
             None => missing.insert(0, run.label.to_owned()),
         }
     }
-    let (lo, hi) = value_range(series.iter().flat_map(|s| &s.segments)).unwrap_or((0.0, 1.0));
+    let y = robust_axis(&raw, y_label);
     Panel {
         caption,
         x: Axis::linear(window.0, window.1, 6.0, "t [s]"),
-        y: Axis::padded(lo, hi, y_label),
+        overflow: overflows(&series, &y),
+        y,
         series,
         marks: Vec::new(),
         equal_aspect: false,
@@ -126,6 +172,7 @@ pub(crate) fn log_panel(
         caption,
         x: Axis::linear(window.0, window.1, 6.0, "t [s]"),
         y: Axis::log(lo_exp, hi_exp, y_label),
+        overflow: Vec::new(),
         series,
         marks: Vec::new(),
         equal_aspect: false,
@@ -161,23 +208,25 @@ pub(crate) fn estimate_panel(
     let Some((run, t, d)) = source else {
         return (panel, None);
     };
-    let segments: Vec<Vec<(f64, f64)>> = windowed(t, d, window, |v| v)
+    let truth_raw = windowed(t, d, window, |v| v);
+    let segments: Vec<Vec<(f64, f64)>> = truth_raw
         .iter()
         .map(|s| decimate_min_max(s, window.0, window.1, columns))
         .collect();
-    let all: Vec<&Vec<(f64, f64)>> = panel
-        .series
-        .iter()
-        .flat_map(|s| &s.segments)
-        .chain(&segments)
-        .collect();
-    let (lo, hi) = value_range(all).unwrap_or((0.0, 1.0));
-    panel.y = Axis::padded(lo, hi, y_label);
+    // The axis of the estimates and the true value together, from every logged sample.
+    let mut raw = truth_raw;
+    for run in runs.drawing_order() {
+        if let (Some(t), Some(y)) = (run.get("t"), run.get(estimate)) {
+            raw.extend(windowed(t, y, window, |v| v));
+        }
+    }
+    panel.y = robust_axis(&raw, y_label);
     panel.series.push(Series {
         segments,
         stroke: reference_stroke(),
         class: REFERENCE,
     });
+    panel.overflow = overflows(&panel.series, &panel.y);
     (panel, Some(run.label.to_owned()))
 }
 
@@ -293,6 +342,7 @@ pub(crate) fn paths_panel(runs: &Runs<'_>) -> (Panel, f64) {
         caption: String::new(),
         x: Axis::linear(x0 - pad, x1 + pad, 6.0, "x [m]"),
         y: Axis::linear(y0 - pad, y1 + pad, 6.0, "y [m]"),
+        overflow: Vec::new(),
         series,
         marks,
         equal_aspect: true,

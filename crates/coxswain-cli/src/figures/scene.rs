@@ -201,10 +201,17 @@ pub(crate) fn text_width(text: &str, style: &TextStyle) -> f64 {
         .sum()
 }
 
+/// How many drawing units make one CSS pixel (1/96 in) of a figure drawn for print: the layout
+/// is done in drawing units (fonts of 15 to 26 units), and the document's `viewBox` maps it onto
+/// its physical size, so that a 7-in figure has 10-px (7.5-pt) tick labels.
+pub(crate) const UNITS_PER_PX: f64 = 1.5;
+
 /// An SVG document being drawn.
 pub(crate) struct Scene {
     width: u32,
     height: u32,
+    /// The document's size in CSS pixels (`width` × `height` drawing units are shown at it).
+    px: (u32, u32),
     id_prefix: String,
     defs: String,
     body: String,
@@ -213,12 +220,15 @@ pub(crate) struct Scene {
 }
 
 impl Scene {
-    /// An empty picture of `width` × `height` px on white. `id_prefix` starts every id the
-    /// document defines, so that several documents can be inlined in one page.
-    pub(crate) fn new(width: u32, height: u32, id_prefix: &str) -> Self {
+    /// An empty picture of `width` × `height` drawing units on white, shown at `px` CSS pixels
+    /// (its `width` and `height` attributes; the `viewBox` is the drawing units). `id_prefix`
+    /// starts every id the document defines, so that several documents can be inlined in one
+    /// page.
+    pub(crate) fn scaled(width: u32, height: u32, px: (u32, u32), id_prefix: &str) -> Self {
         let mut scene = Self {
             width,
             height,
+            px,
             id_prefix: id_prefix
                 .chars()
                 .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
@@ -448,11 +458,12 @@ impl Scene {
             self.end_group();
         }
         let (w, h) = (self.width, self.height);
+        let (pw, ph) = self.px;
         let mut s = String::with_capacity(self.body.len() + self.defs.len() + 1024);
         let _ = writeln!(
             s,
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{w}\" \
-             height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"{FAMILY}\">"
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{pw}\" \
+             height=\"{ph}\" viewBox=\"0 0 {w} {h}\" font-family=\"{FAMILY}\">"
         );
         let _ = writeln!(s, "<title>{}</title>", escape(title));
         let _ = writeln!(s, "<desc>{}</desc>", escape(desc));
@@ -557,7 +568,7 @@ mod tests {
         assert!((dx + hat + back_x).abs() < 1e-9 && (dy + back_y).abs() < 1e-9);
         // Left of the pen (over the letter) and raised.
         assert!(dx < 0.0 && dy < 0.0, "{dx} {dy}");
-        let mut s = Scene::new(10, 10, "t");
+        let mut s = Scene::scaled(10, 10, (10, 10), "t");
         s.text(
             1.0,
             2.0,
@@ -583,7 +594,7 @@ mod tests {
         assert_eq!(num(2.5), "2.5");
         assert_eq!(num(1.234), "1.23");
         assert_eq!(num(f64::NAN), "0");
-        let mut s = Scene::new(10, 10, "t");
+        let mut s = Scene::scaled(10, 10, (10, 10), "t");
         s.text(1.0, 2.0, "a<b & z_e", &TextStyle::new(10.0, Rgb(0, 0, 0)));
         let svg = s.finish("t", "d");
         assert!(

@@ -58,6 +58,9 @@ pub struct SweepArgs {
     /// Re-run run K alone with every variant, writing `DIR/run-K-<variant>/` time series.
     #[arg(long, value_name = "K")]
     pub rerun: Option<usize>,
+    /// The plots' width (`--figure-width`).
+    #[command(flatten)]
+    pub figures: crate::figures::FigureArgs,
 }
 
 /// `coxswain merge` arguments.
@@ -69,6 +72,9 @@ pub struct MergeArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// The plots' width (`--figure-width`).
+    #[command(flatten)]
+    pub figures: crate::figures::FigureArgs,
 }
 
 /// A `--shard` value that is not `I/N` with `0 <= I < N`.
@@ -153,7 +159,8 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
     let elapsed = start.elapsed().as_secs_f64();
     let manifest = sweep.manifest(index, count);
     if count == 1 {
-        write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+        write_all(&args.out, &manifest, &rows, args.figures.figure_width)
+            .map_err(Failure::runtime)?;
     } else {
         write_shard(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
     }
@@ -221,7 +228,8 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
     create_out_dir(&args.out)?;
-    write_all(&args.out, &manifest, &rows).map_err(Failure::runtime)?;
+    write_all(&args.out, &manifest, &rows, args.figures.figure_width)
+        .map_err(Failure::runtime)?;
     let failed = rows.iter().filter(|r| !r.completed()).count();
     println!(
         "{}: merged {} shard(s), {} runs x {} variants ({failed} failed) -> {}",
@@ -242,10 +250,17 @@ pub fn write_shard(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()>
 }
 
 /// Writes every output of a whole sweep: `runs.csv`, `manifest.json`, `summary.json`,
-/// `summary.md`, `plots/*.{svg,png}` and `report.html`.
-pub fn write_all(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
+/// `summary.md`, `plots/*.{svg,png,pdf}` (`width` wide, `None`: their default) and
+/// `report.html`.
+pub fn write_all(
+    dir: &Path,
+    m: &Manifest,
+    rows: &[Row],
+    width: Option<crate::figures::FigureWidth>,
+) -> anyhow::Result<()> {
     let s = stats::summarize(m, rows);
-    let plots = plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
+    let plots =
+        plot::render_all(&dir.join("plots"), &s, width).context("drawing the sweep plots")?;
     write_atomic(
         &dir.join("summary.json"),
         &to_pretty(&stats::summary_json(m, &s)),

@@ -16,22 +16,29 @@ use super::stats::{
     stats_cells,
 };
 use super::table::Manifest;
+use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::data::PALETTE; // the box colours are the figures' run colours
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
-use crate::figures::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_width};
+use crate::figures::scene::{
+    Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
+};
 
-const W: u32 = 760;
+/// The plot's height in drawing units (1.5 per CSS pixel: 307 px, 3.2 in).
 const H: u32 = 460;
 const INK: Rgb = Rgb::hex(0x282828);
 const MUTED: Rgb = Rgb::hex(0x666666);
 const GRID: Rgb = Rgb::hex(0xE1E1E1);
-const TITLE_FONT: f64 = 17.0;
-const AXIS_FONT: f64 = 14.0;
-const TICK_FONT: f64 = 13.0;
-const NAME_FONT: f64 = 14.0;
-const COUNT_FONT: f64 = 12.0;
+const GRID_LIGHT: Rgb = Rgb::hex(0xF1F1F1);
+// The figures' sizes (drawing units), so that a plot beside a figure reads alike.
+const TITLE_FONT: f64 = 22.0;
+const AXIS_FONT: f64 = 17.0;
+const TICK_FONT: f64 = 15.0;
+const NAME_FONT: f64 = 16.0;
+const COUNT_FONT: f64 = 14.0;
+const LEFT_MIN: f64 = 80.0;
+const RIGHT: f64 = 20.0;
 
 /// One written plot.
 #[derive(Debug, Clone)]
@@ -53,65 +60,78 @@ pub struct PlotInfo {
     pub pdf_path: PathBuf,
 }
 
-/// A tick label of a logarithmic axis (`m` × 10^`e`, m = 1, 2 or 5): plain between 0.001 and
-/// 100 000, `m×10ᵉ` outside.
-fn log_label(m: f64, e: i32) -> String {
-    let v = m * 10f64.powi(e);
-    if (1e-3..1e5).contains(&v) {
-        let decimals = (-e).max(0) as usize;
-        return format!("{v:.decimals$}");
-    }
-    let power = format!("10{}", superscript(&e.to_string()));
-    if m == 1.0 {
-        power
-    } else {
-        format!("{m}×{power}")
-    }
-}
-
-/// The value axis: its ticks with their labels, and the 0–1 position of a value on it.
+/// The value axis: its ticks with their labels, light grid lines, the 0–1 position of a value
+/// on it, and its label (with the unit scaled as the ticks are).
 struct ValueAxis {
     ticks: Vec<(f64, String)>,
+    minor: Vec<f64>,
     position: Box<dyn Fn(f64) -> f64>,
+    title: String,
 }
 
-fn value_axis(lo: f64, hi: f64, log: bool) -> ValueAxis {
+/// A linear axis as the figures draw it (plain decimals, the unit scaled by an SI prefix), or a
+/// logarithmic one with its decades labelled 10ⁿ and light lines at 2× and 5×.
+fn value_axis(lo: f64, hi: f64, log: bool, label: &str) -> ValueAxis {
     if log {
         let (a, b) = (
             lo.log10().floor(),
             hi.log10().ceil().max(lo.log10().floor() + 1.0),
         );
-        let decades = (b - a) as i32;
-        let mantissas: &[f64] = if decades <= 2 {
-            &[1.0, 2.0, 5.0]
-        } else {
-            &[1.0]
-        };
-        let mut ticks = Vec::new();
-        for e in a as i32..=b as i32 {
-            for m in mantissas {
-                let v = m * 10f64.powi(e);
-                if v <= 10f64.powf(b) * 1.0001 {
-                    ticks.push((v, log_label(*m, e)));
-                }
-            }
-        }
+        let ticks = (a as i32..=b as i32)
+            .map(|e| (10f64.powi(e), format!("10{}", superscript(&e.to_string()))))
+            .collect();
+        let minor = (a as i32..b as i32)
+            .flat_map(|e| [2.0, 5.0].map(|m| m * 10f64.powi(e)))
+            .collect();
         ValueAxis {
             ticks,
+            minor,
             position: Box::new(move |v: f64| (v.log10() - a) / (b - a)),
+            title: format!("{label}, log scale"),
         }
     } else {
-        let axis = Axis::padded(lo, hi, "");
+        let axis = Axis::padded(lo, hi, label);
         let (lo, hi) = (axis.lo, axis.hi);
         ValueAxis {
             ticks: axis.ticks.iter().map(|&t| (t, axis.format(t))).collect(),
+            minor: axis.minor.clone(),
             position: Box::new(move |v: f64| (v - lo) / (hi - lo)),
+            title: axis.title(),
         }
     }
 }
 
+/// The line under a variant's name: how many runs its box holds and how many failed.
+fn count_line(n: usize, failed: usize) -> String {
+    format!("n = {n}, {failed} failed")
+}
+
+/// The width (drawing units) the plots of `s` take by default: one column (3.5 in) if every
+/// variant's name and count fit in it, else two (7 in).
+fn default_width(s: &Summary) -> FigureWidth {
+    let name = TextStyle::new(NAME_FONT, INK).markup(Markup::Plain);
+    let count = TextStyle::new(COUNT_FONT, INK).markup(Markup::Plain);
+    let slot = s
+        .variants
+        .iter()
+        .map(|v| {
+            let n = v.runs.saturating_sub(v.failed);
+            text_width(&v.name, &name).max(text_width(&count_line(n, v.failed), &count))
+        })
+        .fold(0.0, f64::max)
+        + 16.0;
+    // The widest tick labels of a value axis are about 60 units.
+    let needed = LEFT_MIN + 60.0 + RIGHT + slot * s.variants.len() as f64;
+    let single = FigureWidth::SINGLE_COLUMN;
+    if needed <= f64::from(single.px()) * UNITS_PER_PX {
+        single
+    } else {
+        FigureWidth::DOUBLE_COLUMN
+    }
+}
+
 /// The plot of `metric`: (title, caption, SVG), or `None` if no variant has a value.
-fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
+fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, String, String)> {
     let k = metric_index(metric);
     let (_, unit, label) = metric_info_at(k);
     let all: Vec<f64> = s
@@ -128,7 +148,7 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
             (a.min(x), b.max(x))
         });
     let log = lo > 0.0 && hi / lo > 30.0;
-    let axis = value_axis(lo, hi, log);
+    let axis = value_axis(lo, hi, log, &format!("{label} [{unit}]"));
     let title = format!("{label} by variant");
     let completed: usize = s.variants.iter().map(|v| v.values[k].len()).sum();
     let runs: usize = s.variants.iter().map(|v| v.runs).sum();
@@ -153,17 +173,30 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
         .iter()
         .map(|(_, l)| text_width(l, &tick))
         .fold(0.0, f64::max);
-    let (left, right, top, bottom) = ((widest + 44.0).max(80.0), 20.0, 44.0, 78.0);
-    let (pw, ph) = (f64::from(W) - left - right, f64::from(H) - top - bottom);
+    let px = (width.px(), 2 * (f64::from(H) / UNITS_PER_PX / 2.0).round() as u32);
+    let (w, h) = (
+        (f64::from(px.0) * UNITS_PER_PX).round(),
+        (f64::from(px.1) * UNITS_PER_PX).round(),
+    );
+    let (left, right, top, bottom) = ((widest + 44.0).max(LEFT_MIN), RIGHT, 48.0, 84.0);
+    let (pw, ph) = (w - left - right, h - top - bottom);
     let y = |v: f64| top + ph * (1.0 - (axis.position)(v));
     let crisp = |v: f64| v.floor() + 0.5;
-    let mut scene = Scene::new(W, H, &format!("{metric}-"));
-    scene.text(
-        f64::from(W) / 2.0,
-        14.0 + cap_height(TITLE_FONT),
-        &title,
-        &TextStyle::new(TITLE_FONT, INK).anchor(Anchor::Middle),
-    );
+    let mut scene = Scene::scaled(w as u32, h as u32, px, &format!("{metric}-"));
+    let heading = TextStyle::new(TITLE_FONT, INK).anchor(Anchor::Middle);
+    let natural = text_width(&title, &heading);
+    let heading = TextStyle {
+        size: TITLE_FONT * ((w - 16.0) / natural).clamp(0.6, 1.0),
+        ..heading
+    };
+    scene.text(w / 2.0, 14.0 + cap_height(TITLE_FONT), &title, &heading);
+    let light = Stroke::solid(GRID_LIGHT, 1.0);
+    for &t in &axis.minor {
+        let yy = crisp(y(t));
+        if yy > top && yy < top + ph {
+            scene.line(left, yy, left + pw, yy, &light);
+        }
+    }
     let grid = Stroke::solid(GRID, 1.0);
     let ink = Stroke::solid(INK, 1.0);
     for (t, text) in &axis.ticks {
@@ -180,7 +213,7 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
     scene.text(
         6.0 + 0.76 * AXIS_FONT,
         top + ph / 2.0,
-        &format!("{label} [{unit}]{}", if log { ", log scale" } else { "" }),
+        &axis.title,
         &TextStyle::new(AXIS_FONT, INK)
             .anchor(Anchor::Middle)
             .rotate(-90.0),
@@ -198,11 +231,11 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
         let c = PALETTE[i % PALETTE.len()];
         let cx = left + slot * (i as f64 + 0.5);
         let hw = (slot * 0.3).min(60.0);
-        scene.text(cx, top + ph + 22.0, &v.name, &name);
+        scene.text(cx, top + ph + 24.0, &v.name, &name);
         scene.text(
             cx,
-            top + ph + 40.0,
-            &format!("n = {}, failed {}", v.values[k].len(), v.failed),
+            top + ph + 44.0,
+            &count_line(v.values[k].len(), v.failed),
             &count,
         );
         let Some(st) = v.stats[k] else { continue };
@@ -237,10 +270,9 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
         scene.end_group();
     }
     scene.text(
-        f64::from(W) / 2.0,
-        f64::from(H) - 10.0,
-        "box: 25th–75th percentile · thick line: median · whiskers: 5th and 95th percentiles · \
-         dots: runs beyond",
+        w / 2.0,
+        h - 10.0,
+        "box: quartiles · line: median · whiskers: 5th–95th percentile",
         &count,
     );
     let svg = scene.finish(&title, &caption);
@@ -248,12 +280,14 @@ fn box_plot(metric: &str, s: &Summary) -> Option<(String, String, String)> {
 }
 
 /// Draws the box plot of every main metric that has values into `dir` (created if missing) as
-/// `<metric>.svg`, `<metric>.png` and `<metric>.pdf`, each written atomically.
-pub fn render_all(dir: &Path, s: &Summary) -> Result<Vec<PlotInfo>> {
+/// `<metric>.svg`, `<metric>.png` and `<metric>.pdf`, each written atomically, `width` wide
+/// (`None`: 3.5 in, or 7 in if the variants' names need it).
+pub fn render_all(dir: &Path, s: &Summary, width: Option<FigureWidth>) -> Result<Vec<PlotInfo>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let width = width.unwrap_or_else(|| default_width(s));
     let mut out = Vec::new();
     for metric in MAIN_METRICS {
-        let Some((title, caption, svg)) = box_plot(metric, s) else {
+        let Some((title, caption, svg)) = box_plot(metric, s, width) else {
             continue;
         };
         let files = write_svg_png_pdf(&svg, &dir.join(metric), &title)?;
@@ -281,7 +315,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     let mut o = String::new();
     let _ = write!(
         o,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Sweep {name}</title>\n<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 7px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}</style></head><body>\n<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><link rel=\"icon\" href=\"data:,\"><title>Sweep {name}</title>\n<style>figure{{margin:1.5em 0}}figure svg{{display:block;max-width:none}}figcaption{{max-width:760px;margin-top:.4em}}body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 7px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}</style></head><body>\n<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
         name = esc(&m.sweep),
         runs = m.runs,
         nv = m.variants.len(),
@@ -295,7 +329,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         ver = env!("CARGO_PKG_VERSION"),
     );
     o.push_str(
-        "<h2>Main metrics: median [p5, p95]</h2>\n<table><tr><th>variant</th><th>failed</th>",
+        "<h2>Main metrics: median [p5, p95]</h2>\n<table class=\"metrics\"><thead><tr><th>variant</th><th>failed</th>",
     );
     for key in MAIN_METRICS {
         let (_, unit, label) = metric_info_at(metric_index(key));
@@ -306,7 +340,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
             esc(unit)
         );
     }
-    o.push_str("</tr>\n");
+    o.push_str("</tr></thead>\n<tbody>\n");
     for v in &s.variants {
         let _ = write!(
             o,
@@ -321,7 +355,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         }
         o.push_str("</tr>\n");
     }
-    o.push_str("</table>\n");
+    o.push_str("</tbody></table>\n");
     if !s.pairs.is_empty() {
         o.push_str("<h2>Paired comparisons</h2>\n<p>On the same draws: the fraction of runs (both completed) where A's metric is lower than B's, and the median ratio A/B.</p>\n<table><tr><th>A vs B</th>");
         for key in MAIN_METRICS {
@@ -353,10 +387,13 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     for p in plots {
         let _ = writeln!(
             o,
-            "<figure>{}<figcaption><strong>{}.</strong> {}</figcaption></figure>",
+            "<figure id=\"{metric}\">{}<figcaption><strong>{}.</strong> {} Files: \
+             <a href=\"plots/{metric}.svg\">SVG</a>, <a href=\"plots/{metric}.png\">PNG</a>, \
+             <a href=\"plots/{metric}.pdf\">PDF</a>.</figcaption></figure>",
             p.svg,
             esc(&p.title),
-            esc(&p.caption)
+            esc(&p.caption),
+            metric = esc(&p.metric),
         );
     }
     o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
@@ -374,7 +411,11 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
             );
         }
     }
-    o.push_str("</table>\n</body></html>\n");
+    let _ = write!(
+        o,
+        "</table>\n<footer><p>Written by coxswain <span id=\"version\">{}</span>.</p></footer>\n</body></html>\n",
+        env!("CARGO_PKG_VERSION")
+    );
     o
 }
 
@@ -410,19 +451,24 @@ mod tests {
     }
 
     #[test]
-    fn log_tick_labels_are_short() {
-        assert_eq!(log_label(1.0, 1), "10");
-        assert_eq!(log_label(2.0, -2), "0.02");
-        assert_eq!(log_label(5.0, 4), "50000");
-        assert_eq!(log_label(1.0, -5), "10⁻⁵");
-        assert_eq!(log_label(5.0, 6), "5×10⁶");
+    fn value_axes_label_their_ticks_one_way() {
+        // Logarithmic: decades only, as powers of ten, the unit as it is.
+        let log = value_axis(0.002, 0.3, true, "steady-state max |z_e| [m]");
+        let labels: Vec<&str> = log.ticks.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, ["10⁻³", "10⁻²", "10⁻¹", "10⁰"]);
+        assert_eq!(log.title, "steady-state max |z_e| [m], log scale");
+        // Linear: plain decimals, the unit scaled (1.8e5–3e5 N is 180–300 kN).
+        let lin = value_axis(1.8e5, 3.0e5, false, "max |τ_u| [N]");
+        assert_eq!(lin.title, "max |τ_u| [kN]");
+        assert!(lin.ticks.iter().any(|(v, l)| *v == 2.0e5 && l == "200"), "{:?}", lin.ticks);
+        assert!(lin.ticks.iter().all(|(_, l)| l.chars().all(|c| c.is_ascii_digit() || c == '.')));
     }
 
     #[test]
     fn a_box_plot_names_its_metric_and_unit_and_says_more_than_its_title() {
         let dir = tempfile::tempdir().unwrap();
         let s = summary(&[&[1.0, 2.0, 3.0, 4.0, 50.0], &[100.0, 200.0, 300.0]]);
-        let plots = render_all(dir.path(), &s).unwrap();
+        let plots = render_all(dir.path(), &s, None).unwrap();
         assert_eq!(plots.len(), 1, "only iae_z_e has values");
         let p = &plots[0];
         assert_eq!(p.metric, "iae_z_e");
@@ -453,7 +499,8 @@ mod tests {
         );
         assert!(texts.contains(&"variant_0".to_owned()), "{texts:?}");
         let again = crate::figures::rasterize(&p.svg).unwrap();
-        assert_eq!((again.width, again.height), (W, H));
+        // Two short variant names fit one column: 3.5 in at 96 px to the inch.
+        assert_eq!((again.width, again.height), (336, 306));
         let html = report_html(&manifest(), &s, &plots);
         assert!(html.contains(&esc(&p.caption)) && html.contains("<svg "));
     }
