@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::axes::{Axis, equalize, format_tick, nice_step};
+use super::axes::{Axis, equalize, format_tick, nice_step, quantity, robust_limits, times};
 use super::data::{decimate_distance, decimate_min_max, finite_segments};
 use super::draw::ship_outline;
 use super::font::{cap_height, has_glyph};
@@ -203,6 +203,15 @@ fn check_svg(path: &Path, expect: (u32, u32)) -> String {
         !text.contains("NaN") && !text.contains("inf"),
         "non-finite number in SVG"
     );
+    // The drawing units: 1.5 per pixel of the document's size.
+    let v: Vec<f64> = root
+        .attribute("viewBox")
+        .unwrap()
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let view = (v[2], v[3]);
+    assert_eq!(view, (f64::from(expect.0) * 1.5, f64::from(expect.1) * 1.5));
     for t in doc.descendants().filter(|n| n.has_tag_name("text")) {
         assert_eq!(t.attribute("font-family"), Some("DejaVu Sans"));
         let at = |a: &str| t.attribute(a).unwrap().parse::<f64>().unwrap();
@@ -220,7 +229,7 @@ fn check_svg(path: &Path, expect: (u32, u32)) -> String {
             None => (at("x"), at("y")),
         };
         assert!(
-            (0.0..=f64::from(expect.0)).contains(&x) && (0.0..=f64::from(expect.1)).contains(&y),
+            (0.0..=view.0).contains(&x) && (0.0..=view.1).contains(&y),
             "{}: text outside the picture at ({x}, {y})",
             path.display()
         );
@@ -312,12 +321,17 @@ fn render_case_writes_all_fourteen_figures() {
     for want in ["t [s]", "z_e [m]", "θ_e [rad]", "|z_e| [m]", "10⁻³"] {
         assert!(errors.contains(want), "{want} missing in {errors}");
     }
-    assert!(labels("fig03-case1-D_u").contains("D_u [N]"));
-    assert!(labels("fig03-case1-D_u").contains("true D_u"));
-    assert!(labels("fig10-case2-D_r").contains("D_r [N·m]"));
-    assert!(labels("fig05-case1-weights").contains("‖Ŵ_u‖"));
+    // Linear axes in thousands carry an SI prefix (the synthetic D_u is 86 ± 30 kN, D_r about
+    // −300 kN·m, the weights' norms about 30 kN and 300 kN·m); log axes keep the plain unit.
+    let du = labels("fig03-case1-D_u");
+    for want in ["D_u [kN]", "true D_u", "|D_u − D_ˆ_u| [N]"] {
+        assert!(du.contains(want), "{want} missing in {du}");
+    }
+    assert!(labels("fig10-case2-D_r").contains("D_r [kN·m]"));
+    let weights = labels("fig05-case1-weights");
+    assert!(weights.contains("‖Ŵ_u‖ [kN]") && weights.contains("‖Ŵ_r‖ [kN·m]"), "{weights}");
     let inputs = labels("fig12-case2-inputs");
-    assert!(inputs.contains("τ_u [N]") && inputs.contains("τ_r [N·m]"));
+    assert!(inputs.contains("τ_u [kN]") && inputs.contains("τ_r [kN·m]"), "{inputs}");
     let vel = labels("fig14-case2-velocities");
     for want in ["u [m/s]", "v [m/s]", "r [rad/s]"] {
         assert!(vel.contains(want), "{want} missing");
@@ -534,18 +548,112 @@ fn ticks_are_nice_and_labels_readable() {
     let b = Axis::linear(-0.35, 0.42, 6.0, "θ_e [rad]");
     assert_eq!(b.format(-0.2), "−0.2");
     assert_eq!(b.format(0.0), "0");
+    // One format: plain decimals, the unit scaled by a power of 1000 (an SI prefix).
     let c = Axis::linear(0.0, 2.0e6, 5.0, "τ_r [N·m]");
-    assert_eq!(c.format(1.5e6), "1.5×10⁶");
+    assert_eq!(c.format(1.5e6), "1.5");
+    assert_eq!(c.title(), "τ_r [MN·m]");
     let c = Axis::linear(-1.2e5, 0.0, 5.0, "τ_u [N]");
-    assert_eq!(c.format(-1.0e5), "−100000");
+    assert_eq!(c.format(-1.0e5), "−100");
+    assert_eq!(c.title(), "τ_u [kN]");
+    let small = Axis::linear(0.0, 0.004, 4.0, "|z_e| [m]");
+    assert_eq!((small.format(0.003), small.title()), ("3".into(), "|z_e| [mm]".into()));
+    // Within [0.01, 1000) the unit stays; a unit that takes no prefix gets a factor.
+    assert_eq!(b.title(), "θ_e [rad]");
+    let ise = Axis::linear(0.0, 6000.0, 6.0, "ISE [m²·s]");
+    assert_eq!((ise.format(4000.0), ise.title()), ("4".into(), "ISE [×10³ m²·s]".into()));
+    assert_eq!(Axis::linear(0.0, 2.0e5, 4.0, "‖Ŵ‖").title(), "‖Ŵ‖ [×10³]");
     // A nearly constant signal is not magnified.
     let flat = Axis::padded(-0.0200001, -0.0199999, "r [rad/s]");
     assert!(flat.hi - flat.lo >= 0.0004 && flat.format(flat.ticks[0]).chars().count() <= 8);
     let d = Axis::log(-4, -1, "|z_e| [m]");
     assert_eq!(d.ticks, vec![-4.0, -3.0, -2.0, -1.0]);
     assert_eq!(d.format(-3.0), "10⁻³");
-    assert_eq!(format_tick(0.004, 0.002, 0.01), "0.004");
-    assert_eq!(format_tick(3.0e-5, 1.0e-5, 5e-5), "3×10⁻⁵");
+    assert_eq!(format_tick(0.004, 0.002, 0), "0.004");
+    assert_eq!(format_tick(3.0e-5, 1.0e-5, -6), "30");
+    // Captions quote numbers the same way.
+    assert_eq!(quantity(2.799e5, "N"), "280 kN");
+    assert_eq!(quantity(0.002213, "m"), "2.21 mm");
+    assert_eq!(quantity(-134415.0, "N"), "−134 kN");
+    assert_eq!(quantity(25.47, "N"), "25.5 N");
+    assert_eq!(times(109.17), "109×");
+    assert_eq!(times(13.1), "13×");
+    assert_eq!(times(0.6806), "0.68×");
+}
+
+/// A 300-s signal at h = 0.01 s: a sine of amplitude 50 kN about 30 kN.
+fn sine_signal() -> Vec<f64> {
+    (0..=30_000)
+        .map(|k| 3.0e4 + 5.0e4 * (0.1 * k as f64 * 0.01).sin())
+        .collect()
+}
+
+#[test]
+fn a_brief_spike_does_not_stretch_the_axis() {
+    // Fig 3a's case: six samples (0.06 s) of a drop to −134 kN at the start.
+    let mut values = sine_signal();
+    for (k, v) in [(3, -6.7e4), (4, -1.1e5), (5, -1.34e5), (6, -1.16e5), (7, -8.9e4), (8, -6.3e4)] {
+        values[k] = v;
+    }
+    let l = robust_limits(&mut values.clone()).unwrap();
+    assert!(l.clipped_lo && !l.clipped_hi, "{l:?}");
+    // The sine's own range is kept whole: [−20, 80] kN.
+    assert!(l.lo <= -2.0e4 && l.lo > -7.0e4 && l.hi >= 8.0e4 - 1.0, "{l:?}");
+    // Without the spike, or with a slow decay from the initial state (the first 5 s, 1.7 % of
+    // the samples, from 12 m down: fig 2a's z_e), nothing is clipped.
+    assert_eq!(
+        robust_limits(&mut sine_signal()).map(|l| (l.clipped_lo, l.clipped_hi)),
+        Some((false, false))
+    );
+    let mut decay: Vec<f64> = (0..=30_000)
+        .map(|k| 12.0 * (-(k as f64) * 0.01 / 15.0).exp() + 0.1 * (k as f64 * 0.001).sin())
+        .collect();
+    let l = robust_limits(&mut decay).unwrap();
+    assert!(!l.clipped_hi && l.hi > 11.9, "{l:?}");
+}
+
+#[test]
+fn a_clipped_panel_marks_what_it_leaves_out() {
+    let mut trace = synthetic_trace("spike", 1e-3, 30_001);
+    let d_hat = trace.get_mut("D_u_hat").unwrap();
+    for k in 3..9 {
+        d_hat[k] = -1.34e5;
+    }
+    d_hat[5] = -2.0e5;
+    let runs = [FigureRun {
+        label: "spiky",
+        trace: &trace,
+    }];
+    let dir = tempfile::tempdir().unwrap();
+    let figs = render_runs(&runs, dir.path(), &Naming::Plain { subject: None }).unwrap();
+    let du = figs.iter().find(|f| f.stem == "D_u").unwrap();
+    let svg = std::fs::read_to_string(&du.svg_path).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let marks: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("overflow"))
+        .collect();
+    assert_eq!(marks.len(), 1, "one clipped side of one panel");
+    let note: String = marks[0]
+        .descendants()
+        .filter(|n| n.is_text())
+        .map(|n| n.text().unwrap())
+        .collect::<String>()
+        .trim()
+        .to_owned();
+    // The furthest excursion, with its value and time (sample 5: t = 0.05 s).
+    assert_eq!(note, "off scale: −200 kN at t = 0.05 s");
+    // The same run without its spike needs no mark.
+    let figs = render_runs(
+        &[FigureRun {
+            label: "calm",
+            trace: &synthetic_trace("calm", 1e-3, 30_001),
+        }],
+        dir.path(),
+        &Naming::Plain { subject: None },
+    )
+    .unwrap();
+    let du = figs.iter().find(|f| f.stem == "D_u").unwrap();
+    assert!(!std::fs::read_to_string(&du.svg_path).unwrap().contains("overflow"));
 }
 
 #[test]
