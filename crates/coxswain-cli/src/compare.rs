@@ -92,8 +92,8 @@ pub struct CompareOptions {
     pub dir_prefix: String,
     /// How the figures in `OUT/figures/` are named.
     pub figures: FigureNames,
-    /// Whether to write `metrics.md`, `metrics.json` and `report.html` (`reproduce` writes its
-    /// own).
+    /// Whether to write `metrics.md`, `metrics.tex`, `metrics.json` and `report.html`
+    /// (`reproduce` writes its own).
     pub summary_files: bool,
     /// The scenario file, shown in the report.
     pub source: Option<ScenarioSource>,
@@ -262,6 +262,8 @@ pub fn compare(
     if options.summary_files {
         let table = comparison.table();
         write_atomic(&out.join("metrics.md"), table.markdown().as_bytes())
+            .map_err(Failure::runtime)?;
+        write_atomic(&out.join("metrics.tex"), table.latex().as_bytes())
             .map_err(Failure::runtime)?;
         write_atomic(&out.join("metrics.json"), &to_pretty(&table.json()))
             .map_err(Failure::runtime)?;

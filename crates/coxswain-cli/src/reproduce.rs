@@ -11,10 +11,10 @@ use coxswain::reference::Reference;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::figures::FigureWidth;
-use crate::compare::table::md_cell;
+use crate::compare::table::{TexRow, latex_table, md_cell};
 use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames, compare};
 use crate::failure::Failure;
+use crate::figures::FigureWidth;
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::rundir::create_out_dir;
@@ -82,6 +82,39 @@ pub fn metrics_markdown(cases: &[(u32, Vec<MetricRow>)]) -> String {
         }
     }
     s
+}
+
+/// `metrics.tex`: one booktabs table of both cases (a group of FT-ORDCL, FT-NN and ratio
+/// columns per case), with siunitx numbers ([`latex_table`]).
+pub fn metrics_latex(cases: &[(u32, Vec<MetricRow>)]) -> String {
+    let titles: Vec<String> = cases.iter().map(|(c, _)| format!("Case {c}")).collect();
+    let groups: Vec<(&str, usize)> = titles.iter().map(|t| (t.as_str(), 3)).collect();
+    let mut header = vec!["metric".to_owned(), "unit".to_owned()];
+    for _ in cases {
+        header.extend(["FT-ORDCL", "FT-NN", "ratio"].map(String::from));
+    }
+    let rows: Vec<TexRow<'_>> = cases
+        .first()
+        .map(|(_, rows)| rows.as_slice())
+        .unwrap_or_default()
+        .iter()
+        .enumerate()
+        .map(|(i, r)| TexRow {
+            label: &r.label,
+            unit: &r.unit,
+            values: cases
+                .iter()
+                .filter_map(|(_, rows)| rows.get(i))
+                .flat_map(|r| [r.ordcl, r.nn, ratio(r.ordcl, r.nn)])
+                .collect(),
+        })
+        .collect();
+    latex_table(
+        "Metrics: FT-ORDCL vs FT-NN (SPEC §12); ratio = FT-ORDCL / FT-NN",
+        &groups,
+        &header,
+        &rows,
+    )
 }
 
 /// `metrics.json`: `{"case1": {"iae_z_e": {"unit", "ft-ordcl", "ft-nn", "ratio"}, …}, …}`.
@@ -336,6 +369,8 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
     }
     let markdown = metrics_markdown(&tables);
     write_atomic(&out.join("metrics.md"), markdown.as_bytes()).map_err(Failure::runtime)?;
+    write_atomic(&out.join("metrics.tex"), metrics_latex(&tables).as_bytes())
+        .map_err(Failure::runtime)?;
     write_atomic(
         &out.join("metrics.json"),
         &to_pretty(&metrics_json(&tables)),

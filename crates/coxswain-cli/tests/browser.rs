@@ -4,7 +4,7 @@
 //! The reproduce test takes the report from `$COXSWAIN_REPORT_HTML` if set, otherwise it runs
 //! `coxswain reproduce --out <temp>` and uses `<temp>/report.html`; the compare test runs
 //! `coxswain compare scenarios/case1.toml --controllers ft-ordcl,ft-nn,pid`; the sweep test runs a
-small sweep of Case 1 (four 20-s runs, two variants). Each writes a small wrapper page
+//! small sweep of Case 1 (four 20-s runs, two variants). Each writes a small wrapper page
 //! into a temporary folder that loads the report in an iframe (same origin for Chromium under
 //! `--allow-file-access-from-files`) and, once it has loaded, writes what it found into its own
 //! DOM, which `--dump-dom` prints: for every figure, whether its image is complete, its natural

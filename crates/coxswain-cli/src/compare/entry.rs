@@ -47,7 +47,13 @@ impl std::fmt::Debug for Entry {
 }
 
 /// Names that a label may not take: the comparison's own files.
-const RESERVED: [&str; 4] = ["figures", "metrics.md", "metrics.json", "report.html"];
+const RESERVED: [&str; 5] = [
+    "figures",
+    "metrics.md",
+    "metrics.tex",
+    "metrics.json",
+    "report.html",
+];
 
 /// The longest label.
 const MAX_LABEL: usize = 64;

@@ -1,6 +1,7 @@
 //! The metrics table of a comparison: every metric of [`METRICS`] for each controller, in
 //! order, and each later controller's ratio to the first; as GitHub-flavoured Markdown
-//! (`metrics.md`, the terminal) and JSON (`metrics.json`).
+//! (`metrics.md`, the terminal), JSON (`metrics.json`) and a LaTeX booktabs table
+//! (`metrics.tex`, which `reproduce` writes too, with [`latex_table`]).
 
 use coxswain::metrics::{METRICS, Metrics};
 use serde_json::{Value, json};
@@ -128,6 +129,33 @@ impl MetricsTable {
         s
     }
 
+    /// `metrics.tex`: the table for a paper, as [`latex_table`] writes it: metric, unit, one
+    /// column per controller, then one ratio per controller after the first.
+    pub fn latex(&self) -> String {
+        let mut header = vec!["metric".to_owned(), "unit".to_owned()];
+        header.extend(self.labels.iter().map(|l| tex_escape(l)));
+        header.extend(self.ratio_headers().iter().map(|h| tex_escape(h)));
+        let rows: Vec<TexRow<'_>> = self
+            .lines
+            .iter()
+            .map(|line| {
+                let mut values = line.values.clone();
+                values.extend(line.ratios().into_iter().skip(1));
+                TexRow {
+                    label: line.label,
+                    unit: line.unit,
+                    values,
+                }
+            })
+            .collect();
+        latex_table(
+            &format!("Metrics of {}", tex_escape(&self.scenario)),
+            &[],
+            &header,
+            &rows,
+        )
+    }
+
     /// `metrics.json`: `{"scenario", "controllers": [labels], "metrics": {key: {"unit",
     /// "label", "values": [one per controller], "ratios": [null, then value / first]}}}`, null
     /// where undefined.
@@ -149,6 +177,173 @@ impl MetricsTable {
             "controllers": self.labels,
             "metrics": Value::Object(metrics),
         })
+    }
+}
+
+/// One row of [`latex_table`]: a metric's label and unit as [`coxswain::metrics::METRICS`]
+/// writes them (Unicode math, `·` between units), and its numbers (`None`: undefined).
+pub struct TexRow<'a> {
+    /// E.g. `steady-state max |z_e|`.
+    pub label: &'a str,
+    /// E.g. `N·m·s`.
+    pub unit: &'a str,
+    /// The values of the number columns, in order.
+    pub values: Vec<Option<f64>>,
+}
+
+/// A LaTeX table a paper can `\input` (packages `booktabs` and `siunitx`): a `tabular` with
+/// `\toprule`, `\midrule` and `\bottomrule`, the metric in text with its math in `$…$`
+/// (`$|\theta_e|$`, `$D_u - \hat{D}_u$`), the unit as `\si{N.m.s}`, each number as `\num{…}`
+/// with four significant digits (`\num{2.799e5}`), and `--` where undefined. `comment` heads
+/// the file as a LaTeX comment. The header cells are LaTeX already; the first two name the
+/// metric and unit columns, the others are right-aligned.
+///
+/// `groups` (possibly empty) adds a row above the header that spans the number columns in
+/// groups, e.g. `[("Case 1", 3), ("Case 2", 3)]`, each with a `\cmidrule` under it.
+pub fn latex_table(
+    comment: &str,
+    groups: &[(&str, usize)],
+    header: &[String],
+    rows: &[TexRow<'_>],
+) -> String {
+    let numbers = header.len().saturating_sub(2);
+    let mut s = format!(
+        "% {comment}. Written by coxswain {}; needs \\usepackage{{booktabs}} and \\usepackage{{siunitx}}.\n",
+        env!("CARGO_PKG_VERSION")
+    );
+    s.push_str(&format!(
+        "\\begin{{tabular}}{{ll{}}}\n\\toprule\n",
+        "r".repeat(numbers)
+    ));
+    if !groups.is_empty() {
+        let mut cells = vec![String::new(), String::new()];
+        let mut rules = String::new();
+        let mut column = 3;
+        for (title, span) in groups {
+            cells.push(format!("\\multicolumn{{{span}}}{{c}}{{{title}}}"));
+            rules.push_str(&format!("\\cmidrule(lr){{{column}-{}}}", column + span - 1));
+            column += span;
+        }
+        s.push_str(&cells.join(" & "));
+        s.push_str(&format!(" \\\\\n{rules}\n"));
+    }
+    s.push_str(&header.join(" & "));
+    s.push_str(" \\\\\n\\midrule\n");
+    for row in rows {
+        let mut cells = vec![tex_label(row.label), tex_unit(row.unit)];
+        cells.extend(row.values.iter().map(|v| tex_number(*v)));
+        s.push_str(&cells.join(" & "));
+        s.push_str(" \\\\\n");
+    }
+    s.push_str("\\bottomrule\n\\end{tabular}\n");
+    s
+}
+
+/// `text` with LaTeX's special characters escaped, for running text.
+pub fn tex_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\\' => out.push_str("\\textbackslash{}"),
+            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '~' => out.push_str("\\textasciitilde{}"),
+            '^' => out.push_str("\\textasciicircum{}"),
+            '–' => out.push_str("--"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Whether a word of a metric's label is mathematics: it holds a subscript, a bar, a Greek
+/// letter, an operator or a hat, or it is the `dt` of an integral.
+fn is_math(word: &str) -> bool {
+    word == "dt" || word.chars().any(|c| "_|θτ∫−\u{302}²".contains(c))
+}
+
+/// A word of mathematics in LaTeX.
+fn tex_math(word: &str) -> String {
+    let mut out = String::new();
+    let mut chars = word.chars().peekable();
+    while let Some(c) = chars.next() {
+        if chars.peek() == Some(&'\u{302}') {
+            chars.next();
+            out.push_str(&format!("\\hat{{{c}}}"));
+            continue;
+        }
+        match c {
+            'θ' => out.push_str("\\theta "),
+            'τ' => out.push_str("\\tau "),
+            '∫' => out.push_str("\\int "),
+            '−' => out.push('-'),
+            '²' => out.push_str("^2"),
+            '|' => out.push_str("\\lvert "),
+            c => out.push(c),
+        }
+    }
+    // An opening bar before a letter, a closing one after: `\lvert` then `\rvert`.
+    let mut open = false;
+    let mut fixed = String::new();
+    for piece in out.split_inclusive("\\lvert ") {
+        if let Some(head) = piece.strip_suffix("\\lvert ") {
+            fixed.push_str(head);
+            fixed.push_str(if open { "\\rvert " } else { "\\lvert " });
+            open = !open;
+        } else {
+            fixed.push_str(piece);
+        }
+    }
+    fixed.trim_end().to_owned()
+}
+
+/// A metric's label in LaTeX: runs of mathematical words in one `$…$`, the rest as text.
+fn tex_label(label: &str) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut math: Vec<String> = Vec::new();
+    let flush = |math: &mut Vec<String>, out: &mut Vec<String>| {
+        if !math.is_empty() {
+            out.push(format!("${}$", math.join(" ")));
+            math.clear();
+        }
+    };
+    for word in label.split(' ') {
+        if is_math(word) {
+            math.push(tex_math(word));
+        } else {
+            flush(&mut math, &mut out);
+            out.push(tex_escape(word));
+        }
+    }
+    flush(&mut math, &mut out);
+    out.join(" ")
+}
+
+/// A unit for siunitx: `N·m·s` → `\si{N.m.s}`, `m²·s` → `\si{m^2.s}`, `m/s` → `\si{m/s}`.
+fn tex_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        return String::new();
+    }
+    let literal: String = unit
+        .chars()
+        .map(|c| match c {
+            '·' => ".".to_owned(),
+            '²' => "^2".to_owned(),
+            '³' => "^3".to_owned(),
+            c => c.to_string(),
+        })
+        .collect();
+    format!("\\si{{{literal}}}")
+}
+
+/// A number for siunitx: `\num{…}` with four significant digits (the Markdown table's),
+/// `--` when undefined.
+fn tex_number(v: Option<f64>) -> String {
+    match v.filter(|x| x.is_finite()) {
+        Some(x) => format!("\\num{{{}}}", format_significant(Some(x))),
+        None => "--".to_owned(),
     }
 }
 
@@ -208,6 +403,53 @@ mod tests {
             "| max \\|x\\| (`k`) | m | 2.000 | 1.000 | – | 0.5000 | – |"
         );
         assert!(md.contains("| metric | unit | a | b | c | b / a | c / a |\n| --- | --- | ---: |"));
+    }
+
+    #[test]
+    fn latex_is_a_booktabs_table_with_siunitx_numbers() {
+        let tex = table([&[Some(2.799e5), Some(1.0), None], &[None, None, None]]).latex();
+        let lines: Vec<&str> = tex.lines().collect();
+        assert!(lines[0].starts_with("% Metrics of s."));
+        assert_eq!(lines[1], "\\begin{tabular}{llrrrrr}");
+        assert_eq!(lines[2], "\\toprule");
+        assert_eq!(lines[3], "metric & unit & a & b & c & b / a & c / a \\\\");
+        assert_eq!(lines[4], "\\midrule");
+        // 1.0 / 2.799e5 = 3.573e-6 (four significant digits, as in metrics.md).
+        assert_eq!(
+            lines[5],
+            "max $\\lvert x\\rvert$ & \\si{m} & \\num{2.799e5} & \\num{1.000} & -- & \\num{3.573e-6} & -- \\\\"
+        );
+        assert_eq!(lines[6], "j & \\si{s} & -- & -- & -- & -- & -- \\\\");
+        assert_eq!(&lines[7..], ["\\bottomrule", "\\end{tabular}"]);
+    }
+
+    #[test]
+    fn metric_labels_and_units_become_latex() {
+        assert_eq!(
+            tex_label("steady-state max |z_e|"),
+            "steady-state max $\\lvert z_e\\rvert$"
+        );
+        assert_eq!(
+            tex_label("RMS of D_u − D\u{302}_u"),
+            "RMS of $D_u - \\hat{D}_u$"
+        );
+        assert_eq!(tex_label("∫|τ_r| dt"), "$\\int \\lvert \\tau _r\\rvert dt$");
+        assert_eq!(tex_label("ISE of θ_e"), "ISE of $\\theta _e$");
+        assert_eq!(tex_unit("N·m·s"), "\\si{N.m.s}");
+        assert_eq!(tex_unit("rad²·s"), "\\si{rad^2.s}");
+        assert_eq!(tex_escape("a_b & 50 %"), "a\\_b \\& 50 \\%");
+        // Every metric's label and unit converts to balanced math.
+        for d in METRICS {
+            let l = tex_label(d.label);
+            assert_eq!(l.matches('$').count() % 2, 0, "{l}");
+            assert_eq!(
+                l.matches("\\lvert").count(),
+                l.matches("\\rvert").count(),
+                "{l}"
+            );
+            assert!(!l.contains(['|', '·', '−', 'θ', 'τ']), "{l}");
+            assert!(!tex_unit(d.unit).contains(['·', '²']), "{}", d.unit);
+        }
     }
 
     #[test]

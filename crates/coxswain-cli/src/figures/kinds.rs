@@ -2,15 +2,15 @@
 //! velocities): their panels, titles, captions and legends, and how they are named.
 
 use super::data::{Run, Runs};
-use super::numbers::{mean, peak, per_run, rms_difference};
 use super::draw::{Figure, LegendEntry, Panel, Symbol, figure_height, plot_columns};
-use super::scene::UNITS_PER_PX;
-use super::size::FigureWidth;
+use super::numbers::{mean, peak, per_run, rms_difference};
 use super::panels::{
     OUTLINE_TIMES, estimate_panel, log_panel, paths_panel, reference_stroke, time_panel,
     zoom_caption,
 };
 use super::scene::Markup;
+use super::scene::UNITS_PER_PX;
+use super::size::FigureWidth;
 
 /// How the figures of a set of runs are named and numbered.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -276,7 +276,8 @@ pub(crate) fn build(
                  is readable although the curves overlap at full scale (dips to the lower edge are \
                  zero crossings)."
             );
-            let window = |column: &'static str| move |r: &Run<'_>| peak(r, column, zoom).map(|p| p.0);
+            let window =
+                |column: &'static str| move |r: &Run<'_>| peak(r, column, zoom).map(|p| p.0);
             if let (Some(z), Some(theta)) = (
                 per_run(runs, "m", window("z_e")),
                 per_run(runs, "rad", window("theta_e")),
@@ -395,7 +396,8 @@ pub(crate) fn build(
             let mut caption = "The Euclidean norms of the weight vectors of the surge and yaw \
                                networks over the whole run."
                 .to_owned();
-            let largest = |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
+            let largest =
+                |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
             if let (Some(u), Some(r)) = (
                 per_run(runs, "N", largest("W_u_norm")),
                 per_run(runs, "N·m", largest("W_r_norm")),
@@ -435,7 +437,8 @@ pub(crate) fn build(
                  transient. Right: the same over the last {zoom_len}, where the runs' inputs \
                  overlap at full scale."
             );
-            let largest = |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
+            let largest =
+                |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
             if let (Some(u), Some(r)) = (
                 per_run(runs, "N", largest("tau_u")),
                 per_run(runs, "N·m", largest("tau_r")),

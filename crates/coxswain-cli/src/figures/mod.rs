@@ -155,7 +155,14 @@ pub fn render_case(
     first_number: u32,
     velocity_number: u32,
 ) -> Result<Vec<FigureInfo>> {
-    render_case_at(case, ordcl, nn, figures_dir, (first_number, velocity_number), None)
+    render_case_at(
+        case,
+        ordcl,
+        nn,
+        figures_dir,
+        (first_number, velocity_number),
+        None,
+    )
 }
 
 /// [`render_case`] with every figure `width` wide (`None`: each its default width);

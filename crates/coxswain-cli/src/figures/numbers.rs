@@ -49,7 +49,11 @@ pub(crate) fn mean(run: &Run<'_>, column: &str, window: (f64, f64)) -> Option<f6
 /// "FT-ORDCL 2.21 mm and FT-NN 242 mm (109× FT-ORDCL's)": `value` of every run that has one,
 /// in `unit`, each after the first with its ratio to the first (when both are positive);
 /// `None` if no run has a value.
-pub(crate) fn per_run(runs: &Runs<'_>, unit: &str, value: impl Fn(&Run<'_>) -> Option<f64>) -> Option<String> {
+pub(crate) fn per_run(
+    runs: &Runs<'_>,
+    unit: &str,
+    value: impl Fn(&Run<'_>) -> Option<f64>,
+) -> Option<String> {
     let values: Vec<(&str, f64)> = runs
         .runs
         .iter()

@@ -5,7 +5,9 @@
 //! run lies on top.
 
 use super::axes::{Axis, robust_limits};
-use super::data::{Run, Runs, decimate_distance, decimate_min_max, finite_segments, index_at, windowed};
+use super::data::{
+    Run, Runs, decimate_distance, decimate_min_max, finite_segments, index_at, windowed,
+};
 use super::draw::{INK, Mark, Overflow, Panel, REFERENCE, RUN, Series};
 use super::scene::Stroke;
 

@@ -96,7 +96,8 @@ impl FromStr for FigureWidth {
         if !value.is_finite() {
             return Err(FigureWidthError::NotALength(s.to_owned()));
         }
-        Self::from_inches(value / per_inch).ok_or_else(|| FigureWidthError::OutOfRange(s.to_owned()))
+        Self::from_inches(value / per_inch)
+            .ok_or_else(|| FigureWidthError::OutOfRange(s.to_owned()))
     }
 }
 

@@ -329,9 +329,15 @@ fn render_case_writes_all_fourteen_figures() {
     }
     assert!(labels("fig10-case2-D_r").contains("D_r [kN·m]"));
     let weights = labels("fig05-case1-weights");
-    assert!(weights.contains("‖Ŵ_u‖ [kN]") && weights.contains("‖Ŵ_r‖ [kN·m]"), "{weights}");
+    assert!(
+        weights.contains("‖Ŵ_u‖ [kN]") && weights.contains("‖Ŵ_r‖ [kN·m]"),
+        "{weights}"
+    );
     let inputs = labels("fig12-case2-inputs");
-    assert!(inputs.contains("τ_u [kN]") && inputs.contains("τ_r [kN·m]"), "{inputs}");
+    assert!(
+        inputs.contains("τ_u [kN]") && inputs.contains("τ_r [kN·m]"),
+        "{inputs}"
+    );
     let vel = labels("fig14-case2-velocities");
     for want in ["u [m/s]", "v [m/s]", "r [rad/s]"] {
         assert!(vel.contains(want), "{want} missing");
@@ -556,11 +562,17 @@ fn ticks_are_nice_and_labels_readable() {
     assert_eq!(c.format(-1.0e5), "−100");
     assert_eq!(c.title(), "τ_u [kN]");
     let small = Axis::linear(0.0, 0.004, 4.0, "|z_e| [m]");
-    assert_eq!((small.format(0.003), small.title()), ("3".into(), "|z_e| [mm]".into()));
+    assert_eq!(
+        (small.format(0.003), small.title()),
+        ("3".into(), "|z_e| [mm]".into())
+    );
     // Within [0.01, 1000) the unit stays; a unit that takes no prefix gets a factor.
     assert_eq!(b.title(), "θ_e [rad]");
     let ise = Axis::linear(0.0, 6000.0, 6.0, "ISE [m²·s]");
-    assert_eq!((ise.format(4000.0), ise.title()), ("4".into(), "ISE [×10³ m²·s]".into()));
+    assert_eq!(
+        (ise.format(4000.0), ise.title()),
+        ("4".into(), "ISE [×10³ m²·s]".into())
+    );
     assert_eq!(Axis::linear(0.0, 2.0e5, 4.0, "‖Ŵ‖").title(), "‖Ŵ‖ [×10³]");
     // A nearly constant signal is not magnified.
     let flat = Axis::padded(-0.0200001, -0.0199999, "r [rad/s]");
@@ -591,13 +603,23 @@ fn sine_signal() -> Vec<f64> {
 fn a_brief_spike_does_not_stretch_the_axis() {
     // Fig 3a's case: six samples (0.06 s) of a drop to −134 kN at the start.
     let mut values = sine_signal();
-    for (k, v) in [(3, -6.7e4), (4, -1.1e5), (5, -1.34e5), (6, -1.16e5), (7, -8.9e4), (8, -6.3e4)] {
+    for (k, v) in [
+        (3, -6.7e4),
+        (4, -1.1e5),
+        (5, -1.34e5),
+        (6, -1.16e5),
+        (7, -8.9e4),
+        (8, -6.3e4),
+    ] {
         values[k] = v;
     }
     let l = robust_limits(&mut values.clone()).unwrap();
     assert!(l.clipped_lo && !l.clipped_hi, "{l:?}");
     // The sine's own range is kept whole: [−20, 80] kN.
-    assert!(l.lo <= -2.0e4 && l.lo > -7.0e4 && l.hi >= 8.0e4 - 1.0, "{l:?}");
+    assert!(
+        l.lo <= -2.0e4 && l.lo > -7.0e4 && l.hi >= 8.0e4 - 1.0,
+        "{l:?}"
+    );
     // Without the spike, or with a slow decay from the initial state (the first 5 s, 1.7 % of
     // the samples, from 12 m down: fig 2a's z_e), nothing is clipped.
     assert_eq!(
@@ -653,7 +675,11 @@ fn a_clipped_panel_marks_what_it_leaves_out() {
     )
     .unwrap();
     let du = figs.iter().find(|f| f.stem == "D_u").unwrap();
-    assert!(!std::fs::read_to_string(&du.svg_path).unwrap().contains("overflow"));
+    assert!(
+        !std::fs::read_to_string(&du.svg_path)
+            .unwrap()
+            .contains("overflow")
+    );
 }
 
 #[test]

@@ -228,8 +228,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
     create_out_dir(&args.out)?;
-    write_all(&args.out, &manifest, &rows, args.figures.figure_width)
-        .map_err(Failure::runtime)?;
+    write_all(&args.out, &manifest, &rows, args.figures.figure_width).map_err(Failure::runtime)?;
     let failed = rows.iter().filter(|r| !r.completed()).count();
     println!(
         "{}: merged {} shard(s), {} runs x {} variants ({failed} failed) -> {}",

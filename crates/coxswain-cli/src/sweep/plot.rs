@@ -173,7 +173,10 @@ fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, St
         .iter()
         .map(|(_, l)| text_width(l, &tick))
         .fold(0.0, f64::max);
-    let px = (width.px(), 2 * (f64::from(H) / UNITS_PER_PX / 2.0).round() as u32);
+    let px = (
+        width.px(),
+        2 * (f64::from(H) / UNITS_PER_PX / 2.0).round() as u32,
+    );
     let (w, h) = (
         (f64::from(px.0) * UNITS_PER_PX).round(),
         (f64::from(px.1) * UNITS_PER_PX).round(),
@@ -460,8 +463,16 @@ mod tests {
         // Linear: plain decimals, the unit scaled (1.8e5–3e5 N is 180–300 kN).
         let lin = value_axis(1.8e5, 3.0e5, false, "max |τ_u| [N]");
         assert_eq!(lin.title, "max |τ_u| [kN]");
-        assert!(lin.ticks.iter().any(|(v, l)| *v == 2.0e5 && l == "200"), "{:?}", lin.ticks);
-        assert!(lin.ticks.iter().all(|(_, l)| l.chars().all(|c| c.is_ascii_digit() || c == '.')));
+        assert!(
+            lin.ticks.iter().any(|(v, l)| *v == 2.0e5 && l == "200"),
+            "{:?}",
+            lin.ticks
+        );
+        assert!(
+            lin.ticks
+                .iter()
+                .all(|(_, l)| l.chars().all(|c| c.is_ascii_digit() || c == '.'))
+        );
     }
 
     #[test]
