@@ -415,9 +415,9 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         if let Some(e) = &r.outcome.error {
             eprintln!("error: {} with {}: run failed: {e}", c.scenario, r.label);
             eprintln!(
-                "error: {} keeps the {} finite rows before the fault",
+                "error: {} keeps the {} before the fault",
                 r.dir.join("timeseries.csv").display(),
-                r.outcome.rows
+                crate::scenario::problem::plural(r.outcome.rows, "finite row")
             );
         }
     }

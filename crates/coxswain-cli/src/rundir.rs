@@ -66,9 +66,9 @@ pub fn run_command(
     if let Some(e) = &outcome.error {
         eprintln!("error: run failed: {e}");
         eprintln!(
-            "error: {} keeps the {} finite rows before the fault; summary.json says \"status\": \"failed\"",
+            "error: {} keeps the {} before the fault; summary.json says \"status\": \"failed\"",
             out.join("timeseries.csv").display(),
-            outcome.rows
+            crate::scenario::problem::plural(outcome.rows, "finite row")
         );
         return Ok(ExitCode::from(1));
     }

@@ -119,7 +119,10 @@ function check(frame) {
     out.figures.push(rec);
     for (const m of fig.querySelectorAll("img, svg")) {
       const r = m.getBoundingClientRect(), cs = win.getComputedStyle(m);
-      const item = { tag: m.tagName.toLowerCase(), shownWidth: r.width, shownHeight: r.height,
+      // The size shown: the content box (the border box less its borders).
+      const bw = parseFloat(cs.borderLeftWidth) + parseFloat(cs.borderRightWidth);
+      const bh = parseFloat(cs.borderTopWidth) + parseFloat(cs.borderBottomWidth);
+      const item = { tag: m.tagName.toLowerCase(), shownWidth: r.width - bw, shownHeight: r.height - bh,
                      display: cs.display, visibility: cs.visibility, opacity: cs.opacity };
       rec.items.push(item);
       if (item.tag === "img") {

@@ -5,7 +5,7 @@ use std::f64::consts::FRAC_PI_2;
 use super::controllers;
 use super::keys;
 use super::model::{CheckedScenario, Scenario};
-use super::problem::Problem;
+use super::problem::{Problem, number};
 use super::reader;
 
 impl Scenario {
@@ -28,7 +28,7 @@ impl Scenario {
         let num = |out: &mut Vec<Problem>, key: &str, v: f64, rule: &str| {
             out.push(Problem {
                 key: key.into(),
-                value: v.to_string(),
+                value: number(v),
                 rule: rule.into(),
             })
         };
@@ -36,7 +36,7 @@ impl Scenario {
             for v in vs {
                 out.push(Problem {
                     key: reader::join(prefix, &v.field),
-                    value: v.value.to_string(),
+                    value: number(v.value),
                     rule: v.rule,
                 });
             }
@@ -66,14 +66,14 @@ impl Scenario {
                     &mut out,
                     "step",
                     self.step,
-                    &format!("must not exceed duration = {} s", self.duration),
+                    &format!("must not exceed duration = {} s", number(self.duration)),
                 );
             } else if self.duration / self.step > 1e9 {
                 num(
                     &mut out,
                     "duration",
                     self.duration,
-                    &format!("must be at most 1e9 steps of {} s", self.step),
+                    &format!("must be at most 1e9 steps of {} s", number(self.step)),
                 );
             }
         }
@@ -127,8 +127,8 @@ impl Scenario {
                     te.theta_e,
                     &format!(
                         "the initial |cos theta_e| = {} must be >= controller.min_cos_theta_e = {} (alpha_u of (13) divides by cos theta_e)",
-                        te.cos_theta_e.abs(),
-                        limits.0
+                        number(te.cos_theta_e.abs()),
+                        number(limits.0)
                     ),
                 );
             }

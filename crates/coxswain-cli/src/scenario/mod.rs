@@ -18,7 +18,7 @@ pub mod erased;
 pub mod keys;
 mod model;
 pub mod paths;
-mod problem;
+pub mod problem;
 mod read;
 pub mod reader;
 

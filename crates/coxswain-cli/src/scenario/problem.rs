@@ -25,6 +25,30 @@ impl fmt::Display for Problem {
     }
 }
 
+/// A number as a message shows it: the shortest form that reads back as the same `f64`, in
+/// exponent form (`1e300`, `2.5e-7`) when plain digits would run long (|v| ≥ 10¹⁶ or below
+/// 10⁻⁵), and the non-finite values spelt as TOML spells them: `nan`, `inf`, `-inf`.
+pub fn number(v: f64) -> String {
+    if v.is_nan() {
+        "nan".to_owned()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.to_owned()
+    } else if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// `count` and `noun`, in the plural unless `count` is 1: `1 row`, `0 rows`, `3 rows`.
+pub fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
 /// Every problem of one scenario file.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub struct ScenarioError {
@@ -44,5 +68,29 @@ impl fmt::Display for ScenarioError {
             write!(f, "{}: {p}", self.file)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short_and_non_finite_values_spelt_once() {
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(5e299), "5e299");
+        assert_eq!(number(-2.5e-7), "-2.5e-7");
+        assert_eq!(number(0.01), "0.01");
+        assert_eq!(number(300.0), "300");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(f64::NAN), "nan");
+        assert_eq!(number(f64::NEG_INFINITY), "-inf");
+        // Round trip: what is shown reads back as the same number.
+        for v in [1e300, 0.1 + 0.2, 1.0 / 3.0, 123456.789, 3e-9] {
+            assert_eq!(number(v).parse::<f64>().unwrap(), v);
+        }
+        assert_eq!(plural(1, "row"), "1 row");
+        assert_eq!(plural(0, "row"), "0 rows");
+        assert_eq!(plural(2, "row"), "2 rows");
     }
 }

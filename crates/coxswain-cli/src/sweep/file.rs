@@ -45,6 +45,19 @@ impl Dist {
     }
 }
 
+impl std::fmt::Display for Dist {
+    /// As written in a sweep file, e.g. `{ relative_normal = 0.1 }`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::scenario::problem::number as n;
+        match *self {
+            Self::Uniform(a, b) => write!(f, "{{ uniform = [{}, {}] }}", n(a), n(b)),
+            Self::Normal(m, s) => write!(f, "{{ normal = [{}, {}] }}", n(m), n(s)),
+            Self::RelativeNormal(s) => write!(f, "{{ relative_normal = {} }}", n(s)),
+            Self::RelativeUniform(w) => write!(f, "{{ relative_uniform = {} }}", n(w)),
+        }
+    }
+}
+
 /// A named controller configuration every run is done with.
 #[derive(Debug, Clone)]
 pub struct Variant {
@@ -211,7 +224,7 @@ fn parse_dist(r: &mut Reader, key: &str, v: Value) -> Option<Dist> {
             if !(x.is_finite() && x >= 0.0) {
                 r.problem(
                     format!("{key}.{name}"),
-                    x.to_string(),
+                    crate::scenario::problem::number(x),
                     "must be finite and >= 0",
                 );
                 return None;
@@ -429,7 +442,7 @@ impl Sweep {
                 if d.is_relative() && k.base_value(&b) == 0.0 {
                     problems.push(problem(
                         &format!("vary.{}", k.name()),
-                        format!("{d:?}"),
+                        d.to_string(),
                         "a relative distribution needs a non-zero base value (use uniform or normal)",
                     ));
                 }
