@@ -379,7 +379,7 @@ fn chromium_or_skip() -> Option<PathBuf> {
         Some(path) => Some(path),
         None if required => panic!(
             "headless Chromium is required (COXSWAIN_REQUIRE_BROWSER=1) and was not found on \
-             PATH (chromium, chromium-browser, google-chrome) nor in $COXSWAIN_CHROMIUM. {INSTALL}"
+             PATH (chromium, chromium-browser, google-chrome) nor in $COXSWAIN_CHROMIUM ({INSTALL})"
         ),
         None => {
             notice(&format!(

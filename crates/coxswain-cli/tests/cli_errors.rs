@@ -204,7 +204,7 @@ fn bad_enumerations() {
 fn non_positive_step_and_duration() {
     rejects("step = 0\n", "step", "0", "must be finite and > 0");
     rejects("step = -0.01\n", "step", "-0.01", "must be finite and > 0");
-    rejects("step = nan\n", "step", "NaN", "must be finite and > 0");
+    rejects("step = nan\n", "step", "nan", "must be finite and > 0");
     rejects("duration = 0\n", "duration", "0", "must be finite and > 0");
     rejects(
         "duration = -5\n",
@@ -296,7 +296,7 @@ fn non_finite_values() {
     rejects(
         "[initial]\nphi = nan\n",
         "initial.phi",
-        "NaN",
+        "nan",
         "must be finite",
     );
     rejects(
@@ -308,7 +308,7 @@ fn non_finite_values() {
     rejects(
         "[disturbance]\nf_u_scale = nan\n",
         "disturbance.f_u_scale",
-        "NaN",
+        "nan",
         "must be finite",
     );
     rejects(
@@ -320,7 +320,7 @@ fn non_finite_values() {
     rejects(
         "[reference]\nkind = \"line\"\nvx = nan\n",
         "reference.vx",
-        "NaN",
+        "nan",
         "must be finite",
     );
 }
@@ -474,7 +474,7 @@ fn metrics_and_limits_rules() {
     rejects(
         "[limits]\nmax_tau_r = nan\n",
         "limits.max_tau_r",
-        "NaN",
+        "nan",
         "must be > 0",
     );
 }

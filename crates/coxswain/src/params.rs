@@ -260,6 +260,20 @@ pub struct Violation {
     pub rule: String,
 }
 
+/// A number for a rule's text: its shortest round-trip form, in exponent form (`1e300`) when
+/// plain digits would run long (|v| ≥ 10¹⁶ or below 10⁻⁵), non-finite values as `nan`, `inf`.
+pub fn show(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        (if v > 0.0 { "inf" } else { "-inf" }).into()
+    } else if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl Violation {
     /// A violation of `rule` by `field = value`.
     pub fn new(field: impl Into<String>, value: f64, rule: impl Into<String>) -> Self {

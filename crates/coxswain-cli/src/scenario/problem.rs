@@ -29,15 +29,7 @@ impl fmt::Display for Problem {
 /// exponent form (`1e300`, `2.5e-7`) when plain digits would run long (|v| ≥ 10¹⁶ or below
 /// 10⁻⁵), and the non-finite values spelt as TOML spells them: `nan`, `inf`, `-inf`.
 pub fn number(v: f64) -> String {
-    if v.is_nan() {
-        "nan".to_owned()
-    } else if v.is_infinite() {
-        if v > 0.0 { "inf" } else { "-inf" }.to_owned()
-    } else if v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
+    coxswain::params::show(v)
 }
 
 /// `count` and `noun`, in the plural unless `count` is 1: `1 row`, `0 rows`, `3 rows`.

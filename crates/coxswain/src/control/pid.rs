@@ -205,7 +205,7 @@ impl PidParams {
                 self.t_f,
                 format!(
                     "must exceed step / 2 = {} s (forward Euler of the α̇ filter is unstable otherwise)",
-                    step / 2.0
+                    crate::params::show(step / 2.0)
                 ),
             ));
         }

@@ -416,7 +416,8 @@ impl FtOrdclParams {
                 "tau_d",
                 self.tau_d,
                 format!(
-                    "must be at least one step (step = {step} s): the window needs one interval"
+                    "must be at least one step (step = {} s): the window needs one interval",
+                    crate::params::show(step)
                 ),
             ));
         }
@@ -426,7 +427,7 @@ impl FtOrdclParams {
                 self.t_f,
                 format!(
                     "must exceed step / 2 = {} s (forward Euler of the α̇ filter is unstable otherwise)",
-                    step / 2.0
+                    crate::params::show(step / 2.0)
                 ),
             ));
         }
@@ -452,7 +453,7 @@ impl FtOrdclParams {
                 out.push(Violation::new(
                     "tau_d",
                     self.tau_d,
-                    format!("the recorded-data window (round(tau_d / step) + 1) * nodes = {values} values must hold at most {MAX_WINDOW_VALUES}: use a shorter tau_d or a coarser grid"),
+                    format!("the recorded-data window (round(tau_d / step) + 1) * nodes = {} values must hold at most {MAX_WINDOW_VALUES}: use a shorter tau_d or a coarser grid", crate::params::show(values)),
                 ));
             }
         }
