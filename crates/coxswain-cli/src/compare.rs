@@ -175,7 +175,7 @@ struct Tick<'a>(&'a ProgressBar);
 
 impl StepObserver for Tick<'_> {
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if record.k % 1000 == 0 {
+        if record.k.is_multiple_of(1000) {
             self.0.inc(1000);
         }
         ControlFlow::Continue(())

@@ -298,7 +298,7 @@ pub struct Decimate<O> {
 
 impl<O: StepObserver> StepObserver for Decimate<O> {
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if record.k % self.every.max(1) == 0 {
+        if record.k.is_multiple_of(self.every.max(1)) {
             self.inner.observe(record)
         } else {
             ControlFlow::Continue(())

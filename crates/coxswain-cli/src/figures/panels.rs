@@ -22,6 +22,9 @@ pub(crate) fn reference_stroke() -> Stroke {
     Stroke::dashed(INK, 1.0, &REFERENCE_DASH)
 }
 
+/// Pieces of (x, y) samples.
+type Pieces = Vec<Vec<(f64, f64)>>;
+
 /// The time series `column` of a run over `window`: its finite pieces as logged, and decimated
 /// to `columns` pixel columns; `None` if the run does not have it.
 fn time_series(
@@ -29,7 +32,7 @@ fn time_series(
     column: &str,
     window: (f64, f64),
     columns: usize,
-) -> Option<(Vec<Vec<(f64, f64)>>, Series)> {
+) -> Option<(Pieces, Series)> {
     let (t, y) = (run.get("t")?, run.get(column)?);
     let raw = windowed(t, y, window, |v| v);
     let series = Series {

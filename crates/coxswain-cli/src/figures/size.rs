@@ -5,7 +5,7 @@
 //! page as many inches, and its PNG as many pixels. By default each figure takes the width of
 //! a column of a two-column paper (3.5 in) or of the whole text (7 in), as its panels need;
 //! `--figure-width` gives every figure the same width instead. The fonts keep their size
-//! (tick labels 7.5 pt, see [`super::scene::UNITS_PER_PX`]) whatever the width: a narrower
+//! (tick labels 7.5 pt: the layout has 1.5 drawing units per CSS pixel) whatever the width: a narrower
 //! figure has smaller panels, not smaller text.
 
 use std::fmt;

@@ -637,9 +637,7 @@ fn a_brief_spike_does_not_stretch_the_axis() {
 fn a_clipped_panel_marks_what_it_leaves_out() {
     let mut trace = synthetic_trace("spike", 1e-3, 30_001);
     let d_hat = trace.get_mut("D_u_hat").unwrap();
-    for k in 3..9 {
-        d_hat[k] = -1.34e5;
-    }
+    d_hat[3..9].fill(-1.34e5);
     d_hat[5] = -2.0e5;
     let runs = [FigureRun {
         label: "spiky",
