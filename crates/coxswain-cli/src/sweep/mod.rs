@@ -80,6 +80,9 @@ pub struct SweepArgs {
     /// Re-run run K alone with every variant, writing `DIR/run-K-<variant>/` time series.
     #[arg(long, value_name = "K")]
     pub rerun: Option<usize>,
+    /// The plots' width (`--figure-width`).
+    #[command(flatten)]
+    pub figures: crate::figures::FigureArgs,
 }
 
 /// `coxswain merge` arguments.
@@ -91,6 +94,9 @@ pub struct MergeArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// The plots' width (`--figure-width`).
+    #[command(flatten)]
+    pub figures: crate::figures::FigureArgs,
 }
 
 /// A `--shard` value that is not `I/N` with `0 <= I < N`, or an `auto` that cannot be
@@ -243,7 +249,7 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
         )));
     }
     let elapsed = start.elapsed().as_secs_f64();
-    let (summary, failed) = write_outputs(&args.out, &manifest, count == 1, |f| {
+    let (summary, failed) = write_outputs(&args.out, &manifest, count == 1, args.figures.figure_width, |f| {
         log.for_each_run(&manifest, |rows| rows.into_iter().try_for_each(&mut *f))
     })
     .map_err(Failure::runtime)?;
@@ -346,7 +352,7 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
     let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
     let _lock = claim_out_dir(&args.out, "--out")?;
-    let (summary, failed) = write_outputs(&args.out, &manifest, true, |f| {
+    let (summary, failed) = write_outputs(&args.out, &manifest, true, args.figures.figure_width, |f| {
         rows.iter().cloned().try_for_each(&mut *f)
     })
     .map_err(Failure::runtime)?;
@@ -371,9 +377,18 @@ pub fn write_shard(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()>
 }
 
 /// Writes every output of a whole sweep: `runs.csv`, `manifest.json`, `summary.json`,
-/// `summary.md`, `plots/*.{svg,png}` and `report.html`.
-pub fn write_all(dir: &Path, m: &Manifest, rows: &[Row]) -> anyhow::Result<()> {
-    write_outputs(dir, m, true, |f| rows.iter().cloned().try_for_each(&mut *f)).map(|_| ())
+/// `summary.md`, `plots/*.{svg,png,pdf}` (`width` wide, `None`: their default) and
+/// `report.html`.
+pub fn write_all(
+    dir: &Path,
+    m: &Manifest,
+    rows: &[Row],
+    width: Option<crate::figures::FigureWidth>,
+) -> anyhow::Result<()> {
+    write_outputs(dir, m, true, width, |f| {
+        rows.iter().cloned().try_for_each(&mut *f)
+    })
+    .map(|_| ())
 }
 
 /// A source of rows in run order: it calls its argument on each.
@@ -388,6 +403,7 @@ pub fn write_outputs(
     dir: &Path,
     m: &Manifest,
     whole: bool,
+    width: Option<crate::figures::FigureWidth>,
     rows: impl FnOnce(RowSink<'_>) -> anyhow::Result<()>,
 ) -> anyhow::Result<(Option<Summary>, usize)> {
     let csv_path = dir.join("runs.csv");
@@ -424,7 +440,7 @@ pub fn write_outputs(
                 .finish()
                 .context("cannot read the summary's temporary files")?;
             let plots =
-                plot::render_all(&dir.join("plots"), &s).context("drawing the sweep plots")?;
+                plot::render_all(&dir.join("plots"), &s, width).context("drawing the sweep plots")?;
             write_atomic(
                 &dir.join("summary.json"),
                 &to_pretty(&stats::summary_json(m, &s)),
