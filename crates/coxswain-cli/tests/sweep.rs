@@ -201,6 +201,34 @@ fn three_shards_merged_equal_one_process() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("different sweep"));
+    // The merge streams the shards in (run, variant) order: a shard whose rows are out of
+    // that order is named, with the line.
+    let shuffled = dir.path().join("shuffled");
+    std::fs::create_dir(&shuffled).unwrap();
+    std::fs::copy(
+        Path::new(&shards[0]).join("manifest.json"),
+        shuffled.join("manifest.json"),
+    )
+    .unwrap();
+    let text = read(&Path::new(&shards[0]).join("runs.csv"));
+    let mut lines: Vec<&str> = text.lines().collect();
+    assert!(lines.len() > 3, "shard 0/3 of 7 runs has rows to swap");
+    lines.swap(1, 2);
+    std::fs::write(shuffled.join("runs.csv"), lines.join("\n") + "\n").unwrap();
+    let o = coxswain(&[
+        "merge",
+        shuffled.to_str().unwrap(),
+        &shards[1],
+        &shards[2],
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("line 3") && err.contains("out of (run, variant) order"),
+        "{err}"
+    );
     assert!(!bad.exists(), "a failed merge writes nothing");
 }
 

@@ -19,6 +19,7 @@
 //! This module holds the commands: it runs the indices, then writes the outputs.
 
 pub mod file;
+pub mod merge;
 pub mod plot;
 pub mod resume;
 pub mod spill;
@@ -249,9 +250,13 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
         )));
     }
     let elapsed = start.elapsed().as_secs_f64();
-    let (summary, failed) = write_outputs(&args.out, &manifest, count == 1, args.figures.figure_width, |f| {
-        log.for_each_run(&manifest, |rows| rows.into_iter().try_for_each(&mut *f))
-    })
+    let (summary, failed) = write_outputs(
+        &args.out,
+        &manifest,
+        count == 1,
+        args.figures.figure_width,
+        |f| log.for_each_run(&manifest, |rows| rows.into_iter().try_for_each(&mut *f)),
+    )
     .map_err(Failure::runtime)?;
     std::fs::remove_file(log.path())
         .with_context(|| format!("cannot remove {}", log.path().display()))
@@ -350,12 +355,14 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 
 /// `coxswain merge`.
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
-    let (manifest, rows) = table::merge(&args.dirs).map_err(Failure::input)?;
+    let shards = merge::check(&args.dirs).map_err(Failure::input)?;
+    let manifest = &shards.manifest;
     let _lock = claim_out_dir(&args.out, "--out")?;
-    let (summary, failed) = write_outputs(&args.out, &manifest, true, args.figures.figure_width, |f| {
-        rows.iter().cloned().try_for_each(&mut *f)
-    })
-    .map_err(Failure::runtime)?;
+    let (summary, failed) =
+        write_outputs(&args.out, manifest, true, args.figures.figure_width, |f| {
+            shards.for_each_row(f)
+        })
+        .map_err(Failure::runtime)?;
     say!(
         "{}: merged {} shard(s), {} runs x {} variants ({failed} failed) -> {}",
         manifest.sweep,
@@ -439,8 +446,8 @@ pub fn write_outputs(
             let s = s
                 .finish()
                 .context("cannot read the summary's temporary files")?;
-            let plots =
-                plot::render_all(&dir.join("plots"), &s, width).context("drawing the sweep plots")?;
+            let plots = plot::render_all(&dir.join("plots"), &s, width)
+                .context("drawing the sweep plots")?;
             write_atomic(
                 &dir.join("summary.json"),
                 &to_pretty(&stats::summary_json(m, &s)),

@@ -3,7 +3,6 @@
 //! [`stats`](super::stats).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 use coxswain::metrics::METRICS;
 use serde_json::{Value, json};
@@ -308,103 +307,4 @@ pub fn parse_rows<'a>(
         });
     }
     Ok(rows)
-}
-
-/// Reads shard directories and combines them into the rows one machine would have written.
-/// Fails (one line per problem) when the shards come from different sweeps, or a run is
-/// missing or present twice.
-pub fn merge(dirs: &[PathBuf]) -> Result<(Manifest, Vec<Row>), MergeError> {
-    let mut problems = Vec::new();
-    let mut first: Option<Manifest> = None;
-    let mut rows = Vec::new();
-    for dir in dirs {
-        let mpath = dir.join("manifest.json");
-        let m = match std::fs::read_to_string(&mpath) {
-            Err(e) => {
-                problems.push(format!("{}: cannot read: {e}", mpath.display()));
-                continue;
-            }
-            Ok(t) => match serde_json::from_str::<Value>(&t)
-                .ok()
-                .as_ref()
-                .and_then(Manifest::from_json)
-            {
-                Some(m) => m,
-                None => {
-                    problems.push(format!("{}: not a sweep manifest", mpath.display()));
-                    continue;
-                }
-            },
-        };
-        if let Some(f) = &first {
-            if f.hash != m.hash || f.vary != m.vary || f.variants != m.variants || f.runs != m.runs
-            {
-                problems.push(format!(
-                    "{}: from a different sweep (hash {} of {} vs hash {} of {}): every shard must come from the same sweep file, base scenario and coxswain version",
-                    mpath.display(),
-                    m.hash,
-                    m.sweep_file,
-                    f.hash,
-                    f.sweep_file
-                ));
-                continue;
-            }
-        } else {
-            first = Some(m.clone());
-        }
-        let cpath = dir.join("runs.csv");
-        match std::fs::read_to_string(&cpath) {
-            Err(e) => problems.push(format!("{}: cannot read: {e}", cpath.display())),
-            Ok(t) => match parse_runs_csv(&m, &t, &cpath.display().to_string()) {
-                Ok(r) => rows.extend(r),
-                Err(e) => problems.extend(e.lines),
-            },
-        }
-    }
-    let Some(mut m) = first else {
-        return Err(MergeError { lines: problems });
-    };
-    let nv = m.variants.len();
-    let vidx = |name: &str| m.variants.iter().position(|v| v == name);
-    let mut seen = vec![vec![0usize; nv]; m.runs];
-    for r in &rows {
-        match vidx(&r.variant) {
-            Some(i) if r.run < m.runs => seen[r.run][i] += 1,
-            _ => problems.push(format!(
-                "run {} variant {}: not part of the sweep ({} runs, variants {})",
-                r.run,
-                r.variant,
-                m.runs,
-                m.variants.join(", ")
-            )),
-        }
-    }
-    let mut missing = Vec::new();
-    for (run, per) in seen.iter().enumerate() {
-        for (i, &n) in per.iter().enumerate() {
-            if n == 0 {
-                missing.push(format!("{run}/{}", m.variants[i]));
-            } else if n > 1 {
-                problems.push(format!(
-                    "run {run} variant {}: present {n} times",
-                    m.variants[i]
-                ));
-            }
-        }
-    }
-    if !missing.is_empty() {
-        let shown: Vec<&str> = missing.iter().take(10).map(String::as_str).collect();
-        problems.push(format!(
-            "{} (run/variant) missing, e.g. {}: merge every shard of the sweep",
-            missing.len(),
-            shown.join(", ")
-        ));
-    }
-    if !problems.is_empty() {
-        return Err(MergeError { lines: problems });
-    }
-    rows.sort_by_key(|r| (r.run, vidx(&r.variant)));
-    m.shard_index = 0;
-    m.shard_count = 1;
-    Ok((m, rows))
 }
