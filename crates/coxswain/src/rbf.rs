@@ -220,9 +220,28 @@ impl RbfBasis {
         ]
     }
 
+    /// The shape of the centre grid: the number of centres along `u`, `v`, `r`.
+    pub fn shape(&self) -> [usize; 3] {
+        self.params.centers.each_ref().map(Vec::len)
+    }
+
     /// (10b): writes `Φ(X(ν))` into `out` (length [`RbfBasis::len`]). Allocates nothing.
+    ///
+    /// The reference 5 × 3 × 3 grid takes the fixed-size kernel [`RbfBasis::evaluate_fixed`],
+    /// which gives the same values to the last bit.
     pub fn evaluate(&mut self, nu: [f64; 3], out: &mut [f64]) {
         debug_assert_eq!(out.len(), self.len());
+        if let Ok(out) = <&mut [f64; 45]>::try_from(&mut *out) {
+            if self.evaluate_fixed::<5, 3, 3, 45>(nu, out) {
+                return;
+            }
+        }
+        self.evaluate_generic(nu, out);
+    }
+
+    /// [`RbfBasis::evaluate`] for any grid: the factors into the per-dimension scratch, then
+    /// their outer products.
+    fn evaluate_generic(&mut self, nu: [f64; 3], out: &mut [f64]) {
         let x = self.input(nu);
         let w = self.inv_width_sq;
         for (((factors, centers), x), grid) in self
@@ -233,10 +252,7 @@ impl RbfBasis {
             .zip(&self.grids)
         {
             if grid.is_none_or(|g| !g.evaluate(x, w, centers, factors)) {
-                for (f, c) in factors.iter_mut().zip(centers) {
-                    let e = x - c;
-                    *f = (-e * e * w).exp();
-                }
+                direct_factors(x, w, centers, factors);
             }
         }
         // Φ_(i,j,k) = (e_u[i] e_v[j]) e_r[k]: the products e_u[i] e_v[j], then those times e_r.
@@ -245,12 +261,78 @@ impl RbfBasis {
         outer_product(out, &self.uv, fr);
     }
 
+    /// The fixed-size kernel for a grid of `NU × NV × NR = N` centres: writes `Φ(X(ν))` into
+    /// `out` and returns `true`; returns `false`, writing nothing, when the grid has another
+    /// shape.
+    ///
+    /// The values are those of [`RbfBasis::evaluate`] to the last bit (the same
+    /// per-dimension factors, the same products `(e_u[i] e_v[j]) e_r[k]`), but every loop has
+    /// a compile-time length: the factors live in registers, the products are unrolled, and
+    /// there is no scratch space and no bounds check.
+    #[inline]
+    pub fn evaluate_fixed<const NU: usize, const NV: usize, const NR: usize, const N: usize>(
+        &self,
+        nu: [f64; 3],
+        out: &mut [f64; N],
+    ) -> bool {
+        let [cu, cv, cr] = &self.params.centers;
+        let (Ok(cu), Ok(cv), Ok(cr)) = (
+            <&[f64; NU]>::try_from(&cu[..]),
+            <&[f64; NV]>::try_from(&cv[..]),
+            <&[f64; NR]>::try_from(&cr[..]),
+        ) else {
+            return false;
+        };
+        if NU * NV * NR != N {
+            return false;
+        }
+        let x = self.input(nu);
+        let w = self.inv_width_sq;
+        let fu = fixed_factors(x[0], w, cu, &self.grids[0]);
+        let fv = fixed_factors(x[1], w, cv, &self.grids[1]);
+        let fr = fixed_factors(x[2], w, cr, &self.grids[2]);
+        for (a, plane) in fu.iter().zip(out.chunks_exact_mut(NV * NR)) {
+            for (b, row) in fv.iter().zip(plane.chunks_exact_mut(NR)) {
+                let ab = a * b;
+                for (c, o) in fr.iter().zip(row) {
+                    *o = ab * c;
+                }
+            }
+        }
+        true
+    }
+
     /// The centre of node `h` in input space `X` (for tests and plots).
     pub fn center(&self, h: usize) -> [f64; 3] {
         let c = &self.params.centers;
         let (nv, nr) = (c[1].len(), c[2].len());
         [c[0][h / (nv * nr)], c[1][(h / nr) % nv], c[2][h % nr]]
     }
+}
+
+/// `e_i = exp(−(x − c_i)² w)` for every centre, one exponential each.
+#[inline(always)]
+fn direct_factors(x: f64, w: f64, centers: &[f64], factors: &mut [f64]) {
+    for (f, c) in factors.iter_mut().zip(centers) {
+        let e = x - c;
+        *f = (-e * e * w).exp();
+    }
+}
+
+/// The factors of one dimension of `N` centres, as [`RbfBasis::evaluate`] computes them: by
+/// the recurrence where it applies, else directly.
+#[inline(always)]
+fn fixed_factors<const N: usize>(
+    x: f64,
+    w: f64,
+    centers: &[f64; N],
+    grid: &Option<UniformGrid>,
+) -> [f64; N] {
+    let mut factors = [0.0; N];
+    if grid.is_none_or(|g| !g.evaluate(x, w, centers, &mut factors)) {
+        direct_factors(x, w, centers, &mut factors);
+    }
+    factors
 }
 
 /// `out[i n + j] = left[i] · right[j]` with `n = right.len()` and `out.len() = left.len() · n`.
@@ -336,6 +418,52 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The fixed-size kernel gives the generic evaluation's values to the last bit on the
+    /// reference grid (by the recurrence: every dimension is equally spaced), on an unequally
+    /// spaced 5 × 3 × 3 grid (direct exponentials), inside the grid, beyond it and beyond the
+    /// recurrence's reach (8 spacings out, where it hands over to the direct form); and it
+    /// declines other shapes.
+    #[test]
+    fn fixed_kernel_matches_the_generic_evaluation_bit_for_bit() {
+        let uneven = RbfParams {
+            centers: [
+                vec![-2.0, -0.9, 0.1, 1.0, 2.2],
+                vec![-1.0, 0.1, 1.0],
+                vec![-1.0, 0.0, 1.1],
+            ],
+            ..RbfParams::default()
+        };
+        for params in [RbfParams::default(), uneven] {
+            let mut basis = RbfBasis::new(params);
+            let (mut fixed, mut generic) = (vec![0.0; 45], vec![0.0; 45]);
+            for i in 0..2_000 {
+                let x = i as f64 * 0.37;
+                // Scaled inputs sweep about ±12 spacings in u, ±25 in v and r.
+                let nu = [
+                    30.0 * (0.011 * x).sin(),
+                    12.5 * (0.017 * x).cos(),
+                    2.5 * (0.013 * x).sin(),
+                ];
+                let out: &mut [f64; 45] = (&mut fixed[..]).try_into().unwrap();
+                assert!(basis.evaluate_fixed::<5, 3, 3, 45>(nu, out));
+                basis.evaluate_generic(nu, &mut generic);
+                for h in 0..45 {
+                    assert_eq!(fixed[h].to_bits(), generic[h].to_bits(), "ν = {nu:?}, node {h}");
+                }
+            }
+        }
+        let basis = RbfBasis::new(RbfParams {
+            centers: [vec![0.0; 5], vec![0.0; 3], vec![0.0; 2]],
+            ..RbfParams::default()
+        });
+        let mut out = [f64::NAN; 45];
+        assert!(!basis.evaluate_fixed::<5, 3, 3, 45>([0.0; 3], &mut out));
+        assert!(out.iter().all(|v| v.is_nan()), "nothing written");
+        let basis = RbfBasis::new(RbfParams::default());
+        let mut out = [f64::NAN; 30];
+        assert!(!basis.evaluate_fixed::<5, 3, 2, 30>([0.0; 3], &mut out));
     }
 
     /// On equally spaced grids the recurrence agrees with the direct exponentials to a few

@@ -248,7 +248,7 @@ fn initial_weights_and_observer_estimates_are_configurable() {
     assert!((out.tau_r - (default.tau_r + 7.0)).abs() < 1e-6);
     // reset() returns to the configured initial weights.
     c.reset();
-    assert_eq!(c.weights_u(), &[1.0; 45][..]);
+    assert_eq!(c.weights_u().collect::<Vec<_>>(), [1.0; 45]);
 
     // A weight vector of the wrong length is rejected with its rule.
     reference_params.initial_weights_r = vec![0.0; 3];

@@ -141,10 +141,11 @@ fn step_finite(
     ]
     .iter()
     .chain(diagnostics)
-    .chain(controller.weights_u())
-    .chain(controller.weights_r())
     .chain(controller.basis_values())
     .chain(controller.window_basis_integral())
+    .copied()
+    .chain(controller.weights_u())
+    .chain(controller.weights_r())
     .all(|v| v.is_finite())
 }
 

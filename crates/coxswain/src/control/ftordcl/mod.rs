@@ -10,7 +10,7 @@ pub mod params;
 pub mod window;
 
 use self::observer::DisturbanceObserver;
-use self::window::{RecordedWindow, WindowSample};
+use self::window::{PendingScalars, RecordedWindow, WindowSample};
 use crate::control::controller::{
     Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
     InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
@@ -84,18 +84,33 @@ struct Channels {
 /// Call [`Controller::step`] once per period `h` at `t_k = k h`; the first call initialises the
 /// filters (`a(0) = α(0)`) and observers (`d̂(0) = 0`) from the measurement. One step allocates
 /// nothing: the basis, the window and both weight vectors are sized at construction.
+///
+/// On the reference 5 × 3 × 3 grid every pass over the nodes has a compile-time length (the
+/// basis by [`RbfBasis::evaluate_fixed`], the window by
+/// [`RecordedWindow::push_basis_fixed`], the sums, the weight update), so the compiler unrolls
+/// and vectorises them. The two networks' weights are stored side by side, so that each
+/// operation on a node serves both (a pair of lanes); the update also sums the new weights'
+/// squares, which the next step needs. Every sum runs in node order, so the values are those
+/// of separate plain loops to the last bit.
 #[derive(Debug, Clone)]
 pub struct FtOrdcl {
     params: FtOrdclParams,
     step: f64,
     basis: RbfBasis,
+    /// Whether the basis has the reference 5 × 3 × 3 grid (the fixed-size node sweep).
+    reference_grid: bool,
     window: RecordedWindow,
     phi: Vec<f64>,
     p: Vec<f64>,
-    w_u: Vec<f64>,
-    w_r: Vec<f64>,
+    /// `[Ŵ_u,h, Ŵ_r,h]` for every node `h`.
+    w: Vec<[f64; 2]>,
+    /// `[‖Ŵ_u‖², ‖Ŵ_r‖²]` of the current weights, each summed in node order.
+    w_sq: [f64; 2],
     channels: Option<Channels>,
 }
+
+/// The number of nodes of the reference grid (SPEC §9): 5 × 3 × 3.
+const REFERENCE_NODES: usize = 45;
 
 impl FtOrdcl {
     /// A controller from checked parameters.
@@ -105,15 +120,17 @@ impl FtOrdcl {
         let basis = RbfBasis::new(params.rbf.clone());
         let n = basis.len();
         let window = RecordedWindow::new(params.window_intervals(step), n);
+        let reference_grid = basis.shape() == [5, 3, 3];
         let mut controller = Self {
             params,
             step,
             basis,
+            reference_grid,
             window,
             phi: vec![0.0; n],
             p: vec![0.0; n],
-            w_u: vec![0.0; n],
-            w_r: vec![0.0; n],
+            w: vec![[0.0; 2]; n],
+            w_sq: [0.0; 2],
             channels: None,
         };
         controller.load_initial_weights();
@@ -135,14 +152,14 @@ impl FtOrdcl {
         self.step
     }
 
-    /// The surge weights `Ŵ_u`.
-    pub fn weights_u(&self) -> &[f64] {
-        &self.w_u
+    /// The surge weights `Ŵ_u`, in node order.
+    pub fn weights_u(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.w.iter().map(|w| w[0])
     }
 
-    /// The yaw weights `Ŵ_r`.
-    pub fn weights_r(&self) -> &[f64] {
-        &self.w_r
+    /// The yaw weights `Ŵ_r`, in node order.
+    pub fn weights_r(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.w.iter().map(|w| w[1])
     }
 
     /// The basis `Φ` of the last step.
@@ -162,49 +179,104 @@ impl FtOrdcl {
 
     /// Sets `Ŵ_u`, `Ŵ_r` to their configured initial values (zeros when none are given).
     fn load_initial_weights(&mut self) {
-        for (w, initial) in [
-            (&mut self.w_u, &self.params.initial_weights_u),
-            (&mut self.w_r, &self.params.initial_weights_r),
-        ] {
-            if initial.is_empty() {
-                w.fill(0.0);
-            } else {
-                w.copy_from_slice(initial);
+        let initial = [
+            &self.params.initial_weights_u,
+            &self.params.initial_weights_r,
+        ];
+        self.w_sq = [0.0; 2];
+        for (h, w) in self.w.iter_mut().enumerate() {
+            for lane in 0..2 {
+                w[lane] = initial[lane].get(h).copied().unwrap_or(0.0);
+                self.w_sq[lane] += w[lane] * w[lane];
             }
         }
     }
 }
 
-/// The sums over the basis nodes that one step needs.
+/// The sums over the basis nodes that one step needs besides `‖Ŵ_u‖²`, `‖Ŵ_r‖²` (which the
+/// previous step's update summed): `[Ŵ_uᵀΦ, Ŵ_rᵀΦ]`, `[Ŵ_uᵀp, Ŵ_rᵀp]` and `‖p‖²`.
 #[derive(Debug, Clone, Copy, Default)]
 struct NodeSums {
-    w_u_phi: f64,
-    w_r_phi: f64,
-    w_u_sq: f64,
-    w_r_sq: f64,
-    w_u_p: f64,
-    w_r_p: f64,
+    w_phi: [f64; 2],
+    w_p: [f64; 2],
     p_sq: f64,
 }
 
 impl NodeSums {
-    /// All seven sums in one pass, each accumulated in node order (so each is rounded exactly
-    /// as its own loop would round it). The sums are independent, so their additions overlap
-    /// instead of each waiting on the previous one.
+    /// Adds node `h`'s terms: its weights `w = [Ŵ_u,h, Ŵ_r,h]`, `Φ_h` and `p_h`. Called in
+    /// node order, each sum is rounded exactly as its own plain loop would round it; the sums
+    /// are independent, so their additions overlap instead of each waiting on the previous.
     #[inline(always)]
-    fn of(phi: &[f64], p: &[f64], w_u: &[f64], w_r: &[f64]) -> Self {
+    fn add(&mut self, w: [f64; 2], phi: f64, p: f64) {
+        for lane in 0..2 {
+            self.w_phi[lane] += w[lane] * phi;
+            self.w_p[lane] += w[lane] * p;
+        }
+        self.p_sq += p * p;
+    }
+
+    /// All sums in one pass over the nodes.
+    #[inline(always)]
+    fn of(phi: &[f64], p: &[f64], w: &[[f64; 2]]) -> Self {
         let mut acc = Self::default();
-        for (((&phi, &p), &wu), &wr) in phi.iter().zip(p).zip(w_u).zip(w_r) {
-            acc.w_u_phi += wu * phi;
-            acc.w_r_phi += wr * phi;
-            acc.w_u_sq += wu * wu;
-            acc.w_r_sq += wr * wr;
-            acc.w_u_p += wu * p;
-            acc.w_r_p += wr * p;
-            acc.p_sq += p * p;
+        for ((&phi, &p), &w) in phi.iter().zip(p).zip(w) {
+            acc.add(w, phi, p);
         }
         acc
     }
+}
+
+/// The coefficients of the forward-Euler weight updates (24), (39), one lane per network:
+/// `Ŵ ← Ŵ + h γ (e Φ + k_w p E − ϑ Ŵ)` with the velocity error `e` and prediction error `E`.
+#[derive(Debug, Clone, Copy)]
+struct WeightUpdate {
+    h_gamma: [f64; 2],
+    velocity_error: [f64; 2],
+    k_w: [f64; 2],
+    prediction_error: [f64; 2],
+    vartheta: [f64; 2],
+}
+
+impl WeightUpdate {
+    /// Updates every node's weights and returns `[‖Ŵ_u‖², ‖Ŵ_r‖²]` of the new weights, each
+    /// summed in node order.
+    #[inline(always)]
+    fn apply(&self, w: &mut [[f64; 2]], phi: &[f64], p: &[f64]) -> [f64; 2] {
+        let mut sq = [0.0; 2];
+        for ((w, &phi), &p) in w.iter_mut().zip(phi).zip(p) {
+            for lane in 0..2 {
+                w[lane] += self.h_gamma[lane]
+                    * (self.velocity_error[lane] * phi
+                        + self.k_w[lane] * p * self.prediction_error[lane]
+                        - self.vartheta[lane] * w[lane]);
+                sq[lane] += w[lane] * w[lane];
+            }
+        }
+        sq
+    }
+}
+
+/// Step 3's node work on the reference grid, every loop of fixed length: `Φ` by the
+/// fixed-size kernel, its push into the window (which gives `p`), and the [`NodeSums`].
+/// `None`, having done nothing, when the grid or the vectors are not of the reference size.
+#[inline(always)]
+fn reference_grid_nodes<'a>(
+    basis: &RbfBasis,
+    window: &'a mut RecordedWindow,
+    nu: [f64; 3],
+    step: f64,
+    phi: &mut [f64],
+    p: &mut [f64],
+    w: &[[f64; 2]],
+) -> Option<(NodeSums, PendingScalars<'a>)> {
+    let phi: &mut [f64; REFERENCE_NODES] = phi.try_into().ok()?;
+    let p: &mut [f64; REFERENCE_NODES] = p.try_into().ok()?;
+    let w: &[[f64; 2]; REFERENCE_NODES] = w.try_into().ok()?;
+    if !basis.evaluate_fixed::<5, 3, 3, REFERENCE_NODES>(nu, phi) {
+        return None;
+    }
+    let pending = window.push_basis_fixed(phi, step, p);
+    Some((NodeSums::of(phi, p, w), pending))
 }
 
 impl ControllerParams for FtOrdclParams {
@@ -262,10 +334,28 @@ impl Controller for FtOrdcl {
         // in the window at once (step 4), so that one pass over the nodes gives every sum of
         // the step, each accumulated in node order: `Ŵ_uᵀΦ`, `Ŵ_rᵀΦ`, `‖Ŵ_u‖²`, `‖Ŵ_r‖²` (the
         // weights before this step's update), and `Ŵ_uᵀp`, `Ŵ_rᵀp`, `‖p‖²` of (20), (35).
-        self.basis.evaluate(s.nu(), &mut self.phi);
-        let pending = self.window.push_basis(&self.phi, h, &mut self.p);
-        let sums = NodeSums::of(&self.phi, &self.p, &self.w_u, &self.w_r);
-        let (network_u, network_r) = (sums.w_u_phi, sums.w_r_phi);
+        let fused = if self.reference_grid {
+            reference_grid_nodes(
+                &self.basis,
+                &mut self.window,
+                s.nu(),
+                h,
+                &mut self.phi,
+                &mut self.p,
+                &self.w,
+            )
+        } else {
+            None
+        };
+        let (sums, pending) = match fused {
+            Some(fused) => fused,
+            None => {
+                self.basis.evaluate(s.nu(), &mut self.phi);
+                let pending = self.window.push_basis(&self.phi, h, &mut self.p);
+                (NodeSums::of(&self.phi, &self.p, &self.w), pending)
+            }
+        };
+        let [network_u, network_r] = sums.w_phi;
         let (d_u_hat, d_r_hat) = if prm.observer {
             (ch.observer_u.estimate(s.u), ch.observer_r.estimate(s.r))
         } else {
@@ -291,12 +381,12 @@ impl Controller for FtOrdcl {
         let p_sq = sums.p_sq;
         let a_u = prm.m11 * (u_e - wi.oldest_u_e) + wi.integrand_u; // (22)
         let a_r = prm.m33 * (r_e - wi.oldest_r_e) + wi.integrand_r; // (37)
-        let e_u = a_u - sums.w_u_p; // (20)
-        let e_r = a_r - sums.w_r_p; // (35)
+        let e_u = a_u - sums.w_p[0]; // (20)
+        let e_r = a_r - sums.w_p[1]; // (35)
         let stability_u = h * prm.gamma_u * prm.k_wu * p_sq;
         let stability_r = h * prm.gamma_r * prm.k_wr * p_sq;
 
-        let (w_u_norm, w_r_norm) = (sums.w_u_sq.sqrt(), sums.w_r_sq.sqrt());
+        let (w_u_norm, w_r_norm) = (self.w_sq[0].sqrt(), self.w_sq[1].sqrt());
         for (quantity, value) in [
             ("alpha_u", alpha_u),
             ("alpha_r", alpha_r),
@@ -343,19 +433,21 @@ impl Controller for FtOrdcl {
         ]);
 
         // Step 6: forward Euler of (24), (39), (25b), (40b) and the filters.
-        let (gu, gr) = (h * prm.gamma_u, h * prm.gamma_r);
-        let (k_wu, k_wr, vartheta_u, vartheta_r) =
-            (prm.k_wu, prm.k_wr, prm.vartheta_u, prm.vartheta_r);
-        for (((wu, wr), phi), p) in self
-            .w_u
-            .iter_mut()
-            .zip(self.w_r.iter_mut())
-            .zip(&self.phi)
-            .zip(&self.p)
-        {
-            *wu += gu * (u_e * phi + k_wu * p * e_u - vartheta_u * *wu); // (24)
-            *wr += gr * (r_e * phi + k_wr * p * e_r - vartheta_r * *wr); // (39)
-        }
+        let update = WeightUpdate {
+            h_gamma: [h * prm.gamma_u, h * prm.gamma_r],
+            velocity_error: [u_e, r_e],
+            k_w: [prm.k_wu, prm.k_wr],
+            prediction_error: [e_u, e_r],
+            vartheta: [prm.vartheta_u, prm.vartheta_r],
+        };
+        self.w_sq = match (
+            <&mut [[f64; 2]; REFERENCE_NODES]>::try_from(&mut self.w[..]),
+            <&[f64; REFERENCE_NODES]>::try_from(&self.phi[..]),
+            <&[f64; REFERENCE_NODES]>::try_from(&self.p[..]),
+        ) {
+            (Ok(w), Ok(phi), Ok(p)) => update.apply(w, phi, p),
+            _ => update.apply(&mut self.w, &self.phi, &self.p),
+        };
         ch.observer_u.advance(h, network_u, d_u_hat, tau_u, u_e); // (25b)
         ch.observer_r.advance(h, network_r, d_r_hat, tau_r, r_e); // (40b)
         ch.filter_u.advance(alpha_u, h);

@@ -217,6 +217,56 @@ impl RecordedWindow {
         }
     }
 
+    /// [`RecordedWindow::push_basis`] for a basis of `N` nodes known at compile time (the
+    /// reference grid's 45): the same values to the last bit, but the common push (the window
+    /// full, no re-summation due) runs as one loop of fixed length over separate rows, which
+    /// the compiler unrolls and vectorises. Other pushes, and a window of another number of
+    /// nodes, take [`RecordedWindow::push_basis`]. Allocates nothing.
+    #[inline]
+    pub fn push_basis_fixed<const N: usize>(
+        &mut self,
+        phi: &[f64; N],
+        step: f64,
+        p: &mut [f64; N],
+    ) -> PendingScalars<'_> {
+        if self.nodes != N
+            || self.len != self.capacity
+            || self.pushes_since_resum + 1 >= RESUM_PERIOD
+        {
+            return self.push_basis(phi, step, p);
+        }
+        let slot = self.next_slot(self.newest);
+        let old = self.scalars[slot];
+        self.integrand_sum[0] -= old.integrand_u;
+        self.integrand_sum[1] -= old.integrand_r;
+        self.newest = slot;
+        self.scalars[slot] = WindowSample::default();
+        self.pushes_since_resum += 1;
+        // As in `push_basis`: the new sample replaces the oldest in `slot`, and the oldest
+        // after the push is in the slot that follows (capacity ≥ 2).
+        let oldest = self.next_slot(slot);
+        let (new_row, old_row) = if slot < oldest {
+            let (lo, hi) = self.phi.split_at_mut(oldest * N);
+            (&mut lo[slot * N..(slot + 1) * N], &hi[..N])
+        } else {
+            let (lo, hi) = self.phi.split_at_mut(slot * N);
+            (&mut hi[..N], &lo[oldest * N..(oldest + 1) * N])
+        };
+        replace_rows(
+            (&mut self.phi_sum[..]).try_into().expect("N nodes"),
+            new_row.try_into().expect("N nodes"),
+            old_row.try_into().expect("N nodes"),
+            phi,
+            step,
+            p,
+        );
+        PendingScalars {
+            window: self,
+            resum_due: false,
+            step,
+        }
+    }
+
     /// `p = ∫ Φ dτ` (21) from the running sums; zero with fewer than two samples.
     fn basis_integral(&self, step: f64, p: &mut [f64]) {
         if self.len < 2 {
@@ -287,6 +337,27 @@ impl RecordedWindow {
     }
 }
 
+/// The per-node work of a common push of `N` nodes: per node, the running sum loses the
+/// replaced (oldest) value and gains the new one, the row takes the new value, and
+/// `p = h (Σ − (Φ_oldest + Φ_new) / 2)` (21), in the order of [`RecordedWindow::push_basis`].
+/// Separate arguments, so the compiler knows the rows do not overlap.
+#[inline(always)]
+fn replace_rows<const N: usize>(
+    sum: &mut [f64; N],
+    new_row: &mut [f64; N],
+    old_row: &[f64; N],
+    phi: &[f64; N],
+    step: f64,
+    p: &mut [f64; N],
+) {
+    for h in 0..N {
+        sum[h] -= new_row[h];
+        sum[h] += phi[h];
+        new_row[h] = phi[h];
+        p[h] = step * (sum[h] - 0.5 * (old_row[h] + phi[h]));
+    }
+}
+
 /// The second half of [`RecordedWindow::push_basis`]: the basis of the current step is
 /// recorded and `p` written; the sample's scalars remain to be pushed.
 #[derive(Debug)]
@@ -353,6 +424,35 @@ mod tests {
                 assert_eq!(split.len(), reference.len());
             }
         }
+    }
+
+    /// The fixed-size push gives the bits of `push_basis` while the window fills, runs full
+    /// and passes re-summations.
+    #[test]
+    fn fixed_push_matches_push_basis_bit_for_bit() {
+        fn run<const N: usize>(intervals: usize) {
+            let mut generic = RecordedWindow::new(intervals, N);
+            let mut fixed = RecordedWindow::new(intervals, N);
+            let (mut p_generic, mut p_fixed) = (vec![0.0; N], [0.0; N]);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for k in 0..3 * RESUM_PERIOD + 7 {
+                let (phi, scalars) = sample(k, N);
+                let want = generic
+                    .push_basis(&phi, 0.01, &mut p_generic)
+                    .push_scalars(scalars);
+                let phi: &[f64; N] = phi[..].try_into().expect("N nodes");
+                let got = fixed
+                    .push_basis_fixed(phi, 0.01, &mut p_fixed)
+                    .push_scalars(scalars);
+                assert_eq!(got, want, "M = {intervals}, k = {k}");
+                assert_eq!(bits(&p_fixed), bits(&p_generic), "M = {intervals}, k = {k}");
+                assert_eq!(bits(&fixed.phi_sum), bits(&generic.phi_sum), "k = {k}");
+                assert_eq!(bits(&fixed.phi), bits(&generic.phi), "k = {k}");
+            }
+        }
+        run::<45>(5);
+        run::<3>(1);
+        run::<7>(16);
     }
 
     /// Dropping the pending scalars records a zero sample and leaves the sums consistent.
