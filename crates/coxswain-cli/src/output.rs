@@ -5,6 +5,8 @@ use std::fs::File;
 use std::io::{self, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, Receiver, SyncSender, TrySendError};
+use std::thread::JoinHandle;
 
 use anyhow::Context;
 use coxswain::log::LogSchema;
@@ -43,8 +45,21 @@ impl PendingFile {
         ))
     }
 
-    /// Renames the finished file into place.
+    /// Moves the finished file into place: removes an existing file of the target's name,
+    /// then renames the temporary file to it.
+    ///
+    /// Removing first matters for speed: ext4 (with its default `auto_da_alloc`) writes a
+    /// file's data out before a rename that replaces another file completes, which costs
+    /// milliseconds for a time series; a rename onto a free name does not wait. Between the
+    /// two calls no file stands under the target name, but never a half-written one.
     pub fn commit(mut self) -> anyhow::Result<()> {
+        match std::fs::remove_file(&self.target) {
+            Ok(()) => {}
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(e).with_context(|| format!("cannot replace {}", self.target.display()));
+            }
+        }
         std::fs::rename(&self.temporary, &self.target).with_context(|| {
             format!(
                 "cannot move {} to {}",
@@ -79,13 +94,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 const CSV_CHUNK: usize = 1 << 16;
 
 /// Streams steps as CSV rows (the header and values of a [`LogSchema`], shortest round-trip
-/// floats). Rows are
-/// formatted straight into one chunk buffer that goes to the sink in 64 KiB writes, so the
-/// sink needs no buffering of its own.
+/// floats), on the simulation's thread. Rows are formatted into one chunk buffer that goes to
+/// the sink in 64 KiB writes, so the sink needs no buffering of its own. `coxswain run` uses
+/// [`ThreadedCsvWriter`], which writes the same bytes from a thread of its own.
 pub struct CsvWriter<W: Write> {
     out: W,
     schema: LogSchema,
-    chunk: String,
+    chunk: Vec<u8>,
+    row: Vec<f64>,
     buffer: zmij::Buffer,
     error: Option<io::Error>,
 }
@@ -93,11 +109,12 @@ pub struct CsvWriter<W: Write> {
 impl<W: Write> CsvWriter<W> {
     /// A writer of the columns of `schema` that has written the header.
     pub fn new(out: W, schema: LogSchema) -> io::Result<Self> {
-        let mut chunk = String::with_capacity(CSV_CHUNK + 4096);
-        chunk.push_str(&schema.names().collect::<Vec<_>>().join(","));
-        chunk.push('\n');
+        let mut chunk = Vec::with_capacity(CSV_CHUNK + 4096);
+        chunk.extend_from_slice(schema.names().collect::<Vec<_>>().join(",").as_bytes());
+        chunk.push(b'\n');
         Ok(Self {
             out,
+            row: Vec::with_capacity(schema.len()),
             schema,
             chunk,
             buffer: zmij::Buffer::new(),
@@ -110,7 +127,7 @@ impl<W: Write> CsvWriter<W> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
-        self.out.write_all(self.chunk.as_bytes())?;
+        self.out.write_all(&self.chunk)?;
         self.out.flush()?;
         Ok(self.out)
     }
@@ -125,19 +142,31 @@ pub fn push_float(line: &mut String, buffer: &mut zmij::Buffer, value: f64) {
     }
 }
 
+/// Appends one CSV row of `values` (as [`push_float`] writes each, comma-separated, with a
+/// newline) to `text`.
+#[inline]
+fn push_row(text: &mut Vec<u8>, buffer: &mut zmij::Buffer, values: &[f64]) {
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            text.push(b',');
+        }
+        if v.is_finite() {
+            let s = buffer.format_finite(v);
+            text.extend_from_slice(s.strip_suffix(".0").unwrap_or(s).as_bytes());
+        }
+    }
+    text.push(b'\n');
+}
+
 impl<W: Write> StepObserver for CsvWriter<W> {
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        for (i, v) in self.schema.values(record).enumerate() {
-            if i > 0 {
-                self.chunk.push(',');
-            }
-            push_float(&mut self.chunk, &mut self.buffer, v);
-        }
-        self.chunk.push('\n');
+        self.row.clear();
+        self.row.extend(self.schema.values(record));
+        push_row(&mut self.chunk, &mut self.buffer, &self.row);
         if self.chunk.len() < CSV_CHUNK {
             return ControlFlow::Continue(());
         }
-        let written = self.out.write_all(self.chunk.as_bytes());
+        let written = self.out.write_all(&self.chunk);
         self.chunk.clear();
         match written {
             Ok(()) => ControlFlow::Continue(()),
@@ -145,6 +174,190 @@ impl<W: Write> StepObserver for CsvWriter<W> {
                 self.error = Some(e);
                 ControlFlow::Break(())
             }
+        }
+    }
+}
+
+/// Rows per chunk of values that [`ThreadedCsvWriter`] hands to its writer thread.
+const ROWS_PER_CHUNK: usize = 256;
+
+/// Chunks that may wait for the writer thread; beyond, the simulation formats a chunk itself.
+const CHUNKS_IN_FLIGHT: usize = 4;
+
+/// A chunk on its way to the writer thread and back: raw values (whole rows, in row order), or
+/// rows the simulation thread formatted itself while the writer was behind.
+enum Chunk {
+    Values(Vec<f64>),
+    Text(Vec<u8>),
+}
+
+/// [`CsvWriter`]'s rows, formatted and written on a writer thread of their own, so that the
+/// simulation spends on each kept row only the copy of its values.
+///
+/// The simulation thread gathers the values of [`ROWS_PER_CHUNK`] rows in a chunk and sends
+/// it through a bounded channel; the writer thread formats each chunk's rows (exactly as
+/// [`CsvWriter`] does) into a 64 KiB text buffer, writes it to the sink, and sends the chunk
+/// back for reuse, so that a run allocates a handful of chunks, whatever its length. When
+/// [`CHUNKS_IN_FLIGHT`] chunks already wait, the simulation thread formats the next chunk
+/// itself and sends the text instead, so the two threads share the formatting when it is the
+/// slower part. Either way the sink receives the rows in order, byte for byte what
+/// [`CsvWriter`] writes.
+///
+/// A write error stops the writer thread; the next send then fails, the observer stops the
+/// run, and [`ThreadedCsvWriter::finish`] returns the error. Dropped without `finish`, the
+/// writer stops and its thread is joined.
+pub struct ThreadedCsvWriter<W: Write + Send + 'static> {
+    schema: LogSchema,
+    values: Vec<f64>,
+    chunk_len: usize,
+    spare_text: Vec<u8>,
+    full: Option<SyncSender<Chunk>>,
+    empty: Receiver<Chunk>,
+    worker: Option<JoinHandle<io::Result<W>>>,
+    buffer: zmij::Buffer,
+}
+
+impl<W: Write + Send + 'static> ThreadedCsvWriter<W> {
+    /// A writer of the columns of `schema` to `out`, whose thread has started with the header.
+    pub fn new(out: W, schema: LogSchema) -> io::Result<Self> {
+        Self::with_bounds(out, schema, ROWS_PER_CHUNK, CHUNKS_IN_FLIGHT)
+    }
+
+    /// [`ThreadedCsvWriter::new`] with `rows` rows per chunk and at most `in_flight` chunks
+    /// waiting (0: the writer takes a chunk only when it is idle).
+    fn with_bounds(out: W, schema: LogSchema, rows: usize, in_flight: usize) -> io::Result<Self> {
+        let columns = schema.len();
+        let chunk_len = rows.max(1) * columns;
+        let header = schema.names().collect::<Vec<_>>().join(",");
+        let (full, chunks) = mpsc::sync_channel::<Chunk>(in_flight);
+        let (recycle, empty) = mpsc::channel::<Chunk>();
+        let worker = std::thread::Builder::new()
+            .name("csv writer".into())
+            .spawn(move || write_chunks(out, &header, columns, &chunks, &recycle))?;
+        Ok(Self {
+            schema,
+            values: Vec::with_capacity(chunk_len),
+            chunk_len,
+            spare_text: Vec::new(),
+            full: Some(full),
+            empty,
+            worker: Some(worker),
+            buffer: zmij::Buffer::new(),
+        })
+    }
+
+    /// Sends the gathered values; `false` when the writer thread has stopped (a write error).
+    fn send_chunk(&mut self) -> bool {
+        let Some(full) = &self.full else {
+            return false;
+        };
+        let mut values = match full.try_send(Chunk::Values(std::mem::take(&mut self.values))) {
+            Ok(()) => {
+                self.values = self.fresh_values();
+                return true;
+            }
+            Err(TrySendError::Disconnected(_)) => return false,
+            Err(TrySendError::Full(Chunk::Values(values))) => values,
+            Err(TrySendError::Full(Chunk::Text(_))) => unreachable!("values were sent"),
+        };
+        // The writer is behind: format this chunk here, then wait for room.
+        let mut text = std::mem::take(&mut self.spare_text);
+        text.clear();
+        for row in values.chunks_exact(self.schema.len()) {
+            push_row(&mut text, &mut self.buffer, row);
+        }
+        values.clear();
+        self.values = values;
+        full.send(Chunk::Text(text)).is_ok()
+    }
+
+    /// An empty values chunk: one the writer has sent back, or a new one (a few per run, as
+    /// many as can be in flight).
+    fn fresh_values(&mut self) -> Vec<f64> {
+        while let Ok(chunk) = self.empty.try_recv() {
+            match chunk {
+                Chunk::Values(mut values) => {
+                    values.clear();
+                    return values;
+                }
+                Chunk::Text(text) => self.spare_text = text,
+            }
+        }
+        Vec::with_capacity(self.chunk_len)
+    }
+
+    /// Sends what is gathered, waits for the writer thread, and returns the flushed sink, or
+    /// the first write error.
+    pub fn finish(mut self) -> io::Result<W> {
+        let sent = self.values.is_empty() || self.send_chunk();
+        self.full = None;
+        let worker = self.worker.take().expect("finish runs once");
+        let result = worker
+            .join()
+            .unwrap_or_else(|_| Err(io::Error::other("the CSV writer thread panicked")));
+        match result {
+            Ok(_) if !sent => Err(io::Error::other("the CSV writer thread stopped early")),
+            result => result,
+        }
+    }
+}
+
+impl<W: Write + Send + 'static> Drop for ThreadedCsvWriter<W> {
+    fn drop(&mut self) {
+        self.full = None;
+        if let Some(worker) = self.worker.take() {
+            let _ = worker.join();
+        }
+    }
+}
+
+/// The writer thread: the header, then every chunk's rows in order, in writes of about
+/// [`CSV_CHUNK`] bytes, each chunk sent back once used; returns the flushed sink or the first
+/// write error.
+fn write_chunks<W: Write>(
+    mut out: W,
+    header: &str,
+    columns: usize,
+    chunks: &Receiver<Chunk>,
+    recycle: &mpsc::Sender<Chunk>,
+) -> io::Result<W> {
+    let mut text = Vec::with_capacity(CSV_CHUNK + 4096);
+    text.extend_from_slice(header.as_bytes());
+    text.push(b'\n');
+    let mut buffer = zmij::Buffer::new();
+    for chunk in chunks {
+        match &chunk {
+            Chunk::Values(values) => {
+                for row in values.chunks_exact(columns) {
+                    push_row(&mut text, &mut buffer, row);
+                    if text.len() >= CSV_CHUNK {
+                        out.write_all(&text)?;
+                        text.clear();
+                    }
+                }
+            }
+            Chunk::Text(formatted) => {
+                out.write_all(&text)?;
+                text.clear();
+                out.write_all(formatted)?;
+            }
+        }
+        // Once the simulation has finished nobody takes chunks back: they are dropped.
+        let _ = recycle.send(chunk);
+    }
+    out.write_all(&text)?;
+    out.flush()?;
+    Ok(out)
+}
+
+impl<W: Write + Send + 'static> StepObserver for ThreadedCsvWriter<W> {
+    #[inline]
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        self.values.extend(self.schema.values(record));
+        if self.values.len() < self.chunk_len || self.send_chunk() {
+            ControlFlow::Continue(())
+        } else {
+            ControlFlow::Break(())
         }
     }
 }
@@ -217,13 +430,167 @@ pub fn to_pretty(v: &Value) -> Vec<u8> {
 }
 
 /// A CSV writer over a pending file.
-pub type FileCsv = CsvWriter<File>;
+pub type FileCsv = ThreadedCsvWriter<File>;
 
 /// Opens `path` for a CSV time series of the columns of `schema`, under a temporary name until
 /// committed.
 pub fn open_csv(path: &Path, schema: LogSchema) -> anyhow::Result<(PendingFile, FileCsv)> {
     let (pending, file) = PendingFile::create(path)?;
     let writer =
-        CsvWriter::new(file, schema).with_context(|| format!("cannot write {}", path.display()))?;
+        ThreadedCsvWriter::new(file, schema)
+            .with_context(|| format!("cannot write {}", path.display()))?;
     Ok((pending, writer))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use coxswain::control::ControlOutput;
+    use coxswain::control::ftordcl::CHANNELS;
+    use coxswain::guidance::TrackingError;
+    use coxswain::reference::ReferenceSample;
+    use coxswain::vessel::VesselState;
+
+    /// Steps whose values take every form the formatter writes: integers (`12000`),
+    /// fractions, tiny and huge magnitudes (`1e-7`, `3.5e+21`), negative zero and, in one
+    /// diagnostic, a non-finite value (an empty field).
+    fn feed(observer: &mut impl StepObserver, steps: usize) -> ControlFlow<()> {
+        let mut diagnostics = vec![0.0; CHANNELS.len()];
+        for k in 0..steps {
+            let x = k as f64;
+            let state = VesselState {
+                x: 0.01 * x,
+                y: -(x * 1e-7),
+                phi: (0.37 * x).sin(),
+                u: 12000.0,
+                v: -0.0,
+                r: 3.5e21 * x,
+            };
+            for (i, d) in diagnostics.iter_mut().enumerate() {
+                *d = (x + i as f64).sqrt() * 1e-3;
+            }
+            diagnostics[2] = if k % 97 == 5 { f64::NAN } else { x };
+            let record = StepRecord {
+                k,
+                t: 0.01 * x,
+                state,
+                reference: ReferenceSample {
+                    x_d: x.cos(),
+                    ..ReferenceSample::default()
+                },
+                tracking: TrackingError {
+                    z_e: 1.0 / (x + 3.0),
+                    ..TrackingError::default()
+                },
+                output: ControlOutput {
+                    tau_u: -2.5e5 * x,
+                    tau_r: 1e9 / (x + 1.0),
+                    estimate: Some([x, -x]),
+                },
+                lumped: [0.1 * x, 7.0],
+                diagnostics: &diagnostics,
+            };
+            observer.observe(&record)?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn schema() -> LogSchema {
+        LogSchema::new(CHANNELS, true)
+    }
+
+    fn written_in_thread(steps: usize, rows: usize, in_flight: usize) -> Vec<u8> {
+        let mut csv = ThreadedCsvWriter::with_bounds(Vec::new(), schema(), rows, in_flight)
+            .expect("a writer thread");
+        assert!(feed(&mut csv, steps).is_continue());
+        csv.finish().expect("written to memory")
+    }
+
+    /// The threaded writer writes the bytes of the in-line writer: with the default chunks,
+    /// with chunks of a few rows (a partial last chunk), and with no room in the channel, so
+    /// that the simulation thread formats whichever chunks the writer is not ready for.
+    #[test]
+    fn threaded_writer_writes_the_bytes_of_the_inline_writer() {
+        let steps = 3_001;
+        let mut inline = CsvWriter::new(Vec::new(), schema()).expect("a writer");
+        assert!(feed(&mut inline, steps).is_continue());
+        let want = inline.finish().expect("written to memory");
+        let text = String::from_utf8(want.clone()).expect("UTF-8");
+        assert_eq!(text.lines().count(), 1 + steps);
+        assert!(text.contains(",12000,") && text.contains(",-0,") && text.contains(",3.5e+21,"));
+        assert!(text.contains(",,"), "the non-finite value leaves its field empty");
+        for (rows, in_flight) in [
+            (ROWS_PER_CHUNK, CHUNKS_IN_FLIGHT),
+            (7, 2),
+            (3, 0),
+            (1, 0),
+        ] {
+            let got = written_in_thread(steps, rows, in_flight);
+            assert!(got == want, "{rows} rows per chunk, {in_flight} in flight");
+        }
+        let header = text.lines().next().expect("a header");
+        assert_eq!(written_in_thread(0, 5, 1), format!("{header}\n").into_bytes());
+    }
+
+    /// A sink that fails once it has taken `limit` bytes.
+    #[derive(Debug)]
+    struct FailingSink {
+        taken: usize,
+        limit: usize,
+    }
+
+    impl Write for FailingSink {
+        fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+            if self.taken + buf.len() > self.limit {
+                return Err(io::Error::new(io::ErrorKind::StorageFull, "disk full"));
+            }
+            self.taken += buf.len();
+            Ok(buf.len())
+        }
+
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// A write error stops the run (the observer breaks) and `finish` returns that error; a
+    /// writer dropped without `finish` joins its thread.
+    #[test]
+    fn threaded_writer_stops_the_run_on_a_write_error() {
+        let sink = FailingSink {
+            taken: 0,
+            limit: 200_000,
+        };
+        let mut csv = ThreadedCsvWriter::with_bounds(sink, schema(), 16, 1).expect("a thread");
+        // 200 kB is about 400 rows: the run stops long before 100,000 steps.
+        assert!(feed(&mut csv, 100_000).is_break());
+        let err = csv.finish().expect_err("the disk is full");
+        assert_eq!(err.kind(), io::ErrorKind::StorageFull, "{err}");
+        let mut dropped = ThreadedCsvWriter::new(Vec::new(), schema()).expect("a thread");
+        assert!(feed(&mut dropped, 1_000).is_continue());
+        drop(dropped);
+    }
+
+    /// Committing replaces an existing file (removed first, then the rename) and leaves no
+    /// temporary file; a pending file dropped uncommitted leaves the old file as it was.
+    #[test]
+    fn commit_replaces_an_existing_file() {
+        let dir = tempfile::tempdir().expect("a temporary directory");
+        let path = dir.path().join("timeseries.csv");
+        write_atomic(&path, b"old\n").expect("written");
+        let (pending, mut file) = PendingFile::create(&path).expect("created");
+        file.write_all(b"new\n").expect("written");
+        drop(file);
+        pending.commit().expect("committed");
+        assert_eq!(std::fs::read(&path).expect("read"), b"new\n");
+        let (pending, mut file) = PendingFile::create(&path).expect("created");
+        file.write_all(b"half").expect("written");
+        drop((pending, file));
+        assert_eq!(std::fs::read(&path).expect("read"), b"new\n");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .expect("listed")
+            .map(|e| e.expect("entry").file_name())
+            .collect();
+        assert_eq!(names, ["timeseries.csv"]);
+    }
 }
