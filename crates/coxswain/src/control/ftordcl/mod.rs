@@ -243,16 +243,34 @@ impl WeightUpdate {
     #[inline(always)]
     fn apply(&self, w: &mut [[f64; 2]], phi: &[f64], p: &[f64]) -> [f64; 2] {
         let mut sq = [0.0; 2];
-        for ((w, &phi), &p) in w.iter_mut().zip(phi).zip(p) {
-            for lane in 0..2 {
-                w[lane] += self.h_gamma[lane]
-                    * (self.velocity_error[lane] * phi
-                        + self.k_w[lane] * p * self.prediction_error[lane]
-                        - self.vartheta[lane] * w[lane]);
-                sq[lane] += w[lane] * w[lane];
-            }
+        // Two nodes at a time, so that each pair of `Φ` and `p` is loaded once.
+        let mut w2 = w.chunks_exact_mut(2);
+        let (mut phi2, mut p2) = (phi.chunks_exact(2), p.chunks_exact(2));
+        for ((w, phi), p) in (&mut w2).zip(&mut phi2).zip(&mut p2) {
+            self.node(&mut w[0], phi[0], p[0], &mut sq);
+            self.node(&mut w[1], phi[1], p[1], &mut sq);
+        }
+        for ((w, &phi), &p) in w2
+            .into_remainder()
+            .iter_mut()
+            .zip(phi2.remainder())
+            .zip(p2.remainder())
+        {
+            self.node(w, phi, p, &mut sq);
         }
         sq
+    }
+
+    /// One node's update, and its new weights' squares added to `sq`.
+    #[inline(always)]
+    fn node(&self, w: &mut [f64; 2], phi: f64, p: f64, sq: &mut [f64; 2]) {
+        for lane in 0..2 {
+            w[lane] += self.h_gamma[lane]
+                * (self.velocity_error[lane] * phi
+                    + self.k_w[lane] * p * self.prediction_error[lane]
+                    - self.vartheta[lane] * w[lane]);
+            sq[lane] += w[lane] * w[lane];
+        }
     }
 }
 
