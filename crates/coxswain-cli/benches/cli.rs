@@ -1,5 +1,6 @@
-//! End-to-end benchmarks of the command's work: a 300-s Case-1 run writing its CSV, and the
-//! whole of `coxswain reproduce` (4 runs, 14 figures × 3 formats, metrics, report).
+//! End-to-end benchmarks of the command's work: a 300-s Case-1 run writing its CSV (on a writer
+//! thread, as `coxswain run` writes it, and on the simulation's thread), and the whole of
+//! `coxswain reproduce` (4 runs, 14 figures × 3 formats, metrics, report).
 //!
 //! `cargo bench -p coxswain-cli --bench cli`
 
@@ -9,7 +10,7 @@
 use std::fs::File;
 use std::time::Duration;
 
-use coxswain_cli::output::CsvWriter;
+use coxswain_cli::output::{CsvWriter, ThreadedCsvWriter};
 use coxswain_cli::{reproduce, runner, scenario};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
@@ -27,7 +28,7 @@ fn bench_csv(c: &mut Criterion) {
         .sample_size(20)
         .measurement_time(Duration::from_secs(5));
     // A fresh file each time, as `coxswain run` writes one (removing the previous output is
-    // set-up, not timed).
+    // set-up, not timed), formatted and written on the writer thread.
     group.bench_function("case1_run_300s_csv", |b| {
         b.iter_batched(
             || {
@@ -35,7 +36,7 @@ fn bench_csv(c: &mut Criterion) {
             },
             |()| {
                 let file = File::create(&path).unwrap();
-                let mut csv = CsvWriter::new(file, scenario.log_schema()).unwrap();
+                let mut csv = ThreadedCsvWriter::new(file, scenario.log_schema()).unwrap();
                 let outcome = runner::execute(&scenario, &mut csv).unwrap();
                 csv.finish().unwrap();
                 outcome.rows
@@ -43,7 +44,17 @@ fn bench_csv(c: &mut Criterion) {
             BatchSize::PerIteration,
         )
     });
-    // The same without the file system: formatting cost alone.
+    // The same without the file system.
+    group.bench_function("case1_run_300s_csv_threaded_to_sink", |b| {
+        b.iter(|| {
+            let mut csv = ThreadedCsvWriter::new(std::io::sink(), scenario.log_schema()).unwrap();
+            let outcome = runner::execute(&scenario, &mut csv).unwrap();
+            csv.finish().unwrap();
+            outcome.rows
+        })
+    });
+    // Formatted on the simulation's thread, without the file system: the run plus the whole
+    // formatting cost.
     group.bench_function("case1_run_300s_csv_to_sink", |b| {
         b.iter(|| {
             let mut csv = CsvWriter::new(std::io::sink(), scenario.log_schema()).unwrap();
