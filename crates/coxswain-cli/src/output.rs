@@ -436,9 +436,8 @@ pub type FileCsv = ThreadedCsvWriter<File>;
 /// committed.
 pub fn open_csv(path: &Path, schema: LogSchema) -> anyhow::Result<(PendingFile, FileCsv)> {
     let (pending, file) = PendingFile::create(path)?;
-    let writer =
-        ThreadedCsvWriter::new(file, schema)
-            .with_context(|| format!("cannot write {}", path.display()))?;
+    let writer = ThreadedCsvWriter::new(file, schema)
+        .with_context(|| format!("cannot write {}", path.display()))?;
     Ok((pending, writer))
 }
 
@@ -518,18 +517,19 @@ mod tests {
         let text = String::from_utf8(want.clone()).expect("UTF-8");
         assert_eq!(text.lines().count(), 1 + steps);
         assert!(text.contains(",12000,") && text.contains(",-0,") && text.contains(",3.5e+21,"));
-        assert!(text.contains(",,"), "the non-finite value leaves its field empty");
-        for (rows, in_flight) in [
-            (ROWS_PER_CHUNK, CHUNKS_IN_FLIGHT),
-            (7, 2),
-            (3, 0),
-            (1, 0),
-        ] {
+        assert!(
+            text.contains(",,"),
+            "the non-finite value leaves its field empty"
+        );
+        for (rows, in_flight) in [(ROWS_PER_CHUNK, CHUNKS_IN_FLIGHT), (7, 2), (3, 0), (1, 0)] {
             let got = written_in_thread(steps, rows, in_flight);
             assert!(got == want, "{rows} rows per chunk, {in_flight} in flight");
         }
         let header = text.lines().next().expect("a header");
-        assert_eq!(written_in_thread(0, 5, 1), format!("{header}\n").into_bytes());
+        assert_eq!(
+            written_in_thread(0, 5, 1),
+            format!("{header}\n").into_bytes()
+        );
     }
 
     /// A sink that fails once it has taken `limit` bytes.

@@ -450,7 +450,11 @@ mod tests {
                 assert!(basis.evaluate_fixed::<5, 3, 3, 45>(nu, out));
                 basis.evaluate_generic(nu, &mut generic);
                 for h in 0..45 {
-                    assert_eq!(fixed[h].to_bits(), generic[h].to_bits(), "ν = {nu:?}, node {h}");
+                    assert_eq!(
+                        fixed[h].to_bits(),
+                        generic[h].to_bits(),
+                        "ν = {nu:?}, node {h}"
+                    );
                 }
             }
         }

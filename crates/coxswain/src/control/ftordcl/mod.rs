@@ -185,10 +185,8 @@ impl FtOrdcl {
         ];
         self.w_sq = [0.0; 2];
         for (h, w) in self.w.iter_mut().enumerate() {
-            for lane in 0..2 {
-                w[lane] = initial[lane].get(h).copied().unwrap_or(0.0);
-                self.w_sq[lane] += w[lane] * w[lane];
-            }
+            *w = initial.map(|weights| weights.get(h).copied().unwrap_or(0.0));
+            self.w_sq = [self.w_sq[0] + w[0] * w[0], self.w_sq[1] + w[1] * w[1]];
         }
     }
 }
@@ -208,10 +206,9 @@ impl NodeSums {
     /// are independent, so their additions overlap instead of each waiting on the previous.
     #[inline(always)]
     fn add(&mut self, w: [f64; 2], phi: f64, p: f64) {
-        for lane in 0..2 {
-            self.w_phi[lane] += w[lane] * phi;
-            self.w_p[lane] += w[lane] * p;
-        }
+        let [w_u, w_r] = w;
+        self.w_phi = [self.w_phi[0] + w_u * phi, self.w_phi[1] + w_r * phi];
+        self.w_p = [self.w_p[0] + w_u * p, self.w_p[1] + w_r * p];
         self.p_sq += p * p;
     }
 
@@ -264,13 +261,14 @@ impl WeightUpdate {
     /// One node's update, and its new weights' squares added to `sq`.
     #[inline(always)]
     fn node(&self, w: &mut [f64; 2], phi: f64, p: f64, sq: &mut [f64; 2]) {
-        for lane in 0..2 {
-            w[lane] += self.h_gamma[lane]
+        let lane = |lane: usize, w: f64| {
+            w + self.h_gamma[lane]
                 * (self.velocity_error[lane] * phi
                     + self.k_w[lane] * p * self.prediction_error[lane]
-                    - self.vartheta[lane] * w[lane]);
-            sq[lane] += w[lane] * w[lane];
-        }
+                    - self.vartheta[lane] * w)
+        };
+        *w = [lane(0, w[0]), lane(1, w[1])];
+        *sq = [sq[0] + w[0] * w[0], sq[1] + w[1] * w[1]];
     }
 }
 

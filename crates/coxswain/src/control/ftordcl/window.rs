@@ -350,11 +350,11 @@ fn replace_rows<const N: usize>(
     step: f64,
     p: &mut [f64; N],
 ) {
-    for h in 0..N {
-        sum[h] -= new_row[h];
-        sum[h] += phi[h];
-        new_row[h] = phi[h];
-        p[h] = step * (sum[h] - 0.5 * (old_row[h] + phi[h]));
+    for ((((p, s), row), &o), &v) in p.iter_mut().zip(sum).zip(new_row).zip(old_row).zip(phi) {
+        *s -= *row;
+        *s += v;
+        *row = v;
+        *p = step * (*s - 0.5 * (o + v));
     }
 }
 
