@@ -340,8 +340,9 @@ impl RecordedWindow {
 /// The per-node work of a common push of `N` nodes: per node, the running sum loses the
 /// replaced (oldest) value and gains the new one, the row takes the new value, and
 /// `p = h (Σ − (Φ_oldest + Φ_new) / 2)` (21), in the order of [`RecordedWindow::push_basis`].
-/// Separate arguments, so the compiler knows the rows do not overlap.
-#[inline(always)]
+/// Separate arguments of a function of its own (not inlined), so the compiler knows the rows
+/// do not overlap and vectorises the loop without checking.
+#[inline(never)]
 fn replace_rows<const N: usize>(
     sum: &mut [f64; N],
     new_row: &mut [f64; N],
