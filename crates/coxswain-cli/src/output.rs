@@ -194,14 +194,13 @@ enum Chunk {
 /// [`CsvWriter`]'s rows, formatted and written on a writer thread of their own, so that the
 /// simulation spends on each kept row only the copy of its values.
 ///
-/// The simulation thread gathers the values of [`ROWS_PER_CHUNK`] rows in a chunk and sends
-/// it through a bounded channel; the writer thread formats each chunk's rows (exactly as
-/// [`CsvWriter`] does) into a 64 KiB text buffer, writes it to the sink, and sends the chunk
-/// back for reuse, so that a run allocates a handful of chunks, whatever its length. When
-/// [`CHUNKS_IN_FLIGHT`] chunks already wait, the simulation thread formats the next chunk
-/// itself and sends the text instead, so the two threads share the formatting when it is the
-/// slower part. Either way the sink receives the rows in order, byte for byte what
-/// [`CsvWriter`] writes.
+/// The simulation thread gathers the values of 256 rows in a chunk and sends it through a
+/// bounded channel; the writer thread formats each chunk's rows (exactly as [`CsvWriter`]
+/// does) into a 64 KiB text buffer, writes it to the sink, and sends the chunk back for
+/// reuse, so that a run allocates a handful of chunks, whatever its length. When four chunks
+/// already wait, the simulation thread formats the next chunk itself and sends the text
+/// instead, so the two threads share the formatting when it is the slower part. Either way
+/// the sink receives the rows in order, byte for byte what [`CsvWriter`] writes.
 ///
 /// A write error stops the writer thread; the next send then fails, the observer stops the
 /// run, and [`ThreadedCsvWriter::finish`] returns the error. Dropped without `finish`, the
