@@ -477,3 +477,67 @@ impl Controller for FtOrdcl {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guidance::TrackingTask;
+    use crate::reference::{Circle, Reference};
+    use crate::vessel::{Measurement, PAPER_INITIAL_STATE, VesselState};
+
+    /// On the reference grid the controller's fixed-length path (the window push of fixed
+    /// length, the sums over arrays) gives, to the last bit, what its generic path gives
+    /// (`RbfBasis::evaluate`, `RecordedWindow::push_basis`, the sums over slices): outputs,
+    /// diagnostics and weights over 2,500 steps (the window filling, running full and
+    /// re-summed at pushes 1024 and 2048), for both schemes. (The basis kernel's equality with
+    /// the generic evaluation is tested in `rbf.rs`.)
+    #[test]
+    fn fixed_node_passes_match_the_generic_ones_bit_for_bit() {
+        for scheme in [Scheme::FtOrdcl, Scheme::FtNn] {
+            let params = FtOrdclParams::reference(scheme);
+            let mut fixed = FtOrdcl::from_params(params.clone(), 0.01).expect("valid");
+            let mut generic = FtOrdcl::from_params(params, 0.01).expect("valid");
+            assert!(fixed.reference_grid);
+            generic.reference_grid = false;
+            let mut d_fixed = vec![0.0; CHANNELS.len()];
+            let mut d_generic = vec![0.0; CHANNELS.len()];
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for k in 0..2_500 {
+                let t = k as f64 * 0.01;
+                let x = k as f64;
+                // A measured state that wanders smoothly around the paper's initial state.
+                let s0 = PAPER_INITIAL_STATE;
+                let state = VesselState {
+                    x: s0.x + 2.0 * (0.003 * x).sin(),
+                    y: s0.y - 0.01 * x,
+                    phi: s0.phi + 0.2 * (0.002 * x).sin(),
+                    u: 1.5 * (0.004 * x).sin(),
+                    v: 0.3 * (0.005 * x).cos(),
+                    r: 0.05 * (0.006 * x).sin(),
+                };
+                let measurement = Measurement::new(state);
+                let reference = Circle::PAPER.sample(t);
+                let input = ControlInput {
+                    t,
+                    measurement,
+                    reference,
+                    tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+                };
+                let a = fixed.step(&input, &mut d_fixed).expect("a regular step");
+                let b = generic
+                    .step(&input, &mut d_generic)
+                    .expect("a regular step");
+                assert_eq!(a.tau_u.to_bits(), b.tau_u.to_bits(), "{scheme:?}, k = {k}");
+                assert_eq!(a.tau_r.to_bits(), b.tau_r.to_bits(), "{scheme:?}, k = {k}");
+                assert_eq!(a.estimate, b.estimate, "{scheme:?}, k = {k}");
+                assert_eq!(bits(&d_fixed), bits(&d_generic), "{scheme:?}, k = {k}");
+            }
+            let w = |c: &FtOrdcl| c.weights_u().chain(c.weights_r()).collect::<Vec<_>>();
+            assert_eq!(bits(&w(&fixed)), bits(&w(&generic)), "{scheme:?}");
+            assert_eq!(
+                bits(fixed.window_basis_integral()),
+                bits(generic.window_basis_integral())
+            );
+        }
+    }
+}
