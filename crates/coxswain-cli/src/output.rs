@@ -518,6 +518,8 @@ mod tests {
                 },
                 lumped: [0.1 * x, 7.0],
                 diagnostics: &diagnostics,
+                actuator: None,
+                measured: None,
             };
             observer.observe(&record)?;
         }

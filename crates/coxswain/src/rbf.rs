@@ -231,10 +231,10 @@ impl RbfBasis {
     /// which gives the same values to the last bit.
     pub fn evaluate(&mut self, nu: [f64; 3], out: &mut [f64]) {
         debug_assert_eq!(out.len(), self.len());
-        if let Ok(out) = <&mut [f64; 45]>::try_from(&mut *out) {
-            if self.evaluate_fixed::<5, 3, 3, 45>(nu, out) {
-                return;
-            }
+        if let Ok(out) = <&mut [f64; 45]>::try_from(&mut *out)
+            && self.evaluate_fixed::<5, 3, 3, 45>(nu, out)
+        {
+            return;
         }
         self.evaluate_generic(nu, out);
     }

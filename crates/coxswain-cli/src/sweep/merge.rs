@@ -14,6 +14,11 @@ use serde_json::Value;
 
 use super::table::{Manifest, MergeError, Row, parse_rows};
 
+/// One problem with one shard file, a line naming it.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Problem(String);
+
 /// Shards that passed every check, ready to be read in run order.
 #[derive(Debug)]
 pub struct Shards {
@@ -32,9 +37,9 @@ struct Reader {
 }
 
 impl Reader {
-    fn open(path: &Path) -> Result<Self, String> {
+    fn open(path: &Path) -> Result<Self, Problem> {
         let file = path.display().to_string();
-        let f = File::open(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
+        let f = File::open(path).map_err(|e| Problem(format!("{file}: cannot read: {e}")))?;
         Ok(Self {
             file,
             lines: BufReader::with_capacity(1 << 16, f).lines(),
@@ -43,49 +48,49 @@ impl Reader {
     }
 
     /// The header line, checked against `m`'s.
-    fn header(&mut self, m: &Manifest) -> Result<(), String> {
+    fn header(&mut self, m: &Manifest) -> Result<(), Problem> {
         let header = self.next_text()?.unwrap_or_default();
         if header != m.header() {
-            return Err(format!(
+            return Err(Problem(format!(
                 "{}: the header does not match the manifest's (expected `{}`)",
                 self.file,
                 m.header()
-            ));
+            )));
         }
         Ok(())
     }
 
-    fn next_text(&mut self) -> Result<Option<String>, String> {
+    fn next_text(&mut self) -> Result<Option<String>, Problem> {
         let line = self
             .lines
             .next()
             .transpose()
-            .map_err(|e| format!("{}: cannot read: {e}", self.file))?;
+            .map_err(|e| Problem(format!("{}: cannot read: {e}", self.file)))?;
         self.next_line += 1;
         Ok(line)
     }
 
     /// The next data row, parsed.
-    fn next_row(&mut self, m: &Manifest) -> Result<Option<Row>, String> {
+    fn next_row(&mut self, m: &Manifest) -> Result<Option<Row>, Problem> {
         let number = self.next_line;
         let Some(line) = self.next_text()? else {
             return Ok(None);
         };
         let mut rows = parse_rows(m, std::iter::once(line.as_str()), number, &self.file)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| Problem(e.to_string()))?;
         Ok(rows.pop())
     }
 }
 
-fn read_manifest(dir: &Path) -> Result<Manifest, String> {
+fn read_manifest(dir: &Path) -> Result<Manifest, Problem> {
     let path = dir.join("manifest.json");
     let text = std::fs::read_to_string(&path)
-        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+        .map_err(|e| Problem(format!("{}: cannot read: {e}", path.display())))?;
     serde_json::from_str::<Value>(&text)
         .ok()
         .as_ref()
         .and_then(Manifest::from_json)
-        .ok_or_else(|| format!("{}: not a sweep manifest", path.display()))
+        .ok_or_else(|| Problem(format!("{}: not a sweep manifest", path.display())))
 }
 
 /// Checks the shards in `dirs`: one sweep's manifests, well-formed `runs.csv` files with rows
@@ -99,7 +104,7 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
         let m = match read_manifest(dir) {
             Ok(m) => m,
             Err(e) => {
-                problems.push(e);
+                problems.push(e.0);
                 continue;
             }
         };
@@ -129,7 +134,7 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
     let mut seen = vec![0u8; m.runs.saturating_mul(nv)];
     for path in &shards {
         if let Err(e) = scan(path, &m, &mut seen) {
-            problems.push(e);
+            problems.push(e.0);
         }
     }
     let mut missing = 0usize;
@@ -166,7 +171,7 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
 
 /// One pass over a shard's `runs.csv`: header, rows, order, membership (counted in `seen`).
 /// The first problem of the file, one line.
-fn scan(path: &Path, m: &Manifest, seen: &mut [u8]) -> Result<(), String> {
+fn scan(path: &Path, m: &Manifest, seen: &mut [u8]) -> Result<(), Problem> {
     let nv = m.variants.len();
     let mut reader = Reader::open(path)?;
     reader.header(m)?;
@@ -180,13 +185,13 @@ fn scan(path: &Path, m: &Manifest, seen: &mut [u8]) -> Result<(), String> {
         }
         let key = (row.run, v);
         if last.is_some_and(|l| l >= key) {
-            return Err(format!(
+            return Err(Problem(format!(
                 "{}: line {}: run {} variant {} is out of (run, variant) order",
                 reader.file,
                 reader.next_line - 1,
                 row.run,
                 row.variant
-            ));
+            )));
         }
         last = Some(key);
         let slot = &mut seen[row.run * nv + v];
@@ -195,14 +200,14 @@ fn scan(path: &Path, m: &Manifest, seen: &mut [u8]) -> Result<(), String> {
     Ok(())
 }
 
-fn not_in_sweep(m: &Manifest, row: &Row) -> String {
-    format!(
+fn not_in_sweep(m: &Manifest, row: &Row) -> Problem {
+    Problem(format!(
         "run {} variant {}: not part of the sweep ({} runs, variants {})",
         row.run,
         row.variant,
         m.runs,
         m.variants.join(", ")
-    )
+    ))
 }
 
 impl Shards {
@@ -221,9 +226,9 @@ impl Shards {
         let mut heads: Vec<Option<Row>> = Vec::with_capacity(self.files.len());
         let mut heap = BinaryHeap::new();
         for path in &self.files {
-            let mut r = Reader::open(path).map_err(anyhow::Error::msg)?;
-            r.header(m).map_err(anyhow::Error::msg)?;
-            let head = r.next_row(m).map_err(anyhow::Error::msg)?;
+            let mut r = Reader::open(path).map_err(anyhow::Error::new)?;
+            r.header(m).map_err(anyhow::Error::new)?;
+            let head = r.next_row(m).map_err(anyhow::Error::new)?;
             if let Some(row) = &head {
                 heap.push(Reverse((order(row), readers.len())));
             }
@@ -232,7 +237,7 @@ impl Shards {
         }
         while let Some(Reverse((_, i))) = heap.pop() {
             let row = heads[i].take().expect("a queued shard has a current row");
-            let next = readers[i].next_row(m).map_err(anyhow::Error::msg)?;
+            let next = readers[i].next_row(m).map_err(anyhow::Error::new)?;
             if let Some(r) = &next {
                 heap.push(Reverse((order(r), i)));
             }
