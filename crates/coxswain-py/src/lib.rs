@@ -1,0 +1,22 @@
+//! The extension module `coxswain._coxswain` of the Python package `coxswain`: scenarios read
+//! by the CLI's reader (paths, TOML text, dicts), whole runs, comparisons and sweeps with their
+//! time series as numpy arrays, and a step API over the library's simulator. The pure-Python
+//! modules of the package (`python/coxswain/`) wrap it: `RunResult`, the Gymnasium
+//! environment, the python-control system.
+
+mod input;
+mod run;
+
+use pyo3::prelude::*;
+
+/// The extension module.
+#[pymodule]
+fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("ScenarioError", py.get_type::<input::ScenarioError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::compare, m)?)?;
+    m.add_function(wrap_pyfunction!(run::sweep, m)?)?;
+    Ok(())
+}

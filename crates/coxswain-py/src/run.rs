@@ -1,0 +1,365 @@
+//! Whole runs from Python: `run`, `compare` and `sweep`, through the CLI library's runner,
+//! comparison and sweep (the same runs, rows and tables as `coxswain run`, `compare`, `sweep`),
+//! with the time series as numpy arrays. The interpreter is detached while they simulate, so
+//! runs in several Python threads run in parallel.
+
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+
+use coxswain::log::LogSchema;
+use coxswain::sim::{Decimate, StepObserver, StepRecord};
+use coxswain_cli::compare::{self as cli_compare, CompareOptions, Entry};
+use coxswain_cli::runner::{self, RunOutcome};
+use coxswain_cli::scenario::{CheckedScenario, Problem, ScenarioError as CliScenarioError};
+use coxswain_cli::sweep::{self as cli_sweep, Sweep, stats};
+use coxswain_cli::trace::Trace;
+use numpy::PyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+
+use crate::input::{self, ScenarioError, scenario_error};
+
+/// The logged columns of a run, column-major, sized for the whole run up front.
+struct Columns {
+    schema: LogSchema,
+    data: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    fn new(schema: LogSchema, rows: usize) -> Self {
+        let data = (0..schema.len()).map(|_| Vec::with_capacity(rows)).collect();
+        Self { schema, data }
+    }
+}
+
+impl StepObserver for Columns {
+    #[inline]
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        for (column, value) in self.data.iter_mut().zip(self.schema.values(record)) {
+            column.push(value);
+        }
+        ControlFlow::Continue(())
+    }
+}
+
+/// `log_every` as the CLI checks it.
+fn check_log_every(log_every: usize) -> PyResult<usize> {
+    if log_every == 0 {
+        return Err(PyValueError::new_err("log_every: must be at least 1"));
+    }
+    Ok(log_every)
+}
+
+/// A run's outcome as the dict `coxswain.RunResult` is built from (`summary.json`'s fields,
+/// plus the columns as float64 arrays and their units).
+fn outcome_dict<'py>(
+    py: Python<'py>,
+    o: &RunOutcome,
+    names: Vec<&'static str>,
+    units: Vec<&'static str>,
+    data: Vec<Vec<f64>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("scenario", &o.scenario)?;
+    d.set_item("controller", &o.scheme)?;
+    d.set_item("status", o.status())?;
+    d.set_item("error", o.error.as_ref().map(|e| e.to_string()))?;
+    d.set_item("steps", o.steps())?;
+    d.set_item("rows", o.rows)?;
+    let metrics = PyDict::new(py);
+    for (key, value) in o.metrics.entries() {
+        metrics.set_item(key, value.filter(|x| x.is_finite()))?;
+    }
+    d.set_item("metrics", metrics)?;
+    let columns = PyDict::new(py);
+    let unit_map = PyDict::new(py);
+    for ((name, unit), column) in names.into_iter().zip(units).zip(data) {
+        columns.set_item(name, PyArray1::from_vec(py, column))?;
+        unit_map.set_item(name, unit)?;
+    }
+    d.set_item("columns", columns)?;
+    d.set_item("units", unit_map)?;
+    let last = match o.last {
+        Some((t, s)) => {
+            let l = PyDict::new(py);
+            for (k, v) in [
+                ("t", t),
+                ("x", s.x),
+                ("y", s.y),
+                ("phi", s.phi),
+                ("u", s.u),
+                ("v", s.v),
+                ("r", s.r),
+            ] {
+                l.set_item(k, v)?;
+            }
+            Some(l)
+        }
+        None => None,
+    };
+    d.set_item("last_state", last)?;
+    d.set_item("warnings", o.warnings())?;
+    let maxima = PyDict::new(py);
+    for m in &o.monitors {
+        maxima.set_item(format!("max_{}", m.name), m.max)?;
+    }
+    d.set_item("maxima", maxima)?;
+    Ok(d)
+}
+
+fn setup_error(e: impl std::fmt::Display) -> PyErr {
+    PyRuntimeError::new_err(format!("cannot set up the run: {e}"))
+}
+
+/// Runs `scenario` (a path, TOML text or a dict) with its controller or `controller`, keeping
+/// every `log_every`-th row; returns the fields of a `RunResult`.
+#[pyfunction]
+#[pyo3(signature = (scenario, controller=None, log_every=1))]
+pub fn run<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    controller: Option<&Bound<'py, PyAny>>,
+    log_every: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let log_every = check_log_every(log_every)?;
+    let (s, source) = input::scenario(py, scenario)?;
+    let s = input::with_controller(py, s, controller, &source)?;
+    let (outcome, columns) = py.detach(|| execute_columns(&s, log_every));
+    let outcome = outcome.map_err(setup_error)?;
+    let names = columns.schema.names().collect();
+    let units = columns.schema.columns().iter().map(|c| c.unit).collect();
+    outcome_dict(py, &outcome, names, units, columns.data)
+}
+
+fn execute_columns(
+    s: &CheckedScenario,
+    log_every: usize,
+) -> (Result<RunOutcome, runner::SetupError>, Columns) {
+    let rows = s.sim_config().steps / log_every + 1;
+    let mut columns = Columns::new(s.log_schema(), rows);
+    let outcome = runner::execute(
+        s,
+        Decimate {
+            every: log_every,
+            inner: &mut columns,
+        },
+    );
+    (outcome, columns)
+}
+
+/// A unique scratch directory for a comparison without `out`.
+fn scratch_dir() -> PathBuf {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    std::env::temp_dir().join(format!(
+        "coxswain-compare-{}-{}",
+        std::process::id(),
+        NEXT.fetch_add(1, Ordering::Relaxed)
+    ))
+}
+
+/// A CLI failure (bad input) as a `ScenarioError` whose problems are its lines.
+fn failure_error(py: Python<'_>, file: &str, message: &str) -> PyErr {
+    let problems = message
+        .lines()
+        .map(|line| Problem {
+            key: String::new(),
+            value: String::new(),
+            rule: line.strip_prefix(&format!("{file}: ")).unwrap_or(line).into(),
+        })
+        .collect();
+    scenario_error(
+        py,
+        &CliScenarioError {
+            file: file.to_owned(),
+            problems,
+        },
+    )
+}
+
+fn json_to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (v.to_string(),))
+}
+
+fn trace_dict<'py>(py: Python<'py>, o: &RunOutcome, trace: &Trace) -> PyResult<Bound<'py, PyDict>> {
+    let names: Vec<&'static str> = trace.names().to_vec();
+    let units = names
+        .iter()
+        .map(|n| {
+            o.schema
+                .columns()
+                .iter()
+                .find(|c| c.name == *n)
+                .map_or("", |c| c.unit)
+        })
+        .collect();
+    let data = names.iter().map(|n| trace.col(n).to_vec()).collect();
+    outcome_dict(py, o, names, units, data)
+}
+
+/// `coxswain compare`: `scenario` under every controller of `controllers` (each a scheme name,
+/// `LABEL=FILE.toml`, or a `(label, dict of [controller] keys)` pair), in parallel, writing
+/// what the CLI writes into `out` (a scratch directory, removed afterwards, when `None`).
+/// Returns `{"table": metrics.json, "markdown": metrics.md, "runs": {label: RunResult fields},
+/// "out": out or None}`.
+#[pyfunction]
+#[pyo3(signature = (scenario, controllers, log_every=1, out=None))]
+pub fn compare<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    controllers: &Bound<'py, PyAny>,
+    log_every: usize,
+    out: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (s, source) = input::scenario(py, scenario)?;
+    let items: Vec<Bound<'py, PyAny>> = if let Ok(text) = controllers.extract::<String>() {
+        text.split(',')
+            .map(|x| PyString::new(py, x).into_any())
+            .collect()
+    } else {
+        controllers
+            .try_iter()?
+            .collect::<PyResult<Vec<_>>>()
+            .map_err(|_| PyTypeError::new_err("controllers: expected a list"))?
+    };
+    let mut entries = Vec::new();
+    let mut lines = Vec::new();
+    for item in &items {
+        if let Ok(spec) = item.extract::<String>() {
+            match Entry::parse(&spec, &s, &source.file) {
+                Ok(e) => entries.push(e),
+                Err(f) => lines.push(f.message),
+            }
+        } else if let Ok(pair) = item.cast::<PyTuple>() {
+            let (label, keys): (String, Bound<'py, PyAny>) = pair.extract()?;
+            let layered = input::with_controller(py, s.clone(), Some(&keys), &source)?;
+            entries.push(Entry::with_scenario(label, layered));
+        } else {
+            return Err(PyTypeError::new_err(
+                "controllers: each item is a scheme name, LABEL=FILE.toml or (label, dict)",
+            ));
+        }
+    }
+    if !lines.is_empty() {
+        return Err(failure_error(py, &source.file, &lines.join("\n")));
+    }
+    let (dir, scratch) = match &out {
+        Some(d) => (d.clone(), false),
+        None => (scratch_dir(), true),
+    };
+    let options = CompareOptions {
+        log_every: check_log_every(log_every)?,
+        ..CompareOptions::default()
+    };
+    let result = py.detach(|| cli_compare::compare(&s, entries, &dir, &options));
+    if scratch {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let comparison = result.map_err(|f| {
+        if f.code == 2 {
+            failure_error(py, &source.file, &f.message)
+        } else {
+            PyRuntimeError::new_err(f.message)
+        }
+    })?;
+    let table = comparison.table();
+    let d = PyDict::new(py);
+    d.set_item("table", json_to_py(py, &table.json())?)?;
+    d.set_item("markdown", table.markdown())?;
+    let runs = PyDict::new(py);
+    for r in &comparison.runs {
+        runs.set_item(&r.label, trace_dict(py, &r.outcome, &r.trace)?)?;
+    }
+    d.set_item("runs", runs)?;
+    d.set_item("out", out)?;
+    Ok(d)
+}
+
+/// `coxswain sweep`: the sweep file `path` (every run, or the first `runs`), on `threads`
+/// worker threads (default: one per core). Returns `{"rows": {column: array or list},
+/// "summary": summary.json, "manifest": manifest.json, "markdown": summary.md}`; with `out`,
+/// also writes what `coxswain sweep --out` writes.
+#[pyfunction]
+#[pyo3(signature = (path, runs=None, threads=None, out=None))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    runs: Option<usize>,
+    threads: Option<usize>,
+    out: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut sw = Sweep::load(&path).map_err(|e| {
+        let lines: Vec<String> = e.to_string().lines().map(str::to_owned).collect();
+        let err = ScenarioError::new_err(lines.join("\n"));
+        let _ = err.value(py).setattr("problems", lines);
+        let _ = err.value(py).setattr("file", path.display().to_string());
+        err
+    })?;
+    if let Some(n) = runs {
+        if n == 0 || n > sw.runs {
+            return Err(PyValueError::new_err(format!(
+                "runs: must be 1 to the sweep's {} runs",
+                sw.runs
+            )));
+        }
+        sw.runs = n;
+    }
+    if threads == Some(0) {
+        return Err(PyValueError::new_err("threads: must be at least 1"));
+    }
+    let indices: Vec<usize> = (0..sw.runs).collect();
+    let rows = py
+        .detach(|| cli_sweep::run_indices(&sw, &indices, threads))
+        .map_err(|f| PyRuntimeError::new_err(f.message))?;
+    let manifest = sw.manifest(0, 1);
+    if let Some(dir) = &out {
+        let written = py.detach(|| {
+            std::fs::create_dir_all(dir)
+                .map_err(anyhow::Error::from)
+                .and_then(|_| cli_sweep::write_all(dir, &manifest, &rows))
+        });
+        written.map_err(|e| PyRuntimeError::new_err(format!("{e:#}")))?;
+    }
+    let summary = stats::summarize(&manifest, &rows);
+    let d = PyDict::new(py);
+    d.set_item("rows", rows_dict(py, &manifest, &rows)?)?;
+    d.set_item("summary", json_to_py(py, &stats::summary_json(&manifest, &summary))?)?;
+    d.set_item("manifest", json_to_py(py, &manifest.to_json())?)?;
+    d.set_item("markdown", stats::summary_md(&manifest, &summary))?;
+    Ok(d)
+}
+
+/// `runs.csv`'s columns: `run`, `variant`, `status`, `error`, `steps`, the draws by key, the
+/// metrics (NaN where undefined or failed).
+fn rows_dict<'py>(
+    py: Python<'py>,
+    m: &cli_sweep::table::Manifest,
+    rows: &[cli_sweep::table::Row],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let ints = |f: fn(&cli_sweep::table::Row) -> usize| -> Vec<i64> {
+        rows.iter().map(|r| f(r) as i64).collect()
+    };
+    d.set_item("run", PyArray1::from_vec(py, ints(|r| r.run)))?;
+    d.set_item(
+        "variant",
+        PyList::new(py, rows.iter().map(|r| r.variant.as_str()))?,
+    )?;
+    d.set_item("status", PyList::new(py, rows.iter().map(|r| r.status()))?)?;
+    d.set_item("error", PyList::new(py, rows.iter().map(|r| r.error.as_str()))?)?;
+    d.set_item("steps", PyArray1::from_vec(py, ints(|r| r.steps)))?;
+    for (i, key) in m.vary.iter().enumerate() {
+        let col: Vec<f64> = rows.iter().map(|r| r.draws[i]).collect();
+        d.set_item(key, PyArray1::from_vec(py, col))?;
+    }
+    for (i, (key, _, _)) in stats::metric_info().enumerate() {
+        let col: Vec<f64> = rows
+            .iter()
+            .map(|r| r.metrics[i].unwrap_or(f64::NAN))
+            .collect();
+        d.set_item(key, PyArray1::from_vec(py, col))?;
+    }
+    Ok(d)
+}
+
