@@ -2,6 +2,7 @@
 //! sweeps. The simulation itself is the `coxswain` library crate; this crate only reads,
 //! writes and draws.
 
+pub mod assemble;
 pub mod cli;
 pub mod compare;
 pub mod failure;

@@ -7,9 +7,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::sim::{Plant, SimError, StepObserver, StepRecord, Termination, simulate};
+use coxswain::sim::{SimError, StepObserver, StepRecord, Termination, simulate};
 use coxswain::vessel::{InvalidVessel, VesselState};
 
+use crate::assemble;
 use crate::scenario::CheckedScenario;
 
 /// Set by the signal handler: running simulations stop at their next step.
@@ -136,10 +137,7 @@ pub fn execute<O: StepObserver>(
     scenario: &CheckedScenario,
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
-    let mut controller = scenario
-        .controller
-        .params()
-        .build(scenario.sim_config().step)?;
+    let mut controller = assemble::controller(scenario)?;
     execute_with(scenario, &mut controller, observer)
 }
 
@@ -153,11 +151,7 @@ pub fn execute_with<O: StepObserver>(
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();
-    let vessel = scenario.vessel_spec().check()?;
-    let plant = Plant {
-        vessel,
-        environment: scenario.disturbance.environment(vessel.spec()),
-    };
+    let plant = assemble::plant(scenario)?;
     let schema = LogSchema::for_controller(controller);
     let monitors = controller
         .channels()

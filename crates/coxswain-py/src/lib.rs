@@ -5,7 +5,9 @@
 //! environment, the python-control system.
 
 mod input;
+mod plant;
 mod run;
+mod step;
 
 use pyo3::prelude::*;
 
@@ -14,9 +16,13 @@ use pyo3::prelude::*;
 fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("ScenarioError", py.get_type::<input::ScenarioError>())?;
+    m.add("SimulationFault", py.get_type::<step::SimulationFault>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::sweep, m)?)?;
+    m.add_class::<step::PySimulation>()?;
+    m.add_class::<step::PyController>()?;
+    m.add_class::<plant::PyPlant>()?;
     Ok(())
 }

@@ -1,0 +1,162 @@
+"""coxswain: trajectory-tracking control of underactuated marine surface vessels.
+
+The simulator, the controllers (FT-ORDCL, FT-NN, PID) and the scenario reader are the Rust
+crates' own (``coxswain._coxswain``); this package gives them to Python:
+
+- :func:`run` runs a scenario (a path, TOML text or a dict of the same keys) and returns a
+  :class:`RunResult` whose ``columns`` are the ``timeseries.csv`` columns as float64 arrays;
+- :func:`compare` and :func:`sweep` mirror ``coxswain compare`` and ``coxswain sweep``;
+- :class:`Simulation` steps a scenario's closed loop from Python, with its own controller or
+  with inputs the caller computes; :class:`Controller` steps a built-in controller against any
+  plant;
+- :mod:`coxswain.gym` holds a Gymnasium environment (``pip install coxswain[gym]``);
+- :mod:`coxswain.control` builds a python-control ``NonlinearIOSystem`` of the vessel
+  (``pip install coxswain[control]``).
+
+Bad scenarios raise :class:`ScenarioError` with every problem listed, one line each, as
+``coxswain check`` prints them. A numerical fault in a whole run raises nothing: the result's
+``status`` is ``"failed"``, its ``error`` names the time, the quantity and the state, and its
+columns hold the finite rows before the fault (as ``coxswain run`` writes them).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _coxswain
+from ._coxswain import Controller, ScenarioError, Simulation, SimulationFault
+
+__version__: str = _coxswain.__version__
+
+__all__ = [
+    "Controller",
+    "RunResult",
+    "ScenarioError",
+    "Simulation",
+    "SimulationFault",
+    "compare",
+    "run",
+    "sweep",
+    "__version__",
+]
+
+ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+ControllerLike = Union[None, str, Mapping[str, Any]]
+
+
+@dataclass
+class RunResult:
+    """One run: what ``coxswain run`` writes, in memory.
+
+    ``columns`` maps each ``timeseries.csv`` column name, in the CSV's order, to a 1-D float64
+    array (every ``log_every``-th row; the metrics use every step). ``metrics`` is
+    ``summary.json``'s ``metrics`` (``None`` where undefined). ``status`` is ``"completed"``
+    or ``"failed"``; ``error`` is the fault's message or ``None``.
+    """
+
+    scenario: str
+    controller: str
+    status: str
+    error: Optional[str]
+    steps: int
+    rows: int
+    metrics: Dict[str, Optional[float]]
+    columns: Dict[str, np.ndarray]
+    units: Dict[str, str]
+    last_state: Optional[Dict[str, float]] = None
+    warnings: List[str] = field(default_factory=list)
+    maxima: Dict[str, float] = field(default_factory=dict)
+
+    @classmethod
+    def _from(cls, d: Dict[str, Any]) -> "RunResult":
+        return cls(**d)
+
+    @property
+    def completed(self) -> bool:
+        """Whether the run reached the end of its duration."""
+        return self.status == "completed"
+
+    def to_pandas(self) -> Any:
+        """The columns as a ``pandas.DataFrame`` (needs pandas: ``pip install pandas``)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError(
+                "RunResult.to_pandas needs pandas: pip install pandas"
+            ) from e
+        return pd.DataFrame(self.columns)
+
+    def __repr__(self) -> str:
+        return (
+            f"RunResult(scenario={self.scenario!r}, controller={self.controller!r}, "
+            f"status={self.status!r}, steps={self.steps}, rows={self.rows}, "
+            f"columns=[{', '.join(self.columns)}])"
+        )
+
+
+def run(
+    scenario: ScenarioLike,
+    controller: ControllerLike = None,
+    log_every: int = 1,
+) -> RunResult:
+    """Runs ``scenario`` as ``coxswain run`` does.
+
+    ``scenario`` is a path to a TOML file (an ``os.PathLike``, or a ``str`` ending in
+    ``.toml``), TOML text (any other ``str``) or a dict of the same keys (nested dicts for
+    tables). ``controller`` is ``None`` (the scenario's ``[controller]``), a scheme name
+    (``"ft-ordcl"``, ``"ft-nn"``, ``"pid"``: as ``--controller``) or a dict of
+    ``[controller]`` keys layered on the scenario's. ``log_every`` keeps every K-th row.
+
+    Raises :class:`ScenarioError` (every problem listed) for a bad scenario. The interpreter
+    is released while the run simulates: runs in several threads run in parallel.
+    """
+    return RunResult._from(_coxswain.run(scenario, controller, log_every))
+
+
+ControllerItem = Union[str, Tuple[str, Mapping[str, Any]]]
+
+
+def compare(
+    scenario: ScenarioLike,
+    controllers: Union[str, Sequence[ControllerItem]],
+    log_every: int = 1,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> Dict[str, Any]:
+    """Runs ``scenario`` under every controller, in parallel, as ``coxswain compare`` does.
+
+    Each item of ``controllers`` (a list, or one comma-separated ``str`` as on the command
+    line) is a scheme name, ``"LABEL=FILE.toml"`` (a controller file), or a pair
+    ``(label, {controller keys})``. With ``out``, the CLI's files are written there (each
+    run's ``timeseries.csv`` and ``summary.json``, ``figures/``, ``metrics.md``,
+    ``metrics.json``, ``report.html``).
+
+    Returns ``{"table": metrics.json as a dict, "markdown": metrics.md, "runs": {label:
+    RunResult}, "out": out}``.
+    """
+    d = _coxswain.compare(
+        scenario, controllers, log_every, None if out is None else os.fspath(out)
+    )
+    d["runs"] = {label: RunResult._from(r) for label, r in d["runs"].items()}
+    return d
+
+
+def sweep(
+    path: Union[str, "os.PathLike[str]"],
+    runs: Optional[int] = None,
+    threads: Optional[int] = None,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+) -> Dict[str, Any]:
+    """Runs the sweep file ``path`` as ``coxswain sweep`` does (its first ``runs`` runs when
+    given, on ``threads`` worker threads, default one per core).
+
+    Returns ``{"rows": runs.csv's columns (numpy arrays for numbers, lists for strings; NaN
+    for undefined metrics), "summary": summary.json as a dict, "manifest": manifest.json,
+    "markdown": summary.md}``. With ``out``, writes what ``coxswain sweep --out`` writes.
+    """
+    return _coxswain.sweep(
+        os.fspath(path), runs, threads, None if out is None else os.fspath(out)
+    )

@@ -1,0 +1,220 @@
+"""A Gymnasium environment over a coxswain scenario: ``coxswain/Tracking-v0``.
+
+``pip install coxswain[gym]``; importing this module registers the id, so either
+``import coxswain.gym`` then ``gymnasium.make("coxswain/Tracking-v0")``, or
+``gymnasium.make("coxswain.gym:coxswain/Tracking-v0")``.
+
+The agent is the controller: the scenario's plant (vessel, uncertain dynamics, disturbances),
+reference path, tracking task and divergence bounds are the simulator's, exactly as in
+``coxswain run``; the scenario's own controller does not act.
+
+**Observation** (float64, shape ``(5,)``), at the time after the step:
+
+====  ===========  =====  ==========================================================
+ i    name         unit   bounds
+====  ===========  =====  ==========================================================
+ 0    ``z_e``      m      ``[-z0, max_distance - z0]`` (z_s = z_e + z0 is in [0, max_distance])
+ 1    ``theta_e``  rad    ``[-pi, pi]``
+ 2    ``u``        m/s    ``[-max_speed, max_speed]``
+ 3    ``v``        m/s    ``[-max_speed, max_speed]``
+ 4    ``r``        rad/s  ``[-max_yaw_rate, max_yaw_rate]``
+====  ===========  =====  ==========================================================
+
+``z_e``, ``theta_e`` are the tracking task's errors (SPEC (4)); the bounds are the scenario's
+``[limits]`` (beyond them the simulator stops the run as divergent), and an observation is
+clipped to them.
+
+**Action** (float32, shape ``(2,)``, in ``[-1, 1]``): the normalised inputs;
+``tau_u = a[0] * tau_limits[0]`` (N), ``tau_r = a[1] * tau_limits[1]`` (N·m), held for
+``action_repeat`` simulator steps of ``h``. The default limits, ``(4e5 N, 1.5e7 N·m)``, are
+above the peaks the built-in controllers ask for on Case 1 (2.8e5 N and 4.7e6 N·m for FT-ORDCL,
+3.4e5 N and 1.3e7 N·m for the PID).
+
+**Reward** per step: ``-(z_e**2 + w_theta * theta_e**2 + w_effort * (a[0]**2 + a[1]**2))``
+with the observation after the step (``z_e`` in m, ``theta_e`` in rad; defaults
+``w_theta = 100``, so that 0.1 rad costs as much as 1 m, and ``w_effort = 0.01``). A step that
+meets a fault adds ``-fault_penalty`` (default 1000).
+
+**Termination**: a numerical fault of the simulator (divergence beyond ``[limits]``,
+non-finite state, input beyond the bounds); ``info["fault"]`` holds its message.
+**Truncation**: the scenario's duration (every sample ``k = 0..=N`` taken).
+
+``reset(seed=...)`` is deterministic: the scenario has no random part, and the only draw is
+the optional initial-state noise (``initial_noise``: standard deviations of
+``x, y, phi, u, v, r``, default zeros) from the environment's ``np_random``.
+
+``render_mode="rgb_array"`` draws the path so far, the vessel and the desired point on a
+256 × 256 image.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Dict, Optional, Sequence, Tuple
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from . import Simulation, SimulationFault
+
+__all__ = ["TrackingEnv", "ENV_ID"]
+
+ENV_ID = "coxswain/Tracking-v0"
+
+# Above the built-in controllers' peaks on Case 1 (see the module's documentation).
+_DEFAULT_TAU_LIMITS = (4.0e5, 1.5e7)
+
+
+class TrackingEnv(gymnasium.Env):
+    """Trajectory tracking of a scenario's vessel with the agent as its controller (see the
+    module's documentation for the observation, action, reward and episode end)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        scenario: Any = None,
+        tau_limits: Sequence[float] = _DEFAULT_TAU_LIMITS,
+        action_repeat: int = 10,
+        w_theta: float = 100.0,
+        w_effort: float = 0.01,
+        fault_penalty: float = 1000.0,
+        initial_noise: Sequence[float] = (0.0,) * 6,
+        render_mode: Optional[str] = None,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode {render_mode!r}: must be None or 'rgb_array'")
+        if action_repeat < 1:
+            raise ValueError("action_repeat: must be at least 1")
+        if len(tau_limits) != 2 or not all(x > 0 for x in tau_limits):
+            raise ValueError("tau_limits: must be two positive numbers (N, N·m)")
+        if len(initial_noise) != 6 or not all(x >= 0 for x in initial_noise):
+            raise ValueError("initial_noise: must be six standard deviations >= 0")
+        self.sim = Simulation({} if scenario is None else scenario)
+        self.render_mode = render_mode
+        self.tau_limits = np.array(tau_limits, dtype=np.float64)
+        self.action_repeat = int(action_repeat)
+        self.w_theta = float(w_theta)
+        self.w_effort = float(w_effort)
+        self.fault_penalty = float(fault_penalty)
+        self.initial_noise = np.array(initial_noise, dtype=np.float64)
+        limits = self.sim.limits
+        z0 = self.sim.z0
+        high = np.array(
+            [
+                limits["max_distance"] - z0,
+                math.pi,
+                limits["max_speed"],
+                limits["max_speed"],
+                limits["max_yaw_rate"],
+            ]
+        )
+        low = np.array([-z0, -math.pi, -high[2], -high[3], -high[4]])
+        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self._initial = self.sim.state.copy()
+        self._trail: list = []
+        self._done = False
+
+    def _observation(self) -> np.ndarray:
+        e = self.sim.tracking_error
+        s = self.sim.state
+        obs = np.array([e["z_e"], e["theta_e"], s[3], s[4], s[5]], dtype=np.float64)
+        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+
+    def _info(self) -> Dict[str, Any]:
+        return {"t": self.sim.t, "state": self.sim.state, "reference": self.sim.reference}
+
+    def reset(
+        self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        super().reset(seed=seed)
+        noise = self.np_random.normal(0.0, 1.0, size=6) * self.initial_noise
+        self.sim.reset(seed=seed, initial=list(self._initial + noise))
+        self._trail = []
+        self._done = False
+        self._remember()
+        return self._observation(), self._info()
+
+    def step(
+        self, action: Any
+    ) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
+        if self._done:
+            raise RuntimeError("the episode has ended: call reset()")
+        a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        tau = (float(a[0] * self.tau_limits[0]), float(a[1] * self.tau_limits[1]))
+        fault: Optional[str] = None
+        for _ in range(self.action_repeat):
+            if self.sim.finished:
+                break
+            try:
+                self.sim.step(tau)
+            except SimulationFault as e:
+                fault = str(e)
+                break
+        obs = self._observation()
+        reward = -(
+            obs[0] ** 2
+            + self.w_theta * obs[1] ** 2
+            + self.w_effort * float(a[0] ** 2 + a[1] ** 2)
+        )
+        terminated = fault is not None
+        if terminated:
+            reward -= self.fault_penalty
+        truncated = not terminated and self.sim.finished
+        self._done = terminated or truncated
+        info = self._info()
+        if fault is not None:
+            info["fault"] = fault
+        self._remember()
+        return obs, float(reward), terminated, truncated, info
+
+    def _remember(self) -> None:
+        if self.render_mode is None:
+            return
+        s = self.sim.state
+        r = self.sim.reference
+        self._trail.append((s[0], s[1], r["x_d"], r["y_d"]))
+        if len(self._trail) > 4000:
+            del self._trail[::2]
+
+    def render(self) -> Optional[np.ndarray]:
+        """An RGB image (256 × 256 × 3, uint8) of the vessel's path (blue), the desired
+        point's (grey), the vessel (black) and the desired point (vermilion)."""
+        if self.render_mode != "rgb_array":
+            return None
+        size = 256
+        img = np.full((size, size, 3), 255, dtype=np.uint8)
+        if not self._trail:
+            return img
+        pts = np.array(self._trail, dtype=np.float64)
+        xs = np.concatenate([pts[:, 0], pts[:, 2]])
+        ys = np.concatenate([pts[:, 1], pts[:, 3]])
+        cx, cy = (xs.max() + xs.min()) / 2, (ys.max() + ys.min()) / 2
+        span = max(xs.max() - xs.min(), ys.max() - ys.min(), 1.0) * 1.1
+
+        def pixel(x: np.ndarray, y: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+            col = ((x - cx) / span + 0.5) * (size - 1)
+            row = (0.5 - (y - cy) / span) * (size - 1)
+            return (
+                np.clip(row, 0, size - 1).astype(int),
+                np.clip(col, 0, size - 1).astype(int),
+            )
+
+        rr, cc = pixel(pts[:, 2], pts[:, 3])
+        img[rr, cc] = (160, 160, 160)
+        rr, cc = pixel(pts[:, 0], pts[:, 1])
+        img[rr, cc] = (0, 114, 178)
+        for (x, y, colour) in ((pts[-1, 2], pts[-1, 3], (213, 94, 0)), (pts[-1, 0], pts[-1, 1], (0, 0, 0))):
+            r0, c0 = pixel(np.array([x]), np.array([y]))
+            img[max(r0[0] - 2, 0) : r0[0] + 3, max(c0[0] - 2, 0) : c0[0] + 3] = colour
+        return img
+
+
+def _register() -> None:
+    if ENV_ID not in gymnasium.registry:
+        gymnasium.register(id=ENV_ID, entry_point="coxswain.gym:TrackingEnv")
+
+
+_register()

@@ -1,0 +1,485 @@
+//! The step API: `coxswain.Simulation` (the scenario's closed loop, stepped from Python, with
+//! its own controller or with the caller's inputs) and `coxswain.Controller` (a built-in
+//! controller, stepped from Python against any plant). Both are built by the CLI library's
+//! `assemble` functions, as `coxswain run` builds its runs.
+
+use std::sync::{Mutex, MutexGuard};
+
+use coxswain::control::{ControlInput, ControlOutput, Controller};
+use coxswain::log::LogSchema;
+use coxswain::metrics::MetricsAccumulator;
+use coxswain::reference::{Reference, ReferenceSample};
+use coxswain::sim::StepRecord;
+use coxswain::vessel::{Measurement, VesselState};
+use coxswain_cli::assemble::{self, ScenarioSimulation};
+use coxswain_cli::scenario::CheckedScenario;
+use coxswain_cli::scenario::paths::PathConfig;
+use coxswain::guidance::TrackingTask;
+use numpy::PyArray1;
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::input;
+
+pyo3::create_exception!(
+    coxswain,
+    SimulationFault,
+    PyRuntimeError,
+    "A numerical fault of the simulator or the controller (singularity, non-finite value, divergence, unstable weight update): the message names the time, the quantity and the state."
+);
+
+type Boxed = Box<dyn Controller + Send>;
+
+fn poisoned<T>(_: T) -> PyErr {
+    PyRuntimeError::new_err("a previous call panicked while holding this object")
+}
+
+fn state_of(values: [f64; 6]) -> VesselState {
+    VesselState::from_array(values)
+}
+
+fn array6<'py>(py: Python<'py>, s: &VesselState) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, &s.to_array())
+}
+
+fn reference_dict<'py>(py: Python<'py>, r: &ReferenceSample) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in [
+        ("x_d", r.x_d),
+        ("y_d", r.y_d),
+        ("x_d_dot", r.x_d_dot),
+        ("y_d_dot", r.y_d_dot),
+        ("x_d_ddot", r.x_d_ddot),
+        ("y_d_ddot", r.y_d_ddot),
+    ] {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+fn reference_of(values: [f64; 6]) -> ReferenceSample {
+    let [x_d, y_d, x_d_dot, y_d_dot, x_d_ddot, y_d_ddot] = values;
+    ReferenceSample {
+        x_d,
+        y_d,
+        x_d_dot,
+        y_d_dot,
+        x_d_ddot,
+        y_d_ddot,
+    }
+}
+
+struct Inner {
+    sim: ScenarioSimulation<Boxed>,
+    initial: VesselState,
+    /// The columns of a step the scenario's controller took, and of one with the caller's input.
+    own: LogSchema,
+    caller: LogSchema,
+    /// The last step's values, in the columns of `own` or (`by_caller`) of `caller`.
+    row: Vec<f64>,
+    by_caller: bool,
+    metrics: MetricsAccumulator,
+    fresh_metrics: MetricsAccumulator,
+    seed: Option<u64>,
+}
+
+impl Inner {
+    fn keep(row: &mut Vec<f64>, schema: &LogSchema, record: &StepRecord<'_>) {
+        row.clear();
+        row.extend(schema.values(record));
+    }
+}
+
+/// The scenario's closed loop, stepped from Python.
+#[pyclass(module = "coxswain._coxswain", name = "Simulation", frozen)]
+pub struct PySimulation {
+    inner: Mutex<Inner>,
+    duration: f64,
+    step: f64,
+    steps: usize,
+    name: String,
+    scheme: String,
+}
+
+impl PySimulation {
+    fn lock(&self) -> PyResult<MutexGuard<'_, Inner>> {
+        self.inner.lock().map_err(poisoned)
+    }
+}
+
+fn build_simulation(s: &CheckedScenario) -> PyResult<(ScenarioSimulation<Boxed>, LogSchema)> {
+    let controller = assemble::controller(s)
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot build the controller: {e}")))?;
+    let schema = LogSchema::for_controller(&controller);
+    let sim = assemble::simulation(s, controller)
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot build the vessel: {e}")))?;
+    Ok((sim, schema))
+}
+
+#[pymethods]
+impl PySimulation {
+    /// `Simulation(scenario, controller=None)`: the closed loop of `scenario` (a path, TOML
+    /// text or a dict), with its `[controller]` or `controller` (a scheme name or a dict of
+    /// `[controller]` keys), at `k = 0`.
+    #[new]
+    #[pyo3(signature = (scenario, controller=None))]
+    fn new(
+        py: Python<'_>,
+        scenario: &Bound<'_, PyAny>,
+        controller: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let (s, source) = input::scenario(py, scenario)?;
+        let s = input::with_controller(py, s, controller, &source)?;
+        let (sim, own) = build_simulation(&s)?;
+        let config = *sim.config();
+        let metrics = MetricsAccumulator::new(&s.metrics, config.step, config.steps);
+        Ok(Self {
+            inner: Mutex::new(Inner {
+                sim,
+                initial: s.initial,
+                row: Vec::with_capacity(own.len()),
+                own,
+                caller: LogSchema::new(&[], false),
+                by_caller: false,
+                fresh_metrics: metrics.clone(),
+                metrics,
+                seed: None,
+            }),
+            duration: s.duration,
+            step: config.step,
+            steps: config.steps,
+            name: s.name.clone(),
+            scheme: s.controller.kind().scheme.to_owned(),
+        })
+    }
+
+    /// Back to `k = 0`: from the scenario's `[initial]` state, or from `initial`
+    /// (`x, y, phi, u, v, r`); the controller and the metrics reset. The scenario has no
+    /// random part, so every `seed` gives the same simulation (it is kept as `seed`, for
+    /// wrappers that draw from it).
+    #[pyo3(signature = (seed=None, initial=None))]
+    fn reset(&self, seed: Option<u64>, initial: Option<[f64; 6]>) -> PyResult<()> {
+        let mut g = self.lock()?;
+        let start = initial.map_or(g.initial, state_of);
+        g.sim.reset(start);
+        g.metrics = g.fresh_metrics.clone();
+        g.row.clear();
+        g.seed = seed;
+        Ok(())
+    }
+
+    /// One step at `t_k`: with `tau=None` the scenario's controller acts; with
+    /// `tau=(tau_u, tau_r)` (N, N·m) the caller is the controller, the input held over
+    /// `[t_k, t_k + h)`. Raises `SimulationFault` on a numerical fault (and on every step
+    /// after it until `reset`), `RuntimeError` past the horizon.
+    #[pyo3(signature = (tau=None))]
+    fn step(&self, tau: Option<[f64; 2]>) -> PyResult<()> {
+        let mut g = self.lock()?;
+        let inner = &mut *g;
+        if inner.sim.is_finished() {
+            return Err(PyRuntimeError::new_err(format!(
+                "the simulation has taken its {} steps (t = {} s): call reset()",
+                self.steps + 1,
+                self.duration
+            )));
+        }
+        let result = match tau {
+            None => inner.sim.step(),
+            Some(tau) => inner.sim.step_with_input(tau),
+        };
+        match result {
+            Ok(record) => {
+                inner.metrics.add(&record);
+                inner.by_caller = tau.is_some();
+                let schema = if inner.by_caller {
+                    &inner.caller
+                } else {
+                    &inner.own
+                };
+                Inner::keep(&mut inner.row, schema, &record);
+                Ok(())
+            }
+            Err(e) => Err(SimulationFault::new_err(e.to_string())),
+        }
+    }
+
+    /// The time `t_k = k h` of the next step (s).
+    #[getter]
+    fn t(&self) -> PyResult<f64> {
+        Ok(self.lock()?.sim.t())
+    }
+
+    /// The index `k` of the next step.
+    #[getter]
+    fn k(&self) -> PyResult<usize> {
+        Ok(self.lock()?.sim.k())
+    }
+
+    /// The true state at `t`: `[x, y, phi, u, v, r]` (η in m, m, rad; ν in m/s, m/s, rad/s).
+    #[getter]
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let s = *self.lock()?.sim.state();
+        Ok(array6(py, &s))
+    }
+
+    /// The tracking task's errors of the state at `t` (SPEC (2)–(5)): `z_e`, `theta_e`, `z_s`,
+    /// `x_e`, `y_e`.
+    #[getter]
+    fn tracking_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let e = self.lock()?.sim.tracking_error();
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("z_e", e.z_e),
+            ("theta_e", e.theta_e),
+            ("z_s", e.z_s),
+            ("x_e", e.x_e),
+            ("y_e", e.y_e),
+        ] {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The reference at `t`: `x_d`, `y_d` and their first and second derivatives.
+    #[getter]
+    fn reference<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = self.lock()?.sim.reference_sample();
+        reference_dict(py, &r)
+    }
+
+    /// The last step's row, as `timeseries.csv` has it (the row of `t_{k−1}`): the
+    /// controller's columns, or the simulator's own after a step with `tau`. `None` before
+    /// the first step.
+    #[getter]
+    fn record<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let g = self.lock()?;
+        if g.row.is_empty() {
+            return Ok(None);
+        }
+        let schema = if g.by_caller { &g.caller } else { &g.own };
+        let d = PyDict::new(py);
+        for (name, v) in schema.names().zip(&g.row) {
+            d.set_item(name, *v)?;
+        }
+        Ok(Some(d))
+    }
+
+    /// The columns of a step the scenario's controller takes (`timeseries.csv`'s header).
+    #[getter]
+    fn columns(&self) -> PyResult<Vec<&'static str>> {
+        Ok(self.lock()?.own.names().collect())
+    }
+
+    /// The metrics of the steps taken since the last reset (`summary.json`'s `metrics`).
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = self.lock()?.metrics.finish();
+        let d = PyDict::new(py);
+        for (key, value) in m.entries() {
+            d.set_item(key, value.filter(|x| x.is_finite()))?;
+        }
+        Ok(d)
+    }
+
+    /// The fault that stopped the simulation, or `None`.
+    #[getter]
+    fn fault(&self) -> PyResult<Option<String>> {
+        Ok(self.lock()?.sim.fault().map(|e| e.to_string()))
+    }
+
+    /// Whether the steps `k = 0..=N` of the scenario's duration have all been taken.
+    #[getter]
+    fn finished(&self) -> PyResult<bool> {
+        Ok(self.lock()?.sim.is_finished())
+    }
+
+    /// The seed of the last `reset`, if one was given.
+    #[getter]
+    fn seed(&self) -> PyResult<Option<u64>> {
+        Ok(self.lock()?.seed)
+    }
+
+    /// The scenario's duration `T` (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// The step `h` (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.step
+    }
+
+    /// The number of steps `N` of the duration (samples `k = 0..=N`).
+    #[getter]
+    fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The scenario's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The scenario's controller scheme.
+    #[getter]
+    fn scheme(&self) -> &str {
+        &self.scheme
+    }
+
+    /// The tracking task's design distance `z0` (m).
+    #[getter]
+    fn z0(&self) -> PyResult<f64> {
+        Ok(self.lock()?.sim.config().task.z0)
+    }
+
+    /// The divergence bounds (`[limits]`): `max_speed` (m/s), `max_yaw_rate` (rad/s),
+    /// `max_distance` (m), `max_tau_u` (N), `max_tau_r` (N·m).
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let l = self.lock()?.sim.config().limits;
+        let d = PyDict::new(py);
+        for (k, v) in [
+            ("max_speed", l.max_speed),
+            ("max_yaw_rate", l.max_yaw_rate),
+            ("max_distance", l.max_distance),
+            ("max_tau_u", l.max_tau_u),
+            ("max_tau_r", l.max_tau_r),
+        ] {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+}
+
+struct ControllerInner {
+    controller: Boxed,
+    reference: PathConfig,
+    task: TrackingTask,
+    diagnostics: Vec<f64>,
+    last: Option<ControlOutput>,
+}
+
+/// A built-in controller, stepped from Python against any plant.
+#[pyclass(module = "coxswain._coxswain", name = "Controller", frozen)]
+pub struct PyController {
+    inner: Mutex<ControllerInner>,
+    step: f64,
+    scheme: String,
+    channels: Vec<&'static str>,
+}
+
+#[pymethods]
+impl PyController {
+    /// `Controller(scenario={}, controller=None)`: the controller of `scenario`'s
+    /// `[controller]` (or of `controller`, a scheme name or a dict of keys), for its period
+    /// `h`, with its tracking task (`z0`) and its `[reference]` path (used when `step` is given
+    /// no reference).
+    #[new]
+    #[pyo3(signature = (scenario=None, controller=None))]
+    fn new(
+        py: Python<'_>,
+        scenario: Option<&Bound<'_, PyAny>>,
+        controller: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let empty = PyDict::new(py).into_any();
+        let (s, source) = input::scenario(py, scenario.unwrap_or(&empty))?;
+        let s = input::with_controller(py, s, controller, &source)?;
+        let built = assemble::controller(&s)
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot build the controller: {e}")))?;
+        let channels = built.channels().iter().map(|c| c.name).collect();
+        Ok(Self {
+            inner: Mutex::new(ControllerInner {
+                diagnostics: vec![0.0; built.channels().len()],
+                controller: built,
+                reference: s.reference.clone(),
+                task: s.task,
+                last: None,
+            }),
+            step: s.sim_config().step,
+            scheme: s.controller.kind().scheme.to_owned(),
+            channels,
+        })
+    }
+
+    /// The inputs `(tau_u, tau_r)` (N, N·m) at time `t` for the measured `state`
+    /// (`x, y, phi, u, v, r`) and the desired point `reference` (`x_d, y_d, x_d_dot, y_d_dot,
+    /// x_d_ddot, y_d_ddot`; by default the scenario's path at `t`). Call it once per period
+    /// `h`, in order: the controller advances its own state by `h`. Raises `SimulationFault`
+    /// on a numerical fault (a singularity of the guidance, a non-finite value).
+    #[pyo3(signature = (t, state, reference=None))]
+    fn step(&self, t: f64, state: [f64; 6], reference: Option<[f64; 6]>) -> PyResult<(f64, f64)> {
+        let mut g = self.inner.lock().map_err(poisoned)?;
+        let inner = &mut *g;
+        let reference = reference.map_or_else(|| inner.reference.sample(t), reference_of);
+        let measurement = Measurement::new(state_of(state));
+        let tracking = inner.task.errors(&measurement, &reference);
+        let input = ControlInput {
+            t,
+            measurement,
+            reference,
+            tracking,
+        };
+        let output = inner
+            .controller
+            .step(&input, &mut inner.diagnostics)
+            .map_err(|e| SimulationFault::new_err(e.to_string()))?;
+        inner.last = Some(output);
+        Ok((output.tau_u, output.tau_r))
+    }
+
+    /// Forgets everything learned and recorded, as at construction.
+    fn reset(&self) -> PyResult<()> {
+        let mut g = self.inner.lock().map_err(poisoned)?;
+        g.controller.reset();
+        g.diagnostics.fill(0.0);
+        g.last = None;
+        Ok(())
+    }
+
+    /// The controller's estimate `(D_u_hat, D_r_hat)` of the lumped unknowns (42) at the last
+    /// step, or `None` (before a step, or for a controller that estimates nothing).
+    #[getter]
+    fn estimate(&self) -> PyResult<Option<(f64, f64)>> {
+        let g = self.inner.lock().map_err(poisoned)?;
+        Ok(g.last.and_then(|o| o.estimate).map(|e| (e[0], e[1])))
+    }
+
+    /// The last step's diagnostics, by channel name.
+    #[getter]
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let g = self.inner.lock().map_err(poisoned)?;
+        let d = PyDict::new(py);
+        for (name, v) in self.channels.iter().zip(&g.diagnostics) {
+            d.set_item(*name, *v)?;
+        }
+        Ok(d)
+    }
+
+    /// The names of the controller's diagnostic channels.
+    #[getter]
+    fn channels(&self) -> Vec<&'static str> {
+        self.channels.clone()
+    }
+
+    /// The controller's period `h` (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.step
+    }
+
+    /// The scheme (`ft-ordcl`, `ft-nn`, `pid`, …).
+    #[getter]
+    fn scheme(&self) -> &str {
+        &self.scheme
+    }
+
+    /// The tracking task's design distance `z0` (m).
+    #[getter]
+    fn z0(&self) -> PyResult<f64> {
+        Ok(self.inner.lock().map_err(poisoned)?.task.z0)
+    }
+}
+
