@@ -1,0 +1,111 @@
+"""The step API against whole runs: the scenario's controller stepped from Python, the
+built-in controller wrapped and driven by a Python loop, and inputs from Python."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import coxswain
+from conftest import SCENARIOS
+
+CASE1 = SCENARIOS / "case1.toml"
+
+
+def rows_of_steps(sim: coxswain.Simulation, taus=None) -> dict:
+    rows = []
+    while not sim.finished:
+        sim.step(None if taus is None else taus(sim))
+        rows.append(sim.record)
+    return {name: np.array([r[name] for r in rows]) for name in rows[0]}
+
+
+def test_built_in_controller_agrees_with_a_whole_run() -> None:
+    """Stepping the reference configuration from Python gives every row of `run`, exactly."""
+    whole = coxswain.run(CASE1)
+    sim = coxswain.Simulation(CASE1)
+    assert sim.columns == list(whole.columns)
+    assert sim.steps == 30000 and sim.dt == 0.01 and sim.duration == 300.0
+    stepped = rows_of_steps(sim)
+    for name, values in whole.columns.items():
+        assert np.array_equal(stepped[name], values), name
+    assert sim.metrics() == whole.metrics
+
+
+def test_reset_replays_exactly() -> None:
+    sim = coxswain.Simulation({"duration": 2.0}, controller="pid")
+    first = rows_of_steps(sim)
+    sim.reset(seed=3)
+    assert sim.t == 0.0 and sim.k == 0 and sim.record is None and sim.seed == 3
+    second = rows_of_steps(sim)
+    for name in first:
+        assert np.array_equal(first[name], second[name]), name
+    with pytest.raises(RuntimeError, match="call reset"):
+        sim.step()
+
+
+def test_wrapped_controller_against_the_rust_plant_is_the_whole_run() -> None:
+    """`Controller` (FT-ORDCL from the same scenario) computing τ in a Python loop, with the
+    simulator's plant taking it as the caller's input: the same inputs and states as the
+    closed loop `run` simulates (the controller sees the same exact measurement, reference
+    and errors)."""
+    scenario = {"duration": 30.0}
+    whole = coxswain.run(scenario)
+    controller = coxswain.Controller(scenario)
+    assert controller.scheme == "ft-ordcl" and controller.dt == 0.01
+    sim = coxswain.Simulation(scenario)
+    estimates = []
+
+    def tau(s: coxswain.Simulation):
+        out = controller.step(s.t, s.state)
+        estimates.append(controller.estimate)
+        return out
+
+    stepped = rows_of_steps(sim, tau)
+    # With the caller's inputs a row has the simulator's columns only.
+    assert "u_e" not in stepped and "D_u_hat" not in stepped
+    for name, values in stepped.items():
+        assert np.array_equal(values, whole.columns[name]), name
+    d_hat = np.array(estimates)
+    assert np.array_equal(d_hat[:, 0], whole.columns["D_u_hat"])
+    assert np.array_equal(d_hat[:, 1], whole.columns["D_r_hat"])
+    assert set(controller.channels) >= {"u_e", "r_e", "W_u_norm"}
+    assert controller.diagnostics["u_e"] == whole.columns["u_e"][-1]
+
+
+def test_state_reference_and_errors() -> None:
+    """At t = 0: the scenario's initial state, the circle's desired point (SPEC §3:
+    x_d = 200 sin(0.02 t), y_d = 200 cos(0.02 t), so (0, 200) with velocity (4, 0) m/s), and
+    the task's errors (2), (4) of them."""
+    sim = coxswain.Simulation(CASE1)
+    assert list(sim.state) == [20.0, 190.0, -0.02 * np.pi, 0.0, 0.0, 0.0]
+    ref = sim.reference
+    assert ref["x_d"] == 0.0 and ref["y_d"] == 200.0
+    assert ref["x_d_dot"] == 200.0 * 0.02 and ref["y_d_dot"] == 0.0
+    x, y, phi = sim.state[:3]
+    x_e = x * np.cos(phi) + (y - 200.0) * np.sin(phi)
+    y_e = -x * np.sin(phi) + (y - 200.0) * np.cos(phi)
+    e = sim.tracking_error
+    assert e["z_e"] == pytest.approx(np.hypot(x_e, y_e) - sim.z0, rel=1e-12)
+    assert e["theta_e"] == pytest.approx(np.arctan2(y_e, x_e), rel=1e-12)
+
+
+def test_fault_raises_and_sticks() -> None:
+    """A 1e13 N·m yaw moment passes the default bound max_tau_r = 1e12: a divergence, raised,
+    and raised again until reset."""
+    sim = coxswain.Simulation({"duration": 1.0})
+    sim.step((0.0, 0.0))
+    with pytest.raises(coxswain.SimulationFault, match="tau_r"):
+        sim.step((0.0, 1e13))
+    assert sim.fault is not None and "tau_r" in sim.fault
+    with pytest.raises(coxswain.SimulationFault):
+        sim.step((0.0, 0.0))
+    sim.reset()
+    assert sim.fault is None
+    sim.step((0.0, 0.0))
+
+
+def test_initial_state_of_reset() -> None:
+    sim = coxswain.Simulation({"duration": 1.0})
+    sim.reset(initial=[1.0, 2.0, 0.5, 0.1, 0.0, 0.0])
+    assert list(sim.state) == [1.0, 2.0, 0.5, 0.1, 0.0, 0.0]
