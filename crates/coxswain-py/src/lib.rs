@@ -21,6 +21,7 @@ fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(run::_time_cli_execute, m)?)?;
     m.add_class::<step::PySimulation>()?;
     m.add_class::<step::PyController>()?;
     m.add_class::<plant::PyPlant>()?;

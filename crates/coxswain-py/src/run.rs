@@ -28,7 +28,9 @@ struct Columns {
 
 impl Columns {
     fn new(schema: LogSchema, rows: usize) -> Self {
-        let data = (0..schema.len()).map(|_| Vec::with_capacity(rows)).collect();
+        let data = (0..schema.len())
+            .map(|_| Vec::with_capacity(rows))
+            .collect();
         Self { schema, data }
     }
 }
@@ -166,7 +168,10 @@ fn failure_error(py: Python<'_>, file: &str, message: &str) -> PyErr {
         .map(|line| Problem {
             key: String::new(),
             value: String::new(),
-            rule: line.strip_prefix(&format!("{file}: ")).unwrap_or(line).into(),
+            rule: line
+                .strip_prefix(&format!("{file}: "))
+                .unwrap_or(line)
+                .into(),
         })
         .collect();
     scenario_error(
@@ -324,7 +329,10 @@ pub fn sweep<'py>(
     let summary = stats::summarize(&manifest, &rows);
     let d = PyDict::new(py);
     d.set_item("rows", rows_dict(py, &manifest, &rows)?)?;
-    d.set_item("summary", json_to_py(py, &stats::summary_json(&manifest, &summary))?)?;
+    d.set_item(
+        "summary",
+        json_to_py(py, &stats::summary_json(&manifest, &summary))?,
+    )?;
     d.set_item("manifest", json_to_py(py, &manifest.to_json())?)?;
     d.set_item("markdown", stats::summary_md(&manifest, &summary))?;
     Ok(d)
@@ -347,7 +355,10 @@ fn rows_dict<'py>(
         PyList::new(py, rows.iter().map(|r| r.variant.as_str()))?,
     )?;
     d.set_item("status", PyList::new(py, rows.iter().map(|r| r.status()))?)?;
-    d.set_item("error", PyList::new(py, rows.iter().map(|r| r.error.as_str()))?)?;
+    d.set_item(
+        "error",
+        PyList::new(py, rows.iter().map(|r| r.error.as_str()))?,
+    )?;
     d.set_item("steps", PyArray1::from_vec(py, ints(|r| r.steps)))?;
     for (i, key) in m.vary.iter().enumerate() {
         let col: Vec<f64> = rows.iter().map(|r| r.draws[i]).collect();
@@ -363,3 +374,23 @@ fn rows_dict<'py>(
     Ok(d)
 }
 
+/// The CLI's in-process run for `bench.py`: `repeats` times `runner::execute(scenario,
+/// Discard)` (what `coxswain run` simulates, without its files), each timed in seconds.
+#[pyfunction]
+pub fn _time_cli_execute(
+    py: Python<'_>,
+    scenario: &Bound<'_, PyAny>,
+    repeats: usize,
+) -> PyResult<Vec<f64>> {
+    let (s, _) = input::scenario(py, scenario)?;
+    py.detach(|| {
+        (0..repeats)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                let outcome = runner::execute(&s, coxswain::sim::Discard).map_err(setup_error)?;
+                std::hint::black_box(outcome);
+                Ok(start.elapsed().as_secs_f64())
+            })
+            .collect()
+    })
+}

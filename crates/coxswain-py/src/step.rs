@@ -6,6 +6,7 @@
 use std::sync::{Mutex, MutexGuard};
 
 use coxswain::control::{ControlInput, ControlOutput, Controller};
+use coxswain::guidance::TrackingTask;
 use coxswain::log::LogSchema;
 use coxswain::metrics::MetricsAccumulator;
 use coxswain::reference::{Reference, ReferenceSample};
@@ -14,7 +15,6 @@ use coxswain::vessel::{Measurement, VesselState};
 use coxswain_cli::assemble::{self, ScenarioSimulation};
 use coxswain_cli::scenario::CheckedScenario;
 use coxswain_cli::scenario::paths::PathConfig;
-use coxswain::guidance::TrackingTask;
 use numpy::PyArray1;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
@@ -482,4 +482,3 @@ impl PyController {
         Ok(self.inner.lock().map_err(poisoned)?.task.z0)
     }
 }
-

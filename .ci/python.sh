@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The Python package's tests: build the wheel from crates/coxswain-py (pip runs maturin, the
+# PEP 517 backend, which it fetches into an isolated build environment), install it into a
+# fresh venv with pytest, gymnasium, control, scipy, numpy, matplotlib and pandas, and run
+# pytest over crates/coxswain-py/tests/ (which also runs examples/python/ and compares with the
+# `coxswain` binary, built by cargo when `cargo test` has not built it already).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+python="${PYTHON:-python3}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+"$python" -m venv "$work/venv"
+pip="$work/venv/bin/pip"
+"$pip" install --quiet --upgrade pip
+start=$SECONDS
+"$pip" wheel --quiet --no-deps --wheel-dir "$work/wheels" ./crates/coxswain-py
+echo "wheel built in $((SECONDS - start)) s: $(ls "$work/wheels")"
+"$pip" install --quiet "$work"/wheels/coxswain-*.whl pytest gymnasium control scipy matplotlib pandas
+cd crates/coxswain-py
+MPLBACKEND=Agg "$work/venv/bin/python" -m pytest -q tests
