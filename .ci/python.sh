@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Python package's tests: build the wheel from crates/coxswain-py (pip runs maturin, the
 # PEP 517 backend, which it fetches into an isolated build environment), install it into a
-# fresh venv with pytest, gymnasium, control, scipy, numpy, matplotlib and pandas, and run
+# fresh venv with pytest, gymnasium, control, scipy, numpy, matplotlib, pandas and mypy, and run
 # pytest over crates/coxswain-py/tests/ (which also runs examples/python/ and compares with the
 # `coxswain` binary, built by cargo when `cargo test` has not built it already).
 set -euo pipefail
@@ -15,6 +15,6 @@ pip="$work/venv/bin/pip"
 start=$SECONDS
 "$pip" wheel --quiet --no-deps --wheel-dir "$work/wheels" ./crates/coxswain-py
 echo "wheel built in $((SECONDS - start)) s: $(ls "$work/wheels")"
-"$pip" install --quiet "$work"/wheels/coxswain-*.whl pytest gymnasium control scipy matplotlib pandas
+"$pip" install --quiet "$work"/wheels/coxswain-*.whl pytest gymnasium control scipy matplotlib pandas mypy
 cd crates/coxswain-py
 MPLBACKEND=Agg "$work/venv/bin/python" -m pytest -q tests

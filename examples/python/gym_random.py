@@ -6,6 +6,7 @@
 import argparse
 
 import gymnasium
+import numpy as np
 
 import coxswain.gym  # noqa: F401  (registers coxswain/Tracking-v0)
 
@@ -21,10 +22,10 @@ def main() -> None:
     total, steps = 0.0, 0
     for steps in range(1, args.steps + 1):
         obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
-        total += reward
+        total += float(reward)
         if terminated or truncated:
             break
-    frame = env.render()
+    frame = np.asarray(env.render())
     print(f"{steps} steps to t = {info['t']:.2f} s, return {total:.4g}, "
           f"z_e = {obs[0]:.2f} m, frame {frame.shape}"
           + (f", fault: {info['fault']}" if "fault" in info else ""))

@@ -37,7 +37,7 @@ def main() -> None:
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.workers) as pool:
         results = list(pool.map(lambda s: coxswain.run(s, log_every=100), scenarios))
     elapsed = time.perf_counter() - start
-    iae = [r.metrics["iae_z_e"] for r in results if r.completed]
+    iae = [m for r in results if r.completed and (m := r.metrics["iae_z_e"]) is not None]
     failed = sum(not r.completed for r in results)
     print(f"{args.runs} runs of {args.duration:g} s on {args.workers} threads in {elapsed:.2f} s: "
           f"IAE of z_e median {statistics.median(iae):.2f} m·s, "

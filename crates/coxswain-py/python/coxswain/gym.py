@@ -111,6 +111,7 @@ class TrackingEnv(gymnasium.Env):
             ]
         )
         low = np.array([-z0, -math.pi, -high[2], -high[3], -high[4]])
+        self._low, self._high = low, high
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self._initial = self.sim.state.copy()
@@ -121,7 +122,7 @@ class TrackingEnv(gymnasium.Env):
         e = self.sim.tracking_error
         s = self.sim.state
         obs = np.array([e["z_e"], e["theta_e"], s[3], s[4], s[5]], dtype=np.float64)
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
+        return np.clip(obs, self._low, self._high)
 
     def _info(self) -> Dict[str, Any]:
         return {"t": self.sim.t, "state": self.sim.state, "reference": self.sim.reference}
@@ -206,7 +207,8 @@ class TrackingEnv(gymnasium.Env):
         img[rr, cc] = (160, 160, 160)
         rr, cc = pixel(pts[:, 0], pts[:, 1])
         img[rr, cc] = (0, 114, 178)
-        for (x, y, colour) in ((pts[-1, 2], pts[-1, 3], (213, 94, 0)), (pts[-1, 0], pts[-1, 1], (0, 0, 0))):
+        marks = ((pts[-1, 2], pts[-1, 3], (213, 94, 0)), (pts[-1, 0], pts[-1, 1], (0, 0, 0)))
+        for x, y, colour in marks:
             r0, c0 = pixel(np.array([x]), np.array([y]))
             img[max(r0[0] - 2, 0) : r0[0] + 3, max(c0[0] - 2, 0) : c0[0] + 3] = colour
         return img
