@@ -16,14 +16,13 @@ pub type ScenarioEnvironment = SinusoidalEnvironment;
 /// The steppable closed loop of a scenario with controller `C`.
 pub type ScenarioSimulation<C> = Simulation<ScenarioEnvironment, PathConfig, C>;
 
-/// The scenario's true plant: the `[vessel]` in Fossen's form and the `[disturbance]`'s
-/// uncertainty and disturbances (SPEC §1–2).
+/// The scenario's true plant: the `[vessel]` in Fossen's form, the `[disturbance]`'s
+/// uncertainty and disturbances (SPEC §1–2) and the `[current]` (WORLD).
 pub fn plant(scenario: &CheckedScenario) -> Result<Plant<ScenarioEnvironment>, InvalidVessel> {
     let vessel = scenario.vessel_spec().check()?;
-    Ok(Plant {
-        vessel,
-        environment: scenario.disturbance.environment(vessel.spec()),
-    })
+    let mut plant = Plant::new(vessel, scenario.disturbance.environment(vessel.spec()));
+    plant.current = scenario.current();
+    Ok(plant)
 }
 
 /// The controller the scenario's `[controller]` table describes, for its period `step`.

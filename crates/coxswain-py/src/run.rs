@@ -67,7 +67,7 @@ fn outcome_dict<'py>(
     d.set_item("controller", &o.scheme)?;
     d.set_item("status", o.status())?;
     d.set_item("error", o.error.as_ref().map(|e| e.to_string()))?;
-    d.set_item("steps", o.steps())?;
+    d.set_item("steps", o.steps)?;
     d.set_item("rows", o.rows)?;
     let metrics = PyDict::new(py);
     for (key, value) in o.metrics.entries() {
@@ -131,7 +131,11 @@ pub fn run<'py>(
     let outcome = outcome.map_err(setup_error)?;
     let names = columns.schema.names().collect();
     let units = columns.schema.columns().iter().map(|c| c.unit).collect();
-    outcome_dict(py, &outcome, names, units, columns.data)
+    // The rows kept: summary.json's `rows` of `coxswain run --log-every K`.
+    let rows = columns.data.first().map_or(0, Vec::len);
+    let d = outcome_dict(py, &outcome, names, units, columns.data)?;
+    d.set_item("rows", rows)?;
+    Ok(d)
 }
 
 fn execute_columns(
@@ -313,10 +317,12 @@ pub fn sweep<'py>(
     if threads == Some(0) {
         return Err(PyValueError::new_err("threads: must be at least 1"));
     }
-    let indices: Vec<usize> = (0..sw.runs).collect();
+    let workers = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
+        .min(sw.runs);
     let rows = py
-        .detach(|| cli_sweep::run_indices(&sw, &indices, threads))
-        .map_err(|f| PyRuntimeError::new_err(f.message))?;
+        .detach(|| run_sweep(&sw, workers))
+        .ok_or_else(|| PyRuntimeError::new_err("a sweep worker thread panicked"))?;
     let manifest = sw.manifest(0, 1);
     if let Some(dir) = &out {
         let written = py.detach(|| {
@@ -336,6 +342,36 @@ pub fn sweep<'py>(
     d.set_item("manifest", json_to_py(py, &manifest.to_json())?)?;
     d.set_item("markdown", stats::summary_md(&manifest, &summary))?;
     Ok(d)
+}
+
+/// Every run of `sw` (each with every variant, as `coxswain sweep` runs it: [`Sweep::run`]),
+/// on `workers` threads taking the next index in turn; rows sorted by run, then variant.
+fn run_sweep(sw: &Sweep, workers: usize) -> Option<Vec<cli_sweep::table::Row>> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let mut runs: Vec<(usize, Vec<cli_sweep::table::Row>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..workers.max(1))
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut done = Vec::new();
+                    loop {
+                        let k = next.fetch_add(1, Ordering::Relaxed);
+                        if k >= sw.runs {
+                            return done;
+                        }
+                        done.push((k, sw.run(k)));
+                    }
+                })
+            })
+            .collect();
+        let mut all = Vec::new();
+        for h in handles {
+            all.extend(h.join().ok()?);
+        }
+        Some(all)
+    })?;
+    runs.sort_by_key(|(k, _)| *k);
+    Some(runs.into_iter().flat_map(|(_, rows)| rows).collect())
 }
 
 /// `runs.csv`'s columns: `run`, `variant`, `status`, `error`, `steps`, the draws by key, the

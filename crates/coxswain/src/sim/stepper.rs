@@ -75,10 +75,7 @@ fn check_limits(
 /// use coxswain::prelude::*;
 ///
 /// let vessel = Vessel::supply();
-/// let plant = Plant {
-///     vessel,
-///     environment: SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
-/// };
+/// let plant = Plant::new(vessel, SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()));
 /// let config = SimConfig::new(1.0, 0.01);
 /// let params = FtOrdclParams::reference(Scheme::FtOrdcl).check(config.step)?;
 /// let mut sim = Simulation::new(plant, Circle::PAPER, FtOrdcl::new(params), PAPER_INITIAL_STATE, config);
@@ -212,7 +209,14 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     #[allow(clippy::result_large_err)] // the error carries the state; a step returns `Ok`
     #[inline]
     pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
-        self.advance(None)
+        let record = self.advance(None, |r| StepRecord {
+            diagnostics: &[],
+            ..*r
+        })?;
+        Ok(StepRecord {
+            diagnostics: &self.diagnostics,
+            ..record
+        })
     }
 
     /// One step with the caller as the controller: `τ = (τ_u, τ_r)` held over
@@ -220,13 +224,31 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// not run: the record has no estimate and no diagnostics (an empty slice).
     #[allow(clippy::result_large_err)]
     #[inline]
-    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
-        self.advance(Some(tau))
+    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'static>, SimError> {
+        self.advance(Some(tau), |r| StepRecord {
+            diagnostics: &[],
+            ..*r
+        })
+    }
+
+    /// [`Simulation::step`] with the record handed to `observer` where it is made (no copy of
+    /// it is returned): what [`simulate`] steps by.
+    #[allow(clippy::result_large_err)]
+    #[inline]
+    pub fn step_into<O: StepObserver + ?Sized>(
+        &mut self,
+        observer: &mut O,
+    ) -> Result<std::ops::ControlFlow<()>, SimError> {
+        self.advance(None, |r| observer.observe(r))
     }
 
     #[allow(clippy::result_large_err)]
     #[inline(always)]
-    fn advance(&mut self, input: Option<[f64; 2]>) -> Result<StepRecord<'_>, SimError> {
+    fn advance<T>(
+        &mut self,
+        input: Option<[f64; 2]>,
+        visit: impl FnOnce(&StepRecord<'_>) -> T,
+    ) -> Result<T, SimError> {
         if let Some(fault) = &self.fault {
             return Err(fault.clone());
         }
@@ -290,9 +312,12 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         };
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
         let disturbances = self.stages.at_step(&self.plant.environment, t);
+        let tau = [output.tau_u, output.tau_r];
+        let m = self.plant.vessel.mass();
+        let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
         let lumped = self
             .plant
-            .lumped_unknowns_with_disturbance(&state, disturbances[0]);
+            .lumped_unknowns_for(&state, tau, disturbances[0], nominal);
         for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
             if !value.is_finite() {
                 check!(Err(SimError::NonFinitePlant {
@@ -303,7 +328,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 }));
             }
         }
-        let tau = [output.tau_u, output.tau_r];
         let plant = &self.plant;
         self.state = if self.config.plant_substeps <= 1 {
             plant.rk4_step_with_heading_trig(
@@ -325,7 +349,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             s
         };
         self.k = k + 1;
-        Ok(StepRecord {
+        Ok(visit(&StepRecord {
             k,
             t,
             state,
@@ -337,7 +361,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 None => &self.diagnostics,
                 Some(_) => &[],
             },
-        })
+        }))
     }
 }
 
@@ -365,12 +389,11 @@ where
     O: StepObserver,
 {
     let mut sim = Simulation::new(plant.clone(), reference, controller, initial, *config);
-    for _ in 0..=config.steps {
-        let record = sim.step()?;
-        if observer.observe(&record).is_break() {
+    for k in 0..=config.steps {
+        if sim.step_into(&mut observer)?.is_break() {
             return Ok(Termination::Stopped {
-                t: record.t,
-                observed: record.k + 1,
+                t: config.time(k),
+                observed: k + 1,
             });
         }
     }
