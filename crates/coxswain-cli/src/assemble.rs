@@ -1,23 +1,41 @@
 //! The closed loop of a [`CheckedScenario`], built one way for every front end: the runner
 //! (`coxswain run`, `compare`, `reproduce`, `sweep`) and the Python package's step API build
-//! their plant, reference and controller here, so a model the scenario gains reaches both.
+//! their plant, actuator, sensor, reference and controller here, so a model the scenario gains
+//! reaches both.
 
+use coxswain::actuator::InvalidActuator;
 use coxswain::control::{Controller, InvalidParams};
 use coxswain::environment::SinusoidalEnvironment;
+use coxswain::reference::Reference;
+use coxswain::sensor::InvalidSensor;
 use coxswain::sim::{Plant, Simulation};
 use coxswain::vessel::InvalidVessel;
 
 use crate::scenario::CheckedScenario;
-use crate::scenario::paths::PathConfig;
 
 /// The environment a scenario's plant has.
 pub type ScenarioEnvironment = SinusoidalEnvironment;
 
-/// The steppable closed loop of a scenario with controller `C`.
-pub type ScenarioSimulation<C> = Simulation<ScenarioEnvironment, PathConfig, C>;
+/// Why a checked scenario could not be set up (never, for a scenario that passed its checks:
+/// the rules of the parts are part of the scenario's).
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    /// The controller's parameters.
+    #[error(transparent)]
+    Controller(#[from] InvalidParams),
+    /// The vessel's data.
+    #[error(transparent)]
+    Vessel(#[from] InvalidVessel),
+    /// The actuator's data.
+    #[error(transparent)]
+    Actuator(#[from] InvalidActuator),
+    /// The sensor's data.
+    #[error(transparent)]
+    Sensor(#[from] InvalidSensor),
+}
 
 /// The scenario's true plant: the `[vessel]` in Fossen's form, the `[disturbance]`'s
-/// uncertainty and disturbances (SPEC §1–2) and the `[current]` (WORLD).
+/// uncertainty and disturbances (SPEC §1–2) and the `[current]` (WORLD §2).
 pub fn plant(scenario: &CheckedScenario) -> Result<Plant<ScenarioEnvironment>, InvalidVessel> {
     let vessel = scenario.vessel_spec().check()?;
     let mut plant = Plant::new(vessel, scenario.disturbance.environment(vessel.spec()));
@@ -33,17 +51,36 @@ pub fn controller(scenario: &CheckedScenario) -> Result<Box<dyn Controller + Sen
         .build(scenario.sim_config().step)
 }
 
-/// The scenario's closed loop with `controller`, at `k = 0` from the scenario's `[initial]`
-/// state: its plant, its `[reference]`, its timing, bounds and tracking task.
-pub fn simulation<C: Controller>(
+/// The scenario's closed loop with `reference` (the scenario's `[reference]`, owned or
+/// borrowed) and `controller`, at `k = 0` from its `[initial]` state: its plant, its timing,
+/// bounds and tracking task, and its `[actuator]` (WORLD §3) and `[sensor]` (WORLD §4) when
+/// it has them.
+pub fn simulation<R: Reference, C: Controller>(
     scenario: &CheckedScenario,
+    reference: R,
     controller: C,
-) -> Result<ScenarioSimulation<C>, InvalidVessel> {
-    Ok(Simulation::new(
+) -> Result<Simulation<ScenarioEnvironment, R, C>, SetupError> {
+    let config = scenario.sim_config();
+    let actuator = scenario
+        .actuator
+        .map(|a| a.check(scenario.integration_step()))
+        .transpose()?;
+    let sensor = scenario
+        .sensor
+        .map(|s| s.spec(config.step).check())
+        .transpose()?;
+    let mut sim = Simulation::new(
         plant(scenario)?,
-        scenario.reference.clone(),
+        reference,
         controller,
         scenario.initial,
-        scenario.sim_config(),
-    ))
+        config,
+    );
+    if let Some(a) = actuator {
+        sim = sim.with_actuator(a);
+    }
+    if let Some(s) = sensor {
+        sim = sim.with_sensor(s);
+    }
+    Ok(sim)
 }

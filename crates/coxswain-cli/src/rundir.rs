@@ -186,7 +186,7 @@ pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
     extra: O,
 ) -> Result<RunOutcome, Failure> {
     let csv_path = out.join("timeseries.csv");
-    let schema = coxswain::log::LogSchema::for_controller(controller);
+    let schema = runner::log_schema(scenario, controller);
     check_free_space(
         &csv_path,
         scenario.sim_config().steps,

@@ -3,26 +3,14 @@
 
 use std::ops::ControlFlow;
 
-use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
+use coxswain::control::{ChannelGroup, Controller, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::sim::{SimError, StepObserver, StepRecord, Termination, simulate};
-use coxswain::vessel::{InvalidVessel, VesselState};
+use coxswain::sim::{SimError, StepObserver, StepRecord, Termination};
+use coxswain::vessel::VesselState;
 
-use crate::assemble;
+use crate::assemble::{self, SetupError};
 use crate::scenario::CheckedScenario;
-
-/// Why a checked scenario could not be set up (never, for a scenario that passed its checks:
-/// the rules of the parts are part of the scenario's).
-#[derive(Debug, thiserror::Error)]
-pub enum SetupError {
-    /// The controller's parameters.
-    #[error(transparent)]
-    Controller(#[from] InvalidParams),
-    /// The vessel's data.
-    #[error(transparent)]
-    Vessel(#[from] InvalidVessel),
-}
 
 /// The largest value a watched controller channel took, and its first warning.
 #[derive(Debug, Clone, PartialEq)]
@@ -126,6 +114,16 @@ impl<O: StepObserver> StepObserver for Watching<'_, O> {
     }
 }
 
+/// The columns of `controller`'s run of `scenario`: the controller's
+/// ([`LogSchema::for_controller`]) with those of the scenario's actuator and sensor models.
+pub fn log_schema(scenario: &CheckedScenario, controller: &dyn Controller) -> LogSchema {
+    LogSchema::with_world(
+        controller.channels(),
+        controller.estimates_unknowns(),
+        scenario.world_columns(),
+    )
+}
+
 /// Runs `scenario` with the controller its `[controller]` table describes, streaming every
 /// step to `observer`.
 pub fn execute<O: StepObserver>(
@@ -146,8 +144,7 @@ pub fn execute_with<O: StepObserver>(
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();
-    let plant = assemble::plant(scenario)?;
-    let schema = LogSchema::for_controller(controller);
+    let schema = log_schema(scenario, controller);
     let monitors = controller
         .channels()
         .iter()
@@ -175,14 +172,8 @@ pub fn execute_with<O: StepObserver>(
         last: None,
         monitors,
     };
-    let result = simulate(
-        &plant,
-        &scenario.reference,
-        controller,
-        scenario.initial,
-        &config,
-        &mut watch,
-    );
+    let mut sim = assemble::simulation(scenario, &scenario.reference, controller)?;
+    let result = sim.run(&mut watch);
     let (rows, last) = (watch.rows, watch.last);
     let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
     let interrupted =

@@ -141,7 +141,10 @@ pub fn run<'py>(
 fn execute_columns(
     s: &CheckedScenario,
     log_every: usize,
-) -> (Result<RunOutcome, runner::SetupError>, Columns) {
+) -> (
+    Result<RunOutcome, coxswain_cli::assemble::SetupError>,
+    Columns,
+) {
     let rows = s.sim_config().steps / log_every + 1;
     let mut columns = Columns::new(s.log_schema(), rows);
     let outcome = runner::execute(

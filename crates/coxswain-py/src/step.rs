@@ -12,7 +12,8 @@ use coxswain::metrics::MetricsAccumulator;
 use coxswain::reference::{Reference, ReferenceSample};
 use coxswain::sim::StepRecord;
 use coxswain::vessel::{Measurement, VesselState};
-use coxswain_cli::assemble::{self, ScenarioSimulation};
+use coxswain_cli::assemble::{self, ScenarioEnvironment};
+use coxswain_cli::runner;
 use coxswain_cli::scenario::CheckedScenario;
 use coxswain_cli::scenario::paths::PathConfig;
 use numpy::PyArray1;
@@ -30,6 +31,7 @@ pyo3::create_exception!(
 );
 
 type Boxed = Box<dyn Controller + Send>;
+type ScenarioSimulation<C> = coxswain::sim::Simulation<ScenarioEnvironment, PathConfig, C>;
 
 fn poisoned<T>(_: T) -> PyErr {
     PyRuntimeError::new_err("a previous call panicked while holding this object")
@@ -111,9 +113,9 @@ impl PySimulation {
 fn build_simulation(s: &CheckedScenario) -> PyResult<(ScenarioSimulation<Boxed>, LogSchema)> {
     let controller = assemble::controller(s)
         .map_err(|e| PyRuntimeError::new_err(format!("cannot build the controller: {e}")))?;
-    let schema = LogSchema::for_controller(&controller);
-    let sim = assemble::simulation(s, controller)
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot build the vessel: {e}")))?;
+    let schema = runner::log_schema(s, &controller);
+    let sim = assemble::simulation(s, s.reference.clone(), controller)
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot set up the run: {e}")))?;
     Ok((sim, schema))
 }
 
@@ -140,7 +142,7 @@ impl PySimulation {
                 initial: s.initial,
                 row: Vec::with_capacity(own.len()),
                 own,
-                caller: LogSchema::new(&[], false),
+                caller: LogSchema::with_world(&[], false, s.world_columns()),
                 by_caller: false,
                 fresh_metrics: metrics.clone(),
                 metrics,
