@@ -70,7 +70,7 @@ fn outcome_dict<'py>(
     d.set_item("steps", o.steps)?;
     d.set_item("rows", o.rows)?;
     let metrics = PyDict::new(py);
-    for (key, value) in o.metrics.entries() {
+    for (key, value) in o.metrics.reported() {
         metrics.set_item(key, value.filter(|x| x.is_finite()))?;
     }
     d.set_item("metrics", metrics)?;

@@ -277,7 +277,7 @@ impl PySimulation {
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let m = self.lock()?.metrics.finish();
         let d = PyDict::new(py);
-        for (key, value) in m.entries() {
+        for (key, value) in m.reported() {
             d.set_item(key, value.filter(|x| x.is_finite()))?;
         }
         Ok(d)

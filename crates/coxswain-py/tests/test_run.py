@@ -114,3 +114,10 @@ def test_threads_give_the_runs_of_one_thread() -> None:
     with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
         together = [r.metrics for r in pool.map(coxswain.run, scenarios)]
     assert together == alone
+
+
+@pytest.mark.parametrize("name", ["case1-saturated.toml", "case1-noisy.toml", "cs2-circle.toml"])
+def test_world_scenarios_bit_for_bit(cli: Path, tmp_path: Path, name: str) -> None:
+    done = cli_run(cli, SCENARIOS / name, tmp_path)
+    assert done.returncode in (0, 1), done.stderr
+    assert_same_as_cli(coxswain.run(SCENARIOS / name), tmp_path)

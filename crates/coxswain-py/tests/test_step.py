@@ -12,10 +12,15 @@ from conftest import SCENARIOS
 CASE1 = SCENARIOS / "case1.toml"
 
 
-def rows_of_steps(sim: coxswain.Simulation, taus=None) -> dict:
+def rows_of_steps(sim: coxswain.Simulation, taus=None, until_fault: bool = False) -> dict:
     rows = []
     while not sim.finished:
-        sim.step(None if taus is None else taus(sim))
+        try:
+            sim.step(None if taus is None else taus(sim))
+        except coxswain.SimulationFault:
+            if not until_fault:
+                raise
+            break
         rows.append(sim.record)
     return {name: np.array([r[name] for r in rows]) for name in rows[0]}
 
@@ -109,3 +114,21 @@ def test_initial_state_of_reset() -> None:
     sim = coxswain.Simulation({"duration": 1.0})
     sim.reset(initial=[1.0, 2.0, 0.5, 0.1, 0.0, 0.0])
     assert list(sim.state) == [1.0, 2.0, 0.5, 0.1, 0.0, 0.0]
+
+
+WORLD = ["case1-saturated.toml", "case1-noisy.toml", "cs2-circle.toml", "cs2-waypoints.toml"]
+
+
+@pytest.mark.parametrize("name", WORLD)
+def test_world_models_step_like_a_whole_run(name: str) -> None:
+    """Scenarios with actuators, sensors, other vessels and paths: the step API is built by
+    the same function as the runner's closed loop, so its rows are the whole run's (and a
+    run that fails, as the saturated Case 1 does, fails at the same step)."""
+    whole = coxswain.run(SCENARIOS / name)
+    sim = coxswain.Simulation(SCENARIOS / name)
+    assert sim.columns == list(whole.columns)
+    stepped = rows_of_steps(sim, until_fault=True)
+    assert sim.fault == whole.error
+    for column, values in whole.columns.items():
+        assert np.array_equal(stepped[column], values), column
+    assert sim.metrics() == whole.metrics
