@@ -11,9 +11,10 @@ use coxswain::reference::Reference;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::compare::table::md_cell;
+use crate::compare::table::{TexRow, latex_table, md_cell};
 use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames, compare};
 use crate::failure::Failure;
+use crate::figures::FigureWidth;
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::rundir::claim_out_dir;
@@ -82,6 +83,39 @@ pub fn metrics_markdown(cases: &[(u32, Vec<MetricRow>)]) -> String {
         }
     }
     s
+}
+
+/// `metrics.tex`: one booktabs table of both cases (a group of FT-ORDCL, FT-NN and ratio
+/// columns per case), with siunitx numbers ([`latex_table`]).
+pub fn metrics_latex(cases: &[(u32, Vec<MetricRow>)]) -> String {
+    let titles: Vec<String> = cases.iter().map(|(c, _)| format!("Case {c}")).collect();
+    let groups: Vec<(&str, usize)> = titles.iter().map(|t| (t.as_str(), 3)).collect();
+    let mut header = vec!["metric".to_owned(), "unit".to_owned()];
+    for _ in cases {
+        header.extend(["FT-ORDCL", "FT-NN", "ratio"].map(String::from));
+    }
+    let rows: Vec<TexRow<'_>> = cases
+        .first()
+        .map(|(_, rows)| rows.as_slice())
+        .unwrap_or_default()
+        .iter()
+        .enumerate()
+        .map(|(i, r)| TexRow {
+            label: &r.label,
+            unit: &r.unit,
+            values: cases
+                .iter()
+                .filter_map(|(_, rows)| rows.get(i))
+                .flat_map(|r| [r.ordcl, r.nn, ratio(r.ordcl, r.nn)])
+                .collect(),
+        })
+        .collect();
+    latex_table(
+        "Metrics: FT-ORDCL vs FT-NN (SPEC §12); ratio = FT-ORDCL / FT-NN",
+        &groups,
+        &header,
+        &rows,
+    )
 }
 
 /// `metrics.json`: `{"case1": {"iae_z_e": {"unit", "ft-ordcl", "ft-nn", "ratio"}, …}, …}`.
@@ -184,7 +218,7 @@ pub fn claims(case: u32, ordcl: &ComparedRun, nn: &ComparedRun) -> Vec<Claim> {
         text: format!("Case {case}: weights and inputs stay bounded (no max of ‖Ŵ‖ or |τ| over the last third of the run exceeds the middle third's by more than 5 %)."),
         confirmed: both_completed && bounded(ordcl) && bounded(nn),
         evidence: format!(
-            "FT-ORDCL max ‖Ŵ_u‖ {} , max |τ_u| {} N; FT-NN max ‖Ŵ_u‖ {}, max |τ_u| {} N",
+            "FT-ORDCL max ‖Ŵ_u‖ {} N, max |τ_u| {} N; FT-NN max ‖Ŵ_u‖ {} N, max |τ_u| {} N",
             fmt(Some(window_max(&ordcl.trace, "W_u_norm", 0.0, horizon))), fmt(Some(a.max_abs_tau_u)),
             fmt(Some(window_max(&nn.trace, "W_u_norm", 0.0, horizon))), fmt(Some(b.max_abs_tau_u))
         ),
@@ -221,9 +255,10 @@ pub struct Reproduction {
     pub total_seconds: f64,
 }
 
-/// Runs the reproduction into `out`, then prints the metrics table and the claims.
-pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
-    let r = reproduce_quiet(out)?;
+/// Runs the reproduction into `out` (the figures `width` wide, `None`: each its default), then
+/// prints the metrics table and the claims.
+pub fn reproduce(out: &Path, width: Option<FigureWidth>) -> Result<ExitCode, Failure> {
+    let r = reproduce_quiet_at(out, width)?;
     say!("{}", r.markdown);
     say!("## The paper's claims\n");
     for c in &r.claims {
@@ -252,6 +287,11 @@ pub fn reproduce(out: &Path) -> Result<ExitCode, Failure> {
 /// paper's figure numbers), the two comparisons in parallel; then the per-case metrics tables,
 /// the claims and the report.
 pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
+    reproduce_quiet_at(out, None)
+}
+
+/// [`reproduce_quiet`] with the figures `width` wide (`None`: each its default, 3.5 or 7 in).
+pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Reproduction, Failure> {
     let started = Instant::now();
     let mut cases = Vec::new();
     for (case, file, text) in CASE_FILES {
@@ -284,6 +324,7 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
                 },
                 summary_files: false,
                 progress: Some(bar.clone()),
+                figure_width: width,
                 ..CompareOptions::default()
             };
             compare(&s, entries, out, &options).map(|c| (case, c))
@@ -332,6 +373,8 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
     }
     let markdown = metrics_markdown(&tables);
     write_atomic(&out.join("metrics.md"), markdown.as_bytes()).map_err(Failure::runtime)?;
+    write_atomic(&out.join("metrics.tex"), metrics_latex(&tables).as_bytes())
+        .map_err(Failure::runtime)?;
     write_atomic(
         &out.join("metrics.json"),
         &to_pretty(&metrics_json(&tables)),

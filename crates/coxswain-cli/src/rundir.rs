@@ -150,10 +150,10 @@ pub fn kept_rows(csv: &Path, o: &RunOutcome, log_every: usize) -> String {
         String::new()
     };
     format!(
-        "{} keeps the {} finite rows before the fault ({} steps simulated{every})",
+        "{} keeps the {} before the fault ({} simulated{every})",
         csv.display(),
-        o.rows,
-        o.steps
+        crate::scenario::problem::plural(o.rows, "finite row"),
+        crate::scenario::problem::plural(o.steps, "step")
     )
 }
 

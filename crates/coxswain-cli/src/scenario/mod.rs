@@ -20,7 +20,7 @@ pub mod key;
 pub mod keys;
 mod model;
 pub mod paths;
-mod problem;
+pub mod problem;
 mod read;
 pub mod reader;
 pub mod sensor;
