@@ -331,7 +331,7 @@ pub fn sweep<'py>(
         let written = py.detach(|| {
             std::fs::create_dir_all(dir)
                 .map_err(anyhow::Error::from)
-                .and_then(|_| cli_sweep::write_all(dir, &manifest, &rows))
+                .and_then(|_| cli_sweep::write_all(dir, &manifest, &rows, None))
         });
         written.map_err(|e| PyRuntimeError::new_err(format!("{e:#}")))?;
     }
