@@ -3,33 +3,14 @@
 
 use std::ops::ControlFlow;
 
-use coxswain::actuator::InvalidActuator;
-use coxswain::control::{ChannelGroup, Controller, InvalidParams, Watch};
+use coxswain::control::{ChannelGroup, Controller, Watch};
 use coxswain::log::LogSchema;
 use coxswain::metrics::{Metrics, MetricsAccumulator};
-use coxswain::sensor::InvalidSensor;
-use coxswain::sim::{Plant, SimError, Simulation, StepObserver, StepRecord, Termination};
-use coxswain::vessel::{InvalidVessel, VesselState};
+use coxswain::sim::{SimError, StepObserver, StepRecord, Termination};
+use coxswain::vessel::VesselState;
 
+use crate::assemble::{self, SetupError};
 use crate::scenario::CheckedScenario;
-
-/// Why a checked scenario could not be set up (never, for a scenario that passed its checks:
-/// the rules of the parts are part of the scenario's).
-#[derive(Debug, thiserror::Error)]
-pub enum SetupError {
-    /// The controller's parameters.
-    #[error(transparent)]
-    Controller(#[from] InvalidParams),
-    /// The vessel's data.
-    #[error(transparent)]
-    Vessel(#[from] InvalidVessel),
-    /// The actuator's data.
-    #[error(transparent)]
-    Actuator(#[from] InvalidActuator),
-    /// The sensor's data.
-    #[error(transparent)]
-    Sensor(#[from] InvalidSensor),
-}
 
 /// The largest value a watched controller channel took, and its first warning.
 #[derive(Debug, Clone, PartialEq)]
@@ -149,10 +130,7 @@ pub fn execute<O: StepObserver>(
     scenario: &CheckedScenario,
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
-    let mut controller = scenario
-        .controller
-        .params()
-        .build(scenario.sim_config().step)?;
+    let mut controller = assemble::controller(scenario)?;
     execute_with(scenario, &mut controller, observer)
 }
 
@@ -166,18 +144,7 @@ pub fn execute_with<O: StepObserver>(
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();
-    let vessel = scenario.vessel_spec().check()?;
-    let mut plant = Plant::new(vessel, scenario.disturbance.environment(vessel.spec()));
-    plant.current = scenario.current();
     let schema = log_schema(scenario, controller);
-    let actuator = scenario
-        .actuator
-        .map(|a| a.check(scenario.integration_step()))
-        .transpose()?;
-    let sensor = scenario
-        .sensor
-        .map(|s| s.spec(config.step).check())
-        .transpose()?;
     let monitors = controller
         .channels()
         .iter()
@@ -205,19 +172,7 @@ pub fn execute_with<O: StepObserver>(
         last: None,
         monitors,
     };
-    let mut sim = Simulation::new(
-        plant,
-        &scenario.reference,
-        controller,
-        scenario.initial,
-        config,
-    );
-    if let Some(a) = actuator {
-        sim = sim.with_actuator(a);
-    }
-    if let Some(s) = sensor {
-        sim = sim.with_sensor(s);
-    }
+    let mut sim = assemble::simulation(scenario, &scenario.reference, controller)?;
     let result = sim.run(&mut watch);
     let (rows, last) = (watch.rows, watch.last);
     let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
