@@ -157,14 +157,19 @@ impl PySimulation {
     }
 
     /// Back to `k = 0`: from the scenario's `[initial]` state, or from `initial`
-    /// (`x, y, phi, u, v, r`); the controller and the metrics reset. The scenario has no
-    /// random part, so every `seed` gives the same simulation (it is kept as `seed`, for
+    /// (`x, y, phi, u, v, r`); the controller and the metrics reset. `seed` replaces the
+    /// `[sensor]` table's seed (the sensor noise is a scenario's only random part): the same
+    /// seed gives the same run bit for bit, another seed another noise realisation. Without
+    /// a sensor every seed gives the same simulation (the seed is kept as `seed`, for
     /// wrappers that draw from it).
     #[pyo3(signature = (seed=None, initial=None))]
     fn reset(&self, seed: Option<u64>, initial: Option<[f64; 6]>) -> PyResult<()> {
         let mut g = self.lock()?;
         let start = initial.map_or(g.initial, state_of);
-        g.sim.reset(start);
+        match seed {
+            Some(seed) => g.sim.reset_with_seed(start, seed),
+            None => g.sim.reset(start),
+        }
         g.metrics = g.fresh_metrics.clone();
         g.row.clear();
         g.seed = seed;

@@ -49,6 +49,29 @@ def test_reset_replays_exactly() -> None:
         sim.step()
 
 
+def test_a_seed_replaces_the_sensor_seed() -> None:
+    """With a `[sensor]` table the noise is the run's random part: `reset(seed=s)` gives one
+    realisation bit for bit, another seed another; the scenario's own seed is the default."""
+    scenario = {
+        "duration": 1.0,
+        "sensor": {"seed": 7, "noise_x": 0.5, "noise_phi": 0.01, "noise_u": 0.05},
+    }
+    sim = coxswain.Simulation(scenario)
+    configured = rows_of_steps(sim)
+    assert "x_meas" in configured
+    sim.reset(seed=7)
+    assert np.array_equal(rows_of_steps(sim)["x_meas"], configured["x_meas"])
+    sim.reset(seed=8)
+    other = rows_of_steps(sim)
+    sim.reset(seed=8)
+    again = rows_of_steps(sim)
+    for name in other:
+        assert np.array_equal(other[name], again[name]), name
+    assert not np.array_equal(other["x_meas"], configured["x_meas"])
+    # The truth at t = 0 is the same initial state; only the measurement differs.
+    assert other["x"][0] == configured["x"][0]
+
+
 def test_wrapped_controller_against_the_rust_plant_is_the_whole_run() -> None:
     """`Controller` (FT-ORDCL from the same scenario) computing τ in a Python loop, with the
     simulator's plant taking it as the caller's input: the same inputs and states as the

@@ -164,6 +164,13 @@ impl Sensor {
         &self.spec
     }
 
+    /// [`Sensor::reset`] with the noise drawn from `seed` from now on (in place of the
+    /// configured seed): a new, equally reproducible realisation of the same sensor.
+    pub fn reseed(&mut self, seed: u64) {
+        self.spec.seed = seed;
+        self.reset();
+    }
+
     /// Back to the start of a run: the delay line forgotten, the noise streams at their start.
     pub fn reset(&mut self) {
         self.streams = streams(self.spec.seed);

@@ -39,9 +39,11 @@ meets a fault adds ``-fault_penalty`` (default 1000).
 non-finite state, input beyond the bounds); ``info["fault"]`` holds its message.
 **Truncation**: the scenario's duration (every sample ``k = 0..=N`` taken).
 
-``reset(seed=...)`` is deterministic: the scenario has no random part, and the only draw is
-the optional initial-state noise (``initial_noise``: standard deviations of
-``x, y, phi, u, v, r``, default zeros) from the environment's ``np_random``.
+``reset(seed=...)`` is deterministic. Everything random is drawn from the environment's
+``np_random``: the optional initial-state noise (``initial_noise``: standard deviations of
+``x, y, phi, u, v, r``, default zeros) and, for a scenario with a ``[sensor]`` table, the
+seed of the sensor noise of the episode (so episodes differ, and a seeded reset repeats one
+exactly).
 
 ``render_mode="rgb_array"`` draws the path so far, the vessel and the desired point on a
 256 × 256 image.
@@ -132,7 +134,8 @@ class TrackingEnv(gymnasium.Env):
     ) -> Tuple[np.ndarray, Dict[str, Any]]:
         super().reset(seed=seed)
         noise = self.np_random.normal(0.0, 1.0, size=6) * self.initial_noise
-        self.sim.reset(seed=seed, initial=list(self._initial + noise))
+        sensor_seed = int(self.np_random.integers(0, 2**63))
+        self.sim.reset(seed=sensor_seed, initial=list(self._initial + noise))
         self._trail = []
         self._done = False
         self._remember()

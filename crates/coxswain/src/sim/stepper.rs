@@ -183,6 +183,15 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         }
     }
 
+    /// [`Simulation::reset`] with the sensor's noise drawn from `seed` (its only random
+    /// part; [`Sensor::reseed`]); without a sensor, exactly `reset`.
+    pub fn reset_with_seed(&mut self, initial: VesselState, seed: u64) {
+        if let Some(s) = &mut self.sensor {
+            s.reseed(seed);
+        }
+        self.reset(initial);
+    }
+
     /// Steps from [`Simulation::k`] to the end of the configured horizon, streaming each
     /// step's record to `observer` (what [`simulate`] does from `k = 0`). Returns how the run
     /// ended, or the fault that stopped it; the observer has then seen every step before it.
