@@ -237,6 +237,8 @@ fn ctrl_c_leaves_nothing_under_a_final_name() {
         .arg(&file)
         .arg("--out")
         .arg(&out)
+        // 10⁴ rows: a CSV estimate that fits any disk (the free-space check stays out of it).
+        .args(["--log-every", "1000"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()

@@ -111,6 +111,8 @@ fn sweep_file(dir: &Path, runs: usize, duration: f64) -> PathBuf {
     path
 }
 
+// The 1e5-s runs of these tests log every 1000th step: their CSV estimate (10⁴ rows) fits any
+// disk, so the free-space check never decides what they see.
 #[test]
 fn stop_signals_give_their_code_no_temporaries_and_a_true_message() {
     let dir = tempfile::tempdir().unwrap();
@@ -128,7 +130,7 @@ fn stop_signals_give_their_code_no_temporaries_and_a_true_message() {
             let out = dir.path().join(format!("{command}-{sig}"));
             let o = out.to_str().unwrap();
             let args: Vec<&str> = match command {
-                "run" => vec!["run", long_s, "--out", o],
+                "run" => vec!["run", long_s, "--out", o, "--log-every", "1000"],
                 "compare" => vec![
                     "compare",
                     long_s,
@@ -136,6 +138,8 @@ fn stop_signals_give_their_code_no_temporaries_and_a_true_message() {
                     "ft-ordcl,pid",
                     "--out",
                     o,
+                    "--log-every",
+                    "1000",
                 ],
                 "reproduce" => vec!["reproduce", "--out", o],
                 _ => vec!["sweep", sweep_s, "--out", o, "--threads", "1"],
@@ -195,7 +199,14 @@ fn a_killed_runs_temporaries_are_removed_by_the_next_run() {
     std::fs::write(&short, "duration = 1\n").unwrap();
     let out = dir.path().join("out");
     let o = out.to_str().unwrap();
-    let mut child = spawn(&["run", long.to_str().unwrap(), "--out", o]);
+    let mut child = spawn(&[
+        "run",
+        long.to_str().unwrap(),
+        "--out",
+        o,
+        "--log-every",
+        "1000",
+    ]);
     wait_until("the run starts", || !temporaries(&out).is_empty());
     signal(&child, "KILL");
     child.wait().unwrap();
@@ -288,11 +299,25 @@ fn a_second_process_on_the_same_out_exits_2_naming_the_first() {
     std::fs::write(&long, "duration = 1e5\n").unwrap();
     let out = dir.path().join("out");
     let o = out.to_str().unwrap();
-    let first = spawn(&["run", long.to_str().unwrap(), "--out", o]);
+    let first = spawn(&[
+        "run",
+        long.to_str().unwrap(),
+        "--out",
+        o,
+        "--log-every",
+        "1000",
+    ]);
     wait_until("the first run writes", || !temporaries(&out).is_empty());
     let started = Instant::now();
     let second = Command::new(BIN)
-        .args(["run", long.to_str().unwrap(), "--out", o])
+        .args([
+            "run",
+            long.to_str().unwrap(),
+            "--out",
+            o,
+            "--log-every",
+            "1000",
+        ])
         .output()
         .unwrap();
     let err = stderr(&second);

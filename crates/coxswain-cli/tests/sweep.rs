@@ -179,7 +179,8 @@ fn three_shards_merged_equal_one_process() {
         bad.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("present 2 times"));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(err.contains("present 2 times"), "{err}");
     let other_dir = tempfile::tempdir().unwrap();
     let other = sweep_file(other_dir.path(), 7, "d22 = { relative_normal = 0.05 }");
     let od = other_dir.path().join("o");

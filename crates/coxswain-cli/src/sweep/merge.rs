@@ -146,10 +146,12 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
             if shown.len() < 10 {
                 shown.push(format!("{run}/{variant}"));
             }
-        } else if n > 1 {
+        } else if n == u8::MAX {
             problems.push(format!(
-                "run {run} variant {variant}: present more than once"
+                "run {run} variant {variant}: present 255 or more times"
             ));
+        } else if n > 1 {
+            problems.push(format!("run {run} variant {variant}: present {n} times"));
         }
     }
     if missing > 0 {
