@@ -409,13 +409,24 @@ fn a_closed_stdout_stops_every_subcommand_quietly() {
 
 #[test]
 fn a_long_sweep_of_short_runs_stays_under_100_mb() {
-    // 200 000 runs × 2 variants of a 0.05-s scenario (5 steps): memory must not grow with the
-    // runs (the results stream to the progress log and runs.csv; the statistics are spilled
-    // to disk and read back one metric at a time). A million runs take about five minutes in
-    // the test build on 2 cores, too long for every CI run; 200 000 already hold 400 000 rows
-    // (120 MB of runs.csv), more than the limit if they were kept in memory.
+    // The issue's million runs, of a 0.05-s scenario (5 steps), one variant: memory must not
+    // grow with the runs (the results stream to the progress log and runs.csv; the statistics
+    // are spilled to disk and read back one metric at a time). About two minutes in the test
+    // build on 2 cores; the million rows (about 300 MB of runs.csv) would exceed the limit if
+    // they were kept in memory.
     let dir = tempfile::tempdir().unwrap();
-    let sweep = sweep_file(dir.path(), 200_000, 0.05);
+    let sweep = dir.path().join("million.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "base = \"{}\"\nruns = 1000000\nseed = 9\n[base_overrides]\nduration = 0.05\n\
+             metrics = {{ steady_window = 0.0125, transient = 0.0125 }}\n[vary]\n\
+             disturbance_scale = {{ uniform = [0.5, 1.5] }}\n\
+             [variants]\nft-nn = {{ scheme = \"ft-nn\" }}\n",
+            case1()
+        ),
+    )
+    .unwrap();
     let out = dir.path().join("out");
     let o = Command::new(BIN)
         .args([
@@ -438,7 +449,7 @@ fn a_long_sweep_of_short_runs_stays_under_100_mb() {
         peak_kib < 100 * 1024,
         "peak RSS {peak_kib} KiB (runs.csv {runs_csv} bytes)"
     );
-    assert!(runs_csv > 100 * 1024 * 1024, "runs.csv {runs_csv} bytes");
+    assert!(runs_csv > 200 * 1024 * 1024, "runs.csv {runs_csv} bytes");
 }
 
 #[test]
