@@ -3,9 +3,9 @@
 //! by default); without it the command is applied as it is, bit for bit.
 
 use coxswain::actuator::ActuatorSpec;
-use coxswain::params::{Field, Param, Rule};
+use coxswain::params::Rule;
 
-use super::key::Key;
+use super::key::{Key, table_key};
 use super::model::Scenario;
 use super::problem::Problem;
 
@@ -27,24 +27,10 @@ pub fn violations(s: &Scenario, integration_step: f64, out: &mut Vec<Problem>) {
     }
 }
 
-/// A number key of the scenario's actuator: setting it configures the actuator.
+/// A number key of `[actuator]` ([`table_key`]).
 macro_rules! actuator {
-    ($key:literal, $unit:literal, $rule:expr, $doc:literal, $($place:tt)+) => {
-        Key {
-            param: Param {
-                key: $key,
-                unit: $unit,
-                doc: $doc,
-                rule: $rule,
-                field: Field::Number {
-                    get: |s: &Scenario| s.actuator.unwrap_or_default().$($place)+,
-                    set: |s: &mut Scenario, v| {
-                        s.actuator.get_or_insert_with(ActuatorSpec::default).$($place)+ = v
-                    },
-                },
-            },
-            vary: None,
-        }
+    ($($args:tt)+) => {
+        table_key!(actuator: ActuatorSpec, $($args)+)
     };
 }
 

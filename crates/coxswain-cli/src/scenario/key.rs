@@ -34,3 +34,30 @@ impl std::fmt::Debug for Key {
             .finish()
     }
 }
+
+/// A number key of an optional world table (`[actuator]`, `[sensor]`): reading it with the
+/// table absent gives the table's default, and setting it creates the table from its default,
+/// so the table's presence is what configures its model. `table_key!(table: Type, "key",
+/// "unit", rule, "doc", field.path)`.
+macro_rules! table_key {
+    ($table:ident: $ty:ty, $key:literal, $unit:literal, $rule:expr, $doc:literal, $($place:tt)+) => {
+        $crate::scenario::key::Key {
+            param: ::coxswain::params::Param {
+                key: $key,
+                unit: $unit,
+                doc: $doc,
+                rule: $rule,
+                field: ::coxswain::params::Field::Number {
+                    get: |s: &$crate::scenario::model::Scenario| {
+                        s.$table.unwrap_or_default().$($place)+
+                    },
+                    set: |s: &mut $crate::scenario::model::Scenario, v| {
+                        s.$table.get_or_insert_with(<$ty>::default).$($place)+ = v
+                    },
+                },
+            },
+            vary: None,
+        }
+    };
+}
+pub(crate) use table_key;

@@ -6,7 +6,7 @@
 use coxswain::params::{Field, Param, Rule};
 use coxswain::sensor::MAX_DELAY_PERIODS;
 
-use super::key::Key;
+use super::key::{Key, table_key};
 use super::model::Scenario;
 use super::problem::Problem;
 use super::world::{SensorConfig, whole_steps};
@@ -38,24 +38,10 @@ pub fn violations(s: &Scenario, step: f64, out: &mut Vec<Problem>) {
     }
 }
 
-/// A number key of the scenario's sensor: setting it configures the sensor.
+/// A number key of `[sensor]` ([`table_key`]).
 macro_rules! sensor {
-    ($key:literal, $unit:literal, $rule:expr, $doc:literal, $($place:tt)+) => {
-        Key {
-            param: Param {
-                key: $key,
-                unit: $unit,
-                doc: $doc,
-                rule: $rule,
-                field: Field::Number {
-                    get: |s: &Scenario| s.sensor.unwrap_or_default().$($place)+,
-                    set: |s: &mut Scenario, v| {
-                        s.sensor.get_or_insert_with(SensorConfig::default).$($place)+ = v
-                    },
-                },
-            },
-            vary: None,
-        }
+    ($($args:tt)+) => {
+        table_key!(sensor: SensorConfig, $($args)+)
     };
 }
 
