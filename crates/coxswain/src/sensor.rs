@@ -21,7 +21,10 @@
 //! noise draw near `±π` makes no jump of `2π` in the log.
 //!
 //! The delay line is a ring buffer of `d + 1` states sized once, at construction; a step
-//! allocates nothing.
+//! allocates nothing. The noise is drawn ahead, [`NOISE_BLOCK`] samples of each channel at a
+//! time from its stream into a fixed buffer (the same draws in the same order as one at a
+//! time, so the same measurements, bit for bit): a tight loop of independent draws instead of
+//! six dependent ones on the step's path from the state to the controller.
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
@@ -35,6 +38,10 @@ pub const CHANNELS: [&str; 6] = ["x", "y", "phi", "u", "v", "r"];
 
 /// The largest delay, in controller periods (the delay line holds `d + 1` states).
 pub const MAX_DELAY_PERIODS: usize = 1_000_000;
+
+/// How many samples' noise is drawn at once, per channel (the buffer holds `NOISE_BLOCK × 6`
+/// values).
+pub const NOISE_BLOCK: usize = 32;
 
 /// The sensor data of WORLD §4, unchecked: [`SensorSpec::check`] makes the [`Sensor`] that
 /// runs.
@@ -117,6 +124,8 @@ impl SensorSpec {
             streams: streams(self.seed),
             noisy,
             noisy_len,
+            noise: Box::new([[-0.0; 6]; NOISE_BLOCK]),
+            drawn: NOISE_BLOCK,
             held: VesselState::default(),
             next: 0,
             slot: 0,
@@ -149,6 +158,10 @@ pub struct Sensor {
     /// The channels with `σ > 0`, in channel order: `noisy[..noisy_len]`.
     noisy: [usize; 6],
     noisy_len: usize,
+    /// The next samples' noise `σ_i n`, a row per sample: `-0.0` (which adds exactly nothing,
+    /// to any value) in the channels without noise. Rows `drawn..` are still to be used.
+    noise: Box<[[f64; 6]; NOISE_BLOCK]>,
+    drawn: usize,
     held: VesselState,
     /// The step index the next [`Sensor::measure`] expects.
     next: usize,
@@ -174,6 +187,7 @@ impl Sensor {
     /// Back to the start of a run: the delay line forgotten, the noise streams at their start.
     pub fn reset(&mut self) {
         self.streams = streams(self.spec.seed);
+        self.drawn = NOISE_BLOCK;
         self.held = VesselState::default();
         self.next = 0;
         self.slot = 0;
@@ -221,13 +235,35 @@ impl Sensor {
             for (value, bias) in y.iter_mut().zip(&self.spec.bias) {
                 *value += bias;
             }
-            for &i in &self.noisy[..self.noisy_len] {
-                let n: f64 = StandardNormal.sample(&mut self.streams[i]);
-                y[i] += self.spec.noise_std[i] * n;
+            if self.noisy_len > 0 {
+                if self.drawn == NOISE_BLOCK {
+                    self.draw_noise();
+                }
+                for (value, noise) in y.iter_mut().zip(&self.noise[self.drawn]) {
+                    *value += noise;
+                }
+                self.drawn += 1;
             }
             self.held = VesselState::from_array(y);
         }
         self.held
+    }
+}
+
+impl Sensor {
+    /// The next [`NOISE_BLOCK`] samples' noise of every noisy channel, each channel from its
+    /// own stream, in order.
+    #[cold]
+    #[inline(never)]
+    fn draw_noise(&mut self) {
+        for &i in &self.noisy[..self.noisy_len] {
+            let (sigma, stream) = (self.spec.noise_std[i], &mut self.streams[i]);
+            for row in self.noise.iter_mut() {
+                let n: f64 = StandardNormal.sample(stream);
+                row[i] = sigma * n;
+            }
+        }
+        self.drawn = 0;
     }
 }
 
@@ -301,6 +337,51 @@ mod tests {
         assert!(a.iter().zip(&b).all(|(a, b)| a.phi == b.phi));
         assert!(a.iter().zip(&b).all(|(a, b)| 4.0 * a.x == b.x));
         assert!(a.iter().all(|m| m.y == 0.0 && m.u == 0.0));
+    }
+
+    #[test]
+    fn noise_drawn_ahead_is_each_streams_draws_in_order() {
+        // WORLD §4 one draw at a time: sample j of channel i is σ_i times the j-th standard
+        // normal of stream i. Over several blocks, with samples every 3 steps, a channel
+        // without noise, and a restart in the middle of a block.
+        let sigma = [0.5, 0.0, 0.01, 0.05, 2.0, 1e-3];
+        let mut sensor = SensorSpec {
+            noise_std: sigma,
+            sample_every: 3,
+            seed: 42,
+            ..SensorSpec::default()
+        }
+        .check()
+        .unwrap();
+        let truth = VesselState {
+            x: 1.0,
+            y: -2.0,
+            phi: 0.5,
+            u: 3.0,
+            v: -0.25,
+            r: 0.0,
+        };
+        let samples = 3 * NOISE_BLOCK + 5;
+        for restart in [false, true] {
+            let mut expected = streams(42);
+            let expected_samples = if restart { 7 } else { samples };
+            for j in 0..expected_samples {
+                let y = sensor.measure(3 * j, &truth).to_array();
+                for (i, (y, x)) in y.iter().zip(truth.to_array()).enumerate() {
+                    let want = if sigma[i] > 0.0 {
+                        let n: f64 = StandardNormal.sample(&mut expected[i]);
+                        x + sigma[i] * n
+                    } else {
+                        x
+                    };
+                    assert_eq!(y.to_bits(), want.to_bits(), "sample {j}, channel {i}");
+                }
+                // The held sample in between.
+                assert_eq!(sensor.measure(3 * j + 1, &truth).to_array(), y);
+                sensor.measure(3 * j + 2, &truth);
+            }
+            // `k = 0` starts afresh: the streams from their start.
+        }
     }
 
     #[test]
