@@ -313,6 +313,46 @@ impl Trapezoid {
     }
 }
 
+/// `N` streaming trapezoid integrals of signals sampled at the same times: each is the
+/// [`Trapezoid`] of its signal, bit for bit (the same operations in the same order), with
+/// the sample times kept once for all of them (what [`MetricsAccumulator`] adds every step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TrapezoidBank<const N: usize> {
+    /// The last sample's time, once a sample was added.
+    last_t: Option<f64>,
+    previous: [f64; N],
+    integrals: [f64; N],
+}
+
+impl<const N: usize> Default for TrapezoidBank<N> {
+    fn default() -> Self {
+        Self {
+            last_t: None,
+            previous: [0.0; N],
+            integrals: [0.0; N],
+        }
+    }
+}
+
+impl<const N: usize> TrapezoidBank<N> {
+    /// Adds the samples `values` at time `t` (times increasing).
+    #[inline]
+    fn add(&mut self, t: f64, values: [f64; N]) {
+        match &mut self.last_t {
+            Some(t0) => {
+                let half_dt = 0.5 * (t - *t0);
+                for ((integral, v0), v) in self.integrals.iter_mut().zip(&self.previous).zip(values)
+                {
+                    *integral += half_dt * (v0 + v);
+                }
+                *t0 = t;
+            }
+            None => self.last_t = Some(t),
+        }
+        self.previous = values;
+    }
+}
+
 /// Tracks the first time after which `|e|` stays within a band.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Settling {
@@ -335,7 +375,8 @@ impl Settling {
 pub struct MetricsAccumulator {
     steady_start: usize,
     transient_start: usize,
-    integrals: [Trapezoid; 8],
+    /// |z_e|, z_e², t|z_e|, |θ_e|, θ_e², t|θ_e|, |τ_u|, |τ_r|.
+    integrals: TrapezoidBank<8>,
     d_u_error_sq: Trapezoid,
     d_r_error_sq: Trapezoid,
     ss_max: [Option<f64>; 2],
@@ -355,7 +396,7 @@ impl MetricsAccumulator {
         Self {
             steady_start: steps.saturating_sub(window_steps),
             transient_start: (config.transient / step).round() as usize,
-            integrals: [Trapezoid::default(); 8],
+            integrals: TrapezoidBank::default(),
             d_u_error_sq: Trapezoid::default(),
             d_r_error_sq: Trapezoid::default(),
             ss_max: [None; 2],
@@ -391,9 +432,7 @@ impl MetricsAccumulator {
             tu.abs(),
             tr.abs(),
         ];
-        for (acc, v) in self.integrals.iter_mut().zip(values) {
-            acc.add(t, v);
-        }
+        self.integrals.add(t, values);
         if record.k >= self.steady_start {
             for (m, v) in self.ss_max.iter_mut().zip([z.abs(), th.abs()]) {
                 *m = Some(m.map_or(v, |m: f64| m.max(v)));
@@ -427,14 +466,14 @@ impl MetricsAccumulator {
             let span = acc.span();
             (span > 0.0).then(|| (acc.integral / span).sqrt())
         };
-        let i = &self.integrals;
+        let i = &self.integrals.integrals;
         Metrics {
-            iae_z_e: i[0].integral,
-            ise_z_e: i[1].integral,
-            itae_z_e: i[2].integral,
-            iae_theta_e: i[3].integral,
-            ise_theta_e: i[4].integral,
-            itae_theta_e: i[5].integral,
+            iae_z_e: i[0],
+            ise_z_e: i[1],
+            itae_z_e: i[2],
+            iae_theta_e: i[3],
+            ise_theta_e: i[4],
+            itae_theta_e: i[5],
             ss_max_abs_z_e: self.ss_max[0],
             ss_max_abs_theta_e: self.ss_max[1],
             settling_time_z_e: self.settling[0].candidate,
@@ -443,8 +482,8 @@ impl MetricsAccumulator {
             rms_D_r_error: rms(&self.d_r_error_sq),
             max_abs_tau_u: self.max_tau[0],
             max_abs_tau_r: self.max_tau[1],
-            int_abs_tau_u: i[6].integral,
-            int_abs_tau_r: i[7].integral,
+            int_abs_tau_u: i[6],
+            int_abs_tau_r: i[7],
             time_saturated_u: self.saturated_periods.map(|n| n[0] as f64 * self.step),
             time_saturated_r: self.saturated_periods.map(|n| n[1] as f64 * self.step),
         }
@@ -455,5 +494,32 @@ impl StepObserver for MetricsAccumulator {
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         self.add(record);
         ControlFlow::Continue(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bank_is_each_signals_trapezoid_bit_for_bit() {
+        // Uneven steps and signals of unlike scales, so that any change in the order of the
+        // operations would show in the last bits.
+        let mut bank = TrapezoidBank::<3>::default();
+        let mut single = [Trapezoid::default(); 3];
+        let mut t = 0.0;
+        for k in 0..1000 {
+            t += 0.01 + 1e-3 * (k % 7) as f64;
+            let x = k as f64;
+            let values = [(0.37 * x).sin(), 1e5 * (0.011 * x).cos(), x.sqrt() * 1e-7];
+            bank.add(t, values);
+            for (acc, v) in single.iter_mut().zip(values) {
+                acc.add(t, v);
+            }
+        }
+        for (b, s) in bank.integrals.iter().zip(&single) {
+            assert_eq!(b.to_bits(), s.integral.to_bits());
+        }
+        assert!(bank.integrals.iter().all(|i| *i != 0.0));
     }
 }

@@ -13,9 +13,40 @@ use super::config::{DivergenceLimits, SimConfig};
 use super::plant::Plant;
 use super::record::{SimError, StepObserver, StepRecord, Termination};
 
+/// The state against the divergence bounds: the step's check, which passes at once when
+/// every quantity is finite and well within its bound, and otherwise asks
+/// [`diagnose_limits`], whose verdict it is.
 // `SimError` is large (its `ControlError` carries the state); a step returns `Ok(())`.
 #[allow(clippy::result_large_err)]
+#[inline(always)]
 fn check_limits(
+    t: f64,
+    s: &VesselState,
+    reference: &ReferenceSample,
+    limits: &DivergenceLimits,
+) -> Result<(), SimError> {
+    let (dx, dy) = (s.x - reference.x_d, s.y - reference.y_d);
+    let bound = limits.max_distance;
+    // Each comparison is false for a NaN, so a NaN anywhere takes the full check; `&` (not
+    // `&&`): one branch for all of them.
+    let clear = s.is_finite()
+        & (s.u.abs() <= limits.max_speed)
+        & (s.v.abs() <= limits.max_speed)
+        & (s.r.abs() <= limits.max_yaw_rate)
+        & (bound >= 0.0)
+        & (dx * dx + dy * dy <= 0.25 * (bound * bound));
+    if clear {
+        Ok(())
+    } else {
+        diagnose_limits(t, s, reference, limits)
+    }
+}
+
+/// The divergence check in full, naming the first quantity out of bounds.
+#[allow(clippy::result_large_err)]
+#[cold]
+#[inline(never)]
+fn diagnose_limits(
     t: f64,
     s: &VesselState,
     reference: &ReferenceSample,
@@ -422,30 +453,10 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         }
         let plant = &self.plant;
         let n = self.config.plant_substeps;
-        // The input held over the period (zero-order hold), over n RK4 steps of h / n when
-        // n > 1, τ_e at each stage's own time.
-        let held = |tau: [f64; 2]| {
-            if n <= 1 {
-                plant.rk4_step_with_heading_trig(
-                    &state,
-                    truth.sin_phi,
-                    truth.cos_phi,
-                    tau,
-                    h,
-                    &disturbances,
-                )
-            } else {
-                let dt = h / n as f64;
-                let mut s = state;
-                for j in 0..n {
-                    s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
-                }
-                s
-            }
-        };
+        let trig = (truth.sin_phi, truth.cos_phi);
         let actuator = match &mut self.actuator {
             None => {
-                self.state = held(tau);
+                self.state = held_step(plant, &state, trig, tau, t, h, n, &disturbances);
                 None
             }
             Some(a) => {
@@ -474,7 +485,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                     };
                     applied
                 } else {
-                    self.state = held(command.target);
+                    self.state =
+                        held_step(plant, &state, trig, command.target, t, h, n, &disturbances);
                     command.target
                 };
                 Some(ActuatorSample {
@@ -499,6 +511,34 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             actuator,
             measured,
         }))
+    }
+}
+
+/// The plant advanced over one controller period from `(t, state)` (whose `sin φ`, `cos φ`
+/// are `trig`) with the input `tau` held (zero-order hold): one RK4 step of `h`, `τ_e` at each
+/// stage's own time (`disturbances`), or `n > 1` RK4 steps of `h / n`. A function, not a
+/// closure, so that it is inlined into the step.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn held_step<E: Environment>(
+    plant: &Plant<E>,
+    state: &VesselState,
+    trig: (f64, f64),
+    tau: [f64; 2],
+    t: f64,
+    h: f64,
+    n: usize,
+    disturbances: &[[f64; 3]; 3],
+) -> VesselState {
+    if n <= 1 {
+        plant.rk4_step_with_heading_trig(state, trig.0, trig.1, tau, h, disturbances)
+    } else {
+        let dt = h / n as f64;
+        let mut s = *state;
+        for j in 0..n {
+            s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
+        }
+        s
     }
 }
 
@@ -528,9 +568,42 @@ where
     Simulation::new(plant.clone(), reference, controller, initial, *config).run(observer)
 }
 
-/// The inputs' bounds, and that everything the controller returned is finite.
+/// The inputs' bounds, and that everything the controller returned is finite: passes at once
+/// when all is well, and otherwise asks [`diagnose_output`], whose verdict it is.
 #[allow(clippy::result_large_err)]
+#[inline(always)]
 fn check_output<C: Controller + ?Sized>(
+    t: f64,
+    state: &VesselState,
+    output: &ControlOutput,
+    diagnostics: &[f64],
+    controller: &C,
+    limits: &DivergenceLimits,
+) -> Result<(), SimError> {
+    // A comparison with a NaN is false, and an infinite input exceeds any finite bound or is
+    // caught by `is_finite`; `&`, not `&&`: one branch for all of it.
+    let estimate_finite = output
+        .estimate
+        .is_none_or(|e| e[0].is_finite() & e[1].is_finite());
+    let diagnostics_finite = diagnostics.iter().fold(true, |ok, v| ok & v.is_finite());
+    let clear = output.tau_u.is_finite()
+        & output.tau_r.is_finite()
+        & (output.tau_u.abs() <= limits.max_tau_u)
+        & (output.tau_r.abs() <= limits.max_tau_r)
+        & estimate_finite
+        & diagnostics_finite;
+    if clear {
+        Ok(())
+    } else {
+        diagnose_output(t, state, output, diagnostics, controller, limits)
+    }
+}
+
+/// The output check in full, naming the first quantity at fault.
+#[allow(clippy::result_large_err)]
+#[cold]
+#[inline(never)]
+fn diagnose_output<C: Controller + ?Sized>(
     t: f64,
     state: &VesselState,
     output: &ControlOutput,

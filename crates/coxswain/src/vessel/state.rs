@@ -44,8 +44,12 @@ impl VesselState {
     }
 
     /// Whether every component is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.to_array().iter().all(|c| c.is_finite())
+        // `&` over all six, not `all`'s early exit: no branch per component.
+        self.to_array()
+            .iter()
+            .fold(true, |ok, c| ok & c.is_finite())
     }
 }
 
