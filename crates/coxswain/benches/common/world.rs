@@ -1,0 +1,97 @@
+//! The configurations the world benchmarks compare (`world.rs`, criterion, and
+//! `world_cost.rs`, paired runs): a Case-1 FT-ORDCL run of 20 s in the paper's ideal world, and
+//! with the actuator chain and the sensor model configured.
+
+use coxswain::PAPER_INITIAL_STATE;
+use coxswain::actuator::ActuatorSpec;
+use coxswain::prelude::*;
+use coxswain::sensor::SensorSpec;
+use coxswain::sim::Simulation;
+
+/// The benchmarks' simulation type.
+pub type Sim = Simulation<SinusoidalEnvironment, Circle, FtOrdcl>;
+
+pub const STEP: f64 = 0.01;
+
+pub fn simulation() -> Sim {
+    let vessel = Vessel::supply();
+    let plant = Plant::new(
+        vessel,
+        SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
+    );
+    let controller = FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), STEP)
+        .expect("valid parameters");
+    Simulation::new(
+        plant,
+        Circle::PAPER,
+        controller,
+        PAPER_INITIAL_STATE,
+        SimConfig::new(20.0, STEP),
+    )
+}
+
+/// Every actuator stage on: limits above FT-ORDCL's peaks (its run completes; the cost of a
+/// stage does not depend on whether it clips), a rate limit, a lag of 0.1 s.
+pub fn actuator() -> ActuatorSpec {
+    ActuatorSpec {
+        tau_u_min: -4.0e5,
+        tau_u_max: 4.0e5,
+        tau_r_max: 1.0e7,
+        rate_u: 1.0e6,
+        rate_r: 2.0e7,
+        time_constant: 0.1,
+        initial: [0.0; 2],
+    }
+}
+
+/// The noise of `scenarios/case1-noisy.toml` drawn at every step (six draws per step, the
+/// costliest sampling), a bias and a delay of 5 steps.
+pub fn sensor() -> SensorSpec {
+    SensorSpec {
+        noise_std: [0.5, 0.5, 0.01, 0.05, 0.05, 0.001],
+        bias: [0.1, -0.1, 0.001, 0.0, 0.0, 0.0],
+        delay: 5,
+        sample_every: 1,
+        seed: 1,
+    }
+}
+
+/// Both models, every stage on.
+pub fn with_world() -> Sim {
+    simulation()
+        .with_actuator(actuator().check(STEP).expect("valid actuator"))
+        .with_sensor(sensor().check().expect("valid sensor"))
+}
+
+/// The configurations compared, by name: the ideal world first.
+pub fn configurations() -> Vec<(&'static str, Sim)> {
+    vec![
+        ("case1_run_20s_ideal", simulation()),
+        ("case1_run_20s_actuators_sensors", with_world()),
+        (
+            "case1_run_20s_actuators",
+            simulation().with_actuator(actuator().check(STEP).expect("valid actuator")),
+        ),
+        (
+            "case1_run_20s_sensors",
+            simulation().with_sensor(sensor().check().expect("valid sensor")),
+        ),
+        (
+            "case1_run_20s_sensor_without_noise",
+            simulation().with_sensor(
+                SensorSpec {
+                    noise_std: [0.0; 6],
+                    ..sensor()
+                }
+                .check()
+                .expect("valid sensor"),
+            ),
+        ),
+    ]
+}
+
+/// One run from the initial state (the simulation reset, so that only stepping is timed).
+pub fn run(sim: &mut Sim) {
+    sim.reset(PAPER_INITIAL_STATE);
+    sim.run(coxswain::sim::Discard).expect("the run completes");
+}
