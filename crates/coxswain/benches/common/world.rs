@@ -69,6 +69,20 @@ pub fn configurations() -> Vec<(&'static str, Sim)> {
         ("case1_run_20s_ideal", simulation()),
         ("case1_run_20s_actuators_sensors", with_world()),
         (
+            // A GNSS-like rate: the sensor above sampled (and its noise drawn) at 10 Hz.
+            "case1_run_20s_actuators_sensors_10hz",
+            simulation()
+                .with_actuator(actuator().check(STEP).expect("valid actuator"))
+                .with_sensor(
+                    SensorSpec {
+                        sample_every: 10,
+                        ..sensor()
+                    }
+                    .check()
+                    .expect("valid sensor"),
+                ),
+        ),
+        (
             "case1_run_20s_actuators",
             simulation().with_actuator(actuator().check(STEP).expect("valid actuator")),
         ),
