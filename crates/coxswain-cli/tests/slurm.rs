@@ -8,6 +8,7 @@
 //! `COXSWAIN_REQUIRE_SLURM=1`, which `.ci/run` sets after installing `slurm-wlm` and `munge`.
 //! The daemons are stopped by their PIDs.
 
+use anyhow::Context;
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -47,7 +48,7 @@ impl Cluster {
         c
     }
 
-    fn start() -> Result<Self, String> {
+    fn start() -> anyhow::Result<Self> {
         for tool in [
             "munged",
             "slurmctld",
@@ -61,13 +62,13 @@ impl Cluster {
                 .unwrap_or(false)
                 || Path::new("/usr/sbin").join(tool).is_file();
             if !found {
-                return Err(format!("{tool} is not installed"));
+                anyhow::bail!("{tool} is not installed");
             }
         }
-        let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+        let dir = tempfile::tempdir().context("a temporary directory")?;
         let d = dir.path();
         for sub in ["state", "spool"] {
-            std::fs::create_dir(d.join(sub)).map_err(|e| e.to_string())?;
+            std::fs::create_dir(d.join(sub)).with_context(|| format!("creating {sub}/"))?;
         }
         // A munge key: 1024 bytes from the system's generator, readable by its owner only.
         let mut random = vec![0u8; 1024];
@@ -75,14 +76,14 @@ impl Cluster {
             use std::io::Read;
             std::fs::File::open("/dev/urandom")
                 .and_then(|mut f| f.read_exact(&mut random))
-                .map_err(|e| e.to_string())?;
+                .context("reading /dev/urandom")?;
         }
         let key_file = d.join("munge.key");
-        std::fs::write(&key_file, &random).map_err(|e| e.to_string())?;
+        std::fs::write(&key_file, &random).context("writing the munge key")?;
         {
             use std::os::unix::fs::PermissionsExt;
             std::fs::set_permissions(&key_file, std::fs::Permissions::from_mode(0o600))
-                .map_err(|e| e.to_string())?;
+                .context("restricting the munge key")?;
         }
         let socket = d.join("munge.socket");
         let (ctld_port, d_port) = (free_port(), free_port());
@@ -111,7 +112,7 @@ impl Cluster {
             ctld_log = p("slurmctld.log"),
             d_log = p("slurmd.log"),
         );
-        std::fs::write(d.join("slurm.conf"), conf).map_err(|e| e.to_string())?;
+        std::fs::write(d.join("slurm.conf"), conf).context("writing slurm.conf")?;
         let mut cluster = Cluster {
             dir,
             daemons: Vec::new(),
@@ -121,7 +122,7 @@ impl Cluster {
             cmd.stdout(Stdio::null())
                 .stderr(Stdio::null())
                 .spawn()
-                .map_err(|e| e.to_string())
+                .with_context(|| format!("starting {:?}", cmd.get_program()))
         };
         let munged = spawn(
             Command::new("munged")
@@ -134,7 +135,7 @@ impl Cluster {
         )?;
         cluster.daemons.push(("munged", munged));
         wait_for(Duration::from_secs(10), || socket.exists())
-            .map_err(|_| "munged did not create its socket".to_string())?;
+            .map_err(|_| anyhow::anyhow!("munged did not create its socket"))?;
         let conf = cluster.conf();
         let ctld = spawn(cluster.cmd("slurmctld").arg("-D").arg("-f").arg(&conf))?;
         cluster.daemons.push(("slurmctld", ctld));
@@ -158,10 +159,10 @@ impl Cluster {
         });
         if up.is_err() {
             let log = std::fs::read_to_string(d.join("slurmd.log")).unwrap_or_default();
-            return Err(format!(
+            anyhow::bail!(
                 "the node never became idle; slurmd.log ends:\n{}",
                 log.lines().rev().take(10).collect::<Vec<_>>().join("\n")
-            ));
+            );
         }
         Ok(cluster)
     }
@@ -317,9 +318,9 @@ fn a_job_array_and_its_merge_match_one_process_even_with_a_requeued_shard() {
         Ok(c) => c,
         Err(reason) => {
             if std::env::var("COXSWAIN_REQUIRE_SLURM").as_deref() == Ok("1") {
-                panic!("COXSWAIN_REQUIRE_SLURM=1 but the Slurm daemons cannot start: {reason}");
+                panic!("COXSWAIN_REQUIRE_SLURM=1 but the Slurm daemons cannot start: {reason:#}");
             }
-            eprintln!("notice: skipping the Slurm test: {reason}");
+            eprintln!("notice: skipping the Slurm test: {reason:#}");
             return;
         }
     };
