@@ -34,13 +34,7 @@ pub(crate) fn read_sources(root: &Path) -> Vec<Source> {
         for path in paths {
             let rel = path.strip_prefix(&src).unwrap();
             let text = std::fs::read_to_string(&path).unwrap();
-            let name = path
-                .strip_prefix(root)
-                .unwrap()
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-                .join("/");
+            let name = workspace_name(root, &path);
             // A binary's root (`main.rs`, `bin/*.rs`) is a crate of its own: give it a module
             // path no library file has, so its `crate::` paths stay inside it.
             let binary = rel == Path::new("main.rs") || rel.starts_with("bin");
@@ -70,6 +64,16 @@ pub(crate) fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
             out.push(path);
         }
     }
+}
+
+/// `path`'s name relative to the workspace `root`, with `/` between its components.
+fn workspace_name(root: &Path, path: &Path) -> String {
+    path.strip_prefix(root)
+        .unwrap()
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join("/")
 }
 
 /// `lib.rs` → `[]`, `a.rs` and `a/mod.rs` → `[a]`, `a/b.rs` → `[a, b]`.
@@ -207,15 +211,11 @@ pub(crate) fn read_other_rust(root: &Path) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = paths
         .iter()
         .map(|path| {
-            let name = path
-                .strip_prefix(root)
-                .unwrap()
-                .components()
-                .map(|c| c.as_os_str().to_string_lossy().into_owned())
-                .collect::<Vec<_>>()
-                .join("/");
             let text = std::fs::read_to_string(path).unwrap();
-            (name, blank_comments_and_strings(&text))
+            (
+                workspace_name(root, path),
+                blank_comments_and_strings(&text),
+            )
         })
         .collect();
     out.sort();
