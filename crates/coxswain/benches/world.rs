@@ -6,7 +6,7 @@
 //! 5,795 with this configuration (+13.4 %), of which the sensor's six normal draws and the
 //! controller's own tracking errors of the measurement are the most. Wall time: criterion runs
 //! one configuration after another, and on a shared machine the drift between them is larger
-//! than the difference; `world_cost.rs` measures the ratio in pairs instead (+22 % with both
+//! than the difference; `world_cost.rs` measures the ratio in pairs instead (+23 % with both
 //! models, docs/world.md). The `noise_draw` group times one draw alone.
 //!
 //! `cargo bench -p coxswain --bench world` (add `-- --quick` for a short run). Each run

@@ -56,11 +56,19 @@ pub fn sensor() -> SensorSpec {
     }
 }
 
+/// The ideal world with the actuator chain above.
+fn with_actuator(sim: Sim) -> Sim {
+    sim.with_actuator(actuator().check(STEP).expect("valid actuator"))
+}
+
+/// `sim` measuring through `spec`.
+fn with_sensor(sim: Sim, spec: SensorSpec) -> Sim {
+    sim.with_sensor(spec.check().expect("valid sensor"))
+}
+
 /// Both models, every stage on.
 pub fn with_world() -> Sim {
-    simulation()
-        .with_actuator(actuator().check(STEP).expect("valid actuator"))
-        .with_sensor(sensor().check().expect("valid sensor"))
+    with_sensor(with_actuator(simulation()), sensor())
 }
 
 /// The configurations compared, by name: the ideal world first.
@@ -71,34 +79,24 @@ pub fn configurations() -> Vec<(&'static str, Sim)> {
         (
             // A GNSS-like rate: the sensor above sampled (and its noise drawn) at 10 Hz.
             "case1_run_20s_actuators_sensors_10hz",
-            simulation()
-                .with_actuator(actuator().check(STEP).expect("valid actuator"))
-                .with_sensor(
-                    SensorSpec {
-                        sample_every: 10,
-                        ..sensor()
-                    }
-                    .check()
-                    .expect("valid sensor"),
-                ),
+            with_sensor(
+                with_actuator(simulation()),
+                SensorSpec {
+                    sample_every: 10,
+                    ..sensor()
+                },
+            ),
         ),
-        (
-            "case1_run_20s_actuators",
-            simulation().with_actuator(actuator().check(STEP).expect("valid actuator")),
-        ),
-        (
-            "case1_run_20s_sensors",
-            simulation().with_sensor(sensor().check().expect("valid sensor")),
-        ),
+        ("case1_run_20s_actuators", with_actuator(simulation())),
+        ("case1_run_20s_sensors", with_sensor(simulation(), sensor())),
         (
             "case1_run_20s_sensor_without_noise",
-            simulation().with_sensor(
+            with_sensor(
+                simulation(),
                 SensorSpec {
                     noise_std: [0.0; 6],
                     ..sensor()
-                }
-                .check()
-                .expect("valid sensor"),
+                },
             ),
         ),
     ]
