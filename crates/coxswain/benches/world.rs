@@ -1,13 +1,14 @@
 //! Criterion benchmarks of the world models' cost (WORLD §3, §4): Case-1 FT-ORDCL runs of
 //! 20 s (2,001 steps) in the paper's ideal world, and with the actuator chain (saturation,
 //! rate limit, lag) and the sensor model (noise on every channel, a delay, sample-and-hold)
-//! configured. The budget: at most 15 % more per step. Instruction counts (callgrind,
-//! release build, the marginal cost of 1,000 more steps): 5,112 per step in the ideal world,
-//! 5,795 with this configuration (+13.4 %), of which the sensor's six normal draws and the
-//! controller's own tracking errors of the measurement are the most. Wall time: criterion runs
-//! one configuration after another, and on a shared machine the drift between them is larger
-//! than the difference; `world_cost.rs` measures the ratio in pairs instead (+23 % with both
-//! models, docs/world.md). The `noise_draw` group times one draw alone.
+//! configured. The budget: at most 15 % more per step. Instruction counts (callgrind, release
+//! build, the marginal cost of a 20-s run): 4,842 per step in the ideal world, 5,538 with every
+//! stage on and the noise drawn at every step (+14.4 %), 5,197 with the sensor sampled at
+//! 10 Hz (+7.3 %); the sensor's six normal draws and the controller's own tracking errors of
+//! the measurement are the most. Wall time: criterion runs one configuration after another,
+//! and on a shared machine the drift between them is larger than the difference;
+//! `world_cost.rs` measures the ratio in pairs instead (+20 % with the noise at every step,
+//! +10 to +14 % at 10 Hz; docs/world.md). The `noise_draw` group times one draw alone.
 //!
 //! `cargo bench -p coxswain --bench world` (add `-- --quick` for a short run). Each run
 //! starts from `Simulation::reset`, so the iterations time stepping only.

@@ -20,7 +20,14 @@
 //! the body frame), so a measured heading is as good as any of its `2π` equivalents, and a
 //! noise draw near `±π` makes no jump of `2π` in the log.
 //!
-//! The delay line is a ring buffer of `d + 1` states sized once, at construction; a step
+//! A sample's `sin φ`, `cos φ` (what the guidance and the controller use) are computed from the
+//! true heading's at the instant sampled, `t_k − d h` ([`sin_cos_near`]: to about an ulp of
+//! `sin_cos`, as RK4's later stages do), and held with the sample. So the measurement is a
+//! function of the delayed true state alone, to the last bit, and a held measurement is the same
+//! at every step of its hold.
+//!
+//! The delay line is a ring buffer of `d + 1` measurements of the truth (the states with their
+//! headings' trigonometry) sized once, at construction; a step
 //! allocates nothing. The noise is drawn ahead, [`NOISE_BLOCK`] samples of each channel at a
 //! time from its stream into a fixed buffer (the same draws in the same order as one at a
 //! time, so the same measurements, bit for bit): a tight loop of independent draws instead of
@@ -30,8 +37,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 
+use crate::integrate::sin_cos_near;
 use crate::params::Violation;
-use crate::vessel::VesselState;
+use crate::vessel::{Measurement, VesselState};
 
 /// The names of the six channels, in state order.
 pub const CHANNELS: [&str; 6] = ["x", "y", "phi", "u", "v", "r"];
@@ -120,13 +128,14 @@ impl SensorSpec {
         }
         Ok(Sensor {
             spec: self,
-            history: vec![VesselState::default(); self.delay + 1].into_boxed_slice(),
+            history: vec![Measurement::new(VesselState::default()); self.delay + 1]
+                .into_boxed_slice(),
             streams: streams(self.seed),
             noisy,
             noisy_len,
             noise: Box::new([[-0.0; 6]; NOISE_BLOCK]),
             drawn: NOISE_BLOCK,
-            held: VesselState::default(),
+            held: Measurement::new(VesselState::default()),
             next: 0,
             slot: 0,
             until_sample: 0,
@@ -152,8 +161,8 @@ pub struct InvalidSensor(pub Vec<Violation>);
 #[derive(Debug, Clone)]
 pub struct Sensor {
     spec: SensorSpec,
-    /// `x(t_j)` at slot `j mod (d + 1)`.
-    history: Box<[VesselState]>,
+    /// `x(t_j)` with its heading's trigonometry at slot `j mod (d + 1)`.
+    history: Box<[Measurement]>,
     streams: [ChaCha8Rng; 6],
     /// The channels with `σ > 0`, in channel order: `noisy[..noisy_len]`.
     noisy: [usize; 6],
@@ -162,7 +171,7 @@ pub struct Sensor {
     /// to any value) in the channels without noise. Rows `drawn..` are still to be used.
     noise: Box<[[f64; 6]; NOISE_BLOCK]>,
     drawn: usize,
-    held: VesselState,
+    held: Measurement,
     /// The step index the next [`Sensor::measure`] expects.
     next: usize,
     /// The delay line's slot of the last step measured (`k mod (d + 1)`, kept by counting).
@@ -188,17 +197,18 @@ impl Sensor {
     pub fn reset(&mut self) {
         self.streams = streams(self.spec.seed);
         self.drawn = NOISE_BLOCK;
-        self.held = VesselState::default();
+        self.held = Measurement::new(VesselState::default());
         self.next = 0;
         self.slot = 0;
         self.until_sample = 0;
     }
 
-    /// The measurement `y_k` at step `k` of the true state `truth = x(t_k)`. Steps come in
-    /// order from 0 after construction or [`Sensor::reset`]; a step out of order starts the
-    /// run afresh (`k = 0`) or repeats the last measurement (the same `k`).
+    /// The measurement `y_k`, with its heading's trigonometry, at step `k` of the true state
+    /// `truth = x(t_k)` (with its heading's `sin φ`, `cos φ`). Steps come in order from 0 after
+    /// construction or [`Sensor::reset`]; a step out of order starts the run afresh (`k = 0`)
+    /// or repeats the last measurement (the same `k`).
     #[inline]
-    pub fn measure(&mut self, k: usize, truth: &VesselState) -> VesselState {
+    pub fn measure(&mut self, k: usize, truth: &Measurement) -> Measurement {
         if k != self.next {
             if k == 0 {
                 self.reset();
@@ -231,7 +241,7 @@ impl Sensor {
                 // Before t = d h: the first sample, x(t_0) (still in slot 0, as k < d + 1).
                 self.history[0]
             };
-            let mut y = delayed.to_array();
+            let mut y = delayed.state.to_array();
             for (value, bias) in y.iter_mut().zip(&self.spec.bias) {
                 *value += bias;
             }
@@ -244,7 +254,14 @@ impl Sensor {
                 }
                 self.drawn += 1;
             }
-            self.held = VesselState::from_array(y);
+            let y = VesselState::from_array(y);
+            let (sin_phi, cos_phi) =
+                sin_cos_near(delayed.state.phi, delayed.sin_phi, delayed.cos_phi, y.phi);
+            self.held = Measurement {
+                state: y,
+                sin_phi,
+                cos_phi,
+            };
         }
         self.held
     }
@@ -287,7 +304,7 @@ mod tests {
     fn an_exact_sensor_returns_the_truth() {
         let mut s = SensorSpec::default().check().unwrap();
         for k in 0..10 {
-            assert_eq!(s.measure(k, &state(k)), state(k));
+            assert_eq!(s.measure(k, &Measurement::new(state(k))).state, state(k));
         }
     }
 
@@ -304,15 +321,51 @@ mod tests {
         // Samples at k = 0, 3, 6, 9 of x(t_{k-2}) (x(t_0) before t = 2 h), held in between.
         let expected_source = [0, 0, 0, 1, 1, 1, 4, 4, 4, 7];
         for (k, source) in expected_source.into_iter().enumerate() {
-            let y = s.measure(k, &state(k));
+            let y = s.measure(k, &Measurement::new(state(k))).state;
             let x = state(source);
             assert_eq!(y.x, x.x + 1.0, "k = {k}");
             assert_eq!(y.v, x.v, "k = {k}");
             assert_eq!(y.r, x.r - 0.5, "k = {k}");
         }
         // Asking again for the same step repeats it; k = 0 starts afresh.
-        assert_eq!(s.measure(9, &state(100)).x, 8.0);
-        assert_eq!(s.measure(0, &state(5)).x, 6.0);
+        assert_eq!(s.measure(9, &Measurement::new(state(100))).state.x, 8.0);
+        assert_eq!(s.measure(0, &Measurement::new(state(5))).state.x, 6.0);
+    }
+
+    #[test]
+    fn a_measurement_is_a_function_of_the_delayed_truth_alone() {
+        // Delay 2, a sample every 3 steps, a heading bias and noise: the measurement at step k
+        // (trigonometry included) is made of x(t_{k'−2}) at the last sample k' only. Two
+        // sensors fed the same truths except at the steps that are neither sampled nor
+        // delayed into a sample measure the same, bit for bit.
+        let spec = SensorSpec {
+            noise_std: [0.0, 0.0, 0.01, 0.0, 0.0, 0.0],
+            bias: [0.0, 0.0, 0.02, 0.0, 0.0, 0.0],
+            delay: 2,
+            sample_every: 3,
+            seed: 3,
+        };
+        let (mut a, mut b) = (spec.check().unwrap(), spec.check().unwrap());
+        // Samples at 0, 3, 6, … read x(t_0), x(t_1), x(t_4), …: steps 2, 5, 8, … are read by
+        // no sample.
+        let unread = |k: usize| k % 3 == 2;
+        for k in 0..30 {
+            let truth = Measurement::new(state(k));
+            let other = if unread(k) {
+                Measurement::new(state(k + 1000))
+            } else {
+                truth
+            };
+            let (ya, yb) = (a.measure(k, &truth), b.measure(k, &other));
+            assert_eq!(ya, yb, "k = {k}");
+            // Held between samples, to the last bit; the trigonometry that of the measured
+            // heading (|sin|, |cos| ≤ 1: two ulps of 1).
+            if k % 3 != 0 {
+                assert_eq!(ya, a.measure(k, &truth));
+            }
+            let (s, c) = ya.state.phi.sin_cos();
+            assert!((ya.sin_phi - s).abs() <= 4.5e-16 && (ya.cos_phi - c).abs() <= 4.5e-16);
+        }
     }
 
     #[test]
@@ -326,7 +379,10 @@ mod tests {
             .check()
             .unwrap();
             (0..100)
-                .map(|k| s.measure(k, &VesselState::default()))
+                .map(|k| {
+                    s.measure(k, &Measurement::new(VesselState::default()))
+                        .state
+                })
                 .collect::<Vec<_>>()
         };
         let a = noisy(7, 0.5);
@@ -353,21 +409,21 @@ mod tests {
         }
         .check()
         .unwrap();
-        let truth = VesselState {
+        let truth = Measurement::new(VesselState {
             x: 1.0,
             y: -2.0,
             phi: 0.5,
             u: 3.0,
             v: -0.25,
             r: 0.0,
-        };
+        });
         let samples = 3 * NOISE_BLOCK + 5;
         for restart in [false, true] {
             let mut expected = streams(42);
             let expected_samples = if restart { 7 } else { samples };
             for j in 0..expected_samples {
-                let y = sensor.measure(3 * j, &truth).to_array();
-                for (i, (y, x)) in y.iter().zip(truth.to_array()).enumerate() {
+                let y = sensor.measure(3 * j, &truth).state.to_array();
+                for (i, (y, x)) in y.iter().zip(truth.state.to_array()).enumerate() {
                     let want = if sigma[i] > 0.0 {
                         let n: f64 = StandardNormal.sample(&mut expected[i]);
                         x + sigma[i] * n
@@ -377,7 +433,7 @@ mod tests {
                     assert_eq!(y.to_bits(), want.to_bits(), "sample {j}, channel {i}");
                 }
                 // The held sample in between.
-                assert_eq!(sensor.measure(3 * j + 1, &truth).to_array(), y);
+                assert_eq!(sensor.measure(3 * j + 1, &truth).state.to_array(), y);
                 sensor.measure(3 * j + 2, &truth);
             }
             // `k = 0` starts afresh: the streams from their start.

@@ -87,6 +87,20 @@ pub fn configurations() -> Vec<(&'static str, Sim)> {
                 },
             ),
         ),
+        (
+            // `scenarios/case1-noisy.toml`'s sensor (noise at every step, no bias, no delay):
+            // the measurement, and so its trigonometry and the controller's errors, depends on
+            // the step's own true state.
+            "case1_run_20s_actuators_noisy_sensor",
+            with_sensor(
+                with_actuator(simulation()),
+                SensorSpec {
+                    bias: [0.0; 6],
+                    delay: 0,
+                    ..sensor()
+                },
+            ),
+        ),
         ("case1_run_20s_actuators", with_actuator(simulation())),
         ("case1_run_20s_sensors", with_sensor(simulation(), sensor())),
         (

@@ -4,7 +4,6 @@ use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, StageDisturbances};
 use crate::guidance::TrackingError;
-use crate::integrate::sin_cos_near;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
@@ -384,17 +383,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         let (measurement, seen_tracking, measured) = match &mut self.sensor {
             None => (truth, tracking, None),
             Some(sensor) => {
-                let y = sensor.measure(k, &state);
-                // The measured heading's trigonometry from the true one's (to about an ulp;
-                // `sin_cos` for a difference beyond 1/32 rad), as RK4's later stages do.
-                let (sin_phi, cos_phi) =
-                    sin_cos_near(state.phi, truth.sin_phi, truth.cos_phi, y.phi);
-                let m = Measurement {
-                    state: y,
-                    sin_phi,
-                    cos_phi,
-                };
-                (m, self.config.task.errors(&m, &reference), Some(y))
+                let m = sensor.measure(k, &truth);
+                (m, self.config.task.errors(&m, &reference), Some(m.state))
             }
         };
         let output = match input {
