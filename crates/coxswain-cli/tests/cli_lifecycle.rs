@@ -411,7 +411,7 @@ fn a_closed_stdout_stops_every_subcommand_quietly() {
 fn a_long_sweep_of_short_runs_stays_under_100_mb() {
     // The million runs, of a 0.05-s scenario (5 steps), one variant: memory must not
     // grow with the runs (the results stream to the progress log and runs.csv; the statistics
-    // are spilled to disk and read back one metric at a time). About two minutes in the test
+    // are spilled to disk and read back one metric at a time). About a minute in the test
     // build on 2 cores; the million rows (about 300 MB of runs.csv) would exceed the limit if
     // they were kept in memory.
     let dir = tempfile::tempdir().unwrap();

@@ -325,13 +325,13 @@ fn a_job_array_and_its_merge_match_one_process_even_with_a_requeued_shard() {
         }
     };
     let dir = cluster.dir.path().to_path_buf();
-    // 16 runs of the paper's 300-s scenario, two variants: 4 runs per shard, each about a
-    // second in the test build, so a shard can be caught mid-way.
+    // 16 runs of the paper's Case 1 lengthened to 3000 s, two variants: 4 runs per shard, each
+    // about a second in the test build, so a shard can be caught mid-way.
     let sweep = dir.join("slurm-sweep.toml");
     std::fs::write(
         &sweep,
         format!(
-            "base = \"{}\"\nruns = 16\nseed = 11\n[vary]\n\
+            "base = \"{}\"\nruns = 16\nseed = 11\n[base_overrides]\nduration = 3000.0\n[vary]\n\
              disturbance_scale = {{ uniform = [0.5, 1.5] }}\n\
              uncertainty_scale = {{ uniform = [0.0, 2.0] }}\n\
              [variants]\nft-ordcl = {{ scheme = \"ft-ordcl\" }}\nft-nn = {{ scheme = \"ft-nn\" }}\n",
