@@ -15,6 +15,14 @@ pip="$work/venv/bin/pip"
 start=$SECONDS
 "$pip" wheel --quiet --no-deps --wheel-dir "$work/wheels" ./crates/coxswain-py
 echo "wheel built in $((SECONDS - start)) s: $(ls "$work/wheels")"
+# One abi3 wheel for every CPython >= 3.9, and an sdist: both with metadata PyPI accepts.
+case "$(ls "$work/wheels")" in
+    *-abi3-*.whl) ;;
+    *) echo "the wheel is not abi3: $(ls "$work/wheels")" >&2; exit 1 ;;
+esac
+"$pip" install --quiet maturin twine
+"$work/venv/bin/maturin" sdist --manifest-path crates/coxswain-py/Cargo.toml --out "$work/sdist"
+"$work/venv/bin/twine" check --strict "$work"/wheels/coxswain-*.whl "$work"/sdist/coxswain-*.tar.gz
 "$pip" install --quiet "$work"/wheels/coxswain-*.whl pytest gymnasium control scipy matplotlib pandas mypy
 cd crates/coxswain-py
 MPLBACKEND=Agg "$work/venv/bin/python" -m pytest -q tests

@@ -41,6 +41,11 @@ pub mod sim;
 pub mod vessel;
 
 pub use params::Violation;
+
+/// The crate README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
 pub use vessel::PAPER_INITIAL_STATE;
 
 /// The types most programs need.

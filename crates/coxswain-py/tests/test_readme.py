@@ -1,0 +1,32 @@
+"""The package README's examples run as written (from the repository's root, where its paths
+point), so that what a newcomer copies works."""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def python_blocks() -> list:
+    return re.findall(r"```python\n(.*?)```", README.read_text(encoding="utf-8"), re.S)
+
+
+def test_the_readme_has_examples() -> None:
+    assert python_blocks(), "README.md has no python example"
+
+
+@pytest.mark.parametrize("index", range(len(python_blocks())))
+def test_readme_example_runs(repo: Path, index: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(repo)
+    namespace: dict = {}
+    exec(compile(python_blocks()[index], f"README.md block {index}", "exec"), namespace)
+    # The first example's run completed and carries the columns it names.
+    if "r" in namespace:
+        assert namespace["r"].status == "completed"
+        assert len(namespace["r"].columns["z_e"]) > 1
+    assert os.getcwd() == str(repo)
