@@ -21,6 +21,10 @@ pub const LOCK_FILE: &str = ".coxswain.lock";
 pub struct OutLock {
     file: File,
     path: PathBuf,
+    /// The directories this process created for the output (the output directory first, its
+    /// created ancestors after it), removed when the lock is released if they are empty: a
+    /// refused or interrupted command leaves no empty `--out` behind.
+    created: Vec<PathBuf>,
 }
 
 impl OutLock {
@@ -95,7 +99,18 @@ impl OutLock {
                 path.display()
             )));
         }
-        Ok(Some(Self { file, path }))
+        Ok(Some(Self {
+            file,
+            path,
+            created: Vec::new(),
+        }))
+    }
+
+    /// Marks `dirs` (the output directory first, then the ancestors created with it) as
+    /// created by this process: each is removed when the lock is released if it is empty then.
+    pub fn created(mut self, dirs: Vec<PathBuf>) -> Self {
+        self.created = dirs;
+        self
     }
 
     /// The lock file.
@@ -109,5 +124,12 @@ impl Drop for OutLock {
         // Removed while still held: whoever opened it meanwhile sees the unlinked file.
         let _ = std::fs::remove_file(&self.path);
         let _ = self.file.unlock();
+        // `remove_dir` removes only an empty directory: one with any output in it stays, and
+        // so do its ancestors.
+        for dir in &self.created {
+            if std::fs::remove_dir(dir).is_err() {
+                break;
+            }
+        }
     }
 }

@@ -30,10 +30,18 @@ pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
 }
 
 /// Creates the output directory `out` (named `flag` in errors) and takes its lock
-/// ([`OutLock`]): a second process aiming at it fails at once (exit code 2).
+/// ([`OutLock`]): a second process aiming at it fails at once (exit code 2). The directories
+/// this call creates are removed again when the lock is released if nothing was written into
+/// them (a run refused after this point leaves no empty `--out`).
 pub fn claim_out_dir(out: &Path, flag: &str) -> Result<OutLock, Failure> {
+    let missing: Vec<std::path::PathBuf> = out
+        .ancestors()
+        .filter(|dir| !dir.as_os_str().is_empty())
+        .take_while(|dir| !dir.exists())
+        .map(Path::to_path_buf)
+        .collect();
     create_out_dir(out)?;
-    OutLock::acquire(out, flag)
+    Ok(OutLock::acquire(out, flag)?.created(missing))
 }
 
 /// An upper bound of the bytes of one `timeseries.csv` row of `columns` columns: a shortest

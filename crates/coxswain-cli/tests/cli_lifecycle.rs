@@ -516,19 +516,32 @@ fn run_refuses_a_time_series_larger_than_the_free_space() {
         free < estimate,
         "this test needs less than {estimate} bytes free in the temporary directory ({free})"
     );
-    let out = dir.path().join("out");
-    let o = Command::new(BIN)
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(err.contains(&format!("up to {estimate} bytes")), "{err}");
-    assert!(err.contains("--log-every"), "{err}");
-    assert_eq!(files(&out), Vec::<String>::new());
+    // `--out` in a directory that does not exist yet: the refused run leaves neither behind.
+    let parent = dir.path().join("new");
+    let out = parent.join("out");
+    let refused = |out: &Path| {
+        let o = Command::new(BIN)
+            .args([
+                "run",
+                file.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("up to {estimate} bytes")), "{err}");
+        assert!(err.contains("--log-every"), "{err}");
+    };
+    refused(&out);
+    assert!(
+        !out.exists() && !parent.exists(),
+        "the refused run left its --out behind"
+    );
+    // A directory the user made beforehand stays, empty.
+    let existing = dir.path().join("existing");
+    std::fs::create_dir(&existing).unwrap();
+    refused(&existing);
+    assert_eq!(files(&existing), Vec::<String>::new());
 }

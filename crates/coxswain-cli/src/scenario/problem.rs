@@ -14,15 +14,33 @@ pub struct Problem {
 }
 
 impl fmt::Display for Problem {
+    /// The key and the value shortened by [`shorten`], so that a line stays a line.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let key = shorten(&self.key);
         if self.key.is_empty() {
             write!(f, "{}", self.rule)
         } else if self.value.is_empty() {
-            write!(f, "key `{}`: {}", self.key, self.rule)
+            write!(f, "key `{key}`: {}", self.rule)
         } else {
-            write!(f, "key `{}` = {}: {}", self.key, self.value, self.rule)
+            write!(f, "key `{key}` = {}: {}", shorten(&self.value), self.rule)
         }
     }
+}
+
+/// The longest text [`shorten`] shows whole (characters).
+pub const SHORTEN_ABOVE: usize = 64;
+
+/// `text` as a message quotes it: whole up to [`SHORTEN_ABOVE`] characters, else its first 40
+/// and last 16 characters around `…` and its length, `aaaa…aaaa (10000 characters)`, so that a
+/// pasted blob or a runaway key cannot flood a terminal or a log.
+pub fn shorten(text: &str) -> std::borrow::Cow<'_, str> {
+    let count = text.chars().count();
+    if count <= SHORTEN_ABOVE {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let head: String = text.chars().take(40).collect();
+    let tail: String = text.chars().skip(count - 16).collect();
+    std::borrow::Cow::Owned(format!("{head}…{tail} ({count} characters)"))
 }
 
 /// A number as a message shows it: the shortest form that reads back as the same `f64`, in
@@ -66,6 +84,34 @@ impl fmt::Display for ScenarioError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_keys_and_values_are_quoted_shortened_with_their_length() {
+        let key = format!("k{}", "a".repeat(9_999));
+        let value = format!("\"{}z\"", "x".repeat(9_997));
+        let p = Problem {
+            key: key.clone(),
+            value,
+            rule: "unknown key".into(),
+        };
+        let line = p.to_string();
+        // 40 + 1 + 16 characters of each, their lengths, the rule: well under one screen line
+        // of 200 characters each.
+        assert!(line.chars().count() < 200, "{line}");
+        assert!(
+            line.starts_with(&format!("key `k{}…", "a".repeat(39))),
+            "{line}"
+        );
+        assert!(line.contains("(10000 characters)"), "{line}");
+        assert!(line.contains("xz\" (10000 characters)"), "{line}");
+        assert!(line.ends_with(": unknown key"), "{line}");
+        // At the limit a text is shown whole.
+        let whole = "b".repeat(SHORTEN_ABOVE);
+        assert_eq!(shorten(&whole), whole.as_str());
+        // Characters, not bytes: multi-byte text is cut on character boundaries.
+        let wide = "é".repeat(100);
+        assert!(shorten(&wide).starts_with(&"é".repeat(40)));
+    }
 
     #[test]
     fn numbers_are_short_and_non_finite_values_spelt_once() {
