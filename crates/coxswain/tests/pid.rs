@@ -440,7 +440,10 @@ fn the_keys_read_and_write_their_fields() {
     sorted.sort_unstable();
     sorted.dedup();
     assert_eq!(sorted.len(), keys.len(), "duplicate keys in {keys:?}");
-    for (i, param) in PidParams::params().enumerate() {
+    // Every key but the `anti_windup` flag (CONTROL §1, no unit) is a number with a unit.
+    let numbers = || PidParams::params().filter(|p| !matches!(p.field, Field::Flag { .. }));
+    assert_eq!(numbers().count() + 1, PidParams::params().count());
+    for (i, param) in numbers().enumerate() {
         assert!(
             !param.doc.is_empty() && !param.unit.is_empty(),
             "{}",
@@ -454,7 +457,7 @@ fn the_keys_read_and_write_their_fields() {
         set(&mut p, value);
         assert_eq!(get(&p), value, "{}", param.key);
         // Only that field changed.
-        for other in PidParams::params().filter(|o| o.key != param.key) {
+        for other in numbers().filter(|o| o.key != param.key) {
             let Field::Number { get: g, .. } = &other.field else {
                 unreachable!()
             };
@@ -466,7 +469,15 @@ fn the_keys_read_and_write_their_fields() {
                 other.key
             );
         }
+        assert!(!p.anti_windup.enabled, "{} changed anti_windup", param.key);
     }
+    let Some(Field::Flag { get, set }) = PidParams::param("anti_windup").map(|p| &p.field) else {
+        panic!("anti_windup is not a flag");
+    };
+    let mut p = PidParams::default();
+    assert!(!get(&p));
+    set(&mut p, true);
+    assert!(p.anti_windup.enabled && get(&p));
     assert_eq!(PidParams::param("k_ir").map(|p| p.unit), Some("N·m"));
 }
 

@@ -12,7 +12,9 @@ use super::{actuator, sensor};
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a
     /// [`CheckedScenario`].
-    pub fn check(self) -> Result<CheckedScenario, Vec<Problem>> {
+    pub fn check(mut self) -> Result<CheckedScenario, Vec<Problem>> {
+        // Anti-windup's limits default to the actuator's (CONTROL §1; ControllerConfig).
+        self.controller.take_actuator_limits(self.actuator.as_ref());
         let problems = self.violations();
         if problems.is_empty() {
             Ok(CheckedScenario(self))

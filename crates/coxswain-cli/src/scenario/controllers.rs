@@ -9,6 +9,8 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use coxswain::Violation;
+use coxswain::actuator::ActuatorSpec;
+use coxswain::control::anti_windup::AntiWindupParams;
 use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
 use coxswain::control::{
@@ -43,7 +45,7 @@ impl<P: ControllerParams> DynController for Typed<P> {
     }
 
     fn channels(&self) -> &'static [Channel] {
-        P::CHANNELS
+        self.0.channels()
     }
 
     fn estimates(&self) -> bool {
@@ -153,6 +155,11 @@ impl Debug for ControllerConfig {
 /// The controller keys that default to the plant's `[vessel]` values: the nominal inertia.
 pub const INHERITED: [&str; 2] = ["m11", "m33"];
 
+/// The controller keys that, with `anti_windup = true`, default to the scenario's
+/// `[actuator]` values (CONTROL §1): the limits the controller believes in. A key the file
+/// sets is kept; without an `[actuator]` table nothing is filled.
+pub const FROM_ACTUATOR: [&str; 5] = AntiWindupParams::LIMIT_KEYS;
+
 impl ControllerConfig {
     /// The scheme's defaults, the nominal inertia `(m11, m33)` taken from the plant.
     pub fn new(kind: &'static ControllerKind, plant_inertia: [f64; 2]) -> Self {
@@ -192,6 +199,22 @@ impl ControllerConfig {
     /// Makes the nominal inertia follow the plant's, for every inherited key no file set.
     pub fn inherit(&mut self, plant_inertia: [f64; 2]) {
         for (key, value) in INHERITED.into_iter().zip(plant_inertia) {
+            if !self.explicit.contains(&key) {
+                self.params.set_number(key, value);
+            }
+        }
+    }
+
+    /// With `anti_windup = true`, sets every limit key of [`FROM_ACTUATOR`] that no file set
+    /// to the value of the same key of `actuator` (the one place the controller's limits
+    /// come from the actuator's). Nothing changes with anti-windup off, without an actuator,
+    /// or for a controller without the keys.
+    pub fn take_actuator_limits(&mut self, actuator: Option<&ActuatorSpec>) {
+        let (Some(a), Some(true)) = (actuator, self.params.flag("anti_windup")) else {
+            return;
+        };
+        let values = [a.tau_u_min, a.tau_u_max, a.tau_r_max, a.rate_u, a.rate_r];
+        for (key, value) in FROM_ACTUATOR.into_iter().zip(values) {
             if !self.explicit.contains(&key) {
                 self.params.set_number(key, value);
             }

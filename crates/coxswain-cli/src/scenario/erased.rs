@@ -36,6 +36,8 @@ pub trait DynKeys: Send + Sync + Debug {
     fn number(&self, key: &str) -> Option<f64>;
     /// Sets the number `key`; false when it is not a number key.
     fn set_number(&mut self, key: &str, value: f64) -> bool;
+    /// The flag `key`, if it is a boolean key.
+    fn flag(&self, key: &str) -> Option<bool>;
     /// Every key, with the defaults of this set's type.
     fn docs(&self) -> Vec<KeyDoc>;
     /// The set as `Any`, to tell types apart and downcast.
@@ -71,6 +73,13 @@ impl<P: Parameters + Default + Debug + Send + Sync> DynKeys for Typed<P> {
                 true
             }
             _ => false,
+        }
+    }
+
+    fn flag(&self, key: &str) -> Option<bool> {
+        match &P::param(key)?.field {
+            Field::Flag { get, .. } => Some(get(&self.0)),
+            _ => None,
         }
     }
 

@@ -116,6 +116,26 @@ pub const VIRTUAL_CONTROL_CHANNELS: [Channel; 4] = [
     },
 ];
 
+/// The two channels of the auxiliary anti-windup system (CONTROL §1,
+/// [`crate::control::anti_windup`]), which a controller logs last when it is on: `xi_u`,
+/// `xi_r`.
+pub const ANTI_WINDUP_CHANNELS: [Channel; 2] = [
+    Channel {
+        name: "xi_u",
+        unit: "m/s",
+        doc: "Anti-windup state ξ_u (CONTROL §1) used by this step: m̂11 ξ̇_u = −k_ξ,u m̂11 ξ_u + Δτ_u, Δτ_u = τ̄_u − τ_u; the law uses ũ_e = u_e − ξ_u.",
+        group: ChannelGroup::Internal,
+        watch: None,
+    },
+    Channel {
+        name: "xi_r",
+        unit: "rad/s",
+        doc: "Anti-windup state ξ_r (CONTROL §1) used by this step: m̂33 ξ̇_r = −k_ξ,r m̂33 ξ_r + Δτ_r; the law uses r̃_e = r_e − ξ_r.",
+        group: ChannelGroup::Internal,
+        watch: None,
+    },
+];
+
 /// A numerical fault met by a controller step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ControlError {
@@ -306,8 +326,9 @@ pub trait ControllerParams: Parameters + Clone + Default + std::fmt::Debug + Sen
     /// The controller these parameters make.
     type Controller: Controller + Send + 'static;
 
-    /// The diagnostic channels the controller declares.
-    const CHANNELS: &'static [Channel];
+    /// The diagnostic channels the controller these parameters make declares (which may
+    /// depend on the parameters: anti-windup adds `xi_u`, `xi_r`).
+    fn channels(&self) -> &'static [Channel];
 
     /// Whether the controller estimates the lumped unknowns ([`Controller::estimates_unknowns`]).
     const ESTIMATES_UNKNOWNS: bool;

@@ -10,19 +10,24 @@
 //!
 //! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
 //! - [`pid`]: the PID baseline; [`open_loop`]: scheduled inputs (WORLD §6).
-//! - [`filter`]: the α̇ differentiating filter of SPEC §9, shared by controllers that use the
-//!   virtual controls (13), (28) of [`crate::guidance`].
+//! - [`front_end`]: the front end those controllers share (CONTROL §4): guidance (13), (28),
+//!   the α̇ filters ([`filter`], SPEC §9), `u_e`, `r_e`, and their rules between keys;
+//!   docs/tutorial-controller.md builds a controller on it.
+//! - [`anti_windup`]: the auxiliary anti-windup system of CONTROL §1.
 
+pub mod anti_windup;
 mod controller;
 pub mod filter;
+pub mod front_end;
 pub mod ftordcl;
 pub mod open_loop;
 pub mod pid;
 
 pub use crate::guidance::smooth_sign;
 pub use controller::{
-    Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    InvalidParams, Watch,
+    ANTI_WINDUP_CHANNELS, Channel, ChannelGroup, ControlError, ControlInput, ControlOutput,
+    Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
+    checked_for_period,
 };
 pub use ftordcl::{FtOrdcl, FtOrdclParams, Scheme};
 pub use open_loop::{OpenLoop, OpenLoopParams};

@@ -142,7 +142,9 @@ impl Parameters for OpenLoopParams {
 
 impl ControllerParams for OpenLoopParams {
     type Controller = OpenLoop;
-    const CHANNELS: &'static [Channel] = &[];
+    fn channels(&self) -> &'static [Channel] {
+        &[]
+    }
     const ESTIMATES_UNKNOWNS: bool = false;
 
     fn violations(&self, _step: f64) -> Vec<Violation> {

@@ -58,14 +58,15 @@
 //! `τ_r` is 2.8 × FT-ORDCL's: at t = 0.11 s, `m33 α̇_r` (−6.0·10⁶ N·m), `−k_pr r_e`
 //! (−5.0·10⁶) and the clamped integrator term (−1.9·10⁶) add up as the vessel starts to turn.
 
+use crate::control::anti_windup::{AntiWindup, AntiWindupParams, anti_windup_params};
 use crate::control::controller::{
-    Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    InvalidParams, VIRTUAL_CONTROL_CHANNELS, checked_for_period,
+    ANTI_WINDUP_CHANNELS, Channel, ChannelGroup, ControlError, ControlInput, ControlOutput,
+    Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, checked_for_period,
 };
-use crate::control::filter::DerivativeFilter;
+use crate::control::front_end::{FrontEnd, front_end_violations, key_violations};
 use crate::guidance::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
-use crate::params::{Param, Parameters, Rule, rule_violations};
+use crate::params::{Param, Parameters, Rule};
 use crate::vessel::VesselParams;
 
 /// Every number of the PID baseline; the defaults are documented in the [module docs](self).
@@ -91,6 +92,8 @@ pub struct PidParams {
     pub m11: f64,
     /// The controller's nominal yaw inertia `m33` (kg·m²).
     pub m33: f64,
+    /// The auxiliary anti-windup system (CONTROL §1; off by default).
+    pub anti_windup: AntiWindupParams,
 }
 
 impl Default for PidParams {
@@ -109,6 +112,7 @@ impl Default for PidParams {
             t_f: 0.05,
             m11: nominal.m11,
             m33: nominal.m33,
+            anti_windup: AntiWindupParams::OFF,
         }
     }
 }
@@ -179,36 +183,20 @@ const OWN_PARAMS: &[Param<PidParams>] = &[
 ];
 
 impl Parameters for PidParams {
-    const GROUPS: &'static [&'static [Param<Self>]] =
-        &[virtual_control_params!(PidParams, guidance), OWN_PARAMS];
+    const GROUPS: &'static [&'static [Param<Self>]] = &[
+        virtual_control_params!(PidParams, guidance),
+        OWN_PARAMS,
+        anti_windup_params!(PidParams, anti_windup),
+    ];
 }
 
 impl PidParams {
     /// Every rule these parameters break for controller period `step`: the range rule of
     /// every key, then the cross-field rules.
     pub fn violations(&self, step: f64) -> Vec<Violation> {
-        let mut out = Vec::new();
-        for group in Self::GROUPS {
-            rule_violations(group, self, &mut out);
-        }
-        let g = &self.guidance;
-        if g.min_cos_theta_e.is_finite() && g.min_cos_theta_e >= 1.0 {
-            out.push(Violation::new(
-                "min_cos_theta_e",
-                g.min_cos_theta_e,
-                "must be below 1",
-            ));
-        }
-        if step > 0.0 && self.t_f.is_finite() && self.t_f > 0.0 && step >= 2.0 * self.t_f {
-            out.push(Violation::new(
-                "t_f",
-                self.t_f,
-                format!(
-                    "must exceed step / 2 = {} s (forward Euler of the α̇ filter is unstable otherwise)",
-                    crate::params::show(step / 2.0)
-                ),
-            ));
-        }
+        let mut out = key_violations(self);
+        front_end_violations(&self.guidance, self.t_f, step, &mut out);
+        self.anti_windup.violations(step, &mut out);
         out
     }
 
@@ -263,23 +251,35 @@ pub const CHANNELS: &[Channel] = &[
     },
 ];
 
-/// The α̇ filters, set from the first step's virtual controls (`a(0) = α(0)`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Filters {
-    u: DerivativeFilter,
-    r: DerivativeFilter,
-}
+/// The PID's channels with anti-windup on: [`CHANNELS`], then `xi_u`, `xi_r`.
+pub const CHANNELS_ANTI_WINDUP: &[Channel] = &[
+    CHANNELS[0],
+    CHANNELS[1],
+    CHANNELS[2],
+    CHANNELS[3],
+    CHANNELS[4],
+    CHANNELS[5],
+    ANTI_WINDUP_CHANNELS[0],
+    ANTI_WINDUP_CHANNELS[1],
+];
 
 /// The PID baseline controller.
 ///
 /// Call [`Controller::step`] once per period `h` at `t_k = k h`; the first call initialises the
 /// α̇ filters (`a(0) = α(0)`), the integrators start at zero. It holds a few numbers and no
 /// buffers: a step allocates nothing.
+///
+/// With anti-windup on (CONTROL §1, [`crate::control::anti_windup`]) the laws and the
+/// integrators use `ũ_e = u_e − ξ_u`, `r̃_e = r_e − ξ_r` in place of `u_e`, `r_e` (the modified
+/// error: while the actuator saturates the integrators integrate the part of the error the
+/// command could have removed, not what the actuator could not deliver); the clamps
+/// `i_max_u`, `i_max_r` stay.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pid {
     params: PidParams,
     step: f64,
-    filters: Option<Filters>,
+    front: FrontEnd,
+    anti_windup: Option<AntiWindup>,
     int_u_e: f64,
     int_r_e: f64,
 }
@@ -287,10 +287,12 @@ pub struct Pid {
 impl Pid {
     /// A controller from checked parameters.
     pub fn new(valid: ValidPidParams) -> Self {
+        let p = valid.params;
         Self {
-            params: valid.params,
+            params: p,
             step: valid.step,
-            filters: None,
+            front: FrontEnd::new(p.guidance, p.t_f),
+            anti_windup: AntiWindup::new(&p.anti_windup, p.m11, p.m33, valid.step),
             int_u_e: 0.0,
             int_r_e: 0.0,
         }
@@ -315,12 +317,24 @@ impl Pid {
     pub fn integrators(&self) -> [f64; 2] {
         [self.int_u_e, self.int_r_e]
     }
+
+    /// The anti-windup states `(ξ_u, ξ_r)` the next step will use (`None` when off).
+    pub fn anti_windup_states(&self) -> Option<[f64; 2]> {
+        self.anti_windup.as_ref().map(AntiWindup::xi)
+    }
 }
 
 impl ControllerParams for PidParams {
     type Controller = Pid;
-    const CHANNELS: &'static [Channel] = CHANNELS;
     const ESTIMATES_UNKNOWNS: bool = false;
+
+    fn channels(&self) -> &'static [Channel] {
+        if self.anti_windup.enabled {
+            CHANNELS_ANTI_WINDUP
+        } else {
+            CHANNELS
+        }
+    }
 
     fn violations(&self, step: f64) -> Vec<Violation> {
         PidParams::violations(self, step)
@@ -333,7 +347,7 @@ impl ControllerParams for PidParams {
 
 impl Controller for Pid {
     fn channels(&self) -> &[Channel] {
-        CHANNELS
+        self.params.channels()
     }
 
     /// No: a PID models no unknowns (its integrators stand in for their mean, unnamed).
@@ -342,7 +356,10 @@ impl Controller for Pid {
     }
 
     fn reset(&mut self) {
-        self.filters = None;
+        self.front.reset();
+        if let Some(aw) = &mut self.anti_windup {
+            aw.reset();
+        }
         self.int_u_e = 0.0;
         self.int_r_e = 0.0;
     }
@@ -355,26 +372,24 @@ impl Controller for Pid {
         let prm = &self.params;
         let h = self.step;
         let (t, s) = (input.t, input.state());
-        ControlError::check_measured_state(t, s)?;
-        // The shared guidance: virtual controls (13), (28), then α̇ from the filters.
-        let (alpha_u, alpha_r) = prm.guidance.evaluate(t, s, &input.tracking)?;
-        let filters = self.filters.get_or_insert_with(|| Filters {
-            u: DerivativeFilter::new(prm.t_f, alpha_u),
-            r: DerivativeFilter::new(prm.t_f, alpha_r),
-        });
-        let alpha_u_dot = filters.u.rate(alpha_u);
-        let alpha_r_dot = filters.r.rate(alpha_r);
-        let u_e = s.u - alpha_u;
-        let r_e = s.r - alpha_r;
+        // The shared front end (CONTROL §4): virtual controls (13), (28), α̇, u_e, r_e.
+        let fe = self.front.evaluate(input)?;
+        let (u_e, r_e) = (fe.u_e, fe.r_e);
+        // CONTROL §1: the modified errors ẽ = e − ξ (ξ = 0 without anti-windup).
+        let [xi_u, xi_r] = self.anti_windup.as_ref().map_or([0.0; 2], AntiWindup::xi);
+        let (eu, er) = match self.anti_windup {
+            Some(_) => (u_e - xi_u, r_e - xi_r),
+            None => (u_e, r_e),
+        };
         // The laws, with the integrators of before this step's update.
         let (int_u_e, int_r_e) = (self.int_u_e, self.int_r_e);
-        let tau_u = prm.m11 * alpha_u_dot - prm.k_pu * u_e - prm.k_iu * int_u_e;
-        let tau_r = prm.m33 * alpha_r_dot - prm.k_pr * r_e - prm.k_ir * int_r_e;
+        let tau_u = prm.m11 * fe.alpha_u_dot - prm.k_pu * eu - prm.k_iu * int_u_e;
+        let tau_r = prm.m33 * fe.alpha_r_dot - prm.k_pr * er - prm.k_ir * int_r_e;
         for (quantity, value) in [
-            ("alpha_u", alpha_u),
-            ("alpha_r", alpha_r),
-            ("alpha_u_dot", alpha_u_dot),
-            ("alpha_r_dot", alpha_r_dot),
+            ("alpha_u", fe.alpha_u),
+            ("alpha_r", fe.alpha_r),
+            ("alpha_u_dot", fe.alpha_u_dot),
+            ("alpha_r_dot", fe.alpha_r_dot),
             ("tau_u", tau_u),
             ("tau_r", tau_r),
         ] {
@@ -382,13 +397,20 @@ impl Controller for Pid {
                 return Err(ControlError::non_finite(t, quantity, value, s));
             }
         }
-        diagnostics.copy_from_slice(&[u_e, r_e, alpha_u, alpha_r, int_u_e, int_r_e]);
+        let base = [u_e, r_e, fe.alpha_u, fe.alpha_r, int_u_e, int_r_e];
+        if let Some(aw) = &mut self.anti_windup {
+            diagnostics[..6].copy_from_slice(&base);
+            diagnostics[6..].copy_from_slice(&[xi_u, xi_r]);
+            let bar = aw.delivered([tau_u, tau_r], h);
+            aw.advance([bar[0] - tau_u, bar[1] - tau_r]);
+        } else {
+            diagnostics.copy_from_slice(&base);
+        }
 
         // Forward Euler of the integrators (clamped: anti-windup) and of the filters.
-        self.int_u_e = (int_u_e + h * u_e).clamp(-prm.i_max_u, prm.i_max_u);
-        self.int_r_e = (int_r_e + h * r_e).clamp(-prm.i_max_r, prm.i_max_r);
-        filters.u.advance(alpha_u, h);
-        filters.r.advance(alpha_r, h);
+        self.int_u_e = (int_u_e + h * eu).clamp(-prm.i_max_u, prm.i_max_u);
+        self.int_r_e = (int_r_e + h * er).clamp(-prm.i_max_r, prm.i_max_r);
+        self.front.advance(h);
 
         Ok(ControlOutput {
             tau_u,

@@ -11,11 +11,12 @@ pub mod window;
 
 use self::observer::DisturbanceObserver;
 use self::window::{PendingScalars, RecordedWindow, WindowSample};
+use crate::control::anti_windup::AntiWindup;
 use crate::control::controller::{
-    Channel, ChannelGroup, ControlError, ControlInput, ControlOutput, Controller, ControllerParams,
-    InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
+    ANTI_WINDUP_CHANNELS, Channel, ChannelGroup, ControlError, ControlInput, ControlOutput,
+    Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
 };
-use crate::control::filter::DerivativeFilter;
+use crate::control::front_end::FrontEnd;
 use crate::guidance::smooth_sign;
 use crate::params::Violation;
 use crate::rbf::RbfBasis;
@@ -70,13 +71,26 @@ pub const CHANNELS: &[Channel] = &[
     },
 ];
 
-/// The state that (24), (25), (39), (40) and the filters advance, set from the first measurement.
+/// FT-ORDCL's channels with anti-windup on: [`CHANNELS`], then `xi_u`, `xi_r` (CONTROL §1).
+pub const CHANNELS_ANTI_WINDUP: &[Channel] = &[
+    CHANNELS[0],
+    CHANNELS[1],
+    CHANNELS[2],
+    CHANNELS[3],
+    CHANNELS[4],
+    CHANNELS[5],
+    CHANNELS[6],
+    CHANNELS[7],
+    CHANNELS[8],
+    ANTI_WINDUP_CHANNELS[0],
+    ANTI_WINDUP_CHANNELS[1],
+];
+
+/// The observers (25), (40), set from the first measurement.
 #[derive(Debug, Clone, Copy)]
-struct Channels {
-    filter_u: DerivativeFilter,
-    filter_r: DerivativeFilter,
-    observer_u: DisturbanceObserver,
-    observer_r: DisturbanceObserver,
+struct Observers {
+    u: DisturbanceObserver,
+    r: DisturbanceObserver,
 }
 
 /// The FT-ORDCL controller (FT-NN when `k_wu = k_wr = 0`).
@@ -84,6 +98,15 @@ struct Channels {
 /// Call [`Controller::step`] once per period `h` at `t_k = k h`; the first call initialises the
 /// filters (`a(0) = α(0)`) and observers (`d̂(0) = 0`) from the measurement. One step allocates
 /// nothing: the basis, the window and both weight vectors are sized at construction.
+///
+/// With anti-windup on (CONTROL §1, [`crate::control::anti_windup`]), `ũ_e = u_e − ξ_u` and
+/// `r̃_e = r_e − ξ_r` replace the velocity errors in the laws (18), (33), in the tracking-error
+/// terms of the weight updates (24), (39) and of the observers (25b), (40b); the observers
+/// are driven by the input the controller believes delivered, `τ̄ = τ + Δτ`, and the
+/// recorded-data integrands of (22), (37) subtract `Δτ` (so that `E_u`, `E_r` stay prediction
+/// errors of the unknowns (42) under saturation: `D_u = m11 u̇_e + m11 α̇_u − τ̄_u`). The
+/// window keeps the measured `u_e`, `r_e`. While saturated the adaptation therefore learns
+/// from the modified error, not from the error the actuator could not remove.
 ///
 /// On the reference 5 × 3 × 3 grid every pass over the nodes has a compile-time length (the
 /// basis by [`RbfBasis::evaluate_fixed`], the window by
@@ -106,7 +129,11 @@ pub struct FtOrdcl {
     w: Vec<[f64; 2]>,
     /// `[‖Ŵ_u‖², ‖Ŵ_r‖²]` of the current weights, each summed in node order.
     w_sq: [f64; 2],
-    channels: Option<Channels>,
+    /// Guidance, α̇ filters, `u_e`, `r_e` (CONTROL §4).
+    front: FrontEnd,
+    observers: Option<Observers>,
+    /// The auxiliary system of CONTROL §1, when on.
+    anti_windup: Option<AntiWindup>,
 }
 
 /// The number of nodes of the reference grid (SPEC §9): 5 × 3 × 3.
@@ -121,6 +148,8 @@ impl FtOrdcl {
         let n = basis.len();
         let window = RecordedWindow::new(params.window_intervals(step), n);
         let reference_grid = basis.shape() == [5, 3, 3];
+        let front = FrontEnd::new(params.guidance, params.t_f);
+        let anti_windup = AntiWindup::new(&params.anti_windup, params.m11, params.m33, step);
         let mut controller = Self {
             params,
             step,
@@ -131,7 +160,9 @@ impl FtOrdcl {
             p: vec![0.0; n],
             w: vec![[0.0; 2]; n],
             w_sq: [0.0; 2],
-            channels: None,
+            front,
+            observers: None,
+            anti_windup,
         };
         controller.load_initial_weights();
         controller
@@ -175,6 +206,11 @@ impl FtOrdcl {
     /// The recorded-data window.
     pub fn window(&self) -> &RecordedWindow {
         &self.window
+    }
+
+    /// The anti-windup states `(ξ_u, ξ_r)` the next step will use (`None` when off).
+    pub fn anti_windup_states(&self) -> Option<[f64; 2]> {
+        self.anti_windup.as_ref().map(AntiWindup::xi)
     }
 
     /// Sets `Ŵ_u`, `Ŵ_r` to their configured initial values (zeros when none are given).
@@ -297,8 +333,15 @@ fn reference_grid_nodes<'a>(
 
 impl ControllerParams for FtOrdclParams {
     type Controller = FtOrdcl;
-    const CHANNELS: &'static [Channel] = CHANNELS;
     const ESTIMATES_UNKNOWNS: bool = true;
+
+    fn channels(&self) -> &'static [Channel] {
+        if self.anti_windup.enabled {
+            CHANNELS_ANTI_WINDUP
+        } else {
+            CHANNELS
+        }
+    }
 
     fn violations(&self, step: f64) -> Vec<Violation> {
         FtOrdclParams::violations(self, step)
@@ -311,7 +354,7 @@ impl ControllerParams for FtOrdclParams {
 
 impl Controller for FtOrdcl {
     fn channels(&self) -> &[Channel] {
-        CHANNELS
+        self.params.channels()
     }
 
     fn estimates_unknowns(&self) -> bool {
@@ -320,7 +363,11 @@ impl Controller for FtOrdcl {
 
     fn reset(&mut self) {
         self.window = RecordedWindow::new(self.window.intervals(), self.basis.len());
-        self.channels = None;
+        self.front.reset();
+        self.observers = None;
+        if let Some(aw) = &mut self.anti_windup {
+            aw.reset();
+        }
         self.load_initial_weights();
     }
 
@@ -332,19 +379,22 @@ impl Controller for FtOrdcl {
         let prm = &self.params;
         let h = self.step;
         let (t, s) = (input.t, input.state());
-        ControlError::check_measured_state(t, s)?;
-        // Step 2: the task's errors (2)–(5), (12), then the virtual controls (13), (28).
-        let (alpha_u, alpha_r) = prm.guidance.evaluate(t, s, &input.tracking)?;
-        let ch = self.channels.get_or_insert_with(|| Channels {
-            filter_u: DerivativeFilter::new(prm.t_f, alpha_u),
-            filter_r: DerivativeFilter::new(prm.t_f, alpha_r),
-            observer_u: DisturbanceObserver::with_estimate(prm.m11, s.u, prm.initial_d_u_hat),
-            observer_r: DisturbanceObserver::with_estimate(prm.m33, s.r, prm.initial_d_r_hat),
+        // Step 2: the front end (CONTROL §4): the measured state checked, the virtual controls
+        // (13), (28) of the task's errors (2)–(5), (12), α̇ from the filters, u_e, r_e.
+        let fe = self.front.evaluate(input)?;
+        let (alpha_u, alpha_r) = (fe.alpha_u, fe.alpha_r);
+        let (alpha_u_dot, alpha_r_dot) = (fe.alpha_u_dot, fe.alpha_r_dot);
+        let (u_e, r_e) = (fe.u_e, fe.r_e);
+        let ch = self.observers.get_or_insert_with(|| Observers {
+            u: DisturbanceObserver::with_estimate(prm.m11, s.u, prm.initial_d_u_hat),
+            r: DisturbanceObserver::with_estimate(prm.m33, s.r, prm.initial_d_r_hat),
         });
-        let alpha_u_dot = ch.filter_u.rate(alpha_u);
-        let alpha_r_dot = ch.filter_r.rate(alpha_r);
-        let u_e = s.u - alpha_u;
-        let r_e = s.r - alpha_r;
+        // CONTROL §1: the modified errors ẽ = e − ξ (the errors themselves without it).
+        let xi = self.anti_windup.as_ref().map(AntiWindup::xi);
+        let (eu, er) = match xi {
+            Some([xi_u, xi_r]) => (u_e - xi_u, r_e - xi_r),
+            None => (u_e, r_e),
+        };
 
         // Step 3: basis, observers (25a), (40a), control laws (18), (33). The basis is recorded
         // in the window at once (step 4), so that one pass over the nodes gives every sum of
@@ -373,21 +423,33 @@ impl Controller for FtOrdcl {
         };
         let [network_u, network_r] = sums.w_phi;
         let (d_u_hat, d_r_hat) = if prm.observer {
-            (ch.observer_u.estimate(s.u), ch.observer_r.estimate(s.r))
+            (ch.u.estimate(s.u), ch.r.estimate(s.r))
         } else {
             (0.0, 0.0)
         };
-        let s_u = smooth_sign(u_e, prm.iota_u);
-        let s_r = smooth_sign(r_e, prm.iota_r);
+        let s_u = smooth_sign(eu, prm.iota_u);
+        let s_r = smooth_sign(er, prm.iota_r);
         // (18): surge control law.
-        let tau_u = -prm.k_u1 * s_u - prm.k_u2 * u_e - network_u - d_u_hat + prm.m11 * alpha_u_dot;
+        let tau_u = -prm.k_u1 * s_u - prm.k_u2 * eu - network_u - d_u_hat + prm.m11 * alpha_u_dot;
         // (33): yaw control law.
-        let tau_r = -prm.k_r1 * s_r - prm.k_r2 * r_e - network_r - d_r_hat + prm.m33 * alpha_r_dot;
+        let tau_r = -prm.k_r1 * s_r - prm.k_r2 * er - network_r - d_r_hat + prm.m33 * alpha_r_dot;
 
         // Step 4: record the sample's scalars; (21), (22), (20) and (36), (37), (35) over the
         // window.
-        let integrand_u = network_u + d_u_hat + prm.k_u1 * s_u + prm.k_u2 * u_e;
-        let integrand_r = network_r + d_r_hat + prm.k_r1 * s_r + prm.k_r2 * r_e;
+        let mut integrand_u = network_u + d_u_hat + prm.k_u1 * s_u + prm.k_u2 * eu;
+        let mut integrand_r = network_r + d_r_hat + prm.k_r1 * s_r + prm.k_r2 * er;
+        // CONTROL §1: τ̄ (the known limits applied to τ), Δτ = τ̄ − τ; the integrands are
+        // m α̇ − τ̄ (the unknowns (42) less the measured acceleration) under saturation.
+        let (tau_bar, delta_tau) = match &mut self.anti_windup {
+            Some(aw) => {
+                let bar = aw.delivered([tau_u, tau_r], h);
+                let delta = [bar[0] - tau_u, bar[1] - tau_r];
+                integrand_u -= delta[0];
+                integrand_r -= delta[1];
+                (bar, delta)
+            }
+            None => ([tau_u, tau_r], [0.0; 2]),
+        };
         let wi = pending.push_scalars(WindowSample {
             integrand_u,
             integrand_r,
@@ -436,7 +498,7 @@ impl Controller for FtOrdcl {
             }
         }
 
-        diagnostics.copy_from_slice(&[
+        let base = [
             u_e,
             r_e,
             alpha_u,
@@ -446,12 +508,20 @@ impl Controller for FtOrdcl {
             e_u,
             e_r,
             stability_u.max(stability_r),
-        ]);
+        ];
+        match (xi, &mut self.anti_windup) {
+            (Some(xi), Some(aw)) => {
+                diagnostics[..base.len()].copy_from_slice(&base);
+                diagnostics[base.len()..].copy_from_slice(&xi);
+                aw.advance(delta_tau);
+            }
+            _ => diagnostics.copy_from_slice(&base),
+        }
 
         // Step 6: forward Euler of (24), (39), (25b), (40b) and the filters.
         let update = WeightUpdate {
             h_gamma: [h * prm.gamma_u, h * prm.gamma_r],
-            velocity_error: [u_e, r_e],
+            velocity_error: [eu, er],
             k_w: [prm.k_wu, prm.k_wr],
             prediction_error: [e_u, e_r],
             vartheta: [prm.vartheta_u, prm.vartheta_r],
@@ -464,10 +534,9 @@ impl Controller for FtOrdcl {
             (Ok(w), Ok(phi), Ok(p)) => update.apply(w, phi, p),
             _ => update.apply(&mut self.w, &self.phi, &self.p),
         };
-        ch.observer_u.advance(h, network_u, d_u_hat, tau_u, u_e); // (25b)
-        ch.observer_r.advance(h, network_r, d_r_hat, tau_r, r_e); // (40b)
-        ch.filter_u.advance(alpha_u, h);
-        ch.filter_r.advance(alpha_r, h);
+        ch.u.advance(h, network_u, d_u_hat, tau_bar[0], eu); // (25b)
+        ch.r.advance(h, network_r, d_r_hat, tau_bar[1], er); // (40b)
+        self.front.advance(h);
 
         Ok(ControlOutput {
             tau_u,

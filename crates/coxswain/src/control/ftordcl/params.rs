@@ -1,10 +1,12 @@
 //! FT-ORDCL's parameters (SPEC §9's reference values as defaults), their key definitions and
 //! their rules, and the two schemes of the paper.
 
+use crate::control::anti_windup::{AntiWindupParams, anti_windup_params};
 use crate::control::controller::{InvalidParams, checked_for_period};
+use crate::control::front_end::{front_end_violations, key_violations};
 use crate::guidance::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
-use crate::params::{Field, Param, Parameters, Rule, rule_violations};
+use crate::params::{Field, Param, Parameters, Rule};
 use crate::rbf::RbfParams;
 use crate::vessel::VesselParams;
 
@@ -101,6 +103,8 @@ pub struct FtOrdclParams {
     pub initial_d_u_hat: f64,
     /// `d̂_r(0)` (N·m): `σ_r(0) = m33 r(0) − d̂_r(0)` (SPEC §9: 0).
     pub initial_d_r_hat: f64,
+    /// The auxiliary anti-windup system (CONTROL §1; off by default).
+    pub anti_windup: AntiWindupParams,
 }
 
 impl Default for FtOrdclParams {
@@ -325,8 +329,11 @@ const OWN_PARAMS: &[Param<FtOrdclParams>] = &[
 ];
 
 impl Parameters for FtOrdclParams {
-    const GROUPS: &'static [&'static [Param<Self>]] =
-        &[virtual_control_params!(FtOrdclParams, guidance), OWN_PARAMS];
+    const GROUPS: &'static [&'static [Param<Self>]] = &[
+        virtual_control_params!(FtOrdclParams, guidance),
+        OWN_PARAMS,
+        anti_windup_params!(FtOrdclParams, anti_windup),
+    ];
 }
 
 impl FtOrdclParams {
@@ -358,6 +365,7 @@ impl FtOrdclParams {
             initial_weights_r: Vec::new(),
             initial_d_u_hat: 0.0,
             initial_d_r_hat: 0.0,
+            anti_windup: AntiWindupParams::OFF,
         };
         p.apply_scheme(scheme);
         p
@@ -379,18 +387,9 @@ impl FtOrdclParams {
     /// Every rule these parameters break for controller period `step`: the range rule of
     /// every key, then the cross-field rules.
     pub fn violations(&self, step: f64) -> Vec<Violation> {
-        let mut out = Vec::new();
-        for group in Self::GROUPS {
-            rule_violations(group, self, &mut out);
-        }
-        let g = &self.guidance;
-        if g.min_cos_theta_e.is_finite() && g.min_cos_theta_e >= 1.0 {
-            out.push(Violation::new(
-                "min_cos_theta_e",
-                g.min_cos_theta_e,
-                "must be below 1",
-            ));
-        }
+        let mut out = key_violations(self);
+        front_end_violations(&self.guidance, self.t_f, step, &mut out);
+        self.anti_windup.violations(step, &mut out);
         let nodes = self.rbf.len();
         for (name, weights) in [
             ("initial_weights_u", &self.initial_weights_u),
@@ -418,16 +417,6 @@ impl FtOrdclParams {
                 format!(
                     "must be at least one step (step = {} s): the window needs one interval",
                     crate::params::show(step)
-                ),
-            ));
-        }
-        if step > 0.0 && self.t_f.is_finite() && self.t_f > 0.0 && step >= 2.0 * self.t_f {
-            out.push(Violation::new(
-                "t_f",
-                self.t_f,
-                format!(
-                    "must exceed step / 2 = {} s (forward Euler of the α̇ filter is unstable otherwise)",
-                    crate::params::show(step / 2.0)
                 ),
             ));
         }
