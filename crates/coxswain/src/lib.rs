@@ -60,3 +60,9 @@ pub mod prelude {
     };
     pub use crate::vessel::{Measurement, Vessel, VesselParams, VesselSpec, VesselState};
 }
+
+/// docs/tutorial-controller.md, whose Rust blocks run as doctests (a new controller from a
+/// paper, step by step: CI compiles and runs its example).
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/tutorial-controller.md")]
+pub struct TutorialDoctests;
