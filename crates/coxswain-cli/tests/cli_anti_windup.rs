@@ -8,15 +8,14 @@ use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 
-/// The paper's Case 1 for 5 s with `controller` TOML lines added to `[controller]` and `extra`
-/// TOML appended.
+/// The paper's Case 1 for 5 s with a `[controller]` table of `z0 = 10` and the `controller`
+/// TOML lines (the scheme's defaults otherwise), and `extra` TOML appended.
 fn scenario(controller: &str, extra: &str) -> String {
     let case1 = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/case1.toml");
     let text = std::fs::read_to_string(case1).unwrap();
-    let text = text
-        .replace("duration = 300.0", "duration = 5.0")
-        .replace("[controller]\n", &format!("[controller]\n{controller}\n"));
-    format!("{text}\n{extra}\n")
+    let text = text.replace("duration = 300.0", "duration = 5.0");
+    let before = &text[..text.find("[controller]").unwrap()];
+    format!("{before}[controller]\nz0 = 10.0\n{controller}\n\n{extra}\n")
 }
 
 fn run(dir: &Path, text: &str) -> (Output, PathBuf) {
