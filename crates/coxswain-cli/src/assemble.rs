@@ -6,6 +6,7 @@
 use coxswain::actuator::InvalidActuator;
 use coxswain::control::{Controller, InvalidParams};
 use coxswain::environment::SinusoidalEnvironment;
+use coxswain::navigation::InvalidEkf;
 use coxswain::reference::Reference;
 use coxswain::sensor::InvalidSensor;
 use coxswain::sim::{Plant, Simulation};
@@ -32,6 +33,9 @@ pub enum SetupError {
     /// The sensor's data.
     #[error(transparent)]
     Sensor(#[from] InvalidSensor),
+    /// The navigation filter's data.
+    #[error(transparent)]
+    Navigation(#[from] InvalidEkf),
 }
 
 /// The scenario's true plant: the `[vessel]` in Fossen's form, the `[disturbance]`'s
@@ -53,8 +57,8 @@ pub fn controller(scenario: &CheckedScenario) -> Result<Box<dyn Controller + Sen
 
 /// The scenario's closed loop with `reference` (the scenario's `[reference]`, owned or
 /// borrowed) and `controller`, at `k = 0` from its `[initial]` state: its plant, its timing,
-/// bounds and tracking task, and its `[actuator]` (WORLD §3) and `[sensor]` (WORLD §4) when
-/// it has them.
+/// bounds and tracking task, and its `[actuator]` (WORLD §3), `[sensor]` (WORLD §4) and
+/// `[observer]` (CONTROL §2) when it has them.
 pub fn simulation<R: Reference, C: Controller>(
     scenario: &CheckedScenario,
     reference: R,
@@ -69,6 +73,19 @@ pub fn simulation<R: Reference, C: Controller>(
         .sensor
         .map(|s| s.spec(config.step).check())
         .transpose()?;
+    // The filter's nominal model is the scenario's vessel (the known part of the plant); R
+    // from the sensor's noise, the estimate starting at the initial state.
+    let navigation = match (&scenario.observer, &scenario.sensor) {
+        (Some(o), Some(s)) => Some(
+            o.spec(
+                scenario.vessel_spec(),
+                s.spec(config.step).noise_std,
+                scenario.initial,
+            )
+            .check()?,
+        ),
+        _ => None,
+    };
     let mut sim = Simulation::new(
         plant(scenario)?,
         reference,
@@ -81,6 +98,9 @@ pub fn simulation<R: Reference, C: Controller>(
     }
     if let Some(s) = sensor {
         sim = sim.with_sensor(s);
+    }
+    if let Some(f) = navigation {
+        sim = sim.with_navigation(f);
     }
     Ok(sim)
 }

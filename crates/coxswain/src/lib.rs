@@ -33,6 +33,7 @@ pub mod guidance;
 pub mod integrate;
 pub mod log;
 pub mod metrics;
+pub mod navigation;
 pub mod params;
 pub mod rbf;
 pub mod reference;

@@ -5,7 +5,9 @@
 //!
 //! 1. time, true state, reference point, the task's errors: `t x y phi u v r x_d y_d z_e theta_e`,
 //!    then, for a run with a sensor model (WORLD §4), the measured state
-//!    `x_meas y_meas phi_meas u_meas v_meas r_meas`;
+//!    `x_meas y_meas phi_meas u_meas v_meas r_meas`, and for a run with a navigation filter
+//!    (CONTROL §2) its estimate `x_hat y_hat phi_hat u_hat v_hat r_hat`, the bias forces
+//!    `b_u_hat b_v_hat b_r_hat` when it has them, and its consistency `nis nis_dof`;
 //! 2. the controller's [`ChannelGroup::Tracking`] channels (FT-ORDCL: `u_e r_e alpha_u alpha_r`);
 //! 3. the inputs `tau_u tau_r` (the command), then, for a run with an actuator (WORLD §3), the
 //!    applied input `tau_u_applied tau_r_applied`;
@@ -132,6 +134,74 @@ pub const MEASURED_COLUMNS: &[Column] = &[
     }),
 ];
 
+/// The navigation filter's estimate of `t_k`, after its correction (CONTROL §2).
+fn estimate(r: &StepRecord<'_>) -> crate::navigation::NavigationSample {
+    r.navigation.unwrap_or(crate::navigation::NavigationSample {
+        estimate: r.state,
+        bias: [0.0; 3],
+        nis: 0.0,
+        nis_dof: 0,
+    })
+}
+
+/// Block 1's navigation estimate, for a run with a navigation filter (CONTROL §2).
+pub const NAVIGATION_COLUMNS: &[Column] = &[
+    record(
+        "x_hat",
+        "m",
+        "The navigation filter's estimate of x at t_k, after its correction (CONTROL §2): what the controller saw.",
+        |r| estimate(r).estimate.x,
+    ),
+    record("y_hat", "m", "Estimated y.", |r| estimate(r).estimate.y),
+    record(
+        "phi_hat",
+        "rad",
+        "Estimated heading φ (continuous, not wrapped).",
+        |r| estimate(r).estimate.phi,
+    ),
+    record("u_hat", "m/s", "Estimated surge velocity u.", |r| {
+        estimate(r).estimate.u
+    }),
+    record("v_hat", "m/s", "Estimated sway velocity v.", |r| {
+        estimate(r).estimate.v
+    }),
+    record("r_hat", "rad/s", "Estimated yaw rate r.", |r| {
+        estimate(r).estimate.r
+    }),
+];
+
+/// The navigation filter's bias-force estimates, for a filter with bias states.
+pub const NAVIGATION_BIAS_COLUMNS: &[Column] = &[
+    record(
+        "b_u_hat",
+        "N",
+        "The filter's estimate of the body-frame surge bias force b_u (the unknown forces its nominal model lacks; CONTROL §2, Fossen 2021 §13).",
+        |r| estimate(r).bias[0],
+    ),
+    record("b_v_hat", "N", "Estimated sway bias force b_v.", |r| {
+        estimate(r).bias[1]
+    }),
+    record("b_r_hat", "N·m", "Estimated yaw bias moment b_r.", |r| {
+        estimate(r).bias[2]
+    }),
+];
+
+/// The navigation filter's consistency, for a run with a navigation filter.
+pub const NAVIGATION_NIS_COLUMNS: &[Column] = &[
+    record(
+        "nis",
+        "1",
+        "Normalised innovation squared eᵀ S⁻¹ e of the filter's last correction (χ² with nis_dof degrees of freedom for a consistent filter); held between samples.",
+        |r| estimate(r).nis,
+    ),
+    record(
+        "nis_dof",
+        "1",
+        "The NIS's degrees of freedom at a step with a new sample (the number of measured channels), 0 at a step without one (its nis is the last sample's, held).",
+        |r| estimate(r).nis_dof as f64,
+    ),
+];
+
 /// Block 3's applied input, for a run with an actuator (WORLD §3).
 pub const APPLIED_COLUMNS: &[Column] = &[
     record(
@@ -155,6 +225,10 @@ pub struct WorldColumns {
     pub actuator: bool,
     /// A sensor model: log the measured state.
     pub sensor: bool,
+    /// A navigation filter (CONTROL §2): log its estimate and NIS.
+    pub navigation: bool,
+    /// A navigation filter with bias states: log the bias forces too.
+    pub navigation_bias: bool,
 }
 
 /// Block 3: the inputs.
@@ -233,6 +307,13 @@ impl LogSchema {
         let mut columns: Vec<Column> = STATE_COLUMNS.to_vec();
         if world.sensor {
             columns.extend_from_slice(MEASURED_COLUMNS);
+        }
+        if world.navigation {
+            columns.extend_from_slice(NAVIGATION_COLUMNS);
+            if world.navigation_bias {
+                columns.extend_from_slice(NAVIGATION_BIAS_COLUMNS);
+            }
+            columns.extend_from_slice(NAVIGATION_NIS_COLUMNS);
         }
         columns.extend(diagnostic(ChannelGroup::Tracking));
         columns.extend_from_slice(INPUT_COLUMNS);

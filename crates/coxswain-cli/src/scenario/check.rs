@@ -7,7 +7,7 @@ use super::keys;
 use super::model::{CheckedScenario, Scenario};
 use super::problem::{Problem, number};
 use super::reader;
-use super::{actuator, sensor};
+use super::{actuator, observer, sensor};
 
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a
@@ -87,6 +87,7 @@ impl Scenario {
             actuator::violations(self, self.integration_step(), &mut out);
             sensor::violations(self, self.step, &mut out);
         }
+        observer::violations(self, &mut out);
         push_all(&mut out, "reference", self.reference.params().violations());
         let mut task = Vec::new();
         for key in keys::CONTROLLER {

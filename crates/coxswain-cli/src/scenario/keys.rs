@@ -7,7 +7,7 @@ use coxswain::params::{Field, Param, Rule};
 
 pub use super::key::{How, Key};
 use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
-use super::{actuator, sensor};
+use super::{actuator, observer, sensor};
 
 /// A number key of [`Scenario`]: `num!("key", unit, rule, doc, field path…)`.
 macro_rules! num {
@@ -510,6 +510,11 @@ pub static SECTIONS: &[(&str, &str, &[Key])] = &[
         "sensor",
         "the sensor model (WORLD §4; the table's presence configures it)",
         sensor::KEYS,
+    ),
+    (
+        "observer",
+        "the navigation filter (CONTROL §2; the table's presence configures it)",
+        observer::KEYS,
     ),
 ];
 

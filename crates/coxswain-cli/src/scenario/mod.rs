@@ -19,6 +19,7 @@ pub mod erased;
 pub mod key;
 pub mod keys;
 mod model;
+pub mod observer;
 pub mod paths;
 pub mod problem;
 mod read;

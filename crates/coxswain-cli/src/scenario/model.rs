@@ -14,7 +14,7 @@ use super::controllers::{self, ControllerConfig, ControllerKind};
 use super::erased;
 use super::paths::{self, PathConfig};
 use super::vessel::VesselConfig;
-use super::world::SensorConfig;
+use super::world::{ObserverConfig, SensorConfig};
 
 /// The largest number of RK4 steps per controller period.
 pub const MAX_PLANT_SUBSTEPS: i64 = 1000;
@@ -93,6 +93,9 @@ pub struct Scenario {
     pub actuator: Option<ActuatorSpec>,
     /// The sensor model (`[sensor]`, WORLD §4); `None`: the controller measures the truth.
     pub sensor: Option<SensorConfig>,
+    /// The navigation filter (`[observer]`, CONTROL §2); `None`: the controller sees the
+    /// measurement.
+    pub observer: Option<ObserverConfig>,
 }
 
 impl Default for Scenario {
@@ -116,6 +119,7 @@ impl Default for Scenario {
             limits: DivergenceLimits::default(),
             actuator: None,
             sensor: None,
+            observer: None,
         }
     }
 }
@@ -191,6 +195,8 @@ impl Scenario {
         coxswain::log::WorldColumns {
             actuator: self.actuator.is_some(),
             sensor: self.sensor.is_some(),
+            navigation: self.observer.is_some(),
+            navigation_bias: self.observer.as_ref().is_some_and(|o| o.bias),
         }
     }
 

@@ -105,6 +105,9 @@ impl Scenario {
                 "sensor" if present => {
                     self.sensor.get_or_insert_with(Default::default);
                 }
+                "observer" if present => {
+                    self.observer.get_or_insert_with(Default::default);
+                }
                 _ => {}
             }
             let mut known: Vec<&str> = names_of(list).collect();

@@ -56,3 +56,61 @@ impl SensorConfig {
         }
     }
 }
+
+/// The `[observer]` table as a scenario gives it (CONTROL §2): the navigation filter's kind
+/// and settings; `r = 0` for a channel takes the sensor's `σ²`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObserverConfig {
+    /// The kind of filter (`"ekf"`).
+    pub kind: String,
+    /// Which channels `(x, y, φ, u, v, r)` the filter corrects with.
+    pub measured: [bool; 6],
+    /// Measurement noise variance per channel; 0: the sensor's `σ²` (floored).
+    pub r: [f64; 6],
+    /// Process noise spectral density per state `(x, y, φ, u, v, r, b_u, b_v, b_r)`.
+    pub q: [f64; 9],
+    /// Whether the filter has the three bias-force states.
+    pub bias: bool,
+    /// The bias's time constant (s); `inf` for a random walk.
+    pub bias_time_constant: f64,
+    /// The initial variance per state.
+    pub p0: [f64; 9],
+}
+
+impl Default for ObserverConfig {
+    fn default() -> Self {
+        Self {
+            kind: "ekf".into(),
+            measured: [true; 6],
+            r: [0.0; 6],
+            q: coxswain::navigation::DEFAULT_PROCESS_NOISE,
+            bias: false,
+            bias_time_constant: f64::INFINITY,
+            p0: coxswain::navigation::DEFAULT_INITIAL_VARIANCE,
+        }
+    }
+}
+
+impl ObserverConfig {
+    /// The library's filter data for the nominal `vessel`, a sensor of noise standard
+    /// deviations `sensor_std` and the initial estimate `initial`.
+    pub fn spec(
+        &self,
+        vessel: coxswain::vessel::VesselSpec,
+        sensor_std: [f64; 6],
+        initial: coxswain::vessel::VesselState,
+    ) -> coxswain::navigation::EkfSpec {
+        let mut spec = coxswain::navigation::EkfSpec::new(vessel, sensor_std, initial);
+        spec.measured = self.measured;
+        for (variance, r) in spec.measurement_variance.iter_mut().zip(self.r) {
+            if r > 0.0 {
+                *variance = r;
+            }
+        }
+        spec.process_noise = self.q;
+        spec.bias = self.bias;
+        spec.bias_time_constant = self.bias_time_constant;
+        spec.initial_variance = self.p0;
+        spec
+    }
+}

@@ -5,6 +5,7 @@ use std::ops::ControlFlow;
 use crate::actuator::ActuatorSample;
 use crate::control::{ControlError, ControlOutput};
 use crate::guidance::TrackingError;
+use crate::navigation::{NavigationError, NavigationSample};
 use crate::reference::ReferenceSample;
 use crate::vessel::VesselState;
 
@@ -33,6 +34,9 @@ pub struct StepRecord<'a> {
     /// What the controller measured at `t_k` (WORLD §4), when the run has a sensor model;
     /// without one the measurement is the true `state`.
     pub measured: Option<VesselState>,
+    /// What the navigation filter estimated at `t_k` (CONTROL §2: the state the controller
+    /// saw, the bias forces, the NIS), when the run has one.
+    pub navigation: Option<NavigationSample>,
 }
 
 /// Receives every step of a run as it happens.
@@ -98,6 +102,9 @@ pub enum SimError {
     /// The controller met a numerical fault.
     #[error(transparent)]
     Control(#[from] ControlError),
+    /// The navigation filter met a numerical fault (CONTROL §2).
+    #[error(transparent)]
+    Navigation(#[from] NavigationError),
     /// A state or input magnitude passed its bound.
     #[error(
         "t = {t} s: divergence: |{quantity}| = {value:e} exceeds the bound {bound:e}; state {state}"
@@ -172,6 +179,7 @@ impl SimError {
     pub fn time(&self) -> f64 {
         match self {
             Self::Control(e) => e.time(),
+            Self::Navigation(e) => e.time(),
             Self::Divergence { t, .. }
             | Self::NonFiniteState { t, .. }
             | Self::NonFinitePlant { t, .. } => *t,

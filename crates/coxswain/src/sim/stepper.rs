@@ -4,6 +4,7 @@ use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, StageDisturbances};
 use crate::guidance::TrackingError;
+use crate::navigation::Ekf;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
@@ -141,6 +142,7 @@ pub struct Simulation<E: Environment, R, C> {
     fault: Option<SimError>,
     actuator: Option<Actuator>,
     sensor: Option<Sensor>,
+    navigation: Option<Ekf>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -167,6 +169,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             fault: None,
             actuator: None,
             sensor: None,
+            navigation: None,
         }
     }
 
@@ -184,6 +187,25 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         sensor.reset();
         self.sensor = Some(sensor);
         self
+    }
+
+    /// The simulation with the navigation filter `filter` (CONTROL §2) between the sensor and
+    /// the controller, from its initial estimate: the controller sees the filter's estimate
+    /// `x̂` and the tracking errors of `x̂`, never the measurement; the record and the metrics
+    /// keep the truth. The filter corrects at each new sample of the sensor (every
+    /// `sample_every` periods; with no sensor, every period with the true state: an exact
+    /// sensor) and predicts over each period with the input the plant received: the actuator's
+    /// applied input when the run has an actuator (at each RK4 stage's time with a lag), the
+    /// command otherwise.
+    pub fn with_navigation(mut self, mut filter: Ekf) -> Self {
+        filter.reset();
+        self.navigation = Some(filter);
+        self
+    }
+
+    /// The navigation filter, if any.
+    pub fn navigation(&self) -> Option<&Ekf> {
+        self.navigation.as_ref()
     }
 
     /// The actuator chain, if any (its state: the last command and the applied input).
@@ -210,6 +232,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         }
         if let Some(s) = &mut self.sensor {
             s.reset();
+        }
+        if let Some(f) = &mut self.navigation {
+            f.reset();
         }
     }
 
@@ -387,6 +412,20 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 (m, self.config.task.errors(&m, &reference), Some(m.state))
             }
         };
+        // With a navigation filter (CONTROL §2) the controller sees its estimate instead: the
+        // prediction over the last period, then the correction at a new sample.
+        let (measurement, seen_tracking, navigation) = match &mut self.navigation {
+            None => (measurement, seen_tracking, None),
+            Some(filter) => {
+                let fresh = self
+                    .sensor
+                    .as_ref()
+                    .is_none_or(|s| k.is_multiple_of(s.spec().sample_every));
+                let sample = check!(filter.update(t, fresh.then_some(&measurement.state)));
+                let m = filter.measurement();
+                (m, self.config.task.errors(&m, &reference), Some(sample))
+            }
+        };
         let output = match input {
             None => {
                 let control_input = ControlInput {
@@ -444,6 +483,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         let plant = &self.plant;
         let n = self.config.plant_substeps;
         let trig = (truth.sin_phi, truth.cos_phi);
+        // The input over the period at RK4's stage times, for the filter's prediction.
+        let mut stage_inputs = [tau; 4];
         let actuator = match &mut self.actuator {
             None => {
                 self.state = held_step(plant, &state, trig, tau, t, h, n, &disturbances);
@@ -456,6 +497,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                     let applied = a.applied();
                     self.state = if n <= 1 {
                         let inputs = a.lag_step(command.target, h);
+                        stage_inputs = inputs;
                         plant.rk4_step_with_stage_inputs(
                             &state,
                             truth.sin_phi,
@@ -471,12 +513,17 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                             let inputs = a.lag_step(command.target, dt);
                             s = plant.rk4_step_with_inputs(t + j as f64 * dt, &s, &inputs, dt);
                         }
+                        // Over substeps: the applied input at both ends, their mean between.
+                        let end = a.applied();
+                        let mid = [0.5 * (applied[0] + end[0]), 0.5 * (applied[1] + end[1])];
+                        stage_inputs = [applied, mid, mid, end];
                         s
                     };
                     applied
                 } else {
                     self.state =
                         held_step(plant, &state, trig, command.target, t, h, n, &disturbances);
+                    stage_inputs = [command.target; 4];
                     command.target
                 };
                 Some(ActuatorSample {
@@ -485,6 +532,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 })
             }
         };
+        if let Some(filter) = &mut self.navigation {
+            filter.set_input(stage_inputs, h);
+        }
         self.k = k + 1;
         Ok(visit(&StepRecord {
             k,
@@ -500,6 +550,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             },
             actuator,
             measured,
+            navigation,
         }))
     }
 }
