@@ -266,3 +266,55 @@ fn actuators_and_sensors_allocate_nothing_per_step() {
         assert!(metrics.finish().time_saturated_u.is_some());
     }
 }
+
+/// A run with the navigation filter (CONTROL §2: an EKF with bias states, every channel
+/// measured, a sample every 10 periods) between the sensor and the controller, and the actuator
+/// chain, allocates nothing once built: the filter's state and covariance are fixed arrays.
+#[test]
+fn the_navigation_filter_allocates_nothing_per_step() {
+    use coxswain::actuator::ActuatorSpec;
+    use coxswain::navigation::EkfSpec;
+    use coxswain::sensor::SensorSpec;
+    use coxswain::sim::Simulation;
+
+    let actuator = ActuatorSpec {
+        tau_u_min: -4.0e5,
+        tau_u_max: 4.0e5,
+        tau_r_max: 1.0e7,
+        rate_u: 1.0e6,
+        rate_r: 2.0e7,
+        time_constant: 0.1,
+        initial: [0.0; 2],
+    };
+    let noise = [0.5, 0.5, 0.01, 0.05, 0.05, 0.001];
+    let sensor = SensorSpec {
+        noise_std: noise,
+        sample_every: 10,
+        seed: 11,
+        ..SensorSpec::default()
+    };
+    let mut filter = EkfSpec::new(VesselSpec::supply(), noise, PAPER_INITIAL_STATE);
+    filter.bias = true;
+    for steps in [1_000, 2_500] {
+        let config = SimConfig::new(steps as f64 * STEP, STEP);
+        let mut sim = Simulation::new(
+            plant(PaperCase::Case1),
+            Circle::PAPER,
+            new_controller(Scheme::FtOrdcl),
+            PAPER_INITIAL_STATE,
+            config,
+        )
+        .with_actuator(actuator.check(STEP).expect("valid actuator"))
+        .with_sensor(sensor.check().expect("valid sensor"))
+        .with_navigation(filter.check().expect("valid filter"));
+        let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), STEP, config.steps);
+        let (n, end) = allocations_in(|| sim.run(&mut metrics).map_err(|e| e.time()));
+        assert_eq!(
+            end,
+            Ok(Termination::Completed {
+                observed: steps + 1
+            })
+        );
+        assert_eq!(n, 0, "{steps} steps: {n} allocations");
+    }
+}
