@@ -180,6 +180,16 @@ pub fn scenario_markdown() -> String {
                  errors of the measurement; the logged errors and the metrics are the true \
                  state's (`docs/world.md`).\n",
             ),
+            "observer" => out.push_str(
+                "\nAn absent `[observer]` table lets the controller see the sensor's measurement \
+                 (today's runs, bit for bit). With it (`kind = \"ekf\"`, the default and only \
+                 kind; a `[sensor]` table is required) an extended Kalman filter on the nominal \
+                 model of the `[vessel]` sits between the sensor and the controller: predicted \
+                 every step with the applied input, corrected at each new sample with the \
+                 measured channels; the controller sees its estimate and the tracking errors of \
+                 it, the metrics the true state. The defaults of `q_*` and `p0_*` are for the \
+                 supply vessel; equations, defaults and results in `docs/navigation.md`.\n",
+            ),
             _ => {}
         }
     }
@@ -328,9 +338,17 @@ computed from the true state.
     out.push_str(
         "\n### The world models' columns\n\nA run with a `[sensor]` table has the measured state \
          right after `theta_e`; one with an `[actuator]` table has the applied input right after \
-         `tau_r`, for every controller.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
+         `tau_r`; one with an `[observer]` table (the navigation filter, CONTROL §2, \
+         docs/navigation.md) has the filter's estimate after the measured state, then the bias \
+         forces when it has bias states, then `nis nis_dof`, for every controller.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
     );
-    for c in MEASURED_COLUMNS.iter().chain(APPLIED_COLUMNS) {
+    for c in MEASURED_COLUMNS
+        .iter()
+        .chain(coxswain::log::NAVIGATION_COLUMNS)
+        .chain(coxswain::log::NAVIGATION_BIAS_COLUMNS)
+        .chain(coxswain::log::NAVIGATION_NIS_COLUMNS)
+        .chain(APPLIED_COLUMNS)
+    {
         let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
     }
     out.push_str(
