@@ -219,11 +219,22 @@ fn the_realistic_sweep_runs_with_few_draws() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 2 * 3);
+    assert_eq!(rows.len(), 2 * 5);
     let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
     assert_eq!(
         variants,
-        ["ft-ordcl", "ft-nn", "pid", "ft-ordcl", "ft-nn", "pid"]
+        [
+            "ft-ordcl",
+            "ft-nn",
+            "pid",
+            "ft-ordcl-ekf",
+            "pid-ekf",
+            "ft-ordcl",
+            "ft-nn",
+            "pid",
+            "ft-ordcl-ekf",
+            "pid-ekf"
+        ]
     );
     for (key, lo, hi) in [
         ("current_speed", 0.0, 0.5),

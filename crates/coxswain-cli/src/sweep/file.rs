@@ -451,10 +451,20 @@ impl Sweep {
             if variant_tables.is_empty() {
                 variant_tables.push(("base".into(), Table::new()));
             }
-            for (vname, vt) in variant_tables {
+            for (vname, mut vt) in variant_tables {
                 let mut s = b.clone();
                 s.name = format!("{}-{vname}", b.name);
                 let mut vr = Reader::default();
+                // A variant's `observer` table is the scenario's `[observer]` (the navigation
+                // filter, CONTROL §2), applied as `[base_overrides]` are; a boolean `observer`
+                // stays FT-ORDCL's controller key.
+                if matches!(vt.get("observer"), Some(Value::Table(_))) {
+                    let mut world = Table::new();
+                    if let Some(o) = vt.remove("observer") {
+                        world.insert("observer".into(), o);
+                    }
+                    s.apply(&mut vr, world);
+                }
                 s.apply_controller(&mut vr, vt, "controller");
                 let rename = |key: String| {
                     format!(

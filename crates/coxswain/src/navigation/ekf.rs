@@ -25,6 +25,10 @@
 //! `S` is factorised by Cholesky (`m ≤ 6`); a pivot that is not positive is a typed fault.
 //! Everything is held in fixed arrays: a step allocates nothing.
 
+// The dense matrix products are written as the formulas' index loops over the leading `n × n`
+// block of fixed arrays.
+#![allow(clippy::needless_range_loop)]
+
 use crate::params::Violation;
 use crate::vessel::{InvalidVessel, Measurement, VesselSpec, VesselState};
 
@@ -463,7 +467,7 @@ impl Ekf {
                     s -= l[i][k] * l[j][k];
                 }
                 if i == j {
-                    if !(s > 0.0) || !s.is_finite() {
+                    if s.is_nan() || s <= 0.0 || s.is_infinite() {
                         return Err(NavigationError::NotPositiveDefinite {
                             t,
                             pivot: i + 1,
