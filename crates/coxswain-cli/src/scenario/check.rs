@@ -12,7 +12,11 @@ use super::{actuator, sensor};
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a
     /// [`CheckedScenario`].
-    pub fn check(self) -> Result<CheckedScenario, Vec<Problem>> {
+    /// The world-following controller keys ([`Scenario::world_defaults`]) take the world's
+    /// values first.
+    pub fn check(mut self) -> Result<CheckedScenario, Vec<Problem>> {
+        let world = self.world_defaults();
+        self.controller.follow(&world);
         let problems = self.violations();
         if problems.is_empty() {
             Ok(CheckedScenario(self))
@@ -98,8 +102,13 @@ impl Scenario {
         let controller_ok = controller_problems.is_empty();
         // The nominal m11, m33 default to the vessel's: a broken value there is reported once,
         // under `vessel.*`.
+        // So are the keys that follow the world (`world_defaults`), under the world's table.
+        let world = self.world_defaults();
         let inherited = |v: &coxswain::Violation| {
-            controllers::INHERITED.contains(&v.field.as_str())
+            (controllers::INHERITED.contains(&v.field.as_str())
+                || world
+                    .iter()
+                    .any(|(k, value)| *k == v.field && value.is_finite()))
                 && !self.controller.is_explicit(&v.field)
         };
         push_all(

@@ -9,6 +9,7 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use coxswain::Violation;
+use coxswain::control::mpc::MpcParams;
 use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
 use coxswain::control::{
@@ -86,6 +87,7 @@ pub static CONTROLLERS: &[ControllerKind] = &[
     ControllerKind::of::<FtOrdclParams>("ft-ordcl", "FT-ORDCL", "Finite-time composite neural control from online recorded data (SPEC §5–9)."),
     ControllerKind { fixed: &["k_wu", "k_wr"], defaults: || Box::new(Typed(FtOrdclParams::reference(Scheme::FtNn))), ..ControllerKind::of::<FtOrdclParams>("ft-nn", "FT-NN", "The paper's baseline: FT-ORDCL without the recorded-data term (k_wu = k_wr = 0).",) },
     ControllerKind::of::<PidParams>("pid", "PID", "The virtual controls (13), (28) with PI velocity loops and anti-windup: what the network and observer buy.",),
+    ControllerKind::of::<MpcParams>("mpc", "MPC", "Tracking MPC on the nominal model with input limits and rates, solved by clarabel (CONTROL §3).",),
     ControllerKind::of::<OpenLoopParams>("open-loop", "open loop", "Piecewise-constant inputs from a schedule (WORLD §6), for manoeuvring tests; it ignores the measurement.",),
 ];
 
@@ -193,6 +195,16 @@ impl ControllerConfig {
     pub fn inherit(&mut self, plant_inertia: [f64; 2]) {
         for (key, value) in INHERITED.into_iter().zip(plant_inertia) {
             if !self.explicit.contains(&key) {
+                self.params.set_number(key, value);
+            }
+        }
+    }
+
+    /// Sets each `(key, value)` the controller has and no file set, when `value` is finite:
+    /// the world-following keys ([`Scenario::world_defaults`](super::model::Scenario::world_defaults)).
+    pub fn follow(&mut self, values: &[(&'static str, f64)]) {
+        for &(key, value) in values {
+            if value.is_finite() && !self.explicit.contains(&key) {
                 self.params.set_number(key, value);
             }
         }

@@ -145,6 +145,31 @@ impl Scenario {
         self.vessel.inertia()
     }
 
+    /// The controller keys beyond `m11`, `m33` that follow the scenario's world when no file
+    /// sets them (a controller without such a key ignores it): the rest of the nominal model's
+    /// diagonal (`m22`, the linear `d11`, `d22`, `d33` of the plant's vessel) and, with an
+    /// `[actuator]`, its finite limits and rates (`tau_u_min`, `tau_u_max`, `tau_r_max`,
+    /// `rate_u`, `rate_r`). The MPC has them (docs/mpc.md); applied by [`Scenario::check`].
+    pub fn world_defaults(&self) -> Vec<(&'static str, f64)> {
+        let spec = self.vessel.spec;
+        let mut out = vec![
+            ("m22", spec.mass[1][1]),
+            ("d11", spec.linear_damping[0][0]),
+            ("d22", spec.linear_damping[1][1]),
+            ("d33", spec.linear_damping[2][2]),
+        ];
+        if let Some(a) = &self.actuator {
+            out.extend([
+                ("tau_u_min", a.tau_u_min),
+                ("tau_u_max", a.tau_u_max),
+                ("tau_r_max", a.tau_r_max),
+                ("rate_u", a.rate_u),
+                ("rate_r", a.rate_r),
+            ]);
+        }
+        out
+    }
+
     /// The current, if any: `None` at speed 0 (the plain model of WORLD §1, bit for bit).
     pub fn current(&self) -> Option<Current> {
         (self.current.speed() != 0.0).then_some(self.current)

@@ -9,6 +9,7 @@
 //! dynamics or the disturbance; those live in the plant.
 //!
 //! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
+//! - [`mpc`]: the MPC baseline of CONTROL §3 (`clarabel`).
 //! - [`pid`]: the PID baseline; [`open_loop`]: scheduled inputs (WORLD §6).
 //! - [`filter`]: the α̇ differentiating filter of SPEC §9, shared by controllers that use the
 //!   virtual controls (13), (28) of [`crate::guidance`].
@@ -16,6 +17,7 @@
 mod controller;
 pub mod filter;
 pub mod ftordcl;
+pub mod mpc;
 pub mod open_loop;
 pub mod pid;
 
