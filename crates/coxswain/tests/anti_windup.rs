@@ -59,6 +59,8 @@ fn run<C: Controller>(
     let world = WorldColumns {
         actuator: actuator.is_some(),
         sensor: false,
+        navigation: false,
+        navigation_bias: false,
     };
     let mut rows = Rows {
         schema: LogSchema::with_world(sim.controller().channels(), true, world),

@@ -11,6 +11,7 @@ use std::fmt::Debug;
 use coxswain::Violation;
 use coxswain::actuator::ActuatorSpec;
 use coxswain::control::anti_windup::AntiWindupParams;
+use coxswain::control::mpc::MpcParams;
 use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
 use coxswain::control::{
@@ -88,6 +89,7 @@ pub static CONTROLLERS: &[ControllerKind] = &[
     ControllerKind::of::<FtOrdclParams>("ft-ordcl", "FT-ORDCL", "Finite-time composite neural control from online recorded data (SPEC §5–9)."),
     ControllerKind { fixed: &["k_wu", "k_wr"], defaults: || Box::new(Typed(FtOrdclParams::reference(Scheme::FtNn))), ..ControllerKind::of::<FtOrdclParams>("ft-nn", "FT-NN", "The paper's baseline: FT-ORDCL without the recorded-data term (k_wu = k_wr = 0).",) },
     ControllerKind::of::<PidParams>("pid", "PID", "The virtual controls (13), (28) with PI velocity loops and anti-windup: what the network and observer buy.",),
+    ControllerKind::of::<MpcParams>("mpc", "MPC", "Tracking MPC on the nominal model with input limits and rates, solved by clarabel (CONTROL §3).",),
     ControllerKind::of::<OpenLoopParams>("open-loop", "open loop", "Piecewise-constant inputs from a schedule (WORLD §6), for manoeuvring tests; it ignores the measurement.",),
 ];
 
@@ -216,6 +218,16 @@ impl ControllerConfig {
         let values = [a.tau_u_min, a.tau_u_max, a.tau_r_max, a.rate_u, a.rate_r];
         for (key, value) in FROM_ACTUATOR.into_iter().zip(values) {
             if !self.explicit.contains(&key) {
+                self.params.set_number(key, value);
+            }
+        }
+    }
+
+    /// Sets each `(key, value)` the controller has and no file set, when `value` is finite:
+    /// the world-following keys ([`Scenario::world_defaults`](super::model::Scenario::world_defaults)).
+    pub fn follow(&mut self, values: &[(&'static str, f64)]) {
+        for &(key, value) in values {
+            if value.is_finite() && !self.explicit.contains(&key) {
                 self.params.set_number(key, value);
             }
         }

@@ -9,6 +9,7 @@
 //! dynamics or the disturbance; those live in the plant.
 //!
 //! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
+//! - [`mpc`]: the MPC baseline of CONTROL §3 (`clarabel`).
 //! - [`pid`]: the PID baseline; [`open_loop`]: scheduled inputs (WORLD §6).
 //! - [`front_end`]: the front end those controllers share (CONTROL §4): guidance (13), (28),
 //!   the α̇ filters ([`filter`], SPEC §9), `u_e`, `r_e`, and their rules between keys;
@@ -20,6 +21,7 @@ mod controller;
 pub mod filter;
 pub mod front_end;
 pub mod ftordcl;
+pub mod mpc;
 pub mod open_loop;
 pub mod pid;
 
