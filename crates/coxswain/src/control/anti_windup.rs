@@ -219,9 +219,7 @@ impl AntiWindup {
     /// `ξ` to the next period for the held `Δτ = τ̄ − τ_c` (exact under the hold).
     #[inline]
     pub fn advance(&mut self, delta_tau: [f64; 2]) {
-        for j in 0..2 {
-            self.xi[j] = self.decay[j] * self.xi[j] + self.gain[j] * delta_tau[j];
-        }
+        self.xi = [0, 1].map(|j| self.decay[j] * self.xi[j] + self.gain[j] * delta_tau[j]);
     }
 
     /// Back to `ξ = 0` and the actuator model at rest.
