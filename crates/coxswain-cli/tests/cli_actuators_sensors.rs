@@ -219,12 +219,11 @@ fn the_realistic_sweep_runs_with_few_draws() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 2 * 3);
+    // The three controllers and their anti-windup variants (CONTROL §1, docs/control.md).
+    let names = ["ft-ordcl", "ft-nn", "pid", "ft-ordcl-aw", "pid-aw"];
+    assert_eq!(rows.len(), 2 * names.len());
     let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
-    assert_eq!(
-        variants,
-        ["ft-ordcl", "ft-nn", "pid", "ft-ordcl", "ft-nn", "pid"]
-    );
+    assert_eq!(variants, [names, names].concat());
     for (key, lo, hi) in [
         ("current_speed", 0.0, 0.5),
         ("current_direction", 0.0, std::f64::consts::TAU),
