@@ -219,23 +219,22 @@ fn the_realistic_sweep_runs_with_few_draws() {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 2 * 5);
+    // The three controllers, their anti-windup (CONTROL §1, docs/control.md) and navigation
+    // filter (CONTROL §2, docs/navigation.md) variants, and both remedies together.
+    let names = [
+        "ft-ordcl",
+        "ft-nn",
+        "pid",
+        "ft-ordcl-aw",
+        "pid-aw",
+        "ft-ordcl-ekf",
+        "pid-ekf",
+        "ft-ordcl-aw-ekf",
+        "pid-aw-ekf",
+    ];
+    assert_eq!(rows.len(), 2 * names.len());
     let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
-    assert_eq!(
-        variants,
-        [
-            "ft-ordcl",
-            "ft-nn",
-            "pid",
-            "ft-ordcl-ekf",
-            "pid-ekf",
-            "ft-ordcl",
-            "ft-nn",
-            "pid",
-            "ft-ordcl-ekf",
-            "pid-ekf"
-        ]
-    );
+    assert_eq!(variants, [names, names].concat());
     for (key, lo, hi) in [
         ("current_speed", 0.0, 0.5),
         ("current_direction", 0.0, std::f64::consts::TAU),
