@@ -9,7 +9,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use base64::Engine as _;
 
-use crate::figures::FigureInfo;
+use crate::figures::{FigureInfo, PNG_SCALE};
 
 /// One row of a case's metrics table: one metric for both controllers.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,7 +110,7 @@ td.unit { color: var(--muted); white-space: nowrap; }
 .claims td:first-child { width: 9.5rem; }
 .evidence { color: var(--muted); }
 figure { margin: 1.6rem 0 2.2rem; }
-figure img { display: block; box-sizing: content-box; border: 1px solid var(--line); border-radius: 4px; background: #fff; }
+figure img { display: block; box-sizing: border-box; width: 100%; height: auto; border: 1px solid var(--line); border-radius: 4px; background: #fff; }
 figcaption { margin-top: .55rem; color: var(--ink); font-size: .95rem; max-width: 62rem; }
 figcaption .fignum { font-weight: 700; }
 figcaption .files { color: var(--muted); white-space: nowrap; }
@@ -268,10 +268,15 @@ pub(crate) fn render_figure(h: &mut String, fig: &FigureInfo, base: &Path) -> Re
     };
     let data = base64::engine::general_purpose::STANDARD.encode(&png);
     let title = escape(&fig.title);
+    // The figure fills the column, up to one image pixel per CSS pixel (its print size is
+    // half that: the PNG has two pixels per CSS pixel); the width and height attributes, its
+    // print size, give the page its shape before it loads.
+    let (print_w, print_h) = (w / PNG_SCALE, hgt / PNG_SCALE);
     let _ = write!(
         h,
         "<figure id=\"{}\" class=\"figure\">\n<img src=\"data:image/png;base64,{data}\" \
-         width=\"{w}\" height=\"{hgt}\" alt=\"Figure {}: {title}\">\n<figcaption>\
+         width=\"{print_w}\" height=\"{print_h}\" style=\"max-width:calc({w}px + 2px)\" \
+         alt=\"Figure {}: {title}\">\n<figcaption>\
          <span class=\"fignum\">Figure {}.</span> <strong>{title}.</strong> {}",
         escape(&fig.stem),
         fig.number,

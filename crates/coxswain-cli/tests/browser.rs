@@ -45,8 +45,8 @@ function finishIfDone() { if (pending === 0) { out.status = "done"; publish(); }
 function problem(p) { out.problems.push(p); }
 
 // Ink per block of 8×8 pixels (0 = white, 1 = black), and the overall ink fraction.
-function inkMap(img) {
-  const w = img.naturalWidth, h = img.naturalHeight;
+// Drawn at w × h (default: its natural size).
+function inkMap(img, w = img.naturalWidth, h = img.naturalHeight) {
   const c = document.createElement("canvas");
   c.width = w; c.height = h;
   const g = c.getContext("2d");
@@ -123,6 +123,7 @@ function check(frame) {
       const bw = parseFloat(cs.borderLeftWidth) + parseFloat(cs.borderRightWidth);
       const bh = parseFloat(cs.borderTopWidth) + parseFloat(cs.borderBottomWidth);
       const item = { tag: m.tagName.toLowerCase(), shownWidth: r.width - bw, shownHeight: r.height - bh,
+                     borders: bw, column: fig.getBoundingClientRect().width,
                      display: cs.display, visibility: cs.visibility, opacity: cs.opacity };
       rec.items.push(item);
       if (item.tag === "img") {
@@ -139,9 +140,11 @@ function check(frame) {
             const vector = new Image();
             vector.onload = () => {
               try {
-                const v = inkMap(vector);
-                item.svgWidth = v.w; item.svgHeight = v.h; item.svgInkFraction = v.inkFraction;
-                if (v.w === shown.w && v.h === shown.h) Object.assign(item, compare(shown.map, v.map));
+                // The SVG at its own (print) size, and drawn at the PNG's pixel size to compare.
+                item.svgWidth = vector.naturalWidth; item.svgHeight = vector.naturalHeight;
+                const v = inkMap(vector, shown.w, shown.h);
+                item.svgInkFraction = v.inkFraction;
+                Object.assign(item, compare(shown.map, v.map));
               } catch (e) { problem(fig.id + ": comparing with its SVG: " + e); }
               pending--; finishIfDone();
             };
@@ -618,16 +621,26 @@ fn check_figures(result: &Value, stems: &[&str], report: &Path) {
             assert_ne!(item["display"], "none", "{id}: {item}");
             assert_eq!(item["visibility"], "visible", "{id}: {item}");
             assert_ne!(item["opacity"], "0", "{id}: {item}");
-            // Shown at its own size, neither scaled down nor blown up (a figure is drawn for
-            // its print size: 3.5 in is 336 CSS pixels).
+            // A figure fills its column, up to one pixel of its PNG per CSS pixel (twice its
+            // print size: 3.5 in is 336 CSS pixels, its PNG 672 pixels wide), never blown up
+            // beyond that, and keeps its shape. An inline SVG's natural size is its print size.
             assert!(
                 num(item, "naturalWidth") >= 300.0 && num(item, "naturalHeight") >= 200.0,
                 "{id}: no (or a tiny) natural size: {item}"
             );
+            let pixels = if item["tag"] == "img" { 1.0 } else { 2.0 } * num(item, "naturalWidth");
+            let room = num(item, "column") - num(item, "borders");
+            let expect = room.min(pixels);
             assert!(
-                (num(item, "shownWidth") - num(item, "naturalWidth")).abs() < 0.5
-                    && (num(item, "shownHeight") - num(item, "naturalHeight")).abs() < 0.5,
-                "{id}: not displayed at its natural size: {item}"
+                (num(item, "shownWidth") - expect).abs() < 1.0,
+                "{id}: shown {} wide, not the column's {room} (at most {pixels}): {item}",
+                num(item, "shownWidth")
+            );
+            let shape = |w: &str, h: &str| num(item, h) / num(item, w);
+            assert!(
+                (shape("shownWidth", "shownHeight") - shape("naturalWidth", "naturalHeight")).abs()
+                    < 0.01,
+                "{id}: not displayed in its shape: {item}"
             );
             if item["tag"] == "img" {
                 assert_eq!(item["complete"], true, "{id}: image not loaded: {item}");
@@ -639,8 +652,17 @@ fn check_figures(result: &Value, stems: &[&str], report: &Path) {
                 );
                 // The SVG beside it looks the same.
                 if item.get("svg").is_some() {
-                    assert_eq!(item["svgWidth"], item["naturalWidth"], "{id}: {item}");
-                    assert_eq!(item["svgHeight"], item["naturalHeight"], "{id}: {item}");
+                    // The PNG has two pixels per CSS pixel of its SVG.
+                    assert_eq!(
+                        2.0 * num(item, "svgWidth"),
+                        num(item, "naturalWidth"),
+                        "{id}: {item}"
+                    );
+                    assert_eq!(
+                        2.0 * num(item, "svgHeight"),
+                        num(item, "naturalHeight"),
+                        "{id}: {item}"
+                    );
                     let corr = num(item, "correlation");
                     let diff = num(item, "meanAbsDiff");
                     eprintln!("{id}: PNG vs SVG correlation {corr:.4}, mean |Δink| {diff:.4}");

@@ -200,8 +200,9 @@ fn compare_writes_a_latex_table_matching_its_json_and_figures_at_the_width_asked
                 svg.contains(&format!("width=\"{w}\" height=\"{h}\"")),
                 "{stem}"
             );
+            // The PNG: two pixels per CSS pixel (for slides and high-density screens).
             let (pw, ph, _) = common::decode_png(&path.with_extension("png"));
-            assert_eq!((pw, ph), (w, h), "{stem}");
+            assert_eq!((pw, ph), (2 * w, 2 * h), "{stem}");
             // The PDF page: the same size at 72 points to 96 pixels.
             let pdf = lopdf::Document::load(path.with_extension("pdf")).unwrap();
             let pages = pdf.get_pages();

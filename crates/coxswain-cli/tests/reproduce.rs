@@ -9,7 +9,7 @@ use std::process::Command;
 
 use serde_json::Value;
 
-use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size, rasterize};
+use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size, png_size, rasterize};
 use coxswain_cli::output::format_significant;
 
 fn json(path: &Path) -> Value {
@@ -137,11 +137,15 @@ fn reproduce_writes_every_file_consistently() {
         assert_eq!(root.attribute("width"), Some(size.0.to_string().as_str()));
         assert_eq!(root.attribute("height"), Some(size.1.to_string().as_str()));
 
+        // The PNG has two pixels per CSS pixel of the SVG (for slides and high-density
+        // screens): a 7-in figure is 1344 px wide, a 3.5-in one 672.
         let (width, height, pixels) = common::decode_png(&figures.join(format!("{stem}.png")));
-        assert_eq!((width, height), size, "{stem}");
+        assert_eq!((width, height), png_size(size), "{stem}");
+        assert_eq!(width, 2 * size.0, "{stem}");
+        assert!(width >= 650, "{stem}");
         assert!(pixels.iter().any(|&b| b != 255), "{stem} is not blank");
         let again = rasterize(&svg).unwrap();
-        assert_eq!((again.width, again.height), size, "{stem}");
+        assert_eq!((again.width, again.height), png_size(size), "{stem}");
         assert!(
             again.data == pixels,
             "{stem}.png differs from {stem}.svg rendered again"

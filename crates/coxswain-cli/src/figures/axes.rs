@@ -218,6 +218,44 @@ impl Axis {
         }
     }
 
+    /// The same range with fewer major ticks: the next coarser step (1, 2, 5 × 10ⁿ; on a log
+    /// axis every second, fifth, tenth … decade), or `None` if that would leave fewer than two.
+    pub(crate) fn coarser(&self) -> Option<Axis> {
+        match self.scale {
+            Scale::Linear { step } => {
+                // 1 → 2, 2 → 5, 5 → 10 (× the power of ten).
+                let next = step * if mantissa(step) == 2.0 { 2.5 } else { 2.0 };
+                let ticks = multiples(self.lo, self.hi, next);
+                (ticks.len() >= 2).then(|| {
+                    let minor_step = next / if mantissa(next) == 2.0 { 4.0 } else { 5.0 };
+                    Axis {
+                        ticks,
+                        minor: multiples(self.lo, self.hi, minor_step),
+                        scale: Scale::Linear { step: next },
+                        ..self.clone()
+                    }
+                })
+            }
+            Scale::Log => {
+                let every = match self.ticks.as_slice() {
+                    [a, b, ..] => (b - a).round() as i32,
+                    _ => return None,
+                };
+                let next = every * 2;
+                let (lo, hi) = (self.lo.round() as i32, self.hi.round() as i32);
+                let ticks: Vec<f64> = (lo..=hi)
+                    .filter(|e| (e - lo) % next == 0)
+                    .map(f64::from)
+                    .collect();
+                (ticks.len() >= 2).then(|| Axis {
+                    ticks,
+                    minor: (lo..=hi).map(f64::from).collect(),
+                    ..self.clone()
+                })
+            }
+        }
+    }
+
     /// Where `v` lies on the axis: 0 at `lo`, 1 at `hi` (0.5 for an empty range or a
     /// non-finite value).
     pub(crate) fn fraction(&self, v: f64) -> f64 {

@@ -2,10 +2,20 @@
 //! and its drawing into an SVG [`Scene`]: the layout of the title, the legend rows and the
 //! panels, then per panel the grid lines, the series clipped to the plotting area, the marks,
 //! the frame, the tick labels and the axis labels.
+//!
+//! **Every width lays out** (`--figure-width` from 2 to 20 in): the text keeps its size while
+//! the panels shrink, so the layout makes room instead. Side-by-side panels are stacked into one
+//! column when a column would be narrower than [`MIN_COLUMN`]; an axis keeps only the ticks its
+//! labels have room for; titles, captions, axis labels and notes shrink a little, then wrap,
+//! then are shortened (`fit.rs`); point labels are placed clear of the curves and of each other
+//! (`place.rs`). The text boxes of every figure are checked against their panels at paper widths
+//! (`layout_tests.rs`).
 
 use super::axes::{Axis, equalize, quantity as axes_quantity, split_unit};
+use super::fit::{Fitted, fit, shorten, thin_ticks};
 use super::font::cap_height;
-use super::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_width};
+use super::place::{COVERS, Obstacles, place};
+use super::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, text_box, text_width};
 
 /// The colour of text, axes and reference curves.
 pub(crate) const INK: Rgb = Rgb::hex(0x111111);
@@ -28,6 +38,15 @@ const X_LABEL_AREA: f64 = 50.0;
 const PLOT_MARGIN_RIGHT: f64 = 20.0;
 const PLOT_MARGIN_TOP: f64 = 6.0;
 const PLOT_MARGIN_BOTTOM: f64 = 6.0;
+/// The narrowest column (drawing units: 220 px, 2.3 in) of side-by-side panels; a figure
+/// whose columns would be narrower stacks its panels into one column.
+const MIN_COLUMN: f64 = 330.0;
+/// The lowest plotting area (drawing units: 127 px, 1.3 in) a figure's height allows for.
+const MIN_PLOT_HEIGHT: f64 = 190.0;
+/// The room kept between a text and the edge of its panel or figure.
+const TEXT_MARGIN: f64 = 6.0;
+/// The gap kept between neighbouring tick labels along an axis.
+const TICK_GAP: f64 = 10.0;
 /// The narrowest room left of a plotting area for its tick labels and axis label.
 const Y_LABEL_MIN: f64 = 60.0;
 /// The room usually left of a plotting area (for the decimation, before the layout).
@@ -97,6 +116,7 @@ pub(crate) enum Mark {
         x: f64,
         y: f64,
     },
+    /// A label for the point (x, y), drawn beside it where it touches nothing else.
     Label {
         x: f64,
         y: f64,
@@ -178,34 +198,61 @@ fn style(size: f64) -> TextStyle {
     TextStyle::new(size, INK)
 }
 
+/// The columns (fractions of the width) a figure `width` units wide lays its panels out in:
+/// `col_fracs`, or one column if a column would be narrower than [`MIN_COLUMN`].
+pub(crate) fn layout_columns(width: f64, col_fracs: &[f64]) -> Vec<f64> {
+    let narrowest = col_fracs.iter().copied().fold(f64::INFINITY, f64::min);
+    if col_fracs.len() > 1 && narrowest * width < MIN_COLUMN {
+        vec![1.0]
+    } else {
+        col_fracs.to_vec()
+    }
+}
+
 /// The figure as an SVG document.
 pub(crate) fn draw(fig: &Figure) -> String {
+    draw_scene(fig).finish(&fig.heading, &fig.caption)
+}
+
+/// The figure drawn into a scene (which knows where every text went).
+pub(crate) fn draw_scene(fig: &Figure) -> Scene {
     let (w, h) = (f64::from(fig.size.0), f64::from(fig.size.1));
     let mut scene = Scene::scaled(fig.size.0, fig.size.1, fig.px, &fig.stem);
-    // The title's font shrinks (to 60 % at most) where the figure is too narrow for it.
-    let room = w - 2.0 * OUTER_MARGIN;
-    let natural = text_width(&fig.heading, &style(TITLE_FONT));
-    let title_font = if natural > room {
-        (TITLE_FONT * room / natural).max(TITLE_FONT * 0.6)
-    } else {
-        TITLE_FONT
-    };
-    scene.text(
-        w / 2.0,
-        OUTER_MARGIN + 6.0 + cap_height(TITLE_FONT),
+    // The title shrinks, then wraps, where the figure is too narrow for it.
+    let room = w - 2.0 * (OUTER_MARGIN + TEXT_MARGIN);
+    let title = fit(
         &fig.heading,
-        &style(title_font).anchor(Anchor::Middle),
+        &style(TITLE_FONT).anchor(Anchor::Middle),
+        room,
+        2,
+        0.6,
     );
-    let legend_top = OUTER_MARGIN + TITLE_HEIGHT;
+    let first = OUTER_MARGIN + 6.0 + cap_height(title.style.size);
+    for (i, line) in title.lines.iter().enumerate() {
+        scene.text(
+            w / 2.0,
+            first + i as f64 * title.line_height(),
+            line,
+            &title.style,
+        );
+    }
+    let extra = (title.lines.len() - 1) as f64 * title.line_height();
+    let legend_top = OUTER_MARGIN + TITLE_HEIGHT + extra;
     let rows = draw_legend(&mut scene, &fig.legend, legend_top, w);
     let grid_top = legend_top + rows as f64 * LEGEND_ROW + 4.0;
     let (grid_left, grid_right, grid_bottom) = (OUTER_MARGIN, w - OUTER_MARGIN, h - OUTER_MARGIN);
     let grid_w = grid_right - grid_left;
-    let row_h = (grid_bottom - grid_top) / fig.rows.max(1) as f64;
-    let cols = fig.col_fracs.len().max(1);
+    let fracs = layout_columns(w, &fig.col_fracs);
+    let cols = fracs.len().max(1);
+    let grid_rows = if cols < fig.col_fracs.len() {
+        fig.panels.len()
+    } else {
+        fig.rows
+    };
+    let row_h = (grid_bottom - grid_top) / grid_rows.max(1) as f64;
     let mut edges = vec![grid_left];
     let mut acc = 0.0;
-    for (c, frac) in fig.col_fracs.iter().enumerate() {
+    for (c, frac) in fracs.iter().enumerate() {
         acc += frac;
         edges.push(if c + 1 == cols {
             grid_right
@@ -227,9 +274,11 @@ pub(crate) fn draw(fig: &Figure) -> String {
             top: grid_top + row_h * r as f64,
             bottom: grid_top + row_h * (r + 1) as f64,
         };
+        scene.begin_region((cell.left, cell.top, cell.right, cell.bottom));
         draw_panel(&mut scene, panel, &cell, y_areas[c]);
+        scene.end_region();
     }
-    scene.finish(&fig.heading, &fig.caption)
+    scene
 }
 
 /// The room a y axis needs left of the plotting area: its widest tick label, the axis label
@@ -266,15 +315,21 @@ fn legend_layout(widths: &[f64], width: f64) -> Vec<Vec<usize>> {
 }
 
 /// The height (drawing units) of a figure `width` units wide whose legend shows `labels`
-/// (math markup), with `rows` rows of panels, each with a caption if `captions`, whose
-/// plotting areas are `plot_ratio × width` high.
+/// (math markup), with `rows` rows of panels in the columns `col_fracs` (stacked into one
+/// where [`layout_columns`] says), each with a caption if `captions`, whose plotting areas are
+/// `plot_ratio × width` high (at least [`MIN_PLOT_HEIGHT`]).
 pub(crate) fn figure_height(
     width: f64,
     labels: &[&str],
-    rows: usize,
+    (rows, col_fracs): (usize, &[f64]),
     captions: bool,
     plot_ratio: f64,
 ) -> f64 {
+    let rows = if layout_columns(width, col_fracs).len() < col_fracs.len() {
+        rows * col_fracs.len()
+    } else {
+        rows
+    };
     let label_style = style(LEGEND_FONT);
     let widths: Vec<f64> = labels
         .iter()
@@ -282,7 +337,8 @@ pub(crate) fn figure_height(
         .collect();
     let legend_rows = legend_layout(&widths, width).len() as f64;
     let caption = if captions { CAPTION_HEIGHT } else { 0.0 };
-    let row = X_LABEL_AREA + PLOT_MARGIN_TOP + PLOT_MARGIN_BOTTOM + caption + plot_ratio * width;
+    let plot = (plot_ratio * width).max(MIN_PLOT_HEIGHT);
+    let row = X_LABEL_AREA + PLOT_MARGIN_TOP + PLOT_MARGIN_BOTTOM + caption + plot;
     2.0 * OUTER_MARGIN + TITLE_HEIGHT + LEGEND_ROW * legend_rows + 4.0 + rows as f64 * row
 }
 
@@ -290,9 +346,16 @@ pub(crate) fn figure_height(
 /// it; returns the number of rows.
 fn draw_legend(scene: &mut Scene, entries: &[LegendEntry], top: f64, width: f64) -> usize {
     let label_style = style(LEGEND_FONT);
+    // A label too long for a row of its own is shortened.
+    let room = width - 2.0 * OUTER_MARGIN - LEGEND_SAMPLE - LEGEND_GAP;
+    let labels: Vec<String> = entries
+        .iter()
+        .map(|e| shorten(&e.label, &label_style.markup(e.markup), room))
+        .collect();
     let widths: Vec<f64> = entries
         .iter()
-        .map(|e| LEGEND_SAMPLE + LEGEND_GAP + text_width(&e.label, &label_style.markup(e.markup)))
+        .zip(&labels)
+        .map(|(e, l)| LEGEND_SAMPLE + LEGEND_GAP + text_width(l, &label_style.markup(e.markup)))
         .collect();
     let rows = legend_layout(&widths, width);
     for (r, row) in rows.iter().enumerate() {
@@ -315,7 +378,7 @@ fn draw_legend(scene: &mut Scene, entries: &[LegendEntry], top: f64, width: f64)
             scene.text(
                 x + LEGEND_SAMPLE + LEGEND_GAP,
                 cy + cap_height(LEGEND_FONT) / 2.0,
-                &entry.label,
+                &labels[i],
                 &label_style.markup(entry.markup),
             );
             scene.end_group();
@@ -364,18 +427,23 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
         bottom: cell.bottom - X_LABEL_AREA - PLOT_MARGIN_BOTTOM,
     };
     if !panel.caption.is_empty() {
-        let caption = style(CAPTION_FONT).anchor(Anchor::Middle);
-        let half = text_width(&panel.caption, &caption) / 2.0;
-        let centre = ((plot.left + plot.right) / 2.0)
-            .min(cell.right - half)
-            .max(cell.left + half);
-        scene.text(
-            centre,
-            cell.top + 6.0 + cap_height(CAPTION_FONT),
+        let caption = fit(
             &panel.caption,
-            &caption,
+            &style(CAPTION_FONT).anchor(Anchor::Middle),
+            cell.right - cell.left - 2.0 * TEXT_MARGIN,
+            2,
+            0.7,
         );
-        plot.top += CAPTION_HEIGHT;
+        let half = widest(&caption) / 2.0;
+        let centre = ((plot.left + plot.right) / 2.0)
+            .min(cell.right - TEXT_MARGIN - half)
+            .max(cell.left + TEXT_MARGIN + half);
+        let first = cell.top + 6.0 + cap_height(caption.style.size);
+        for (i, line) in caption.lines.iter().enumerate() {
+            let y = first + i as f64 * caption.line_height();
+            scene.text(centre, y, line, &caption.style);
+        }
+        plot.top += CAPTION_HEIGHT + (caption.lines.len() - 1) as f64 * caption.line_height();
     }
     let size = (plot.right - plot.left, plot.bottom - plot.top);
     let (xa, ya) = if panel.equal_aspect {
@@ -383,6 +451,18 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
     } else {
         (panel.x.clone(), panel.y.clone())
     };
+    // Only the ticks whose labels have room.
+    let tick = style(TICK_FONT).markup(Markup::Plain);
+    let xa = thin_ticks(&xa, size.0, |s| text_width(s, &tick), TICK_GAP);
+    let ya = thin_ticks(
+        &ya,
+        size.1,
+        |s| {
+            let b = text_box(0.0, 0.0, s, &tick);
+            b.bottom - b.top
+        },
+        TICK_GAP / 2.0,
+    );
     let frame = Frame {
         plot,
         x: &xa,
@@ -416,7 +496,8 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
         }
     }
 
-    // Series and marks, clipped to the plotting area.
+    // Series and marks, clipped to the plotting area; what point labels must keep clear of.
+    let mut obstacles = Obstacles::default();
     scene.begin_clip(
         plot.left,
         plot.top,
@@ -428,6 +509,7 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
         for segment in &series.segments {
             let points: Vec<(f64, f64)> = segment.iter().map(|&p| frame.point(p)).collect();
             scene.polyline(&points, &series.stroke);
+            obstacles.add_curve(&points);
         }
         scene.end_group();
     }
@@ -445,55 +527,53 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
                     .map(|p| frame.point(p))
                     .collect();
                 draw_ship(scene, &outline, *color);
+                obstacles.boxes.push(bounding_box(&outline));
             }
             Mark::Dot { x, y } => {
                 let (px, py) = frame.point((*x, *y));
                 scene.circle(px, py, 4.0, INK);
+                obstacles
+                    .boxes
+                    .push((px - 4.0, py - 4.0, px + 4.0, py + 4.0));
             }
             Mark::Label { .. } => {}
         }
     }
     scene.end_group();
-    let label = style(TICK_FONT).anchor(Anchor::Middle);
-    for mark in &panel.marks {
-        if let Mark::Label { x, y, text } = mark {
-            let (px, py) = frame.point((*x, *y));
-            let half = text_width(text, &label) / 2.0;
-            scene.text(
-                px.clamp(plot.left + half, (plot.right - half).max(plot.left + half)),
-                py.clamp(plot.top + 10.0, plot.bottom - 4.0) + cap_height(TICK_FONT) / 2.0,
-                text,
-                &label,
-            );
-        }
-    }
+    draw_point_labels(scene, panel, &frame, &mut obstacles);
     let note = style(NOTE_FONT).markup(Markup::Plain);
+    let note_room = plot.right - plot.left - 16.0;
     if !panel.has_runs() {
+        let muted = TextStyle {
+            color: MUTED,
+            ..note.anchor(Anchor::Middle)
+        };
         scene.text(
             (plot.left + plot.right) / 2.0,
             (plot.top + plot.bottom) / 2.0,
-            "no run recorded these signals",
-            &TextStyle {
-                color: MUTED,
-                ..note.anchor(Anchor::Middle)
-            },
+            &shorten("no run recorded these signals", &muted, note_room),
+            &muted,
         );
     } else if !panel.missing.is_empty() {
+        let muted = TextStyle {
+            color: MUTED,
+            ..note.anchor(Anchor::End)
+        };
         scene.text(
             plot.right - 8.0,
             plot.top + 8.0 + cap_height(NOTE_FONT),
-            &format!("not recorded by {}", panel.missing.join(", ")),
-            &TextStyle {
-                color: MUTED,
-                ..note.anchor(Anchor::End)
-            },
+            &shorten(
+                &format!("not recorded by {}", panel.missing.join(", ")),
+                &muted,
+                note_room,
+            ),
+            &muted,
         );
     }
 
     // Frame, tick marks, tick labels, axis labels.
     let ink = Stroke::solid(INK, 1.0);
     scene.rect(left, top, right - left, bottom - top, None, Some(&ink));
-    let tick = style(TICK_FONT).markup(Markup::Plain);
     for &v in &xa.ticks {
         let x = crisp(frame.px(v));
         scene.line(x, bottom, x, bottom + 5.0, &ink);
@@ -516,18 +596,98 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
     }
     draw_overflow(scene, panel, &frame, &xa, &ya);
     let desc = style(DESC_FONT).anchor(Anchor::Middle);
+    let x_title = fit(&xa.title(), &desc, plot.right - plot.left, 1, 0.7);
     scene.text(
         (plot.left + plot.right) / 2.0,
         plot.bottom + 46.0,
-        &xa.title(),
-        &desc,
+        &x_title.lines[0],
+        &x_title.style,
     );
+    let y_title = fit(&ya.title(), &desc, plot.bottom - plot.top, 1, 0.7);
     scene.text(
-        cell.left + 4.0 + 0.76 * DESC_FONT,
+        cell.left + 4.0 + 0.76 * y_title.style.size,
         (plot.top + plot.bottom) / 2.0,
-        &ya.title(),
-        &desc.rotate(-90.0),
+        &y_title.lines[0],
+        &y_title.style.rotate(-90.0),
     );
+}
+
+/// The widest line of a fitted text.
+fn widest(f: &Fitted) -> f64 {
+    f.lines
+        .iter()
+        .map(|l| text_width(l, &f.style))
+        .fold(0.0, f64::max)
+}
+
+/// The box (left, top, right, bottom) of some points.
+fn bounding_box(points: &[(f64, f64)]) -> (f64, f64, f64, f64) {
+    points.iter().fold(
+        (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ),
+        |(l, t, r, b), &(x, y)| (l.min(x), t.min(y), r.max(x), b.max(y)),
+    )
+}
+
+/// The panel's point labels, each beside its point (away from the plot's centre if there is
+/// room), clear of the curves, the marks and the labels placed before it.
+fn draw_point_labels(
+    scene: &mut Scene,
+    panel: &Panel,
+    frame: &Frame<'_>,
+    obstacles: &mut Obstacles,
+) {
+    let plot = &frame.plot;
+    let label = style(TICK_FONT).anchor(Anchor::Middle);
+    let centre = (
+        (plot.left + plot.right) / 2.0,
+        (plot.top + plot.bottom) / 2.0,
+    );
+    for mark in &panel.marks {
+        let Mark::Label { x, y, text } = mark else {
+            continue;
+        };
+        let (px, py) = frame.point((*x, *y));
+        let away = (px - centre.0, py - centre.1);
+        let preferred = if away.0.hypot(away.1) > 1.0 {
+            away
+        } else {
+            (0.0, -1.0)
+        };
+        let bounds = (
+            plot.left + 2.0,
+            plot.top + 2.0,
+            plot.right - 2.0,
+            plot.bottom - 2.0,
+        );
+        // At full size, else smaller; a label that would cover another (or a mark) even then
+        // is left out (the caption lists the instants).
+        for scale in [1.0, 0.8] {
+            let label = TextStyle {
+                size: TICK_FONT * scale,
+                ..label
+            };
+            let b = text_box(0.0, 0.0, text, &label);
+            let (w, h) = (b.right - b.left, b.bottom - b.top);
+            let Some(((cx, cy), hits)) = place((px, py), (w, h), preferred, bounds, obstacles, 2.5)
+            else {
+                continue;
+            };
+            if hits >= COVERS {
+                continue;
+            }
+            // The baseline that puts the ink's box centre at cy.
+            scene.text(cx, cy - (b.bottom + b.top) / 2.0, text, &label);
+            obstacles
+                .boxes
+                .push((cx - w / 2.0, cy - h / 2.0, cx + w / 2.0, cy + h / 2.0));
+            break;
+        }
+    }
 }
 
 /// The marks of a clipped axis: on the edge a run leaves, a triangle in its colour pointing out
@@ -561,11 +721,15 @@ fn draw_overflow(scene: &mut Scene, panel: &Panel, frame: &Frame<'_>, xa: &Axis,
         }
         let (_, unit) = split_unit(&ya.label);
         let (time, time_unit) = split_unit(&xa.label);
-        let text = format!(
-            "off scale: {} at {time} = {} {time_unit}",
-            axes_quantity(furthest.y, unit),
-            short(furthest.x)
-        );
+        let value = format!("off scale: {}", axes_quantity(furthest.y, unit));
+        let full = format!("{value} at {time} = {} {time_unit}", short(furthest.x));
+        let room = plot.right - plot.left - 8.0;
+        // Without its time where the panel is too narrow for it.
+        let text = if text_width(&full, &note) <= room {
+            full
+        } else {
+            shorten(&value, &note, room)
+        };
         let width = text_width(&text, &note);
         let x = (frame.px(furthest.x) + size)
             .min(plot.right - 4.0 - width)

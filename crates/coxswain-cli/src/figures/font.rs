@@ -60,6 +60,25 @@ pub(crate) fn advance(text: &str, size: f64) -> f64 {
     units / m.units_per_em * size
 }
 
+/// How far the ink of `text` set at `size` px reaches above and below its baseline (px, both
+/// positive for ink above and below): from the glyphs' bounding boxes, so a box from it holds
+/// every glyph drawn. Characters without ink (spaces) add nothing; a text without ink has none.
+pub(crate) fn ink_extent(text: &str, size: f64) -> (f64, f64) {
+    let m = metrics();
+    let (mut above, mut below) = (0f64, 0f64);
+    for c in text.chars() {
+        if let Some(b) = m
+            .face
+            .glyph_index(c)
+            .and_then(|g| m.face.glyph_bounding_box(g))
+        {
+            above = above.max(f64::from(b.y_max));
+            below = below.max(-f64::from(b.y_min));
+        }
+    }
+    (above / m.units_per_em * size, below / m.units_per_em * size)
+}
+
 /// The height (px) of the capital letters at `size` px: a baseline this far below a point
 /// centres capitals on it.
 pub(crate) fn cap_height(size: f64) -> f64 {

@@ -2,7 +2,9 @@
 //! velocities): their panels, titles, captions and legends, and how they are named.
 
 use super::data::{Run, Runs};
-use super::draw::{Figure, LegendEntry, Panel, Symbol, figure_height, plot_columns};
+use super::draw::{
+    Figure, LegendEntry, Panel, Symbol, figure_height, layout_columns, plot_columns,
+};
 use super::numbers::{mean, peak, per_run, rms_difference};
 use super::panels::{
     OUTLINE_TIMES, estimate_panel, log_panel, paths_panel, reference_stroke, time_panel,
@@ -82,6 +84,15 @@ impl Kind {
         }
     }
 
+    /// The columns of panels, as fractions of the width (the figures of a whole run beside its
+    /// last part have two).
+    pub(crate) fn columns(self) -> &'static [f64] {
+        match self {
+            Kind::Errors | Kind::Inputs | Kind::Velocities => &[0.58, 0.42],
+            _ => &[1.0],
+        }
+    }
+
     /// The rows of panels, and the height of a plotting area as a fraction of the width.
     fn grid(self) -> (usize, f64) {
         match self {
@@ -112,7 +123,7 @@ impl Kind {
         let units_h = figure_height(
             units_w,
             &self.nominal_legend(),
-            rows,
+            (rows, self.columns()),
             self != Kind::Paths,
             ratio,
         );
@@ -215,9 +226,11 @@ pub(crate) fn build(
     let zoom = runs.zoom_window();
     let zoom_len = format!("{:.0} s", zoom.1 - zoom.0);
     let wide = plot_columns(size.0, 1.0);
-    let left = plot_columns(size.0, 0.58);
-    let right = plot_columns(size.0, 0.42);
-    let two_cols = vec![0.58, 0.42];
+    let two_cols = kind.columns().to_vec();
+    // The decimation follows the columns as laid out (one, if stacked).
+    let laid_out = layout_columns(f64::from(size.0), &two_cols);
+    let left = plot_columns(size.0, laid_out[0]);
+    let right = plot_columns(size.0, laid_out[laid_out.len() - 1]);
     let labels = runs.labels();
     let all = join_labels(&labels);
     let first = labels.first().copied().unwrap_or("");
@@ -574,6 +587,11 @@ pub(crate) fn build(
         })
         .collect();
     legend.extend(extras);
+    debug_assert_eq!(
+        col_fracs,
+        kind.columns(),
+        "Kind::columns lists {kind:?}'s columns"
+    );
     let title = naming.title(kind);
     Some(Figure {
         stem: naming.stem(kind),

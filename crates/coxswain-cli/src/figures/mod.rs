@@ -17,14 +17,18 @@
 pub(crate) mod axes;
 pub(crate) mod data;
 mod draw;
+mod fit;
 pub(crate) mod font;
 mod kinds;
 mod numbers;
 mod panels;
+mod place;
 pub(crate) mod render;
 pub(crate) mod scene;
 pub mod size;
 
+#[cfg(test)]
+mod layout_tests;
 #[cfg(test)]
 pub(crate) mod tests;
 
@@ -35,7 +39,7 @@ use rayon::prelude::*;
 
 pub use data::FigureRun;
 pub use kinds::Naming;
-pub use render::{Rgba, rasterize};
+pub use render::{PNG_SCALE, Rgba, rasterize};
 pub use size::{FigureArgs, FigureWidth};
 
 use crate::trace::Trace;
@@ -80,14 +84,20 @@ pub const REPRODUCE_STEMS: [&str; 14] = [
     "fig14-case2-velocities",
 ];
 
-/// The pixel size (width, height) of the figure with file stem `stem` (a paper stem such as
-/// `fig01-case1-paths` or a plain one such as `paths`) at its default width, PNG and SVG
-/// alike (the SVG's `width` and `height`; the PDF page at 96 pixels to the inch).
+/// The size (width, height) in CSS pixels of the figure with file stem `stem` (a paper stem
+/// such as `fig01-case1-paths` or a plain one such as `paths`) at its default width: the SVG's
+/// `width` and `height`, and the PDF page at 96 pixels to the inch. The PNG has
+/// [`PNG_SCALE`] times as many pixels each way ([`png_size`]).
 pub fn figure_size(stem: &str) -> Option<(u32, u32)> {
     figure_size_at(stem, None)
 }
 
-/// The pixel size of the figure `stem` drawn `width` wide (`None`: its default width).
+/// The PNG's pixel size of a figure of CSS size `size` (see [`figure_size`]).
+pub fn png_size(size: (u32, u32)) -> (u32, u32) {
+    (size.0 * PNG_SCALE, size.1 * PNG_SCALE)
+}
+
+/// The CSS pixel size of the figure `stem` drawn `width` wide (`None`: its default width).
 pub fn figure_size_at(stem: &str, width: Option<FigureWidth>) -> Option<(u32, u32)> {
     kinds::KINDS
         .into_iter()

@@ -274,7 +274,6 @@ pub(crate) fn paths_panel(runs: &Runs<'_>) -> (Panel, f64) {
     let tolerance = span / 1500.0;
     // About 35 px long on the drawing: big enough to show the heading.
     let ship_length = (span / 20.0).round().max(1.0);
-    let centre = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
 
     let mut series: Vec<Series> = paths
         .iter()
@@ -325,17 +324,10 @@ pub(crate) fn paths_panel(runs: &Runs<'_>) -> (Panel, f64) {
             let (x, y) = (xs[i], ys[i]);
             if x.is_finite() && y.is_finite() {
                 marks.push(Mark::Dot { x, y });
-                let (dx, dy) = (x - centre.0, y - centre.1);
-                let d = dx.hypot(dy);
-                let (ux, uy) = if d > span * 1e-3 {
-                    (dx / d, dy / d)
-                } else {
-                    (0.0, 1.0)
-                };
-                let off = span * 0.075;
+                // Placed beside the dot when drawn, clear of the paths and the other labels.
                 marks.push(Mark::Label {
-                    x: x + ux * off,
-                    y: y + uy * off,
+                    x,
+                    y,
                     text: format!("t = {t:.0} s"),
                 });
             }

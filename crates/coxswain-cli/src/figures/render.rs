@@ -3,6 +3,10 @@
 //!
 //! The font database holds the embedded DejaVu Sans and nothing else (no system fonts are
 //! looked up), so the PNG and the PDF come out the same on every machine.
+//!
+//! The PNG has [`PNG_SCALE`] pixels for each CSS pixel of the picture (a 7-in figure, 672 CSS
+//! pixels, is 1344 pixels wide), sharp on slides and high-density screens; the SVG and the PDF
+//! keep the printed size.
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
@@ -17,6 +21,9 @@ use crate::output::write_atomic;
 /// The resolution the PDF page assumes for the picture's pixels: CSS pixels, 96 per inch, so a
 /// 1200 px wide figure is a page 12.5 in (317.5 mm) wide.
 const PDF_DPI: f32 = 96.0;
+
+/// PNG pixels per CSS pixel of a picture (per 1/96 in): 2.
+pub const PNG_SCALE: u32 = 2;
 
 /// The font database: the embedded font only.
 fn font_database() -> Arc<fontdb::Database> {
@@ -44,14 +51,15 @@ fn parse(svg: &str) -> Result<usvg::Tree> {
 
 fn rasterize_tree(tree: &usvg::Tree) -> Result<tiny_skia::Pixmap> {
     let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| {
-        anyhow!(
-            "cannot allocate a {}×{} picture",
-            size.width(),
-            size.height()
-        )
-    })?;
-    resvg::render(tree, tiny_skia::Transform::identity(), &mut pixmap.as_mut());
+    let (w, h) = (size.width() * PNG_SCALE, size.height() * PNG_SCALE);
+    let mut pixmap =
+        tiny_skia::Pixmap::new(w, h).ok_or_else(|| anyhow!("cannot allocate a {w}×{h} picture"))?;
+    let scale = PNG_SCALE as f32;
+    resvg::render(
+        tree,
+        tiny_skia::Transform::from_scale(scale, scale),
+        &mut pixmap.as_mut(),
+    );
     Ok(pixmap)
 }
 
@@ -68,7 +76,8 @@ pub struct Rgba {
 }
 
 /// Renders an SVG document as the PNG files of the figures and plots are rendered: resvg with
-/// the embedded font only. (The figures' PNG files hold exactly these pixels.)
+/// the embedded font only, [`PNG_SCALE`] pixels per CSS pixel of the document's size. (The
+/// figures' PNG files hold exactly these pixels.)
 pub fn rasterize(svg: &str) -> Result<Rgba> {
     let pixmap = rasterize_tree(&parse(svg)?)?;
     Ok(Rgba {

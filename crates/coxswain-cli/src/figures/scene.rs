@@ -7,7 +7,7 @@
 
 use std::fmt::Write as _;
 
-use super::font::{FAMILY, HAT, SCRIPT_SCALE, advance, hat_shifts};
+use super::font::{FAMILY, HAT, SCRIPT_SCALE, advance, hat_shifts, ink_extent};
 
 /// An opaque colour.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -201,6 +201,88 @@ pub(crate) fn text_width(text: &str, style: &TextStyle) -> f64 {
         .sum()
 }
 
+/// How far the ink of `text` in `style` reaches above and below its baseline (drawing units),
+/// subscripts lowered as [`Scene::text`] draws them and hats raised.
+fn vertical_extent(text: &str, style: &TextStyle) -> (f64, f64) {
+    let size = style.size;
+    pieces(text, style.markup)
+        .iter()
+        .map(|p| match p {
+            Piece::Text(s) => ink_extent(s, size),
+            Piece::Subscript(s) => {
+                let (a, b) = ink_extent(s, size * SCRIPT_SCALE);
+                (a - SUBSCRIPT_DROP * size, b + SUBSCRIPT_DROP * size)
+            }
+            // The hatted capital's ink (Â) bounds a letter with its hat.
+            Piece::Hat(c) => {
+                let (a, b) = ink_extent(&c.to_string(), size);
+                (a.max(ink_extent("\u{C2}", size).0), b)
+            }
+        })
+        .fold((0.0, 0.0), |(a, b), (x, y)| {
+            (f64::max(a, x), f64::max(b, y))
+        })
+}
+
+/// How far a subscript's baseline lies below the text's, as a fraction of the text's size.
+const SUBSCRIPT_DROP: f64 = 0.22;
+
+/// The box a drawn text's ink lies in (drawing units, y down), for checking a layout.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TextBox {
+    pub text: String,
+    pub left: f64,
+    pub top: f64,
+    pub right: f64,
+    pub bottom: f64,
+    /// The region (see [`Scene::begin_region`]) the text was drawn in, by index.
+    pub region: Option<usize>,
+}
+
+impl TextBox {
+    /// Whether the two boxes share more than `slack` units in both directions.
+    // Read by the layout tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) fn overlaps(&self, other: &TextBox, slack: f64) -> bool {
+        self.left + slack < other.right
+            && other.left + slack < self.right
+            && self.top + slack < other.bottom
+            && other.top + slack < self.bottom
+    }
+}
+
+/// A rectangle of the picture (drawing units): left, top, right, bottom.
+pub(crate) type Region = (f64, f64, f64, f64);
+
+/// The box of `text` drawn with its anchor at (x, y) in `style`.
+pub(crate) fn text_box(x: f64, y: f64, text: &str, style: &TextStyle) -> TextBox {
+    let w = text_width(text, style);
+    let start = match style.anchor {
+        Anchor::Start => 0.0,
+        Anchor::Middle => -w / 2.0,
+        Anchor::End => -w,
+    };
+    let (above, below) = vertical_extent(text, style);
+    let (s, c) = style.rotate.to_radians().sin_cos();
+    let corners = [
+        (start, -above),
+        (start + w, -above),
+        (start, below),
+        (start + w, below),
+    ]
+    .map(|(u, v)| (x + u * c - v * s, y + u * s + v * c));
+    let xs = corners.map(|p| p.0);
+    let ys = corners.map(|p| p.1);
+    TextBox {
+        text: text.to_owned(),
+        left: xs.iter().copied().fold(f64::INFINITY, f64::min),
+        right: xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        top: ys.iter().copied().fold(f64::INFINITY, f64::min),
+        bottom: ys.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        region: None,
+    }
+}
+
 /// How many drawing units make one CSS pixel (1/96 in) of a figure drawn for print: the layout
 /// is done in drawing units (fonts of 15 to 26 units), and the document's `viewBox` maps it onto
 /// its physical size, so that a 7-in figure has 10-px (7.5-pt) tick labels.
@@ -217,6 +299,15 @@ pub(crate) struct Scene {
     body: String,
     clips: usize,
     open_groups: usize,
+    /// The classes of the open groups, innermost last.
+    classes: Vec<String>,
+    /// The extent of every text drawn, in order.
+    texts: Vec<TextBox>,
+    /// The regions declared (panels), and the one texts are drawn in now.
+    regions: Vec<Region>,
+    region: Option<usize>,
+    /// The polylines drawn inside a group of class `series` or `reference`: (class, points).
+    curves: Vec<(String, Vec<(f64, f64)>)>,
 }
 
 impl Scene {
@@ -237,6 +328,11 @@ impl Scene {
             body: String::with_capacity(256 * 1024),
             clips: 0,
             open_groups: 0,
+            classes: Vec::new(),
+            texts: Vec::new(),
+            regions: Vec::new(),
+            region: None,
+            curves: Vec::new(),
         };
         scene.rect(
             0.0,
@@ -307,6 +403,14 @@ impl Scene {
         if points.len() < 2 {
             return;
         }
+        if let Some(class) = self
+            .classes
+            .iter()
+            .rev()
+            .find(|c| *c == "series" || *c == "reference")
+        {
+            self.curves.push((class.clone(), points.to_vec()));
+        }
         let _ = writeln!(
             self.body,
             "<polyline points=\"{}\" fill=\"none\" {} stroke-linejoin=\"round\" \
@@ -348,6 +452,10 @@ impl Scene {
 
     /// `text` with its anchor at x and its baseline at y.
     pub(crate) fn text(&mut self, x: f64, y: f64, text: &str, style: &TextStyle) {
+        self.texts.push(TextBox {
+            region: self.region,
+            ..text_box(x, y, text, style)
+        });
         let pieces = pieces(text, style.markup);
         // Renderers disagree on whether the shifts around a hat count towards the anchor, so
         // such a text is anchored here, at its start (its width known to about a pixel).
@@ -393,7 +501,7 @@ impl Scene {
                         self.body,
                         "<tspan{shift} font-size=\"{}\" baseline-shift=\"{}\">{}</tspan>",
                         num(style.size * SCRIPT_SCALE),
-                        num(-0.22 * style.size),
+                        num(-SUBSCRIPT_DROP * style.size),
                         escape(&s)
                     );
                 }
@@ -426,6 +534,47 @@ impl Scene {
     pub(crate) fn begin_group(&mut self, class: &str) {
         let _ = writeln!(self.body, "<g class=\"{}\">", escape(class));
         self.open_groups += 1;
+        self.classes.push(class.to_owned());
+    }
+
+    /// Texts drawn from now on belong to the region `r` (a panel's cell), until
+    /// [`Scene::end_region`].
+    pub(crate) fn begin_region(&mut self, r: Region) {
+        self.regions.push(r);
+        self.region = Some(self.regions.len() - 1);
+    }
+
+    /// Texts drawn from now on belong to no region (the figure's own: title, legend).
+    pub(crate) fn end_region(&mut self) {
+        self.region = None;
+    }
+
+    /// The size of the picture in drawing units.
+    // Read by the layout tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) fn size(&self) -> (f64, f64) {
+        (f64::from(self.width), f64::from(self.height))
+    }
+
+    /// The extent of every text drawn so far.
+    // Read by the layout tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) fn text_boxes(&self) -> &[TextBox] {
+        &self.texts
+    }
+
+    /// The regions declared so far.
+    // Read by the layout tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) fn regions(&self) -> &[Region] {
+        &self.regions
+    }
+
+    /// The run and reference curves drawn so far (class, points in drawing units).
+    // Read by the layout tests.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(crate) fn curves(&self) -> &[(String, Vec<(f64, f64)>)] {
+        &self.curves
     }
 
     /// Starts a group whose content is clipped to the rectangle.
@@ -442,6 +591,7 @@ impl Scene {
         );
         let _ = writeln!(self.body, "<g clip-path=\"url(#{id})\">");
         self.open_groups += 1;
+        self.classes.push(String::new());
     }
 
     /// Ends the innermost open group.
@@ -449,6 +599,7 @@ impl Scene {
         if self.open_groups > 0 {
             self.body.push_str("</g>\n");
             self.open_groups -= 1;
+            self.classes.pop();
         }
     }
 

@@ -2,11 +2,12 @@
 //! subcommand that draws (`compare`, `reproduce`, `sweep`, `merge`).
 //!
 //! A figure is drawn for a page: its SVG is `width` CSS pixels wide (96 to the inch), its PDF
-//! page as many inches, and its PNG as many pixels. By default each figure takes the width of
-//! a column of a two-column paper (3.5 in) or of the whole text (7 in), as its panels need;
-//! `--figure-width` gives every figure the same width instead. The fonts keep their size
-//! (tick labels 7.5 pt: the layout has 1.5 drawing units per CSS pixel) whatever the width: a narrower
-//! figure has smaller panels, not smaller text.
+//! page as many inches, and its PNG twice as many pixels (`render::PNG_SCALE`). By default
+//! each figure takes the width of a column of a two-column paper (3.5 in) or of the whole text
+//! (7 in), as its panels need; `--figure-width` gives every figure the same width instead. The
+//! fonts keep their size (tick labels 7.5 pt: the layout has 1.5 drawing units per CSS pixel)
+//! whatever the width: a narrower figure has smaller panels, not smaller text, and the layout
+//! makes room (`draw.rs`: stacked panels, fewer ticks, wrapped titles).
 
 use std::fmt;
 use std::str::FromStr;

@@ -80,7 +80,7 @@ pub(crate) fn synthetic_trace(controller: &str, steady: f64, rows: usize) -> Tra
 
 /// A run of a controller that computes no network or observer signals: the synthetic run
 /// without `D_u_hat`, `D_r_hat`, `W_u_norm`, `W_r_norm`, `E_u`, `E_r`.
-fn without_estimates(trace: Trace) -> Trace {
+pub(crate) fn without_estimates(trace: Trace) -> Trace {
     const DROPPED: [&str; 6] = ["D_u_hat", "D_r_hat", "W_u_norm", "W_r_norm", "E_u", "E_r"];
     let kept: Vec<&'static str> = trace
         .names()
@@ -117,9 +117,12 @@ fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
     (info.width, info.height, rgba)
 }
 
-/// Checks the PNG: its size, that it is not blank, and that its pixels are exactly those of its
-/// SVG rendered again.
-fn check_png(png: &Path, svg: &Path, expect: (u32, u32)) {
+/// Checks the PNG: its size (twice the figure's CSS size each way: the PNG is rendered at
+/// `PNG_SCALE` pixels per CSS pixel, for slides and high-density screens), that it is not
+/// blank, and that its pixels are exactly those of its SVG rendered again.
+fn check_png(png: &Path, svg: &Path, css: (u32, u32)) {
+    let expect = (2 * css.0, 2 * css.1);
+    assert_eq!(png_size(css), expect);
     let (w, h, pixels) = decode_png(png);
     assert_eq!((w, h), expect, "{}", png.display());
     let dark = pixels

@@ -16,7 +16,6 @@ use super::stats::{
     metric_info_at, stats_cells,
 };
 use super::table::Manifest;
-use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::data::PALETTE; // the box colours are the figures' run colours
 use crate::figures::font::cap_height;
@@ -24,6 +23,7 @@ use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
+use crate::figures::{FigureWidth, PNG_SCALE};
 
 /// The plot's height in drawing units (1.5 per CSS pixel: 307 px, 3.2 in).
 const H: u32 = 460;
@@ -58,6 +58,8 @@ pub struct PlotInfo {
     pub png_path: PathBuf,
     /// The PDF file (converted from the SVG).
     pub pdf_path: PathBuf,
+    /// The printed width in CSS pixels (the SVG's `width`).
+    pub width_px: u32,
 }
 
 /// The value axis: its ticks with their labels, light grid lines, the 0–1 position of a value
@@ -302,6 +304,7 @@ pub fn render_all(dir: &Path, s: &Summary, width: Option<FigureWidth>) -> Result
             svg_path: files.svg,
             png_path: files.png,
             pdf_path: files.pdf,
+            width_px: width.px(),
         });
     }
     Ok(out)
@@ -318,7 +321,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     let mut o = String::new();
     let _ = write!(
         o,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><link rel=\"icon\" href=\"data:,\"><title>Sweep {name}</title>\n<style>figure{{margin:1.5em 0}}figure svg{{display:block;max-width:none}}figcaption{{max-width:760px;margin-top:.4em}}body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 7px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}</style></head><body>\n<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><link rel=\"icon\" href=\"data:,\"><title>Sweep {name}</title>\n<style>figure{{margin:1.5em 0}}figure svg{{display:block;width:100%;height:auto}}figcaption{{max-width:760px;margin-top:.4em}}body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 7px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}</style></head><body>\n<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
         name = esc(&m.sweep),
         runs = m.runs,
         nv = m.variants.len(),
@@ -390,9 +393,11 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     for p in plots {
         let _ = writeln!(
             o,
-            "<figure id=\"{metric}\">{}<figcaption><strong>{}.</strong> {} Files: \
+            "<figure id=\"{metric}\"><div style=\"max-width:{}px\">{}</div><figcaption><strong>{}.</strong> {} Files: \
              <a href=\"plots/{metric}.svg\">SVG</a>, <a href=\"plots/{metric}.png\">PNG</a>, \
              <a href=\"plots/{metric}.pdf\">PDF</a>.</figcaption></figure>",
+            // The plot fills the column, up to twice its print size (its PNG's pixels).
+            p.width_px * PNG_SCALE,
             p.svg,
             esc(&p.title),
             esc(&p.caption),
@@ -516,8 +521,9 @@ mod tests {
         );
         assert!(texts.contains(&"variant_0".to_owned()), "{texts:?}");
         let again = crate::figures::rasterize(&p.svg).unwrap();
-        // Two short variant names fit one column: 3.5 in at 96 px to the inch.
-        assert_eq!((again.width, again.height), (336, 306));
+        // Two short variant names fit one column: 3.5 in at 96 px to the inch, 336 × 306 CSS
+        // pixels; the PNG has two pixels per CSS pixel.
+        assert_eq!((again.width, again.height), (672, 612));
         let html = report_html(&manifest(), &s, &plots);
         assert!(html.contains(&esc(&p.caption)) && html.contains("<svg "));
     }
