@@ -17,7 +17,7 @@
 pub(crate) mod axes;
 pub(crate) mod data;
 mod draw;
-mod fit;
+pub(crate) mod fit;
 pub(crate) mod font;
 mod kinds;
 mod numbers;
@@ -28,7 +28,7 @@ pub(crate) mod scene;
 pub mod size;
 
 #[cfg(test)]
-mod layout_tests;
+pub(crate) mod layout_tests;
 #[cfg(test)]
 pub(crate) mod tests;
 

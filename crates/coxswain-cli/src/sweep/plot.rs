@@ -18,6 +18,7 @@ use super::stats::{
 use super::table::Manifest;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::data::PALETTE; // the box colours are the figures' run colours
+use crate::figures::fit::{fit, shorten};
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
@@ -134,6 +135,13 @@ fn default_width(s: &Summary) -> FigureWidth {
 
 /// The plot of `metric`: (title, caption, SVG), or `None` if no variant has a value.
 fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, String, String)> {
+    let (title, caption, scene) = box_scene(metric, s, width)?;
+    let svg = scene.finish(&title, &caption);
+    Some((title, caption, svg))
+}
+
+/// The plot of `metric` drawn into a scene: (title, caption, scene).
+fn box_scene(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, String, Scene)> {
     let k = metric_index(metric);
     let (_, unit, label) = metric_info_at(k);
     let all: Vec<Stats> = s.variants.iter().filter_map(|v| v.stats[k]).collect();
@@ -184,13 +192,26 @@ fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, St
     let y = |v: f64| top + ph * (1.0 - (axis.position)(v));
     let crisp = |v: f64| v.floor() + 0.5;
     let mut scene = Scene::scaled(w as u32, h as u32, px, &format!("{metric}-"));
+    // The title shrinks, or is shortened, where the plot is too narrow for it.
     let heading = TextStyle::new(TITLE_FONT, INK).anchor(Anchor::Middle);
-    let natural = text_width(&title, &heading);
-    let heading = TextStyle {
-        size: TITLE_FONT * ((w - 16.0) / natural).clamp(0.6, 1.0),
-        ..heading
+    let heading = fit(&title, &heading, w - 24.0, 1, 0.6);
+    scene.text(
+        w / 2.0,
+        14.0 + cap_height(TITLE_FONT),
+        &heading.lines[0],
+        &heading.style,
+    );
+    // Only the ticks whose labels have room (at least one label height apart).
+    let tick_h = cap_height(TICK_FONT);
+    let ticks: Vec<&(f64, String)> = {
+        let mut kept: Vec<&(f64, String)> = Vec::new();
+        for t in axis.ticks.iter().rev() {
+            if kept.last().is_none_or(|k| y(t.0) - y(k.0) >= tick_h + 6.0) {
+                kept.push(t);
+            }
+        }
+        kept
     };
-    scene.text(w / 2.0, 14.0 + cap_height(TITLE_FONT), &title, &heading);
     let light = Stroke::solid(GRID_LIGHT, 1.0);
     for &t in &axis.minor {
         let yy = crisp(y(t));
@@ -200,7 +221,7 @@ fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, St
     }
     let grid = Stroke::solid(GRID, 1.0);
     let ink = Stroke::solid(INK, 1.0);
-    for (t, text) in &axis.ticks {
+    for (t, text) in ticks {
         let yy = crisp(y(*t));
         scene.line(left, yy, left + pw, yy, &grid);
         scene.line(left - 5.0, yy, left, yy, &ink);
@@ -211,13 +232,18 @@ fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, St
             &tick.anchor(Anchor::End),
         );
     }
-    scene.text(
-        6.0 + 0.76 * AXIS_FONT,
-        top + ph / 2.0,
+    let axis_title = fit(
         &axis.title,
-        &TextStyle::new(AXIS_FONT, INK)
-            .anchor(Anchor::Middle)
-            .rotate(-90.0),
+        &TextStyle::new(AXIS_FONT, INK).anchor(Anchor::Middle),
+        ph,
+        1,
+        0.7,
+    );
+    scene.text(
+        6.0 + 0.76 * axis_title.style.size,
+        top + ph / 2.0,
+        &axis_title.lines[0],
+        &axis_title.style.rotate(-90.0),
     );
     scene.line(crisp(left), top, crisp(left), top + ph, &ink);
     scene.line(left, crisp(top + ph), left + pw, crisp(top + ph), &ink);
@@ -232,13 +258,11 @@ fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, St
         let c = PALETTE[i % PALETTE.len()];
         let cx = left + slot * (i as f64 + 0.5);
         let hw = (slot * 0.3).min(60.0);
-        scene.text(cx, top + ph + 24.0, &v.name, &name);
-        scene.text(
-            cx,
-            top + ph + 44.0,
-            &count_line(v.stats[k].map_or(0, |st| st.n), v.failed),
-            &count,
-        );
+        // A name or count wider than its slot is shortened (the tables name every variant).
+        let room = slot - 8.0;
+        scene.text(cx, top + ph + 24.0, &shorten(&v.name, &name, room), &name);
+        let n = count_line(v.stats[k].map_or(0, |st| st.n), v.failed);
+        scene.text(cx, top + ph + 44.0, &shorten(&n, &count, room), &count);
         let Some(st) = v.stats[k] else { continue };
         scene.begin_group("box");
         for (a, b) in [(st.p5, st.q1), (st.q3, st.p95)] {
@@ -274,14 +298,15 @@ fn box_plot(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, St
         }
         scene.end_group();
     }
-    scene.text(
-        w / 2.0,
-        h - 10.0,
+    let key = fit(
         "box: quartiles · line: median · whiskers: 5th–95th percentile",
         &count,
+        w - 16.0,
+        1,
+        0.8,
     );
-    let svg = scene.finish(&title, &caption);
-    Some((title, caption, svg))
+    scene.text(w / 2.0, h - 10.0, &key.lines[0], &key.style);
+    Some((title, caption, scene))
 }
 
 /// Draws the box plot of every main metric that has values into `dir` (created if missing) as
@@ -526,6 +551,28 @@ mod tests {
         assert_eq!((again.width, again.height), (672, 612));
         let html = report_html(&manifest(), &s, &plots);
         assert!(html.contains(&esc(&p.caption)) && html.contains("<svg "));
+    }
+
+    #[test]
+    fn box_plots_lay_out_at_every_paper_width() {
+        // Two variants, and nine with long names (wider than a slot at 3.5 in).
+        let few = summary(&[&[1.0, 2.0, 3.0, 4.0, 50.0], &[100.0, 200.0, 300.0]]);
+        let row: &[f64] = &[1.0, 2.0, 3.0, 40.0];
+        let mut many = summary(&[row; 9]);
+        for (i, v) in many.variants.iter_mut().enumerate() {
+            v.name = format!("ft-ordcl-with-observer-gain-{i}");
+        }
+        let linear = summary(&[&[1.0e5, 1.5e5, 2.0e5], &[1.2e5, 1.9e5]]);
+        for s in [&few, &many, &linear] {
+            for width in crate::figures::layout_tests::widths() {
+                let width = width.unwrap_or_else(|| default_width(s));
+                let (_, _, scene) = box_scene("iae_z_e", s, width).unwrap();
+                crate::figures::layout_tests::check_scene(
+                    &scene,
+                    &format!("{} variants at {width}", s.variants.len()),
+                );
+            }
+        }
     }
 
     fn manifest() -> Manifest {
