@@ -41,11 +41,16 @@ const DASHES: [&[f64]; 8] = [
     &[18.0, 5.0],
 ];
 
-/// The stroke of run `index`: its own colour and dash pattern; the first run thinner, since it
-/// is drawn on top of the others.
+/// The stroke of run `index`: its own colour and dash pattern; each run wider than the one
+/// drawn over it (the first, on top, 2 px; then 3, 4, 5, at most 6), so that a run whose curve
+/// another covers still shows along both its sides (a dotted PID under FT-ORDCL).
 pub(crate) fn run_stroke(index: usize) -> Stroke {
     let color = PALETTE[index % PALETTE.len()];
-    let width = if index == 0 { 2.0 } else { 3.0 };
+    let width = if index == 0 {
+        2.0
+    } else {
+        (2.0 + index as f64).min(6.0)
+    };
     Stroke::dashed(color, width, DASHES[index % DASHES.len()])
 }
 

@@ -168,3 +168,19 @@ fn compare_figures_lay_out_at_every_paper_width() {
     check_all(&runs, &naming, "compare");
     check_all(&runs[..1], &Naming::Plain { subject: None }, "one run");
 }
+
+#[test]
+fn each_run_is_wider_than_the_run_drawn_over_it() {
+    // The first run lies on top; a run under it is wider, so that it shows along both sides of
+    // a curve that covers it, up to 6 units (the fifth run on).
+    use super::data::run_stroke;
+    for i in 0..8 {
+        let (over, under) = (run_stroke(i).width, run_stroke(i + 1).width);
+        assert!(
+            under > over || under == 6.0,
+            "run {i}: {over}, run {}: {under}",
+            i + 1
+        );
+    }
+    assert_eq!((run_stroke(0).width, run_stroke(1).width), (2.0, 3.0));
+}
