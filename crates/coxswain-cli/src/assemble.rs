@@ -82,5 +82,8 @@ pub fn simulation<R: Reference, C: Controller>(
     if let Some(s) = sensor {
         sim = sim.with_sensor(s);
     }
+    if scenario.wind.is_some() || scenario.waves.is_some() {
+        sim = sim.with_sea(scenario.sea());
+    }
     Ok(sim)
 }

@@ -520,6 +520,7 @@ mod tests {
                 diagnostics: &diagnostics,
                 actuator: None,
                 measured: None,
+                sea: None,
             };
             observer.observe(&record)?;
         }

@@ -7,6 +7,7 @@
 mod input;
 mod plant;
 mod run;
+mod sea;
 mod step;
 
 use pyo3::prelude::*;
@@ -19,6 +20,7 @@ fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SimulationFault", py.get_type::<step::SimulationFault>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(sea::spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(run::_time_cli_execute, m)?)?;

@@ -11,12 +11,17 @@
 //!    applied input `tau_u_applied tau_r_applied`;
 //! 4. the lumped unknowns, each followed by the controller's estimate when it gives one:
 //!    `D_u [D_u_hat] D_r [D_r_hat]`;
-//! 5. the controller's [`ChannelGroup::Internal`] channels (FT-ORDCL: `W_u_norm W_r_norm E_u E_r`).
+//! 5. the controller's [`ChannelGroup::Internal`] channels (FT-ORDCL: `W_u_norm W_r_norm E_u E_r`);
+//! 6. for a run in a sea, its channels: wind (WORLD §7) `V_rw gamma_rw wind_X wind_Y wind_N`,
+//!    waves (WORLD §8) `wave_zeta wave_X wave_Y wave_N`.
 //!
 //! For FT-ORDCL and FT-NN this is exactly the 25 columns of `timeseries.csv` since the first
 //! release. [`ChannelGroup::Monitor`] channels are not logged.
 
 use crate::control::{Channel, ChannelGroup, Controller};
+use crate::environment::LoadChannel;
+use crate::environment::waves::WAVE_CHANNELS;
+use crate::environment::wind::WIND_CHANNELS;
 use crate::sim::StepRecord;
 
 /// Where a column's value comes from.
@@ -28,6 +33,8 @@ enum Source {
     Estimate(usize),
     /// The controller's diagnostic `i`.
     Diagnostic(usize),
+    /// The sea's channel `i` (NaN in a record without a sea).
+    Sea(usize),
 }
 
 /// One logged column.
@@ -59,6 +66,7 @@ impl Column {
             Source::Record(f) => f(record),
             Source::Estimate(i) => record.output.estimate.map_or(f64::NAN, |e| e[i]),
             Source::Diagnostic(i) => record.diagnostics[i],
+            Source::Sea(i) => record.sea.map_or(f64::NAN, |s| s.values[i]),
         }
     }
 }
@@ -155,6 +163,10 @@ pub struct WorldColumns {
     pub actuator: bool,
     /// A sensor model: log the measured state.
     pub sensor: bool,
+    /// Wind (WORLD §7): log `V_rw gamma_rw wind_X wind_Y wind_N` (block 6).
+    pub wind: bool,
+    /// Waves (WORLD §8): log `wave_zeta wave_X wave_Y wave_N` (block 6, after the wind's).
+    pub waves: bool,
 }
 
 /// Block 3: the inputs.
@@ -246,7 +258,30 @@ impl LogSchema {
             }
         }
         columns.extend(diagnostic(ChannelGroup::Internal));
-        Self { columns }
+        let mut schema = Self { columns };
+        let wind: &[LoadChannel] = if world.wind { &WIND_CHANNELS } else { &[] };
+        let waves: &[LoadChannel] = if world.waves { &WAVE_CHANNELS } else { &[] };
+        schema.add_sea_channels(&[wind, waves].concat());
+        schema
+    }
+
+    /// The schema with the channels of a sea (block 6), in [`Sea::channels`](crate::environment::Sea::channels)
+    /// order: for a sea with terms of a user's own, whose channels [`WorldColumns`] does not
+    /// know. Replaces the sea columns [`LogSchema::with_world`] added.
+    pub fn with_sea_channels(mut self, channels: &[LoadChannel]) -> Self {
+        self.columns.retain(|c| !matches!(c.source, Source::Sea(_)));
+        self.add_sea_channels(channels);
+        self
+    }
+
+    fn add_sea_channels(&mut self, channels: &[LoadChannel]) {
+        self.columns
+            .extend(channels.iter().enumerate().map(|(i, c)| Column {
+                name: c.name,
+                unit: c.unit,
+                doc: c.doc,
+                source: Source::Sea(i),
+            }));
     }
 
     /// The schema for `controller`.

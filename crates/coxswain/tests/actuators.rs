@@ -274,6 +274,7 @@ fn every_stage_off_is_bit_identical_to_no_actuator() {
         let world = WorldColumns {
             actuator: actuator.is_some(),
             sensor: false,
+            ..WorldColumns::default()
         };
         let mut rows = Rows {
             schema: LogSchema::with_world(sim.controller().channels(), true, world),

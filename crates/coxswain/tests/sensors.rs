@@ -43,6 +43,7 @@ fn run(sensor: Option<SensorSpec>, duration: f64) -> Rows {
     let world = WorldColumns {
         actuator: false,
         sensor: sensor.is_some(),
+        ..WorldColumns::default()
     };
     let mut rows = Rows {
         schema: LogSchema::with_world(sim.controller().channels(), true, world),

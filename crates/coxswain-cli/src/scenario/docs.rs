@@ -137,8 +137,16 @@ pub fn scenario_markdown() -> String {
         if *section == "disturbance" {
             out.push_str("| `case` | integer | `1` |  | must be 0 (none), 1 or 2 (SPEC §2) | The paper's case: 0 none, 1 Case 1, 2 Case 2 (f × 1.1, τ_e × 1.2). |\n");
         }
+        match *section {
+            "wind" => out.push_str("| `gust` | string | `\"none\"` |  | must be \"norsok\" or \"none\" | Gusts: the NORSOK N-003 spectrum realised with 32 seeded harmonics, added to the mean speed (WORLD §7). |\n"),
+            "waves" => out.push_str("| `spectrum` | string | `\"jonswap\"` |  | must be \"jonswap\" or \"pm\" (WORLD §8) | JONSWAP or the ITTC-modified Pierson–Moskowitz spectrum. |\n"),
+            _ => {}
+        }
         for d in core_docs(list) {
             row(&mut out, d.key, &d);
+        }
+        if *section == "vessel" {
+            out.push_str(super::sea::VESSEL_SEA_DOC);
         }
         match *section {
             "initial" => out.push_str(STARTUP),

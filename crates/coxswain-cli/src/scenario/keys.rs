@@ -7,7 +7,7 @@ use coxswain::params::{Field, Param, Rule};
 
 pub use super::key::{How, Key};
 use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
-use super::{actuator, sensor};
+use super::{actuator, sea, sensor};
 
 /// A number key of [`Scenario`]: `num!("key", unit, rule, doc, field path…)`.
 macro_rules! num {
@@ -511,16 +511,38 @@ pub static SECTIONS: &[(&str, &str, &[Key])] = &[
         "the sensor model (WORLD §4; the table's presence configures it)",
         sensor::KEYS,
     ),
+    (
+        "sea",
+        "sea-state presets (WORLD §8: WMO sea-state code, Beaufort number)",
+        sea::SEA_KEYS,
+    ),
+    (
+        "wind",
+        "wind (WORLD §7; the table's presence configures it)",
+        sea::WIND_KEYS,
+    ),
+    (
+        "waves",
+        "waves (WORLD §8; the table's presence configures it)",
+        sea::WAVE_KEYS,
+    ),
 ];
 
 /// The order in which a sweep draws its varied keys: the short-named core keys, disturbance
 /// first (the order of the first release, so seeded sweeps draw as they always did; keys
 /// added since come after).
 pub fn vary_order() -> impl Iterator<Item = &'static Key> {
-    [DISTURBANCE, VESSEL, INITIAL, CURRENT]
-        .into_iter()
-        .flatten()
-        .filter(|k| k.vary.is_some())
+    [
+        DISTURBANCE,
+        VESSEL,
+        INITIAL,
+        CURRENT,
+        sea::WIND_KEYS,
+        sea::WAVE_KEYS,
+    ]
+    .into_iter()
+    .flatten()
+    .filter(|k| k.vary.is_some())
 }
 
 /// The key a sweep offers under the short name `name`.

@@ -23,6 +23,8 @@ pub mod paths;
 pub mod problem;
 mod read;
 pub mod reader;
+pub mod sea;
+pub mod sea_config;
 pub mod sensor;
 pub mod vessel;
 pub mod world;

@@ -93,6 +93,14 @@ pub struct Scenario {
     pub actuator: Option<ActuatorSpec>,
     /// The sensor model (`[sensor]`, WORLD §4); `None`: the controller measures the truth.
     pub sensor: Option<SensorConfig>,
+    /// The wind (`[wind]`, WORLD §7); `None`: no wind.
+    pub wind: Option<super::sea_config::WindConfig>,
+    /// The waves (`[waves]`, WORLD §8); `None`: no waves.
+    pub waves: Option<super::sea_config::WaveConfig>,
+    /// The presets of `[sea]` (applied to `wind` and `waves` as they are read).
+    pub sea_preset: Option<super::sea_config::SeaPreset>,
+    /// The vessel's wind geometry and hull dimensions, as its file gives them.
+    pub vessel_sea: super::sea_config::VesselSea,
 }
 
 impl Default for Scenario {
@@ -116,6 +124,10 @@ impl Default for Scenario {
             limits: DivergenceLimits::default(),
             actuator: None,
             sensor: None,
+            wind: None,
+            waves: None,
+            sea_preset: None,
+            vessel_sea: Default::default(),
         }
     }
 }
@@ -191,6 +203,8 @@ impl Scenario {
         coxswain::log::WorldColumns {
             actuator: self.actuator.is_some(),
             sensor: self.sensor.is_some(),
+            wind: self.wind.is_some(),
+            waves: self.waves.is_some(),
         }
     }
 

@@ -105,12 +105,31 @@ impl Scenario {
                 "sensor" if present => {
                     self.sensor.get_or_insert_with(Default::default);
                 }
+                "wind" if present => {
+                    self.wind.get_or_insert_with(Default::default);
+                }
+                "waves" if present => {
+                    self.waves.get_or_insert_with(Default::default);
+                }
+                "sea" if present => {
+                    self.sea_preset.get_or_insert_with(Default::default);
+                }
                 _ => {}
             }
             let mut known: Vec<&str> = names_of(list).collect();
             if *section == "disturbance" {
                 known.insert(0, "case");
                 self.apply_case(r, &mut sub);
+            }
+            match *section {
+                "wind" => known.insert(0, "gust"),
+                "waves" => known.insert(0, "spectrum"),
+                "vessel" => known.extend(["wind", "hull"]),
+                _ => {}
+            }
+            self.apply_sea_strings(r, section, &mut sub);
+            if *section == "vessel" {
+                self.apply_vessel_sea(r, &mut sub);
             }
             r.apply(&mut sub, section, params_of(list), self);
             if *section == "vessel" {

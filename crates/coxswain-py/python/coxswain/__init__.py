@@ -27,7 +27,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _coxswain
+from . import _coxswain, sea
 from ._coxswain import Controller, ScenarioError, Simulation, SimulationFault
 
 __version__: str = _coxswain.__version__
@@ -40,6 +40,7 @@ __all__ = [
     "SimulationFault",
     "compare",
     "run",
+    "sea",
     "sweep",
     "__version__",
 ]

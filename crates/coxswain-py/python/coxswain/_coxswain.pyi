@@ -108,3 +108,11 @@ class Plant:
     def vessel(self) -> Dict[str, List[List[float]]]: ...
 
 def _time_cli_execute(scenario: _Scenario, repeats: int) -> List[float]: ...
+
+def spectrum(
+    kind: str,
+    omega: npt.NDArray[np.float64],
+    hs: float,
+    tp: float,
+    gamma: Optional[float] = ...,
+) -> npt.NDArray[np.float64]: ...

@@ -20,6 +20,7 @@
 mod config;
 mod plant;
 mod record;
+mod sea_step;
 mod stepper;
 
 pub use config::{DivergenceLimits, SimConfig};

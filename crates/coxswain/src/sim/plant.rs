@@ -63,7 +63,7 @@ impl<E: Environment> Plant<E> {
 
     /// [`Plant::derivative_with_disturbance`] with `sin φ`, `cos φ` already computed too.
     #[inline(always)]
-    fn derivative_with_disturbance_and_heading(
+    pub(super) fn derivative_with_disturbance_and_heading(
         &self,
         s: &VesselState,
         tau: [f64; 2],

@@ -4,6 +4,7 @@ use std::ops::ControlFlow;
 
 use crate::actuator::ActuatorSample;
 use crate::control::{ControlError, ControlOutput};
+use crate::environment::SeaSample;
 use crate::guidance::TrackingError;
 use crate::reference::ReferenceSample;
 use crate::vessel::VesselState;
@@ -33,6 +34,9 @@ pub struct StepRecord<'a> {
     /// What the controller measured at `t_k` (WORLD §4), when the run has a sensor model;
     /// without one the measurement is the true `state`.
     pub measured: Option<VesselState>,
+    /// The sea's channels at `t_k` (wind, waves: their loads at RK4 stage 1), when the run
+    /// has a sea.
+    pub sea: Option<SeaSample>,
 }
 
 /// Receives every step of a run as it happens.

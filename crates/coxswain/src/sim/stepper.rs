@@ -2,7 +2,7 @@
 
 use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
-use crate::environment::{Environment, StageDisturbances};
+use crate::environment::{Environment, Sea, StageDisturbances};
 use crate::guidance::TrackingError;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
@@ -11,6 +11,7 @@ use crate::vessel::{Measurement, VesselState};
 use super::config::{DivergenceLimits, SimConfig};
 use super::plant::Plant;
 use super::record::{SimError, StepObserver, StepRecord, Termination};
+use super::sea_step::advance_in_sea;
 
 /// The state against the divergence bounds: the step's check, which passes at once when
 /// every quantity is finite and well within its bound, and otherwise asks
@@ -141,6 +142,8 @@ pub struct Simulation<E: Environment, R, C> {
     fault: Option<SimError>,
     actuator: Option<Actuator>,
     sensor: Option<Sensor>,
+    /// The state-aware loads (wind, waves, a user's terms), if any.
+    sea: Option<Box<Sea>>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -167,7 +170,30 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             fault: None,
             actuator: None,
             sensor: None,
+            sea: None,
         }
+    }
+
+    /// The simulation with the plant in `sea` (wind, waves, a user's force terms; each RK4
+    /// stage evaluates them at its own time and state). An empty sea is no sea.
+    pub fn with_sea(mut self, mut sea: Sea) -> Self {
+        if sea.is_empty() {
+            self.sea = None;
+            return self;
+        }
+        sea.start(self.integration_step());
+        self.sea = Some(Box::new(sea));
+        self
+    }
+
+    /// The sea, if any (its terms and their channels' last values).
+    pub fn sea(&self) -> Option<&Sea> {
+        self.sea.as_deref()
+    }
+
+    /// The plant's RK4 step: the period over its substeps.
+    fn integration_step(&self) -> f64 {
+        self.config.step / self.config.plant_substeps.max(1) as f64
     }
 
     /// The simulation with the actuator chain `actuator` (WORLD §3) between the controller's
@@ -210,6 +236,10 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         }
         if let Some(s) = &mut self.sensor {
             s.reset();
+        }
+        let h = self.integration_step();
+        if let Some(sea) = &mut self.sea {
+            sea.start(h);
         }
     }
 
@@ -428,6 +458,57 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         let tau = [output.tau_u, output.tau_r];
         let m = self.plant.vessel.mass();
         let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
+        if let Some(sea) = &mut self.sea {
+            // The sea's loads at each stage (sim/sea_step.rs); the lumped unknowns with the
+            // loads of stage 1, which the step records.
+            let trig = (truth.sin_phi, truth.cos_phi);
+            let n = self.config.plant_substeps;
+            let plant = &self.plant;
+            let (next, actuator) = advance_in_sea(
+                plant,
+                sea,
+                self.actuator.as_mut(),
+                &state,
+                trig,
+                tau,
+                t,
+                h,
+                n,
+                &disturbances,
+            );
+            let (d, l) = (disturbances[0], sea.recorded_load());
+            let loaded = [d[0] + l[0], d[1] + l[1], d[2] + l[2]];
+            let lumped = plant.lumped_unknowns_for(&state, tau, loaded, nominal);
+            for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
+                if !value.is_finite() {
+                    check!(Err(SimError::NonFinitePlant {
+                        t,
+                        quantity,
+                        value,
+                        state,
+                    }));
+                }
+            }
+            self.state = next;
+            self.k = k + 1;
+            let sea = self.sea.as_deref().map(Sea::sample);
+            return Ok(visit(&StepRecord {
+                k,
+                t,
+                state,
+                reference,
+                tracking,
+                output,
+                lumped,
+                diagnostics: match input {
+                    None => &self.diagnostics,
+                    Some(_) => &[],
+                },
+                actuator,
+                measured,
+                sea,
+            }));
+        }
         let lumped = self
             .plant
             .lumped_unknowns_for(&state, tau, disturbances[0], nominal);
@@ -500,6 +581,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             },
             actuator,
             measured,
+            sea: None,
         }))
     }
 }

@@ -1,4 +1,4 @@
-//! Uncertain dynamics `f(ν)` and external disturbances `τ_e(t)` (SPEC §2).
+//! The paper's environment: uncertain dynamics `f(ν)` and external disturbances `τ_e(t)` (SPEC §2).
 //!
 //! Both live in the plant: a controller never sees them. The paper's two cases are instances of
 //! [`SinusoidalEnvironment`]: quadratic uncertain drag and sums of sinusoids plus a bias.

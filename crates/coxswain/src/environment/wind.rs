@@ -1,0 +1,410 @@
+//! Wind (WORLD §7; Fossen 2021 §10.1, Blendermann 1994 as in MSS `blendermann94.m`).
+//!
+//! Mean speed `V_w` at 10 m towards `β_w` (the direction the wind blows **to**, as the
+//! current's), optionally plus NORSOK gusts ([`super::gust`]). In the body frame
+//! `(u_w, v_w) = R(ψ)ᵀ V_w (cos β_w, sin β_w)`; with `ν` over ground, `u_rw = u − u_w`,
+//! `v_rw = v − v_w`, `V_rw = √(u_rw² + v_rw²)`, `γ_rw = −atan2(v_rw, u_rw)` (0: head wind,
+//! +π/2: from port, ±π: following). The loads, `q = ½ ρ_a V_rw²`:
+//!
+//! ```text
+//! X_w = q C_X(γ) A_F,   Y_w = q C_Y(γ) A_L,   N_w = q C_N(γ) A_L L_oa
+//! C_Dl = C_Dl,AF A_F / A_L,   den = 1 − ½ δ (1 − C_Dl / C_Dt) sin²(2γ)
+//! C_X = −C_Dl,AF cos γ / den,   C_Y = C_Dt sin γ / den,   C_N = (s_L / L_oa − 0.18 (γ − π/2)) C_Y
+//! ```
+//!
+//! for `γ ∈ [0, π]` (`C_Dl,AF` the bow value for `γ ≤ π/2`, the stern's beyond), and by
+//! port–starboard symmetry for `γ < 0`: `C_X(−γ) = C_X(γ)`, `C_Y(−γ) = −C_Y(γ)`,
+//! `C_N(−γ) = −C_N(γ)`.
+
+use std::f64::consts::FRAC_PI_2;
+
+use crate::params::Violation;
+
+use super::force::{ForceTerm, LoadChannel, StagePoint};
+use super::gust::Gust;
+
+/// Air density `ρ_a` (kg/m³), as WORLD §7.
+pub const RHO_AIR: f64 = 1.224;
+
+/// Blendermann's coefficients for one vessel type (WORLD §7's table).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Blendermann {
+    /// Transverse drag `C_Dt`.
+    pub c_dt: f64,
+    /// Longitudinal drag on the frontal area, bow wind: `C_Dl,AF(bow)`.
+    pub c_dl_bow: f64,
+    /// The same, stern wind.
+    pub c_dl_stern: f64,
+    /// Cross-force parameter `δ`.
+    pub delta: f64,
+    /// Rolling-moment factor `κ` (unused in 3 DOF; kept with the table).
+    pub kappa: f64,
+}
+
+/// A vessel type of Blendermann's table: its name in vessel files and its coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VesselType {
+    /// The name (vessel files' `wind.type`).
+    pub name: &'static str,
+    /// The coefficients.
+    pub coefficients: Blendermann,
+}
+
+macro_rules! vessel_type {
+    ($name:literal, $c_dt:expr, $bow:expr, $stern:expr, $delta:expr, $kappa:expr) => {
+        VesselType {
+            name: $name,
+            coefficients: Blendermann {
+                c_dt: $c_dt,
+                c_dl_bow: $bow,
+                c_dl_stern: $stern,
+                delta: $delta,
+                kappa: $kappa,
+            },
+        }
+    };
+}
+
+/// WORLD §7's table of Blendermann's coefficients by vessel type, in its order.
+#[rustfmt::skip]
+pub static VESSEL_TYPES: &[VesselType] = &[
+    vessel_type!("car carrier", 0.95, 0.55, 0.60, 0.80, 1.2),
+    vessel_type!("cargo vessel, loaded", 0.85, 0.65, 0.55, 0.40, 1.7),
+    vessel_type!("cargo vessel, container on deck", 0.85, 0.55, 0.50, 0.40, 1.4),
+    vessel_type!("container ship, loaded", 0.90, 0.55, 0.55, 0.40, 1.4),
+    vessel_type!("destroyer", 0.85, 0.60, 0.65, 0.65, 1.1),
+    vessel_type!("diving support vessel", 0.90, 0.60, 0.80, 0.55, 1.7),
+    vessel_type!("drilling vessel", 1.00, 0.85, 0.925, 0.10, 1.7),
+    vessel_type!("ferry", 0.90, 0.45, 0.50, 0.80, 1.1),
+    vessel_type!("fishing vessel", 0.95, 0.70, 0.70, 0.40, 1.1),
+    vessel_type!("LNG tanker", 0.70, 0.60, 0.65, 0.50, 1.1),
+    vessel_type!("offshore supply vessel", 0.90, 0.55, 0.80, 0.55, 1.2),
+    vessel_type!("passenger liner", 0.90, 0.40, 0.40, 0.80, 1.2),
+    vessel_type!("research vessel", 0.85, 0.55, 0.65, 0.60, 1.4),
+    vessel_type!("speed boat", 0.90, 0.55, 0.60, 0.60, 1.1),
+    vessel_type!("tanker, loaded", 0.70, 0.90, 0.55, 0.40, 3.1),
+    vessel_type!("tanker, in ballast", 0.70, 0.75, 0.55, 0.40, 2.2),
+    vessel_type!("tender", 0.85, 0.55, 0.55, 0.65, 1.1),
+];
+
+/// The vessel type called `name`.
+pub fn vessel_type(name: &str) -> Option<&'static VesselType> {
+    VESSEL_TYPES.iter().find(|t| t.name == name)
+}
+
+/// A vessel's wind geometry (its vessel file's `[wind]` table).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindGeometry {
+    /// The type's coefficients.
+    pub coefficients: Blendermann,
+    /// Frontal projected area `A_F` (m²).
+    pub a_f: f64,
+    /// Lateral projected area `A_L` (m²).
+    pub a_l: f64,
+    /// Length overall `L_oa` (m).
+    pub l_oa: f64,
+    /// The lateral area's centroid ahead of the main section `s_L` (m).
+    pub s_l: f64,
+}
+
+impl WindGeometry {
+    /// Every rule broken: the areas and the length > 0, `s_L` finite.
+    pub fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        Violation::check_positive(&mut out, "A_F", self.a_f);
+        Violation::check_positive(&mut out, "A_L", self.a_l);
+        Violation::check_positive(&mut out, "L_oa", self.l_oa);
+        Violation::check_finite(&mut out, "s_L", self.s_l);
+        out
+    }
+
+    /// `(C_X, C_Y, C_N)` at `γ ∈ [−π, π]` (WORLD §7, with port–starboard symmetry).
+    pub fn coefficients(&self, gamma: f64) -> [f64; 3] {
+        let g = gamma.abs();
+        let (sin_g, cos_g) = g.sin_cos();
+        self.coefficients_at(g, cos_g, sin_g, gamma < 0.0)
+    }
+
+    /// [`WindGeometry::coefficients`] at `|γ| = g` with `cos g`, `sin g ≥ 0` given, mirrored
+    /// for a wind from starboard.
+    #[inline]
+    fn coefficients_at(&self, g: f64, cos_g: f64, sin_g: f64, starboard: bool) -> [f64; 3] {
+        let b = &self.coefficients;
+        let c_dl_af = if g <= FRAC_PI_2 {
+            b.c_dl_bow
+        } else {
+            b.c_dl_stern
+        };
+        let c_dl = c_dl_af * self.a_f / self.a_l;
+        let sin2 = 2.0 * sin_g * cos_g;
+        let den = 1.0 - 0.5 * b.delta * (1.0 - c_dl / b.c_dt) * sin2 * sin2;
+        let cx = -c_dl_af * cos_g / den;
+        let cy = b.c_dt * sin_g / den;
+        let cn = (self.s_l / self.l_oa - 0.18 * (g - FRAC_PI_2)) * cy;
+        if starboard {
+            [cx, -cy, -cn]
+        } else {
+            [cx, cy, cn]
+        }
+    }
+}
+
+/// The `[wind]` of a scenario: mean speed, direction, gusts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WindSpec {
+    /// Mean speed `V_w` at 10 m (m/s).
+    pub speed: f64,
+    /// The direction it blows to, `β_w` (rad), from the x axis towards y.
+    pub direction: f64,
+    /// The NORSOK gusts' seed, when there are gusts.
+    pub gust_seed: Option<u64>,
+}
+
+impl WindSpec {
+    /// Every rule broken: the speed finite and ≥ 0, the direction finite.
+    pub fn violations(&self) -> Vec<Violation> {
+        let mut out = Vec::new();
+        Violation::check_non_negative(&mut out, "speed", self.speed);
+        Violation::check_finite(&mut out, "direction", self.direction);
+        out
+    }
+}
+
+/// The wind's channels: `V_rw gamma_rw wind_X wind_Y wind_N`.
+pub static WIND_CHANNELS: [LoadChannel; 5] = [
+    LoadChannel {
+        name: "V_rw",
+        unit: "m/s",
+        doc: "Relative wind speed V_rw at t_k (WORLD §7; gusts included).",
+    },
+    LoadChannel {
+        name: "gamma_rw",
+        unit: "rad",
+        doc: "Relative wind angle γ_rw = −atan2(v_rw, u_rw) at t_k: 0 head wind, +π/2 from port.",
+    },
+    LoadChannel {
+        name: "wind_X",
+        unit: "N",
+        doc: "Wind surge force X_w at t_k (Blendermann, WORLD §7).",
+    },
+    LoadChannel {
+        name: "wind_Y",
+        unit: "N",
+        doc: "Wind sway force Y_w at t_k.",
+    },
+    LoadChannel {
+        name: "wind_N",
+        unit: "N·m",
+        doc: "Wind yaw moment N_w at t_k.",
+    },
+];
+
+/// The wind as a [`ForceTerm`]: Blendermann's loads on a vessel's geometry.
+#[derive(Debug, Clone)]
+pub struct Wind {
+    geometry: WindGeometry,
+    speed: f64,
+    /// `(cos β_w, sin β_w)`.
+    direction: (f64, f64),
+    gust: Option<Gust>,
+    /// `[V_rw, γ_rw, X, Y, N]` at the last stage 0.
+    last: [f64; 5],
+}
+
+impl Wind {
+    /// The wind of `spec` on a vessel of `geometry`.
+    pub fn new(spec: &WindSpec, geometry: WindGeometry) -> Self {
+        let (s, c) = spec.direction.sin_cos();
+        Self {
+            geometry,
+            speed: spec.speed,
+            direction: (c, s),
+            gust: spec.gust_seed.map(|seed| Gust::new(spec.speed, seed)),
+            last: [0.0; 5],
+        }
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &WindGeometry {
+        &self.geometry
+    }
+
+    /// The gusts, if any.
+    pub fn gust(&self) -> Option<&Gust> {
+        self.gust.as_ref()
+    }
+
+    /// `[V_rw, γ_rw, X_w, Y_w, N_w]` for the wind speed `speed` over the ground at the body
+    /// velocity `(u, v)` and heading trigonometry `(sin ψ, cos ψ)`.
+    #[inline]
+    pub fn loads(&self, speed: f64, u: f64, v: f64, sin_phi: f64, cos_phi: f64) -> [f64; 5] {
+        let (cb, sb) = self.direction;
+        let (wx, wy) = (speed * cb, speed * sb);
+        let u_w = wx * cos_phi + wy * sin_phi;
+        let v_w = -wx * sin_phi + wy * cos_phi;
+        let (u_rw, v_rw) = (u - u_w, v - v_w);
+        let v2 = u_rw * u_rw + v_rw * v_rw;
+        let v_rel = v2.sqrt();
+        let gamma = -v_rw.atan2(u_rw);
+        let (cos_g, sin_g) = if v_rel > 0.0 {
+            (u_rw / v_rel, v_rw.abs() / v_rel)
+        } else {
+            (1.0, 0.0)
+        };
+        let [cx, cy, cn] = self
+            .geometry
+            .coefficients_at(gamma.abs(), cos_g, sin_g, gamma < 0.0);
+        let q = 0.5 * RHO_AIR * v2;
+        let g = &self.geometry;
+        [
+            v_rel,
+            gamma,
+            q * cx * g.a_f,
+            q * cy * g.a_l,
+            q * cn * g.a_l * g.l_oa,
+        ]
+    }
+}
+
+impl ForceTerm for Wind {
+    fn channels(&self) -> &[LoadChannel] {
+        &WIND_CHANNELS
+    }
+
+    fn start(&mut self, h: f64) {
+        if let Some(g) = &mut self.gust {
+            g.start(h);
+        }
+        self.last = [0.0; 5];
+    }
+
+    #[inline]
+    fn load(&mut self, p: &StagePoint) -> [f64; 3] {
+        let gust = match &mut self.gust {
+            None => 0.0,
+            Some(g) if p.stage == 0 => g.at_step(p.t)[0],
+            Some(g) => g.values()[p.time_index()],
+        };
+        let l = self.loads(
+            self.speed + gust,
+            p.state.u,
+            p.state.v,
+            p.sin_phi,
+            p.cos_phi,
+        );
+        if p.stage == 0 {
+            self.last = l;
+        }
+        [l[2], l[3], l[4]]
+    }
+
+    fn record(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.last);
+    }
+
+    fn clone_box(&self) -> Box<dyn ForceTerm> {
+        Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn osv() -> WindGeometry {
+        WindGeometry {
+            coefficients: vessel_type("offshore supply vessel").unwrap().coefficients,
+            a_f: 38.0,
+            a_l: 110.0,
+            l_oa: 32.0,
+            s_l: 3.2,
+        }
+    }
+
+    /// WORLD §7's formulas written out again, for `γ ∈ [0, π]`.
+    fn formula(g: &WindGeometry, gamma: f64) -> [f64; 3] {
+        let b = g.coefficients;
+        let c_dl_af = if gamma <= PI / 2.0 {
+            b.c_dl_bow
+        } else {
+            b.c_dl_stern
+        };
+        let c_dl = c_dl_af * g.a_f / g.a_l;
+        let den = 1.0 - 0.5 * b.delta * (1.0 - c_dl / b.c_dt) * (2.0 * gamma).sin().powi(2);
+        let cy = b.c_dt * gamma.sin() / den;
+        [
+            -c_dl_af * gamma.cos() / den,
+            cy,
+            (g.s_l / g.l_oa - 0.18 * (gamma - PI / 2.0)) * cy,
+        ]
+    }
+
+    #[test]
+    fn coefficients_equal_the_formulas_with_port_starboard_symmetry() {
+        for t in VESSEL_TYPES {
+            let g = WindGeometry {
+                coefficients: t.coefficients,
+                ..osv()
+            };
+            for i in 0..=3600 {
+                let gamma = -PI + 2.0 * PI * i as f64 / 3600.0;
+                let got = g.coefficients(gamma);
+                let mut want = formula(&g, gamma.abs());
+                if gamma < 0.0 {
+                    want[1] = -want[1];
+                    want[2] = -want[2];
+                }
+                for (a, b) in got.iter().zip(want) {
+                    assert!(
+                        (a - b).abs() <= 1e-14,
+                        "{} γ = {gamma}: {got:?} vs {want:?}",
+                        t.name
+                    );
+                }
+                let mirror = g.coefficients(-gamma);
+                assert_eq!(mirror[0], got[0]);
+                assert_eq!(mirror[1], -got[1]);
+                assert_eq!(mirror[2], -got[2]);
+            }
+        }
+    }
+
+    /// The loads from a relative wind: `q C A`, with `γ` from the velocities.
+    #[test]
+    fn loads_follow_the_relative_wind() {
+        let spec = WindSpec {
+            speed: 10.0,
+            direction: 0.4,
+            gust_seed: None,
+        };
+        let wind = Wind::new(&spec, osv());
+        for i in 0..=720 {
+            let psi = -PI + 2.0 * PI * i as f64 / 720.0;
+            let (s, c) = psi.sin_cos();
+            let [v_rel, gamma, x, y, n] = wind.loads(10.0, 3.0, 0.2, s, c);
+            // The relative wind by the earth-frame velocities.
+            let (wx, wy) = (10.0 * 0.4f64.cos(), 10.0 * 0.4f64.sin());
+            let (gx, gy) = (3.0 * c - 0.2 * s, 3.0 * s + 0.2 * c);
+            let (rx, ry) = (gx - wx, gy - wy);
+            let (u_rw, v_rw) = (rx * c + ry * s, -rx * s + ry * c);
+            assert!((v_rel - u_rw.hypot(v_rw)).abs() < 1e-12);
+            assert!((gamma + v_rw.atan2(u_rw)).abs() < 1e-12);
+            let q = 0.5 * RHO_AIR * v_rel * v_rel;
+            let cf = osv().coefficients(gamma);
+            let g = osv();
+            assert!((x - q * cf[0] * g.a_f).abs() < 1e-9 * q * g.a_l);
+            assert!((y - q * cf[1] * g.a_l).abs() < 1e-9 * q * g.a_l);
+            assert!((n - q * cf[2] * g.a_l * g.l_oa).abs() < 1e-9 * q * g.a_l * g.l_oa);
+        }
+        // Heading into the wind (ψ = β_w + π), at rest: a head wind (γ = 0) pushing astern.
+        let (s, c) = (0.4 + PI).sin_cos();
+        let head = wind.loads(10.0, 0.0, 0.0, s, c);
+        assert!(head[1].abs() < 1e-12 && head[2] < 0.0 && head[3].abs() < 1e-9);
+        // ψ = β_w − π/2: the air moves to starboard, a wind from port (γ = π/2), pushing to
+        // starboard (Y > 0).
+        let (s, c) = (0.4 - PI / 2.0).sin_cos();
+        let port = wind.loads(10.0, 0.0, 0.0, s, c);
+        assert!((port[1] - PI / 2.0).abs() < 1e-12 && port[3] > 0.0);
+    }
+}
