@@ -102,5 +102,8 @@ pub fn simulation<R: Reference, C: Controller>(
     if let Some(f) = navigation {
         sim = sim.with_navigation(f);
     }
+    if scenario.wind.is_some() || scenario.waves.is_some() {
+        sim = sim.with_sea(scenario.sea());
+    }
     Ok(sim)
 }

@@ -521,6 +521,7 @@ mod tests {
                 actuator: None,
                 measured: None,
                 navigation: None,
+                sea: None,
             };
             observer.observe(&record)?;
         }

@@ -59,8 +59,7 @@ fn run<C: Controller>(
     let world = WorldColumns {
         actuator: actuator.is_some(),
         sensor: false,
-        navigation: false,
-        navigation_bias: false,
+        ..WorldColumns::default()
     };
     let mut rows = Rows {
         schema: LogSchema::with_world(sim.controller().channels(), true, world),

@@ -96,6 +96,14 @@ pub struct Scenario {
     /// The navigation filter (`[observer]`, CONTROL §2); `None`: the controller sees the
     /// measurement.
     pub observer: Option<ObserverConfig>,
+    /// The wind (`[wind]`, WORLD §7); `None`: no wind.
+    pub wind: Option<super::sea_config::WindConfig>,
+    /// The waves (`[waves]`, WORLD §8); `None`: no waves.
+    pub waves: Option<super::sea_config::WaveConfig>,
+    /// The presets of `[sea]` (applied to `wind` and `waves` as they are read).
+    pub sea_preset: Option<super::sea_config::SeaPreset>,
+    /// The vessel's wind geometry and hull dimensions, as its file gives them.
+    pub vessel_sea: super::sea_config::VesselSea,
 }
 
 impl Default for Scenario {
@@ -120,6 +128,10 @@ impl Default for Scenario {
             actuator: None,
             sensor: None,
             observer: None,
+            wind: None,
+            waves: None,
+            sea_preset: None,
+            vessel_sea: Default::default(),
         }
     }
 }
@@ -222,6 +234,8 @@ impl Scenario {
             sensor: self.sensor.is_some(),
             navigation: self.observer.is_some(),
             navigation_bias: self.observer.as_ref().is_some_and(|o| o.bias),
+            wind: self.wind.is_some(),
+            waves: self.waves.is_some(),
         }
     }
 

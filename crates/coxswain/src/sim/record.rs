@@ -4,6 +4,7 @@ use std::ops::ControlFlow;
 
 use crate::actuator::ActuatorSample;
 use crate::control::{ControlError, ControlOutput};
+use crate::environment::SeaSample;
 use crate::guidance::TrackingError;
 use crate::navigation::{NavigationError, NavigationSample};
 use crate::reference::ReferenceSample;
@@ -37,6 +38,9 @@ pub struct StepRecord<'a> {
     /// What the navigation filter estimated at `t_k` (CONTROL §2: the state the controller
     /// saw, the bias forces, the NIS), when the run has one.
     pub navigation: Option<NavigationSample>,
+    /// The sea's channels at `t_k` (wind, waves: their loads at RK4 stage 1), when the run
+    /// has a sea.
+    pub sea: Option<SeaSample>,
 }
 
 /// Receives every step of a run as it happens.
