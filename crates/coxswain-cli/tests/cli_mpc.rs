@@ -91,12 +91,7 @@ fn limits_with_min_at_or_above_max_are_rejected() {
 #[test]
 fn non_positive_weights_are_rejected_where_not_allowed() {
     rejects("q_p = 0", "q_p", "0", "must be finite and > 0");
-    rejects(
-        "r_u = -1e-12",
-        "r_u",
-        "-0.000000000001",
-        "must be finite and >= 0",
-    );
+    rejects("r_u = -1e-12", "r_u", "-1e-12", "must be finite and >= 0");
     rejects(
         "disturbance_gain = 1.5",
         "disturbance_gain",
@@ -132,7 +127,9 @@ fn every_command_keeps_the_limits_it_took_from_the_actuator() {
     let status = column(&csv, "mpc_status");
     assert_eq!(tau_u.len(), 2001);
     // ρ T_s with T_s = 0.1 s; a command changes only at a solve (every tenth step).
-    let (du, dr) = (1e5 * 0.1, 2e6 * 0.1);
+    // Plus rounding: the bound τ_prev ± ρ T_s and this difference are each rounded once (an
+    // ulp of |τ| ≤ 3e6 is below 1e-9).
+    let (du, dr) = (1e5 * 0.1 + 1e-9, 2e6 * 0.1 + 1e-9);
     let (mut prev_u, mut prev_r) = (0.0, 0.0);
     let mut at_limit = 0;
     for k in 0..tau_u.len() {
