@@ -231,6 +231,7 @@ fn the_realistic_sweep_runs_with_few_draws() {
         "pid-ekf",
         "ft-ordcl-aw-ekf",
         "pid-aw-ekf",
+        "mpc",
     ];
     assert_eq!(rows.len(), 2 * names.len());
     let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
