@@ -70,6 +70,10 @@ pub enum Command {
     Sweep(crate::sweep::SweepArgs),
     /// Combine the outputs of `sweep --shard I/N` into what one machine would have written.
     Merge(crate::sweep::MergeArgs),
+    /// Tune gains over drawn conditions (CMA-ES), validated on held-out draws; writes
+    /// best.toml, history.csv, summary.json, a convergence figure and report.html
+    /// (docs/tune.md).
+    Tune(crate::tune::TuneArgs),
 }
 
 /// Parses the process arguments, runs the subcommand and maps the result to an exit code.
@@ -129,5 +133,6 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         }
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),
+        Command::Tune(args) => crate::tune::tune_command(&args),
     }
 }

@@ -18,3 +18,4 @@ pub mod signals;
 pub mod stale;
 pub mod sweep;
 pub mod trace;
+pub mod tune;

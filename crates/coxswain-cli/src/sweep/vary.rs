@@ -93,6 +93,11 @@ impl VaryKey {
         &self.name
     }
 
+    /// Whether a value replaces the scenario's (not a scale or shift of it).
+    pub fn replaces(&self) -> bool {
+        matches!(self.how, How::Replace)
+    }
+
     /// The position in drawing order.
     pub fn rank(&self) -> usize {
         self.rank
