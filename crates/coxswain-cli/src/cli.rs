@@ -47,7 +47,8 @@ pub enum Command {
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         log_every: u64,
     },
-    /// Check scenario files without running them; print every problem.
+    /// Check scenario files (and tune files: those with `train_runs`) without running them;
+    /// print every problem.
     Check {
         /// The scenario files.
         #[arg(required = true)]
@@ -111,6 +112,20 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Check { scenarios } => {
             let mut problems = Vec::new();
             for path in &scenarios {
+                if crate::tune::file::is_tune_file(path) {
+                    match crate::tune::Tune::load(path) {
+                        Ok(t) => say!(
+                            "{}: ok (tune {}, {} parameters, {} evaluations x {} training runs)",
+                            path.display(),
+                            t.name,
+                            t.params.len(),
+                            t.budget,
+                            t.train_runs()
+                        ),
+                        Err(e) => problems.push(e.to_string()),
+                    }
+                    continue;
+                }
                 match scenario::load(path) {
                     Ok(s) => say!(
                         "{}: ok ({}, {} steps)",

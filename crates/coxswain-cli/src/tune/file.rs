@@ -689,6 +689,15 @@ fn read_params(r: &mut Reader, table: Table, text: &str) -> Vec<RawParam> {
     out
 }
 
+/// Whether the file at `path` is a tune file (TOML with a top-level `train_runs`), for
+/// `coxswain check`.
+pub fn is_tune_file(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| t.parse::<Table>().ok())
+        .is_some_and(|t| t.contains_key("train_runs"))
+}
+
 /// docs/tune.md's key table, generated from [`TUNE_KEYS`].
 pub fn keys_markdown() -> String {
     let mut o = String::from("| key | type | default | meaning |\n|---|---|---|---|\n");
