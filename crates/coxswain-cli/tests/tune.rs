@@ -205,7 +205,7 @@ fn resume_after_sigint_gives_the_uninterrupted_outputs() {
     assert!(err.contains("--resume"), "{err}");
     let recorded = read(&journal).lines().count() - 1;
     assert!(
-        recorded >= 6 && recorded < 30 && recorded % 6 == 0,
+        (6..30).contains(&recorded) && recorded.is_multiple_of(6),
         "{recorded}"
     );
     // Without --resume the partial tune is not overwritten.

@@ -167,8 +167,8 @@ impl Cmaes {
             .map(|i| (0..n).map(|j| self.b[i * n + j] * bt_y[j]).sum())
             .collect();
         let cs = (self.c_sigma * (2.0 - self.c_sigma) * self.mu_eff).sqrt();
-        for i in 0..n {
-            self.p_sigma[i] = (1.0 - self.c_sigma) * self.p_sigma[i] + cs * whitened[i];
+        for (p, w) in self.p_sigma.iter_mut().zip(&whitened) {
+            *p = (1.0 - self.c_sigma) * *p + cs * w;
         }
         let norm = self.p_sigma.iter().map(|p| p * p).sum::<f64>().sqrt();
         let g = (self.generation + 1) as f64;
@@ -176,8 +176,8 @@ impl Cmaes {
             < (1.4 + 2.0 / (n as f64 + 1.0)) * self.chi_n;
         let h = if h_sigma { 1.0 } else { 0.0 };
         let cc = (self.c_c * (2.0 - self.c_c) * self.mu_eff).sqrt();
-        for i in 0..n {
-            self.p_c[i] = (1.0 - self.c_c) * self.p_c[i] + h * cc * y_w[i];
+        for (p, y) in self.p_c.iter_mut().zip(&y_w) {
+            *p = (1.0 - self.c_c) * *p + h * cc * y;
         }
         let keep = 1.0 - self.c_1 - self.c_mu + (1.0 - h) * self.c_1 * self.c_c * (2.0 - self.c_c);
         for i in 0..n {
