@@ -47,7 +47,8 @@ pub enum Command {
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         log_every: u64,
     },
-    /// Check scenario files without running them; print every problem.
+    /// Check scenario files (and tune files: those with `train_runs`) without running them;
+    /// print every problem.
     Check {
         /// The scenario files.
         #[arg(required = true)]
@@ -70,6 +71,10 @@ pub enum Command {
     Sweep(crate::sweep::SweepArgs),
     /// Combine the outputs of `sweep --shard I/N` into what one machine would have written.
     Merge(crate::sweep::MergeArgs),
+    /// Tune gains over drawn conditions (CMA-ES), validated on held-out draws; writes
+    /// best.toml, history.csv, summary.json, a convergence figure and report.html
+    /// (docs/tune.md).
+    Tune(crate::tune::TuneArgs),
 }
 
 /// Parses the process arguments, runs the subcommand and maps the result to an exit code.
@@ -107,6 +112,20 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Check { scenarios } => {
             let mut problems = Vec::new();
             for path in &scenarios {
+                if crate::tune::file::is_tune_file(path) {
+                    match crate::tune::Tune::load(path) {
+                        Ok(t) => say!(
+                            "{}: ok (tune {}, {} parameters, {} evaluations x {} training runs)",
+                            path.display(),
+                            t.name,
+                            t.params.len(),
+                            t.budget,
+                            t.train_runs()
+                        ),
+                        Err(e) => problems.push(e.to_string()),
+                    }
+                    continue;
+                }
                 match scenario::load(path) {
                     Ok(s) => say!(
                         "{}: ok ({}, {} steps)",
@@ -129,5 +148,6 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         }
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),
+        Command::Tune(args) => crate::tune::tune_command(&args),
     }
 }
