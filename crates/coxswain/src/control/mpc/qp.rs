@@ -143,6 +143,8 @@ impl Qp {
         }
         let mut first_rate_rows = Vec::new();
         for sign in [1.0, -1.0] {
+            // `c` indexes the channel's limit and scale and names its columns `2 i + c`.
+            #[allow(clippy::needless_range_loop)]
             for c in 0..2 {
                 if !limits.step[c].is_finite() {
                     continue;
