@@ -265,7 +265,12 @@ fn ctrl_c_leaves_nothing_under_a_final_name() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "stderr: {stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
-    assert_eq!(names(&out), Vec::<String>::new(), "leftover files in --out");
+    // The run created --out and left nothing in it, so it removed it again.
+    assert!(
+        !out.exists(),
+        "leftover --out: {:?}",
+        out.is_dir().then(|| names(&out))
+    );
 }
 
 #[test]

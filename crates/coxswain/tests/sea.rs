@@ -59,8 +59,8 @@ fn elevation_record(waves: &mut Waves, duration: f64, every: usize) -> Vec<f64> 
     let mut values = [0.0; 4];
     for k in 0..steps {
         let t = k as f64 * h;
-        for stage in 0..4 {
-            let time = rk4_distinct_times(t, h)[RK4_STAGE_TIME[stage]];
+        for (stage, &slot) in RK4_STAGE_TIME.iter().enumerate() {
+            let time = rk4_distinct_times(t, h)[slot];
             waves.load(&point(stage, time, 10.0, -5.0, 0.2));
             if stage == 0 {
                 waves.record(&mut values);
@@ -229,8 +229,8 @@ fn stage_loads_are_within_the_recurrence_bound() {
     let mut worst = 0.0_f64;
     for k in 0..2_000 {
         let t = k as f64 * h;
-        for stage in 0..4 {
-            let time = rk4_distinct_times(t, h)[RK4_STAGE_TIME[stage]];
+        for (stage, &slot) in RK4_STAGE_TIME.iter().enumerate() {
+            let time = rk4_distinct_times(t, h)[slot];
             let (x, y) = pos(time);
             let got = waves.load(&point(stage, time, x, y, phi));
             let drift = waves.step_drift();

@@ -102,10 +102,10 @@ pub fn decode_png(path: &std::path::Path) -> (u32, u32, Vec<u8>) {
 }
 
 /// Checks every figure written into `figures`: each stem has an SVG that parses at the size
-/// `figure_size` gives, a PNG holding exactly the pixels of that SVG rendered again (the same
+/// `figure_size` gives, a PNG of twice that size each way (`png_size`) holding exactly the pixels of that SVG rendered again (the same
 /// renderer and embedded font), and a one-page PDF. Returns the stems, sorted.
 pub fn check_figures(figures: &std::path::Path) -> Vec<String> {
-    use coxswain_cli::figures::{figure_size, rasterize};
+    use coxswain_cli::figures::{figure_size, png_size, rasterize};
     let mut stems: Vec<String> = std::fs::read_dir(figures)
         .unwrap()
         .filter_map(|e| {
@@ -123,7 +123,7 @@ pub fn check_figures(figures: &std::path::Path) -> Vec<String> {
             Some(size.0.to_string().as_str())
         );
         let (width, height, pixels) = decode_png(&figures.join(format!("{stem}.png")));
-        assert_eq!((width, height), size, "{stem}");
+        assert_eq!((width, height), png_size(size), "{stem}");
         let again = rasterize(&svg).unwrap();
         assert!(
             again.data == pixels,

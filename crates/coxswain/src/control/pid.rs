@@ -3,7 +3,7 @@
 //!
 //! The guidance is FT-ORDCL's: the virtual controls `(α_u, α_r)` of (13), (28)
 //! ([`VirtualControlGains::evaluate`] on the task's errors), `α̇_u`, `α̇_r` from the same
-//! first-order filter ([`DerivativeFilter`], time constant `T_f`, `a(0) = α(0)` at the first
+//! first-order filter ([`DerivativeFilter`](crate::control::filter::DerivativeFilter), time constant `T_f`, `a(0) = α(0)` at the first
 //! step), and the velocity errors `u_e = u − α_u`, `r_e = r − α_r`. In place of (18), (33), the
 //! networks `Ŵᵀ Φ` and the observers `d̂` give way to an integrator of each velocity error:
 //!

@@ -454,9 +454,9 @@ impl Waves {
             zeta: total(&zeta),
             ..StepSums::default()
         };
-        for o in 0..3 {
-            for j in 0..6 {
-                sums.first[o][j] = total(&first[o][j]);
+        for (sum, acc) in sums.first.iter_mut().zip(&first) {
+            for (s, a) in sum.iter_mut().zip(acc) {
+                *s = total(a);
             }
         }
         for (d, acc) in drift.iter().enumerate() {
