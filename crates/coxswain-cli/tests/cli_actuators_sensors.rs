@@ -232,6 +232,7 @@ fn the_realistic_sweep_runs_with_few_draws() {
         "ft-ordcl-aw-ekf",
         "pid-aw-ekf",
         "mpc",
+        "mpc-ekf",
     ];
     assert_eq!(rows.len(), 2 * names.len());
     let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
