@@ -4,9 +4,11 @@
 //! anti-windup is on.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
+mod common;
+
+use common::stderr;
 
 /// The paper's Case 1 for 5 s with a `[controller]` table of `z0 = 10` and the `controller`
 /// TOML lines (the scheme's defaults otherwise), and `extra` TOML appended.
@@ -18,22 +20,9 @@ fn scenario(controller: &str, extra: &str) -> String {
     format!("{before}[controller]\nz0 = 10.0\n{controller}\n\n{extra}\n")
 }
 
+/// `coxswain run` of `text` (written to `DIR/aw.toml`): its output and `--out`.
 fn run(dir: &Path, text: &str) -> (Output, PathBuf) {
-    let file = dir.join("aw.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join("out");
-    let o = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    (o, out)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::run_text(dir, "aw.toml", text)
 }
 
 /// The header of the run's time series.

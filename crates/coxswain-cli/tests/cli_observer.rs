@@ -4,34 +4,20 @@
 //! configured; the shipped 10 Hz scenario with the filter runs.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
+mod common;
+
+use common::stderr;
 
 /// `scenarios/NAME.toml` cut to `duration` seconds, with `extra` TOML appended.
 fn scenario(name: &str, duration: f64, extra: &str) -> String {
-    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenarios/{name}.toml"));
-    let text = std::fs::read_to_string(file).unwrap();
-    let text = text.replace("duration = 300.0", &format!("duration = {duration:?}"));
-    format!("{text}\n{extra}\n")
+    common::shipped_scenario(name, duration, extra)
 }
 
+/// `coxswain run` of `text` (written to `DIR/observer.toml`): its output and `--out`.
 fn run(dir: &Path, text: &str) -> (Output, PathBuf) {
-    let file = dir.join("observer.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join("out");
-    let o = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    (o, out)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::run_text(dir, "observer.toml", text)
 }
 
 /// The problem lines of `o` (`error: FILE: key …`).

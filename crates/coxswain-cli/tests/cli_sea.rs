@@ -5,7 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
+mod common;
+
+use common::{BIN, stderr};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -13,27 +15,12 @@ fn root() -> PathBuf {
 
 /// The paper's Case 1 for `duration` seconds, with `extra` TOML appended.
 fn scenario(duration: f64, extra: &str) -> String {
-    let text = std::fs::read_to_string(root().join("scenarios/case1.toml")).unwrap();
-    let text = text.replace("duration = 300.0", &format!("duration = {duration:?}"));
-    format!("{text}\n{extra}\n")
+    common::shipped_scenario("case1", duration, extra)
 }
 
+/// `coxswain run` of `text` (written to `DIR/sea.toml`): its output and `--out`.
 fn run(dir: &Path, text: &str) -> (Output, PathBuf) {
-    let file = dir.join("sea.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join("out");
-    let o = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    (o, out)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::run_text(dir, "sea.toml", text)
 }
 
 #[test]

@@ -135,3 +135,41 @@ pub fn check_figures(figures: &std::path::Path) -> Vec<String> {
     }
     stems
 }
+
+/// The `coxswain` binary the tests run.
+pub const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
+
+/// The repository's `scenarios/NAME.toml` cut to `duration` seconds (its `duration = 300.0`
+/// line replaced), with `extra` TOML appended.
+pub fn shipped_scenario(name: &str, duration: f64, extra: &str) -> String {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../scenarios/{name}.toml"));
+    let text = std::fs::read_to_string(file).unwrap();
+    let text = text.replace("duration = 300.0", &format!("duration = {duration:?}"));
+    format!("{text}\n{extra}\n")
+}
+
+/// `coxswain run DIR/FILE --out DIR/out` of the scenario `text` written to `DIR/FILE`: the
+/// process's output and the `--out` directory.
+pub fn run_text(
+    dir: &std::path::Path,
+    file: &str,
+    text: &str,
+) -> (std::process::Output, std::path::PathBuf) {
+    let path = dir.join(file);
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = std::process::Command::new(BIN)
+        .arg("run")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    (o, out)
+}
+
+/// A process's standard error, as text.
+pub fn stderr(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
