@@ -272,7 +272,7 @@ impl VirtualControlGains {
 /// shared virtual controls lists them as one of its [`crate::params::Parameters::GROUPS`].
 macro_rules! virtual_control_params {
     ($P:ty, $field:ident) => {{
-        use $crate::params::{Field, Param, Rule};
+        use $crate::params::{Param, Rule};
         const GROUP: &[Param<$P>] = &[
             virtual_control_params!(@n $P, $field, k_z1, "m/s", Rule::NonNegative, "Finite-time gain k_z1 of the surge virtual control (13)."),
             virtual_control_params!(@n $P, $field, k_z2, "1/s", Rule::NonNegative, "Linear gain k_z2 of (13)."),
@@ -286,16 +286,7 @@ macro_rules! virtual_control_params {
         GROUP
     }};
     (@n $P:ty, $field:ident, $key:ident, $unit:expr, $rule:expr, $doc:expr) => {
-        Param {
-            key: stringify!($key),
-            unit: $unit,
-            doc: $doc,
-            rule: $rule,
-            field: Field::Number {
-                get: |p: &$P| p.$field.$key,
-                set: |p: &mut $P, v| p.$field.$key = v,
-            },
-        }
+        $crate::params::number_param!($P, $field.$key, $unit, $rule, $doc)
     };
 }
 pub(crate) use virtual_control_params;

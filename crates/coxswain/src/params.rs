@@ -184,6 +184,20 @@ impl Rule {
 /// A number [`Param`] of the field `$field` of struct `$P`:
 /// `number_param!(FtOrdclParams, k_u1, "N", Rule::NonNegative, "…")`.
 macro_rules! number_param {
+    // A key of a parameter group held in field `$outer` of `$P` (the shared virtual controls,
+    // the anti-windup keys): `number_param!(FtOrdclParams, guidance.k_z1, …)`.
+    ($P:ty, $outer:ident . $field:ident, $unit:expr, $rule:expr, $doc:expr) => {
+        $crate::params::Param {
+            key: stringify!($field),
+            unit: $unit,
+            doc: $doc,
+            rule: $rule,
+            field: $crate::params::Field::Number {
+                get: |p: &$P| p.$outer.$field,
+                set: |p: &mut $P, v| p.$outer.$field = v,
+            },
+        }
+    };
     ($P:ty, $field:ident, $unit:expr, $rule:expr, $doc:expr) => {
         $crate::params::Param {
             key: stringify!($field),

@@ -154,16 +154,7 @@ macro_rules! anti_windup_params {
         GROUP
     }};
     (@n $P:ty, $field:ident, $key:ident, $unit:expr, $rule:expr, $doc:expr) => {
-        Param {
-            key: stringify!($key),
-            unit: $unit,
-            doc: $doc,
-            rule: $rule,
-            field: Field::Number {
-                get: |p: &$P| p.$field.$key,
-                set: |p: &mut $P, v| p.$field.$key = v,
-            },
-        }
+        $crate::params::number_param!($P, $field.$key, $unit, $rule, $doc)
     };
 }
 pub(crate) use anti_windup_params;
