@@ -26,14 +26,6 @@ pub fn scenario_error(py: Python<'_>, e: &CliScenarioError) -> PyErr {
     err
 }
 
-fn problem(key: &str, value: String, rule: &str) -> Problem {
-    Problem {
-        key: key.to_owned(),
-        value,
-        rule: rule.to_owned(),
-    }
-}
-
 /// A Python value as a TOML value; `key` (dotted) names it in problems.
 fn toml_value(v: &Bound<'_, PyAny>, key: &str, problems: &mut Vec<Problem>) -> Option<toml::Value> {
     if v.is_instance_of::<PyBool>() {
@@ -43,7 +35,11 @@ fn toml_value(v: &Bound<'_, PyAny>, key: &str, problems: &mut Vec<Problem>) -> O
         return match v.extract::<i64>() {
             Ok(i) => Some(toml::Value::Integer(i)),
             Err(_) => {
-                problems.push(problem(key, repr(v), "an integer beyond the 64-bit range"));
+                problems.push(Problem::new(
+                    key,
+                    repr(v),
+                    "an integer beyond the 64-bit range",
+                ));
                 None
             }
         };
@@ -73,7 +69,7 @@ fn toml_value(v: &Bound<'_, PyAny>, key: &str, problems: &mut Vec<Problem>) -> O
     if let Ok(x) = v.extract::<f64>() {
         return Some(toml::Value::Float(x));
     }
-    problems.push(problem(
+    problems.push(Problem::new(
         key,
         repr(v),
         "not a TOML value (expected a bool, int, float, str, list or dict)",
@@ -92,7 +88,7 @@ pub fn toml_table(d: &Bound<'_, PyDict>, prefix: &str, problems: &mut Vec<Proble
     let mut table = toml::Table::new();
     for (k, v) in d.iter() {
         let Ok(name) = k.extract::<String>() else {
-            problems.push(problem(prefix, repr(&k), "a key must be a str"));
+            problems.push(Problem::new(prefix, repr(&k), "a key must be a str"));
             continue;
         };
         let key = if prefix.is_empty() {
@@ -176,10 +172,10 @@ pub fn with_controller(
     let mut s = scenario.into_inner();
     if let Ok(name) = controller.extract::<String>() {
         let Some(kind) = controllers::kind(&name) else {
-            return Err(fail(vec![problem(
+            return Err(fail(vec![Problem::new(
                 "controller.scheme",
                 format!("{name:?}"),
-                &controllers::scheme_rule(),
+                controllers::scheme_rule(),
             )]));
         };
         s.set_scheme(kind);

@@ -13,6 +13,17 @@ pub struct Problem {
     pub rule: String,
 }
 
+impl Problem {
+    /// The problem of `key` (dotted) = `value` (as written) breaking `rule`.
+    pub fn new(key: &str, value: impl Into<String>, rule: impl Into<String>) -> Self {
+        Self {
+            key: key.into(),
+            value: value.into(),
+            rule: rule.into(),
+        }
+    }
+}
+
 impl fmt::Display for Problem {
     /// The key and the value shortened by [`shorten`], so that a line stays a line.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -139,14 +139,6 @@ pub fn fnv1a(parts: &[&[u8]]) -> String {
     format!("{h:016x}")
 }
 
-fn problem(key: &str, value: impl Into<String>, rule: impl Into<String>) -> Problem {
-    Problem {
-        key: key.into(),
-        value: value.into(),
-        rule: rule.into(),
-    }
-}
-
 /// The variant names in the order their keys appear in the file (the `toml` tables sort keys).
 fn variant_order(text: &str) -> Vec<String> {
     let Ok(doc) = toml::de::DeTable::parse(text) else {
@@ -271,7 +263,7 @@ impl Sweep {
             })
         };
         let mut t: Table = text.parse::<Table>().map_err(|e| SweepFileError {
-            lines: fail(vec![problem(
+            lines: fail(vec![Problem::new(
                 "",
                 "",
                 format!("invalid TOML: {}", e.message().replace('\n', " ").trim()),
@@ -380,7 +372,7 @@ impl Sweep {
         if let Some(b) = &base_name {
             base_file = dir.join(b);
             match std::fs::read_to_string(&base_file) {
-                Err(e) => problems.push(problem(
+                Err(e) => problems.push(Problem::new(
                     "base",
                     format!("{b:?}"),
                     format!(
@@ -416,7 +408,7 @@ impl Sweep {
                     Some(k) => vary.push((k.clone(), d)),
                     None => {
                         let names: Vec<&str> = offered.iter().map(VaryKey::name).collect();
-                        problems.push(problem(
+                        problems.push(Problem::new(
                             &format!("vary.{key}"),
                             String::new(),
                             format!("unknown key (expected one of: {})", names.join(", ")),
@@ -432,7 +424,7 @@ impl Sweep {
             }));
             if problems.len() == n {
                 for p in b.clone().check().err().unwrap_or_default() {
-                    problems.push(problem(
+                    problems.push(Problem::new(
                         &format!("base_overrides.{}", p.key),
                         p.value,
                         format!("{} (in the base scenario with [base_overrides])", p.rule),
@@ -441,7 +433,7 @@ impl Sweep {
             }
             for (k, d) in &vary {
                 if d.is_relative() && k.base_value(&b) == 0.0 {
-                    problems.push(problem(
+                    problems.push(Problem::new(
                         &format!("vary.{}", k.name()),
                         d.to_string(),
                         "a relative distribution needs a non-zero base value (use uniform or normal)",
@@ -474,7 +466,7 @@ impl Sweep {
                 };
                 if vr.problems.is_empty() {
                     for p in s.clone().check().err().unwrap_or_default() {
-                        problems.push(problem(&rename(p.key), p.value, p.rule));
+                        problems.push(Problem::new(&rename(p.key), p.value, p.rule));
                     }
                 } else {
                     problems.extend(vr.problems.into_iter().map(|mut p| {

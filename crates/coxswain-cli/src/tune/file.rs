@@ -241,14 +241,6 @@ pub struct TuneFileError {
     pub lines: Vec<String>,
 }
 
-fn problem(key: &str, value: impl Into<String>, rule: impl Into<String>) -> Problem {
-    Problem {
-        key: key.into(),
-        value: value.into(),
-        rule: rule.into(),
-    }
-}
-
 /// The parameter keys in the order they appear in the file (the `toml` tables sort keys).
 fn tune_order(text: &str) -> Vec<String> {
     let Ok(doc) = toml::de::DeTable::parse(text) else {
@@ -358,7 +350,7 @@ impl Tune {
             .collect(),
         };
         let mut t: Table = text.parse::<Table>().map_err(|e| {
-            lines(vec![problem(
+            lines(vec![Problem::new(
                 "",
                 "",
                 format!("invalid TOML: {}", e.message().replace('\n', " ").trim()),
@@ -502,7 +494,7 @@ impl Tune {
                     .filter(|k| k.replaces())
                     .map(VaryKey::name)
                     .collect();
-                problems.push(problem(
+                problems.push(Problem::new(
                     &key,
                     String::new(),
                     format!("unknown parameter (expected one of: {})", names.join(", ")),
@@ -510,7 +502,7 @@ impl Tune {
                 continue;
             };
             if sweep.vary.iter().any(|(v, _)| v.name() == p.name) {
-                problems.push(problem(
+                problems.push(Problem::new(
                     &key,
                     String::new(),
                     "is also drawn in [vary]: a parameter is either tuned or drawn",
@@ -521,7 +513,7 @@ impl Tune {
                 continue;
             };
             if min >= max {
-                problems.push(problem(
+                problems.push(Problem::new(
                     &format!("{key}.min"),
                     shown(min),
                     format!("must be below {key}.max = {}", shown(max)),
@@ -529,7 +521,7 @@ impl Tune {
                 continue;
             }
             if p.scale == Scale::Log && min <= 0.0 {
-                problems.push(problem(
+                problems.push(Problem::new(
                     &format!("{key}.min"),
                     shown(min),
                     "must be > 0 with scale = \"log\" (the range is searched in the logarithm)",
@@ -542,7 +534,7 @@ impl Tune {
                 k.apply(&mut s, x);
                 if let Err(ps) = s.check() {
                     for q in ps {
-                        problems.push(problem(
+                        problems.push(Problem::new(
                             &format!("{key}.{which}"),
                             shown(x),
                             format!("the base scenario with it breaks a rule: {q}"),
@@ -563,7 +555,7 @@ impl Tune {
         if let Some(b) = budget
             && b < population
         {
-            problems.push(problem(
+            problems.push(Problem::new(
                 "budget",
                 b.to_string(),
                 format!(
