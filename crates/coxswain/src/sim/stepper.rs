@@ -497,7 +497,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         let tau = [output.tau_u, output.tau_r];
         let m = self.plant.vessel.mass();
         let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
-        if let Some(sea) = &mut self.sea {
+        let (lumped, actuator, stage_inputs, sea) = if let Some(sea) = &mut self.sea {
             // The sea's loads at each stage (sim/sea_step.rs); the lumped unknowns with the
             // loads of stage 1, which the step records.
             let trig = (truth.sin_phi, truth.cos_phi);
@@ -518,107 +518,70 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             let (d, l) = (disturbances[0], sea.recorded_load());
             let loaded = [d[0] + l[0], d[1] + l[1], d[2] + l[2]];
             let lumped = plant.lumped_unknowns_for(&state, tau, loaded, nominal);
-            for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
-                if !value.is_finite() {
-                    check!(Err(SimError::NonFinitePlant {
-                        t,
-                        quantity,
-                        value,
-                        state,
-                    }));
-                }
-            }
+            check!(finite_lumped(t, &state, lumped));
             self.state = next;
-            self.k = k + 1;
-            if let Some(filter) = &mut self.navigation {
-                // In a sea the filter predicts with the input applied at t_k held over the
-                // period (the actuator's lag, if any, is not followed stage by stage here).
-                let applied = actuator.map_or(tau, |a| a.applied);
-                filter.set_input([applied; 4], h);
-            }
-            let sea = self.sea.as_deref().map(Sea::sample);
-            return Ok(visit(&StepRecord {
-                k,
-                t,
-                state,
-                reference,
-                tracking,
-                output,
-                lumped,
-                diagnostics: match input {
-                    None => &self.diagnostics,
-                    Some(_) => &[],
-                },
-                actuator,
-                measured,
-                navigation,
-                sea,
-            }));
-        }
-        let lumped = self
-            .plant
-            .lumped_unknowns_for(&state, tau, disturbances[0], nominal);
-        for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
-            if !value.is_finite() {
-                check!(Err(SimError::NonFinitePlant {
-                    t,
-                    quantity,
-                    value,
-                    state,
-                }));
-            }
-        }
-        let plant = &self.plant;
-        let n = self.config.plant_substeps;
-        let trig = (truth.sin_phi, truth.cos_phi);
-        // The input over the period at RK4's stage times, for the filter's prediction.
-        let mut stage_inputs = [tau; 4];
-        let actuator = match &mut self.actuator {
-            None => {
-                self.state = held_step(plant, &state, trig, tau, t, h, n, &disturbances);
-                None
-            }
-            Some(a) => {
-                let command = a.command(tau, h);
-                let applied = if a.has_lag() {
-                    // The lag integrated with the plant: each stage sees its own input.
-                    let applied = a.applied();
-                    self.state = if n <= 1 {
-                        let inputs = a.lag_step(command.target, h);
-                        stage_inputs = inputs;
-                        plant.rk4_step_with_stage_inputs(
-                            &state,
-                            truth.sin_phi,
-                            truth.cos_phi,
-                            &inputs,
-                            h,
-                            &disturbances,
-                        )
+            // In a sea the filter predicts with the input applied at t_k held over the period
+            // (the actuator's lag, if any, is not followed stage by stage here).
+            let applied = actuator.map_or(tau, |a| a.applied);
+            (lumped, actuator, [applied; 4], Some(sea.sample()))
+        } else {
+            let lumped = self
+                .plant
+                .lumped_unknowns_for(&state, tau, disturbances[0], nominal);
+            check!(finite_lumped(t, &state, lumped));
+            let plant = &self.plant;
+            let n = self.config.plant_substeps;
+            let trig = (truth.sin_phi, truth.cos_phi);
+            // The input over the period at RK4's stage times, for the filter's prediction.
+            let mut stage_inputs = [tau; 4];
+            let actuator = match &mut self.actuator {
+                None => {
+                    self.state = held_step(plant, &state, trig, tau, t, h, n, &disturbances);
+                    None
+                }
+                Some(a) => {
+                    let command = a.command(tau, h);
+                    let applied = if a.has_lag() {
+                        // The lag integrated with the plant: each stage sees its own input.
+                        let applied = a.applied();
+                        self.state = if n <= 1 {
+                            let inputs = a.lag_step(command.target, h);
+                            stage_inputs = inputs;
+                            plant.rk4_step_with_stage_inputs(
+                                &state,
+                                truth.sin_phi,
+                                truth.cos_phi,
+                                &inputs,
+                                h,
+                                &disturbances,
+                            )
+                        } else {
+                            let dt = h / n as f64;
+                            let mut s = state;
+                            for j in 0..n {
+                                let inputs = a.lag_step(command.target, dt);
+                                s = plant.rk4_step_with_inputs(t + j as f64 * dt, &s, &inputs, dt);
+                            }
+                            // Over substeps: the applied input at both ends, their mean between.
+                            let end = a.applied();
+                            let mid = [0.5 * (applied[0] + end[0]), 0.5 * (applied[1] + end[1])];
+                            stage_inputs = [applied, mid, mid, end];
+                            s
+                        };
+                        applied
                     } else {
-                        let dt = h / n as f64;
-                        let mut s = state;
-                        for j in 0..n {
-                            let inputs = a.lag_step(command.target, dt);
-                            s = plant.rk4_step_with_inputs(t + j as f64 * dt, &s, &inputs, dt);
-                        }
-                        // Over substeps: the applied input at both ends, their mean between.
-                        let end = a.applied();
-                        let mid = [0.5 * (applied[0] + end[0]), 0.5 * (applied[1] + end[1])];
-                        stage_inputs = [applied, mid, mid, end];
-                        s
+                        self.state =
+                            held_step(plant, &state, trig, command.target, t, h, n, &disturbances);
+                        stage_inputs = [command.target; 4];
+                        command.target
                     };
-                    applied
-                } else {
-                    self.state =
-                        held_step(plant, &state, trig, command.target, t, h, n, &disturbances);
-                    stage_inputs = [command.target; 4];
-                    command.target
-                };
-                Some(ActuatorSample {
-                    applied,
-                    saturated: command.saturated,
-                })
-            }
+                    Some(ActuatorSample {
+                        applied,
+                        saturated: command.saturated,
+                    })
+                }
+            };
+            (lumped, actuator, stage_inputs, None)
         };
         if let Some(filter) = &mut self.navigation {
             filter.set_input(stage_inputs, h);
@@ -639,9 +602,27 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             actuator,
             measured,
             navigation,
-            sea: None,
+            sea,
         }))
     }
+}
+
+/// `Err(NonFinitePlant)` naming the first of the lumped unknowns `D_u`, `D_r` (42) at `t` in
+/// `state` that is not finite. Inlined into the step, whose other checks return the same error.
+#[inline(always)]
+#[allow(clippy::result_large_err)]
+fn finite_lumped(t: f64, state: &VesselState, lumped: [f64; 2]) -> Result<(), SimError> {
+    for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
+        if !value.is_finite() {
+            return Err(SimError::NonFinitePlant {
+                t,
+                quantity,
+                value,
+                state: *state,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The plant advanced over one controller period from `(t, state)` (whose `sin φ`, `cos φ`
