@@ -47,6 +47,12 @@ pub use params::Violation;
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
+
+/// The repository README's Rust example, compiled and run as a doctest (only from a checkout
+/// of the repository: the published crate carries its own README).
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct RepositoryReadmeDoctests;
 pub use vessel::PAPER_INITIAL_STATE;
 
 /// The types most programs need.
