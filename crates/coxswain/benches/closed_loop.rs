@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the hot paths on the reference configuration (SPEC §9, Case 1):
-//! one FT-ORDCL step, one RK4 plant step and whole 300-s runs.
+//! one FT-ORDCL step, one RK4 plant step and whole 300-s runs (FT-ORDCL's, and the MPC
+//! baseline's of `scenarios/case1-mpc.toml`, CONTROL §3).
 //!
 //! `cargo bench -p coxswain` (add `-- --quick` for a short run). Each benchmark keeps its time
 //! small: 20 samples, 3 s of measurement after 0.5 s of warm-up.
@@ -11,6 +12,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use coxswain::PAPER_INITIAL_STATE;
+use coxswain::control::mpc::{Mpc, MpcParams};
 use coxswain::environment::{Environment, StageDisturbances};
 use coxswain::prelude::*;
 use coxswain::sim::Discard;
@@ -189,5 +191,40 @@ fn case1_runs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, controller_step, plant_rk4_step, case1_runs);
+/// A whole 300-s Case-1 run of the MPC baseline with its defaults (`scenarios/case1-mpc.toml`:
+/// `T_s = 0.1 s`, `N = 30`, `N_c = 10`; 3,001 solves), without output. Ten samples: a run takes
+/// most of a second.
+fn case1_mpc_run(c: &mut Criterion) {
+    let plant = case1_plant();
+    let config = SimConfig::new(300.0, STEP);
+    let mut group = c.benchmark_group("coxswain");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10))
+        .warm_up_time(Duration::from_millis(500));
+    group.bench_function("case1_mpc_run_300s", |b| {
+        b.iter(|| {
+            let mut controller =
+                Mpc::from_params(MpcParams::default(), STEP).expect("valid parameters");
+            simulate(
+                &plant,
+                &Circle::PAPER,
+                &mut controller,
+                PAPER_INITIAL_STATE,
+                &config,
+                Discard,
+            )
+            .expect("the run completes")
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    controller_step,
+    plant_rk4_step,
+    case1_runs,
+    case1_mpc_run
+);
 criterion_main!(benches);

@@ -104,6 +104,7 @@ impl Mpc {
     pub fn new(valid: ValidMpcParams) -> Self {
         let p = valid.params();
         let n = valid.horizon();
+        let nc = valid.moves();
         let period = p.period;
         let limits = Limits {
             min: [p.tau_u_min, -p.tau_r_max],
@@ -121,10 +122,10 @@ impl Mpc {
                 vessel: p.model,
                 disturbance: [0.0; 3],
             },
-            qp: Qp::new(n, limits, weights, p.max_iterations as u32),
+            qp: Qp::new(n, nc, limits, weights, p.max_iterations as u32),
             phase: 0,
             command: [0.0; 2],
-            guess: vec![0.0; 2 * n],
+            guess: vec![0.0; 2 * nc],
             predicted: None,
             cost: 0.0,
             failures: 0,

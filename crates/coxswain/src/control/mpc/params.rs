@@ -5,8 +5,9 @@ use crate::control::controller::{InvalidParams, checked_for_period};
 use crate::params::{Field, Param, Parameters, Rule, Violation, rule_violations, show};
 use crate::vessel::VesselParams;
 
-/// The largest horizon `N` a file may ask for: 200 periods (the condensed QP has `2N`
-/// variables and a dense `2N × 2N` Hessian; at `N = 200` one solve takes about a second).
+/// The largest horizon `N` a file may ask for: 200 periods (the condensed QP has `2 N_c`
+/// variables and a dense `2 N_c × 2 N_c` Hessian; at `N = N_c = 200` one solve takes about a
+/// second).
 pub const MAX_HORIZON: i64 = 200;
 
 /// Every number of the MPC baseline; the defaults are documented in `docs/mpc.md`.
@@ -16,6 +17,9 @@ pub struct MpcParams {
     pub period: f64,
     /// The horizon `N` (periods).
     pub horizon: i64,
+    /// The control horizon `N_c` (moves): the inputs after the `N_c`-th are held at it to the
+    /// end of the horizon; `N_c ≥ N` means every period's input is free.
+    pub control_horizon: i64,
     /// Position weight `Q = q_p I₂` (1/m²).
     pub q_p: f64,
     /// Heading weight `q_ψ` of `q_ψ (1 − cos(ψ − ψ_d))` (1).
@@ -50,12 +54,14 @@ pub struct MpcParams {
 }
 
 impl Default for MpcParams {
-    /// The defaults of `docs/mpc.md`: `T_s = 0.1 s`, `N = 30`, the supply vessel's model, limits
+    /// The defaults of `docs/mpc.md`: `T_s = 0.1 s`, `N = 30`, `N_c = 10`, the supply vessel's
+    /// model, limits
     /// about FT-ORDCL's unsaturated peaks in Case 1.
     fn default() -> Self {
         Self {
             period: 0.1,
             horizon: 30,
+            control_horizon: 10,
             q_p: 1.0,
             q_psi: 10.0,
             r_u: 1e-13,
@@ -117,6 +123,19 @@ const PARAMS: &[Param<MpcParams>] = &[
         field: Field::Integer {
             get: |p| p.horizon,
             set: |p, v| p.horizon = v,
+        },
+    },
+    Param {
+        key: "control_horizon",
+        unit: "1",
+        doc: "The control horizon N_c (moves): the first N_c periods' inputs are free and the last of them is held to the end of the horizon (move blocking); the QP has 2 min(N_c, N) variables. N_c ≥ N frees every period's input.",
+        rule: Rule::IntegerRange {
+            min: 1,
+            max: MAX_HORIZON,
+        },
+        field: Field::Integer {
+            get: |p| p.control_horizon,
+            set: |p, v| p.control_horizon = v,
         },
     },
     number!(
@@ -351,5 +370,10 @@ impl ValidMpcParams {
     /// The horizon `N` (≥ 1).
     pub fn horizon(&self) -> usize {
         self.params.horizon as usize
+    }
+
+    /// The control horizon `N_c = min(control_horizon, N)` (≥ 1): the number of free moves.
+    pub fn moves(&self) -> usize {
+        (self.params.control_horizon as usize).min(self.horizon())
     }
 }

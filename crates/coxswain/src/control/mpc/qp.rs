@@ -3,12 +3,15 @@
 //!
 //! # The condensed QP
 //!
-//! The decision variables are the `N` inputs `τ_0 … τ_{N−1}` (the spec's `τ_1 … τ_N`: `τ_i`
-//! is held over `[t + i T_s, t + (i+1) T_s)`), scaled by the limits, `z = τ / σ` with
+//! The decision variables are the `N_c` moves `τ_0 … τ_{N_c−1}` (the spec's `τ_1 … τ_N`:
+//! `τ_i` is held over `[t + i T_s, t + (i+1) T_s)`; with a control horizon `N_c < N` the last
+//! move is held to the end of the prediction, `τ_i = τ_{N_c−1}` for `i ≥ N_c`, the classical
+//! move blocking of industrial MPC), scaled by the limits, `z = τ / σ` with
 //! `σ = (max(|τ_u,min|, τ_u,max), τ_r,max)`, interleaved `(z_u,0, z_r,0, z_u,1, …)`. Along the
 //! linearisation trajectory `(x̄_i, τ̄_i)` (the model rolled out from the measured state under
 //! `τ̄`), each step's Jacobian `(Φ_i, Γ_i)` gives the states' sensitivities
-//! `S_{i+1} = Φ_i S_i + Γ_i E_i` (`S_0 = 0`: the measured state is fixed), so that
+//! `S_{i+1} = Φ_i S_i + Γ_i E_{m(i)}` (`S_0 = 0`: the measured state is fixed; `E_m` selects
+//! move `m(i) = min(i, N_c − 1)`), so that
 //! `x_{i+1} ≈ x̄_{i+1} + S_{i+1} (τ − τ̄)`. The cost terms, at each predicted state:
 //!
 //! - position, `q_p ‖c_i‖²` with `c_i = p_i − z0 (cos ψ_i, sin ψ_i) − p_d,i` (the point `z0`
@@ -17,11 +20,13 @@
 //!   quadratic (Gauss–Newton);
 //! - heading, `q_ψ (1 − cos e_i)`, `e_i = ψ_i − ψ_d,i`: `1 − cos e = 2 sin²(e/2)` is a squared
 //!   residual, whose Gauss–Newton model is `sin ē δψ + ½ cos²(ē/2) δψ²` (convex for every ē);
-//! - input and rate, `‖τ_i‖²_R + ‖τ_i − τ_{i−1}‖²_S` with `τ_{−1}` the input held now: exact.
+//! - input and rate, `‖τ_i‖²_R + ‖τ_i − τ_{i−1}‖²_S` with `τ_{−1}` the input held now: exact
+//!   (the last move's `R` counted `N − N_c + 1` times; a held move has no rate term).
 //!
 //! Constraints, all linear in `z` and the same matrix every solve: the box
 //! `τ_min ≤ τ_i ≤ τ_max`, and for a channel with a finite rate limit
-//! `|τ_i − τ_{i−1}| ≤ ρ T_s` (the rows of `i = 0` take `τ_{−1}` in their right-hand side).
+//! `|τ_i − τ_{i−1}| ≤ ρ T_s` for each move (the rows of `i = 0` take `τ_{−1}` in their
+//! right-hand side; the held inputs change by nothing).
 //! The QP is always feasible: holding `τ_{−1}` (within the box) satisfies every row.
 
 use clarabel::algebra::CscMatrix;
@@ -81,6 +86,8 @@ pub struct SolveReport {
 /// The condensed QP's workspace and its solver, sized once for a horizon.
 pub struct Qp {
     horizon: usize,
+    /// The control horizon `N_c` (the number of moves, `1 ≤ N_c ≤ N`).
+    moves: usize,
     sigma: [f64; 2],
     limits: Limits,
     weights: Weights,
@@ -88,9 +95,9 @@ pub struct Qp {
     pub(super) states: Vec<State>,
     /// The Jacobians `(Φ_i | Γ_i)` of its steps.
     jacobians: Vec<[[f64; 8]; 6]>,
-    /// The sensitivity `S_i` (6 rows of `2N`, row-major).
+    /// The sensitivity `S_i` (6 rows of `2 N_c`, row-major).
     sens: Vec<f64>,
-    /// Three rows of `2N`: the cost rows of one predicted state.
+    /// Three rows of `2 N_c`: the cost rows of one predicted state.
     rows: Vec<f64>,
     /// The dense Hessian (row-major, upper triangle used).
     hessian: Vec<f64>,
@@ -104,7 +111,7 @@ pub struct Qp {
     constraints: CscMatrix<f64>,
     settings: DefaultSettings<f64>,
     solver: Option<DefaultSolver<f64>>,
-    /// The solution `τ_0 … τ_{N−1}` (physical units, interleaved) of the last solve.
+    /// The solution's moves `τ_0 … τ_{N_c−1}` (physical units, interleaved) of the last solve.
     pub(super) solution: Vec<f64>,
 }
 
@@ -112,6 +119,7 @@ impl std::fmt::Debug for Qp {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Qp")
             .field("horizon", &self.horizon)
+            .field("moves", &self.moves)
             .field("limits", &self.limits)
             .field("weights", &self.weights)
             .finish_non_exhaustive()
@@ -119,9 +127,18 @@ impl std::fmt::Debug for Qp {
 }
 
 impl Qp {
-    /// The workspace for horizon `horizon`, these limits and weights, and an iteration limit.
-    pub fn new(horizon: usize, limits: Limits, weights: Weights, max_iterations: u32) -> Self {
-        let nv = 2 * horizon;
+    /// The workspace for horizon `horizon` with `moves` free moves (the control horizon
+    /// `N_c`, clamped into `1..=horizon`), these limits and weights, and an iteration limit.
+    pub fn new(
+        horizon: usize,
+        moves: usize,
+        limits: Limits,
+        weights: Weights,
+        max_iterations: u32,
+    ) -> Self {
+        let horizon = horizon.max(1);
+        let moves = moves.clamp(1, horizon);
+        let nv = 2 * moves;
         let sigma = [
             limits.min[0].abs().max(limits.max[0]),
             limits.max[1].abs().max(limits.min[1].abs()),
@@ -149,7 +166,7 @@ impl Qp {
                 if !limits.step[c].is_finite() {
                     continue;
                 }
-                for i in 0..horizon {
+                for i in 0..moves {
                     let row = rhs.len();
                     ri.push(row);
                     ci.push(2 * i + c);
@@ -175,6 +192,7 @@ impl Qp {
         };
         Self {
             horizon,
+            moves,
             sigma,
             limits,
             weights,
@@ -204,8 +222,8 @@ impl Qp {
         self.solver = None;
     }
 
-    /// Builds the QP of the model linearised along `x0` rolled out under `guess` (`2N`
-    /// inputs, physical units), with the input `previous` held now, then solves it; the
+    /// Builds the QP of the model linearised along `x0` rolled out under `guess` (`2 N_c`
+    /// moves, physical units), with the input `previous` held now, then solves it; the
     /// solution (clamped into the box, in physical units) is left in `self.solution`.
     #[allow(clippy::too_many_arguments)]
     pub fn solve(
@@ -219,7 +237,7 @@ impl Qp {
         period: f64,
     ) -> SolveReport {
         self.build(model, x0, previous, guess, reference, z0, period);
-        let nv = 2 * self.horizon;
+        let nv = 2 * self.moves;
         // The upper triangle, column by column.
         let mut k = 0;
         for col in 0..nv {
@@ -251,7 +269,7 @@ impl Qp {
 
     /// A new solver on the current data (its equilibration from them), then its solve.
     fn solve_fresh(&mut self) -> SolveReport {
-        let nv = 2 * self.horizon;
+        let nv = 2 * self.moves;
         let colptr: Vec<usize> = (0..=nv).map(|c| c * (c + 1) / 2).collect();
         let rowval: Vec<usize> = (0..nv).flat_map(|c| 0..=c).collect();
         let p = CscMatrix::new(nv, nv, colptr, rowval, self.hessian_csc.clone());
@@ -305,14 +323,16 @@ impl Qp {
         period: f64,
     ) {
         let n = self.horizon;
-        let nv = 2 * n;
+        let nc = self.moves;
+        let nv = 2 * nc;
         let sigma = self.sigma;
         let w = self.weights;
         // Roll out the guess with the Jacobians.
         let mut x = *x0;
         for i in 0..n {
+            let m = i.min(nc - 1);
             let (next, jac) =
-                model.step_with_jacobian(&x, [guess[2 * i], guess[2 * i + 1]], period);
+                model.step_with_jacobian(&x, [guess[2 * m], guess[2 * m + 1]], period);
             self.states[i] = next;
             self.jacobians[i] = jac;
             x = next;
@@ -322,9 +342,11 @@ impl Qp {
         self.sens.fill(0.0);
         let heading = reference.has_course();
         for i in 0..n {
-            // S_{i+1} = Φ_i S_i + Γ_i E_i; S_i has nonzero columns 0 .. 2i only.
+            // S_{i+1} = Φ_i S_i + Γ_i E_m, m = min(i, N_c − 1); S_i has nonzero columns
+            // 0 .. 2 min(i, N_c) only.
             let jac = &self.jacobians[i];
-            let used = 2 * i;
+            let used = 2 * i.min(nc);
+            let m = i.min(nc - 1);
             // Φ_i S_i in place, column by column.
             for col in 0..used {
                 let column: [f64; 6] = std::array::from_fn(|r| self.sens[r * nv + col]);
@@ -337,10 +359,17 @@ impl Qp {
                 }
             }
             for (r, jrow) in jac.iter().enumerate() {
-                self.sens[r * nv + used] = jrow[6];
-                self.sens[r * nv + used + 1] = jrow[7];
+                if i < nc {
+                    // A new move: its columns were zero.
+                    self.sens[r * nv + 2 * m] = jrow[6];
+                    self.sens[r * nv + 2 * m + 1] = jrow[7];
+                } else {
+                    // The last move, held: its input acts again.
+                    self.sens[r * nv + 2 * m] += jrow[6];
+                    self.sens[r * nv + 2 * m + 1] += jrow[7];
+                }
             }
-            let cols = used + 2;
+            let cols = 2 * m + 2;
             // The cost rows of x_{i+1}: the two residual rows J_i S, then the heading row,
             // each scaled by σ of its column.
             let s = &self.states[i];
@@ -395,14 +424,16 @@ impl Qp {
                 }
             }
         }
-        // Input and rate weights, exact: 2 R σ², and S on the differences (τ_{−1} = previous).
-        for i in 0..n {
+        // Input and rate weights, exact: 2 R σ² (the last move's counted for each period it
+        // is held), and S on the differences between moves (τ_{−1} = previous).
+        for i in 0..nc {
+            let held = if i + 1 < nc { 1.0 } else { (n - nc + 1) as f64 };
             for c in 0..2 {
                 let j = 2 * i + c;
                 let s2 = sigma[c] * sigma[c];
                 let rate = 2.0 * w.s[c] * s2;
-                let twice = if i + 1 < n { 2.0 } else { 1.0 };
-                self.hessian[j * nv + j] += 2.0 * w.r[c] * s2 + twice * rate;
+                let twice = if i + 1 < nc { 2.0 } else { 1.0 };
+                self.hessian[j * nv + j] += 2.0 * w.r[c] * s2 * held + twice * rate;
                 if i > 0 {
                     let p = j - 2;
                     self.hessian[p * nv + j] -= rate;
@@ -413,7 +444,8 @@ impl Qp {
         }
     }
 
-    /// The cost of CONTROL §3 of the inputs `inputs` from `x0` on the (nonlinear) model, with
+    /// The cost of CONTROL §3 of the moves `inputs` (`2 N_c`, the last held to the horizon)
+    /// from `x0` on the (nonlinear) model, with
     /// `previous` held now: `Σ q_p ‖c_i‖² + q_ψ (1 − cos e_i) + ‖τ_i‖²_R + ‖Δτ_i‖²_S`.
     #[allow(clippy::too_many_arguments)]
     pub fn cost(
@@ -431,7 +463,8 @@ impl Qp {
         let mut last = previous;
         let mut total = 0.0;
         for i in 0..self.horizon {
-            let tau = [inputs[2 * i], inputs[2 * i + 1]];
+            let m = i.min(self.moves - 1);
+            let tau = [inputs[2 * m], inputs[2 * m + 1]];
             x = model.step(&x, tau, period);
             let (sn, cs) = x[2].sin_cos();
             let (pd, psi_d) = reference.at((i + 1) as f64 * period);
@@ -447,5 +480,93 @@ impl Qp {
             last = tau;
         }
         total
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::{Circle, Reference};
+    use crate::vessel::VesselParams;
+
+    const LIMITS: Limits = Limits {
+        min: [-3e5, -5e6],
+        max: [3e5, 5e6],
+        step: [2e4, 5e5],
+    };
+    const WEIGHTS: Weights = Weights {
+        q_p: 1.0,
+        q_psi: 10.0,
+        r: [1e-13, 1e-15],
+        s: [1e-11, 1e-13],
+    };
+
+    /// The QP with `N_c` moves is the full QP (`N_c = N`) restricted to inputs held after the
+    /// last move: `H_c = Tᵀ H T`, `g_c = Tᵀ g` with `T` the blocking matrix (period `i`'s input
+    /// is move `min(i, N_c − 1)`), linearised along the same trajectory (`τ̄ = T τ̄_c`).
+    #[test]
+    fn move_blocking_restricts_the_full_qp() {
+        let (n, nc) = (12, 4);
+        let model = NominalModel {
+            vessel: VesselParams::SUPPLY_VESSEL,
+            disturbance: [1e3, -2e3, 5e4],
+        };
+        let x0 = [21.0, 188.0, -0.05, 1.2, 0.1, 0.004];
+        let reference = ReferencePrediction::new(&Circle::PAPER.sample(3.0));
+        let previous = [5e4, -4e5];
+        let moves: Vec<f64> = (0..2 * nc)
+            .map(|j| {
+                if j % 2 == 0 {
+                    6e4 + 1e4 * j as f64
+                } else {
+                    -3e5
+                }
+            })
+            .collect();
+        let block = |i: usize| i.min(nc - 1);
+        let full_guess: Vec<f64> = (0..2 * n)
+            .map(|j| moves[2 * block(j / 2) + j % 2])
+            .collect();
+        let mut full = Qp::new(n, n, LIMITS, WEIGHTS, 50);
+        let mut blocked = Qp::new(n, nc, LIMITS, WEIGHTS, 50);
+        full.build(&model, &x0, previous, &full_guess, &reference, 10.0, 0.1);
+        blocked.build(&model, &x0, previous, &moves, &reference, 10.0, 0.1);
+        let (nv, nvc) = (2 * n, 2 * nc);
+        // The upper triangles hold the Hessians: symmetrise before projecting.
+        let h = |q: &Qp, dim: usize, a: usize, b: usize| {
+            let (r, c) = (a.min(b), a.max(b));
+            q.hessian[r * dim + c]
+        };
+        for a in 0..nvc {
+            let mut g = 0.0;
+            for i in (0..nv).filter(|&i| 2 * block(i / 2) + i % 2 == a) {
+                g += full.gradient[i];
+            }
+            // Sums of up to 9 terms of the full QP's entries: 1e-12 of their size.
+            let scale = full.gradient.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            assert!(
+                (blocked.gradient[a] - g).abs() <= 1e-12 * scale,
+                "g[{a}]: {} vs {g}",
+                blocked.gradient[a]
+            );
+            for b in a..nvc {
+                let mut hp = 0.0;
+                for i in (0..nv).filter(|&i| 2 * block(i / 2) + i % 2 == a) {
+                    for j in (0..nv).filter(|&j| 2 * block(j / 2) + j % 2 == b) {
+                        hp += h(&full, nv, i, j);
+                    }
+                }
+                let scale = (0..nv).fold(0.0_f64, |m, i| m.max(h(&full, nv, i, i).abs()));
+                assert!(
+                    (h(&blocked, nvc, a, b) - hp).abs() <= 1e-11 * scale,
+                    "H[{a}][{b}]: {} vs {hp}",
+                    h(&blocked, nvc, a, b)
+                );
+            }
+        }
+        // And the nonlinear cost of a blocked plan is the full cost of its expansion.
+        let c_full = full.cost(&model, &x0, previous, &full_guess, &reference, 10.0, 0.1);
+        let c_blocked = blocked.cost(&model, &x0, previous, &moves, &reference, 10.0, 0.1);
+        assert_eq!(c_full, c_blocked);
     }
 }
