@@ -156,3 +156,46 @@ fn shipped_sea_scenarios_check() {
         assert!(o.status.success(), "{name}: {}", stderr(&o));
     }
 }
+
+/// `coxswain compare` of the shipped scenario `name` cut to 30 s, for FT-ORDCL and the PID:
+/// the figures written (checked: SVG, PNG and PDF at the figure's size) and the report.
+fn compare_figures(dir: &Path, name: &str) -> (Vec<String>, String) {
+    let file = dir.join(format!("{name}.toml"));
+    std::fs::write(&file, common::shipped_scenario(name, 30.0, "")).unwrap();
+    let out = dir.join(name);
+    let o = Command::new(BIN)
+        .arg("compare")
+        .arg(&file)
+        .args(["--controllers", "ft-ordcl,pid", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr(&o));
+    let stems = common::check_figures(&out.join("figures"));
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    (stems, report)
+}
+
+#[test]
+fn the_sea_figure_is_drawn_at_sea_and_only_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let (stems, report) = compare_figures(dir.path(), "case1-sea4");
+    assert!(stems.iter().any(|s| s == "sea"), "{stems:?}");
+    let start = report
+        .find("<figure id=\"sea\"")
+        .expect("the report shows the sea figure");
+    let figure = &report[start..start + report[start..].find("</figure>").unwrap()];
+    assert!(
+        figure.contains("figures/sea.svg")
+            && figure.contains("wave elevation ζ and the wind and wave loads X, Y, N"),
+        "{figure}"
+    );
+    // Both runs logged the sea: neither is named as left out.
+    assert!(!figure.contains("Not shown"), "{figure}");
+    let (calm, report) = compare_figures(dir.path(), "case1");
+    assert!(!calm.iter().any(|s| s == "sea"), "{calm:?}");
+    assert!(!report.contains("sea.svg") && !report.contains("wave elevation"));
+    // The sea adds its figure and changes no other stem.
+    let without: Vec<&String> = stems.iter().filter(|s| *s != "sea").collect();
+    assert_eq!(without, calm.iter().collect::<Vec<_>>());
+}

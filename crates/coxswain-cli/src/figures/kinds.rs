@@ -1,5 +1,6 @@
 //! The seven figures (paths, tracking errors, D_u, D_r, weight norms, control inputs, body
-//! velocities): their panels, titles, captions and legends, and how they are named.
+//! velocities), and those of runs with a navigation filter (NIS) or at sea (the wind and wave
+//! loads): their panels, titles, captions and legends, and how they are named.
 
 use super::data::{Run, Runs};
 use super::draw::{
@@ -12,6 +13,7 @@ use super::panels::{
 };
 use super::scene::Markup;
 use super::scene::UNITS_PER_PX;
+use super::sea::sea_panels;
 use super::size::FigureWidth;
 
 /// How the figures of a set of runs are named and numbered.
@@ -50,10 +52,13 @@ pub(crate) enum Kind {
     Velocities,
     /// The navigation filter's NIS (CONTROL §2), drawn only for runs with the filter.
     Nis,
+    /// The wave elevation and the wind and wave loads (WORLD §7, §8), drawn only for runs at
+    /// sea.
+    Sea,
 }
 
 /// Every kind, in order.
-pub(crate) const KINDS: [Kind; 8] = [
+pub(crate) const KINDS: [Kind; 9] = [
     Kind::Paths,
     Kind::Errors,
     Kind::Du,
@@ -62,6 +67,7 @@ pub(crate) const KINDS: [Kind; 8] = [
     Kind::Inputs,
     Kind::Velocities,
     Kind::Nis,
+    Kind::Sea,
 ];
 
 /// The 2.5 % and 97.5 % quantiles of χ² with 1 to 6 degrees of freedom (the standard tables):
@@ -102,6 +108,7 @@ impl Kind {
             Kind::Inputs => "inputs",
             Kind::Velocities => "velocities",
             Kind::Nis => "nis",
+            Kind::Sea => "sea",
         }
     }
 
@@ -119,6 +126,7 @@ impl Kind {
     pub(crate) fn columns(self) -> &'static [f64] {
         match self {
             Kind::Errors | Kind::Inputs | Kind::Velocities => &[0.58, 0.42],
+            Kind::Sea => &[0.5, 0.5],
             _ => &[1.0],
         }
     }
@@ -129,6 +137,7 @@ impl Kind {
             Kind::Paths => (1, 0.72),
             Kind::Velocities => (3, 0.21),
             Kind::Nis => (1, 0.3),
+            Kind::Sea => (4, 0.18),
             _ => (2, 0.26),
         }
     }
@@ -179,6 +188,7 @@ impl Kind {
             Kind::Inputs => "control inputs τ_u and τ_r",
             Kind::Velocities => "body-frame velocities u, v and r",
             Kind::Nis => "navigation filter consistency: NIS and its 95 % χ² bounds",
+            Kind::Sea => "wave elevation ζ and the wind and wave loads X, Y, N",
         }
     }
 }
@@ -640,6 +650,10 @@ pub(crate) fn build(
                 }
             }
             (caption, 1, vec![1.0], vec![panel])
+        }
+        Kind::Sea => {
+            let (caption, panels) = sea_panels(runs, (full, zoom), (left, right))?;
+            (caption, 4, two_cols, panels)
         }
     };
     if !panels.iter().any(Panel::has_runs) {

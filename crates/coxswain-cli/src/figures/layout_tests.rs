@@ -2,7 +2,7 @@
 //! the title and the legend, inside the figure), and no two texts of a panel (or of the
 //! figure's own) overlapping, so no tick label runs into another and no caption is cut. Checked
 //! for reproduce's fourteen figures, compare's figures of three runs (one without estimates,
-//! with a long subject), and (in `sweep/plot.rs`) the sweep's box plots, at 3.5 in, 89 mm,
+//! with a long subject), the same at sea (with the sea's figure), and (in `sweep/plot.rs`) the sweep's box plots, at 3.5 in, 89 mm,
 //! 7 in, each figure's default and the extremes `--figure-width` accepts (2 and 20 in).
 
 use super::data::{FigureRun, Runs};
@@ -11,7 +11,7 @@ use super::kinds::{KINDS, Kind, Naming, build};
 use super::place::segment_hits_box;
 use super::scene::Scene;
 use super::size::FigureWidth;
-use super::tests::{synthetic_trace, without_estimates};
+use super::tests::{at_sea, synthetic_trace, without_estimates};
 
 /// The widths checked: the default (`None`), a column (3.5 in and its 89 mm), the text width
 /// (7 in), and the narrowest and widest accepted.
@@ -167,6 +167,50 @@ fn compare_figures_lay_out_at_every_paper_width() {
     };
     check_all(&runs, &naming, "compare");
     check_all(&runs[..1], &Naming::Plain { subject: None }, "one run");
+}
+
+#[test]
+fn sea_figure_lays_out_at_every_paper_width() {
+    let ordcl = at_sea(&synthetic_trace("ft-ordcl", 1e-3, 3001));
+    let nn = at_sea(&synthetic_trace("ft-nn", 1e-1, 3001));
+    let pid = at_sea(&without_estimates(synthetic_trace("pid", 3e-2, 3001)));
+    let calm = synthetic_trace("calm", 1e-2, 3001);
+    let runs = [
+        FigureRun {
+            label: "ft-ordcl",
+            trace: &ordcl,
+        },
+        FigureRun {
+            label: "ft-nn",
+            trace: &nn,
+        },
+        FigureRun {
+            label: "pid",
+            trace: &pid,
+        },
+        FigureRun {
+            label: "calm",
+            trace: &calm,
+        },
+    ];
+    let naming = Naming::Plain {
+        subject: Some("case1-sea4-with-a-long-scenario-name".into()),
+    };
+    // The figure is there to be checked: built for runs at sea, at every width.
+    for width in widths() {
+        let fig = build(Kind::Sea, &Runs::new(&runs), &naming, width).expect("the sea figure");
+        assert_eq!(fig.panels.len(), 8);
+        assert!(fig.panels.iter().all(|p| p.has_runs()));
+    }
+    check_all(&runs, &naming, "at sea");
+    check_all(
+        &runs[..1],
+        &Naming::Plain { subject: None },
+        "one run at sea",
+    );
+    // Not for runs without the sea's columns.
+    let calm_only = Runs::new(&runs[3..]);
+    assert!(build(Kind::Sea, &calm_only, &naming, None).is_none());
 }
 
 #[test]

@@ -10,9 +10,9 @@
 //! The modules, each using only those before it: `font` (the embedded font and its metrics),
 //! `scene` (the SVG writer), `axes` (ranges, ticks, labels), `data` (the runs and their
 //! samples), `draw` (the layout of a figure into a scene), `panels` (the panels the figures are
-//! made of), `kinds` (the seven figures and their naming), `render` (SVG → PNG and PDF), and
-//! this one, which draws a set of runs' figures in parallel. `size` (the printed width,
-//! `--figure-width`) stands apart, used by `kinds` and by the sweep's plots.
+//! made of), `sea` (the sea's panels), `kinds` (the figures and their naming), `render` (SVG →
+//! PNG and PDF), and this one, which draws a set of runs' figures in parallel. `size` (the
+//! printed width, `--figure-width`) stands apart, used by `kinds` and by the sweep's plots.
 
 pub(crate) mod axes;
 pub(crate) mod data;
@@ -25,6 +25,7 @@ mod panels;
 mod place;
 pub(crate) mod render;
 pub(crate) mod scene;
+mod sea;
 pub mod size;
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 //! The numbers the captions quote, computed from the runs drawn (never written into the text
-//! by hand): the largest |value| over a window, an RMS difference, a peak and its time, a mean;
+//! by hand): the largest |value| over a window, an RMS difference, a peak and its time, a mean,
+//! an RMS and a standard deviation;
 //! and the sentence that lists them per run with each run's ratio to the first.
 
 use super::axes::{engineering_exponent, quantity_scaled, times};
@@ -44,6 +45,23 @@ pub(crate) fn mean(run: &Run<'_>, column: &str, window: (f64, f64)) -> Option<f6
     let (n, sum) =
         pairs(run, column, column, window)?.fold((0usize, 0.0), |(n, s), (_, v, _)| (n + 1, s + v));
     (n > 0).then(|| sum / n as f64)
+}
+
+/// The root mean square of `column` over the samples within `window`.
+pub(crate) fn rms(run: &Run<'_>, column: &str, window: (f64, f64)) -> Option<f64> {
+    let (n, sum) = pairs(run, column, column, window)?
+        .fold((0usize, 0.0), |(n, s), (_, v, _)| (n + 1, s + v * v));
+    (n > 0).then(|| (sum / n as f64).sqrt())
+}
+
+/// The standard deviation of `column` over the samples within `window` (about their mean,
+/// divided by their number).
+pub(crate) fn std_dev(run: &Run<'_>, column: &str, window: (f64, f64)) -> Option<f64> {
+    let m = mean(run, column, window)?;
+    let (n, sum) = pairs(run, column, column, window)?.fold((0usize, 0.0), |(n, s), (_, v, _)| {
+        (n + 1, s + (v - m) * (v - m))
+    });
+    (n > 0).then(|| (sum / n as f64).sqrt())
 }
 
 /// "FT-ORDCL 2.21 mm and FT-NN 242 mm (109× FT-ORDCL's)": `value` of every run that has one,

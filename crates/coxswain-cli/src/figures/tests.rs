@@ -99,6 +99,33 @@ pub(crate) fn without_estimates(trace: Trace) -> Trace {
     out
 }
 
+/// `trace` at sea: its columns and the sea's seven (WORLD §7, §8) of the supply vessel's order
+/// of size in a moderate sea (docs/world.md: H_s ≈ 1.9 m, T_p ≈ 9 s): an elevation of two
+/// swells (0.7 and 1.1 rad/s), wave loads oscillating with them about a small drift, and wind
+/// loads varying slowly with the relative wind angle, plus a gust.
+pub(crate) fn at_sea(trace: &Trace) -> Trace {
+    let mut names: Vec<&'static str> = trace.names().to_vec();
+    names.extend(super::sea::SEA_COLUMNS);
+    let mut out = Trace::new(trace.scenario.clone(), trace.controller.clone(), names);
+    for k in 0..trace.len() {
+        let t = trace.col("t")[k];
+        let (a, b) = ((0.7 * t).cos(), (1.1 * t + 1.0).cos());
+        let slow = (0.02 * t).sin();
+        let gust = 0.2 * (0.3 * t).sin();
+        let sea = [
+            0.7 * a + 0.3 * b,
+            -4e3 * (1.0 + gust) * (0.02 * t).cos(),
+            1.5e4 * (1.0 + gust) * slow,
+            -6e4 * (1.0 + gust) * slow,
+            -2e3 + 8e4 * a + 3e4 * b,
+            5e3 + 2e5 * (0.7 * t + 0.5).sin(),
+            -3e6 * a * slow,
+        ];
+        out.push_row(trace.names().iter().map(|n| trace.col(n)[k]).chain(sea));
+    }
+    out
+}
+
 /// The pixels of a PNG file as RGBA (an RGB file gets opaque alpha).
 fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
