@@ -199,3 +199,228 @@ fn the_sea_figure_is_drawn_at_sea_and_only_there() {
     let without: Vec<&String> = stems.iter().filter(|s| *s != "sea").collect();
     assert_eq!(without, calm.iter().collect::<Vec<_>>());
 }
+
+/// The supply vessel as a vessel file (vessels/supply.toml's data) with `extra` appended.
+fn supply_file(extra: &str) -> String {
+    format!(
+        "model = \"custom\"\nmass = [[120e3, 0, 0], [0, 177.9e3, 0], [0, 0, 636e5]]\n\
+         linear_damping = [[215e2, 0, 0], [0, 147e3, 0], [0, 0, 802e4]]\n\n\
+         [wind]\ntype = \"offshore supply vessel\"\nA_F = 38.0\nA_L = 110.0\nL_oa = 32.0\ns_L = 3.2\n\n\
+         [hull]\nL = 32.0\nB = 7.0\nT = 1.1\n\n{extra}"
+    )
+}
+
+/// case1-sea4 cut to `duration`, on the vessel file `boat.toml` instead of its `[vessel]`.
+fn sea4_on_file(duration: f64) -> String {
+    let text = common::shipped_scenario("case1-sea4", duration, "");
+    let start = text.find("[vessel]").unwrap();
+    let end = start + text[start..].find("[disturbance]").unwrap();
+    format!("vessel = \"boat.toml\"\n{}{}", &text[..start], &text[end..])
+}
+
+/// The supply hull's box values (WORLD §8, vessels/supply.toml's `[hull]`) as a `[force_rao]`
+/// table at `frequencies` and the waves' 72 heading bins, amplitudes × `amp`, drift × `drift`
+/// (no drift grids with `None`).
+fn box_force_rao(frequencies: &[f64], amp: f64, drift: Option<f64>) -> String {
+    use coxswain::environment::rao::{HEADING_BINS, HullDimensions, bin_heading};
+    let hull = HullDimensions {
+        length: 32.0,
+        beam: 7.0,
+        draft: 1.1,
+    };
+    let headings: Vec<f64> = (0..HEADING_BINS).map(bin_heading).collect();
+    let list = |v: &[f64]| {
+        format!(
+            "[{}]",
+            v.iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let grid = |f: &dyn Fn(f64, f64) -> f64| {
+        let rows: Vec<String> = frequencies
+            .iter()
+            .map(|&w| list(&headings.iter().map(|&b| f(w, b)).collect::<Vec<_>>()))
+            .collect();
+        format!("[{}]", rows.join(",\n  "))
+    };
+    let mut out = format!(
+        "[force_rao]\nfrequencies = {}\nheadings = {}\n",
+        list(frequencies),
+        list(&headings)
+    );
+    for (i, dof) in ["surge", "sway", "yaw"].iter().enumerate() {
+        let rao = move |w: f64, b: f64| hull.froude_krylov(w, b)[i];
+        out += &format!(
+            "{dof}_amp = {}\n",
+            grid(&|w, b| amp * rao(w, b).0.hypot(rao(w, b).1))
+        );
+        out += &format!(
+            "{dof}_phase = {}\n",
+            grid(&|w, b| rao(w, b).1.atan2(rao(w, b).0))
+        );
+    }
+    if let Some(d) = drift {
+        for (i, dof) in ["surge", "sway"].iter().enumerate() {
+            out += &format!("{dof}_drift = {}\n", grid(&|w, b| d * hull.drift(w, b)[i]));
+        }
+    }
+    out
+}
+
+/// The components' frequencies of case1-sea4's waves (strictly increasing: one per bin).
+fn sea4_frequencies() -> (coxswain::environment::WaveSpec, Vec<f64>) {
+    let s = coxswain_cli::scenario::load(&root().join("scenarios/case1-sea4.toml")).unwrap();
+    let spec = s.waves.unwrap().spec();
+    let f = coxswain::environment::waves::realise(&spec)
+        .iter()
+        .map(|c| c.omega)
+        .collect();
+    (spec, f)
+}
+
+fn columns(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = csv.lines();
+    let names = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (names, rows)
+}
+
+#[test]
+fn a_force_rao_table_of_the_box_values_reproduces_the_box_run() {
+    let (_, freqs) = sea4_frequencies();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("boat.toml"),
+        supply_file(&box_force_rao(&freqs, 1.0, Some(1.0))),
+    )
+    .unwrap();
+    let (o, out) = run(dir.path(), &sea4_on_file(20.0));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let with_table = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let boxed = tempfile::tempdir().unwrap();
+    std::fs::write(boxed.path().join("boat.toml"), supply_file("")).unwrap();
+    let (o, out) = run(boxed.path(), &sea4_on_file(20.0));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let with_box = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let ((names, a), (_, b)) = (columns(&with_table), columns(&with_box));
+    assert_eq!(a.len(), 2001);
+    // The table holds the box's values at the components' own frequencies and the waves' own
+    // heading bins: nothing is interpolated, and amplitude and phase back to re and im cost a
+    // few ulp (1e-15 of a load). The closed loop carries such rounding along over 2000 steps
+    // without growing it by more than a few orders (a contracting tracking loop): 1e-9 of each
+    // column's scale is far above that and far below any modelling difference.
+    for (j, name) in names.iter().enumerate() {
+        let scale = b.iter().map(|r| r[j].abs()).fold(1e-12, f64::max);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x[j] - y[j]).abs())
+            .fold(0.0, f64::max);
+        assert!(worst <= 1e-9 * scale, "{name}: {worst} against {scale}");
+    }
+}
+
+#[test]
+fn the_waves_use_the_vessel_file_table() {
+    // Amplitudes doubled and drift quadrupled: the first-order loads double and the drift
+    // (A² T) quadruples. At t = 0 both runs are at the initial state, where the box's loads
+    // are the library's direct sums.
+    use coxswain::environment::Waves;
+    use coxswain::environment::rao::HullDimensions;
+    let (spec, freqs) = sea4_frequencies();
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("boat.toml"),
+        supply_file(&box_force_rao(&freqs, 2.0, Some(4.0))),
+    )
+    .unwrap();
+    let (o, out) = run(dir.path(), &sea4_on_file(1.0));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (names, rows) = columns(&std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
+    let hull = HullDimensions {
+        length: 32.0,
+        beam: 7.0,
+        draft: 1.1,
+    };
+    let waves = Waves::new(&spec, &hull);
+    let (first, drift) = waves.direct_loads(0.0, 20.0, 190.0, -0.02 * std::f64::consts::PI);
+    for (i, name) in ["wave_X", "wave_Y", "wave_N"].iter().enumerate() {
+        let j = names.iter().position(|n| n == name).unwrap();
+        let want = 2.0 * first[i] + 4.0 * drift[i];
+        // The step's sums start from sin_cos anchors at t = 0: rounding only.
+        assert!(
+            (rows[0][j] - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{name}: {} against {want}",
+            rows[0][j]
+        );
+    }
+}
+
+#[test]
+fn bad_force_rao_tables_are_named_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = "[force_rao]\nfrequencies = [0.5, 0.4, 0.9]\nheadings = [0.0, 1.0, 7.0]\n\
+                 surge_amp = [[1, 1, 1], [1, 1], [1, 1, 1]]\nsurge_phase = [[0, 0, 0], [0, 0, 0], [0, 0, 0]]\n\
+                 sway_amp = [[1, 1, -1], [1, 1, 1], [1, 1, 1]]\nsway_phase = [[0, 0, 0], [0, 0, 0], [0, 0, 0]]\n\
+                 yaw_amp = [[1, 1, 1], [1, 1, 1]]\nyaw_phase = [[0, 0, 0], [0, 0, 0], [0, \"x\", 0]]\n\
+                 surge_drift = [[0, 0, 0], [0, 0, 0], [0, 0, 0]]\n";
+    std::fs::write(dir.path().join("boat.toml"), supply_file(table)).unwrap();
+    let (o, out) = run(dir.path(), &sea4_on_file(5.0));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!out.exists(), "--out must not be created on bad input");
+    let err = stderr(&o);
+    for (key, rule) in [
+        (
+            "vessel.force_rao.yaw_phase",
+            "must be an array of rows of numbers",
+        ),
+        (
+            "vessel.force_rao.frequencies",
+            "must be strictly increasing",
+        ),
+        ("vessel.force_rao.headings", "must be in [0, 2π) rad"),
+        (
+            "vessel.force_rao.surge_amp",
+            "must have 3 values (one per heading) in every row",
+        ),
+        ("vessel.force_rao.sway_amp", "must be >= 0"),
+        (
+            "vessel.force_rao.yaw_amp",
+            "must have 3 rows (one per frequency)",
+        ),
+        ("vessel.force_rao.sway_drift", "both or neither"),
+    ] {
+        assert!(
+            err.lines().any(|l| l.contains(key) && l.contains(rule)),
+            "no line for {key} ({rule}):\n{err}"
+        );
+    }
+    // Without [hull] and without drift grids the drift has no source.
+    let without_hull = |drift| {
+        let file = supply_file(&box_force_rao(&[0.5, 1.0], 1.0, drift));
+        let (cut, table) = (
+            file.find("[hull]").unwrap(),
+            file.find("[force_rao]").unwrap(),
+        );
+        format!("{}{}", &file[..cut], &file[table..])
+    };
+    let (no_drift, no_hull) = (without_hull(None), without_hull(Some(1.0)));
+    std::fs::write(dir.path().join("boat.toml"), &no_drift).unwrap();
+    let (o, out) = run(dir.path(), &sea4_on_file(5.0));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(!out.exists());
+    assert!(stderr(&o).contains("vessel.hull"), "{}", stderr(&o));
+    // With its drift grids the table needs no [hull].
+    std::fs::write(dir.path().join("boat.toml"), &no_hull).unwrap();
+    let (o, _) = run(dir.path(), &sea4_on_file(1.0));
+    assert!(o.status.success(), "{}", stderr(&o));
+}

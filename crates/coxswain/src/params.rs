@@ -67,6 +67,15 @@ pub enum Field<P: 'static> {
         /// Writes the rows (the reader has checked every row's width).
         set: fn(&mut P, Vec<Vec<f64>>),
     },
+    /// A table of numbers by two variables (a force-RAO table: one row per frequency, one
+    /// value per heading), written as an array of arrays of numbers; its shape is a rule
+    /// between keys, checked with them.
+    Grid {
+        /// Reads the rows.
+        get: fn(&P) -> Vec<Vec<f64>>,
+        /// Writes the rows.
+        set: fn(&mut P, Vec<Vec<f64>>),
+    },
     /// A string.
     Text {
         /// Reads the value.
@@ -87,6 +96,7 @@ impl<P> Field<P> {
             Self::Numbers { len: None, .. } => "array of numbers".into(),
             Self::Numbers { len: Some(n), .. } => format!("array of {n} numbers"),
             Self::Rows { width, .. } => format!("array of rows of {width} numbers"),
+            Self::Grid { .. } => "array of rows of numbers".into(),
             Self::Text { .. } => "string".into(),
         }
     }
@@ -101,7 +111,7 @@ impl<P> Field<P> {
                 let items: Vec<String> = get(p).into_iter().map(show_number).collect();
                 format!("[{}]", items.join(", "))
             }
-            Self::Rows { get, .. } => {
+            Self::Rows { get, .. } | Self::Grid { get, .. } => {
                 let rows: Vec<String> = get(p)
                     .into_iter()
                     .map(|row| {
@@ -250,7 +260,7 @@ impl<P> Param<P> {
                     out.push(Violation::new(self.key, v, text()));
                 }
             }
-            Field::Rows { get, .. } => {
+            Field::Rows { get, .. } | Field::Grid { get, .. } => {
                 if let Some(&v) = get(p).iter().flatten().find(|v| !self.rule.admits(**v)) {
                     out.push(Violation::new(self.key, v, text()));
                 }

@@ -147,6 +147,15 @@ pub fn scenario_markdown() -> String {
         }
         if *section == "vessel" {
             out.push_str(super::sea::VESSEL_SEA_DOC);
+            out.push_str(super::sea_rao::VESSEL_RAO_DOC);
+            header(&mut out);
+            for d in core_docs(super::sea_rao::VESSEL_RAO_KEYS) {
+                row(
+                    &mut out,
+                    &format!("{}.{}", super::sea_rao::TABLE, d.key),
+                    &d,
+                );
+            }
         }
         match *section {
             "initial" => out.push_str(STARTUP),

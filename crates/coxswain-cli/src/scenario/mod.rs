@@ -26,6 +26,7 @@ mod read;
 pub mod reader;
 pub mod sea;
 pub mod sea_config;
+pub mod sea_rao;
 pub mod sensor;
 pub mod vessel;
 pub mod world;

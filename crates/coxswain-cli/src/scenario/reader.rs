@@ -166,27 +166,22 @@ impl Reader {
             }
             (Field::Numbers { .. }, _) => return bad(self, "must be an array of numbers"),
             (Field::Rows { width, set, .. }, Value::Array(items)) => {
-                let rows: Option<Vec<Vec<f64>>> = items
-                    .iter()
-                    .map(|row| match row {
-                        Value::Array(row) if row.len() == *width => row
-                            .iter()
-                            .map(|item| match item {
-                                Value::Float(f) => Some(*f),
-                                Value::Integer(i) => Some(*i as f64),
-                                _ => None,
-                            })
-                            .collect(),
-                        _ => None,
-                    })
-                    .collect();
-                let Some(rows) = rows else {
+                let Some(rows) = rows_of_numbers(items, Some(*width)) else {
                     return bad(
                         self,
                         &format!("must be an array of rows of {width} numbers each, [[…], …]"),
                     );
                 };
                 set(target, rows)
+            }
+            (Field::Grid { set, .. }, Value::Array(items)) => {
+                let Some(rows) = rows_of_numbers(items, None) else {
+                    return bad(self, "must be an array of rows of numbers, [[…], …]");
+                };
+                set(target, rows)
+            }
+            (Field::Grid { .. }, _) => {
+                return bad(self, "must be an array of rows of numbers, [[…], …]");
             }
             (Field::Rows { width, .. }, _) => {
                 return bad(
@@ -267,4 +262,23 @@ pub fn top_level_names<'p, P: 'static>(
         }
     }
     out
+}
+
+/// `items` as rows of numbers (integers accepted), each of `width` numbers when given; `None`
+/// if an item is not such a row.
+fn rows_of_numbers(items: &[Value], width: Option<usize>) -> Option<Vec<Vec<f64>>> {
+    items
+        .iter()
+        .map(|row| match row {
+            Value::Array(row) if width.is_none_or(|w| row.len() == w) => row
+                .iter()
+                .map(|item| match item {
+                    Value::Float(f) => Some(*f),
+                    Value::Integer(i) => Some(*i as f64),
+                    _ => None,
+                })
+                .collect(),
+            _ => None,
+        })
+        .collect()
 }

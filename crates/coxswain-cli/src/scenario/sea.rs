@@ -71,8 +71,9 @@ fn add_wind(s: &Scenario, sea: Sea) -> Sea {
 }
 
 fn add_waves(s: &Scenario, sea: Sea) -> Sea {
-    match (s.waves, s.hull()) {
-        (Some(w), Some(hull)) => sea.with_waves(Waves::new(&w.spec(), &hull)),
+    match (s.waves, s.force_rao(), s.hull()) {
+        (Some(w), Some(table), _) => sea.with_waves(Waves::new(&w.spec(), &table)),
+        (Some(w), None, Some(hull)) => sea.with_waves(Waves::new(&w.spec(), &hull)),
         _ => sea,
     }
 }
@@ -81,7 +82,7 @@ fn add_waves(s: &Scenario, sea: Sea) -> Sea {
 #[rustfmt::skip]
 pub static SEA_TERMS: &[SeaTerm] = &[
     SeaTerm { table: "wind", doc: "WORLD §7: Blendermann's wind loads on the vessel's wind geometry, with optional NORSOK gusts.", add: add_wind },
-    SeaTerm { table: "waves", doc: "WORLD §8: a seeded JONSWAP or Pierson–Moskowitz sea, first-order loads (box Froude–Krylov RAOs) and Newman drift.", add: add_waves },
+    SeaTerm { table: "waves", doc: "WORLD §8: a seeded JONSWAP or Pierson–Moskowitz sea, first-order loads (the vessel file's force-RAO table, else box Froude–Krylov RAOs) and Newman drift.", add: add_waves },
 ];
 
 /// A number key of an optional table at `s.<path>` (`Option<T>`, `T: Copy + Default`).
@@ -391,12 +392,13 @@ impl Scenario {
                 "is required with [wind]: the vessel file's [wind] table (type, A_F, A_L, L_oa, s_L; WORLD §7)",
             );
         }
-        if self.waves.is_some() && self.hull().is_none() {
+        self.force_rao_violations(out);
+        if self.waves.is_some() && self.hull().is_none() && !self.force_rao_has_drift() {
             problem(
                 out,
                 "vessel.hull",
                 "(missing)".into(),
-                "is required with [waves]: the vessel file's [hull] table (L, B, T; WORLD §8)",
+                "is required with [waves]: the vessel file's [hull] table (L, B, T; WORLD §8), unless its [force_rao] table gives the RAOs and both drift grids",
             );
         }
     }

@@ -3,6 +3,7 @@
 
 use coxswain::environment::WaveSpec;
 use coxswain::environment::rao::HullDimensions;
+use coxswain::environment::rao_table::ForceRaoSpec;
 use coxswain::environment::spectrum::{Spectrum, dnv_gamma};
 use coxswain::environment::wind::VESSEL_TYPES;
 
@@ -106,14 +107,17 @@ pub struct WindGeometryConfig {
     pub s_l: f64,
 }
 
-/// What the vessel brings to the sea: its wind geometry and main dimensions, when its file
-/// (or `[vessel]`) gives them; the named models bring their own ([`builtin`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// What the vessel brings to the sea: its wind geometry, main dimensions and force-RAO table,
+/// when its file (or `[vessel]`) gives them; the named models bring their own wind geometry
+/// and dimensions ([`builtin`]).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct VesselSea {
     /// `[vessel.wind]`.
     pub wind: Option<WindGeometryConfig>,
     /// `[vessel.hull]`.
     pub hull: Option<HullDimensions>,
+    /// `[vessel.force_rao]`.
+    pub force_rao: Option<ForceRaoSpec>,
 }
 
 /// The sea geometry of the named vessel models (the same values as their vessel files, which
@@ -136,6 +140,7 @@ pub fn builtin(model: &str) -> VesselSea {
                 beam: 7.0,
                 draft: 1.1,
             }),
+            force_rao: None,
         },
         "cybership2" => VesselSea {
             wind: Some(WindGeometryConfig {
@@ -150,6 +155,7 @@ pub fn builtin(model: &str) -> VesselSea {
                 beam: 0.29,
                 draft: 0.08,
             }),
+            force_rao: None,
         },
         _ => VesselSea::default(),
     }

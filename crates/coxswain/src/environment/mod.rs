@@ -7,8 +7,9 @@
 //!   RK4 stage's own time and state and summed by the simulator ([`Sea`]: wind, waves and a
 //!   user's own terms, each with its named log channels).
 //! - [`wind`] (WORLD §7: Blendermann's loads) with [`gust`] (the NORSOK spectrum);
-//!   [`spectrum`], [`rao`] and [`waves`] (WORLD §8: JONSWAP and Pierson–Moskowitz spectra, a
-//!   seeded realisation, first-order loads and drift); [`presets`] (the WMO sea-state code and
+//!   [`spectrum`], [`rao`], [`rao_table`] and [`waves`] (WORLD §8: JONSWAP and
+//!   Pierson–Moskowitz spectra, a seeded realisation, first-order loads and drift from the box
+//!   approximations or a vessel's own force-RAO table); [`presets`] (the WMO sea-state code and
 //!   the Beaufort scale); [`phasor`] (the rotations the wave and gust sums advance by).
 
 pub mod force;
@@ -16,6 +17,7 @@ pub mod gust;
 pub mod phasor;
 pub mod presets;
 pub mod rao;
+pub mod rao_table;
 pub mod sea;
 pub mod sinusoidal;
 pub mod spectrum;

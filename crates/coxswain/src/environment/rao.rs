@@ -105,18 +105,47 @@ impl HullDimensions {
     }
 }
 
+/// Where the waves take their first-order force RAOs and drift coefficients from: the box
+/// approximations of a hull's main dimensions ([`HullDimensions`]) or a vessel's own table
+/// ([`super::rao_table::ForceRaoTable`]).
+pub trait RaoSource {
+    /// The force RAOs `(F_X, F_Y, F_N)` as `(re, im)` per unit wave amplitude (N/m, N/m,
+    /// N·m/m) at `ω` (rad/s) and relative direction `β` (rad, the direction the waves travel
+    /// to relative to the bow).
+    fn raos(&self, omega: f64, beta: f64) -> [(f64, f64); 3];
+
+    /// The mean drift per unit amplitude squared `(T_X, T_Y)` (N/m²) at `ω` and `β`.
+    fn drift(&self, omega: f64, beta: f64) -> [f64; 2];
+}
+
+impl RaoSource for HullDimensions {
+    fn raos(&self, omega: f64, beta: f64) -> [(f64, f64); 3] {
+        self.froude_krylov(omega, beta)
+    }
+
+    fn drift(&self, omega: f64, beta: f64) -> [f64; 2] {
+        HullDimensions::drift(self, omega, beta)
+    }
+}
+
 /// One component's loads per unit amplitude at one relative direction, as the wave sums use
 /// them: `[F_X re, F_X im, F_Y re, F_Y im, F_N re, F_N im, √|T_X|, sign(T_X) √|T_X|, √|T_Y|,
 /// sign(T_Y) √|T_Y|]`.
 pub type ComponentLoads = [f64; 10];
 
-/// [`ComponentLoads`] of `hull` at `ω`, for each of the [`HEADING_BINS`] relative directions.
-pub fn component_table(hull: &HullDimensions, omega: f64) -> Vec<ComponentLoads> {
+/// The relative direction of heading bin `bin` (rad): `2π bin / HEADING_BINS`.
+pub fn bin_heading(bin: usize) -> f64 {
+    2.0 * PI * bin as f64 / HEADING_BINS as f64
+}
+
+/// [`ComponentLoads`] of `source` at `ω`, for each of the [`HEADING_BINS`] relative
+/// directions ([`bin_heading`]).
+pub fn component_table(source: &dyn RaoSource, omega: f64) -> Vec<ComponentLoads> {
     (0..HEADING_BINS)
         .map(|bin| {
-            let beta = 2.0 * PI * bin as f64 / HEADING_BINS as f64;
-            let [x, y, n] = hull.froude_krylov(omega, beta);
-            let [tx, ty] = hull.drift(omega, beta);
+            let beta = bin_heading(bin);
+            let [x, y, n] = source.raos(omega, beta);
+            let [tx, ty] = source.drift(omega, beta);
             let root = |t: f64| t.abs().sqrt();
             [
                 x.0,

@@ -37,7 +37,7 @@ use crate::params::Violation;
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::uniform;
 use super::phasor::{REANCHOR_STEPS, SMALL_ANGLE, rotate, small_rotation};
-use super::rao::{ComponentLoads, HEADING_BINS, HullDimensions, component_table};
+use super::rao::{ComponentLoads, HEADING_BINS, RaoSource, component_table};
 use super::spectrum::{G, Spectrum};
 
 /// How far the heading may move (rad) before the RAOs are interpolated again.
@@ -232,8 +232,9 @@ pub struct Waves {
 }
 
 impl Waves {
-    /// The waves of `spec` on a hull of main dimensions `hull` (the box approximations).
-    pub fn new(spec: &WaveSpec, hull: &HullDimensions) -> Self {
+    /// The waves of `spec` with the force RAOs and drift of `hull`: a hull's main dimensions
+    /// (the box approximations) or a vessel's own table.
+    pub fn new(spec: &WaveSpec, hull: &dyn RaoSource) -> Self {
         let components = realise(spec);
         let n = components.len().div_ceil(LANES) * LANES;
         let mut omega = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
