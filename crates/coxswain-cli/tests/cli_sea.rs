@@ -424,3 +424,53 @@ fn bad_force_rao_tables_are_named_and_nothing_is_written() {
     let (o, _) = run(dir.path(), &sea4_on_file(1.0));
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// The shipped `sweeps/sea.toml` (docs/world.md's study), cut to 2 runs of 20 s: it reads, runs
+/// the three controllers on the same draws, and draws each varied key within its range.
+#[test]
+fn the_sea_sweep_runs_with_few_draws() {
+    let text = std::fs::read_to_string(root().join("sweeps/sea.toml")).unwrap();
+    assert!(text.contains("runs = 60"));
+    let base = root().join("scenarios/case1-sea4.toml");
+    let text = text
+        .replace("runs = 60", "runs = 2")
+        .replace("[vary]", "[base_overrides]\nduration = 20.0\n\n[vary]")
+        .replace(
+            "\"../scenarios/case1-sea4.toml\"",
+            &format!("{:?}", base.display().to_string()),
+        );
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sea.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(BIN)
+        .arg("sweep")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let names = ["ft-ordcl", "ft-nn", "pid"];
+    let variants: Vec<&str> = rows.iter().map(|r| r[1]).collect();
+    assert_eq!(variants, [names, names].concat());
+    let tau = std::f64::consts::TAU;
+    for (key, lo, hi) in [
+        ("wave_hs", 0.0, 3.25),
+        ("wave_tp", 6.0, 12.0),
+        ("wave_direction", 0.0, tau),
+        ("wind_speed", 0.0, 13.8),
+        ("wind_direction", 0.0, tau),
+    ] {
+        let i = header.iter().position(|h| *h == key).unwrap();
+        for row in &rows {
+            let v: f64 = row[i].parse().unwrap();
+            assert!((lo..=hi).contains(&v), "{key} = {v}");
+        }
+        assert!(rows[0][i] == rows[1][i] && rows[1][i] == rows[2][i]);
+    }
+}
