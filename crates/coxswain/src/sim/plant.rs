@@ -131,7 +131,8 @@ impl<E: Environment> Plant<E> {
     /// plant's true accelerations at `(s, τ)` (`disturbance = τ_e(t)`). For a diagonal vessel
     /// without current (or one of speed 0) and `m̂ = (m11, m33)` it is (42) by (42)'s own expressions
     /// ([`Plant::lumped_unknowns_with_disturbance`]; equal in exact arithmetic), so the paper's
-    /// runs log the same bits.
+    /// runs log the same bits. Inlined into the step (which calls it once per period).
+    #[inline(always)]
     pub fn lumped_unknowns_for(
         &self,
         s: &VesselState,

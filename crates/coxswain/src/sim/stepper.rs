@@ -4,7 +4,8 @@ use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
 use crate::guidance::TrackingError;
-use crate::navigation::Ekf;
+use crate::guidance::TrackingTask;
+use crate::navigation::{Ekf, NavigationError, NavigationSample};
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
@@ -434,36 +435,32 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         // metrics, RK4 stage 1 and (measuring exactly: SPEC §9) the controller.
         let truth = Measurement::new(state);
         let tracking = self.config.task.errors(&truth, &reference);
-        // What the controller sees: the truth, or the sensor's measurement and its errors.
-        let (measurement, seen_tracking, measured) = match &mut self.sensor {
-            None => (truth, tracking, None),
-            Some(sensor) => {
-                let m = sensor.measure(k, &truth);
-                (m, self.config.task.errors(&m, &reference), Some(m.state))
-            }
+        // What the controller sees: the truth, or the sensor's measurement (and with a
+        // navigation filter, CONTROL §2, its estimate instead) and the errors of what it sees.
+        let mut control_input = ControlInput {
+            t,
+            measurement: truth,
+            reference,
+            tracking,
         };
-        // With a navigation filter (CONTROL §2) the controller sees its estimate instead: the
-        // prediction over the last period, then the correction at a new sample.
-        let (measurement, seen_tracking, navigation) = match &mut self.navigation {
-            None => (measurement, seen_tracking, None),
-            Some(filter) => {
-                let fresh = self
-                    .sensor
-                    .as_ref()
-                    .is_none_or(|s| k.is_multiple_of(s.spec().sample_every));
-                let sample = check!(filter.update(t, fresh.then_some(&measurement.state)));
-                let m = filter.measurement();
-                (m, self.config.task.errors(&m, &reference), Some(sample))
-            }
+        let (measured, navigation) = if self.sensor.is_none() && self.navigation.is_none() {
+            (None, None)
+        } else {
+            let (m, errors, measured, navigation) = check!(observe(
+                self.sensor.as_mut(),
+                self.navigation.as_mut(),
+                &self.config.task,
+                k,
+                t,
+                truth,
+                reference
+            ));
+            control_input.measurement = m;
+            control_input.tracking = errors;
+            (measured, navigation)
         };
         let output = match input {
             None => {
-                let control_input = ControlInput {
-                    t,
-                    measurement,
-                    reference,
-                    tracking: seen_tracking,
-                };
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
                 check!(check_output(
                     t,
@@ -502,23 +499,19 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             // loads of stage 1, which the step records.
             let trig = (truth.sin_phi, truth.cos_phi);
             let n = self.config.plant_substeps;
-            let plant = &self.plant;
-            let (next, actuator) = advance_in_sea(
-                plant,
+            let (next, lumped, actuator) = check!(sea_period(
+                &self.plant,
                 sea,
                 self.actuator.as_mut(),
                 &state,
                 trig,
                 tau,
+                nominal,
                 t,
                 h,
                 n,
                 &disturbances,
-            );
-            let (d, l) = (disturbances[0], sea.recorded_load());
-            let loaded = [d[0] + l[0], d[1] + l[1], d[2] + l[2]];
-            let lumped = plant.lumped_unknowns_for(&state, tau, loaded, nominal);
-            check!(finite_lumped(t, &state, lumped));
+            ));
             self.state = next;
             // In a sea the filter predicts with the input applied at t_k held over the period
             // (the actuator's lag, if any, is not followed stage by stage here).
@@ -604,6 +597,91 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             navigation,
             sea,
         }))
+    }
+}
+
+/// The plant's period in a sea ([`advance_in_sea`]) and the lumped unknowns of its start with
+/// the loads of stage 1, which the step records; out of line, so that a calm step carries
+/// none of its code.
+#[inline(never)]
+#[allow(clippy::too_many_arguments, clippy::result_large_err)]
+fn sea_period<E: Environment>(
+    plant: &Plant<E>,
+    sea: &mut Sea,
+    actuator: Option<&mut Actuator>,
+    state: &VesselState,
+    trig: (f64, f64),
+    tau: [f64; 2],
+    nominal: [f64; 2],
+    t: f64,
+    h: f64,
+    n: usize,
+    disturbances: &[[f64; 3]; 3],
+) -> Result<(VesselState, [f64; 2], Option<ActuatorSample>), SimError> {
+    let (next, actuator) = advance_in_sea(
+        plant,
+        sea,
+        actuator,
+        state,
+        trig,
+        tau,
+        t,
+        h,
+        n,
+        disturbances,
+    );
+    let (d, l) = (disturbances[0], sea.recorded_load());
+    let loaded = [d[0] + l[0], d[1] + l[1], d[2] + l[2]];
+    let lumped = plant.lumped_unknowns_for(state, tau, loaded, nominal);
+    finite_lumped(t, state, lumped)?;
+    Ok((next, lumped, actuator))
+}
+
+/// What the controller sees when the run has a sensor or a navigation filter: the sensor's
+/// measurement of `truth` (or the truth, without one) and, with a filter (CONTROL §2), the
+/// filter's estimate instead (its prediction over the last period and, at a new sample of the
+/// sensor, every period without one, its correction); with the task's errors of what it sees,
+/// the measured state and the filter's record. Kept out of line, so that an ideal step
+/// carries none of this code.
+#[inline(never)]
+#[allow(clippy::type_complexity)]
+fn observe(
+    sensor: Option<&mut Sensor>,
+    navigation: Option<&mut Ekf>,
+    task: &TrackingTask,
+    k: usize,
+    t: f64,
+    truth: Measurement,
+    reference: ReferenceSample,
+) -> Result<
+    (
+        Measurement,
+        TrackingError,
+        Option<VesselState>,
+        Option<NavigationSample>,
+    ),
+    NavigationError,
+> {
+    let (measurement, measured, sample_every) = match sensor {
+        None => (truth, None, 1),
+        Some(sensor) => {
+            let m = sensor.measure(k, &truth);
+            (m, Some(m.state), sensor.spec().sample_every)
+        }
+    };
+    match navigation {
+        None => Ok((
+            measurement,
+            task.errors(&measurement, &reference),
+            measured,
+            None,
+        )),
+        Some(filter) => {
+            let fresh = k.is_multiple_of(sample_every);
+            let sample = filter.update(t, fresh.then_some(&measurement.state))?;
+            let m = filter.measurement();
+            Ok((m, task.errors(&m, &reference), measured, Some(sample)))
+        }
     }
 }
 
