@@ -1,3 +1,4 @@
+# Needs the examples extra (matplotlib): pip install "coxswain[examples]"
 """Reproduce the paper's Case 1 (SPEC §9, FT-ORDCL and FT-NN, 300 s) and plot the paths and
 the distance error with matplotlib.
 

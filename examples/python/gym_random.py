@@ -1,3 +1,4 @@
+# Needs the examples extra (gymnasium): pip install "coxswain[examples]"
 """A short random-policy rollout of the Gymnasium environment coxswain/Tracking-v0.
 
     python examples/python/gym_random.py [--steps 200] [--seed 0]

@@ -1,3 +1,4 @@
+# Needs no extra: pip install coxswain
 """A Monte Carlo study with concurrent.futures: FT-ORDCL on Case 1 with random disturbance
 scales and phases, the runs in parallel threads (coxswain.run releases the interpreter while
 it simulates).

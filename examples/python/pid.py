@@ -1,3 +1,4 @@
+# Needs no extra: pip install coxswain
 """A controller written in Python against the Rust plant: a PI velocity controller on a
 simple line-of-sight guidance, stepped through `coxswain.Simulation` with the caller's inputs.
 

@@ -26,7 +26,9 @@ use rayon::prelude::*;
 use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
-use crate::rundir::{claim_out_dir, create_out_dir, kept_rows, run_to_dir_with};
+use crate::rundir::{
+    claim_out_dir, create_out_dir, create_out_dir_named, kept_rows, run_to_dir_with,
+};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
@@ -34,7 +36,7 @@ use crate::{say, signals, warn_line};
 
 use crate::figures::{FigureArgs, FigureRun, FigureWidth, Naming, render_runs_at};
 use entry::Source;
-pub use entry::{ControllerFactory, Entry, label_problems};
+pub use entry::{ControllerFactory, Entry, label_problems, label_problems_named};
 use table::MetricsTable;
 
 /// How a comparison names its figures.
@@ -101,6 +103,29 @@ pub struct CompareOptions {
     pub progress: Option<ProgressBar>,
     /// The figures' width (`None`: each its default, 3.5 or 7 in).
     pub figure_width: Option<FigureWidth>,
+    /// How errors name the arguments: `--controllers`, `--log-every` and `--out` by
+    /// default; another front end passes its own (Python: `controllers`, `log_every`, `out`).
+    pub names: ArgNames,
+}
+
+/// The names bad-input messages give a comparison's arguments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ArgNames {
+    /// The list of controllers.
+    pub controllers: &'static str,
+    /// The row decimation.
+    pub log_every: &'static str,
+    /// The output directory.
+    pub out: &'static str,
+}
+
+impl ArgNames {
+    /// The command line's flags.
+    pub const CLI: Self = Self {
+        controllers: entry::CLI_CONTROLLERS,
+        log_every: "--log-every",
+        out: "--out",
+    };
 }
 
 impl Default for CompareOptions {
@@ -114,6 +139,7 @@ impl Default for CompareOptions {
             source: None,
             progress: None,
             figure_width: None,
+            names: ArgNames::CLI,
         }
     }
 }
@@ -209,12 +235,13 @@ pub fn compare(
     out: &Path,
     options: &CompareOptions,
 ) -> Result<Comparison, Failure> {
-    let mut problems = label_problems(entries.iter().map(Entry::label));
+    let names = options.names;
+    let mut problems = label_problems_named(entries.iter().map(Entry::label), names.controllers);
     if entries.is_empty() {
-        problems.push("--controllers: no controllers to compare".into());
+        problems.push(format!("{}: no controllers to compare", names.controllers));
     }
     if options.log_every == 0 {
-        problems.push("--log-every: must be at least 1".into());
+        problems.push(format!("{}: must be at least 1", names.log_every));
     }
     let mut prepared = Vec::with_capacity(entries.len());
     for entry in entries {
@@ -226,7 +253,7 @@ pub fn compare(
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
-    create_out_dir(out)?;
+    create_out_dir_named(out, names.out)?;
     let started = Instant::now();
     let progress = options.progress.clone().unwrap_or_else(ProgressBar::hidden);
     let runs: Vec<Result<ComparedRun, Failure>> = prepared

@@ -18,14 +18,20 @@ use crate::{say, warn_line};
 
 /// Creates the output directory (an input error when impossible).
 pub fn create_out_dir(out: &Path) -> Result<(), Failure> {
+    create_out_dir_named(out, "--out")
+}
+
+/// [`create_out_dir`] with the directory named `flag` in errors (`--out` on the command
+/// line, `out` from Python).
+pub fn create_out_dir_named(out: &Path, flag: &str) -> Result<(), Failure> {
     if out.exists() && !out.is_dir() {
         return Err(Failure::input(format!(
-            "--out {}: exists and is not a directory",
+            "{flag} {}: exists and is not a directory",
             out.display()
         )));
     }
     std::fs::create_dir_all(out)
-        .with_context(|| format!("--out {}: cannot create the directory", out.display()))
+        .with_context(|| format!("{flag} {}: cannot create the directory", out.display()))
         .map_err(Failure::input_chain)
 }
 
@@ -40,7 +46,7 @@ pub fn claim_out_dir(out: &Path, flag: &str) -> Result<OutLock, Failure> {
         .take_while(|dir| !dir.exists())
         .map(Path::to_path_buf)
         .collect();
-    create_out_dir(out)?;
+    create_out_dir_named(out, flag)?;
     Ok(OutLock::acquire(out, flag)?.created(missing))
 }
 

@@ -4,7 +4,7 @@
 use coxswain_cli::scenario::{
     self, CheckedScenario, Problem, Reader, ScenarioError as CliScenarioError, controllers,
 };
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
@@ -109,42 +109,90 @@ pub struct Source {
     pub file: String,
 }
 
-/// Reads the scenario `obj`: an `os.PathLike` or a `str` ending in `.toml` (a file), any
-/// other `str` (TOML text), or a dict of the same keys.
-pub fn scenario(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<(CheckedScenario, Source)> {
+/// What a Python argument that names a TOML document holds.
+pub enum Given {
+    /// A file: an `os.PathLike`, or a `str` that [`looks_like_path`].
+    File(std::path::PathBuf),
+    /// TOML text (any other `str`).
+    Text(String),
+    /// A dict's keys, as a TOML table.
+    Table(toml::Table),
+}
+
+/// Whether the `str` `text` names a file rather than holding TOML: one line that ends in
+/// `.toml`, or that has a path separator and no `=` (TOML text of one line sets a key with
+/// `=`; a path rarely holds one).
+pub fn looks_like_path(text: &str) -> bool {
+    !text.contains('\n')
+        && (text.ends_with(".toml")
+            || ((text.contains('/') || text.contains(std::path::MAIN_SEPARATOR))
+                && !text.contains('=')))
+}
+
+/// Reads the Python argument `arg` (`obj`): a path (`os.PathLike` or a path-like `str`, which
+/// must name an existing file: `FileNotFoundError` otherwise), TOML text, or a dict (its
+/// values as TOML: a `ScenarioError` naming `<dict>` lists those that are not). `what` is
+/// what the argument holds, for the `TypeError`.
+pub fn given(py: Python<'_>, obj: &Bound<'_, PyAny>, arg: &str, what: &str) -> PyResult<Given> {
     if let Ok(d) = obj.cast::<PyDict>() {
-        let file = "<dict>".to_owned();
         let mut problems = Vec::new();
         let table = toml_table(d, "", &mut problems);
         if !problems.is_empty() {
-            return Err(scenario_error(py, &CliScenarioError { file, problems }));
+            return Err(scenario_error(
+                py,
+                &CliScenarioError {
+                    file: "<dict>".into(),
+                    problems,
+                },
+            ));
         }
-        let text = table.to_string();
-        return scenario::from_str(&text, &file, "scenario")
-            .map(|s| (s, Source { file }))
-            .map_err(|e| scenario_error(py, &e));
+        return Ok(Given::Table(table));
     }
     let is_path_like = !obj.is_instance_of::<PyString>() && obj.hasattr("__fspath__")?;
     let text: String = if is_path_like {
         obj.call_method0("__fspath__")?.extract()?
     } else {
         obj.extract().map_err(|_| {
-            PyTypeError::new_err(
-                "scenario: expected a path (str ending in .toml or os.PathLike), TOML text or a dict",
-            )
+            PyTypeError::new_err(format!(
+                "{arg}: expected a path (os.PathLike, or a str ending in .toml), TOML text or a dict of {what}"
+            ))
         })?
     };
-    let looks_like_path = is_path_like || (text.ends_with(".toml") && !text.contains('\n'));
-    if looks_like_path {
+    if is_path_like || looks_like_path(&text) {
         let path = std::path::PathBuf::from(&text);
-        let file = path.display().to_string();
-        return scenario::load(&path)
-            .map(|s| (s, Source { file }))
-            .map_err(|e| scenario_error(py, &e));
+        if !path.exists() {
+            return Err(PyFileNotFoundError::new_err((
+                2,
+                format!("{arg}: no such file"),
+                text,
+            )));
+        }
+        return Ok(Given::File(path));
     }
-    let file = "<string>".to_owned();
-    scenario::from_str(&text, &file, "scenario")
-        .map(|s| (s, Source { file }))
+    Ok(Given::Text(text))
+}
+
+/// Reads the scenario `obj` (the Python argument `scenario`): a path, TOML text or a dict
+/// of the same keys ([`given`]).
+pub fn scenario(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<(CheckedScenario, Source)> {
+    let (read, file) = match given(py, obj, "scenario", "scenario keys")? {
+        Given::File(path) => {
+            let file = path.display().to_string();
+            (scenario::load(&path), file)
+        }
+        Given::Text(text) => {
+            let file = "<string>".to_owned();
+            (scenario::from_str(&text, &file, "scenario"), file)
+        }
+        Given::Table(table) => {
+            let file = "<dict>".to_owned();
+            (
+                scenario::from_str(&table.to_string(), &file, "scenario"),
+                file,
+            )
+        }
+    };
+    read.map(|s| (s, Source { file }))
         .map_err(|e| scenario_error(py, &e))
 }
 

@@ -1,5 +1,5 @@
 //! The extension module `coxswain._coxswain` of the Python package `coxswain`: scenarios read
-//! by the CLI's reader (paths, TOML text, dicts), whole runs, comparisons and sweeps with their
+//! by the CLI's reader (paths, TOML text, dicts), whole runs, comparisons, sweeps and tunes with their
 //! time series as numpy arrays, and a step API over the library's simulator. The pure-Python
 //! modules of the package (`python/coxswain/`) wrap it: `RunResult`, the Gymnasium
 //! environment, the python-control system.
@@ -9,6 +9,7 @@ mod plant;
 mod run;
 mod sea;
 mod step;
+mod tune;
 
 use pyo3::prelude::*;
 
@@ -23,6 +24,7 @@ fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sea::spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_function(wrap_pyfunction!(run::_time_cli_execute, m)?)?;
     m.add_class::<step::PySimulation>()?;
     m.add_class::<step::PyController>()?;

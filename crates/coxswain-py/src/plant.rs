@@ -69,16 +69,21 @@ impl PyPlant {
         PyArray1::from_slice(py, &self.initial.to_array())
     }
 
-    /// The vessel's inertia matrix `M` and linear damping `D_L` (WORLD §1.2), as nested lists.
+    /// The vessel's data under the scenario's `[vessel]` key names (docs/scenario.md): the
+    /// inertia matrix `mass` (M) and `linear_damping` (D_L) as nested lists (rows), and the
+    /// nonlinear damping coefficients (`x_abs_u_u`, … `n_abs_r_r`; WORLD §1.2).
     #[getter]
     fn vessel<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let spec = self.plant.vessel.spec();
         let d = PyDict::new(py);
         d.set_item("mass", spec.mass.map(|row| row.to_vec()).to_vec())?;
         d.set_item(
-            "damping",
+            "linear_damping",
             spec.linear_damping.map(|row| row.to_vec()).to_vec(),
         )?;
+        for (key, value) in spec.nonlinear.fields() {
+            d.set_item(key, value)?;
+        }
         Ok(d)
     }
 }

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use coxswain::log::LogSchema;
 use coxswain::sim::{Decimate, StepObserver, StepRecord};
-use coxswain_cli::compare::{self as cli_compare, CompareOptions, Entry};
+use coxswain_cli::compare::{self as cli_compare, ArgNames, CompareOptions, Entry};
 use coxswain_cli::runner::{self, RunOutcome};
 use coxswain_cli::scenario::{CheckedScenario, Problem, ScenarioError as CliScenarioError};
 use coxswain_cli::sweep::{self as cli_sweep, Sweep, stats};
@@ -157,6 +157,13 @@ fn execute_columns(
     (outcome, columns)
 }
 
+/// How `coxswain.compare`'s bad-input messages name its arguments.
+const PYTHON_NAMES: ArgNames = ArgNames {
+    controllers: "controllers",
+    log_every: "log_every",
+    out: "out",
+};
+
 /// A unique scratch directory for a comparison without `out`.
 fn scratch_dir() -> PathBuf {
     use std::sync::atomic::{AtomicUsize, Ordering};
@@ -239,7 +246,7 @@ pub fn compare<'py>(
     let mut lines = Vec::new();
     for item in &items {
         if let Ok(spec) = item.extract::<String>() {
-            match Entry::parse(&spec, &s, &source.file) {
+            match Entry::parse_named(&spec, &s, &source.file, PYTHON_NAMES.controllers) {
                 Ok(e) => entries.push(e),
                 Err(f) => lines.push(f.message),
             }
@@ -262,6 +269,7 @@ pub fn compare<'py>(
     };
     let options = CompareOptions {
         log_every: check_log_every(log_every)?,
+        names: PYTHON_NAMES,
         ..CompareOptions::default()
     };
     let result = py.detach(|| cli_compare::compare(&s, entries, &dir, &options));
@@ -301,6 +309,13 @@ pub fn sweep<'py>(
     threads: Option<usize>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if !path.exists() {
+        return Err(pyo3::exceptions::PyFileNotFoundError::new_err((
+            2,
+            "path: no such file",
+            path.display().to_string(),
+        )));
+    }
     let mut sw = Sweep::load(&path).map_err(|e| {
         let lines: Vec<String> = e.to_string().lines().map(str::to_owned).collect();
         let err = ScenarioError::new_err(lines.join("\n"));

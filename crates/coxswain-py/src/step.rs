@@ -17,7 +17,7 @@ use coxswain_cli::runner;
 use coxswain_cli::scenario::CheckedScenario;
 use coxswain_cli::scenario::paths::PathConfig;
 use numpy::PyArray1;
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -30,14 +30,28 @@ pyo3::create_exception!(
     "A numerical fault of the simulator or the controller (singularity, non-finite value, divergence, unstable weight update): the message names the time, the quantity and the state."
 );
 
-type Boxed = Box<dyn Controller + Send>;
-type ScenarioSimulation<C> = coxswain::sim::Simulation<ScenarioEnvironment, PathConfig, C>;
+pub(crate) type Boxed = Box<dyn Controller + Send>;
+pub(crate) type ScenarioSimulation<C> =
+    coxswain::sim::Simulation<ScenarioEnvironment, PathConfig, C>;
 
-fn poisoned<T>(_: T) -> PyErr {
+pub(crate) fn poisoned<T>(_: T) -> PyErr {
     PyRuntimeError::new_err("a previous call panicked while holding this object")
 }
 
-fn state_of(values: [f64; 6]) -> VesselState {
+/// `values`, the Python argument `arg`, when every entry is finite; a `ValueError` naming
+/// the argument, the entry and its value otherwise (a NaN or infinity would only come back
+/// as a fault or a NaN later).
+pub(crate) fn finite<const N: usize>(arg: &str, values: [f64; N]) -> PyResult<[f64; N]> {
+    match values.iter().position(|x| !x.is_finite()) {
+        None => Ok(values),
+        Some(i) => Err(PyValueError::new_err(format!(
+            "{arg}[{i}] = {}: must be finite",
+            values[i]
+        ))),
+    }
+}
+
+pub(crate) fn state_of(values: [f64; 6]) -> VesselState {
     VesselState::from_array(values)
 }
 
@@ -110,7 +124,9 @@ impl PySimulation {
     }
 }
 
-fn build_simulation(s: &CheckedScenario) -> PyResult<(ScenarioSimulation<Boxed>, LogSchema)> {
+pub(crate) fn build_simulation(
+    s: &CheckedScenario,
+) -> PyResult<(ScenarioSimulation<Boxed>, LogSchema)> {
     let controller = assemble::controller(s)
         .map_err(|e| PyRuntimeError::new_err(format!("cannot build the controller: {e}")))?;
     let schema = runner::log_schema(s, &controller);
@@ -161,9 +177,10 @@ impl PySimulation {
     /// `[sensor]` table's seed (the sensor noise is a scenario's only random part): the same
     /// seed gives the same run bit for bit, another seed another noise realisation. Without
     /// a sensor every seed gives the same simulation (the seed is kept as `seed`, for
-    /// wrappers that draw from it).
+    /// wrappers that draw from it). A non-finite `initial` is a `ValueError`.
     #[pyo3(signature = (seed=None, initial=None))]
     fn reset(&self, seed: Option<u64>, initial: Option<[f64; 6]>) -> PyResult<()> {
+        let initial = initial.map(|v| finite("initial", v)).transpose()?;
         let mut g = self.lock()?;
         let start = initial.map_or(g.initial, state_of);
         match seed {
@@ -179,9 +196,11 @@ impl PySimulation {
     /// One step at `t_k`: with `tau=None` the scenario's controller acts; with
     /// `tau=(tau_u, tau_r)` (N, N·m) the caller is the controller, the input held over
     /// `[t_k, t_k + h)`. Raises `SimulationFault` on a numerical fault (and on every step
-    /// after it until `reset`), `RuntimeError` past the horizon.
+    /// after it until `reset`), `RuntimeError` past the horizon, `ValueError` for a
+    /// non-finite `tau` (before stepping).
     #[pyo3(signature = (tau=None))]
     fn step(&self, tau: Option<[f64; 2]>) -> PyResult<()> {
+        let tau = tau.map(|v| finite("tau", v)).transpose()?;
         let mut g = self.lock()?;
         let inner = &mut *g;
         if inner.sim.is_finished() {
@@ -415,9 +434,13 @@ impl PyController {
     /// (`x, y, phi, u, v, r`) and the desired point `reference` (`x_d, y_d, x_d_dot, y_d_dot,
     /// x_d_ddot, y_d_ddot`; by default the scenario's path at `t`). Call it once per period
     /// `h`, in order: the controller advances its own state by `h`. Raises `SimulationFault`
-    /// on a numerical fault (a singularity of the guidance, a non-finite value).
+    /// on a numerical fault (a singularity of the guidance, a non-finite value), `ValueError`
+    /// for a non-finite argument.
     #[pyo3(signature = (t, state, reference=None))]
     fn step(&self, t: f64, state: [f64; 6], reference: Option<[f64; 6]>) -> PyResult<(f64, f64)> {
+        let [t] = finite("t", [t])?;
+        let state = finite("state", state)?;
+        let reference = reference.map(|v| finite("reference", v)).transpose()?;
         let mut g = self.inner.lock().map_err(poisoned)?;
         let inner = &mut *g;
         let reference = reference.map_or_else(|| inner.reference.sample(t), reference_of);

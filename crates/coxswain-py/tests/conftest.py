@@ -1,11 +1,15 @@
 """Shared fixtures: the repository, and the `coxswain` command the Python results are checked
-against (built by cargo if needed; after `cargo test` it is already there)."""
+against (`COXSWAIN_BIN`, or the build `cargo build`/`cargo test` left when it is up to date;
+built by cargo, with a note on the terminal, otherwise)."""
 
 from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
+import sys
+import time
 from pathlib import Path
 from typing import Dict, List
 
@@ -21,14 +25,53 @@ def repo() -> Path:
     return REPO
 
 
+def _newest_source() -> float:
+    """The modification time of the newest file the `coxswain` binary is built from: the
+    library's and the CLI's sources and manifests, the workspace's manifest and lock file."""
+    files = [REPO / "Cargo.toml", REPO / "Cargo.lock"]
+    for crate in ("coxswain", "coxswain-cli"):
+        root = REPO / "crates" / crate
+        files.append(root / "Cargo.toml")
+        files.extend(p for p in (root / "src").rglob("*") if p.is_file())
+    return max(p.stat().st_mtime for p in files if p.exists())
+
+
+def _say(message: str) -> None:
+    """A line on the terminal even while pytest captures the output."""
+    print(f"\n[coxswain tests] {message}", file=sys.__stderr__, flush=True)
+
+
 @pytest.fixture(scope="session")
 def cli() -> Path:
-    """The `coxswain` binary of this checkout (cargo's dev profile, as `cargo test` builds it)."""
+    """The `coxswain` binary the Python results are checked against: `COXSWAIN_BIN` when set;
+    otherwise the newer of `target/release/coxswain` and `target/debug/coxswain` that is no
+    older than the sources (as `cargo build` or `cargo test` left it); otherwise cargo builds
+    the dev profile's, saying so first (a cold build takes minutes)."""
+    given = os.environ.get("COXSWAIN_BIN")
+    if given:
+        path = Path(given)
+        if not path.is_file():
+            raise AssertionError(f"COXSWAIN_BIN={given}: no such file")
+        return path
+    newest = _newest_source()
+    built = [
+        p for p in (REPO / "target" / "release" / "coxswain", REPO / "target" / "debug" / "coxswain")
+        if p.is_file() and p.stat().st_mtime >= newest
+    ]
+    if built:
+        return max(built, key=lambda p: p.stat().st_mtime)
+    _say(
+        "building the coxswain CLI (cargo build -p coxswain-cli --bin coxswain): no "
+        "target/{release,debug}/coxswain newer than the sources; set COXSWAIN_BIN to use "
+        "another binary"
+    )
+    start = time.monotonic()
     out = subprocess.run(
         ["cargo", "build", "--quiet", "-p", "coxswain-cli", "--bin", "coxswain",
          "--message-format=json"],
         cwd=REPO, check=True, capture_output=True, text=True,
     ).stdout
+    _say(f"built the coxswain CLI in {time.monotonic() - start:.0f} s")
     for line in out.splitlines():
         msg = json.loads(line)
         if msg.get("reason") == "compiler-artifact" and msg.get("executable"):

@@ -35,7 +35,7 @@ def test_linearisation_at_rest_is_minus_m_inverse_d(environment: bool) -> None:
     b[5, 1] = 1 / 636e5
     assert np.allclose(lin.B, b, rtol=1e-6, atol=1e-12)
     vessel = coxswain.control.Plant(SCENARIOS / "case1.toml").vessel
-    assert np.array_equal(np.array(vessel["mass"]), m) and np.array_equal(np.array(vessel["damping"]), d)
+    assert np.array_equal(np.array(vessel["mass"]), m) and np.array_equal(np.array(vessel["linear_damping"]), d)
 
 
 def test_open_loop_response_is_the_simulator() -> None:

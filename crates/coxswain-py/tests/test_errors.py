@@ -50,7 +50,7 @@ def test_text_and_unknown_scheme() -> None:
         coxswain.run({"duration": 1.0}, controller="lqr")
     with pytest.raises(coxswain.ScenarioError, match="not a TOML value"):
         coxswain.run({"duration": None})
-    with pytest.raises(coxswain.ScenarioError, match="cannot read"):
+    with pytest.raises(FileNotFoundError, match="scenario: no such file"):
         coxswain.run("missing.toml")
     with pytest.raises(ValueError, match="log_every"):
         coxswain.run({"duration": 1.0}, log_every=0)

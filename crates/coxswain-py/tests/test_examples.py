@@ -28,6 +28,30 @@ def test_every_example_is_tested() -> None:
     ]
 
 
+def test_every_example_says_which_extra_it_needs() -> None:
+    """The first line names the extra whose packages the example imports (pyproject.toml's
+    `examples` extra holds matplotlib and gymnasium), or says it needs none."""
+    import re
+
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        tomllib = pytest.importorskip("tomli")
+    pyproject = tomllib.loads((REPO / "crates" / "coxswain-py" / "pyproject.toml").read_text())
+    extra = pyproject["project"]["optional-dependencies"]["examples"]
+    packages = {re.split(r"[<>=\[ ]", p)[0] for p in extra}
+    assert packages == {"matplotlib", "gymnasium"}
+    for path in EXAMPLES.glob("*.py"):
+        text = path.read_text()
+        first = text.splitlines()[0]
+        imported = {m for m in packages if re.search(rf"^\s*(import|from) {m}\b", text, re.M)}
+        if imported:
+            assert first.startswith("# Needs the examples extra") and 'coxswain[examples]' in first, path.name
+            assert all(m in first for m in imported), (path.name, first)
+        else:
+            assert first == "# Needs no extra: pip install coxswain", path.name
+
+
 def test_case1_plot(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib")
     out = run_example("case1_plot.py", "--out", "fig.png", cwd=tmp_path)

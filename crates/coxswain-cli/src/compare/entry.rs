@@ -55,6 +55,9 @@ const RESERVED: [&str; 5] = [
     "report.html",
 ];
 
+/// How the command line names the list of controllers in errors.
+pub const CLI_CONTROLLERS: &str = "--controllers";
+
 /// The longest label.
 const MAX_LABEL: usize = 64;
 
@@ -63,9 +66,20 @@ impl Entry {
     /// `coxswain run --controller NAME` runs it, labelled `name`; `file` names the scenario
     /// in errors.
     pub fn scheme(scenario: &CheckedScenario, name: &str, file: &str) -> Result<Self, Failure> {
+        Self::scheme_named(scenario, name, file, CLI_CONTROLLERS)
+    }
+
+    /// [`Entry::scheme`] with the list of controllers named `arg` in errors (`--controllers`
+    /// on the command line, `controllers` from Python).
+    pub fn scheme_named(
+        scenario: &CheckedScenario,
+        name: &str,
+        file: &str,
+        arg: &str,
+    ) -> Result<Self, Failure> {
         if controllers::kind(name).is_none() {
             return Err(Failure::input(format!(
-                "--controllers {name:?}: {} (a registered scheme), or LABEL=FILE.toml (a \
+                "{arg} {name:?}: {} (a registered scheme), or LABEL=FILE.toml (a \
                  controller file)",
                 controllers::scheme_rule()
             )));
@@ -173,11 +187,21 @@ impl Entry {
         scenario: &CheckedScenario,
         scenario_file: &str,
     ) -> Result<Self, Failure> {
+        Self::parse_named(spec, scenario, scenario_file, CLI_CONTROLLERS)
+    }
+
+    /// [`Entry::parse`] with the list of controllers named `arg` in errors.
+    pub fn parse_named(
+        spec: &str,
+        scenario: &CheckedScenario,
+        scenario_file: &str,
+        arg: &str,
+    ) -> Result<Self, Failure> {
         let spec = spec.trim();
         if spec.is_empty() {
-            return Err(Failure::input(
-                "--controllers: an empty item (expected SCHEME or LABEL=FILE.toml, comma-separated)",
-            ));
+            return Err(Failure::input(format!(
+                "{arg}: an empty item (expected SCHEME or LABEL=FILE.toml, comma-separated)"
+            )));
         }
         match spec.split_once('=') {
             Some((label, file)) => Self::controller_file(
@@ -187,7 +211,7 @@ impl Entry {
                 scenario_file,
             )
             .map_err(Failure::input),
-            None => Self::scheme(scenario, spec, scenario_file),
+            None => Self::scheme_named(scenario, spec, scenario_file, arg),
         }
     }
 
@@ -200,6 +224,14 @@ impl Entry {
 /// Every problem of a list of labels: each must be 1 to 64 letters, digits, `_`, `-` or `.`,
 /// not start with `.` or `-`, not be one of the comparison's file names, and be given once.
 pub fn label_problems<'a>(labels: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    label_problems_named(labels, CLI_CONTROLLERS)
+}
+
+/// [`label_problems`] with the list of controllers named `arg`.
+pub fn label_problems_named<'a>(
+    labels: impl IntoIterator<Item = &'a str>,
+    arg: &str,
+) -> Vec<String> {
     let mut seen: Vec<&str> = Vec::new();
     let mut problems = Vec::new();
     for label in labels {
@@ -209,18 +241,18 @@ pub fn label_problems<'a>(labels: impl IntoIterator<Item = &'a str>) -> Vec<Stri
         if label.is_empty() || label.len() > MAX_LABEL || !charset || label.starts_with(['.', '-'])
         {
             problems.push(format!(
-                "--controllers: label {label:?}: must be 1 to {MAX_LABEL} letters, digits, '_', \
+                "{arg}: label {label:?}: must be 1 to {MAX_LABEL} letters, digits, '_', \
                  '-' or '.', not starting with '.' or '-' (it names the run's folder)"
             ));
         } else if RESERVED.contains(&label) {
             problems.push(format!(
-                "--controllers: label {label:?}: is one of the comparison's own files ({}); \
+                "{arg}: label {label:?}: is one of the comparison's own files ({}); \
                  choose another",
                 RESERVED.join(", ")
             ));
         } else if seen.contains(&label) {
             problems.push(format!(
-                "--controllers: label {label:?} is given twice: every controller needs its own \
+                "{arg}: label {label:?} is given twice: every controller needs its own \
                  label (LABEL=FILE.toml names a controller file)"
             ));
         }

@@ -6,9 +6,11 @@ crates' own (``coxswain._coxswain``); this package gives them to Python:
 - :func:`run` runs a scenario (a path, TOML text or a dict of the same keys) and returns a
   :class:`RunResult` whose ``columns`` are the ``timeseries.csv`` columns as float64 arrays;
 - :func:`compare` and :func:`sweep` mirror ``coxswain compare`` and ``coxswain sweep``;
+- :func:`tune` runs ``coxswain tune`` and returns a :class:`TuneResult` (the history as
+  arrays, the best parameters);
 - :class:`Simulation` steps a scenario's closed loop from Python, with its own controller or
   with inputs the caller computes; :class:`Controller` steps a built-in controller against any
-  plant;
+  plant; :class:`Plant` is a scenario's plant as a state derivative;
 - :mod:`coxswain.gym` holds a Gymnasium environment (``pip install coxswain[gym]``);
 - :mod:`coxswain.control` builds a python-control ``NonlinearIOSystem`` of the vessel
   (``pip install coxswain[control]``).
@@ -28,12 +30,13 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _coxswain, sea
-from ._coxswain import Controller, ScenarioError, Simulation, SimulationFault
+from ._coxswain import Controller, Plant, ScenarioError, Simulation, SimulationFault
 
 __version__: str = _coxswain.__version__
 
 __all__ = [
     "Controller",
+    "Plant",
     "RunResult",
     "ScenarioError",
     "Simulation",
@@ -42,6 +45,8 @@ __all__ = [
     "run",
     "sea",
     "sweep",
+    "tune",
+    "TuneResult",
     "__version__",
 ]
 
@@ -161,3 +166,71 @@ def sweep(
     return _coxswain.sweep(
         os.fspath(path), runs, threads, None if out is None else os.fspath(out)
     )
+
+
+TuneLike = Union[str, "os.PathLike[str]", Mapping[str, Any]]
+
+
+@dataclass
+class TuneResult:
+    """A finished tune (docs/tune.md): what ``coxswain tune`` writes, in memory.
+
+    ``history`` maps each ``history.csv`` column (``index``, ``generation``, one per tuned
+    parameter, ``objective``, ``failures``), in its order, to a 1-D array: one entry per
+    evaluation of the budget (int64 for the counts, float64 for the values; ``inf`` for an
+    objective with no completed run). ``best`` maps each parameter's key to its tuned value,
+    ``best_objective`` and ``best_index`` are the best evaluation's. ``summary`` is
+    ``summary.json`` (the defaults, the validation). ``paths`` maps each file written (with
+    ``out``) to its path; it is empty without ``out``.
+    """
+
+    name: str
+    parameters: List[str]
+    history: Dict[str, np.ndarray]
+    best: Dict[str, float]
+    best_objective: float
+    best_index: int
+    summary: Dict[str, Any]
+    paths: Dict[str, str]
+
+    def to_pandas(self) -> Any:
+        """The history as a ``pandas.DataFrame`` (needs pandas: ``pip install pandas``)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("TuneResult.to_pandas needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.history)
+
+    def __repr__(self) -> str:
+        return (
+            f"TuneResult(name={self.name!r}, evaluations={len(self.history['index'])}, "
+            f"best_objective={self.best_objective!r}, best={self.best!r})"
+        )
+
+
+def tune(
+    tunefile: TuneLike,
+    out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    threads: Optional[int] = None,
+    resume: bool = False,
+    fresh: bool = False,
+) -> TuneResult:
+    """Tunes as ``coxswain tune`` does (docs/tune.md).
+
+    ``tunefile`` is a tune file's path (an ``os.PathLike``, or a ``str`` ending in ``.toml``),
+    TOML text, or a dict of the same keys (a ``base`` given in text or a dict is relative to
+    the working directory). The evaluations run on ``threads`` worker threads (default one
+    per core), with the interpreter released. Without ``out`` nothing is written; with it,
+    the outputs of ``coxswain tune --out`` are written there (``best.toml``,
+    ``history.csv``, ``summary.json``, ``report.html``, the convergence figure,
+    ``validation/``), with the journal that ``resume=True`` continues and ``fresh=True``
+    discards. The same file gives the same result, bit for bit.
+
+    Raises :class:`ScenarioError` (a ``ValueError``; every problem listed, naming the key)
+    for a bad tune file, ``FileNotFoundError`` for a path that names no file.
+    """
+    d = _coxswain.tune(
+        tunefile, None if out is None else os.fspath(out), threads, resume, fresh
+    )
+    d["paths"] = {k: os.fspath(v) for k, v in d["paths"].items()}
+    return TuneResult(**d)

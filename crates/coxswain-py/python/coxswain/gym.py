@@ -24,7 +24,8 @@ reference path, tracking task and divergence bounds are the simulator's, exactly
 ``[limits]`` (beyond them the simulator stops the run as divergent), and an observation is
 clipped to them.
 
-**Action** (float32, shape ``(2,)``, in ``[-1, 1]``): the normalised inputs;
+**Action** (float32, shape ``(2,)``, in ``[-1, 1]``; clipped to it, a non-finite entry is a
+``ValueError``): the normalised inputs;
 ``tau_u = a[0] * tau_limits[0]`` (N), ``tau_r = a[1] * tau_limits[1]`` (N·m), held for
 ``action_repeat`` simulator steps of ``h``. The default limits, ``(4e5 N, 1.5e7 N·m)``, are
 above the peaks the built-in controllers ask for on Case 1 (2.8e5 N and 4.7e6 N·m for FT-ORDCL,
@@ -68,6 +69,36 @@ ENV_ID = "coxswain/Tracking-v0"
 _DEFAULT_TAU_LIMITS = (4.0e5, 1.5e7)
 
 
+def _finite(x: Any) -> bool:
+    try:
+        return math.isfinite(float(x))
+    except (TypeError, ValueError):
+        return False
+
+
+def _check_arguments(
+    tau_limits: Sequence[float],
+    w_theta: float,
+    w_effort: float,
+    fault_penalty: float,
+    initial_noise: Sequence[float],
+) -> None:
+    """Refuses, naming the argument, what would make every reward NaN or infinite."""
+    if len(tau_limits) != 2 or not all(_finite(x) and x > 0 for x in tau_limits):
+        raise ValueError(f"tau_limits {tuple(tau_limits)!r}: must be two finite numbers > 0 (N, N·m)")
+    for name, value in (
+        ("w_theta", w_theta),
+        ("w_effort", w_effort),
+        ("fault_penalty", fault_penalty),
+    ):
+        if not (_finite(value) and value >= 0):
+            raise ValueError(f"{name} = {value!r}: must be finite and >= 0")
+    if len(initial_noise) != 6 or not all(_finite(x) and x >= 0 for x in initial_noise):
+        raise ValueError(
+            f"initial_noise {tuple(initial_noise)!r}: must be six finite standard deviations >= 0"
+        )
+
+
 class TrackingEnv(gymnasium.Env):
     """Trajectory tracking of a scenario's vessel with the agent as its controller (see the
     module's documentation for the observation, action, reward and episode end)."""
@@ -89,10 +120,7 @@ class TrackingEnv(gymnasium.Env):
             raise ValueError(f"render_mode {render_mode!r}: must be None or 'rgb_array'")
         if action_repeat < 1:
             raise ValueError("action_repeat: must be at least 1")
-        if len(tau_limits) != 2 or not all(x > 0 for x in tau_limits):
-            raise ValueError("tau_limits: must be two positive numbers (N, N·m)")
-        if len(initial_noise) != 6 or not all(x >= 0 for x in initial_noise):
-            raise ValueError("initial_noise: must be six standard deviations >= 0")
+        _check_arguments(tau_limits, w_theta, w_effort, fault_penalty, initial_noise)
         self.sim = Simulation({} if scenario is None else scenario)
         self.render_mode = render_mode
         self.tau_limits = np.array(tau_limits, dtype=np.float64)
@@ -146,7 +174,10 @@ class TrackingEnv(gymnasium.Env):
     ) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
         if self._done:
             raise RuntimeError("the episode has ended: call reset()")
-        a = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (2,) or not np.all(np.isfinite(a)):
+            raise ValueError(f"action {action!r}: must be two finite numbers (in [-1, 1])")
+        a = np.clip(a, -1.0, 1.0)
         tau = (float(a[0] * self.tau_limits[0]), float(a[1] * self.tau_limits[1]))
         fault: Optional[str] = None
         for _ in range(self.action_repeat):

@@ -1,0 +1,117 @@
+"""`coxswain.tune`: the CLI's tuner from Python, its history as arrays, the same files as
+`coxswain tune --out`."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+from pathlib import Path
+from typing import Any, Dict
+
+import numpy as np
+import pytest
+
+import coxswain
+from conftest import SCENARIOS
+
+
+def study(budget: int = 8) -> Dict[str, Any]:
+    """A PID study small enough for seconds: one gain over two training draws of 4-s runs of
+    Case 1 with a drawn current, one validation draw. One parameter gives the default
+    population 4 + floor(3 ln 1) = 4, so a budget of 8 is two generations."""
+    return {
+        "base": str(SCENARIOS / "case1.toml"),
+        "train_runs": 2,
+        "train_seed": 1,
+        "validate_runs": 1,
+        "validate_seed": 2,
+        "budget": budget,
+        "seed": 5,
+        "objective": "mean(iae_z_e)",
+        "failure_penalty": 1e4,
+        "base_overrides": {
+            "duration": 4.0,
+            "metrics": {"steady_window": 1.0, "transient": 1.0},
+            "controller": {"scheme": "pid"},
+        },
+        "vary": {"current_speed": {"uniform": [0.0, 0.5]}},
+        "tune": {"controller": {"k_pu": {"min": 9.6e3, "max": 9.6e5, "scale": "log"}}},
+    }
+
+
+def test_history_best_and_determinism() -> None:
+    r = coxswain.tune(study(), threads=2)
+    h = r.history
+    assert list(h) == ["index", "generation", "controller.k_pu", "objective", "failures"]
+    assert all(len(col) == 8 for col in h.values())
+    assert np.array_equal(h["index"], np.arange(8))
+    assert r.parameters == ["controller.k_pu"]
+    # The best is the history's minimum, at its index.
+    assert r.best_objective == h["objective"].min()
+    assert r.best == {"controller.k_pu": h["controller.k_pu"][r.best_index]}
+    assert h["objective"][r.best_index] == r.best_objective
+    assert np.all((h["controller.k_pu"] >= 9.6e3) & (h["controller.k_pu"] <= 9.6e5))
+    assert r.paths == {}
+    assert r.summary["budget"] == 8
+    # The same seed gives the same history, bit for bit, whatever the threads.
+    again = coxswain.tune(study(), threads=1)
+    for name, col in h.items():
+        assert np.array_equal(col, again.history[name]), name
+    frame = r.to_pandas()
+    assert list(frame.columns) == list(h) and len(frame) == 8
+
+
+def test_the_cli_files_and_the_same_history(cli: Path, tmp_path: Path) -> None:
+    """With `out`, the files `coxswain tune --out` writes; the history equals history.csv
+    and the CLI's own run of the same file."""
+    import json
+
+    text = tmp_path / "study.toml"
+    d = study()
+    # The same study as a file: TOML from the dict (json's strings and numbers are TOML's).
+    lines = [f"{k} = {json.dumps(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    lines += [
+        "[base_overrides]",
+        "duration = 4.0",
+        "metrics = { steady_window = 1.0, transient = 1.0 }",
+        'controller = { scheme = "pid" }',
+        "[vary]",
+        "current_speed = { uniform = [0.0, 0.5] }",
+        "[tune]",
+        'controller.k_pu = { min = 9.6e3, max = 9.6e5, scale = "log" }',
+    ]
+    text.write_text("\n".join(lines) + "\n")
+    r = coxswain.tune(text, out=tmp_path / "py")
+    for name in ("best.toml", "history.csv", "summary.json", "report.html", "validation"):
+        assert Path(r.paths[name]).exists(), name
+    assert not (tmp_path / "py" / "tune.journal").exists()
+    with open(r.paths["history.csv"], newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == list(r.history)
+    for i, name in enumerate(rows[0]):
+        assert np.array_equal(np.array([float(row[i]) for row in rows[1:]]), r.history[name])
+    done = subprocess.run(
+        [str(cli), "tune", str(text), "--out", str(tmp_path / "cli")], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "cli" / "history.csv").read_text() == Path(r.paths["history.csv"]).read_text()
+    # A second tune into the same out: nothing partial there, so it runs again.
+    assert coxswain.tune(text, out=tmp_path / "py").best == r.best
+
+
+def test_bad_input() -> None:
+    bad = study()
+    bad["tune"] = {"controller": {"k_nope": {"min": 1.0, "max": 2.0}}}
+    with pytest.raises(ValueError, match="k_nope") as info:
+        coxswain.tune(bad)
+    assert isinstance(info.value, coxswain.ScenarioError)
+    assert any("k_nope" in p for p in info.value.problems)
+    low = study(budget=3)  # below the population of 4
+    with pytest.raises(coxswain.ScenarioError, match="budget"):
+        coxswain.tune(low)
+    with pytest.raises(FileNotFoundError):
+        coxswain.tune("/nonexistent/study.toml")
+    with pytest.raises(ValueError, match="threads"):
+        coxswain.tune(study(), threads=0)
+    with pytest.raises(ValueError, match="out"):
+        coxswain.tune(study(), resume=True)
