@@ -4,6 +4,7 @@
 //! modules of the package (`python/coxswain/`) wrap it: `RunResult`, the Gymnasium
 //! environment, the python-control system.
 
+mod batch;
 mod input;
 mod plant;
 mod run;
@@ -29,5 +30,6 @@ fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<step::PySimulation>()?;
     m.add_class::<step::PyController>()?;
     m.add_class::<plant::PyPlant>()?;
+    m.add_class::<batch::PyTrackingBatch>()?;
     Ok(())
 }

@@ -115,6 +115,39 @@ class Plant:
     @property
     def vessel(self) -> Dict[str, Any]: ...
 
+class TrackingBatch:
+    def __init__(
+        self,
+        scenario: _Scenario,
+        num_envs: int,
+        tau_limits: Tuple[float, float],
+        action_repeat: int,
+        w_theta: float,
+        w_effort: float,
+        fault_penalty: float,
+        low: Tuple[float, float, float, float, float],
+        high: Tuple[float, float, float, float, float],
+        threads: Optional[int] = ...,
+    ) -> None: ...
+    def reset(
+        self, indices: List[int], initial: npt.NDArray[np.float64], seeds: List[int]
+    ) -> npt.NDArray[np.float64]: ...
+    def observe(self) -> npt.NDArray[np.float64]: ...
+    def step(
+        self, actions: npt.NDArray[np.float64], active: npt.NDArray[np.bool_]
+    ) -> Tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+        List[Tuple[int, str]],
+    ]: ...
+    @property
+    def t(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def states(self) -> npt.NDArray[np.float64]: ...
+    def __len__(self) -> int: ...
+
 def _time_cli_execute(scenario: _Scenario, repeats: int) -> List[float]: ...
 
 def spectrum(

@@ -46,6 +46,11 @@ non-finite state, input beyond the bounds); ``info["fault"]`` holds its message.
 seed of the sensor noise of the episode (so episodes differ, and a seeded reset repeats one
 exactly).
 
+**Vectorised**: ``gymnasium.make_vec("coxswain/Tracking-v0", num_envs=N, scenario=...)``
+makes a :class:`TrackingVecEnv` (the id's vector entry point): N simulations stepped in one
+Rust call across threads, bit for bit the N single environments; with
+``vectorization_mode="sync"`` (or ``"async"``) gymnasium wraps N :class:`TrackingEnv` instead.
+
 ``render_mode="rgb_array"`` draws the path so far, the vessel and the desired point on a
 256 × 256 image.
 """
@@ -59,9 +64,13 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from . import Simulation, SimulationFault
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
 
-__all__ = ["TrackingEnv", "ENV_ID"]
+from . import Simulation, SimulationFault, _coxswain
+
+__all__ = ["TrackingEnv", "TrackingVecEnv", "ENV_ID"]
 
 ENV_ID = "coxswain/Tracking-v0"
 
@@ -74,6 +83,23 @@ def _finite(x: Any) -> bool:
         return math.isfinite(float(x))
     except (TypeError, ValueError):
         return False
+
+
+def _bounds(sim: Simulation) -> Tuple[np.ndarray, np.ndarray]:
+    """The observation's bounds: the scenario's ``[limits]`` (see the module's documentation)."""
+    limits = sim.limits
+    z0 = sim.z0
+    high = np.array(
+        [
+            limits["max_distance"] - z0,
+            math.pi,
+            limits["max_speed"],
+            limits["max_speed"],
+            limits["max_yaw_rate"],
+        ]
+    )
+    low = np.array([-z0, -math.pi, -high[2], -high[3], -high[4]])
+    return low, high
 
 
 def _check_arguments(
@@ -129,18 +155,7 @@ class TrackingEnv(gymnasium.Env):
         self.w_effort = float(w_effort)
         self.fault_penalty = float(fault_penalty)
         self.initial_noise = np.array(initial_noise, dtype=np.float64)
-        limits = self.sim.limits
-        z0 = self.sim.z0
-        high = np.array(
-            [
-                limits["max_distance"] - z0,
-                math.pi,
-                limits["max_speed"],
-                limits["max_speed"],
-                limits["max_yaw_rate"],
-            ]
-        )
-        low = np.array([-z0, -math.pi, -high[2], -high[3], -high[4]])
+        low, high = _bounds(self.sim)
         self._low, self._high = low, high
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
@@ -189,10 +204,11 @@ class TrackingEnv(gymnasium.Env):
                 fault = str(e)
                 break
         obs = self._observation()
+        # Products, not powers: the same operations as TrackingVecEnv's native step.
         reward = -(
-            obs[0] ** 2
-            + self.w_theta * obs[1] ** 2
-            + self.w_effort * float(a[0] ** 2 + a[1] ** 2)
+            obs[0] * obs[0]
+            + self.w_theta * (obs[1] * obs[1])
+            + self.w_effort * float(a[0] * a[0] + a[1] * a[1])
         )
         terminated = fault is not None
         if terminated:
@@ -248,9 +264,133 @@ class TrackingEnv(gymnasium.Env):
         return img
 
 
+class TrackingVecEnv(VectorEnv):
+    """``num_envs`` copies of :class:`TrackingEnv` stepped together in Rust: one
+    ``step(actions)`` advances every simulation in one call, the interpreter released and the
+    simulations split across ``threads`` worker threads (default one per core).
+
+    The arguments, observation, action, reward and episode end are :class:`TrackingEnv`'s
+    (without rendering); ``actions`` has shape ``(num_envs, 2)``, the observations
+    ``(num_envs, 5)``. Environment ``i`` is the single environment seeded ``seed + i`` by
+    ``reset(seed=seed)`` (or ``seed[i]`` for a list), bit for bit. Autoreset is gymnasium's
+    ``NEXT_STEP`` mode (as ``SyncVectorEnv``'s): the step after an episode ends resets that
+    environment (from its own generator, as ``reset()`` without a seed) and returns its first
+    observation with reward 0 and both flags false. ``info`` holds ``t`` (each environment's
+    time) and, when a fault ended an episode, ``fault`` (the message, ``""`` elsewhere) with
+    its mask ``_fault``. A non-finite action is a ``ValueError``.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int,
+        scenario: Any = None,
+        tau_limits: Sequence[float] = _DEFAULT_TAU_LIMITS,
+        action_repeat: int = 10,
+        w_theta: float = 100.0,
+        w_effort: float = 0.01,
+        fault_penalty: float = 1000.0,
+        initial_noise: Sequence[float] = (0.0,) * 6,
+        threads: Optional[int] = None,
+        render_mode: Optional[str] = None,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode {render_mode!r}: TrackingVecEnv does not render")
+        if int(num_envs) < 1:
+            raise ValueError(f"num_envs = {num_envs!r}: must be at least 1")
+        if action_repeat < 1:
+            raise ValueError("action_repeat: must be at least 1")
+        _check_arguments(tau_limits, w_theta, w_effort, fault_penalty, initial_noise)
+        scenario = {} if scenario is None else scenario
+        probe = Simulation(scenario)
+        low, high = _bounds(probe)
+        self._initial = probe.state.copy()
+        self.num_envs = int(num_envs)
+        self.action_repeat = int(action_repeat)
+        self.tau_limits = np.array(tau_limits, dtype=np.float64)
+        self.w_theta = float(w_theta)
+        self.w_effort = float(w_effort)
+        self.fault_penalty = float(fault_penalty)
+        self.initial_noise = np.array(initial_noise, dtype=np.float64)
+        self.render_mode = None
+        self._batch = _coxswain.TrackingBatch(
+            scenario, self.num_envs, tuple(self.tau_limits), self.action_repeat,
+            self.w_theta, self.w_effort, self.fault_penalty, tuple(low), tuple(high), threads,
+        )
+        self.single_observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._rngs: list = [None] * self.num_envs
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._all = np.ones(self.num_envs, dtype=bool)
+
+    def _reset_envs(self, indices: Any) -> np.ndarray:
+        """``TrackingEnv.reset``'s draws from each environment's generator, then the batch's
+        reset of those environments; every environment's observation."""
+        initial = np.empty((len(indices), 6), dtype=np.float64)
+        seeds = []
+        for row, i in enumerate(indices):
+            rng = self._rngs[i]
+            noise = rng.normal(0.0, 1.0, size=6) * self.initial_noise
+            seeds.append(int(rng.integers(0, 2**63)))
+            initial[row] = self._initial + noise
+        return self._batch.reset([int(i) for i in indices], initial, seeds)
+
+    def reset(
+        self,
+        *,
+        seed: Optional[Any] = None,
+        options: Optional[Dict[str, Any]] = None,
+    ) -> Tuple[np.ndarray, Dict[str, Any]]:
+        if seed is None:
+            seeds: list = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+            super().reset(seed=int(seed))
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed: {len(seeds)} seeds for {self.num_envs} environments")
+        for i, s in enumerate(seeds):
+            if s is not None or self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(s)
+        self._autoreset[:] = False
+        obs = self._reset_envs(range(self.num_envs))
+        return obs, {"t": self._batch.t}
+
+    def step(
+        self, actions: Any
+    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
+        a = np.asarray(actions, dtype=np.float64)
+        if a.shape != (self.num_envs, 2):
+            raise ValueError(f"actions: need shape ({self.num_envs}, 2), not {a.shape}")
+        ending = np.flatnonzero(self._autoreset)
+        if ending.size:
+            self._reset_envs(ending)
+            active = ~self._autoreset
+        else:
+            active = self._all
+        obs, reward, terminated, truncated, faults = self._batch.step(a, active)
+        self._autoreset = terminated | truncated
+        info: Dict[str, Any] = {"t": self._batch.t}
+        if faults:
+            messages = np.full(self.num_envs, "", dtype=object)
+            mask = np.zeros(self.num_envs, dtype=bool)
+            for i, message in faults:
+                messages[i], mask[i] = message, True
+            info["fault"], info["_fault"] = messages, mask
+        return obs, reward, terminated, truncated, info
+
+
 def _register() -> None:
     if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point="coxswain.gym:TrackingEnv")
+        gymnasium.register(
+            id=ENV_ID,
+            entry_point="coxswain.gym:TrackingEnv",
+            vector_entry_point="coxswain.gym:TrackingVecEnv",
+        )
 
 
 _register()
