@@ -26,9 +26,7 @@ use rayon::prelude::*;
 use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
-use crate::rundir::{
-    claim_out_dir, create_out_dir, create_out_dir_named, kept_rows, run_to_dir_with,
-};
+use crate::rundir::{claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
@@ -268,7 +266,7 @@ pub fn compare(
     let simulation_seconds = started.elapsed().as_secs_f64();
 
     let figures_dir = out.join("figures");
-    create_out_dir(&figures_dir)?;
+    create_out_dir_named(&figures_dir, names.out)?;
     let figure_runs: Vec<FigureRun<'_>> = runs
         .iter()
         .map(|r| FigureRun {
@@ -348,7 +346,7 @@ fn run_one(
     progress: &ProgressBar,
 ) -> Result<ComparedRun, Failure> {
     let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
-    create_out_dir(&dir)?;
+    create_out_dir_named(&dir, options.names.out)?;
     let schema = runner::log_schema(&p.scenario, &*p.controller);
     let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
     let collector = TraceCollector::new(&mut trace, schema);
