@@ -115,3 +115,36 @@ def test_bad_input() -> None:
         coxswain.tune(study(), threads=0)
     with pytest.raises(ValueError, match="out"):
         coxswain.tune(study(), resume=True)
+
+
+def test_resume_continues_the_journal(tmp_path: Path) -> None:
+    """A journal holding the first generation (4 evaluations) of the study: `resume=True`
+    tells the journaled objectives instead of running those candidates and continues to the
+    uninterrupted history; without `resume` (or `fresh`) the journal is refused, naming the
+    Python arguments."""
+    full = coxswain.tune(study(), out=tmp_path / "full")
+    lines = Path(full.paths["history.csv"]).read_text().splitlines()
+    header = (
+        f"coxswain tune journal: hash {full.summary['hash']} params controller.k_pu "
+        f"population 4 budget 8"
+    )
+    partial = tmp_path / "partial"
+    partial.mkdir()
+    journal = partial / "tune.journal"
+    journal.write_text("\n".join([header, *lines[1:5]]) + "\n")
+    with pytest.raises(ValueError, match="resume=True continues it, fresh=True discards it"):
+        coxswain.tune(study(), out=partial)
+    resumed = coxswain.tune(study(), out=partial, resume=True)
+    assert (partial / "history.csv").read_text() == Path(full.paths["history.csv"]).read_text()
+    assert not journal.exists()
+    # The journal's objectives are what is told: one changed there shows in the history.
+    cells = lines[1].split(",")
+    cells[3] = "0.5"  # evaluation 0's objective (index, generation, k_pu, objective, ...)
+    journal.write_text("\n".join([header, ",".join(cells), *lines[2:5]]) + "\n")
+    told = coxswain.tune(study(), out=partial, resume=True)
+    assert told.history["objective"][0] == 0.5 and told.best_objective == 0.5
+    assert resumed.best == full.best
+    # fresh=True discards a journal and starts over: the uninterrupted history again.
+    journal.write_text(header + "\n")
+    again = coxswain.tune(study(), out=partial, fresh=True)
+    assert np.array_equal(again.history["objective"], full.history["objective"])
