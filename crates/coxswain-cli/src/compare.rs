@@ -369,15 +369,29 @@ fn run_one(
     })
 }
 
+/// `--controllers`' help, with the registry's schemes (so that it cannot drift from them).
+fn controllers_help() -> String {
+    let schemes: Vec<&str> = crate::scenario::controllers::CONTROLLERS
+        .iter()
+        .map(|k| k.scheme)
+        .collect();
+    format!(
+        "The controllers, comma-separated, in column order: registered schemes ({}) or \
+         LABEL=FILE.toml (a controller file: the keys of a controller table at its top level, \
+         applied on top of the scenario's)",
+        schemes.join(", ")
+    )
+}
+
 /// The arguments of `coxswain compare`.
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// The controllers, comma-separated, in column order: registered schemes (ft-ordcl, ft-nn,
-    /// pid) or LABEL=FILE.toml (a controller file: the keys of a controller table at its top
-    /// level, applied on top of the scenario's).
-    #[arg(long, required = true, value_delimiter = ',')]
+    /// The controllers, comma-separated, in column order: registered schemes or LABEL=FILE.toml
+    /// (a controller file: the keys of a controller table at its top level, applied on top of
+    /// the scenario's). The help lists the schemes from the registry.
+    #[arg(long, required = true, value_delimiter = ',', help = controllers_help())]
     pub controllers: Vec<String>,
     /// Output directory (created if missing).
     #[arg(long, default_value = "compare")]

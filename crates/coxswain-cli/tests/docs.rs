@@ -86,3 +86,41 @@ fn generated_tables_have_consistent_rows() {
         }
     }
 }
+
+/// The hand-written lists of controllers follow the registry: the manual's controller table
+/// has a row per registered scheme (and none for a scheme that is not registered), and
+/// `compare --help` names every scheme.
+#[test]
+fn controller_lists_follow_the_registry() {
+    use coxswain_cli::scenario::controllers::CONTROLLERS;
+    let manual =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/manual.md"))
+            .unwrap();
+    let section = manual
+        .split("\n## Controllers\n")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("the manual has a Controllers section");
+    let rows: Vec<&str> = section
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split('`').next())
+        .collect();
+    let registered: Vec<&str> = CONTROLLERS.iter().map(|k| k.scheme).collect();
+    assert_eq!(
+        rows, registered,
+        "docs/manual.md's controller table against the registry (same schemes, same order)"
+    );
+    let mut cli = <coxswain_cli::cli::Cli as clap::CommandFactory>::command();
+    let help = cli
+        .find_subcommand_mut("compare")
+        .expect("compare is a subcommand")
+        .render_long_help()
+        .to_string();
+    for scheme in &registered {
+        assert!(
+            help.contains(scheme),
+            "`compare --help` does not name {scheme}: {help}"
+        );
+    }
+}

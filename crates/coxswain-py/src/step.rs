@@ -500,7 +500,7 @@ impl PyController {
         self.step
     }
 
-    /// The scheme (`ft-ordcl`, `ft-nn`, `pid`, …).
+    /// The scheme (any registered one, e.g. `ft-ordcl`).
     #[getter]
     fn scheme(&self) -> &str {
         &self.scheme

@@ -116,7 +116,8 @@ pub fn kind(name: &str) -> Option<&'static ControllerKind> {
     CONTROLLERS.iter().find(|k| k.scheme == name)
 }
 
-/// The rule text for an unknown scheme: `must be "ft-ordcl", "ft-nn" or "pid"`.
+/// The rule text for an unknown scheme: `must be "A", "B" or "C"`, the registered schemes in
+/// [`CONTROLLERS`]' order.
 pub fn scheme_rule() -> String {
     let names: Vec<String> = CONTROLLERS
         .iter()

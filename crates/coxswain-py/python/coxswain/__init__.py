@@ -114,7 +114,7 @@ def run(
     ``scenario`` is a path to a TOML file (an ``os.PathLike``, or a ``str`` ending in
     ``.toml``), TOML text (any other ``str``) or a dict of the same keys (nested dicts for
     tables). ``controller`` is ``None`` (the scenario's ``[controller]``), a scheme name
-    (``"ft-ordcl"``, ``"ft-nn"``, ``"pid"``: as ``--controller``) or a dict of
+    (any of ``--controller``'s, e.g. ``"ft-ordcl"`` or ``"mpc"``) or a dict of
     ``[controller]`` keys layered on the scenario's. ``log_every`` keeps every K-th row.
 
     Raises :class:`ScenarioError` (every problem listed) for a bad scenario. The interpreter
