@@ -38,25 +38,9 @@
 //!
 //! # Measured
 //!
-//! 300 s, `h = 0.01 s`, the supply vessel, [`Circle::PAPER`](crate::reference::Circle::PAPER)
-//! from [`PAPER_INITIAL_STATE`](crate::PAPER_INITIAL_STATE), default metrics (steady window
-//! the last 100 s, settling bands 0.1 m and 0.01 rad); FT-ORDCL and FT-NN with SPEC §9's gains
-//! in the same runs:
-//!
-//! | case | controller | steady max \|z_e\| (m) | steady max \|θ_e\| (rad) | settling z_e, θ_e (s) | IAE z_e (m·s), θ_e (rad·s) | max \|τ_u\| (N), \|τ_r\| (N·m) |
-//! |---|---|---|---|---|---|---|
-//! | 1 | PID | 6.14·10⁻² | 1.52·10⁻³ | 14.97, 19.31 | 31.9, 3.16 | 3.38·10⁵, 1.29·10⁷ |
-//! | 1 | FT-ORDCL | 2.21·10⁻³ | 1.90·10⁻⁴ | 75.00, 78.91 | 132.3, 10.51 | 2.80·10⁵, 4.70·10⁶ |
-//! | 1 | FT-NN | 2.42·10⁻¹ | 3.32·10⁻³ | 297.62, 79.19 | 160.3, 10.67 | 1.91·10⁵, 4.69·10⁶ |
-//! | 2 | PID | 7.37·10⁻² | 1.82·10⁻³ | 15.05, 19.17 | 33.5, 3.17 | 3.38·10⁵, 1.29·10⁷ |
-//! | 2 | FT-ORDCL | 2.66·10⁻³ | 2.28·10⁻⁴ | 74.99, 78.91 | 132.4, 10.51 | 2.76·10⁵, 4.66·10⁶ |
-//! | 2 | FT-NN | 2.92·10⁻¹ | 3.99·10⁻³ | 297.98, 79.30 | 164.3, 10.70 | 1.90·10⁵, 4.65·10⁶ |
-//!
-//! Without a model of `D` the PID needs stiffer loops than FT-ORDCL's linear terms (15 × in
-//! surge, 4 × in yaw, plus the integrators), so it settles sooner and its IAE is lower; in the
-//! steady state FT-ORDCL's max |z_e| is 28 × smaller, FT-NN's 4 × larger. Its peak
-//! `τ_r` is 2.8 × FT-ORDCL's: at t = 0.11 s, `m33 α̇_r` (−6.0·10⁶ N·m), `−k_pr r_e`
-//! (−5.0·10⁶) and the clamped integrator term (−1.9·10⁶) add up as the vessel starts to turn.
+//! The closed loop's metrics against FT-ORDCL's and FT-NN's on both cases, and what they
+//! mean, are in docs/manual.md ("Controllers"), where they are kept with the other measured
+//! results.
 
 use crate::control::anti_windup::{AntiWindup, AntiWindupParams, anti_windup_params};
 use crate::control::controller::{
