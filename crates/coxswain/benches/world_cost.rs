@@ -8,7 +8,8 @@
 //! the ratio of each pair is kept: a slow phase slows both runs of a pair alike. Printed: the
 //! median ratio over the pairs with its quartiles, and the ratio of the fastest runs.
 //!
-//! `cargo bench -p coxswain --bench world_cost` (optional: the number of pairs, default 400).
+//! `cargo bench -p coxswain --bench world_cost` (optional: the number of pairs, default 400,
+//! and a filter: only the configurations whose name contains it, e.g. `-- sea 400`).
 
 #![allow(missing_docs)]
 
@@ -29,11 +30,15 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 
 fn main() {
     // `cargo bench` passes `--bench`; a number among the arguments is the pair count.
-    let pairs = std::env::args()
-        .skip(1)
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let pairs = args
+        .iter()
         .find_map(|a| a.parse::<usize>().ok())
         .unwrap_or(400)
         .max(1);
+    let filter = args
+        .iter()
+        .find(|a| !a.starts_with('-') && a.parse::<usize>().is_err());
     let mut configurations = setup::configurations();
     let (ideal_name, mut ideal) = configurations.remove(0);
     // Warm up: caches, branch predictors and the CPU's clock.
@@ -42,6 +47,9 @@ fn main() {
     }
     println!("{pairs} pairs per configuration, each against `{ideal_name}`");
     for (name, mut sim) in configurations {
+        if filter.is_some_and(|f| !name.contains(f.as_str())) {
+            continue;
+        }
         let mut ratios = Vec::with_capacity(pairs);
         let (mut fastest_ideal, mut fastest) = (f64::INFINITY, f64::INFINITY);
         for i in 0..pairs {

@@ -214,47 +214,6 @@ fn sea_simulation(seed: u64, duration: f64) -> Simulation<SinusoidalEnvironment,
     .with_sea(sea)
 }
 
-/// The loads at every RK4 stage of a moving vessel against the direct sums (a `sin_cos` per
-/// component at the stage's own time and place), within [`Waves::stage_error_bound`] for the
-/// stage's time offset and displacement, over several re-anchoring periods; the drift at
-/// stage 1 against its direct Newman sum to rounding.
-#[test]
-fn stage_loads_are_within_the_recurrence_bound() {
-    let mut waves = Waves::new(&spec(5), &HULL);
-    let h = 0.01;
-    waves.start(h);
-    // 5 m/s along a slow curve, heading fixed (the RAOs at their own heading).
-    let (phi, speed) = (0.7, 5.0);
-    let pos = |t: f64| (speed * t + 0.5 * (0.02 * t).sin() * 50.0, 0.3 * speed * t);
-    let mut worst = 0.0_f64;
-    for k in 0..2_000 {
-        let t = k as f64 * h;
-        for (stage, &slot) in RK4_STAGE_TIME.iter().enumerate() {
-            let time = rk4_distinct_times(t, h)[slot];
-            let (x, y) = pos(time);
-            let got = waves.load(&point(stage, time, x, y, phi));
-            let drift = waves.step_drift();
-            let (first, direct_drift) = waves.direct_loads(time, x, y, phi);
-            let (x0, y0) = pos(t);
-            let d = (x - x0).abs() + (y - y0).abs();
-            let bound = waves.stage_error_bound(time - t, d);
-            for o in 0..3 {
-                let err = (got[o] - drift[o] - first[o]).abs();
-                worst = worst.max(err / bound);
-                assert!(
-                    err <= bound,
-                    "k {k} stage {stage} load {o}: {err:e} > {bound:e}"
-                );
-                if stage == 0 {
-                    let scale = direct_drift[o].abs().max(1.0);
-                    assert!((drift[o] - direct_drift[o]).abs() <= 1e-9 * scale);
-                }
-            }
-        }
-    }
-    eprintln!("worst error / bound = {worst:.3}");
-}
-
 /// The wind's logged loads are Blendermann's at the record's true state, with the gust
 /// realisation's speed.
 #[test]

@@ -53,6 +53,38 @@ pub fn rotate(re: f64, im: f64, c: f64, s: f64) -> (f64, f64) {
     (re * c - im * s, re * s + im * c)
 }
 
+/// The most steps between two nodes of a term evaluated at nodes ([`node_weights`]).
+pub const MAX_NODE_STEPS: usize = 8;
+
+/// The weights of the cubic through the values at the nodes `−2, −1, 0, 1` (in units of the
+/// node spacing) at `x ∈ [0, 1]`: Lagrange's, `w₋₂ = −(x+1)x(x−1)/6`, `w₋₁ = (x+2)x(x−1)/2`,
+/// `w₀ = −(x+2)(x+1)(x−1)/2`, `w₁ = (x+2)(x+1)x/6`. For a smooth `g` the interpolant's error
+/// is at most `Δ⁴/24 · max|g⁗| · max|(x+2)(x+1)x(x−1)|`, and the last factor is at most 1 on
+/// `[0, 1]` (with `y = x² + x ∈ [0, 2]` it is `|y (y − 2)|`).
+#[inline]
+pub fn node_weights(x: f64) -> [f64; 4] {
+    let (a, b, c, d) = (x + 2.0, x + 1.0, x, x - 1.0);
+    [
+        -b * c * d / 6.0,
+        a * c * d / 2.0,
+        -a * b * d / 2.0,
+        a * b * c / 6.0,
+    ]
+}
+
+/// `Σ |w_i|` of [`node_weights`] at `x`: how much the nodes' own errors can grow in the
+/// interpolant (at most 1.625, at `x = 1/2`).
+pub fn node_lebesgue(x: f64) -> f64 {
+    node_weights(x).iter().map(|w| w.abs()).sum()
+}
+
+/// A bound on `|d⁴/dt⁴ cos Φ(t)|` from bounds `d = [|Φ′|, |Φ″|, |Φ‴|, |Φ⁗|]` (Faà di Bruno:
+/// `Φ′⁴ + 6 Φ′² Φ″ + 4 Φ′ Φ‴ + 3 Φ″² + Φ⁗`).
+pub fn fourth_derivative_bound(d: [f64; 4]) -> f64 {
+    let [d1, d2, d3, d4] = d;
+    d1.powi(4) + 6.0 * d1 * d1 * d2 + 4.0 * d1 * d3 + 3.0 * d2 * d2 + d4
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -67,5 +99,25 @@ mod tests {
             assert!((c - c_ref).abs() <= bound, "cos {eps}");
             assert!((s - s_ref).abs() <= bound, "sin {eps}");
         }
+    }
+
+    /// The weights reproduce cubics exactly and sum to 1; the Lebesgue sum stays below 1.625.
+    #[test]
+    fn node_weights_interpolate_cubics() {
+        let cubic = |x: f64| 0.3 - 1.2 * x + 0.7 * x * x - 0.45 * x * x * x;
+        for i in 0..=64 {
+            let x = i as f64 / 64.0;
+            let w = node_weights(x);
+            let got: f64 = w
+                .iter()
+                .zip([-2.0, -1.0, 0.0, 1.0])
+                .map(|(w, n)| w * cubic(n))
+                .sum();
+            assert!((got - cubic(x)).abs() < 1e-14, "x = {x}");
+            assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+            assert!(node_lebesgue(x) <= 1.625 + 1e-15);
+        }
+        assert_eq!(node_weights(0.0), [0.0, 0.0, 1.0, 0.0]);
+        assert_eq!(node_weights(1.0), [0.0, 0.0, 0.0, 1.0]);
     }
 }

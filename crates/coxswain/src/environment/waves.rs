@@ -16,16 +16,21 @@
 //! `Σ A_k² T_i` and its fluctuation the slowly varying drift (for one sign, Newman's
 //! `σ |Σ c_k e^{iΦ_k}|²`).
 //!
-//! **Cost** (see [`super::phasor`]). At each step's stage 0 one pass over the components:
-//! the phasors `A_k e^{iΦ_k}` advanced from the last step's end by the vessel's displacement,
-//! a rotation by the small angle `k_x Δx + k_y Δy` (re-anchored by `sin_cos` every
-//! [`REANCHOR_STEPS`] steps), then the sums of `Re`, `ω Im`, `ω² Re`, `ω³ Im` of `F e^{iΦ}` per
-//! load and of `k_x Im`, `k_y Im`. The stages' loads are then a cubic in the stage's time offset
-//! `τ` plus a first-order correction for its displacement `(δx, δy)` from the step's start:
-//! `τ_i ≈ R0 − τ I1 − τ²/2 R2 + τ³/6 I3 + δx Sx + δy Sy`, with an error per component of at most
-//! `A |F| ((k d)²/2 + ω τ k d + (ω τ)⁴/24)`, `d = |δx| + |δy|` ([`Waves::stage_error_bound`]).
-//! The RAOs are interpolated at the heading when it has moved more than
-//! [`HEADING_TOLERANCE`] since they last were, and the drift is held over the step.
+//! **Cost: the loads at nodes, the stages interpolated.** The sums over the components are
+//! evaluated at *nodes* `Δ = m h` apart (`m` steps, [`node_steps`]: `ω_max Δ ≤ 0.1`), one node
+//! ahead: at the step that starts at node `t_j`, the phasors `A_k e^{iΦ_k}` are advanced to
+//! `t_j + Δ` and to the position predicted from the step's state, `p_j + Δ ṗ_j` (a rotation by
+//! the constant `e^{iω Δ}` and by the small angle of the displacement, [`super::phasor`];
+//! `sin_cos` afresh every [`REANCHOR_STEPS`] nodes, at a jump, or a step that does not follow
+//! the last), and one pass sums `ζ`, the three first-order loads and the two drift sums. Every
+//! RK4 stage between `t_j` and `t_j + Δ` (the step's own time offsets) takes the cubic through
+//! the nodes `t_j − 2Δ … t_j + Δ` ([`node_weights`]). The error per stage is bounded by
+//! [`Waves::stage_error_bound`]: the interpolation's `Δ⁴/24 · max|g⁗|` per component (its
+//! phase rate along the path, `ω + k |ṗ|`, to the fourth power, and the path's acceleration
+//! terms), plus the nodes' own position error, at most `2 Δ² max|p̈|` (the prediction's Taylor
+//! remainder, two nodes ahead at a fresh start), times `k` and the interpolant's Lebesgue
+//! sum 1.625. The RAOs are interpolated at the heading when it has moved more than
+//! [`HEADING_TOLERANCE`] since they last were (at a node).
 
 use std::f64::consts::{PI, TAU};
 
@@ -36,7 +41,10 @@ use crate::params::Violation;
 
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::uniform;
-use super::phasor::{REANCHOR_STEPS, SMALL_ANGLE, rotate, small_rotation};
+use super::phasor::{
+    MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, chain_error_bound, fourth_derivative_bound,
+    node_lebesgue, node_weights, rotate, small_rotation,
+};
 use super::rao::{ComponentLoads, HEADING_BINS, HullDimensions, component_table};
 use super::spectrum::{G, Spectrum};
 
@@ -190,17 +198,49 @@ pub static WAVE_CHANNELS: [LoadChannel; 4] = [
     },
 ];
 
+/// The width of the explicit lanes the component loops are written in.
 const LANES: usize = 4;
+type Lanes = [f64; LANES];
 
-/// What one step's pass over the components gives the stages.
-#[derive(Debug, Clone, Copy, Default)]
-struct StepSums {
-    /// Per load: `R0, I1, R2, I3, Sx, Sy`.
-    first: [[f64; 6]; 3],
-    drift: [f64; 3],
-    zeta: f64,
-    x0: f64,
-    y0: f64,
+/// The largest phase error (rad) a node's position may have (its prediction against the
+/// state's position when the node is reached) before the nodes are evaluated afresh.
+pub const NODE_TOLERANCE: f64 = 1e-3;
+
+/// Steps per node for steps of `h` when the fastest component has the angular frequency
+/// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.1`, at least 1. The
+/// cubic's error is then at most `0.1⁴/24 ≈ 4·10⁻⁶` of a component's load for a vessel at
+/// rest (more in motion, by `(1 + k|ṗ|/ω)⁴`: [`Waves::stage_error_bound`]).
+pub fn node_steps(omega_max: f64, h: f64) -> usize {
+    let m = (0.1 / (omega_max * h)).floor();
+    if m.is_finite() && m >= 1.0 {
+        (m as usize).min(MAX_NODE_STEPS)
+    } else {
+        1
+    }
+}
+
+/// Bounds on a vessel's path over the ground, each the largest `|·_x| + |·_y|` of its
+/// derivatives (m/s, m/s², m/s³, m/s⁴), for [`Waves::stage_error_bound`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PathBounds {
+    /// Velocity.
+    pub speed: f64,
+    /// Acceleration.
+    pub accel: f64,
+    /// Jerk.
+    pub jerk: f64,
+    /// Snap.
+    pub snap: f64,
+}
+
+/// The chain of nodes: the expected next step, where the step is between nodes, the passes
+/// since the phasors were evaluated afresh, the newest node's position.
+#[derive(Debug, Clone, Copy)]
+struct Chain {
+    next: f64,
+    step: usize,
+    passes: usize,
+    at: (f64, f64),
 }
 
 /// The waves as a [`ForceTerm`].
@@ -208,26 +248,32 @@ struct StepSums {
 pub struct Waves {
     spec: WaveSpec,
     components: Vec<WaveComponent>,
-    /// Per component (padded to a multiple of 4 with zero amplitude): `ω`, `ω²`, `ω³`,
-    /// `k cos β`, `k sin β`, the step rotation `(cos ωh, sin ωh)`.
-    omega: [Vec<f64>; 3],
-    kx: Vec<f64>,
-    ky: Vec<f64>,
-    full: [Vec<f64>; 2],
-    /// Per component its loads per unit amplitude by relative direction ([`HEADING_BINS`]
-    /// each; the phasors carry the amplitudes).
-    table: Vec<ComponentLoads>,
+    /// The components' directions, each with the range of components travelling it.
+    groups: Vec<(f64, usize, usize)>,
+    /// Per component, in lanes (padded with zero amplitude): `k cos β`, `k sin β`.
+    kx: Vec<Lanes>,
+    ky: Vec<Lanes>,
+    /// The node rotation `(cos ω Δ, sin ω Δ)`.
+    rot: [Vec<Lanes>; 2],
+    /// [`ComponentLoads`] per unit amplitude by relative direction: entry `j` of component
+    /// `i` at bin `b` is `table[(b · 10 + j) · n + i]`, `n` the padded count.
+    table: Vec<f64>,
     /// The loads at the heading `heading`, one array per entry of [`ComponentLoads`].
-    loads: [Vec<f64>; 10],
+    loads: [Vec<Lanes>; 10],
     heading: f64,
-    /// Phasors `A e^{iΦ}` at the last step's end (at its start position).
-    re: Vec<f64>,
-    im: Vec<f64>,
+    /// Phasors `A e^{iΦ}` at the newest node.
+    re: Vec<Lanes>,
+    im: Vec<Lanes>,
     k_max: f64,
+    omega_max: f64,
     h: f64,
-    /// The expected next start time, the chain's length, the last start position.
-    chain: Option<(f64, usize, f64, f64)>,
-    sums: StepSums,
+    /// Steps per node, `m`.
+    m: usize,
+    chain: Option<Chain>,
+    /// `[ζ, X, Y, N, drift X, drift Y]` at the nodes `t_j − 2Δ, t_j − Δ, t_j, t_j + Δ`.
+    nodes: [[f64; 6]; 4],
+    /// The cubic's weights per step within a node interval and the step's three times.
+    weights: [[[f64; 4]; 3]; MAX_NODE_STEPS],
     last: [f64; 4],
 }
 
@@ -236,41 +282,51 @@ impl Waves {
     pub fn new(spec: &WaveSpec, hull: &HullDimensions) -> Self {
         let components = realise(spec);
         let n = components.len().div_ceil(LANES) * LANES;
-        let mut omega = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-        let (mut kx, mut ky) = (vec![0.0; n], vec![0.0; n]);
-        let mut table = vec![[0.0; 10]; n * HEADING_BINS];
+        let chunks = n / LANES;
+        let mut kx = vec![[0.0; LANES]; chunks];
+        let mut ky = vec![[0.0; LANES]; chunks];
+        let mut table = vec![0.0; HEADING_BINS * 10 * n];
+        let mut groups: Vec<(f64, usize, usize)> = Vec::new();
         for (i, c) in components.iter().enumerate() {
-            omega[0][i] = c.omega;
-            omega[1][i] = c.omega * c.omega;
-            omega[2][i] = c.omega * c.omega * c.omega;
             let k = c.omega * c.omega / G;
             let (s, co) = c.direction.sin_cos();
-            kx[i] = k * co;
-            ky[i] = k * s;
+            kx[i / LANES][i % LANES] = k * co;
+            ky[i / LANES][i % LANES] = k * s;
             for (b, row) in component_table(hull, c.omega).into_iter().enumerate() {
-                table[i * HEADING_BINS + b] = row;
+                for (j, v) in row.into_iter().enumerate() {
+                    table[(b * 10 + j) * n + i] = v;
+                }
+            }
+            match groups.last_mut() {
+                Some(g) if g.0 == c.direction => g.2 = i + 1,
+                _ => groups.push((c.direction, i, i + 1)),
             }
         }
         let k_max = components
             .iter()
             .map(|c| c.omega * c.omega / G)
             .fold(0.0, f64::max);
+        let omega_max = components.iter().map(|c| c.omega).fold(0.0, f64::max);
+        let lanes = || vec![[0.0; LANES]; chunks];
         Self {
             spec: *spec,
             components,
-            omega,
+            groups,
             kx,
             ky,
-            full: [vec![1.0; n], vec![0.0; n]],
+            rot: [vec![[1.0; LANES]; chunks], lanes()],
             table,
-            loads: std::array::from_fn(|_| vec![0.0; n]),
+            loads: std::array::from_fn(|_| lanes()),
             heading: f64::NAN,
-            re: vec![0.0; n],
-            im: vec![0.0; n],
+            re: lanes(),
+            im: lanes(),
             k_max,
+            omega_max,
             h: 0.0,
+            m: 1,
             chain: None,
-            sums: StepSums::default(),
+            nodes: [[0.0; 6]; 4],
+            weights: [[[0.0; 4]; 3]; MAX_NODE_STEPS],
             last: [0.0; 4],
         }
     }
@@ -285,6 +341,11 @@ impl Waves {
         &self.components
     }
 
+    /// Steps per node of the current run ([`node_steps`]).
+    pub fn steps_per_node(&self) -> usize {
+        self.m
+    }
+
     /// `ζ(x, y, t)` by the direct sum.
     pub fn elevation(&self, t: f64, x: f64, y: f64) -> f64 {
         self.components
@@ -295,20 +356,28 @@ impl Waves {
     }
 
     fn phase(&self, i: usize, t: f64, x: f64, y: f64) -> f64 {
-        self.omega[0][i] * t - (self.kx[i] * x + self.ky[i] * y) + self.components[i].phase
+        let c = &self.components[i];
+        let (kx, ky) = (self.kx[i / LANES][i % LANES], self.ky[i / LANES][i % LANES]);
+        c.omega * t - (kx * x + ky * y) + c.phase
+    }
+
+    /// The table bin and weight of the relative direction `direction − ψ`.
+    fn bin(direction: f64, psi: f64) -> (usize, f64) {
+        let rel = (direction - psi).rem_euclid(TAU);
+        let u = rel / TAU * HEADING_BINS as f64;
+        let b = (u.floor() as usize).min(HEADING_BINS - 1);
+        (b, u - b as f64)
     }
 
     /// The loads of component `i` at relative heading `ψ`, interpolated in the table.
     fn interpolated(&self, i: usize, psi: f64) -> ComponentLoads {
-        let rel = (self.components.get(i).map_or(0.0, |c| c.direction) - psi).rem_euclid(TAU);
-        let u = rel / TAU * HEADING_BINS as f64;
-        let b = (u.floor() as usize).min(HEADING_BINS - 1);
-        let w = u - b as f64;
-        let (lo, hi) = (
-            &self.table[i * HEADING_BINS + b],
-            &self.table[i * HEADING_BINS + (b + 1) % HEADING_BINS],
-        );
-        std::array::from_fn(|j| lo[j] + w * (hi[j] - lo[j]))
+        let n = self.re.len() * LANES;
+        let (b, w) = Self::bin(self.components[i].direction, psi);
+        let b1 = (b + 1) % HEADING_BINS;
+        std::array::from_fn(|j| {
+            let lo = self.table[(b * 10 + j) * n + i];
+            lo + w * (self.table[(b1 * 10 + j) * n + i] - lo)
+        })
     }
 
     /// The first-order loads and the drift at `(t, x, y, ψ)` by the direct sums (`sin_cos` per
@@ -340,130 +409,221 @@ impl Waves {
         (first, drift)
     }
 
-    /// The drift of the last step (held over it).
-    pub fn step_drift(&self) -> [f64; 3] {
-        self.sums.drift
-    }
-
-    /// The bound on a stage's first-order load error (each of X, Y, N) at time offset `tau`
-    /// and displacement `d = |δx| + |δy|` from the step's start, at the heading the RAOs were
-    /// interpolated at: `Σ_k |A_k F_k| ((k d)²/2 + ω τ k d + (ω τ)⁴/24)`, plus the phasor
-    /// chain's rounding.
-    pub fn stage_error_bound(&self, tau: f64, d: f64) -> f64 {
-        let mut bound = 0.0;
+    /// The bounds `[first order, drift]` on a stage's load error (each of X, Y, N) for a
+    /// vessel whose path keeps within `path` and whose heading stays where the RAOs were
+    /// interpolated, for steps of `h` (after [`ForceTerm::start`]).
+    ///
+    /// First order, per component of `A |F|` (the largest of the three loads' RAOs) with the
+    /// phase rates `Φ′ ≤ ω + k v`, `Φ″ ≤ k a`, `Φ‴ ≤ k j`, `Φ⁗ ≤ k s`:
+    /// `A |F| (Δ⁴/24 · D₄ + Λ (2 k Δ² a + c))`, `D₄` the fourth-derivative bound of
+    /// [`fourth_derivative_bound`], `Λ` the largest Lebesgue sum of the stages' weights, `c`
+    /// the phasor chain's relative rounding ([`chain_error_bound`]). The drift is a sum over
+    /// the pairs of components with the phases `Φ_i − Φ_j`: the same with `c_i c_j`, the
+    /// differences of the rates, and twice the chain's rounding.
+    pub fn stage_error_bound(&self, path: &PathBounds) -> [f64; 2] {
+        let delta = self.m as f64 * self.h;
+        let lebesgue = self
+            .weights
+            .iter()
+            .take(self.m)
+            .flatten()
+            .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+            .max(node_lebesgue(0.0));
+        let chain = chain_error_bound(REANCHOR_STEPS + 1, SMALL_ANGLE) + 64.0 * f64::EPSILON;
+        let term = |dw: f64, dk: f64| {
+            let d4 = fourth_derivative_bound([
+                dw + dk * path.speed,
+                dk * path.accel,
+                dk * path.jerk,
+                dk * path.snap,
+            ]);
+            (
+                delta.powi(4) / 24.0 * d4,
+                lebesgue * 2.0 * dk * delta * delta * path.accel,
+            )
+        };
+        let mut first = 0.0;
+        let mut roots = Vec::with_capacity(self.components.len());
         for (i, c) in self.components.iter().enumerate() {
             let k = c.omega * c.omega / G;
-            let l = &self.loads;
+            let l = self.current_loads(i);
             let f = (0..3)
-                .map(|o| l[2 * o][i].hypot(l[2 * o + 1][i]))
+                .map(|o| l[2 * o].hypot(l[2 * o + 1]))
                 .fold(0.0, f64::max);
-            let (kd, wt) = (k * d, c.omega * tau);
-            bound += c.amplitude * f * (0.5 * kd * kd + wt * kd + wt.powi(4) / 24.0 + 1e-12);
+            let (interp, node) = term(c.omega, k);
+            first += c.amplitude * f * (interp + node + lebesgue * chain);
+            roots.push((c.omega, k, c.amplitude * l[6].max(l[8])));
         }
-        bound
+        let mut drift = 0.0;
+        for &(wi, ki, ci) in &roots {
+            for &(wj, kj, cj) in &roots {
+                let (interp, node) = term((wi - wj).abs(), (ki - kj).abs());
+                drift += ci * cj * (interp + node + 2.0 * lebesgue * chain);
+            }
+        }
+        [first, drift]
     }
 
+    /// Component `i`'s loads at the held heading.
+    fn current_loads(&self, i: usize) -> ComponentLoads {
+        std::array::from_fn(|j| self.loads[j][i / LANES][i % LANES])
+    }
+
+    /// The RAOs at the heading `psi`: one bin and weight per direction.
     fn refresh_loads(&mut self, psi: f64) {
-        for i in 0..self.components.len() {
-            let l = self.interpolated(i, psi);
-            for (j, v) in l.into_iter().enumerate() {
-                self.loads[j][i] = v;
+        let n = self.re.len() * LANES;
+        for &(direction, start, end) in &self.groups {
+            let (b, w) = Self::bin(direction, psi);
+            let b1 = (b + 1) % HEADING_BINS;
+            for (j, dest) in self.loads.iter_mut().enumerate() {
+                let lo = &self.table[(b * 10 + j) * n..][start..end];
+                let hi = &self.table[(b1 * 10 + j) * n..][start..end];
+                let dest = &mut dest.as_flattened_mut()[start..end];
+                for ((d, l), h) in dest.iter_mut().zip(lo).zip(hi) {
+                    *d = l + w * (h - l);
+                }
             }
         }
         self.heading = psi;
     }
 
-    /// Stage 0 of a step: the phasors at `(t, x, y)` and the step's sums.
-    fn begin(&mut self, t: f64, x: f64, y: f64, psi: f64) {
-        let chained = match self.chain {
-            Some((end, n, x0, y0))
-                if n < REANCHOR_STEPS
-                    && (t - end).abs() <= 4.0 * f64::EPSILON * t.abs()
-                    && self.k_max * ((x - x0).abs() + (y - y0).abs()) <= SMALL_ANGLE =>
-            {
-                let (dx, dy) = (x - x0, y - y0);
-                for i in 0..self.re.len() {
-                    let eps = self.kx[i] * dx + self.ky[i] * dy;
-                    let (c, s) = small_rotation(eps);
-                    (self.re[i], self.im[i]) = rotate(self.re[i], self.im[i], c, -s);
-                }
-                self.chain = Some((t + self.h, n + 1, x, y));
-                true
-            }
-            _ => {
-                for i in 0..self.components.len() {
-                    let (s, c) = self.phase(i, t, x, y).sin_cos();
-                    let a = self.components[i].amplitude;
-                    self.re[i] = a * c;
-                    self.im[i] = a * s;
-                }
-                self.chain = Some((t + self.h, 0, x, y));
-                false
-            }
-        };
-        if !chained || (psi - self.heading).abs() > HEADING_TOLERANCE || self.heading.is_nan() {
-            self.refresh_loads(psi);
+    /// The phasors afresh at `(t, x, y)` by `sin_cos`.
+    fn anchor(&mut self, t: f64, x: f64, y: f64) {
+        for i in 0..self.components.len() {
+            let (s, c) = self.phase(i, t, x, y).sin_cos();
+            let a = self.components[i].amplitude;
+            self.re[i / LANES][i % LANES] = a * c;
+            self.im[i / LANES][i % LANES] = a * s;
         }
-        self.sums = self.sum_components();
-        self.sums.x0 = x;
-        self.sums.y0 = y;
     }
 
-    /// One pass over the components in lanes of four: the step's sums, and the phasors
-    /// rotated to the step's end. Every array is sliced to the same length first, so the loop
-    /// runs without bounds checks.
+    /// The phasors advanced by one node interval and the displacement `(dx, dy)`:
+    /// `· e^{iωΔ} · e^{−i(k_x dx + k_y dy)}`.
     #[inline(never)]
-    fn sum_components(&mut self) -> StepSums {
-        let mut first = [[[0.0; LANES]; 6]; 3];
-        let mut drift = [[[0.0; LANES]; 4]; 2];
-        let mut zeta = [0.0; LANES];
-        let n = self.re.len();
-        let (re, im) = (&mut self.re[..n], &mut self.im[..n]);
-        let [w1, w2, w3] = &self.omega;
-        let (w1, w2, w3) = (&w1[..n], &w2[..n], &w3[..n]);
-        let (kx, ky) = (&self.kx[..n], &self.ky[..n]);
-        let (fc, fs) = (&self.full[0][..n], &self.full[1][..n]);
-        let l: [&[f64]; 10] = std::array::from_fn(|j| &self.loads[j][..n]);
-        for i in 0..n {
-            let lane = i % LANES;
-            let (pr, pi) = (re[i], im[i]);
-            zeta[lane] += pr;
-            for o in 0..3 {
-                let (gr, gi) = (l[2 * o][i], l[2 * o + 1][i]);
-                let r = gr * pr - gi * pi;
-                let m = gr * pi + gi * pr;
-                let acc = &mut first[o];
-                acc[0][lane] += r;
-                acc[1][lane] += w1[i] * m;
-                acc[2][lane] += w2[i] * r;
-                acc[3][lane] += w3[i] * m;
-                acc[4][lane] += kx[i] * m;
-                acc[5][lane] += ky[i] * m;
-            }
-            for (d, acc) in drift.iter_mut().enumerate() {
-                let (c, sc) = (l[6 + 2 * d][i], l[7 + 2 * d][i]);
-                acc[0][lane] += sc * pr;
-                acc[1][lane] += sc * pi;
-                acc[2][lane] += c * pr;
-                acc[3][lane] += c * pi;
-            }
-            (re[i], im[i]) = rotate(pr, pi, fc[i], fs[i]);
-        }
-        let total = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
-        let mut sums = StepSums {
-            zeta: total(&zeta),
-            ..StepSums::default()
-        };
-        for (sum, acc) in sums.first.iter_mut().zip(&first) {
-            for (s, a) in sum.iter_mut().zip(acc) {
-                *s = total(a);
+    fn advance(&mut self, dx: f64, dy: f64) {
+        let [rc, rs] = &self.rot;
+        for ((((re, im), (kx, ky)), rc), rs) in self
+            .re
+            .iter_mut()
+            .zip(&mut self.im)
+            .zip(self.kx.iter().zip(&self.ky))
+            .zip(rc)
+            .zip(rs)
+        {
+            for l in 0..LANES {
+                let (c, s) = small_rotation(kx[l] * dx + ky[l] * dy);
+                let (a, b) = rotate(re[l], im[l], rc[l], rs[l]);
+                (re[l], im[l]) = rotate(a, b, c, -s);
             }
         }
-        for (d, acc) in drift.iter().enumerate() {
+    }
+
+    /// `[ζ, X, Y, N, drift X, drift Y]` of the phasors: two passes over the components in
+    /// lanes, each with few running sums (four and eight lanes' worth).
+    #[inline(never)]
+    fn node_values(&self) -> [f64; 6] {
+        let total = |a: &Lanes| (a[0] + a[1]) + (a[2] + a[3]);
+        let l = &self.loads;
+        let mut first = [[0.0; LANES]; 4];
+        for (i, (re, im)) in self.re.iter().zip(&self.im).enumerate() {
+            let (xr, xi, yr, yi, nr, ni) =
+                (&l[0][i], &l[1][i], &l[2][i], &l[3][i], &l[4][i], &l[5][i]);
+            for k in 0..LANES {
+                first[0][k] += re[k];
+                first[1][k] += xr[k] * re[k] - xi[k] * im[k];
+                first[2][k] += yr[k] * re[k] - yi[k] * im[k];
+                first[3][k] += nr[k] * re[k] - ni[k] * im[k];
+            }
+        }
+        let mut out = [0.0; 6];
+        for (o, f) in out.iter_mut().zip(&first) {
+            *o = total(f);
+        }
+        for d in 0..2 {
+            let (c, sc) = (&l[6 + 2 * d], &l[7 + 2 * d]);
+            let mut acc = [[0.0; LANES]; 4];
+            for (i, (re, im)) in self.re.iter().zip(&self.im).enumerate() {
+                for k in 0..LANES {
+                    acc[0][k] += sc[i][k] * re[k];
+                    acc[1][k] += sc[i][k] * im[k];
+                    acc[2][k] += c[i][k] * re[k];
+                    acc[3][k] += c[i][k] * im[k];
+                }
+            }
             let [ur, ui, vr, vi] = acc.each_ref().map(total);
-            sums.drift[d] = ur * vr + ui * vi;
+            out[4 + d] = ur * vr + ui * vi;
         }
-        sums
+        out
+    }
+
+    /// The nodes afresh for the node at `t` with the position `(x, y)` and the ground
+    /// velocity `(xd, yd)`: `t + iΔ`, `i = −2..=1`, each at `p + iΔ ṗ`.
+    fn restart(&mut self, t: f64, p: (f64, f64), v: (f64, f64), psi: f64) {
+        let delta = self.m as f64 * self.h;
+        self.refresh_loads(psi);
+        for (slot, i) in [-2.0, -1.0, 0.0, 1.0].into_iter().enumerate() {
+            let at = (p.0 + i * delta * v.0, p.1 + i * delta * v.1);
+            self.anchor(t + i * delta, at.0, at.1);
+            self.nodes[slot] = self.node_values();
+        }
+        self.chain = Some(Chain {
+            next: t + self.h,
+            step: 0,
+            passes: 0,
+            at: (p.0 + delta * v.0, p.1 + delta * v.1),
+        });
+    }
+
+    /// A step's stage 0 at `p`: the chain followed, a node evaluated when one is due, or the
+    /// nodes afresh.
+    fn begin(&mut self, p: &StagePoint) {
+        let s = &p.state;
+        let (t, pos) = (p.t, (s.x, s.y));
+        let v = (
+            s.u * p.cos_phi - s.v * p.sin_phi,
+            s.u * p.sin_phi + s.v * p.cos_phi,
+        );
+        let Some(chain) = self
+            .chain
+            .filter(|c| (t - c.next).abs() <= 4.0 * f64::EPSILON * t.abs())
+        else {
+            return self.restart(t, pos, v, s.phi);
+        };
+        if chain.step + 1 < self.m {
+            self.chain = Some(Chain {
+                next: t + self.h,
+                step: chain.step + 1,
+                ..chain
+            });
+            return;
+        }
+        // A node: its prediction against the state, then the next node ahead.
+        if self.k_max * ((pos.0 - chain.at.0).abs() + (pos.1 - chain.at.1).abs()) > NODE_TOLERANCE {
+            return self.restart(t, pos, v, s.phi);
+        }
+        let delta = self.m as f64 * self.h;
+        let at = (pos.0 + delta * v.0, pos.1 + delta * v.1);
+        let (dx, dy) = (at.0 - chain.at.0, at.1 - chain.at.1);
+        let passes =
+            if chain.passes < REANCHOR_STEPS && self.k_max * (dx.abs() + dy.abs()) <= SMALL_ANGLE {
+                self.advance(dx, dy);
+                chain.passes + 1
+            } else {
+                self.anchor(t + delta, at.0, at.1);
+                0
+            };
+        if (s.phi - self.heading).abs() > HEADING_TOLERANCE {
+            self.refresh_loads(s.phi);
+        }
+        self.nodes.rotate_left(1);
+        self.nodes[3] = self.node_values();
+        self.chain = Some(Chain {
+            next: t + self.h,
+            step: 0,
+            passes,
+            at,
+        });
     }
 }
 
@@ -474,10 +634,17 @@ impl ForceTerm for Waves {
 
     fn start(&mut self, h: f64) {
         self.h = h;
-        for (i, w) in self.omega[0].iter().enumerate() {
-            let (s, c) = (w * h).sin_cos();
-            self.full[0][i] = c;
-            self.full[1][i] = s;
+        self.m = node_steps(self.omega_max, h);
+        let delta = self.m as f64 * h;
+        for (i, c) in self.components.iter().enumerate() {
+            let (s, co) = (c.omega * delta).sin_cos();
+            self.rot[0][i / LANES][i % LANES] = co;
+            self.rot[1][i / LANES][i % LANES] = s;
+        }
+        for (step, w) in self.weights.iter_mut().enumerate() {
+            for (time, w) in w.iter_mut().enumerate() {
+                *w = node_weights((step as f64 + 0.5 * time as f64) / self.m as f64);
+            }
         }
         self.chain = None;
         self.heading = f64::NAN;
@@ -487,18 +654,15 @@ impl ForceTerm for Waves {
     #[inline]
     fn load(&mut self, p: &StagePoint) -> [f64; 3] {
         if p.stage == 0 {
-            self.begin(p.t, p.state.x, p.state.y, p.state.phi);
+            self.begin(p);
         }
-        let tau = [0.0, 0.5, 0.5, 1.0][p.stage] * self.h;
-        let s = &self.sums;
-        let (dx, dy) = (p.state.x - s.x0, p.state.y - s.y0);
-        let (t2, t3) = (0.5 * tau * tau, tau * tau * tau / 6.0);
-        let load: [f64; 3] = std::array::from_fn(|o| {
-            let [r0, i1, r2, i3, sx, sy] = s.first[o];
-            (r0 - tau * i1 - t2 * r2 + t3 * i3) + (dx * sx + dy * sy) + s.drift[o]
-        });
+        let step = self.chain.map_or(0, |c| c.step);
+        let w = self.weights[step][p.time_index()];
+        let n = &self.nodes;
+        let v = |q: usize| w[0] * n[0][q] + w[1] * n[1][q] + w[2] * n[2][q] + w[3] * n[3][q];
+        let load = [v(1) + v(4), v(2) + v(5), v(3)];
         if p.stage == 0 {
-            self.last = [s.zeta, load[0], load[1], load[2]];
+            self.last = [v(0), load[0], load[1], load[2]];
         }
         load
     }
