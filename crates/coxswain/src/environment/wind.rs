@@ -16,12 +16,13 @@
 //! port–starboard symmetry for `γ < 0`: `C_X(−γ) = C_X(γ)`, `C_Y(−γ) = −C_Y(γ)`,
 //! `C_N(−γ) = −C_N(γ)`.
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use crate::params::Violation;
 
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::Gust;
+use super::phasor::REANCHOR_STEPS;
 
 /// Air density `ρ_a` (kg/m³), as WORLD §7.
 pub const RHO_AIR: f64 = 1.224;
@@ -207,6 +208,8 @@ pub struct Wind {
     /// `(cos β_w, sin β_w)`.
     direction: (f64, f64),
     gust: Option<Gust>,
+    /// The last relative wind `(u_rw, v_rw)`, its angle, and the angles since `atan2`.
+    angle: Option<(f64, f64, f64, usize)>,
     /// `[V_rw, γ_rw, X, Y, N]` at the last stage 0.
     last: [f64; 5],
 }
@@ -220,6 +223,7 @@ impl Wind {
             speed: spec.speed,
             direction: (c, s),
             gust: spec.gust_seed.map(|seed| Gust::new(spec.speed, seed)),
+            angle: None,
             last: [0.0; 5],
         }
     }
@@ -234,35 +238,84 @@ impl Wind {
         self.gust.as_ref()
     }
 
-    /// `[V_rw, γ_rw, X_w, Y_w, N_w]` for the wind speed `speed` over the ground at the body
+    /// The relative wind `(u_rw, v_rw)` for the wind speed `speed` over the ground at the body
     /// velocity `(u, v)` and heading trigonometry `(sin ψ, cos ψ)`.
     #[inline]
-    pub fn loads(&self, speed: f64, u: f64, v: f64, sin_phi: f64, cos_phi: f64) -> [f64; 5] {
+    fn relative(&self, speed: f64, u: f64, v: f64, sin_phi: f64, cos_phi: f64) -> (f64, f64) {
         let (cb, sb) = self.direction;
         let (wx, wy) = (speed * cb, speed * sb);
         let u_w = wx * cos_phi + wy * sin_phi;
         let v_w = -wx * sin_phi + wy * cos_phi;
-        let (u_rw, v_rw) = (u - u_w, v - v_w);
+        (u - u_w, v - v_w)
+    }
+
+    /// `[V_rw, γ_rw, X_w, Y_w, N_w]` for the wind speed `speed` over the ground at the body
+    /// velocity `(u, v)` and heading trigonometry `(sin ψ, cos ψ)`.
+    #[inline]
+    pub fn loads(&self, speed: f64, u: f64, v: f64, sin_phi: f64, cos_phi: f64) -> [f64; 5] {
+        let (u_rw, v_rw) = self.relative(speed, u, v, sin_phi, cos_phi);
+        self.loads_at(u_rw, v_rw, -v_rw.atan2(u_rw))
+    }
+
+    /// [`Wind::loads`] of the relative wind `(u_rw, v_rw)` at the angle `γ_rw` given: WORLD
+    /// §7's coefficients with `cos γ = u_rw / V_rw`, `sin |γ| = |v_rw| / V_rw`,
+    /// `sin² 2γ = 4 u_rw² v_rw² / V_rw⁴`, so that `q C_X A_F = −½ ρ_a C_Dl,AF A_F u_rw V_rw · V_rw⁴ / d`
+    /// with `d = V_rw⁴ − 2 δ (1 − C_Dl/C_Dt) u_rw² v_rw²` (`V_rw⁴ den`), and likewise `Y`: one
+    /// square root and one division.
+    #[inline]
+    fn loads_at(&self, u_rw: f64, v_rw: f64, gamma: f64) -> [f64; 5] {
         let v2 = u_rw * u_rw + v_rw * v_rw;
         let v_rel = v2.sqrt();
-        let gamma = -v_rw.atan2(u_rw);
-        let (cos_g, sin_g) = if v_rel > 0.0 {
-            (u_rw / v_rel, v_rw.abs() / v_rel)
-        } else {
-            (1.0, 0.0)
-        };
-        let [cx, cy, cn] = self
-            .geometry
-            .coefficients_at(gamma.abs(), cos_g, sin_g, gamma < 0.0);
-        let q = 0.5 * RHO_AIR * v2;
+        if v2 == 0.0 {
+            return [0.0, gamma, 0.0, 0.0, 0.0];
+        }
         let g = &self.geometry;
-        [
-            v_rel,
-            gamma,
-            q * cx * g.a_f,
-            q * cy * g.a_l,
-            q * cn * g.a_l * g.l_oa,
-        ]
+        let b = &g.coefficients;
+        let c_dl_af = if u_rw >= 0.0 {
+            b.c_dl_bow
+        } else {
+            b.c_dl_stern
+        };
+        let c_dl = c_dl_af * g.a_f / g.a_l;
+        let uv = u_rw * v_rw;
+        let d = v2 * v2 - 2.0 * b.delta * (1.0 - c_dl / b.c_dt) * uv * uv;
+        let f = 0.5 * RHO_AIR * v_rel * v2 * v2 / d;
+        let x = -c_dl_af * g.a_f * u_rw * f;
+        let y = b.c_dt * g.a_l * v_rw.abs() * f;
+        let y = if gamma < 0.0 { -y } else { y };
+        let n = (g.s_l / g.l_oa - 0.18 * (gamma.abs() - FRAC_PI_2)) * y * g.l_oa;
+        [v_rel, gamma, x, y, n]
+    }
+
+    /// `γ_rw = −atan2(v_rw, u_rw)`, from the last angle evaluated by the small angle between
+    /// the two relative winds, `atan w`, `w = (u₀ v − v₀ u)/(u₀ u + v₀ v)`, by its series to
+    /// `w⁷` when `|w| ≤ 1/32` (truncation `w⁹/9 ≤ 3·10⁻¹⁵`), for at most
+    /// [`REANCHOR_STEPS`]` · 4` stages in a row; else (and afresh) by `atan2`.
+    #[inline]
+    fn gamma(&mut self, u_rw: f64, v_rw: f64) -> f64 {
+        if let Some((u0, v0, g0, n)) = self.angle
+            && n < 4 * REANCHOR_STEPS
+        {
+            let dot = u0 * u_rw + v0 * v_rw;
+            let w = (u0 * v_rw - v0 * u_rw) / dot;
+            if dot > 0.0 && w.abs() <= 1.0 / 32.0 {
+                const A3: f64 = -1.0 / 3.0;
+                const A5: f64 = 1.0 / 5.0;
+                const A7: f64 = -1.0 / 7.0;
+                let w2 = w * w;
+                let mut g = g0 - (w + w * w2 * (A3 + w2 * (A5 + w2 * A7)));
+                if g > PI {
+                    g -= TAU;
+                } else if g < -PI {
+                    g += TAU;
+                }
+                self.angle = Some((u_rw, v_rw, g, n + 1));
+                return g;
+            }
+        }
+        let g = -v_rw.atan2(u_rw);
+        self.angle = Some((u_rw, v_rw, g, 0));
+        g
     }
 }
 
@@ -275,6 +328,7 @@ impl ForceTerm for Wind {
         if let Some(g) = &mut self.gust {
             g.start(h);
         }
+        self.angle = None;
         self.last = [0.0; 5];
     }
 
@@ -285,13 +339,15 @@ impl ForceTerm for Wind {
             Some(g) if p.stage == 0 => g.at_step(p.t)[0],
             Some(g) => g.values()[p.time_index()],
         };
-        let l = self.loads(
+        let (u_rw, v_rw) = self.relative(
             self.speed + gust,
             p.state.u,
             p.state.v,
             p.sin_phi,
             p.cos_phi,
         );
+        let gamma = self.gamma(u_rw, v_rw);
+        let l = self.loads_at(u_rw, v_rw, gamma);
         if p.stage == 0 {
             self.last = l;
         }
@@ -406,5 +462,30 @@ mod tests {
         let (s, c) = (0.4 - PI / 2.0).sin_cos();
         let port = wind.loads(10.0, 0.0, 0.0, s, c);
         assert!((port[1] - PI / 2.0).abs() < 1e-12 && port[3] > 0.0);
+    }
+
+    /// The chained angle against `atan2` for a relative wind turning slowly through every
+    /// direction (across ±π) with a jump now and then: within the chain's bound, per link the
+    /// series' truncation `w⁹/9 ≤ 3·10⁻¹⁵` and the rounding of the sum (an ulp of π), over at
+    /// most `4 REANCHOR_STEPS + 1` links.
+    #[test]
+    fn chained_angle_is_atan2_within_its_bound() {
+        let spec = WindSpec {
+            speed: 10.0,
+            direction: 0.4,
+            gust_seed: None,
+        };
+        let mut wind = Wind::new(&spec, osv());
+        let links = 4.0 * REANCHOR_STEPS as f64 + 1.0;
+        let bound = links * (3e-15 + 2.0 * f64::EPSILON * PI);
+        for i in 0..20_000 {
+            let a = 0.0013 * i as f64 + if i % 5000 == 4999 { 1.0 } else { 0.0 };
+            let (u, v) = (5.0 * a.cos(), 5.0 * a.sin());
+            let got = wind.gamma(u, v);
+            let want = -v.atan2(u);
+            let err = (got - want).abs();
+            assert!(got.abs() <= PI, "{got}");
+            assert!(err.min(TAU - err) <= bound, "i = {i}: {got} vs {want}");
+        }
     }
 }

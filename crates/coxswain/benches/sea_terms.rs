@@ -1,0 +1,108 @@
+//! The sea's terms alone, per RK4 step (four stages, the step's three times): the waves (64
+//! long-crested components, the benchmark sea of `common/world.rs`) along a path at 4 m/s
+//! turning at 0.02 rad/s (the paper's circle), the wind with NORSOK gusts, and the gusts
+//! alone. Each iteration is 2000 steps of 0.01 s from `start`, as a 20-s run steps them.
+//!
+//! `cargo bench -p coxswain --bench sea_terms` (add `-- --quick` for a short run).
+
+#![allow(missing_docs)]
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use coxswain::environment::rao::HullDimensions;
+use coxswain::environment::spectrum::Spectrum;
+use coxswain::environment::wind::{WindGeometry, vessel_type};
+use coxswain::environment::{ForceTerm, StagePoint, WaveSpec, Waves, Wind, WindSpec};
+use coxswain::integrate::{RK4_STAGE_TIME, rk4_distinct_times};
+use coxswain::prelude::*;
+use criterion::{Criterion, criterion_group, criterion_main};
+
+const H: f64 = 0.01;
+const STEPS: usize = 2000;
+
+/// The paper's circle (200 m at 0.02 rad/s), heading along it.
+fn point(stage: usize, t: f64) -> StagePoint {
+    let (s, c) = (0.02 * t).sin_cos();
+    let phi = std::f64::consts::FRAC_PI_2 - 0.02 * t;
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    StagePoint {
+        stage,
+        t,
+        state: VesselState {
+            x: 200.0 * s,
+            y: 200.0 * c,
+            phi,
+            u: 4.0,
+            v: 0.1,
+            r: -0.02,
+        },
+        sin_phi,
+        cos_phi,
+    }
+}
+
+fn steps(term: &mut dyn ForceTerm) -> f64 {
+    term.start(H);
+    let mut total = 0.0;
+    for k in 0..STEPS {
+        let t = k as f64 * H;
+        let times = rk4_distinct_times(t, H);
+        for (stage, &slot) in RK4_STAGE_TIME.iter().enumerate() {
+            total += term.load(&point(stage, times[slot]))[0];
+        }
+    }
+    total
+}
+
+fn terms(c: &mut Criterion) {
+    let waves = WaveSpec {
+        spectrum: Spectrum::Jonswap { gamma: 3.3 },
+        hs: 1.875,
+        tp: 8.8,
+        direction: 0.5,
+        components: 64,
+        spreading: 1,
+        seed: 1,
+    };
+    let hull = HullDimensions {
+        length: 32.0,
+        beam: 7.0,
+        draft: 1.1,
+    };
+    let geometry = WindGeometry {
+        coefficients: vessel_type("offshore supply vessel")
+            .expect("a table type")
+            .coefficients,
+        a_f: 38.0,
+        a_l: 110.0,
+        l_oa: 32.0,
+        s_l: 3.2,
+    };
+    let gusty = WindSpec {
+        speed: 9.35,
+        direction: 1.0,
+        gust_seed: Some(1),
+    };
+    let mut group = c.benchmark_group("sea_terms_2000_steps");
+    group
+        .sample_size(30)
+        .measurement_time(Duration::from_secs(3))
+        .warm_up_time(Duration::from_millis(500));
+    let mut w = Waves::new(&waves, &hull);
+    group.bench_function("waves_64", |b| b.iter(|| black_box(steps(&mut w))));
+    let mut wind = Wind::new(&gusty, geometry);
+    group.bench_function("wind_gusts", |b| b.iter(|| black_box(steps(&mut wind))));
+    let mut calm = Wind::new(
+        &WindSpec {
+            gust_seed: None,
+            ..gusty
+        },
+        geometry,
+    );
+    group.bench_function("wind_steady", |b| b.iter(|| black_box(steps(&mut calm))));
+    group.finish();
+}
+
+criterion_group!(benches, terms);
+criterion_main!(benches);
