@@ -21,38 +21,39 @@ use criterion::{Criterion, criterion_group, criterion_main};
 const H: f64 = 0.01;
 const STEPS: usize = 2000;
 
-/// The paper's circle (200 m at 0.02 rad/s), heading along it.
-fn point(stage: usize, t: f64) -> StagePoint {
-    let (s, c) = (0.02 * t).sin_cos();
-    let phi = std::f64::consts::FRAC_PI_2 - 0.02 * t;
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    StagePoint {
-        stage,
-        t,
-        state: VesselState {
-            x: 200.0 * s,
-            y: 200.0 * c,
-            phi,
-            u: 4.0,
-            v: 0.1,
-            r: -0.02,
-        },
-        sin_phi,
-        cos_phi,
-    }
-}
-
-fn steps(term: &mut dyn ForceTerm) -> f64 {
-    term.start(H);
-    let mut total = 0.0;
+/// The paper's circle (200 m at 0.02 rad/s), heading along it: every stage's point of the
+/// 2000 steps, computed once (so that the benchmark times the terms only).
+fn points() -> Vec<StagePoint> {
+    let mut out = Vec::with_capacity(4 * STEPS);
     for k in 0..STEPS {
-        let t = k as f64 * H;
-        let times = rk4_distinct_times(t, H);
+        let times = rk4_distinct_times(k as f64 * H, H);
         for (stage, &slot) in RK4_STAGE_TIME.iter().enumerate() {
-            total += term.load(&point(stage, times[slot]))[0];
+            let t = times[slot];
+            let (s, c) = (0.02 * t).sin_cos();
+            let phi = -0.02 * t;
+            let (sin_phi, cos_phi) = phi.sin_cos();
+            out.push(StagePoint {
+                stage,
+                t,
+                state: VesselState {
+                    x: 200.0 * s,
+                    y: 200.0 * c,
+                    phi,
+                    u: 4.0,
+                    v: 0.0,
+                    r: -0.02,
+                },
+                sin_phi,
+                cos_phi,
+            });
         }
     }
-    total
+    out
+}
+
+fn steps(term: &mut dyn ForceTerm, points: &[StagePoint]) -> f64 {
+    term.start(H);
+    points.iter().map(|p| term.load(p)[0]).sum()
 }
 
 fn terms(c: &mut Criterion) {
@@ -84,15 +85,18 @@ fn terms(c: &mut Criterion) {
         direction: 1.0,
         gust_seed: Some(1),
     };
+    let points = points();
     let mut group = c.benchmark_group("sea_terms_2000_steps");
     group
         .sample_size(30)
         .measurement_time(Duration::from_secs(3))
         .warm_up_time(Duration::from_millis(500));
     let mut w = Waves::new(&waves, &hull);
-    group.bench_function("waves_64", |b| b.iter(|| black_box(steps(&mut w))));
+    group.bench_function("waves_64", |b| b.iter(|| black_box(steps(&mut w, &points))));
     let mut wind = Wind::new(&gusty, geometry);
-    group.bench_function("wind_gusts", |b| b.iter(|| black_box(steps(&mut wind))));
+    group.bench_function("wind_gusts", |b| {
+        b.iter(|| black_box(steps(&mut wind, &points)))
+    });
     let mut calm = Wind::new(
         &WindSpec {
             gust_seed: None,
@@ -100,7 +104,9 @@ fn terms(c: &mut Criterion) {
         },
         geometry,
     );
-    group.bench_function("wind_steady", |b| b.iter(|| black_box(steps(&mut calm))));
+    group.bench_function("wind_steady", |b| {
+        b.iter(|| black_box(steps(&mut calm, &points)))
+    });
     group.finish();
 }
 

@@ -82,14 +82,14 @@ fn worst_ratio(h: f64, steps: usize, path: &Path, fraction: f64) -> (f64, usize)
     let mut waves = Waves::new(&spec(5), &HULL);
     waves.start(h);
     let phi = 0.7;
-    let [first_bound, drift_bound] = {
-        // The bound needs the RAOs at the heading: one stage evaluates them.
-        waves.load(&point(0, 0.0, path, phi));
-        waves.stage_error_bound(&path.bounds())
-    };
-    let bound = first_bound + drift_bound;
+    // The bounds need the RAOs at the heading: one stage evaluates them.
+    waves.load(&point(0, 0.0, path, phi));
+    let [first_bound, drift_bound] = waves.stage_error_bound(&path.bounds(), false);
+    let [first_fresh, drift_fresh] = waves.stage_error_bound(&path.bounds(), true);
+    let (bound, fresh) = (first_bound + drift_bound, first_fresh + drift_fresh);
+    let m = waves.steps_per_node();
     // The bound constrains: below `fraction` of the largest first-order load the components
-    // can sum to (every one at its peak, Σ A |F|).
+    // can sum to (every one at its peak, Σ A |F|), ten times that just after the fresh start.
     let peak: f64 = (0..3)
         .map(|o| {
             waves
@@ -102,12 +102,23 @@ fn worst_ratio(h: f64, steps: usize, path: &Path, fraction: f64) -> (f64, usize)
                 .sum::<f64>()
         })
         .fold(0.0, f64::max);
-    eprintln!("bound: first order {first_bound:e}, drift {drift_bound:e}, peak {peak:e}");
+    eprintln!(
+        "bound: first order {first_bound:e}, drift {drift_bound:e} ({first_fresh:e}, \
+         {drift_fresh:e} fresh), peak {peak:e}"
+    );
     assert!(bound < fraction * peak, "bound {bound:e} against {peak:e}");
+    // The fresh start's nodes (extrapolated linearly from its state) are up to `2 Δ² a` off
+    // the path, against `5/12 Δ³ j` after: a looser bound over the first four intervals.
+    assert!(
+        fresh < 10.0 * fraction * peak,
+        "bound {fresh:e} against {peak:e}"
+    );
     waves.start(h);
     let mut worst = 0.0_f64;
     for k in 0..steps {
         let t = k as f64 * h;
+        // The first four node intervals interpolate the fresh start's extrapolated nodes.
+        let bound = if k < 4 * m { fresh } else { bound };
         for (stage, &slot) in RK4_STAGE_TIME.iter().enumerate() {
             let time = rk4_distinct_times(t, h)[slot];
             let got = waves.load(&point(stage, time, path, phi));
@@ -123,11 +134,11 @@ fn worst_ratio(h: f64, steps: usize, path: &Path, fraction: f64) -> (f64, usize)
             }
         }
     }
-    (worst, waves.steps_per_node())
+    (worst, m)
 }
 
 /// A vessel at 4 m/s on a circle of 20 m (0.8 m/s²) in a T_p = 9 s sea, steps of 0.01 s:
-/// nodes every 4 steps, over 3000 steps (more than one period of fresh evaluations, 128
+/// nodes every 8 steps, over 3000 steps (more than one period of fresh evaluations, 128
 /// nodes, and the fresh start).
 #[test]
 fn stage_loads_are_within_the_node_bound() {
@@ -137,7 +148,7 @@ fn stage_loads_are_within_the_node_bound() {
     };
     let (worst, m) = worst_ratio(0.01, 3000, &path, 1e-3);
     eprintln!("h = 0.01: {m} steps per node, worst error / bound = {worst:.3}");
-    assert_eq!(m, 4);
+    assert_eq!(m, 8);
 }
 
 /// Steps of 0.05 s (nodes at every step) on a tighter circle (10 m at 3 m/s, 0.9 m/s²).

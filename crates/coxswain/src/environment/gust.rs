@@ -12,7 +12,7 @@ use std::f64::consts::TAU;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 
-use super::phasor::{REANCHOR_STEPS, rotate};
+use super::phasor::{F2, REANCHOR_STEPS};
 
 /// The number of gust harmonics.
 pub const GUST_COMPONENTS: usize = 32;
@@ -40,6 +40,10 @@ pub(crate) fn uniform(rng: &mut ChaCha8Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
+/// The harmonics in lanes of two ([`F2`], structure of arrays), so that the step's loop
+/// vectorises (as the waves' loops, [`super::waves`]).
+const LANES: usize = 2;
+
 /// A seeded gust realisation for a mean speed, evaluated at the stage times of consecutive
 /// RK4 steps by rotating each harmonic's phasor (see [`super::phasor`]).
 #[derive(Debug, Clone)]
@@ -47,11 +51,12 @@ pub struct Gust {
     omega: Vec<f64>,
     amplitude: Vec<f64>,
     phase: Vec<f64>,
-    /// Phasors `a (cos θ, sin θ)` at the end of the last step.
+    /// Phasors `a (cos θ, sin θ)` at the end of the last step (padded to the lanes).
     re: Vec<f64>,
     im: Vec<f64>,
-    half: Vec<(f64, f64)>,
-    full: Vec<(f64, f64)>,
+    /// The half- and full-step rotations `(cos, sin)`.
+    half: [Vec<f64>; 2],
+    full: [Vec<f64>; 2],
     h: f64,
     chain: Option<(f64, usize)>,
     /// `v_g` at the last step's three times.
@@ -76,11 +81,13 @@ impl Gust {
             amplitude.push((2.0 * norsok(f, v10, GUST_HEIGHT) * (b - a)).sqrt());
             phase.push(TAU * uniform(&mut rng));
         }
+        let padded = n.div_ceil(LANES) * LANES;
+        let lanes = || vec![0.0; padded];
         Self {
-            re: vec![0.0; n],
-            im: vec![0.0; n],
-            half: vec![(1.0, 0.0); n],
-            full: vec![(1.0, 0.0); n],
+            re: lanes(),
+            im: lanes(),
+            half: [lanes(), lanes()],
+            full: [lanes(), lanes()],
             omega,
             amplitude,
             phase,
@@ -110,9 +117,9 @@ impl Gust {
         self.h = h;
         for (i, w) in self.omega.iter().enumerate() {
             let (s, c) = (0.5 * w * h).sin_cos();
-            self.half[i] = (c, s);
+            (self.half[0][i], self.half[1][i]) = (c, s);
             let (s, c) = (w * h).sin_cos();
-            self.full[i] = (c, s);
+            (self.full[0][i], self.full[1][i]) = (c, s);
         }
         self.chain = None;
     }
@@ -140,17 +147,41 @@ impl Gust {
                 self.im[i] = self.amplitude[i] * s;
             }
         }
-        let mut v = [0.0; 3];
-        for i in 0..self.omega.len() {
-            let (re, im) = (self.re[i], self.im[i]);
-            v[0] += re;
-            v[1] += rotate(re, im, self.half[i].0, self.half[i].1).0;
-            let (er, ei) = rotate(re, im, self.full[i].0, self.full[i].1);
-            v[2] += er;
-            self.re[i] = er;
-            self.im[i] = ei;
-        }
+        let v = self.advance().map(F2::total);
         self.values = v;
+        v
+    }
+
+    /// The lanes of `[v_g(t), v_g(t + h/2), v_g(t + h)]` from the phasors at `t`, which it
+    /// advances to `t + h`. The lanes are returned unsummed, so that the compiler packs the two
+    /// lanes of each sum together.
+    #[inline(never)]
+    fn advance(&mut self) -> [F2; 3] {
+        let (re, im) = (
+            self.re.as_chunks_mut::<LANES>().0,
+            self.im.as_chunks_mut::<LANES>().0,
+        );
+        let n = re.len();
+        fn l(v: &[f64], n: usize) -> &[[f64; LANES]] {
+            &v.as_chunks::<LANES>().0[..n]
+        }
+        let (im, hc, hs, fc, fs) = (
+            &mut im[..n],
+            l(&self.half[0], n),
+            l(&self.half[1], n),
+            l(&self.full[0], n),
+            l(&self.full[1], n),
+        );
+        let mut v = [F2::default(); 3];
+        for i in 0..n {
+            let (r, q) = (F2(re[i]), F2(im[i]));
+            v[0] += r;
+            v[1] += r * F2(hc[i]) - q * F2(hs[i]);
+            let (fc, fs) = (F2(fc[i]), F2(fs[i]));
+            let (er, ei) = (r * fc - q * fs, r * fs + q * fc);
+            v[2] += er;
+            (re[i], im[i]) = (er.0, ei.0);
+        }
         v
     }
 

@@ -73,7 +73,7 @@ pub fn node_weights(x: f64) -> [f64; 4] {
 }
 
 /// `Σ |w_i|` of [`node_weights`] at `x`: how much the nodes' own errors can grow in the
-/// interpolant (at most 1.625, at `x = 1/2`).
+/// interpolant (at most 1.632, near `x = 0.55`; 1.625 at `x = 1/2`).
 pub fn node_lebesgue(x: f64) -> f64 {
     node_weights(x).iter().map(|w| w.abs()).sum()
 }
@@ -83,6 +83,49 @@ pub fn node_lebesgue(x: f64) -> f64 {
 pub fn fourth_derivative_bound(d: [f64; 4]) -> f64 {
     let [d1, d2, d3, d4] = d;
     d1.powi(4) + 6.0 * d1 * d1 * d2 + 4.0 * d1 * d3 + 3.0 * d2 * d2 + d4
+}
+
+/// Two `f64` lanes, one SSE2 register of every x86-64: the component loops are written in
+/// these, each operation lane by lane (so that the compiler packs the two lanes of one sum
+/// together, rather than lanes of different sums with shuffles), with no fused operations.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C, align(16))]
+pub struct F2(pub [f64; 2]);
+
+impl F2 {
+    /// Both lanes `v`.
+    #[inline(always)]
+    pub const fn splat(v: f64) -> Self {
+        Self([v, v])
+    }
+
+    /// The lanes' sum.
+    #[inline(always)]
+    pub fn total(self) -> f64 {
+        self.0[0] + self.0[1]
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl std::ops::$trait for F2 {
+            type Output = F2;
+            #[inline(always)]
+            fn $method(self, o: F2) -> F2 {
+                F2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+
+impl std::ops::AddAssign for F2 {
+    #[inline(always)]
+    fn add_assign(&mut self, o: F2) {
+        *self = *self + o;
+    }
 }
 
 #[cfg(test)]
@@ -101,7 +144,7 @@ mod tests {
         }
     }
 
-    /// The weights reproduce cubics exactly and sum to 1; the Lebesgue sum stays below 1.625.
+    /// The weights reproduce cubics exactly and sum to 1; the Lebesgue sum stays below 1.632.
     #[test]
     fn node_weights_interpolate_cubics() {
         let cubic = |x: f64| 0.3 - 1.2 * x + 0.7 * x * x - 0.45 * x * x * x;
@@ -115,7 +158,7 @@ mod tests {
                 .sum();
             assert!((got - cubic(x)).abs() < 1e-14, "x = {x}");
             assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-15);
-            assert!(node_lebesgue(x) <= 1.625 + 1e-15);
+            assert!(node_lebesgue(x) <= 1.632);
         }
         assert_eq!(node_weights(0.0), [0.0, 0.0, 1.0, 0.0]);
         assert_eq!(node_weights(1.0), [0.0, 0.0, 0.0, 1.0]);

@@ -17,20 +17,22 @@
 //! `σ |Σ c_k e^{iΦ_k}|²`).
 //!
 //! **Cost: the loads at nodes, the stages interpolated.** The sums over the components are
-//! evaluated at *nodes* `Δ = m h` apart (`m` steps, [`node_steps`]: `ω_max Δ ≤ 0.1`), one node
-//! ahead: at the step that starts at node `t_j`, the phasors `A_k e^{iΦ_k}` are advanced to
-//! `t_j + Δ` and to the position predicted from the step's state, `p_j + Δ ṗ_j` (a rotation by
-//! the constant `e^{iω Δ}` and by the small angle of the displacement, [`super::phasor`];
-//! `sin_cos` afresh every [`REANCHOR_STEPS`] nodes, at a jump, or a step that does not follow
-//! the last), and one pass sums `ζ`, the three first-order loads and the two drift sums. Every
-//! RK4 stage between `t_j` and `t_j + Δ` (the step's own time offsets) takes the cubic through
-//! the nodes `t_j − 2Δ … t_j + Δ` ([`node_weights`]). The error per stage is bounded by
-//! [`Waves::stage_error_bound`]: the interpolation's `Δ⁴/24 · max|g⁗|` per component (its
-//! phase rate along the path, `ω + k |ṗ|`, to the fourth power, and the path's acceleration
-//! terms), plus the nodes' own position error, at most `2 Δ² max|p̈|` (the prediction's Taylor
-//! remainder, two nodes ahead at a fresh start), times `k` and the interpolant's Lebesgue
-//! sum 1.625. The RAOs are interpolated at the heading when it has moved more than
-//! [`HEADING_TOLERANCE`] since they last were (at a node).
+//! evaluated at *nodes* `Δ = m h` apart (`m` steps, [`node_steps`]), one node ahead: at the
+//! step that starts at node `t_j`, the phasors `A_k e^{iΦ_k}` are advanced to `t_j + Δ` and to
+//! the position predicted from the step's state, `p_j + Δ ṗ_j + Δ²/2 â` with `â` from the last
+//! two nodes' velocities (a rotation by the constant `e^{iω Δ}` and by the small angle of the
+//! displacement, [`super::phasor`]; `sin_cos` afresh every [`REANCHOR_STEPS`] nodes, at a
+//! jump, or a step that does not follow the last), and one pass sums `ζ`, the three
+//! first-order loads and the two drift sums. Every RK4 stage between `t_j` and `t_j + Δ` (the
+//! step's own time offsets) takes the cubic through the nodes `t_j − 2Δ … t_j + Δ`
+//! ([`node_weights`]). The error per stage is bounded by [`Waves::stage_error_bound`]: the
+//! interpolation's `Δ⁴/24 · max|g⁗|` per component (its phase rate along the path,
+//! `ω + k |ṗ|`, to the fourth power, and the path's acceleration terms), plus the nodes' own
+//! position error times `k` and the interpolant's Lebesgue sum (at most 1.632): `5/12 Δ³
+//! max|p⃛|` for the prediction, `2 Δ² max|p̈|` in the first four intervals after a fresh start
+//! (whose nodes are extrapolated linearly from its state, up to two intervals back). The RAOs
+//! are interpolated at the heading when it has moved more than [`HEADING_TOLERANCE`] since
+//! they last were (at a node).
 
 use std::f64::consts::{PI, TAU};
 
@@ -42,8 +44,8 @@ use crate::params::Violation;
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::uniform;
 use super::phasor::{
-    MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, chain_error_bound, fourth_derivative_bound,
-    node_lebesgue, node_weights, rotate, small_rotation,
+    F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, chain_error_bound, fourth_derivative_bound,
+    node_lebesgue, node_weights,
 };
 use super::rao::{ComponentLoads, HEADING_BINS, HullDimensions, component_table};
 use super::spectrum::{G, Spectrum};
@@ -198,20 +200,22 @@ pub static WAVE_CHANNELS: [LoadChannel; 4] = [
     },
 ];
 
-/// The width of the explicit lanes the component loops are written in.
-const LANES: usize = 4;
-type Lanes = [f64; LANES];
+/// The width of the explicit lanes ([`F2`]) the component loops are written in: two, an SSE2
+/// register of every x86-64 (with wider lanes the compiler packs lanes of different sums
+/// together, with shuffles and spilled accumulators). The per-component arrays are padded to
+/// a multiple of it with zero amplitude.
+const LANES: usize = 2;
 
 /// The largest phase error (rad) a node's position may have (its prediction against the
 /// state's position when the node is reached) before the nodes are evaluated afresh.
 pub const NODE_TOLERANCE: f64 = 1e-3;
 
 /// Steps per node for steps of `h` when the fastest component has the angular frequency
-/// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.1`, at least 1. The
-/// cubic's error is then at most `0.1⁴/24 ≈ 4·10⁻⁶` of a component's load for a vessel at
+/// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.2`, at least 1. The
+/// cubic's error is then at most `0.2⁴/24 ≈ 7·10⁻⁵` of a component's load for a vessel at
 /// rest (more in motion, by `(1 + k|ṗ|/ω)⁴`: [`Waves::stage_error_bound`]).
 pub fn node_steps(omega_max: f64, h: f64) -> usize {
-    let m = (0.1 / (omega_max * h)).floor();
+    let m = (0.2 / (omega_max * h)).floor();
     if m.is_finite() && m >= 1.0 {
         (m as usize).min(MAX_NODE_STEPS)
     } else {
@@ -233,14 +237,21 @@ pub struct PathBounds {
     pub snap: f64,
 }
 
+/// `v` in lanes (its length a multiple of [`LANES`]).
+fn lanes(v: &[f64]) -> &[[f64; LANES]] {
+    v.as_chunks::<LANES>().0
+}
+
 /// The chain of nodes: the expected next step, where the step is between nodes, the passes
-/// since the phasors were evaluated afresh, the newest node's position.
+/// since the phasors were evaluated afresh, the newest node's position, the ground velocity
+/// at the last node.
 #[derive(Debug, Clone, Copy)]
 struct Chain {
     next: f64,
     step: usize,
     passes: usize,
     at: (f64, f64),
+    velocity: (f64, f64),
 }
 
 /// The waves as a [`ForceTerm`].
@@ -250,28 +261,29 @@ pub struct Waves {
     components: Vec<WaveComponent>,
     /// The components' directions, each with the range of components travelling it.
     groups: Vec<(f64, usize, usize)>,
-    /// Per component, in lanes (padded with zero amplitude): `k cos β`, `k sin β`.
-    kx: Vec<Lanes>,
-    ky: Vec<Lanes>,
+    /// Per component (padded): `k cos β`, `k sin β`.
+    kx: Vec<f64>,
+    ky: Vec<f64>,
     /// The node rotation `(cos ω Δ, sin ω Δ)`.
-    rot: [Vec<Lanes>; 2],
+    rot: [Vec<f64>; 2],
     /// [`ComponentLoads`] per unit amplitude by relative direction: entry `j` of component
     /// `i` at bin `b` is `table[(b · 10 + j) · n + i]`, `n` the padded count.
     table: Vec<f64>,
     /// The loads at the heading `heading`, one array per entry of [`ComponentLoads`].
-    loads: [Vec<Lanes>; 10],
+    loads: [Vec<f64>; 10],
     heading: f64,
     /// Phasors `A e^{iΦ}` at the newest node.
-    re: Vec<Lanes>,
-    im: Vec<Lanes>,
+    re: Vec<f64>,
+    im: Vec<f64>,
     k_max: f64,
     omega_max: f64,
     h: f64,
     /// Steps per node, `m`.
     m: usize,
     chain: Option<Chain>,
-    /// `[ζ, X, Y, N, drift X, drift Y]` at the nodes `t_j − 2Δ, t_j − Δ, t_j, t_j + Δ`.
-    nodes: [[f64; 6]; 4],
+    /// `ζ`, `X`, `Y` (first order plus drift), `N` at the nodes `t_j − 2Δ, t_j − Δ, t_j,
+    /// t_j + Δ`, one array per quantity.
+    nodes: [[f64; 4]; 4],
     /// The cubic's weights per step within a node interval and the step's three times.
     weights: [[[f64; 4]; 3]; MAX_NODE_STEPS],
     last: [f64; 4],
@@ -282,16 +294,15 @@ impl Waves {
     pub fn new(spec: &WaveSpec, hull: &HullDimensions) -> Self {
         let components = realise(spec);
         let n = components.len().div_ceil(LANES) * LANES;
-        let chunks = n / LANES;
-        let mut kx = vec![[0.0; LANES]; chunks];
-        let mut ky = vec![[0.0; LANES]; chunks];
+        let mut kx = vec![0.0; n];
+        let mut ky = vec![0.0; n];
         let mut table = vec![0.0; HEADING_BINS * 10 * n];
         let mut groups: Vec<(f64, usize, usize)> = Vec::new();
         for (i, c) in components.iter().enumerate() {
             let k = c.omega * c.omega / G;
             let (s, co) = c.direction.sin_cos();
-            kx[i / LANES][i % LANES] = k * co;
-            ky[i / LANES][i % LANES] = k * s;
+            kx[i] = k * co;
+            ky[i] = k * s;
             for (b, row) in component_table(hull, c.omega).into_iter().enumerate() {
                 for (j, v) in row.into_iter().enumerate() {
                     table[(b * 10 + j) * n + i] = v;
@@ -307,14 +318,14 @@ impl Waves {
             .map(|c| c.omega * c.omega / G)
             .fold(0.0, f64::max);
         let omega_max = components.iter().map(|c| c.omega).fold(0.0, f64::max);
-        let lanes = || vec![[0.0; LANES]; chunks];
+        let lanes = || vec![0.0; n];
         Self {
             spec: *spec,
             components,
             groups,
             kx,
             ky,
-            rot: [vec![[1.0; LANES]; chunks], lanes()],
+            rot: [vec![1.0; n], lanes()],
             table,
             loads: std::array::from_fn(|_| lanes()),
             heading: f64::NAN,
@@ -325,7 +336,7 @@ impl Waves {
             h: 0.0,
             m: 1,
             chain: None,
-            nodes: [[0.0; 6]; 4],
+            nodes: [[0.0; 4]; 4],
             weights: [[[0.0; 4]; 3]; MAX_NODE_STEPS],
             last: [0.0; 4],
         }
@@ -357,8 +368,7 @@ impl Waves {
 
     fn phase(&self, i: usize, t: f64, x: f64, y: f64) -> f64 {
         let c = &self.components[i];
-        let (kx, ky) = (self.kx[i / LANES][i % LANES], self.ky[i / LANES][i % LANES]);
-        c.omega * t - (kx * x + ky * y) + c.phase
+        c.omega * t - (self.kx[i] * x + self.ky[i] * y) + c.phase
     }
 
     /// The table bin and weight of the relative direction `direction − ψ`.
@@ -371,7 +381,7 @@ impl Waves {
 
     /// The loads of component `i` at relative heading `ψ`, interpolated in the table.
     fn interpolated(&self, i: usize, psi: f64) -> ComponentLoads {
-        let n = self.re.len() * LANES;
+        let n = self.re.len();
         let (b, w) = Self::bin(self.components[i].direction, psi);
         let b1 = (b + 1) % HEADING_BINS;
         std::array::from_fn(|j| {
@@ -411,16 +421,20 @@ impl Waves {
 
     /// The bounds `[first order, drift]` on a stage's load error (each of X, Y, N) for a
     /// vessel whose path keeps within `path` and whose heading stays where the RAOs were
-    /// interpolated, for steps of `h` (after [`ForceTerm::start`]).
+    /// interpolated, for steps of `h` (after [`ForceTerm::start`]); `fresh`: within the first
+    /// four node intervals after a fresh start (whose nodes are extrapolated linearly, up to
+    /// two intervals back).
     ///
     /// First order, per component of `A |F|` (the largest of the three loads' RAOs) with the
     /// phase rates `Φ′ ≤ ω + k v`, `Φ″ ≤ k a`, `Φ‴ ≤ k j`, `Φ⁗ ≤ k s`:
-    /// `A |F| (Δ⁴/24 · D₄ + Λ (2 k Δ² a + c))`, `D₄` the fourth-derivative bound of
-    /// [`fourth_derivative_bound`], `Λ` the largest Lebesgue sum of the stages' weights, `c`
-    /// the phasor chain's relative rounding ([`chain_error_bound`]). The drift is a sum over
-    /// the pairs of components with the phases `Φ_i − Φ_j`: the same with `c_i c_j`, the
+    /// `A |F| (Δ⁴/24 · D₄ + Λ (k e + c))`, `D₄` the fourth-derivative bound of
+    /// [`fourth_derivative_bound`], `Λ` the largest Lebesgue sum of the stages' weights, `e`
+    /// the nodes' position error (`5/12 Δ³ j` for the prediction `p + Δ ṗ + Δ²/2 â` with the
+    /// acceleration `â` from the last two nodes' velocities; `2 Δ² a` when fresh), `c` the
+    /// phasor chain's relative rounding ([`chain_error_bound`]). The drift is a sum over the
+    /// pairs of components with the phases `Φ_i − Φ_j`: the same with `c_i c_j`, the
     /// differences of the rates, and twice the chain's rounding.
-    pub fn stage_error_bound(&self, path: &PathBounds) -> [f64; 2] {
+    pub fn stage_error_bound(&self, path: &PathBounds, fresh: bool) -> [f64; 2] {
         let delta = self.m as f64 * self.h;
         let lebesgue = self
             .weights
@@ -431,6 +445,11 @@ impl Waves {
             .fold(0.0, f64::max)
             .max(node_lebesgue(0.0));
         let chain = chain_error_bound(REANCHOR_STEPS + 1, SMALL_ANGLE) + 64.0 * f64::EPSILON;
+        let position = if fresh {
+            2.0 * delta * delta * path.accel
+        } else {
+            5.0 / 12.0 * delta.powi(3) * path.jerk
+        };
         let term = |dw: f64, dk: f64| {
             let d4 = fourth_derivative_bound([
                 dw + dk * path.speed,
@@ -438,10 +457,7 @@ impl Waves {
                 dk * path.jerk,
                 dk * path.snap,
             ]);
-            (
-                delta.powi(4) / 24.0 * d4,
-                lebesgue * 2.0 * dk * delta * delta * path.accel,
-            )
+            (delta.powi(4) / 24.0 * d4, lebesgue * dk * position)
         };
         let mut first = 0.0;
         let mut roots = Vec::with_capacity(self.components.len());
@@ -467,25 +483,43 @@ impl Waves {
 
     /// Component `i`'s loads at the held heading.
     fn current_loads(&self, i: usize) -> ComponentLoads {
-        std::array::from_fn(|j| self.loads[j][i / LANES][i % LANES])
+        std::array::from_fn(|j| self.loads[j][i])
     }
 
-    /// The RAOs at the heading `psi`: one bin and weight per direction.
+    /// The RAOs at the heading `psi`: one bin and weight per direction (in lanes over every
+    /// component, padding included, for long-crested waves).
+    #[inline(never)]
     fn refresh_loads(&mut self, psi: f64) {
-        let n = self.re.len() * LANES;
+        let n = self.re.len();
+        self.heading = psi;
+        if let [(direction, _, _)] = self.groups[..] {
+            let (b, w) = Self::bin(direction, psi);
+            let b1 = (b + 1) % HEADING_BINS;
+            let w = F2::splat(w);
+            for (j, dest) in self.loads.iter_mut().enumerate() {
+                let lo = lanes(&self.table[(b * 10 + j) * n..][..n]);
+                let hi = lanes(&self.table[(b1 * 10 + j) * n..][..n]);
+                let dest = dest.as_chunks_mut::<LANES>().0;
+                let (lo, hi) = (&lo[..dest.len()], &hi[..dest.len()]);
+                for i in 0..dest.len() {
+                    let (l, h) = (F2(lo[i]), F2(hi[i]));
+                    dest[i] = (l + w * (h - l)).0;
+                }
+            }
+            return;
+        }
         for &(direction, start, end) in &self.groups {
             let (b, w) = Self::bin(direction, psi);
             let b1 = (b + 1) % HEADING_BINS;
             for (j, dest) in self.loads.iter_mut().enumerate() {
                 let lo = &self.table[(b * 10 + j) * n..][start..end];
                 let hi = &self.table[(b1 * 10 + j) * n..][start..end];
-                let dest = &mut dest.as_flattened_mut()[start..end];
+                let dest = &mut dest[start..end];
                 for ((d, l), h) in dest.iter_mut().zip(lo).zip(hi) {
                     *d = l + w * (h - l);
                 }
             }
         }
-        self.heading = psi;
     }
 
     /// The phasors afresh at `(t, x, y)` by `sin_cos`.
@@ -493,66 +527,87 @@ impl Waves {
         for i in 0..self.components.len() {
             let (s, c) = self.phase(i, t, x, y).sin_cos();
             let a = self.components[i].amplitude;
-            self.re[i / LANES][i % LANES] = a * c;
-            self.im[i / LANES][i % LANES] = a * s;
+            self.re[i] = a * c;
+            self.im[i] = a * s;
         }
     }
 
     /// The phasors advanced by one node interval and the displacement `(dx, dy)`:
-    /// `· e^{iωΔ} · e^{−i(k_x dx + k_y dy)}`.
+    /// `· e^{iωΔ} · e^{−iε}`, `ε = k_x dx + k_y dy`, `e^{−iε}` by [`small_rotation`](super::phasor::small_rotation)'s series
+    /// (the same operations, in lanes).
     #[inline(never)]
     fn advance(&mut self, dx: f64, dy: f64) {
-        let [rc, rs] = &self.rot;
-        for ((((re, im), (kx, ky)), rc), rs) in self
-            .re
-            .iter_mut()
-            .zip(&mut self.im)
-            .zip(self.kx.iter().zip(&self.ky))
-            .zip(rc)
-            .zip(rs)
-        {
-            for l in 0..LANES {
-                let (c, s) = small_rotation(kx[l] * dx + ky[l] * dy);
-                let (a, b) = rotate(re[l], im[l], rc[l], rs[l]);
-                (re[l], im[l]) = rotate(a, b, c, -s);
-            }
+        const S3: f64 = -1.0 / 6.0;
+        const S5: f64 = 1.0 / 120.0;
+        const S7: f64 = -1.0 / 5040.0;
+        const C4: f64 = 1.0 / 24.0;
+        const C6: f64 = -1.0 / 720.0;
+        let sp = F2::splat;
+        let (kx, ky) = (lanes(&self.kx), lanes(&self.ky));
+        let (rc, rs) = (lanes(&self.rot[0]), lanes(&self.rot[1]));
+        let (re, im) = (
+            self.re.as_chunks_mut::<LANES>().0,
+            self.im.as_chunks_mut::<LANES>().0,
+        );
+        let n = re.len();
+        let (im, kx, ky, rc, rs) = (&mut im[..n], &kx[..n], &ky[..n], &rc[..n], &rs[..n]);
+        for i in 0..n {
+            let eps = F2(kx[i]) * sp(dx) + F2(ky[i]) * sp(dy);
+            let e2 = eps * eps;
+            let s = eps + eps * e2 * (sp(S3) + e2 * (sp(S5) + e2 * sp(S7)));
+            let c = sp(1.0) + e2 * (sp(-0.5) + e2 * (sp(C4) + e2 * sp(C6)));
+            let (r, q, fc, fs) = (F2(re[i]), F2(im[i]), F2(rc[i]), F2(rs[i]));
+            let (a, b) = (r * fc - q * fs, r * fs + q * fc);
+            re[i] = (a * c + b * s).0;
+            im[i] = (b * c - a * s).0;
         }
     }
 
-    /// `[ζ, X, Y, N, drift X, drift Y]` of the phasors: two passes over the components in
-    /// lanes, each with few running sums (four and eight lanes' worth).
+    /// Node `slot`'s `ζ`, `X`, `Y`, `N` (first order plus drift) from the phasors (the lanes'
+    /// sums of [`Waves::sums`]).
+    fn set_node(&mut self, slot: usize) {
+        let s = self.sums().map(F2::total);
+        let drift = [s[4] * s[6] + s[5] * s[7], s[8] * s[10] + s[9] * s[11]];
+        let values = [s[0], s[1] + drift[0], s[2] + drift[1], s[3]];
+        for (q, v) in self.nodes.iter_mut().zip(values) {
+            q[slot] = v;
+        }
+    }
+
+    /// The running sums of [`Waves::node_values`] in lanes ([`F2`]), four per pass over the
+    /// components: `ζ, X, Y, N`, then per drift load `Re U, Im U, Re V, Im V`. Every array is
+    /// sliced to the same length first, so that the loops run without bounds checks; the lanes
+    /// are returned unsummed, so that the compiler packs the two lanes of each sum together
+    /// (summing them here makes it pack different sums' lanes, with shuffles).
     #[inline(never)]
-    fn node_values(&self) -> [f64; 6] {
-        let total = |a: &Lanes| (a[0] + a[1]) + (a[2] + a[3]);
-        let l = &self.loads;
-        let mut first = [[0.0; LANES]; 4];
-        for (i, (re, im)) in self.re.iter().zip(&self.im).enumerate() {
-            let (xr, xi, yr, yi, nr, ni) =
-                (&l[0][i], &l[1][i], &l[2][i], &l[3][i], &l[4][i], &l[5][i]);
-            for k in 0..LANES {
-                first[0][k] += re[k];
-                first[1][k] += xr[k] * re[k] - xi[k] * im[k];
-                first[2][k] += yr[k] * re[k] - yi[k] * im[k];
-                first[3][k] += nr[k] * re[k] - ni[k] * im[k];
-            }
+    fn sums(&self) -> [F2; 12] {
+        let (re, im) = (lanes(&self.re), lanes(&self.im));
+        let n = re.len();
+        let im = &im[..n];
+        let l: [&[[f64; LANES]]; 10] = std::array::from_fn(|j| &lanes(&self.loads[j])[..n]);
+        let mut out = [F2::default(); 12];
+        let (mut z, mut x, mut y, mut m) = (out[0], out[1], out[2], out[3]);
+        let f = |a: &[[f64; LANES]], i: usize| F2(a[i]);
+        for i in 0..n {
+            let (r, q) = (F2(re[i]), F2(im[i]));
+            z += r;
+            x += f(l[0], i) * r - f(l[1], i) * q;
+            y += f(l[2], i) * r - f(l[3], i) * q;
+            m += f(l[4], i) * r - f(l[5], i) * q;
         }
-        let mut out = [0.0; 6];
-        for (o, f) in out.iter_mut().zip(&first) {
-            *o = total(f);
-        }
+        out[..4].copy_from_slice(&[z, x, y, m]);
         for d in 0..2 {
-            let (c, sc) = (&l[6 + 2 * d], &l[7 + 2 * d]);
-            let mut acc = [[0.0; LANES]; 4];
-            for (i, (re, im)) in self.re.iter().zip(&self.im).enumerate() {
-                for k in 0..LANES {
-                    acc[0][k] += sc[i][k] * re[k];
-                    acc[1][k] += sc[i][k] * im[k];
-                    acc[2][k] += c[i][k] * re[k];
-                    acc[3][k] += c[i][k] * im[k];
-                }
+            let (c, sc) = (&l[6 + 2 * d][..n], &l[7 + 2 * d][..n]);
+            let zero = F2::default();
+            let (mut ur, mut ui, mut vr, mut vi) = (zero, zero, zero, zero);
+            for i in 0..n {
+                let (r, q, c, sc) = (F2(re[i]), F2(im[i]), F2(c[i]), F2(sc[i]));
+                ur += sc * r;
+                ui += sc * q;
+                vr += c * r;
+                vi += c * q;
             }
-            let [ur, ui, vr, vi] = acc.each_ref().map(total);
-            out[4 + d] = ur * vr + ui * vi;
+            out[4 + 4 * d..8 + 4 * d].copy_from_slice(&[ur, ui, vr, vi]);
         }
         out
     }
@@ -565,13 +620,14 @@ impl Waves {
         for (slot, i) in [-2.0, -1.0, 0.0, 1.0].into_iter().enumerate() {
             let at = (p.0 + i * delta * v.0, p.1 + i * delta * v.1);
             self.anchor(t + i * delta, at.0, at.1);
-            self.nodes[slot] = self.node_values();
+            self.set_node(slot);
         }
         self.chain = Some(Chain {
             next: t + self.h,
             step: 0,
             passes: 0,
             at: (p.0 + delta * v.0, p.1 + delta * v.1),
+            velocity: v,
         });
     }
 
@@ -603,7 +659,12 @@ impl Waves {
             return self.restart(t, pos, v, s.phi);
         }
         let delta = self.m as f64 * self.h;
-        let at = (pos.0 + delta * v.0, pos.1 + delta * v.1);
+        // `p + Δ ṗ + Δ²/2 â`, `â = (ṗ − ṗ_prev)/Δ`: off the path by at most `5/12 Δ³ max|p⃛|`.
+        let w = chain.velocity;
+        let at = (
+            pos.0 + delta * v.0 + 0.5 * delta * (v.0 - w.0),
+            pos.1 + delta * v.1 + 0.5 * delta * (v.1 - w.1),
+        );
         let (dx, dy) = (at.0 - chain.at.0, at.1 - chain.at.1);
         let passes =
             if chain.passes < REANCHOR_STEPS && self.k_max * (dx.abs() + dy.abs()) <= SMALL_ANGLE {
@@ -616,13 +677,16 @@ impl Waves {
         if (s.phi - self.heading).abs() > HEADING_TOLERANCE {
             self.refresh_loads(s.phi);
         }
-        self.nodes.rotate_left(1);
-        self.nodes[3] = self.node_values();
+        for q in &mut self.nodes {
+            q.copy_within(1.., 0);
+        }
+        self.set_node(3);
         self.chain = Some(Chain {
             next: t + self.h,
             step: 0,
             passes,
             at,
+            velocity: v,
         });
     }
 }
@@ -638,8 +702,8 @@ impl ForceTerm for Waves {
         let delta = self.m as f64 * h;
         for (i, c) in self.components.iter().enumerate() {
             let (s, co) = (c.omega * delta).sin_cos();
-            self.rot[0][i / LANES][i % LANES] = co;
-            self.rot[1][i / LANES][i % LANES] = s;
+            self.rot[0][i] = co;
+            self.rot[1][i] = s;
         }
         for (step, w) in self.weights.iter_mut().enumerate() {
             for (time, w) in w.iter_mut().enumerate() {
@@ -658,11 +722,11 @@ impl ForceTerm for Waves {
         }
         let step = self.chain.map_or(0, |c| c.step);
         let w = self.weights[step][p.time_index()];
-        let n = &self.nodes;
-        let v = |q: usize| w[0] * n[0][q] + w[1] * n[1][q] + w[2] * n[2][q] + w[3] * n[3][q];
-        let load = [v(1) + v(4), v(2) + v(5), v(3)];
+        let v = |q: &[f64; 4]| (w[0] * q[0] + w[1] * q[1]) + (w[2] * q[2] + w[3] * q[3]);
+        let [z, x, y, n] = &self.nodes;
+        let load = [v(x), v(y), v(n)];
         if p.stage == 0 {
-            self.last = [v(0), load[0], load[1], load[2]];
+            self.last = [v(z), load[0], load[1], load[2]];
         }
         load
     }

@@ -208,6 +208,10 @@ pub struct Wind {
     /// `(cos β_w, sin β_w)`.
     direction: (f64, f64),
     gust: Option<Gust>,
+    /// Bow and stern: `½ ρ_a C_Dl,AF A_F`, `2 δ (1 − C_Dl / C_Dt)`.
+    sides: [[f64; 2]; 2],
+    /// `½ ρ_a C_Dt A_L`.
+    y_coefficient: f64,
     /// The last relative wind `(u_rw, v_rw)`, its angle, and the angles since `atan2`.
     angle: Option<(f64, f64, f64, usize)>,
     /// `[V_rw, γ_rw, X, Y, N]` at the last stage 0.
@@ -218,7 +222,17 @@ impl Wind {
     /// The wind of `spec` on a vessel of `geometry`.
     pub fn new(spec: &WindSpec, geometry: WindGeometry) -> Self {
         let (s, c) = spec.direction.sin_cos();
+        let b = geometry.coefficients;
+        let side = |c_dl_af: f64| {
+            let c_dl = c_dl_af * geometry.a_f / geometry.a_l;
+            [
+                0.5 * RHO_AIR * c_dl_af * geometry.a_f,
+                2.0 * b.delta * (1.0 - c_dl / b.c_dt),
+            ]
+        };
         Self {
+            sides: [side(b.c_dl_bow), side(b.c_dl_stern)],
+            y_coefficient: 0.5 * RHO_AIR * b.c_dt * geometry.a_l,
             geometry,
             speed: spec.speed,
             direction: (c, s),
@@ -270,20 +284,18 @@ impl Wind {
             return [0.0, gamma, 0.0, 0.0, 0.0];
         }
         let g = &self.geometry;
-        let b = &g.coefficients;
-        let c_dl_af = if u_rw >= 0.0 {
-            b.c_dl_bow
-        } else {
-            b.c_dl_stern
-        };
-        let c_dl = c_dl_af * g.a_f / g.a_l;
+        // Bow or stern: `½ ρ_a C_Dl,AF A_F` and `2 δ (1 − C_Dl / C_Dt)`, computed once.
+        let [x_coefficient, cross] = self.sides[usize::from(u_rw < 0.0)];
         let uv = u_rw * v_rw;
-        let d = v2 * v2 - 2.0 * b.delta * (1.0 - c_dl / b.c_dt) * uv * uv;
-        let f = 0.5 * RHO_AIR * v_rel * v2 * v2 / d;
-        let x = -c_dl_af * g.a_f * u_rw * f;
-        let y = b.c_dt * g.a_l * v_rw.abs() * f;
+        // The division beside the square root, not after it (they are on the RK4 stages'
+        // critical path).
+        let inv = 1.0 / (v2 * v2 - cross * uv * uv);
+        let f = v2 * v2 * inv * v_rel;
+        let x = -x_coefficient * u_rw * f;
+        let y = self.y_coefficient * v_rw.abs() * f;
         let y = if gamma < 0.0 { -y } else { y };
-        let n = (g.s_l / g.l_oa - 0.18 * (gamma.abs() - FRAC_PI_2)) * y * g.l_oa;
+        // `(s_L / L_oa − 0.18 (|γ| − π/2)) L_oa`, without the division.
+        let n = (g.s_l - 0.18 * (gamma.abs() - FRAC_PI_2) * g.l_oa) * y;
         [v_rel, gamma, x, y, n]
     }
 
