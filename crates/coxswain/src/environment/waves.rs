@@ -207,7 +207,9 @@ pub static WAVE_CHANNELS: [LoadChannel; 4] = [
 const LANES: usize = 2;
 
 /// The largest phase error (rad) a node's position may have (its prediction against the
-/// state's position when the node is reached) before the nodes are evaluated afresh.
+/// state's position when the node is reached) before the node is evaluated again at the
+/// state's position (so that every node in the cubic is within it; beyond [`SMALL_ANGLE`],
+/// a jump, the nodes are evaluated afresh).
 pub const NODE_TOLERANCE: f64 = 1e-3;
 
 /// Steps per node for steps of `h` when the fastest component has the angular frequency
@@ -532,11 +534,11 @@ impl Waves {
         }
     }
 
-    /// The phasors advanced by one node interval and the displacement `(dx, dy)`:
-    /// `· e^{iωΔ} · e^{−iε}`, `ε = k_x dx + k_y dy`, `e^{−iε}` by [`small_rotation`](super::phasor::small_rotation)'s series
+    /// The phasors advanced by one node interval (if `TIMED`) and the displacement
+    /// `(dx, dy)`: `· e^{iωΔ} · e^{−iε}`, `ε = k_x dx + k_y dy`, `e^{−iε}` by [`small_rotation`](super::phasor::small_rotation)'s series
     /// (the same operations, in lanes).
     #[inline(never)]
-    fn advance(&mut self, dx: f64, dy: f64) {
+    fn advance<const TIMED: bool>(&mut self, dx: f64, dy: f64) {
         const S3: f64 = -1.0 / 6.0;
         const S5: f64 = 1.0 / 120.0;
         const S7: f64 = -1.0 / 5040.0;
@@ -556,8 +558,13 @@ impl Waves {
             let e2 = eps * eps;
             let s = eps + eps * e2 * (sp(S3) + e2 * (sp(S5) + e2 * sp(S7)));
             let c = sp(1.0) + e2 * (sp(-0.5) + e2 * (sp(C4) + e2 * sp(C6)));
-            let (r, q, fc, fs) = (F2(re[i]), F2(im[i]), F2(rc[i]), F2(rs[i]));
-            let (a, b) = (r * fc - q * fs, r * fs + q * fc);
+            let (r, q) = (F2(re[i]), F2(im[i]));
+            let (a, b) = if TIMED {
+                let (fc, fs) = (F2(rc[i]), F2(rs[i]));
+                (r * fc - q * fs, r * fs + q * fc)
+            } else {
+                (r, q)
+            };
             re[i] = (a * c + b * s).0;
             im[i] = (b * c - a * s).0;
         }
@@ -654,9 +661,22 @@ impl Waves {
             });
             return;
         }
-        // A node: its prediction against the state, then the next node ahead.
-        if self.k_max * ((pos.0 - chain.at.0).abs() + (pos.1 - chain.at.1).abs()) > NODE_TOLERANCE {
+        // A node: its prediction against the state (beyond the tolerance, the node again at
+        // the state's own position; a jump, afresh), then the next node ahead.
+        let (ex, ey) = (pos.0 - chain.at.0, pos.1 - chain.at.1);
+        let error = self.k_max * (ex.abs() + ey.abs());
+        let mut chain = chain;
+        if error > SMALL_ANGLE || (error > NODE_TOLERANCE && chain.passes >= REANCHOR_STEPS) {
             return self.restart(t, pos, v, s.phi);
+        }
+        if error > NODE_TOLERANCE {
+            self.advance::<false>(ex, ey);
+            if (s.phi - self.heading).abs() > HEADING_TOLERANCE {
+                self.refresh_loads(s.phi);
+            }
+            self.set_node(3);
+            chain.at = pos;
+            chain.passes += 1;
         }
         let delta = self.m as f64 * self.h;
         // `p + Δ ṗ + Δ²/2 â`, `â = (ṗ − ṗ_prev)/Δ`: off the path by at most `5/12 Δ³ max|p⃛|`.
@@ -668,7 +688,7 @@ impl Waves {
         let (dx, dy) = (at.0 - chain.at.0, at.1 - chain.at.1);
         let passes =
             if chain.passes < REANCHOR_STEPS && self.k_max * (dx.abs() + dy.abs()) <= SMALL_ANGLE {
-                self.advance(dx, dy);
+                self.advance::<true>(dx, dy);
                 chain.passes + 1
             } else {
                 self.anchor(t + delta, at.0, at.1);
