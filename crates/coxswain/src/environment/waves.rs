@@ -208,9 +208,23 @@ const LANES: usize = 2;
 
 /// The largest phase error (rad) a node's position may have (its prediction against the
 /// state's position when the node is reached) before the node is evaluated again at the
-/// state's position (so that every node in the cubic is within it; beyond [`SMALL_ANGLE`],
-/// a jump, the nodes are evaluated afresh).
+/// state's position (so that every node in the cubic is within it; beyond [`NODE_ANGLE`], a
+/// jump, the nodes are evaluated afresh).
 pub const NODE_TOLERANCE: f64 = 1e-3;
+
+/// The largest displacement phase `ε` (rad) a node's advance rotates by: the series of
+/// [`small_rotation`](super::phasor::small_rotation) at `ε/2` (at most [`SMALL_ANGLE`]),
+/// squared. Beyond it (a vessel fast against the shortest waves) the phasors are evaluated
+/// afresh by `sin_cos`.
+pub const NODE_ANGLE: f64 = 2.0 * SMALL_ANGLE;
+
+/// The bound on a node phasor's error relative to its amplitude over a chain of at most
+/// [`REANCHOR_STEPS`]` + 1` advances: per advance the constant rotation's and the squared
+/// half-angle rotation's roundings (four complex products' worth, as
+/// [`chain_error_bound`] counts two) and twice the series' truncation at `SMALL_ANGLE`.
+pub fn node_chain_error_bound() -> f64 {
+    2.0 * chain_error_bound(REANCHOR_STEPS + 1, SMALL_ANGLE)
+}
 
 /// Steps per node for steps of `h` when the fastest component has the angular frequency
 /// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.2`, at least 1. The
@@ -446,7 +460,7 @@ impl Waves {
             .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
             .fold(0.0, f64::max)
             .max(node_lebesgue(0.0));
-        let chain = chain_error_bound(REANCHOR_STEPS + 1, SMALL_ANGLE) + 64.0 * f64::EPSILON;
+        let chain = node_chain_error_bound() + 64.0 * f64::EPSILON;
         let position = if fresh {
             2.0 * delta * delta * path.accel
         } else {
@@ -553,11 +567,14 @@ impl Waves {
         );
         let n = re.len();
         let (im, kx, ky, rc, rs) = (&mut im[..n], &kx[..n], &ky[..n], &rc[..n], &rs[..n]);
+        let (hx, hy) = (sp(0.5 * dx), sp(0.5 * dy));
         for i in 0..n {
-            let eps = F2(kx[i]) * sp(dx) + F2(ky[i]) * sp(dy);
+            // The series at ε/2, squared: `e^{−iε} = (e^{−iε/2})²`.
+            let eps = F2(kx[i]) * hx + F2(ky[i]) * hy;
             let e2 = eps * eps;
             let s = eps + eps * e2 * (sp(S3) + e2 * (sp(S5) + e2 * sp(S7)));
             let c = sp(1.0) + e2 * (sp(-0.5) + e2 * (sp(C4) + e2 * sp(C6)));
+            let (c, s) = (c * c - s * s, sp(2.0) * c * s);
             let (r, q) = (F2(re[i]), F2(im[i]));
             let (a, b) = if TIMED {
                 let (fc, fs) = (F2(rc[i]), F2(rs[i]));
@@ -666,7 +683,7 @@ impl Waves {
         let (ex, ey) = (pos.0 - chain.at.0, pos.1 - chain.at.1);
         let error = self.k_max * (ex.abs() + ey.abs());
         let mut chain = chain;
-        if error > SMALL_ANGLE || (error > NODE_TOLERANCE && chain.passes >= REANCHOR_STEPS) {
+        if error > NODE_ANGLE || (error > NODE_TOLERANCE && chain.passes >= REANCHOR_STEPS) {
             return self.restart(t, pos, v, s.phi);
         }
         if error > NODE_TOLERANCE {
@@ -687,7 +704,7 @@ impl Waves {
         );
         let (dx, dy) = (at.0 - chain.at.0, at.1 - chain.at.1);
         let passes =
-            if chain.passes < REANCHOR_STEPS && self.k_max * (dx.abs() + dy.abs()) <= SMALL_ANGLE {
+            if chain.passes < REANCHOR_STEPS && self.k_max * (dx.abs() + dy.abs()) <= NODE_ANGLE {
                 self.advance::<true>(dx, dy);
                 chain.passes + 1
             } else {
