@@ -16,16 +16,23 @@
 //! `Σ A_k² T_i` and its fluctuation the slowly varying drift (for one sign, Newman's
 //! `σ |Σ c_k e^{iΦ_k}|²`).
 //!
-//! **Cost** (see [`super::phasor`]). At each step's stage 0 one pass over the components:
-//! the phasors `A_k e^{iΦ_k}` advanced from the last step's end by the vessel's displacement,
-//! a rotation by the small angle `k_x Δx + k_y Δy` (re-anchored by `sin_cos` every
-//! [`REANCHOR_STEPS`] steps), then the sums of `Re`, `ω Im`, `ω² Re`, `ω³ Im` of `F e^{iΦ}` per
-//! load and of `k_x Im`, `k_y Im`. The stages' loads are then a cubic in the stage's time offset
-//! `τ` plus a first-order correction for its displacement `(δx, δy)` from the step's start:
-//! `τ_i ≈ R0 − τ I1 − τ²/2 R2 + τ³/6 I3 + δx Sx + δy Sy`, with an error per component of at most
-//! `A |F| ((k d)²/2 + ω τ k d + (ω τ)⁴/24)`, `d = |δx| + |δy|` ([`Waves::stage_error_bound`]).
-//! The RAOs are interpolated at the heading when it has moved more than
-//! [`HEADING_TOLERANCE`] since they last were, and the drift is held over the step.
+//! **Cost: the loads at nodes, the stages interpolated.** The sums over the components are
+//! evaluated at *nodes* `Δ = m h` apart (`m` steps, [`node_steps`]), one node ahead: at the
+//! step that starts at node `t_j`, the phasors `A_k e^{iΦ_k}` are advanced to `t_j + Δ` and to
+//! the position predicted from the step's state, `p_j + Δ ṗ_j + Δ²/2 â` with `â` from the last
+//! two nodes' velocities (a rotation by the constant `e^{iω Δ}` and by the small angle of the
+//! displacement, [`super::phasor`]; `sin_cos` afresh every [`REANCHOR_STEPS`] nodes, at a
+//! jump, or a step that does not follow the last), and one pass sums `ζ`, the three
+//! first-order loads and the two drift sums. Every RK4 stage between `t_j` and `t_j + Δ` (the
+//! step's own time offsets) takes the cubic through the nodes `t_j − 2Δ … t_j + Δ`
+//! ([`node_weights`]). The error per stage is bounded by [`Waves::stage_error_bound`]: the
+//! interpolation's `Δ⁴/24 · max|g⁗|` per component (its phase rate along the path,
+//! `ω + k |ṗ|`, to the fourth power, and the path's acceleration terms), plus the nodes' own
+//! position error times `k` and the interpolant's Lebesgue sum (at most 1.632): `5/12 Δ³
+//! max|p⃛|` for the prediction, `2 Δ² max|p̈|` in the first four intervals after a fresh start
+//! (whose nodes are extrapolated linearly from its state, up to two intervals back). The RAOs
+//! are interpolated at the heading when it has moved more than [`HEADING_TOLERANCE`] since
+//! they last were (at a node).
 
 use std::f64::consts::{PI, TAU};
 
@@ -36,7 +43,10 @@ use crate::params::Violation;
 
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::uniform;
-use super::phasor::{REANCHOR_STEPS, SMALL_ANGLE, rotate, small_rotation};
+use super::phasor::{
+    F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, chain_error_bound, fourth_derivative_bound,
+    node_lebesgue, node_weights,
+};
 use super::rao::{ComponentLoads, HEADING_BINS, RaoSource, component_table};
 use super::spectrum::{G, Spectrum};
 
@@ -190,17 +200,74 @@ pub static WAVE_CHANNELS: [LoadChannel; 4] = [
     },
 ];
 
-const LANES: usize = 4;
+/// The width of the explicit lanes ([`F2`]) the component loops are written in: two, an SSE2
+/// register of every x86-64 (with wider lanes the compiler packs lanes of different sums
+/// together, with shuffles and spilled accumulators). The per-component arrays are padded to
+/// a multiple of it with zero amplitude.
+const LANES: usize = 2;
 
-/// What one step's pass over the components gives the stages.
-#[derive(Debug, Clone, Copy, Default)]
-struct StepSums {
-    /// Per load: `R0, I1, R2, I3, Sx, Sy`.
-    first: [[f64; 6]; 3],
-    drift: [f64; 3],
-    zeta: f64,
-    x0: f64,
-    y0: f64,
+/// The largest phase error (rad) a node's position may have (its prediction against the
+/// state's position when the node is reached) before the node is evaluated again at the
+/// state's position (so that every node in the cubic is within it; beyond [`NODE_ANGLE`], a
+/// jump, the nodes are evaluated afresh).
+pub const NODE_TOLERANCE: f64 = 1e-3;
+
+/// The largest displacement phase `ε` (rad) a node's advance rotates by: the series of
+/// [`small_rotation`](super::phasor::small_rotation) at `ε/2` (at most [`SMALL_ANGLE`]),
+/// squared. Beyond it (a vessel fast against the shortest waves) the phasors are evaluated
+/// afresh by `sin_cos`.
+pub const NODE_ANGLE: f64 = 2.0 * SMALL_ANGLE;
+
+/// The bound on a node phasor's error relative to its amplitude over a chain of at most
+/// [`REANCHOR_STEPS`]` + 1` advances: per advance the constant rotation's and the squared
+/// half-angle rotation's roundings (four complex products' worth, as
+/// [`chain_error_bound`] counts two) and twice the series' truncation at `SMALL_ANGLE`.
+pub fn node_chain_error_bound() -> f64 {
+    2.0 * chain_error_bound(REANCHOR_STEPS + 1, SMALL_ANGLE)
+}
+
+/// Steps per node for steps of `h` when the fastest component has the angular frequency
+/// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.2`, at least 1. The
+/// cubic's error is then at most `0.2⁴/24 ≈ 7·10⁻⁵` of a component's load for a vessel at
+/// rest (more in motion, by `(1 + k|ṗ|/ω)⁴`: [`Waves::stage_error_bound`]).
+pub fn node_steps(omega_max: f64, h: f64) -> usize {
+    let m = (0.2 / (omega_max * h)).floor();
+    if m.is_finite() && m >= 1.0 {
+        (m as usize).min(MAX_NODE_STEPS)
+    } else {
+        1
+    }
+}
+
+/// Bounds on a vessel's path over the ground, each the largest `|·_x| + |·_y|` of its
+/// derivatives (m/s, m/s², m/s³, m/s⁴), for [`Waves::stage_error_bound`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PathBounds {
+    /// Velocity.
+    pub speed: f64,
+    /// Acceleration.
+    pub accel: f64,
+    /// Jerk.
+    pub jerk: f64,
+    /// Snap.
+    pub snap: f64,
+}
+
+/// `v` in lanes (its length a multiple of [`LANES`]).
+fn lanes(v: &[f64]) -> &[[f64; LANES]] {
+    v.as_chunks::<LANES>().0
+}
+
+/// The chain of nodes: the expected next step, where the step is between nodes, the passes
+/// since the phasors were evaluated afresh, the newest node's position, the ground velocity
+/// at the last node.
+#[derive(Debug, Clone, Copy)]
+struct Chain {
+    next: f64,
+    step: usize,
+    passes: usize,
+    at: (f64, f64),
+    velocity: (f64, f64),
 }
 
 /// The waves as a [`ForceTerm`].
@@ -208,26 +275,33 @@ struct StepSums {
 pub struct Waves {
     spec: WaveSpec,
     components: Vec<WaveComponent>,
-    /// Per component (padded to a multiple of 4 with zero amplitude): `ω`, `ω²`, `ω³`,
-    /// `k cos β`, `k sin β`, the step rotation `(cos ωh, sin ωh)`.
-    omega: [Vec<f64>; 3],
+    /// The components' directions, each with the range of components travelling it.
+    groups: Vec<(f64, usize, usize)>,
+    /// Per component (padded): `k cos β`, `k sin β`.
     kx: Vec<f64>,
     ky: Vec<f64>,
-    full: [Vec<f64>; 2],
-    /// Per component its loads per unit amplitude by relative direction ([`HEADING_BINS`]
-    /// each; the phasors carry the amplitudes).
-    table: Vec<ComponentLoads>,
+    /// The node rotation `(cos ω Δ, sin ω Δ)`.
+    rot: [Vec<f64>; 2],
+    /// [`ComponentLoads`] per unit amplitude by relative direction: entry `j` of component
+    /// `i` at bin `b` is `table[(b · 10 + j) · n + i]`, `n` the padded count.
+    table: Vec<f64>,
     /// The loads at the heading `heading`, one array per entry of [`ComponentLoads`].
     loads: [Vec<f64>; 10],
     heading: f64,
-    /// Phasors `A e^{iΦ}` at the last step's end (at its start position).
+    /// Phasors `A e^{iΦ}` at the newest node.
     re: Vec<f64>,
     im: Vec<f64>,
     k_max: f64,
+    omega_max: f64,
     h: f64,
-    /// The expected next start time, the chain's length, the last start position.
-    chain: Option<(f64, usize, f64, f64)>,
-    sums: StepSums,
+    /// Steps per node, `m`.
+    m: usize,
+    chain: Option<Chain>,
+    /// `ζ`, `X`, `Y` (first order plus drift), `N` at the nodes `t_j − 2Δ, t_j − Δ, t_j,
+    /// t_j + Δ`, one array per quantity.
+    nodes: [[f64; 4]; 4],
+    /// The cubic's weights per step within a node interval and the step's three times.
+    weights: [[[f64; 4]; 3]; MAX_NODE_STEPS],
     last: [f64; 4],
 }
 
@@ -237,41 +311,50 @@ impl Waves {
     pub fn new(spec: &WaveSpec, hull: &dyn RaoSource) -> Self {
         let components = realise(spec);
         let n = components.len().div_ceil(LANES) * LANES;
-        let mut omega = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-        let (mut kx, mut ky) = (vec![0.0; n], vec![0.0; n]);
-        let mut table = vec![[0.0; 10]; n * HEADING_BINS];
+        let mut kx = vec![0.0; n];
+        let mut ky = vec![0.0; n];
+        let mut table = vec![0.0; HEADING_BINS * 10 * n];
+        let mut groups: Vec<(f64, usize, usize)> = Vec::new();
         for (i, c) in components.iter().enumerate() {
-            omega[0][i] = c.omega;
-            omega[1][i] = c.omega * c.omega;
-            omega[2][i] = c.omega * c.omega * c.omega;
             let k = c.omega * c.omega / G;
             let (s, co) = c.direction.sin_cos();
             kx[i] = k * co;
             ky[i] = k * s;
             for (b, row) in component_table(hull, c.omega).into_iter().enumerate() {
-                table[i * HEADING_BINS + b] = row;
+                for (j, v) in row.into_iter().enumerate() {
+                    table[(b * 10 + j) * n + i] = v;
+                }
+            }
+            match groups.last_mut() {
+                Some(g) if g.0 == c.direction => g.2 = i + 1,
+                _ => groups.push((c.direction, i, i + 1)),
             }
         }
         let k_max = components
             .iter()
             .map(|c| c.omega * c.omega / G)
             .fold(0.0, f64::max);
+        let omega_max = components.iter().map(|c| c.omega).fold(0.0, f64::max);
+        let lanes = || vec![0.0; n];
         Self {
             spec: *spec,
             components,
-            omega,
+            groups,
             kx,
             ky,
-            full: [vec![1.0; n], vec![0.0; n]],
+            rot: [vec![1.0; n], lanes()],
             table,
-            loads: std::array::from_fn(|_| vec![0.0; n]),
+            loads: std::array::from_fn(|_| lanes()),
             heading: f64::NAN,
-            re: vec![0.0; n],
-            im: vec![0.0; n],
+            re: lanes(),
+            im: lanes(),
             k_max,
+            omega_max,
             h: 0.0,
+            m: 1,
             chain: None,
-            sums: StepSums::default(),
+            nodes: [[0.0; 4]; 4],
+            weights: [[[0.0; 4]; 3]; MAX_NODE_STEPS],
             last: [0.0; 4],
         }
     }
@@ -286,6 +369,11 @@ impl Waves {
         &self.components
     }
 
+    /// Steps per node of the current run ([`node_steps`]).
+    pub fn steps_per_node(&self) -> usize {
+        self.m
+    }
+
     /// `ζ(x, y, t)` by the direct sum.
     pub fn elevation(&self, t: f64, x: f64, y: f64) -> f64 {
         self.components
@@ -296,20 +384,27 @@ impl Waves {
     }
 
     fn phase(&self, i: usize, t: f64, x: f64, y: f64) -> f64 {
-        self.omega[0][i] * t - (self.kx[i] * x + self.ky[i] * y) + self.components[i].phase
+        let c = &self.components[i];
+        c.omega * t - (self.kx[i] * x + self.ky[i] * y) + c.phase
+    }
+
+    /// The table bin and weight of the relative direction `direction − ψ`.
+    fn bin(direction: f64, psi: f64) -> (usize, f64) {
+        let rel = (direction - psi).rem_euclid(TAU);
+        let u = rel / TAU * HEADING_BINS as f64;
+        let b = (u.floor() as usize).min(HEADING_BINS - 1);
+        (b, u - b as f64)
     }
 
     /// The loads of component `i` at relative heading `ψ`, interpolated in the table.
     fn interpolated(&self, i: usize, psi: f64) -> ComponentLoads {
-        let rel = (self.components.get(i).map_or(0.0, |c| c.direction) - psi).rem_euclid(TAU);
-        let u = rel / TAU * HEADING_BINS as f64;
-        let b = (u.floor() as usize).min(HEADING_BINS - 1);
-        let w = u - b as f64;
-        let (lo, hi) = (
-            &self.table[i * HEADING_BINS + b],
-            &self.table[i * HEADING_BINS + (b + 1) % HEADING_BINS],
-        );
-        std::array::from_fn(|j| lo[j] + w * (hi[j] - lo[j]))
+        let n = self.re.len();
+        let (b, w) = Self::bin(self.components[i].direction, psi);
+        let b1 = (b + 1) % HEADING_BINS;
+        std::array::from_fn(|j| {
+            let lo = self.table[(b * 10 + j) * n + i];
+            lo + w * (self.table[(b1 * 10 + j) * n + i] - lo)
+        })
     }
 
     /// The first-order loads and the drift at `(t, x, y, ψ)` by the direct sums (`sin_cos` per
@@ -341,130 +436,296 @@ impl Waves {
         (first, drift)
     }
 
-    /// The drift of the last step (held over it).
-    pub fn step_drift(&self) -> [f64; 3] {
-        self.sums.drift
-    }
-
-    /// The bound on a stage's first-order load error (each of X, Y, N) at time offset `tau`
-    /// and displacement `d = |δx| + |δy|` from the step's start, at the heading the RAOs were
-    /// interpolated at: `Σ_k |A_k F_k| ((k d)²/2 + ω τ k d + (ω τ)⁴/24)`, plus the phasor
-    /// chain's rounding.
-    pub fn stage_error_bound(&self, tau: f64, d: f64) -> f64 {
-        let mut bound = 0.0;
+    /// The bounds `[first order, drift]` on a stage's load error (each of X, Y, N) for a
+    /// vessel whose path keeps within `path` and whose heading stays where the RAOs were
+    /// interpolated, for steps of `h` (after [`ForceTerm::start`]); `fresh`: within the first
+    /// four node intervals after a fresh start (whose nodes are extrapolated linearly, up to
+    /// two intervals back).
+    ///
+    /// First order, per component of `A |F|` (the largest of the three loads' RAOs) with the
+    /// phase rates `Φ′ ≤ ω + k v`, `Φ″ ≤ k a`, `Φ‴ ≤ k j`, `Φ⁗ ≤ k s`:
+    /// `A |F| (Δ⁴/24 · D₄ + Λ (k e + c))`, `D₄` the fourth-derivative bound of
+    /// [`fourth_derivative_bound`], `Λ` the largest Lebesgue sum of the stages' weights, `e`
+    /// the nodes' position error (`5/12 Δ³ j` for the prediction `p + Δ ṗ + Δ²/2 â` with the
+    /// acceleration `â` from the last two nodes' velocities; `2 Δ² a` when fresh), `c` the
+    /// phasor chain's relative rounding ([`chain_error_bound`]). The drift is a sum over the
+    /// pairs of components with the phases `Φ_i − Φ_j`: the same with `c_i c_j`, the
+    /// differences of the rates, and twice the chain's rounding.
+    pub fn stage_error_bound(&self, path: &PathBounds, fresh: bool) -> [f64; 2] {
+        let delta = self.m as f64 * self.h;
+        let lebesgue = self
+            .weights
+            .iter()
+            .take(self.m)
+            .flatten()
+            .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+            .max(node_lebesgue(0.0));
+        let chain = node_chain_error_bound() + 64.0 * f64::EPSILON;
+        let position = if fresh {
+            2.0 * delta * delta * path.accel
+        } else {
+            5.0 / 12.0 * delta.powi(3) * path.jerk
+        };
+        let term = |dw: f64, dk: f64| {
+            let d4 = fourth_derivative_bound([
+                dw + dk * path.speed,
+                dk * path.accel,
+                dk * path.jerk,
+                dk * path.snap,
+            ]);
+            (delta.powi(4) / 24.0 * d4, lebesgue * dk * position)
+        };
+        let mut first = 0.0;
+        let mut roots = Vec::with_capacity(self.components.len());
         for (i, c) in self.components.iter().enumerate() {
             let k = c.omega * c.omega / G;
-            let l = &self.loads;
+            let l = self.current_loads(i);
             let f = (0..3)
-                .map(|o| l[2 * o][i].hypot(l[2 * o + 1][i]))
+                .map(|o| l[2 * o].hypot(l[2 * o + 1]))
                 .fold(0.0, f64::max);
-            let (kd, wt) = (k * d, c.omega * tau);
-            bound += c.amplitude * f * (0.5 * kd * kd + wt * kd + wt.powi(4) / 24.0 + 1e-12);
+            let (interp, node) = term(c.omega, k);
+            first += c.amplitude * f * (interp + node + lebesgue * chain);
+            roots.push((c.omega, k, c.amplitude * l[6].max(l[8])));
         }
-        bound
-    }
-
-    fn refresh_loads(&mut self, psi: f64) {
-        for i in 0..self.components.len() {
-            let l = self.interpolated(i, psi);
-            for (j, v) in l.into_iter().enumerate() {
-                self.loads[j][i] = v;
+        let mut drift = 0.0;
+        for &(wi, ki, ci) in &roots {
+            for &(wj, kj, cj) in &roots {
+                let (interp, node) = term((wi - wj).abs(), (ki - kj).abs());
+                drift += ci * cj * (interp + node + 2.0 * lebesgue * chain);
             }
         }
-        self.heading = psi;
+        [first, drift]
     }
 
-    /// Stage 0 of a step: the phasors at `(t, x, y)` and the step's sums.
-    fn begin(&mut self, t: f64, x: f64, y: f64, psi: f64) {
-        let chained = match self.chain {
-            Some((end, n, x0, y0))
-                if n < REANCHOR_STEPS
-                    && (t - end).abs() <= 4.0 * f64::EPSILON * t.abs()
-                    && self.k_max * ((x - x0).abs() + (y - y0).abs()) <= SMALL_ANGLE =>
-            {
-                let (dx, dy) = (x - x0, y - y0);
-                for i in 0..self.re.len() {
-                    let eps = self.kx[i] * dx + self.ky[i] * dy;
-                    let (c, s) = small_rotation(eps);
-                    (self.re[i], self.im[i]) = rotate(self.re[i], self.im[i], c, -s);
-                }
-                self.chain = Some((t + self.h, n + 1, x, y));
-                true
-            }
-            _ => {
-                for i in 0..self.components.len() {
-                    let (s, c) = self.phase(i, t, x, y).sin_cos();
-                    let a = self.components[i].amplitude;
-                    self.re[i] = a * c;
-                    self.im[i] = a * s;
-                }
-                self.chain = Some((t + self.h, 0, x, y));
-                false
-            }
-        };
-        if !chained || (psi - self.heading).abs() > HEADING_TOLERANCE || self.heading.is_nan() {
-            self.refresh_loads(psi);
-        }
-        self.sums = self.sum_components();
-        self.sums.x0 = x;
-        self.sums.y0 = y;
+    /// Component `i`'s loads at the held heading.
+    fn current_loads(&self, i: usize) -> ComponentLoads {
+        std::array::from_fn(|j| self.loads[j][i])
     }
 
-    /// One pass over the components in lanes of four: the step's sums, and the phasors
-    /// rotated to the step's end. Every array is sliced to the same length first, so the loop
-    /// runs without bounds checks.
+    /// The RAOs at the heading `psi`: one bin and weight per direction (in lanes over every
+    /// component, padding included, for long-crested waves).
     #[inline(never)]
-    fn sum_components(&mut self) -> StepSums {
-        let mut first = [[[0.0; LANES]; 6]; 3];
-        let mut drift = [[[0.0; LANES]; 4]; 2];
-        let mut zeta = [0.0; LANES];
+    fn refresh_loads(&mut self, psi: f64) {
         let n = self.re.len();
-        let (re, im) = (&mut self.re[..n], &mut self.im[..n]);
-        let [w1, w2, w3] = &self.omega;
-        let (w1, w2, w3) = (&w1[..n], &w2[..n], &w3[..n]);
-        let (kx, ky) = (&self.kx[..n], &self.ky[..n]);
-        let (fc, fs) = (&self.full[0][..n], &self.full[1][..n]);
-        let l: [&[f64]; 10] = std::array::from_fn(|j| &self.loads[j][..n]);
+        self.heading = psi;
+        if let [(direction, _, _)] = self.groups[..] {
+            let (b, w) = Self::bin(direction, psi);
+            let b1 = (b + 1) % HEADING_BINS;
+            let w = F2::splat(w);
+            for (j, dest) in self.loads.iter_mut().enumerate() {
+                let lo = lanes(&self.table[(b * 10 + j) * n..][..n]);
+                let hi = lanes(&self.table[(b1 * 10 + j) * n..][..n]);
+                let dest = dest.as_chunks_mut::<LANES>().0;
+                let (lo, hi) = (&lo[..dest.len()], &hi[..dest.len()]);
+                for i in 0..dest.len() {
+                    let (l, h) = (F2(lo[i]), F2(hi[i]));
+                    dest[i] = (l + w * (h - l)).0;
+                }
+            }
+            return;
+        }
+        for &(direction, start, end) in &self.groups {
+            let (b, w) = Self::bin(direction, psi);
+            let b1 = (b + 1) % HEADING_BINS;
+            for (j, dest) in self.loads.iter_mut().enumerate() {
+                let lo = &self.table[(b * 10 + j) * n..][start..end];
+                let hi = &self.table[(b1 * 10 + j) * n..][start..end];
+                let dest = &mut dest[start..end];
+                for ((d, l), h) in dest.iter_mut().zip(lo).zip(hi) {
+                    *d = l + w * (h - l);
+                }
+            }
+        }
+    }
+
+    /// The phasors afresh at `(t, x, y)` by `sin_cos`.
+    fn anchor(&mut self, t: f64, x: f64, y: f64) {
+        for i in 0..self.components.len() {
+            let (s, c) = self.phase(i, t, x, y).sin_cos();
+            let a = self.components[i].amplitude;
+            self.re[i] = a * c;
+            self.im[i] = a * s;
+        }
+    }
+
+    /// The phasors advanced by one node interval (if `TIMED`) and the displacement
+    /// `(dx, dy)`: `· e^{iωΔ} · e^{−iε}`, `ε = k_x dx + k_y dy`, `e^{−iε}` by [`small_rotation`](super::phasor::small_rotation)'s series
+    /// (the same operations, in lanes).
+    #[inline(never)]
+    fn advance<const TIMED: bool>(&mut self, dx: f64, dy: f64) {
+        const S3: f64 = -1.0 / 6.0;
+        const S5: f64 = 1.0 / 120.0;
+        const S7: f64 = -1.0 / 5040.0;
+        const C4: f64 = 1.0 / 24.0;
+        const C6: f64 = -1.0 / 720.0;
+        let sp = F2::splat;
+        let (kx, ky) = (lanes(&self.kx), lanes(&self.ky));
+        let (rc, rs) = (lanes(&self.rot[0]), lanes(&self.rot[1]));
+        let (re, im) = (
+            self.re.as_chunks_mut::<LANES>().0,
+            self.im.as_chunks_mut::<LANES>().0,
+        );
+        let n = re.len();
+        let (im, kx, ky, rc, rs) = (&mut im[..n], &kx[..n], &ky[..n], &rc[..n], &rs[..n]);
+        let (hx, hy) = (sp(0.5 * dx), sp(0.5 * dy));
         for i in 0..n {
-            let lane = i % LANES;
-            let (pr, pi) = (re[i], im[i]);
-            zeta[lane] += pr;
-            for o in 0..3 {
-                let (gr, gi) = (l[2 * o][i], l[2 * o + 1][i]);
-                let r = gr * pr - gi * pi;
-                let m = gr * pi + gi * pr;
-                let acc = &mut first[o];
-                acc[0][lane] += r;
-                acc[1][lane] += w1[i] * m;
-                acc[2][lane] += w2[i] * r;
-                acc[3][lane] += w3[i] * m;
-                acc[4][lane] += kx[i] * m;
-                acc[5][lane] += ky[i] * m;
-            }
-            for (d, acc) in drift.iter_mut().enumerate() {
-                let (c, sc) = (l[6 + 2 * d][i], l[7 + 2 * d][i]);
-                acc[0][lane] += sc * pr;
-                acc[1][lane] += sc * pi;
-                acc[2][lane] += c * pr;
-                acc[3][lane] += c * pi;
-            }
-            (re[i], im[i]) = rotate(pr, pi, fc[i], fs[i]);
+            // The series at ε/2, squared: `e^{−iε} = (e^{−iε/2})²`.
+            let eps = F2(kx[i]) * hx + F2(ky[i]) * hy;
+            let e2 = eps * eps;
+            let s = eps + eps * e2 * (sp(S3) + e2 * (sp(S5) + e2 * sp(S7)));
+            let c = sp(1.0) + e2 * (sp(-0.5) + e2 * (sp(C4) + e2 * sp(C6)));
+            let (c, s) = (c * c - s * s, sp(2.0) * c * s);
+            let (r, q) = (F2(re[i]), F2(im[i]));
+            let (a, b) = if TIMED {
+                let (fc, fs) = (F2(rc[i]), F2(rs[i]));
+                (r * fc - q * fs, r * fs + q * fc)
+            } else {
+                (r, q)
+            };
+            re[i] = (a * c + b * s).0;
+            im[i] = (b * c - a * s).0;
         }
-        let total = |a: &[f64; LANES]| (a[0] + a[1]) + (a[2] + a[3]);
-        let mut sums = StepSums {
-            zeta: total(&zeta),
-            ..StepSums::default()
+    }
+
+    /// Node `slot`'s `ζ`, `X`, `Y`, `N` (first order plus drift) from the phasors (the lanes'
+    /// sums of [`Waves::sums`]).
+    fn set_node(&mut self, slot: usize) {
+        let s = self.sums().map(F2::total);
+        let drift = [s[4] * s[6] + s[5] * s[7], s[8] * s[10] + s[9] * s[11]];
+        let values = [s[0], s[1] + drift[0], s[2] + drift[1], s[3]];
+        for (q, v) in self.nodes.iter_mut().zip(values) {
+            q[slot] = v;
+        }
+    }
+
+    /// The running sums of [`Waves::node_values`] in lanes ([`F2`]), four per pass over the
+    /// components: `ζ, X, Y, N`, then per drift load `Re U, Im U, Re V, Im V`. Every array is
+    /// sliced to the same length first, so that the loops run without bounds checks; the lanes
+    /// are returned unsummed, so that the compiler packs the two lanes of each sum together
+    /// (summing them here makes it pack different sums' lanes, with shuffles).
+    #[inline(never)]
+    fn sums(&self) -> [F2; 12] {
+        let (re, im) = (lanes(&self.re), lanes(&self.im));
+        let n = re.len();
+        let im = &im[..n];
+        let l: [&[[f64; LANES]]; 10] = std::array::from_fn(|j| &lanes(&self.loads[j])[..n]);
+        let mut out = [F2::default(); 12];
+        let (mut z, mut x, mut y, mut m) = (out[0], out[1], out[2], out[3]);
+        let f = |a: &[[f64; LANES]], i: usize| F2(a[i]);
+        for i in 0..n {
+            let (r, q) = (F2(re[i]), F2(im[i]));
+            z += r;
+            x += f(l[0], i) * r - f(l[1], i) * q;
+            y += f(l[2], i) * r - f(l[3], i) * q;
+            m += f(l[4], i) * r - f(l[5], i) * q;
+        }
+        out[..4].copy_from_slice(&[z, x, y, m]);
+        for d in 0..2 {
+            let (c, sc) = (&l[6 + 2 * d][..n], &l[7 + 2 * d][..n]);
+            let zero = F2::default();
+            let (mut ur, mut ui, mut vr, mut vi) = (zero, zero, zero, zero);
+            for i in 0..n {
+                let (r, q, c, sc) = (F2(re[i]), F2(im[i]), F2(c[i]), F2(sc[i]));
+                ur += sc * r;
+                ui += sc * q;
+                vr += c * r;
+                vi += c * q;
+            }
+            out[4 + 4 * d..8 + 4 * d].copy_from_slice(&[ur, ui, vr, vi]);
+        }
+        out
+    }
+
+    /// The nodes afresh for the node at `t` with the position `(x, y)` and the ground
+    /// velocity `(xd, yd)`: `t + iΔ`, `i = −2..=1`, each at `p + iΔ ṗ`.
+    fn restart(&mut self, t: f64, p: (f64, f64), v: (f64, f64), psi: f64) {
+        let delta = self.m as f64 * self.h;
+        self.refresh_loads(psi);
+        for (slot, i) in [-2.0, -1.0, 0.0, 1.0].into_iter().enumerate() {
+            let at = (p.0 + i * delta * v.0, p.1 + i * delta * v.1);
+            self.anchor(t + i * delta, at.0, at.1);
+            self.set_node(slot);
+        }
+        self.chain = Some(Chain {
+            next: t + self.h,
+            step: 0,
+            passes: 0,
+            at: (p.0 + delta * v.0, p.1 + delta * v.1),
+            velocity: v,
+        });
+    }
+
+    /// A step's stage 0 at `p`: the chain followed, a node evaluated when one is due, or the
+    /// nodes afresh.
+    fn begin(&mut self, p: &StagePoint) {
+        let s = &p.state;
+        let (t, pos) = (p.t, (s.x, s.y));
+        let v = (
+            s.u * p.cos_phi - s.v * p.sin_phi,
+            s.u * p.sin_phi + s.v * p.cos_phi,
+        );
+        let Some(chain) = self
+            .chain
+            .filter(|c| (t - c.next).abs() <= 4.0 * f64::EPSILON * t.abs())
+        else {
+            return self.restart(t, pos, v, s.phi);
         };
-        for (sum, acc) in sums.first.iter_mut().zip(&first) {
-            for (s, a) in sum.iter_mut().zip(acc) {
-                *s = total(a);
+        if chain.step + 1 < self.m {
+            self.chain = Some(Chain {
+                next: t + self.h,
+                step: chain.step + 1,
+                ..chain
+            });
+            return;
+        }
+        // A node: its prediction against the state (beyond the tolerance, the node again at
+        // the state's own position; a jump, afresh), then the next node ahead.
+        let (ex, ey) = (pos.0 - chain.at.0, pos.1 - chain.at.1);
+        let error = self.k_max * (ex.abs() + ey.abs());
+        let mut chain = chain;
+        if error > NODE_ANGLE || (error > NODE_TOLERANCE && chain.passes >= REANCHOR_STEPS) {
+            return self.restart(t, pos, v, s.phi);
+        }
+        if error > NODE_TOLERANCE {
+            self.advance::<false>(ex, ey);
+            if (s.phi - self.heading).abs() > HEADING_TOLERANCE {
+                self.refresh_loads(s.phi);
             }
+            self.set_node(3);
+            chain.at = pos;
+            chain.passes += 1;
         }
-        for (d, acc) in drift.iter().enumerate() {
-            let [ur, ui, vr, vi] = acc.each_ref().map(total);
-            sums.drift[d] = ur * vr + ui * vi;
+        let delta = self.m as f64 * self.h;
+        // `p + Δ ṗ + Δ²/2 â`, `â = (ṗ − ṗ_prev)/Δ`: off the path by at most `5/12 Δ³ max|p⃛|`.
+        let w = chain.velocity;
+        let at = (
+            pos.0 + delta * v.0 + 0.5 * delta * (v.0 - w.0),
+            pos.1 + delta * v.1 + 0.5 * delta * (v.1 - w.1),
+        );
+        let (dx, dy) = (at.0 - chain.at.0, at.1 - chain.at.1);
+        let passes =
+            if chain.passes < REANCHOR_STEPS && self.k_max * (dx.abs() + dy.abs()) <= NODE_ANGLE {
+                self.advance::<true>(dx, dy);
+                chain.passes + 1
+            } else {
+                self.anchor(t + delta, at.0, at.1);
+                0
+            };
+        if (s.phi - self.heading).abs() > HEADING_TOLERANCE {
+            self.refresh_loads(s.phi);
         }
-        sums
+        for q in &mut self.nodes {
+            q.copy_within(1.., 0);
+        }
+        self.set_node(3);
+        self.chain = Some(Chain {
+            next: t + self.h,
+            step: 0,
+            passes,
+            at,
+            velocity: v,
+        });
     }
 }
 
@@ -475,10 +736,17 @@ impl ForceTerm for Waves {
 
     fn start(&mut self, h: f64) {
         self.h = h;
-        for (i, w) in self.omega[0].iter().enumerate() {
-            let (s, c) = (w * h).sin_cos();
-            self.full[0][i] = c;
-            self.full[1][i] = s;
+        self.m = node_steps(self.omega_max, h);
+        let delta = self.m as f64 * h;
+        for (i, c) in self.components.iter().enumerate() {
+            let (s, co) = (c.omega * delta).sin_cos();
+            self.rot[0][i] = co;
+            self.rot[1][i] = s;
+        }
+        for (step, w) in self.weights.iter_mut().enumerate() {
+            for (time, w) in w.iter_mut().enumerate() {
+                *w = node_weights((step as f64 + 0.5 * time as f64) / self.m as f64);
+            }
         }
         self.chain = None;
         self.heading = f64::NAN;
@@ -488,18 +756,15 @@ impl ForceTerm for Waves {
     #[inline]
     fn load(&mut self, p: &StagePoint) -> [f64; 3] {
         if p.stage == 0 {
-            self.begin(p.t, p.state.x, p.state.y, p.state.phi);
+            self.begin(p);
         }
-        let tau = [0.0, 0.5, 0.5, 1.0][p.stage] * self.h;
-        let s = &self.sums;
-        let (dx, dy) = (p.state.x - s.x0, p.state.y - s.y0);
-        let (t2, t3) = (0.5 * tau * tau, tau * tau * tau / 6.0);
-        let load: [f64; 3] = std::array::from_fn(|o| {
-            let [r0, i1, r2, i3, sx, sy] = s.first[o];
-            (r0 - tau * i1 - t2 * r2 + t3 * i3) + (dx * sx + dy * sy) + s.drift[o]
-        });
+        let step = self.chain.map_or(0, |c| c.step);
+        let w = self.weights[step][p.time_index()];
+        let v = |q: &[f64; 4]| (w[0] * q[0] + w[1] * q[1]) + (w[2] * q[2] + w[3] * q[3]);
+        let [z, x, y, n] = &self.nodes;
+        let load = [v(x), v(y), v(n)];
         if p.stage == 0 {
-            self.last = [s.zeta, load[0], load[1], load[2]];
+            self.last = [v(z), load[0], load[1], load[2]];
         }
         load
     }
