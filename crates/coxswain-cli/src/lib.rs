@@ -7,6 +7,7 @@ pub mod cli;
 pub mod compare;
 pub mod failure;
 pub mod figures;
+mod html;
 pub mod lock;
 pub mod output;
 pub mod report;

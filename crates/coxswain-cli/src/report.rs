@@ -3,6 +3,7 @@
 //! scenario, the metrics table and the figures with their captions, and the paper's claims each
 //! marked confirmed or not with its evidence.
 
+use crate::html::{escape, page_end, page_start};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -122,15 +123,15 @@ sup { font-size: .75em; line-height: 0; }
 fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
     let mut h = String::with_capacity(4 * 1024 * 1024);
     let version = escape(&input.version);
-    h.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    h.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-    h.push_str("<link rel=\"icon\" href=\"data:,\">\n");
-    let _ = writeln!(
-        h,
-        "<meta name=\"generator\" content=\"coxswain {version}\">\n\
-         <title>FT-ORDCL vs FT-NN — coxswain {version} reproduction report</title>"
+    page_start(
+        &mut h,
+        &input.version,
+        &format!(
+            "FT-ORDCL vs FT-NN — coxswain {} reproduction report",
+            input.version
+        ),
+        &[CSS],
     );
-    let _ = writeln!(h, "<style>{CSS}</style>\n</head>\n<body>");
 
     // Header.
     h.push_str(
@@ -224,7 +225,8 @@ fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
          SVG and PNG files were written next to it. Figure text is set in DejaVu Sans, which is \
          embedded in coxswain (Bitstream Vera / DejaVu license).</p>"
     );
-    h.push_str("</footer>\n</body>\n</html>\n");
+    h.push_str("</footer>\n");
+    page_end(&mut h);
     Ok(h)
 }
 
@@ -382,22 +384,6 @@ fn format_number(v: f64) -> String {
         format!("{mantissa}×10<sup>{exp}</sup>")
     };
     text.replace('-', "−")
-}
-
-/// Escapes text for HTML element content and attribute values.
-pub(crate) fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 #[cfg(test)]

@@ -10,7 +10,8 @@ use anyhow::Result;
 
 use super::table::MetricsTable;
 use super::{Comparison, ScenarioSource};
-use crate::report::{CSS, escape, format_value, render_figure};
+use crate::html::{escape, page_end, page_start};
+use crate::report::{CSS, format_value, render_figure};
 
 /// Writes the report of `comparison` to `path` atomically; `source` is the scenario file
 /// shown, if known.
@@ -33,15 +34,16 @@ fn render(c: &Comparison, source: Option<&ScenarioSource>, base: &Path) -> Resul
     let table = c.table();
     let labels = table.labels.join(" vs ");
     let mut h = String::with_capacity(1 << 20);
-    h.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    h.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
-    h.push_str("<link rel=\"icon\" href=\"data:,\">\n");
-    let _ = writeln!(
-        h,
-        "<meta name=\"generator\" content=\"coxswain {version}\">\n<title>{}: {} — coxswain \
-         {version} comparison</title>\n<style>{CSS}{EXTRA_CSS}</style>\n</head>\n<body>",
-        escape(&c.scenario),
-        escape(&labels)
+    page_start(
+        &mut h,
+        env!("CARGO_PKG_VERSION"),
+        &format!(
+            "{}: {} — coxswain {} comparison",
+            c.scenario,
+            labels,
+            env!("CARGO_PKG_VERSION")
+        ),
+        &[CSS, EXTRA_CSS],
     );
     let _ = writeln!(
         h,
@@ -134,7 +136,8 @@ fn render(c: &Comparison, source: Option<&ScenarioSource>, base: &Path) -> Resul
          files were written next to it, with each run's <code>timeseries.csv</code> and \
          <code>summary.json</code>.</p>"
     );
-    h.push_str("</footer>\n</body>\n</html>\n");
+    h.push_str("</footer>\n");
+    page_end(&mut h);
     Ok(h)
 }
 

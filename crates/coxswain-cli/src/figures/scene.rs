@@ -5,6 +5,7 @@
 //! subscript (`z_e` → z with a subscript e), drawn as a `<tspan>` with an explicit baseline shift
 //! so that every renderer places it alike.
 
+use crate::html::escape;
 use std::fmt::Write as _;
 
 use super::font::{FAMILY, HAT, SCRIPT_SCALE, advance, hat_shifts, ink_extent};
@@ -663,22 +664,6 @@ pub(crate) fn num(v: f64) -> String {
         let s = format!("{r:.2}");
         s.trim_end_matches('0').to_owned()
     }
-}
-
-/// `s` with the XML special characters escaped.
-pub(crate) fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '&' => out.push_str("&amp;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 #[cfg(test)]

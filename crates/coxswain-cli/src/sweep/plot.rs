@@ -6,6 +6,7 @@
 //! and 95th percentiles; the runs outside them are dots. The value axis is logarithmic when
 //! every value is positive and they span more than a factor of 30.
 
+use crate::html::{STUDY_CSS, escape, page_end, page_start};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -335,23 +336,26 @@ pub fn render_all(dir: &Path, s: &Summary, width: Option<FigureWidth>) -> Result
     Ok(out)
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 /// The self-contained report: the summary tables and the plots inlined as SVG.
 pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     let mut o = String::new();
+    page_start(
+        &mut o,
+        env!("CARGO_PKG_VERSION"),
+        &format!("Sweep {}", m.sweep),
+        &[
+            STUDY_CSS,
+            "figure svg{display:block;width:100%;height:auto}",
+        ],
+    );
     let _ = write!(
         o,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><link rel=\"icon\" href=\"data:,\"><title>Sweep {name}</title>\n<style>figure{{margin:1.5em 0}}figure svg{{display:block;width:100%;height:auto}}figcaption{{max-width:760px;margin-top:.4em}}body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 7px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}</style></head><body>\n<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
-        name = esc(&m.sweep),
+        "<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
+        name = escape(&m.sweep),
         runs = m.runs,
         nv = m.variants.len(),
         seed = m.seed,
-        vary = esc(&if m.vary.is_empty() {
+        vary = escape(&if m.vary.is_empty() {
             "nothing".into()
         } else {
             m.vary.join(", ")
@@ -367,8 +371,8 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         let _ = write!(
             o,
             "<th>{} ({})<br><code>{key}</code></th>",
-            esc(label),
-            esc(unit)
+            escape(label),
+            escape(unit)
         );
     }
     o.push_str("</tr></thead>\n<tbody>\n");
@@ -376,7 +380,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         let _ = write!(
             o,
             "<tr><td>{}</td><td>{} / {}</td>",
-            esc(&v.name),
+            escape(&v.name),
             v.failed,
             v.runs
         );
@@ -397,8 +401,8 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
             let _ = write!(
                 o,
                 "<tr><td>{} vs {}</td>",
-                esc(&m.variants[*a]),
-                esc(&m.variants[*b])
+                escape(&m.variants[*a]),
+                escape(&m.variants[*b])
             );
             for key in MAIN_METRICS {
                 let p = stats[metric_index(key)];
@@ -424,9 +428,9 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
             // The plot fills the column, up to twice its print size (its PNG's pixels).
             p.width_px * PNG_SCALE,
             p.svg,
-            esc(&p.title),
-            esc(&p.caption),
-            metric = esc(&p.metric),
+            escape(&p.title),
+            escape(&p.caption),
+            metric = escape(&p.metric),
         );
     }
     o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
@@ -439,16 +443,17 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
             let _ = writeln!(
                 o,
                 "<tr><td>{}</td><td><code>{key}</code> ({})</td>{cells}</tr>",
-                esc(&v.name),
-                esc(unit)
+                escape(&v.name),
+                escape(unit)
             );
         }
     }
     let _ = write!(
         o,
-        "</table>\n<footer><p>Written by coxswain <span id=\"version\">{}</span>.</p></footer>\n</body></html>\n",
+        "</table>\n<footer><p>Written by coxswain <span id=\"version\">{}</span>.</p></footer>\n",
         env!("CARGO_PKG_VERSION")
     );
+    page_end(&mut o);
     o
 }
 
@@ -550,7 +555,7 @@ mod tests {
         // pixels; the PNG has two pixels per CSS pixel.
         assert_eq!((again.width, again.height), (672, 612));
         let html = report_html(&manifest(), &s, &plots);
-        assert!(html.contains(&esc(&p.caption)) && html.contains("<svg "));
+        assert!(html.contains(&escape(&p.caption)) && html.contains("<svg "));
     }
 
     #[test]

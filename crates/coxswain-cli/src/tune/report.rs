@@ -1,6 +1,7 @@
 //! The outputs of a tune: `best.toml` (a controller file), `history.csv`, `summary.json` and
 //! `report.html` (default against tuned on the validation draws, the convergence figure).
 
+use crate::html::{STUDY_CSS, escape, page_end, page_start};
 use std::fmt::Write as _;
 
 use serde_json::{Value, json};
@@ -168,26 +169,26 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
     })
 }
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 /// The self-contained `report.html`: the study, the tuned values, default against tuned on
 /// the validation draws, the convergence figure (`svg`, inlined).
 pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -> String {
     let mut o = String::new();
+    page_start(
+        &mut o,
+        env!("CARGO_PKG_VERSION"),
+        &format!("Tune {}", tune.name),
+        &[STUDY_CSS, "figure svg{display:block;max-width:none}"],
+    );
     let _ = write!(
         o,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><link rel=\"icon\" href=\"data:,\"><title>Tune {name}</title>\n<style>figure{{margin:1.5em 0}}figure svg{{display:block;max-width:none}}figcaption{{max-width:760px;margin-top:.4em}}body{{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}td,th{{border:1px solid #ccc;padding:3px 7px;text-align:right}}th{{background:#f3f3f3}}td:first-child{{text-align:left}}</style></head><body>\n<h1>Tune <code>{name}</code></h1>\n<p>CMA-ES, {budget} evaluations (population {pop}, seed {seed}), each over {train} training draws (seed {tseed}); objective <code>{obj}</code> + {pen} per failed run. Validation: {val} other draws (seed {vseed}). Hash <code>{hash}</code>; coxswain {ver}.</p>\n",
-        name = esc(&tune.name),
+        "<h1>Tune <code>{name}</code></h1>\n<p>CMA-ES, {budget} evaluations (population {pop}, seed {seed}), each over {train} training draws (seed {tseed}); objective <code>{obj}</code> + {pen} per failed run. Validation: {val} other draws (seed {vseed}). Hash <code>{hash}</code>; coxswain {ver}.</p>\n",
+        name = escape(&tune.name),
         budget = tune.budget,
         pop = tune.population,
         seed = tune.seed,
         train = tune.train_runs(),
         tseed = tune.sweep.seed,
-        obj = esc(&tune.objective.text),
+        obj = escape(&tune.objective.text),
         pen = fmt_num(Some(tune.failure_penalty)),
         val = tune.validate_runs,
         vseed = tune.validate_seed,
@@ -199,7 +200,7 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
         let _ = writeln!(
             o,
             "<tr><td><code>{}</code></td><td>[{}, {}]</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            esc(p.key.name()),
+            escape(p.key.name()),
             fmt_num(Some(p.min)),
             fmt_num(Some(p.max)),
             scale_name(p.scale),
@@ -231,8 +232,8 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
         let _ = writeln!(
             o,
             "<tr><td>{} [{}]</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            esc(label),
-            esc(unit),
+            escape(label),
+            escape(unit),
             fmt_num(v[0].stats[k].map(|s| s.median)),
             fmt_num(v[1].stats[k].map(|s| s.median)),
             pair.and_then(|p| p.win_rate_b)
@@ -248,9 +249,10 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
     let (title, caption, svg) = figure;
     let _ = write!(
         o,
-        "<h2>Convergence</h2>\n<figure>{svg}<figcaption><b>{}</b> {}</figcaption></figure>\n</body></html>\n",
-        esc(title),
-        esc(caption)
+        "<h2>Convergence</h2>\n<figure>{svg}<figcaption><b>{}</b> {}</figcaption></figure>\n",
+        escape(title),
+        escape(caption)
     );
+    page_end(&mut o);
     o
 }
