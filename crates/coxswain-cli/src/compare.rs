@@ -32,7 +32,9 @@ use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 use crate::{say, signals, warn_line};
 
-use crate::figures::{FigureArgs, FigureRun, FigureWidth, Naming, render_runs_at};
+use crate::figures::{
+    FigureArgs, FigureRun, FigureWidth, Naming, render_runs_steady, steady_window_stems,
+};
 use entry::Source;
 pub use entry::{ControllerFactory, Entry, label_problems};
 use table::MetricsTable;
@@ -143,6 +145,9 @@ pub struct Comparison {
     pub runs: Vec<ComparedRun>,
     /// The figures written, in display order.
     pub figures: Vec<FigureInfo>,
+    /// What the figures leave out and why (e.g. the steady-state figures of runs that all
+    /// failed before the steady-state window), one sentence each, for the report.
+    pub figure_notes: Vec<String>,
     /// Wall time of the runs (s).
     pub simulation_seconds: f64,
 }
@@ -249,11 +254,28 @@ pub fn compare(
             trace: &r.trace,
         })
         .collect();
-    let figures = render_runs_at(
+    let naming = options.figures.naming(&scenario.name);
+    // A run reached the steady-state window when it scored a step of it.
+    let reached = runs
+        .iter()
+        .any(|r| r.outcome.metrics.ss_max_abs_z_e.is_some());
+    let mut figure_notes = Vec::new();
+    if !reached {
+        let window = &scenario.metrics;
+        figure_notes.push(format!(
+            "Not drawn: {} (figures of the steady-state window, the last {} s): every run \
+             failed before it began at t = {} s.",
+            steady_window_stems(&naming).join(", "),
+            window.steady_window,
+            (scenario.duration - window.steady_window).max(0.0)
+        ));
+    }
+    let figures = render_runs_steady(
         &figure_runs,
         &figures_dir,
-        &options.figures.naming(&scenario.name),
+        &naming,
         options.figure_width,
+        reached,
     )
     .context("cannot render the figures")
     .map_err(Failure::runtime)?;
@@ -261,6 +283,7 @@ pub fn compare(
         scenario: scenario.name.clone(),
         runs,
         figures,
+        figure_notes,
         simulation_seconds,
     };
     if options.summary_files {
@@ -424,6 +447,9 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
                 kept_rows(&r.dir.join("timeseries.csv"), &r.outcome, options.log_every)
             );
         }
+    }
+    for note in &c.figure_notes {
+        warn_line!("note: {note}");
     }
     say!(
         "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \

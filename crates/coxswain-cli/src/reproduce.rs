@@ -353,6 +353,11 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
         }
     }
 
+    for (_, c) in &comparisons {
+        for note in &c.figure_notes {
+            warn_line!("note: {note}");
+        }
+    }
     let mut sections = Vec::new();
     let mut tables = Vec::new();
     let mut all_claims = Vec::new();

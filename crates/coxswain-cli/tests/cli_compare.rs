@@ -277,4 +277,56 @@ fn a_failed_run_keeps_its_files_and_exits_with_1() {
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("data-status=\"failed\""));
+    // The PID run completed: the figures of the steady-state window are drawn.
+    assert!(out.join("figures/errors.svg").is_file());
+    assert!(!html.contains("Not drawn"));
+}
+
+#[test]
+fn runs_failing_before_the_steady_window_get_no_steady_state_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    // 30 s with a 10 s steady-state window, which begins at t = 20 s; |u| passes the 0.5 m/s
+    // bound within the first seconds (cli_faults' divergence test), long before it.
+    let file = dir.path().join("short.toml");
+    std::fs::write(
+        &file,
+        "name = \"short\"\nduration = 30\n[metrics]\nsteady_window = 10\n[limits]\nmax_speed = 0.5\n",
+    )
+    .unwrap();
+    let out = dir.path().join("cmp");
+    let o = Command::new(BIN)
+        .arg("compare")
+        .arg(&file)
+        .args(["--controllers", "ft-ordcl,pid", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    for r in ["ft-ordcl", "pid"] {
+        let s = json(&out.join(r).join("summary.json"));
+        assert_eq!(s["status"], "failed", "{r}");
+        assert!(
+            s["last_state"]["t"].as_f64().is_none_or(|t| t < 20.0),
+            "{s}"
+        );
+    }
+    let figures = out.join("figures");
+    for stem in ["paths", "weights"] {
+        assert!(figures.join(format!("{stem}.svg")).is_file(), "{stem}");
+    }
+    for stem in ["errors", "D_u", "D_r", "inputs", "velocities"] {
+        assert!(!figures.join(format!("{stem}.svg")).exists(), "{stem}");
+    }
+    let note = "Not drawn: errors, D_u, D_r, inputs, velocities (figures of the steady-state \
+                window, the last 10 s): every run failed before it began at t = 20 s.";
+    assert!(
+        stderr(&o).contains(&format!("note: {note}")),
+        "{}",
+        stderr(&o)
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains(note),
+        "the report says which figures are missing"
+    );
 }

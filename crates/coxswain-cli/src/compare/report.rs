@@ -124,6 +124,9 @@ fn render(c: &Comparison, source: Option<&ScenarioSource>, base: &Path) -> Resul
     if c.figures.is_empty() {
         h.push_str("<p class=\"note\">No figures were drawn for these runs.</p>\n");
     }
+    for note in &c.figure_notes {
+        let _ = writeln!(h, "<p class=\"note\">{}</p>", escape(note));
+    }
     for fig in &c.figures {
         render_figure(&mut h, fig, base)?;
     }

@@ -164,6 +164,15 @@ impl Kind {
         ((units(px_w), units(px_h)), (px_w, px_h))
     }
 
+    /// Whether the figure has panels of the last part of the run, the steady-state window
+    /// (the errors, estimates, inputs and velocities beside or below the whole run).
+    pub(crate) fn plots_steady_window(self) -> bool {
+        matches!(
+            self,
+            Kind::Errors | Kind::Du | Kind::Dr | Kind::Inputs | Kind::Velocities
+        )
+    }
+
     fn position(self) -> u32 {
         KINDS.iter().position(|&k| k == self).unwrap_or(0) as u32
     }
@@ -199,7 +208,7 @@ impl Naming {
         }
     }
 
-    fn stem(&self, kind: Kind) -> String {
+    pub(crate) fn stem(&self, kind: Kind) -> String {
         match self {
             Naming::Paper { case, .. } => {
                 format!("fig{:02}-case{case}-{}", self.number(kind), kind.slug())

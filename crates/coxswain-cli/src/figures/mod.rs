@@ -123,6 +123,30 @@ pub fn render_runs_at(
     naming: &Naming,
     width: Option<FigureWidth>,
 ) -> Result<Vec<FigureInfo>> {
+    render_runs_steady(runs, dir, naming, width, true)
+}
+
+/// The stems of the figures with panels of the steady-state window (the last part of the run:
+/// errors, D_u, D_r, inputs, velocities), as `naming` names them, in order.
+pub fn steady_window_stems(naming: &Naming) -> Vec<String> {
+    kinds::KINDS
+        .into_iter()
+        .filter(|k| k.plots_steady_window())
+        .map(|k| naming.stem(k))
+        .collect()
+}
+
+/// [`render_runs_at`], leaving out the figures of [`steady_window_stems`] unless
+/// `steady_window_reached`: the runs of a comparison that all failed before the steady-state
+/// window began have no steady state to show, and a panel of their last seconds titled as one
+/// would mislead.
+pub fn render_runs_steady(
+    runs: &[FigureRun<'_>],
+    dir: &Path,
+    naming: &Naming,
+    width: Option<FigureWidth>,
+    steady_window_reached: bool,
+) -> Result<Vec<FigureInfo>> {
     if runs.is_empty() {
         bail!("no runs to draw figures of");
     }
@@ -131,6 +155,7 @@ pub fn render_runs_at(
     let data = data::Runs::new(runs);
     let written: Vec<Option<FigureInfo>> = kinds::KINDS
         .par_iter()
+        .filter(|kind| steady_window_reached || !kind.plots_steady_window())
         .map(|&kind| {
             let Some(figure) = kinds::build(kind, &data, naming, width) else {
                 return Ok(None);
