@@ -180,7 +180,69 @@ fn three_shards_merged_equal_one_process() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(err.contains("present 2 times"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains(&format!(
+            "{}: shard 1/3 given twice (the same folder given twice)",
+            shards[1]
+        )),
+        "{err}"
+    );
+    // A copy of a shard in another folder is the same shard given twice.
+    let copy = dir.path().join("copy");
+    std::fs::create_dir(&copy).unwrap();
+    for f in ["manifest.json", "runs.csv"] {
+        std::fs::copy(Path::new(&shards[2]).join(f), copy.join(f)).unwrap();
+    }
+    let o = coxswain(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        &shards[2],
+        copy.to_str().unwrap(),
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains(&format!(
+            "{}: shard 2/3 given twice ({} is shard 2/3 too)",
+            copy.display(),
+            shards[2]
+        )),
+        "{err}"
+    );
+    // Shards of a split into 2 and of a split into 3: one line, not a line per run.
+    let half = dir.path().join("half");
+    ok(&coxswain(&[
+        "sweep",
+        s,
+        "--out",
+        half.to_str().unwrap(),
+        "--shard",
+        "1/2",
+    ]));
+    let o = coxswain(&[
+        "merge",
+        &shards[0],
+        &shards[1],
+        half.to_str().unwrap(),
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains(&format!(
+            "{}: shard 1/2, but {} is shard 0/3: shards of different N",
+            half.display(),
+            shards[0]
+        )),
+        "{err}"
+    );
     let other_dir = tempfile::tempdir().unwrap();
     let other = sweep_file(other_dir.path(), 7, "d22 = { relative_normal = 0.05 }");
     let od = other_dir.path().join("o");

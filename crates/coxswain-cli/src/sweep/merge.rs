@@ -100,6 +100,8 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
     let mut problems = Vec::new();
     let mut first: Option<Manifest> = None;
     let mut shards = Vec::new();
+    // The (folder, I, N) of each shard accepted so far.
+    let mut splits: Vec<(PathBuf, usize, usize)> = Vec::new();
     for dir in dirs {
         let m = match read_manifest(dir) {
             Ok(m) => m,
@@ -124,6 +126,12 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
         } else {
             first = Some(m.clone());
         }
+        if let Some(line) = split_problem(&splits, dir, &m) {
+            // One line says it all: the rows' duplicates or gaps follow from it.
+            problems.push(line);
+            return Err(MergeError { lines: problems });
+        }
+        splits.push((dir.clone(), m.shard_index, m.shard_count));
         shards.push(dir.join("runs.csv"));
     }
     let Some(mut m) = first else {
@@ -137,8 +145,9 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
             problems.push(e.0);
         }
     }
-    let mut missing = 0usize;
-    let mut shown = Vec::new();
+    let (mut missing, mut repeated) = (0usize, 0usize);
+    let (mut shown, mut shown_repeated) = (Vec::new(), Vec::new());
+    let mut most = 0u8;
     for (i, &n) in seen.iter().enumerate() {
         let (run, variant) = (i / nv, &m.variants[i % nv]);
         if n == 0 {
@@ -146,13 +155,25 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
             if shown.len() < 10 {
                 shown.push(format!("{run}/{variant}"));
             }
-        } else if n == u8::MAX {
-            problems.push(format!(
-                "run {run} variant {variant}: present 255 or more times"
-            ));
         } else if n > 1 {
-            problems.push(format!("run {run} variant {variant}: present {n} times"));
+            repeated += 1;
+            most = most.max(n);
+            if shown_repeated.len() < 10 {
+                shown_repeated.push(format!("{run}/{variant}"));
+            }
         }
+    }
+    if repeated > 0 {
+        let times = if most == u8::MAX {
+            "255 or more".to_owned()
+        } else {
+            most.to_string()
+        };
+        problems.push(format!(
+            "{repeated} (run/variant) present more than once (up to {times} times), e.g. {}: \
+             merge each run of the sweep once",
+            shown_repeated.join(", ")
+        ));
     }
     if missing > 0 {
         problems.push(format!(
@@ -169,6 +190,31 @@ pub fn check(dirs: &[PathBuf]) -> Result<Shards, MergeError> {
         manifest: m,
         files: shards,
     })
+}
+
+/// The one line that says `dir` (shard `m.shard_index`/`m.shard_count`) does not belong with
+/// the shards `splits` already accepted: a split into a different number of shards, or a shard
+/// given twice (the same folder, or a copy of the same `--shard I/N`).
+fn split_problem(splits: &[(PathBuf, usize, usize)], dir: &Path, m: &Manifest) -> Option<String> {
+    let (i, n) = (m.shard_index, m.shard_count);
+    if let Some((other, oi, on)) = splits.iter().find(|s| s.2 != n) {
+        return Some(format!(
+            "{}: shard {i}/{n}, but {} is shard {oi}/{on}: shards of different N (--shard I/N) \
+             split the runs differently; merge the N shards of one split",
+            dir.display(),
+            other.display()
+        ));
+    }
+    let (other, ..) = splits.iter().find(|s| s.1 == i)?;
+    let what = if other == dir {
+        "the same folder given twice".to_owned()
+    } else {
+        format!("{} is shard {i}/{n} too", other.display())
+    };
+    Some(format!(
+        "{}: shard {i}/{n} given twice ({what}); merge each of the {n} shards once",
+        dir.display()
+    ))
 }
 
 /// One pass over a shard's `runs.csv`: header, rows, order, membership (counted in `seen`).
