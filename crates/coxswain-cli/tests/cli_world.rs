@@ -103,6 +103,53 @@ fn a_mass_matrix_that_is_not_positive_definite_or_not_symmetric_is_refused() {
     );
 }
 
+/// A wrong-shaped matrix is one problem: the diagonal keys it would have set and the "required"
+/// rule of the matrix the file did write are not reported after it.
+#[test]
+fn a_wrong_shaped_matrix_or_a_nan_diagonal_key_is_one_problem() {
+    let identity = "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]";
+    for (text, key, value) in [
+        (
+            format!(
+                "[vessel]\nmodel = \"custom\"\nmass = [[1, 0], [0, 1]]\nlinear_damping = {identity}\n"
+            ),
+            "vessel.mass",
+            "[[1, 0], [0, 1]]",
+        ),
+        (
+            format!("[vessel]\nmodel = \"custom\"\nmass = \"big\"\nlinear_damping = {identity}\n"),
+            "vessel.mass",
+            "\"big\"",
+        ),
+        (
+            format!(
+                "[vessel]\nmodel = \"custom\"\nmass = [[1, 0, 0], [0, 1, 0]]\nlinear_damping = {identity}\n"
+            ),
+            "vessel.mass",
+            "2 rows",
+        ),
+        (
+            format!(
+                "[vessel]\nmodel = \"custom\"\nmass = {identity}\nlinear_damping = [[1, 0, 0], [0, 1, \"x\"], [0, 0, 1]]\n"
+            ),
+            "vessel.linear_damping",
+            "[[1, 0, 0], [0, 1, \"x\"], [0, 0, 1]]",
+        ),
+        ("[vessel]\nm22 = nan\n".to_owned(), "vessel.m22", "nan"),
+        (
+            "vessel = \"v.toml\"\n".to_owned(),
+            "vessel.mass",
+            "[[1, 0], [0, 1]]",
+        ),
+    ] {
+        let vessel_file =
+            format!("model = \"custom\"\nmass = [[1, 0], [0, 1]]\nlinear_damping = {identity}\n");
+        let lines = rejected(&text, &[("v.toml", &vessel_file)]);
+        assert_eq!(lines.len(), 1, "{text}: {lines:#?}");
+        has(&lines, &[&format!("key `{key}` = {value}: ")]);
+    }
+}
+
 #[test]
 fn a_waypoint_route_of_one_point_or_with_repeated_points_is_refused() {
     let lines = rejected(

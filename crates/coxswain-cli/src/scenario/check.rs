@@ -58,6 +58,11 @@ impl Scenario {
         for (section, _, list) in keys::SECTIONS {
             let mut vs = Vec::new();
             for key in *list {
+                // A vessel key never written holds the model's data (or a custom vessel's
+                // placeholder): its rule is the vessel's, not the key's (VesselConfig::given).
+                if *section == "vessel" && !self.vessel.given(key.param.key) {
+                    continue;
+                }
                 key.param.check(self, &mut vs);
             }
             push_all(&mut out, section, vs);

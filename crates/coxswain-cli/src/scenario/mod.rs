@@ -77,7 +77,11 @@ pub fn from_str(
         Ok(checked) if problems.is_empty() => Ok(checked),
         Ok(_) => Err(fail(problems)),
         Err(more) => {
-            problems.extend(more);
+            // A key the first pass refused kept its default: what the second pass says of it
+            // (e.g. a custom vessel's `mass` "required" after a wrong-shaped one) follows
+            // from that one problem.
+            let refused: Vec<String> = problems.iter().map(|p| p.key.clone()).collect();
+            problems.extend(more.into_iter().filter(|p| !refused.contains(&p.key)));
             Err(fail(problems))
         }
     }

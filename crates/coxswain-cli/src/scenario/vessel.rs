@@ -83,6 +83,13 @@ impl VesselConfig {
         }
     }
 
+    /// Whether the file (or a sweep's draw) set the key `key` of `[vessel]`: only those have
+    /// their range rules checked (the others hold the model's data, or for `model = "custom"`
+    /// placeholders that [`VesselConfig::problems`] reports as missing).
+    pub fn given(&self, key: &str) -> bool {
+        self.given.contains(&key)
+    }
+
     /// Sets `vessel.model`: the data become the model's (an unknown name is kept, for the
     /// rules to report).
     pub fn set_model(&mut self, name: String) {
