@@ -12,8 +12,8 @@ use clap::{Parser, Subcommand};
 pub use crate::failure::Failure;
 use crate::rundir::run_command;
 pub use crate::rundir::{claim_out_dir, create_out_dir, run_to_dir, run_to_dir_with, with_scheme};
-use crate::scenario::{self, controllers};
-use crate::{say, signals, warn_line};
+use crate::scenario::controllers;
+use crate::{signals, warn_line};
 
 /// Simulate, compare and reproduce trajectory-tracking controllers for underactuated marine
 /// surface vessels (FT-ORDCL, FT-NN, PID and your own).
@@ -47,10 +47,14 @@ pub enum Command {
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         log_every: u64,
     },
-    /// Check scenario files (and tune files: those with `train_runs`) without running them;
-    /// print every problem.
+    /// Check files without running them: scenarios, sweep, tune, controller and vessel files,
+    /// told apart by their top-level keys (first match: `train_runs` a tune file, `base` a
+    /// sweep file, `scheme` a controller file, `model`, `mass` or `linear_damping` a vessel
+    /// file, otherwise a scenario); each validated as its command reads it (a controller or
+    /// vessel file in the default scenario). Prints one ok line per good file, with its kind,
+    /// and every problem of the others (exit code 2).
     Check {
-        /// The scenario files.
+        /// The files.
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
@@ -109,39 +113,7 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             out,
             log_every,
         } => run_command(&scenario, controller.as_deref(), &out, log_every as usize),
-        Command::Check { scenarios } => {
-            let mut problems = Vec::new();
-            for path in &scenarios {
-                if crate::tune::file::is_tune_file(path) {
-                    match crate::tune::Tune::load(path) {
-                        Ok(t) => say!(
-                            "{}: ok (tune {}, {} parameters, {} evaluations x {} training runs)",
-                            path.display(),
-                            t.name,
-                            t.params.len(),
-                            t.budget,
-                            t.train_runs()
-                        ),
-                        Err(e) => problems.push(e.to_string()),
-                    }
-                    continue;
-                }
-                match scenario::load(path) {
-                    Ok(s) => say!(
-                        "{}: ok ({}, {} steps)",
-                        path.display(),
-                        s.name,
-                        s.sim_config().steps
-                    ),
-                    Err(e) => problems.push(e.to_string()),
-                }
-            }
-            if problems.is_empty() {
-                Ok(ExitCode::SUCCESS)
-            } else {
-                Err(Failure::input(problems.join("\n")))
-            }
-        }
+        Command::Check { scenarios } => crate::check::check_command(&scenarios),
         Command::Compare(args) => crate::compare::compare_command(&args),
         Command::Reproduce { out, figures } => {
             crate::reproduce::reproduce(&out, figures.figure_width)

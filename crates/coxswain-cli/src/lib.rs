@@ -3,6 +3,7 @@
 //! writes and draws.
 
 pub mod assemble;
+pub mod check;
 pub mod cli;
 pub mod compare;
 pub mod failure;

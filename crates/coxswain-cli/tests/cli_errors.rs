@@ -581,6 +581,83 @@ fn check_reports_every_file_and_exits_2() {
     assert_eq!(o.status.code(), Some(0));
 }
 
+/// `check` tells every kind of file apart by its keys and validates it as its command would:
+/// one ok line per good file, naming its kind; every problem of the bad ones, under their own
+/// keys (exit code 2).
+#[test]
+fn check_tells_every_file_kind_apart() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let good = [
+        ("scenarios/case1.toml", "ok (case1, 30000 steps)"),
+        (
+            "sweeps/ablation.toml",
+            "ok (sweep file ablation, 200 runs x 4 variants of ",
+        ),
+        (
+            "tune/pid-realistic.toml",
+            "ok (tune file pid-realistic, 4 parameters, ",
+        ),
+        (
+            "scenarios/controllers/cs2-pid.toml",
+            "ok (controller file, scheme pid, checked on <the default scenario>)",
+        ),
+        (
+            "vessels/cybership2.toml",
+            "ok (vessel file, model custom, M11 = 25.8 kg, M22 = 33.8 kg, M33 = 2.76 kg·m²)",
+        ),
+    ];
+    let o = Command::new(BIN)
+        .arg("check")
+        .args(good.iter().map(|(f, _)| repo.join(f)))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(stdout.lines().count(), good.len(), "{stdout}");
+    for ((file, ok), line) in good.iter().zip(stdout.lines()) {
+        assert!(
+            line.starts_with(&format!("{}: {ok}", repo.join(file).display())),
+            "{line}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let controller = write("ctl.toml", "scheme = \"pid\"\nk_pu = -1\n");
+    let vessel = write(
+        "ves.toml",
+        "model = \"custom\"\nmass = [[1, 0], [0, 1]]\nlinear_damping = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n",
+    );
+    let sweep = write("sw.toml", "base = \"ves.toml\"\nruns = 0\n");
+    let o = Command::new(BIN)
+        .arg("check")
+        .args([&controller, &vessel, &sweep])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    for wanted in [
+        format!(
+            "error: {}: key `k_pu` = -1: must be finite and >= 0",
+            controller.display()
+        ),
+        format!(
+            "error: {}: key `mass` = [[1, 0], [0, 1]]: must be an array of rows of 3 numbers each",
+            vessel.display()
+        ),
+        format!("error: {}: key `runs` = 0: must be >= 1", sweep.display()),
+    ] {
+        assert!(
+            err.lines().any(|l| l.starts_with(&wanted)),
+            "{wanted} in {err}"
+        );
+    }
+    assert!(o.stdout.is_empty(), "no ok line for a bad file");
+}
+
 #[test]
 fn out_that_is_a_file_is_bad_input() {
     let case = Case::new("duration = 0.1\n");

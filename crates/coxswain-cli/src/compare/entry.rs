@@ -74,6 +74,14 @@ impl Entry {
         Ok(Self::with_scenario(name, s))
     }
 
+    /// The registered scheme the entry runs (`None` for a caller's controller).
+    pub fn scheme_name(&self) -> Option<&'static str> {
+        match &self.source {
+            Source::Scenario(s) => Some(s.controller.kind().scheme),
+            Source::Custom { .. } => None,
+        }
+    }
+
     /// `scenario` run with its own controller, labelled `label` (for a scenario whose
     /// `[controller]` the caller changed and checked).
     pub fn with_scenario(label: impl Into<String>, scenario: CheckedScenario) -> Self {
