@@ -31,7 +31,8 @@ pub enum Naming {
         velocity_number: u32,
     },
     /// Stems `paths`, `errors`, `D_u`, `D_r`, `weights`, `inputs`, `velocities`, numbered 1–7
-    /// in that order, with titles that start with `subject` if given (e.g. a scenario name).
+    /// in that order, with titles that start with `subject` if given (e.g. a scenario name;
+    /// a long one shortened as messages quote a long key, `problem::shorten`).
     Plain {
         /// What the runs have in common, shown before each title.
         subject: Option<String>,
@@ -222,7 +223,11 @@ impl Naming {
             Naming::Paper { case, .. } => format!("Case {case}: {}", kind.title()),
             Naming::Plain {
                 subject: Some(subject),
-            } => format!("{subject}: {}", kind.title()),
+            } => format!(
+                "{}: {}",
+                crate::scenario::problem::shorten(subject),
+                kind.title()
+            ),
             Naming::Plain { subject: None } => {
                 let t = kind.title();
                 let mut chars = t.chars();

@@ -500,6 +500,51 @@ fn a_figure_without_its_signals_is_not_written() {
     assert!(!errors.caption.contains("Not shown"));
 }
 
+/// A 10,000-character scenario name is shortened in the titles as messages shorten a long key:
+/// its first 40 and last 16 characters around `…`, and its length.
+#[test]
+fn a_long_subject_is_shortened_in_the_titles() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = synthetic_trace("ft-ordcl", 1e-3, 2001);
+    let runs = [FigureRun {
+        label: "FT-ORDCL",
+        trace: &trace,
+    }];
+    let name = format!("{}{}", "a".repeat(5000), "b".repeat(5000));
+    let figs = render_runs(
+        &runs,
+        dir.path(),
+        &Naming::Plain {
+            subject: Some(name),
+        },
+    )
+    .unwrap();
+    let short = format!("{}…{} (10000 characters)", "a".repeat(40), "b".repeat(16));
+    for fig in &figs {
+        assert!(
+            fig.title.starts_with(&format!("{short}: ")),
+            "{}",
+            fig.title
+        );
+        let svg = std::fs::read_to_string(&fig.svg_path).unwrap();
+        assert!(
+            !svg.contains(&"a".repeat(41)),
+            "{}: the name is not drawn whole",
+            fig.stem
+        );
+    }
+    // A name of 64 characters or fewer stays whole.
+    let figs = render_runs(
+        &runs,
+        &dir.path().join("short"),
+        &Naming::Plain {
+            subject: Some("c".repeat(64)),
+        },
+    )
+    .unwrap();
+    assert!(figs[0].title.starts_with(&format!("{}: ", "c".repeat(64))));
+}
+
 #[test]
 fn no_runs_is_an_error() {
     let dir = tempfile::tempdir().unwrap();
