@@ -357,6 +357,12 @@ fn run_one(
         options.log_every,
         (collector, Tick(progress)),
     )?;
+    if let Some(a) = &p.scenario.actuator {
+        trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
+    }
+    if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
+        trace.set_failed_at(t);
+    }
     Ok(ComparedRun {
         label: p.label,
         scenario: p.scenario,

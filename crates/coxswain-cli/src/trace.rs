@@ -14,6 +14,10 @@ pub struct Trace {
     pub controller: String,
     names: Vec<&'static str>,
     columns: Vec<Vec<f64>>,
+    /// The actuator's limits `[(τ_u min, τ_u max), (τ_r min, τ_r max)]`, when the run had one.
+    input_limits: Option<[(f64, f64); 2]>,
+    /// The time of the last good step of a run that failed.
+    failed_at: Option<f64>,
 }
 
 impl Trace {
@@ -29,7 +33,31 @@ impl Trace {
             controller: controller.into(),
             columns: vec![Vec::new(); names.len()],
             names,
+            input_limits: None,
+            failed_at: None,
         }
+    }
+
+    /// Records the actuator's limits `[(τ_u min, τ_u max), (τ_r min, τ_r max)]` (WORLD §3),
+    /// which the figures draw beside the applied input.
+    pub fn set_input_limits(&mut self, limits: [(f64, f64); 2]) {
+        self.input_limits = Some(limits);
+    }
+
+    /// The actuator's limits, if recorded.
+    pub fn input_limits(&self) -> Option<[(f64, f64); 2]> {
+        self.input_limits
+    }
+
+    /// Records that the run failed after its step at time `t` (its last good one), which the
+    /// figures mark.
+    pub fn set_failed_at(&mut self, t: f64) {
+        self.failed_at = Some(t);
+    }
+
+    /// The time of a failed run's last good step.
+    pub fn failed_at(&self) -> Option<f64> {
+        self.failed_at
     }
 
     /// An empty trace with the columns of `schema`.

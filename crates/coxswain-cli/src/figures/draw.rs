@@ -116,6 +116,13 @@ pub(crate) enum Mark {
         x: f64,
         y: f64,
     },
+    /// Where a failed run failed: a cross in its colour on its last point (kept inside the
+    /// plot when that point is off scale).
+    Cross {
+        x: f64,
+        y: f64,
+        color: Rgb,
+    },
     /// A label for the point (x, y), drawn beside it where it touches nothing else.
     Label {
         x: f64,
@@ -535,6 +542,16 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
                 obstacles
                     .boxes
                     .push((px - 4.0, py - 4.0, px + 4.0, py + 4.0));
+            }
+            Mark::Cross { x, y, color } => {
+                let r = 6.0;
+                let (px, py) = frame.point((*x, *y));
+                let px = px.clamp(plot.left + r, plot.right - r);
+                let py = py.clamp(plot.top + r, plot.bottom - r);
+                let stroke = Stroke::solid(*color, 3.0);
+                scene.line(px - r, py - r, px + r, py + r, &stroke);
+                scene.line(px - r, py + r, px + r, py - r, &stroke);
+                obstacles.boxes.push((px - r, py - r, px + r, py + r));
             }
             Mark::Label { .. } => {}
         }

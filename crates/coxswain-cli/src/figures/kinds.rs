@@ -7,8 +7,8 @@ use super::draw::{
 };
 use super::numbers::{mean, peak, per_run, rms_difference};
 use super::panels::{
-    OUTLINE_TIMES, estimate_panel, log_panel, paths_panel, reference_stroke, time_panel,
-    zoom_caption,
+    OUTLINE_TIMES, estimate_panel, input_panel, log_panel, paths_panel, reference_stroke,
+    time_panel, zoom_caption,
 };
 use super::scene::Markup;
 use super::scene::UNITS_PER_PX;
@@ -504,6 +504,20 @@ pub(crate) fn build(
             ) {
                 caption.push_str(&format!(" Peak |τ_u|: {u}; peak |τ_r|: {r}."));
             }
+            if runs.runs.iter().any(|r| r.get("tau_u_applied").is_some()) {
+                caption.push_str(
+                    " Light thin curves: the input the actuator applied (WORLD §3: saturated, \
+                     rate-limited), beneath the command; dashed black: the actuator's limits.",
+                );
+                extras.push(LegendEntry {
+                    label: "applied (light)".to_owned(),
+                    markup: Markup::Plain,
+                    symbol: Symbol::Line(super::scene::Stroke::solid(
+                        super::scene::Rgb::hex(0x999999),
+                        1.0,
+                    )),
+                });
+            }
             if paper {
                 caption.push_str(
                     " Look for: both inputs stay bounded and are of similar size for the two \
@@ -511,33 +525,33 @@ pub(crate) fn build(
                 );
             }
             let panels = vec![
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_u",
+                    ("tau_u", "tau_u_applied", 0),
                     full,
                     left,
                     "(a) τ_u, whole run".into(),
                     "τ_u [N]",
                 ),
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_u",
+                    ("tau_u", "tau_u_applied", 0),
                     zoom,
                     right,
                     zoom_caption('b', "τ_u", zoom),
                     "τ_u [N]",
                 ),
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_r",
+                    ("tau_r", "tau_r_applied", 1),
                     full,
                     left,
                     "(c) τ_r, whole run".into(),
                     "τ_r [N·m]",
                 ),
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_r",
+                    ("tau_r", "tau_r_applied", 1),
                     zoom,
                     right,
                     zoom_caption('d', "τ_r", zoom),
@@ -672,6 +686,21 @@ pub(crate) fn build(
         caption.push_str(&format!(
             " Not shown: {} (the run does not record these signals).",
             join_labels(&absent)
+        ));
+    }
+    let failed: Vec<String> = runs
+        .runs
+        .iter()
+        .filter_map(|r| {
+            let t = r.trace.failed_at()?;
+            Some(format!("{} failed after t = {t:.3} s", r.label))
+        })
+        .collect();
+    if !failed.is_empty() {
+        caption.push_str(&format!(
+            " ×: where {} (its last good step); a run that diverged does not set the axes, \
+             its values beyond them are marked off scale.",
+            join_labels(&failed.iter().map(String::as_str).collect::<Vec<_>>())
         ));
     }
     let mut legend: Vec<LegendEntry> = runs

@@ -30,6 +30,8 @@ pub mod size;
 #[cfg(test)]
 pub(crate) mod layout_tests;
 #[cfg(test)]
+mod run_state_tests;
+#[cfg(test)]
 pub(crate) mod tests;
 
 use std::path::{Path, PathBuf};

@@ -83,7 +83,45 @@ fn overflows(series: &[Series], axis: &Axis) -> Vec<Overflow> {
     out
 }
 
-/// A panel of one column against time over `window`, every run that has it, linear scale.
+/// How many times the span of the runs that completed a failed run's range may be before the
+/// axis leaves the failed run out: four, so that a diverging run never squeezes the others
+/// into less than a quarter of the panel (its excursions are marked off scale instead).
+const DIVERGING: f64 = 4.0;
+
+/// The y axis of a panel: from every sample (`done`: of the runs that completed, `failed`: of
+/// those that failed), or from the completed runs' alone when the failed ones' would make
+/// the range more than [`DIVERGING`] times as wide.
+fn axis_of(done: &[Vec<(f64, f64)>], failed: &[Vec<(f64, f64)>], label: &str) -> Axis {
+    let all = robust_axis(done.iter().chain(failed), label);
+    if done.is_empty() || failed.is_empty() {
+        return all;
+    }
+    let kept = robust_axis(done, label);
+    if all.hi - all.lo > DIVERGING * (kept.hi - kept.lo) {
+        kept
+    } else {
+        all
+    }
+}
+
+/// The mark of where a failed run failed: its last sample in `pieces` (within the window),
+/// if the window holds the time of its last good step.
+fn failure_mark(run: &Run<'_>, pieces: &[Vec<(f64, f64)>], window: (f64, f64)) -> Option<Mark> {
+    let t = run.trace.failed_at()?;
+    if t < window.0 || t > window.1 {
+        return None;
+    }
+    let &(x, y) = pieces.last()?.last()?;
+    Some(Mark::Cross {
+        x,
+        y,
+        color: run.stroke.color,
+    })
+}
+
+/// A panel of one column against time over `window`, every run that has it, linear scale; a
+/// failed run is marked where it failed and does not set the axis when it diverged
+/// ([`DIVERGING`]).
 pub(crate) fn time_panel(
     runs: &Runs<'_>,
     column: &str,
@@ -92,29 +130,80 @@ pub(crate) fn time_panel(
     caption: String,
     y_label: &str,
 ) -> Panel {
-    let mut raw = Vec::new();
+    let (mut done, mut failed) = (Vec::new(), Vec::new());
     let mut series = Vec::new();
     let mut missing = Vec::new();
+    let mut marks = Vec::new();
     for run in runs.drawing_order() {
         match time_series(run, column, window, columns) {
             Some((r, s)) => {
-                raw.extend(r);
+                if run.trace.failed_at().is_some() {
+                    marks.extend(failure_mark(run, &r, window));
+                    failed.extend(r);
+                } else {
+                    done.extend(r);
+                }
                 series.push(s);
             }
             None => missing.insert(0, run.label.to_owned()),
         }
     }
-    let y = robust_axis(&raw, y_label);
+    let y = axis_of(&done, &failed, y_label);
     Panel {
         caption,
         x: Axis::linear(window.0, window.1, 6.0, "t [s]"),
         overflow: overflows(&series, &y),
         y,
         series,
-        marks: Vec::new(),
+        marks,
         equal_aspect: false,
         missing,
     }
+}
+
+/// [`time_panel`] of a commanded input (`command`), with the input the actuator applied
+/// (`applied`, WORLD §3) of every run that has it as a thin light curve of the run's colour
+/// beneath, and the actuator's limits `limits` (`Trace::input_limits`, 0: τ_u, 1: τ_r) that
+/// lie on the axis as dashed lines.
+pub(crate) fn input_panel(
+    runs: &Runs<'_>,
+    (command, applied, limits): (&str, &str, usize),
+    window: (f64, f64),
+    columns: usize,
+    caption: String,
+    y_label: &str,
+) -> Panel {
+    let mut panel = time_panel(runs, command, window, columns, caption, y_label);
+    let mut under = Vec::new();
+    for run in runs.drawing_order() {
+        if let Some((_, mut s)) = time_series(run, applied, window, columns) {
+            s.stroke = Stroke::solid(run.stroke.color.tint(0.5), 1.0);
+            under.push(s);
+        }
+    }
+    if under.is_empty() {
+        return panel;
+    }
+    let bounds = runs
+        .runs
+        .iter()
+        .find_map(|r| r.trace.input_limits())
+        .map(|l| l[limits]);
+    if let Some((lo, hi)) = bounds {
+        for v in [lo, hi] {
+            if v.is_finite() && v >= panel.y.lo && v <= panel.y.hi {
+                under.push(Series {
+                    segments: vec![vec![(window.0, v), (window.1, v)]],
+                    stroke: reference_stroke(),
+                    class: REFERENCE,
+                });
+            }
+        }
+    }
+    under.append(&mut panel.series);
+    panel.series = under;
+    panel.overflow = overflows(&panel.series, &panel.y);
+    panel
 }
 
 /// A panel of log10 |values| against time over `window`. `values(run)` gives the quantity per
@@ -218,14 +307,26 @@ pub(crate) fn estimate_panel(
         .iter()
         .map(|s| decimate_min_max(s, window.0, window.1, columns))
         .collect();
-    // The axis of the estimates and the true value together, from every logged sample.
-    let mut raw = truth_raw;
+    // The axis of the estimates and the true value together, from every logged sample (a
+    // diverging failed run's left out, as in `time_panel`).
+    let (mut done, mut failed) = (Vec::new(), Vec::new());
+    let bucket = |r: &Run<'_>| r.trace.failed_at().is_some();
+    if bucket(run) {
+        failed.extend(truth_raw);
+    } else {
+        done.extend(truth_raw);
+    }
     for run in runs.drawing_order() {
         if let (Some(t), Some(y)) = (run.get("t"), run.get(estimate)) {
-            raw.extend(windowed(t, y, window, |v| v));
+            let pieces = windowed(t, y, window, |v| v);
+            if bucket(run) {
+                failed.extend(pieces);
+            } else {
+                done.extend(pieces);
+            }
         }
     }
-    panel.y = robust_axis(&raw, y_label);
+    panel.y = axis_of(&done, &failed, y_label);
     panel.series.push(Series {
         segments,
         stroke: reference_stroke(),
@@ -331,6 +432,17 @@ pub(crate) fn paths_panel(runs: &Runs<'_>) -> (Panel, f64) {
                     text: format!("t = {t:.0} s"),
                 });
             }
+        }
+    }
+    for (run, segments) in &paths {
+        if run.trace.failed_at().is_some()
+            && let Some(&(x, y)) = segments.last().and_then(|s| s.last())
+        {
+            marks.push(Mark::Cross {
+                x,
+                y,
+                color: run.stroke.color,
+            });
         }
     }
     // Room for the labels outside the curves.
