@@ -263,8 +263,8 @@ pub fn compare(
     if !reached {
         let window = &scenario.metrics;
         figure_notes.push(format!(
-            "Not drawn: {} (figures of the steady-state window, the last {} s): every run \
-             failed before it began at t = {} s.",
+            "{}: the whole run only, without the panels of the steady-state window (the last \
+             {} s): every run failed before it began at t = {} s.",
             steady_window_stems(&naming).join(", "),
             window.steady_window,
             (scenario.duration - window.steady_window).max(0.0)

@@ -279,11 +279,11 @@ fn a_failed_run_keeps_its_files_and_exits_with_1() {
     assert!(html.contains("data-status=\"failed\""));
     // The PID run completed: the figures of the steady-state window are drawn.
     assert!(out.join("figures/errors.svg").is_file());
-    assert!(!html.contains("Not drawn"));
+    assert!(!html.contains("without the panels of the steady-state window"));
 }
 
 #[test]
-fn runs_failing_before_the_steady_window_get_no_steady_state_figures() {
+fn runs_failing_before_the_steady_window_get_no_steady_state_panels() {
     let dir = tempfile::tempdir().unwrap();
     // 30 s with a 10 s steady-state window, which begins at t = 20 s; |u| passes the 0.5 m/s
     // bound within the first seconds (cli_faults' divergence test), long before it.
@@ -314,11 +314,19 @@ fn runs_failing_before_the_steady_window_get_no_steady_state_figures() {
     for stem in ["paths", "weights"] {
         assert!(figures.join(format!("{stem}.svg")).is_file(), "{stem}");
     }
+    // The figures of the steady-state window keep their whole-run panels only.
     for stem in ["errors", "D_u", "D_r", "inputs", "velocities"] {
-        assert!(!figures.join(format!("{stem}.svg")).exists(), "{stem}");
+        let svg = std::fs::read_to_string(figures.join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.contains("whole run"), "{stem}");
+        // A panel of the last seconds is titled "…, last N s (t = A–B s)".
+        assert!(
+            !svg.contains(" s (t = "),
+            "{stem} has no panel of the last seconds"
+        );
     }
-    let note = "Not drawn: errors, D_u, D_r, inputs, velocities (figures of the steady-state \
-                window, the last 10 s): every run failed before it began at t = 20 s.";
+    let note = "errors, D_u, D_r, inputs, velocities: the whole run only, without the panels of \
+                the steady-state window (the last 10 s): every run failed before it began at t \
+                = 20 s.";
     assert!(
         stderr(&o).contains(&format!("note: {note}")),
         "{}",

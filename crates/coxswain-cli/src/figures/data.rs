@@ -73,6 +73,9 @@ pub(crate) struct Runs<'a> {
     pub runs: Vec<Run<'a>>,
     pub t0: f64,
     pub t1: f64,
+    /// Whether a run reached the steady-state window (otherwise the figures leave out their
+    /// panels of the last part of the run).
+    pub steady: bool,
 }
 
 /// The length of the zoomed window at the end of the run (s).
@@ -101,7 +104,12 @@ impl<'a> Runs<'a> {
         } else if t1 <= t0 {
             t1 = t0 + 1.0;
         }
-        Self { runs, t0, t1 }
+        Self {
+            runs,
+            t0,
+            t1,
+            steady: true,
+        }
     }
 
     /// The runs in drawing order: the last first, so that the first lies on top.

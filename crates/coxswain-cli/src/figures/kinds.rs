@@ -260,6 +260,25 @@ fn join_labels(labels: &[&str]) -> String {
     }
 }
 
+/// Keeps the panels of the whole run of a figure laid out in `rows` rows of `columns`: the
+/// left column of a figure of two, the top panel of one of a column (D_u, D_r), lettered
+/// again (a), (b), …; the figure's rows and columns after.
+fn whole_run_only(panels: &mut Vec<Panel>, rows: usize, columns: usize) -> (usize, Vec<f64>) {
+    let kept: Vec<Panel> = std::mem::take(panels)
+        .into_iter()
+        .step_by(columns.max(1))
+        .take(if columns == 1 { 1 } else { rows })
+        .collect();
+    *panels = kept;
+    for (panel, letter) in panels.iter_mut().zip('a'..='z') {
+        if panel.caption.starts_with('(') && panel.caption[1..].chars().nth(1) == Some(')') {
+            let rest = &panel.caption[panel.caption.char_indices().nth(3).map_or(0, |(i, _)| i)..];
+            panel.caption = format!("({letter}){rest}");
+        }
+    }
+    (panels.len(), vec![1.0])
+}
+
 /// Builds the figure of `kind`, or `None` if no run has any of its signals.
 pub(crate) fn build(
     kind: Kind,
@@ -722,6 +741,14 @@ pub(crate) fn build(
         kind.columns(),
         "Kind::columns lists {kind:?}'s columns"
     );
+    let (mut rows, mut col_fracs) = (rows, col_fracs);
+    if !runs.steady && kind.plots_steady_window() {
+        (rows, col_fracs) = whole_run_only(&mut panels, rows, col_fracs.len());
+        caption.push_str(&format!(
+            " Without the panels of the last {zoom_len}: every run failed before the \
+             steady-state window began."
+        ));
+    }
     let title = naming.title(kind);
     Some(Figure {
         stem: naming.stem(kind),

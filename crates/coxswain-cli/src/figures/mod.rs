@@ -138,10 +138,11 @@ pub fn steady_window_stems(naming: &Naming) -> Vec<String> {
         .collect()
 }
 
-/// [`render_runs_at`], leaving out the figures of [`steady_window_stems`] unless
-/// `steady_window_reached`: the runs of a comparison that all failed before the steady-state
-/// window began have no steady state to show, and a panel of their last seconds titled as one
-/// would mislead.
+/// [`render_runs_at`], the figures of [`steady_window_stems`] drawn without their panels of
+/// the steady-state window unless `steady_window_reached`: the runs of a comparison that all
+/// failed before the steady-state window began have no steady state to show, and a panel of
+/// their last seconds titled as one would mislead. Those figures keep their whole-run panels
+/// (the inputs of a saturated run that failed, its errors), in one column.
 pub fn render_runs_steady(
     runs: &[FigureRun<'_>],
     dir: &Path,
@@ -154,10 +155,10 @@ pub fn render_runs_steady(
     }
     std::fs::create_dir_all(dir)
         .with_context(|| format!("creating the figures folder {}", dir.display()))?;
-    let data = data::Runs::new(runs);
+    let mut data = data::Runs::new(runs);
+    data.steady = steady_window_reached;
     let written: Vec<Option<FigureInfo>> = kinds::KINDS
         .par_iter()
-        .filter(|kind| steady_window_reached || !kind.plots_steady_window())
         .map(|&kind| {
             let Some(figure) = kinds::build(kind, &data, naming, width) else {
                 return Ok(None);

@@ -175,10 +175,12 @@ pub(crate) fn input_panel(
 ) -> Panel {
     let mut panel = time_panel(runs, command, window, columns, caption, y_label);
     let mut under = Vec::new();
+    let mut inner = Vec::new();
     for run in runs.drawing_order() {
-        if let Some((_, mut s)) = time_series(run, applied, window, columns) {
-            s.stroke = Stroke::solid(run.stroke.color.tint(0.5), 1.0);
+        if let Some((raw, mut s)) = time_series(run, applied, window, columns) {
+            s.stroke = Stroke::solid(run.stroke.color.tint(0.4), 1.5);
             under.push(s);
+            inner.extend(raw);
         }
     }
     if under.is_empty() {
@@ -189,6 +191,22 @@ pub(crate) fn input_panel(
         .iter()
         .find_map(|r| r.trace.input_limits())
         .map(|l| l[limits]);
+    // A command that ran away far beyond what the actuator can apply (every run diverging
+    // with its inputs saturated) does not set the axis either: the applied inputs and the
+    // limits do, the command's excursions marked off scale.
+    if let Some((lo, hi)) = bounds {
+        inner.push(
+            [lo, hi]
+                .into_iter()
+                .filter(|v| v.is_finite())
+                .map(|v| (window.0, v))
+                .collect(),
+        );
+    }
+    let applied_axis = robust_axis(&inner, y_label);
+    if panel.y.hi - panel.y.lo > DIVERGING * (applied_axis.hi - applied_axis.lo) {
+        panel.y = applied_axis;
+    }
     if let Some((lo, hi)) = bounds {
         for v in [lo, hi] {
             if v.is_finite() && v >= panel.y.lo && v <= panel.y.hi {

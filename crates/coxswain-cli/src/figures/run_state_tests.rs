@@ -197,6 +197,28 @@ fn the_applied_input_is_drawn_beside_the_command_with_the_limits() {
     );
     assert!(figure.caption.contains("the input the actuator applied"));
     assert!(figure.legend.iter().any(|e| e.label == "applied (light)"));
+    // Commands that ran away a thousandfold beyond the limits: the axis is the applied
+    // input's and the limits', the commands marked off scale.
+    let mut runaway = reshaped(&saturated, 3001, &[], "tau_u", |_| 1e3, |_, _, _| 0.0);
+    runaway.set_input_limits([(-lu, lu), (-lr, lr)]);
+    let runs = [FigureRun {
+        label: "PID",
+        trace: &runaway,
+    }];
+    let figure = build(
+        Kind::Inputs,
+        &Runs::new(&runs),
+        &Naming::Plain { subject: None },
+        None,
+    )
+    .unwrap();
+    let whole = &figure.panels[0];
+    assert!(
+        whole.y.lo < -lu && whole.y.lo > -2.0 * lu,
+        "{:?}",
+        (whole.y.lo, whole.y.hi)
+    );
+    assert!(!whole.overflow.is_empty());
     // Without the applied columns (no actuator) the panel is the command alone.
     let runs = [FigureRun {
         label: "PID",
