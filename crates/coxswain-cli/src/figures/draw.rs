@@ -434,16 +434,17 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
         bottom: cell.bottom - X_LABEL_AREA - PLOT_MARGIN_BOTTOM,
     };
     if !panel.caption.is_empty() {
+        // A panel's title ends where its plot does, clear of the figure's right edge.
         let caption = fit(
             &panel.caption,
             &style(CAPTION_FONT).anchor(Anchor::Middle),
-            cell.right - cell.left - 2.0 * TEXT_MARGIN,
+            plot.right - cell.left - TEXT_MARGIN,
             2,
             0.7,
         );
         let half = widest(&caption) / 2.0;
         let centre = ((plot.left + plot.right) / 2.0)
-            .min(cell.right - TEXT_MARGIN - half)
+            .min(plot.right - half)
             .max(cell.left + TEXT_MARGIN + half);
         let first = cell.top + 6.0 + cap_height(caption.style.size);
         for (i, line) in caption.lines.iter().enumerate() {

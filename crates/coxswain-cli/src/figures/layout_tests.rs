@@ -101,6 +101,27 @@ fn check_time_labels_clear_the_paths(scene: &Scene, what: &str, all: bool) {
     }
 }
 
+/// Every panel title ("(b) |z_e|, log scale, …") ends by the right edge of its plot, which
+/// lies 20 units inside its panel (PLOT_MARGIN_RIGHT), so that no title touches the figure's
+/// right edge.
+fn check_panel_titles_end_with_their_plots(scene: &Scene, what: &str) {
+    let regions = scene.regions();
+    for b in scene.text_boxes() {
+        let t: Vec<char> = b.text.chars().take(3).collect();
+        let titled = matches!(t[..], ['(', c, ')'] if c.is_ascii_lowercase());
+        let Some(i) = b.region.filter(|_| titled) else {
+            continue;
+        };
+        let plot_right = regions[i].2 - 20.0;
+        assert!(
+            b.right <= plot_right + 0.5,
+            "{what}: {:?} ends at {:.1}, past its plot's right edge {plot_right:.1}",
+            b.text,
+            b.right
+        );
+    }
+}
+
 fn check_all(runs: &[FigureRun<'_>], naming: &Naming, name: &str) {
     let data = Runs::new(runs);
     for width in widths() {
@@ -111,6 +132,7 @@ fn check_all(runs: &[FigureRun<'_>], naming: &Naming, name: &str) {
             let what = format!("{name} {} at {width:?}", fig.stem);
             let scene = draw_scene(&fig);
             check_scene(&scene, &what);
+            check_panel_titles_end_with_their_plots(&scene, &what);
             if kind == Kind::Paths {
                 let wide = width.is_none_or(|w| w.inches() >= 3.5);
                 check_time_labels_clear_the_paths(&scene, &what, wide);
