@@ -11,21 +11,18 @@ mod entry;
 pub mod report;
 pub mod table;
 
-use std::io::IsTerminal;
-use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
 use coxswain::control::Controller;
-use coxswain::sim::{StepObserver, StepRecord};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
+use crate::progress::Progress;
 use crate::rundir::{claim_out_dir, create_out_dir, kept_rows, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario};
@@ -99,8 +96,9 @@ pub struct CompareOptions {
     pub summary_files: bool,
     /// The scenario file, shown in the report.
     pub source: Option<ScenarioSource>,
-    /// A progress bar to advance by the runs' steps (hidden when `None`).
-    pub progress: Option<ProgressBar>,
+    /// The progress to advance by the runs' steps, the figures and the report ([`work`];
+    /// hidden when `None`).
+    pub progress: Option<Progress>,
     /// The figures' width (`None`: each its default, 3.5 or 7 in).
     pub figure_width: Option<FigureWidth>,
 }
@@ -175,30 +173,16 @@ struct Prepared {
     custom: bool,
 }
 
-/// Advances a progress bar every 1000 steps.
-struct Tick<'a>(&'a ProgressBar);
-
-impl StepObserver for Tick<'_> {
-    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if record.k.is_multiple_of(1000) {
-            self.0.inc(1000);
+/// The work units of a comparison of `runs` runs of `steps` steps, its figures and, with
+/// `report`, its report ([`Progress`]).
+pub fn work(runs: usize, steps: usize, report: bool) -> u64 {
+    runs as u64 * (steps as u64 + 1)
+        + crate::figures::figure_kinds() as u64 * crate::progress::FIGURE_WORK
+        + if report {
+            crate::progress::REPORT_WORK
+        } else {
+            0
         }
-        ControlFlow::Continue(())
-    }
-}
-
-/// A progress bar of `total` steps on stderr when it is a terminal, otherwise hidden.
-pub fn progress_bar(total: u64) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% eta {eta}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    bar
 }
 
 /// Runs `scenario` under every entry, in parallel, into `out`: `OUT/<prefix><label>/` with
@@ -233,7 +217,7 @@ pub fn compare(
     }
     create_out_dir(out)?;
     let started = Instant::now();
-    let progress = options.progress.clone().unwrap_or_else(ProgressBar::hidden);
+    let progress = options.progress.clone().unwrap_or_else(Progress::hidden);
     let runs: Vec<Result<ComparedRun, Failure>> = prepared
         .into_par_iter()
         .map(|p| run_one(p, out, options, &progress))
@@ -276,6 +260,7 @@ pub fn compare(
         &naming,
         options.figure_width,
         reached,
+        &|| progress.inc(crate::progress::FIGURE_WORK),
     )
     .context("cannot render the figures")
     .map_err(Failure::runtime)?;
@@ -301,6 +286,7 @@ pub fn compare(
         )
         .context("cannot write report.html")
         .map_err(Failure::runtime)?;
+        progress.inc(crate::progress::REPORT_WORK);
     }
     Ok(comparison)
 }
@@ -341,7 +327,7 @@ fn run_one(
     mut p: Prepared,
     out: &Path,
     options: &CompareOptions,
-    progress: &ProgressBar,
+    progress: &Progress,
 ) -> Result<ComparedRun, Failure> {
     let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
     create_out_dir(&dir)?;
@@ -355,7 +341,7 @@ fn run_one(
         name,
         &dir,
         options.log_every,
-        (collector, Tick(progress)),
+        (collector, progress.steps()),
     )?;
     if let Some(a) = &p.scenario.actuator {
         trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
@@ -428,8 +414,8 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         return Err(Failure::input(problems.join("\n")));
     }
     let _lock = claim_out_dir(&args.out, "--out")?;
-    let total: u64 = entries.len() as u64 * (scenario.sim_config().steps as u64 + 1);
-    let bar = progress_bar(total);
+    let total = work(entries.len(), scenario.sim_config().steps, true);
+    let bar = Progress::new("compare", total, "");
     let options = CompareOptions {
         log_every: args.log_every as usize,
         source: text.map(|text| ScenarioSource {
@@ -441,7 +427,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         ..CompareOptions::default()
     };
     let result = compare(&scenario, entries, &args.out, &options);
-    bar.finish_and_clear();
+    bar.finish();
     let c = result?;
     say!("{}", c.table().markdown());
     let failed: Vec<&ComparedRun> = c.failed().collect();

@@ -10,6 +10,7 @@ pub mod failure;
 pub mod figures;
 pub mod lock;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod reproduce;
 pub mod rundir;

@@ -307,11 +307,13 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
         cases.push((case, s, entries));
     }
     let _lock = claim_out_dir(out, "--out")?;
+    // The runs, the figures of each case, then the report.
     let total: u64 = cases
         .iter()
-        .map(|(_, s, e)| e.len() as u64 * (s.sim_config().steps as u64 + 1))
-        .sum();
-    let bar = crate::compare::progress_bar(total);
+        .map(|(_, s, e)| crate::compare::work(e.len(), s.sim_config().steps, false))
+        .sum::<u64>()
+        + crate::progress::REPORT_WORK;
+    let bar = crate::progress::Progress::new("reproduce", total, "");
     let comparisons: Vec<Result<(u32, Comparison), Failure>> = cases
         .into_par_iter()
         .map(|(case, s, entries)| {
@@ -330,8 +332,8 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
             compare(&s, entries, out, &options).map(|c| (case, c))
         })
         .collect();
-    bar.finish_and_clear();
     if signals::stop_requested() {
+        bar.finish();
         return Err(Failure::interrupted());
     }
     let comparisons = comparisons.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -340,24 +342,25 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
         .map(|(_, c)| c.simulation_seconds)
         .fold(0.0, f64::max);
     let mut any_failed = false;
-    for (_, c) in &comparisons {
-        for r in c.failed() {
-            any_failed = true;
-            if let Some(e) = &r.outcome.error {
-                warn_line!(
-                    "error: {} with {}: run failed: {e}",
-                    r.scenario.name,
-                    r.scenario.controller.kind().label
-                );
+    bar.suspend(|| {
+        for (_, c) in &comparisons {
+            for r in c.failed() {
+                any_failed = true;
+                if let Some(e) = &r.outcome.error {
+                    warn_line!(
+                        "error: {} with {}: run failed: {e}",
+                        r.scenario.name,
+                        r.scenario.controller.kind().label
+                    );
+                }
             }
         }
-    }
-
-    for (_, c) in &comparisons {
-        for note in &c.figure_notes {
-            warn_line!("note: {note}");
+        for (_, c) in &comparisons {
+            for note in &c.figure_notes {
+                warn_line!("note: {note}");
+            }
         }
-    }
+    });
     let mut sections = Vec::new();
     let mut tables = Vec::new();
     let mut all_claims = Vec::new();
@@ -393,6 +396,8 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
     write_report(&report, &out.join("report.html"))
         .context("cannot write report.html")
         .map_err(Failure::runtime)?;
+    bar.inc(crate::progress::REPORT_WORK);
+    bar.finish();
 
     Ok(Reproduction {
         markdown,

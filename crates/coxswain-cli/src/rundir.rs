@@ -137,7 +137,11 @@ pub fn run_command(
         scenario = with_scheme(scenario, name, &path.display().to_string())?;
     }
     let _lock = claim_out_dir(out, "--out")?;
-    let outcome = run_to_dir(&scenario, out, log_every, coxswain::sim::Discard)?;
+    let steps = scenario.sim_config().steps as u64 + 1;
+    let progress = crate::progress::Progress::new("run", steps, "steps");
+    let outcome = run_to_dir(&scenario, out, log_every, progress.steps());
+    progress.finish();
+    let outcome = outcome?;
     print_summary(&outcome)?;
     if let Some(e) = &outcome.error {
         warn_line!("error: run failed: {e}");

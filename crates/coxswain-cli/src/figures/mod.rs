@@ -125,7 +125,13 @@ pub fn render_runs_at(
     naming: &Naming,
     width: Option<FigureWidth>,
 ) -> Result<Vec<FigureInfo>> {
-    render_runs_steady(runs, dir, naming, width, true)
+    render_runs_steady(runs, dir, naming, width, true, &|| {})
+}
+
+/// How many figure kinds [`render_runs`] considers (each calls the `done` of
+/// [`render_runs_steady`] once, drawn or not).
+pub fn figure_kinds() -> usize {
+    kinds::KINDS.len()
 }
 
 /// The stems of the figures with panels of the steady-state window (the last part of the run:
@@ -142,13 +148,15 @@ pub fn steady_window_stems(naming: &Naming) -> Vec<String> {
 /// the steady-state window unless `steady_window_reached`: the runs of a comparison that all
 /// failed before the steady-state window began have no steady state to show, and a panel of
 /// their last seconds titled as one would mislead. Those figures keep their whole-run panels
-/// (the inputs of a saturated run that failed, its errors), in one column.
+/// (the inputs of a saturated run that failed, its errors), in one column. `done` is called
+/// once per figure kind ([`figure_kinds`]) when it is written or found empty (for progress).
 pub fn render_runs_steady(
     runs: &[FigureRun<'_>],
     dir: &Path,
     naming: &Naming,
     width: Option<FigureWidth>,
     steady_window_reached: bool,
+    done: &(dyn Fn() + Sync),
 ) -> Result<Vec<FigureInfo>> {
     if runs.is_empty() {
         bail!("no runs to draw figures of");
@@ -161,10 +169,12 @@ pub fn render_runs_steady(
         .par_iter()
         .map(|&kind| {
             let Some(figure) = kinds::build(kind, &data, naming, width) else {
+                done();
                 return Ok(None);
             };
             let svg = draw::draw(&figure);
             let files = render::write_svg_png_pdf(&svg, &dir.join(&figure.stem), &figure.heading)?;
+            done();
             Ok(Some(FigureInfo {
                 number: naming.number(kind),
                 stem: figure.stem,

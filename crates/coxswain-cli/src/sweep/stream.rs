@@ -6,13 +6,13 @@
 //! memory, whatever the number of runs.
 
 use std::collections::BTreeMap;
-use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Condvar, Mutex, mpsc};
 
 use super::file::Sweep;
 use super::resume::ProgressLog;
 use super::table::{Manifest, Row};
+use crate::progress::Progress;
 use crate::signals;
 
 /// How many runs per worker thread may be finished ahead of the first unwritten one.
@@ -125,7 +125,7 @@ pub fn run_positions(
         }
         Ok(())
     });
-    bar.finish_and_clear();
+    bar.finish();
     result?;
     if log.done < total {
         // Only a stop leaves runs undone (the workers take every position otherwise).
@@ -134,20 +134,9 @@ pub fn run_positions(
     Ok(Ended::Complete)
 }
 
-/// A progress bar on stderr when it is a terminal, otherwise hidden.
-fn progress_bar(len: u64) -> indicatif::ProgressBar {
-    let target = if std::io::stderr().is_terminal() {
-        indicatif::ProgressDrawTarget::stderr()
-    } else {
-        indicatif::ProgressDrawTarget::hidden()
-    };
-    let bar = indicatif::ProgressBar::with_draw_target(Some(len), target);
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} runs  elapsed {elapsed_precise}  ETA {eta_precise}",
-    ) {
-        bar.set_style(style);
-    }
-    bar
+/// The sweep's progress: a bar on a terminal, a line at each 10 % of the runs otherwise.
+fn progress_bar(len: u64) -> Progress {
+    Progress::new("sweep", len, "runs")
 }
 
 #[cfg(test)]
