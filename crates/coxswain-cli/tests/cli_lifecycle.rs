@@ -396,7 +396,18 @@ fn a_closed_stdout_stops_every_subcommand_quietly() {
         let err = stderr(&o);
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert_eq!(o.status.code(), Some(141), "{args:?}: {err}");
-        assert!(err.is_empty(), "{args:?}: {err}");
+        // Nothing but the progress lines off a terminal ("run: 10 % (11 of 101 steps)"): no
+        // message about the pipe.
+        let progress = |l: &str| {
+            l.split_once(": ").is_some_and(|(what, rest)| {
+                ["run", "sweep", "compare", "reproduce"].contains(&what)
+                    && rest
+                        .split_once(" %")
+                        .is_some_and(|(p, _)| p.parse::<u32>().is_ok())
+            })
+        };
+        let other: Vec<&str> = err.lines().filter(|l| !progress(l)).collect();
+        assert!(other.is_empty(), "{args:?}: {err}");
     }
     // The files written before the first line printed are complete.
     assert_eq!(
