@@ -4,6 +4,9 @@
 //! compared with the sweep's `summary.json` at the digits the table shows (within half a unit
 //! of its last digit).
 //!
+//! README's table of the reproduction (Case 1) is checked against `coxswain reproduce`'s
+//! `metrics.json` the same way.
+//!
 //! Not checked here: README's `sweeps/realistic.toml` table (100 draws × 11 variants, MPC and
 //! the navigation filter among them, at two seeds: far longer than the rest of the suite).
 
@@ -208,4 +211,43 @@ fn numbers_agree_at_the_digits_shown() {
     assert!(agrees("2382", 2382.4) && !agrees("2382", 2382.6));
     assert!(agrees("0.002102", 0.00210249) && !agrees("0.002102", 0.0021026));
     assert!(agrees("100", 100.0) && agrees("54.5", 54.54));
+}
+
+#[test]
+fn the_readme_reproduction_table_is_what_reproduce_prints() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .args(["reproduce", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let metrics: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    let tables = tables_after("README.md", "## What the reproduction shows");
+    let table = &tables[0];
+    assert_eq!(table[0], ["Case 1", "FT-ORDCL", "FT-NN", "ratio"]);
+    // The rows' metrics, in the README's order.
+    let keys = [
+        ("IAE of z_e", "iae_z_e"),
+        ("steady-state max |z_e|", "ss_max_abs_z_e"),
+        ("steady-state max |θ_e|", "ss_max_abs_theta_e"),
+        ("settling time of z_e", "settling_time_z_e"),
+        ("RMS of D_u − D̂_u", "rms_D_u_error"),
+        ("RMS of D_r − D̂_r", "rms_D_r_error"),
+        ("max |τ_u|", "max_abs_tau_u"),
+    ];
+    assert_eq!(table.len(), 1 + keys.len());
+    for (row, (label, key)) in table[1..].iter().zip(keys) {
+        assert!(row[0].starts_with(label), "{row:?}");
+        let m = &metrics["case1"][key];
+        for (shown, column) in row[1..].iter().zip(["ft-ordcl", "ft-nn", "ratio"]) {
+            let value = m[column].as_f64().unwrap();
+            assert!(
+                agrees(shown, value),
+                "README {label} {column}: the table shows {shown}, reproduce gives {value}"
+            );
+        }
+    }
 }
