@@ -11,28 +11,27 @@ mod entry;
 pub mod report;
 pub mod table;
 
-use std::io::IsTerminal;
-use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
 use coxswain::control::Controller;
-use coxswain::sim::{StepObserver, StepRecord};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
+use crate::progress::Progress;
 use crate::rundir::{claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 use crate::{say, signals, warn_line};
 
-use crate::figures::{FigureArgs, FigureRun, FigureWidth, Naming, render_runs_at};
+use crate::figures::{
+    FigureArgs, FigureRun, FigureWidth, Naming, render_runs_steady, steady_window_stems,
+};
 use entry::Source;
 pub use entry::{ControllerFactory, Entry, label_problems, label_problems_named};
 use table::MetricsTable;
@@ -97,8 +96,9 @@ pub struct CompareOptions {
     pub summary_files: bool,
     /// The scenario file, shown in the report.
     pub source: Option<ScenarioSource>,
-    /// A progress bar to advance by the runs' steps (hidden when `None`).
-    pub progress: Option<ProgressBar>,
+    /// The progress to advance by the runs' steps, the figures and the report ([`work`];
+    /// hidden when `None`).
+    pub progress: Option<Progress>,
     /// The figures' width (`None`: each its default, 3.5 or 7 in).
     pub figure_width: Option<FigureWidth>,
     /// How errors name the arguments: `--controllers`, `--log-every` and `--out` by
@@ -167,6 +167,9 @@ pub struct Comparison {
     pub runs: Vec<ComparedRun>,
     /// The figures written, in display order.
     pub figures: Vec<FigureInfo>,
+    /// What the figures leave out and why (e.g. the steady-state figures of runs that all
+    /// failed before the steady-state window), one sentence each, for the report.
+    pub figure_notes: Vec<String>,
     /// Wall time of the runs (s).
     pub simulation_seconds: f64,
 }
@@ -194,30 +197,16 @@ struct Prepared {
     custom: bool,
 }
 
-/// Advances a progress bar every 1000 steps.
-struct Tick<'a>(&'a ProgressBar);
-
-impl StepObserver for Tick<'_> {
-    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if record.k.is_multiple_of(1000) {
-            self.0.inc(1000);
+/// The work units of a comparison of `runs` runs of `steps` steps, its figures and, with
+/// `report`, its report ([`Progress`]).
+pub fn work(runs: usize, steps: usize, report: bool) -> u64 {
+    runs as u64 * (steps as u64 + 1)
+        + crate::figures::figure_kinds() as u64 * crate::progress::FIGURE_WORK
+        + if report {
+            crate::progress::REPORT_WORK
+        } else {
+            0
         }
-        ControlFlow::Continue(())
-    }
-}
-
-/// A progress bar of `total` steps on stderr when it is a terminal, otherwise hidden.
-pub fn progress_bar(total: u64) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {percent:>3}% eta {eta}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
-    bar
 }
 
 /// Runs `scenario` under every entry, in parallel, into `out`: `OUT/<prefix><label>/` with
@@ -253,7 +242,7 @@ pub fn compare(
     }
     create_out_dir_named(out, names.out)?;
     let started = Instant::now();
-    let progress = options.progress.clone().unwrap_or_else(ProgressBar::hidden);
+    let progress = options.progress.clone().unwrap_or_else(Progress::hidden);
     let runs: Vec<Result<ComparedRun, Failure>> = prepared
         .into_par_iter()
         .map(|p| run_one(p, out, options, &progress))
@@ -274,11 +263,29 @@ pub fn compare(
             trace: &r.trace,
         })
         .collect();
-    let figures = render_runs_at(
+    let naming = options.figures.naming(&scenario.name);
+    // A run reached the steady-state window when it scored a step of it.
+    let reached = runs
+        .iter()
+        .any(|r| r.outcome.metrics.ss_max_abs_z_e.is_some());
+    let mut figure_notes = Vec::new();
+    if !reached {
+        let window = &scenario.metrics;
+        figure_notes.push(format!(
+            "{}: the whole run only, without the panels of the steady-state window (the last \
+             {} s): every run failed before it began at t = {} s.",
+            steady_window_stems(&naming).join(", "),
+            window.steady_window,
+            (scenario.duration - window.steady_window).max(0.0)
+        ));
+    }
+    let figures = render_runs_steady(
         &figure_runs,
         &figures_dir,
-        &options.figures.naming(&scenario.name),
+        &naming,
         options.figure_width,
+        reached,
+        &|| progress.inc(crate::progress::FIGURE_WORK),
     )
     .context("cannot render the figures")
     .map_err(Failure::runtime)?;
@@ -286,6 +293,7 @@ pub fn compare(
         scenario: scenario.name.clone(),
         runs,
         figures,
+        figure_notes,
         simulation_seconds,
     };
     if options.summary_files {
@@ -303,6 +311,7 @@ pub fn compare(
         )
         .context("cannot write report.html")
         .map_err(Failure::runtime)?;
+        progress.inc(crate::progress::REPORT_WORK);
     }
     Ok(comparison)
 }
@@ -343,7 +352,7 @@ fn run_one(
     mut p: Prepared,
     out: &Path,
     options: &CompareOptions,
-    progress: &ProgressBar,
+    progress: &Progress,
 ) -> Result<ComparedRun, Failure> {
     let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
     create_out_dir_named(&dir, options.names.out)?;
@@ -357,8 +366,14 @@ fn run_one(
         name,
         &dir,
         options.log_every,
-        (collector, Tick(progress)),
+        (collector, progress.steps()),
     )?;
+    if let Some(a) = &p.scenario.actuator {
+        trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
+    }
+    if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
+        trace.set_failed_at(t);
+    }
     Ok(ComparedRun {
         label: p.label,
         scenario: p.scenario,
@@ -438,8 +453,8 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         return Err(Failure::input(problems.join("\n")));
     }
     let _lock = claim_out_dir(&args.out, "--out")?;
-    let total: u64 = entries.len() as u64 * (scenario.sim_config().steps as u64 + 1);
-    let bar = progress_bar(total);
+    let total = work(entries.len(), scenario.sim_config().steps, true);
+    let bar = Progress::new("compare", total, "");
     let options = CompareOptions {
         log_every: args.log_every as usize,
         source: text.map(|text| ScenarioSource {
@@ -451,7 +466,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         ..CompareOptions::default()
     };
     let result = compare(&scenario, entries, &args.out, &options);
-    bar.finish_and_clear();
+    bar.finish();
     let c = result?;
     say!("{}", c.table().markdown());
     let failed: Vec<&ComparedRun> = c.failed().collect();
@@ -463,6 +478,9 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
                 kept_rows(&r.dir.join("timeseries.csv"), &r.outcome, options.log_every)
             );
         }
+    }
+    for note in &c.figure_notes {
+        warn_line!("note: {note}");
     }
     say!(
         "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \

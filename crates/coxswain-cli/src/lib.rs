@@ -3,6 +3,7 @@
 //! writes and draws.
 
 pub mod assemble;
+pub mod check;
 pub mod cli;
 pub mod compare;
 pub mod failure;
@@ -10,6 +11,7 @@ pub mod figures;
 mod html;
 pub mod lock;
 pub mod output;
+pub mod progress;
 pub mod report;
 pub mod reproduce;
 pub mod rundir;

@@ -116,6 +116,13 @@ pub(crate) enum Mark {
         x: f64,
         y: f64,
     },
+    /// Where a failed run failed: a cross in its colour on its last point (kept inside the
+    /// plot when that point is off scale).
+    Cross {
+        x: f64,
+        y: f64,
+        color: Rgb,
+    },
     /// A label for the point (x, y), drawn beside it where it touches nothing else.
     Label {
         x: f64,
@@ -427,16 +434,17 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
         bottom: cell.bottom - X_LABEL_AREA - PLOT_MARGIN_BOTTOM,
     };
     if !panel.caption.is_empty() {
+        // A panel's title ends where its plot does, clear of the figure's right edge.
         let caption = fit(
             &panel.caption,
             &style(CAPTION_FONT).anchor(Anchor::Middle),
-            cell.right - cell.left - 2.0 * TEXT_MARGIN,
+            plot.right - cell.left - TEXT_MARGIN,
             2,
             0.7,
         );
         let half = widest(&caption) / 2.0;
         let centre = ((plot.left + plot.right) / 2.0)
-            .min(cell.right - TEXT_MARGIN - half)
+            .min(plot.right - half)
             .max(cell.left + TEXT_MARGIN + half);
         let first = cell.top + 6.0 + cap_height(caption.style.size);
         for (i, line) in caption.lines.iter().enumerate() {
@@ -535,6 +543,16 @@ fn draw_panel(scene: &mut Scene, panel: &Panel, cell: &Rect, y_area: f64) {
                 obstacles
                     .boxes
                     .push((px - 4.0, py - 4.0, px + 4.0, py + 4.0));
+            }
+            Mark::Cross { x, y, color } => {
+                let r = 6.0;
+                let (px, py) = frame.point((*x, *y));
+                let px = px.clamp(plot.left + r, plot.right - r);
+                let py = py.clamp(plot.top + r, plot.bottom - r);
+                let stroke = Stroke::solid(*color, 3.0);
+                scene.line(px - r, py - r, px + r, py + r, &stroke);
+                scene.line(px - r, py + r, px + r, py - r, &stroke);
+                obstacles.boxes.push((px - r, py - r, px + r, py + r));
             }
             Mark::Label { .. } => {}
         }

@@ -8,8 +8,8 @@ use super::draw::{
 };
 use super::numbers::{mean, peak, per_run, rms_difference};
 use super::panels::{
-    OUTLINE_TIMES, estimate_panel, log_panel, paths_panel, reference_stroke, time_panel,
-    zoom_caption,
+    OUTLINE_TIMES, estimate_panel, input_panel, log_panel, paths_panel, reference_stroke,
+    time_panel, zoom_caption,
 };
 use super::scene::Markup;
 use super::scene::UNITS_PER_PX;
@@ -33,7 +33,8 @@ pub enum Naming {
         velocity_number: u32,
     },
     /// Stems `paths`, `errors`, `D_u`, `D_r`, `weights`, `inputs`, `velocities`, numbered 1–7
-    /// in that order, with titles that start with `subject` if given (e.g. a scenario name).
+    /// in that order, with titles that start with `subject` if given (e.g. a scenario name;
+    /// a long one shortened as messages quote a long key, `problem::shorten`).
     Plain {
         /// What the runs have in common, shown before each title.
         subject: Option<String>,
@@ -173,6 +174,15 @@ impl Kind {
         ((units(px_w), units(px_h)), (px_w, px_h))
     }
 
+    /// Whether the figure has panels of the last part of the run, the steady-state window
+    /// (the errors, estimates, inputs and velocities beside or below the whole run).
+    pub(crate) fn plots_steady_window(self) -> bool {
+        matches!(
+            self,
+            Kind::Errors | Kind::Du | Kind::Dr | Kind::Inputs | Kind::Velocities
+        )
+    }
+
     fn position(self) -> u32 {
         KINDS.iter().position(|&k| k == self).unwrap_or(0) as u32
     }
@@ -209,7 +219,7 @@ impl Naming {
         }
     }
 
-    fn stem(&self, kind: Kind) -> String {
+    pub(crate) fn stem(&self, kind: Kind) -> String {
         match self {
             Naming::Paper { case, .. } => {
                 format!("fig{:02}-case{case}-{}", self.number(kind), kind.slug())
@@ -223,7 +233,11 @@ impl Naming {
             Naming::Paper { case, .. } => format!("Case {case}: {}", kind.title()),
             Naming::Plain {
                 subject: Some(subject),
-            } => format!("{subject}: {}", kind.title()),
+            } => format!(
+                "{}: {}",
+                crate::scenario::problem::shorten(subject),
+                kind.title()
+            ),
             Naming::Plain { subject: None } => {
                 let t = kind.title();
                 let mut chars = t.chars();
@@ -254,6 +268,25 @@ fn join_labels(labels: &[&str]) -> String {
         [one] => (*one).to_owned(),
         [init @ .., last] => format!("{} and {last}", init.join(", ")),
     }
+}
+
+/// Keeps the panels of the whole run of a figure laid out in `rows` rows of `columns`: the
+/// left column of a figure of two, the top panel of one of a column (D_u, D_r), lettered
+/// again (a), (b), …; the figure's rows and columns after.
+fn whole_run_only(panels: &mut Vec<Panel>, rows: usize, columns: usize) -> (usize, Vec<f64>) {
+    let kept: Vec<Panel> = std::mem::take(panels)
+        .into_iter()
+        .step_by(columns.max(1))
+        .take(if columns == 1 { 1 } else { rows })
+        .collect();
+    *panels = kept;
+    for (panel, letter) in panels.iter_mut().zip('a'..='z') {
+        if panel.caption.starts_with('(') && panel.caption[1..].chars().nth(1) == Some(')') {
+            let rest = &panel.caption[panel.caption.char_indices().nth(3).map_or(0, |(i, _)| i)..];
+            panel.caption = format!("({letter}){rest}");
+        }
+    }
+    (panels.len(), vec![1.0])
 }
 
 /// Builds the figure of `kind`, or `None` if no run has any of its signals.
@@ -500,6 +533,20 @@ pub(crate) fn build(
             ) {
                 caption.push_str(&format!(" Peak |τ_u|: {u}; peak |τ_r|: {r}."));
             }
+            if runs.runs.iter().any(|r| r.get("tau_u_applied").is_some()) {
+                caption.push_str(
+                    " Light thin curves: the input the actuator applied (WORLD §3: saturated, \
+                     rate-limited), beneath the command; dashed black: the actuator's limits.",
+                );
+                extras.push(LegendEntry {
+                    label: "applied (light)".to_owned(),
+                    markup: Markup::Plain,
+                    symbol: Symbol::Line(super::scene::Stroke::solid(
+                        super::scene::Rgb::hex(0x999999),
+                        1.0,
+                    )),
+                });
+            }
             if paper {
                 caption.push_str(
                     " Look for: both inputs stay bounded and are of similar size for the two \
@@ -507,33 +554,33 @@ pub(crate) fn build(
                 );
             }
             let panels = vec![
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_u",
+                    ("tau_u", "tau_u_applied", 0),
                     full,
                     left,
                     "(a) τ_u, whole run".into(),
                     "τ_u [N]",
                 ),
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_u",
+                    ("tau_u", "tau_u_applied", 0),
                     zoom,
                     right,
                     zoom_caption('b', "τ_u", zoom),
                     "τ_u [N]",
                 ),
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_r",
+                    ("tau_r", "tau_r_applied", 1),
                     full,
                     left,
                     "(c) τ_r, whole run".into(),
                     "τ_r [N·m]",
                 ),
-                time_panel(
+                input_panel(
                     runs,
-                    "tau_r",
+                    ("tau_r", "tau_r_applied", 1),
                     zoom,
                     right,
                     zoom_caption('d', "τ_r", zoom),
@@ -674,6 +721,21 @@ pub(crate) fn build(
             join_labels(&absent)
         ));
     }
+    let failed: Vec<String> = runs
+        .runs
+        .iter()
+        .filter_map(|r| {
+            let t = r.trace.failed_at()?;
+            Some(format!("{} failed after t = {t:.3} s", r.label))
+        })
+        .collect();
+    if !failed.is_empty() {
+        caption.push_str(&format!(
+            " ×: where {} (its last good step); a run that diverged does not set the axes, \
+             its values beyond them are marked off scale.",
+            join_labels(&failed.iter().map(String::as_str).collect::<Vec<_>>())
+        ));
+    }
     let mut legend: Vec<LegendEntry> = runs
         .runs
         .iter()
@@ -693,6 +755,14 @@ pub(crate) fn build(
         kind.columns(),
         "Kind::columns lists {kind:?}'s columns"
     );
+    let (mut rows, mut col_fracs) = (rows, col_fracs);
+    if !runs.steady && kind.plots_steady_window() {
+        (rows, col_fracs) = whole_run_only(&mut panels, rows, col_fracs.len());
+        caption.push_str(&format!(
+            " Without the panels of the last {zoom_len}: every run failed before the \
+             steady-state window began."
+        ));
+    }
     let title = naming.title(kind);
     Some(Figure {
         stem: naming.stem(kind),

@@ -31,6 +31,8 @@ pub mod size;
 #[cfg(test)]
 pub(crate) mod layout_tests;
 #[cfg(test)]
+mod run_state_tests;
+#[cfg(test)]
 pub(crate) mod tests;
 
 use std::path::{Path, PathBuf};
@@ -124,20 +126,56 @@ pub fn render_runs_at(
     naming: &Naming,
     width: Option<FigureWidth>,
 ) -> Result<Vec<FigureInfo>> {
+    render_runs_steady(runs, dir, naming, width, true, &|| {})
+}
+
+/// How many figure kinds [`render_runs`] considers (each calls the `done` of
+/// [`render_runs_steady`] once, drawn or not).
+pub fn figure_kinds() -> usize {
+    kinds::KINDS.len()
+}
+
+/// The stems of the figures with panels of the steady-state window (the last part of the run:
+/// errors, D_u, D_r, inputs, velocities), as `naming` names them, in order.
+pub fn steady_window_stems(naming: &Naming) -> Vec<String> {
+    kinds::KINDS
+        .into_iter()
+        .filter(|k| k.plots_steady_window())
+        .map(|k| naming.stem(k))
+        .collect()
+}
+
+/// [`render_runs_at`], the figures of [`steady_window_stems`] drawn without their panels of
+/// the steady-state window unless `steady_window_reached`: the runs of a comparison that all
+/// failed before the steady-state window began have no steady state to show, and a panel of
+/// their last seconds titled as one would mislead. Those figures keep their whole-run panels
+/// (the inputs of a saturated run that failed, its errors), in one column. `done` is called
+/// once per figure kind ([`figure_kinds`]) when it is written or found empty (for progress).
+pub fn render_runs_steady(
+    runs: &[FigureRun<'_>],
+    dir: &Path,
+    naming: &Naming,
+    width: Option<FigureWidth>,
+    steady_window_reached: bool,
+    done: &(dyn Fn() + Sync),
+) -> Result<Vec<FigureInfo>> {
     if runs.is_empty() {
         bail!("no runs to draw figures of");
     }
     std::fs::create_dir_all(dir)
         .with_context(|| format!("creating the figures folder {}", dir.display()))?;
-    let data = data::Runs::new(runs);
+    let mut data = data::Runs::new(runs);
+    data.steady = steady_window_reached;
     let written: Vec<Option<FigureInfo>> = kinds::KINDS
         .par_iter()
         .map(|&kind| {
             let Some(figure) = kinds::build(kind, &data, naming, width) else {
+                done();
                 return Ok(None);
             };
             let svg = draw::draw(&figure);
             let files = render::write_svg_png_pdf(&svg, &dir.join(&figure.stem), &figure.heading)?;
+            done();
             Ok(Some(FigureInfo {
                 number: naming.number(kind),
                 stem: figure.stem,
