@@ -78,3 +78,8 @@ pub mod prelude {
 #[cfg(doctest)]
 #[doc = include_str!("../../../docs/tutorial-controller.md")]
 pub struct TutorialDoctests;
+
+/// docs/manual.md, whose Rust block ("Using the library") runs as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/manual.md")]
+pub struct ManualDoctests;
