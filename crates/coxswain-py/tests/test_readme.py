@@ -1,5 +1,6 @@
-"""The package's and the repository's README examples run as written (from the repository's root, where its paths
-point), so that what a newcomer copies works."""
+"""The package's and the repository's README examples, and every Python block of the guide (docs/*.md), run as
+written (from the repository's root, where their paths point), so that what a newcomer copies works. A guide block that
+cannot run on its own (a fragment, or one that needs what CI does not have) is fenced ```python no-run```; none is now."""
 
 from __future__ import annotations
 
@@ -15,12 +16,37 @@ READMES = [
 ]
 
 
+GUIDE = sorted((Path(__file__).resolve().parents[3] / "docs").glob("*.md"))
+
+# A fenced block whose info string is exactly "python" (not "python no-run"), up to its closing fence.
+BLOCK = re.compile(r"^```python\n(.*?)^```", re.S | re.M)
+
+
 def python_blocks() -> list:
+    return [block for readme in READMES for block in BLOCK.findall(readme.read_text(encoding="utf-8"))]
+
+
+def guide_blocks() -> list:
     return [
-        block
-        for readme in READMES
-        for block in re.findall(r"```python\n(.*?)```", readme.read_text(encoding="utf-8"), re.S)
+        (page.name, block) for page in GUIDE for block in BLOCK.findall(page.read_text(encoding="utf-8"))
     ]
+
+
+def test_the_guide_has_python_blocks() -> None:
+    # The manual's Python section has one at least; a guide page that only includes it has none of its own.
+    assert any(name == "manual.md" for name, _ in guide_blocks())
+
+
+@pytest.mark.parametrize("index", range(len(guide_blocks())))
+def test_guide_example_runs(repo: Path, index: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(repo)
+    name, block = guide_blocks()[index]
+    namespace: dict = {}
+    exec(compile(block, f"docs/{name} python block {index}", "exec"), namespace)
+    # A block that ran a scenario into `r` ran it to the end.
+    if "r" in namespace:
+        assert namespace["r"].status == "completed"
+    assert os.getcwd() == str(repo)
 
 
 def test_the_readme_has_examples() -> None:
