@@ -17,13 +17,22 @@
 //!   definition, `coxswain_cli::cli::Cli`), and every path such a block names under
 //!   `scenarios/`, `sweeps/`, `tune/`, `vessels/`, `examples/` or `crates/` exists. A synopsis
 //!   with placeholders (`SCENARIO.toml`, `DIR`, `[--flag]`) is fenced ```` ```text ```` and is
-//!   not parsed.
+//!   not parsed;
+//! - every ```` ```toml ```` block is a file the CLI reads without a problem, by the reader of
+//!   its kind: a tune file (it has `train_runs`; `base` relative to `tune/`), a sweep file (it
+//!   has `runs`; relative to `sweeps/`), a controller file (`scheme` at its top level, applied
+//!   to `scenarios/case1.toml` as `compare --controllers NAME=FILE` does) or a scenario. A
+//!   fragment that is none of these is fenced ```` ```toml fragment ````.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Component, Path, PathBuf};
 
 use clap::Parser;
 use coxswain_cli::cli::Cli;
+use coxswain_cli::compare::Entry;
+use coxswain_cli::scenario;
+use coxswain_cli::sweep::Sweep;
+use coxswain_cli::tune::Tune;
 use pulldown_cmark::{CodeBlockKind, Event, Options, Parser as Md, Tag, TagEnd};
 
 fn root() -> PathBuf {
@@ -478,4 +487,63 @@ fn the_checks_themselves() {
     let text = "x\n<!-- ANCHOR: a -->\none\n<!-- ANCHOR: b -->\ntwo\n<!-- ANCHOR_END: a -->\n";
     assert_eq!(anchored(text, "a").as_deref(), Some("one\ntwo\n"));
     assert_eq!(anchored(text, "b"), None);
+}
+
+/// What the CLI's reader of its kind says of a ```` ```toml ```` block (see the module's doc):
+/// the kind and every problem, or nothing.
+fn toml_problems(block: &str, name: &str) -> (&'static str, Option<String>) {
+    let table: toml::Table = match block.parse() {
+        Ok(t) => t,
+        Err(e) => return ("TOML", Some(e.to_string())),
+    };
+    let root = root();
+    if table.contains_key("train_runs") {
+        let e = Tune::from_str(block, name, "guide", &root.join("tune")).err();
+        ("tune file", e.map(|e| e.to_string()))
+    } else if table.contains_key("runs") {
+        let e = Sweep::from_str(block, name, "guide", &root.join("sweeps")).err();
+        ("sweep file", e.map(|e| e.to_string()))
+    } else if table.contains_key("scheme") {
+        let case1 = root.join("scenarios/case1.toml");
+        let scenario = scenario::load(&case1).unwrap();
+        let file = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+            "book-{}-{}.toml",
+            std::process::id(),
+            name.replace(['/', ' '], "-")
+        ));
+        std::fs::write(&file, block).unwrap();
+        let e = Entry::controller_file(&scenario, "guide", &file, "scenarios/case1.toml").err();
+        std::fs::remove_file(&file).unwrap();
+        ("controller file", e.map(|e| e.to_string()))
+    } else {
+        let e = scenario::from_str(block, name, "guide").err();
+        ("scenario", e.map(|e| e.to_string()))
+    }
+}
+
+#[test]
+fn toml_blocks_are_files_the_cli_reads() {
+    let mut problems = Vec::new();
+    let mut kinds = BTreeSet::new();
+    let mut pages = docs_pages();
+    pages.push("README.md".into());
+    for page in pages {
+        let mut ignored = Vec::new();
+        let blocks = code_blocks(&page, &mut ignored);
+        for (n, (_, body)) in blocks.iter().filter(|(info, _)| info == "toml").enumerate() {
+            let name = format!("{} toml block {}", page.display(), n + 1);
+            let (kind, problem) = toml_problems(body, &name);
+            kinds.insert(kind);
+            if let Some(p) = problem {
+                problems.push(format!("{name}, read as a {kind}:\n{p}"));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    // The manual's scenario and controller file, sweeps.md's sweep file, tune.md's tune file.
+    assert_eq!(
+        kinds,
+        ["controller file", "scenario", "sweep file", "tune file"].into(),
+        "the guide's TOML examples"
+    );
 }
