@@ -14,7 +14,8 @@
 //!   rustdoc compiles only their ```` ```rust ```` blocks;
 //! - in every ```` ```sh ```` or ```` ```console ```` block, each line that starts with
 //!   `coxswain ` or `cargo run --release -- ` is a command line the CLI accepts (its clap
-//!   definition, `coxswain_cli::cli::Cli`), and every path such a block names under
+//!   definition, `coxswain_cli::cli::Cli`) whose input files pass the command's own checks
+//!   (nothing runs), and every path such a block names under
 //!   `scenarios/`, `sweeps/`, `tune/`, `vessels/`, `examples/` or `crates/` exists. A synopsis
 //!   with placeholders (`SCENARIO.toml`, `DIR`, `[--flag]`) is fenced ```` ```text ```` and is
 //!   not parsed;
@@ -28,7 +29,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Component, Path, PathBuf};
 
 use clap::Parser;
-use coxswain_cli::cli::Cli;
+use coxswain_cli::cli::{Cli, Command};
 use coxswain_cli::compare::Entry;
 use coxswain_cli::scenario;
 use coxswain_cli::sweep::Sweep;
@@ -382,6 +383,77 @@ fn named_paths(word: &str) -> Vec<String> {
         .collect()
 }
 
+/// What the command's own input checks say of the files it names (paths from the repository's
+/// root, as the guide's commands are run): the scenario, tune and sweep files read and check,
+/// `--controller` and every `--controllers` item is a scheme or a controller file that applies.
+/// Nothing runs and nothing is written.
+fn input_problems(command: &Command) -> Vec<String> {
+    let root = root();
+    let load = |path: &Path| -> Result<_, String> {
+        scenario::load(&root.join(path)).map_err(|e| e.to_string())
+    };
+    let file = |path: &Path| path.display().to_string();
+    let mut problems = Vec::new();
+    match command {
+        Command::Run {
+            scenario,
+            controller,
+            ..
+        } => match (load(scenario), controller) {
+            (Err(e), _) => problems.push(e),
+            (Ok(s), Some(scheme)) => {
+                if let Err(e) = Entry::scheme(&s, scheme, &file(scenario)) {
+                    problems.push(e.message);
+                }
+            }
+            (Ok(_), None) => {}
+        },
+        Command::Check { scenarios } => {
+            for path in scenarios {
+                let tune = std::fs::read_to_string(root.join(path)).is_ok_and(|t| {
+                    t.parse::<toml::Table>()
+                        .is_ok_and(|t| t.contains_key("train_runs"))
+                });
+                let result = if tune {
+                    Tune::load(&root.join(path))
+                        .map(drop)
+                        .map_err(|e| e.to_string())
+                } else {
+                    load(path).map(drop)
+                };
+                problems.extend(result.err());
+            }
+        }
+        Command::Compare(args) => match load(&args.scenario) {
+            Err(e) => problems.push(e),
+            Ok(s) => {
+                for spec in &args.controllers {
+                    let spec = match spec.split_once('=') {
+                        Some((label, path)) => format!("{label}={}", root.join(path).display()),
+                        None => spec.clone(),
+                    };
+                    if let Err(e) = Entry::parse(&spec, &s, &file(&args.scenario)) {
+                        problems.push(e.message);
+                    }
+                }
+            }
+        },
+        Command::Sweep(args) => problems.extend(
+            Sweep::load(&root.join(&args.sweep))
+                .err()
+                .map(|e| e.to_string()),
+        ),
+        Command::Tune(args) => problems.extend(
+            Tune::load(&root.join(&args.tune))
+                .err()
+                .map(|e| e.to_string()),
+        ),
+        // Their inputs are what other commands write, or nothing.
+        Command::Reproduce { .. } | Command::Merge(_) => {}
+    }
+    problems
+}
+
 #[test]
 fn code_blocks_name_their_language_and_commands_parse() {
     let mut problems = Vec::new();
@@ -442,9 +514,16 @@ fn code_blocks_name_their_language_and_commands_parse() {
                     continue;
                 };
                 commands += 1;
-                if let Err(e) = Cli::try_parse_from(&args) {
-                    let first = e.to_string().lines().next().unwrap_or("").to_string();
-                    problems.push(format!("{}: `{line}`: {first}", page.display()));
+                match Cli::try_parse_from(&args) {
+                    Ok(cli) => problems.extend(
+                        input_problems(&cli.command)
+                            .into_iter()
+                            .map(|p| format!("{}: `{line}`: {p}", page.display())),
+                    ),
+                    Err(e) => {
+                        let first = e.to_string().lines().next().unwrap_or("").to_string();
+                        problems.push(format!("{}: `{line}`: {first}", page.display()));
+                    }
                 }
             }
         }
