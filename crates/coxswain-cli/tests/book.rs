@@ -263,8 +263,9 @@ fn every_relative_link_and_fragment_resolves() {
         problems.len(),
         problems.join("\n")
     );
-    // The README alone links the manual's sections: the walk found them.
-    assert!(checked > 100, "only {checked} relative links found");
+    // SUMMARY.md's 20 chapters, the README's 47 relative links and the manual's 22 alone make
+    // 89: the walk saw every page.
+    assert!(checked >= 89, "only {checked} relative links found");
 }
 
 #[test]
