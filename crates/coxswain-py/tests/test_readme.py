@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+import coxswain
+
 READMES = [
     Path(__file__).resolve().parents[1] / "README.md",  # the package's
     Path(__file__).resolve().parents[3] / "README.md",  # the repository's
@@ -44,7 +46,7 @@ def test_guide_example_runs(repo: Path, index: int, monkeypatch: pytest.MonkeyPa
     namespace: dict = {}
     exec(compile(block, f"docs/{name} python block {index}", "exec"), namespace)
     # A block that ran a scenario into `r` ran it to the end.
-    if "r" in namespace:
+    if isinstance(namespace.get("r"), coxswain.RunResult):
         assert namespace["r"].status == "completed"
     assert os.getcwd() == str(repo)
 
