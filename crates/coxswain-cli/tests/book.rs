@@ -390,9 +390,7 @@ fn named_paths(word: &str) -> Vec<String> {
 /// Nothing runs and nothing is written.
 fn input_problems(command: &Command) -> Vec<String> {
     let root = root();
-    let load = |path: &Path| -> Result<_, String> {
-        scenario::load(&root.join(path)).map_err(|e| e.to_string())
-    };
+    let load = |path: &Path| scenario::load(&root.join(path));
     let file = |path: &Path| path.display().to_string();
     let mut problems = Vec::new();
     match command {
@@ -401,7 +399,7 @@ fn input_problems(command: &Command) -> Vec<String> {
             controller,
             ..
         } => match (load(scenario), controller) {
-            (Err(e), _) => problems.push(e),
+            (Err(e), _) => problems.push(e.to_string()),
             (Ok(s), Some(scheme)) => {
                 if let Err(e) = Entry::scheme(&s, scheme, &file(scenario)) {
                     problems.push(e.message);
@@ -420,13 +418,13 @@ fn input_problems(command: &Command) -> Vec<String> {
                         .map(drop)
                         .map_err(|e| e.to_string())
                 } else {
-                    load(path).map(drop)
+                    load(path).map(drop).map_err(|e| e.to_string())
                 };
                 problems.extend(result.err());
             }
         }
         Command::Compare(args) => match load(&args.scenario) {
-            Err(e) => problems.push(e),
+            Err(e) => problems.push(e.to_string()),
             Ok(s) => {
                 for spec in &args.controllers {
                     let spec = match spec.split_once('=') {

@@ -5,7 +5,7 @@
 use coxswain::actuator::ActuatorSpec;
 use coxswain::params::Rule;
 
-use super::key::{Key, table_key};
+use super::key_kind::{Key, table_key};
 use super::model::Scenario;
 use super::problem::Problem;
 

@@ -3,10 +3,10 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::controllers;
-use super::keys;
 use super::model::{CheckedScenario, Scenario};
 use super::problem::{Problem, number};
-use super::reader;
+use super::registry;
+use super::table_reader;
 use super::{actuator, observer, sensor};
 
 impl Scenario {
@@ -42,7 +42,7 @@ impl Scenario {
         let push_all = |out: &mut Vec<Problem>, prefix: &str, vs: Vec<coxswain::Violation>| {
             for v in vs {
                 out.push(Problem {
-                    key: reader::join(prefix, &v.field),
+                    key: table_reader::join(prefix, &v.field),
                     value: number(v.value),
                     rule: v.rule,
                 });
@@ -55,7 +55,7 @@ impl Scenario {
                 rule: "must not be empty".into(),
             });
         }
-        for (section, _, list) in keys::SECTIONS {
+        for (section, _, list) in registry::SECTIONS {
             let mut vs = Vec::new();
             for key in *list {
                 // A vessel key never written holds the model's data (or a custom vessel's
@@ -102,7 +102,7 @@ impl Scenario {
         observer::violations(self, &mut out);
         push_all(&mut out, "reference", self.reference.params().violations());
         let mut task = Vec::new();
-        for key in keys::CONTROLLER {
+        for key in registry::CONTROLLER {
             key.param.check(self, &mut task);
         }
         push_all(&mut out, "controller", task);

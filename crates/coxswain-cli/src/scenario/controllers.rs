@@ -20,7 +20,7 @@ use coxswain::control::{
 use toml::Table;
 
 use super::erased::{DynKeys, KeyDoc, Typed};
-use super::reader::Reader;
+use super::table_reader::Reader;
 
 /// A controller's parameters behind a trait object.
 pub trait DynController: DynKeys {
@@ -272,7 +272,7 @@ impl ControllerConfig {
             match kind(name) {
                 Some(k) => self.switch(k, plant_inertia),
                 None => r.problem(
-                    super::reader::join(prefix, "scheme"),
+                    super::table_reader::join(prefix, "scheme"),
                     format!("{name:?}"),
                     scheme_rule(),
                 ),
@@ -290,12 +290,12 @@ impl ControllerConfig {
                 let (want, got) = (fresh.number(key), self.params.number(key));
                 if set.contains(key) && want.is_some() && want != got {
                     r.problem(
-                        super::reader::join(prefix, key),
+                        super::table_reader::join(prefix, key),
                         got.unwrap_or(f64::NAN).to_string(),
                         format!(
                             "must be {} with {} = {:?} (the scheme fixes it); remove it, or choose another scheme",
                             want.unwrap_or(f64::NAN),
-                            super::reader::join(prefix, "scheme"),
+                            super::table_reader::join(prefix, "scheme"),
                             self.kind.scheme,
                         ),
                     );

@@ -11,9 +11,9 @@ use coxswain::metrics::{METRICS, WORLD_METRICS};
 
 use super::controllers::{CONTROLLERS, ControllerConfig};
 use super::erased::KeyDoc;
-use super::keys::{self, Key};
 use super::model::Scenario;
 use super::paths::{PATHS, PathConfig};
+use super::registry::{self, Key};
 use coxswain::control::ftordcl::MAX_RBF_NODES;
 
 const INTRO: &str = "# Scenario files: every key, its default and its rule
@@ -127,7 +127,7 @@ fn core_docs(list: &'static [Key]) -> Vec<KeyDoc> {
 /// The text of `docs/scenario.md`.
 pub fn scenario_markdown() -> String {
     let mut out = String::from(INTRO);
-    for (section, heading, list) in keys::SECTIONS {
+    for (section, heading, list) in registry::SECTIONS {
         if section.is_empty() {
             let _ = writeln!(out, "\n## {heading}");
         } else {
@@ -240,7 +240,7 @@ pub fn scenario_markdown() -> String {
         CONTROLLERS[0].scheme,
         schemes.join(", ")
     );
-    for d in core_docs(keys::CONTROLLER) {
+    for d in core_docs(registry::CONTROLLER) {
         row(&mut out, d.key, &d);
     }
     out.push_str(

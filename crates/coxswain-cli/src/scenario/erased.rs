@@ -7,7 +7,7 @@ use std::fmt::Debug;
 use coxswain::params::{Field, Parameters, show_number};
 use toml::Table;
 
-use super::reader::{Reader, top_level_names};
+use super::table_reader::{Reader, top_level_names};
 
 /// One key of a parameter set, for documentation.
 #[derive(Debug, Clone, PartialEq)]

@@ -16,26 +16,26 @@ mod check;
 pub mod controllers;
 pub mod docs;
 pub mod erased;
-pub mod key;
-pub mod keys;
+mod first_pass;
+pub mod key_kind;
 mod model;
 pub mod observer;
 pub mod paths;
 pub mod problem;
-mod read;
-pub mod reader;
+pub mod registry;
 pub mod sea;
 pub mod sea_config;
 pub mod sea_rao;
 pub mod sensor;
+pub mod table_reader;
 pub mod vessel;
-pub mod world;
+pub mod world_settings;
 
 pub use coxswain::control::ftordcl::{MAX_RBF_NODES, MAX_WINDOW_VALUES};
+pub use first_pass::{parse, parse_in, parse_table};
 pub use model::{CheckedScenario, DisturbanceSpec, MAX_PLANT_SUBSTEPS, Scenario};
 pub use problem::{Problem, ScenarioError};
-pub use read::{parse, parse_in, parse_table};
-pub use reader::Reader;
+pub use table_reader::Reader;
 
 /// Reads, parses and checks the scenario file at `path`.
 pub fn load(path: &std::path::Path) -> Result<CheckedScenario, ScenarioError> {
@@ -71,7 +71,7 @@ pub fn from_str(
     let dir = std::path::Path::new(file)
         .parent()
         .unwrap_or(std::path::Path::new(""));
-    let (scenario, mut problems) = read::parse_collecting(table, default_name, dir);
+    let (scenario, mut problems) = first_pass::parse_collecting(table, default_name, dir);
     // The range rules run even when some keys had type or name problems: those keys keep
     // their (valid) defaults, so every other broken rule of the file is reported at once.
     match scenario.check() {

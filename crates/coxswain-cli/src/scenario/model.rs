@@ -14,7 +14,7 @@ use super::controllers::{self, ControllerConfig, ControllerKind};
 use super::erased;
 use super::paths::{self, PathConfig};
 use super::vessel::VesselConfig;
-use super::world::{ObserverConfig, SensorConfig};
+use super::world_settings::{ObserverConfig, SensorConfig};
 
 /// The largest number of RK4 steps per controller period.
 pub const MAX_PLANT_SUBSTEPS: i64 = 1000;

@@ -7,10 +7,10 @@
 
 use coxswain::params::{Field, Param, Rule};
 
-use super::key::Key;
+use super::key_kind::Key;
 use super::model::Scenario;
 use super::problem::Problem;
-use super::world::ObserverConfig;
+use super::world_settings::ObserverConfig;
 
 /// The cross-field rules of `[observer]`: a known kind, a `[sensor]` to correct with, at least
 /// one measured channel.

@@ -14,11 +14,11 @@ use coxswain::environment::{Sea, Waves, Wind, WindSpec};
 use coxswain::params::{Field, Param, Rule};
 use toml::Table;
 
-use super::key::{How, Key};
+use super::key_kind::{How, Key};
 use super::model::Scenario;
 use super::problem::{Problem, number};
-use super::reader::Reader;
 use super::sea_config::{SeaPreset, WaveConfig, WindConfig, WindGeometryConfig, builtin};
+use super::table_reader::Reader;
 
 impl Scenario {
     /// The vessel's wind geometry: its file's, else its named model's.

@@ -7,10 +7,10 @@ use coxswain::environment::rao_table::{ForceRaoTable, GRID_FIELDS};
 use coxswain::params::{Field, Param, Rule};
 use toml::Table;
 
-use super::key::Key;
+use super::key_kind::Key;
 use super::model::Scenario;
 use super::problem::{Problem, number};
-use super::reader::Reader;
+use super::table_reader::Reader;
 
 /// The table's name in the vessel file (`[vessel.force_rao]` in a scenario).
 pub const TABLE: &str = "force_rao";

@@ -6,10 +6,10 @@
 use coxswain::params::{Field, Param, Rule};
 use coxswain::sensor::MAX_DELAY_PERIODS;
 
-use super::key::{Key, table_key};
+use super::key_kind::{Key, table_key};
 use super::model::Scenario;
 use super::problem::Problem;
-use super::world::{SensorConfig, whole_steps};
+use super::world_settings::{SensorConfig, whole_steps};
 
 /// The cross-field rules of `[sensor]`, for a scenario whose step is `step` (> 0): the delay
 /// and the sample period whole numbers of steps, the delay at most

@@ -2,7 +2,7 @@
 //! changed key by key, or a user-defined vessel (`model = "custom"`: full symmetric `M`,
 //! linear `D_L` and any of the nonlinear coefficients of WORLD §1.2).
 //!
-//! The keys themselves are defined once, in the key registry (`keys::VESSEL`); this file holds
+//! The keys themselves are defined once, in the key registry (`registry::VESSEL`); this file holds
 //! the models they start from, what they set, the vessel file and the vessel's rules.
 
 use std::path::Path;

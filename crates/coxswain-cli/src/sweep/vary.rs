@@ -8,7 +8,7 @@
 use coxswain::params::Field;
 
 use crate::scenario::Scenario;
-use crate::scenario::keys::{self, How, Key};
+use crate::scenario::registry::{self, How, Key};
 
 /// Where a varied value goes.
 #[derive(Debug, Clone, Copy)]
@@ -50,14 +50,18 @@ impl VaryKey {
                 rank,
             });
         };
-        for key in keys::vary_order() {
+        for key in registry::vary_order() {
             if let Some((name, how)) = key.vary {
                 push(name.to_string(), Target::Core(key), how);
             }
         }
-        for (section, key) in keys::all() {
+        for (section, key) in registry::all() {
             if key.vary.is_none() && matches!(key.param.field, Field::Number { .. }) {
-                push(keys::dotted(section, key), Target::Core(key), How::Replace);
+                push(
+                    registry::dotted(section, key),
+                    Target::Core(key),
+                    How::Replace,
+                );
             }
         }
         let reference = base.reference.params();

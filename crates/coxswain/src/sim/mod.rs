@@ -18,6 +18,7 @@
 //!   ([`crate::integrate::sin_cos_near`]).
 
 mod config;
+mod observe;
 mod plant;
 mod record;
 mod sea_step;

@@ -190,3 +190,21 @@ impl SimError {
         }
     }
 }
+
+/// `Err(NonFinitePlant)` naming the first of the lumped unknowns `D_u`, `D_r` (42) at `t` in
+/// `state` that is not finite. Inlined into the step, whose other checks return the same error.
+#[inline(always)]
+#[allow(clippy::result_large_err)]
+pub(super) fn finite_lumped(t: f64, state: &VesselState, lumped: [f64; 2]) -> Result<(), SimError> {
+    for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
+        if !value.is_finite() {
+            return Err(SimError::NonFinitePlant {
+                t,
+                quantity,
+                value,
+                state: *state,
+            });
+        }
+    }
+    Ok(())
+}

@@ -7,6 +7,7 @@ use crate::integrate::{RK4_STAGE_TIME, rk4_distinct_times, rk4_staged, sin_cos_n
 use crate::vessel::VesselState;
 
 use super::plant::Plant;
+use super::record::{SimError, finite_lumped};
 
 impl<E: Environment> Plant<E> {
     /// One RK4 step of `h` from `(t, s)` (with `sin φ`, `cos φ` of `s` given), the input of
@@ -117,4 +118,41 @@ pub(super) fn advance_in_sea<E: Environment>(
         s = plant.rk4_step_in_sea(t_j, &s, sin0, cos0, &inputs, dt, d, sea, j == 0);
     }
     (s, sample)
+}
+
+/// The plant's period in a sea ([`advance_in_sea`]) and the lumped unknowns of its start with
+/// the loads of stage 1, which the step records; out of line, so that a calm step carries
+/// none of its code.
+#[inline(never)]
+#[allow(clippy::too_many_arguments, clippy::result_large_err)]
+pub(super) fn sea_period<E: Environment>(
+    plant: &Plant<E>,
+    sea: &mut Sea,
+    actuator: Option<&mut Actuator>,
+    state: &VesselState,
+    trig: (f64, f64),
+    tau: [f64; 2],
+    nominal: [f64; 2],
+    t: f64,
+    h: f64,
+    n: usize,
+    disturbances: &[[f64; 3]; 3],
+) -> Result<(VesselState, [f64; 2], Option<ActuatorSample>), SimError> {
+    let (next, actuator) = advance_in_sea(
+        plant,
+        sea,
+        actuator,
+        state,
+        trig,
+        tau,
+        t,
+        h,
+        n,
+        disturbances,
+    );
+    let (d, l) = (disturbances[0], sea.recorded_load());
+    let loaded = [d[0] + l[0], d[1] + l[1], d[2] + l[2]];
+    let lumped = plant.lumped_unknowns_for(state, tau, loaded, nominal);
+    finite_lumped(t, state, lumped)?;
+    Ok((next, lumped, actuator))
 }

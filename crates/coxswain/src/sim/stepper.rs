@@ -4,16 +4,16 @@ use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
 use crate::guidance::TrackingError;
-use crate::guidance::TrackingTask;
-use crate::navigation::{Ekf, NavigationError, NavigationSample};
+use crate::navigation::Ekf;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
 
 use super::config::{DivergenceLimits, SimConfig};
+use super::observe::observe;
 use super::plant::Plant;
-use super::record::{SimError, StepObserver, StepRecord, Termination};
-use super::sea_step::advance_in_sea;
+use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
+use super::sea_step::sea_period;
 
 /// The state against the divergence bounds: the step's check, which passes at once when
 /// every quantity is finite and well within its bound, and otherwise asks
@@ -598,109 +598,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sea,
         }))
     }
-}
-
-/// The plant's period in a sea ([`advance_in_sea`]) and the lumped unknowns of its start with
-/// the loads of stage 1, which the step records; out of line, so that a calm step carries
-/// none of its code.
-#[inline(never)]
-#[allow(clippy::too_many_arguments, clippy::result_large_err)]
-fn sea_period<E: Environment>(
-    plant: &Plant<E>,
-    sea: &mut Sea,
-    actuator: Option<&mut Actuator>,
-    state: &VesselState,
-    trig: (f64, f64),
-    tau: [f64; 2],
-    nominal: [f64; 2],
-    t: f64,
-    h: f64,
-    n: usize,
-    disturbances: &[[f64; 3]; 3],
-) -> Result<(VesselState, [f64; 2], Option<ActuatorSample>), SimError> {
-    let (next, actuator) = advance_in_sea(
-        plant,
-        sea,
-        actuator,
-        state,
-        trig,
-        tau,
-        t,
-        h,
-        n,
-        disturbances,
-    );
-    let (d, l) = (disturbances[0], sea.recorded_load());
-    let loaded = [d[0] + l[0], d[1] + l[1], d[2] + l[2]];
-    let lumped = plant.lumped_unknowns_for(state, tau, loaded, nominal);
-    finite_lumped(t, state, lumped)?;
-    Ok((next, lumped, actuator))
-}
-
-/// What the controller sees when the run has a sensor or a navigation filter: the sensor's
-/// measurement of `truth` (or the truth, without one) and, with a filter (CONTROL §2), the
-/// filter's estimate instead (its prediction over the last period and, at a new sample of the
-/// sensor, every period without one, its correction); with the task's errors of what it sees,
-/// the measured state and the filter's record. Kept out of line, so that an ideal step
-/// carries none of this code.
-#[inline(never)]
-#[allow(clippy::type_complexity)]
-fn observe(
-    sensor: Option<&mut Sensor>,
-    navigation: Option<&mut Ekf>,
-    task: &TrackingTask,
-    k: usize,
-    t: f64,
-    truth: Measurement,
-    reference: ReferenceSample,
-) -> Result<
-    (
-        Measurement,
-        TrackingError,
-        Option<VesselState>,
-        Option<NavigationSample>,
-    ),
-    NavigationError,
-> {
-    let (measurement, measured, sample_every) = match sensor {
-        None => (truth, None, 1),
-        Some(sensor) => {
-            let m = sensor.measure(k, &truth);
-            (m, Some(m.state), sensor.spec().sample_every)
-        }
-    };
-    match navigation {
-        None => Ok((
-            measurement,
-            task.errors(&measurement, &reference),
-            measured,
-            None,
-        )),
-        Some(filter) => {
-            let fresh = k.is_multiple_of(sample_every);
-            let sample = filter.update(t, fresh.then_some(&measurement.state))?;
-            let m = filter.measurement();
-            Ok((m, task.errors(&m, &reference), measured, Some(sample)))
-        }
-    }
-}
-
-/// `Err(NonFinitePlant)` naming the first of the lumped unknowns `D_u`, `D_r` (42) at `t` in
-/// `state` that is not finite. Inlined into the step, whose other checks return the same error.
-#[inline(always)]
-#[allow(clippy::result_large_err)]
-fn finite_lumped(t: f64, state: &VesselState, lumped: [f64; 2]) -> Result<(), SimError> {
-    for (quantity, value) in [("D_u", lumped[0]), ("D_r", lumped[1])] {
-        if !value.is_finite() {
-            return Err(SimError::NonFinitePlant {
-                t,
-                quantity,
-                value,
-                state: *state,
-            });
-        }
-    }
-    Ok(())
 }
 
 /// The plant advanced over one controller period from `(t, state)` (whose `sin φ`, `cos φ`

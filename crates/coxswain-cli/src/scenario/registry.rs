@@ -5,7 +5,7 @@
 use coxswain::current::Current;
 use coxswain::params::{Field, Param, Rule};
 
-pub use super::key::{How, Key};
+pub use super::key_kind::{How, Key};
 use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
 use super::{actuator, observer, sea, sensor};
 
@@ -565,7 +565,7 @@ pub fn all() -> impl Iterator<Item = (&'static str, &'static Key)> {
 
 /// The full dotted name of `key` in table `section`.
 pub fn dotted(section: &str, key: &Key) -> String {
-    super::reader::join(section, key.param.key)
+    super::table_reader::join(section, key.param.key)
 }
 
 /// The core key with the full dotted name `name`.

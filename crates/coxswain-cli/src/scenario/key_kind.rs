@@ -1,5 +1,5 @@
 //! The type of a core scenario key ([`Key`]) and how a sweep's draw changes it ([`How`]): the
-//! entries of the registry in [`keys`](super::keys) and of the world tables' own files.
+//! entries of the registry in [`registry`](super::registry) and of the world tables' own files.
 
 use coxswain::params::Param;
 
@@ -41,7 +41,7 @@ impl std::fmt::Debug for Key {
 /// "unit", rule, "doc", field.path)`.
 macro_rules! table_key {
     ($table:ident: $ty:ty, $key:literal, $unit:literal, $rule:expr, $doc:literal, $($place:tt)+) => {
-        $crate::scenario::key::Key {
+        $crate::scenario::key_kind::Key {
             param: ::coxswain::params::Param {
                 key: $key,
                 unit: $unit,

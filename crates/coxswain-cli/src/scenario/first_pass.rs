@@ -7,11 +7,11 @@ use std::path::Path;
 use coxswain::params::Param;
 use toml::Table;
 
-use super::keys;
 use super::model::Scenario;
 use super::paths::{self, PathConfig};
 use super::problem::Problem;
-use super::reader::{self, Reader};
+use super::registry;
+use super::table_reader::{self, Reader};
 use super::vessel;
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
@@ -75,20 +75,20 @@ pub(super) fn parse_collecting(
 }
 
 /// The params of a key list, for the reader.
-fn params_of(keys: &'static [keys::Key]) -> Vec<&'static Param<Scenario>> {
+fn params_of(keys: &'static [registry::Key]) -> Vec<&'static Param<Scenario>> {
     keys.iter().map(|k| &k.param).collect()
 }
 
-fn names_of(keys: &'static [keys::Key]) -> impl Iterator<Item = &'static str> {
+fn names_of(keys: &'static [registry::Key]) -> impl Iterator<Item = &'static str> {
     keys.iter().map(|k| k.param.key)
 }
 
 impl Scenario {
     /// Applies the keys of a scenario table onto `self` (which holds the defaults).
     pub fn apply(&mut self, r: &mut Reader, mut t: Table) {
-        let mut top_known: Vec<&str> = names_of(keys::TOP).collect();
-        r.apply(&mut t, "", params_of(keys::TOP), self);
-        for (section, _, list) in &keys::SECTIONS[1..] {
+        let mut top_known: Vec<&str> = names_of(registry::TOP).collect();
+        r.apply(&mut t, "", params_of(registry::TOP), self);
+        for (section, _, list) in &registry::SECTIONS[1..] {
             top_known.push(section);
             let before = r.problems.len();
             let present = t.contains_key(*section);
@@ -191,7 +191,7 @@ impl Scenario {
                 Some(c) => self.disturbance.case = c,
                 None => r.problem(
                     "disturbance.case".into(),
-                    reader::shown(&case),
+                    table_reader::shown(&case),
                     "must be 0 (none), 1 or 2 (SPEC §2)",
                 ),
             }
@@ -224,9 +224,9 @@ impl Scenario {
     pub fn apply_controller(&mut self, r: &mut Reader, mut t: Table, prefix: &str) {
         let inertia = self.plant_inertia();
         self.controller.apply_layer(r, &mut t, prefix, inertia);
-        r.apply(&mut t, prefix, params_of(keys::CONTROLLER), self);
+        r.apply(&mut t, prefix, params_of(registry::CONTROLLER), self);
         let mut known = vec!["scheme"];
-        known.extend(names_of(keys::CONTROLLER));
+        known.extend(names_of(registry::CONTROLLER));
         known.extend(self.controller.params().names());
         r.unknown(t, prefix, &known);
     }
