@@ -7,7 +7,7 @@
 //! so a file's errors are reported all at once, one line each:
 //! `FILE: key `controller.k_z1` = -1: must be finite and >= 0`.
 //!
-//! Every key is defined once: the core keys in [`keys`], each controller's in its library
+//! Every key is defined once: the core keys in [`registry`], each controller's in its library
 //! parameter list (registered in [`controllers`]), each path's likewise ([`paths`]);
 //! [`docs`] generates `docs/scenario.md` from them.
 
