@@ -11,6 +11,7 @@ pub mod figures;
 mod html;
 pub mod lock;
 pub mod output;
+pub mod output_docs;
 pub mod progress;
 pub mod report;
 pub mod reproduce;

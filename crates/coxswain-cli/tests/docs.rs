@@ -6,7 +6,8 @@
 
 use std::path::Path;
 
-use coxswain_cli::scenario::docs::{outputs_markdown, scenario_markdown};
+use coxswain_cli::output_docs::outputs_markdown;
+use coxswain_cli::scenario::docs::scenario_markdown;
 
 fn check(file: &str, generated: &str) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -4,11 +4,6 @@
 
 use std::fmt::Write as _;
 
-use coxswain::control::{ChannelGroup, Controller};
-use coxswain::log::LogSchema;
-use coxswain::log::{APPLIED_COLUMNS, MEASURED_COLUMNS};
-use coxswain::metrics::{METRICS, WORLD_METRICS};
-
 use super::controllers::{CONTROLLERS, ControllerConfig};
 use super::erased::KeyDoc;
 use super::model::Scenario;
@@ -85,7 +80,7 @@ temporary file is left; the message names the files that were finished), 141 sta
 closed (`… | head -0`: nothing more is written).
 ";
 
-fn cell(s: &str) -> String {
+pub(crate) fn cell(s: &str) -> String {
     s.replace('|', "\\|")
 }
 
@@ -290,114 +285,5 @@ pub fn scenario_markdown() -> String {
         }
     }
     out.push_str(FAULTS);
-    out
-}
-
-/// The text of `docs/outputs.md`: the time-series columns of each scheme and the metrics.
-pub fn outputs_markdown() -> String {
-    let mut out = String::from(
-        "# Outputs: time-series columns and metrics
-
-<!-- Generated from the log schema and the metric definitions (`coxswain_cli::scenario::docs`);
-do not edit by hand: run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test docs`. -->
-
-## `timeseries.csv`
-
-One row per step `k = 0..=N` (every `--log-every`-th), shortest round-trip floats, never `NaN`
-or `inf`. The simulator's columns come first and are the same for every controller; the
-controller's own diagnostics are declared by the controller: its tracking signals after the
-tracking errors, its internal state after the plant's columns, and `D_u_hat`, `D_r_hat` only
-for a controller that estimates the lumped unknowns. Metrics and the tracking errors are always
-computed from the true state.
-",
-    );
-    let mut seen: Vec<std::any::TypeId> = Vec::new();
-    for kind in CONTROLLERS {
-        let params = (kind.defaults)();
-        let Ok(controller) = params.build(0.01) else {
-            continue;
-        };
-        let family = params.as_any().type_id();
-        if seen.contains(&family) {
-            let _ = writeln!(
-                out,
-                "\n### `{}`\n\nThe same columns as the scheme above.",
-                kind.scheme
-            );
-            continue;
-        }
-        seen.push(family);
-        let schema = LogSchema::for_controller(&controller);
-        let _ = writeln!(out, "\n### `{}` ({} columns)\n", kind.scheme, schema.len());
-        let names: Vec<String> = schema.names().map(|n| format!("`{n}`")).collect();
-        let _ = writeln!(out, "{}\n", names.join(", "));
-        out.push_str("| column | unit | meaning |\n| --- | --- | --- |\n");
-        for c in schema.columns() {
-            let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
-        }
-        let monitors: Vec<_> = controller
-            .channels()
-            .iter()
-            .filter(|c| c.group == ChannelGroup::Monitor)
-            .collect();
-        for m in monitors {
-            let _ = writeln!(
-                out,
-                "\nNot logged, watched: `{}` ({}): {} `summary.json` reports its largest value as `max_{}`.",
-                m.name, m.unit, m.doc, m.name
-            );
-        }
-    }
-    out.push_str("\n## `summary.json`\n\n| key | meaning |\n| --- | --- |\n");
-    for (key, doc) in crate::output::SUMMARY_KEYS {
-        let _ = writeln!(out, "| `{key}` | {} |", cell(doc));
-    }
-    out.push_str(
-        "\n### The world models' columns\n\nA run with a `[sensor]` table has the measured state \
-         right after `theta_e`; one with an `[actuator]` table has the applied input right after \
-         `tau_r`; one with an `[observer]` table (the navigation filter, CONTROL §2, \
-         docs/navigation.md) has the filter's estimate after the measured state, then the bias \
-         forces when it has bias states, then `nis nis_dof`, for every controller.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
-    );
-    for c in MEASURED_COLUMNS
-        .iter()
-        .chain(coxswain::log::NAVIGATION_COLUMNS)
-        .chain(coxswain::log::NAVIGATION_BIAS_COLUMNS)
-        .chain(coxswain::log::NAVIGATION_NIS_COLUMNS)
-        .chain(APPLIED_COLUMNS)
-    {
-        let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
-    }
-    out.push_str(
-        "\n## Metrics (`summary.json` → `metrics`)\n\nDefined once (SPEC §12), the same for every \
-         controller; integrals by the trapezoid rule over the samples `t_k = k h`. `null` when \
-         undefined.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
-    );
-    for m in METRICS {
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} |",
-            m.key,
-            cell(m.unit),
-            cell(m.label),
-            cell(m.doc)
-        );
-    }
-    out.push_str(
-        "\n### The world models' metrics\n\nReported (after the metrics above, in `summary.json`, \
-         `metrics.md` and `metrics.json`) only for a run that has the model they measure; a run \
-         without it has no such key (not `null`).\n\n| key | unit | label | definition |\n\
-         | --- | --- | --- | --- |\n",
-    );
-    for m in WORLD_METRICS {
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} |",
-            m.key,
-            cell(m.unit),
-            cell(m.label),
-            cell(m.doc)
-        );
-    }
     out
 }
