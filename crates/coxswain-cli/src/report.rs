@@ -392,6 +392,17 @@ mod tests {
     use crate::figures::render_case;
     use crate::figures::tests::synthetic_trace;
 
+    /// One palette: the report's column colours for FT-ORDCL and FT-NN are the figures' first
+    /// two run colours (`figures::data::PALETTE`), in which their curves are drawn.
+    #[test]
+    fn the_report_colours_are_the_figures_palette() {
+        use crate::figures::data::PALETTE;
+        for (var, colour) in [("--ordcl", PALETTE[0]), ("--nn", PALETTE[1])] {
+            let defined = format!("{var}: {};", colour.css());
+            assert!(CSS.contains(&defined), "the report's CSS lacks {defined}");
+        }
+    }
+
     fn sample_metrics() -> Vec<MetricRow> {
         vec![
             MetricRow {

@@ -26,7 +26,7 @@ impl Rgb {
         Self(t(self.0), t(self.1), t(self.2))
     }
 
-    fn css(self) -> String {
+    pub(crate) fn css(self) -> String {
         format!("#{:02x}{:02x}{:02x}", self.0, self.1, self.2)
     }
 }
