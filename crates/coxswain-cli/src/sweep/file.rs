@@ -262,7 +262,7 @@ impl Sweep {
                 problems,
             })
         };
-        let mut t: Table = text.parse::<Table>().map_err(|e| SweepFileError {
+        let t: Table = text.parse::<Table>().map_err(|e| SweepFileError {
             lines: fail(vec![Problem::new(
                 "",
                 "",
@@ -270,217 +270,29 @@ impl Sweep {
             )]),
         })?;
         let mut r = Reader::default();
-        let name = r
-            .string(&mut t, "", "name")
-            .unwrap_or_else(|| default_name.into());
-        let base_name = r.string(&mut t, "", "base");
-        if base_name.is_none() && !r.problems.iter().any(|p| p.key == "base") {
-            r.problem(
-                "base".into(),
-                String::new(),
-                "is required: the base scenario file",
-            );
-        }
-        let runs = match r.integer(&mut t, "", "runs") {
-            Some(n) if n >= 1 => n as usize,
-            Some(n) => {
-                r.problem("runs".into(), n.to_string(), "must be >= 1");
-                0
-            }
-            None => {
-                if !r.problems.iter().any(|p| p.key == "runs") {
-                    r.problem(
-                        "runs".into(),
-                        String::new(),
-                        "is required: the number of runs",
-                    );
-                }
-                0
-            }
-        };
-        let seed = match r.integer(&mut t, "", "seed") {
-            Some(n) if n >= 0 => n as u64,
-            Some(n) => {
-                r.problem("seed".into(), n.to_string(), "must be >= 0");
-                0
-            }
-            None => 0,
-        };
-        let overrides = r.table(&mut t, "", "base_overrides");
-        let vary_table = r.table(&mut t, "", "vary");
-        let mut vary_table: Vec<(String, Value)> = vary_table.into_iter().collect();
-        let variants_table = r.table(&mut t, "", "variants");
-        r.unknown(t, "", &TOP_KEYS);
-
-        // [vary]: a table that is not a distribution is a table of keys (`initial = { x = … }`,
-        // `controller = { k_z1 = … }`): flatten it into dotted names (`initial.x`).
-        let mut flat = Vec::new();
-        while let Some((key, v)) = vary_table.pop() {
-            match v {
-                Value::Table(sub)
-                    if !sub.is_empty()
-                        && !sub.keys().any(|k| DISTRIBUTIONS.contains(&k.as_str())) =>
-                {
-                    vary_table.extend(sub.into_iter().map(|(k, v)| (format!("{key}.{k}"), v)));
-                }
-                other => flat.push((key, other)),
-            }
-        }
-        flat.reverse();
-        let vary_table = flat;
-        let mut vary_dists = Vec::new();
-        for (key, v) in vary_table {
-            let full = format!("vary.{key}");
-            if let Some(d) = parse_dist(&mut r, &full, v) {
-                vary_dists.push((key, d));
-            }
-        }
-
-        let mut variant_tables: Vec<(String, Table)> = Vec::new();
-        let order = variant_order(text);
-        let mut entries: Vec<(String, Value)> = variants_table.into_iter().collect();
-        entries.sort_by_key(|(k, _)| order.iter().position(|n| n == k).unwrap_or(usize::MAX));
-        for (vname, v) in entries {
-            let key = format!("variants.{vname}");
-            if vname.is_empty()
-                || !vname
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-            {
-                r.problem(
-                    key.clone(),
-                    String::new(),
-                    "a variant name must be letters, digits, - and _",
-                );
-            }
-            match v {
-                Value::Table(vt) => variant_tables.push((vname, vt)),
-                other => r.problem(
-                    key,
-                    other.to_string(),
-                    "must be a table of controller keys, e.g. { scheme = \"ft-nn\" }",
-                ),
-            }
-        }
-
-        // The base scenario, then [base_overrides].
+        let top = Top::read(t, text, default_name, &mut r);
         let mut problems = r.problems;
         let mut other_files = Vec::new();
-        let mut base_file = PathBuf::new();
-        let mut base_text = String::new();
-        let mut base = None;
-        if let Some(b) = &base_name {
-            base_file = dir.join(b);
-            match std::fs::read_to_string(&base_file) {
-                Err(e) => problems.push(Problem::new(
-                    "base",
-                    format!("{b:?}"),
-                    format!(
-                        "cannot read the base scenario {} (paths are relative to the sweep file's directory): {e}",
-                        base_file.display()
-                    ),
-                )),
-                Ok(bt) => {
-                    let stem = base_file
-                        .file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_else(|| "scenario".into());
-                    let base_dir = base_file.parent().unwrap_or(Path::new(""));
-                    match scenario::parse_in(&bt, &stem, base_dir) {
-                        Err(p) => other_files.extend(lines_of(ScenarioError {
-                            file: base_file.display().to_string(),
-                            problems: p,
-                        })),
-                        Ok(s) => base = Some(s),
-                    }
-                    base_text = bt;
-                }
+        let (base, base_file, base_text) = read_base(
+            dir,
+            top.base_name.as_deref(),
+            &mut problems,
+            &mut other_files,
+        );
+        let (base, vary, variants) = match base {
+            Some(b) => {
+                let (b, vary, variants) = resolve(
+                    b,
+                    top.overrides,
+                    top.vary_dists,
+                    top.variant_tables,
+                    &mut problems,
+                );
+                (Some(b), vary, variants)
             }
-        }
-        let mut variants = Vec::new();
-        let mut vary = Vec::new();
-        if let Some(mut b) = base {
-            let mut or = Reader::default();
-            b.apply(&mut or, overrides);
-            let offered = VaryKey::all(&b);
-            for (key, d) in vary_dists {
-                match offered.iter().find(|k| k.name() == key) {
-                    Some(k) => vary.push((k.clone(), d)),
-                    None => {
-                        let names: Vec<&str> = offered.iter().map(VaryKey::name).collect();
-                        problems.push(Problem::new(
-                            &format!("vary.{key}"),
-                            String::new(),
-                            format!("unknown key (expected one of: {})", names.join(", ")),
-                        ));
-                    }
-                }
-            }
-            vary.sort_by_key(|(k, _)| k.rank());
-            let n = problems.len();
-            problems.extend(or.problems.into_iter().map(|mut p| {
-                p.key = format!("base_overrides.{}", p.key);
-                p
-            }));
-            if problems.len() == n {
-                for p in b.clone().check().err().unwrap_or_default() {
-                    problems.push(Problem::new(
-                        &format!("base_overrides.{}", p.key),
-                        p.value,
-                        format!("{} (in the base scenario with [base_overrides])", p.rule),
-                    ));
-                }
-            }
-            for (k, d) in &vary {
-                if d.is_relative() && k.base_value(&b) == 0.0 {
-                    problems.push(Problem::new(
-                        &format!("vary.{}", k.name()),
-                        d.to_string(),
-                        "a relative distribution needs a non-zero base value (use uniform or normal)",
-                    ));
-                }
-            }
-            if variant_tables.is_empty() {
-                variant_tables.push(("base".into(), Table::new()));
-            }
-            for (vname, mut vt) in variant_tables {
-                let mut s = b.clone();
-                s.name = format!("{}-{vname}", b.name);
-                let mut vr = Reader::default();
-                // A variant's `observer` table is the scenario's `[observer]` (the navigation
-                // filter, CONTROL §2), applied as `[base_overrides]` are; a boolean `observer`
-                // stays FT-ORDCL's controller key.
-                if matches!(vt.get("observer"), Some(Value::Table(_))) {
-                    let mut world = Table::new();
-                    if let Some(o) = vt.remove("observer") {
-                        world.insert("observer".into(), o);
-                    }
-                    s.apply(&mut vr, world);
-                }
-                s.apply_controller(&mut vr, vt, "controller");
-                let rename = |key: String| {
-                    format!(
-                        "variants.{vname}.{}",
-                        key.strip_prefix("controller.").unwrap_or(&key)
-                    )
-                };
-                if vr.problems.is_empty() {
-                    for p in s.clone().check().err().unwrap_or_default() {
-                        problems.push(Problem::new(&rename(p.key), p.value, p.rule));
-                    }
-                } else {
-                    problems.extend(vr.problems.into_iter().map(|mut p| {
-                        p.key = rename(p.key);
-                        p
-                    }));
-                }
-                variants.push(Variant {
-                    name: vname,
-                    scenario: s,
-                });
-            }
-            base = Some(b);
-        }
+            None => (None, Vec::new(), Vec::new()),
+        };
+        let (name, runs, seed) = (top.name, top.runs, top.seed);
         if !problems.is_empty() || !other_files.is_empty() {
             let mut lines = Vec::new();
             if !problems.is_empty() {
@@ -572,4 +384,262 @@ impl Sweep {
 /// A drawn scenario, checked; or why it breaks a rule.
 pub(super) fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, InvalidDraw> {
     s.check().map_err(|problems| InvalidDraw { problems })
+}
+
+/// A sweep file's own keys, read (every problem in the reader): the name, the base
+/// scenario's file, the runs and seed, `[base_overrides]`, the `[vary]` distributions
+/// (flattened to dotted names) and the `[variants]` tables in the file's order.
+struct Top {
+    name: String,
+    base_name: Option<String>,
+    runs: usize,
+    seed: u64,
+    overrides: Table,
+    vary_dists: Vec<(String, Dist)>,
+    variant_tables: Vec<(String, Table)>,
+}
+
+impl Top {
+    /// Reads the top-level keys of `t` (the parsed `text`); `default_name` is the sweep's
+    /// name without a `name` key.
+    fn read(mut t: Table, text: &str, default_name: &str, r: &mut Reader) -> Self {
+        let name = r
+            .string(&mut t, "", "name")
+            .unwrap_or_else(|| default_name.into());
+        let base_name = r.string(&mut t, "", "base");
+        if base_name.is_none() && !r.problems.iter().any(|p| p.key == "base") {
+            r.problem(
+                "base".into(),
+                String::new(),
+                "is required: the base scenario file",
+            );
+        }
+        let runs = match r.integer(&mut t, "", "runs") {
+            Some(n) if n >= 1 => n as usize,
+            Some(n) => {
+                r.problem("runs".into(), n.to_string(), "must be >= 1");
+                0
+            }
+            None => {
+                if !r.problems.iter().any(|p| p.key == "runs") {
+                    r.problem(
+                        "runs".into(),
+                        String::new(),
+                        "is required: the number of runs",
+                    );
+                }
+                0
+            }
+        };
+        let seed = match r.integer(&mut t, "", "seed") {
+            Some(n) if n >= 0 => n as u64,
+            Some(n) => {
+                r.problem("seed".into(), n.to_string(), "must be >= 0");
+                0
+            }
+            None => 0,
+        };
+        let overrides = r.table(&mut t, "", "base_overrides");
+        let vary_table = r.table(&mut t, "", "vary");
+        let mut vary_table: Vec<(String, Value)> = vary_table.into_iter().collect();
+        let variants_table = r.table(&mut t, "", "variants");
+        r.unknown(t, "", &TOP_KEYS);
+
+        // [vary]: a table that is not a distribution is a table of keys (`initial = { x = … }`,
+        // `controller = { k_z1 = … }`): flatten it into dotted names (`initial.x`).
+        let mut flat = Vec::new();
+        while let Some((key, v)) = vary_table.pop() {
+            match v {
+                Value::Table(sub)
+                    if !sub.is_empty()
+                        && !sub.keys().any(|k| DISTRIBUTIONS.contains(&k.as_str())) =>
+                {
+                    vary_table.extend(sub.into_iter().map(|(k, v)| (format!("{key}.{k}"), v)));
+                }
+                other => flat.push((key, other)),
+            }
+        }
+        flat.reverse();
+        let vary_table = flat;
+        let mut vary_dists = Vec::new();
+        for (key, v) in vary_table {
+            let full = format!("vary.{key}");
+            if let Some(d) = parse_dist(r, &full, v) {
+                vary_dists.push((key, d));
+            }
+        }
+
+        let mut variant_tables: Vec<(String, Table)> = Vec::new();
+        let order = variant_order(text);
+        let mut entries: Vec<(String, Value)> = variants_table.into_iter().collect();
+        entries.sort_by_key(|(k, _)| order.iter().position(|n| n == k).unwrap_or(usize::MAX));
+        for (vname, v) in entries {
+            let key = format!("variants.{vname}");
+            if vname.is_empty()
+                || !vname
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+            {
+                r.problem(
+                    key.clone(),
+                    String::new(),
+                    "a variant name must be letters, digits, - and _",
+                );
+            }
+            match v {
+                Value::Table(vt) => variant_tables.push((vname, vt)),
+                other => r.problem(
+                    key,
+                    other.to_string(),
+                    "must be a table of controller keys, e.g. { scheme = \"ft-nn\" }",
+                ),
+            }
+        }
+        Self {
+            name,
+            base_name,
+            runs,
+            seed,
+            overrides,
+            vary_dists,
+            variant_tables,
+        }
+    }
+}
+
+/// Reads the base scenario `base_name` (relative to `dir`): the scenario, its file and its
+/// text; a problem reading it goes to `problems`, the scenario file's own problems to
+/// `other_files`.
+fn read_base(
+    dir: &Path,
+    base_name: Option<&str>,
+    problems: &mut Vec<Problem>,
+    other_files: &mut Vec<String>,
+) -> (Option<Scenario>, PathBuf, String) {
+    let mut base_file = PathBuf::new();
+    let mut base_text = String::new();
+    let mut base = None;
+    if let Some(b) = base_name {
+        base_file = dir.join(b);
+        match std::fs::read_to_string(&base_file) {
+            Err(e) => problems.push(Problem::new(
+                "base",
+                format!("{b:?}"),
+                format!(
+                    "cannot read the base scenario {} (paths are relative to the sweep file's directory): {e}",
+                    base_file.display()
+                ),
+            )),
+            Ok(bt) => {
+                let stem = base_file
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "scenario".into());
+                let base_dir = base_file.parent().unwrap_or(Path::new(""));
+                match scenario::parse_in(&bt, &stem, base_dir) {
+                    Err(p) => other_files.extend(lines_of(ScenarioError {
+                        file: base_file.display().to_string(),
+                        problems: p,
+                    })),
+                    Ok(s) => base = Some(s),
+                }
+                base_text = bt;
+            }
+        }
+    }
+    (base, base_file, base_text)
+}
+
+/// The base scenario with `[base_overrides]` applied and checked, the `[vary]` keys it offers
+/// (ranked), and each variant's scenario checked; every problem named under the sweep file's
+/// keys goes to `problems`.
+fn resolve(
+    mut b: Scenario,
+    overrides: Table,
+    vary_dists: Vec<(String, Dist)>,
+    mut variant_tables: Vec<(String, Table)>,
+    problems: &mut Vec<Problem>,
+) -> (Scenario, Vec<(VaryKey, Dist)>, Vec<Variant>) {
+    let mut variants = Vec::new();
+    let mut vary = Vec::new();
+    let mut or = Reader::default();
+    b.apply(&mut or, overrides);
+    let offered = VaryKey::all(&b);
+    for (key, d) in vary_dists {
+        match offered.iter().find(|k| k.name() == key) {
+            Some(k) => vary.push((k.clone(), d)),
+            None => {
+                let names: Vec<&str> = offered.iter().map(VaryKey::name).collect();
+                problems.push(Problem::new(
+                    &format!("vary.{key}"),
+                    String::new(),
+                    format!("unknown key (expected one of: {})", names.join(", ")),
+                ));
+            }
+        }
+    }
+    vary.sort_by_key(|(k, _)| k.rank());
+    let n = problems.len();
+    problems.extend(or.problems.into_iter().map(|mut p| {
+        p.key = format!("base_overrides.{}", p.key);
+        p
+    }));
+    if problems.len() == n {
+        for p in b.clone().check().err().unwrap_or_default() {
+            problems.push(Problem::new(
+                &format!("base_overrides.{}", p.key),
+                p.value,
+                format!("{} (in the base scenario with [base_overrides])", p.rule),
+            ));
+        }
+    }
+    for (k, d) in &vary {
+        if d.is_relative() && k.base_value(&b) == 0.0 {
+            problems.push(Problem::new(
+                &format!("vary.{}", k.name()),
+                d.to_string(),
+                "a relative distribution needs a non-zero base value (use uniform or normal)",
+            ));
+        }
+    }
+    if variant_tables.is_empty() {
+        variant_tables.push(("base".into(), Table::new()));
+    }
+    for (vname, mut vt) in variant_tables {
+        let mut s = b.clone();
+        s.name = format!("{}-{vname}", b.name);
+        let mut vr = Reader::default();
+        // A variant's `observer` table is the scenario's `[observer]` (the navigation
+        // filter, CONTROL §2), applied as `[base_overrides]` are; a boolean `observer`
+        // stays FT-ORDCL's controller key.
+        if matches!(vt.get("observer"), Some(Value::Table(_))) {
+            let mut world = Table::new();
+            if let Some(o) = vt.remove("observer") {
+                world.insert("observer".into(), o);
+            }
+            s.apply(&mut vr, world);
+        }
+        s.apply_controller(&mut vr, vt, "controller");
+        let rename = |key: String| {
+            format!(
+                "variants.{vname}.{}",
+                key.strip_prefix("controller.").unwrap_or(&key)
+            )
+        };
+        if vr.problems.is_empty() {
+            for p in s.clone().check().err().unwrap_or_default() {
+                problems.push(Problem::new(&rename(p.key), p.value, p.rule));
+            }
+        } else {
+            problems.extend(vr.problems.into_iter().map(|mut p| {
+                p.key = rename(p.key);
+                p
+            }));
+        }
+        variants.push(Variant {
+            name: vname,
+            scenario: s,
+        });
+    }
+    (b, vary, variants)
 }
