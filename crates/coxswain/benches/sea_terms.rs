@@ -10,13 +10,13 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use coxswain::environment::rao::HullDimensions;
-use coxswain::environment::spectrum::Spectrum;
-use coxswain::environment::wind::{WindGeometry, vessel_type};
-use coxswain::environment::{ForceTerm, StagePoint, WaveSpec, Waves, Wind, WindSpec};
+use coxswain::environment::{ForceTerm, StagePoint, Waves, Wind, WindSpec};
 use coxswain::integrate::{RK4_STAGE_TIME, rk4_distinct_times};
 use coxswain::prelude::*;
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "common/sea4.rs"]
+mod sea4;
 
 const H: f64 = 0.01;
 const STEPS: usize = 2000;
@@ -57,34 +57,8 @@ fn steps(term: &mut dyn ForceTerm, points: &[StagePoint]) -> f64 {
 }
 
 fn terms(c: &mut Criterion) {
-    let waves = WaveSpec {
-        spectrum: Spectrum::Jonswap { gamma: 3.3 },
-        hs: 1.875,
-        tp: 8.8,
-        direction: 0.5,
-        components: 64,
-        spreading: 1,
-        seed: 1,
-    };
-    let hull = HullDimensions {
-        length: 32.0,
-        beam: 7.0,
-        draft: 1.1,
-    };
-    let geometry = WindGeometry {
-        coefficients: vessel_type("offshore supply vessel")
-            .expect("a table type")
-            .coefficients,
-        a_f: 38.0,
-        a_l: 110.0,
-        l_oa: 32.0,
-        s_l: 3.2,
-    };
-    let gusty = WindSpec {
-        speed: 9.35,
-        direction: 1.0,
-        gust_seed: Some(1),
-    };
+    let (waves, hull, geometry, gusty) =
+        (sea4::waves(), sea4::hull(), sea4::geometry(), sea4::wind());
     let points = points();
     let mut group = c.benchmark_group("sea_terms_2000_steps");
     group

@@ -20,6 +20,8 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
+#[path = "common/sea4.rs"]
+mod sea4;
 #[path = "common/world.rs"]
 mod setup;
 

@@ -15,6 +15,8 @@
 
 use std::time::Instant;
 
+#[path = "common/sea4.rs"]
+mod sea4;
 #[path = "common/world.rs"]
 mod setup;
 

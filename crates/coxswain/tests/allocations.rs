@@ -13,6 +13,8 @@ use coxswain::prelude::*;
 use coxswain::sim::Discard;
 
 mod counting;
+#[path = "../benches/common/sea4.rs"]
+mod sea4;
 
 use counting::allocations_in;
 
@@ -325,40 +327,8 @@ fn the_navigation_filter_allocates_nothing_per_step() {
 /// re-anchorings and heading refreshes, for 1,000 steps as for 3,000.
 #[test]
 fn a_sea_allocates_nothing_per_step() {
-    use coxswain::environment::rao::HullDimensions;
-    use coxswain::environment::spectrum::Spectrum;
-    use coxswain::environment::wind::{WindGeometry, vessel_type};
-    use coxswain::environment::{Sea, WaveSpec, Waves, Wind, WindSpec};
     use coxswain::sim::Simulation;
 
-    let geometry = WindGeometry {
-        coefficients: vessel_type("offshore supply vessel")
-            .expect("a table type")
-            .coefficients,
-        a_f: 38.0,
-        a_l: 110.0,
-        l_oa: 32.0,
-        s_l: 3.2,
-    };
-    let wind = WindSpec {
-        speed: 9.35,
-        direction: 1.0,
-        gust_seed: Some(1),
-    };
-    let waves = WaveSpec {
-        spectrum: Spectrum::Jonswap { gamma: 3.3 },
-        hs: 1.875,
-        tp: 8.8,
-        direction: 0.5,
-        components: 64,
-        spreading: 1,
-        seed: 1,
-    };
-    let hull = HullDimensions {
-        length: 32.0,
-        beam: 7.0,
-        draft: 1.1,
-    };
     for steps in [1_000, 3_000] {
         let config = SimConfig::new(steps as f64 * STEP, STEP);
         let mut sim = Simulation::new(
@@ -368,11 +338,7 @@ fn a_sea_allocates_nothing_per_step() {
             PAPER_INITIAL_STATE,
             config,
         )
-        .with_sea(
-            Sea::new()
-                .with_wind(Wind::new(&wind, geometry))
-                .with_waves(Waves::new(&waves, &hull)),
-        );
+        .with_sea(sea4::sea());
         let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), STEP, config.steps);
         let (n, end) = allocations_in(|| sim.run(&mut metrics).map_err(|e| e.time()));
         assert_eq!(

@@ -75,43 +75,7 @@ pub fn with_world() -> Sim {
 /// wind (9.35 m/s) with NORSOK gusts on the supply vessel's geometry, and sea state 4
 /// (H_s = 1.875 m, T_p = 8.8 s) JONSWAP waves of 64 long-crested components.
 pub fn with_sea(sim: Sim) -> Sim {
-    use coxswain::environment::rao::HullDimensions;
-    use coxswain::environment::spectrum::Spectrum;
-    use coxswain::environment::wind::{WindGeometry, vessel_type};
-    use coxswain::environment::{Sea, WaveSpec, Waves, Wind, WindSpec};
-    let geometry = WindGeometry {
-        coefficients: vessel_type("offshore supply vessel")
-            .expect("a table type")
-            .coefficients,
-        a_f: 38.0,
-        a_l: 110.0,
-        l_oa: 32.0,
-        s_l: 3.2,
-    };
-    let wind = WindSpec {
-        speed: 9.35,
-        direction: 1.0,
-        gust_seed: Some(1),
-    };
-    let waves = WaveSpec {
-        spectrum: Spectrum::Jonswap { gamma: 3.3 },
-        hs: 1.875,
-        tp: 8.8,
-        direction: 0.5,
-        components: 64,
-        spreading: 1,
-        seed: 1,
-    };
-    let hull = HullDimensions {
-        length: 32.0,
-        beam: 7.0,
-        draft: 1.1,
-    };
-    sim.with_sea(
-        Sea::new()
-            .with_wind(Wind::new(&wind, geometry))
-            .with_waves(Waves::new(&waves, &hull)),
-    )
+    sim.with_sea(crate::sea4::sea())
 }
 
 /// The configurations compared, by name: the ideal world first.
