@@ -31,6 +31,7 @@ pub mod current;
 pub mod environment;
 pub mod guidance;
 pub mod integrate;
+mod isa;
 pub mod log;
 pub mod metrics;
 pub mod navigation;

@@ -269,7 +269,7 @@ impl RbfBasis {
     /// per-dimension factors, the same products `(e_u[i] e_v[j]) e_r[k]`), but every loop has
     /// a compile-time length: the factors live in registers, the products are unrolled, and
     /// there is no scratch space and no bounds check.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate_fixed<const NU: usize, const NV: usize, const NR: usize, const N: usize>(
         &self,
         nu: [f64; 3],

@@ -285,6 +285,7 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
         (**self).estimates_unknowns()
     }
 
+    #[inline(always)]
     fn step(
         &mut self,
         input: &ControlInput,
@@ -307,6 +308,7 @@ impl<C: Controller + ?Sized> Controller for &mut C {
         (**self).estimates_unknowns()
     }
 
+    #[inline(always)]
     fn step(
         &mut self,
         input: &ControlInput,

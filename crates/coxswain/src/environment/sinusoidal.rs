@@ -413,6 +413,7 @@ impl SinusoidalStages {
 }
 
 impl StageDisturbances<SinusoidalEnvironment> for SinusoidalStages {
+    #[inline(always)]
     fn at_step(&mut self, _: &SinusoidalEnvironment, t: f64) -> [[f64; 3]; 3] {
         // Chain on from the last step, or evaluate afresh.
         let chained = match self.chain {

@@ -371,6 +371,8 @@ impl Controller for FtOrdcl {
         self.load_initial_weights();
     }
 
+    // Inlined always: compiled into `Simulation::run`'s AVX2 copy (`isa.rs`), not called.
+    #[inline(always)]
     fn step(
         &mut self,
         input: &ControlInput,

@@ -222,7 +222,7 @@ impl RecordedWindow {
     /// full, no re-summation due) runs as one loop of fixed length over separate rows, which
     /// the compiler unrolls and vectorises. Other pushes, and a window of another number of
     /// nodes, take [`RecordedWindow::push_basis`]. Allocates nothing.
-    #[inline]
+    #[inline(always)]
     pub fn push_basis_fixed<const N: usize>(
         &mut self,
         phi: &[f64; N],
@@ -340,9 +340,10 @@ impl RecordedWindow {
 /// The per-node work of a common push of `N` nodes: per node, the running sum loses the
 /// replaced (oldest) value and gains the new one, the row takes the new value, and
 /// `p = h (Σ − (Φ_oldest + Φ_new) / 2)` (21), in the order of [`RecordedWindow::push_basis`].
-/// Separate arguments of a function of its own (not inlined), so the compiler knows the rows
-/// do not overlap and vectorises the loop without checking.
-#[inline(never)]
+/// Separate arguments of a function of its own, so the compiler knows the rows do not overlap
+/// and vectorises the loop without checking (inlined, the arguments' no-alias facts are kept;
+/// inlined always, so that it is compiled into `Simulation::run`'s AVX2 copy, `isa.rs`).
+#[inline(always)]
 fn replace_rows<const N: usize>(
     sum: &mut [f64; N],
     new_row: &mut [f64; N],
@@ -372,6 +373,7 @@ pub struct PendingScalars<'a> {
 impl PendingScalars<'_> {
     /// Records the scalars of the current step's sample and returns the scalar window
     /// integrals, as [`RecordedWindow::integrals`] would.
+    #[inline(always)]
     pub fn push_scalars(self, sample: WindowSample) -> WindowIntegrals {
         let w = self.window;
         w.scalars[w.newest] = sample;
