@@ -102,14 +102,17 @@ impl TrackingError {
         let x_e = dx * cos_phi + dy * sin_phi; // (2a)
         let y_e = -dx * sin_phi + dy * cos_phi; // (2b)
         let z_s = range(x_e, y_e); // (4a)
+        // One division for both bearing terms (z_s = 0 gives 1/z_s = ∞ and x_e·∞ = NaN for
+        // x_e = 0, as 0/0 does).
+        let inverse_z_s = 1.0 / z_s;
         Self {
             x_e,
             y_e,
             z_s,
             z_e: z_s - z0,                                                     // (4a)
             theta_e: y_e.atan2(x_e),                                           // (4b)
-            cos_theta_e: x_e / z_s,                                            // (5a)
-            sin_theta_e: y_e / z_s,                                            // (5b)
+            cos_theta_e: x_e * inverse_z_s,                                    // (5a)
+            sin_theta_e: y_e * inverse_z_s,                                    // (5b)
             zeta1: -reference.x_d_dot * cos_phi - reference.y_d_dot * sin_phi, // (12a)
             zeta2: reference.x_d_dot * sin_phi - reference.y_d_dot * cos_phi,  // (12b)
         }

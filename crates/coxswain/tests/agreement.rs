@@ -1,14 +1,15 @@
 //! The library against the independent, naive implementation of SPEC §9 in
-//! `common/independent.rs`: every logged signal agrees to about 1e-9 relative, on the
+//! `common/independent.rs`: every logged signal agrees to 1e-10 relative, on the
 //! reference configuration of both cases and schemes and on scenarios that move every choice
 //! (initial state, step, case, gains, window, basis, parameter error).
 //!
 //! The tolerance: both implementations evaluate the same formulas in a different order
 //! (factorised vs direct Gaussians, running vs fresh window sums, cos θ_e from x_e/z_s vs
 //! from atan2), so they differ by rounding, ~1e-16 relative per operation. The closed loop is
-//! contracting, so that difference stays near 1e-12 over 30,000 steps; 1e-9 of each column's
-//! largest magnitude leaves three orders of margin while still catching any wrong sign, order
-//! or window boundary (those move signals at 1e-4 or more).
+//! contracting, so that difference stays near 1e-12 over 30,000 steps (the worst measured,
+//! 1.7e-12, is Case 1's FT-ORDCL); 1e-10 of each column's largest magnitude (the bound the
+//! speed work's change of summation order was held to) leaves a factor of about 50 while still
+//! catching any wrong sign, order or window boundary (those move signals at 1e-4 or more).
 
 mod common;
 
@@ -104,7 +105,7 @@ fn library_run(cfg: &IndependentConfig) -> Rows {
     rows
 }
 
-/// Asserts that every column agrees to `1e-9` of its largest magnitude (see the module doc).
+/// Asserts that every column agrees to `1e-10` of its largest magnitude (see the module doc).
 fn assert_agree(label: &str, cfg: &IndependentConfig) {
     let expected = oracle::simulate(cfg);
     let run = library_run(cfg);
@@ -124,7 +125,7 @@ fn assert_agree(label: &str, cfg: &IndependentConfig) {
             let rel = (e[c] - a[c]).abs() / scale;
             worst = worst.max(rel);
             assert!(
-                rel <= 1e-9,
+                rel <= 1e-10,
                 "{label}: column {} at row {k} (t = {}): oracle {} vs library {} (relative {rel:e})",
                 names[c],
                 e[0],

@@ -3,11 +3,13 @@
 //! The paper needs `α̇` in (18) and (33) but does not say how to obtain it. The reference
 //! configuration uses a filter state `a` with time constant `T_f`:
 //! `a(0) = α(0)`, `α̇ ≈ (α − a) / T_f`, `a_{k+1} = a_k + h (α_k − a_k) / T_f` (forward Euler).
+//! The division is a multiplication by `1 / T_f`, formed once.
 
 /// A first-order differentiating filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DerivativeFilter {
-    time_constant: f64,
+    /// `1 / T_f`.
+    inverse_time_constant: f64,
     state: f64,
 }
 
@@ -16,7 +18,7 @@ impl DerivativeFilter {
     /// derivative estimate is zero when `initial = α(0)`).
     pub fn new(time_constant: f64, initial: f64) -> Self {
         Self {
-            time_constant,
+            inverse_time_constant: 1.0 / time_constant,
             state: initial,
         }
     }
@@ -28,7 +30,7 @@ impl DerivativeFilter {
 
     /// `α̇ ≈ (α − a) / T_f` at the current step.
     pub fn rate(&self, alpha: f64) -> f64 {
-        (alpha - self.state) / self.time_constant
+        (alpha - self.state) * self.inverse_time_constant
     }
 
     /// `a_{k+1} = a_k + h (α_k − a_k) / T_f`.

@@ -359,6 +359,9 @@ impl Vessel {
     pub fn accelerations(&self, rhs: [f64; 3]) -> [f64; 3] {
         match &self.inverse {
             None => {
+                // Divisions, not a multiplication by 1/m_ii: that was measured at about 1 %
+                // of a step, and it moves the plant's trajectory in its last bits, which
+                // flipped a borderline MPC run of the realistic study.
                 let m = &self.spec.mass;
                 [rhs[0] / m[0][0], rhs[1] / m[1][1], rhs[2] / m[2][2]]
             }

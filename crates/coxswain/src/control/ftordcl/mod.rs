@@ -113,8 +113,10 @@ struct Observers {
 /// [`RecordedWindow::push_basis_fixed`], the sums, the weight update), so the compiler unrolls
 /// and vectorises them. The two networks' weights are stored side by side, so that each
 /// operation on a node serves both (a pair of lanes); the update also sums the new weights'
-/// squares, which the next step needs. Every sum runs in node order, so the values are those
-/// of separate plain loops to the last bit.
+/// squares, which the next step needs. Every sum over the nodes runs in [`LANES`] interleaved
+/// partial sums (node `h` in lane `h mod 4`, the lanes combined as `(l₀ + l₁) + (l₂ + l₃)`), an
+/// order this code fixes, so that the generic and the fixed-length paths, and every
+/// instruction set, give the same bits.
 #[derive(Debug, Clone)]
 pub struct FtOrdcl {
     params: FtOrdclParams,
@@ -127,7 +129,7 @@ pub struct FtOrdcl {
     p: Vec<f64>,
     /// `[Ŵ_u,h, Ŵ_r,h]` for every node `h`.
     w: Vec<[f64; 2]>,
-    /// `[‖Ŵ_u‖², ‖Ŵ_r‖²]` of the current weights, each summed in node order.
+    /// `[‖Ŵ_u‖², ‖Ŵ_r‖²]` of the current weights, each summed in [`LANES`] partial sums.
     w_sq: [f64; 2],
     /// Guidance, α̇ filters, `u_e`, `r_e` (CONTROL §4).
     front: FrontEnd,
@@ -213,17 +215,26 @@ impl FtOrdcl {
         self.anti_windup.as_ref().map(AntiWindup::xi)
     }
 
-    /// Sets `Ŵ_u`, `Ŵ_r` to their configured initial values (zeros when none are given).
+    /// Sets `Ŵ_u`, `Ŵ_r` to their configured initial values (zeros when none are given), and
+    /// `Φ`, `p` to zeros.
     fn load_initial_weights(&mut self) {
         let initial = [
             &self.params.initial_weights_u,
             &self.params.initial_weights_r,
         ];
-        self.w_sq = [0.0; 2];
         for (h, w) in self.w.iter_mut().enumerate() {
             *w = initial.map(|weights| weights.get(h).copied().unwrap_or(0.0));
-            self.w_sq = [self.w_sq[0] + w[0] * w[0], self.w_sq[1] + w[1] * w[1]];
         }
+        // The squares as the update sums them: `c = 1`, `a = b = 0` leaves every weight as it
+        // is (`1·w + 0 + 0 = w`), so this is the update's own sum of squares.
+        let identity = WeightUpdate {
+            a: [0.0; 2],
+            b: [0.0; 2],
+            c: [1.0; 2],
+        };
+        self.phi.fill(0.0);
+        self.p.fill(0.0);
+        self.w_sq = identity.apply(&mut self.w, &self.phi, &self.p);
     }
 }
 
@@ -237,9 +248,7 @@ struct NodeSums {
 }
 
 impl NodeSums {
-    /// Adds node `h`'s terms: its weights `w = [Ŵ_u,h, Ŵ_r,h]`, `Φ_h` and `p_h`. Called in
-    /// node order, each sum is rounded exactly as its own plain loop would round it; the sums
-    /// are independent, so their additions overlap instead of each waiting on the previous.
+    /// Adds node `h`'s terms: its weights `w = [Ŵ_u,h, Ŵ_r,h]`, `Φ_h` and `p_h`.
     #[inline(always)]
     fn add(&mut self, w: [f64; 2], phi: f64, p: f64) {
         let [w_u, w_r] = w;
@@ -248,61 +257,101 @@ impl NodeSums {
         self.p_sq += p * p;
     }
 
-    /// All sums in one pass over the nodes.
+    /// All sums in one pass over the nodes, in [`LANES`] interleaved partial sums: node `h` is
+    /// added to lane `h mod LANES` (in node order within the lane), and the lanes are combined
+    /// as `(l₀ + l₁) + (l₂ + l₃)`. Independent lanes let the additions overlap instead of each
+    /// waiting on the previous one, and the order is fixed by this code, not by the machine.
     #[inline(always)]
     fn of(phi: &[f64], p: &[f64], w: &[[f64; 2]]) -> Self {
-        let mut acc = Self::default();
-        for ((&phi, &p), &w) in phi.iter().zip(p).zip(w) {
-            acc.add(w, phi, p);
+        let mut lanes = [Self::default(); LANES];
+        let (phi4, p4, w4) = (
+            phi.chunks_exact(LANES),
+            p.chunks_exact(LANES),
+            w.chunks_exact(LANES),
+        );
+        let tail = (phi4.remainder(), p4.remainder(), w4.remainder());
+        for ((phi, p), w) in phi4.zip(p4).zip(w4) {
+            for (lane, ((&phi, &p), &w)) in lanes.iter_mut().zip(phi.iter().zip(p).zip(w)) {
+                lane.add(w, phi, p);
+            }
         }
-        acc
+        for (lane, ((&phi, &p), &w)) in lanes.iter_mut().zip(tail.0.iter().zip(tail.1).zip(tail.2))
+        {
+            lane.add(w, phi, p);
+        }
+        let pair = |a: Self, b: Self| Self {
+            w_phi: [a.w_phi[0] + b.w_phi[0], a.w_phi[1] + b.w_phi[1]],
+            w_p: [a.w_p[0] + b.w_p[0], a.w_p[1] + b.w_p[1]],
+            p_sq: a.p_sq + b.p_sq,
+        };
+        pair(pair(lanes[0], lanes[1]), pair(lanes[2], lanes[3]))
     }
 }
 
+/// The number of interleaved partial sums of every sum over the nodes (see [`NodeSums::of`]).
+const LANES: usize = 4;
+
 /// The coefficients of the forward-Euler weight updates (24), (39), one lane per network:
-/// `Ŵ ← Ŵ + h γ (e Φ + k_w p E − ϑ Ŵ)` with the velocity error `e` and prediction error `E`.
+/// `Ŵ ← Ŵ + h γ (e Φ + k_w p E − ϑ Ŵ)` with the velocity error `e` and prediction error `E`,
+/// evaluated as `Ŵ ← c Ŵ + a Φ + b p` with `a = h γ e`, `b = h γ k_w E`, `c = 1 − h γ ϑ`
+/// formed once per step.
 #[derive(Debug, Clone, Copy)]
 struct WeightUpdate {
-    h_gamma: [f64; 2],
-    velocity_error: [f64; 2],
-    k_w: [f64; 2],
-    prediction_error: [f64; 2],
-    vartheta: [f64; 2],
+    /// `h γ e` per network.
+    a: [f64; 2],
+    /// `h γ k_w E` per network.
+    b: [f64; 2],
+    /// `1 − h γ ϑ` per network.
+    c: [f64; 2],
 }
 
 impl WeightUpdate {
+    /// The coefficients for step `h`, gains `γ`, `k_w`, `ϑ`, velocity errors `e` and
+    /// prediction errors `E`, one entry per network.
+    fn new(
+        h: f64,
+        gamma: [f64; 2],
+        k_w: [f64; 2],
+        vartheta: [f64; 2],
+        e: [f64; 2],
+        pe: [f64; 2],
+    ) -> Self {
+        let hg = [h * gamma[0], h * gamma[1]];
+        Self {
+            a: [hg[0] * e[0], hg[1] * e[1]],
+            b: [hg[0] * k_w[0] * pe[0], hg[1] * k_w[1] * pe[1]],
+            c: [1.0 - hg[0] * vartheta[0], 1.0 - hg[1] * vartheta[1]],
+        }
+    }
+
     /// Updates every node's weights and returns `[‖Ŵ_u‖², ‖Ŵ_r‖²]` of the new weights, each
-    /// summed in node order.
+    /// summed in [`LANES`] interleaved partial sums combined as in [`NodeSums::of`].
     #[inline(always)]
     fn apply(&self, w: &mut [[f64; 2]], phi: &[f64], p: &[f64]) -> [f64; 2] {
-        let mut sq = [0.0; 2];
-        // Two nodes at a time, so that each pair of `Φ` and `p` is loaded once.
-        let mut w2 = w.chunks_exact_mut(2);
-        let (mut phi2, mut p2) = (phi.chunks_exact(2), p.chunks_exact(2));
-        for ((w, phi), p) in (&mut w2).zip(&mut phi2).zip(&mut p2) {
-            self.node(&mut w[0], phi[0], p[0], &mut sq);
-            self.node(&mut w[1], phi[1], p[1], &mut sq);
+        let mut sq = [[0.0; 2]; LANES];
+        let mut w4 = w.chunks_exact_mut(LANES);
+        let (mut phi4, mut p4) = (phi.chunks_exact(LANES), p.chunks_exact(LANES));
+        for ((w, phi), p) in (&mut w4).zip(&mut phi4).zip(&mut p4) {
+            for (sq, ((w, &phi), &p)) in sq.iter_mut().zip(w.iter_mut().zip(phi).zip(p)) {
+                self.node(w, phi, p, sq);
+            }
         }
-        for ((w, &phi), &p) in w2
-            .into_remainder()
-            .iter_mut()
-            .zip(phi2.remainder())
-            .zip(p2.remainder())
-        {
-            self.node(w, phi, p, &mut sq);
+        for (sq, ((w, &phi), &p)) in sq.iter_mut().zip(
+            w4.into_remainder()
+                .iter_mut()
+                .zip(phi4.remainder())
+                .zip(p4.remainder()),
+        ) {
+            self.node(w, phi, p, sq);
         }
-        sq
+        let pair = |a: [f64; 2], b: [f64; 2]| [a[0] + b[0], a[1] + b[1]];
+        pair(pair(sq[0], sq[1]), pair(sq[2], sq[3]))
     }
 
     /// One node's update, and its new weights' squares added to `sq`.
     #[inline(always)]
     fn node(&self, w: &mut [f64; 2], phi: f64, p: f64, sq: &mut [f64; 2]) {
-        let lane = |lane: usize, w: f64| {
-            w + self.h_gamma[lane]
-                * (self.velocity_error[lane] * phi
-                    + self.k_w[lane] * p * self.prediction_error[lane]
-                    - self.vartheta[lane] * w)
-        };
+        let lane = |lane: usize, w: f64| self.c[lane] * w + self.a[lane] * phi + self.b[lane] * p;
         *w = [lane(0, w[0]), lane(1, w[1])];
         *sq = [sq[0] + w[0] * w[0], sq[1] + w[1] * w[1]];
     }
@@ -400,7 +449,7 @@ impl Controller for FtOrdcl {
 
         // Step 3: basis, observers (25a), (40a), control laws (18), (33). The basis is recorded
         // in the window at once (step 4), so that one pass over the nodes gives every sum of
-        // the step, each accumulated in node order: `Ŵ_uᵀΦ`, `Ŵ_rᵀΦ`, `‖Ŵ_u‖²`, `‖Ŵ_r‖²` (the
+        // the step, each accumulated in lanes: `Ŵ_uᵀΦ`, `Ŵ_rᵀΦ`, `‖Ŵ_u‖²`, `‖Ŵ_r‖²` (the
         // weights before this step's update), and `Ŵ_uᵀp`, `Ŵ_rᵀp`, `‖p‖²` of (20), (35).
         let fused = if self.reference_grid {
             reference_grid_nodes(
@@ -521,13 +570,14 @@ impl Controller for FtOrdcl {
         }
 
         // Step 6: forward Euler of (24), (39), (25b), (40b) and the filters.
-        let update = WeightUpdate {
-            h_gamma: [h * prm.gamma_u, h * prm.gamma_r],
-            velocity_error: [eu, er],
-            k_w: [prm.k_wu, prm.k_wr],
-            prediction_error: [e_u, e_r],
-            vartheta: [prm.vartheta_u, prm.vartheta_r],
-        };
+        let update = WeightUpdate::new(
+            h,
+            [prm.gamma_u, prm.gamma_r],
+            [prm.k_wu, prm.k_wr],
+            [prm.vartheta_u, prm.vartheta_r],
+            [eu, er],
+            [e_u, e_r],
+        );
         self.w_sq = match (
             <&mut [[f64; 2]; REFERENCE_NODES]>::try_from(&mut self.w[..]),
             <&[f64; REFERENCE_NODES]>::try_from(&self.phi[..]),
