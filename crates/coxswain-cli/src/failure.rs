@@ -99,6 +99,9 @@ pub fn write_stdout(args: std::fmt::Arguments<'_>) -> Result<(), Failure> {
 macro_rules! warn_line {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+        // Formatted first, then written whole: one system call per line (stderr is
+        // unbuffered, so `writeln!` straight to it writes each fragment on its own).
+        let line = format!("{}\n", format_args!($($arg)*));
+        let _ = std::io::stderr().lock().write_all(line.as_bytes());
     }};
 }
