@@ -5,9 +5,10 @@
 //! with a long subject), the same at sea (with the sea's figure), and (in `sweep/plot.rs`) the sweep's box plots, at 3.5 in, 89 mm,
 //! 7 in, each figure's default and the extremes `--figure-width` accepts (2 and 20 in).
 
+use super::build::build;
 use super::data::{FigureRun, Runs};
 use super::draw::draw_scene;
-use super::kinds::{KINDS, Kind, Naming, build};
+use super::kinds::{KINDS, Kind, Naming};
 use super::place::segment_hits_box;
 use super::scene::Scene;
 use super::size::FigureWidth;

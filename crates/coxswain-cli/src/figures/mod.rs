@@ -9,23 +9,28 @@
 //!
 //! The modules, each using only those before it: `font` (the embedded font and its metrics),
 //! `scene` (the SVG writer), `axes` (ranges, ticks, labels), `data` (the runs and their
-//! samples), `draw` (the layout of a figure into a scene), `panels` (the panels the figures are
-//! made of), `sea` (the sea's panels), `kinds` (the figures and their naming), `render` (SVG →
-//! PNG and PDF), and this one, which draws a set of runs' figures in parallel. `size` (the
+//! samples), `draw` (the layout of a figure into a scene), `kinds` (the kinds of figure, their
+//! sizes and naming), `panels` (the panels the figures are made of), `setting` (what a kind's
+//! figure is drawn against), `bodies`, `nis` and `sea` (each kind's caption and panels), `build` (a figure: its kind's body and what every figure
+//! shares), `render` (SVG → PNG and PDF), and this one, which draws a set of runs' figures in parallel. `size` (the
 //! printed width, `--figure-width`) stands apart, used by `kinds` and by the sweep's plots.
 
 pub(crate) mod axes;
+mod bodies;
+mod build;
 pub(crate) mod data;
 mod draw;
 pub(crate) mod fit;
 pub(crate) mod font;
 mod kinds;
+mod nis;
 mod numbers;
 mod panels;
 mod place;
 pub(crate) mod render;
 pub(crate) mod scene;
 mod sea;
+mod setting;
 pub mod size;
 
 #[cfg(test)]
@@ -169,7 +174,7 @@ pub fn render_runs_steady(
     let written: Vec<Option<FigureInfo>> = kinds::KINDS
         .par_iter()
         .map(|&kind| {
-            let Some(figure) = kinds::build(kind, &data, naming, width) else {
+            let Some(figure) = build::build(kind, &data, naming, width) else {
                 done();
                 return Ok(None);
             };

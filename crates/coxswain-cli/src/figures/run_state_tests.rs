@@ -2,9 +2,10 @@
 //! command with the actuator's limits, a cross where a run failed, and a diverging run that
 //! does not set the axes.
 
+use super::build::build;
 use super::data::Runs;
 use super::draw::{Mark, REFERENCE, RUN};
-use super::kinds::{Kind, Naming, build};
+use super::kinds::{Kind, Naming};
 use super::tests::synthetic_trace;
 use super::*;
 
