@@ -390,7 +390,7 @@ fn format_number(v: f64) -> String {
 mod tests {
     use super::*;
     use crate::figures::render_case;
-    use crate::figures::tests::synthetic_trace;
+    use crate::figures::synthetic::synthetic_trace;
 
     /// One palette: the report's column colours for FT-ORDCL and FT-NN are the figures' first
     /// two run colours (`figures::data::PALETTE`), in which their curves are drawn.

@@ -1,6 +1,8 @@
-//! The bodies of the figures of every run (paths, tracking errors, D_u, D_r, weight norms,
-//! control inputs, body velocities): each one's caption, panels and legend entries, one
-//! function per kind. `build` adds what every figure shares.
+//! The bodies of the figures of every run (paths, tracking errors, D_u, D_r, control inputs,
+//! body velocities) and of those a controller declares of its own channels: each one's
+//! caption, panels and legend entries, one function per kind. `build` adds what every figure shares.
+
+use coxswain::control::ChannelFigure;
 
 use super::data::Run;
 use super::draw::{LegendEntry, Symbol};
@@ -218,47 +220,52 @@ pub(crate) fn estimates(s: &Setting<'_, '_>, surge: bool) -> Body {
     }
 }
 
-/// The norms of the neural-network weights.
-pub(crate) fn weights(s: &Setting<'_, '_>) -> Body {
-    let (runs, full, wide, paper) = (s.runs, s.full, s.wide, s.paper);
-    let mut caption = "The Euclidean norms of the weight vectors of the surge and yaw \
-                       networks over the whole run."
-        .to_owned();
-    let largest = |column: &'static str| move |r: &Run<'_>| peak(r, column, full).map(|p| p.0);
-    if let (Some(u), Some(r)) = (
-        per_run(runs, "N", largest("W_u_norm")),
-        per_run(runs, "N·m", largest("W_r_norm")),
-    ) {
-        caption.push_str(&format!(" Largest ‖Ŵ_u‖: {u}; largest ‖Ŵ_r‖: {r}."));
+/// A figure a controller declares ([`ChannelFigure`]): one panel per declared channel over the
+/// whole run, the caption the declaration's, then the largest |value| of each channel for each
+/// run, and, among the paper's figures, the declaration's note on what to look for.
+pub(crate) fn declared(s: &Setting<'_, '_>, figure: &ChannelFigure) -> Body {
+    let (runs, full, wide) = (s.runs, s.full, s.wide);
+    let mut caption = figure.caption.to_owned();
+    let largest: Option<Vec<String>> = figure
+        .panels
+        .iter()
+        .map(|p| {
+            let value = per_run(runs, p.channel.unit, |r| {
+                peak(r, p.channel.name, full).map(|v| v.0)
+            })?;
+            Some(format!("largest {}: {value}", p.symbol))
+        })
+        .collect();
+    if let Some(sentence) = largest.filter(|l| !l.is_empty()).map(|l| l.join("; ")) {
+        let mut chars = sentence.chars();
+        if let Some(c) = chars.next() {
+            caption.push(' ');
+            caption.extend(c.to_uppercase().chain(chars));
+            caption.push('.');
+        }
     }
-    if paper {
-        caption.push_str(
-            " Both start at zero. Look for: the weights stay bounded for both schemes; \
-             with the recorded-data term FT-ORDCL's weights settle to values that explain \
-             the recorded data, whereas FT-NN's are driven by the tracking errors alone.",
-        );
+    if s.paper && !figure.comparison_note.is_empty() {
+        caption.push(' ');
+        caption.push_str(figure.comparison_note);
     }
-    let panels = vec![
-        time_panel(
-            runs,
-            "W_u_norm",
-            full,
-            wide,
-            "(a) ‖Ŵ_u‖, surge network".into(),
-            "‖Ŵ_u‖ [N]",
-        ),
-        time_panel(
-            runs,
-            "W_r_norm",
-            full,
-            wide,
-            "(b) ‖Ŵ_r‖, yaw network".into(),
-            "‖Ŵ_r‖ [N·m]",
-        ),
-    ];
+    let panels: Vec<_> = figure
+        .panels
+        .iter()
+        .zip('a'..='z')
+        .map(|(p, letter)| {
+            time_panel(
+                runs,
+                p.channel.name,
+                full,
+                wide,
+                format!("({letter}) {}, {}", p.symbol, p.what),
+                &format!("{} [{}]", p.symbol, p.channel.unit),
+            )
+        })
+        .collect();
     Body {
         caption,
-        rows: 2,
+        rows: panels.len(),
         col_fracs: vec![1.0],
         panels,
         extras: Vec::new(),

@@ -3,10 +3,10 @@
 //! shares (the runs it cannot show, the failed runs, the legend of the runs, the panels of the
 //! steady-state window left out when no run reached it, title, heading and size).
 
-use super::bodies::{errors, estimates, inputs, paths, velocities, weights};
+use super::bodies::{declared, errors, estimates, inputs, paths, velocities};
 use super::data::Runs;
 use super::draw::{Figure, LegendEntry, Panel, Symbol};
-use super::kinds::{Kind, Naming};
+use super::kinds::{self, Kind, Naming};
 use super::nis::nis;
 use super::scene::Markup;
 use super::sea::sea_panels;
@@ -45,7 +45,7 @@ pub(crate) fn build(
         Kind::Paths => paths(&s),
         Kind::Errors => errors(&s),
         Kind::Du | Kind::Dr => estimates(&s, kind == Kind::Du),
-        Kind::Weights => weights(&s),
+        Kind::Declared(i) => declared(&s, kinds::declared(i)),
         Kind::Inputs => inputs(&s),
         Kind::Velocities => velocities(&s),
         Kind::Nis => nis(&s)?,

@@ -1,7 +1,11 @@
-//! The kinds of figure (paths, tracking errors, D_u, D_r, weight norms, control inputs, body
-//! velocities, and those of runs with a navigation filter (NIS) or at sea (the wind and wave
-//! loads)): their order, sizes, grids, titles, and how they are named and numbered. `build`
-//! draws them.
+//! The kinds of figure (paths, tracking errors, D_u, D_r, the figures the registered
+//! controllers declare of their own channels, control inputs, body velocities, and those of
+//! runs with a navigation filter (NIS) or at sea (the wind and wave loads)): their order,
+//! sizes, grids, titles, and how they are named and numbered. `build` draws them.
+
+use std::sync::LazyLock;
+
+use coxswain::control::ChannelFigure;
 
 use super::draw::figure_height;
 use super::scene::UNITS_PER_PX;
@@ -23,8 +27,9 @@ pub enum Naming {
         /// The number of the body-velocity figure.
         velocity_number: u32,
     },
-    /// Stems `paths`, `errors`, `D_u`, `D_r`, `weights`, `inputs`, `velocities`, numbered 1–7
-    /// in that order, with titles that start with `subject` if given (e.g. a scenario name;
+    /// Stems `paths`, `errors`, `D_u`, `D_r`, then those of the figures the controllers declare
+    /// (FT-ORDCL's `weights`), then `inputs`, `velocities`, numbered 1–7 in that order (with
+    /// the one declared figure of today's registry), with titles that start with `subject` if given (e.g. a scenario name;
     /// a long one shortened as messages quote a long key, `problem::shorten`).
     Plain {
         /// What the runs have in common, shown before each title.
@@ -39,7 +44,9 @@ pub(crate) enum Kind {
     Errors,
     Du,
     Dr,
-    Weights,
+    /// A figure a registered controller declares of its own channels: the index in
+    /// [`declared`].
+    Declared(usize),
     Inputs,
     Velocities,
     /// The navigation filter's NIS (CONTROL §2), drawn only for runs with the filter.
@@ -49,18 +56,27 @@ pub(crate) enum Kind {
     Sea,
 }
 
-/// Every kind, in order.
-pub(crate) const KINDS: [Kind; 9] = [
-    Kind::Paths,
-    Kind::Errors,
-    Kind::Du,
-    Kind::Dr,
-    Kind::Weights,
-    Kind::Inputs,
-    Kind::Velocities,
-    Kind::Nis,
-    Kind::Sea,
-];
+/// The figures the registered controllers declare, each once, in registry order.
+static DECLARED: LazyLock<Vec<&'static ChannelFigure>> =
+    LazyLock::new(crate::scenario::controllers::declared_figures);
+
+/// Every kind, in order: the declared figures after D_r.
+static KINDS: LazyLock<Vec<Kind>> = LazyLock::new(|| {
+    let mut kinds = vec![Kind::Paths, Kind::Errors, Kind::Du, Kind::Dr];
+    kinds.extend((0..DECLARED.len()).map(Kind::Declared));
+    kinds.extend([Kind::Inputs, Kind::Velocities, Kind::Nis, Kind::Sea]);
+    kinds
+});
+
+/// Every kind, in the order the figures are written and numbered.
+pub(crate) fn kinds() -> &'static [Kind] {
+    &KINDS
+}
+
+/// The declared figure `i` ([`Kind::Declared`]).
+pub(crate) fn declared(i: usize) -> &'static ChannelFigure {
+    DECLARED[i]
+}
 
 impl Kind {
     /// The end of the file stem.
@@ -70,7 +86,7 @@ impl Kind {
             Kind::Errors => "errors",
             Kind::Du => "D_u",
             Kind::Dr => "D_r",
-            Kind::Weights => "weights",
+            Kind::Declared(i) => declared(i).slug,
             Kind::Inputs => "inputs",
             Kind::Velocities => "velocities",
             Kind::Nis => "nis",
@@ -104,6 +120,7 @@ impl Kind {
             Kind::Velocities => (3, 0.21),
             Kind::Nis => (1, 0.3),
             Kind::Sea => (4, 0.18),
+            Kind::Declared(i) => (declared(i).panels.len(), 0.26),
             _ => (2, 0.26),
         }
     }
@@ -149,7 +166,7 @@ impl Kind {
     }
 
     fn position(self) -> u32 {
-        KINDS.iter().position(|&k| k == self).unwrap_or(0) as u32
+        kinds().iter().position(|&k| k == self).unwrap_or(0) as u32
     }
 
     /// The title, without the case or subject.
@@ -159,7 +176,7 @@ impl Kind {
             Kind::Errors => "tracking errors z_e and θ_e",
             Kind::Du => "lumped surge uncertainty D_u and its estimates",
             Kind::Dr => "lumped yaw uncertainty D_r and its estimates",
-            Kind::Weights => "norms of the neural-network weights ‖Ŵ_u‖ and ‖Ŵ_r‖",
+            Kind::Declared(i) => declared(i).title,
             Kind::Inputs => "control inputs τ_u and τ_r",
             Kind::Velocities => "body-frame velocities u, v and r",
             Kind::Nis => "navigation filter consistency: NIS and its 95 % χ² bounds",

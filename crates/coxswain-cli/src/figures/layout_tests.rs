@@ -8,11 +8,11 @@
 use super::build::build;
 use super::data::{FigureRun, Runs};
 use super::draw::draw_scene;
-use super::kinds::{KINDS, Kind, Naming};
+use super::kinds::{Kind, Naming, kinds};
 use super::place::segment_hits_box;
 use super::scene::Scene;
 use super::size::FigureWidth;
-use super::tests::{at_sea, synthetic_trace, without_estimates};
+use super::synthetic::{at_sea, synthetic_trace, without_estimates};
 
 /// The widths checked: the default (`None`), a column (3.5 in and its 89 mm), the text width
 /// (7 in), and the narrowest and widest accepted.
@@ -126,7 +126,7 @@ fn check_panel_titles_end_with_their_plots(scene: &Scene, what: &str) {
 fn check_all(runs: &[FigureRun<'_>], naming: &Naming, name: &str) {
     let data = Runs::new(runs);
     for width in widths() {
-        for kind in KINDS {
+        for &kind in kinds() {
             let Some(fig) = build(kind, &data, naming, width) else {
                 continue;
             };

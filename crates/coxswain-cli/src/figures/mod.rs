@@ -1,5 +1,6 @@
-//! Figures of labelled runs: paths, tracking errors, D_u, D_r, weight norms, control inputs
-//! (the paper's six, SPEC §10) and body velocities, every run on the same axes.
+//! Figures of labelled runs: paths, tracking errors, D_u, D_r, the figures a controller
+//! declares of its own channels (FT-ORDCL's weight norms), control inputs (the paper's six,
+//! SPEC §10) and body velocities, every run on the same axes.
 //!
 //! Each figure is described once as data (panels, series already decimated, legend), drawn once
 //! as an SVG document with real text in the embedded DejaVu Sans, and that document is the
@@ -37,6 +38,8 @@ pub mod size;
 pub(crate) mod layout_tests;
 #[cfg(test)]
 mod run_state_tests;
+#[cfg(test)]
+pub(crate) mod synthetic;
 #[cfg(test)]
 pub(crate) mod tests;
 
@@ -107,15 +110,16 @@ pub fn png_size(size: (u32, u32)) -> (u32, u32) {
 
 /// The CSS pixel size of the figure `stem` drawn `width` wide (`None`: its default width).
 pub fn figure_size_at(stem: &str, width: Option<FigureWidth>) -> Option<(u32, u32)> {
-    kinds::KINDS
-        .into_iter()
+    kinds::kinds()
+        .iter()
         .find(|k| stem == k.slug() || stem.ends_with(&format!("-{}", k.slug())))
         .map(|k| k.size(width).1)
 }
 
 /// Draws the figures of `runs` (at least one; the first is drawn on top, each in its own colour
 /// and dash pattern) into `dir` (created if missing), named as `naming` says: paths, errors,
-/// D_u, D_r, weights, inputs and velocities, in that order, each as `<stem>.svg`, `<stem>.png`
+/// D_u, D_r, the figures the registered controllers declare of their channels (FT-ORDCL's
+/// weight norms), inputs and velocities, in that order, each as `<stem>.svg`, `<stem>.png`
 /// and `<stem>.pdf`, every file written atomically. A run without a panel's signals is left out
 /// of that panel; a figure none of whose runs has its signals is not written and not listed.
 /// The figures are drawn in parallel.
@@ -137,16 +141,16 @@ pub fn render_runs_at(
 /// How many figure kinds [`render_runs`] considers (each calls the `done` of
 /// [`render_runs_steady`] once, drawn or not).
 pub fn figure_kinds() -> usize {
-    kinds::KINDS.len()
+    kinds::kinds().len()
 }
 
 /// The stems of the figures with panels of the steady-state window (the last part of the run:
 /// errors, D_u, D_r, inputs, velocities), as `naming` names them, in order.
 pub fn steady_window_stems(naming: &Naming) -> Vec<String> {
-    kinds::KINDS
-        .into_iter()
+    kinds::kinds()
+        .iter()
         .filter(|k| k.plots_steady_window())
-        .map(|k| naming.stem(k))
+        .map(|&k| naming.stem(k))
         .collect()
 }
 
@@ -171,7 +175,7 @@ pub fn render_runs_steady(
         .with_context(|| format!("creating the figures folder {}", dir.display()))?;
     let mut data = data::Runs::new(runs);
     data.steady = steady_window_reached;
-    let written: Vec<Option<FigureInfo>> = kinds::KINDS
+    let written: Vec<Option<FigureInfo>> = kinds::kinds()
         .par_iter()
         .map(|&kind| {
             let Some(figure) = build::build(kind, &data, naming, width) else {

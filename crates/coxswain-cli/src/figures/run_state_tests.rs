@@ -6,7 +6,7 @@ use super::build::build;
 use super::data::Runs;
 use super::draw::{Mark, REFERENCE, RUN};
 use super::kinds::{Kind, Naming};
-use super::tests::synthetic_trace;
+use super::synthetic::synthetic_trace;
 use super::*;
 
 /// `trace`'s first `rows` rows with the extra columns `extra(name, t, row)` after its own and

@@ -3,7 +3,8 @@
 //!
 //! A scheme is a controller family's parameter type with a preset: FT-ORDCL and FT-NN share
 //! [`FtOrdclParams`] (FT-NN fixes `k_wu = k_wr = 0`), the PID baseline has its own. Adding a
-//! controller to the CLI is one line in [`CONTROLLERS`].
+//! controller to the CLI is one line in [`CONTROLLERS`]: its keys, channels and the figures
+//! of its channels ([`ControllerParams::FIGURES`]) come with its parameter type.
 
 use std::any::Any;
 use std::fmt::Debug;
@@ -15,7 +16,7 @@ use coxswain::control::mpc::MpcParams;
 use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
 use coxswain::control::{
-    Channel, Controller, ControllerParams, FtOrdclParams, InvalidParams, Scheme,
+    Channel, ChannelFigure, Controller, ControllerParams, FtOrdclParams, InvalidParams, Scheme,
 };
 use toml::Table;
 
@@ -71,6 +72,10 @@ pub struct ControllerKind {
     pub fixed: &'static [&'static str],
     /// The scheme's default parameters.
     pub defaults: fn() -> Box<dyn DynController>,
+    /// The figures of its own channels the controller asks for
+    /// ([`ControllerParams::FIGURES`]): the figures of a comparison draw them from this
+    /// declaration for the runs that log the channels.
+    pub figures: &'static [ChannelFigure],
 }
 
 impl Debug for ControllerKind {
@@ -94,8 +99,8 @@ pub static CONTROLLERS: &[ControllerKind] = &[
 ];
 
 impl ControllerKind {
-    /// The scheme `scheme` of the parameter type `P`, with `P::default()` as its defaults and
-    /// no fixed keys: one line registers a controller.
+    /// The scheme `scheme` of the parameter type `P`, with `P::default()` as its defaults,
+    /// no fixed keys and `P::FIGURES` as its figures: one line registers a controller.
     pub const fn of<P: ControllerParams>(
         scheme: &'static str,
         label: &'static str,
@@ -107,6 +112,7 @@ impl ControllerKind {
             doc,
             fixed: &[],
             defaults: defaults_of::<P>,
+            figures: P::FIGURES,
         }
     }
 }
@@ -114,6 +120,18 @@ impl ControllerKind {
 /// The scheme called `name`.
 pub fn kind(name: &str) -> Option<&'static ControllerKind> {
     CONTROLLERS.iter().find(|k| k.scheme == name)
+}
+
+/// The figures the registered controllers ask for, each once (schemes of one family share
+/// theirs; a figure is known by its slug), in the order of [`CONTROLLERS`].
+pub fn declared_figures() -> Vec<&'static ChannelFigure> {
+    let mut out: Vec<&'static ChannelFigure> = Vec::new();
+    for figure in CONTROLLERS.iter().flat_map(|k| k.figures) {
+        if !out.iter().any(|f| f.slug == figure.slug) {
+            out.push(figure);
+        }
+    }
+    out
 }
 
 /// The rule text for an unknown scheme: `must be "A", "B" or "C"`, the registered schemes in

@@ -82,6 +82,40 @@ pub struct Channel {
     pub watch: Option<Watch>,
 }
 
+/// A figure a controller asks for beyond those every run gets (paths, errors, estimates,
+/// inputs, velocities): one panel per channel of its own, over the whole run, one above the
+/// other. The CLI's figures draw it for every run that logs the channels, from this
+/// declaration alone; a controller declares its figures beside its channels
+/// ([`ControllerParams::FIGURES`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChannelFigure {
+    /// The end of the figure's file stem (`weights`: `weights.svg`, or
+    /// `fig05-case1-weights.svg` among the paper's figures).
+    pub slug: &'static str,
+    /// The title, in lower case and without the subject the figures put before it.
+    pub title: &'static str,
+    /// The caption's opening: what the panels show. The figures add the largest |value| of
+    /// each channel for each run.
+    pub caption: &'static str,
+    /// What to look for when the controller's schemes are compared (the paper's FT-ORDCL
+    /// against FT-NN): added to the caption of the paper's figures only; may be empty.
+    pub comparison_note: &'static str,
+    /// The panels, top to bottom.
+    pub panels: &'static [ChannelPanel],
+}
+
+/// One panel of a [`ChannelFigure`]: one of the controller's channels against time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChannelPanel {
+    /// The channel drawn (one the controller declares; its name is the column, its unit the
+    /// axis's).
+    pub channel: &'static Channel,
+    /// The quantity's symbol in the panel's title, its axis and the caption (`‖Ŵ_u‖`).
+    pub symbol: &'static str,
+    /// What it is, after the symbol in the panel's title (`surge network`).
+    pub what: &'static str,
+}
+
 /// The four signals of a controller built on the shared virtual controls (13), (28) of
 /// [`crate::guidance`], in the order FT-ORDCL and the PID log them: `u_e`, `r_e`, `alpha_u`,
 /// `alpha_r`. Such a controller lists them first in its channels.
@@ -332,6 +366,10 @@ pub trait ControllerParams: Parameters + Clone + Default + std::fmt::Debug + Sen
 
     /// Whether the controller estimates the lumped unknowns ([`Controller::estimates_unknowns`]).
     const ESTIMATES_UNKNOWNS: bool;
+
+    /// The figures of its own channels the controller asks for ([`ChannelFigure`]). The
+    /// default: none.
+    const FIGURES: &'static [ChannelFigure] = &[];
 
     /// Every rule the parameters break for controller period `step` (range rules of every key
     /// and cross-field rules).

@@ -4,8 +4,9 @@
 //! measurement, the reference sample and the tracking task's errors, which the simulator
 //! computes once for every controller) and returns its inputs, a [`ControlOutput`], plus one
 //! value per diagnostic [`Channel`] it declares (named, with units, like python-control's
-//! named outputs). Nothing outside a controller knows its diagnostics' names: logs, traces
-//! and watches read them through the declarations. A controller never sees the uncertain
+//! named outputs), and the figures of those channels it asks for ([`ChannelFigure`]). Nothing
+//! outside a controller knows its diagnostics' names: logs, traces, watches and figures read
+//! them through the declarations. A controller never sees the uncertain
 //! dynamics or the disturbance; those live in the plant.
 //!
 //! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
@@ -27,9 +28,9 @@ pub mod pid;
 
 pub use crate::guidance::smooth_sign;
 pub use controller::{
-    ANTI_WINDUP_CHANNELS, Channel, ChannelGroup, ControlError, ControlInput, ControlOutput,
-    Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
-    checked_for_period,
+    ANTI_WINDUP_CHANNELS, Channel, ChannelFigure, ChannelGroup, ChannelPanel, ControlError,
+    ControlInput, ControlOutput, Controller, ControllerParams, InvalidParams,
+    VIRTUAL_CONTROL_CHANNELS, Watch, checked_for_period,
 };
 pub use ftordcl::{FtOrdcl, FtOrdclParams, Scheme};
 pub use open_loop::{OpenLoop, OpenLoopParams};

@@ -13,8 +13,9 @@ use self::observer::DisturbanceObserver;
 use self::window::{PendingScalars, RecordedWindow, WindowSample};
 use crate::control::anti_windup::AntiWindup;
 use crate::control::controller::{
-    ANTI_WINDUP_CHANNELS, Channel, ChannelGroup, ControlError, ControlInput, ControlOutput,
-    Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, Watch,
+    ANTI_WINDUP_CHANNELS, Channel, ChannelFigure, ChannelGroup, ChannelPanel, ControlError,
+    ControlInput, ControlOutput, Controller, ControllerParams, InvalidParams,
+    VIRTUAL_CONTROL_CHANNELS, Watch,
 };
 use crate::control::front_end::FrontEnd;
 use crate::guidance::smooth_sign;
@@ -70,6 +71,31 @@ pub const CHANNELS: &[Channel] = &[
         }),
     },
 ];
+
+/// The figure FT-ORDCL and FT-NN ask for beyond every run's: the norms of the two networks'
+/// weights, `W_u_norm` and `W_r_norm`, over the whole run.
+pub const FIGURES: &[ChannelFigure] = &[ChannelFigure {
+    slug: "weights",
+    title: "norms of the neural-network weights ‖Ŵ_u‖ and ‖Ŵ_r‖",
+    caption: "The Euclidean norms of the weight vectors of the surge and yaw networks over the \
+              whole run.",
+    comparison_note: "Both start at zero. Look for: the weights stay bounded for both schemes; \
+                      with the recorded-data term FT-ORDCL's weights settle to values that \
+                      explain the recorded data, whereas FT-NN's are driven by the tracking \
+                      errors alone.",
+    panels: &[
+        ChannelPanel {
+            channel: &CHANNELS[4],
+            symbol: "‖Ŵ_u‖",
+            what: "surge network",
+        },
+        ChannelPanel {
+            channel: &CHANNELS[5],
+            symbol: "‖Ŵ_r‖",
+            what: "yaw network",
+        },
+    ],
+}];
 
 /// FT-ORDCL's channels with anti-windup on: [`CHANNELS`], then `xi_u`, `xi_r` (CONTROL §1).
 pub const CHANNELS_ANTI_WINDUP: &[Channel] = &[
@@ -334,6 +360,7 @@ fn reference_grid_nodes<'a>(
 impl ControllerParams for FtOrdclParams {
     type Controller = FtOrdcl;
     const ESTIMATES_UNKNOWNS: bool = true;
+    const FIGURES: &'static [ChannelFigure] = FIGURES;
 
     fn channels(&self) -> &'static [Channel] {
         if self.anti_windup.enabled {
