@@ -8,6 +8,8 @@
 //! paper's claims.
 
 mod entry;
+#[cfg(test)]
+mod layout_tests;
 pub mod report;
 pub mod table;
 

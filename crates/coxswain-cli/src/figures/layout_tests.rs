@@ -7,7 +7,7 @@
 
 use super::build::build;
 use super::data::{FigureRun, Runs};
-use super::draw::draw_scene;
+use super::draw::{Mark, draw_scene};
 use super::kinds::{Kind, Naming, kinds};
 use super::place::segment_hits_box;
 use super::scene::Scene;
@@ -24,10 +24,12 @@ pub(crate) fn widths() -> Vec<Option<FigureWidth>> {
     out
 }
 
-/// Checks that every text of `scene` lies inside its region (the figure for texts outside
-/// any) and that no two texts of a region overlap (by more than half a unit, the precision of
-/// the width estimate); `what` names the picture in a failure.
-pub(crate) fn check_scene(scene: &Scene, what: &str) {
+/// Every problem of the texts of `scene`, one line each: a text that leaves its region (the
+/// figure for texts outside any), and two texts whose ink boxes overlap (by more than half a
+/// unit, the precision of the width estimate), wherever they are drawn: tick labels, axis
+/// titles, panel titles, legend entries, the figure's title and every label placed beside a
+/// point (the paths' "t = 25 s"). `what` names the picture.
+pub(crate) fn scene_problems(scene: &Scene, what: &str) -> Vec<String> {
     let (w, h) = scene.size();
     let regions = scene.regions();
     let boxes: Vec<_> = scene
@@ -35,58 +37,64 @@ pub(crate) fn check_scene(scene: &Scene, what: &str) {
         .iter()
         .filter(|b| b.right - b.left > 0.0 && b.bottom - b.top > 0.0)
         .collect();
-    assert!(!boxes.is_empty(), "{what}: no text");
+    let mut problems = Vec::new();
+    if boxes.is_empty() {
+        problems.push(format!("{what}: no text"));
+    }
     const SLACK: f64 = 0.5;
     for b in &boxes {
         let (l, t, r, bottom) = b.region.map_or((0.0, 0.0, w, h), |i| regions[i]);
-        assert!(
-            b.left >= l - SLACK
-                && b.right <= r + SLACK
-                && b.top >= t - SLACK
-                && b.bottom <= bottom + SLACK,
-            "{what}: {:?} [{:.1}, {:.1}] × [{:.1}, {:.1}] leaves its {} [{l:.1}, {r:.1}] × [{t:.1}, {bottom:.1}]",
-            b.text,
-            b.left,
-            b.right,
-            b.top,
-            b.bottom,
-            if b.region.is_some() {
-                "panel"
-            } else {
-                "figure"
-            },
-        );
-    }
-    for (i, a) in boxes.iter().enumerate() {
-        for b in &boxes[i + 1..] {
-            assert!(
-                a.region != b.region || !a.overlaps(b, SLACK),
-                "{what}: {:?} at [{:.1}, {:.1}] × [{:.1}, {:.1}] overlaps {:?} at [{:.1}, {:.1}] × [{:.1}, {:.1}]",
-                a.text,
-                a.left,
-                a.right,
-                a.top,
-                a.bottom,
+        if !(b.left >= l - SLACK
+            && b.right <= r + SLACK
+            && b.top >= t - SLACK
+            && b.bottom <= bottom + SLACK)
+        {
+            problems.push(format!(
+                "{what}: {:?} [{:.1}, {:.1}] × [{:.1}, {:.1}] leaves its {} [{l:.1}, {r:.1}] × [{t:.1}, {bottom:.1}]",
                 b.text,
                 b.left,
                 b.right,
                 b.top,
-                b.bottom
-            );
+                b.bottom,
+                if b.region.is_some() { "panel" } else { "figure" },
+            ));
         }
     }
+    for (i, a) in boxes.iter().enumerate() {
+        for b in &boxes[i + 1..] {
+            if a.overlaps(b, SLACK) {
+                problems.push(format!(
+                    "{what}: {:?} at [{:.1}, {:.1}] × [{:.1}, {:.1}] overlaps {:?} at [{:.1}, {:.1}] × [{:.1}, {:.1}]",
+                    a.text, a.left, a.right, a.top, a.bottom, b.text, b.left, b.right, b.top, b.bottom
+                ));
+            }
+        }
+    }
+    problems
 }
 
-/// The time labels of a path figure ("t = 25 s") touch no drawn path; all six are drawn at a
-/// column's width (3.5 in) and wider (narrower, one that would cover another is left out).
-fn check_time_labels_clear_the_paths(scene: &Scene, what: &str, all: bool) {
+/// Fails on any of [`scene_problems`].
+pub(crate) fn check_scene(scene: &Scene, what: &str) {
+    let problems = scene_problems(scene, what);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// The time labels of a path figure ("t = 25 s") touch no drawn path; at a column's width
+/// (3.5 in) and wider every one of the `all` desired points marked has its label (six for
+/// runs over the whole path; fewer when the run that logged the desired path failed early);
+/// narrower, one that would cover another is left out.
+fn check_time_labels_clear_the_paths(scene: &Scene, what: &str, all: Option<usize>) {
     let labels: Vec<_> = scene
         .text_boxes()
         .iter()
         .filter(|b| b.text.starts_with("t = "))
         .collect();
-    if all {
-        assert_eq!(labels.len(), 6, "{what}: the six time labels");
+    if let Some(all) = all {
+        assert_eq!(
+            labels.len(),
+            all,
+            "{what}: a time label for each desired point"
+        );
     }
     for b in labels {
         for (class, points) in scene.curves() {
@@ -123,7 +131,9 @@ fn check_panel_titles_end_with_their_plots(scene: &Scene, what: &str) {
     }
 }
 
-fn check_all(runs: &[FigureRun<'_>], naming: &Naming, name: &str) {
+/// Checks every figure of `runs` named by `naming` at every width ([`widths`]): its texts
+/// ([`check_scene`]), its panel titles, and the paths' time labels.
+pub(crate) fn check_all(runs: &[FigureRun<'_>], naming: &Naming, name: &str) {
     let data = Runs::new(runs);
     for width in widths() {
         for &kind in kinds() {
@@ -136,7 +146,15 @@ fn check_all(runs: &[FigureRun<'_>], naming: &Naming, name: &str) {
             check_panel_titles_end_with_their_plots(&scene, &what);
             if kind == Kind::Paths {
                 let wide = width.is_none_or(|w| w.inches() >= 3.5);
-                check_time_labels_clear_the_paths(&scene, &what, wide);
+                let dots = fig.panels[0]
+                    .marks
+                    .iter()
+                    .filter(|m| matches!(m, Mark::Dot { .. }))
+                    .count();
+                let failed = runs.iter().any(|r| r.trace.failed_at().is_some());
+                // Runs over the whole path mark the desired point at all six times.
+                assert!(failed || dots == 6, "{what}: {dots} desired points");
+                check_time_labels_clear_the_paths(&scene, &what, wide.then_some(dots));
             }
         }
     }
@@ -250,4 +268,45 @@ fn each_run_is_wider_than_the_run_drawn_over_it() {
         );
     }
     assert_eq!((run_stroke(0).width, run_stroke(1).width), (2.0, 3.0));
+}
+
+#[test]
+fn overlapping_labels_are_reported_wherever_they_are_drawn() {
+    use super::font::cap_height;
+    use super::scene::{Rgb, TextStyle};
+    let style = TextStyle::new(15.0, Rgb::hex(0x282828));
+    // Two time labels of a path figure one above the other, a line of 15-unit text apart:
+    // clear of each other.
+    let line = 1.3 * 15.0;
+    let mut clear = Scene::scaled(600, 400, (400, 266), "clear-");
+    clear.text(100.0, 100.0, "t = 0 s", &style);
+    clear.text(100.0, 100.0 + line, "t = 25 s", &style);
+    assert_eq!(scene_problems(&clear, "clear"), Vec::<String>::new());
+    // "t = 0 s" drawn over "t = 25 s", half a cap height lower: reported.
+    let mut over = Scene::scaled(600, 400, (400, 266), "over-");
+    over.text(100.0, 100.0, "t = 25 s", &style);
+    over.text(104.0, 100.0 + cap_height(15.0) / 2.0, "t = 0 s", &style);
+    let problems = scene_problems(&over, "over");
+    assert_eq!(problems.len(), 1, "{problems:?}");
+    assert!(
+        problems[0].contains("\"t = 25 s\"") && problems[0].contains("overlaps \"t = 0 s\""),
+        "{problems:?}"
+    );
+    // A legend entry (drawn outside any panel) over a panel's tick label: reported too.
+    let mut across = Scene::scaled(600, 400, (400, 266), "across-");
+    across.begin_region((0.0, 0.0, 300.0, 400.0));
+    across.text(
+        280.0,
+        50.0,
+        "1000",
+        &style.anchor(super::scene::Anchor::End),
+    );
+    across.end_region();
+    across.text(250.0, 50.0, "FT-ORDCL", &style);
+    assert_eq!(scene_problems(&across, "across").len(), 1);
+    // Side by side on one line with room between them: clear.
+    let mut apart = Scene::scaled(600, 400, (400, 266), "apart-");
+    apart.text(100.0, 100.0, "t = 0 s", &style);
+    apart.text(300.0, 100.0, "t = 25 s", &style);
+    assert!(scene_problems(&apart, "apart").is_empty());
 }

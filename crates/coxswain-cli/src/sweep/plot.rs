@@ -463,7 +463,12 @@ mod tests {
     use super::*;
 
     fn summary(values: &[&[f64]]) -> Summary {
-        let k = metric_index("iae_z_e");
+        summary_of("iae_z_e", values)
+    }
+
+    /// A summary of the metric `key` only: one variant per list of `values`.
+    fn summary_of(key: &str, values: &[&[f64]]) -> Summary {
+        let k = metric_index(key);
         let variants = values
             .iter()
             .enumerate()
@@ -576,6 +581,32 @@ mod tests {
                     &scene,
                     &format!("{} variants at {width}", s.variants.len()),
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn every_metrics_box_plot_lays_out_at_every_paper_width() {
+        // Each metric's own title and unit on the value axis (the longest, such as the RMS
+        // estimation errors after the transient, at 2 in), for the three variants of the
+        // sea and ablation sweeps, on a linear axis (values within a factor of 3) and a
+        // logarithmic one (four decades).
+        for def in coxswain::metrics::METRICS {
+            let linear: [&[f64]; 3] = [&[1.0, 1.5, 2.0, 2.5], &[1.2, 1.9, 2.2], &[2.0, 2.9]];
+            let log: [&[f64]; 3] = [&[1e-3, 1e-2, 2e-2], &[0.1, 0.3, 1.0], &[1.0, 5.0, 10.0]];
+            for values in [linear, log] {
+                let mut s = summary_of(def.key, &values);
+                for (v, name) in s.variants.iter_mut().zip(["ft-ordcl", "ft-nn", "pid"]) {
+                    v.name = name.to_owned();
+                }
+                for width in crate::figures::layout_tests::widths() {
+                    let width = width.unwrap_or_else(|| default_width(&s));
+                    let (_, _, scene) = box_scene(def.key, &s, width).unwrap();
+                    crate::figures::layout_tests::check_scene(
+                        &scene,
+                        &format!("{} at {width}", def.key),
+                    );
+                }
             }
         }
     }

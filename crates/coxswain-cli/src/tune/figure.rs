@@ -11,6 +11,7 @@ use super::journal::Evaluation;
 use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::data::PALETTE;
+use crate::figures::fit::fit;
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX};
@@ -27,6 +28,18 @@ pub fn convergence(
     base: &Path,
     width: Option<FigureWidth>,
 ) -> Result<(String, String, String)> {
+    let (title, caption, scene) = convergence_scene(history, objective, width);
+    let svg = scene.finish(&title, &caption);
+    write_svg_png_pdf(&svg, base, &title)?;
+    Ok((title, caption, svg))
+}
+
+/// The figure of `history` as a scene, `width` wide, with its title and caption.
+fn convergence_scene(
+    history: &[Evaluation],
+    objective: &str,
+    width: Option<FigureWidth>,
+) -> (String, String, Scene) {
     let width = width.unwrap_or(FigureWidth::DOUBLE_COLUMN);
     let finite: Vec<(usize, f64)> = history
         .iter()
@@ -88,7 +101,13 @@ pub fn convergence(
     let crisp = |v: f64| v.floor() + 0.5;
     let mut scene = Scene::scaled(w as u32, h as u32, px, "convergence-");
     let heading = TextStyle::new(22.0, INK).anchor(Anchor::Middle);
-    scene.text(w / 2.0, 14.0 + cap_height(22.0), &title, &heading);
+    let heading = fit(&title, &heading, w - 24.0, 1, 0.7);
+    scene.text(
+        w / 2.0,
+        14.0 + cap_height(22.0),
+        &heading.lines[0],
+        &heading.style,
+    );
     let tick = TextStyle::new(15.0, INK).markup(Markup::Plain);
     let grid = Stroke::solid(GRID, 1.0);
     let ink = Stroke::solid(INK, 1.0);
@@ -122,14 +141,23 @@ pub fn convergence(
     } else {
         yaxis.title()
     };
-    scene.text(
-        6.0 + 0.76 * 17.0,
-        top + ph / 2.0,
+    // A long objective's title is shrunk, then shortened with an ellipsis, to the plot's
+    // height, so that it neither leaves the figure nor reaches the title.
+    let ytitle = fit(
         &ytitle,
         &TextStyle::new(17.0, INK)
             .anchor(Anchor::Middle)
             .rotate(-90.0)
             .markup(Markup::Plain),
+        ph,
+        1,
+        0.7,
+    );
+    scene.text(
+        6.0 + 0.76 * 17.0,
+        top + ph / 2.0,
+        &ytitle.lines[0],
+        &ytitle.style,
     );
     scene.text(
         left + pw / 2.0,
@@ -156,7 +184,59 @@ pub fn convergence(
         scene.polyline(&line, &Stroke::solid(PALETTE[0], 2.5));
     }
     scene.end_group();
-    let svg = scene.finish(&title, &caption);
-    write_svg_png_pdf(&svg, base, &title)?;
-    Ok((title, caption, svg))
+    (title, caption, scene)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A history of `n` evaluations whose objective falls from `start` by `factor` each
+    /// generation of eight, with every `failed`-th one without a completed run (`inf`).
+    fn history(n: usize, start: f64, factor: f64, failed: usize) -> Vec<Evaluation> {
+        (0..n)
+            .map(|index| {
+                let generation = index / 8;
+                let spread = 1.0 + 0.3 * ((index % 8) as f64 / 7.0);
+                let objective = if failed > 0 && index % failed == failed - 1 {
+                    f64::INFINITY
+                } else {
+                    start * factor.powi(generation as i32) * spread
+                };
+                Evaluation {
+                    index,
+                    generation,
+                    values: vec![1.0],
+                    objective,
+                    failures: usize::from(objective.is_infinite()),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_convergence_figure_lays_out_at_every_paper_width() {
+        // A short linear search, a long one over four decades (log axis, with failures), one
+        // evaluation, none completed, and a long objective expression.
+        let cases = [
+            (history(16, 1.3e3, 0.9, 0), "mean(iae_z_e)"),
+            (history(200, 1.3e3, 0.7, 9), "mean(iae_z_e)"),
+            (history(1, 4.2e2, 1.0, 0), "mean(iae_z_e)"),
+            (history(8, 1.0, 1.0, 1), "mean(iae_z_e)"),
+            (
+                history(40, 2.0e5, 0.95, 0),
+                "mean(iae_z_e) + 10 * p95(ss_max_abs_z_e) + mean(max_abs_tau_u) / 1e5",
+            ),
+        ];
+        for (h, objective) in &cases {
+            for width in crate::figures::layout_tests::widths() {
+                let (title, caption, scene) = convergence_scene(h, objective, width);
+                assert!(!title.is_empty() && caption.contains(&h.len().to_string()));
+                crate::figures::layout_tests::check_scene(
+                    &scene,
+                    &format!("{} evaluations of {objective} at {width:?}", h.len()),
+                );
+            }
+        }
+    }
 }
