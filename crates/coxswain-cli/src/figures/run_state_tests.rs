@@ -2,10 +2,11 @@
 //! command with the actuator's limits, a cross where a run failed, and a diverging run that
 //! does not set the axes.
 
+use super::build::build;
 use super::data::Runs;
 use super::draw::{Mark, REFERENCE, RUN};
-use super::kinds::{Kind, Naming, build};
-use super::tests::synthetic_trace;
+use super::kinds::{Kind, Naming};
+use super::synthetic::synthetic_trace;
 use super::*;
 
 /// `trace`'s first `rows` rows with the extra columns `extra(name, t, row)` after its own and
