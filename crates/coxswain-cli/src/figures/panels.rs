@@ -354,14 +354,22 @@ pub(crate) fn estimate_panel(
     (panel, Some(run.label.to_owned()))
 }
 
-/// The path panel: the desired path (of the first run that logged it), every run's path, its
-/// vessel outlines at [`OUTLINE_TIMES`] and the desired points then; and the drawn vessel
+/// The path panel: the desired path (of the run that logged it longest, the first of those
+/// that logged it as long: a run that failed early does not cut it short), every run's path,
+/// its vessel outlines at [`OUTLINE_TIMES`] and the desired points then; and the drawn vessel
 /// length (m).
 pub(crate) fn paths_panel(runs: &Runs<'_>) -> (Panel, f64) {
     let reference = runs
         .runs
         .iter()
-        .find_map(|run| Some((run.get("t")?, run.get("x_d")?, run.get("y_d")?)));
+        .filter_map(|run| Some((run.get("t")?, run.get("x_d")?, run.get("y_d")?)))
+        .fold(
+            None,
+            |longest: Option<(&[f64], &[f64], &[f64])>, r| match longest {
+                Some(l) if l.0.len() >= r.0.len() => Some(l),
+                _ => Some(r),
+            },
+        );
     let reference_segments = reference.map_or_else(Vec::new, |(_, x, y)| finite_segments(x, y));
     let mut missing = Vec::new();
     let mut paths = Vec::new();

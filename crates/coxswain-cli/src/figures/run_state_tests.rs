@@ -235,3 +235,45 @@ fn the_applied_input_is_drawn_beside_the_command_with_the_limits() {
     assert_eq!(figure.panels[0].series.len(), 1);
     assert!(!figure.caption.contains("applied"));
 }
+
+#[test]
+fn the_desired_path_is_drawn_from_the_run_that_logged_it_longest() {
+    // FT-ORDCL (first, drawn on top) fails at 150 s; FT-NN completes the 300 s.
+    let mut short = reshaped(
+        &synthetic_trace("ft-ordcl", 1e-3, 3001),
+        1501,
+        &[],
+        "tau_u",
+        |_| 1.0,
+        |_, _, _| 0.0,
+    );
+    short.set_failed_at(150.0);
+    let full = synthetic_trace("ft-nn", 1e-1, 3001);
+    let runs = [
+        FigureRun {
+            label: "FT-ORDCL",
+            trace: &short,
+        },
+        FigureRun {
+            label: "FT-NN",
+            trace: &full,
+        },
+    ];
+    let figure = build(
+        Kind::Paths,
+        &Runs::new(&runs),
+        &Naming::Plain { subject: None },
+        None,
+    )
+    .expect("the paths figure");
+    let points: usize = figure.panels[0]
+        .series
+        .iter()
+        .filter(|s| s.class == REFERENCE)
+        .flat_map(|s| &s.segments)
+        .map(Vec::len)
+        .sum();
+    // The desired path of the completed run: every one of its 3,001 samples, not the failed
+    // run's 1,501.
+    assert_eq!(points, 3001);
+}
