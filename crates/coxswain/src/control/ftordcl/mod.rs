@@ -139,7 +139,7 @@ struct Observers {
 /// [`RecordedWindow::push_basis_fixed`], the sums, the weight update), so the compiler unrolls
 /// and vectorises them. The two networks' weights are stored side by side, so that each
 /// operation on a node serves both (a pair of lanes); the update also sums the new weights'
-/// squares, which the next step needs. Every sum over the nodes runs in [`LANES`] interleaved
+/// squares, which the next step needs. Every sum over the nodes runs in four (`LANES`) interleaved
 /// partial sums (node `h` in lane `h mod 4`, the lanes combined as `(l₀ + l₁) + (l₂ + l₃)`), an
 /// order this code fixes, so that the generic and the fixed-length paths, and every
 /// instruction set, give the same bits.
