@@ -1,0 +1,659 @@
+//! The tables of the long studies, checked against the commands that make them, each at its
+//! shipped parameters: `sweeps/realistic.toml` (100 draws × 11 variants, the MPC's two among
+//! them) at its seed 10 and at seed 11, `sweeps/sea.toml` (60 draws × 3 variants) at its seed 21
+//! and at seed 22, `tune/pid-realistic.toml` and `tune/ftordcl-aw-realistic.toml` (200
+//! evaluations × 20 training draws and 2 × 100 validation runs each). The second seed of a sweep
+//! is what its page says it is: a copy of the shipped file with only `seed` changed (and its
+//! `base` path made absolute, as the copy lives in a temporary directory).
+//!
+//! The tables are compared number by number at the digits they show, as the other tables of
+//! this file; a few result sentences (README's sea study, the tuned gains of docs/tune.md) are
+//! compared through a template of their text, the numbers in it read where the template has
+//! `{}`.
+//!
+//! Measured cost (the test build, which writes the same numbers as the release build; user
+//! time on the shared 2-core machine): the realistic sweep 218 s per seed, of which the two MPC
+//! variants take 181 s (a QP every 0.1 s); the sea sweep 6 s per seed; the PID tune 47 s; the
+//! FT-ORDCL tune 397 s (FT-ORDCL's networks and the filter's covariance update in each of its
+//! 4,200 runs). About 890 s of CPU in all, some 7.5 minutes of CI's two cores.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+use super::{agrees, check_variants, name_of, repo, shown_in, sweep_file, tables_after, variant};
+
+/// The shipped sweep `sweeps/NAME.toml` at its own seed `shipped` and at `other` (a copy of the
+/// file with only its `seed` line changed and its `base` made absolute), run at once: each
+/// seed's `summary.json` and `runs.csv`.
+fn sweep_at_seeds(name: &str, shipped: u64, other: u64) -> [(Value, String); 2] {
+    let file = repo().join("sweeps").join(format!("{name}.toml"));
+    let text = std::fs::read_to_string(&file).unwrap();
+    let seed_line = format!("seed = {shipped}");
+    assert_eq!(
+        text.lines().filter(|l| l.starts_with("seed =")).count(),
+        1,
+        "{name}: one seed line"
+    );
+    assert!(text.lines().any(|l| l == seed_line), "{name}: {seed_line}");
+    let base = text
+        .lines()
+        .find(|l| l.starts_with("base = \"../"))
+        .expect("a base relative to the sweep file");
+    let relative = base.split('"').nth(1).unwrap();
+    let absolute = repo().join("sweeps").join(relative);
+    let copy: String = text
+        .lines()
+        .map(|l| {
+            if l == seed_line {
+                format!("seed = {other}\n")
+            } else if l == base {
+                let absolute = format!("{:?}", absolute.display().to_string());
+                format!("{}\n", l.replace(&format!("\"{relative}\""), &absolute))
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let copy_file = dir.path().join(format!("{name}.toml"));
+    std::fs::write(&copy_file, copy).unwrap();
+    let [a, b] = std::thread::scope(|s| {
+        let a = s.spawn(|| sweep_file(&file));
+        let b = s.spawn(|| sweep_file(&copy_file));
+        [a.join().unwrap(), b.join().unwrap()]
+    });
+    assert_eq!(a.0["seed"].as_u64(), Some(shipped));
+    assert_eq!(b.0["seed"].as_u64(), Some(other));
+    [a, b]
+}
+
+/// What a column of a table over seeds shows: the failures at the listed seeds (`50`, or
+/// `50 / 38` for two), or a metric's median at one seed.
+#[derive(Clone, Copy)]
+enum Col {
+    Failed(&'static [usize]),
+    Median(&'static str, usize),
+}
+
+/// Checks a table whose rows are variants (a row may hold several: `pid / pid-aw-ekf`, each
+/// cell then one value per variant, `, `-separated) and whose columns are `cols`, against the
+/// sweeps `seeds`; the header must be `header`. A value may carry a unit (`132.1 m·s`). Returns
+/// the variants in the order of the rows.
+fn check_seed_table(
+    table: &[Vec<String>],
+    header: &[&str],
+    cols: &[Col],
+    seeds: &[&Value],
+    what: &str,
+    drift: &mut Drift,
+) -> Vec<String> {
+    assert_eq!(table[0], header, "{what}: the header");
+    let mut names = Vec::new();
+    for row in &table[1..] {
+        assert_eq!(row.len(), 1 + cols.len(), "{what}: {row:?}");
+        let variants: Vec<String> = row[0].split(" / ").map(name_of).collect();
+        for (cell, col) in row[1..].iter().zip(cols) {
+            let parts: Vec<&str> = cell.split(", ").collect();
+            assert_eq!(parts.len(), variants.len(), "{what}: {row:?}");
+            for (part, name) in parts.iter().zip(&variants) {
+                match *col {
+                    Col::Failed(at) => {
+                        let shown: Vec<&str> = part.split(" / ").collect();
+                        assert_eq!(shown.len(), at.len(), "{what}: {row:?}");
+                        for (s, &i) in shown.iter().zip(at) {
+                            let failed = variant(seeds[i], name)["failed"].as_u64();
+                            let seed = &seeds[i]["seed"];
+                            drift.count(what, &format!("{name} failed, seed {seed}"), s, failed);
+                        }
+                    }
+                    Col::Median(metric, i) => {
+                        let shown = part.split_whitespace().next().unwrap();
+                        let value = variant(seeds[i], name)["metrics"][metric]["median"]
+                            .as_f64()
+                            .unwrap();
+                        let seed = &seeds[i]["seed"];
+                        let label = format!("{name} median {metric}, seed {seed}");
+                        drift.number(what, &label, shown, value, 1.0);
+                    }
+                }
+            }
+        }
+        names.extend(variants);
+    }
+    names
+}
+
+/// Every variant's name, in the sweep's order.
+fn variant_names(summary: &Value) -> Vec<String> {
+    summary["variants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["name"].as_str().unwrap().to_owned())
+        .collect()
+}
+
+/// The numbers the pages show that differ from what the commands give, collected, so that one
+/// run names every one that drifted; `finish` fails the test if there is any.
+#[derive(Default)]
+struct Drift(Vec<String>);
+
+impl Drift {
+    /// `shown` (a number of `doc`, in `unit`s of the value's own unit: 0.01 for cm of a value
+    /// in m) must be `value` at the digits shown.
+    fn number(&mut self, doc: &str, what: &str, shown: &str, value: f64, unit: f64) {
+        if !agrees(shown, value / unit) {
+            let unit = if unit == 1.0 {
+                String::new()
+            } else {
+                format!(" (in units of {unit})")
+            };
+            self.0.push(format!(
+                "{doc}: {what} is shown as {shown}{unit}, the command gives {value}"
+            ));
+        }
+    }
+
+    /// `shown` must be the count `value`.
+    fn count(&mut self, doc: &str, what: &str, shown: &str, value: Option<u64>) {
+        if shown.trim_matches('*').parse::<u64>().ok() != value {
+            self.0.push(format!(
+                "{doc}: {what} is shown as {shown}, the command gives {value:?}"
+            ));
+        }
+    }
+
+    fn finish(self) {
+        assert!(
+            self.0.is_empty(),
+            "{} numbers differ:\n{}",
+            self.0.len(),
+            self.0.join("\n")
+        );
+    }
+}
+
+/// A `runs.csv`: its header and its rows.
+fn csv_rows(csv: &str) -> (Vec<&str>, Vec<Vec<&str>>) {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap().split(',').collect();
+    (header, lines.map(|l| l.split(',').collect()).collect())
+}
+
+#[test]
+fn the_realistic_tables_are_what_the_sweep_prints() {
+    let [(s10, runs10), (s11, _)] = sweep_at_seeds("realistic", 10, 11);
+    let both = [&s10, &s11];
+    let all = variant_names(&s10);
+    let (iae, ss) = ("iae_z_e", "ss_max_abs_z_e");
+    let mut drift = Drift::default();
+
+    // docs/control.md, every variant at both seeds.
+    let tables = tables_after("docs/control.md", "## The realistic study, every remedy");
+    let names = check_seed_table(
+        &tables[0],
+        &[
+            "variant",
+            "failed, seed 10",
+            "median IAE z_e (m·s)",
+            "median steady max |z_e| (m)",
+            "failed, seed 11",
+            "median IAE z_e",
+            "median steady max |z_e|",
+        ],
+        &[
+            Col::Failed(&[0]),
+            Col::Median(iae, 0),
+            Col::Median(ss, 0),
+            Col::Failed(&[1]),
+            Col::Median(iae, 1),
+            Col::Median(ss, 1),
+        ],
+        &both,
+        "docs/control.md",
+        &mut drift,
+    );
+    assert_eq!(
+        names, all,
+        "docs/control.md: every variant, in the sweep's order"
+    );
+
+    // docs/control.md, the anti-windup section's table.
+    let tables = tables_after("docs/control.md", "**`sweeps/realistic.toml`** (100 draws");
+    let names = check_seed_table(
+        &tables[0],
+        &[
+            "variant",
+            "failed (seed 10)",
+            "median IAE z_e (m·s)",
+            "median steady max |z_e| (m)",
+            "failed (seed 11)",
+        ],
+        &[
+            Col::Failed(&[0]),
+            Col::Median(iae, 0),
+            Col::Median(ss, 0),
+            Col::Failed(&[1]),
+        ],
+        &both,
+        "docs/control.md",
+        &mut drift,
+    );
+    assert_eq!(names.len(), 5);
+
+    // README: failures at both seeds, medians at seed 10.
+    let tables = tables_after("README.md", "On `sweeps/realistic.toml` (100 draws");
+    let names = check_seed_table(
+        &tables[0],
+        &[
+            "variant",
+            "failed, seed 10 / 11",
+            "median IAE z_e (m·s)",
+            "median steady max |z_e| (m)",
+        ],
+        &[
+            Col::Failed(&[0, 1]),
+            Col::Median(iae, 0),
+            Col::Median(ss, 0),
+        ],
+        &both,
+        "README.md",
+        &mut drift,
+    );
+    assert_eq!(names.len(), 8);
+
+    // docs/navigation.md: the filter's variants and the three without it.
+    let tables = tables_after(
+        "docs/navigation.md",
+        "## `sweeps/realistic.toml` with the filter",
+    );
+    let names = check_seed_table(
+        &tables[0],
+        &[
+            "variant",
+            "failed (seed 10)",
+            "median IAE z_e",
+            "median steady max |z_e|",
+            "failed (seed 11, not tuned on)",
+            "median IAE",
+            "median steady max |z_e|",
+        ],
+        &[
+            Col::Failed(&[0]),
+            Col::Median(iae, 0),
+            Col::Median(ss, 0),
+            Col::Failed(&[1]),
+            Col::Median(iae, 1),
+            Col::Median(ss, 1),
+        ],
+        &both,
+        "docs/navigation.md",
+        &mut drift,
+    );
+    assert_eq!(names.len(), 5);
+
+    // The manual: median [p5, p95] at seed 10, and the failures by drawn condition.
+    let anchor = "`coxswain sweep sweeps/realistic.toml --out realistic`, median [p5, p95]";
+    let tables = tables_after("docs/manual.md", anchor);
+    check_failures_by_condition(&tables[1], &runs10, &mut drift);
+    drift.finish();
+    assert!(check_variants(&tables[0], &s10, "docs/manual.md") >= 3 * (1 + 4 * 3));
+}
+
+/// The manual's "Failures by drawn condition" table: per bin of a drawn key and per variant,
+/// the failed runs and the runs in the bin, counted in seed 10's `runs.csv`.
+fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Drift) {
+    let (header, rows) = csv_rows(csv);
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (variant_col, status_col) = (col("variant"), col("status"));
+    let yaw = col("actuator.tau_r_max");
+    let noise = col("sensor.noise_scale");
+    type Bin = (usize, fn(f64) -> bool);
+    let bins: [(&str, Bin); 5] = [
+        ("yaw limit < 4.7e6 N·m", (yaw, |x| x < 4.7e6)),
+        (
+            "yaw limit 4.7e6–7e6 N·m",
+            (yaw, |x| (4.7e6..=7e6).contains(&x)),
+        ),
+        ("yaw limit > 7e6 N·m", (yaw, |x| x > 7e6)),
+        ("noise < 0.25 ×", (noise, |x| x < 0.25)),
+        ("noise > 0.75 ×", (noise, |x| x > 0.75)),
+    ];
+    assert_eq!(table[0], ["condition", "ft-ordcl", "ft-nn", "pid"]);
+    assert_eq!(table.len(), 1 + bins.len(), "{table:?}");
+    for (row, (label, (key, inside))) in table[1..].iter().zip(bins) {
+        assert!(row[0].starts_with(label), "docs/manual.md: {row:?}");
+        for (cell, name) in row[1..].iter().zip(&table[0][1..]) {
+            let runs: Vec<&Vec<&str>> = rows
+                .iter()
+                .filter(|r| r[variant_col] == name && inside(r[key].parse().unwrap()))
+                .collect();
+            let failed = runs.iter().filter(|r| r[status_col] != "completed").count();
+            let (f, n) = cell.split_once(" / ").unwrap();
+            let what = format!("{label}, {name}");
+            drift.count(
+                "docs/manual.md",
+                &format!("{what}: failed"),
+                f,
+                Some(failed as u64),
+            );
+            drift.count(
+                "docs/manual.md",
+                &format!("{what}: runs"),
+                n,
+                Some(runs.len() as u64),
+            );
+        }
+    }
+}
+
+#[test]
+fn the_sea_tables_are_what_the_sweep_prints() {
+    let [(s21, _), (s22, _)] = sweep_at_seeds("sea", 21, 22);
+    let both = [&s21, &s22];
+    let (iae, ss) = ("iae_z_e", "ss_max_abs_z_e");
+    let mut drift = Drift::default();
+    let tables = tables_after("docs/world.md", "### The sea study (`sweeps/sea.toml`)");
+    let names = check_seed_table(
+        &tables[0],
+        &[
+            "variant",
+            "failed, seed 21",
+            "median IAE z_e (m·s)",
+            "median steady max |z_e| (m)",
+            "failed, seed 22",
+            "median IAE z_e",
+            "median steady max |z_e|",
+        ],
+        &[
+            Col::Failed(&[0]),
+            Col::Median(iae, 0),
+            Col::Median(ss, 0),
+            Col::Failed(&[1]),
+            Col::Median(iae, 1),
+            Col::Median(ss, 1),
+        ],
+        &both,
+        "docs/world.md",
+        &mut drift,
+    );
+    assert_eq!(names, variant_names(&s21));
+
+    // README's sentence on the study.
+    let failed = shown_in(
+        "README.md",
+        "FT-ORDCL fails {} / {} runs (FT-NN {} / {}, PID {} / {})",
+    );
+    for (pair, name) in failed.chunks(2).zip(["ft-ordcl", "ft-nn", "pid"]) {
+        for (shown, seed) in pair.iter().zip(both) {
+            let what = format!("{name} failed, seed {}", seed["seed"]);
+            drift.count(
+                "README.md",
+                &what,
+                shown,
+                variant(seed, name)["failed"].as_u64(),
+            );
+        }
+    }
+    let steady = shown_in(
+        "README.md",
+        "its median steady max \\|z_e\\| is {} cm (FT-NN {} m, PID {} m)",
+    );
+    for ((shown, name), unit) in steady
+        .iter()
+        .zip(["ft-ordcl", "ft-nn", "pid"])
+        .zip([0.01, 1.0, 1.0])
+    {
+        let value = variant(&s21, name)["metrics"][ss]["median"]
+            .as_f64()
+            .unwrap();
+        let what = format!("{name}'s median {ss}, seed 21");
+        drift.number("README.md", &what, shown, value, unit);
+    }
+    drift.finish();
+}
+
+/// Runs `coxswain tune tune/NAME.toml` and returns its `summary.json`.
+fn tune(name: &str) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("tune")
+        .arg(repo().join("tune").join(format!("{name}.toml")))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// What a column of a tune table shows, default → tuned: the validation failures, a metric's
+/// validation median, the tuned gains' paired win rate on a metric (one value, in percent), the
+/// training objective (the defaults', the best evaluation's).
+#[derive(Clone, Copy)]
+enum TuneCol {
+    Failed,
+    Median(&'static str),
+    Wins(&'static str),
+    Objective,
+}
+
+/// Checks the row of `table` whose study cell starts with `study` (and names `tune/NAME.toml`)
+/// against the tune's `summary`.
+fn check_tune_row(
+    table: &[Vec<String>],
+    study: &str,
+    name: &str,
+    cols: &[TuneCol],
+    summary: &Value,
+    doc: &str,
+    drift: &mut Drift,
+) {
+    let row = table[1..]
+        .iter()
+        .find(|r| r[0].starts_with(study))
+        .unwrap_or_else(|| panic!("{doc}: no row {study}"));
+    assert!(
+        row[0].contains(&format!("`tune/{name}.toml`")),
+        "{doc}: {row:?}"
+    );
+    assert_eq!(row.len(), 1 + cols.len(), "{doc}: {row:?}");
+    let v = &summary["validation"];
+    for (cell, col) in row[1..].iter().zip(cols) {
+        // A cell may go on after its numbers (`115 → 410: survival bought with tracking`).
+        let cell = cell.split(':').next().unwrap();
+        let arrow = || {
+            cell.split_once(" → ")
+                .unwrap_or_else(|| panic!("{doc}: {cell}"))
+        };
+        match *col {
+            TuneCol::Failed => {
+                let (d, t) = arrow();
+                let what = format!("{study} validation failures");
+                drift.count(
+                    doc,
+                    &format!("{what}, default"),
+                    d,
+                    v["default"]["failed"].as_u64(),
+                );
+                drift.count(
+                    doc,
+                    &format!("{what}, tuned"),
+                    t,
+                    v["tuned"]["failed"].as_u64(),
+                );
+            }
+            TuneCol::Median(metric) => {
+                let (d, t) = arrow();
+                for (shown, variant) in [(d, "default"), (t, "tuned")] {
+                    let value = v[variant]["median"][metric].as_f64().unwrap();
+                    let what = format!("{study} median {metric}, {variant}");
+                    drift.number(doc, &what, shown, value, 1.0);
+                }
+            }
+            TuneCol::Wins(metric) => {
+                let shown = cell.trim_end_matches('%').trim();
+                let value = 100.0 * v["win_rate_tuned"][metric].as_f64().unwrap();
+                let what = format!("{study} tuned wins on {metric} (%)");
+                drift.number(doc, &what, shown, value, 1.0);
+            }
+            TuneCol::Objective => {
+                let (d, t) = arrow();
+                let default = summary["default_training"]["objective"].as_f64().unwrap();
+                let best = summary["best"]["objective"].as_f64().unwrap();
+                let what = format!("{study} training objective");
+                drift.number(doc, &format!("{what}, default"), d, default, 1.0);
+                drift.number(doc, &format!("{what}, tuned"), t, best, 1.0);
+            }
+        }
+    }
+}
+
+/// Checks one study's rows in docs/tune.md's and the manual's tables (every column) and in
+/// README's (failures and median IAE), and its tuned gains as docs/tune.md lists them: for each
+/// of `gains` (the parameter's key and how the page names it), `NAME DEFAULT → BEST`, the list
+/// ending in `end`.
+fn check_tune(
+    study: &str,
+    name: &str,
+    gains: &[(&str, &str)],
+    end: &str,
+    summary: &Value,
+    drift: &mut Drift,
+) {
+    use TuneCol::{Failed, Median, Objective, Wins};
+    let full = [
+        Failed,
+        Median("iae_z_e"),
+        Median("ss_max_abs_z_e"),
+        Wins("iae_z_e"),
+        Objective,
+    ];
+    for (doc, anchor) in [
+        ("docs/tune.md", "## Shipped studies"),
+        (
+            "docs/manual.md",
+            "Shipped studies on `sweeps/realistic.toml`'s conditions",
+        ),
+    ] {
+        let table = &tables_after(doc, anchor)[0];
+        assert_eq!(
+            table[0],
+            [
+                "study",
+                "validation failures (of 100), default → tuned",
+                "median iae_z_e [m·s]",
+                "median ss_max_abs_z_e [m]",
+                "tuned wins on iae_z_e (paired)",
+                "training objective",
+            ],
+            "{doc}"
+        );
+        check_tune_row(table, study, name, &full, summary, doc, drift);
+    }
+    let table = &tables_after("README.md", "## Tuning")[0];
+    assert_eq!(
+        table[0],
+        [
+            "study, 100 validation draws",
+            "failed, default → tuned",
+            "median IAE z_e (m·s)"
+        ]
+    );
+    check_tune_row(
+        table,
+        study,
+        name,
+        &[Failed, Median("iae_z_e")],
+        summary,
+        "README.md",
+        drift,
+    );
+
+    let template: Vec<String> = gains
+        .iter()
+        .map(|(_, n)| format!("{n} {{}} → {{}}"))
+        .collect();
+    let template = format!("{study} {}{end}", template.join(", "));
+    let shown = shown_in("docs/tune.md", &template);
+    let parameters = summary["parameters"].as_array().unwrap();
+    for (pair, (key, _)) in shown.chunks(2).zip(gains) {
+        let p = parameters
+            .iter()
+            .find(|p| p["key"] == *key)
+            .unwrap_or_else(|| panic!("no parameter {key}"));
+        for (shown, which) in pair.iter().zip(["default", "best"]) {
+            let value = p[which].as_f64().unwrap();
+            drift.number(
+                "docs/tune.md",
+                &format!("{key}, {which}"),
+                shown,
+                value,
+                1.0,
+            );
+        }
+    }
+    assert_eq!(
+        shown.len(),
+        2 * parameters.len(),
+        "docs/tune.md: every tuned gain"
+    );
+}
+
+#[test]
+fn the_pid_tune_tables_are_what_the_tune_prints() {
+    let summary = tune("pid-realistic");
+    let gains = [
+        ("controller.k_pu", "k_pu"),
+        ("controller.k_iu", "k_iu"),
+        ("controller.k_pr", "k_pr"),
+        ("controller.k_ir", "k_ir"),
+    ];
+    let mut drift = Drift::default();
+    check_tune("PID", "pid-realistic", &gains, ";", &summary, &mut drift);
+    drift.finish();
+}
+
+#[test]
+fn the_ftordcl_tune_tables_are_what_the_tune_prints() {
+    let summary = tune("ftordcl-aw-realistic");
+    let gains = [
+        ("controller.k_z2", "k_z2"),
+        ("controller.k_theta2", "k_θ2"),
+        ("controller.k_u2", "k_u2"),
+        ("controller.k_r2", "k_r2"),
+        ("controller.gamma_u", "γ_u"),
+        ("controller.gamma_r", "γ_r"),
+        ("controller.k_xi_u", "k_ξ,u"),
+        ("controller.k_xi_r", "k_ξ,r"),
+    ];
+    let mut drift = Drift::default();
+    let study = "FT-ORDCL-AW + EKF";
+    check_tune(
+        study,
+        "ftordcl-aw-realistic",
+        &gains,
+        ".",
+        &summary,
+        &mut drift,
+    );
+    // docs/tune.md's sentence on the tuned medians.
+    let shown = shown_in(
+        "docs/tune.md",
+        "the tuned gains halve its median IAE of z_e ({} → {} m·s, θ_e {} → {} rad·s)",
+    );
+    let v = &summary["validation"];
+    for (s, (variant, metric)) in shown.iter().zip([
+        ("default", "iae_z_e"),
+        ("tuned", "iae_z_e"),
+        ("default", "iae_theta_e"),
+        ("tuned", "iae_theta_e"),
+    ]) {
+        let value = v[variant]["median"][metric].as_f64().unwrap();
+        let what = format!("{study} median {metric}, {variant}");
+        drift.number("docs/tune.md", &what, s, value, 1.0);
+    }
+    drift.finish();
+}
