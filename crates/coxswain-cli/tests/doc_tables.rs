@@ -15,6 +15,8 @@
 //! seeds, the two tuning studies of `tune/`) are checked in `doc_tables/studies.rs`, with what
 //! they cost.
 
+#[path = "doc_tables/sentences.rs"]
+mod sentences;
 #[path = "doc_tables/studies.rs"]
 mod studies;
 
@@ -110,6 +112,53 @@ fn shown_in(doc: &str, template: &str) -> Vec<String> {
         at = end + piece.len();
     }
     shown
+}
+
+/// The numbers the pages show that differ from what the commands give, collected, so that one
+/// run names every one that drifted; `finish` fails the test if there is any.
+#[derive(Default)]
+struct Drift(Vec<String>);
+
+impl Drift {
+    /// `shown` (a number of `doc`, in `unit`s of the value's own unit: 0.01 for cm of a value
+    /// in m) must be `value` at the digits shown.
+    fn number(&mut self, doc: &str, what: &str, shown: &str, value: f64, unit: f64) {
+        if !agrees(shown, value / unit) {
+            let unit = if unit == 1.0 {
+                String::new()
+            } else {
+                format!(" (in units of {unit})")
+            };
+            self.0.push(format!(
+                "{doc}: {what} is shown as {shown}{unit}, the command gives {value}"
+            ));
+        }
+    }
+
+    /// `shown` must be the count `value`.
+    fn count(&mut self, doc: &str, what: &str, shown: &str, value: Option<u64>) {
+        if shown.trim_matches('*').parse::<u64>().ok() != value {
+            self.0.push(format!(
+                "{doc}: {what} is shown as {shown}, the command gives {value:?}"
+            ));
+        }
+    }
+
+    fn finish(self) {
+        assert!(
+            self.0.is_empty(),
+            "{} numbers differ:\n{}",
+            self.0.len(),
+            self.0.join("\n")
+        );
+    }
+}
+
+/// A `runs.csv`: its header and its rows.
+fn csv_rows(csv: &str) -> (Vec<&str>, Vec<Vec<&str>>) {
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap().split(',').collect();
+    (header, lines.map(|l| l.split(',').collect()).collect())
 }
 
 /// Whether `shown` (a number as a table prints it: `132.3`, `0.002102`, `3.239e4`, `2382`) is

@@ -21,7 +21,10 @@ use std::process::Command;
 
 use serde_json::Value;
 
-use super::{agrees, check_variants, name_of, repo, shown_in, sweep_file, tables_after, variant};
+use super::sentences;
+use super::{
+    Drift, check_variants, csv_rows, name_of, repo, shown_in, sweep_file, tables_after, variant,
+};
 
 /// The shipped sweep `sweeps/NAME.toml` at its own seed `shipped` and at `other` (a copy of the
 /// file with only its `seed` line changed and its `base` made absolute), run at once: each
@@ -132,53 +135,6 @@ fn variant_names(summary: &Value) -> Vec<String> {
         .iter()
         .map(|v| v["name"].as_str().unwrap().to_owned())
         .collect()
-}
-
-/// The numbers the pages show that differ from what the commands give, collected, so that one
-/// run names every one that drifted; `finish` fails the test if there is any.
-#[derive(Default)]
-struct Drift(Vec<String>);
-
-impl Drift {
-    /// `shown` (a number of `doc`, in `unit`s of the value's own unit: 0.01 for cm of a value
-    /// in m) must be `value` at the digits shown.
-    fn number(&mut self, doc: &str, what: &str, shown: &str, value: f64, unit: f64) {
-        if !agrees(shown, value / unit) {
-            let unit = if unit == 1.0 {
-                String::new()
-            } else {
-                format!(" (in units of {unit})")
-            };
-            self.0.push(format!(
-                "{doc}: {what} is shown as {shown}{unit}, the command gives {value}"
-            ));
-        }
-    }
-
-    /// `shown` must be the count `value`.
-    fn count(&mut self, doc: &str, what: &str, shown: &str, value: Option<u64>) {
-        if shown.trim_matches('*').parse::<u64>().ok() != value {
-            self.0.push(format!(
-                "{doc}: {what} is shown as {shown}, the command gives {value:?}"
-            ));
-        }
-    }
-
-    fn finish(self) {
-        assert!(
-            self.0.is_empty(),
-            "{} numbers differ:\n{}",
-            self.0.len(),
-            self.0.join("\n")
-        );
-    }
-}
-
-/// A `runs.csv`: its header and its rows.
-fn csv_rows(csv: &str) -> (Vec<&str>, Vec<Vec<&str>>) {
-    let mut lines = csv.lines();
-    let header = lines.next().unwrap().split(',').collect();
-    (header, lines.map(|l| l.split(',').collect()).collect())
 }
 
 #[test]
@@ -297,6 +253,7 @@ fn the_realistic_tables_are_what_the_sweep_prints() {
     let anchor = "`coxswain sweep sweeps/realistic.toml --out realistic`, median [p5, p95]";
     let tables = tables_after("docs/manual.md", anchor);
     check_failures_by_condition(&tables[1], &runs10, &mut drift);
+    sentences::realistic(&s10, &s11, &mut drift);
     drift.finish();
     assert!(check_variants(&tables[0], &s10, "docs/manual.md") >= 3 * (1 + 4 * 3));
 }
@@ -350,7 +307,7 @@ fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Dri
 
 #[test]
 fn the_sea_tables_are_what_the_sweep_prints() {
-    let [(s21, _), (s22, _)] = sweep_at_seeds("sea", 21, 22);
+    let [(s21, runs21), (s22, runs22)] = sweep_at_seeds("sea", 21, 22);
     let both = [&s21, &s22];
     let (iae, ss) = ("iae_z_e", "ss_max_abs_z_e");
     let mut drift = Drift::default();
@@ -411,6 +368,7 @@ fn the_sea_tables_are_what_the_sweep_prints() {
         let what = format!("{name}'s median {ss}, seed 21");
         drift.number("README.md", &what, shown, value, unit);
     }
+    sentences::sea(&s21, [&runs21, &runs22], &mut drift);
     drift.finish();
 }
 
@@ -613,6 +571,7 @@ fn the_pid_tune_tables_are_what_the_tune_prints() {
     ];
     let mut drift = Drift::default();
     check_tune("PID", "pid-realistic", &gains, ";", &summary, &mut drift);
+    sentences::tune("PID", &summary, &mut drift);
     drift.finish();
 }
 
@@ -639,6 +598,7 @@ fn the_ftordcl_tune_tables_are_what_the_tune_prints() {
         &summary,
         &mut drift,
     );
+    sentences::tune(study, &summary, &mut drift);
     // docs/tune.md's sentence on the tuned medians.
     let shown = shown_in(
         "docs/tune.md",

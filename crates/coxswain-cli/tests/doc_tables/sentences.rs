@@ -1,0 +1,342 @@
+//! The result sentences around the long studies' tables (what fails, how often, which runs),
+//! read through a template of their text (`shown_in`) and compared with the same sweeps' and
+//! tunes' outputs that `studies.rs` checks the tables against.
+
+use serde_json::Value;
+
+use super::{Drift, csv_rows, shown_in, variant};
+
+/// A number a sentence shows: a count, or a value in units of `unit` of its own unit (0.01 for
+/// cm of a value in m, 1 if the same).
+/// `AtMost(v)`: a bound the text gives, which must not exceed `v`.
+pub enum Is {
+    Count(Option<u64>),
+    Value(f64, f64),
+    AtMost(f64),
+}
+
+/// Checks the numbers `doc`'s sentence shows where `template` has `{}` against `expected`,
+/// each with what it is (for the message).
+pub fn check(drift: &mut Drift, doc: &str, template: &str, expected: &[(String, Is)]) {
+    let shown = shown_in(doc, template);
+    assert_eq!(shown.len(), expected.len(), "{doc}: {template}");
+    for (s, (what, is)) in shown.iter().zip(expected) {
+        match *is {
+            Is::Count(n) => drift.count(doc, what, s, n),
+            Is::Value(v, unit) => drift.number(doc, what, s, v, unit),
+            Is::AtMost(v) => {
+                if s.parse::<f64>().map_or(true, |b| b > v) {
+                    drift.0.push(format!(
+                        "{doc}: {what} is shown as {s}, the command gives {v}"
+                    ));
+                }
+            }
+        }
+    }
+}
+
+/// `name`'s failures in `summary` (`seed` for the message).
+fn failed(summary: &Value, name: &str) -> (String, Is) {
+    let what = format!("{name} failed, seed {}", summary["seed"]);
+    (what, Is::Count(variant(summary, name)["failed"].as_u64()))
+}
+
+/// `name`'s median `metric` in `summary`, in units of `unit`.
+fn median(summary: &Value, name: &str, metric: &str, unit: f64) -> (String, Is) {
+    let what = format!("{name} median {metric}, seed {}", summary["seed"]);
+    let value = variant(summary, name)["metrics"][metric]["median"]
+        .as_f64()
+        .unwrap();
+    (what, Is::Value(value, unit))
+}
+
+/// The realistic study's sentences: docs/control.md's on the remedies, the MPC and the PID, the
+/// manual's and docs/mpc.md's.
+pub fn realistic(s10: &Value, s11: &Value, drift: &mut Drift) {
+    let iae = "iae_z_e";
+    check(
+        drift,
+        "docs/manual.md",
+        "the filter cuts FT-ORDCL's failures from {} to {} and PID's from {} to {} \
+         (seed 11, not tuned on: {} → {}, {} → {})",
+        &[
+            failed(s10, "ft-ordcl"),
+            failed(s10, "ft-ordcl-ekf"),
+            failed(s10, "pid"),
+            failed(s10, "pid-ekf"),
+            failed(s11, "ft-ordcl"),
+            failed(s11, "ft-ordcl-ekf"),
+            failed(s11, "pid"),
+            failed(s11, "pid-ekf"),
+        ],
+    );
+    check(
+        drift,
+        "docs/mpc.md",
+        "`mpc` fails {} and {} runs of 100 (seeds 10 and 11), `mpc-ekf` {} and {}, \
+         with median IAE of z_e {} and {} m·s",
+        &[
+            failed(s10, "mpc"),
+            failed(s11, "mpc"),
+            failed(s10, "mpc-ekf"),
+            failed(s11, "mpc-ekf"),
+            median(s10, "mpc-ekf", iae, 1.0),
+            median(s11, "mpc-ekf", iae, 1.0),
+        ],
+    );
+    let doc = "docs/control.md";
+    check(
+        drift,
+        doc,
+        "make FT-ORDCL fail {} and {} runs in 100 (from {} and {}), with the paper's tracking: \
+         median IAE {} m·s and steady max |z_e| {} cm",
+        &[
+            failed(s10, "ft-ordcl-aw-ekf"),
+            failed(s11, "ft-ordcl-aw-ekf"),
+            failed(s10, "ft-ordcl"),
+            failed(s11, "ft-ordcl"),
+            median(s10, "ft-ordcl-aw-ekf", iae, 1.0),
+            median(s10, "ft-ordcl-aw-ekf", "ss_max_abs_z_e", 0.01),
+        ],
+    );
+    // The runs that still fail with both remedies, by index.
+    let runs: Vec<(String, Is)> = variant(s10, "ft-ordcl-aw-ekf")["failed_runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                "a failed run of ft-ordcl-aw-ekf".to_owned(),
+                Is::Count(r.as_u64()),
+            )
+        })
+        .collect();
+    check(
+        drift,
+        doc,
+        "**What still fails** (runs {}, {} and {} of seed 10)",
+        &runs,
+    );
+    check(
+        drift,
+        doc,
+        "keeps failing about {} runs in 100 with both remedies",
+        &[failed(s10, "pid-aw-ekf")],
+    );
+    check(
+        drift,
+        doc,
+        "knows the limits by construction and fails {} and {} runs on the raw, noisy \
+         measurement (54 and 57 with every input free: the blocked plan follows the noise \
+         less), {} and {} on the filter's estimate (`mpc-ekf`), where it tracks best of all: \
+         median IAE of z_e {} and {} m·s",
+        &[
+            failed(s10, "mpc"),
+            failed(s11, "mpc"),
+            failed(s10, "mpc-ekf"),
+            failed(s11, "mpc-ekf"),
+            median(s10, "mpc-ekf", iae, 1.0),
+            median(s11, "mpc-ekf", iae, 1.0),
+        ],
+    );
+}
+
+/// docs/world.md's sentences on the sea study: where the failures are (from both seeds'
+/// `runs.csv`), which draws of seed 21 fail for whom, FT-ORDCL's steady error by wave height
+/// and the other two's against it.
+pub fn sea(s21: &Value, runs: [&str; 2], drift: &mut Drift) {
+    let doc = "docs/world.md";
+    // Every run of both seeds: (H_s, variant, completed).
+    let mut all = Vec::new();
+    for csv in runs {
+        let (header, rows) = csv_rows(csv);
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let (hs, name, status) = (col("wave_hs"), col("variant"), col("status"));
+        for r in rows {
+            let h: f64 = r[hs].parse().unwrap();
+            all.push((h, r[name].to_owned(), r[status] == "completed"));
+        }
+    }
+    let failed: Vec<f64> = all.iter().filter(|r| !r.2).map(|r| r.0).collect();
+    let lowest = failed.iter().copied().fold(f64::INFINITY, f64::min);
+    let draws_below_2 = all
+        .iter()
+        .filter(|r| r.1 == "ft-ordcl" && r.0 < 2.0)
+        .count();
+    let count = |n: usize| Is::Count(Some(n as u64));
+    check(
+        drift,
+        doc,
+        "roughest draws: none with H_s below {} m ({} of the {} draws below 2 m over both seeds, \
+         for any of the three controllers), {} of the {} failed runs of both seeds in draws with \
+         H_s ≥ 2.5 m",
+        &[
+            ("the lowest H_s of a failed run".into(), Is::AtMost(lowest)),
+            (
+                "failed runs below 2 m".into(),
+                count(failed.iter().filter(|h| **h < 2.0).count()),
+            ),
+            ("draws below 2 m".into(), count(draws_below_2)),
+            (
+                "failed runs at H_s ≥ 2.5 m".into(),
+                count(failed.iter().filter(|h| **h >= 2.5).count()),
+            ),
+            ("failed runs".into(), count(failed.len())),
+        ],
+    );
+
+    // Seed 21's draws that fail for all three, and for FT-ORDCL and FT-NN only.
+    let failed_runs = |name: &str| -> Vec<u64> {
+        variant(s21, name)["failed_runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_u64().unwrap())
+            .collect()
+    };
+    let (ft, nn, pid) = (
+        failed_runs("ft-ordcl"),
+        failed_runs("ft-nn"),
+        failed_runs("pid"),
+    );
+    let both: Vec<u64> = ft.iter().copied().filter(|r| nn.contains(r)).collect();
+    let draws = |runs: Vec<u64>, what: &str| -> Vec<(String, Is)> {
+        runs.into_iter()
+            .map(|r| (what.to_owned(), Is::Count(Some(r))))
+            .collect()
+    };
+    let mut expected = draws(
+        both.iter().copied().filter(|r| pid.contains(r)).collect(),
+        "a draw of seed 21 that fails for all three",
+    );
+    expected.extend(draws(
+        both.iter().copied().filter(|r| !pid.contains(r)).collect(),
+        "a draw of seed 21 that fails for FT-ORDCL and FT-NN only",
+    ));
+    check(
+        drift,
+        doc,
+        "(seed 21: draws {}, {}, {}, {} and {} fail for all three, {}, {} and {} for FT-ORDCL and \
+         FT-NN)",
+        &expected,
+    );
+
+    // FT-ORDCL's steady error by wave height (seed 21: the first of `runs`).
+    let (header, rows) = csv_rows(runs[0]);
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (hs, name, status, ss) = (
+        col("wave_hs"),
+        col("variant"),
+        col("status"),
+        col("ss_max_abs_z_e"),
+    );
+    let in_bin = |lo: f64, hi: f64, what: &str, unit: f64| -> (String, Is) {
+        let mut v: Vec<f64> = rows
+            .iter()
+            .filter(|r| r[name] == "ft-ordcl" && r[status] == "completed")
+            .filter(|r| (lo..hi).contains(&r[hs].parse::<f64>().unwrap()))
+            .map(|r| r[ss].parse().unwrap())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        let m = if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        };
+        (
+            format!("ft-ordcl median ss_max_abs_z_e, H_s {what}"),
+            Is::Value(m, unit),
+        )
+    };
+    let m = |name: &str| {
+        variant(s21, name)["metrics"]["ss_max_abs_z_e"]["median"]
+            .as_f64()
+            .unwrap()
+    };
+    check(
+        drift,
+        doc,
+        "keeps the paper's transient (median IAE {} m·s against 132.3 on the calm Case 1) and a \
+         median steady max |z_e| of {} cm (2.2 mm calm), growing with the sea: {} mm for \
+         H_s < 1.25 m, {} cm for 1.25–2.5 m, {} m above (seed 21). FT-NN's steady error is {} \
+         times FT-ORDCL's, the PID's {} times",
+        &[
+            median(s21, "ft-ordcl", "iae_z_e", 1.0),
+            median(s21, "ft-ordcl", "ss_max_abs_z_e", 0.01),
+            in_bin(0.0, 1.25, "< 1.25 m", 1e-3),
+            in_bin(1.25, 2.5, "1.25–2.5 m", 0.01),
+            in_bin(2.5, f64::INFINITY, "≥ 2.5 m", 1.0),
+            (
+                "ft-nn's over ft-ordcl's".into(),
+                Is::Value(m("ft-nn") / m("ft-ordcl"), 1.0),
+            ),
+            (
+                "pid's over ft-ordcl's".into(),
+                Is::Value(m("pid") / m("ft-ordcl"), 1.0),
+            ),
+        ],
+    );
+}
+
+/// docs/tune.md's sentences on the two studies' validation: failures (of 100 draws, in percent
+/// for the PID) and FT-ORDCL's steady error, tuned against default.
+pub fn tune(study: &str, summary: &Value, drift: &mut Drift) {
+    let doc = "docs/tune.md";
+    let v = &summary["validation"];
+    let failed = |which: &str| {
+        let what = format!("{study} validation failures, {which}");
+        (what, Is::Count(v[which]["failed"].as_u64()))
+    };
+    assert_eq!(v["default"]["runs"].as_u64(), Some(100));
+    assert_eq!(v["tuned"]["runs"].as_u64(), Some(100));
+    if study == "PID" {
+        // Of 100 draws: the count is the percentage.
+        check(
+            drift,
+            doc,
+            "PID's defaults break down on {} % of the drawn conditions (mostly the weakest \
+             actuator limits); its tuned gains fail on {} %",
+            &[failed("default"), failed("tuned")],
+        );
+        return;
+    }
+    let ss = |which: &str| v[which]["median"]["ss_max_abs_z_e"].as_f64().unwrap();
+    let larger = 100.0 * (ss("tuned") / ss("default") - 1.0);
+    let lower = 100.0 * v["win_rate_tuned"]["ss_max_abs_z_e"].as_f64().unwrap();
+    check(
+        drift,
+        doc,
+        "already fails only {} validation draw in 100 with its default gains",
+        &[failed("default")],
+    );
+    check(
+        drift,
+        doc,
+        "estimation errors, but fail {} draws and their steady max |z_e| is {} % larger (lower \
+         on {} % of the pairs)",
+        &[
+            failed("tuned"),
+            (
+                "tuned ss_max_abs_z_e over default's, % larger".into(),
+                Is::Value(larger, 1.0),
+            ),
+            (
+                "tuned wins on ss_max_abs_z_e (%)".into(),
+                Is::Value(lower, 1.0),
+            ),
+        ],
+    );
+    check(
+        drift,
+        "docs/manual.md",
+        "beat the defaults on every paired draw, at {} failures and a {} % larger steady error",
+        &[
+            failed("tuned"),
+            (
+                "tuned ss_max_abs_z_e over default's, % larger".into(),
+                Is::Value(larger, 1.0),
+            ),
+        ],
+    );
+}
