@@ -7,15 +7,19 @@
 //! `base` path made absolute, as the copy lives in a temporary directory).
 //!
 //! The tables are compared number by number at the digits they show, as the other tables of
-//! this file; a few result sentences (README's sea study, the tuned gains of docs/tune.md) are
-//! compared through a template of their text, the numbers in it read where the template has
-//! `{}`.
+//! this file; the result sentences around them (README's on the sea study, docs/tune.md's tuned
+//! gains here, the rest in `sentences.rs`) through a template of their text, the numbers in it
+//! read where the template has `{}`.
 //!
-//! Measured cost (the test build, which writes the same numbers as the release build; user
-//! time on the shared 2-core machine): the realistic sweep 218 s per seed, of which the two MPC
-//! variants take 181 s (a QP every 0.1 s); the sea sweep 6 s per seed; the PID tune 47 s; the
-//! FT-ORDCL tune 397 s (FT-ORDCL's networks and the filter's covariance update in each of its
-//! 4,200 runs). About 890 s of CPU in all, some 7.5 minutes of CI's two cores.
+//! Nothing of these tables is left out. Measured cost (the test build, which writes the same
+//! numbers as the release build; user time on the shared 2-core machine, December 2026): the
+//! realistic sweep 218 s at seed 10 and 254 s at seed 11, of which (measured apart, seed 10)
+//! the nine variants without the MPC take 45 s and the two MPC variants 181 s (a QP every
+//! 0.1 s, 0.9 s a run); the sea sweep 6 s per seed; the PID tune 47 s; the FT-ORDCL tune 397 s
+//! (FT-ORDCL's networks and the filter's covariance update in each of its 4,200 runs). Some
+//! 930 s of CPU, 7.7 minutes of two cores; the four tests run together took 1065 s of CPU at a
+//! load of 5 to 9. The MPC variants at seed 11 (about 180 s of CPU) are the first to leave out
+//! if CI needs the time.
 
 use std::process::Command;
 
