@@ -3,11 +3,14 @@
 //! Both compile the same operations in the same order, so every logged value of every step
 //! must be the same to the bit: here over the paper's reference runs (both cases, both
 //! schemes) and over runs that take every other path of the step (sensor and navigation
-//! filter, actuator limits, rate bounds and lag, anti-windup, wind with gusts and waves, PID,
-//! MPC). On a CPU without AVX2 both calls run the baseline loop and the test still holds; the
-//! CI machine and this one have AVX2, so there it compares the two instruction sets.
+//! filter, actuator limits, rate bounds and lag, anti-windup, the benchmark sea of wind with
+//! gusts and waves (`benches/common/sea4.rs`), PID, MPC). On a CPU without AVX2 both calls
+//! run the baseline loop and the test still holds; the CI machine and this one have AVX2, so
+//! there it compares the two instruction sets.
 
 mod common;
+#[path = "../benches/common/sea4.rs"]
+mod sea4;
 
 use common::{Rows, supply_plant};
 use coxswain::actuator::ActuatorSpec;
@@ -15,10 +18,6 @@ use coxswain::control::anti_windup::AntiWindupParams;
 use coxswain::control::mpc::{Mpc, MpcParams};
 use coxswain::control::pid::{Pid, PidParams};
 use coxswain::control::{Controller, ControllerParams};
-use coxswain::environment::rao::HullDimensions;
-use coxswain::environment::spectrum::Spectrum;
-use coxswain::environment::wind::{WindGeometry, vessel_type};
-use coxswain::environment::{Sea, WaveSpec, Waves, Wind, WindSpec};
 use coxswain::log::{LogSchema, WorldColumns};
 use coxswain::navigation::EkfSpec;
 use coxswain::prelude::*;
@@ -114,40 +113,6 @@ fn sensor() -> SensorSpec {
     }
 }
 
-/// Beaufort-5 wind with gusts on an offshore supply vessel's outline and 64-component
-/// JONSWAP waves (the data of `tests/sea.rs`).
-fn sea(seed: u64) -> Sea {
-    let geometry = WindGeometry {
-        coefficients: vessel_type("offshore supply vessel").unwrap().coefficients,
-        a_f: 38.0,
-        a_l: 110.0,
-        l_oa: 32.0,
-        s_l: 3.2,
-    };
-    let wind = WindSpec {
-        speed: 9.35,
-        direction: 1.0,
-        gust_seed: Some(seed),
-    };
-    let waves = WaveSpec {
-        spectrum: Spectrum::Jonswap { gamma: 3.3 },
-        hs: 2.5,
-        tp: 9.0,
-        direction: 0.3,
-        components: 64,
-        spreading: 1,
-        seed,
-    };
-    let hull = HullDimensions {
-        length: 32.0,
-        beam: 7.0,
-        draft: 1.1,
-    };
-    Sea::new()
-        .with_wind(Wind::new(&wind, geometry))
-        .with_waves(Waves::new(&waves, &hull))
-}
-
 #[test]
 fn the_reference_runs_are_the_same_on_every_instruction_set() {
     for case in [PaperCase::Case1, PaperCase::Case2] {
@@ -201,7 +166,7 @@ fn the_real_world_paths_are_the_same_on_every_instruction_set() {
             .with_actuator(spec.check(STEP).unwrap())
             .with_sensor(sensor().check().unwrap())
             .with_navigation(filter.check().unwrap())
-            .with_sea(sea(3))
+            .with_sea(sea4::sea())
     });
     assert_eq!(rows, 6_001);
     let pid_world = WorldColumns {

@@ -83,6 +83,17 @@ enum Col {
     Median(&'static str, usize),
 }
 
+/// The columns of a table of both seeds: failed, median IAE z_e and median steady max |z_e| at
+/// the first seed, then the same at the second.
+const TWO_SEEDS: &[Col] = &[
+    Col::Failed(&[0]),
+    Col::Median("iae_z_e", 0),
+    Col::Median("ss_max_abs_z_e", 0),
+    Col::Failed(&[1]),
+    Col::Median("iae_z_e", 1),
+    Col::Median("ss_max_abs_z_e", 1),
+];
+
 /// Checks a table whose rows are variants (a row may hold several: `pid / pid-aw-ekf`, each
 /// cell then one value per variant, `, `-separated) and whose columns are `cols`, against the
 /// sweeps `seeds`; the header must be `header`. A value may carry a unit (`132.1 m·s`). Returns
@@ -162,14 +173,7 @@ fn the_realistic_tables_are_what_the_sweep_prints() {
             "median IAE z_e",
             "median steady max |z_e|",
         ],
-        &[
-            Col::Failed(&[0]),
-            Col::Median(iae, 0),
-            Col::Median(ss, 0),
-            Col::Failed(&[1]),
-            Col::Median(iae, 1),
-            Col::Median(ss, 1),
-        ],
+        TWO_SEEDS,
         &both,
         "docs/control.md",
         &mut drift,
@@ -239,14 +243,7 @@ fn the_realistic_tables_are_what_the_sweep_prints() {
             "median IAE",
             "median steady max |z_e|",
         ],
-        &[
-            Col::Failed(&[0]),
-            Col::Median(iae, 0),
-            Col::Median(ss, 0),
-            Col::Failed(&[1]),
-            Col::Median(iae, 1),
-            Col::Median(ss, 1),
-        ],
+        TWO_SEEDS,
         &both,
         "docs/navigation.md",
         &mut drift,
@@ -313,7 +310,7 @@ fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Dri
 fn the_sea_tables_are_what_the_sweep_prints() {
     let [(s21, runs21), (s22, runs22)] = sweep_at_seeds("sea", 21, 22);
     let both = [&s21, &s22];
-    let (iae, ss) = ("iae_z_e", "ss_max_abs_z_e");
+    let ss = "ss_max_abs_z_e";
     let mut drift = Drift::default();
     let tables = tables_after("docs/world.md", "### The sea study (`sweeps/sea.toml`)");
     let names = check_seed_table(
@@ -327,14 +324,7 @@ fn the_sea_tables_are_what_the_sweep_prints() {
             "median IAE z_e",
             "median steady max |z_e|",
         ],
-        &[
-            Col::Failed(&[0]),
-            Col::Median(iae, 0),
-            Col::Median(ss, 0),
-            Col::Failed(&[1]),
-            Col::Median(iae, 1),
-            Col::Median(ss, 1),
-        ],
+        TWO_SEEDS,
         &both,
         "docs/world.md",
         &mut drift,
