@@ -84,11 +84,27 @@ impl Drop for PendingFile {
     }
 }
 
-/// Writes `bytes` to `path` atomically.
+/// Writes `bytes` to `path` atomically, its data forced to disk (`fdatasync`) before the
+/// rename: for the outputs that a journal's removal relies on (a sweep's, a merge's, a tune's
+/// final files) and the figures and reports that are written once.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    write_file(path, bytes, true)
+}
+
+/// Writes `bytes` to `path` atomically (never seen half-written, none left behind by an
+/// interruption) without forcing it to disk: `coxswain run`'s `summary.json`, which sits
+/// beside a `timeseries.csv` that is not forced to disk either (a rename onto a free name does
+/// not wait for it, [`PendingFile::commit`]). A run is recomputed, not resumed, so nothing
+/// relies on either surviving a power loss, and forcing the small file alone bought no
+/// consistency: it cost some 0.6 ms of a run's process (docs/manual.md, "Performance").
+pub fn write_atomic_unsynced(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    write_file(path, bytes, false)
+}
+
+fn write_file(path: &Path, bytes: &[u8], sync: bool) -> anyhow::Result<()> {
     let (pending, mut file) = PendingFile::create(path)?;
     file.write_all(bytes)
-        .and_then(|_| file.sync_data())
+        .and_then(|_| if sync { file.sync_data() } else { Ok(()) })
         .with_context(|| format!("cannot write {}", path.display()))?;
     drop(file);
     pending.commit()

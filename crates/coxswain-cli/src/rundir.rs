@@ -11,7 +11,7 @@ use coxswain::control::Controller;
 
 use crate::failure::Failure;
 use crate::lock::OutLock;
-use crate::output::{open_csv, summary_json, to_pretty, write_atomic};
+use crate::output::{open_csv, summary_json, to_pretty, write_atomic_unsynced};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::{self, CheckedScenario, controllers};
 use crate::{say, warn_line};
@@ -238,7 +238,8 @@ pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
         warn_line!("warning: {}: {warning}", scenario.name);
     }
     let summary = summary_json(&outcome, scenario.duration, scenario.step);
-    write_atomic(&out.join("summary.json"), &to_pretty(&summary)).map_err(Failure::runtime)?;
+    write_atomic_unsynced(&out.join("summary.json"), &to_pretty(&summary))
+        .map_err(Failure::runtime)?;
     pending_csv.commit().map_err(Failure::runtime)?;
     Ok(outcome)
 }

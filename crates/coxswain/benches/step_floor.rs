@@ -8,8 +8,11 @@
 //! about 1 % from sitting to sitting even under load. The stretches start after the recorded
 //! window has filled (step 2,000), so every step is a steady one.
 //!
-//! Printed for `Simulation::run` (AVX2 where the CPU has it, `isa.rs`) and for
-//! `Simulation::run_portable` (the baseline x86-64 code), alternating between them.
+//! Printed for `Simulation::run` owning the controller (AVX2 where the CPU has it, `isa.rs`),
+//! for `Simulation::run` with the controller as `Box<dyn Controller>` (as the command line,
+//! sweeps, tuning and Python hold it: the step called, not inlined, and choosing its own AVX2
+//! copy) and for `Simulation::run_portable` with `FtOrdcl::portable` (the baseline x86-64
+//! code), in rotation.
 //!
 //! `cargo bench -p coxswain --bench step_floor` (optional: the number of runs of each, default
 //! 40).
@@ -20,6 +23,7 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use coxswain::PAPER_INITIAL_STATE;
+use coxswain::control::Controller;
 use coxswain::prelude::*;
 use coxswain::sim::{Simulation, StepObserver, StepRecord};
 
@@ -47,8 +51,19 @@ impl StepObserver for Stretches {
     }
 }
 
+/// How a run is made.
+#[derive(Clone, Copy)]
+enum Mode {
+    /// `run`, the simulation owning the controller.
+    Owned,
+    /// `run`, the controller as `Box<dyn Controller>`.
+    Dyn,
+    /// `run_portable` with the controller kept to its baseline code.
+    Portable,
+}
+
 /// The fastest stretch of one run, in ns per step.
-fn one_run(portable: bool) -> f64 {
+fn one_run(mode: Mode) -> f64 {
     let vessel = Vessel::supply();
     let plant = Plant::new(
         vessel,
@@ -56,22 +71,40 @@ fn one_run(portable: bool) -> f64 {
     );
     let controller = FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), 0.01)
         .expect("valid parameters");
-    let mut sim = Simulation::new(
-        plant,
-        Circle::PAPER,
-        controller,
-        PAPER_INITIAL_STATE,
-        SimConfig::new(300.0, 0.01),
-    );
     let mut timer = Stretches {
         k: 0,
         last: Instant::now(),
         best: f64::INFINITY,
     };
-    let end = if portable {
-        sim.run_portable(&mut timer)
-    } else {
-        sim.run(&mut timer)
+    let config = SimConfig::new(300.0, 0.01);
+    let end = match mode {
+        Mode::Owned => Simulation::new(
+            plant,
+            Circle::PAPER,
+            controller,
+            PAPER_INITIAL_STATE,
+            config,
+        )
+        .run(&mut timer),
+        Mode::Dyn => {
+            let controller: Box<dyn Controller> = Box::new(controller);
+            Simulation::new(
+                plant,
+                Circle::PAPER,
+                controller,
+                PAPER_INITIAL_STATE,
+                config,
+            )
+            .run(&mut timer)
+        }
+        Mode::Portable => Simulation::new(
+            plant,
+            Circle::PAPER,
+            controller.portable(),
+            PAPER_INITIAL_STATE,
+            config,
+        )
+        .run_portable(&mut timer),
     };
     assert!(end.expect("the run completes").is_completed());
     timer.best
@@ -84,18 +117,18 @@ fn main() {
         .find_map(|a| a.parse::<usize>().ok())
         .unwrap_or(40)
         .max(1);
-    let (mut run, mut portable) = (f64::INFINITY, f64::INFINITY);
+    let modes = [Mode::Owned, Mode::Dyn, Mode::Portable];
+    let mut best = [f64::INFINITY; 3];
     for i in 0..runs {
-        // Alternating, so that a slow phase of the machine meets both alike.
-        if i % 2 == 0 {
-            run = run.min(one_run(false));
-            portable = portable.min(one_run(true));
-        } else {
-            portable = portable.min(one_run(true));
-            run = run.min(one_run(false));
+        // In rotation, so that a slow phase of the machine meets every mode alike.
+        for j in 0..modes.len() {
+            let m = (i + j) % modes.len();
+            best[m] = best[m].min(one_run(modes[m]));
         }
     }
+    let [owned, dyn_controller, portable] = best;
     println!("{runs} runs of each, 300-s Case-1 FT-ORDCL, fastest {STRETCH}-step stretch:");
-    println!("  Simulation::run           {run:.1} ns per step");
-    println!("  Simulation::run_portable  {portable:.1} ns per step");
+    println!("  Simulation::run, owned controller      {owned:.1} ns per step");
+    println!("  Simulation::run, Box<dyn Controller>   {dyn_controller:.1} ns per step");
+    println!("  Simulation::run_portable, portable()   {portable:.1} ns per step");
 }
