@@ -5,31 +5,17 @@
 use std::f64::consts::{PI, TAU};
 
 use coxswain::PAPER_INITIAL_STATE;
-use coxswain::environment::rao::HullDimensions;
-use coxswain::environment::spectrum::{Spectrum, jonswap};
+use coxswain::environment::spectrum::jonswap;
 use coxswain::environment::wind::{WindGeometry, vessel_type};
-use coxswain::environment::{ForceTerm, Sea, StagePoint, WaveSpec, Waves, Wind, WindSpec};
+use coxswain::environment::{ForceTerm, Sea, StagePoint, Waves, Wind, WindSpec};
 use coxswain::integrate::{RK4_STAGE_TIME, rk4_distinct_times};
 use coxswain::prelude::*;
 use coxswain::sim::Discard;
 
-const HULL: HullDimensions = HullDimensions {
-    length: 32.0,
-    beam: 7.0,
-    draft: 1.1,
-};
+#[path = "common/test_waves.rs"]
+mod test_waves;
 
-fn spec(seed: u64) -> WaveSpec {
-    WaveSpec {
-        spectrum: Spectrum::Jonswap { gamma: 3.3 },
-        hs: 2.5,
-        tp: 9.0,
-        direction: 0.3,
-        components: 64,
-        spreading: 1,
-        seed,
-    }
-}
+use test_waves::{HULL, spec};
 
 fn point(stage: usize, t: f64, x: f64, y: f64, phi: f64) -> StagePoint {
     let (sin_phi, cos_phi) = phi.sin_cos();

@@ -3,30 +3,15 @@
 //! cubic through the nodes, against the direct sums (a `sin_cos` per component at the stage's
 //! own time and place), within the derived bound [`Waves::stage_error_bound`].
 
-use coxswain::environment::rao::HullDimensions;
-use coxswain::environment::spectrum::Spectrum;
 use coxswain::environment::waves::PathBounds;
-use coxswain::environment::{ForceTerm, StagePoint, WaveSpec, Waves};
+use coxswain::environment::{ForceTerm, StagePoint, Waves};
 use coxswain::integrate::{RK4_STAGE_TIME, rk4_distinct_times};
 use coxswain::prelude::*;
 
-const HULL: HullDimensions = HullDimensions {
-    length: 32.0,
-    beam: 7.0,
-    draft: 1.1,
-};
+#[path = "common/test_waves.rs"]
+mod test_waves;
 
-fn spec(seed: u64) -> WaveSpec {
-    WaveSpec {
-        spectrum: Spectrum::Jonswap { gamma: 3.3 },
-        hs: 2.5,
-        tp: 9.0,
-        direction: 0.3,
-        components: 64,
-        spreading: 1,
-        seed,
-    }
-}
+use test_waves::{HULL, spec};
 
 /// A vessel on a circle of radius `R` at rate `W` plus a steady drift `(1, 0.5)` m/s, its
 /// heading fixed: position and ground velocity at `t`, and the bounds on its derivatives
