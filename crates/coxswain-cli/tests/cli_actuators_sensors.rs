@@ -3,11 +3,11 @@
 //! columns and metrics, and only then; the same seed writes the same bytes.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
 
-use common::{BIN, stderr};
+use common::{stderr, sweep_text};
 
 /// The paper's Case 1 for `duration` seconds, with `extra` TOML appended.
 fn scenario(duration: f64, extra: &str) -> String {
@@ -190,16 +190,7 @@ fn the_realistic_sweep_runs_with_few_draws() {
         )
         .replace("[base_overrides]\n", "[base_overrides]\nduration = 20.0\n");
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("realistic.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(BIN)
-        .arg("sweep")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let (o, out) = sweep_text(dir.path(), "realistic.toml", &text);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let mut lines = csv.lines();

@@ -7,7 +7,7 @@ use std::process::{Command, Output};
 
 mod common;
 
-use common::{BIN, stderr};
+use common::{BIN, stderr, sweep_text};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -440,16 +440,7 @@ fn the_sea_sweep_runs_with_few_draws() {
             &format!("{:?}", base.display().to_string()),
         );
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("sea.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(BIN)
-        .arg("sweep")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let (o, out) = sweep_text(dir.path(), "sea.toml", &text);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let mut lines = csv.lines();

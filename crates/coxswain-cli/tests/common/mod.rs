@@ -169,6 +169,26 @@ pub fn run_text(
     (o, out)
 }
 
+/// `coxswain sweep DIR/FILE --out DIR/out` of the sweep file `text` written to `DIR/FILE`
+/// (as [`run_text`] runs a scenario): the process's output and the `--out` directory.
+pub fn sweep_text(
+    dir: &std::path::Path,
+    file: &str,
+    text: &str,
+) -> (std::process::Output, std::path::PathBuf) {
+    let path = dir.join(file);
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join("out");
+    let o = std::process::Command::new(BIN)
+        .arg("sweep")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    (o, out)
+}
+
 /// A process's standard error, as text.
 pub fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
