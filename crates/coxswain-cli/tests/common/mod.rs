@@ -156,22 +156,22 @@ pub fn run_text(
     file: &str,
     text: &str,
 ) -> (std::process::Output, std::path::PathBuf) {
-    let path = dir.join(file);
-    std::fs::write(&path, text).unwrap();
-    let out = dir.join("out");
-    let o = std::process::Command::new(BIN)
-        .arg("run")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    (o, out)
+    command_text("run", dir, file, text)
 }
 
-/// `coxswain sweep DIR/FILE --out DIR/out` of the sweep file `text` written to `DIR/FILE`
-/// (as [`run_text`] runs a scenario): the process's output and the `--out` directory.
+/// `coxswain sweep DIR/FILE --out DIR/out` of the sweep file `text` written to `DIR/FILE`:
+/// the process's output and the `--out` directory.
 pub fn sweep_text(
+    dir: &std::path::Path,
+    file: &str,
+    text: &str,
+) -> (std::process::Output, std::path::PathBuf) {
+    command_text("sweep", dir, file, text)
+}
+
+/// `coxswain COMMAND DIR/FILE --out DIR/out` of `text` written to `DIR/FILE`.
+fn command_text(
+    command: &str,
     dir: &std::path::Path,
     file: &str,
     text: &str,
@@ -180,7 +180,7 @@ pub fn sweep_text(
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
     let o = std::process::Command::new(BIN)
-        .arg("sweep")
+        .arg(command)
         .arg(&path)
         .arg("--out")
         .arg(&out)
