@@ -13,6 +13,7 @@ use coxswain::sim::{Plant, Simulation};
 use coxswain::vessel::InvalidVessel;
 
 use crate::scenario::CheckedScenario;
+use crate::scenario::controllers::BuiltController;
 
 /// The environment a scenario's plant has.
 pub type ScenarioEnvironment = SinusoidalEnvironment;
@@ -48,7 +49,7 @@ pub fn plant(scenario: &CheckedScenario) -> Result<Plant<ScenarioEnvironment>, I
 }
 
 /// The controller the scenario's `[controller]` table describes, for its period `step`.
-pub fn controller(scenario: &CheckedScenario) -> Result<Box<dyn Controller + Send>, InvalidParams> {
+pub fn controller(scenario: &CheckedScenario) -> Result<BuiltController, InvalidParams> {
     scenario
         .controller
         .params()

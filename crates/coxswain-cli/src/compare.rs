@@ -3,7 +3,8 @@
 //! metrics table (`metrics.md`, `metrics.json`, the terminal) and `report.html`.
 //!
 //! [`compare`] is the library entry point: an [`Entry`] is a registered scheme, a controller
-//! file layered on the scenario's `[controller]`, or any [`Controller`] a caller builds.
+//! file layered on the scenario's `[controller]`, or any
+//! [`Controller`](coxswain::control::Controller) a caller builds.
 //! `coxswain reproduce` is two comparisons (Case 1 and Case 2, FT-ORDCL against FT-NN) plus the
 //! paper's claims.
 
@@ -17,8 +18,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+use crate::scenario::controllers::BuiltController;
 use anyhow::Context;
-use coxswain::control::Controller;
 use rayon::prelude::*;
 
 use crate::failure::Failure;
@@ -194,7 +195,7 @@ impl Comparison {
 struct Prepared {
     label: String,
     scenario: CheckedScenario,
-    controller: Box<dyn Controller + Send>,
+    controller: BuiltController,
     parameters: Option<String>,
     custom: bool,
 }
@@ -339,7 +340,7 @@ fn prepare(scenario: &CheckedScenario, entry: Entry) -> anyhow::Result<Prepared>
             Ok(controller) => Ok(Prepared {
                 label,
                 scenario: scenario.clone(),
-                controller,
+                controller: controller.into(),
                 parameters,
                 custom: true,
             }),
@@ -358,13 +359,13 @@ fn run_one(
 ) -> Result<ComparedRun, Failure> {
     let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
     create_out_dir_named(&dir, options.names.out)?;
-    let schema = runner::log_schema(&p.scenario, &*p.controller);
+    let schema = runner::log_schema(&p.scenario, &p.controller);
     let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
     let collector = TraceCollector::new(&mut trace, schema);
     let name = p.custom.then_some(p.label.as_str());
     let outcome = run_to_dir_with(
         &p.scenario,
-        &mut *p.controller,
+        &mut p.controller,
         name,
         &dir,
         options.log_every,

@@ -195,9 +195,9 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
 /// [`run_to_dir`] with `controller` instead of the scenario's own: the CSV's columns are the
 /// controller's ([`coxswain::log::LogSchema::for_controller`]), and `name`, when given, is the
 /// `controller` of `summary.json` and the run's label (otherwise the scenario's scheme's).
-pub fn run_to_dir_with<O: coxswain::sim::StepObserver>(
+pub fn run_to_dir_with<C: Controller + ?Sized, O: coxswain::sim::StepObserver>(
     scenario: &CheckedScenario,
-    controller: &mut dyn Controller,
+    controller: &mut C,
     name: Option<&str>,
     out: &Path,
     log_every: usize,

@@ -116,7 +116,7 @@ impl<O: StepObserver> StepObserver for Watching<'_, O> {
 
 /// The columns of `controller`'s run of `scenario`: the controller's
 /// ([`LogSchema::for_controller`]) with those of the scenario's actuator and sensor models.
-pub fn log_schema(scenario: &CheckedScenario, controller: &dyn Controller) -> LogSchema {
+pub fn log_schema<C: Controller + ?Sized>(scenario: &CheckedScenario, controller: &C) -> LogSchema {
     LogSchema::with_world(
         controller.channels(),
         controller.estimates_unknowns(),
@@ -138,9 +138,9 @@ pub fn execute<O: StepObserver>(
 /// scenario's own, streaming every step to `observer`. The outcome's schema is the
 /// controller's ([`LogSchema::for_controller`]); its `scheme` and `label` are the scenario's
 /// scheme's, for the caller to rename when the controller is another.
-pub fn execute_with<O: StepObserver>(
+pub fn execute_with<C: Controller + ?Sized, O: StepObserver>(
     scenario: &CheckedScenario,
-    controller: &mut dyn Controller,
+    controller: &mut C,
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
     let config = scenario.sim_config();

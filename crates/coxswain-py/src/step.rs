@@ -30,7 +30,8 @@ pyo3::create_exception!(
     "A numerical fault of the simulator or the controller (singularity, non-finite value, divergence, unstable weight update): the message names the time, the quantity and the state."
 );
 
-pub(crate) type Boxed = Box<dyn Controller + Send>;
+/// The scenario's controller as the registry builds it (FT-ORDCL by value).
+pub(crate) type Boxed = coxswain_cli::scenario::controllers::BuiltController;
 pub(crate) type ScenarioSimulation<C> =
     coxswain::sim::Simulation<ScenarioEnvironment, PathConfig, C>;
 

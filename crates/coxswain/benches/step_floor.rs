@@ -9,10 +9,10 @@
 //! window has filled (step 2,000), so every step is a steady one.
 //!
 //! Printed for `Simulation::run` owning the controller (AVX2 where the CPU has it, `isa.rs`),
-//! for `Simulation::run` with the controller as `Box<dyn Controller>` (as the command line,
-//! sweeps, tuning and Python hold it: the step called, not inlined, and choosing its own AVX2
-//! copy) and for `Simulation::run_portable` with `FtOrdcl::portable` (the baseline x86-64
-//! code), in rotation.
+//! for `Simulation::run` with the controller as `Box<dyn Controller>` (the step called through
+//! its vtable, not inlined into the loop, and so run as baseline code: what a controller costs
+//! that the command line holds behind `dyn`) and for `Simulation::run_portable` (the baseline
+//! x86-64 code), in rotation.
 //!
 //! `cargo bench -p coxswain --bench step_floor` (optional: the number of runs of each, default
 //! 40).
@@ -58,7 +58,7 @@ enum Mode {
     Owned,
     /// `run`, the controller as `Box<dyn Controller>`.
     Dyn,
-    /// `run_portable` with the controller kept to its baseline code.
+    /// `run_portable`.
     Portable,
 }
 
@@ -100,7 +100,7 @@ fn one_run(mode: Mode) -> f64 {
         Mode::Portable => Simulation::new(
             plant,
             Circle::PAPER,
-            controller.portable(),
+            controller,
             PAPER_INITIAL_STATE,
             config,
         )
@@ -130,5 +130,5 @@ fn main() {
     println!("{runs} runs of each, 300-s Case-1 FT-ORDCL, fastest {STRETCH}-step stretch:");
     println!("  Simulation::run, owned controller      {owned:.1} ns per step");
     println!("  Simulation::run, Box<dyn Controller>   {dyn_controller:.1} ns per step");
-    println!("  Simulation::run_portable, portable()   {portable:.1} ns per step");
+    println!("  Simulation::run_portable               {portable:.1} ns per step");
 }

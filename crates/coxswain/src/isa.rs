@@ -3,9 +3,7 @@
 //! The crate is compiled for x86-64's baseline (SSE2), so its binaries run on any x86-64 CPU.
 //! The hot loop has a second copy compiled for AVX2, called when the CPU has it:
 //! [`crate::sim::Simulation::run`]'s loop, with the step (the controller's node passes, the
-//! plant's stages) inlined into it; and FT-ORDCL's step has one of its own
-//! ([`crate::control::ftordcl::FtOrdcl::portable`]), for a simulation that calls it through
-//! `dyn Controller`, where it cannot be inlined into the loop. Each copy compiles the
+//! plant's stages) inlined into it. Each copy compiles the
 //! same Rust operations in the same order; no fused multiply-add is enabled and floating-point
 //! operations are never reassociated without an explicit request (none is made), so IEEE 754
 //! gives both copies the same result to the bit. The copies differ in speed only: AVX2's

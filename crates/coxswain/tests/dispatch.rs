@@ -1,8 +1,7 @@
 //! `Simulation::run` chooses its loop's instruction set at run time (AVX2 where the CPU has it,
-//! x86-64's baseline otherwise), and so does FT-ORDCL's step, whoever calls it;
-//! `Simulation::run_portable` is the baseline loop on any CPU, and `FtOrdcl::portable` the
-//! baseline step. Both compile the same operations in the same order, so every logged value of
-//! every step must be the same to the bit: here over the paper's reference runs (both cases, both
+//! x86-64's baseline otherwise); `Simulation::run_portable` is the baseline loop on any CPU.
+//! Both compile the same operations in the same order, so every logged value of every step
+//! must be the same to the bit: here over the paper's reference runs (both cases, both
 //! schemes) and over runs that take every other path of the step (sensor and navigation
 //! filter, actuator limits, rate bounds and lag, anti-windup, the benchmark sea of wind with
 //! gusts and waves (`benches/common/sea4.rs`), PID, MPC). On a CPU without AVX2 both calls
@@ -30,16 +29,15 @@ const STEP: f64 = 0.01;
 /// What one way of running a simulation produced: every row's bits and how the run ended.
 type Outcome = (Vec<Vec<u64>>, Result<Termination, SimError>);
 
-/// Runs `make(false)`'s simulation with `run` and `make(true)`'s (its controller kept to its
-/// baseline code where it has a choice) with `run_portable`, and asserts that every logged
-/// value of every step and the ending agree to the bit. Returns the number of rows.
+/// Runs `make()`'s simulation with `run` and with `run_portable` and asserts that every
+/// logged value of every step and the ending agree to the bit. Returns the number of rows.
 fn assert_same_bits<C: Controller>(
     label: &str,
     world: WorldColumns,
-    make: impl Fn(bool) -> Simulation<SinusoidalEnvironment, Circle, C>,
+    make: impl Fn() -> Simulation<SinusoidalEnvironment, Circle, C>,
 ) -> usize {
     let outcome = |portable: bool| -> Outcome {
-        let mut sim = make(portable);
+        let mut sim = make();
         let mut schema = LogSchema::with_world(sim.controller().channels(), true, world);
         if let Some(sea) = sim.sea() {
             schema = schema.with_sea_channels(sea.channels());
@@ -74,14 +72,8 @@ fn assert_same_bits<C: Controller>(
     dispatched.len()
 }
 
-/// The reference controller of `scheme`, kept to its baseline code when `portable`.
-fn ftordcl(scheme: Scheme, portable: bool) -> FtOrdcl {
-    let controller = FtOrdcl::from_params(FtOrdclParams::reference(scheme), STEP).unwrap();
-    if portable {
-        controller.portable()
-    } else {
-        controller
-    }
+fn ftordcl(scheme: Scheme) -> FtOrdcl {
+    FtOrdcl::from_params(FtOrdclParams::reference(scheme), STEP).unwrap()
 }
 
 fn simulation<C: Controller>(
@@ -128,27 +120,12 @@ fn the_reference_runs_are_the_same_on_every_instruction_set() {
             let rows = assert_same_bits(
                 &format!("{case:?} {scheme:?}"),
                 WorldColumns::default(),
-                |portable| simulation(case, ftordcl(scheme, portable), 300.0),
+                || simulation(case, ftordcl(scheme), 300.0),
             );
             // 300 s at h = 0.01 s: steps k = 0..=30000.
             assert_eq!(rows, 30_001);
         }
     }
-}
-
-#[test]
-fn the_step_chooses_its_instruction_set_behind_dyn_controller_too() {
-    // As the command line, sweeps, tuning and Python hold it: the controller's step is called
-    // through the vtable, not inlined into the loop, and still runs its AVX2 copy.
-    let rows = assert_same_bits(
-        "Case 1 FT-ORDCL, dyn",
-        WorldColumns::default(),
-        |portable| {
-            let controller: Box<dyn Controller> = Box::new(ftordcl(Scheme::FtOrdcl, portable));
-            simulation(PaperCase::Case1, controller, 100.0)
-        },
-    );
-    assert_eq!(rows, 10_001);
 }
 
 #[test]
@@ -171,45 +148,36 @@ fn the_real_world_paths_are_the_same_on_every_instruction_set() {
         wind: true,
         waves: true,
     };
-    let rows = assert_same_bits(
-        "FT-ORDCL-AW, sensor, EKF, actuator, sea",
-        world,
-        |portable| {
-            let controller = FtOrdcl::from_params(
-                FtOrdclParams {
-                    anti_windup,
-                    ..FtOrdclParams::reference(Scheme::FtOrdcl)
-                },
-                STEP,
-            )
-            .unwrap();
-            let controller = if portable {
-                controller.portable()
-            } else {
-                controller
-            };
-            let filter = EkfSpec::new(
-                VesselSpec::supply(),
-                sensor().noise_std,
-                PAPER_INITIAL_STATE,
-            );
-            simulation(PaperCase::Case1, controller, 60.0)
-                .with_actuator(spec.check(STEP).unwrap())
-                .with_sensor(sensor().check().unwrap())
-                .with_navigation(filter.check().unwrap())
-                .with_sea(sea4::sea())
-        },
-    );
+    let rows = assert_same_bits("FT-ORDCL-AW, sensor, EKF, actuator, sea", world, || {
+        let controller = FtOrdcl::from_params(
+            FtOrdclParams {
+                anti_windup,
+                ..FtOrdclParams::reference(Scheme::FtOrdcl)
+            },
+            STEP,
+        )
+        .unwrap();
+        let filter = EkfSpec::new(
+            VesselSpec::supply(),
+            sensor().noise_std,
+            PAPER_INITIAL_STATE,
+        );
+        simulation(PaperCase::Case1, controller, 60.0)
+            .with_actuator(spec.check(STEP).unwrap())
+            .with_sensor(sensor().check().unwrap())
+            .with_navigation(filter.check().unwrap())
+            .with_sea(sea4::sea())
+    });
     assert_eq!(rows, 6_001);
     let pid_world = WorldColumns {
         actuator: true,
         ..WorldColumns::default()
     };
-    assert_same_bits("PID, actuator", pid_world, |_| {
+    assert_same_bits("PID, actuator", pid_world, || {
         let pid = Pid::from_params(PidParams::default(), STEP).unwrap();
         simulation(PaperCase::Case2, pid, 60.0).with_actuator(spec.check(STEP).unwrap())
     });
-    assert_same_bits("MPC", WorldColumns::default(), |_| {
+    assert_same_bits("MPC", WorldColumns::default(), || {
         let mpc = MpcParams::default().build(STEP).unwrap();
         simulation::<Mpc>(PaperCase::Case1, mpc, 5.0)
     });

@@ -16,9 +16,11 @@ use coxswain::control::mpc::MpcParams;
 use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
 use coxswain::control::{
-    Channel, ChannelFigure, Controller, ControllerParams, FtOrdclParams, InvalidParams, Scheme,
+    Channel, ChannelFigure, ControllerParams, FtOrdclParams, InvalidParams, Scheme,
 };
 use toml::Table;
+
+pub use super::built::BuiltController;
 
 use super::erased::{DynKeys, KeyDoc, Typed};
 use super::table_reader::Reader;
@@ -27,8 +29,8 @@ use super::table_reader::Reader;
 pub trait DynController: DynKeys {
     /// Every rule broken for controller period `step`.
     fn violations(&self, step: f64) -> Vec<Violation>;
-    /// The controller.
-    fn build(&self, step: f64) -> Result<Box<dyn Controller + Send>, InvalidParams>;
+    /// The controller ([`BuiltController`]: FT-ORDCL by value).
+    fn build(&self, step: f64) -> Result<BuiltController, InvalidParams>;
     /// Its diagnostic channels.
     fn channels(&self) -> &'static [Channel];
     /// Whether it estimates the lumped unknowns.
@@ -42,8 +44,8 @@ impl<P: ControllerParams> DynController for Typed<P> {
         self.0.violations(step)
     }
 
-    fn build(&self, step: f64) -> Result<Box<dyn Controller + Send>, InvalidParams> {
-        Ok(Box::new(self.0.build(step)?))
+    fn build(&self, step: f64) -> Result<BuiltController, InvalidParams> {
+        Ok(BuiltController::of(self.0.build(step)?))
     }
 
     fn channels(&self) -> &'static [Channel] {

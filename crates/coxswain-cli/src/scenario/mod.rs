@@ -12,6 +12,7 @@
 //! [`docs`] generates `docs/scenario.md` from them.
 
 pub mod actuator;
+mod built;
 mod check;
 pub mod controllers;
 pub mod docs;

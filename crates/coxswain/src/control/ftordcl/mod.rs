@@ -162,8 +162,6 @@ pub struct FtOrdcl {
     observers: Option<Observers>,
     /// The auxiliary system of CONTROL §1, when on.
     anti_windup: Option<AntiWindup>,
-    /// Whether the step keeps to its baseline x86-64 code ([`FtOrdcl::portable`]).
-    portable: bool,
 }
 
 /// The number of nodes of the reference grid (SPEC §9): 5 × 3 × 3.
@@ -193,7 +191,6 @@ impl FtOrdcl {
             front,
             observers: None,
             anti_windup,
-            portable: false,
         };
         controller.load_initial_weights();
         controller
@@ -202,19 +199,6 @@ impl FtOrdcl {
     /// Checks `params` for period `step` and builds the controller.
     pub fn from_params(params: FtOrdclParams, step: f64) -> Result<Self, InvalidParams> {
         Ok(Self::new(params.check(step)?))
-    }
-
-    /// The controller with its step kept to the baseline x86-64 code (SSE2) on any CPU: what
-    /// [`Controller::step`] does on a CPU without AVX2, with the same results to the bit.
-    ///
-    /// The step chooses its instruction set at run time, like [`crate::sim::Simulation::run`]
-    /// (`isa.rs`): on a CPU with AVX2 it runs a copy of itself compiled for AVX2 (no fused
-    /// multiply-add, nothing reassociated, so the same bits), whoever calls it: a simulation
-    /// that owns the controller, one that holds it as `Box<dyn Controller>` (the command line,
-    /// sweeps, tuning, Python), or a user's own loop. `tests/dispatch.rs` compares the two.
-    pub fn portable(mut self) -> Self {
-        self.portable = true;
-        self
     }
 
     /// The parameters.
@@ -463,42 +447,9 @@ impl Controller for FtOrdcl {
         self.load_initial_weights();
     }
 
-    // Inlined always, so that a simulation owning the controller compiles the dispatch into its
-    // loop; the AVX2 copy is chosen at run time (see `FtOrdcl::portable`), also through
-    // `dyn Controller`.
+    // Inlined always: compiled into `Simulation::run`'s AVX2 copy (`isa.rs`), not called.
     #[inline(always)]
     fn step(
-        &mut self,
-        input: &ControlInput,
-        diagnostics: &mut [f64],
-    ) -> Result<ControlOutput, ControlError> {
-        #[cfg(target_arch = "x86_64")]
-        if !self.portable && crate::isa::has_avx2() {
-            // SAFETY: the CPU has AVX2, the only feature `step_avx2` is compiled for.
-            return unsafe { self.step_avx2(input, diagnostics) };
-        }
-        self.step_body(input, diagnostics)
-    }
-}
-
-impl FtOrdcl {
-    /// [`Controller::step`] compiled for AVX2 (without FMA): [`FtOrdcl::step_body`] inlined.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    #[inline]
-    fn step_avx2(
-        &mut self,
-        input: &ControlInput,
-        diagnostics: &mut [f64],
-    ) -> Result<ControlOutput, ControlError> {
-        self.step_body(input, diagnostics)
-    }
-
-    /// One controller step: the front end (CONTROL §4), the control laws (18), (33) (SPEC §7)
-    /// and the composite-learning update (SPEC §8), compiled into both copies of
-    /// [`Controller::step`].
-    #[inline(always)]
-    fn step_body(
         &mut self,
         input: &ControlInput,
         diagnostics: &mut [f64],
