@@ -149,6 +149,48 @@ fn step_finite(
     .all(|v| v.is_finite())
 }
 
+/// A case the property below found (shrunk): on a reference velocity of 2.2·10³⁰¹ m/s the
+/// yaw network's weight update overflowed while the step's outputs stayed finite. The step
+/// must then fail with a typed error rather than succeed and leave its weights infinite.
+#[test]
+fn an_overflowing_weight_update_is_the_steps_error() {
+    let h = 0.024490790407849104;
+    let mut p = FtOrdclParams::reference(Scheme::FtOrdcl);
+    (p.guidance.k_z1, p.guidance.k_z2, p.guidance.iota_z) = (0.0, 0.0, 0.01);
+    (
+        p.guidance.k_theta1,
+        p.guidance.k_theta2,
+        p.guidance.iota_theta,
+    ) = (0.0, 0.0, 0.01);
+    (p.k_u1, p.k_u2, p.k_r1, p.k_r2) = (0.0, 0.0, 0.0, 0.0);
+    (p.gamma_u, p.gamma_r, p.k_wu, p.k_wr) = (0.0, 199.14313555638736, 0.0, 95.4859540099461);
+    (p.tau_d, p.t_f, p.observer) = (h, 0.6 * h, false);
+    let task = TrackingTask { z0: 0.1 };
+    let mut c = FtOrdcl::from_params(p, h).unwrap();
+    let mut diagnostics = vec![f64::NAN; CHANNELS.len()];
+    let at_rest = VesselState::from_array([0.0; 6]);
+    let reference = |x_d: f64, y_d_dot: f64| ReferenceSample {
+        x_d,
+        y_d: 0.0,
+        x_d_dot: 0.0,
+        y_d_dot,
+        x_d_ddot: 0.0,
+        y_d_ddot: 0.0,
+    };
+    let first = control_input(&task, 0.0, &at_rest, &reference(126.10602525830242, 0.0));
+    let out = c.step(&first, &mut diagnostics).unwrap();
+    assert!(step_finite(&first.tracking, &out, &diagnostics, &c));
+    let away = VesselState {
+        x: -971.3253320609508,
+        ..at_rest
+    };
+    let second = control_input(&task, h, &away, &reference(0.0, 2.2202224112806863e301));
+    match c.step(&second, &mut diagnostics) {
+        Err(ControlError::NonFinite { quantity, .. }) => assert_eq!(quantity, "W_r_norm"),
+        other => panic!("{other:?}"),
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 192, failure_persistence: None, ..ProptestConfig::default() })]
 

@@ -613,6 +613,15 @@ impl Controller for FtOrdcl {
             (Ok(w), Ok(phi), Ok(p)) => update.apply(w, phi, p),
             _ => update.apply(&mut self.w, &self.phi, &self.p),
         };
+        // The updated weights' squared norms (the next step's ‖Ŵ‖): an update that overflowed
+        // is this step's error, so that a step that succeeds leaves its weights finite (the
+        // next step would report them, one step late). No run the divergence bounds let go on
+        // comes near: the squares overflow only beyond |Ŵ_h| ≈ 10¹⁵³.
+        for (quantity, value) in [("W_u_norm", self.w_sq[0]), ("W_r_norm", self.w_sq[1])] {
+            if !value.is_finite() {
+                return Err(ControlError::non_finite(t, quantity, value.sqrt(), s));
+            }
+        }
         ch.u.advance(h, network_u, d_u_hat, tau_bar[0], eu); // (25b)
         ch.r.advance(h, network_r, d_r_hat, tau_bar[1], er); // (40b)
         self.front.advance(h);
