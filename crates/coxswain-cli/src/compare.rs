@@ -18,7 +18,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::scenario::controllers::BuiltController;
 use anyhow::Context;
 use rayon::prelude::*;
 
@@ -28,6 +27,7 @@ use crate::output::{to_pretty, write_atomic};
 use crate::progress::Progress;
 use crate::rundir::{claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
+use crate::scenario::controllers::BuiltController;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 use crate::{say, signals, warn_line};

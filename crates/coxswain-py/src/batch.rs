@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use crate::input;
-use crate::step::{Boxed, ScenarioSimulation, build_simulation, finite, poisoned, state_of};
+use crate::step::{Built, ScenarioSimulation, build_simulation, finite, poisoned, state_of};
 
 /// How actions become inputs and steps become rewards (`TrackingEnv`'s arguments).
 #[derive(Debug, Clone, Copy)]
@@ -40,7 +40,7 @@ struct Outcome {
 }
 
 /// The observation `[z_e, theta_e, u, v, r]` of the true state at `t`, clipped to the bounds.
-fn observe(sim: &ScenarioSimulation<Boxed>, task: &Task) -> [f64; 5] {
+fn observe(sim: &ScenarioSimulation<Built>, task: &Task) -> [f64; 5] {
     let e = sim.tracking_error();
     let s = sim.state();
     let mut obs = [e.z_e, e.theta_e, s.u, s.v, s.r];
@@ -53,7 +53,7 @@ fn observe(sim: &ScenarioSimulation<Boxed>, task: &Task) -> [f64; 5] {
 /// `TrackingEnv.step` of one environment: the action `a` clipped to [-1, 1], scaled to
 /// `(tau_u, tau_r)` and held for up to `repeat` steps (fewer at a fault or at the horizon);
 /// the reward `-(z_e² + w_theta θ_e² + w_effort |a|²) - fault_penalty [fault]`.
-fn step_one(sim: &mut ScenarioSimulation<Boxed>, a: [f64; 2], task: &Task) -> Outcome {
+fn step_one(sim: &mut ScenarioSimulation<Built>, a: [f64; 2], task: &Task) -> Outcome {
     let a = [a[0].clamp(-1.0, 1.0), a[1].clamp(-1.0, 1.0)];
     let tau = [a[0] * task.tau_limits[0], a[1] * task.tau_limits[1]];
     let mut fault = None;
@@ -84,7 +84,7 @@ fn step_one(sim: &mut ScenarioSimulation<Boxed>, a: [f64; 2], task: &Task) -> Ou
 }
 
 struct Inner {
-    sims: Vec<ScenarioSimulation<Boxed>>,
+    sims: Vec<ScenarioSimulation<Built>>,
     outcomes: Vec<Outcome>,
 }
 
@@ -111,7 +111,7 @@ fn rows_array<'py, const W: usize>(
 }
 
 impl PyTrackingBatch {
-    fn build(s: &CheckedScenario, n: usize) -> PyResult<Vec<ScenarioSimulation<Boxed>>> {
+    fn build(s: &CheckedScenario, n: usize) -> PyResult<Vec<ScenarioSimulation<Built>>> {
         (0..n)
             .map(|_| build_simulation(s).map(|(sim, _)| sim))
             .collect()

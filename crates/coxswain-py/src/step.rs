@@ -31,7 +31,7 @@ pyo3::create_exception!(
 );
 
 /// The scenario's controller as the registry builds it (FT-ORDCL by value).
-pub(crate) type Boxed = coxswain_cli::scenario::controllers::BuiltController;
+pub(crate) type Built = coxswain_cli::scenario::controllers::BuiltController;
 pub(crate) type ScenarioSimulation<C> =
     coxswain::sim::Simulation<ScenarioEnvironment, PathConfig, C>;
 
@@ -88,7 +88,7 @@ fn reference_of(values: [f64; 6]) -> ReferenceSample {
 }
 
 struct Inner {
-    sim: ScenarioSimulation<Boxed>,
+    sim: ScenarioSimulation<Built>,
     initial: VesselState,
     /// The columns of a step the scenario's controller took, and of one with the caller's input.
     own: LogSchema,
@@ -127,7 +127,7 @@ impl PySimulation {
 
 pub(crate) fn build_simulation(
     s: &CheckedScenario,
-) -> PyResult<(ScenarioSimulation<Boxed>, LogSchema)> {
+) -> PyResult<(ScenarioSimulation<Built>, LogSchema)> {
     let controller = assemble::controller(s)
         .map_err(|e| PyRuntimeError::new_err(format!("cannot build the controller: {e}")))?;
     let schema = runner::log_schema(s, &controller);
@@ -382,7 +382,7 @@ impl PySimulation {
 }
 
 struct ControllerInner {
-    controller: Boxed,
+    controller: Built,
     reference: PathConfig,
     task: TrackingTask,
     diagnostics: Vec<f64>,

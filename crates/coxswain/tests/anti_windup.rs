@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Rows, supply_plant};
+use common::{Rows, anti_windup_on, supply_plant};
 use coxswain::actuator::ActuatorSpec;
 use coxswain::control::anti_windup::AntiWindupParams;
 use coxswain::control::pid::PidParams;
@@ -23,19 +23,6 @@ fn saturated() -> ActuatorSpec {
         tau_u_max: 1.5e5,
         tau_r_max: 3.0e6,
         ..ActuatorSpec::default()
-    }
-}
-
-/// Anti-windup on with limits `spec`.
-fn on(spec: ActuatorSpec) -> AntiWindupParams {
-    AntiWindupParams {
-        enabled: true,
-        tau_u_min: spec.tau_u_min,
-        tau_u_max: spec.tau_u_max,
-        tau_r_max: spec.tau_r_max,
-        rate_u: spec.rate_u,
-        rate_r: spec.rate_r,
-        ..AntiWindupParams::OFF
     }
 }
 
@@ -79,7 +66,7 @@ fn run<C: Controller>(
 /// Limits the closed loop never reaches: 10⁹ N and 10¹⁰ N·m, above FT-ORDCL's and the PID's
 /// peaks (2.8·10⁵ N, 1.29·10⁷ N·m) by more than 700 ×; a rate limit of 10¹² N/s likewise.
 fn unreachable_limits() -> AntiWindupParams {
-    on(ActuatorSpec {
+    anti_windup_on(&ActuatorSpec {
         tau_u_min: -1e9,
         tau_u_max: 1e9,
         tau_r_max: 1e10,
@@ -148,7 +135,7 @@ fn with_the_limits_reached_ftordcl_stays_bounded_where_it_diverged() {
     assert!(rows.rows.len() < 3_300);
 
     let params = FtOrdclParams {
-        anti_windup: on(saturated()),
+        anti_windup: anti_windup_on(&saturated()),
         ..off
     };
     let (rows, end) = run(
@@ -188,7 +175,7 @@ fn the_pid_with_anti_windup_under_saturation_completes_with_nonzero_xi() {
         ..saturated()
     };
     let params = PidParams {
-        anti_windup: on(surge_only),
+        anti_windup: anti_windup_on(&surge_only),
         ..PidParams::default()
     };
     let (rows, end) = run(params.build(STEP).unwrap(), Some(surge_only), 100.0);

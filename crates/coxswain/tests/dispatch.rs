@@ -12,9 +12,8 @@ mod common;
 #[path = "../benches/common/sea4.rs"]
 mod sea4;
 
-use common::{Rows, supply_plant};
+use common::{Rows, anti_windup_on, supply_plant};
 use coxswain::actuator::ActuatorSpec;
-use coxswain::control::anti_windup::AntiWindupParams;
 use coxswain::control::mpc::{Mpc, MpcParams};
 use coxswain::control::pid::{Pid, PidParams};
 use coxswain::control::{Controller, ControllerParams};
@@ -131,15 +130,7 @@ fn the_reference_runs_are_the_same_on_every_instruction_set() {
 #[test]
 fn the_real_world_paths_are_the_same_on_every_instruction_set() {
     let spec = actuator();
-    let anti_windup = AntiWindupParams {
-        enabled: true,
-        tau_u_min: spec.tau_u_min,
-        tau_u_max: spec.tau_u_max,
-        tau_r_max: spec.tau_r_max,
-        rate_u: spec.rate_u,
-        rate_r: spec.rate_r,
-        ..AntiWindupParams::OFF
-    };
+    let anti_windup = anti_windup_on(&spec);
     let world = WorldColumns {
         actuator: true,
         sensor: true,

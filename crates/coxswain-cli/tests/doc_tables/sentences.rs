@@ -70,19 +70,21 @@ pub fn realistic(s10: &Value, s11: &Value, drift: &mut Drift) {
             failed(s11, "pid-ekf"),
         ],
     );
+    // The MPC's failures and tracking, as docs/mpc.md and docs/control.md both state them.
+    let mpc = [
+        failed(s10, "mpc"),
+        failed(s11, "mpc"),
+        failed(s10, "mpc-ekf"),
+        failed(s11, "mpc-ekf"),
+        median(s10, "mpc-ekf", iae, 1.0),
+        median(s11, "mpc-ekf", iae, 1.0),
+    ];
     check(
         drift,
         "docs/mpc.md",
         "`mpc` fails {} and {} runs of 100 (seeds 10 and 11), `mpc-ekf` {} and {}, \
          with median IAE of z_e {} and {} m·s",
-        &[
-            failed(s10, "mpc"),
-            failed(s11, "mpc"),
-            failed(s10, "mpc-ekf"),
-            failed(s11, "mpc-ekf"),
-            median(s10, "mpc-ekf", iae, 1.0),
-            median(s11, "mpc-ekf", iae, 1.0),
-        ],
+        &mpc,
     );
     let doc = "docs/control.md";
     check(
@@ -130,14 +132,7 @@ pub fn realistic(s10: &Value, s11: &Value, drift: &mut Drift) {
          measurement (54 and 57 with every input free: the blocked plan follows the noise \
          less), {} and {} on the filter's estimate (`mpc-ekf`), where it tracks best of all: \
          median IAE of z_e {} and {} m·s",
-        &[
-            failed(s10, "mpc"),
-            failed(s11, "mpc"),
-            failed(s10, "mpc-ekf"),
-            failed(s11, "mpc-ekf"),
-            median(s10, "mpc-ekf", iae, 1.0),
-            median(s11, "mpc-ekf", iae, 1.0),
-        ],
+        &mpc,
     );
 }
 

@@ -5,6 +5,8 @@ pub mod independent;
 
 use std::ops::ControlFlow;
 
+use coxswain::actuator::ActuatorSpec;
+use coxswain::control::anti_windup::AntiWindupParams;
 use coxswain::control::{ControlOutput, Controller};
 use coxswain::environment::{PaperCase, SinusoidalEnvironment};
 use coxswain::guidance::TrackingError;
@@ -12,6 +14,19 @@ use coxswain::log::LogSchema;
 use coxswain::reference::ReferenceSample;
 use coxswain::sim::{Plant, StepObserver, StepRecord};
 use coxswain::vessel::{Vessel, VesselState};
+
+/// Anti-windup on, the controller believing in the limits and rates of `spec`.
+pub fn anti_windup_on(spec: &ActuatorSpec) -> AntiWindupParams {
+    AntiWindupParams {
+        enabled: true,
+        tau_u_min: spec.tau_u_min,
+        tau_u_max: spec.tau_u_max,
+        tau_r_max: spec.tau_r_max,
+        rate_u: spec.rate_u,
+        rate_r: spec.rate_r,
+        ..AntiWindupParams::OFF
+    }
+}
 
 /// The supply vessel in one of the paper's cases.
 pub fn supply_plant(case: PaperCase) -> Plant<SinusoidalEnvironment> {
