@@ -128,7 +128,7 @@ impl Sea {
     /// The summed load at `point` (wind + waves + the user's terms, in that order); with
     /// `record`, the channels' values are kept as [`Sea::values`] (the simulator records the
     /// first stage of a controller period).
-    #[inline]
+    #[inline(always)]
     pub fn load(&mut self, point: &StagePoint, record: bool) -> [f64; 3] {
         let mut total = [0.0; 3];
         let mut at = 0;

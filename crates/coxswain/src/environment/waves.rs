@@ -656,9 +656,25 @@ impl Waves {
         });
     }
 
-    /// A step's stage 0 at `p`: the chain followed, a node evaluated when one is due, or the
-    /// nodes afresh.
+    /// A step's stage 0 at `p`: the chain followed between nodes (inlined into the stage), or
+    /// [`Waves::node`].
+    #[inline(always)]
     fn begin(&mut self, p: &StagePoint) {
+        if let Some(chain) = &mut self.chain
+            && chain.step + 1 < self.m
+            && (p.t - chain.next).abs() <= 4.0 * f64::EPSILON * p.t.abs()
+        {
+            chain.next = p.t + self.h;
+            chain.step += 1;
+            return;
+        }
+        self.node(p);
+    }
+
+    /// A step's stage 0 at a node, or off the chain: a node evaluated when one is due, or the
+    /// nodes afresh.
+    #[inline(never)]
+    fn node(&mut self, p: &StagePoint) {
         let s = &p.state;
         let (t, pos) = (p.t, (s.x, s.y));
         let v = (
@@ -753,7 +769,7 @@ impl ForceTerm for Waves {
         self.last = [0.0; 4];
     }
 
-    #[inline]
+    #[inline(always)]
     fn load(&mut self, p: &StagePoint) -> [f64; 3] {
         if p.stage == 0 {
             self.begin(p);

@@ -254,7 +254,7 @@ impl Wind {
 
     /// The relative wind `(u_rw, v_rw)` for the wind speed `speed` over the ground at the body
     /// velocity `(u, v)` and heading trigonometry `(sin ψ, cos ψ)`.
-    #[inline]
+    #[inline(always)]
     fn relative(&self, speed: f64, u: f64, v: f64, sin_phi: f64, cos_phi: f64) -> (f64, f64) {
         let (cb, sb) = self.direction;
         let (wx, wy) = (speed * cb, speed * sb);
@@ -265,7 +265,7 @@ impl Wind {
 
     /// `[V_rw, γ_rw, X_w, Y_w, N_w]` for the wind speed `speed` over the ground at the body
     /// velocity `(u, v)` and heading trigonometry `(sin ψ, cos ψ)`.
-    #[inline]
+    #[inline(always)]
     pub fn loads(&self, speed: f64, u: f64, v: f64, sin_phi: f64, cos_phi: f64) -> [f64; 5] {
         let (u_rw, v_rw) = self.relative(speed, u, v, sin_phi, cos_phi);
         self.loads_at(u_rw, v_rw, -v_rw.atan2(u_rw))
@@ -276,7 +276,7 @@ impl Wind {
     /// `sin² 2γ = 4 u_rw² v_rw² / V_rw⁴`, so that `q C_X A_F = −½ ρ_a C_Dl,AF A_F u_rw V_rw · V_rw⁴ / d`
     /// with `d = V_rw⁴ − 2 δ (1 − C_Dl/C_Dt) u_rw² v_rw²` (`V_rw⁴ den`), and likewise `Y`: one
     /// square root and one division.
-    #[inline]
+    #[inline(always)]
     fn loads_at(&self, u_rw: f64, v_rw: f64, gamma: f64) -> [f64; 5] {
         let v2 = u_rw * u_rw + v_rw * v_rw;
         let v_rel = v2.sqrt();
@@ -303,7 +303,7 @@ impl Wind {
     /// the two relative winds, `atan w`, `w = (u₀ v − v₀ u)/(u₀ u + v₀ v)`, by its series to
     /// `w⁷` when `|w| ≤ 1/32` (truncation `w⁹/9 ≤ 3·10⁻¹⁵`), for at most
     /// [`REANCHOR_STEPS`]` · 4` stages in a row; else (and afresh) by `atan2`.
-    #[inline]
+    #[inline(always)]
     fn gamma(&mut self, u_rw: f64, v_rw: f64) -> f64 {
         if let Some((u0, v0, g0, n)) = self.angle
             && n < 4 * REANCHOR_STEPS
@@ -344,7 +344,7 @@ impl ForceTerm for Wind {
         self.last = [0.0; 5];
     }
 
-    #[inline]
+    #[inline(always)]
     fn load(&mut self, p: &StagePoint) -> [f64; 3] {
         let gust = match &mut self.gust {
             None => 0.0,

@@ -30,6 +30,7 @@ impl<E: Environment> Plant<E> {
         let times = rk4_distinct_times(t, h);
         let y0 = s.to_array();
         let y = rk4_staged(
+            #[inline(always)]
             |stage, y| {
                 let (sin_phi, cos_phi) = if stage == 0 {
                     (sin0, cos0)
@@ -68,7 +69,7 @@ impl<E: Environment> Plant<E> {
 /// given `disturbances`, the stage times of `(t, h)` when `n = 1`), the sea's channels recorded
 /// at the period's first stage. Returns the state at `t + h` and what the actuator applied.
 #[allow(clippy::too_many_arguments)]
-#[inline(never)]
+#[inline(always)]
 pub(super) fn advance_in_sea<E: Environment>(
     plant: &Plant<E>,
     sea: &mut Sea,
@@ -121,9 +122,10 @@ pub(super) fn advance_in_sea<E: Environment>(
 }
 
 /// The plant's period in a sea ([`advance_in_sea`]) and the lumped unknowns of its start with
-/// the loads of stage 1, which the step records; out of line, so that a calm step carries
-/// none of its code.
-#[inline(never)]
+/// the loads of stage 1, which the step records. Inlined, with the stages and the sea's loads,
+/// into the step, and so into the run's AVX2 loop ([`crate::isa`]); only the terms' work at a
+/// step's start (the gusts' and the waves' phasors) is called out of line.
+#[inline(always)]
 #[allow(clippy::too_many_arguments, clippy::result_large_err)]
 pub(super) fn sea_period<E: Environment>(
     plant: &Plant<E>,
