@@ -15,6 +15,7 @@ impl<E: Environment> Plant<E> {
     /// evaluated at each stage's `(t, η, ν)` and added to `τ_e`; with `record`, the sea keeps
     /// its stage-1 values (its channels).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     pub fn rk4_step_in_sea(
         &self,
         t: f64,
