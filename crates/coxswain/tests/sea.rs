@@ -6,7 +6,7 @@ use std::f64::consts::{PI, TAU};
 
 use coxswain::PAPER_INITIAL_STATE;
 use coxswain::environment::spectrum::jonswap;
-use coxswain::environment::wind::{WindGeometry, vessel_type};
+use coxswain::environment::wind::{RHO_AIR, WIND_REFRESH_STEPS, WindGeometry, vessel_type};
 use coxswain::environment::{ForceTerm, Sea, StagePoint, Waves, Wind, WindSpec};
 use coxswain::integrate::{RK4_STAGE_TIME, rk4_distinct_times};
 use coxswain::prelude::*;
@@ -200,27 +200,52 @@ fn sea_simulation(seed: u64, duration: f64) -> Simulation<SinusoidalEnvironment,
     .with_sea(sea)
 }
 
-/// The wind's logged loads are Blendermann's at the record's true state, with the gust
-/// realisation's speed.
+/// The wind's logged loads are Blendermann's at the record's true state, with the gust speed
+/// the step used (the realisation's within its node bound): to rounding at the steps that
+/// evaluate them exactly (every [`WIND_REFRESH_STEPS`]th from the start), and between them
+/// within the expansion's error. That is second order in the relative wind's change `Δw`
+/// over at most three steps: `|Δw| ≲ 3 h (|ν̇| + V |r| + |v̇_g|) ≈ 0.12 m/s` (the gusts'
+/// 0.5-Hz harmonics change the speed by up to about 3 m/s²) against `|w| ≈ 8 m/s` here, so of
+/// the loads' scale `½ ρ_a |w|² A` (`A_F`, `A_L`, `A_L L_oa` for `X`, `Y`, `N`) at most about
+/// `(|Δw|/|w|)² ≈ 2·10⁻⁴`: 5·10⁻⁴ of it, and of `V_rw` and `γ_rw` likewise.
 #[test]
 fn logged_wind_loads_are_the_formulas_at_the_state() {
     let mut sim = sea_simulation(11, 20.0);
     let wind = sim.sea().unwrap().wind().unwrap().clone();
     let gust = wind.gust().unwrap().clone();
+    let g = *wind.geometry();
+    let (mut exact, mut expanded) = (0, 0);
     while !sim.is_finished() {
         let r = sim.step().unwrap();
-        let s = r.state;
+        let (k, t, s, got) = (r.k, r.t, r.state, r.sea.unwrap().values);
+        let used = sim.sea().unwrap().wind().unwrap().gust().unwrap();
+        let v_g = used.values()[0];
+        assert!((v_g - gust.at(t)).abs() <= used.node_error_bound());
         let (sin_phi, cos_phi) = s.phi.sin_cos();
-        let want = wind.loads(9.35 + gust.at(r.t), s.u, s.v, sin_phi, cos_phi);
-        let got = &r.sea.unwrap().values[..5];
-        for (g, w) in got.iter().zip(want) {
-            assert!(
-                (g - w).abs() <= 1e-9 * w.abs().max(1.0),
-                "t = {}: {got:?} vs {want:?}",
-                r.t
-            );
+        let want = wind.loads(9.35 + v_g, s.u, s.v, sin_phi, cos_phi);
+        let q = 0.5 * RHO_AIR * want[0] * want[0];
+        let scale = [want[0], 1.0, q * g.a_f, q * g.a_l, q * g.a_l * g.l_oa];
+        let pairs = || got[..5].iter().zip(want).enumerate();
+        if pairs().all(|(_, (g, w))| (g - w).abs() <= 1e-9 * w.abs().max(1.0)) {
+            exact += 1;
+        } else {
+            expanded += 1;
+            for (i, (g, w)) in pairs() {
+                assert!(
+                    (g - w).abs() <= 5e-4 * scale[i],
+                    "k = {k}, t = {t}: {:?} vs {want:?}",
+                    &got[..5]
+                );
+            }
         }
     }
+    // At least every `WIND_REFRESH_STEPS`th step exact (more where the relative wind crosses
+    // the beam, `u_rw = 0`, and the expansion gives way), and the others expanded.
+    let steps = exact + expanded;
+    assert!(
+        exact >= steps / WIND_REFRESH_STEPS && expanded >= steps / 2,
+        "{exact} exact, {expanded} expanded"
+    );
 }
 
 /// An empty sea is no sea: the calm run's bits.

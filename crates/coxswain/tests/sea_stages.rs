@@ -123,27 +123,40 @@ fn worst_ratio(h: f64, steps: usize, path: &Path, fraction: f64) -> (f64, usize)
 }
 
 /// A vessel at 4 m/s on a circle of 20 m (0.8 m/s²) in a T_p = 9 s sea, steps of 0.01 s:
-/// nodes every 8 steps, over 3000 steps (more than one period of fresh evaluations, 128
-/// nodes, and the fresh start).
+/// nodes every 14 steps (`0.3 / (ω_max h) = 14.3`), over 3000 steps (more than one
+/// period of fresh evaluations, 128 nodes, and the fresh start).
 #[test]
 fn stage_loads_are_within_the_node_bound() {
     let path = Path {
         radius: 20.0,
         rate: 0.2,
     };
-    let (worst, m) = worst_ratio(0.01, 3000, &path, 1e-3);
+    let (worst, m) = worst_ratio(0.01, 3000, &path, 2e-3);
     eprintln!("h = 0.01: {m} steps per node, worst error / bound = {worst:.3}");
-    assert_eq!(m, 8);
+    assert_eq!(m, 14);
 }
 
-/// Steps of 0.05 s (nodes at every step) on a tighter circle (10 m at 3 m/s, 0.9 m/s²).
+/// Steps of 0.05 s (two per node, `0.3 / (ω_max h) = 2.9`) on a tighter circle (10 m at
+/// 3 m/s, 0.9 m/s²).
 #[test]
-fn stage_loads_are_within_the_bound_with_a_node_per_step() {
+fn stage_loads_are_within_the_bound_with_two_steps_per_node() {
     let path = Path {
         radius: 10.0,
         rate: 0.3,
     };
     let (worst, m) = worst_ratio(0.05, 1000, &path, 1e-2);
     eprintln!("h = 0.05: {m} steps per node, worst error / bound = {worst:.3}");
+    assert_eq!(m, 2);
+}
+
+/// Steps of 0.2 s (a node at every step) on the tighter circle.
+#[test]
+fn stage_loads_are_within_the_bound_with_a_node_per_step() {
+    let path = Path {
+        radius: 10.0,
+        rate: 0.3,
+    };
+    let (worst, m) = worst_ratio(0.2, 500, &path, 1e-2);
+    eprintln!("h = 0.2: {m} steps per node, worst error / bound = {worst:.3}");
     assert_eq!(m, 1);
 }

@@ -211,7 +211,7 @@ pub fn sea(s21: &Value, runs: [&str; 2], drift: &mut Drift) {
     check(
         drift,
         doc,
-        "(seed 21: draws {}, {}, {}, {} and {} fail for all three, {}, {} and {} for FT-ORDCL and \
+        "(seed 21: draws {}, {}, {}, {}, {} and {} fail for all three, {} and {} for FT-ORDCL and \
          FT-NN)",
         &expected,
     );

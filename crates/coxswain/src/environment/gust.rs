@@ -12,7 +12,9 @@ use std::f64::consts::TAU;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 
-use super::phasor::{F2, REANCHOR_STEPS};
+use super::phasor::{
+    F2, MAX_NODE_STEPS, REANCHOR_STEPS, chain_error_bound, node_steps, node_weights,
+};
 
 /// The number of gust harmonics.
 pub const GUST_COMPONENTS: usize = 32;
@@ -45,20 +47,32 @@ pub(crate) fn uniform(rng: &mut ChaCha8Rng) -> f64 {
 const LANES: usize = 2;
 
 /// A seeded gust realisation for a mean speed, evaluated at the stage times of consecutive
-/// RK4 steps by rotating each harmonic's phasor (see [`super::phasor`]).
+/// RK4 steps from *nodes* `Δ = m h` apart ([`node_steps`]), as the waves' loads are
+/// ([`super::waves`]): at the step that starts at node `t_j` the harmonics' phasors are
+/// rotated on to `t_j + Δ` (by the constant `e^{iωΔ}`, [`super::phasor`]; `sin_cos` afresh
+/// every [`REANCHOR_STEPS`] nodes or at a step that does not follow the last) and summed, and
+/// each of a step's three times takes the cubic through the nodes `t_j − 2Δ … t_j + Δ`
+/// ([`node_weights`]). Its error is at most [`Gust::node_error_bound`].
 #[derive(Debug, Clone)]
 pub struct Gust {
     omega: Vec<f64>,
     amplitude: Vec<f64>,
     phase: Vec<f64>,
-    /// Phasors `a (cos θ, sin θ)` at the end of the last step (padded to the lanes).
+    /// Phasors `a (cos θ, sin θ)` at the newest node (padded to the lanes).
     re: Vec<f64>,
     im: Vec<f64>,
-    /// The half- and full-step rotations `(cos, sin)`.
-    half: [Vec<f64>; 2],
-    full: [Vec<f64>; 2],
+    /// The node rotation `(cos ω Δ, sin ω Δ)`.
+    rot: [Vec<f64>; 2],
     h: f64,
-    chain: Option<(f64, usize)>,
+    /// Steps per node, `m`.
+    m: usize,
+    /// The expected next step's time, the step's place between nodes, the node advances
+    /// since the phasors were evaluated afresh.
+    chain: Option<(f64, usize, usize)>,
+    /// `v_g` at the nodes `t_j − 2Δ, t_j − Δ, t_j, t_j + Δ`.
+    nodes: [f64; 4],
+    /// The cubic's weights per step within a node interval and the step's three times.
+    weights: [[[f64; 4]; 3]; MAX_NODE_STEPS],
     /// `v_g` at the last step's three times.
     values: [f64; 3],
 }
@@ -86,13 +100,15 @@ impl Gust {
         Self {
             re: lanes(),
             im: lanes(),
-            half: [lanes(), lanes()],
-            full: [lanes(), lanes()],
+            rot: [lanes(), lanes()],
             omega,
             amplitude,
             phase,
             h: 0.0,
+            m: 1,
             chain: None,
+            nodes: [0.0; 4],
+            weights: [[[0.0; 4]; 3]; MAX_NODE_STEPS],
             values: [0.0; 3],
         }
     }
@@ -112,77 +128,133 @@ impl Gust {
         self.amplitude.iter().map(|a| 0.5 * a * a).sum()
     }
 
+    /// Steps per node of the current run ([`node_steps`]).
+    pub fn steps_per_node(&self) -> usize {
+        self.m
+    }
+
     /// Fresh for RK4 steps of `h`.
     pub fn start(&mut self, h: f64) {
         self.h = h;
+        let omega_max = self.omega.iter().copied().fold(0.0, f64::max);
+        self.m = node_steps(omega_max, h);
+        let delta = self.m as f64 * h;
         for (i, w) in self.omega.iter().enumerate() {
-            let (s, c) = (0.5 * w * h).sin_cos();
-            (self.half[0][i], self.half[1][i]) = (c, s);
-            let (s, c) = (w * h).sin_cos();
-            (self.full[0][i], self.full[1][i]) = (c, s);
+            let (s, c) = (w * delta).sin_cos();
+            (self.rot[0][i], self.rot[1][i]) = (c, s);
+        }
+        for (step, w) in self.weights.iter_mut().enumerate() {
+            for (time, w) in w.iter_mut().enumerate() {
+                *w = node_weights((step as f64 + 0.5 * time as f64) / self.m as f64);
+            }
         }
         self.chain = None;
     }
 
-    /// `[v_g(t), v_g(t + h/2), v_g(t + h)]` for the step from `t`: the phasors of the last
-    /// step's end when `t` is that end (to rounding) and fewer than [`REANCHOR_STEPS`] steps
-    /// have chained, else afresh by `sin_cos`.
+    /// The bound on [`Gust::at_step`]'s error (m/s) after [`Gust::start`]: per harmonic, the
+    /// cubic's `(ω Δ)⁴/24` of its amplitude ([`node_weights`]) plus the nodes' chain rounding
+    /// ([`chain_error_bound`]) times the largest Lebesgue sum of the step's weights.
+    pub fn node_error_bound(&self) -> f64 {
+        let delta = self.m as f64 * self.h;
+        let lebesgue = self
+            .weights
+            .iter()
+            .take(self.m)
+            .flatten()
+            .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let chain = chain_error_bound(REANCHOR_STEPS + 1, 0.0) + 64.0 * f64::EPSILON;
+        self.omega
+            .iter()
+            .zip(&self.amplitude)
+            .map(|(w, a)| a * ((w * delta).powi(4) / 24.0 + lebesgue * chain))
+            .sum()
+    }
+
+    /// `[v_g(t), v_g(t + h/2), v_g(t + h)]` for the step from `t`: the chain of nodes
+    /// followed when `t` is the last step's end (to rounding), a node evaluated when one is
+    /// due, else the nodes afresh by `sin_cos`.
+    #[inline(always)]
     pub fn at_step(&mut self, t: f64) -> [f64; 3] {
-        let chained = match self.chain {
-            Some((end, n))
-                if n < REANCHOR_STEPS && (t - end).abs() <= 4.0 * f64::EPSILON * t.abs() =>
+        let step = match self.chain {
+            Some((next, step, _))
+                if step + 1 < self.m && (t - next).abs() <= 4.0 * f64::EPSILON * t.abs() =>
             {
-                self.chain = Some((t + self.h, n + 1));
-                true
+                step + 1
             }
-            _ => {
-                self.chain = Some((t + self.h, 0));
-                false
-            }
+            _ => self.node(t),
         };
-        if !chained {
-            for i in 0..self.omega.len() {
-                let (s, c) = (self.omega[i] * t + self.phase[i]).sin_cos();
-                self.re[i] = self.amplitude[i] * c;
-                self.im[i] = self.amplitude[i] * s;
-            }
-        }
-        let v = self.advance().map(F2::total);
+        self.chain = self.chain.map(|(_, _, passes)| (t + self.h, step, passes));
+        let w = &self.weights[step];
+        let n = &self.nodes;
+        let v = w.map(|w| (w[0] * n[0] + w[1] * n[1]) + (w[2] * n[2] + w[3] * n[3]));
         self.values = v;
         v
     }
 
-    /// The lanes of `[v_g(t), v_g(t + h/2), v_g(t + h)]` from the phasors at `t`, which it
-    /// advances to `t + h`. The lanes are returned unsummed, so that the compiler packs the two
-    /// lanes of each sum together.
+    /// The step from `t` at a node (the next node ahead) or off the chain (the nodes afresh);
+    /// the step's place, 0.
     #[inline(never)]
-    fn advance(&mut self) -> [F2; 3] {
+    fn node(&mut self, t: f64) -> usize {
+        let delta = self.m as f64 * self.h;
+        match self.chain {
+            Some((next, _, passes)) if (t - next).abs() <= 4.0 * f64::EPSILON * t.abs() => {
+                let passes = if passes < REANCHOR_STEPS {
+                    self.advance();
+                    passes + 1
+                } else {
+                    self.anchor(t + delta);
+                    0
+                };
+                self.nodes.copy_within(1.., 0);
+                self.nodes[3] = self.sum();
+                self.chain = Some((t, 0, passes));
+            }
+            _ => {
+                for (slot, i) in [-2.0, -1.0, 0.0, 1.0].into_iter().enumerate() {
+                    self.anchor(t + i * delta);
+                    self.nodes[slot] = self.sum();
+                }
+                self.chain = Some((t, 0, 0));
+            }
+        }
+        0
+    }
+
+    /// The phasors afresh at `t` by `sin_cos`.
+    fn anchor(&mut self, t: f64) {
+        for i in 0..self.omega.len() {
+            let (s, c) = (self.omega[i] * t + self.phase[i]).sin_cos();
+            self.re[i] = self.amplitude[i] * c;
+            self.im[i] = self.amplitude[i] * s;
+        }
+    }
+
+    /// The phasors rotated on by one node interval, in lanes.
+    fn advance(&mut self) {
         let (re, im) = (
             self.re.as_chunks_mut::<LANES>().0,
             self.im.as_chunks_mut::<LANES>().0,
         );
         let n = re.len();
-        fn l(v: &[f64], n: usize) -> &[[f64; LANES]] {
-            &v.as_chunks::<LANES>().0[..n]
-        }
-        let (im, hc, hs, fc, fs) = (
-            &mut im[..n],
-            l(&self.half[0], n),
-            l(&self.half[1], n),
-            l(&self.full[0], n),
-            l(&self.full[1], n),
+        let (rc, rs) = (
+            &self.rot[0].as_chunks::<LANES>().0[..n],
+            &self.rot[1].as_chunks::<LANES>().0[..n],
         );
-        let mut v = [F2::default(); 3];
+        let im = &mut im[..n];
         for i in 0..n {
-            let (r, q) = (F2(re[i]), F2(im[i]));
-            v[0] += r;
-            v[1] += r * F2(hc[i]) - q * F2(hs[i]);
-            let (fc, fs) = (F2(fc[i]), F2(fs[i]));
-            let (er, ei) = (r * fc - q * fs, r * fs + q * fc);
-            v[2] += er;
-            (re[i], im[i]) = (er.0, ei.0);
+            let (r, q, c, s) = (F2(re[i]), F2(im[i]), F2(rc[i]), F2(rs[i]));
+            (re[i], im[i]) = ((r * c - q * s).0, (r * s + q * c).0);
         }
-        v
+    }
+
+    /// `Σ Re` of the phasors: `v_g` at the newest node.
+    fn sum(&self) -> f64 {
+        let mut v = F2::default();
+        for r in self.re.as_chunks::<LANES>().0 {
+            v += F2(*r);
+        }
+        v.total()
     }
 
     /// The values of the last [`Gust::at_step`].
@@ -194,7 +266,6 @@ impl Gust {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::environment::phasor::chain_error_bound;
 
     /// The spectrum against its formula evaluated independently at a few points.
     #[test]
@@ -207,21 +278,32 @@ mod tests {
         }
     }
 
-    /// The chained values agree with the direct sum within the phasor chain's bound (times the
-    /// sum of the amplitudes), over ten re-anchoring periods.
+    /// The values at the stage times agree with the direct sum within
+    /// [`Gust::node_error_bound`], over ten re-anchoring periods of nodes, with a restart
+    /// (a step that does not follow the last) in between; and the bound is small: under
+    /// 10⁻³ m/s for a 12 m/s wind (the harmonics' `(ω Δ)⁴/24 ≤ 0.3⁴/24` of their amplitudes).
     #[test]
-    fn chained_values_are_within_the_bound() {
+    fn node_values_are_within_the_bound() {
         let mut gust = Gust::new(12.0, 7);
         let h = 0.01;
         gust.start(h);
-        let total: f64 = gust.amplitude.iter().sum();
-        let bound = chain_error_bound(REANCHOR_STEPS + 1, 0.0) * total + 1e-13 * total;
-        for k in 0..(10 * REANCHOR_STEPS) {
-            let t = k as f64 * h;
+        // The fastest harmonic is below 0.5 Hz: at least `0.3 / (π h) = 9.5` steps per node.
+        assert!((9..=16).contains(&gust.steps_per_node()));
+        let bound = gust.node_error_bound();
+        assert!(bound < 1e-3, "{bound}");
+        let mut worst: f64 = 0.0;
+        let steps = 10 * REANCHOR_STEPS * gust.steps_per_node();
+        for k in 0..steps {
+            let t = if k < steps / 2 { k } else { k + 17 } as f64 * h;
             let got = gust.at_step(t);
             for (g, time) in got.iter().zip(crate::integrate::rk4_distinct_times(t, h)) {
-                assert!((g - gust.at(time)).abs() <= bound, "t = {t}");
+                let err = (g - gust.at(time)).abs();
+                assert!(err <= bound, "t = {t}: {err} > {bound}");
+                worst = worst.max(err);
             }
         }
+        // The bound is not loose by orders of magnitude: the cubic's error is reached within
+        // a factor of 100.
+        assert!(worst > bound / 100.0, "{worst} against {bound}");
     }
 }

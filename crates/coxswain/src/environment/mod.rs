@@ -21,8 +21,10 @@ pub mod rao_table;
 pub mod sea;
 pub mod sinusoidal;
 pub mod spectrum;
+mod wave_bounds;
 pub mod waves;
 pub mod wind;
+mod wind_expansion;
 
 pub use force::{ForceTerm, LoadChannel, StagePoint};
 pub use sea::{MAX_SEA_CHANNELS, Sea, SeaSample};

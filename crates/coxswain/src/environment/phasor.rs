@@ -54,7 +54,22 @@ pub fn rotate(re: f64, im: f64, c: f64, s: f64) -> (f64, f64) {
 }
 
 /// The most steps between two nodes of a term evaluated at nodes ([`node_weights`]).
-pub const MAX_NODE_STEPS: usize = 8;
+pub const MAX_NODE_STEPS: usize = 16;
+
+/// Steps per node for steps of `h` when the fastest component has the angular frequency
+/// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.3`, at least 1. The
+/// cubic's error is then at most `0.3⁴/24 ≈ 3.4·10⁻⁴` of the fastest component's load for a
+/// vessel at rest (more in motion, by `(1 + k|ṗ|/ω)⁴`: `Waves::stage_error_bound`), and
+/// `(ω/ω_max)⁴` of that for a slower one: `1/81` of it at a JONSWAP sea's peak, whose
+/// components carry the load.
+pub fn node_steps(omega_max: f64, h: f64) -> usize {
+    let m = (0.3 / (omega_max * h)).floor();
+    if m.is_finite() && m >= 1.0 {
+        (m as usize).min(MAX_NODE_STEPS)
+    } else {
+        1
+    }
+}
 
 /// The weights of the cubic through the values at the nodes `−2, −1, 0, 1` (in units of the
 /// node spacing) at `x ∈ [0, 1]`: Lagrange's, `w₋₂ = −(x+1)x(x−1)/6`, `w₋₁ = (x+2)x(x−1)/2`,

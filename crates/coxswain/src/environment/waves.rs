@@ -31,8 +31,9 @@
 //! position error times `k` and the interpolant's Lebesgue sum (at most 1.632): `5/12 Δ³
 //! max|p⃛|` for the prediction, `2 Δ² max|p̈|` in the first four intervals after a fresh start
 //! (whose nodes are extrapolated linearly from its state, up to two intervals back). The RAOs
-//! are interpolated at the heading when it has moved more than [`HEADING_TOLERANCE`] since
-//! they last were (at a node).
+//! of long-crested waves are interpolated in the table within the node's pass itself, at the
+//! node's heading; those of short-crested waves (a bin per direction) are interpolated again
+//! at a node when the heading has moved more than [`HEADING_TOLERANCE`] since they last were.
 
 use std::f64::consts::{PI, TAU};
 
@@ -43,14 +44,14 @@ use crate::params::Violation;
 
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::uniform;
-use super::phasor::{
-    F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, chain_error_bound, fourth_derivative_bound,
-    node_lebesgue, node_weights,
-};
+pub use super::phasor::node_steps;
+use super::phasor::{F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, node_weights};
 use super::rao::{ComponentLoads, HEADING_BINS, RaoSource, component_table};
 use super::spectrum::{G, Spectrum};
+pub use super::wave_bounds::{PathBounds, node_chain_error_bound};
 
-/// How far the heading may move (rad) before the RAOs are interpolated again.
+/// How far the heading may move (rad) before the RAOs of short-crested waves are interpolated
+/// again (long-crested waves interpolate them at every node).
 pub const HEADING_TOLERANCE: f64 = 1e-3;
 
 /// The `[waves]` of a scenario.
@@ -213,45 +214,10 @@ const LANES: usize = 2;
 pub const NODE_TOLERANCE: f64 = 1e-3;
 
 /// The largest displacement phase `ε` (rad) a node's advance rotates by: the series of
-/// [`small_rotation`](super::phasor::small_rotation) at `ε/2` (at most [`SMALL_ANGLE`]),
-/// squared. Beyond it (a vessel fast against the shortest waves) the phasors are evaluated
+/// [`small_rotation`](super::phasor::small_rotation) at `ε/4` (at most [`SMALL_ANGLE`]),
+/// squared twice. Beyond it (a vessel fast against the shortest waves) the phasors are evaluated
 /// afresh by `sin_cos`.
-pub const NODE_ANGLE: f64 = 2.0 * SMALL_ANGLE;
-
-/// The bound on a node phasor's error relative to its amplitude over a chain of at most
-/// [`REANCHOR_STEPS`]` + 1` advances: per advance the constant rotation's and the squared
-/// half-angle rotation's roundings (four complex products' worth, as
-/// [`chain_error_bound`] counts two) and twice the series' truncation at `SMALL_ANGLE`.
-pub fn node_chain_error_bound() -> f64 {
-    2.0 * chain_error_bound(REANCHOR_STEPS + 1, SMALL_ANGLE)
-}
-
-/// Steps per node for steps of `h` when the fastest component has the angular frequency
-/// `omega_max`: the most (up to [`MAX_NODE_STEPS`]) with `ω_max Δ ≤ 0.2`, at least 1. The
-/// cubic's error is then at most `0.2⁴/24 ≈ 7·10⁻⁵` of a component's load for a vessel at
-/// rest (more in motion, by `(1 + k|ṗ|/ω)⁴`: [`Waves::stage_error_bound`]).
-pub fn node_steps(omega_max: f64, h: f64) -> usize {
-    let m = (0.2 / (omega_max * h)).floor();
-    if m.is_finite() && m >= 1.0 {
-        (m as usize).min(MAX_NODE_STEPS)
-    } else {
-        1
-    }
-}
-
-/// Bounds on a vessel's path over the ground, each the largest `|·_x| + |·_y|` of its
-/// derivatives (m/s, m/s², m/s³, m/s⁴), for [`Waves::stage_error_bound`].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PathBounds {
-    /// Velocity.
-    pub speed: f64,
-    /// Acceleration.
-    pub accel: f64,
-    /// Jerk.
-    pub jerk: f64,
-    /// Snap.
-    pub snap: f64,
-}
+pub const NODE_ANGLE: f64 = 4.0 * SMALL_ANGLE;
 
 /// `v` in lanes (its length a multiple of [`LANES`]).
 fn lanes(v: &[f64]) -> &[[f64; LANES]] {
@@ -274,9 +240,9 @@ struct Chain {
 #[derive(Debug, Clone)]
 pub struct Waves {
     spec: WaveSpec,
-    components: Vec<WaveComponent>,
+    pub(super) components: Vec<WaveComponent>,
     /// The components' directions, each with the range of components travelling it.
-    groups: Vec<(f64, usize, usize)>,
+    pub(super) groups: Vec<(f64, usize, usize)>,
     /// Per component (padded): `k cos β`, `k sin β`.
     kx: Vec<f64>,
     ky: Vec<f64>,
@@ -285,23 +251,25 @@ pub struct Waves {
     /// [`ComponentLoads`] per unit amplitude by relative direction: entry `j` of component
     /// `i` at bin `b` is `table[(b · 10 + j) · n + i]`, `n` the padded count.
     table: Vec<f64>,
+    /// The table's differences to the next bin, `table[b + 1] − table[b]`, in its layout.
+    slopes: Vec<f64>,
     /// The loads at the heading `heading`, one array per entry of [`ComponentLoads`].
-    loads: [Vec<f64>; 10],
-    heading: f64,
+    pub(super) loads: [Vec<f64>; 10],
+    pub(super) heading: f64,
     /// Phasors `A e^{iΦ}` at the newest node.
     re: Vec<f64>,
     im: Vec<f64>,
     k_max: f64,
     omega_max: f64,
-    h: f64,
+    pub(super) h: f64,
     /// Steps per node, `m`.
-    m: usize,
+    pub(super) m: usize,
     chain: Option<Chain>,
     /// `ζ`, `X`, `Y` (first order plus drift), `N` at the nodes `t_j − 2Δ, t_j − Δ, t_j,
     /// t_j + Δ`, one array per quantity.
     nodes: [[f64; 4]; 4],
     /// The cubic's weights per step within a node interval and the step's three times.
-    weights: [[[f64; 4]; 3]; MAX_NODE_STEPS],
+    pub(super) weights: [[[f64; 4]; 3]; MAX_NODE_STEPS],
     last: [f64; 4],
 }
 
@@ -343,6 +311,12 @@ impl Waves {
             kx,
             ky,
             rot: [vec![1.0; n], lanes()],
+            slopes: (0..table.len())
+                .map(|k| {
+                    let (b, rest) = (k / (10 * n), k % (10 * n));
+                    table[((b + 1) % HEADING_BINS) * 10 * n + rest] - table[k]
+                })
+                .collect(),
             table,
             loads: std::array::from_fn(|_| lanes()),
             heading: f64::NAN,
@@ -397,7 +371,7 @@ impl Waves {
     }
 
     /// The loads of component `i` at relative heading `ψ`, interpolated in the table.
-    fn interpolated(&self, i: usize, psi: f64) -> ComponentLoads {
+    pub(super) fn interpolated(&self, i: usize, psi: f64) -> ComponentLoads {
         let n = self.re.len();
         let (b, w) = Self::bin(self.components[i].direction, psi);
         let b1 = (b + 1) % HEADING_BINS;
@@ -436,93 +410,15 @@ impl Waves {
         (first, drift)
     }
 
-    /// The bounds `[first order, drift]` on a stage's load error (each of X, Y, N) for a
-    /// vessel whose path keeps within `path` and whose heading stays where the RAOs were
-    /// interpolated, for steps of `h` (after [`ForceTerm::start`]); `fresh`: within the first
-    /// four node intervals after a fresh start (whose nodes are extrapolated linearly, up to
-    /// two intervals back).
-    ///
-    /// First order, per component of `A |F|` (the largest of the three loads' RAOs) with the
-    /// phase rates `Φ′ ≤ ω + k v`, `Φ″ ≤ k a`, `Φ‴ ≤ k j`, `Φ⁗ ≤ k s`:
-    /// `A |F| (Δ⁴/24 · D₄ + Λ (k e + c))`, `D₄` the fourth-derivative bound of
-    /// [`fourth_derivative_bound`], `Λ` the largest Lebesgue sum of the stages' weights, `e`
-    /// the nodes' position error (`5/12 Δ³ j` for the prediction `p + Δ ṗ + Δ²/2 â` with the
-    /// acceleration `â` from the last two nodes' velocities; `2 Δ² a` when fresh), `c` the
-    /// phasor chain's relative rounding ([`chain_error_bound`]). The drift is a sum over the
-    /// pairs of components with the phases `Φ_i − Φ_j`: the same with `c_i c_j`, the
-    /// differences of the rates, and twice the chain's rounding.
-    pub fn stage_error_bound(&self, path: &PathBounds, fresh: bool) -> [f64; 2] {
-        let delta = self.m as f64 * self.h;
-        let lebesgue = self
-            .weights
-            .iter()
-            .take(self.m)
-            .flatten()
-            .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
-            .fold(0.0, f64::max)
-            .max(node_lebesgue(0.0));
-        let chain = node_chain_error_bound() + 64.0 * f64::EPSILON;
-        let position = if fresh {
-            2.0 * delta * delta * path.accel
-        } else {
-            5.0 / 12.0 * delta.powi(3) * path.jerk
-        };
-        let term = |dw: f64, dk: f64| {
-            let d4 = fourth_derivative_bound([
-                dw + dk * path.speed,
-                dk * path.accel,
-                dk * path.jerk,
-                dk * path.snap,
-            ]);
-            (delta.powi(4) / 24.0 * d4, lebesgue * dk * position)
-        };
-        let mut first = 0.0;
-        let mut roots = Vec::with_capacity(self.components.len());
-        for (i, c) in self.components.iter().enumerate() {
-            let k = c.omega * c.omega / G;
-            let l = self.current_loads(i);
-            let f = (0..3)
-                .map(|o| l[2 * o].hypot(l[2 * o + 1]))
-                .fold(0.0, f64::max);
-            let (interp, node) = term(c.omega, k);
-            first += c.amplitude * f * (interp + node + lebesgue * chain);
-            roots.push((c.omega, k, c.amplitude * l[6].max(l[8])));
-        }
-        let mut drift = 0.0;
-        for &(wi, ki, ci) in &roots {
-            for &(wj, kj, cj) in &roots {
-                let (interp, node) = term((wi - wj).abs(), (ki - kj).abs());
-                drift += ci * cj * (interp + node + 2.0 * lebesgue * chain);
-            }
-        }
-        [first, drift]
-    }
-
-    /// Component `i`'s loads at the held heading.
-    fn current_loads(&self, i: usize) -> ComponentLoads {
-        std::array::from_fn(|j| self.loads[j][i])
-    }
-
     /// The RAOs at the heading `psi`: one bin and weight per direction (in lanes over every
     /// component, padding included, for long-crested waves).
+    /// Long-crested waves interpolate the table in the node's pass itself, at every node's
+    /// heading ([`Waves::sums`]): only the heading is kept.
     #[inline(never)]
     fn refresh_loads(&mut self, psi: f64) {
         let n = self.re.len();
         self.heading = psi;
-        if let [(direction, _, _)] = self.groups[..] {
-            let (b, w) = Self::bin(direction, psi);
-            let b1 = (b + 1) % HEADING_BINS;
-            let w = F2::splat(w);
-            for (j, dest) in self.loads.iter_mut().enumerate() {
-                let lo = lanes(&self.table[(b * 10 + j) * n..][..n]);
-                let hi = lanes(&self.table[(b1 * 10 + j) * n..][..n]);
-                let dest = dest.as_chunks_mut::<LANES>().0;
-                let (lo, hi) = (&lo[..dest.len()], &hi[..dest.len()]);
-                for i in 0..dest.len() {
-                    let (l, h) = (F2(lo[i]), F2(hi[i]));
-                    dest[i] = (l + w * (h - l)).0;
-                }
-            }
+        if self.groups.len() == 1 {
             return;
         }
         for &(direction, start, end) in &self.groups {
@@ -568,13 +464,14 @@ impl Waves {
         );
         let n = re.len();
         let (im, kx, ky, rc, rs) = (&mut im[..n], &kx[..n], &ky[..n], &rc[..n], &rs[..n]);
-        let (hx, hy) = (sp(0.5 * dx), sp(0.5 * dy));
+        let (hx, hy) = (sp(0.25 * dx), sp(0.25 * dy));
         for i in 0..n {
-            // The series at ε/2, squared: `e^{−iε} = (e^{−iε/2})²`.
+            // The series at ε/4, squared twice: `e^{−iε} = ((e^{−iε/4})²)²`.
             let eps = F2(kx[i]) * hx + F2(ky[i]) * hy;
             let e2 = eps * eps;
             let s = eps + eps * e2 * (sp(S3) + e2 * (sp(S5) + e2 * sp(S7)));
             let c = sp(1.0) + e2 * (sp(-0.5) + e2 * (sp(C4) + e2 * sp(C6)));
+            let (c, s) = (c * c - s * s, sp(2.0) * c * s);
             let (c, s) = (c * c - s * s, sp(2.0) * c * s);
             let (r, q) = (F2(re[i]), F2(im[i]));
             let (a, b) = if TIMED {
@@ -591,7 +488,18 @@ impl Waves {
     /// Node `slot`'s `ζ`, `X`, `Y`, `N` (first order plus drift) from the phasors (the lanes'
     /// sums of [`Waves::sums`]).
     fn set_node(&mut self, slot: usize) {
-        let s = self.sums().map(F2::total);
+        let s = if let [(direction, _, _)] = self.groups[..] {
+            let n = self.re.len();
+            let (b, w) = Self::bin(direction, self.heading);
+            fn row(table: &[f64], b: usize, n: usize) -> [&[[f64; LANES]]; 10] {
+                std::array::from_fn(|j| lanes(&table[(b * 10 + j) * n..][..n]))
+            }
+            self.sums::<true>(row(&self.table, b, n), row(&self.slopes, b, n), w)
+        } else {
+            let l = std::array::from_fn(|j| lanes(&self.loads[j]));
+            self.sums::<false>(l, l, 0.0)
+        }
+        .map(F2::total);
         let drift = [s[4] * s[6] + s[5] * s[7], s[8] * s[10] + s[9] * s[11]];
         let values = [s[0], s[1] + drift[0], s[2] + drift[1], s[3]];
         for (q, v) in self.nodes.iter_mut().zip(values) {
@@ -599,34 +507,49 @@ impl Waves {
         }
     }
 
-    /// The running sums of [`Waves::node_values`] in lanes ([`F2`]), four per pass over the
-    /// components: `ζ, X, Y, N`, then per drift load `Re U, Im U, Re V, Im V`. Every array is
+    /// The running sums of the node's values in lanes ([`F2`]), with the loads per unit
+    /// amplitude `lo + w · slope` (`INTERPOLATE`) or `lo`, four per pass over the components: `ζ, X, Y, N`, then per drift load `Re U, Im U, Re V, Im V`. Every array is
     /// sliced to the same length first, so that the loops run without bounds checks; the lanes
     /// are returned unsummed, so that the compiler packs the two lanes of each sum together
     /// (summing them here makes it pack different sums' lanes, with shuffles).
     #[inline(never)]
-    fn sums(&self) -> [F2; 12] {
+    fn sums<const INTERPOLATE: bool>(
+        &self,
+        lo: [&[[f64; LANES]]; 10],
+        slope: [&[[f64; LANES]]; 10],
+        w: f64,
+    ) -> [F2; 12] {
         let (re, im) = (lanes(&self.re), lanes(&self.im));
         let n = re.len();
         let im = &im[..n];
-        let l: [&[[f64; LANES]]; 10] = std::array::from_fn(|j| &lanes(&self.loads[j])[..n]);
+        let lo: [&[[f64; LANES]]; 10] = std::array::from_fn(|j| &lo[j][..n]);
+        let slope: [&[[f64; LANES]]; 10] = std::array::from_fn(|j| &slope[j][..n]);
+        let w = F2::splat(w);
+        // Entry `j` of component lanes `i`: the table's between the two bins (as
+        // `l + w (h − l)`, the difference `h − l` tabulated), or the held loads.
+        let f = |j: usize, i: usize| {
+            let l = F2(lo[j][i]);
+            if INTERPOLATE {
+                l + w * F2(slope[j][i])
+            } else {
+                l
+            }
+        };
         let mut out = [F2::default(); 12];
         let (mut z, mut x, mut y, mut m) = (out[0], out[1], out[2], out[3]);
-        let f = |a: &[[f64; LANES]], i: usize| F2(a[i]);
         for i in 0..n {
             let (r, q) = (F2(re[i]), F2(im[i]));
             z += r;
-            x += f(l[0], i) * r - f(l[1], i) * q;
-            y += f(l[2], i) * r - f(l[3], i) * q;
-            m += f(l[4], i) * r - f(l[5], i) * q;
+            x += f(0, i) * r - f(1, i) * q;
+            y += f(2, i) * r - f(3, i) * q;
+            m += f(4, i) * r - f(5, i) * q;
         }
         out[..4].copy_from_slice(&[z, x, y, m]);
         for d in 0..2 {
-            let (c, sc) = (&l[6 + 2 * d][..n], &l[7 + 2 * d][..n]);
             let zero = F2::default();
             let (mut ur, mut ui, mut vr, mut vi) = (zero, zero, zero, zero);
             for i in 0..n {
-                let (r, q, c, sc) = (F2(re[i]), F2(im[i]), F2(c[i]), F2(sc[i]));
+                let (r, q, c, sc) = (F2(re[i]), F2(im[i]), f(6 + 2 * d, i), f(7 + 2 * d, i));
                 ur += sc * r;
                 ui += sc * q;
                 vr += c * r;

@@ -23,6 +23,8 @@ use crate::params::Violation;
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::Gust;
 use super::phasor::REANCHOR_STEPS;
+use super::wind_expansion::Expansion;
+pub use super::wind_expansion::{EXPANSION_REACH, WIND_REFRESH_STEPS};
 
 /// Air density `ρ_a` (kg/m³), as WORLD §7.
 pub const RHO_AIR: f64 = 1.224;
@@ -214,6 +216,17 @@ pub struct Wind {
     y_coefficient: f64,
     /// The last relative wind `(u_rw, v_rw)`, its angle, and the angles since `atan2`.
     angle: Option<(f64, f64, f64, usize)>,
+    /// The loads and their Jacobian at the last step's stage 0, which this step's stages
+    /// take, and at this step's, which the next step's will.
+    expansion: Option<Expansion>,
+    pending: Option<Expansion>,
+    /// The steps since the loads were last evaluated exactly.
+    since: usize,
+    /// The RK4 step's length, the last stage 0's time and body velocity `(u, v)`.
+    h: f64,
+    history: Option<(f64, [f64; 2])>,
+    /// The loads of the step's stages 1–3, evaluated at its stage 0 (see [`Wind::load`]).
+    staged: Option<[[f64; 3]; 3]>,
     /// `[V_rw, γ_rw, X, Y, N]` at the last stage 0.
     last: [f64; 5],
 }
@@ -238,6 +251,12 @@ impl Wind {
             direction: (c, s),
             gust: spec.gust_seed.map(|seed| Gust::new(spec.speed, seed)),
             angle: None,
+            expansion: None,
+            pending: None,
+            since: 0,
+            h: 0.0,
+            history: None,
+            staged: None,
             last: [0.0; 5],
         }
     }
@@ -299,6 +318,61 @@ impl Wind {
         [v_rel, gamma, x, y, n]
     }
 
+    /// `∂(X_w, Y_w, N_w)/∂(u_rw, v_rw)` at `(u, v)` (`γ = γ_rw`, `y = Y_w` there), from
+    /// [`Wind::loads_at`]'s form: with `s = u² + v²`, `d = s² − c u² v²` (`c = 2 δ (1 −
+    /// C_Dl/C_Dt)`), `f = s^{5/2}/d`, the loads are `X = −a_x u f`, `Y = −a_y v f` and
+    /// `N = k(θ) Y`, `θ = |γ| = atan2(|v|, u)`, `k = s_L − 0.18 (θ − π/2) L_oa`; and
+    /// `∂ ln f/∂u = u L_u`, `L_u = 5/s − 2 (2s − c v²)/d` (likewise `L_v` with `u²`),
+    /// `∂θ/∂u = −|v|/s`, `∂θ/∂v = sgn(v) u/s`.
+    fn jacobian(&self, u: f64, v: f64, gamma: f64, y: f64) -> [[f64; 2]; 3] {
+        let g = &self.geometry;
+        let s = u * u + v * v;
+        let [a_x, cross] = self.sides[usize::from(u < 0.0)];
+        let uv = u * v;
+        // Two divisions (the divider is shared with the stages' serial chain).
+        let inv_d = 1.0 / (s * s - cross * uv * uv);
+        let f = s * s * inv_d * s.sqrt();
+        let inv_s = 1.0 / s;
+        let l_u = 5.0 * inv_s - 2.0 * (2.0 * s - cross * v * v) * inv_d;
+        let l_v = 5.0 * inv_s - 2.0 * (2.0 * s - cross * u * u) * inv_d;
+        let a_y = self.y_coefficient;
+        let dx = [-a_x * f * (1.0 + u * u * l_u), -a_x * f * uv * l_v];
+        let dy = [-a_y * f * uv * l_u, -a_y * f * (1.0 + v * v * l_v)];
+        let k = g.s_l - 0.18 * (gamma.abs() - FRAC_PI_2) * g.l_oa;
+        let arm = 0.18 * g.l_oa * y * inv_s;
+        let dn = [k * dy[0] + arm * v.abs(), k * dy[1] - arm * v.signum() * u];
+        [dx, dy, dn]
+    }
+
+    /// The expansion about `at = (u, v, φ, V)` (`sin φ`, `cos φ` given) where the relative
+    /// wind's angle is `gamma` and the loads are `l` ([`Wind::loads_at`]); none in a calm.
+    #[inline(always)]
+    fn expansion_at(
+        &self,
+        at: [f64; 4],
+        sin_phi: f64,
+        cos_phi: f64,
+        gamma: f64,
+        l: [f64; 5],
+    ) -> Option<Expansion> {
+        let speed = at[3];
+        let (u_rw, v_rw) = self.relative(speed, at[0], at[1], sin_phi, cos_phi);
+        let (cb, sb) = self.direction;
+        let (wx, wy) = (cb * cos_phi + sb * sin_phi, -cb * sin_phi + sb * cos_phi);
+        (l[0] > 0.0 && speed > 0.0).then(|| Expansion {
+            at,
+            relative: (u_rw, v_rw),
+            gamma,
+            inv_s: 1.0 / (u_rw * u_rw + v_rw * v_rw),
+            d_phi: (-speed * wy, speed * wx),
+            d_speed: (-wx, -wy),
+            loads: [l[2], l[3], l[4]],
+            jacobian: self.jacobian(u_rw, v_rw, gamma, l[3]),
+            stern: u_rw < 0.0,
+            reach: EXPANSION_REACH * (u_rw.abs() + v_rw.abs()),
+        })
+    }
+
     /// `γ_rw = −atan2(v_rw, u_rw)`, from the last angle evaluated by the small angle between
     /// the two relative winds, `atan w`, `w = (u₀ v − v₀ u)/(u₀ u + v₀ v)`, by its series to
     /// `w⁷` when `|w| ≤ 1/32` (truncation `w⁹/9 ≤ 3·10⁻¹⁵`), for at most
@@ -341,29 +415,88 @@ impl ForceTerm for Wind {
             g.start(h);
         }
         self.angle = None;
+        self.expansion = None;
+        self.pending = None;
+        self.since = 0;
+        self.h = h;
+        self.history = None;
+        self.staged = None;
         self.last = [0.0; 5];
     }
 
+    /// Every stage of a step takes the first-order expansion about the last step's stage 0
+    /// (within [`EXPANSION_REACH`] and on the same side of `u_rw = 0`; else the loads
+    /// exactly). Stage 0 takes it at its own state, and evaluates, at once, stages 1–3's at
+    /// their states as predicted from the step's start: the heading `φ + c h r` and the
+    /// velocity `ν + c h (ν − ν₋₁)/h` (the last step's start `ν₋₁`; `c = ½, ½, 1`), off by at
+    /// most `c²h²/2 max|ṙ|` and `c(c + 1)/2 h² max|ν̈|`. Stage 0 also evaluates the loads
+    /// exactly, with their Jacobian, for its channels and the next step. So the stages'
+    /// serial chain carries none of the wind's work: the exact loads (a square root, two
+    /// divisions, the angle) are needed a step later, the stages' loads at the step's start.
+    /// A step that does not follow the last (a run's first) takes each stage's own state.
     #[inline(always)]
     fn load(&mut self, p: &StagePoint) -> [f64; 3] {
-        let gust = match &mut self.gust {
-            None => 0.0,
-            Some(g) if p.stage == 0 => g.at_step(p.t)[0],
-            Some(g) => g.values()[p.time_index()],
+        if p.stage != 0
+            && let Some(staged) = &self.staged
+        {
+            return staged[p.stage - 1];
+        }
+        let gusts = match &mut self.gust {
+            None => [0.0; 3],
+            Some(g) if p.stage == 0 => g.at_step(p.t),
+            Some(g) => g.values(),
         };
-        let (u_rw, v_rw) = self.relative(
-            self.speed + gust,
-            p.state.u,
-            p.state.v,
-            p.sin_phi,
-            p.cos_phi,
-        );
+        let speed = self.speed + gusts[p.time_index()];
+        let (u, v, phi) = (p.state.u, p.state.v, p.state.phi);
+        if p.stage == 0
+            && let Some(next) = self.pending.take()
+        {
+            self.expansion = Some(next);
+        }
+        let expanded = self.expansion.as_ref().and_then(|e| e.at(u, v, phi, speed));
+        if p.stage != 0
+            && let Some(loads) = expanded
+        {
+            return loads;
+        }
+        if p.stage == 0 {
+            let h = self.h;
+            let follows = self
+                .history
+                .filter(|(t, _)| (t + h - p.t).abs() <= 4.0 * f64::EPSILON * p.t.abs());
+            self.staged = match (&self.expansion, follows) {
+                (Some(e), Some((_, [u1, v1]))) => {
+                    let (du, dv, dphi) = (u - u1, v - v1, h * p.state.r);
+                    let at = |c: f64, time: usize| {
+                        let speed = self.speed + gusts[time];
+                        e.at(u + c * du, v + c * dv, phi + c * dphi, speed)
+                    };
+                    match (at(0.5, 1), at(1.0, 2)) {
+                        (Some(half), Some(end)) => Some([half, half, end]),
+                        _ => None,
+                    }
+                }
+                _ => None,
+            };
+            self.history = Some((p.t, [u, v]));
+            // Between the exact evaluations: the channels from the expansion too.
+            if self.since + 1 < WIND_REFRESH_STEPS
+                && let (Some(e), Some(loads)) = (&self.expansion, expanded)
+            {
+                self.since += 1;
+                self.last = e.channels(u, v, phi, speed, loads);
+                return loads;
+            }
+        }
+        let (u_rw, v_rw) = self.relative(speed, u, v, p.sin_phi, p.cos_phi);
         let gamma = self.gamma(u_rw, v_rw);
         let l = self.loads_at(u_rw, v_rw, gamma);
         if p.stage == 0 {
+            self.since = 0;
             self.last = l;
+            self.pending = self.expansion_at([u, v, phi, speed], p.sin_phi, p.cos_phi, gamma, l);
         }
-        [l[2], l[3], l[4]]
+        expanded.unwrap_or([l[2], l[3], l[4]])
     }
 
     fn record(&self, out: &mut [f64]) {
@@ -474,6 +607,101 @@ mod tests {
         let (s, c) = (0.4 - PI / 2.0).sin_cos();
         let port = wind.loads(10.0, 0.0, 0.0, s, c);
         assert!((port[1] - PI / 2.0).abs() < 1e-12 && port[3] > 0.0);
+    }
+
+    /// The expansion the stages take against the exact loads, for stage-0 states all round
+    /// the wind and stage changes of up to twice a step's: within
+    /// `½ H |Δw|² + |J| (½ V δφ² + |δφ δV|)` ([`Expansion`]), `H` the largest Hessian norm of
+    /// each load over the side's
+    /// angles by central differences on the unit circle (the loads are homogeneous of degree
+    /// 2, their Hessian of degree 0). The loads held without the Jacobian break the bound:
+    /// it is second order, not first.
+    #[test]
+    fn expansion_is_within_its_bound() {
+        let spec = WindSpec {
+            speed: 10.0,
+            direction: 0.4,
+            gust_seed: None,
+        };
+        let wind = Wind::new(&spec, osv());
+        let exact = |u: f64, v: f64| {
+            let l = wind.loads_at(u, v, -v.atan2(u));
+            [l[2], l[3], l[4]]
+        };
+        let e = 1e-4;
+        let mut hessian = [[0.0f64; 3]; 2];
+        for i in 0..7200 {
+            let a = -PI + TAU * (i as f64 + 0.5) / 7200.0;
+            let (u, v) = (a.cos(), a.sin());
+            if u.abs() < 2.0 * e {
+                continue;
+            }
+            let f = |du: f64, dv: f64| exact(u + du, v + dv);
+            let (c, up, um, vp, vm) = (f(0.0, 0.0), f(e, 0.0), f(-e, 0.0), f(0.0, e), f(0.0, -e));
+            let (pp, pm, mp, mm) = (f(e, e), f(e, -e), f(-e, e), f(-e, -e));
+            for k in 0..3 {
+                let uu = (up[k] - 2.0 * c[k] + um[k]) / (e * e);
+                let vv = (vp[k] - 2.0 * c[k] + vm[k]) / (e * e);
+                let uv = (pp[k] - pm[k] - mp[k] + mm[k]) / (4.0 * e * e);
+                let norm = (uu * uu + vv * vv + 2.0 * uv * uv).sqrt();
+                let side = &mut hessian[usize::from(u < 0.0)][k];
+                *side = side.max(norm);
+            }
+        }
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut draw = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut inside, mut held_broke) = (0, false);
+        for _ in 0..20_000 {
+            let phi = TAU * draw() - PI;
+            let (u, v, speed) = (4.0 * draw() - 1.0, draw() - 0.5, 2.0 + 13.0 * draw());
+            let (sin_phi, cos_phi) = phi.sin_cos();
+            let (u_rw, v_rw) = wind.relative(speed, u, v, sin_phi, cos_phi);
+            let gamma = -v_rw.atan2(u_rw);
+            let l = wind.loads_at(u_rw, v_rw, gamma);
+            let Some(x) = wind.expansion_at([u, v, phi, speed], sin_phi, cos_phi, gamma, l) else {
+                continue;
+            };
+            // Twice a 0.01-s step's change: accelerations to 1 m/s², a yaw rate to 0.1
+            // rad/s, a gust rate to 2 m/s².
+            let scale = draw();
+            let (du, dv) = (
+                0.02 * scale * (2.0 * draw() - 1.0),
+                0.02 * scale * (2.0 * draw() - 1.0),
+            );
+            let (d_phi, d_speed) = (
+                2e-3 * scale * (2.0 * draw() - 1.0),
+                0.04 * scale * (2.0 * draw() - 1.0),
+            );
+            let (u1, v1, phi1, speed1) = (u + du, v + dv, phi + d_phi, speed + d_speed);
+            let Some(got) = x.at(u1, v1, phi1, speed1) else {
+                continue;
+            };
+            inside += 1;
+            let (s1, c1) = phi1.sin_cos();
+            let w1 = wind.relative(speed1, u1, v1, s1, c1);
+            let want = exact(w1.0, w1.1);
+            let dist = (w1.0 - u_rw).hypot(w1.1 - v_rw);
+            let rotation = 0.5 * speed.max(speed1) * d_phi * d_phi + (d_phi * d_speed).abs();
+            for k in 0..3 {
+                let h = hessian[usize::from(x.stern)][k];
+                let j = x.jacobian[k][0].hypot(x.jacobian[k][1]);
+                let bound =
+                    0.5 * h * dist * dist * 1.01 + j * rotation + 1e-12 * want[k].abs().max(1.0);
+                let err = (got[k] - want[k]).abs();
+                assert!(
+                    err <= bound,
+                    "load {k}: {err} > {bound} at {u}, {v}, {phi}, {speed}"
+                );
+                held_broke |= (x.loads[k] - want[k]).abs() > bound;
+            }
+        }
+        assert!(inside > 15_000, "{inside}");
+        assert!(held_broke);
     }
 
     /// The chained angle against `atan2` for a relative wind turning slowly through every
