@@ -13,7 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 
 use super::phasor::{
-    F2, MAX_NODE_STEPS, REANCHOR_STEPS, chain_error_bound, node_steps, node_weights,
+    F2, MAX_NODE_STEPS, REANCHOR_STEPS, chain_error_bound, node_steps, step_lebesgue, step_weights,
 };
 
 /// The number of gust harmonics.
@@ -52,7 +52,7 @@ const LANES: usize = 2;
 /// rotated on to `t_j + Δ` (by the constant `e^{iωΔ}`, [`super::phasor`]; `sin_cos` afresh
 /// every [`REANCHOR_STEPS`] nodes or at a step that does not follow the last) and summed, and
 /// each of a step's three times takes the cubic through the nodes `t_j − 2Δ … t_j + Δ`
-/// ([`node_weights`]). Its error is at most [`Gust::node_error_bound`].
+/// ([`node_weights`](super::phasor::node_weights)). Its error is at most [`Gust::node_error_bound`].
 #[derive(Debug, Clone)]
 pub struct Gust {
     omega: Vec<f64>,
@@ -143,26 +143,16 @@ impl Gust {
             let (s, c) = (w * delta).sin_cos();
             (self.rot[0][i], self.rot[1][i]) = (c, s);
         }
-        for (step, w) in self.weights.iter_mut().enumerate() {
-            for (time, w) in w.iter_mut().enumerate() {
-                *w = node_weights((step as f64 + 0.5 * time as f64) / self.m as f64);
-            }
-        }
+        self.weights = step_weights(self.m);
         self.chain = None;
     }
 
     /// The bound on [`Gust::at_step`]'s error (m/s) after [`Gust::start`]: per harmonic, the
-    /// cubic's `(ω Δ)⁴/24` of its amplitude ([`node_weights`]) plus the nodes' chain rounding
+    /// cubic's `(ω Δ)⁴/24` of its amplitude ([`node_weights`](super::phasor::node_weights)) plus the nodes' chain rounding
     /// ([`chain_error_bound`]) times the largest Lebesgue sum of the step's weights.
     pub fn node_error_bound(&self) -> f64 {
         let delta = self.m as f64 * self.h;
-        let lebesgue = self
-            .weights
-            .iter()
-            .take(self.m)
-            .flatten()
-            .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
-            .fold(0.0, f64::max);
+        let lebesgue = step_lebesgue(&self.weights, self.m);
         let chain = chain_error_bound(REANCHOR_STEPS + 1, 0.0) + 64.0 * f64::EPSILON;
         self.omega
             .iter()

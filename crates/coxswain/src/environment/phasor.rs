@@ -87,6 +87,26 @@ pub fn node_weights(x: f64) -> [f64; 4] {
     ]
 }
 
+/// Each step's weights within a node interval of `m` steps: the cubic's ([`node_weights`]) at
+/// the step's three times `t`, `t + h/2`, `t + h`, that is at `(step + time/2) / m` of the
+/// interval (the steps beyond `m` unused).
+pub fn step_weights(m: usize) -> [[[f64; 4]; 3]; MAX_NODE_STEPS] {
+    std::array::from_fn(|step| {
+        std::array::from_fn(|time| node_weights((step as f64 + 0.5 * time as f64) / m as f64))
+    })
+}
+
+/// The largest `Σ |w_i|` of the first `m` steps' weights ([`step_weights`]): how much the
+/// nodes' own errors can grow at a stage.
+pub fn step_lebesgue(weights: &[[[f64; 4]; 3]; MAX_NODE_STEPS], m: usize) -> f64 {
+    weights
+        .iter()
+        .take(m)
+        .flatten()
+        .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
 /// `Σ |w_i|` of [`node_weights`] at `x`: how much the nodes' own errors can grow in the
 /// interpolant (at most 1.632, near `x = 0.55`; 1.625 at `x = 1/2`).
 pub fn node_lebesgue(x: f64) -> f64 {

@@ -3,6 +3,7 @@
 
 use super::phasor::{
     REANCHOR_STEPS, SMALL_ANGLE, chain_error_bound, fourth_derivative_bound, node_lebesgue,
+    step_lebesgue,
 };
 use super::rao::ComponentLoads;
 use super::spectrum::G;
@@ -49,14 +50,7 @@ impl Waves {
     /// differences of the rates, and twice the chain's rounding.
     pub fn stage_error_bound(&self, path: &PathBounds, fresh: bool) -> [f64; 2] {
         let delta = self.m as f64 * self.h;
-        let lebesgue = self
-            .weights
-            .iter()
-            .take(self.m)
-            .flatten()
-            .map(|w| w.iter().map(|v| v.abs()).sum::<f64>())
-            .fold(0.0, f64::max)
-            .max(node_lebesgue(0.0));
+        let lebesgue = step_lebesgue(&self.weights, self.m).max(node_lebesgue(0.0));
         let chain = node_chain_error_bound() + 64.0 * f64::EPSILON;
         let position = if fresh {
             2.0 * delta * delta * path.accel

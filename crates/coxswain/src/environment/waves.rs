@@ -25,7 +25,7 @@
 //! jump, or a step that does not follow the last), and one pass sums `ζ`, the three
 //! first-order loads and the two drift sums. Every RK4 stage between `t_j` and `t_j + Δ` (the
 //! step's own time offsets) takes the cubic through the nodes `t_j − 2Δ … t_j + Δ`
-//! ([`node_weights`]). The error per stage is bounded by [`Waves::stage_error_bound`]: the
+//! ([`node_weights`](super::phasor::node_weights)). The error per stage is bounded by [`Waves::stage_error_bound`]: the
 //! interpolation's `Δ⁴/24 · max|g⁗|` per component (its phase rate along the path,
 //! `ω + k |ṗ|`, to the fourth power, and the path's acceleration terms), plus the nodes' own
 //! position error times `k` and the interpolant's Lebesgue sum (at most 1.632): `5/12 Δ³
@@ -45,7 +45,7 @@ use crate::params::Violation;
 use super::force::{ForceTerm, LoadChannel, StagePoint};
 use super::gust::uniform;
 pub use super::phasor::node_steps;
-use super::phasor::{F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, node_weights};
+use super::phasor::{F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, step_weights};
 use super::rao::{ComponentLoads, HEADING_BINS, RaoSource, component_table};
 use super::spectrum::{G, Spectrum};
 pub use super::wave_bounds::{PathBounds, node_chain_error_bound};
@@ -682,11 +682,7 @@ impl ForceTerm for Waves {
             self.rot[0][i] = co;
             self.rot[1][i] = s;
         }
-        for (step, w) in self.weights.iter_mut().enumerate() {
-            for (time, w) in w.iter_mut().enumerate() {
-                *w = node_weights((step as f64 + 0.5 * time as f64) / self.m as f64);
-            }
-        }
+        self.weights = step_weights(self.m);
         self.chain = None;
         self.heading = f64::NAN;
         self.last = [0.0; 4];
