@@ -12,6 +12,14 @@ pub fn rk4_distinct_times(t: f64, h: f64) -> [f64; 3] {
     [t, t + 0.5 * h, t + h]
 }
 
+/// Whether a step starting at `t` follows, to rounding, the one expected to start at
+/// `expected` (the last step's end): what the evaluators that share work between steps
+/// (the disturbance's sines, the gusts' and waves' phasors, the wind's history) chain on.
+#[inline(always)]
+pub fn follows(t: f64, expected: f64) -> bool {
+    (t - expected).abs() <= 4.0 * f64::EPSILON * t.abs()
+}
+
 /// Which of [`rk4_distinct_times`] each of the four RK4 stages uses.
 pub const RK4_STAGE_TIME: [usize; 4] = [0, 1, 1, 2];
 

@@ -12,6 +12,8 @@ use std::f64::consts::TAU;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 
+use crate::integrate::follows;
+
 use super::phasor::{
     F2, MAX_NODE_STEPS, REANCHOR_STEPS, chain_error_bound, node_steps, step_lebesgue, step_weights,
 };
@@ -166,15 +168,13 @@ impl Gust {
     /// due, else the nodes afresh by `sin_cos`.
     #[inline(always)]
     pub fn at_step(&mut self, t: f64) -> [f64; 3] {
-        let step = match self.chain {
-            Some((next, step, _))
-                if step + 1 < self.m && (t - next).abs() <= 4.0 * f64::EPSILON * t.abs() =>
-            {
-                step + 1
+        let (step, passes) = match self.chain {
+            Some((next, step, passes)) if step + 1 < self.m && follows(t, next) => {
+                (step + 1, passes)
             }
-            _ => self.node(t),
+            _ => (0, self.node(t)),
         };
-        self.chain = self.chain.map(|(_, _, passes)| (t + self.h, step, passes));
+        self.chain = Some((t + self.h, step, passes));
         let w = &self.weights[step];
         let n = &self.nodes;
         let v = w.map(|w| (w[0] * n[0] + w[1] * n[1]) + (w[2] * n[2] + w[3] * n[3]));
@@ -183,12 +183,12 @@ impl Gust {
     }
 
     /// The step from `t` at a node (the next node ahead) or off the chain (the nodes afresh);
-    /// the step's place, 0.
+    /// the node advances since the phasors were evaluated afresh.
     #[inline(never)]
     fn node(&mut self, t: f64) -> usize {
         let delta = self.m as f64 * self.h;
         match self.chain {
-            Some((next, _, passes)) if (t - next).abs() <= 4.0 * f64::EPSILON * t.abs() => {
+            Some((next, _, passes)) if follows(t, next) => {
                 let passes = if passes < REANCHOR_STEPS {
                     self.advance();
                     passes + 1
@@ -198,17 +198,16 @@ impl Gust {
                 };
                 self.nodes.copy_within(1.., 0);
                 self.nodes[3] = self.sum();
-                self.chain = Some((t, 0, passes));
+                passes
             }
             _ => {
                 for (slot, i) in [-2.0, -1.0, 0.0, 1.0].into_iter().enumerate() {
                     self.anchor(t + i * delta);
                     self.nodes[slot] = self.sum();
                 }
-                self.chain = Some((t, 0, 0));
+                0
             }
         }
-        0
     }
 
     /// The phasors afresh at `t` by `sin_cos`.

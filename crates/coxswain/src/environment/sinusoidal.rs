@@ -3,7 +3,7 @@
 //! Both live in the plant: a controller never sees them. The paper's two cases are instances of
 //! [`SinusoidalEnvironment`]: quadratic uncertain drag and sums of sinusoids plus a bias.
 
-use crate::integrate::rk4_distinct_times;
+use crate::integrate::{follows, rk4_distinct_times};
 use crate::params::Violation;
 use crate::vessel::VesselSpec;
 
@@ -417,9 +417,7 @@ impl StageDisturbances<SinusoidalEnvironment> for SinusoidalStages {
     fn at_step(&mut self, _: &SinusoidalEnvironment, t: f64) -> [[f64; 3]; 3] {
         // Chain on from the last step, or evaluate afresh.
         let chained = match self.chain {
-            Some((end, n))
-                if n < REANCHOR_PERIOD && (t - end).abs() <= 4.0 * f64::EPSILON * t.abs() =>
-            {
+            Some((end, n)) if n < REANCHOR_PERIOD && follows(t, end) => {
                 self.chain = Some((t + self.h, n + 1));
                 true
             }

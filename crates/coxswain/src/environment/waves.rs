@@ -25,21 +25,23 @@
 //! jump, or a step that does not follow the last), and one pass sums `ζ`, the three
 //! first-order loads and the two drift sums. Every RK4 stage between `t_j` and `t_j + Δ` (the
 //! step's own time offsets) takes the cubic through the nodes `t_j − 2Δ … t_j + Δ`
-//! ([`node_weights`](super::phasor::node_weights)). The error per stage is bounded by [`Waves::stage_error_bound`]: the
-//! interpolation's `Δ⁴/24 · max|g⁗|` per component (its phase rate along the path,
+//! ([`node_weights`](super::phasor::node_weights)). The error per stage is bounded by
+//! [`Waves::stage_error_bound`]: the interpolation's `Δ⁴/24 · max|g⁗|` per component (its phase rate along the path,
 //! `ω + k |ṗ|`, to the fourth power, and the path's acceleration terms), plus the nodes' own
 //! position error times `k` and the interpolant's Lebesgue sum (at most 1.632): `5/12 Δ³
 //! max|p⃛|` for the prediction, `2 Δ² max|p̈|` in the first four intervals after a fresh start
 //! (whose nodes are extrapolated linearly from its state, up to two intervals back). The RAOs
-//! of long-crested waves are interpolated in the table within the node's pass itself, at the
-//! node's heading; those of short-crested waves (a bin per direction) are interpolated again
-//! at a node when the heading has moved more than [`HEADING_TOLERANCE`] since they last were.
+//! are taken at the heading of the node where it last had moved more than
+//! [`HEADING_TOLERANCE`]: for long-crested waves (one bin and weight for every component)
+//! interpolated in the table within the node's pass itself, for short-crested waves (a bin
+//! per direction) interpolated again then into held arrays.
 
 use std::f64::consts::{PI, TAU};
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 
+use crate::integrate::follows;
 use crate::params::Violation;
 
 use super::force::{ForceTerm, LoadChannel, StagePoint};
@@ -50,8 +52,7 @@ use super::rao::{ComponentLoads, HEADING_BINS, RaoSource, component_table};
 use super::spectrum::{G, Spectrum};
 pub use super::wave_bounds::{PathBounds, node_chain_error_bound};
 
-/// How far the heading may move (rad) before the RAOs of short-crested waves are interpolated
-/// again (long-crested waves interpolate them at every node).
+/// How far the heading may move (rad) before the RAOs are taken at the heading again.
 pub const HEADING_TOLERANCE: f64 = 1e-3;
 
 /// The `[waves]` of a scenario.
@@ -410,10 +411,9 @@ impl Waves {
         (first, drift)
     }
 
-    /// The RAOs at the heading `psi`: one bin and weight per direction (in lanes over every
-    /// component, padding included, for long-crested waves).
-    /// Long-crested waves interpolate the table in the node's pass itself, at every node's
-    /// heading ([`Waves::sums`]): only the heading is kept.
+    /// The RAOs at the heading `psi`: kept as the heading for long-crested waves (whose node
+    /// pass interpolates the table itself, [`Waves::set_node`]); for short-crested waves one
+    /// bin and weight per direction, interpolated into the held arrays.
     #[inline(never)]
     fn refresh_loads(&mut self, psi: f64) {
         let n = self.re.len();
@@ -508,7 +508,8 @@ impl Waves {
     }
 
     /// The running sums of the node's values in lanes ([`F2`]), with the loads per unit
-    /// amplitude `lo + w · slope` (`INTERPOLATE`) or `lo`, four per pass over the components: `ζ, X, Y, N`, then per drift load `Re U, Im U, Re V, Im V`. Every array is
+    /// amplitude `lo + w · slope` (`INTERPOLATE`) or `lo`, four per pass over the components:
+    /// `ζ, X, Y, N`, then per drift load `Re U, Im U, Re V, Im V`. Every array is
     /// sliced to the same length first, so that the loops run without bounds checks; the lanes
     /// are returned unsummed, so that the compiler packs the two lanes of each sum together
     /// (summing them here makes it pack different sums' lanes, with shuffles).
@@ -585,7 +586,7 @@ impl Waves {
     fn begin(&mut self, p: &StagePoint) {
         if let Some(chain) = &mut self.chain
             && chain.step + 1 < self.m
-            && (p.t - chain.next).abs() <= 4.0 * f64::EPSILON * p.t.abs()
+            && follows(p.t, chain.next)
         {
             chain.next = p.t + self.h;
             chain.step += 1;
@@ -594,8 +595,7 @@ impl Waves {
         self.node(p);
     }
 
-    /// A step's stage 0 at a node, or off the chain: a node evaluated when one is due, or the
-    /// nodes afresh.
+    /// A step's stage 0 at a node, or off the chain: the node evaluated, or the nodes afresh.
     #[inline(never)]
     fn node(&mut self, p: &StagePoint) {
         let s = &p.state;
@@ -604,20 +604,11 @@ impl Waves {
             s.u * p.cos_phi - s.v * p.sin_phi,
             s.u * p.sin_phi + s.v * p.cos_phi,
         );
-        let Some(chain) = self
-            .chain
-            .filter(|c| (t - c.next).abs() <= 4.0 * f64::EPSILON * t.abs())
-        else {
+        // Between nodes, [`Waves::begin`] has followed the chain: here the step is at a node
+        // or off the chain.
+        let Some(chain) = self.chain.filter(|c| follows(t, c.next)) else {
             return self.restart(t, pos, v, s.phi);
         };
-        if chain.step + 1 < self.m {
-            self.chain = Some(Chain {
-                next: t + self.h,
-                step: chain.step + 1,
-                ..chain
-            });
-            return;
-        }
         // A node: its prediction against the state (beyond the tolerance, the node again at
         // the state's own position; a jump, afresh), then the next node ahead.
         let (ex, ey) = (pos.0 - chain.at.0, pos.1 - chain.at.1);

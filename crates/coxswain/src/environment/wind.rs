@@ -18,6 +18,7 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
+use crate::integrate::follows;
 use crate::params::Violation;
 
 use super::force::{ForceTerm, LoadChannel, StagePoint};
@@ -329,7 +330,7 @@ impl Wind {
         let s = u * u + v * v;
         let [a_x, cross] = self.sides[usize::from(u < 0.0)];
         let uv = u * v;
-        // Two divisions (the divider is shared with the stages' serial chain).
+        // Two divisions.
         let inv_d = 1.0 / (s * s - cross * uv * uv);
         let f = s * s * inv_d * s.sqrt();
         let inv_s = 1.0 / s;
@@ -345,18 +346,19 @@ impl Wind {
     }
 
     /// The expansion about `at = (u, v, φ, V)` (`sin φ`, `cos φ` given) where the relative
-    /// wind's angle is `gamma` and the loads are `l` ([`Wind::loads_at`]); none in a calm.
+    /// wind is `(u_rw, v_rw)` ([`Wind::relative`]), its angle `gamma` and the loads `l`
+    /// ([`Wind::loads_at`]); none in a calm.
     #[inline(always)]
     fn expansion_at(
         &self,
         at: [f64; 4],
         sin_phi: f64,
         cos_phi: f64,
+        (u_rw, v_rw): (f64, f64),
         gamma: f64,
         l: [f64; 5],
     ) -> Option<Expansion> {
         let speed = at[3];
-        let (u_rw, v_rw) = self.relative(speed, at[0], at[1], sin_phi, cos_phi);
         let (cb, sb) = self.direction;
         let (wx, wy) = (cb * cos_phi + sb * sin_phi, -cb * sin_phi + sb * cos_phi);
         (l[0] > 0.0 && speed > 0.0).then(|| Expansion {
@@ -461,9 +463,7 @@ impl ForceTerm for Wind {
         }
         if p.stage == 0 {
             let h = self.h;
-            let follows = self
-                .history
-                .filter(|(t, _)| (t + h - p.t).abs() <= 4.0 * f64::EPSILON * p.t.abs());
+            let follows = self.history.filter(|&(t, _)| follows(p.t, t + h));
             self.staged = match (&self.expansion, follows) {
                 (Some(e), Some((_, [u1, v1]))) => {
                     let (du, dv, dphi) = (u - u1, v - v1, h * p.state.r);
@@ -494,7 +494,8 @@ impl ForceTerm for Wind {
         if p.stage == 0 {
             self.since = 0;
             self.last = l;
-            self.pending = self.expansion_at([u, v, phi, speed], p.sin_phi, p.cos_phi, gamma, l);
+            let (at, relative) = ([u, v, phi, speed], (u_rw, v_rw));
+            self.pending = self.expansion_at(at, p.sin_phi, p.cos_phi, relative, gamma, l);
         }
         expanded.unwrap_or([l[2], l[3], l[4]])
     }
@@ -663,7 +664,8 @@ mod tests {
             let (u_rw, v_rw) = wind.relative(speed, u, v, sin_phi, cos_phi);
             let gamma = -v_rw.atan2(u_rw);
             let l = wind.loads_at(u_rw, v_rw, gamma);
-            let Some(x) = wind.expansion_at([u, v, phi, speed], sin_phi, cos_phi, gamma, l) else {
+            let at = [u, v, phi, speed];
+            let Some(x) = wind.expansion_at(at, sin_phi, cos_phi, (u_rw, v_rw), gamma, l) else {
                 continue;
             };
             // Twice a 0.01-s step's change: accelerations to 1 m/s², a yaw rate to 0.1
