@@ -28,6 +28,7 @@ use crate::progress::Progress;
 use crate::rundir::{claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::controllers::BuiltController;
+use crate::scenario::controllers::with_controller;
 use crate::scenario::{self, CheckedScenario};
 use crate::trace::{Trace, TraceCollector};
 use crate::{say, signals, warn_line};
@@ -363,14 +364,14 @@ fn run_one(
     let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
     let collector = TraceCollector::new(&mut trace, schema);
     let name = p.custom.then_some(p.label.as_str());
-    let outcome = run_to_dir_with(
+    let outcome = with_controller!(&mut p.controller, |c| run_to_dir_with(
         &p.scenario,
-        &mut p.controller,
+        c,
         name,
         &dir,
         options.log_every,
         (collector, progress.steps()),
-    )?;
+    ))?;
     if let Some(a) = &p.scenario.actuator {
         trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
     }

@@ -146,6 +146,7 @@ pub struct Tick<'a> {
 }
 
 impl StepObserver for Tick<'_> {
+    #[inline]
     fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
         self.pending += 1;
         if self.pending == 1000 {

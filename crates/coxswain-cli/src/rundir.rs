@@ -13,6 +13,7 @@ use crate::failure::Failure;
 use crate::lock::OutLock;
 use crate::output::{open_csv, summary_json, to_pretty, write_atomic_unsynced};
 use crate::runner::{self, RunOutcome};
+use crate::scenario::controllers::with_controller;
 use crate::scenario::{self, CheckedScenario, controllers};
 use crate::{say, warn_line};
 
@@ -102,6 +103,7 @@ struct Counted<O> {
 }
 
 impl<O: coxswain::sim::StepObserver> coxswain::sim::StepObserver for Counted<O> {
+    #[inline]
     fn observe(&mut self, record: &coxswain::sim::StepRecord<'_>) -> ControlFlow<()> {
         self.rows += 1;
         self.inner.observe(record)
@@ -189,7 +191,9 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
         .params()
         .build(scenario.sim_config().step)
         .map_err(Failure::input)?;
-    run_to_dir_with(scenario, &mut controller, None, out, log_every, extra)
+    with_controller!(&mut controller, |c| run_to_dir_with(
+        scenario, c, None, out, log_every, extra
+    ))
 }
 
 /// [`run_to_dir`] with `controller` instead of the scenario's own: the CSV's columns are the

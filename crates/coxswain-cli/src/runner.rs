@@ -11,6 +11,7 @@ use coxswain::vessel::VesselState;
 
 use crate::assemble::{self, SetupError};
 use crate::scenario::CheckedScenario;
+use crate::scenario::controllers::with_controller;
 
 /// The largest value a watched controller channel took, and its first warning.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,6 +97,7 @@ struct Watching<'a, O> {
 }
 
 impl<O: StepObserver> StepObserver for Watching<'_, O> {
+    #[inline(always)]
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         if crate::signals::stop_requested() {
             return ControlFlow::Break(());
@@ -131,7 +133,7 @@ pub fn execute<O: StepObserver>(
     observer: O,
 ) -> Result<RunOutcome, SetupError> {
     let mut controller = assemble::controller(scenario)?;
-    execute_with(scenario, &mut controller, observer)
+    with_controller!(&mut controller, |c| execute_with(scenario, c, observer))
 }
 
 /// Runs `scenario` (plant, reference, task, timing, metrics) with `controller` instead of the

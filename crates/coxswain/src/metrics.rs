@@ -295,6 +295,7 @@ pub struct Trapezoid {
 
 impl Trapezoid {
     /// Adds the sample `value` at time `t` (times increasing).
+    #[inline]
     pub fn add(&mut self, t: f64, value: f64) {
         if let Some((t0, v0)) = self.previous {
             self.integral += 0.5 * (t - t0) * (v0 + value);
@@ -361,6 +362,7 @@ struct Settling {
 }
 
 impl Settling {
+    #[inline]
     fn add(&mut self, t: f64, value: f64) {
         if value.abs() > self.band {
             self.candidate = None;
@@ -417,7 +419,9 @@ impl MetricsAccumulator {
         }
     }
 
-    /// Adds one step.
+    /// Adds one step. (Inlined always: a simulation's loop calls it at every step, and a call
+    /// out of the loop costs the step more than the work, which is a few dozen operations.)
+    #[inline(always)]
     pub fn add(&mut self, record: &StepRecord<'_>) {
         let t = record.t;
         let (z, th) = (record.tracking.z_e, record.tracking.theta_e);

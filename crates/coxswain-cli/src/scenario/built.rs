@@ -38,6 +38,28 @@ impl BuiltController {
     }
 }
 
+/// Evaluates `$body` with `$c` bound to the controller that `$built` (a `&mut`
+/// [`BuiltController`]) holds, as its own type: `&mut FtOrdcl` or `&mut dyn Controller`.
+/// A simulation of the [`BuiltController`] itself inlines FT-ORDCL's step too, but its loop
+/// then also holds the other variant's call, and its step measured some 10 % slower (425
+/// against 382 ns per step on the fastest 500-step stretch of `coxswain run`'s Case 1) than
+/// a loop made for FT-ORDCL alone, which this gives `run`, `sweep`, `tune` and `compare`.
+macro_rules! with_controller {
+    ($built:expr, |$c:ident| $body:expr) => {
+        match $built {
+            $crate::scenario::controllers::BuiltController::FtOrdcl($c) => {
+                let $c = &mut **$c;
+                $body
+            }
+            $crate::scenario::controllers::BuiltController::Other($c) => {
+                let $c = &mut **$c;
+                $body
+            }
+        }
+    };
+}
+pub(crate) use with_controller;
+
 impl From<Box<dyn Controller + Send>> for BuiltController {
     fn from(controller: Box<dyn Controller + Send>) -> Self {
         Self::Other(controller)

@@ -21,6 +21,7 @@ use coxswain::control::{
 use toml::Table;
 
 pub use super::built::BuiltController;
+pub(crate) use super::built::with_controller;
 
 use super::erased::{DynKeys, KeyDoc, Typed};
 use super::table_reader::Reader;

@@ -51,12 +51,14 @@ pub trait StepObserver {
 }
 
 impl<O: StepObserver + ?Sized> StepObserver for &mut O {
+    #[inline(always)]
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         (**self).observe(record)
     }
 }
 
 impl<A: StepObserver, B: StepObserver> StepObserver for (A, B) {
+    #[inline(always)]
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         self.0.observe(record)?;
         self.1.observe(record)
@@ -64,6 +66,7 @@ impl<A: StepObserver, B: StepObserver> StepObserver for (A, B) {
 }
 
 impl<A: StepObserver, B: StepObserver, C: StepObserver> StepObserver for (A, B, C) {
+    #[inline(always)]
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         self.0.observe(record)?;
         self.1.observe(record)?;
@@ -76,6 +79,7 @@ impl<A: StepObserver, B: StepObserver, C: StepObserver> StepObserver for (A, B, 
 pub struct Discard;
 
 impl StepObserver for Discard {
+    #[inline(always)]
     fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
         ControlFlow::Continue(())
     }
@@ -91,6 +95,7 @@ pub struct Decimate<O> {
 }
 
 impl<O: StepObserver> StepObserver for Decimate<O> {
+    #[inline(always)]
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
         if record.k.is_multiple_of(self.every.max(1)) {
             self.inner.observe(record)

@@ -438,7 +438,11 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         &mut self,
         observer: &mut O,
     ) -> Result<std::ops::ControlFlow<()>, SimError> {
-        self.advance(None, |r| observer.observe(r))
+        self.advance(
+            None,
+            #[inline(always)]
+            |r| observer.observe(r),
+        )
     }
 
     #[allow(clippy::result_large_err)]
