@@ -15,46 +15,12 @@
 
 #![allow(missing_docs)]
 
-use std::ops::ControlFlow;
-use std::time::Instant;
-
 use coxswain::control::ftordcl::{FtOrdcl, FtOrdclParams, Scheme};
-use coxswain::sim::{StepObserver, StepRecord};
 use coxswain_cli::{assemble, reproduce, runner, scenario};
 
-const STRETCH: usize = 500;
-
-/// Times every stretch of [`STRETCH`] steps after the window has filled; keeps the fastest.
-struct Stretches {
-    k: usize,
-    last: Instant,
-    best: f64,
-}
-
-impl Stretches {
-    fn new() -> Self {
-        Self {
-            k: 0,
-            last: Instant::now(),
-            best: f64::INFINITY,
-        }
-    }
-}
-
-impl StepObserver for Stretches {
-    fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
-        self.k += 1;
-        if self.k.is_multiple_of(STRETCH) {
-            let now = Instant::now();
-            if self.k > 2_000 {
-                let per_step = (now - self.last).as_secs_f64() * 1e9 / STRETCH as f64;
-                self.best = self.best.min(per_step);
-            }
-            self.last = now;
-        }
-        ControlFlow::Continue(())
-    }
-}
+#[path = "../../coxswain/benches/common/stretch.rs"]
+mod stretch;
+use stretch::{STRETCH, Stretches};
 
 fn main() {
     // `cargo bench` passes `--bench`; a number among the arguments is the run count.

@@ -19,37 +19,14 @@
 
 #![allow(missing_docs)]
 
-use std::ops::ControlFlow;
-use std::time::Instant;
-
 use coxswain::PAPER_INITIAL_STATE;
 use coxswain::control::Controller;
 use coxswain::prelude::*;
-use coxswain::sim::{Simulation, StepObserver, StepRecord};
+use coxswain::sim::Simulation;
 
-const STRETCH: usize = 500;
-
-/// Times every stretch of [`STRETCH`] steps after the window has filled; keeps the fastest.
-struct Stretches {
-    k: usize,
-    last: Instant,
-    best: f64,
-}
-
-impl StepObserver for Stretches {
-    fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
-        self.k += 1;
-        if self.k.is_multiple_of(STRETCH) {
-            let now = Instant::now();
-            if self.k > 2_000 {
-                let per_step = (now - self.last).as_secs_f64() * 1e9 / STRETCH as f64;
-                self.best = self.best.min(per_step);
-            }
-            self.last = now;
-        }
-        ControlFlow::Continue(())
-    }
-}
+#[path = "common/stretch.rs"]
+mod stretch;
+use stretch::{STRETCH, Stretches};
 
 /// How a run is made.
 #[derive(Clone, Copy)]
@@ -71,11 +48,7 @@ fn one_run(mode: Mode) -> f64 {
     );
     let controller = FtOrdcl::from_params(FtOrdclParams::reference(Scheme::FtOrdcl), 0.01)
         .expect("valid parameters");
-    let mut timer = Stretches {
-        k: 0,
-        last: Instant::now(),
-        best: f64::INFINITY,
-    };
+    let mut timer = Stretches::new();
     let config = SimConfig::new(300.0, 0.01);
     let end = match mode {
         Mode::Owned => Simulation::new(
