@@ -512,6 +512,9 @@ impl ForceTerm for Wind {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::environment::gust::uniform;
+    use rand_chacha::ChaCha8Rng;
+    use rand_chacha::rand_core::SeedableRng;
     use std::f64::consts::PI;
 
     fn osv() -> WindGeometry {
@@ -613,10 +616,9 @@ mod tests {
     /// The expansion the stages take against the exact loads, for stage-0 states all round
     /// the wind and stage changes of up to twice a step's: within
     /// `½ H |Δw|² + |J| (½ V δφ² + |δφ δV|)` ([`Expansion`]), `H` the largest Hessian norm of
-    /// each load over the side's
-    /// angles by central differences on the unit circle (the loads are homogeneous of degree
-    /// 2, their Hessian of degree 0). The loads held without the Jacobian break the bound:
-    /// it is second order, not first.
+    /// each load over the side's angles by central differences on the unit circle (the loads
+    /// are homogeneous of degree 2, their Hessian of degree 0). The loads held without the
+    /// Jacobian break the bound: it is second order, not first.
     #[test]
     fn expansion_is_within_its_bound() {
         let spec = WindSpec {
@@ -649,13 +651,8 @@ mod tests {
                 *side = side.max(norm);
             }
         }
-        let mut rng = 0x2545_f491_4f6c_dd1du64;
-        let mut draw = || {
-            rng ^= rng << 13;
-            rng ^= rng >> 7;
-            rng ^= rng << 17;
-            (rng >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut draw = || uniform(&mut rng);
         let (mut inside, mut held_broke) = (0, false);
         for _ in 0..20_000 {
             let phi = TAU * draw() - PI;
