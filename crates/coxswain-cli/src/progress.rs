@@ -146,7 +146,6 @@ pub struct Tick<'a> {
 }
 
 impl StepObserver for Tick<'_> {
-    #[inline]
     fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
         self.pending += 1;
         if self.pending == 1000 {

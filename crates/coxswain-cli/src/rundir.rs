@@ -103,7 +103,6 @@ struct Counted<O> {
 }
 
 impl<O: coxswain::sim::StepObserver> coxswain::sim::StepObserver for Counted<O> {
-    #[inline]
     fn observe(&mut self, record: &coxswain::sim::StepRecord<'_>) -> ControlFlow<()> {
         self.rows += 1;
         self.inner.observe(record)

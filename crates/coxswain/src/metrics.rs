@@ -295,7 +295,6 @@ pub struct Trapezoid {
 
 impl Trapezoid {
     /// Adds the sample `value` at time `t` (times increasing).
-    #[inline]
     pub fn add(&mut self, t: f64, value: f64) {
         if let Some((t0, v0)) = self.previous {
             self.integral += 0.5 * (t - t0) * (v0 + value);
@@ -362,7 +361,6 @@ struct Settling {
 }
 
 impl Settling {
-    #[inline]
     fn add(&mut self, t: f64, value: f64) {
         if value.abs() > self.band {
             self.candidate = None;
