@@ -27,6 +27,7 @@ fn no_vessel() -> VesselSpec {
         mass: [[0.0; 3]; 3],
         linear_damping: [[0.0; 3]; 3],
         nonlinear: NonlinearDamping::default(),
+        crossflow: None,
     }
 }
 
@@ -91,10 +92,14 @@ impl VesselConfig {
     }
 
     /// Sets `vessel.model`: the data become the model's (an unknown name is kept, for the
-    /// rules to report).
+    /// rules to report); a `[crossflow]` table already read is the hull's and stays.
     pub fn set_model(&mut self, name: String) {
         if let Some(m) = MODELS.iter().find(|m| m.name == name) {
-            self.spec = (m.spec)();
+            let crossflow = self.spec.crossflow;
+            self.spec = VesselSpec {
+                crossflow,
+                ..(m.spec)()
+            };
         }
         self.model = name;
         self.mark("model");
@@ -216,7 +221,13 @@ impl VesselConfig {
         if self.rows != [3, 3] || !keys_ok {
             return out;
         }
-        for v in self.spec.violations() {
+        // The cross-flow table's rules are its own (`Scenario::crossflow_violations`).
+        for v in self
+            .spec
+            .violations()
+            .into_iter()
+            .filter(|v| !v.field.starts_with("crossflow."))
+        {
             // `m32`, `d12`, … are entries; `mass` is M's definiteness.
             let (matrix, entry) = match v.field.as_bytes() {
                 [b'm', i, j] if i.is_ascii_digit() && j.is_ascii_digit() => (Some(0), true),

@@ -67,7 +67,10 @@ pub const DEFAULT_INITIAL_VARIANCE: [f64; MAX_STATES] =
 /// The filter's data, unchecked: [`EkfSpec::check`] makes the [`Ekf`] that runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EkfSpec {
-    /// The nominal vessel (the scenario's `M`, `D_L` and nonlinear damping).
+    /// The nominal vessel (the scenario's `M`, `D_L` and nonlinear damping). The process model
+    /// is this vessel as given, a cross-flow drag (BOATS §1.2) included if it has one; the
+    /// command line gives it the plant's vessel without its cross-flow drag, which, like
+    /// SPEC §2's `f(ν)`, stays the plant's (docs/world.md, "Hull cross-flow drag").
     pub vessel: VesselSpec,
     /// Which of the sensor's channels `(x, y, φ, u, v, r)` the filter corrects with.
     pub measured: [bool; 6],

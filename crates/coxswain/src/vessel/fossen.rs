@@ -1,5 +1,6 @@
 //! Fossen-form vessel data (WORLD §1): `M ν̇ + C(ν) ν + D(ν) ν = τ + τ_e + f(ν)`.
 
+use super::crossflow::{CrossFlow, CrossFlowSpec};
 use super::state::{VesselParams, VesselState};
 use crate::params::Violation;
 
@@ -59,7 +60,8 @@ impl NonlinearDamping {
 }
 
 /// A vessel's data in Fossen's form, before it is checked: the inertia `M` (rigid body plus
-/// added mass), the linear damping `D_L` and the nonlinear damping coefficients.
+/// added mass), the linear damping `D_L`, the nonlinear damping coefficients and, optionally,
+/// the hull's cross-flow drag (BOATS §1.2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VesselSpec {
     /// `M`: symmetric, positive definite (kg, kg·m, kg·m²).
@@ -68,6 +70,9 @@ pub struct VesselSpec {
     pub linear_damping: [[f64; 3]; 3],
     /// The nonlinear part of `D(ν)`.
     pub nonlinear: NonlinearDamping,
+    /// The hull's strip-theory cross-flow drag `τ_cf(ν)` (BOATS §1.2), a force beside
+    /// `−D(ν)ν` in [`Vessel::internal_forces`]; `None` (every named vessel): no such term.
+    pub crossflow: Option<CrossFlowSpec>,
 }
 
 impl VesselSpec {
@@ -116,6 +121,7 @@ impl VesselSpec {
                 n_abs_v_r: 0.080,
                 n_abs_r_r: -0.750,
             },
+            crossflow: None,
         }
     }
 
@@ -125,11 +131,30 @@ impl VesselSpec {
             mass: [[p.m11, 0.0, 0.0], [0.0, p.m22, 0.0], [0.0, 0.0, p.m33]],
             linear_damping: [[p.d11, 0.0, 0.0], [0.0, p.d22, 0.0], [0.0, 0.0, p.d33]],
             nonlinear: NonlinearDamping::default(),
+            crossflow: None,
         }
     }
 
-    /// Every rule the data breaks: all entries finite, `M` symmetric and positive definite.
+    /// The same data with the hull's cross-flow drag `crossflow` (BOATS §1.2).
+    pub fn with_crossflow(self, crossflow: CrossFlowSpec) -> Self {
+        Self {
+            crossflow: Some(crossflow),
+            ..self
+        }
+    }
+
+    /// Every rule the data breaks: all entries finite, `M` symmetric and positive definite,
+    /// and the cross-flow drag's dimensions finite and positive (named `crossflow.L` …).
     pub fn violations(&self) -> Vec<Violation> {
+        let mut out = self.matrix_violations();
+        if let Some(cf) = &self.crossflow {
+            out.extend(cf.violations());
+        }
+        out
+    }
+
+    /// The rules of `M`, `D_L` and the nonlinear coefficients.
+    fn matrix_violations(&self) -> Vec<Violation> {
         let mut out = Vec::new();
         for (i, row) in self.mass.iter().enumerate() {
             for (j, &m) in row.iter().enumerate() {
@@ -194,10 +219,18 @@ impl VesselSpec {
         let diagonal_mass = m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0;
         let off_diagonal_damping = (0..3).any(|i| (0..3).any(|j| i != j && l[i][j] != 0.0));
         let inverse = (!diagonal_mass).then(|| inverse3(m));
+        let crossflow = self
+            .crossflow
+            .map(|c| c.check().map_err(InvalidVessel))
+            .transpose()?;
         Ok(Vessel {
             spec: self,
             inverse,
-            coupled: !diagonal_mass || off_diagonal_damping || !self.nonlinear.is_zero(),
+            coupled: !diagonal_mass
+                || off_diagonal_damping
+                || !self.nonlinear.is_zero()
+                || crossflow.is_some(),
+            crossflow,
         })
     }
 }
@@ -237,14 +270,18 @@ pub struct InvalidVessel(pub Vec<Violation>);
 /// For a diagonal `M` and `D` the dynamics are evaluated by the paper's own expressions
 /// (1d)–(1f), divisions included, so the supply vessel's runs are those of SPEC §9 to the bit;
 /// otherwise by the general Fossen form, which equals them in exact arithmetic (a test checks
-/// the two paths agree to rounding).
+/// the two paths agree to rounding). A vessel with cross-flow drag (BOATS §1.2) always takes
+/// the general form.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Vessel {
     spec: VesselSpec,
     /// `M⁻¹`, for a non-diagonal `M` (a diagonal one is divided by, axis by axis).
     inverse: Option<[[f64; 3]; 3]>,
-    /// Whether any off-diagonal inertia or damping, or any nonlinear damping, is present.
+    /// Whether any off-diagonal inertia or damping, any nonlinear damping, or cross-flow drag
+    /// is present.
     coupled: bool,
+    /// The hull's cross-flow drag, checked.
+    crossflow: Option<CrossFlow>,
 }
 
 impl Vessel {
@@ -267,8 +304,8 @@ impl Vessel {
         &self.spec
     }
 
-    /// Whether `M` and `D_L` are diagonal and the damping linear: the paper's expressions
-    /// (1d)–(1f) apply.
+    /// Whether `M` and `D_L` are diagonal, the damping linear and the hull without cross-flow
+    /// drag: the paper's expressions (1d)–(1f) apply.
     pub fn is_diagonal(&self) -> bool {
         !self.coupled
     }
@@ -296,7 +333,14 @@ impl Vessel {
         [[0.0, 0.0, -a], [0.0, 0.0, b], [a, -b, 0.0]]
     }
 
-    /// `D(ν) = D_L + D_n(ν)` (WORLD §1.2).
+    /// The hull's cross-flow drag (BOATS §1.2), if it has one.
+    pub fn crossflow(&self) -> Option<&CrossFlow> {
+        self.crossflow.as_ref()
+    }
+
+    /// `D(ν) = D_L + D_n(ν)` (WORLD §1.2). The cross-flow drag is not part of it: it is a
+    /// force of its own, `τ_cf(ν)` ([`CrossFlow::forces`]), which
+    /// [`Vessel::internal_forces`] adds.
     pub fn damping(&self, nu: [f64; 3]) -> [[f64; 3]; 3] {
         let mut d = self.spec.linear_damping;
         let n = &self.spec.nonlinear;
@@ -310,12 +354,14 @@ impl Vessel {
         d
     }
 
-    /// The known internal forces `−C(ν) ν − D(ν) ν` (N, N, N·m).
+    /// The known internal forces `−C(ν) ν − D(ν) ν + τ_cf(ν)` (N, N, N·m), `τ_cf` the hull's
+    /// cross-flow drag when it has one (BOATS §1.2), at the velocity `nu` given (the plant
+    /// passes the velocity through the water, `ν_r`, in a current).
     ///
     /// For diagonal data: `(m22 v r − d11 u, −m11 u r − d22 v, (m11 − m22) u v − d33 r)`,
     /// the right-hand sides of (1d)–(1f). Otherwise `−C(ν)ν` is evaluated as
     /// `(a r, −b r, (m11 − m22) u v + m12 (v² − u²) + (m13 v − m23 u) r)` (the same expression
-    /// expanded) and `D(ν) ν` as the matrix product.
+    /// expanded), `D(ν) ν` as the matrix product, and `τ_cf` as its strip sums.
     #[inline(always)]
     pub fn internal_forces(&self, nu: [f64; 3]) -> [f64; 3] {
         if self.coupled {
@@ -350,6 +396,11 @@ impl Vessel {
         let mut out = coriolis;
         for (o, row) in out.iter_mut().zip(&d) {
             *o -= row[0] * u + row[1] * v + row[2] * r;
+        }
+        if let Some(cf) = &self.crossflow {
+            let f = cf.forces(nu);
+            out[1] += f[1];
+            out[2] += f[2];
         }
         out
     }
@@ -423,6 +474,7 @@ mod tests {
                 n_abs_v_r: 0.08,
                 n_abs_r_r: -0.75,
             },
+            crossflow: None,
         }
     }
 
@@ -498,6 +550,42 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Cross-flow drag joins the general form as a force beside `−C(ν)ν − D(ν)ν`; the same
+    /// vessel without it keeps the diagonal fast path.
+    #[test]
+    fn crossflow_is_added_to_the_general_form() {
+        use crate::vessel::crossflow::DragCoefficient;
+        let cf = CrossFlowSpec::new(32.0, 7.0, 1.1, DragCoefficient::Hoerner);
+        let with = VesselSpec::supply().with_crossflow(cf).check().unwrap();
+        let plain = Vessel::supply();
+        assert!(plain.is_diagonal() && plain.crossflow().is_none());
+        assert!(!with.is_diagonal());
+        let strips = cf.check().unwrap();
+        for nu in velocities() {
+            let nu = [nu[0] * 3.0, nu[1] * 4.0, nu[2] * 0.2];
+            let (a, b, c) = (
+                with.internal_forces(nu),
+                plain.general().internal_forces(nu),
+                strips.forces(nu),
+            );
+            assert_eq!(a[0], b[0], "{nu:?}: no surge force");
+            for i in 1..3 {
+                assert_eq!(a[i], b[i] + c[i], "{i}: {nu:?}");
+            }
+        }
+        let mut bad = cf;
+        bad.draft = -1.0;
+        let err = VesselSpec::supply()
+            .with_crossflow(bad)
+            .check()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("crossflow.T = -1: must be finite and > 0"),
+            "{err}"
+        );
     }
 
     #[test]
