@@ -74,12 +74,13 @@ pub fn simulation<R: Reference, C: Controller>(
         .sensor
         .map(|s| s.spec(config.step).check())
         .transpose()?;
-    // The filter's nominal model is the scenario's vessel (the known part of the plant); R
-    // from the sensor's noise, the estimate starting at the initial state.
+    // The filter's nominal model is the scenario's vessel (the known part of the plant)
+    // without its hull's cross-flow drag, which stays the plant's as f(ν) does; R from the
+    // sensor's noise, the estimate starting at the initial state.
     let navigation = match (&scenario.observer, &scenario.sensor) {
         (Some(o), Some(s)) => Some(
             o.spec(
-                scenario.vessel_spec(),
+                scenario.nominal_vessel_spec(),
                 s.spec(config.step).noise_std,
                 scenario.initial,
             )

@@ -119,9 +119,12 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
             scenario::from_str(&scenario_text, shown, "vessel")
                 .map(|s| {
                     let m = &s.vessel.spec.mass;
+                    let crossflow = s.vessel.spec.crossflow.map_or(String::new(), |c| {
+                        format!(", cross-flow drag C_d = {}", c.drag_coefficient())
+                    });
                     format!(
                         "{shown}: ok (vessel file, model {}, M11 = {} kg, M22 = {} kg, M33 = {} \
-                         kg·m²)",
+                         kg·m²{crossflow})",
                         s.vessel.model, m[0][0], m[1][1], m[2][2]
                     )
                 })

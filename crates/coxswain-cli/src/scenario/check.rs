@@ -76,6 +76,7 @@ impl Scenario {
             }
         }
         out.extend(self.vessel.problems(vessel_keys_ok));
+        self.crossflow_violations(&mut out);
         self.sea_violations(&mut out);
         let step_ok = self.step.is_finite() && self.step > 0.0;
         if step_ok && self.duration.is_finite() && self.duration > 0.0 {

@@ -119,6 +119,28 @@ fn core_docs(list: &'static [Key]) -> Vec<KeyDoc> {
         .collect()
 }
 
+/// The `[crossflow]` table's prose and key rows (`C_d`, a number or a string, by hand).
+fn crossflow_rows(out: &mut String) {
+    use super::crossflow::{
+        DRAG_KEY, DRAG_RULE, TABLE, VESSEL_CROSSFLOW_DOC, VESSEL_CROSSFLOW_KEYS,
+    };
+    out.push_str(VESSEL_CROSSFLOW_DOC);
+    header(out);
+    for mut d in core_docs(VESSEL_CROSSFLOW_KEYS) {
+        if d.default == "nan" {
+            d.default = "required".into();
+        }
+        row(out, &format!("{TABLE}.{}", d.key), &d);
+        if d.key == "T" {
+            let _ = writeln!(
+                out,
+                "| `{TABLE}.{DRAG_KEY}` | number or string | `required` |  | {} | The strips' drag coefficient, or `\"hoerner\"`: Hoerner's, interpolated linearly in B/(2T) (its first value held below the table, 0.559315 beyond it). |",
+                cell(DRAG_RULE)
+            );
+        }
+    }
+}
+
 /// The text of `docs/scenario.md`.
 pub fn scenario_markdown() -> String {
     let mut out = String::from(INTRO);
@@ -151,6 +173,7 @@ pub fn scenario_markdown() -> String {
                     &d,
                 );
             }
+            crossflow_rows(&mut out);
         }
         match *section {
             "initial" => out.push_str(STARTUP),

@@ -127,13 +127,19 @@ impl Scenario {
             match *section {
                 "wind" => known.insert(0, "gust"),
                 "waves" => known.insert(0, "spectrum"),
-                "vessel" => known.extend(["wind", "hull", super::sea_rao::TABLE]),
+                "vessel" => known.extend([
+                    "wind",
+                    "hull",
+                    super::sea_rao::TABLE,
+                    super::crossflow::TABLE,
+                ]),
                 _ => {}
             }
             self.apply_sea_strings(r, section, &mut sub);
             if *section == "vessel" {
                 self.apply_vessel_sea(r, &mut sub);
                 self.apply_force_rao(r, &mut sub);
+                self.apply_crossflow(r, &mut sub);
             }
             r.apply(&mut sub, section, params_of(list), self);
             if *section == "vessel" {

@@ -15,6 +15,7 @@ pub mod actuator;
 mod built;
 mod check;
 pub mod controllers;
+pub mod crossflow;
 pub mod docs;
 pub mod erased;
 mod first_pass;

@@ -249,6 +249,16 @@ impl Scenario {
         self.vessel.spec
     }
 
+    /// The vessel data the navigation filter's nominal model takes: the plant's without its
+    /// hull's cross-flow drag (BOATS §1.2), which stays the plant's, as `f(ν)` does (the MPC's
+    /// nominal model, diagonal and linear, has no such term either).
+    pub fn nominal_vessel_spec(&self) -> VesselSpec {
+        VesselSpec {
+            crossflow: None,
+            ..self.vessel.spec
+        }
+    }
+
     /// The initial tracking error, for the start-up rules.
     pub fn initial_tracking(&self) -> TrackingError {
         TrackingError::new(&self.initial, &self.reference.sample(0.0), self.task.z0)
