@@ -1,62 +1,16 @@
 //! `coxswain check FILE...`: every kind of file the tool reads, told apart by its content and
 //! validated as the command that reads it would, one `ok` line per good file naming its kind.
 //!
-//! The rule, by the file's top-level keys, first match wins:
-//!
-//! | key | kind | validated as |
-//! |---|---|---|
-//! | `train_runs` | tune file | `coxswain tune` reads it (its sweep and base scenario too) |
-//! | `base` | sweep file | `coxswain sweep` reads it (its base scenario too) |
-//! | `scheme` | controller file | `compare --controllers NAME=FILE` layers it, on the default scenario |
-//! | `model`, `mass` or `linear_damping` | vessel file | a scenario's `vessel = "FILE"` reads it, in the default scenario |
-//! | none of these | scenario | `coxswain run` reads it |
+//! The kind is the first marker key's among the file's top-level keys ([`crate::file_kind`]).
 
 use std::path::Path;
 use std::process::ExitCode;
 
-use toml::Table;
-
 use crate::compare::Entry;
 use crate::failure::Failure;
+use crate::file_kind::{FileKind, kind_of};
 use crate::say;
 use crate::scenario::{self, ScenarioError};
-
-/// The kinds of file `check` tells apart.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FileKind {
-    /// A scenario (`run`, `compare`, `reproduce`).
-    Scenario,
-    /// A sweep file (`sweep`).
-    Sweep,
-    /// A tune file (`tune`).
-    Tune,
-    /// A controller file (`compare --controllers NAME=FILE`).
-    Controller,
-    /// A vessel file (a scenario's `vessel = "FILE"`).
-    Vessel,
-}
-
-/// The file's kind by its top-level keys (the rule of the module's table); a file that is not
-/// TOML is read as a scenario, whose reader names the syntax error.
-pub fn kind_of(text: &str) -> FileKind {
-    let Ok(t) = text.parse::<Table>() else {
-        return FileKind::Scenario;
-    };
-    if t.contains_key("train_runs") {
-        FileKind::Tune
-    } else if t.contains_key("base") {
-        FileKind::Sweep
-    } else if t.contains_key("scheme") {
-        FileKind::Controller
-    } else if ["model", "mass", "linear_damping"]
-        .iter()
-        .any(|k| t.contains_key(*k))
-    {
-        FileKind::Vessel
-    } else {
-        FileKind::Scenario
-    }
-}
 
 /// The scenario a controller or vessel file is checked in: every key at its default (Case 1).
 const DEFAULT_SCENARIO: &str = "<the default scenario>";
@@ -69,7 +23,7 @@ struct FileProblems(String);
 /// Checks one file: its `ok` line, or its problem lines.
 fn check_file(path: &Path) -> Result<String, FileProblems> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path)
+    let text = crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "file")
         .map_err(|e| FileProblems(format!("{shown}: cannot read: {e}")))?;
     check_text(path, &shown, &text)
 }
@@ -177,27 +131,5 @@ pub fn check_command(files: &[std::path::PathBuf]) -> Result<ExitCode, Failure> 
         Ok(ExitCode::SUCCESS)
     } else {
         Err(Failure::input(problems.join("\n")))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_kind_follows_the_first_marker_key() {
-        assert_eq!(kind_of("train_runs = 3\nbase = \"x\"\n"), FileKind::Tune);
-        assert_eq!(kind_of("base = \"x\"\nruns = 3\n"), FileKind::Sweep);
-        assert_eq!(
-            kind_of("scheme = \"pid\"\nk_pu = 1\n"),
-            FileKind::Controller
-        );
-        assert_eq!(kind_of("model = \"custom\"\n"), FileKind::Vessel);
-        assert_eq!(kind_of("mass = [[1, 0, 0]]\n"), FileKind::Vessel);
-        assert_eq!(
-            kind_of("duration = 3\n[vessel]\nmodel = \"custom\"\n"),
-            FileKind::Scenario
-        );
-        assert_eq!(kind_of("not toml ["), FileKind::Scenario);
     }
 }

@@ -3,11 +3,13 @@
 //! writes and draws.
 
 pub mod assemble;
+pub mod bounded;
 pub mod check;
 pub mod cli;
 pub mod compare;
 pub mod failure;
 pub mod figures;
+pub mod file_kind;
 mod html;
 pub mod lock;
 pub mod output;

@@ -59,7 +59,8 @@ impl OutLock {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 let mut holder = String::new();
-                let _ = file.read_to_string(&mut holder);
+                // A PID: a lock file's first 64 bytes are all it can hold.
+                let _ = (&file).take(64).read_to_string(&mut holder);
                 let holder = holder.trim();
                 let who = if holder.is_empty() {
                     "another coxswain process".to_string()

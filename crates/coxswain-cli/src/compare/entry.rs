@@ -121,7 +121,8 @@ impl Entry {
             file: scenario_file.to_owned(),
             problems,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| {
+        let text = crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "controller file")
+            .map_err(|e| {
             fail(vec![Problem {
                 key: String::new(),
                 value: String::new(),
@@ -139,6 +140,21 @@ impl Entry {
                     .collect(),
             )
         })?;
+        // A file of another kind (a vessel, sweep or tune file) would only give an unknown
+        // key per line: say what it is instead.
+        if let Some((key, kind)) = crate::file_kind::marker(&table)
+            .filter(|(_, kind)| *kind != crate::file_kind::FileKind::Controller)
+        {
+            return Err(fail(vec![Problem {
+                key: String::new(),
+                value: String::new(),
+                rule: format!(
+                    "{prefix}: {} (it has the key `{key}`), not a controller file (the keys \
+                     of a [controller] table at its top level, e.g. `scheme`)",
+                    kind.described()
+                ),
+            }]));
+        }
         let mut s = scenario.clone().into_inner();
         let mut reader = Reader::default();
         s.apply_controller(&mut reader, table, &prefix);

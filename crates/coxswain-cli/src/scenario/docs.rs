@@ -122,6 +122,18 @@ fn core_docs(list: &'static [Key]) -> Vec<KeyDoc> {
 /// The text of `docs/scenario.md`.
 pub fn scenario_markdown() -> String {
     let mut out = String::from(INTRO);
+    let _ = write!(
+        out,
+        "
+A file sets at least one key: one with none (empty, or comments only) is refused, since an
+empty or truncated file is rarely meant as the default run. A scenario file is read whole and
+may have at most {}, a vessel file (which may hold a force-RAO table) {}; a larger one is
+refused with its size and the limit, before anything is read past it (docs/manual.md, *Input
+limits*).
+",
+        crate::bounded::show_limit(crate::bounded::TOML_LIMIT),
+        crate::bounded::show_limit(crate::bounded::VESSEL_LIMIT)
+    );
     for (section, heading, list) in registry::SECTIONS {
         if section.is_empty() {
             let _ = writeln!(out, "\n## {heading}");

@@ -41,19 +41,42 @@ pub use table_reader::Reader;
 /// Reads, parses and checks the scenario file at `path`.
 pub fn load(path: &std::path::Path) -> Result<CheckedScenario, ScenarioError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-        file: file.clone(),
-        problems: vec![Problem {
-            key: String::new(),
-            value: String::new(),
-            rule: format!("cannot read the scenario file: {e}"),
-        }],
-    })?;
+    let text = crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "scenario file")
+        .map_err(|e| ScenarioError {
+            file: file.clone(),
+            problems: vec![Problem {
+                key: String::new(),
+                value: String::new(),
+                rule: format!("cannot read the scenario file: {e}"),
+            }],
+        })?;
+    if let Some(p) = no_keys(&text) {
+        return Err(ScenarioError {
+            file,
+            problems: vec![p],
+        });
+    }
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "scenario".into());
     from_str(&text, &file, &stem)
+}
+
+/// The problem of a scenario file with no keys at all (empty, or comments only): it is
+/// refused rather than run as the default scenario, which is rarely what an empty or
+/// truncated file meant. Text that is not TOML is left to the reader, which names the
+/// syntax error. (Scenario text from Python, or the `{}` dict, may be empty: there the
+/// defaults are asked for.)
+pub fn no_keys(text: &str) -> Option<Problem> {
+    let table = text.parse::<toml::Table>().ok()?;
+    table.is_empty().then(|| Problem {
+        key: String::new(),
+        value: String::new(),
+        rule: "the file has no keys: a scenario file sets at least one (e.g. `duration`); \
+               every key at its default is docs/scenario.md's Case 1"
+            .into(),
+    })
 }
 
 /// Parses and checks scenario text; `file` names it in errors, `default_name` is the name

@@ -264,7 +264,7 @@ fn show_rows(rows: &[Vec<f64>]) -> String {
 pub fn read_file(dir: &Path, name: &str) -> Result<(String, String), Problem> {
     let path = dir.join(name);
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| Problem {
+    let text = crate::bounded::read_text(&path, crate::bounded::VESSEL_LIMIT, "vessel file").map_err(|e| Problem {
         key: "vessel".into(),
         value: format!("{name:?}"),
         rule: format!(

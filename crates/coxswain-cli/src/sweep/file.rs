@@ -237,9 +237,10 @@ impl Sweep {
     /// problem, one line each, prefixed with the file it is in.
     pub fn load(path: &Path) -> Result<Self, SweepFileError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SweepFileError {
-            lines: vec![format!("{file}: cannot read the sweep file: {e}")],
-        })?;
+        let text = crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "sweep file")
+            .map_err(|e| SweepFileError {
+                lines: vec![format!("{file}: cannot read the sweep file: {e}")],
+            })?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -521,7 +522,7 @@ fn read_base(
     let mut base = None;
     if let Some(b) = base_name {
         base_file = dir.join(b);
-        match std::fs::read_to_string(&base_file) {
+        match crate::bounded::read_text(&base_file, crate::bounded::TOML_LIMIT, "scenario file") {
             Err(e) => problems.push(Problem::new(
                 "base",
                 format!("{b:?}"),
@@ -536,12 +537,19 @@ fn read_base(
                     .map(|s| s.to_string_lossy().into_owned())
                     .unwrap_or_else(|| "scenario".into());
                 let base_dir = base_file.parent().unwrap_or(Path::new(""));
-                match scenario::parse_in(&bt, &stem, base_dir) {
+                if let Some(p) = scenario::no_keys(&bt) {
+                    other_files.extend(lines_of(ScenarioError {
+                        file: base_file.display().to_string(),
+                        problems: vec![p],
+                    }));
+                } else {
+                    match scenario::parse_in(&bt, &stem, base_dir) {
                     Err(p) => other_files.extend(lines_of(ScenarioError {
                         file: base_file.display().to_string(),
                         problems: p,
                     })),
-                    Ok(s) => base = Some(s),
+                        Ok(s) => base = Some(s),
+                    }
                 }
                 base_text = bt;
             }
@@ -580,12 +588,16 @@ fn resolve(
     }
     vary.sort_by_key(|(k, _)| k.rank());
     let n = problems.len();
+    // The keys the overrides got wrong, and what the base scenario with them breaks: a
+    // variant breaks them too, and they are reported once, here.
+    let override_keys: Vec<String> = or.problems.iter().map(|p| p.key.clone()).collect();
+    let base_problems = b.clone().check().err().unwrap_or_default();
     problems.extend(or.problems.into_iter().map(|mut p| {
         p.key = format!("base_overrides.{}", p.key);
         p
     }));
     if problems.len() == n {
-        for p in b.clone().check().err().unwrap_or_default() {
+        for p in base_problems.iter().cloned() {
             problems.push(Problem::new(
                 &format!("base_overrides.{}", p.key),
                 p.value,
@@ -627,8 +639,12 @@ fn resolve(
             )
         };
         if vr.problems.is_empty() {
+            let inherited =
+                |p: &Problem| override_keys.contains(&p.key) || base_problems.contains(p);
             for p in s.clone().check().err().unwrap_or_default() {
-                problems.push(Problem::new(&rename(p.key), p.value, p.rule));
+                if !inherited(&p) {
+                    problems.push(Problem::new(&rename(p.key), p.value, p.rule));
+                }
             }
         } else {
             problems.extend(vr.problems.into_iter().map(|mut p| {

@@ -7,7 +7,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::fs::File;
-use std::io::{BufRead, BufReader, Lines};
+use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
@@ -31,7 +31,7 @@ pub struct Shards {
 /// One shard's `runs.csv` being read: its data lines, parsed one at a time.
 struct Reader {
     file: String,
-    lines: Lines<BufReader<File>>,
+    reader: BufReader<File>,
     /// The line number of the next line (the header is line 1).
     next_line: usize,
 }
@@ -42,7 +42,7 @@ impl Reader {
         let f = File::open(path).map_err(|e| Problem(format!("{file}: cannot read: {e}")))?;
         Ok(Self {
             file,
-            lines: BufReader::with_capacity(1 << 16, f).lines(),
+            reader: BufReader::with_capacity(1 << 16, f),
             next_line: 1,
         })
     }
@@ -61,13 +61,26 @@ impl Reader {
     }
 
     fn next_text(&mut self) -> Result<Option<String>, Problem> {
-        let line = self
-            .lines
-            .next()
-            .transpose()
-            .map_err(|e| Problem(format!("{}: cannot read: {e}", self.file)))?;
+        let mut line = String::new();
+        let n =
+            crate::bounded::read_line(&mut self.reader, &mut line, "runs.csv").map_err(|e| {
+                Problem(format!(
+                    "{}: line {}: cannot read: {e}",
+                    self.file, self.next_line
+                ))
+            })?;
         self.next_line += 1;
-        Ok(line)
+        if n == 0 {
+            return Ok(None);
+        }
+        // The line without its ending (`\n` or `\r\n`), as `BufRead::lines` gives it.
+        if line.ends_with('\n') {
+            line.pop();
+            if line.ends_with('\r') {
+                line.pop();
+            }
+        }
+        Ok(Some(line))
     }
 
     /// The next data row, parsed.
@@ -84,7 +97,7 @@ impl Reader {
 
 fn read_manifest(dir: &Path) -> Result<Manifest, Problem> {
     let path = dir.join("manifest.json");
-    let text = std::fs::read_to_string(&path)
+    let text = crate::bounded::read_text(&path, crate::bounded::TOML_LIMIT, "manifest")
         .map_err(|e| Problem(format!("{}: cannot read: {e}", path.display())))?;
     serde_json::from_str::<Value>(&text)
         .ok()

@@ -9,7 +9,7 @@
 //! log first. The log is removed once every output is written.
 
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use super::table::{Manifest, Row, parse_rows, runs_csv_line};
@@ -101,7 +101,8 @@ impl ProgressLog {
                 let mut number = 0usize;
                 loop {
                     line.clear();
-                    let n = r.read_line(&mut line).map_err(io)?;
+                    let n =
+                        crate::bounded::read_line(&mut r, &mut line, "progress log").map_err(io)?;
                     if n == 0 || !line.ends_with('\n') {
                         break; // the end, or a line cut short by a death: dropped
                     }
@@ -179,10 +180,9 @@ impl ProgressLog {
         let shown = self.path.display().to_string();
         let mut r = BufReader::with_capacity(1 << 16, File::open(&self.path)?);
         let mut line = String::new();
-        r.read_line(&mut line)?;
+        crate::bounded::read_line(&mut r, &mut line, "progress log")?;
         loop {
-            line.clear();
-            if r.read_line(&mut line)? == 0 {
+            if crate::bounded::read_line(&mut r, &mut line, "progress log")? == 0 {
                 return Ok(());
             }
             let text = line.trim_end_matches('\n');

@@ -321,9 +321,10 @@ impl Tune {
     /// Reads and checks the tune file at `path`, its base scenario and its sweep part.
     pub fn load(path: &Path) -> Result<Self, TuneFileError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| TuneFileError {
-            lines: vec![format!("{file}: cannot read the tune file: {e}")],
-        })?;
+        let text = crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "tune file")
+            .map_err(|e| TuneFileError {
+                lines: vec![format!("{file}: cannot read the tune file: {e}")],
+            })?;
         let stem = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -684,7 +685,7 @@ fn read_params(r: &mut Reader, table: Table, text: &str) -> Vec<RawParam> {
 /// Whether the file at `path` is a tune file (TOML with a top-level `train_runs`), for
 /// `coxswain check`.
 pub fn is_tune_file(path: &Path) -> bool {
-    std::fs::read_to_string(path)
+    crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "tune file")
         .ok()
         .and_then(|t| t.parse::<Table>().ok())
         .is_some_and(|t| t.contains_key("train_runs"))

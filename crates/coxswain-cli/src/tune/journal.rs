@@ -10,7 +10,7 @@
 //! evaluated anew. The journal is removed once every output is written.
 
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufReader, Write};
 use std::path::{Path, PathBuf};
 
 /// The journal's name inside the output directory.
@@ -156,7 +156,8 @@ impl Journal {
                 let mut number = 0usize;
                 loop {
                     line.clear();
-                    let len = r.read_line(&mut line).map_err(io)?;
+                    let len =
+                        crate::bounded::read_line(&mut r, &mut line, "tune journal").map_err(io)?;
                     if len == 0 || !line.ends_with('\n') {
                         break; // the end, or a line cut short: dropped
                     }

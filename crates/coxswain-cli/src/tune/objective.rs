@@ -126,11 +126,32 @@ impl Parser<'_> {
         Some(x)
     }
 
+    /// The number at the position when it is too large for an `f64` (`1e400` reads as
+    /// infinity), as written.
+    fn out_of_range(&self) -> Option<&str> {
+        let rest = &self.s[self.at..];
+        let len = rest
+            .find(|c: char| !(c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-')))
+            .unwrap_or(rest.len());
+        (1..=len)
+            .rev()
+            .find_map(|l| rest[..l].parse::<f64>().ok().map(|x| (l, x)))
+            .filter(|(_, x)| x.is_infinite())
+            .map(|(l, _)| &rest[..l])
+    }
+
     fn term(&mut self, sign: f64) -> Result<Term, ObjectiveError> {
         self.skip();
         let mut weight = sign;
         if self.s[self.at..].starts_with(|c: char| c.is_ascii_digit() || c == '.') {
             let Some(x) = self.number() else {
+                if let Some(text) = self.out_of_range() {
+                    return self.fail(format!(
+                        "the weight `{text}` is out of range: a weight is a finite number, at \
+                         most {:e} in magnitude",
+                        f64::MAX
+                    ));
+                }
                 return self.fail("expected a number");
             };
             self.expect('*')?;

@@ -291,7 +291,9 @@ impl MpcParams {
         let mut out = Vec::new();
         rule_violations(PARAMS, self, &mut out);
         let has = |out: &[Violation], key: &str| out.iter().any(|v| v.field == key);
-        if self.tau_u_min.is_finite() && !has(&out, "tau_u_max") {
+        // The rule between the two limits names tau_u_min even when tau_u_max breaks its own
+        // range rule (`tau_u_min = 3e5, tau_u_max = -3e5` names both keys).
+        if self.tau_u_min.is_finite() && !self.tau_u_max.is_nan() {
             if self.tau_u_min >= self.tau_u_max {
                 out.push(Violation::new(
                     "tau_u_min",
