@@ -221,12 +221,10 @@ fn a_killed_runs_temporaries_are_removed_by_the_next_run() {
     assert_eq!(files(&out), vec!["summary.json", "timeseries.csv"]);
 }
 
-/// The outputs a resumed sweep must reproduce byte for byte (the PDFs aside: svg2pdf writes a
-/// page's graphics states in hash order, which changes from one process to the next).
+/// The outputs a resumed sweep must reproduce byte for byte, the PDFs included.
 fn sweep_outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
     files(dir)
         .into_iter()
-        .filter(|f| !f.ends_with(".pdf"))
         .map(|f| {
             let bytes = std::fs::read(dir.join(&f)).unwrap();
             (f, bytes)

@@ -4,7 +4,8 @@
 //! merged outputs are byte-identical to a one-process sweep; so are they when one shard is
 //! requeued mid-run (stopped by Slurm and started again, resuming from its progress log).
 //!
-//! Skipped, with a notice, where the daemons cannot start; required (a failure) when
+//! Skipped where the daemons cannot start, with a `SKIPPED: …` line that `cargo test` shows
+//! (written past the harness's capture); required (a failure) when
 //! `COXSWAIN_REQUIRE_SLURM=1`, which `.ci/run` sets after installing `slurm-wlm` and `munge`.
 //! The daemons are stopped by their PIDs.
 
@@ -259,12 +260,10 @@ fn outputs(dir: &Path) -> Vec<PathBuf> {
     .iter()
     .map(PathBuf::from)
     .collect();
-    // The SVG and PNG plots; not the PDFs: svg2pdf writes a page's graphics states in hash
-    // order (`/gs0`, `/gs1` swap from one process to the next, whatever the inputs).
+    // The plots: SVG, PNG and PDF.
     let mut plots: Vec<PathBuf> = std::fs::read_dir(dir.join("plots"))
         .unwrap()
         .map(|e| Path::new("plots").join(e.unwrap().file_name()))
-        .filter(|p| p.extension().is_some_and(|x| x != "pdf"))
         .collect();
     plots.sort();
     files.extend(plots);
@@ -320,7 +319,14 @@ fn a_job_array_and_its_merge_match_one_process_even_with_a_requeued_shard() {
             if std::env::var("COXSWAIN_REQUIRE_SLURM").as_deref() == Ok("1") {
                 panic!("COXSWAIN_REQUIRE_SLURM=1 but the Slurm daemons cannot start: {reason:#}");
             }
-            eprintln!("notice: skipping the Slurm test: {reason:#}");
+            // To the process's stderr directly, past the harness's capture, so that `cargo
+            // test` shows it without --nocapture.
+            use std::io::Write as _;
+            let _ = writeln!(
+                std::io::stderr(),
+                "SKIPPED: the Slurm test (the daemons cannot start: {reason:#}); \
+                 COXSWAIN_REQUIRE_SLURM=1 makes this a failure, `bash .ci/run` installs Slurm"
+            );
             return;
         }
     };

@@ -48,6 +48,25 @@ ft-nn = {{ scheme = "ft-nn" }}
     path
 }
 
+/// Every file under `dir` (relative name, bytes), sorted by name.
+fn every_file(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let name = p.strip_prefix(dir).unwrap().display().to_string();
+                out.push((name, std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
@@ -103,6 +122,30 @@ fn same_sweep_twice_and_any_thread_count_give_identical_outputs() {
         "plots/iae_z_e.pdf",
     ] {
         assert!(outs[0].join(f).is_file(), "{f} missing");
+    }
+    // Every file, byte for byte, the PDFs included (three processes: svg2pdf's resource
+    // dictionaries, in hash order, would differ between them).
+    let reference = every_file(&outs[0]);
+    assert!(
+        reference
+            .iter()
+            .filter(|(f, _)| f.ends_with(".pdf"))
+            .count()
+            >= 3,
+        "{:?}",
+        reference.iter().map(|(f, _)| f).collect::<Vec<_>>()
+    );
+    for o in &outs[1..] {
+        let these = every_file(o);
+        let names = |v: &[(String, Vec<u8>)]| v.iter().map(|(f, _)| f.clone()).collect::<Vec<_>>();
+        assert_eq!(names(&these), names(&reference));
+        let differ: Vec<&String> = these
+            .iter()
+            .zip(&reference)
+            .filter(|(a, b)| a.1 != b.1)
+            .map(|(a, _)| &a.0)
+            .collect();
+        assert!(differ.is_empty(), "{}: {differ:?} differ", o.display());
     }
     // The drawn values differ between runs (a stream per run) and are shared by the variants.
     let rows: Vec<Vec<&str>> = first

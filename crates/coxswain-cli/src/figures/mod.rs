@@ -27,6 +27,7 @@ mod kinds;
 mod nis;
 mod numbers;
 mod panels;
+mod pdf_order;
 mod place;
 pub(crate) mod render;
 pub(crate) mod scene;

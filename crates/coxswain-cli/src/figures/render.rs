@@ -113,13 +113,17 @@ fn encode_png(pixmap: &tiny_skia::Pixmap, title: &str) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// The one-page PDF of `tree`, the same bytes in every process
+/// ([`super::pdf_order::canonical_resource_order`]).
 fn to_pdf(tree: &usvg::Tree) -> Result<Vec<u8>> {
-    svg2pdf::to_pdf(
+    let mut pdf = svg2pdf::to_pdf(
         tree,
         svg2pdf::ConversionOptions::default(),
         svg2pdf::PageOptions { dpi: PDF_DPI },
     )
-    .map_err(|e| anyhow!("converting to PDF: {e}"))
+    .map_err(|e| anyhow!("converting to PDF: {e}"))?;
+    super::pdf_order::canonical_resource_order(&mut pdf);
+    Ok(pdf)
 }
 
 /// The three files of one picture.
