@@ -25,7 +25,9 @@ use crate::failure::Failure;
 use crate::figures::FigureInfo;
 use crate::output::{to_pretty, write_atomic};
 use crate::progress::Progress;
-use crate::rundir::{claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with};
+use crate::rundir::{
+    check_free_space_for, claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with,
+};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::controllers::{BuiltController, with_controller};
 use crate::scenario::{self, CheckedScenario};
@@ -243,6 +245,31 @@ pub fn compare(
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
+    // Every run's time series on the one file system, checked before any directory is made.
+    let columns: usize = prepared
+        .iter()
+        .map(|p| runner::log_schema(&p.scenario, &p.controller).len())
+        .sum();
+    let steps = prepared
+        .iter()
+        .map(|p| p.scenario.sim_config().steps)
+        .max()
+        .unwrap_or(0);
+    check_free_space_for(
+        &format!("{} {}", names.out, out.display()),
+        &format!(" of {} runs", prepared.len()),
+        out,
+        steps,
+        options.log_every,
+        columns,
+    )?;
+    // The directories this comparison makes, removed again if a failure leaves them empty.
+    let mut made = MadeDirs::default();
+    made.note(out);
+    for p in &prepared {
+        made.note(&out.join(format!("{}{}", options.dir_prefix, p.label)));
+    }
+    made.note(&out.join("figures"));
     create_out_dir_named(out, names.out)?;
     let started = Instant::now();
     let progress = options.progress.clone().unwrap_or_else(Progress::hidden);
@@ -317,6 +344,29 @@ pub fn compare(
         progress.inc(crate::progress::REPORT_WORK);
     }
     Ok(comparison)
+}
+
+/// Directories a comparison creates: those that did not exist before it, removed (in the
+/// reverse order) when they are empty at the end, so that a comparison refused or failed
+/// part-way leaves no empty `OUT/<label>/` behind. A directory with any file in it stays.
+#[derive(Default)]
+struct MadeDirs(Vec<PathBuf>);
+
+impl MadeDirs {
+    fn note(&mut self, dir: &Path) {
+        if !dir.exists() {
+            self.0.push(dir.to_path_buf());
+        }
+    }
+}
+
+impl Drop for MadeDirs {
+    fn drop(&mut self) {
+        for dir in self.0.iter().rev() {
+            // `remove_dir` removes only an empty directory.
+            let _ = std::fs::remove_dir(dir);
+        }
+    }
 }
 
 /// Builds the entry's controller (a problem line when it cannot be built).
@@ -428,7 +478,8 @@ pub struct CompareArgs {
 pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     let started = Instant::now();
     let file = args.scenario.display().to_string();
-    let text = std::fs::read_to_string(&args.scenario).ok();
+    let text =
+        crate::bounded::read_text(&args.scenario, crate::bounded::TOML_LIMIT, "scenario file").ok();
     let scenario = scenario::load(&args.scenario).map_err(Failure::input)?;
     let mut problems = Vec::new();
     let mut entries = Vec::new();

@@ -73,7 +73,42 @@ fn check_free_space(
     columns: usize,
 ) -> Result<(), Failure> {
     let dir = csv.parent().unwrap_or(Path::new("."));
-    let Ok(st) = rustix::fs::statvfs(dir) else {
+    check_free_space_for(
+        &csv.display().to_string(),
+        "",
+        dir,
+        steps,
+        log_every,
+        columns,
+    )
+}
+
+/// [`check_free_space`] of time series of `steps` steps and `columns` columns in all (the
+/// sum over the runs, for several runs), written under `dir` (which need not exist yet: the
+/// free space is that of its nearest existing ancestor), named `what` in the message and
+/// described by `runs` (e.g. " of 2 runs", or empty).
+pub fn check_free_space_for(
+    what: &str,
+    runs: &str,
+    dir: &Path,
+    steps: usize,
+    log_every: usize,
+    columns: usize,
+) -> Result<(), Failure> {
+    let Some(existing) = dir
+        .ancestors()
+        .map(|d| {
+            if d.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                d
+            }
+        })
+        .find(|d| d.exists())
+    else {
+        return Ok(());
+    };
+    let Ok(st) = rustix::fs::statvfs(existing) else {
         return Ok(());
     };
     let free = st.f_bavail.saturating_mul(st.f_frsize);
@@ -84,15 +119,14 @@ fn check_free_space(
         return Ok(());
     }
     // The smallest K whose estimate fits.
-    let fit_rows = (free / per_row).max(2);
+    let fit_rows = (free / per_row.max(1)).max(2);
     let k = (steps as u64)
         .div_ceil(fit_rows - 1)
         .max(log_every as u64 + 1);
     Err(Failure::input(format!(
-        "{}: the time series would take up to {estimate} bytes ({rows} rows × {per_row} bytes), \
-         more than the {free} bytes free on its file system; keep fewer rows with --log-every {k} \
-         (or more), or write elsewhere with --out",
-        csv.display()
+        "{what}: the time series{runs} would take up to {estimate} bytes ({rows} rows × {per_row} \
+         bytes), more than the {free} bytes free on its file system; keep fewer rows with \
+         --log-every {k} (or more), or write elsewhere with --out"
     )))
 }
 

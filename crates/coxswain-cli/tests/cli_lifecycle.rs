@@ -554,3 +554,55 @@ fn run_refuses_a_time_series_larger_than_the_free_space() {
     refused(&existing);
     assert_eq!(files(&existing), Vec::<String>::new());
 }
+
+/// `compare` on a file system too small for its runs: refused before any directory is made,
+/// so neither `--out` nor a run's folder is left behind (the free space is checked for every
+/// run's time series together, as `run_refuses_a_time_series_larger_than_the_free_space`
+/// checks one run's).
+#[test]
+fn compare_refused_for_the_free_space_leaves_no_directory_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    // 1e9 steps, 1e9 + 1 rows per run: more than the free space for any controller.
+    let file = dir.path().join("huge.toml");
+    std::fs::write(&file, "duration = 1e7\n").unwrap();
+    let out = dir.path().join("c");
+    let o = Command::new(BIN)
+        .args([
+            "compare",
+            file.to_str().unwrap(),
+            "--controllers",
+            "ft-ordcl,pid",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("the time series of 2 runs would take up to"),
+        "{err}"
+    );
+    assert!(err.contains("--log-every"), "{err}");
+    assert!(
+        !out.exists(),
+        "the refused comparison left {} behind",
+        out.display()
+    );
+    // A directory the user made beforehand stays, empty.
+    std::fs::create_dir(&out).unwrap();
+    let o = Command::new(BIN)
+        .args([
+            "compare",
+            file.to_str().unwrap(),
+            "--controllers",
+            "ft-ordcl,pid",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
+    assert!(left.is_empty(), "{left:?}");
+}
