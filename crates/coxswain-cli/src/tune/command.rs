@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use super::figure::convergence;
+use super::figure::{Study, convergence};
 use super::file::Tune;
 use super::journal::{Evaluation, JOURNAL, Journal};
 use super::report::{Outcome, best_toml, history_csv, report_html, summary_json};
@@ -173,8 +173,8 @@ pub fn run(
         },
         reporter(tune),
     )?;
-    let history = match searched {
-        Searched::Complete(h) => h,
+    let (history, sigmas) = match searched {
+        Searched::Complete(h, sigmas) => (h, sigmas),
         Searched::Interrupted(done) => return Err(TuneError::Interrupted { done }),
     };
     let best_eval = best(&history).clone();
@@ -184,14 +184,29 @@ pub fn run(
             done: history.len(),
         })?
         .remove(0);
+    // The validation runs default and tuned on fresh draws: as long as many evaluations, so
+    // its progress is shown as the search's is.
+    warn_line!(
+        "{}: validating default against tuned (evaluation {}) on {} draws",
+        tune.name,
+        best_eval.index,
+        tune.validate_runs
+    );
+    let progress = crate::progress::Progress::new(
+        &format!("{}: validation", tune.name),
+        tune.validate_runs as u64,
+        "draws",
+    );
     let validation = validate(
         tune,
         &best_eval.values,
         out.map(|d| d.join("validation")).as_deref(),
         width,
         &pool,
-    )?
-    .ok_or(TuneError::Interrupted {
+        &progress,
+    );
+    progress.finish();
+    let validation = validation?.ok_or(TuneError::Interrupted {
         done: history.len(),
     })?;
     let outcome = Outcome {
@@ -201,13 +216,29 @@ pub fn run(
         validation: &validation,
     };
     if let Some(dir) = out {
-        let figure = convergence(
-            &history,
-            &tune.objective.text,
-            &dir.join("convergence"),
-            width,
-        )
-        .context("drawing the convergence figure")?;
+        let study = Study {
+            objective: &tune.objective.text,
+            penalty: tune.failure_penalty,
+            train_runs: tune.train_runs(),
+            names: tune
+                .params
+                .iter()
+                .map(|p| p.key.name().to_owned())
+                .collect(),
+            units: history
+                .iter()
+                .map(|e| {
+                    tune.params
+                        .iter()
+                        .zip(&e.values)
+                        .map(|(p, &v)| p.unit(v))
+                        .collect()
+                })
+                .collect(),
+            sigmas,
+        };
+        let figure = convergence(&history, &study, &dir.join("convergence"), width)
+            .context("drawing the convergence figure")?;
         write_atomic(
             &dir.join("history.csv"),
             history_csv(tune, &history).as_bytes(),

@@ -75,8 +75,9 @@ pub fn evaluate(
 /// How a search ended.
 #[derive(Debug)]
 pub enum Searched {
-    /// Every evaluation of the budget, in order.
-    Complete(Vec<Evaluation>),
+    /// Every evaluation of the budget, in order, and the optimizer's step size σ of each
+    /// generation (in the parameters' unit coordinates).
+    Complete(Vec<Evaluation>, Vec<f64>),
     /// A stop signal arrived: the evaluations of the generations finished before it.
     Interrupted(usize),
 }
@@ -96,8 +97,10 @@ pub fn search(
     let mut es = Cmaes::new(mean, tune.sigma0, tune.population, tune.seed);
     let mut history: Vec<Evaluation> = Vec::with_capacity(tune.budget);
     let mut best = f64::INFINITY;
+    let mut sigmas = Vec::new();
     while history.len() < tune.budget {
         let generation = es.generation();
+        sigmas.push(es.sigma());
         let units = es.ask();
         let count = units.len().min(tune.budget - history.len());
         let values: Vec<Vec<f64>> = units[..count]
@@ -158,7 +161,7 @@ pub fn search(
             es.tell(&units, &f);
         }
     }
-    Ok(Searched::Complete(history))
+    Ok(Searched::Complete(history, sigmas))
 }
 
 /// The best evaluation: the lowest objective, the first of equals.
@@ -172,13 +175,14 @@ pub fn best(history: &[Evaluation]) -> &Evaluation {
 /// Runs default and tuned (`values`) on the validation draws. With `dir`, writes what
 /// `coxswain sweep` writes for them there (runs.csv, summary, plots, report.html), in chunks
 /// of runs so that memory does not grow with the draws; without, summarises them in memory.
-/// `None` when a stop signal arrived.
+/// `None` when a stop signal arrived. `progress` is told each validation draw done.
 pub fn validate(
     tune: &Tune,
     values: &[f64],
     dir: Option<&Path>,
     width: Option<crate::figures::FigureWidth>,
     pool: &rayon::ThreadPool,
+    progress: &crate::progress::Progress,
 ) -> anyhow::Result<Option<Summary>> {
     let sw = validation_sweep(tune, values);
     let manifest = sw.manifest(0, 1);
@@ -187,8 +191,16 @@ pub fn validate(
         const CHUNK: usize = 1024;
         for start in (0..sw.runs).step_by(CHUNK) {
             let end = (start + CHUNK).min(sw.runs);
-            let rows: Vec<Vec<Row>> =
-                pool.install(|| (start..end).into_par_iter().map(|k| sw.run(k)).collect());
+            let rows: Vec<Vec<Row>> = pool.install(|| {
+                (start..end)
+                    .into_par_iter()
+                    .map(|k| {
+                        let rows = sw.run(k);
+                        progress.inc(1);
+                        rows
+                    })
+                    .collect()
+            });
             if signals::stop_requested() {
                 stopped = true;
                 anyhow::bail!("stopped");
