@@ -13,8 +13,9 @@
 //! file the figure links to (both drawn into canvases, compared block by block). Chromium's
 //! console messages (`--enable-logging=stderr`) must not include any from the page.
 //!
-//! Chromium (Debian package `chromium`) is optional: without it each test prints "browser test
-//! skipped: chromium not found (install it with …)" and passes, unless
+//! Chromium (Debian package `chromium`) is optional: without it each test prints "SKIPPED:
+//! browser test: chromium not found (install it with …)" (past the harness's capture, so that
+//! `cargo test` shows it) and passes, unless
 //! `COXSWAIN_REQUIRE_BROWSER=1` (set by `.ci/run`), which makes a missing Chromium a failure.
 //! `COXSWAIN_SKIP_BROWSER=1` skips the tests even when Chromium is there.
 
@@ -373,7 +374,7 @@ fn chromium_or_skip() -> Option<PathBuf> {
         let _ = writeln!(std::io::stderr(), "{text}");
     };
     if std::env::var("COXSWAIN_SKIP_BROWSER").as_deref() == Ok("1") {
-        notice("browser test skipped (COXSWAIN_SKIP_BROWSER=1)");
+        notice("SKIPPED: browser test (COXSWAIN_SKIP_BROWSER=1)");
         return None;
     }
     let found = find_chromium();
@@ -386,8 +387,8 @@ fn chromium_or_skip() -> Option<PathBuf> {
         ),
         None => {
             notice(&format!(
-                "browser test skipped: chromium not found ({INSTALL} Set \
-                 COXSWAIN_REQUIRE_BROWSER=1 to make this a failure.)"
+                "SKIPPED: browser test: chromium not found ({INSTALL} Set \
+                 COXSWAIN_REQUIRE_BROWSER=1 to make this a failure; `bash .ci/run` installs it.)"
             ));
             None
         }
