@@ -31,7 +31,7 @@ pub const LINE_LIMIT: u64 = 16 * 1024 * 1024;
 /// `bytes` as a limit is written: `16 MiB (16777216 bytes)`.
 pub fn show_limit(bytes: u64) -> String {
     let mut s = String::new();
-    if bytes % (1024 * 1024) == 0 {
+    if bytes.is_multiple_of(1024 * 1024) {
         let _ = write!(s, "{} MiB ({bytes} bytes)", bytes / (1024 * 1024));
     } else {
         let _ = write!(s, "{bytes} bytes");
