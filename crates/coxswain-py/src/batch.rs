@@ -14,8 +14,18 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
+use crate::args::{count, count_opt};
 use crate::input;
 use crate::step::{Built, ScenarioSimulation, build_simulation, finite, poisoned, state_of};
+
+/// The most environments one batch holds: 65,536. Each holds its own simulation (plant,
+/// controller, reference, metrics), about [`ENV_BYTES`] for Case 1, so the limit is about
+/// 0.9 GB; a batch past it is refused before anything is built.
+pub const MAX_NUM_ENVS: usize = 65_536;
+
+/// The memory of one environment of Case 1: a million of them take about 13 GB resident.
+/// The estimate the refusal of [`MAX_NUM_ENVS`] quotes.
+pub const ENV_BYTES: u64 = 13_000;
 
 /// How actions become inputs and steps become rewards (`TrackingEnv`'s arguments).
 #[derive(Debug, Clone, Copy)]
@@ -130,25 +140,27 @@ impl PyTrackingBatch {
     fn new(
         py: Python<'_>,
         scenario: &Bound<'_, PyAny>,
-        num_envs: usize,
+        num_envs: &Bound<'_, PyAny>,
         tau_limits: [f64; 2],
-        action_repeat: usize,
+        action_repeat: &Bound<'_, PyAny>,
         w_theta: f64,
         w_effort: f64,
         fault_penalty: f64,
         low: [f64; 5],
         high: [f64; 5],
-        threads: Option<usize>,
+        threads: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        if num_envs == 0 {
-            return Err(PyValueError::new_err("num_envs: must be at least 1"));
+        let num_envs = count("num_envs", num_envs, 1)?;
+        if num_envs > MAX_NUM_ENVS {
+            return Err(PyValueError::new_err(format!(
+                "num_envs = {num_envs}: at most {MAX_NUM_ENVS} (each environment holds its own \
+                 simulation, about {} kB for Case 1: {num_envs} would take about {} MB)",
+                ENV_BYTES / 1000,
+                num_envs as u64 * ENV_BYTES / 1_000_000
+            )));
         }
-        if action_repeat == 0 {
-            return Err(PyValueError::new_err("action_repeat: must be at least 1"));
-        }
-        if threads == Some(0) {
-            return Err(PyValueError::new_err("threads: must be at least 1"));
-        }
+        let action_repeat = count("action_repeat", action_repeat, 1)?;
+        let threads = count_opt("threads", threads, 1)?;
         let tau_limits = finite("tau_limits", tau_limits)?;
         let [w_theta] = finite("w_theta", [w_theta])?;
         let [w_effort] = finite("w_effort", [w_effort])?;

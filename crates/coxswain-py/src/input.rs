@@ -65,7 +65,21 @@ fn toml_value(v: &Bound<'_, PyAny>, key: &str, problems: &mut Vec<Problem>) -> O
         }
         return Some(toml::Value::Array(items.into_iter().collect()));
     }
-    // numpy scalars and other numbers: anything with __float__.
+    // numpy integers and other integers: anything with __index__ (a numpy float has none).
+    if let Ok(i) = v.call_method0("__index__") {
+        return match i.extract::<i64>() {
+            Ok(i) => Some(toml::Value::Integer(i)),
+            Err(_) => {
+                problems.push(Problem::new(
+                    key,
+                    repr(v),
+                    "an integer beyond the 64-bit range",
+                ));
+                None
+            }
+        };
+    }
+    // numpy floats and other numbers: anything with __float__.
     if let Ok(x) = v.extract::<f64>() {
         return Some(toml::Value::Float(x));
     }

@@ -4,6 +4,7 @@
 //! modules of the package (`python/coxswain/`) wrap it: `RunResult`, the Gymnasium
 //! environment, the python-control system.
 
+mod args;
 mod batch;
 mod input;
 mod plant;
@@ -21,6 +22,7 @@ fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ScenarioError", py.get_type::<input::ScenarioError>())?;
     m.add("SimulationFault", py.get_type::<step::SimulationFault>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_NUM_ENVS", batch::MAX_NUM_ENVS)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(sea::spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;

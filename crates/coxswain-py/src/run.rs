@@ -18,6 +18,7 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 
+use crate::args::count_opt;
 use crate::input::{self, ScenarioError, scenario_error};
 
 /// The logged columns of a run, column-major, sized for the whole run up front.
@@ -305,10 +306,12 @@ pub fn compare<'py>(
 pub fn sweep<'py>(
     py: Python<'py>,
     path: PathBuf,
-    runs: Option<usize>,
-    threads: Option<usize>,
+    runs: Option<&Bound<'py, PyAny>>,
+    threads: Option<&Bound<'py, PyAny>>,
     out: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let runs = count_opt("runs", runs, 1)?;
+    let threads = count_opt("threads", threads, 1)?;
     if !path.exists() {
         return Err(pyo3::exceptions::PyFileNotFoundError::new_err((
             2,
@@ -331,9 +334,6 @@ pub fn sweep<'py>(
             )));
         }
         sw.runs = n;
-    }
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads: must be at least 1"));
     }
     let workers = threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))

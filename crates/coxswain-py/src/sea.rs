@@ -29,6 +29,14 @@ pub fn spectrum<'py>(
         )));
     }
     let omega = omega.as_slice()?;
+    // A frequency is a number >= 0: the spectra are defined for ω > 0 (0 at ω = 0), and a
+    // negative or NaN ω would come back as 0 or NaN, indistinguishable from a real value.
+    if let Some(i) = omega.iter().position(|w| w.is_nan() || *w < 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "omega[{i}] = {}: must be >= 0 (rad/s) and not NaN",
+            omega[i]
+        )));
+    }
     let values: Vec<f64> = match kind {
         "jonswap" => {
             let g = gamma.unwrap_or(3.3);

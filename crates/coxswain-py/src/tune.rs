@@ -86,13 +86,11 @@ pub fn tune<'py>(
     py: Python<'py>,
     tunefile: &Bound<'py, PyAny>,
     out: Option<PathBuf>,
-    threads: Option<usize>,
+    threads: Option<&Bound<'py, PyAny>>,
     resume: bool,
     fresh: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads: must be at least 1"));
-    }
+    let threads = crate::args::count_opt("threads", threads, 1)?;
     if resume && fresh {
         return Err(PyValueError::new_err(
             "resume, fresh: give one of them (resume=True continues the journal in out, fresh=True discards it)",

@@ -40,6 +40,9 @@ meets a fault adds ``-fault_penalty`` (default 1000).
 non-finite state, input beyond the bounds); ``info["fault"]`` holds its message.
 **Truncation**: the scenario's duration (every sample ``k = 0..=N`` taken).
 
+``step()`` before the first ``reset()`` raises ``gymnasium.error.ResetNeeded``, as the
+Gymnasium API has it (``gymnasium.make``'s order-enforcing wrapper says the same).
+
 ``reset(seed=...)`` is deterministic. Everything random is drawn from the environment's
 ``np_random``: the optional initial-state noise (``initial_noise``: standard deviations of
 ``x, y, phi, u, v, r``, default zeros) and, for a scenario with a ``[sensor]`` table, the
@@ -64,6 +67,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
@@ -162,6 +166,8 @@ class TrackingEnv(gymnasium.Env):
         self._initial = self.sim.state.copy()
         self._trail: list = []
         self._done = False
+        # The Gymnasium API: step() before the first reset() is an error.
+        self._reset_once = False
 
     def _observation(self) -> np.ndarray:
         e = self.sim.tracking_error
@@ -181,12 +187,15 @@ class TrackingEnv(gymnasium.Env):
         self.sim.reset(seed=sensor_seed, initial=list(self._initial + noise))
         self._trail = []
         self._done = False
+        self._reset_once = True
         self._remember()
         return self._observation(), self._info()
 
     def step(
         self, action: Any
     ) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
+        if not self._reset_once:
+            raise ResetNeeded("step() before reset(): call reset() first (the Gymnasium API)")
         if self._done:
             raise RuntimeError("the episode has ended: call reset()")
         a = np.asarray(action, dtype=np.float64)
@@ -278,6 +287,10 @@ class TrackingVecEnv(VectorEnv):
     observation with reward 0 and both flags false. ``info`` holds ``t`` (each environment's
     time) and, when a fault ended an episode, ``fault`` (the message, ``""`` elsewhere) with
     its mask ``_fault``. A non-finite action is a ``ValueError``.
+
+    ``num_envs`` is at most ``coxswain._coxswain.MAX_NUM_ENVS`` (65,536): each environment
+    holds its own simulation, about 13 kB for Case 1, and a larger batch is refused with a
+    ``ValueError`` that gives the memory it would take, before anything is built.
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -325,6 +338,7 @@ class TrackingVecEnv(VectorEnv):
         self._rngs: list = [None] * self.num_envs
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
         self._all = np.ones(self.num_envs, dtype=bool)
+        self._reset_once = False
 
     def _reset_envs(self, indices: Any) -> np.ndarray:
         """``TrackingEnv.reset``'s draws from each environment's generator, then the batch's
@@ -358,11 +372,14 @@ class TrackingVecEnv(VectorEnv):
                 self._rngs[i], _ = seeding.np_random(s)
         self._autoreset[:] = False
         obs = self._reset_envs(range(self.num_envs))
+        self._reset_once = True
         return obs, {"t": self._batch.t}
 
     def step(
         self, actions: Any
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
+        if not self._reset_once:
+            raise ResetNeeded("step() before reset(): call reset() first (the Gymnasium API)")
         a = np.asarray(actions, dtype=np.float64)
         if a.shape != (self.num_envs, 2):
             raise ValueError(f"actions: need shape ({self.num_envs}, 2), not {a.shape}")

@@ -27,7 +27,8 @@ def spectrum(
     """S(ω) of ``kind`` ("jonswap" or "pm") as a numpy array shaped like ``omega``.
 
     JONSWAP's peak enhancement ``gamma`` is 3.3 unless given (it must lie in [1, 7]);
-    ``"pm"`` takes none. Bad values raise ``ValueError`` naming the argument.
+    ``"pm"`` takes none. Bad values raise ``ValueError`` naming the argument: a negative or
+    NaN frequency (``omega[i]``), ``hs < 0``, ``tp <= 0``, a ``gamma`` outside [1, 7].
     """
     w = np.asarray(omega, dtype=np.float64)
     flat = np.ascontiguousarray(w.reshape(-1))
