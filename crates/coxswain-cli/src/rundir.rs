@@ -83,10 +83,10 @@ fn check_free_space(
     )
 }
 
-/// [`check_free_space`] of time series of `steps` steps and `columns` columns in all (the
-/// sum over the runs, for several runs), written under `dir` (which need not exist yet: the
-/// free space is that of its nearest existing ancestor), named `what` in the message and
-/// described by `runs` (e.g. " of 2 runs", or empty).
+/// The free-space check of `run`, for time series of `steps` steps and `columns` columns in
+/// all (the sum over the runs, for several runs), written under `dir` (which need not exist
+/// yet: the free space is that of its nearest existing ancestor), named `what` in the message
+/// and described by `runs` (e.g. " of 2 runs", or empty).
 pub fn check_free_space_for(
     what: &str,
     runs: &str,
