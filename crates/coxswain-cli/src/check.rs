@@ -6,6 +6,7 @@
 //! | key | kind | validated as |
 //! |---|---|---|
 //! | `train_runs` | tune file | `coxswain tune` reads it (its sweep and base scenario too) |
+//! | `sweep` | envelope file | `coxswain envelope` reads it (its sweep and base scenario too) |
 //! | `base` | sweep file | `coxswain sweep` reads it (its base scenario too) |
 //! | `scheme` | controller file | `compare --controllers NAME=FILE` layers it, on the default scenario |
 //! | `model`, `mass` or `linear_damping` | vessel file | a scenario's `vessel = "FILE"` reads it, in the default scenario |
@@ -30,6 +31,8 @@ pub enum FileKind {
     Sweep,
     /// A tune file (`tune`).
     Tune,
+    /// An envelope file (`envelope`).
+    Envelope,
     /// A controller file (`compare --controllers NAME=FILE`).
     Controller,
     /// A vessel file (a scenario's `vessel = "FILE"`).
@@ -44,6 +47,8 @@ pub fn kind_of(text: &str) -> FileKind {
     };
     if t.contains_key("train_runs") {
         FileKind::Tune
+    } else if t.contains_key("sweep") {
+        FileKind::Envelope
     } else if t.contains_key("base") {
         FileKind::Sweep
     } else if t.contains_key("scheme") {
@@ -88,6 +93,19 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
                 )
             })
             .map_err(|e| FileProblems(e.to_string())),
+        FileKind::Envelope => crate::envelope::Envelope::load(path)
+            .map(|e| {
+                format!(
+                    "{shown}: ok (envelope file {}, {} levels of {} x {} draws x {} variants of {})",
+                    e.name,
+                    e.levels.len(),
+                    e.key.name(),
+                    e.draws,
+                    e.variants.len(),
+                    e.sweep.file
+                )
+            })
+            .map_err(|e| FileProblems(e.lines.join("\n"))),
         FileKind::Sweep => crate::sweep::Sweep::load(path)
             .map(|s| {
                 format!(
@@ -188,6 +206,10 @@ mod tests {
     fn the_kind_follows_the_first_marker_key() {
         assert_eq!(kind_of("train_runs = 3\nbase = \"x\"\n"), FileKind::Tune);
         assert_eq!(kind_of("base = \"x\"\nruns = 3\n"), FileKind::Sweep);
+        assert_eq!(
+            kind_of("sweep = \"s.toml\"\nkey = \"m11\"\n"),
+            FileKind::Envelope
+        );
         assert_eq!(
             kind_of("scheme = \"pid\"\nk_pu = 1\n"),
             FileKind::Controller

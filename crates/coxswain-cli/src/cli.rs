@@ -47,9 +47,9 @@ pub enum Command {
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         log_every: u64,
     },
-    /// Check files without running them: scenarios, sweep, tune, controller and vessel files,
-    /// told apart by their top-level keys (first match: `train_runs` a tune file, `base` a
-    /// sweep file, `scheme` a controller file, `model`, `mass` or `linear_damping` a vessel
+    /// Check files without running them: scenarios, sweep, tune, envelope, controller and
+    /// vessel files, told apart by their top-level keys (first match: `train_runs` a tune
+    /// file, `sweep` an envelope file, `base` a sweep file, `scheme` a controller file, `model`, `mass` or `linear_damping` a vessel
     /// file, otherwise a scenario); each validated as its command reads it (a controller or
     /// vessel file in the default scenario). Prints one ok line per good file, with its kind,
     /// and every problem of the others (exit code 2).
@@ -75,6 +75,10 @@ pub enum Command {
     Sweep(crate::sweep::SweepArgs),
     /// Combine the outputs of `sweep --shard I/N` into what one machine would have written.
     Merge(crate::sweep::MergeArgs),
+    /// Operating envelope: the critical value of one key a sweep varies where each variant's
+    /// failure probability crosses p*, with its interval; writes envelope.csv/json/md, a
+    /// figure and report.html (docs/envelope.md).
+    Envelope(crate::envelope::EnvelopeArgs),
     /// Tune gains over drawn conditions (CMA-ES), validated on held-out draws; writes
     /// best.toml, history.csv, summary.json, a convergence figure and report.html
     /// (docs/tune.md).
@@ -121,5 +125,6 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),
         Command::Tune(args) => crate::tune::tune_command(&args),
+        Command::Envelope(args) => crate::envelope::envelope_command(&args),
     }
 }

@@ -6,6 +6,7 @@ pub mod assemble;
 pub mod check;
 pub mod cli;
 pub mod compare;
+pub mod envelope;
 pub mod failure;
 pub mod figures;
 mod html;

@@ -21,7 +21,8 @@
 //!   not parsed;
 //! - every ```` ```toml ```` block is a file the CLI reads without a problem, by the reader of
 //!   its kind: a tune file (it has `train_runs`; `base` relative to `tune/`), a sweep file (it
-//!   has `runs`; relative to `sweeps/`), a controller file (`scheme` at its top level, applied
+//!   has `runs`; relative to `sweeps/`), an envelope file (it has `sweep`; relative to
+//!   `sweeps/`), a controller file (`scheme` at its top level, applied
 //!   to `scenarios/case1.toml` as `compare --controllers NAME=FILE` does) or a scenario. A
 //!   fragment that is none of these is fenced ```` ```toml fragment ````.
 
@@ -31,6 +32,7 @@ use std::path::{Component, Path, PathBuf};
 use clap::Parser;
 use coxswain_cli::cli::{Cli, Command};
 use coxswain_cli::compare::Entry;
+use coxswain_cli::envelope::Envelope;
 use coxswain_cli::scenario;
 use coxswain_cli::sweep::Sweep;
 use coxswain_cli::tune::Tune;
@@ -447,6 +449,11 @@ fn input_problems(command: &Command) -> Vec<String> {
                 .err()
                 .map(|e| e.to_string()),
         ),
+        Command::Envelope(args) => problems.extend(
+            Envelope::load(&root.join(&args.envelope))
+                .err()
+                .map(|e| e.to_string()),
+        ),
         // Their inputs are what other commands write, or nothing.
         Command::Reproduce { .. } | Command::Merge(_) => {}
     }
@@ -578,6 +585,9 @@ fn toml_problems(block: &str, name: &str) -> (&'static str, Option<String>) {
     if table.contains_key("train_runs") {
         let e = Tune::from_str(block, name, "guide", &root.join("tune")).err();
         ("tune file", e.map(|e| e.to_string()))
+    } else if table.contains_key("sweep") {
+        let e = Envelope::from_str(block, name, "guide", &root.join("sweeps")).err();
+        ("envelope file", e.map(|e| e.to_string()))
     } else if table.contains_key("runs") {
         let e = Sweep::from_str(block, name, "guide", &root.join("sweeps")).err();
         ("sweep file", e.map(|e| e.to_string()))

@@ -47,6 +47,22 @@ pub fn run_positions(
     log: &mut ProgressLog,
     threads: usize,
 ) -> anyhow::Result<Ended> {
+    let job = |p: usize| sweep.run(index + p * count);
+    run_jobs(&job, m, total, log, threads, "sweep")
+}
+
+/// Runs positions `log.done..total` of any job on `threads` threads: `job(p)` gives position
+/// `p`'s rows (one per variant of `m`), appended to `log` in position order through the
+/// reorder window. The progress on stderr is labelled `what`. [`run_positions`] is this with
+/// a sweep's runs; `coxswain envelope` gives its (level, draw) positions.
+pub fn run_jobs(
+    job: &(dyn Fn(usize) -> Vec<Row> + Sync),
+    m: &Manifest,
+    total: usize,
+    log: &mut ProgressLog,
+    threads: usize,
+    what: &'static str,
+) -> anyhow::Result<Ended> {
     let threads = threads.max(1);
     let window = threads * WINDOW_PER_THREAD;
     let start = log.done;
@@ -55,7 +71,7 @@ pub fn run_positions(
     let written = Mutex::new(start);
     let advanced = Condvar::new();
     let abort = AtomicBool::new(false);
-    let bar = progress_bar((total - start) as u64);
+    let bar = Progress::new(what, (total - start) as u64, "runs");
     let (tx, rx) = mpsc::channel::<(usize, Vec<Row>)>();
     let result = std::thread::scope(|scope| {
         for _ in 0..threads {
@@ -83,7 +99,7 @@ pub fn run_positions(
                     if signals::stop_requested() || abort.load(Ordering::SeqCst) {
                         return;
                     }
-                    let rows = sweep.run(index + p * count);
+                    let rows = job(p);
                     // A run that saw the stop may be cut short: never record it.
                     if signals::stop_requested() || tx.send((p, rows)).is_err() {
                         return;
@@ -132,11 +148,6 @@ pub fn run_positions(
         return Ok(Ended::Interrupted);
     }
     Ok(Ended::Complete)
-}
-
-/// The sweep's progress: a bar on a terminal, a line at each 10 % of the runs otherwise.
-fn progress_bar(len: u64) -> Progress {
-    Progress::new("sweep", len, "runs")
 }
 
 #[cfg(test)]
