@@ -494,7 +494,8 @@ mod tests {
         // The bounds are where each binomial tail holds 2.5 %, summed here term by term.
         for (k, n) in [(3, 10), (8, 100), (15, 300), (1, 2), (50, 60)] {
             let (lo, hi) = clopper_pearson(k, n);
-            assert!(lo < k as f64 / n as f64 && k as f64 / n as f64 < hi);
+            let rate = k as f64 / n as f64;
+            assert!(lo < rate && rate < hi);
             let upper_tail = 1.0 - binomial_cdf(k - 1, n, lo); // P(X >= k | lo)
             assert!((upper_tail - 0.025).abs() < 1e-9, "{k}/{n}: {upper_tail}");
             let lower_tail = binomial_cdf(k, n, hi); // P(X <= k | hi)
@@ -595,7 +596,7 @@ mod tests {
     #[test]
     fn the_bootstrap_interval_covers_the_true_critical_value() {
         // ln x* = μ − s logit(p*): the 5 % crossing of the latent model above.
-        let (mu, s, p_star) = ((3.2e6f64).ln(), 0.08, 0.05);
+        let (mu, s, p_star): (f64, f64, f64) = ((3.2e6f64).ln(), 0.08, 0.05);
         let truth = (mu - s * (p_star / (1.0 - p_star)).ln()).exp();
         let t = Transform::new(3.0e6, 9.4e6);
         let levels = t.levels(3.0e6, 9.4e6, 12);
