@@ -42,6 +42,19 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
                 )
             })
             .map_err(|e| FileProblems(e.to_string())),
+        FileKind::Envelope => crate::envelope::Envelope::load(path)
+            .map(|e| {
+                format!(
+                    "{shown}: ok (envelope file {}, {} levels of {} x {} draws x {} variants of {})",
+                    e.name,
+                    e.levels.len(),
+                    e.key.name(),
+                    e.draws,
+                    e.variants.len(),
+                    e.sweep.file
+                )
+            })
+            .map_err(|e| FileProblems(e.lines.join("\n"))),
         FileKind::Sweep => crate::sweep::Sweep::load(path)
             .map(|s| {
                 format!(

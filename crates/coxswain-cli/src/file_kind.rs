@@ -4,6 +4,7 @@
 //! | key | kind | validated as |
 //! |---|---|---|
 //! | `train_runs` | tune file | `coxswain tune` reads it (its sweep and base scenario too) |
+//! | `sweep` | envelope file | `coxswain envelope` reads it (its sweep and base scenario too) |
 //! | `base` | sweep file | `coxswain sweep` reads it (its base scenario too) |
 //! | `scheme` | controller file | `compare --controllers NAME=FILE` layers it, on the default scenario |
 //! | `model`, `mass` or `linear_damping` | vessel file | a scenario's `vessel = "FILE"` reads it, in the default scenario |
@@ -20,6 +21,8 @@ pub enum FileKind {
     Sweep,
     /// A tune file (`tune`).
     Tune,
+    /// An envelope file (`envelope`).
+    Envelope,
     /// A controller file (`compare --controllers NAME=FILE`).
     Controller,
     /// A vessel file (a scenario's `vessel = "FILE"`).
@@ -36,8 +39,9 @@ pub fn kind_of(text: &str) -> FileKind {
 }
 
 /// The marker keys, in the order they are tried, and the kind each tells.
-const MARKERS: [(&str, FileKind); 6] = [
+const MARKERS: [(&str, FileKind); 7] = [
     ("train_runs", FileKind::Tune),
+    ("sweep", FileKind::Envelope),
     ("base", FileKind::Sweep),
     ("scheme", FileKind::Controller),
     ("model", FileKind::Vessel),
@@ -62,6 +66,7 @@ impl FileKind {
             Self::Scenario => "a scenario file",
             Self::Sweep => "a sweep file",
             Self::Tune => "a tune file",
+            Self::Envelope => "an envelope file",
             Self::Controller => "a controller file",
             Self::Vessel => "a vessel file",
         }
@@ -76,6 +81,10 @@ mod tests {
     fn the_kind_follows_the_first_marker_key() {
         assert_eq!(kind_of("train_runs = 3\nbase = \"x\"\n"), FileKind::Tune);
         assert_eq!(kind_of("base = \"x\"\nruns = 3\n"), FileKind::Sweep);
+        assert_eq!(
+            kind_of("sweep = \"s.toml\"\nkey = \"m11\"\n"),
+            FileKind::Envelope
+        );
         assert_eq!(
             kind_of("scheme = \"pid\"\nk_pu = 1\n"),
             FileKind::Controller

@@ -7,6 +7,7 @@ pub mod bounded;
 pub mod check;
 pub mod cli;
 pub mod compare;
+pub mod envelope;
 pub mod failure;
 pub mod figures;
 pub mod file_kind;
