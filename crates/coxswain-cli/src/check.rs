@@ -91,9 +91,14 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
         FileKind::Sweep => crate::sweep::Sweep::load(path)
             .map(|s| {
                 format!(
-                    "{shown}: ok (sweep file {}, {} runs x {} variants of {})",
+                    "{shown}: ok (sweep file {}, {} runs{} x {} variants of {})",
                     s.name,
                     s.runs,
+                    if s.seeds.len() > 1 {
+                        format!(" on each of {} seeds", s.seeds.len())
+                    } else {
+                        String::new()
+                    },
                     s.variants.len().max(1),
                     s.base_file.display()
                 )

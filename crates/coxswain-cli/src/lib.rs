@@ -20,6 +20,7 @@ pub mod runner;
 pub mod scenario;
 pub mod signals;
 pub mod stale;
+pub mod statistics;
 pub mod sweep;
 pub mod trace;
 pub mod tune;

@@ -9,6 +9,7 @@ mod input;
 mod plant;
 mod run;
 mod sea;
+mod stats;
 mod step;
 mod tune;
 
@@ -26,6 +27,11 @@ fn _coxswain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::clopper_pearson, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::mcnemar, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::wilcoxon, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::hodges_lehmann, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::ranked_median, m)?)?;
     m.add_function(wrap_pyfunction!(run::_time_cli_execute, m)?)?;
     m.add_class::<step::PySimulation>()?;
     m.add_class::<step::PyController>()?;

@@ -11,7 +11,7 @@ use coxswain::sim::{Decimate, StepObserver, StepRecord};
 use coxswain_cli::compare::{self as cli_compare, ArgNames, CompareOptions, Entry};
 use coxswain_cli::runner::{self, RunOutcome};
 use coxswain_cli::scenario::{CheckedScenario, Problem, ScenarioError as CliScenarioError};
-use coxswain_cli::sweep::{self as cli_sweep, Sweep, stats};
+use coxswain_cli::sweep::{self as cli_sweep, Sweep, stats, summary};
 use coxswain_cli::trace::Trace;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
@@ -337,7 +337,7 @@ pub fn sweep<'py>(
     }
     let workers = threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
-        .min(sw.runs);
+        .min(sw.total_runs());
     let rows = py
         .detach(|| run_sweep(&sw, workers))
         .ok_or_else(|| PyRuntimeError::new_err("a sweep worker thread panicked"))?;
@@ -355,10 +355,10 @@ pub fn sweep<'py>(
     d.set_item("rows", rows_dict(py, &manifest, &rows)?)?;
     d.set_item(
         "summary",
-        json_to_py(py, &stats::summary_json(&manifest, &summary))?,
+        json_to_py(py, &summary::summary_json(&manifest, &summary))?,
     )?;
     d.set_item("manifest", json_to_py(py, &manifest.to_json())?)?;
-    d.set_item("markdown", stats::summary_md(&manifest, &summary))?;
+    d.set_item("markdown", summary::summary_md(&manifest, &summary))?;
     Ok(d)
 }
 
@@ -374,7 +374,7 @@ fn run_sweep(sw: &Sweep, workers: usize) -> Option<Vec<cli_sweep::table::Row>> {
                     let mut done = Vec::new();
                     loop {
                         let k = next.fetch_add(1, Ordering::Relaxed);
-                        if k >= sw.runs {
+                        if k >= sw.total_runs() {
                             return done;
                         }
                         done.push((k, sw.run(k)));

@@ -80,8 +80,16 @@ pub struct Sweep {
     pub base: Scenario,
     /// Number of runs (`runs`).
     pub runs: usize,
-    /// The seed (`seed`).
+    /// The seed (`seed`): the first of [`Sweep::seeds`].
     pub seed: u64,
+    /// The seeds of the replicates: `seed, seed + 1, …` for `replicates = N`, or the
+    /// command line's `--seeds` ([`Sweep::with_seeds`]); one for a sweep without them.
+    pub seeds: Vec<u64>,
+    /// The baseline variant's index (`baseline`, default the first variant).
+    pub baseline: usize,
+    /// Whether every pair of variants is compared (`pairs = "all"`, or `--all-pairs`), not
+    /// only each against the baseline.
+    pub all_pairs: bool,
     /// What varies, in drawing order ([`VaryKey::all`] order, whatever the file order).
     pub vary: Vec<(VaryKey, Dist)>,
     /// The variants, in file order.
@@ -117,11 +125,14 @@ fn lines_of(e: impl std::fmt::Display) -> Vec<String> {
     e.to_string().split('\n').map(String::from).collect()
 }
 
-const TOP_KEYS: [&str; 7] = [
+const TOP_KEYS: [&str; 10] = [
     "name",
     "base",
     "runs",
     "seed",
+    "replicates",
+    "baseline",
+    "pairs",
     "base_overrides",
     "vary",
     "variants",
@@ -293,6 +304,23 @@ impl Sweep {
             None => (None, Vec::new(), Vec::new()),
         };
         let (name, runs, seed) = (top.name, top.runs, top.seed);
+        let baseline = match &top.baseline {
+            None => 0,
+            Some(b) => match variants.iter().position(|v: &Variant| v.name == *b) {
+                Some(i) => i,
+                None => {
+                    if base.is_some() {
+                        let names: Vec<&str> = variants.iter().map(|v| v.name.as_str()).collect();
+                        problems.push(Problem::new(
+                            "baseline",
+                            format!("{b:?}"),
+                            format!("must be one of the variants: {}", names.join(", ")),
+                        ));
+                    }
+                    0
+                }
+            },
+        };
         if !problems.is_empty() || !other_files.is_empty() {
             let mut lines = Vec::new();
             if !problems.is_empty() {
@@ -314,17 +342,61 @@ impl Sweep {
             base,
             runs,
             seed,
+            seeds: (0..top.replicates).map(|r| seed.wrapping_add(r)).collect(),
+            baseline,
+            all_pairs: top.all_pairs,
             vary,
             variants,
             hash,
         })
     }
 
+    /// The sweep on the seeds `seeds` instead of its own (`--seeds`; at least one, all
+    /// different, else an error naming the flag); the hash covers them.
+    pub fn with_seeds(mut self, seeds: &[u64]) -> Result<Self, SeedsError> {
+        let shown = || {
+            seeds
+                .iter()
+                .map(ToString::to_string)
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        if seeds.is_empty() {
+            return Err(SeedsError(format!(
+                "--seeds {}: give at least one seed",
+                shown()
+            )));
+        }
+        for (i, s) in seeds.iter().enumerate() {
+            if seeds[..i].contains(s) {
+                return Err(SeedsError(format!(
+                    "--seeds {}: seed {s} is given twice: the replicates must have different seeds",
+                    shown()
+                )));
+            }
+        }
+        let listed = format!("seeds {}", shown());
+        self.hash = fnv1a(&[self.hash.as_bytes(), listed.as_bytes()]);
+        self.seed = seeds[0];
+        self.seeds = seeds.to_vec();
+        Ok(self)
+    }
+
+    /// Every run of every seed: `runs × seeds` (run `k` is run `k % runs` of seed
+    /// `seeds[k / runs]`).
+    pub fn total_runs(&self) -> usize {
+        self.runs * self.seeds.len()
+    }
+
     /// Draws run `run`'s values, one per [`Sweep::vary`] entry, in that order, from
-    /// `ChaCha8Rng::seed_from_u64(seed)` on stream `run`.
+    /// `ChaCha8Rng::seed_from_u64(seed)` on stream `run` (for a replicated study: the seed
+    /// `seeds[run / runs]` on stream `run % runs`, so that each replicate draws what a
+    /// sweep with its seed alone draws).
     pub fn draw(&self, run: usize) -> Vec<f64> {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
-        rng.set_stream(run as u64);
+        let replicate = run / self.runs.max(1);
+        let seed = self.seeds.get(replicate).copied().unwrap_or(self.seed);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream((run % self.runs.max(1)) as u64);
         self.vary
             .iter()
             .map(|(k, d)| d.draw(k.base_value(&self.base), &mut rng))
@@ -367,7 +439,7 @@ impl Sweep {
             sweep_file: self.file.clone(),
             base_file: self.base_file.display().to_string(),
             hash: self.hash.clone(),
-            runs: self.runs,
+            runs: self.total_runs(),
             seed: self.seed,
             vary: self
                 .vary
@@ -377,9 +449,18 @@ impl Sweep {
             variants: self.variants.iter().map(|v| v.name.clone()).collect(),
             shard_index: index,
             shard_count: count,
+            baseline: self.variants[self.baseline].name.clone(),
+            all_pairs: self.all_pairs,
+            seeds: self.seeds.clone(),
+            runs_per_seed: self.runs,
         }
     }
 }
+
+/// A `--seeds` list that cannot be used: empty, or a seed given twice.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct SeedsError(pub String);
 
 /// A drawn scenario, checked; or why it breaks a rule.
 pub(super) fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, InvalidDraw> {
@@ -394,6 +475,9 @@ struct Top {
     base_name: Option<String>,
     runs: usize,
     seed: u64,
+    replicates: u64,
+    baseline: Option<String>,
+    all_pairs: bool,
     overrides: Table,
     vary_dists: Vec<(String, Dist)>,
     variant_tables: Vec<(String, Table)>,
@@ -438,6 +522,31 @@ impl Top {
                 0
             }
             None => 0,
+        };
+        let replicates = match r.integer(&mut t, "", "replicates") {
+            Some(n) if n >= 1 => n as u64,
+            Some(n) => {
+                r.problem(
+                    "replicates".into(),
+                    n.to_string(),
+                    "must be >= 1 (the number of seeds the study is run on)",
+                );
+                1
+            }
+            None => 1,
+        };
+        let baseline = r.string(&mut t, "", "baseline");
+        let all_pairs = match r.string(&mut t, "", "pairs").as_deref() {
+            None | Some("baseline") => false,
+            Some("all") => true,
+            Some(other) => {
+                r.problem(
+                    "pairs".into(),
+                    format!("{other:?}"),
+                    "must be \"baseline\" (each variant against the baseline) or \"all\"",
+                );
+                false
+            }
         };
         let overrides = r.table(&mut t, "", "base_overrides");
         let vary_table = r.table(&mut t, "", "vary");
@@ -500,6 +609,9 @@ impl Top {
             base_name,
             runs,
             seed,
+            replicates,
+            baseline,
+            all_pairs,
             overrides,
             vary_dists,
             variant_tables,

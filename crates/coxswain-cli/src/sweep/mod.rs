@@ -11,20 +11,24 @@
 //! - [`Sweep::run`] runs one index with every variant and returns one [`Row`] per variant;
 //! - [`mod@file`] is the sweep file ([`Sweep`], [`Dist`], [`Variant`]), [`vary`] what it may vary;
 //! - [`table`] writes and reads `runs.csv` and `manifest.json` and merges shards;
-//! - [`plot`] draws the box plots and the HTML report.
+//! - [`plot`] draws the box plots, [`report`] writes the HTML report.
 //!
 //! - [`stream`] runs a shard's indices in bounded memory into the progress log of [`resume`];
-//! - [`spill`] and [`stats`] summarise any number of runs in bounded memory.
+//! - [`spill`], [`stats`] and [`compare`] summarise any number of runs in bounded memory
+//!   (with the statistics of [`crate::statistics`]), [`summary`] writes the summaries.
 //!
 //! This module holds the commands: it runs the indices, then writes the outputs.
 
+pub mod compare;
 pub mod file;
 pub mod merge;
 pub mod plot;
+pub mod report;
 pub mod resume;
 pub mod spill;
 pub mod stats;
 pub mod stream;
+pub mod summary;
 pub mod table;
 pub mod vary;
 
@@ -40,7 +44,7 @@ use crate::output::{PendingFile, to_pretty, write_atomic};
 use crate::rundir::{claim_out_dir, create_out_dir, run_to_dir};
 use crate::{say, warn_line};
 use file::checked_draw;
-pub use file::{Dist, InvalidDraw, Sweep, SweepFileError, Variant, fnv1a};
+pub use file::{Dist, InvalidDraw, SeedsError, Sweep, SweepFileError, Variant, fnv1a};
 use resume::ProgressLog;
 use stats::{Summarizer, Summary};
 use stream::{Ended, run_positions, shard_len};
@@ -81,6 +85,13 @@ pub struct SweepArgs {
     /// Re-run run K alone with every variant, writing `DIR/run-K-<variant>/` time series.
     #[arg(long, value_name = "K")]
     pub rerun: Option<usize>,
+    /// Run the study on these seeds, one replicate each (instead of the sweep file's `seed`
+    /// and `replicates`).
+    #[arg(long, value_name = "S1,S2,...", value_delimiter = ',', num_args = 1..)]
+    pub seeds: Option<Vec<u64>>,
+    /// Compare every pair of variants, not only each against the baseline.
+    #[arg(long)]
+    pub all_pairs: bool,
     /// The plots' width (`--figure-width`).
     #[command(flatten)]
     pub figures: crate::figures::FigureArgs,
@@ -95,6 +106,9 @@ pub struct MergeArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// Compare every pair of variants, not only each against the baseline.
+    #[arg(long)]
+    pub all_pairs: bool,
     /// The plots' width (`--figure-width`).
     #[command(flatten)]
     pub figures: crate::figures::FigureArgs,
@@ -202,7 +216,11 @@ fn thread_count(threads: Option<u64>) -> usize {
 
 /// `coxswain sweep`.
 pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
-    let sweep = Sweep::load(&args.sweep).map_err(Failure::input)?;
+    let mut sweep = Sweep::load(&args.sweep).map_err(Failure::input)?;
+    if let Some(seeds) = &args.seeds {
+        sweep = sweep.with_seeds(seeds).map_err(Failure::input)?;
+    }
+    sweep.all_pairs |= args.all_pairs;
     let shard = match &args.shard {
         Some(s) => {
             Some(resolve_shard(s, args.shards, |k| std::env::var(k).ok()).map_err(Failure::input)?)
@@ -215,13 +233,22 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
             sweep.file, sweep.runs
         )));
     }
+    if sweep.total_runs() > MAX_RUNS {
+        return Err(Failure::input(format!(
+            "{}: key `runs` = {} on {} seeds: {} runs in all, at most {MAX_RUNS} (run fewer replicates at once)",
+            sweep.file,
+            sweep.runs,
+            sweep.seeds.len(),
+            sweep.total_runs()
+        )));
+    }
     if let Some(k) = args.rerun {
         return rerun(&sweep, k, &args.out);
     }
     let (index, count) = shard.unwrap_or((0, 1));
     let _lock = claim_out_dir(&args.out, "--out")?;
     let manifest = sweep.manifest(index, count);
-    let total = shard_len(sweep.runs, index, count);
+    let total = shard_len(sweep.total_runs(), index, count);
     let nv = sweep.variants.len();
     let mut log = ProgressLog::open(&args.out, &manifest, args.fresh).map_err(Failure::input)?;
     check_log(&log, &manifest, (index, count), nv).map_err(Failure::input_chain)?;
@@ -274,7 +301,7 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
         args.out.display()
     );
     if let Some(s) = summary {
-        crate::failure::write_stdout(format_args!("{}", stats::console_summary(&s)))?;
+        crate::failure::write_stdout(format_args!("{}", summary::console_summary(&s)))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -308,10 +335,10 @@ fn check_log(
 }
 
 fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
-    if k >= sweep.runs {
+    if k >= sweep.total_runs() {
         return Err(Failure::input(format!(
             "--rerun {k}: the sweep has runs 0..{} only",
-            sweep.runs
+            sweep.total_runs()
         )));
     }
     let _lock = claim_out_dir(out, "--out")?;
@@ -355,7 +382,8 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
 
 /// `coxswain merge`.
 pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
-    let shards = merge::check(&args.dirs).map_err(Failure::input)?;
+    let mut shards = merge::check(&args.dirs).map_err(Failure::input)?;
+    shards.manifest.all_pairs |= args.all_pairs;
     let manifest = &shards.manifest;
     let _lock = claim_out_dir(&args.out, "--out")?;
     let (summary, failed) =
@@ -372,7 +400,7 @@ pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
         args.out.display()
     );
     if let Some(s) = summary {
-        crate::failure::write_stdout(format_args!("{}", stats::console_summary(&s)))?;
+        crate::failure::write_stdout(format_args!("{}", summary::console_summary(&s)))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -450,12 +478,15 @@ pub fn write_outputs(
                 .context("drawing the sweep plots")?;
             write_atomic(
                 &dir.join("summary.json"),
-                &to_pretty(&stats::summary_json(m, &s)),
+                &to_pretty(&summary::summary_json(m, &s)),
             )?;
-            write_atomic(&dir.join("summary.md"), stats::summary_md(m, &s).as_bytes())?;
+            write_atomic(
+                &dir.join("summary.md"),
+                summary::summary_md(m, &s).as_bytes(),
+            )?;
             write_atomic(
                 &dir.join("report.html"),
-                plot::report_html(m, &s, &plots).as_bytes(),
+                report::report_html(m, &s, &plots).as_bytes(),
             )?;
             Some(s)
         }

@@ -6,26 +6,20 @@
 //! and 95th percentiles; the runs outside them are dots. The value axis is logarithmic when
 //! every value is positive and they span more than a factor of 30.
 
-use crate::html::{STUDY_CSS, escape, page_end, page_start};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use super::stats::{
-    MAIN_METRICS, Stats, Summary, fmt_num, median_p5_p95, metric_index, metric_info,
-    metric_info_at, stats_cells,
-};
-use super::table::Manifest;
+use super::stats::{MAIN_METRICS, Stats, Summary, fmt_num, metric_index, metric_info_at};
+use super::summary::percent;
+use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
-use crate::figures::data::PALETTE; // the box colours are the figures' run colours
 use crate::figures::fit::{fit, shorten};
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
-use crate::figures::{FigureWidth, PNG_SCALE};
 
 /// The plot's height in drawing units (1.5 per CSS pixel: 307 px, 3.2 in).
 const H: u32 = 460;
@@ -105,9 +99,123 @@ fn value_axis(lo: f64, hi: f64, log: bool, label: &str) -> ValueAxis {
     }
 }
 
-/// The line under a variant's name: how many runs its box holds and how many failed.
-fn count_line(n: usize, failed: usize) -> String {
-    format!("n = {n}, {failed} failed")
+/// One colour per variant, distinct for up to eleven (then they repeat; each box is also
+/// named under it): Paul Tol's colour-blind-safe "muted" scheme (nine colours), then the blue
+/// of his "bright" scheme and the orange of his "light" one.
+pub(crate) const VARIANT_COLOURS: [Rgb; 11] = [
+    Rgb::hex(0xCC6677),
+    Rgb::hex(0x332288),
+    Rgb::hex(0xDDCC77),
+    Rgb::hex(0x117733),
+    Rgb::hex(0x88CCEE),
+    Rgb::hex(0x882255),
+    Rgb::hex(0x44AA99),
+    Rgb::hex(0x999933),
+    Rgb::hex(0xAA4499),
+    Rgb::hex(0x4477AA),
+    Rgb::hex(0xEE8866),
+];
+
+/// The vertical distance between the lines under a box.
+const LABEL_STEP: f64 = 20.0;
+/// The most lines a variant's name wraps onto.
+const NAME_LINES: usize = 3;
+
+/// The pieces of the text under a variant's box: how many runs the box holds, its failures
+/// and their 95 % Clopper–Pearson interval (`n = 97, 3 / 100 failed (0.6–8.5 %)`).
+fn count_pieces(v: &super::stats::VariantSummary, n: usize) -> Vec<String> {
+    // Each piece carries the space before it; the interval may break after its dash.
+    let mut pieces = vec![
+        format!("n = {n},"),
+        format!(" {} / {}", v.failed, v.runs),
+        " failed".to_owned(),
+    ];
+    if let Some(i) = v.failure_interval() {
+        pieces.push(format!(" ({}–", percent(i.lo)));
+        pieces.push(format!("{} %)", percent(i.hi)));
+    }
+    pieces
+}
+
+/// A variant's name in pieces it may wrap between: after each `-` or `_`.
+fn name_pieces(name: &str) -> Vec<String> {
+    let mut pieces = vec![String::new()];
+    for c in name.chars() {
+        pieces.last_mut().expect("one piece").push(c);
+        if c == '-' || c == '_' {
+            pieces.push(String::new());
+        }
+    }
+    pieces.retain(|p| !p.is_empty());
+    pieces
+}
+
+/// `pieces` joined by `sep` into as few lines as fit `room` in `style`, at most `max` (the
+/// last taking the rest); a line still too wide is shortened with an ellipsis.
+fn pack(pieces: &[String], sep: &str, style: &TextStyle, room: f64, max: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for p in pieces {
+        let full = lines.len() >= max;
+        match lines.last_mut() {
+            Some(l) if full || text_width(&format!("{l}{sep}{p}"), style) <= room => {
+                l.push_str(sep);
+                l.push_str(p);
+            }
+            _ => lines.push(p.clone()),
+        }
+    }
+    lines
+        .iter()
+        .map(|l| shorten(l.trim(), style, room))
+        .collect()
+}
+
+/// The largest scale (down to 0.7) of `style` at which every one of `pieces` fits `room`.
+fn scale_to_fit<'a>(pieces: impl Iterator<Item = &'a String>, style: &TextStyle, room: f64) -> f64 {
+    let widest = pieces
+        .map(|p| text_width(p.trim(), style))
+        .fold(0.0, f64::max);
+    if widest <= room {
+        1.0
+    } else {
+        (room / widest).max(0.7)
+    }
+}
+
+/// The lines under the variants' boxes, in `slot` units of width: each name (wrapped), then
+/// its count and failures (wrapped), and the two font sizes, the same for every variant (the
+/// largest, down to 0.7 of the plot's own, at which no piece needs shortening).
+type Labels = (Vec<(Vec<String>, Vec<String>)>, f64, f64);
+
+fn labels(s: &Summary, k: usize, slot: f64) -> Labels {
+    let room = slot - 8.0;
+    let pieces: Vec<(Vec<String>, Vec<String>)> = s
+        .variants
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let mut names = name_pieces(&v.name);
+            if i == s.baseline && s.variants.len() > 1 {
+                names.push(" (baseline)".to_owned());
+            }
+            (names, count_pieces(v, v.stats[k].map_or(0, |st| st.n)))
+        })
+        .collect();
+    let plain = |size: f64| TextStyle::new(size, INK).markup(Markup::Plain);
+    let name_size =
+        NAME_FONT * scale_to_fit(pieces.iter().flat_map(|p| &p.0), &plain(NAME_FONT), room);
+    let count_size =
+        COUNT_FONT * scale_to_fit(pieces.iter().flat_map(|p| &p.1), &plain(COUNT_FONT), room);
+    let lines = pieces
+        .iter()
+        .map(|(names, counts)| {
+            (
+                pack(names, "", &plain(name_size), room, NAME_LINES),
+                pack(counts, "", &plain(count_size), room, 5),
+            )
+        })
+        .collect();
+    (lines, name_size, count_size)
 }
 
 /// The width (drawing units) the plots of `s` take by default: one column (3.5 in) if every
@@ -120,7 +228,12 @@ fn default_width(s: &Summary) -> FigureWidth {
         .iter()
         .map(|v| {
             let n = v.runs.saturating_sub(v.failed);
-            text_width(&v.name, &name).max(text_width(&count_line(n, v.failed), &count))
+            // The count on one line, its interval on the next.
+            let pieces = count_pieces(v, n);
+            let (count_line, interval) = pieces.split_at(pieces.len().min(3));
+            text_width(&v.name, &name)
+                .max(text_width(&count_line.concat(), &count))
+                .max(text_width(interval.concat().trim(), &count))
         })
         .fold(0.0, f64::max)
         + 16.0;
@@ -162,7 +275,8 @@ fn box_scene(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, S
     let caption = format!(
         "{completed} of {runs} runs, completed with the metric defined, over {} variants. Box: \
          25th–75th percentile; thick line: median; whiskers: 5th and 95th percentiles; dots: the \
-         runs beyond them.{}",
+         runs beyond them. Under each box: its runs, its variant's failures and their exact 95 % \
+         (Clopper–Pearson) interval.{}",
         s.variants.len(),
         if log {
             format!(
@@ -184,12 +298,24 @@ fn box_scene(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, S
         width.px(),
         2 * (f64::from(H) / UNITS_PER_PX / 2.0).round() as u32,
     );
-    let (w, h) = (
-        (f64::from(px.0) * UNITS_PER_PX).round(),
-        (f64::from(px.1) * UNITS_PER_PX).round(),
-    );
-    let (left, right, top, bottom) = ((widest + 44.0).max(LEFT_MIN), RIGHT, 48.0, 84.0);
-    let (pw, ph) = (w - left - right, h - top - bottom);
+    let w = (f64::from(px.0) * UNITS_PER_PX).round();
+    let (left, right, top) = ((widest + 44.0).max(LEFT_MIN), RIGHT, 48.0);
+    let pw = w - left - right;
+    let slot = pw / s.variants.len() as f64;
+    // The lines under the boxes: two (a name, a count) in the plot's own height, and the
+    // plot grows by a line's step for each line more that a wrapped label needs.
+    let (labels, name_size, count_size) = labels(s, k, slot);
+    let lines = labels
+        .iter()
+        .map(|(a, b)| a.len() + b.len())
+        .max()
+        .unwrap_or(2)
+        .max(2);
+    let extra = LABEL_STEP * (lines - 2) as f64;
+    let px = (px.0, px.1 + 2 * (extra / UNITS_PER_PX / 2.0).ceil() as u32);
+    let h = (f64::from(px.1) * UNITS_PER_PX).round();
+    let bottom = 84.0 + (h - f64::from(H)).max(0.0);
+    let ph = h - top - bottom;
     let y = |v: f64| top + ph * (1.0 - (axis.position)(v));
     let crisp = |v: f64| v.floor() + 0.5;
     let mut scene = Scene::scaled(w as u32, h as u32, px, &format!("{metric}-"));
@@ -248,22 +374,27 @@ fn box_scene(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, S
     );
     scene.line(crisp(left), top, crisp(left), top + ph, &ink);
     scene.line(left, crisp(top + ph), left + pw, crisp(top + ph), &ink);
-    let slot = pw / s.variants.len() as f64;
-    let name = TextStyle::new(NAME_FONT, INK)
+    let name = TextStyle::new(name_size, INK)
         .anchor(Anchor::Middle)
         .markup(Markup::Plain);
-    let count = TextStyle::new(COUNT_FONT, MUTED)
+    let count = TextStyle::new(count_size, MUTED)
         .anchor(Anchor::Middle)
         .markup(Markup::Plain);
-    for (i, v) in s.variants.iter().enumerate() {
-        let c = PALETTE[i % PALETTE.len()];
+    for ((i, v), (names, counts)) in s.variants.iter().enumerate().zip(&labels) {
+        let c = VARIANT_COLOURS[i % VARIANT_COLOURS.len()];
         let cx = left + slot * (i as f64 + 0.5);
         let hw = (slot * 0.3).min(60.0);
-        // A name or count wider than its slot is shortened (the tables name every variant).
-        let room = slot - 8.0;
-        scene.text(cx, top + ph + 24.0, &shorten(&v.name, &name, room), &name);
-        let n = count_line(v.stats[k].map_or(0, |st| st.n), v.failed);
-        scene.text(cx, top + ph + 44.0, &shorten(&n, &count, room), &count);
+        // The name (wrapped after `-` and `_`), then the count and the failures with their
+        // interval (wrapped between words), a line each.
+        let mut yy = top + ph + 24.0;
+        for line in names {
+            scene.text(cx, yy, line, &name);
+            yy += LABEL_STEP;
+        }
+        for line in counts {
+            scene.text(cx, yy, line, &count);
+            yy += LABEL_STEP;
+        }
         let Some(st) = v.stats[k] else { continue };
         scene.begin_group("box");
         for (a, b) in [(st.p5, st.q1), (st.q3, st.p95)] {
@@ -336,127 +467,6 @@ pub fn render_all(dir: &Path, s: &Summary, width: Option<FigureWidth>) -> Result
     Ok(out)
 }
 
-/// The self-contained report: the summary tables and the plots inlined as SVG.
-pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
-    let mut o = String::new();
-    page_start(
-        &mut o,
-        env!("CARGO_PKG_VERSION"),
-        &format!("Sweep {}", m.sweep),
-        &[
-            STUDY_CSS,
-            "figure svg{display:block;width:100%;height:auto}",
-        ],
-    );
-    let _ = write!(
-        o,
-        "<h1>Sweep <code>{name}</code></h1>\n<p>{runs} runs × {nv} variants, seed {seed}, varied: {vary}. Sweep hash <code>{hash}</code>; coxswain {ver}.</p>\n",
-        name = escape(&m.sweep),
-        runs = m.runs,
-        nv = m.variants.len(),
-        seed = m.seed,
-        vary = escape(&if m.vary.is_empty() {
-            "nothing".into()
-        } else {
-            m.vary.join(", ")
-        }),
-        hash = m.hash,
-        ver = env!("CARGO_PKG_VERSION"),
-    );
-    o.push_str(
-        "<h2>Main metrics: median [p5, p95]</h2>\n<table class=\"metrics\"><thead><tr><th>variant</th><th>failed</th>",
-    );
-    for key in MAIN_METRICS {
-        let (_, unit, label) = metric_info_at(metric_index(key));
-        let _ = write!(
-            o,
-            "<th>{} ({})<br><code>{key}</code></th>",
-            escape(label),
-            escape(unit)
-        );
-    }
-    o.push_str("</tr></thead>\n<tbody>\n");
-    for v in &s.variants {
-        let _ = write!(
-            o,
-            "<tr><td>{}</td><td>{} / {}</td>",
-            escape(&v.name),
-            v.failed,
-            v.runs
-        );
-        for key in MAIN_METRICS {
-            let cell = median_p5_p95(v.stats[metric_index(key)].as_ref());
-            let _ = write!(o, "<td>{cell}</td>");
-        }
-        o.push_str("</tr>\n");
-    }
-    o.push_str("</tbody></table>\n");
-    if !s.pairs.is_empty() {
-        o.push_str("<h2>Paired comparisons</h2>\n<p>On the same draws: the fraction of runs (both completed) where A's metric is lower than B's, and the median ratio A/B.</p>\n<table><tr><th>A vs B</th>");
-        for key in MAIN_METRICS {
-            let _ = write!(o, "<th><code>{key}</code><br>A wins / ratio</th>");
-        }
-        o.push_str("</tr>\n");
-        for (a, b, stats) in &s.pairs {
-            let _ = write!(
-                o,
-                "<tr><td>{} vs {}</td>",
-                escape(&m.variants[*a]),
-                escape(&m.variants[*b])
-            );
-            for key in MAIN_METRICS {
-                let p = stats[metric_index(key)];
-                let _ = write!(
-                    o,
-                    "<td>{} / {}</td>",
-                    p.win_rate_a
-                        .map_or("–".into(), |x| format!("{:.1} %", 100.0 * x)),
-                    fmt_num(p.median_ratio)
-                );
-            }
-            o.push_str("</tr>\n");
-        }
-        o.push_str("</table>\n");
-    }
-    o.push_str("<h2>Distributions</h2>\n<p>Boxes: 25th–75th percentiles, thick line: median, whiskers: 5th and 95th percentiles, dots: runs outside them. Completed runs only.</p>\n");
-    for p in plots {
-        let _ = writeln!(
-            o,
-            "<figure id=\"{metric}\"><div style=\"max-width:{}px\">{}</div><figcaption><strong>{}.</strong> {} Files: \
-             <a href=\"plots/{metric}.svg\">SVG</a>, <a href=\"plots/{metric}.png\">PNG</a>, \
-             <a href=\"plots/{metric}.pdf\">PDF</a>.</figcaption></figure>",
-            // The plot fills the column, up to twice its print size (its PNG's pixels).
-            p.width_px * PNG_SCALE,
-            p.svg,
-            escape(&p.title),
-            escape(&p.caption),
-            metric = escape(&p.metric),
-        );
-    }
-    o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
-    for v in &s.variants {
-        for ((key, unit, _), st) in metric_info().zip(&v.stats) {
-            let cells: String = stats_cells(st.as_ref())
-                .iter()
-                .map(|c| format!("<td>{c}</td>"))
-                .collect();
-            let _ = writeln!(
-                o,
-                "<tr><td>{}</td><td><code>{key}</code> ({})</td>{cells}</tr>",
-                escape(&v.name),
-                escape(unit)
-            );
-        }
-    }
-    let _ = write!(
-        o,
-        "</table>\n<footer><p>Written by coxswain <span id=\"version\">{}</span>.</p></footer>\n",
-        env!("CARGO_PKG_VERSION")
-    );
-    page_end(&mut o);
-    o
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::stats::VariantSummary;
@@ -490,12 +500,18 @@ mod tests {
                     failed_runs: vec![v.len()],
                     stats,
                     beyond,
+                    ranked: vec![None; coxswain::metrics::METRICS.len()],
+                    per_seed: vec![(v.len() + 1, 1)],
                 }
             })
             .collect();
         Summary {
             variants,
             pairs: Vec::new(),
+            failure_tests: Vec::new(),
+            baseline: 0,
+            all_pairs: false,
+            seeds: vec![1],
         }
     }
 
@@ -554,13 +570,13 @@ mod tests {
             texts.contains(&"IAE of z_e [m·s], log scale".to_owned()),
             "{texts:?}"
         );
-        assert!(texts.contains(&"variant_0".to_owned()), "{texts:?}");
+        assert!(texts.contains(&"variant_1".to_owned()), "{texts:?}");
         let again = crate::figures::rasterize(&p.svg).unwrap();
-        // Two short variant names fit one column: 3.5 in at 96 px to the inch, 336 × 306 CSS
-        // pixels; the PNG has two pixels per CSS pixel.
-        assert_eq!((again.width, again.height), (672, 612));
-        let html = report_html(&manifest(), &s, &plots);
-        assert!(html.contains(&escape(&p.caption)) && html.contains("<svg "));
+        // Two short variant names fit one column: 3.5 in at 96 px to the inch, 336 px wide;
+        // 306 px high with a line under each box for the name and one for the count, and 14 px
+        // more (a 20-unit line at 1.5 units per pixel, rounded up to an even count) for the
+        // failures' interval on a line of its own. The PNG has two pixels per CSS pixel.
+        assert_eq!((again.width, again.height), (672, 640));
     }
 
     #[test]
@@ -582,6 +598,58 @@ mod tests {
                     &format!("{} variants at {width}", s.variants.len()),
                 );
             }
+        }
+    }
+
+    #[test]
+    fn eleven_variants_read_at_every_paper_width() {
+        // The realistic study's eleven variants, with failures (so every count line has an
+        // interval): no text outside its place or over another at any width, and, at the
+        // default width and from 7 in, every name and interval whole (wrapped, never cut
+        // short); a distinct colour each. (At 3.5 in and below a slot is under 30 units:
+        // the labels are shortened there, the tables name every variant.)
+        let names = [
+            "ft-ordcl",
+            "ft-nn",
+            "pid",
+            "ft-ordcl-aw",
+            "pid-aw",
+            "ft-ordcl-ekf",
+            "pid-ekf",
+            "ft-ordcl-aw-ekf",
+            "pid-aw-ekf",
+            "mpc",
+            "mpc-ekf",
+        ];
+        let row: &[f64] = &[1.0, 2.0, 3.0, 40.0, 5.0, 6.0];
+        let mut s = summary(&[row; 11]);
+        for (i, (v, name)) in s.variants.iter_mut().zip(names).enumerate() {
+            v.name = name.to_owned();
+            v.runs = 50;
+            v.failed = i % 4;
+        }
+        for width in crate::figures::layout_tests::widths() {
+            let width = width.unwrap_or_else(|| default_width(&s));
+            let (_, _, scene) = box_scene("iae_z_e", &s, width).unwrap();
+            crate::figures::layout_tests::check_scene(&scene, &format!("11 variants at {width}"));
+            if width.px() < FigureWidth::DOUBLE_COLUMN.px() {
+                continue;
+            }
+            let texts: Vec<String> = scene.text_boxes().iter().map(|b| b.text.clone()).collect();
+            assert!(texts.iter().all(|t| !t.contains('…')), "{width}: {texts:?}");
+            // Each name reads whole once its wrapped lines are joined, in order.
+            let joined = texts.concat();
+            for name in names {
+                assert!(joined.contains(name), "{name} at {width}: {texts:?}");
+            }
+            // The failures' interval of the variant with 3 of 50 failed (1.3–16.5 %), whole
+            // once its lines (it may break after its dash) are joined.
+            let ci = crate::statistics::clopper_pearson(3, 50).unwrap();
+            let interval = format!("({}–{} %)", percent(ci.lo), percent(ci.hi));
+            assert!(joined.contains(&interval), "{interval}: {texts:?}");
+        }
+        for (i, a) in VARIANT_COLOURS.iter().enumerate() {
+            assert!(!VARIANT_COLOURS[i + 1..].contains(a), "colour {i} repeats");
         }
     }
 
@@ -608,21 +676,6 @@ mod tests {
                     );
                 }
             }
-        }
-    }
-
-    fn manifest() -> Manifest {
-        Manifest {
-            sweep: "t".into(),
-            sweep_file: "t.toml".into(),
-            base_file: "b.toml".into(),
-            hash: "0".into(),
-            runs: 5,
-            seed: 1,
-            vary: Vec::new(),
-            variants: vec!["variant_0".into(), "variant_1".into()],
-            shard_index: 0,
-            shard_count: 1,
         }
     }
 }

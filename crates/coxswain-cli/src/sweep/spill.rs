@@ -172,6 +172,19 @@ pub fn order_statistics(
     Ok(out)
 }
 
+/// The two order statistics (0-based ranks) the `p` quantile of `n` values interpolates
+/// between (type 7: linear between order statistics, as `stats::quantile`).
+pub fn quantile_ranks(n: usize, p: f64) -> (usize, usize) {
+    let lo = ((n - 1) as f64 * p).floor() as usize;
+    (lo, (lo + 1).min(n - 1))
+}
+
+/// The `p` quantile of `n` values from its two order statistics ([`quantile_ranks`]).
+pub fn quantile_of(n: usize, p: f64, lo_value: f64, hi_value: f64) -> f64 {
+    let h = (n - 1) as f64 * p;
+    lo_value + (h - h.floor()) * (hi_value - lo_value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

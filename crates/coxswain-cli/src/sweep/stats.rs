@@ -1,18 +1,20 @@
-//! The sweep's statistics: per variant and metric over the completed runs ([`Stats`]), the
-//! paired comparisons of the variants on the same draws ([`PairStat`]), `summary.json`,
-//! `summary.md` and the few lines printed at the end of a sweep.
-
-use std::fmt::Write as _;
+//! The sweep's statistics: per variant, its failures (with their Clopper–Pearson interval,
+//! per seed when replicated) and per metric the statistics over the completed runs
+//! ([`Stats`]) and the median with the failed runs ranked worst ([`Ranked`]); then the paired
+//! comparisons of [`compare`](super::compare), one metric at a time, in bounded memory
+//! ([`Summarizer`]). `summary.json`, `summary.md` and the printed lines are
+//! [`summary`](super::summary)'s.
 
 use coxswain::metrics::METRICS;
-use serde_json::{Value, json};
 
 use std::path::Path;
 
-use super::spill::{Column, IN_MEMORY, order_statistics};
+use super::compare::{PairStat, failure_test, pair_list, pair_stat};
+use super::spill::{Column, IN_MEMORY, order_statistics, quantile_of, quantile_ranks};
 use super::table::{Manifest, Row};
 pub use crate::output::format_significant as fmt_num;
-use crate::output::json_number;
+use crate::statistics::ranked::{Needs, ranked_median_needs};
+use crate::statistics::{Interval, McNemar, Ranked, clopper_pearson};
 
 /// Statistics of one metric of one variant over its completed runs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,19 +93,25 @@ pub struct VariantSummary {
     /// Per metric: the values beyond the 5th and 95th percentiles, in run order (the dots of
     /// the box plots; kept for [`MAIN_METRICS`] only, empty for the others).
     pub beyond: Vec<Vec<f64>>,
+    /// Per metric: the median over every run with the failed ones ranked worst (`None` when
+    /// no run completed with the metric defined and none failed, or when completed runs
+    /// exist but none defines it).
+    pub ranked: Vec<Option<Ranked>>,
+    /// Per seed of a replicated study (one entry otherwise): its runs and failures.
+    pub per_seed: Vec<(usize, usize)>,
 }
 
-/// A paired comparison of two variants on one metric.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PairStat {
-    /// Runs where both completed with the metric defined.
-    pub n: usize,
-    /// Fraction of those where A's value is lower than B's.
-    pub win_rate_a: Option<f64>,
-    /// Fraction of those where B's value is lower than A's.
-    pub win_rate_b: Option<f64>,
-    /// Median of A/B over those (with B ≠ 0).
-    pub median_ratio: Option<f64>,
+impl VariantSummary {
+    /// The Clopper–Pearson 95 % interval of the failure rate (`None` before any run).
+    pub fn failure_interval(&self) -> Option<Interval> {
+        clopper_pearson(self.failed as u64, self.runs as u64).ok()
+    }
+
+    /// The fewest and most failures of one seed.
+    pub fn seed_spread(&self) -> (usize, usize) {
+        let counts = self.per_seed.iter().map(|s| s.1);
+        (counts.clone().min().unwrap_or(0), counts.max().unwrap_or(0))
+    }
 }
 
 /// Everything `summary.json` holds.
@@ -111,8 +119,17 @@ pub struct PairStat {
 pub struct Summary {
     /// Per variant, in manifest order.
     pub variants: Vec<VariantSummary>,
-    /// Per pair `(a, b)` with `a` before `b`: per metric.
+    /// Per compared pair `(a, b)` with `a` before `b` (against the baseline, or all): per
+    /// metric.
     pub pairs: Vec<(usize, usize, Vec<PairStat>)>,
+    /// Per compared pair, in the order of `pairs`: the exact McNemar test of the failures.
+    pub failure_tests: Vec<McNemar>,
+    /// The baseline variant's index.
+    pub baseline: usize,
+    /// Whether every pair is compared (else the pairs with the baseline).
+    pub all_pairs: bool,
+    /// The seeds (one unless replicated).
+    pub seeds: Vec<u64>,
 }
 
 /// Computes the summary of `rows` (sorted by run then variant), in memory.
@@ -133,6 +150,11 @@ pub fn summarize(m: &Manifest, rows: &[Row]) -> Summary {
 pub struct Summarizer {
     names: Vec<String>,
     variants: Vec<VariantSummary>,
+    baseline: usize,
+    all_pairs: bool,
+    seeds: Vec<u64>,
+    /// Runs per seed (all the runs when not replicated).
+    runs_per_seed: usize,
     /// One column per metric: per run, every variant's value (`NaN` when not completed or
     /// undefined).
     columns: Vec<Column>,
@@ -156,8 +178,14 @@ impl Summarizer {
                     failed_runs: Vec::new(),
                     stats: Vec::new(),
                     beyond: vec![Vec::new(); METRICS.len()],
+                    ranked: Vec::new(),
+                    per_seed: vec![(0, 0); m.seeds.len()],
                 })
                 .collect(),
+            baseline: m.baseline_index(),
+            all_pairs: m.all_pairs,
+            seeds: m.seeds.clone(),
+            runs_per_seed: m.runs_per_seed.max(1),
             columns,
             current: None,
             pending: vec![f64::NAN; nv * METRICS.len()],
@@ -203,8 +231,10 @@ impl Summarizer {
             self.flush_run()?;
             self.current = Some(r.run);
         }
+        let seed = (r.run / self.runs_per_seed).min(self.seeds.len() - 1);
         let v = &mut self.variants[i];
         v.runs += 1;
+        v.per_seed[seed].0 += 1;
         if r.completed() {
             let nm = METRICS.len();
             for (k, x) in r.metrics.iter().enumerate() {
@@ -212,6 +242,7 @@ impl Summarizer {
             }
         } else {
             v.failed += 1;
+            v.per_seed[seed].1 += 1;
             v.failed_runs.push(r.run);
         }
         Ok(())
@@ -221,13 +252,30 @@ impl Summarizer {
     pub fn finish(mut self) -> std::io::Result<Summary> {
         self.flush_run()?;
         let nv = self.variants.len();
-        let mut pair_stats: Vec<(usize, usize, Vec<PairStat>)> = (0..nv)
-            .flat_map(|a| (a + 1..nv).map(move |b| (a, b, Vec::new())))
+        let mut pair_stats: Vec<(usize, usize, Vec<PairStat>)> =
+            pair_list(nv, self.baseline, self.all_pairs)
+                .into_iter()
+                .map(|(a, b)| (a, b, Vec::new()))
+                .collect();
+        let failure_tests = pair_stats
+            .iter()
+            .map(|(a, b, _)| {
+                failure_test(
+                    &self.variants[*a].failed_runs,
+                    &self.variants[*b].failed_runs,
+                )
+            })
             .collect();
         for (k, (column, def)) in self.columns.iter_mut().zip(METRICS).enumerate() {
             let main = MAIN_METRICS.contains(&def.key);
             for i in 0..nv {
-                let st = variant_stats(column, nv, i)?;
+                let (st, ranked) = variant_stats(column, nv, i, self.variants[i].failed)?;
+                let ranked = match st {
+                    // Completed runs, none defining the metric: nothing to rank them by.
+                    None if self.variants[i].failed < self.variants[i].runs => None,
+                    _ => ranked,
+                };
+                self.variants[i].ranked.push(ranked);
                 if main && let Some(st) = st {
                     let mut beyond = Vec::new();
                     each_of(column, nv, i, |x| {
@@ -240,12 +288,16 @@ impl Summarizer {
                 self.variants[i].stats.push(st);
             }
             for (a, b, stats) in &mut pair_stats {
-                stats.push(pair_stat(column, nv, *a, *b)?);
+                stats.push(pair_stat(column, nv, (*a, *b), main)?);
             }
         }
         Ok(Summary {
             variants: self.variants,
             pairs: pair_stats,
+            failure_tests,
+            baseline: self.baseline,
+            all_pairs: self.all_pairs,
+            seeds: self.seeds,
         })
     }
 }
@@ -267,15 +319,21 @@ fn each_of(
 }
 
 /// [`Stats::of`] variant `i`'s values of a column, without holding them: the sums in run
-/// order (so the same rounding), then the order statistics ([`order_statistics`]).
-fn variant_stats(column: &mut Column, nv: usize, i: usize) -> std::io::Result<Option<Stats>> {
+/// order (so the same rounding), then the order statistics ([`order_statistics`]); and the
+/// median with its `failed` runs ranked worst (its order statistics found in the same pass).
+fn variant_stats(
+    column: &mut Column,
+    nv: usize,
+    i: usize,
+    failed: usize,
+) -> std::io::Result<(Option<Stats>, Option<Ranked>)> {
     let (mut n, mut sum) = (0usize, 0.0);
     each_of(column, nv, i, |x| {
         n += 1;
         sum += x;
     })?;
     if n == 0 {
-        return Ok(None);
+        return Ok((None, ranked_median_needs(0, failed).value(0.0, 0.0)));
     }
     let mean = sum / n as f64;
     let mut squares = 0.0;
@@ -287,9 +345,18 @@ fn variant_stats(column: &mut Column, nv: usize, i: usize) -> std::io::Result<Op
         let (lo, hi) = quantile_ranks(n, p);
         ranks.extend([lo, hi]);
     }
+    // The ranked median's two order statistics (when it is a number) in the same passes.
+    let needs = ranked_median_needs(n, failed);
+    if let Needs::Ranks(lo, hi, _) = needs {
+        ranks.extend([lo, hi]);
+    }
     let at = order_statistics(n, &ranks, IN_MEMORY, |f| each_of(column, nv, i, f))?;
+    let ranked = match needs {
+        Needs::Ranks(..) => needs.value(at[12], at[13]),
+        Needs::Nothing(_) => needs.value(0.0, 0.0),
+    };
     let q = |j: usize| quantile_of(n, ps[j], at[2 + 2 * j], at[3 + 2 * j]);
-    Ok(Some(Stats {
+    let stats = Stats {
         n,
         mean,
         std,
@@ -300,130 +367,8 @@ fn variant_stats(column: &mut Column, nv: usize, i: usize) -> std::io::Result<Op
         q3: q(3),
         p95: q(4),
         max: at[1],
-    }))
-}
-
-/// The order statistics [`quantile`] interpolates between, for `n` values.
-fn quantile_ranks(n: usize, p: f64) -> (usize, usize) {
-    let lo = ((n - 1) as f64 * p).floor() as usize;
-    (lo, (lo + 1).min(n - 1))
-}
-
-/// [`quantile`] from its two order statistics.
-fn quantile_of(n: usize, p: f64, lo_value: f64, hi_value: f64) -> f64 {
-    let h = (n - 1) as f64 * p;
-    lo_value + (h - h.floor()) * (hi_value - lo_value)
-}
-
-/// The paired comparison of variants `a` and `b` on one column.
-fn pair_stat(column: &mut Column, nv: usize, a: usize, b: usize) -> std::io::Result<PairStat> {
-    // Each run's (a, b) values, in run order, to `f`.
-    let pairs = |column: &mut Column, f: &mut dyn FnMut(f64, f64)| {
-        let (mut j, mut ma) = (0usize, f64::NAN);
-        column.for_each(|x| {
-            if j % nv == a {
-                ma = x;
-            } else if j % nv == b && !ma.is_nan() && !x.is_nan() {
-                f(ma, x);
-            }
-            if j % nv == nv - 1 {
-                ma = f64::NAN;
-            }
-            j += 1;
-        })
     };
-    let (mut n, mut wa, mut wb, mut finite) = (0usize, 0usize, 0usize, 0usize);
-    pairs(column, &mut |ma, mb| {
-        n += 1;
-        wa += usize::from(ma < mb);
-        wb += usize::from(mb < ma);
-        finite += usize::from(mb != 0.0 && (ma / mb).is_finite());
-    })?;
-    let median_ratio = if finite == 0 {
-        None
-    } else {
-        let (lo, hi) = quantile_ranks(finite, 0.5);
-        let at = order_statistics(finite, &[lo, hi], IN_MEMORY, |f| {
-            pairs(column, &mut |ma, mb| {
-                let r = ma / mb;
-                if mb != 0.0 && r.is_finite() {
-                    f(r);
-                }
-            })
-        })?;
-        Some(quantile_of(finite, 0.5, at[0], at[1]))
-    };
-    Ok(PairStat {
-        n,
-        win_rate_a: (n > 0).then(|| wa as f64 / n as f64),
-        win_rate_b: (n > 0).then(|| wb as f64 / n as f64),
-        median_ratio,
-    })
-}
-
-/// `summary.json`.
-pub fn summary_json(m: &Manifest, s: &Summary) -> Value {
-    let variants: Vec<Value> = s
-        .variants
-        .iter()
-        .map(|v| {
-            let mut metrics = serde_json::Map::new();
-            for ((key, unit, _), st) in metric_info().zip(&v.stats) {
-                let value = match st {
-                    None => json!({"unit": unit, "n": 0}),
-                    Some(st) => json!({
-                        "unit": unit,
-                        "n": st.n,
-                        "mean": json_number(Some(st.mean)),
-                        "std": json_number(st.std),
-                        "min": json_number(Some(st.min)),
-                        "p5": json_number(Some(st.p5)),
-                        "median": json_number(Some(st.median)),
-                        "p95": json_number(Some(st.p95)),
-                        "max": json_number(Some(st.max)),
-                    }),
-                };
-                metrics.insert(key.to_string(), value);
-            }
-            json!({
-                "name": v.name,
-                "runs": v.runs,
-                "completed": v.runs - v.failed,
-                "failed": v.failed,
-                "failed_runs": v.failed_runs,
-                "metrics": metrics,
-            })
-        })
-        .collect();
-    let pairs: Vec<Value> = s
-        .pairs
-        .iter()
-        .map(|(a, b, stats)| {
-            let mut metrics = serde_json::Map::new();
-            for ((key, _, _), p) in metric_info().zip(stats) {
-                metrics.insert(
-                    key.to_string(),
-                    json!({
-                        "n": p.n,
-                        "win_rate_a": json_number(p.win_rate_a),
-                        "win_rate_b": json_number(p.win_rate_b),
-                        "median_ratio_a_over_b": json_number(p.median_ratio),
-                    }),
-                );
-            }
-            json!({"a": m.variants[*a], "b": m.variants[*b], "metrics": metrics})
-        })
-        .collect();
-    json!({
-        "sweep": m.sweep,
-        "hash": m.hash,
-        "runs": m.runs,
-        "seed": m.seed,
-        "vary": m.vary,
-        "variants": variants,
-        "pairs": pairs,
-        "coxswain_version": env!("CARGO_PKG_VERSION"),
-    })
+    Ok((Some(stats), ranked))
 }
 
 /// The metrics shown in the short tables, the plots and the console summary.
@@ -453,167 +398,4 @@ pub fn metric_index(key: &str) -> usize {
         .iter()
         .position(|d| d.key == key)
         .expect("a metric key")
-}
-
-/// The cells n, mean, std, median, p5, p95 of a statistic ("0" and "–" when no run defines
-/// it), for the Markdown and HTML tables alike.
-pub fn stats_cells(st: Option<&Stats>) -> [String; 6] {
-    match st {
-        Some(st) => [
-            st.n.to_string(),
-            fmt_num(Some(st.mean)),
-            fmt_num(st.std),
-            fmt_num(Some(st.median)),
-            fmt_num(Some(st.p5)),
-            fmt_num(Some(st.p95)),
-        ],
-        None => [
-            "0".into(),
-            "–".into(),
-            "–".into(),
-            "–".into(),
-            "–".into(),
-            "–".into(),
-        ],
-    }
-}
-
-/// A statistic as "median [p5, p95]", or "–" when no run defines it.
-pub fn median_p5_p95(st: Option<&Stats>) -> String {
-    match st {
-        Some(st) => format!(
-            "{} [{}, {}]",
-            fmt_num(Some(st.median)),
-            fmt_num(Some(st.p5)),
-            fmt_num(Some(st.p95))
-        ),
-        None => "–".into(),
-    }
-}
-
-fn pct(x: Option<f64>) -> String {
-    x.map_or("–".into(), |x| format!("{:.1} %", 100.0 * x))
-}
-
-/// `summary.md`: per-variant table of the main metrics (median [p5, p95]), failures, the
-/// paired comparisons, then every metric's statistics.
-pub fn summary_md(m: &Manifest, s: &Summary) -> String {
-    let mut o = String::new();
-    let w = &mut o;
-    let _ = writeln!(w, "# Sweep `{}`\n", m.sweep);
-    let _ = writeln!(
-        w,
-        "{} runs × {} variants, seed {}, varied: {}. Hash `{}`.\n",
-        m.runs,
-        m.variants.len(),
-        m.seed,
-        if m.vary.is_empty() {
-            "nothing".into()
-        } else {
-            m.vary.join(", ")
-        },
-        m.hash
-    );
-    let _ = writeln!(w, "## Main metrics: median [p5, p95] over completed runs\n");
-    let mut head = "| variant | failed |".to_string();
-    let mut rule = "|---|---|".to_string();
-    for key in MAIN_METRICS {
-        let (_, unit, _) = metric_info_at(metric_index(key));
-        let _ = write!(head, " {key} ({unit}) |");
-        rule.push_str("---|");
-    }
-    let _ = writeln!(w, "{head}\n{rule}");
-    for v in &s.variants {
-        let _ = write!(w, "| {} | {} / {} |", v.name, v.failed, v.runs);
-        for key in MAIN_METRICS {
-            let _ = write!(
-                w,
-                " {} |",
-                median_p5_p95(v.stats[metric_index(key)].as_ref())
-            );
-        }
-        w.push('\n');
-    }
-    if !s.pairs.is_empty() {
-        let _ = writeln!(
-            w,
-            "\n## Paired comparisons (same draws)\n\nWin rate: fraction of runs (both completed) where A's metric is lower than B's. Ratio: median of A/B.\n"
-        );
-        let mut head = "| A vs B |".to_string();
-        let mut rule = "|---|".to_string();
-        for key in MAIN_METRICS {
-            let _ = write!(head, " {key}: A wins / ratio |");
-            rule.push_str("---|");
-        }
-        let _ = writeln!(w, "{head}\n{rule}");
-        for (a, b, stats) in &s.pairs {
-            let _ = write!(w, "| {} vs {} |", m.variants[*a], m.variants[*b]);
-            for key in MAIN_METRICS {
-                let p = stats[metric_index(key)];
-                let _ = write!(w, " {} / {} |", pct(p.win_rate_a), fmt_num(p.median_ratio));
-            }
-            w.push('\n');
-        }
-    }
-    let _ = writeln!(w, "\n## Every metric\n");
-    let _ = writeln!(
-        w,
-        "| variant | metric | n | mean | std | median | p5 | p95 |\n|---|---|---|---|---|---|---|---|"
-    );
-    for v in &s.variants {
-        for ((key, unit, _), st) in metric_info().zip(&v.stats) {
-            let _ = writeln!(
-                w,
-                "| {} | {key} ({unit}) | {} |",
-                v.name,
-                stats_cells(st.as_ref()).join(" | ")
-            );
-        }
-    }
-    let failed: Vec<String> = s
-        .variants
-        .iter()
-        .filter(|v| v.failed > 0)
-        .map(|v| {
-            let shown: Vec<String> = v
-                .failed_runs
-                .iter()
-                .take(20)
-                .map(ToString::to_string)
-                .collect();
-            format!(
-                "- {}: {} failed (runs {}{})",
-                v.name,
-                v.failed,
-                shown.join(", "),
-                if v.failed_runs.len() > 20 {
-                    ", …"
-                } else {
-                    ""
-                }
-            )
-        })
-        .collect();
-    if !failed.is_empty() {
-        let _ = writeln!(
-            w,
-            "\n## Failures\n\n{}\n\nSee the `error` column of runs.csv; re-run one with `coxswain sweep SWEEP --rerun K --out DIR`.",
-            failed.join("\n")
-        );
-    }
-    o
-}
-
-/// A few lines for the terminal: per variant, failures and the median of the main metrics.
-pub fn console_summary(s: &Summary) -> String {
-    let mut o = String::new();
-    for v in &s.variants {
-        let _ = write!(o, "  {:<16} failed {:>4}/{:<5}", v.name, v.failed, v.runs);
-        for key in &MAIN_METRICS[..3] {
-            let med = v.stats[metric_index(key)].map(|st| st.median);
-            let _ = write!(o, "  median {key} {}", fmt_num(med));
-        }
-        o.push('\n');
-    }
-    o
 }

@@ -10,12 +10,6 @@ use serde_json::{Value, json};
 use crate::output::push_float;
 use crate::runner::RunOutcome;
 
-// The plots name the statistics they draw from this module.
-pub use super::stats::{
-    MAIN_METRICS, Summary, fmt_num, median_p5_p95, metric_index, metric_info, metric_info_at,
-    stats_cells,
-};
-
 /// One `(run, variant)` result: a line of `runs.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
@@ -107,11 +101,57 @@ pub struct Manifest {
     pub shard_index: usize,
     /// The shard count `N` (1 for a whole sweep).
     pub shard_count: usize,
+    /// The baseline variant (the sweep file's `baseline`, default the first).
+    pub baseline: String,
+    /// Whether every pair of variants is compared (`pairs = "all"`, `--all-pairs`).
+    pub all_pairs: bool,
+    /// The seeds, one per replicate (one for a sweep that is not replicated); run `k` is
+    /// drawn with seed `seeds[k / runs_per_seed]` on stream `k % runs_per_seed`.
+    pub seeds: Vec<u64>,
+    /// Runs per seed (`runs` when not replicated).
+    pub runs_per_seed: usize,
 }
 
 impl Manifest {
-    /// The JSON form.
+    /// Whether the study has more than one seed (then `runs.csv` has a `seed` column).
+    pub fn replicated(&self) -> bool {
+        self.seeds.len() > 1
+    }
+
+    /// The seed run `run` is drawn with.
+    pub fn seed_of(&self, run: usize) -> u64 {
+        self.seeds[(run / self.runs_per_seed.max(1)).min(self.seeds.len() - 1)]
+    }
+
+    /// The baseline's index among the variants (0 when it is not one: never, once checked).
+    pub fn baseline_index(&self) -> usize {
+        self.variants
+            .iter()
+            .position(|v| *v == self.baseline)
+            .unwrap_or(0)
+    }
+
+    /// The JSON form: the keys of every sweep, then `baseline` when it is not the first
+    /// variant, `pairs = "all"` when every pair is compared, and `seeds` with
+    /// `runs_per_seed` when replicated (absent otherwise, so that a sweep without them
+    /// writes what it always wrote).
     pub fn to_json(&self) -> Value {
+        let mut v = self.base_json();
+        let o = v.as_object_mut().expect("an object");
+        if self.variants.first() != Some(&self.baseline) {
+            o.insert("baseline".into(), json!(self.baseline));
+        }
+        if self.all_pairs {
+            o.insert("pairs".into(), json!("all"));
+        }
+        if self.replicated() {
+            o.insert("seeds".into(), json!(self.seeds));
+            o.insert("runs_per_seed".into(), json!(self.runs_per_seed));
+        }
+        v
+    }
+
+    fn base_json(&self) -> Value {
         json!({
             "sweep": self.sweep,
             "sweep_file": self.sweep_file,
@@ -137,23 +177,48 @@ impl Manifest {
                 .collect()
         };
         let shard = v.get("shard")?;
+        let variants = list("variants")?;
+        let runs = v.get("runs")?.as_u64()? as usize;
+        let seed = v.get("seed")?.as_u64()?;
+        let seeds = match v.get("seeds") {
+            None => vec![seed],
+            Some(s) => s
+                .as_array()?
+                .iter()
+                .map(Value::as_u64)
+                .collect::<Option<Vec<u64>>>()?,
+        };
+        let runs_per_seed = match v.get("runs_per_seed") {
+            None => runs,
+            Some(n) => n.as_u64()? as usize,
+        };
         Some(Self {
             sweep: s("sweep")?,
             sweep_file: s("sweep_file")?,
             base_file: s("base_file")?,
             hash: s("hash")?,
-            runs: v.get("runs")?.as_u64()? as usize,
-            seed: v.get("seed")?.as_u64()?,
+            runs,
+            seed,
             vary: list("vary")?,
-            variants: list("variants")?,
+            baseline: s("baseline")
+                .or_else(|| variants.first().cloned())
+                .unwrap_or_default(),
+            all_pairs: v.get("pairs").and_then(Value::as_str) == Some("all"),
+            variants,
             shard_index: shard.get("index")?.as_u64()? as usize,
             shard_count: shard.get("count")?.as_u64()? as usize,
+            seeds,
+            runs_per_seed,
         })
     }
 
     /// The `runs.csv` header.
     pub fn header(&self) -> String {
-        let mut cols: Vec<&str> = vec!["run", "variant"];
+        let mut cols: Vec<&str> = vec!["run"];
+        if self.replicated() {
+            cols.push("seed");
+        }
+        cols.push("variant");
         cols.extend(self.vary.iter().map(String::as_str));
         cols.extend(["status", "error", "steps"]);
         cols.extend(METRICS.iter().map(|d| d.key));
@@ -174,22 +239,27 @@ pub fn runs_csv(m: &Manifest, rows: &[Row]) -> String {
     let mut out = m.header();
     out.push('\n');
     for r in rows {
-        push_row(&mut out, r);
+        push_row(&mut out, m, r);
         out.push('\n');
     }
     out
 }
 
 /// One `runs.csv` line of `r` (without its newline).
-pub fn runs_csv_line(_m: &Manifest, r: &Row) -> String {
+pub fn runs_csv_line(m: &Manifest, r: &Row) -> String {
     let mut out = String::new();
-    push_row(&mut out, r);
+    push_row(&mut out, m, r);
     out
 }
 
-fn push_row(out: &mut String, r: &Row) {
+fn push_row(out: &mut String, m: &Manifest, r: &Row) {
     let mut buf = zmij::Buffer::new();
-    write!(out, "{},{}", r.run, quote(&r.variant)).expect("writing to a String");
+    if m.replicated() {
+        write!(out, "{},{},{}", r.run, m.seed_of(r.run), quote(&r.variant))
+    } else {
+        write!(out, "{},{}", r.run, quote(&r.variant))
+    }
+    .expect("writing to a String");
     for &d in &r.draws {
         out.push(',');
         push_float(out, &mut buf, d);
@@ -265,7 +335,21 @@ pub fn parse_rows<'a>(
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
         let bad = |what: &str| MergeError::line(format!("{file}: line {}: {what}", i + first));
-        let f = split_csv(line);
+        let mut f = split_csv(line);
+        if m.replicated() {
+            // The seed column, checked against the run's seed and set aside.
+            if f.len() < 2 {
+                return Err(bad("wrong number of fields"));
+            }
+            let seed = f.remove(1);
+            let run: usize = f[0].parse().map_err(|_| bad("bad run index"))?;
+            if run < m.runs && seed != m.seed_of(run).to_string() {
+                return Err(bad(&format!(
+                    "seed {seed}: run {run} is drawn with seed {}",
+                    m.seed_of(run)
+                )));
+            }
+        }
         if f.len() != 2 + nd + 3 + 16 {
             return Err(bad("wrong number of fields"));
         }

@@ -29,7 +29,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _coxswain, sea
+from . import _coxswain, sea, stats
 from ._coxswain import Controller, Plant, ScenarioError, Simulation, SimulationFault
 
 __version__: str = _coxswain.__version__
@@ -44,6 +44,7 @@ __all__ = [
     "compare",
     "run",
     "sea",
+    "stats",
     "sweep",
     "tune",
     "TuneResult",
