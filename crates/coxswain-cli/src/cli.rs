@@ -61,7 +61,8 @@ pub enum Command {
     /// Compare controllers on one scenario: every run's files, figures, one metrics table
     /// (metrics.md, metrics.json) and report.html.
     Compare(crate::compare::CompareArgs),
-    /// Reproduce the paper: Case 1 and 2 with both schemes, Figures 1–14, metrics, report.
+    /// Reproduce the paper: Case 1 and 2 with both schemes, Figures 1–16, metrics, Theorem 1's
+    /// certificate, the claims, report.
     Reproduce {
         /// Output directory.
         #[arg(long, default_value = "out")]
@@ -69,6 +70,10 @@ pub enum Command {
         /// The figures' width (`--figure-width`).
         #[command(flatten)]
         figures: crate::figures::FigureArgs,
+        /// The settling bands of |z_e| the claims are checked at (m, comma-separated, each
+        /// positive).
+        #[arg(long, default_value = "0.5,0.2,0.1,0.05")]
+        bands: String,
     },
     /// Robustness sweep: many runs of a base scenario with drawn values, every variant on the
     /// same draws; writes runs.csv, summary.json/md, plots and report.html (docs/sweeps.md).
@@ -115,8 +120,13 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
         } => run_command(&scenario, controller.as_deref(), &out, log_every as usize),
         Command::Check { scenarios } => crate::check::check_command(&scenarios),
         Command::Compare(args) => crate::compare::compare_command(&args),
-        Command::Reproduce { out, figures } => {
-            crate::reproduce::reproduce(&out, figures.figure_width)
+        Command::Reproduce {
+            out,
+            figures,
+            bands,
+        } => {
+            let bands = crate::theory::bands::parse_bands(&bands).map_err(Failure::input)?;
+            crate::reproduce::reproduce(&out, figures.figure_width, &bands)
         }
         Command::Sweep(args) => crate::sweep::sweep_command(&args),
         Command::Merge(args) => crate::sweep::merge_command(&args),

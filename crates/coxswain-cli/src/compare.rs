@@ -420,6 +420,10 @@ pub struct CompareArgs {
     /// The figures' width (`--figure-width`).
     #[command(flatten)]
     pub figures: FigureArgs,
+    /// Also compute Theorem 1's certificate of every entry (FT-ORDCL and FT-NN only): printed
+    /// after the table and written to certificate.json.
+    #[arg(long)]
+    pub certificate: bool,
 }
 
 /// `coxswain compare`: checks the scenario and every entry (all problems at once, nothing
@@ -452,6 +456,15 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         })
         .filter(|l| !l.is_empty());
     problems.extend(label_problems(labels));
+    if args.certificate {
+        problems.extend(entries.iter().filter(|e| !e.has_certificate()).map(|e| {
+            format!(
+                "--certificate: the controller {:?} has no certificate: Theorem 1 covers \
+                 FT-ORDCL and FT-NN only (leave the flag out, or compare those schemes)",
+                e.label()
+            )
+        }));
+    }
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
@@ -485,6 +498,9 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     for note in &c.figure_notes {
         warn_line!("note: {note}");
     }
+    if args.certificate {
+        certificate_section(&c, &args.out)?;
+    }
     say!(
         "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \
          everything in {:.0} ms)",
@@ -502,4 +518,48 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `compare --certificate`: every run's certificate (Theorem 1, SPEC §13), printed and
+/// written to `OUT/certificate.json` (`{label: certificate}`, the form of `reproduce`'s
+/// `metrics.json` `theory.case{N}.<scheme>.certificate`).
+fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Failure> {
+    use crate::output::format_significant as fmt;
+    let mut json = serde_json::Map::new();
+    say!("## Certificate (Theorem 1)\n");
+    for r in &c.runs {
+        let Some(run) =
+            crate::theory::certificate::certify(&r.scenario).map_err(Failure::runtime)?
+        else {
+            continue;
+        };
+        let cert = &run.certificate;
+        let failures: Vec<&str> = cert.failures().map(|t| t.symbol).collect();
+        say!(
+            "- {}: a = {}, h = {}, b = {}; ϖ = {} (limit {}); {}",
+            r.label,
+            fmt(Some(cert.a)),
+            fmt(Some(cert.h)),
+            fmt(Some(cert.b)),
+            fmt(Some(cert.bounds.phi_max[0])),
+            fmt(Some(cert.phi_limit[0])),
+            match &cert.bound {
+                Some(b) if failures.is_empty() => format!(
+                    "the premises hold: V ≤ {} within T = {} s",
+                    fmt(Some(b.residual)),
+                    fmt(b.settling_time)
+                ),
+                _ => format!("premise fails: {} ≤ 0", failures.join(", ")),
+            }
+        );
+        json.insert(
+            r.label.clone(),
+            crate::theory::section::certificate_json(&run),
+        );
+    }
+    crate::output::write_atomic(
+        &out.join("certificate.json"),
+        &crate::output::to_pretty(&serde_json::Value::Object(json)),
+    )
+    .map_err(Failure::runtime)
 }

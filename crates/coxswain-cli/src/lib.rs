@@ -4,6 +4,7 @@
 
 pub mod assemble;
 pub mod check;
+pub mod claims;
 pub mod cli;
 pub mod compare;
 pub mod failure;
@@ -21,5 +22,6 @@ pub mod scenario;
 pub mod signals;
 pub mod stale;
 pub mod sweep;
+pub mod theory;
 pub mod trace;
 pub mod tune;

@@ -28,15 +28,69 @@ pub struct MetricRow {
     pub nn: Option<f64>,
 }
 
+/// How far the runs support a claim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Every measure of the claim agrees with it.
+    Confirmed,
+    /// Some of its measures agree (e.g. at some settling bands only).
+    InPart,
+    /// None does.
+    NotConfirmed,
+}
+
+impl Verdict {
+    /// The verdict in words: `confirmed`, `confirmed in part`, `NOT confirmed`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Confirmed => "confirmed",
+            Self::InPart => "confirmed in part",
+            Self::NotConfirmed => "NOT confirmed",
+        }
+    }
+
+    /// `Confirmed` when `holds`, else `NotConfirmed`.
+    pub fn of(holds: bool) -> Self {
+        if holds {
+            Self::Confirmed
+        } else {
+            Self::NotConfirmed
+        }
+    }
+
+    /// The verdict of `won` measures out of `of`: all, some or none.
+    pub fn of_count(won: usize, of: usize) -> Self {
+        if of > 0 && won == of {
+            Self::Confirmed
+        } else if won > 0 {
+            Self::InPart
+        } else {
+            Self::NotConfirmed
+        }
+    }
+}
+
 /// One of the paper's claims, checked against the runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Claim {
+    /// A stable identifier, e.g. `case1-faster` (`metrics.json`'s `claims[].id`).
+    pub id: String,
     /// The claim, e.g. "FT-ORDCL converges faster than FT-NN".
     pub text: String,
-    /// Whether the runs confirm it.
-    pub confirmed: bool,
+    /// How far the runs support it.
+    pub verdict: Verdict,
     /// The numbers behind the verdict, in words.
     pub evidence: String,
+    /// The numbers behind the verdict, as `metrics.json` holds them: the verdict follows from
+    /// these alone.
+    pub inputs: serde_json::Value,
+}
+
+impl Claim {
+    /// Whether the runs confirm the claim whole.
+    pub fn confirmed(&self) -> bool {
+        self.verdict == Verdict::Confirmed
+    }
 }
 
 /// One case (Case 1 or Case 2) of the report.
@@ -63,6 +117,8 @@ pub struct ReportInput {
     pub cases: Vec<CaseSection>,
     /// The paper's claims with their verdicts.
     pub claims: Vec<Claim>,
+    /// The section on Theorem 1 and the convergence type (HTML; empty: none).
+    pub theory_html: String,
 }
 
 /// Writes the report to `path` (its folder is created if missing). Fails if a figure's PNG cannot
@@ -108,6 +164,7 @@ td.unit { color: var(--muted); white-space: nowrap; }
 .badge { display: inline-block; padding: 1px 9px; border-radius: 999px; font-size: .82rem; font-weight: 600; white-space: nowrap; }
 .badge.ok { color: var(--ok); background: var(--ok-bg); border: 1px solid #aceebb; }
 .badge.no { color: var(--no); background: var(--no-bg); border: 1px solid #ffcecb; }
+.badge.part { color: #7d4e00; background: #fff8c5; border: 1px solid #eac54f; }
 .claims td:first-child { width: 9.5rem; }
 .evidence { color: var(--muted); }
 figure { margin: 1.6rem 0 2.2rem; }
@@ -165,11 +222,18 @@ fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
 
     // Claims.
     h.push_str("<section id=\"claims\">\n<h2>The paper’s claims</h2>\n");
-    let confirmed = input.claims.iter().filter(|c| c.confirmed).count();
+    let count = |v: Verdict| input.claims.iter().filter(|c| c.verdict == v).count();
+    let confirmed = count(Verdict::Confirmed);
+    let in_part = count(Verdict::InPart);
     let _ = writeln!(
         h,
-        "<p>{confirmed} of {} claims confirmed by these runs.</p>",
-        input.claims.len()
+        "<p>{confirmed} of {} claims confirmed by these runs{}.</p>",
+        input.claims.len(),
+        if in_part > 0 {
+            format!(", {in_part} confirmed in part")
+        } else {
+            String::new()
+        }
     );
     if input.claims.is_empty() {
         h.push_str("<p class=\"note\">No claims were checked.</p>\n");
@@ -179,16 +243,18 @@ fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
              </tr></thead>\n<tbody>\n",
         );
         for claim in &input.claims {
-            let badge = if claim.confirmed {
-                "<span class=\"badge ok\">✓ confirmed</span>"
-            } else {
-                "<span class=\"badge no\">✗ not confirmed</span>"
+            let badge = match claim.verdict {
+                Verdict::Confirmed => "<span class=\"badge ok\">✓ confirmed</span>",
+                Verdict::InPart => "<span class=\"badge part\">◐ confirmed in part</span>",
+                Verdict::NotConfirmed => "<span class=\"badge no\">✗ not confirmed</span>",
             };
             let _ = writeln!(
                 h,
-                "<tr class=\"claim\" data-confirmed=\"{}\"><td>{badge}</td><td>{}</td>\
-                 <td class=\"evidence\">{}</td></tr>",
-                claim.confirmed,
+                "<tr class=\"claim\" id=\"claim-{}\" data-confirmed=\"{}\" data-verdict=\"{}\">\
+                 <td>{badge}</td><td>{}</td><td class=\"evidence\">{}</td></tr>",
+                escape(&claim.id),
+                claim.confirmed(),
+                claim.verdict.name(),
                 escape(&claim.text),
                 escape(&claim.evidence)
             );
@@ -196,6 +262,7 @@ fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
         h.push_str("</tbody>\n</table>\n");
     }
     h.push_str("</section>\n");
+    h.push_str(&input.theory_html);
 
     // Cases.
     for case in &input.cases {
@@ -439,14 +506,18 @@ mod tests {
     fn sample_claims() -> Vec<Claim> {
         vec![
             Claim {
+                id: "track".into(),
                 text: "Both schemes track the desired path".into(),
-                confirmed: true,
+                verdict: Verdict::Confirmed,
+                inputs: serde_json::Value::Null,
                 evidence: "max |z_e| over the last 100 s: 1.2e-3 m (FT-ORDCL), 0.11 m (FT-NN)"
                     .into(),
             },
             Claim {
+                id: "estimate".into(),
                 text: "FT-ORDCL estimates D_u more precisely & <faster>".into(),
-                confirmed: false,
+                verdict: Verdict::NotConfirmed,
+                inputs: serde_json::Value::Null,
                 evidence: "RMS of D_u − D̂_u after 50 s: \"equal\"".into(),
             },
         ]
@@ -474,6 +545,7 @@ mod tests {
             version: env!("CARGO_PKG_VERSION").to_owned(),
             cases,
             claims: sample_claims(),
+            theory_html: String::new(),
         };
         let path = dir.join("report.html");
         (input, path)
@@ -600,6 +672,7 @@ mod tests {
                 }],
             }],
             claims: vec![],
+            theory_html: String::new(),
         };
         let err = write_report(&input, &dir.path().join("report.html")).unwrap_err();
         assert!(format!("{err:#}").contains("nope.png"), "{err:#}");

@@ -7,12 +7,11 @@ use std::time::Instant;
 
 use anyhow::Context;
 use coxswain::metrics::METRICS;
-use coxswain::reference::Reference;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::compare::table::{TexRow, latex_table, md_cell};
-use crate::compare::{CompareOptions, ComparedRun, Comparison, Entry, FigureNames, compare};
+use crate::compare::{CompareOptions, Comparison, Entry, FigureNames, compare};
 use crate::failure::Failure;
 use crate::figures::FigureWidth;
 use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
@@ -20,7 +19,11 @@ use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::rundir::claim_out_dir;
 use crate::runner::RunOutcome;
 use crate::scenario;
-use crate::trace::Trace;
+use crate::theory::bands::{DEFAULT_BANDS, settling};
+use crate::theory::certificate::{CertificateRun, ablation, certify};
+use crate::theory::convergence::classify;
+use crate::theory::figure::lyapunov_figure;
+use crate::theory::section::{CaseTheory, ErrorMeasures};
 use crate::{say, signals, warn_line};
 
 /// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
@@ -139,106 +142,67 @@ pub fn metrics_json(cases: &[(u32, Vec<MetricRow>)]) -> Value {
     Value::Object(top)
 }
 
-fn window_max(trace: &Trace, column: &str, from: f64, to: f64) -> f64 {
-    trace
-        .col("t")
+/// `metrics.json`'s `claims`: each claim's id, text, verdict, evidence and the numbers that
+/// decide it.
+pub fn claims_json(claims: &[Claim]) -> Value {
+    claims
         .iter()
-        .zip(trace.col(column))
-        .filter(|(t, _)| **t >= from && **t <= to)
-        .map(|(_, v)| v.abs())
-        .fold(0.0, f64::max)
-}
-
-fn window_mean(trace: &Trace, column: &str, from: f64) -> f64 {
-    let (sum, n) = trace
-        .col("t")
-        .iter()
-        .zip(trace.col(column))
-        .filter(|(t, _)| **t >= from)
-        .fold((0.0, 0usize), |(s, n), (_, v)| (s + v, n + 1));
-    if n == 0 { f64::NAN } else { sum / n as f64 }
-}
-
-/// The paper's claims (SPEC §10–11), each checked against the numbers of one case.
-pub fn claims(case: u32, ordcl: &ComparedRun, nn: &ComparedRun) -> Vec<Claim> {
-    let (a, b) = (&ordcl.outcome.metrics, &nn.outcome.metrics);
-    let both_completed = ordcl.outcome.error.is_none() && nn.outcome.error.is_none();
-    let mut out = Vec::new();
-    let lt = |x: Option<f64>, y: Option<f64>| matches!((x, y), (Some(x), Some(y)) if x < y);
-    let track = |m: &coxswain::metrics::Metrics| {
-        m.ss_max_abs_z_e.is_some_and(|z| z < 1.0) && m.ss_max_abs_theta_e.is_some_and(|t| t < 0.05)
-    };
-    out.push(Claim {
-        text: format!("Case {case}: both schemes track the circle (steady max |z_e| < 1 m and |θ_e| < 0.05 rad over the last 100 s)."),
-        confirmed: both_completed && track(a) && track(b),
-        evidence: format!(
-            "FT-ORDCL {} m / {} rad, FT-NN {} m / {} rad",
-            fmt(a.ss_max_abs_z_e), fmt(a.ss_max_abs_theta_e), fmt(b.ss_max_abs_z_e), fmt(b.ss_max_abs_theta_e)
-        ),
-    });
-    let faster = lt(a.settling_time_z_e, b.settling_time_z_e)
-        || (a.settling_time_z_e.is_some() && b.settling_time_z_e.is_none());
-    out.push(Claim {
-        text: format!("Case {case}: FT-ORDCL converges faster (z_e settles into ±0.1 m earlier, smaller IAE of z_e)."),
-        confirmed: faster && a.iae_z_e < b.iae_z_e,
-        evidence: format!(
-            "settling time {} s vs {} s; IAE {} vs {} m·s",
-            fmt(a.settling_time_z_e), fmt(b.settling_time_z_e), fmt(Some(a.iae_z_e)), fmt(Some(b.iae_z_e))
-        ),
-    });
-    out.push(Claim {
-        text: format!(
-            "Case {case}: FT-ORDCL tracks more accurately (smaller steady-state |z_e| and |θ_e|)."
-        ),
-        confirmed: lt(a.ss_max_abs_z_e, b.ss_max_abs_z_e)
-            && lt(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e),
-        evidence: format!(
-            "steady max |z_e| ratio {}, |θ_e| ratio {} (FT-ORDCL / FT-NN)",
-            fmt(ratio(a.ss_max_abs_z_e, b.ss_max_abs_z_e)),
-            fmt(ratio(a.ss_max_abs_theta_e, b.ss_max_abs_theta_e))
-        ),
-    });
-    out.push(Claim {
-        text: format!("Case {case}: FT-ORDCL estimates D_u and D_r more precisely (smaller RMS estimation errors after 50 s)."),
-        confirmed: lt(a.rms_D_u_error, b.rms_D_u_error) && lt(a.rms_D_r_error, b.rms_D_r_error),
-        evidence: format!(
-            "RMS D_u error {} vs {} N; RMS D_r error {} vs {} N·m",
-            fmt(a.rms_D_u_error), fmt(b.rms_D_u_error), fmt(a.rms_D_r_error), fmt(b.rms_D_r_error)
-        ),
-    });
-    let horizon = ordcl.scenario.duration;
-    let bounded = |r: &ComparedRun| {
-        ["W_u_norm", "W_r_norm", "tau_u", "tau_r"].iter().all(|c| {
-            let late = window_max(&r.trace, c, horizon - horizon / 3.0, horizon);
-            let middle = window_max(&r.trace, c, horizon / 3.0, horizon - horizon / 3.0);
-            late.is_finite() && late <= 1.05 * middle.max(f64::MIN_POSITIVE)
+        .map(|c| {
+            json!({
+                "id": c.id,
+                "text": c.text,
+                "verdict": c.verdict.name(),
+                "evidence": c.evidence,
+                "inputs": c.inputs,
+            })
         })
-    };
-    out.push(Claim {
-        text: format!("Case {case}: weights and inputs stay bounded (no max of ‖Ŵ‖ or |τ| over the last third of the run exceeds the middle third's by more than 5 %)."),
-        confirmed: both_completed && bounded(ordcl) && bounded(nn),
-        evidence: format!(
-            "FT-ORDCL max ‖Ŵ_u‖ {} N, max |τ_u| {} N; FT-NN max ‖Ŵ_u‖ {} N, max |τ_u| {} N",
-            fmt(Some(window_max(&ordcl.trace, "W_u_norm", 0.0, horizon))), fmt(Some(a.max_abs_tau_u)),
-            fmt(Some(window_max(&nn.trace, "W_u_norm", 0.0, horizon))), fmt(Some(b.max_abs_tau_u))
-        ),
-    });
-    let z_ratio = ratio(b.ss_max_abs_z_e, a.ss_max_abs_z_e);
-    let d_ratio = ratio(b.rms_D_u_error, a.rms_D_u_error);
-    out.push(Claim {
-        text: format!("Case {case} (SPEC §11): FT-ORDCL's steady z_e and D̂_u error are roughly two orders of magnitude smaller than FT-NN's (ratio ≥ 30)."),
-        confirmed: z_ratio.is_some_and(|r| r >= 30.0) && d_ratio.is_some_and(|r| r >= 30.0),
-        evidence: format!("FT-NN / FT-ORDCL: steady max |z_e| {}×, RMS D_u error {}×", fmt(z_ratio), fmt(d_ratio)),
-    });
-    let end = ordcl.scenario.reference.sample(horizon);
-    let speed = end.x_d_dot.hypot(end.y_d_dot);
-    let mean_u = window_mean(&ordcl.trace, "u", horizon - 100.0);
-    out.push(Claim {
-        text: format!("Case {case} (SPEC §11): the vessel settles sailing astern at the reference speed (mean u over the last 100 s within 0.1 m/s of −{speed} m/s)."),
-        confirmed: (mean_u + speed).abs() < 0.1,
-        evidence: format!("FT-ORDCL mean u = {mean_u:.4} m/s"),
-    });
-    out
+        .collect()
+}
+
+/// What the theory measures of one case's comparison: each scheme's certificate, convergence
+/// type and settling at `bands`, and FT-ORDCL's run without the finite-time terms.
+fn case_theory(case: u32, c: &Comparison, bands: &[f64]) -> Result<CaseTheory, Failure> {
+    let measures =
+        |label: &str, key: &str, iae: f64, t: &[f64], z: &[f64], theta: &[f64]| ErrorMeasures {
+            label: label.to_owned(),
+            key: key.to_owned(),
+            iae_z_e: iae,
+            z_e: classify(t, z),
+            theta_e: classify(t, theta),
+            settling: settling(t, z, bands),
+            certificate: None,
+        };
+    let mut runs = c
+        .runs
+        .iter()
+        .map(|r| {
+            let tr = &r.trace;
+            let mut m = measures(
+                r.scenario.controller.kind().label,
+                r.scenario.controller.kind().scheme,
+                r.outcome.metrics.iae_z_e,
+                tr.col("t"),
+                tr.col("z_e"),
+                tr.col("theta_e"),
+            );
+            m.certificate = certify(&r.scenario).map_err(Failure::runtime)?;
+            Ok(m)
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
+    let ordcl = &c.runs[0].scenario;
+    let (outcome, errors) = ablation(ordcl)
+        .map_err(Failure::runtime)?
+        .context("FT-ORDCL's parameters")
+        .map_err(Failure::runtime)?;
+    runs.push(measures(
+        "FT-ORDCL without the finite-time terms",
+        "ft-ordcl-no-finite-time",
+        outcome.metrics.iae_z_e,
+        &errors.t,
+        &errors.z_e,
+        &errors.theta_e,
+    ));
+    Ok(CaseTheory { case, runs })
 }
 
 /// What a reproduction wrote, for the terminal.
@@ -255,19 +219,18 @@ pub struct Reproduction {
     pub total_seconds: f64,
 }
 
-/// Runs the reproduction into `out` (the figures `width` wide, `None`: each its default), then
-/// prints the metrics table and the claims.
-pub fn reproduce(out: &Path, width: Option<FigureWidth>) -> Result<ExitCode, Failure> {
-    let r = reproduce_quiet_at(out, width)?;
+/// Runs the reproduction into `out` (the figures `width` wide, `None`: each its default; the
+/// settling measured at `bands`, m), then prints the metrics table and the claims.
+pub fn reproduce(
+    out: &Path,
+    width: Option<FigureWidth>,
+    bands: &[f64],
+) -> Result<ExitCode, Failure> {
+    let r = reproduce_quiet_with(out, width, bands)?;
     say!("{}", r.markdown);
     say!("## The paper's claims\n");
     for c in &r.claims {
-        let verdict = if c.confirmed {
-            "confirmed"
-        } else {
-            "NOT confirmed"
-        };
-        say!("- [{verdict}] {} ({})", c.text, c.evidence);
+        say!("- [{}] {} ({})", c.verdict.name(), c.text, c.evidence);
     }
     say!(
         "\nwrote {} (4 runs in {:.0} ms, everything in {:.0} ms)",
@@ -292,6 +255,25 @@ pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
 
 /// [`reproduce_quiet`] with the figures `width` wide (`None`: each its default, 3.5 or 7 in).
 pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Reproduction, Failure> {
+    reproduce_quiet_with(out, width, &DEFAULT_BANDS)
+}
+
+/// [`reproduce_quiet_at`] with the settling of `z_e` measured at `bands` (m, each positive).
+pub fn reproduce_quiet_with(
+    out: &Path,
+    width: Option<FigureWidth>,
+    bands: &[f64],
+) -> Result<Reproduction, Failure> {
+    if bands.is_empty() {
+        return Err(Failure::input(crate::theory::bands::BandsError::Empty(
+            String::new(),
+        )));
+    }
+    if let Some(b) = bands.iter().find(|b| !(**b > 0.0 && b.is_finite())) {
+        return Err(Failure::input(
+            crate::theory::bands::BandsError::NotPositive(*b),
+        ));
+    }
     let started = Instant::now();
     let mut cases = Vec::new();
     for (case, file, text) in CASE_FILES {
@@ -314,7 +296,7 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
         .sum::<u64>()
         + crate::progress::REPORT_WORK;
     let bar = crate::progress::Progress::new("reproduce", total, "");
-    let comparisons: Vec<Result<(u32, Comparison), Failure>> = cases
+    let comparisons: Vec<Result<(u32, Comparison, CaseTheory), Failure>> = cases
         .into_par_iter()
         .map(|(case, s, entries)| {
             let options = CompareOptions {
@@ -329,7 +311,9 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
                 figure_width: width,
                 ..CompareOptions::default()
             };
-            compare(&s, entries, out, &options).map(|c| (case, c))
+            let c = compare(&s, entries, out, &options)?;
+            let theory = case_theory(case, &c, bands)?;
+            Ok((case, c, theory))
         })
         .collect();
     if signals::stop_requested() {
@@ -339,11 +323,11 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
     let comparisons = comparisons.into_iter().collect::<Result<Vec<_>, _>>()?;
     let simulated = comparisons
         .iter()
-        .map(|(_, c)| c.simulation_seconds)
+        .map(|(_, c, _)| c.simulation_seconds)
         .fold(0.0, f64::max);
     let mut any_failed = false;
     bar.suspend(|| {
-        for (_, c) in &comparisons {
+        for (_, c, _) in &comparisons {
             for r in c.failed() {
                 any_failed = true;
                 if let Some(e) = &r.outcome.error {
@@ -355,7 +339,7 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
                 }
             }
         }
-        for (_, c) in &comparisons {
+        for (_, c, _) in &comparisons {
             for note in &c.figure_notes {
                 warn_line!("note: {note}");
             }
@@ -364,34 +348,53 @@ pub fn reproduce_quiet_at(out: &Path, width: Option<FigureWidth>) -> Result<Repr
     let mut sections = Vec::new();
     let mut tables = Vec::new();
     let mut all_claims = Vec::new();
-    for (case, c) in comparisons {
+    let mut theories = Vec::new();
+    for (case, c, theory) in comparisons {
         let [a, b] = &c.runs[..] else {
             unreachable!("every case runs both schemes")
         };
         let rows = metric_rows(&a.outcome, &b.outcome);
         tables.push((case, rows.clone()));
-        all_claims.extend(claims(case, a, b));
+        all_claims.extend(crate::claims::claims(case, a, b, &theory));
+        let mut figures = c.figures;
+        let runs: Vec<(&str, &CertificateRun)> = theory
+            .runs
+            .iter()
+            .filter_map(|r| r.certificate.as_ref().map(|c| (r.label.as_str(), c)))
+            .collect();
+        figures.push(
+            lyapunov_figure(case, &runs, &out.join("figures"), width)
+                .context("cannot write the Lyapunov figure")
+                .map_err(Failure::runtime)?,
+        );
         sections.push(CaseSection {
             case,
             scenario_name: CASE_FILES[(case - 1) as usize].1.to_string(),
             scenario_toml: CASE_FILES[(case - 1) as usize].2.to_string(),
             metrics: rows,
-            figures: c.figures,
+            figures,
         });
+        theories.push(theory);
     }
     let markdown = metrics_markdown(&tables);
     write_atomic(&out.join("metrics.md"), markdown.as_bytes()).map_err(Failure::runtime)?;
     write_atomic(&out.join("metrics.tex"), metrics_latex(&tables).as_bytes())
         .map_err(Failure::runtime)?;
-    write_atomic(
-        &out.join("metrics.json"),
-        &to_pretty(&metrics_json(&tables)),
-    )
-    .map_err(Failure::runtime)?;
+    let mut json = metrics_json(&tables);
+    json["bands"] = json!(bands);
+    json["theory"] = Value::Object(
+        theories
+            .iter()
+            .map(|t| (format!("case{}", t.case), t.to_json()))
+            .collect(),
+    );
+    json["claims"] = claims_json(&all_claims);
+    write_atomic(&out.join("metrics.json"), &to_pretty(&json)).map_err(Failure::runtime)?;
     let report = ReportInput {
         version: env!("CARGO_PKG_VERSION").to_string(),
         cases: sections,
         claims: all_claims.clone(),
+        theory_html: crate::theory::section::render(&theories),
     };
     write_report(&report, &out.join("report.html"))
         .context("cannot write report.html")

@@ -433,7 +433,14 @@ fn report_displays_in_chromium() {
             .all(|n| n == 5),
         "{counts}"
     );
-    check_figures(&result, &STEMS, &report);
+    // The fourteen figures, then the Lyapunov figure of each case.
+    let lyapunov = [1, 2].map(coxswain_cli::theory::figure::stem);
+    let stems: Vec<&str> = STEMS
+        .iter()
+        .copied()
+        .chain(lyapunov.iter().map(String::as_str))
+        .collect();
+    check_figures(&result, &stems, &report);
 }
 
 #[test]

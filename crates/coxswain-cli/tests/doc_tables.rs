@@ -348,6 +348,7 @@ fn the_readme_reproduction_table_is_what_reproduce_prints() {
             "README Case 2 {key} {column}: the text shows {s}, reproduce gives {value}"
         );
     }
+    readme_claims(&metrics);
     let tables = tables_after("README.md", "## What the reproduction shows");
     let table = &tables[0];
     assert_eq!(table[0], ["Case 1", "FT-ORDCL", "FT-NN", "ratio"]);
@@ -372,6 +373,90 @@ fn the_readme_reproduction_table_is_what_reproduce_prints() {
                 "README {label} {column}: the table shows {shown}, reproduce gives {value}"
             );
         }
+    }
+}
+
+/// The README's list of the claims: its verdicts are `metrics.json`'s, and each number is
+/// what `reproduce` measured (Case 1).
+fn readme_claims(metrics: &Value) {
+    let theory = &metrics["theory"]["case1"];
+    let (ordcl, nn, ablated) = (
+        &theory["ft-ordcl"],
+        &theory["ft-nn"],
+        &theory["ft-ordcl-no-finite-time"],
+    );
+    let at = |v: &Value, x: f64| -> f64 {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p[0].as_f64() == Some(x))
+            .and_then(|p| p[1].as_f64())
+            .unwrap_or_else(|| panic!("no time at {x} in {v}"))
+    };
+    let f = |v: &Value| v.as_f64().unwrap();
+    let checks: [(&str, Vec<f64>); 5] = [
+        (
+            "z_e settles into ±0.1 m at {} s instead of {} s, and the IAE of z_e is {} m·s instead of {} m·s.",
+            vec![
+                at(&ablated["settling_z_e"], 0.1),
+                at(&ordcl["settling_z_e"], 0.1),
+                f(&ablated["iae_z_e"]),
+                f(&ordcl["iae_z_e"]),
+            ],
+        ),
+        (
+            "±0.5 m ({} s against {} s), reaches 10 % of the initial error first ({} s against {} s)",
+            vec![
+                at(&ordcl["settling_z_e"], 0.5),
+                at(&nn["settling_z_e"], 0.5),
+                at(&ordcl["fraction_times_z_e"], 0.1),
+                at(&nn["fraction_times_z_e"], 0.1),
+            ],
+        ),
+        (
+            "FT-NN's steady ripple ({} m)",
+            vec![f(&metrics["case1"]["ss_max_abs_z_e"]["ft-nn"])],
+        ),
+        (
+            "the 45-Gaussian basis reaches ‖Φ‖ = {}, so a = {} (SPEC",
+            vec![
+                f(&ordcl["certificate"]["bounds"]["phi_max"][0]),
+                f(&ordcl["certificate"]["a"]),
+            ],
+        ),
+        (
+            "z_e at a rate of {} /s that does not grow as the error shrinks (the fitted slope of the rate against |z_e| is {}), as without the finite-time terms ({} /s)",
+            vec![
+                f(&ordcl["convergence_z_e"]["rate"]),
+                f(&ordcl["convergence_z_e"]["slope"]),
+                f(&ablated["convergence_z_e"]["rate"]),
+            ],
+        ),
+    ];
+    for (template, values) in checks {
+        let shown = shown_in("README.md", template);
+        assert_eq!(shown.len(), values.len(), "{template}");
+        for (s, v) in shown.iter().zip(values) {
+            let s = s.replace('−', "-");
+            assert!(agrees(&s, v), "README {template:?}: the text shows {s}, reproduce gives {v}");
+        }
+    }
+    // The verdicts the list states, Case 1's and Case 2's alike.
+    let verdict = |id: &str| {
+        metrics["claims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["id"] == id)
+            .unwrap_or_else(|| panic!("no claim {id}"))["verdict"]
+            .clone()
+    };
+    for case in ["case1", "case2"] {
+        for id in ["track", "accurate", "estimate", "two-orders", "bounded", "astern", "finite-time-terms"] {
+            assert_eq!(verdict(&format!("{case}-{id}")), "confirmed", "{case}-{id}");
+        }
+        assert_eq!(verdict(&format!("{case}-faster")), "confirmed in part");
+        assert_eq!(verdict(&format!("{case}-finite-time")), "NOT confirmed");
     }
 }
 

@@ -47,8 +47,9 @@ impl std::fmt::Debug for Entry {
 }
 
 /// Names that a label may not take: the comparison's own files.
-const RESERVED: [&str; 5] = [
+const RESERVED: [&str; 6] = [
     "figures",
+    "certificate.json",
     "metrics.md",
     "metrics.tex",
     "metrics.json",
@@ -93,6 +94,15 @@ impl Entry {
         match &self.source {
             Source::Scenario(s) => Some(s.controller.kind().scheme),
             Source::Custom { .. } => None,
+        }
+    }
+
+    /// Whether the entry's controller has Theorem 1's certificate (FT-ORDCL and FT-NN, by
+    /// their parameters; a caller's controller has none).
+    pub fn has_certificate(&self) -> bool {
+        match &self.source {
+            Source::Scenario(s) => crate::theory::certificate::ftordcl_params(s).is_some(),
+            Source::Custom { .. } => false,
         }
     }
 

@@ -16,8 +16,11 @@
 //!   the α̇ filters ([`filter`], SPEC §9), `u_e`, `r_e`, and their rules between keys;
 //!   docs/tutorial-controller.md builds a controller on it.
 //! - [`anti_windup`]: the auxiliary anti-windup system of CONTROL §1.
+//! - [`certificate`]: Theorem 1's constants (67), (70) for a run of FT-ORDCL or FT-NN, and the
+//!   Lyapunov function (43) of the proof along it (SPEC §13).
 
 pub mod anti_windup;
+pub mod certificate;
 mod controller;
 pub mod filter;
 pub mod front_end;

@@ -4,6 +4,8 @@
 //! - [`params`]: [`FtOrdclParams`], their key definitions and rules, [`Scheme`];
 //! - [`window`]: the recorded-data window of (21), (22), (36), (37);
 //! - [`observer`]: the disturbance observers (25), (40).
+//!
+//! Theorem 1's certificate of a run is [`crate::control::certificate`].
 
 pub mod observer;
 pub mod params;
