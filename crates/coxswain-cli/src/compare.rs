@@ -160,6 +160,9 @@ pub struct ComparedRun {
     pub trace: Trace,
     /// The folder holding its `timeseries.csv` and `summary.json`.
     pub dir: PathBuf,
+    /// FT-ORDCL's and FT-NN's weights `[Ŵ_u, Ŵ_r]` at the run's end (`None` for any other
+    /// controller): what Theorem 1's certificate takes for the ideal weights.
+    pub final_weights: Option<[Vec<f64>; 2]>,
 }
 
 /// A finished comparison.
@@ -377,6 +380,10 @@ fn run_one(
     if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
         trace.set_failed_at(t);
     }
+    let final_weights = match &p.controller {
+        BuiltController::FtOrdcl(c) => Some([c.weights_u().collect(), c.weights_r().collect()]),
+        BuiltController::Other(_) => None,
+    };
     Ok(ComparedRun {
         label: p.label,
         scenario: p.scenario,
@@ -384,6 +391,7 @@ fn run_one(
         outcome,
         trace,
         dir,
+        final_weights,
     })
 }
 
@@ -528,8 +536,8 @@ fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Fail
     let mut json = serde_json::Map::new();
     say!("## Certificate (Theorem 1)\n");
     for r in &c.runs {
-        let Some(run) =
-            crate::theory::certificate::certify(&r.scenario).map_err(Failure::runtime)?
+        let Some(run) = crate::theory::certificate::certify(&r.scenario, r.final_weights.as_ref())
+            .map_err(Failure::runtime)?
         else {
             continue;
         };

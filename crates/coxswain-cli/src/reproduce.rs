@@ -1,5 +1,7 @@
-//! `coxswain reproduce`: the paper's two cases with both schemes, Figures 1–14, the metrics
-//! table (`metrics.md`, `metrics.json`, the terminal) and `report.html`.
+//! `coxswain reproduce`: the paper's two cases with both schemes, Figures 1–16 (the paper's
+//! twelve, the velocities, V(t) of Theorem 1), the metrics table (`metrics.md`,
+//! `metrics.json`, the terminal), the theory's measures ([`crate::theory`]), the claims
+//! ([`crate::claims`]) and `report.html`.
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -185,7 +187,8 @@ fn case_theory(case: u32, c: &Comparison, bands: &[f64]) -> Result<CaseTheory, F
                 tr.col("z_e"),
                 tr.col("theta_e"),
             );
-            m.certificate = certify(&r.scenario).map_err(Failure::runtime)?;
+            m.certificate =
+                certify(&r.scenario, r.final_weights.as_ref()).map_err(Failure::runtime)?;
             Ok(m)
         })
         .collect::<Result<Vec<_>, Failure>>()?;

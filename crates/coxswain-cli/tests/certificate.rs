@@ -105,4 +105,14 @@ fn compare_prints_and_writes_the_certificate_of_each_entry() {
         let z0 = 500f64.sqrt() - 10.0;
         assert!(c["bounds"]["v0"].as_f64().unwrap() >= 0.5 * z0 * z0);
     }
+    // compare hands the certificate its run's final weights; made here from scratch (the run
+    // made twice), the certificate is the same to the bit.
+    let scenario = coxswain_cli::scenario::load(Path::new(&s)).unwrap();
+    let run = coxswain_cli::theory::certificate::certify(&scenario, None)
+        .unwrap()
+        .expect("case1.toml runs FT-ORDCL");
+    assert_eq!(
+        coxswain_cli::theory::section::certificate_json(&run),
+        json["ft-ordcl"]
+    );
 }

@@ -438,7 +438,10 @@ fn readme_claims(metrics: &Value) {
         assert_eq!(shown.len(), values.len(), "{template}");
         for (s, v) in shown.iter().zip(values) {
             let s = s.replace('−', "-");
-            assert!(agrees(&s, v), "README {template:?}: the text shows {s}, reproduce gives {v}");
+            assert!(
+                agrees(&s, v),
+                "README {template:?}: the text shows {s}, reproduce gives {v}"
+            );
         }
     }
     // The verdicts the list states, Case 1's and Case 2's alike.
@@ -452,7 +455,15 @@ fn readme_claims(metrics: &Value) {
             .clone()
     };
     for case in ["case1", "case2"] {
-        for id in ["track", "accurate", "estimate", "two-orders", "bounded", "astern", "finite-time-terms"] {
+        for id in [
+            "track",
+            "accurate",
+            "estimate",
+            "two-orders",
+            "bounded",
+            "astern",
+            "finite-time-terms",
+        ] {
             assert_eq!(verdict(&format!("{case}-{id}")), "confirmed", "{case}-{id}");
         }
         assert_eq!(verdict(&format!("{case}-faster")), "confirmed in part");

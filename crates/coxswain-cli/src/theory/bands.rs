@@ -117,7 +117,10 @@ mod tests {
         let s = settling(&t, &e, &[1.0, 0.2, 0.1]);
         // Within 0.2 from t = 4, the start of the last third; within 0.1 only from t = 5, in
         // the last third: not settled.
-        assert_eq!(s.bands, vec![(1.0, Some(3.0)), (0.2, Some(4.0)), (0.1, None)]);
+        assert_eq!(
+            s.bands,
+            vec![(1.0, Some(3.0)), (0.2, Some(4.0)), (0.1, None)]
+        );
         // 10 % of 10 is 1 (from t = 3); 1 % is 0.1 (from t = 5, after t = 4: not settled).
         assert_eq!(s.fractions, vec![(0.1, Some(3.0)), (0.01, None)]);
         assert!(earlier(Some(1.0), Some(2.0)) && earlier(Some(9.0), None));

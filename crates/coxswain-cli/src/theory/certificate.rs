@@ -3,18 +3,16 @@
 //!
 //! The certificate needs the ideal weights `W*`, which no run knows: the weights at the run's
 //! end stand for them. So the scenario runs twice, bit for bit the same run: the first gives
-//! `Ŵ(T)`, the second evaluates the Lyapunov function (43) at every step against it
-//! ([`LyapunovMonitor`]) and measures the bounds of the certificate. The runs are the
-//! scenario's own; neither writes anything.
+//! `Ŵ(T)` (or the caller gives them, from the run it has made already), the second evaluates
+//! the Lyapunov function (43) at every step against them ([`LyapunovMonitor`]) and measures
+//! the bounds of the certificate. The runs are the scenario's own; neither writes anything.
 
 use std::ops::ControlFlow;
 
 use anyhow::Context;
 use coxswain::control::FtOrdcl;
+use coxswain::control::certificate::{Certificate, LyapunovMonitor, StepValues, certificate};
 use coxswain::control::ftordcl::FtOrdclParams;
-use coxswain::control::certificate::{
-    Certificate, LyapunovMonitor, StepValues, certificate,
-};
 use coxswain::sim::{Discard, StepObserver, StepRecord};
 
 use crate::assemble;
@@ -46,19 +44,28 @@ pub fn ftordcl_params(scenario: &CheckedScenario) -> Option<&FtOrdclParams> {
 }
 
 /// Theorem 1's certificate of `scenario`'s run; `None` when its controller is not FT-ORDCL or
-/// FT-NN.
-pub fn certify(scenario: &CheckedScenario) -> anyhow::Result<Option<CertificateRun>> {
+/// FT-NN. `final_weights`: `[Ŵ_u, Ŵ_r]` at the end of the same run, made already (`None`: it
+/// is made here first).
+pub fn certify(
+    scenario: &CheckedScenario,
+    final_weights: Option<&[Vec<f64>; 2]>,
+) -> anyhow::Result<Option<CertificateRun>> {
     let Some(params) = ftordcl_params(scenario) else {
         return Ok(None);
     };
     let step = scenario.sim_config().step;
     let controller = FtOrdcl::from_params(params.clone(), step).context("the certificate's run")?;
     // The first run: the weights at its end stand for W*.
-    let mut first = assemble::simulation(scenario, &scenario.reference, controller.clone())
-        .context("the certificate's run")?;
-    let _ = first.run(Discard);
-    let w_star_u: Vec<f64> = first.controller().weights_u().collect();
-    let w_star_r: Vec<f64> = first.controller().weights_r().collect();
+    let [w_star_u, w_star_r] = match final_weights {
+        Some(w) => w.clone(),
+        None => {
+            let mut first = assemble::simulation(scenario, &scenario.reference, controller.clone())
+                .context("the certificate's run")?;
+            let _ = first.run(Discard);
+            let c = first.controller();
+            [c.weights_u().collect(), c.weights_r().collect()]
+        }
+    };
     let mut monitor = LyapunovMonitor::new(&controller, &w_star_u, &w_star_r);
     let mut sim = assemble::simulation(scenario, &scenario.reference, controller)
         .context("the certificate's run")?;

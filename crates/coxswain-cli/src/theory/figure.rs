@@ -12,7 +12,9 @@ use crate::figures::data::PALETTE;
 use crate::figures::fit::fit;
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
-use crate::figures::scene::{Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX};
+use crate::figures::scene::{
+    Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
+};
 use crate::figures::{FigureInfo, FigureWidth};
 use crate::theory::certificate::CertificateRun;
 
@@ -139,15 +141,26 @@ fn lyapunov_scene(
             &tick.anchor(Anchor::End),
         );
     }
-    for &t in &xaxis.ticks {
+    // Every tick is marked; on a narrow figure only every `every`-th is labelled, so that no
+    // two labels touch.
+    let widest = xaxis
+        .ticks
+        .iter()
+        .map(|&t| text_width(&xaxis.format(t), &tick))
+        .fold(0.0, f64::max);
+    let spacing = pw / xaxis.ticks.len().max(1) as f64;
+    let every = ((widest + 10.0) / spacing).ceil().max(1.0) as usize;
+    for (i, &t) in xaxis.ticks.iter().enumerate() {
         let xx = crisp(x(t));
         scene.line(xx, top + ph, xx, top + ph + 5.0, &ink);
-        scene.text(
-            xx,
-            top + ph + 22.0,
-            &xaxis.format(t),
-            &tick.anchor(Anchor::Middle),
-        );
+        if i % every == 0 {
+            scene.text(
+                xx,
+                top + ph + 22.0,
+                &xaxis.format(t),
+                &tick.anchor(Anchor::Middle),
+            );
+        }
     }
     let ytitle = TextStyle::new(17.0, INK)
         .anchor(Anchor::Middle)
