@@ -162,6 +162,9 @@ pub struct ComparedRun {
     pub trace: Trace,
     /// The folder holding its `timeseries.csv` and `summary.json`.
     pub dir: PathBuf,
+    /// FT-ORDCL's and FT-NN's weights `[Ŵ_u, Ŵ_r]` at the run's end (`None` for any other
+    /// controller): what Theorem 1's certificate takes for the ideal weights.
+    pub final_weights: Option<[Vec<f64>; 2]>,
 }
 
 /// A finished comparison.
@@ -427,6 +430,10 @@ fn run_one(
     if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
         trace.set_failed_at(t);
     }
+    let final_weights = match &p.controller {
+        BuiltController::FtOrdcl(c) => Some([c.weights_u().collect(), c.weights_r().collect()]),
+        BuiltController::Other(_) => None,
+    };
     Ok(ComparedRun {
         label: p.label,
         scenario: p.scenario,
@@ -434,6 +441,7 @@ fn run_one(
         outcome,
         trace,
         dir,
+        final_weights,
     })
 }
 
@@ -470,6 +478,10 @@ pub struct CompareArgs {
     /// The figures' width (`--figure-width`).
     #[command(flatten)]
     pub figures: FigureArgs,
+    /// Also compute Theorem 1's certificate of every entry (FT-ORDCL and FT-NN only): printed
+    /// after the table and written to certificate.json.
+    #[arg(long)]
+    pub certificate: bool,
 }
 
 /// `coxswain compare`: checks the scenario and every entry (all problems at once, nothing
@@ -503,6 +515,15 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         })
         .filter(|l| !l.is_empty());
     problems.extend(label_problems(labels));
+    if args.certificate {
+        problems.extend(entries.iter().filter(|e| !e.has_certificate()).map(|e| {
+            format!(
+                "--certificate: the controller {:?} has no certificate: Theorem 1 covers \
+                 FT-ORDCL and FT-NN only (leave the flag out, or compare those schemes)",
+                e.label()
+            )
+        }));
+    }
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
@@ -536,6 +557,9 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     for note in &c.figure_notes {
         warn_line!("note: {note}");
     }
+    if args.certificate {
+        certificate_section(&c, &args.out)?;
+    }
     say!(
         "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \
          everything in {:.0} ms)",
@@ -553,4 +577,48 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `compare --certificate`: every run's certificate (Theorem 1, SPEC §13), printed and
+/// written to `OUT/certificate.json` (`{label: certificate}`, the form of `reproduce`'s
+/// `metrics.json` `theory.case{N}.<scheme>.certificate`).
+fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Failure> {
+    use crate::output::format_significant as fmt;
+    let mut json = serde_json::Map::new();
+    say!("## Certificate (Theorem 1)\n");
+    for r in &c.runs {
+        let Some(run) = crate::theory::certificate::certify(&r.scenario, r.final_weights.as_ref())
+            .map_err(Failure::runtime)?
+        else {
+            continue;
+        };
+        let cert = &run.certificate;
+        let failures: Vec<&str> = cert.failures().map(|t| t.symbol).collect();
+        say!(
+            "- {}: a = {}, h = {}, b = {}; ϖ = {} (limit {}); {}",
+            r.label,
+            fmt(Some(cert.a)),
+            fmt(Some(cert.h)),
+            fmt(Some(cert.b)),
+            fmt(Some(cert.bounds.phi_max[0])),
+            fmt(Some(cert.phi_limit[0])),
+            match &cert.bound {
+                Some(b) if failures.is_empty() => format!(
+                    "the premises hold: V ≤ {} within T = {} s",
+                    fmt(Some(b.residual)),
+                    fmt(b.settling_time)
+                ),
+                _ => format!("premise fails: {} ≤ 0", failures.join(", ")),
+            }
+        );
+        json.insert(
+            r.label.clone(),
+            crate::theory::section::certificate_json(&run),
+        );
+    }
+    crate::output::write_atomic(
+        &out.join("certificate.json"),
+        &crate::output::to_pretty(&serde_json::Value::Object(json)),
+    )
+    .map_err(Failure::runtime)
 }

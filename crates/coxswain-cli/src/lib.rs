@@ -5,6 +5,7 @@
 pub mod assemble;
 pub mod bounded;
 pub mod check;
+pub mod claims;
 pub mod cli;
 pub mod compare;
 pub mod envelope;
@@ -25,5 +26,6 @@ pub mod signals;
 pub mod stale;
 pub mod statistics;
 pub mod sweep;
+pub mod theory;
 pub mod trace;
 pub mod tune;
