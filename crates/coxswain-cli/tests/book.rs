@@ -628,10 +628,18 @@ fn toml_blocks_are_files_the_cli_reads() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
-    // The manual's scenario and controller file, sweeps.md's sweep file, tune.md's tune file.
+    // The manual's scenario and controller file, sweeps.md's sweep file, tune.md's tune file,
+    // envelope.md's envelope file.
     assert_eq!(
         kinds,
-        ["controller file", "scenario", "sweep file", "tune file"].into(),
+        [
+            "controller file",
+            "envelope file",
+            "scenario",
+            "sweep file",
+            "tune file",
+        ]
+        .into(),
         "the guide's TOML examples"
     );
 }

@@ -174,18 +174,20 @@ fn the_same_seed_writes_the_same_bytes_and_another_seed_others() {
     assert_ne!(a, bytes(&text.replace("seed = 1", "seed = 2")));
 }
 
-/// The shipped `sweeps/realistic.toml`, cut to 2 runs of 20 s (its CI cost): it reads, runs
-/// every variant on the same draws, and draws each varied key within its range.
+/// The shipped `sweeps/realistic.toml`, cut to 2 runs of 20 s on one seed (its CI cost): it
+/// reads, runs every variant on the same draws, and draws each varied key within its range.
 #[test]
 fn the_realistic_sweep_runs_with_few_draws() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let text = std::fs::read_to_string(root.join("sweeps/realistic.toml")).unwrap();
     assert!(text.contains("runs = 100"));
-    let base = root.join("scenarios/case1.toml");
+    assert!(text.contains("replicates = 3 "));
+    let base = root.join("scenarios/case1-physical.toml");
     let text = text
         .replace("runs = 100", "runs = 2")
+        .replace("replicates = 3 ", "replicates = 1 ")
         .replace(
-            "\"../scenarios/case1.toml\"",
+            "\"../scenarios/case1-physical.toml\"",
             &format!("{:?}", base.display().to_string()),
         )
         .replace("[base_overrides]\n", "[base_overrides]\nduration = 20.0\n");
@@ -221,6 +223,12 @@ fn the_realistic_sweep_runs_with_few_draws() {
         ("actuator.tau_u_min", -5.6e5, -1.0e5),
         ("actuator.tau_r_max", 3.0e6, 9.4e6),
         ("sensor.noise_scale", 0.0, 1.0),
+        ("initial.x", 20.0, 50.0),
+        ("initial.y", 170.0, 210.0),
+        ("initial.phi", -0.3628318530717959, 0.2371681469282041),
+        ("initial.u", -2.0, 2.0),
+        ("reference.radius", 180.0, 220.0),
+        ("reference.angular_rate", 0.016, 0.024),
     ] {
         let i = header.iter().position(|h| *h == key).unwrap();
         for row in &rows {

@@ -431,12 +431,15 @@ fn bad_force_rao_tables_are_named_and_nothing_is_written() {
 fn the_sea_sweep_runs_with_few_draws() {
     let text = std::fs::read_to_string(root().join("sweeps/sea.toml")).unwrap();
     assert!(text.contains("runs = 60"));
-    let base = root().join("scenarios/case1-sea4.toml");
+    let base = root().join("scenarios/case1-physical.toml");
     let text = text
         .replace("runs = 60", "runs = 2")
-        .replace("[vary]", "[base_overrides]\nduration = 20.0\n\n[vary]")
         .replace(
-            "\"../scenarios/case1-sea4.toml\"",
+            "\nsea = { state = 4",
+            "\nduration = 20.0\nsea = { state = 4",
+        )
+        .replace(
+            "\"../scenarios/case1-physical.toml\"",
             &format!("{:?}", base.display().to_string()),
         );
     let dir = tempfile::tempdir().unwrap();

@@ -144,6 +144,34 @@ impl Drift {
         }
     }
 
+    /// `shown` must be the failure count of `variant` (a variant of a `summary.json`), optionally
+    /// followed by its exact 95 % interval as the docs print it, `3 (0.6–8.5 %)`, which must be
+    /// the summary's `failure_ci95` at the digits shown.
+    fn failures(&mut self, doc: &str, what: &str, shown: &str, variant: &Value) {
+        let shown = shown.trim();
+        let (count, interval) = match shown.split_once(" (") {
+            Some((c, rest)) => (c, Some(rest.trim_end_matches(')').trim_end_matches(" %"))),
+            None => (shown, None),
+        };
+        self.count(doc, what, count, variant["failed"].as_u64());
+        if let Some(interval) = interval {
+            let (lo, hi) = interval
+                .split_once('–')
+                .unwrap_or_else(|| panic!("{doc}: {what}: an interval lo–hi %, not {interval:?}"));
+            let ci = &variant["failure_ci95"];
+            for (shown, bound, end) in [(lo, &ci[0], "lower"), (hi, &ci[1], "upper")] {
+                let value = bound.as_f64().unwrap_or(f64::NAN);
+                self.number(
+                    doc,
+                    &format!("{what}, {end} 95 % bound (%)"),
+                    shown,
+                    value,
+                    0.01,
+                );
+            }
+        }
+    }
+
     fn finish(self) {
         assert!(
             self.0.is_empty(),

@@ -58,7 +58,11 @@ fn mentions(src: &Path, names: &[&str]) -> Vec<String> {
     let mut out = Vec::new();
     for path in files {
         let rel = path.strip_prefix(src).unwrap();
-        if rel.starts_with("reproduce") || rel == Path::new("reproduce.rs") {
+        // reproduce and its claims (claims.rs) check the paper's claims about FT-ORDCL's weights.
+        if rel.starts_with("reproduce")
+            || rel == Path::new("reproduce.rs")
+            || rel == Path::new("claims.rs")
+        {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();

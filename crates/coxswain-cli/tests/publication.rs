@@ -70,40 +70,47 @@ fn sweep_summary_tables_are_valid_with_values_in_their_columns() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let variants = json["variants"].as_array().unwrap();
     let tables = common::md_tables(&md);
-    // Main metrics, paired comparisons, every metric.
-    assert_eq!(tables.len(), 3, "{md}");
+    // Main metrics, the paired tests against the baseline, win rates and ratios, every metric.
+    assert_eq!(tables.len(), 4, "{md}");
     let cell = |v: &Value, key: &str, stat: &str| fmt_num(v["metrics"][key][stat].as_f64());
 
-    // Variant, failed, one column per main metric; a row per variant, in order.
+    // Variant, failed (with its interval), per main metric the completed runs' median [p5,
+    // p95] and the median over every run with the failed ranked worst; a row per variant.
     let main = &tables[0];
-    assert_eq!(main.header.len(), 2 + MAIN_METRICS.len());
+    assert_eq!(main.header.len(), 2 + 2 * MAIN_METRICS.len());
     assert_eq!(main.rows.len(), variants.len());
     for (row, v) in main.rows.iter().zip(variants) {
         assert_eq!(row.len(), main.header.len(), "{row:?}");
         assert_eq!(row[0], v["name"].as_str().unwrap());
-        assert_eq!(row[1], format!("{} / {}", v["failed"], v["runs"]));
-        for (key, value) in MAIN_METRICS.iter().zip(&row[2..]) {
+        let count = format!("{} / {} (", v["failed"], v["runs"]);
+        assert!(row[1].starts_with(&count), "{row:?}");
+        for (i, key) in MAIN_METRICS.iter().enumerate() {
             let want = format!(
                 "{} [{}, {}]",
                 cell(v, key, "median"),
                 cell(v, key, "p5"),
                 cell(v, key, "p95")
             );
-            assert_eq!(value, &want, "{} {key}", row[0]);
+            assert_eq!(row[2 + 2 * i], want, "{} {key}", row[0]);
+            // No run failed here, so the median over all runs is the completed runs' median.
+            assert_eq!(row[3 + 2 * i], cell(v, key, "median"), "{} {key}", row[0]);
         }
     }
-    for (header, key) in main.header[2..].iter().zip(MAIN_METRICS) {
-        assert!(header.starts_with(key), "{header} for {key}");
+    for (i, key) in MAIN_METRICS.iter().enumerate() {
+        assert!(main.header[2 + 2 * i].starts_with(key), "{:?}", main.header);
+        assert_eq!(main.header[3 + 2 * i], "all runs");
     }
 
-    // Pairs: every pair of the three variants once.
-    let pairs = &tables[1];
-    assert_eq!(pairs.header.len(), 1 + MAIN_METRICS.len());
-    assert_eq!(pairs.rows.len(), 3);
-    assert!(pairs.rows.iter().all(|r| r.len() == pairs.header.len()));
+    // The tests: each variant against the baseline (the first), once; then win rates.
+    for pairs in &tables[1..3] {
+        assert_eq!(pairs.rows.len(), variants.len() - 1);
+        assert!(pairs.rows.iter().all(|r| r.len() == pairs.header.len()));
+    }
+    assert_eq!(tables[1].header.len(), 2 + MAIN_METRICS.len());
+    assert_eq!(tables[2].header.len(), 1 + MAIN_METRICS.len());
 
     // Every metric: variant, metric, n, mean, std, median, p5, p95.
-    let all = &tables[2];
+    let all = &tables[3];
     assert_eq!(
         all.header,
         [

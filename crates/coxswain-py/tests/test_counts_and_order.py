@@ -19,9 +19,13 @@ def small_tune(budget):
     return {
         "base": str(SCENARIOS / "case1.toml"),
         "train_runs": 2,
+        "train_seed": 1,
         "validate_runs": 1,
+        "validate_seed": 2,
         "budget": budget,
+        "seed": 5,
         "objective": "mean(iae_z_e)",
+        "failure_penalty": 1e4,
         "base_overrides": {
             "duration": 2.0,
             "metrics": {"steady_window": 1.0, "transient": 0.5},

@@ -239,6 +239,7 @@ pub fn validation_sweep(tune: &Tune, values: &[f64]) -> Sweep {
     let mut sw = tune.sweep.clone();
     sw.name = format!("{}-validation", tune.name);
     sw.seed = tune.validate_seed;
+    sw.seeds = vec![tune.validate_seed];
     sw.runs = tune.validate_runs;
     sw.hash = tune.hash.clone();
     let default = sw.variants[0].scenario.clone();

@@ -141,79 +141,22 @@ pub fn realistic(s10: &Value, s11: &Value, drift: &mut Drift) {
 /// and the other two's against it.
 pub fn sea(s21: &Value, runs: [&str; 2], drift: &mut Drift) {
     let doc = "docs/world.md";
-    // Every run of both seeds: (H_s, variant, completed).
-    let mut all = Vec::new();
+    // Every run of both seeds, and those that failed.
+    let (mut total, mut failed) = (0u64, 0u64);
     for csv in runs {
         let (header, rows) = csv_rows(csv);
-        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-        let (hs, name, status) = (col("wave_hs"), col("variant"), col("status"));
-        for r in rows {
-            let h: f64 = r[hs].parse().unwrap();
-            all.push((h, r[name].to_owned(), r[status] == "completed"));
-        }
+        let status = header.iter().position(|h| *h == "status").unwrap();
+        total += rows.len() as u64;
+        failed += rows.iter().filter(|r| r[status] != "completed").count() as u64;
     }
-    let failed: Vec<f64> = all.iter().filter(|r| !r.2).map(|r| r.0).collect();
-    let lowest = failed.iter().copied().fold(f64::INFINITY, f64::min);
-    let draws_below_2 = all
-        .iter()
-        .filter(|r| r.1 == "ft-ordcl" && r.0 < 2.0)
-        .count();
-    let count = |n: usize| Is::Count(Some(n as u64));
     check(
         drift,
         doc,
-        "roughest draws: none with H_s below {} m ({} of the {} draws below 2 m over both seeds, \
-         for any of the three controllers), {} of the {} failed runs of both seeds in draws with \
-         H_s ≥ 2.5 m",
+        "**No run fails on the physical plant**: {} of the {} runs of both seeds",
         &[
-            ("the lowest H_s of a failed run".into(), Is::AtMost(lowest)),
-            (
-                "failed runs below 2 m".into(),
-                count(failed.iter().filter(|h| **h < 2.0).count()),
-            ),
-            ("draws below 2 m".into(), count(draws_below_2)),
-            (
-                "failed runs at H_s ≥ 2.5 m".into(),
-                count(failed.iter().filter(|h| **h >= 2.5).count()),
-            ),
-            ("failed runs".into(), count(failed.len())),
+            ("failed runs of both seeds".into(), Is::Count(Some(failed))),
+            ("runs of both seeds".into(), Is::Count(Some(total))),
         ],
-    );
-
-    // Seed 21's draws that fail for all three, and for FT-ORDCL and FT-NN only.
-    let failed_runs = |name: &str| -> Vec<u64> {
-        variant(s21, name)["failed_runs"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|r| r.as_u64().unwrap())
-            .collect()
-    };
-    let (ft, nn, pid) = (
-        failed_runs("ft-ordcl"),
-        failed_runs("ft-nn"),
-        failed_runs("pid"),
-    );
-    let both: Vec<u64> = ft.iter().copied().filter(|r| nn.contains(r)).collect();
-    let draws = |runs: Vec<u64>, what: &str| -> Vec<(String, Is)> {
-        runs.into_iter()
-            .map(|r| (what.to_owned(), Is::Count(Some(r))))
-            .collect()
-    };
-    let mut expected = draws(
-        both.iter().copied().filter(|r| pid.contains(r)).collect(),
-        "a draw of seed 21 that fails for all three",
-    );
-    expected.extend(draws(
-        both.iter().copied().filter(|r| !pid.contains(r)).collect(),
-        "a draw of seed 21 that fails for FT-ORDCL and FT-NN only",
-    ));
-    check(
-        drift,
-        doc,
-        "(seed 21: draws {}, {}, {}, {}, {} and {} fail for all three, {} and {} for FT-ORDCL and \
-         FT-NN)",
-        &expected,
     );
 
     // FT-ORDCL's steady error by wave height (seed 21: the first of `runs`).
@@ -254,8 +197,8 @@ pub fn sea(s21: &Value, runs: [&str; 2], drift: &mut Drift) {
         doc,
         "keeps the paper's transient (median IAE {} m·s against 132.3 on the calm Case 1) and a \
          median steady max |z_e| of {} cm (2.2 mm calm), growing with the sea: {} mm for \
-         H_s < 1.25 m, {} cm for 1.25–2.5 m, {} m above (seed 21). FT-NN's steady error is {} \
-         times FT-ORDCL's, the PID's {} times",
+         H_s < 1.25 m, {} cm for 1.25–2.5 m, {} m above. FT-NN's steady error is {} times \
+         FT-ORDCL's, the PID's {} times",
         &[
             median(s21, "ft-ordcl", "iae_z_e", 1.0),
             median(s21, "ft-ordcl", "ss_max_abs_z_e", 0.01),

@@ -27,7 +27,8 @@ use serde_json::Value;
 
 use super::sentences;
 use super::{
-    Drift, check_variants, csv_rows, name_of, repo, shown_in, sweep_file, tables_after, variant,
+    Drift, check_variants, csv_rows, name_of, repo, shown_in, sweep, sweep_file, tables_after,
+    variant,
 };
 
 /// The shipped sweep `sweeps/NAME.toml` at its own seed `shipped` and at `other` (a copy of the
@@ -120,9 +121,9 @@ fn check_seed_table(
                         let shown: Vec<&str> = part.split(" / ").collect();
                         assert_eq!(shown.len(), at.len(), "{what}: {row:?}");
                         for (s, &i) in shown.iter().zip(at) {
-                            let failed = variant(seeds[i], name)["failed"].as_u64();
                             let seed = &seeds[i]["seed"];
-                            drift.count(what, &format!("{name} failed, seed {seed}"), s, failed);
+                            let label = format!("{name} failed, seed {seed}");
+                            drift.failures(what, &label, s, variant(seeds[i], name));
                         }
                     }
                     Col::Median(metric, i) => {
@@ -153,15 +154,18 @@ fn variant_names(summary: &Value) -> Vec<String> {
 }
 
 #[test]
-fn the_realistic_tables_are_what_the_sweep_prints() {
-    let [(s10, runs10), (s11, _)] = sweep_at_seeds("realistic", 10, 11);
+fn the_paper_plant_tables_are_what_the_stress_test_prints() {
+    let [(s10, runs10), (s11, _)] = sweep_at_seeds("paper-plant", 10, 11);
     let both = [&s10, &s11];
     let all = variant_names(&s10);
     let (iae, ss) = ("iae_z_e", "ss_max_abs_z_e");
     let mut drift = Drift::default();
 
     // docs/control.md, every variant at both seeds.
-    let tables = tables_after("docs/control.md", "## The realistic study, every remedy");
+    let tables = tables_after(
+        "docs/control.md",
+        "## The realistic draws on the paper's plant (a stress test), every remedy",
+    );
     let names = check_seed_table(
         &tables[0],
         &[
@@ -184,7 +188,10 @@ fn the_realistic_tables_are_what_the_sweep_prints() {
     );
 
     // docs/control.md, the anti-windup section's table.
-    let tables = tables_after("docs/control.md", "**`sweeps/realistic.toml`** (100 draws");
+    let tables = tables_after(
+        "docs/control.md",
+        "**`sweeps/paper-plant.toml`** (the realistic draws",
+    );
     let names = check_seed_table(
         &tables[0],
         &[
@@ -206,31 +213,10 @@ fn the_realistic_tables_are_what_the_sweep_prints() {
     );
     assert_eq!(names.len(), 5);
 
-    // README: failures at both seeds, medians at seed 10.
-    let tables = tables_after("README.md", "On `sweeps/realistic.toml` (100 draws");
-    let names = check_seed_table(
-        &tables[0],
-        &[
-            "variant",
-            "failed, seed 10 / 11",
-            "median IAE z_e (m·s)",
-            "median steady max |z_e| (m)",
-        ],
-        &[
-            Col::Failed(&[0, 1]),
-            Col::Median(iae, 0),
-            Col::Median(ss, 0),
-        ],
-        &both,
-        "README.md",
-        &mut drift,
-    );
-    assert_eq!(names.len(), 8);
-
     // docs/navigation.md: the filter's variants and the three without it.
     let tables = tables_after(
         "docs/navigation.md",
-        "## `sweeps/realistic.toml` with the filter",
+        "## `sweeps/paper-plant.toml` (a stress test) with the filter",
     );
     let names = check_seed_table(
         &tables[0],
@@ -251,7 +237,7 @@ fn the_realistic_tables_are_what_the_sweep_prints() {
     assert_eq!(names.len(), 5);
 
     // The manual: median [p5, p95] at seed 10, and the failures by drawn condition.
-    let anchor = "`coxswain sweep sweeps/realistic.toml --out realistic`, median [p5, p95]";
+    let anchor = "`coxswain sweep sweeps/paper-plant.toml --out paper-plant`, median [p5, p95]";
     let tables = tables_after("docs/manual.md", anchor);
     check_failures_by_condition(&tables[1], &runs10, &mut drift);
     sentences::realistic(&s10, &s11, &mut drift);
@@ -306,6 +292,69 @@ fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Dri
     }
 }
 
+/// README's table of the realistic study on the physical plant: `sweeps/realistic.toml` as
+/// shipped (100 draws on each of its three seeds), every variant's pooled failures with their
+/// exact interval, the per-seed counts, and the median IAE of z_e over the completed runs and
+/// with the failed runs ranked worst.
+#[test]
+fn the_physical_realistic_table_is_what_the_sweep_prints() {
+    let summary = sweep("realistic");
+    let seeds: Vec<u64> = summary["variants"][0]["per_seed"]
+        .as_array()
+        .expect("a replicated study")
+        .iter()
+        .map(|s| s["seed"].as_u64().unwrap())
+        .collect();
+    assert_eq!(seeds, [10, 11, 12], "the shipped seeds");
+    let mut drift = Drift::default();
+    let doc = "README.md";
+    let tables = tables_after(doc, "On `sweeps/realistic.toml` (the physical plant");
+    let table = &tables[0];
+    assert_eq!(
+        table[0],
+        [
+            "variant",
+            "failed of 300 (95 % CI)",
+            "per seed 10 / 11 / 12",
+            "median IAE z_e (m·s)",
+            "median IAE z_e, failures worst",
+        ],
+        "{doc}: the header"
+    );
+    let mut names = Vec::new();
+    for row in &table[1..] {
+        assert_eq!(row.len(), 5, "{doc}: {row:?}");
+        let name = name_of(&row[0]);
+        let v = variant(&summary, &name);
+        drift.failures(doc, &format!("{name} failed of 300"), &row[1], v);
+        let per_seed: Vec<&str> = row[2].split(" / ").collect();
+        assert_eq!(per_seed.len(), 3, "{doc}: {row:?}");
+        for (shown, s) in per_seed.iter().zip(v["per_seed"].as_array().unwrap()) {
+            let what = format!("{name} failed, seed {}", s["seed"]);
+            drift.count(doc, &what, shown, s["failed"].as_u64());
+        }
+        let iae = &v["metrics"]["iae_z_e"];
+        let median = iae["median"].as_f64().unwrap();
+        drift.number(doc, &format!("{name} median iae_z_e"), &row[3], median, 1.0);
+        let worst = &iae["median_failed_worst"];
+        match worst.as_f64() {
+            Some(x) => drift.number(doc, &format!("{name} median_failed_worst"), &row[4], x, 1.0),
+            None => assert_eq!(
+                (row[4].as_str(), worst.as_str()),
+                ("failed", Some("failed")),
+                "{doc}: {name}'s median with failures ranked worst"
+            ),
+        }
+        names.push(name);
+    }
+    assert_eq!(
+        names,
+        variant_names(&summary),
+        "{doc}: every variant, in order"
+    );
+    drift.finish();
+}
+
 #[test]
 fn the_sea_tables_are_what_the_sweep_prints() {
     let [(s21, runs21), (s22, runs22)] = sweep_at_seeds("sea", 21, 22);
@@ -334,7 +383,7 @@ fn the_sea_tables_are_what_the_sweep_prints() {
     // README's sentence on the study.
     let failed = shown_in(
         "README.md",
-        "FT-ORDCL fails {} / {} runs (FT-NN {} / {}, PID {} / {})",
+        "FT-ORDCL fails {} / {} runs (FT-NN {} / {}, PID {} / {};",
     );
     for (pair, name) in failed.chunks(2).zip(["ft-ordcl", "ft-nn", "pid"]) {
         for (shown, seed) in pair.iter().zip(both) {
@@ -487,7 +536,7 @@ fn check_tune(
         ("docs/tune.md", "## Shipped studies"),
         (
             "docs/manual.md",
-            "Shipped studies on `sweeps/realistic.toml`'s conditions",
+            "Shipped studies on `sweeps/paper-plant.toml`'s conditions",
         ),
     ] {
         let table = &tables_after(doc, anchor)[0];
