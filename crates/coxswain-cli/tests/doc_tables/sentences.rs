@@ -8,11 +8,9 @@ use super::{Drift, csv_rows, shown_in, variant};
 
 /// A number a sentence shows: a count, or a value in units of `unit` of its own unit (0.01 for
 /// cm of a value in m, 1 if the same).
-/// `AtMost(v)`: a bound the text gives, which must not exceed `v`.
 pub enum Is {
     Count(Option<u64>),
     Value(f64, f64),
-    AtMost(f64),
 }
 
 /// Checks the numbers `doc`'s sentence shows where `template` has `{}` against `expected`,
@@ -24,13 +22,6 @@ pub fn check(drift: &mut Drift, doc: &str, template: &str, expected: &[(String, 
         match *is {
             Is::Count(n) => drift.count(doc, what, s, n),
             Is::Value(v, unit) => drift.number(doc, what, s, v, unit),
-            Is::AtMost(v) => {
-                if s.parse::<f64>().map_or(true, |b| b > v) {
-                    drift.0.push(format!(
-                        "{doc}: {what} is shown as {s}, the command gives {v}"
-                    ));
-                }
-            }
         }
     }
 }
