@@ -52,8 +52,8 @@ def test_a_thread_count_that_is_not_an_integer_is_a_type_error() -> None:
 def test_numpy_integers_are_integers() -> None:
     a = coxswain.tune(small_tune(np.int64(4)), threads=np.int64(1))
     b = coxswain.tune(small_tune(4), threads=1)
-    assert len(a["history"]["objective"]) == 4
-    np.testing.assert_array_equal(a["history"]["objective"], b["history"]["objective"])
+    assert len(a.history["objective"]) == 4
+    np.testing.assert_array_equal(a.history["objective"], b.history["objective"])
 
 
 @pytest.mark.parametrize("bad", [-1.0, -1e-300, math.nan, -math.inf])
