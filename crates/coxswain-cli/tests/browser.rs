@@ -526,8 +526,9 @@ fn sweep_report_displays_in_chromium() {
     let counts = &result["counts"];
     assert_eq!(counts["claims"], 0, "{counts}");
     assert_eq!(counts["metricsTables"], 1, "{counts}");
-    // Variant, failed, one column per main metric; a row per variant.
-    let columns = 2 + coxswain_cli::sweep::stats::MAIN_METRICS.len();
+    // Variant, failed, two columns per main metric (the completed runs' median [p5, p95], the
+    // median over every run with the failed ones ranked worst); a row per variant.
+    let columns = 2 + 2 * coxswain_cli::sweep::stats::MAIN_METRICS.len();
     assert_eq!(
         counts["metricColumns"],
         serde_json::json!([columns]),
