@@ -320,7 +320,7 @@ mod tests {
             (i.hi - want).abs() < 1e-15 && (i.hi - 0.0606).abs() < 1e-4,
             "{i:?}"
         );
-        // The one-sided 95 % bound 1 − 0.05^(1/n) is the "59 draws for 5 %".
+        // The one-sided 95 % bound 1 − 0.05^(1/n) gives "at least 59 draws to certify 5 %".
         assert!(zero_failure_one_sided_bound(59) < 0.05);
         assert!(zero_failure_one_sided_bound(58) > 0.05);
     }
