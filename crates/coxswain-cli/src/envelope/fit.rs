@@ -1,7 +1,8 @@
-//! The envelope's statistics: the exact Clopper–Pearson interval of a failure count, the
-//! logistic fit of failure against the key (Newton's method on the binomial likelihood of the
-//! counts at every level), its crossing of p*, a monotone (pool-adjacent-violators) check of
-//! that crossing, and the percentile bootstrap over whole draws that gives its interval.
+//! The envelope's statistics: each failure count's exact Clopper–Pearson interval (the shared
+//! one of `statistics`), the logistic fit of failure against the key (Newton's method on the
+//! binomial likelihood of the counts at every level), its crossing of p*, a monotone
+//! (pool-adjacent-violators) check of that crossing, and the percentile bootstrap over whole
+//! draws that gives its interval.
 //!
 //! The fit's variable is `z`, the key mapped onto [−1, 1] over the levels' range, in `ln x`
 //! when the range is positive and in `x` otherwise ([`Transform`]), so that the two
@@ -13,120 +14,12 @@ use rand_chacha::ChaCha8Rng;
 /// The confidence of every interval: 95 %.
 pub const CONFIDENCE: f64 = 0.95;
 
-/// `ln Γ(x)` for `x > 0` (Lanczos, g = 7, nine terms: about 15 significant digits).
-fn ln_gamma(x: f64) -> f64 {
-    const G: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        // The reflection formula.
-        let pi = std::f64::consts::PI;
-        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = G[0];
-    let t = x + 7.5;
-    for (i, g) in G.iter().enumerate().skip(1) {
-        a += g / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-}
-
-/// The continued fraction of the incomplete beta function (modified Lentz).
-fn beta_fraction(a: f64, b: f64, x: f64) -> f64 {
-    const TINY: f64 = 1e-300;
-    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
-    let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    if d.abs() < TINY {
-        d = TINY;
-    }
-    d = 1.0 / d;
-    let mut h = d;
-    for m in 1..100_000 {
-        let m = f64::from(m);
-        let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        d = if d.abs() < TINY { TINY } else { d };
-        c = 1.0 + aa / c;
-        c = if c.abs() < TINY { TINY } else { c };
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        d = if d.abs() < TINY { TINY } else { d };
-        c = 1.0 + aa / c;
-        c = if c.abs() < TINY { TINY } else { c };
-        d = 1.0 / d;
-        let del = d * c;
-        h *= del;
-        if (del - 1.0).abs() < 1e-15 {
-            break;
-        }
-    }
-    h
-}
-
-/// The regularized incomplete beta function `I_x(a, b)`, `a, b > 0`, `x` in [0, 1].
-pub fn beta_inc(a: f64, b: f64, x: f64) -> f64 {
-    if x <= 0.0 {
-        return 0.0;
-    }
-    if x >= 1.0 {
-        return 1.0;
-    }
-    let ln_front = ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b) + a * x.ln() + b * (1.0 - x).ln();
-    let front = ln_front.exp();
-    if x < (a + 1.0) / (a + b + 2.0) {
-        front * beta_fraction(a, b, x) / a
-    } else {
-        1.0 - front * beta_fraction(b, a, 1.0 - x) / b
-    }
-}
-
-/// The `q` quantile of the Beta(a, b) distribution, by bisection on [`beta_inc`] (to 2⁻⁶⁰).
-fn beta_quantile(q: f64, a: f64, b: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if beta_inc(a, b, mid) < q {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// The exact (Clopper–Pearson) 95 % interval of a rate of `k` events in `n` trials: the
-/// probabilities `p` at which `P(X ≥ k) = 2.5 %` and `P(X ≤ k) = 2.5 %` for `X ~ Bin(n, p)`;
+/// The exact (Clopper–Pearson) 95 % interval of a rate of `k` events in `n` trials
+/// ([`crate::statistics::binomial::clopper_pearson`], the one every count is shown with);
 /// `(0, 1)` for `n = 0`.
 pub fn clopper_pearson(k: usize, n: usize) -> (f64, f64) {
-    if n == 0 {
-        return (0.0, 1.0);
-    }
-    let alpha = 1.0 - CONFIDENCE;
-    let (kf, nf) = (k as f64, n as f64);
-    let lo = if k == 0 {
-        0.0
-    } else {
-        beta_quantile(alpha / 2.0, kf, nf - kf + 1.0)
-    };
-    let hi = if k >= n {
-        1.0
-    } else {
-        beta_quantile(1.0 - alpha / 2.0, kf + 1.0, nf - kf)
-    };
-    (lo, hi)
+    crate::statistics::binomial::clopper_pearson(k as u64, n as u64)
+        .map_or((0.0, 1.0), |i| (i.lo, i.hi))
 }
 
 /// The map from the key to the fit's variable `z`: `ln x` (when `log`) or `x`, then onto
@@ -465,7 +358,7 @@ pub fn bootstrap(
 mod tests {
     use super::*;
 
-    /// `P(X <= k)` for `X ~ Bin(n, p)`, summed term by term (independent of [`beta_inc`]).
+    /// `P(X <= k)` for `X ~ Bin(n, p)`, summed term by term (independent of the bisection).
     fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
         let mut term = (1.0 - p).powi(n as i32); // P(X = 0)
         let mut sum = term;
@@ -474,19 +367,6 @@ mod tests {
             sum += term;
         }
         sum
-    }
-
-    #[test]
-    fn gamma_and_beta_match_their_closed_forms() {
-        // Γ(5) = 4! and Γ(1/2) = √π.
-        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-13);
-        assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-13);
-        for x in [0.01, 0.3, 0.5, 0.77, 0.99] {
-            // I_x(1, 1) = x; I_x(a, 1) = x^a; I_x(1, b) = 1 − (1 − x)^b.
-            assert!((beta_inc(1.0, 1.0, x) - x).abs() < 1e-13);
-            assert!((beta_inc(3.5, 1.0, x) - x.powf(3.5)).abs() < 1e-12);
-            assert!((beta_inc(1.0, 7.0, x) - (1.0 - (1.0 - x).powi(7))).abs() < 1e-12);
-        }
     }
 
     #[test]
