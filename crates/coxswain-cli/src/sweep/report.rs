@@ -7,10 +7,7 @@ use std::fmt::Write as _;
 
 use super::plot::PlotInfo;
 use super::stats::{MAIN_METRICS, Summary, fmt_num, metric_index, metric_info, metric_info_at};
-use super::summary::{
-    comparisons_intro, failures_text, mcnemar_text, median_p5_p95, paired_text, ranked_text,
-    seed_spread_text, stats_cells,
-};
+use super::summary::{comparisons_intro, main_row_cells, mcnemar_text, paired_text, stats_cells};
 use super::table::Manifest;
 use crate::figures::PNG_SCALE;
 use crate::html::{STUDY_CSS, escape, page_end, page_start};
@@ -71,23 +68,9 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     }
     o.push_str("</tr></thead>\n<tbody>\n");
     for v in &s.variants {
-        let _ = write!(
-            o,
-            "<tr><td>{}</td><td>{}</td>",
-            escape(&v.name),
-            escape(&failures_text(v))
-        );
-        if m.replicated() {
-            let _ = write!(o, "<td>{}</td>", seed_spread_text(v));
-        }
-        for key in MAIN_METRICS {
-            let k = metric_index(key);
-            let _ = write!(
-                o,
-                "<td>{}</td><td>{}</td>",
-                median_p5_p95(v.stats[k].as_ref()),
-                ranked_text(v.ranked[k])
-            );
+        o.push_str("<tr>");
+        for cell in main_row_cells(m, v) {
+            let _ = write!(o, "<td>{}</td>", escape(&cell));
         }
         o.push_str("</tr>\n");
     }

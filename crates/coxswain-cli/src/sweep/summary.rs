@@ -62,6 +62,22 @@ pub fn ranked_text(r: Option<Ranked>) -> String {
     }
 }
 
+/// The cells of a variant's row of the main-metrics table (`summary.md` and the report): its
+/// name, its failures, its per-seed spread when replicated, then per main metric the completed
+/// runs' median [p5, p95] and the median with the failed runs ranked worst.
+pub fn main_row_cells(m: &Manifest, v: &VariantSummary) -> Vec<String> {
+    let mut cells = vec![v.name.clone(), failures_text(v)];
+    if m.replicated() {
+        cells.push(seed_spread_text(v));
+    }
+    for key in MAIN_METRICS {
+        let k = metric_index(key);
+        cells.push(median_p5_p95(v.stats[k].as_ref()));
+        cells.push(ranked_text(v.ranked[k]));
+    }
+    cells
+}
+
 /// A p value: three significant digits, `< 1e-300` below the smallest shown.
 pub fn p_text(p: Option<f64>) -> String {
     match p {
@@ -331,20 +347,7 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
     }
     let _ = writeln!(w, "{head}\n{rule}");
     for v in &s.variants {
-        let _ = write!(w, "| {} | {} |", v.name, failures_text(v));
-        if m.replicated() {
-            let _ = write!(w, " {} |", seed_spread_text(v));
-        }
-        for key in MAIN_METRICS {
-            let k = metric_index(key);
-            let _ = write!(
-                w,
-                " {} | {} |",
-                median_p5_p95(v.stats[k].as_ref()),
-                ranked_text(v.ranked[k])
-            );
-        }
-        w.push('\n');
+        let _ = writeln!(w, "| {} |", main_row_cells(m, v).join(" | "));
     }
     if !s.pairs.is_empty() {
         let _ = writeln!(
