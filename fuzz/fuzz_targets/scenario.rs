@@ -1,6 +1,6 @@
-//! Fuzz target: scenario text → `coxswain_cli::scenario::from_str` (parser and validator);
+//! Fuzz target: scenario text → `coxswain_studies::scenario::from_str` (parser and validator);
 //! when the text is a valid scenario, a short run of it (at most 1 s and 200 steps) through
-//! `coxswain_cli::runner::execute`, so the simulator is fuzzed on valid configurations too.
+//! `coxswain_studies::runner::execute`, so the simulator is fuzzed on valid configurations too.
 //! Nothing reachable from a scenario file may panic, and no logged value may be non-finite.
 
 #![no_main]
@@ -30,7 +30,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(scenario) = coxswain_cli::scenario::from_str(text, "fuzz.toml", "fuzz") else {
+    let Ok(scenario) = coxswain_studies::scenario::from_str(text, "fuzz.toml", "fuzz") else {
         return;
     };
     let mut scenario = scenario.into_inner();
@@ -39,7 +39,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(scenario) = scenario.check() else {
         return;
     };
-    let outcome = coxswain_cli::runner::execute(&scenario, AssertFinite(scenario.log_schema()))
+    let outcome = coxswain_studies::runner::execute(&scenario, AssertFinite(scenario.log_schema()))
         .expect("a checked scenario's parts are valid");
     assert!(outcome.rows <= scenario.sim_config().steps + 1);
 });

@@ -10,8 +10,9 @@
 use std::fs::File;
 use std::time::Duration;
 
-use coxswain_cli::output::{CsvWriter, ThreadedCsvWriter};
-use coxswain_cli::{reproduce, runner, scenario};
+use coxswain_cli::reproduce;
+use coxswain_studies::output::{CsvWriter, ThreadedCsvWriter};
+use coxswain_studies::{runner, scenario};
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
 fn case1() -> scenario::CheckedScenario {

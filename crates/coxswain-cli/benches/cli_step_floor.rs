@@ -16,7 +16,8 @@
 #![allow(missing_docs)]
 
 use coxswain::control::ftordcl::{FtOrdcl, FtOrdclParams, Scheme};
-use coxswain_cli::{assemble, reproduce, runner, scenario};
+use coxswain_cli::reproduce;
+use coxswain_studies::{assemble, runner, scenario};
 
 #[path = "../../coxswain/benches/common/stretch.rs"]
 mod stretch;

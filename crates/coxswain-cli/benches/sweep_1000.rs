@@ -7,9 +7,9 @@
 use std::path::Path;
 use std::time::Instant;
 
-use coxswain_cli::sweep::Sweep;
-use coxswain_cli::sweep::resume::ProgressLog;
-use coxswain_cli::sweep::stream::run_positions;
+use coxswain_studies::sweep::Sweep;
+use coxswain_studies::sweep::resume::ProgressLog;
+use coxswain_studies::sweep::stream::run_positions;
 
 const SWEEP: &str = r#"
 base = "scenarios/case1.toml"

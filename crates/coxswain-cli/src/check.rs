@@ -1,16 +1,16 @@
 //! `coxswain check FILE...`: every kind of file the tool reads, told apart by its content and
 //! validated as the command that reads it would, one `ok` line per good file naming its kind.
 //!
-//! The kind is the first marker key's among the file's top-level keys ([`crate::file_kind`]).
+//! The kind is the first marker key's among the file's top-level keys ([`coxswain_studies::file_kind`]).
 
 use std::path::Path;
 use std::process::ExitCode;
 
-use crate::compare::Entry;
-use crate::failure::Failure;
-use crate::file_kind::{FileKind, kind_of};
-use crate::say;
-use crate::scenario::{self, ScenarioError};
+use coxswain_studies::compare::Entry;
+use coxswain_studies::failure::Failure;
+use coxswain_studies::file_kind::{FileKind, kind_of};
+use coxswain_studies::say;
+use coxswain_studies::scenario::{self, ScenarioError};
 
 /// The scenario a controller or vessel file is checked in: every key at its default (Case 1).
 const DEFAULT_SCENARIO: &str = "<the default scenario>";
@@ -23,15 +23,16 @@ struct FileProblems(String);
 /// Checks one file: its `ok` line, or its problem lines.
 fn check_file(path: &Path) -> Result<String, FileProblems> {
     let shown = path.display().to_string();
-    let text = crate::bounded::read_text(path, crate::bounded::TOML_LIMIT, "file")
-        .map_err(|e| FileProblems(format!("{shown}: cannot read: {e}")))?;
+    let text =
+        coxswain_studies::bounded::read_text(path, coxswain_studies::bounded::TOML_LIMIT, "file")
+            .map_err(|e| FileProblems(format!("{shown}: cannot read: {e}")))?;
     check_text(path, &shown, &text)
 }
 
 /// [`check_file`] of the file's text.
 fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProblems> {
     match kind_of(text) {
-        FileKind::Tune => crate::tune::Tune::load(path)
+        FileKind::Tune => coxswain_studies::tune::Tune::load(path)
             .map(|t| {
                 format!(
                     "{shown}: ok (tune file {}, {} parameters, {} evaluations x {} training runs)",
@@ -42,7 +43,7 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
                 )
             })
             .map_err(|e| FileProblems(e.to_string())),
-        FileKind::Envelope => crate::envelope::Envelope::load(path)
+        FileKind::Envelope => coxswain_studies::envelope::Envelope::load(path)
             .map(|e| {
                 format!(
                     "{shown}: ok (envelope file {}, {} levels of {} x {} draws x {} variants of {})",
@@ -55,7 +56,7 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
                 )
             })
             .map_err(|e| FileProblems(e.lines.join("\n"))),
-        FileKind::Sweep => crate::sweep::Sweep::load(path)
+        FileKind::Sweep => coxswain_studies::sweep::Sweep::load(path)
             .map(|s| {
                 format!(
                     "{shown}: ok (sweep file {}, {} runs{} x {} variants of {})",

@@ -10,12 +10,12 @@ use coxswain::metrics::Metrics;
 use coxswain::reference::Reference;
 use serde_json::{Value, json};
 
-use crate::compare::ComparedRun;
-use crate::output::{format_significant as fmt, json_number};
 use crate::report::{Claim, Verdict};
-use crate::theory::bands::earlier;
-use crate::theory::convergence::Verdict as Convergence;
 use crate::theory::section::{CaseTheory, ErrorMeasures};
+use coxswain_studies::compare::ComparedRun;
+use coxswain_studies::output::{format_significant as fmt, json_number};
+use coxswain_studies::theory::bands::earlier;
+use coxswain_studies::theory::convergence::Verdict as Convergence;
 
 fn ratio(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     match (a, b) {

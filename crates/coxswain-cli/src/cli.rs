@@ -9,11 +9,15 @@ use std::process::ExitCode;
 use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
 
-pub use crate::failure::Failure;
-use crate::rundir::run_command;
-pub use crate::rundir::{claim_out_dir, create_out_dir, run_to_dir, run_to_dir_with, with_scheme};
-use crate::scenario::controllers;
-use crate::{signals, warn_line};
+pub use coxswain_studies::failure::Failure;
+use coxswain_studies::rundir::run_command;
+pub use coxswain_studies::rundir::{
+    claim_out_dir, create_out_dir, run_to_dir, run_to_dir_with, with_scheme,
+};
+use coxswain_studies::scenario::controllers;
+use coxswain_studies::warn_line;
+
+use crate::signals;
 
 /// Simulate, compare and reproduce trajectory-tracking controllers for underactuated marine
 /// surface vessels (FT-ORDCL, FT-NN, PID and your own).
@@ -92,13 +96,14 @@ pub enum Command {
 
 /// Parses the process arguments, runs the subcommand and maps the result to an exit code.
 pub fn main() -> ExitCode {
+    crate::progress::install();
     if let Err(e) = signals::install() {
         warn_line!("warning: cannot install the signal handlers: {e}");
     }
     let cli = Cli::parse();
     // A signal that arrived after the last simulation step (while figures or reports were
     // written) still ends the process with its code, once every file is complete.
-    let result = dispatch(cli).and_then(|code| match signals::received() {
+    let result = dispatch(cli).and_then(|code| match coxswain_studies::stop::received() {
         Some(_) => Err(Failure::interrupted()),
         None => Ok(code),
     });
@@ -129,7 +134,8 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             figures,
             bands,
         } => {
-            let bands = crate::theory::bands::parse_bands(&bands).map_err(Failure::input)?;
+            let bands =
+                coxswain_studies::theory::bands::parse_bands(&bands).map_err(Failure::input)?;
             crate::reproduce::reproduce(&out, figures.figure_width, &bands)
         }
         Command::Sweep(args) => crate::sweep::sweep_command(&args),

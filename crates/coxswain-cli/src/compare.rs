@@ -1,45 +1,30 @@
-//! `coxswain compare`: one scenario under N ≥ 1 controllers, run in parallel, each writing
-//! what `coxswain run` writes into its own folder; then the figures of all runs together, one
-//! metrics table (`metrics.md`, `metrics.json`, the terminal) and `report.html`.
-//!
-//! [`compare`] is the library entry point: an [`Entry`] is a registered scheme, a controller
-//! file layered on the scenario's `[controller]`, or any
-//! [`Controller`](coxswain::control::Controller) a caller builds.
-//! `coxswain reproduce` is two comparisons (Case 1 and Case 2, FT-ORDCL against FT-NN) plus the
-//! paper's claims.
+//! `coxswain compare`: one scenario under N ≥ 1 controllers ([`coxswain_studies::compare`]:
+//! the runs in parallel, each writing what `coxswain run` writes into its own folder, and the
+//! metrics tables); then the figures of all runs together, the table on the terminal and
+//! `report.html`. `coxswain reproduce` is two comparisons (Case 1 and Case 2, FT-ORDCL against
+//! FT-NN) plus the paper's claims.
 
-mod entry;
 #[cfg(test)]
 mod layout_tests;
 pub mod report;
-pub mod table;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
-use rayon::prelude::*;
-
-use crate::failure::Failure;
-use crate::figures::FigureInfo;
-use crate::output::{to_pretty, write_atomic};
-use crate::progress::Progress;
-use crate::rundir::{
-    check_free_space_for, claim_out_dir, create_out_dir_named, kept_rows, run_to_dir_with,
+use coxswain_studies::compare::{
+    CompareOptions, ComparedRun, Comparison, Entry, compare, label_problems,
 };
-use crate::runner::{self, RunOutcome};
-use crate::scenario::controllers::{BuiltController, with_controller};
-use crate::scenario::{self, CheckedScenario};
-use crate::trace::{Trace, TraceCollector};
-use crate::{say, signals, warn_line};
+use coxswain_studies::failure::Failure;
+use coxswain_studies::progress::Progress;
+use coxswain_studies::rundir::{claim_out_dir, create_out_dir_named, kept_rows};
+use coxswain_studies::scenario::{self, CheckedScenario};
+use coxswain_studies::{say, warn_line};
 
 use crate::figures::{
-    FigureArgs, FigureRun, FigureWidth, Naming, render_runs_steady, steady_window_stems,
+    FigureArgs, FigureInfo, FigureRun, FigureWidth, Naming, render_runs_steady, steady_window_stems,
 };
-use entry::Source;
-pub use entry::{ControllerFactory, Entry, label_problems, label_problems_named};
-use table::MetricsTable;
 
 /// How a comparison names its figures.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -86,127 +71,43 @@ pub struct ScenarioSource {
     pub text: String,
 }
 
-/// What a comparison writes besides the runs, and how.
+/// How the command line draws a comparison: its figures' names and width, and its report.
 #[derive(Debug, Clone)]
-pub struct CompareOptions {
-    /// Keep every `log_every`-th row of each `timeseries.csv` (≥ 1; the metrics and figures
-    /// still use every step).
-    pub log_every: usize,
-    /// Each run's folder is `OUT/<dir_prefix><label>` (`reproduce`: `case1-`).
-    pub dir_prefix: String,
+pub struct DrawOptions {
     /// How the figures in `OUT/figures/` are named.
     pub figures: FigureNames,
-    /// Whether to write `metrics.md`, `metrics.tex`, `metrics.json` and `report.html`
-    /// (`reproduce` writes its own).
-    pub summary_files: bool,
-    /// The scenario file, shown in the report.
-    pub source: Option<ScenarioSource>,
-    /// The progress to advance by the runs' steps, the figures and the report ([`work`];
-    /// hidden when `None`).
-    pub progress: Option<Progress>,
     /// The figures' width (`None`: each its default, 3.5 or 7 in).
     pub figure_width: Option<FigureWidth>,
-    /// How errors name the arguments: `--controllers`, `--log-every` and `--out` by
-    /// default; another front end passes its own (Python: `controllers`, `log_every`, `out`).
-    pub names: ArgNames,
+    /// Whether to write `report.html` (`reproduce` writes its own).
+    pub report: bool,
+    /// The scenario file, shown in the report.
+    pub source: Option<ScenarioSource>,
 }
 
-/// The names bad-input messages give a comparison's arguments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ArgNames {
-    /// The list of controllers.
-    pub controllers: &'static str,
-    /// The row decimation.
-    pub log_every: &'static str,
-    /// The output directory.
-    pub out: &'static str,
-}
-
-impl ArgNames {
-    /// The command line's flags.
-    pub const CLI: Self = Self {
-        controllers: entry::CLI_CONTROLLERS,
-        log_every: "--log-every",
-        out: "--out",
-    };
-}
-
-impl Default for CompareOptions {
-    /// Every row, plain figure names, every file, no progress bar.
+impl Default for DrawOptions {
+    /// Plain figure names at their default widths, and the report.
     fn default() -> Self {
         Self {
-            log_every: 1,
-            dir_prefix: String::new(),
             figures: FigureNames::Plain,
-            summary_files: true,
-            source: None,
-            progress: None,
             figure_width: None,
-            names: ArgNames::CLI,
+            report: true,
+            source: None,
         }
     }
 }
 
-/// One run of a comparison.
-pub struct ComparedRun {
-    /// The entry's label.
-    pub label: String,
-    /// The scenario as run (with the entry's controller for a scheme or a controller file).
-    pub scenario: CheckedScenario,
-    /// The controller's resolved parameters as TOML (`None` for a custom controller without a
-    /// description).
-    pub parameters: Option<String>,
-    /// What the run did.
-    pub outcome: RunOutcome,
-    /// Every step's logged signals.
-    pub trace: Trace,
-    /// The folder holding its `timeseries.csv` and `summary.json`.
-    pub dir: PathBuf,
-    /// FT-ORDCL's and FT-NN's weights `[Ŵ_u, Ŵ_r]` at the run's end (`None` for any other
-    /// controller): what Theorem 1's certificate takes for the ideal weights.
-    pub final_weights: Option<[Vec<f64>; 2]>,
-}
-
-/// A finished comparison.
-pub struct Comparison {
-    /// The scenario's name.
-    pub scenario: String,
-    /// The runs, in the entries' order.
-    pub runs: Vec<ComparedRun>,
+/// A comparison's figures.
+#[derive(Debug, Clone, Default)]
+pub struct CompareFigures {
     /// The figures written, in display order.
     pub figures: Vec<FigureInfo>,
     /// What the figures leave out and why (e.g. the steady-state figures of runs that all
     /// failed before the steady-state window), one sentence each, for the report.
-    pub figure_notes: Vec<String>,
-    /// Wall time of the runs (s).
-    pub simulation_seconds: f64,
-}
-
-impl Comparison {
-    /// The metrics table: every metric, a column per run in order.
-    pub fn table(&self) -> MetricsTable {
-        let metrics: Vec<_> = self.runs.iter().map(|r| &r.outcome.metrics).collect();
-        let labels = self.runs.iter().map(|r| r.label.clone()).collect();
-        MetricsTable::new(&self.scenario, labels, &metrics)
-    }
-
-    /// The runs that failed.
-    pub fn failed(&self) -> impl Iterator<Item = &ComparedRun> {
-        self.runs.iter().filter(|r| r.outcome.error.is_some())
-    }
-}
-
-/// A run ready to go: every controller is built before anything is written.
-struct Prepared {
-    label: String,
-    scenario: CheckedScenario,
-    controller: BuiltController,
-    parameters: Option<String>,
-    custom: bool,
+    pub notes: Vec<String>,
 }
 
 /// The work units of a comparison of `runs` runs of `steps` steps, its figures and, with
-/// `report`, its report ([`Progress`]).
+/// `report`, its report (a [`Progress`]'s total).
 pub fn work(runs: usize, steps: usize, report: bool) -> u64 {
     runs as u64 * (steps as u64 + 1)
         + crate::figures::figure_kinds() as u64 * crate::progress::FIGURE_WORK
@@ -217,78 +118,51 @@ pub fn work(runs: usize, steps: usize, report: bool) -> u64 {
         }
 }
 
-/// Runs `scenario` under every entry, in parallel, into `out`: `OUT/<prefix><label>/` with
-/// `timeseries.csv` and `summary.json` (what `coxswain run` writes), `OUT/figures/`, and,
-/// with [`CompareOptions::summary_files`], `metrics.md`, `metrics.json` and `report.html`.
-///
-/// Bad input (no entries, a bad or repeated label, a controller that cannot be built) is an
-/// error before anything is written. A failed run is not an error: its files are written
-/// and its outcome says so ([`Comparison::failed`]).
-pub fn compare(
+/// [`compare`], then its figures into `OUT/figures/` and, with [`DrawOptions::report`],
+/// `report.html`; `options.progress` is advanced by the figures and the report too ([`work`]).
+pub fn compare_drawn(
     scenario: &CheckedScenario,
     entries: Vec<Entry>,
     out: &Path,
     options: &CompareOptions,
-) -> Result<Comparison, Failure> {
-    let names = options.names;
-    let mut problems = label_problems_named(entries.iter().map(Entry::label), names.controllers);
-    if entries.is_empty() {
-        problems.push(format!("{}: no controllers to compare", names.controllers));
-    }
-    if options.log_every == 0 {
-        problems.push(format!("{}: must be at least 1", names.log_every));
-    }
-    let mut prepared = Vec::with_capacity(entries.len());
-    for entry in entries {
-        match prepare(scenario, entry) {
-            Ok(p) => prepared.push(p),
-            Err(e) => problems.push(format!("{e:#}")),
-        }
-    }
-    if !problems.is_empty() {
-        return Err(Failure::input(problems.join("\n")));
-    }
-    // Every run's time series on the one file system, checked before any directory is made.
-    let columns: usize = prepared
-        .iter()
-        .map(|p| runner::log_schema(&p.scenario, &p.controller).len())
-        .sum();
-    let steps = prepared
-        .iter()
-        .map(|p| p.scenario.sim_config().steps)
-        .max()
-        .unwrap_or(0);
-    check_free_space_for(
-        &format!("{} {}", names.out, out.display()),
-        &format!(" of {} runs", prepared.len()),
-        out,
-        steps,
-        options.log_every,
-        columns,
-    )?;
-    // The directories this comparison makes, removed again if a failure leaves them empty.
-    let mut made = MadeDirs::default();
-    made.note(out);
-    for p in &prepared {
-        made.note(&out.join(format!("{}{}", options.dir_prefix, p.label)));
-    }
-    made.note(&out.join("figures"));
-    create_out_dir_named(out, names.out)?;
-    let started = Instant::now();
+    draw: &DrawOptions,
+) -> Result<(Comparison, CompareFigures), Failure> {
+    let comparison = compare(scenario, entries, out, options)?;
     let progress = options.progress.clone().unwrap_or_else(Progress::hidden);
-    let runs: Vec<Result<ComparedRun, Failure>> = prepared
-        .into_par_iter()
-        .map(|p| run_one(p, out, options, &progress))
-        .collect();
-    if signals::stop_requested() {
-        // Every run has stopped: say what the finished ones kept.
-        return Err(Failure::interrupted());
+    let figures = draw_figures(
+        scenario,
+        &comparison,
+        out,
+        options.names.out,
+        draw,
+        &progress,
+    )?;
+    if draw.report {
+        report::write_compare_report(
+            &comparison,
+            &figures,
+            draw.source.as_ref(),
+            &out.join("report.html"),
+        )
+        .context("cannot write report.html")
+        .map_err(Failure::runtime)?;
+        progress.inc(crate::progress::REPORT_WORK);
     }
-    let runs = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let simulation_seconds = started.elapsed().as_secs_f64();
+    Ok((comparison, figures))
+}
 
+/// The figures of a comparison's runs together, into `OUT/figures/`.
+fn draw_figures(
+    scenario: &CheckedScenario,
+    comparison: &Comparison,
+    out: &Path,
+    out_flag: &str,
+    options: &DrawOptions,
+    progress: &Progress,
+) -> Result<CompareFigures, Failure> {
+    let runs = &comparison.runs;
     let figures_dir = out.join("figures");
-    create_out_dir_named(&figures_dir, names.out)?;
+    create_out_dir_named(&figures_dir, out_flag)?;
     let figure_runs: Vec<FigureRun<'_>> = runs
         .iter()
         .map(|r| FigureRun {
@@ -322,132 +196,15 @@ pub fn compare(
     )
     .context("cannot render the figures")
     .map_err(Failure::runtime)?;
-    let comparison = Comparison {
-        scenario: scenario.name.clone(),
-        runs,
+    Ok(CompareFigures {
         figures,
-        figure_notes,
-        simulation_seconds,
-    };
-    if options.summary_files {
-        let table = comparison.table();
-        write_atomic(&out.join("metrics.md"), table.markdown().as_bytes())
-            .map_err(Failure::runtime)?;
-        write_atomic(&out.join("metrics.tex"), table.latex().as_bytes())
-            .map_err(Failure::runtime)?;
-        write_atomic(&out.join("metrics.json"), &to_pretty(&table.json()))
-            .map_err(Failure::runtime)?;
-        report::write_compare_report(
-            &comparison,
-            options.source.as_ref(),
-            &out.join("report.html"),
-        )
-        .context("cannot write report.html")
-        .map_err(Failure::runtime)?;
-        progress.inc(crate::progress::REPORT_WORK);
-    }
-    Ok(comparison)
-}
-
-/// Directories a comparison creates: those that did not exist before it, removed (in the
-/// reverse order) when they are empty at the end, so that a comparison refused or failed
-/// part-way leaves no empty `OUT/<label>/` behind. A directory with any file in it stays.
-#[derive(Default)]
-struct MadeDirs(Vec<PathBuf>);
-
-impl MadeDirs {
-    fn note(&mut self, dir: &Path) {
-        if !dir.exists() {
-            self.0.push(dir.to_path_buf());
-        }
-    }
-}
-
-impl Drop for MadeDirs {
-    fn drop(&mut self) {
-        for dir in self.0.iter().rev() {
-            // `remove_dir` removes only an empty directory.
-            let _ = std::fs::remove_dir(dir);
-        }
-    }
-}
-
-/// Builds the entry's controller (a problem line when it cannot be built).
-fn prepare(scenario: &CheckedScenario, entry: Entry) -> anyhow::Result<Prepared> {
-    let label = entry.label;
-    match entry.source {
-        Source::Scenario(s) => {
-            let step = s.sim_config().step;
-            match s.controller.params().build(step) {
-                Ok(controller) => Ok(Prepared {
-                    parameters: Some(s.controller_toml()),
-                    label,
-                    scenario: *s,
-                    controller,
-                    custom: false,
-                }),
-                Err(e) => Err(anyhow::anyhow!("{label}: {e}")),
-            }
-        }
-        Source::Custom { build, parameters } => match build(scenario) {
-            Ok(controller) => Ok(Prepared {
-                label,
-                scenario: scenario.clone(),
-                controller: controller.into(),
-                parameters,
-                custom: true,
-            }),
-            Err(e) => Err(anyhow::anyhow!(
-                "{label}: cannot build the controller: {e:#}"
-            )),
-        },
-    }
-}
-
-fn run_one(
-    mut p: Prepared,
-    out: &Path,
-    options: &CompareOptions,
-    progress: &Progress,
-) -> Result<ComparedRun, Failure> {
-    let dir = out.join(format!("{}{}", options.dir_prefix, p.label));
-    create_out_dir_named(&dir, options.names.out)?;
-    let schema = runner::log_schema(&p.scenario, &p.controller);
-    let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
-    let collector = TraceCollector::new(&mut trace, schema);
-    let name = p.custom.then_some(p.label.as_str());
-    let outcome = with_controller!(&mut p.controller, |c| run_to_dir_with(
-        &p.scenario,
-        c,
-        name,
-        &dir,
-        options.log_every,
-        (collector, progress.steps()),
-    ))?;
-    if let Some(a) = &p.scenario.actuator {
-        trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
-    }
-    if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
-        trace.set_failed_at(t);
-    }
-    let final_weights = match &p.controller {
-        BuiltController::FtOrdcl(c) => Some([c.weights_u().collect(), c.weights_r().collect()]),
-        BuiltController::Other(_) => None,
-    };
-    Ok(ComparedRun {
-        label: p.label,
-        scenario: p.scenario,
-        parameters: p.parameters,
-        outcome,
-        trace,
-        dir,
-        final_weights,
+        notes: figure_notes,
     })
 }
 
 /// `--controllers`' help, with the registry's schemes (so that it cannot drift from them).
 fn controllers_help() -> String {
-    let schemes: Vec<&str> = crate::scenario::controllers::CONTROLLERS
+    let schemes: Vec<&str> = coxswain_studies::scenario::controllers::CONTROLLERS
         .iter()
         .map(|k| k.scheme)
         .collect();
@@ -490,8 +247,12 @@ pub struct CompareArgs {
 pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     let started = Instant::now();
     let file = args.scenario.display().to_string();
-    let text =
-        crate::bounded::read_text(&args.scenario, crate::bounded::TOML_LIMIT, "scenario file").ok();
+    let text = coxswain_studies::bounded::read_text(
+        &args.scenario,
+        coxswain_studies::bounded::TOML_LIMIT,
+        "scenario file",
+    )
+    .ok();
     let scenario = scenario::load(&args.scenario).map_err(Failure::input)?;
     let mut problems = Vec::new();
     let mut entries = Vec::new();
@@ -532,17 +293,20 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     let bar = Progress::new("compare", total, "");
     let options = CompareOptions {
         log_every: args.log_every as usize,
+        progress: Some(bar.clone()),
+        ..CompareOptions::default()
+    };
+    let draw = DrawOptions {
+        figure_width: args.figures.figure_width,
         source: text.map(|text| ScenarioSource {
             file: file.clone(),
             text,
         }),
-        progress: Some(bar.clone()),
-        figure_width: args.figures.figure_width,
-        ..CompareOptions::default()
+        ..DrawOptions::default()
     };
-    let result = compare(&scenario, entries, &args.out, &options);
+    let result = compare_drawn(&scenario, entries, &args.out, &options, &draw);
     bar.finish();
-    let c = result?;
+    let (c, figures) = result?;
     say!("{}", c.table().markdown());
     let failed: Vec<&ComparedRun> = c.failed().collect();
     for r in &failed {
@@ -554,7 +318,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
             );
         }
     }
-    for note in &c.figure_notes {
+    for note in &figures.notes {
         warn_line!("note: {note}");
     }
     if args.certificate {
@@ -583,12 +347,13 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
 /// written to `OUT/certificate.json` (`{label: certificate}`, the form of `reproduce`'s
 /// `metrics.json` `theory.case{N}.<scheme>.certificate`).
 fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Failure> {
-    use crate::output::format_significant as fmt;
+    use coxswain_studies::output::format_significant as fmt;
     let mut json = serde_json::Map::new();
     say!("## Certificate (Theorem 1)\n");
     for r in &c.runs {
-        let Some(run) = crate::theory::certificate::certify(&r.scenario, r.final_weights.as_ref())
-            .map_err(Failure::runtime)?
+        let Some(run) =
+            coxswain_studies::theory::certificate::certify(&r.scenario, r.final_weights.as_ref())
+                .map_err(Failure::runtime)?
         else {
             continue;
         };
@@ -616,9 +381,9 @@ fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Fail
             crate::theory::section::certificate_json(&run),
         );
     }
-    crate::output::write_atomic(
+    coxswain_studies::output::write_atomic(
         &out.join("certificate.json"),
-        &crate::output::to_pretty(&serde_json::Value::Object(json)),
+        &coxswain_studies::output::to_pretty(&serde_json::Value::Object(json)),
     )
     .map_err(Failure::runtime)
 }

@@ -3,15 +3,16 @@
 //! the work, `sweep: 30 % (60 of 200 runs)` (the smallest count that reaches each tenth).
 //! `compare` and `reproduce` count the figures and the report as work too ([`FIGURE_WORK`],
 //! [`REPORT_WORK`]) and show percentages only. Nothing is written to stdout.
+//!
+//! The studies report their progress through [`coxswain_studies::progress`]; [`install`]
+//! makes this module's [`Display`] their meter.
 
 use std::io::IsTerminal;
-use std::ops::ControlFlow;
 use std::sync::{Arc, Mutex};
 
-use coxswain::sim::{StepObserver, StepRecord};
+use coxswain_studies::progress::Meter;
+use coxswain_studies::warn_line;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-
-use crate::warn_line;
 
 /// The work units of drawing one figure, in simulated steps: about what a figure costs against
 /// a step of the reference scenario (an estimate; it only spreads the bar's motion).
@@ -30,14 +31,33 @@ struct Plain {
     state: Mutex<(u64, u64)>,
 }
 
-/// The progress of one command's work (`total` units), shared between threads.
+/// The display of one command's work (`total` units), shared between threads.
 #[derive(Debug, Clone)]
-pub struct Progress {
+pub struct Display {
     bar: ProgressBar,
     plain: Option<Arc<Plain>>,
 }
 
-impl Progress {
+/// Makes this module's [`Display`] the studies' meter (once, from `main`).
+pub fn install() {
+    coxswain_studies::progress::install(|what, total, unit| {
+        Arc::new(Display::new(what, total, unit))
+    });
+}
+
+impl Meter for Display {
+    fn inc(&self, n: u64) {
+        Display::inc(self, n);
+    }
+    fn finish(&self) {
+        Display::finish(self);
+    }
+    fn suspend(&self, f: &mut dyn FnMut()) {
+        self.bar.suspend(f);
+    }
+}
+
+impl Display {
     /// `total` units of `unit` (`steps`, `runs`; empty: the work is shown in percent only) of
     /// `what` (the command): a bar when stderr is a terminal, the plain lines otherwise.
     pub fn new(what: &str, total: u64, unit: &str) -> Self {
@@ -118,47 +138,9 @@ impl Progress {
         }
     }
 
-    /// Runs `f` (which writes to stderr) with the bar out of its way.
-    pub fn suspend<R>(&self, f: impl FnOnce() -> R) -> R {
-        self.bar.suspend(f)
-    }
-
     /// The work is over: the bar is cleared (the plain lines stop where the work stopped).
     pub fn finish(&self) {
         self.bar.finish_and_clear();
-    }
-
-    /// A step observer that advances this progress by one unit per step (in batches of
-    /// 1000; the rest when it is dropped).
-    pub fn steps(&self) -> Tick<'_> {
-        Tick {
-            progress: self,
-            pending: 0,
-        }
-    }
-}
-
-/// Advances a [`Progress`] by one unit per step observed, in batches of 1000, and by the rest
-/// when dropped ([`Progress::steps`]).
-pub struct Tick<'a> {
-    progress: &'a Progress,
-    pending: u64,
-}
-
-impl StepObserver for Tick<'_> {
-    fn observe(&mut self, _: &StepRecord<'_>) -> ControlFlow<()> {
-        self.pending += 1;
-        if self.pending == 1000 {
-            self.progress.inc(1000);
-            self.pending = 0;
-        }
-        ControlFlow::Continue(())
-    }
-}
-
-impl Drop for Tick<'_> {
-    fn drop(&mut self) {
-        self.progress.inc(self.pending);
     }
 }
 
@@ -168,7 +150,7 @@ mod tests {
 
     #[test]
     fn the_lines_count_tenths_of_the_total() {
-        let p = Progress::lines("test", 7, "runs");
+        let p = Display::lines("test", 7, "runs");
         let Some(plain) = &p.plain else {
             panic!("plain lines")
         };

@@ -130,7 +130,7 @@ pub fn write_report(input: &ReportInput, path: &Path) -> Result<()> {
         std::fs::create_dir_all(base)
             .with_context(|| format!("creating the report folder {}", base.display()))?;
     }
-    crate::output::write_atomic(path, html.as_bytes())
+    coxswain_studies::output::write_atomic(path, html.as_bytes())
 }
 
 /// The report pages' style sheet (inlined into each page).

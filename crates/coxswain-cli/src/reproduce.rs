@@ -12,21 +12,22 @@ use coxswain::metrics::METRICS;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::compare::table::{TexRow, latex_table, md_cell};
-use crate::compare::{CompareOptions, Comparison, Entry, FigureNames, compare};
-use crate::failure::Failure;
+use crate::compare::{CompareFigures, DrawOptions, FigureNames, compare_drawn};
 use crate::figures::FigureWidth;
-use crate::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
 use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
-use crate::rundir::claim_out_dir;
-use crate::runner::RunOutcome;
-use crate::scenario;
-use crate::theory::bands::{DEFAULT_BANDS, settling};
-use crate::theory::certificate::{CertificateRun, ablation, certify};
-use crate::theory::convergence::classify;
 use crate::theory::figure::lyapunov_figure;
 use crate::theory::section::{CaseTheory, ErrorMeasures};
-use crate::{say, signals, warn_line};
+use coxswain_studies::compare::table::{TexRow, latex_table, md_cell};
+use coxswain_studies::compare::{CompareOptions, Comparison, Entry};
+use coxswain_studies::failure::Failure;
+use coxswain_studies::output::{format_significant as fmt, json_number, to_pretty, write_atomic};
+use coxswain_studies::rundir::claim_out_dir;
+use coxswain_studies::runner::RunOutcome;
+use coxswain_studies::scenario;
+use coxswain_studies::theory::bands::{DEFAULT_BANDS, settling};
+use coxswain_studies::theory::certificate::{CertificateRun, ablation, certify};
+use coxswain_studies::theory::convergence::classify;
+use coxswain_studies::{say, stop, warn_line};
 
 /// The shipped reference scenarios, embedded so that `reproduce` works from any directory.
 pub const CASE_FILES: [(u32, &str, &str); 2] = [
@@ -249,7 +250,7 @@ pub fn reproduce(
 }
 
 /// Runs the reproduction into `out` and writes every file, printing nothing on stdout: Case 1
-/// and Case 2 each a [`compare`] of FT-ORDCL with FT-NN (run folders `case{N}-{scheme}`, the
+/// and Case 2 each a [`compare_drawn`] of FT-ORDCL with FT-NN (run folders `case{N}-{scheme}`, the
 /// paper's figure numbers), the two comparisons in parallel; then the per-case metrics tables,
 /// the claims and the report.
 pub fn reproduce_quiet(out: &Path) -> Result<Reproduction, Failure> {
@@ -268,13 +269,13 @@ pub fn reproduce_quiet_with(
     bands: &[f64],
 ) -> Result<Reproduction, Failure> {
     if bands.is_empty() {
-        return Err(Failure::input(crate::theory::bands::BandsError::Empty(
-            String::new(),
-        )));
+        return Err(Failure::input(
+            coxswain_studies::theory::bands::BandsError::Empty(String::new()),
+        ));
     }
     if let Some(b) = bands.iter().find(|b| !(**b > 0.0 && b.is_finite())) {
         return Err(Failure::input(
-            crate::theory::bands::BandsError::NotPositive(*b),
+            coxswain_studies::theory::bands::BandsError::NotPositive(*b),
         ));
     }
     let started = Instant::now();
@@ -298,39 +299,43 @@ pub fn reproduce_quiet_with(
         .map(|(_, s, e)| crate::compare::work(e.len(), s.sim_config().steps, false))
         .sum::<u64>()
         + crate::progress::REPORT_WORK;
-    let bar = crate::progress::Progress::new("reproduce", total, "");
-    let comparisons: Vec<Result<(u32, Comparison, CaseTheory), Failure>> = cases
+    let bar = coxswain_studies::progress::Progress::new("reproduce", total, "");
+    let comparisons: Vec<Result<(u32, Comparison, CompareFigures, CaseTheory), Failure>> = cases
         .into_par_iter()
         .map(|(case, s, entries)| {
             let options = CompareOptions {
                 dir_prefix: format!("{}-", s.name),
+                summary_files: false,
+                progress: Some(bar.clone()),
+                ..CompareOptions::default()
+            };
+            let draw = DrawOptions {
                 figures: FigureNames::Paper {
                     case,
                     first_number: if case == 1 { 1 } else { 7 },
                     velocity_number: 12 + case,
                 },
-                summary_files: false,
-                progress: Some(bar.clone()),
                 figure_width: width,
-                ..CompareOptions::default()
+                report: false,
+                source: None,
             };
-            let c = compare(&s, entries, out, &options)?;
+            let (c, figures) = compare_drawn(&s, entries, out, &options, &draw)?;
             let theory = case_theory(case, &c, bands)?;
-            Ok((case, c, theory))
+            Ok((case, c, figures, theory))
         })
         .collect();
-    if signals::stop_requested() {
+    if stop::stop_requested() {
         bar.finish();
         return Err(Failure::interrupted());
     }
     let comparisons = comparisons.into_iter().collect::<Result<Vec<_>, _>>()?;
     let simulated = comparisons
         .iter()
-        .map(|(_, c, _)| c.simulation_seconds)
+        .map(|(_, c, _, _)| c.simulation_seconds)
         .fold(0.0, f64::max);
     let mut any_failed = false;
     bar.suspend(|| {
-        for (_, c, _) in &comparisons {
+        for (_, c, _, _) in &comparisons {
             for r in c.failed() {
                 any_failed = true;
                 if let Some(e) = &r.outcome.error {
@@ -342,8 +347,8 @@ pub fn reproduce_quiet_with(
                 }
             }
         }
-        for (_, c, _) in &comparisons {
-            for note in &c.figure_notes {
+        for (_, _, f, _) in &comparisons {
+            for note in &f.notes {
                 warn_line!("note: {note}");
             }
         }
@@ -352,14 +357,14 @@ pub fn reproduce_quiet_with(
     let mut tables = Vec::new();
     let mut all_claims = Vec::new();
     let mut theories = Vec::new();
-    for (case, c, theory) in comparisons {
+    for (case, c, drawn, theory) in comparisons {
         let [a, b] = &c.runs[..] else {
             unreachable!("every case runs both schemes")
         };
         let rows = metric_rows(&a.outcome, &b.outcome);
         tables.push((case, rows.clone()));
         all_claims.extend(crate::claims::claims(case, a, b, &theory));
-        let mut figures = c.figures;
+        let mut figures = drawn.figures;
         let runs: Vec<(&str, &CertificateRun)> = theory
             .runs
             .iter()

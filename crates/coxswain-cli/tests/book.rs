@@ -31,11 +31,11 @@ use std::path::{Component, Path, PathBuf};
 
 use clap::Parser;
 use coxswain_cli::cli::{Cli, Command};
-use coxswain_cli::compare::Entry;
-use coxswain_cli::envelope::Envelope;
-use coxswain_cli::scenario;
-use coxswain_cli::sweep::Sweep;
-use coxswain_cli::tune::Tune;
+use coxswain_studies::compare::Entry;
+use coxswain_studies::envelope::Envelope;
+use coxswain_studies::scenario;
+use coxswain_studies::sweep::Sweep;
+use coxswain_studies::tune::Tune;
 use pulldown_cmark::{CodeBlockKind, Event, Options, Parser as Md, Tag, TagEnd};
 
 fn root() -> PathBuf {

@@ -528,7 +528,7 @@ fn sweep_report_displays_in_chromium() {
     assert_eq!(counts["metricsTables"], 1, "{counts}");
     // Variant, failed, two columns per main metric (the completed runs' median [p5, p95], the
     // median over every run with the failed ones ranked worst); a row per variant.
-    let columns = 2 + 2 * coxswain_cli::sweep::stats::MAIN_METRICS.len();
+    let columns = 2 + 2 * coxswain_studies::sweep::stats::MAIN_METRICS.len();
     assert_eq!(
         counts["metricColumns"],
         serde_json::json!([columns]),

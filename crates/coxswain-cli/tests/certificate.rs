@@ -107,8 +107,8 @@ fn compare_prints_and_writes_the_certificate_of_each_entry() {
     }
     // compare hands the certificate its run's final weights; made here from scratch (the run
     // made twice), the certificate is the same to the bit.
-    let scenario = coxswain_cli::scenario::load(Path::new(&s)).unwrap();
-    let run = coxswain_cli::theory::certificate::certify(&scenario, None)
+    let scenario = coxswain_studies::scenario::load(Path::new(&s)).unwrap();
+    let run = coxswain_studies::theory::certificate::certify(&scenario, None)
         .unwrap()
         .expect("case1.toml runs FT-ORDCL");
     assert_eq!(

@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use coxswain_cli::output::format_significant;
+use coxswain_studies::output::format_significant;
 use serde_json::Value;
 
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use coxswain::vessel::{CrossFlowSpec, DragCoefficient, VesselParams, VesselSpec};
-use coxswain_cli::scenario;
+use coxswain_studies::scenario;
 
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 

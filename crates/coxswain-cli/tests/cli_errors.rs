@@ -684,7 +684,7 @@ fn shipped_scenarios_are_valid() {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
-            coxswain_cli::scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            coxswain_studies::scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
         }
     }
 }

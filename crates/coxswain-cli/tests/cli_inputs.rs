@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use coxswain_cli::bounded::{TOML_LIMIT, VESSEL_LIMIT};
+use coxswain_studies::bounded::{TOML_LIMIT, VESSEL_LIMIT};
 
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 

@@ -496,12 +496,12 @@ fn summary_rows_count_the_csv_rows_and_steps_the_steps() {
         .keys()
         .map(String::as_str)
         .collect();
-    for (key, _) in coxswain_cli::output::SUMMARY_KEYS {
+    for (key, _) in coxswain_studies::output::SUMMARY_KEYS {
         assert!(keys.contains(&key), "{key} missing from {keys:?}");
     }
     for key in keys {
         assert!(
-            coxswain_cli::output::SUMMARY_KEYS
+            coxswain_studies::output::SUMMARY_KEYS
                 .iter()
                 .any(|(k, _)| *k == key)
                 || key.starts_with("max_"),

@@ -139,7 +139,7 @@ fn explicit_keys_override_presets() {
     );
     let file = dir.path().join("p.toml");
     std::fs::write(&file, &text).unwrap();
-    let s = coxswain_cli::scenario::load(&file).unwrap();
+    let s = coxswain_studies::scenario::load(&file).unwrap();
     let w = s.waves.unwrap();
     assert_eq!((w.hs, w.tp), (0.5, 8.8));
     assert_eq!(s.wind.unwrap().speed, 2.0);
@@ -271,7 +271,7 @@ fn box_force_rao(frequencies: &[f64], amp: f64, drift: Option<f64>) -> String {
 
 /// The components' frequencies of case1-sea4's waves (strictly increasing: one per bin).
 fn sea4_frequencies() -> (coxswain::environment::WaveSpec, Vec<f64>) {
-    let s = coxswain_cli::scenario::load(&root().join("scenarios/case1-sea4.toml")).unwrap();
+    let s = coxswain_studies::scenario::load(&root().join("scenarios/case1-sea4.toml")).unwrap();
     let spec = s.waves.unwrap().spec();
     let f = coxswain::environment::waves::realise(&spec)
         .iter()

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use coxswain::vessel::VesselSpec;
-use coxswain_cli::scenario;
+use coxswain_studies::scenario;
 
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 

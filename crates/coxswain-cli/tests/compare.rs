@@ -7,9 +7,10 @@ mod common;
 use std::path::Path;
 
 use coxswain::control::{Channel, ControlError, ControlInput, ControlOutput, Controller};
-use coxswain_cli::compare::{CompareOptions, Entry, compare};
-use coxswain_cli::output::format_significant;
-use coxswain_cli::scenario::{self, CheckedScenario};
+use coxswain_cli::compare::{DrawOptions, compare_drawn};
+use coxswain_studies::compare::{CompareOptions, Entry, compare};
+use coxswain_studies::output::format_significant;
+use coxswain_studies::scenario::{self, CheckedScenario};
 use serde_json::Value;
 
 /// `τ = (1e4 N, 0)` whatever happens.
@@ -57,7 +58,14 @@ fn a_controller_defined_in_a_test_runs_through_compare() {
         Entry::custom("thrust", |_| Ok(Box::new(ConstantThrust) as _))
             .describe("tau_u = 1e4 N, tau_r = 0"),
     ];
-    let c = compare(&s, entries, &out, &CompareOptions::default()).unwrap();
+    let (c, _) = compare_drawn(
+        &s,
+        entries,
+        &out,
+        &CompareOptions::default(),
+        &DrawOptions::default(),
+    )
+    .unwrap();
     assert_eq!(c.runs.len(), 2);
     assert_eq!(c.failed().count(), 0);
 

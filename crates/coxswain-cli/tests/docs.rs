@@ -6,8 +6,8 @@
 
 use std::path::Path;
 
-use coxswain_cli::output_docs::outputs_markdown;
-use coxswain_cli::scenario::docs::scenario_markdown;
+use coxswain_studies::output_docs::outputs_markdown;
+use coxswain_studies::scenario::docs::scenario_markdown;
 
 fn check(file: &str, generated: &str) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -93,7 +93,7 @@ fn generated_tables_have_consistent_rows() {
 /// `compare --help` names every scheme.
 #[test]
 fn controller_lists_follow_the_registry() {
-    use coxswain_cli::scenario::controllers::CONTROLLERS;
+    use coxswain_studies::scenario::controllers::CONTROLLERS;
     let manual =
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/manual.md"))
             .unwrap();

@@ -358,7 +358,7 @@ fn docs_envelope_md_has_the_generated_envelope_key_table() {
         "<!-- envelope keys: generated from ENVELOPE_KEYS -->\n",
         "<!-- end of envelope keys -->",
     );
-    let table = coxswain_cli::envelope::file::keys_markdown();
+    let table = coxswain_studies::envelope::file::keys_markdown();
     let (Some(a), Some(b)) = (text.find(begin), text.find(end)) else {
         panic!("docs/envelope.md lacks the key table markers");
     };

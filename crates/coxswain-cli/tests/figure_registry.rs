@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 
 use coxswain::control::{ANTI_WINDUP_CHANNELS, VIRTUAL_CONTROL_CHANNELS};
-use coxswain_cli::scenario::controllers::{CONTROLLERS, declared_figures};
+use coxswain_studies::scenario::controllers::{CONTROLLERS, declared_figures};
 
 /// The names of every registered controller's own channels (with anti-windup's, which a
 /// controller adds when it is on) and of the channels its figures plot. The virtual controls

@@ -28,12 +28,13 @@ fn exercise(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    if let Ok(s) = coxswain_cli::scenario::from_str(text, "regression.toml", "regression") {
+    if let Ok(s) = coxswain_studies::scenario::from_str(text, "regression.toml", "regression") {
         let mut s = s.into_inner();
         s.duration = s.duration.min(1.0).min(200.0 * s.step);
         // A shortened run is checked again (a step longer than 1 s no longer fits).
         if let Ok(s) = s.check() {
-            let outcome = coxswain_cli::runner::execute(&s, AssertFinite(s.log_schema())).unwrap();
+            let outcome =
+                coxswain_studies::runner::execute(&s, AssertFinite(s.log_schema())).unwrap();
             assert!(outcome.rows <= s.sim_config().steps + 1);
         }
     }

@@ -3,6 +3,10 @@
 //! - no source file over [`MAX_LINES`] lines, but those listed in [`LONG_FILES`] (each of which
 //!   must still be over the limit, so the list only shrinks);
 //! - no cycle of references between two or more files;
+//! - the crate boundaries of ARCHITECTURE.md ([`crates::BOUNDARIES`]): the library depends on
+//!   no workspace crate, the application crate (`coxswain-studies`) on the library only, the
+//!   front ends on both; and no crate reaches a front end's package (clap, resvg, svg2pdf,
+//!   indicatif, signal-hook, pyo3, numpy) but the front end it belongs to;
 //! - no `Result<_, String>`: an error is a type of its own (`thiserror`), whose `Display` may
 //!   well be the same text, or in a test an `anyhow::Error`; this rule also covers every
 //!   `crates/*/{tests,benches,examples}/**/*.rs` and `fuzz/fuzz_targets/*.rs`.
@@ -20,6 +24,8 @@
 
 use std::path::Path;
 
+#[path = "house_rules/crates.rs"]
+mod crates;
 #[path = "house_rules/files.rs"]
 mod files;
 #[path = "house_rules/references.rs"]
@@ -45,6 +51,85 @@ fn the_workspace_follows_the_house_rules() {
         "house rules broken:\n{}",
         problems.join("\n")
     );
+}
+
+#[test]
+fn each_crate_depends_only_on_the_crates_below_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let lock = std::fs::read_to_string(root.join("Cargo.lock")).expect("Cargo.lock");
+    let manifests = crates::read_manifests(&root);
+    assert_eq!(
+        manifests.len(),
+        crates::BOUNDARIES.len(),
+        "every crate's manifest"
+    );
+    let problems = crates::boundary_problems(&manifests, &lock);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    // The source agrees with the manifests: no crate names a crate above it.
+    for (krate, above) in [
+        ("coxswain", &["coxswain_studies", "coxswain_cli"][..]),
+        ("coxswain-studies", &["coxswain_cli", "_coxswain"][..]),
+        ("coxswain-py", &["coxswain_cli"][..]),
+    ] {
+        let mut files = Vec::new();
+        files::walk(&root.join("crates").join(krate).join("src"), &mut files);
+        for f in files {
+            let code = files::blank_comments_and_strings(&std::fs::read_to_string(&f).unwrap());
+            for a in above {
+                assert!(
+                    !code.contains(&format!("{a}::")),
+                    "{} names {a}, a crate above {krate}",
+                    f.display()
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_planted_dependency_upward_and_a_front_end_package_are_reported() {
+    // The studies crate depending on the command line, and the Python package reaching clap
+    // through it.
+    let manifests = vec![
+        ("coxswain", "[dependencies]\nthiserror = \"2\"\n".to_owned()),
+        (
+            "coxswain-studies",
+            "[dependencies]\ncoxswain = { path = \"../coxswain\" }\ncoxswain-cli = { path = \"../coxswain-cli\" }\n".to_owned(),
+        ),
+        ("coxswain-cli", "[dependencies]\nclap = \"4\"\n".to_owned()),
+        (
+            "coxswain-py",
+            "[dependencies]\ncoxswain-studies = { path = \"../coxswain-studies\" }\n".to_owned(),
+        ),
+    ];
+    let lock = r#"
+[[package]]
+name = "coxswain"
+dependencies = ["thiserror"]
+[[package]]
+name = "coxswain-studies"
+dependencies = ["coxswain", "coxswain-cli"]
+[[package]]
+name = "coxswain-cli"
+dependencies = ["clap 4.5.0"]
+[[package]]
+name = "coxswain-py"
+dependencies = ["coxswain-studies"]
+[[package]]
+name = "clap"
+[[package]]
+name = "thiserror"
+"#;
+    let problems = crates::boundary_problems(&manifests, lock);
+    let text = problems.join("\n");
+    assert_eq!(problems.len(), 3, "{text}");
+    for want in [
+        "coxswain-studies depends on coxswain-cli: it may depend on coxswain only",
+        "coxswain-studies reaches clap",
+        "coxswain-py reaches clap",
+    ] {
+        assert!(text.contains(want), "{want:?} not in\n{text}");
+    }
 }
 
 #[test]

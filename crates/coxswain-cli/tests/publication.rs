@@ -9,8 +9,8 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 use coxswain_cli::figures::{FigureWidth, figure_size_at};
-use coxswain_cli::output::format_significant;
-use coxswain_cli::sweep::stats::{MAIN_METRICS, fmt_num};
+use coxswain_studies::output::format_significant;
+use coxswain_studies::sweep::stats::{MAIN_METRICS, fmt_num};
 use serde_json::Value;
 
 fn coxswain(args: &[&str]) -> Output {

@@ -10,7 +10,7 @@ use std::process::Command;
 use serde_json::Value;
 
 use coxswain_cli::figures::{REPRODUCE_STEMS, figure_size, png_size, rasterize};
-use coxswain_cli::output::format_significant;
+use coxswain_studies::output::format_significant;
 
 fn json(path: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()

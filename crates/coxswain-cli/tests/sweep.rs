@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use coxswain_cli::sweep::Sweep;
-use coxswain_cli::sweep::table::{Manifest, parse_runs_csv};
+use coxswain_studies::sweep::Sweep;
+use coxswain_studies::sweep::table::{Manifest, parse_runs_csv};
 
 fn coxswain(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_coxswain"))
@@ -547,7 +547,7 @@ fn draws_depend_on_seed_and_index_only_and_plant_errors_leave_the_controller_nom
     let s = sweep.scenario(0, 5, &draws);
     assert_eq!(s.vessel.spec.mass[0][0], draws[3]);
     assert_eq!(s.vessel.spec.mass[2][2], draws[5]);
-    let nominal = |s: &coxswain_cli::scenario::Scenario, key| s.controller.params().number(key);
+    let nominal = |s: &coxswain_studies::scenario::Scenario, key| s.controller.params().number(key);
     assert_eq!(
         nominal(&s, "m11"),
         Some(sweep.base.vessel.spec.mass[0][0]),
@@ -560,9 +560,9 @@ fn draws_depend_on_seed_and_index_only_and_plant_errors_leave_the_controller_nom
     // Reading runs.csv back gives the same rows (shortest round-trip floats).
     let rows: Vec<_> = (0..3).flat_map(|k| sweep.run(k)).collect();
     let m: Manifest = sweep.manifest(0, 1);
-    let text = coxswain_cli::sweep::table::runs_csv(&m, &rows);
+    let text = coxswain_studies::sweep::table::runs_csv(&m, &rows);
     let back = parse_runs_csv(&m, &text, "runs.csv").unwrap();
-    assert_eq!(coxswain_cli::sweep::table::runs_csv(&m, &back), text);
+    assert_eq!(coxswain_studies::sweep::table::runs_csv(&m, &back), text);
 }
 
 /// Every number key of the registry can be varied by its dotted name, controller and path

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use coxswain_cli::statistics::{clopper_pearson, mcnemar};
+use coxswain_studies::statistics::{clopper_pearson, mcnemar};
 use serde_json::Value;
 
 fn coxswain(args: &[&str]) -> Output {

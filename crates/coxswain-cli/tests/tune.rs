@@ -373,7 +373,7 @@ fn docs_tune_md_has_the_generated_key_table() {
         "<!-- tune keys: generated from TUNE_KEYS -->\n",
         "<!-- end of tune keys -->",
     );
-    let table = coxswain_cli::tune::file::keys_markdown();
+    let table = coxswain_studies::tune::file::keys_markdown();
     let (Some(a), Some(b)) = (text.find(begin), text.find(end)) else {
         panic!("docs/tune.md lacks the key table markers");
     };
@@ -388,7 +388,7 @@ fn docs_tune_md_has_the_generated_key_table() {
             "docs/tune.md's key table differs from TUNE_KEYS: run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test tune` and review the diff"
         );
     }
-    for k in coxswain_cli::tune::TUNE_KEYS {
+    for k in coxswain_studies::tune::TUNE_KEYS {
         assert!(current.contains(&format!("| `{}` |", k.key)));
     }
 }

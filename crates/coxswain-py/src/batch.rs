@@ -7,7 +7,7 @@
 
 use std::sync::Mutex;
 
-use coxswain_cli::scenario::CheckedScenario;
+use coxswain_studies::scenario::CheckedScenario;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};

@@ -1,7 +1,7 @@
 //! Scenarios from Python: a path, TOML text or a dict, read by the CLI's own reader
-//! (`coxswain_cli::scenario`), so every problem is the same line `coxswain check` prints.
+//! (`coxswain_studies::scenario`), so every problem is the same line `coxswain check` prints.
 
-use coxswain_cli::scenario::{
+use coxswain_studies::scenario::{
     self, CheckedScenario, Problem, Reader, ScenarioError as CliScenarioError, controllers,
 };
 use pyo3::exceptions::{PyFileNotFoundError, PyTypeError, PyValueError};

@@ -4,7 +4,7 @@
 
 use coxswain::sim::Plant;
 use coxswain::vessel::VesselState;
-use coxswain_cli::assemble::{self, ScenarioEnvironment};
+use coxswain_studies::assemble::{self, ScenarioEnvironment};
 use numpy::PyArray1;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;

@@ -8,11 +8,12 @@ use std::path::PathBuf;
 
 use coxswain::log::LogSchema;
 use coxswain::sim::{Decimate, StepObserver, StepRecord};
-use coxswain_cli::compare::{self as cli_compare, ArgNames, CompareOptions, Entry};
-use coxswain_cli::runner::{self, RunOutcome};
-use coxswain_cli::scenario::{CheckedScenario, Problem, ScenarioError as CliScenarioError};
-use coxswain_cli::sweep::{self as cli_sweep, Sweep, stats, summary};
-use coxswain_cli::trace::Trace;
+use coxswain_studies::compare::{self as cli_compare, ArgNames, CompareOptions, Entry};
+use coxswain_studies::present::DataOnly;
+use coxswain_studies::runner::{self, RunOutcome};
+use coxswain_studies::scenario::{CheckedScenario, Problem, ScenarioError as CliScenarioError};
+use coxswain_studies::sweep::{self as cli_sweep, Sweep, stats, summary};
+use coxswain_studies::trace::Trace;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -143,7 +144,7 @@ fn execute_columns(
     s: &CheckedScenario,
     log_every: usize,
 ) -> (
-    Result<RunOutcome, coxswain_cli::assemble::SetupError>,
+    Result<RunOutcome, coxswain_studies::assemble::SetupError>,
     Columns,
 ) {
     let rows = s.sim_config().steps / log_every + 1;
@@ -346,7 +347,7 @@ pub fn sweep<'py>(
         let written = py.detach(|| {
             std::fs::create_dir_all(dir)
                 .map_err(anyhow::Error::from)
-                .and_then(|_| cli_sweep::write_all(dir, &manifest, &rows, None))
+                .and_then(|_| cli_sweep::write_all(dir, &manifest, &rows, &DataOnly))
         });
         written.map_err(|e| PyRuntimeError::new_err(format!("{e:#}")))?;
     }

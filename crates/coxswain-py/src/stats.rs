@@ -1,8 +1,8 @@
-//! `coxswain.stats`: the study statistics of `coxswain_cli::statistics` for Python (the
+//! `coxswain.stats`: the study statistics of `coxswain_studies::statistics` for Python (the
 //! functions `sweep` and `tune` report with), so that they can be checked against
 //! scipy.stats and used on a study's `runs.csv`.
 
-use coxswain_cli::statistics::{self, StatsError};
+use coxswain_studies::statistics::{self, StatsError};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

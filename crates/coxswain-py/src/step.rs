@@ -12,10 +12,10 @@ use coxswain::metrics::MetricsAccumulator;
 use coxswain::reference::{Reference, ReferenceSample};
 use coxswain::sim::StepRecord;
 use coxswain::vessel::{Measurement, VesselState};
-use coxswain_cli::assemble::{self, ScenarioEnvironment};
-use coxswain_cli::runner;
-use coxswain_cli::scenario::CheckedScenario;
-use coxswain_cli::scenario::paths::PathConfig;
+use coxswain_studies::assemble::{self, ScenarioEnvironment};
+use coxswain_studies::runner;
+use coxswain_studies::scenario::CheckedScenario;
+use coxswain_studies::scenario::paths::PathConfig;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -31,7 +31,7 @@ pyo3::create_exception!(
 );
 
 /// The scenario's controller as the registry builds it (FT-ORDCL by value).
-pub(crate) type Built = coxswain_cli::scenario::controllers::BuiltController;
+pub(crate) type Built = coxswain_studies::scenario::controllers::BuiltController;
 pub(crate) type ScenarioSimulation<C> =
     coxswain::sim::Simulation<ScenarioEnvironment, PathConfig, C>;
 

@@ -1,13 +1,14 @@
-//! `coxswain.tune`: the CLI library's tuner (`coxswain_cli::tune::run`, what `coxswain tune`
+//! `coxswain.tune`: the CLI library's tuner (`coxswain_studies::tune::run`, what `coxswain tune`
 //! runs; docs/tune.md) on a tune file, TOML text or a dict of the same keys, with the history
 //! as numpy arrays. The interpreter is detached while it searches.
 
 use std::path::{Path, PathBuf};
 
-use coxswain_cli::rundir::claim_out_dir;
-use coxswain_cli::tune::journal::JournalError;
-use coxswain_cli::tune::report::{Outcome, summary_json};
-use coxswain_cli::tune::{self as cli_tune, Tune, TuneError, TuneFileError};
+use coxswain_studies::present::DataOnly;
+use coxswain_studies::rundir::claim_out_dir;
+use coxswain_studies::tune::journal::JournalError;
+use coxswain_studies::tune::outputs::{Outcome, summary_json};
+use coxswain_studies::tune::{self as cli_tune, Tune, TuneError, TuneFileError};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -15,17 +16,9 @@ use pyo3::types::PyDict;
 
 use crate::input::{self, Given, ScenarioError};
 
-/// The files and directories `coxswain tune --out DIR` writes, relative to `DIR`.
-const WRITTEN: [&str; 8] = [
-    "best.toml",
-    "history.csv",
-    "summary.json",
-    "report.html",
-    "convergence.svg",
-    "convergence.png",
-    "convergence.pdf",
-    "validation",
-];
+/// The files and directories a tune's data outputs are (`coxswain tune --out DIR` writes
+/// these and the convergence figure and report), relative to `DIR`.
+const WRITTEN: [&str; 4] = ["best.toml", "history.csv", "summary.json", "validation"];
 
 /// A tune file's problems as a `ScenarioError` (`problems`: its lines; `file`: the file).
 fn tune_file_error(py: Python<'_>, file: &str, e: &TuneFileError) -> PyErr {
@@ -112,7 +105,17 @@ pub fn tune<'py>(
         })?),
         None => None,
     };
-    let result = py.detach(|| cli_tune::run(&tune, out.as_deref(), threads, resume, fresh, None));
+    let result = py.detach(|| {
+        cli_tune::run(
+            &tune,
+            out.as_deref(),
+            threads,
+            resume,
+            fresh,
+            &DataOnly,
+            |_, _| {},
+        )
+    });
     drop(lock);
     let tuned = match result {
         Ok(t) => t,

@@ -32,7 +32,12 @@ def test_compare_is_the_cli_table(cli: Path, tmp_path: Path) -> None:
         assert list(run.columns) == list(csv_columns)
         for name, values in csv_columns.items():
             assert np.array_equal(run.columns[name], values), (label, name)
-    assert (tmp_path / "py" / "report.html").exists()
+    # The data files are the command's, byte for byte; the figures and report are its alone.
+    for name in ("metrics.md", "metrics.tex", "metrics.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert (tmp_path / "cli" / "report.html").exists()
+    assert not (tmp_path / "py" / "report.html").exists()
+    assert not (tmp_path / "py" / "figures").exists()
 
 
 def test_compare_without_out_and_layered_keys() -> None:

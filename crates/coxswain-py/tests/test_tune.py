@@ -82,8 +82,10 @@ def test_the_cli_files_and_the_same_history(cli: Path, tmp_path: Path) -> None:
     ]
     text.write_text("\n".join(lines) + "\n")
     r = coxswain.tune(text, out=tmp_path / "py")
-    for name in ("best.toml", "history.csv", "summary.json", "report.html", "validation"):
+    for name in ("best.toml", "history.csv", "summary.json", "validation"):
         assert Path(r.paths[name]).exists(), name
+    # The convergence figure and the report are the command line's.
+    assert "report.html" not in r.paths and not (tmp_path / "py" / "report.html").exists()
     assert not (tmp_path / "py" / "tune.journal").exists()
     with open(r.paths["history.csv"], newline="") as f:
         rows = list(csv.reader(f))

@@ -7,8 +7,9 @@
 
 use std::path::Path;
 
-use super::entry::Entry;
-use super::{CompareOptions, compare};
+use coxswain_studies::compare::{CompareOptions, Entry};
+
+use super::{DrawOptions, compare_drawn};
 use crate::figures::layout_tests::check_all;
 use crate::figures::{FigureRun, Naming};
 
@@ -18,14 +19,21 @@ fn check_comparison(scenario: &str, schemes: &[&str]) -> Vec<String> {
     let file = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join(scenario);
-    let checked = crate::scenario::load(&file).unwrap();
+    let checked = coxswain_studies::scenario::load(&file).unwrap();
     let name = file.display().to_string();
     let entries = schemes
         .iter()
         .map(|s| Entry::parse(s, &checked, &name).unwrap())
         .collect();
     let dir = tempfile::tempdir().unwrap();
-    let comparison = compare(&checked, entries, dir.path(), &CompareOptions::default()).unwrap();
+    let (comparison, drawn) = compare_drawn(
+        &checked,
+        entries,
+        dir.path(),
+        &CompareOptions::default(),
+        &DrawOptions::default(),
+    )
+    .unwrap();
     let runs: Vec<FigureRun<'_>> = comparison
         .runs
         .iter()
@@ -38,7 +46,7 @@ fn check_comparison(scenario: &str, schemes: &[&str]) -> Vec<String> {
         subject: Some(checked.name.clone()),
     };
     check_all(&runs, &naming, scenario);
-    comparison.figures.iter().map(|f| f.stem.clone()).collect()
+    drawn.figures.iter().map(|f| f.stem.clone()).collect()
 }
 
 #[test]

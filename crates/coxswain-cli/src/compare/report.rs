@@ -8,28 +8,36 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use super::table::MetricsTable;
-use super::{Comparison, ScenarioSource};
+use coxswain_studies::compare::Comparison;
+use coxswain_studies::compare::table::MetricsTable;
+
+use super::{CompareFigures, ScenarioSource};
 use crate::html::{escape, page_end, page_start};
 use crate::report::{CSS, format_value, render_figure};
 
-/// Writes the report of `comparison` to `path` atomically; `source` is the scenario file
+/// Writes the report of `comparison` and its `figures` to `path` atomically; `source` is the scenario file
 /// shown, if known.
 pub fn write_compare_report(
     comparison: &Comparison,
+    figures: &CompareFigures,
     source: Option<&ScenarioSource>,
     path: &Path,
 ) -> Result<()> {
     let base = path.parent().unwrap_or(Path::new(""));
-    let html = render(comparison, source, base)?;
-    crate::output::write_atomic(path, html.as_bytes())
+    let html = render(comparison, figures, source, base)?;
+    coxswain_studies::output::write_atomic(path, html.as_bytes())
 }
 
 /// The controllers' parameters side by side where the page is wide enough.
 const EXTRA_CSS: &str = ".controllers { display: grid; gap: 0 1.2rem; \
      grid-template-columns: repeat(auto-fit, minmax(17rem, 1fr)); }\n";
 
-fn render(c: &Comparison, source: Option<&ScenarioSource>, base: &Path) -> Result<String> {
+fn render(
+    c: &Comparison,
+    f: &CompareFigures,
+    source: Option<&ScenarioSource>,
+    base: &Path,
+) -> Result<String> {
     let version = escape(env!("CARGO_PKG_VERSION"));
     let table = c.table();
     let labels = table.labels.join(" vs ");
@@ -123,13 +131,13 @@ fn render(c: &Comparison, source: Option<&ScenarioSource>, base: &Path) -> Resul
     h.push_str("</section>\n");
 
     h.push_str("<section id=\"figures\">\n<h2>Figures</h2>\n");
-    if c.figures.is_empty() {
+    if f.figures.is_empty() {
         h.push_str("<p class=\"note\">No figures were drawn for these runs.</p>\n");
     }
-    for note in &c.figure_notes {
+    for note in &f.notes {
         let _ = writeln!(h, "<p class=\"note\">{}</p>", escape(note));
     }
-    for fig in &c.figures {
+    for fig in &f.figures {
         render_figure(&mut h, fig, base)?;
     }
     h.push_str("</section>\n</main>\n<footer>\n");

@@ -10,16 +10,18 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 
-use super::analysis::{Analysis, analyse};
-use super::file::Envelope;
+use coxswain_studies::envelope::Envelope;
+use coxswain_studies::envelope::analysis::{Analysis, analyse};
+use coxswain_studies::envelope::outputs as tables;
+use coxswain_studies::failure::Failure;
+use coxswain_studies::output::{to_pretty, write_atomic};
+use coxswain_studies::rundir::claim_out_dir;
+use coxswain_studies::sweep::resume::ProgressLog;
+use coxswain_studies::sweep::stream::{Ended, run_jobs};
+use coxswain_studies::sweep::table::{Manifest, Row, runs_csv_line};
+use coxswain_studies::{say, warn_line};
+
 use super::{figure, report};
-use crate::failure::Failure;
-use crate::output::{to_pretty, write_atomic};
-use crate::rundir::claim_out_dir;
-use crate::sweep::resume::ProgressLog;
-use crate::sweep::stream::{Ended, run_jobs};
-use crate::sweep::table::{Manifest, Row, runs_csv_line};
-use crate::{say, warn_line};
 
 /// `coxswain envelope` arguments.
 #[derive(Debug, clap::Args)]
@@ -90,7 +92,7 @@ pub fn envelope_command(args: &EnvelopeArgs) -> Result<ExitCode, Failure> {
         },
         args.out.display()
     );
-    crate::failure::write_stdout(format_args!("{}", report::console(&env, &analysis)))?;
+    coxswain_studies::failure::write_stdout(format_args!("{}", tables::console(&env, &analysis)))?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -106,7 +108,7 @@ fn read_back(
     let names = env.variant_names();
     let mut fails = vec![vec![vec![false; env.draws]; env.levels.len()]; names.len()];
     let csv_path = dir.join("runs.csv");
-    let (pending, file) = crate::output::PendingFile::create(&csv_path)?;
+    let (pending, file) = coxswain_studies::output::PendingFile::create(&csv_path)?;
     let mut csv = std::io::BufWriter::with_capacity(1 << 16, file);
     let write_err =
         |e| anyhow::Error::new(e).context(format!("cannot write {}", csv_path.display()));
@@ -160,15 +162,15 @@ pub fn write_outputs(
         figure::render(&dir.join("plots"), env, a, width).context("drawing the envelope figure")?;
     write_atomic(
         &dir.join("envelope.csv"),
-        report::envelope_csv(a).as_bytes(),
+        tables::envelope_csv(a).as_bytes(),
     )?;
     write_atomic(
         &dir.join("envelope.json"),
-        &to_pretty(&report::envelope_json(env, a)),
+        &to_pretty(&tables::envelope_json(env, a)),
     )?;
     write_atomic(
         &dir.join("envelope.md"),
-        report::envelope_md(env, a).as_bytes(),
+        tables::envelope_md(env, a).as_bytes(),
     )?;
     write_atomic(
         &dir.join("report.html"),

@@ -7,9 +7,6 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use super::analysis::Analysis;
-use super::file::Envelope;
-use super::report::percent;
 use crate::figures::FigureWidth;
 use crate::figures::axes::Axis;
 use crate::figures::data::PALETTE;
@@ -19,8 +16,11 @@ use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
-use crate::output::format_significant as sig;
-use crate::scenario::registry;
+use coxswain_studies::envelope::Envelope;
+use coxswain_studies::envelope::analysis::Analysis;
+use coxswain_studies::envelope::outputs::percent;
+use coxswain_studies::output::format_significant as sig;
+use coxswain_studies::scenario::registry;
 
 const INK: Rgb = Rgb::hex(0x282828);
 const GRID: Rgb = Rgb::hex(0xE1E1E1);
@@ -243,7 +243,7 @@ pub fn render(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::envelope::analysis::analyse;
+    use coxswain_studies::envelope::analysis::analyse;
 
     /// An envelope of three variants with long names over a 2-variant-per-key sweep file in
     /// `dir`, and failures from a logistic latent model (draw `d` fails below its own

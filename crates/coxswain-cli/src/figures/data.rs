@@ -7,7 +7,7 @@
 //! a series is cut into separate pieces around them.
 
 use super::scene::{Rgb, Stroke};
-use crate::trace::Trace;
+use coxswain_studies::trace::Trace;
 
 /// One labelled run to draw.
 #[derive(Debug, Clone, Copy)]

@@ -58,7 +58,7 @@ pub(crate) enum Kind {
 
 /// The figures the registered controllers declare, each once, in registry order.
 static DECLARED: LazyLock<Vec<&'static ChannelFigure>> =
-    LazyLock::new(crate::scenario::controllers::declared_figures);
+    LazyLock::new(coxswain_studies::scenario::controllers::declared_figures);
 
 /// Every kind, in order: the declared figures after D_r.
 static KINDS: LazyLock<Vec<Kind>> = LazyLock::new(|| {
@@ -217,7 +217,7 @@ impl Naming {
                 subject: Some(subject),
             } => format!(
                 "{}: {}",
-                crate::scenario::problem::shorten(subject),
+                coxswain_studies::scenario::problem::shorten(subject),
                 kind.title()
             ),
             Naming::Plain { subject: None } => {

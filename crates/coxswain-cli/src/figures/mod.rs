@@ -54,7 +54,7 @@ pub use kinds::Naming;
 pub use render::{PNG_SCALE, Rgba, rasterize};
 pub use size::{FigureArgs, FigureWidth};
 
-use crate::trace::Trace;
+use coxswain_studies::trace::Trace;
 
 /// One figure written by [`render_runs`] or [`render_case`].
 #[derive(Debug, Clone, PartialEq)]

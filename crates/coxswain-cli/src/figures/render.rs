@@ -16,7 +16,7 @@ use resvg::tiny_skia;
 use resvg::usvg::{self, fontdb};
 
 use super::font::{DEJAVU_SANS, FAMILY};
-use crate::output::write_atomic;
+use coxswain_studies::output::write_atomic;
 
 /// The resolution the PDF page assumes for the picture's pixels: CSS pixels, 96 per inch, so a
 /// 1200 px wide figure is a page 12.5 in (317.5 mm) wide.

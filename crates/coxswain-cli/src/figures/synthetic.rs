@@ -1,7 +1,7 @@
 //! Synthetic runs for the figures' tests: shaped like the reference runs, without the
 //! estimates (a PID), and at sea.
 
-use crate::trace::Trace;
+use coxswain_studies::trace::Trace;
 
 /// FT-ORDCL's 25 columns, from its declarations.
 pub(crate) fn ftordcl_columns() -> Vec<&'static str> {

@@ -10,8 +10,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use super::stats::{MAIN_METRICS, Stats, Summary, fmt_num, metric_index, metric_info_at};
-use super::summary::percent;
 use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::fit::{fit, shorten};
@@ -20,6 +18,10 @@ use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
+use coxswain_studies::sweep::stats::{
+    MAIN_METRICS, Stats, Summary, fmt_num, metric_index, metric_info_at,
+};
+use coxswain_studies::sweep::summary::percent;
 
 /// The plot's height in drawing units (1.5 per CSS pixel: 307 px, 3.2 in).
 const H: u32 = 460;
@@ -123,7 +125,7 @@ const NAME_LINES: usize = 3;
 
 /// The pieces of the text under a variant's box: how many runs the box holds, its failures
 /// and their 95 % Clopper–Pearson interval (`n = 97, 3 / 100 failed (0.6–8.5 %)`).
-fn count_pieces(v: &super::stats::VariantSummary, n: usize) -> Vec<String> {
+fn count_pieces(v: &coxswain_studies::sweep::stats::VariantSummary, n: usize) -> Vec<String> {
     // Each piece carries the space before it; the interval may break after its dash.
     let mut pieces = vec![
         format!("n = {n},"),
@@ -469,8 +471,8 @@ pub fn render_all(dir: &Path, s: &Summary, width: Option<FigureWidth>) -> Result
 
 #[cfg(test)]
 mod tests {
-    use super::super::stats::VariantSummary;
     use super::*;
+    use coxswain_studies::sweep::stats::VariantSummary;
 
     fn summary(values: &[&[f64]]) -> Summary {
         summary_of("iae_z_e", values)
@@ -644,7 +646,7 @@ mod tests {
             }
             // The failures' interval of the variant with 3 of 50 failed (1.3–16.5 %), whole
             // once its lines (it may break after its dash) are joined.
-            let ci = crate::statistics::clopper_pearson(3, 50).unwrap();
+            let ci = coxswain_studies::statistics::clopper_pearson(3, 50).unwrap();
             let interval = format!("({}–{} %)", percent(ci.lo), percent(ci.hi));
             assert!(joined.contains(&interval), "{interval}: {texts:?}");
         }

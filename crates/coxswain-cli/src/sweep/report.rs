@@ -6,11 +6,15 @@
 use std::fmt::Write as _;
 
 use super::plot::PlotInfo;
-use super::stats::{MAIN_METRICS, Summary, fmt_num, metric_index, metric_info, metric_info_at};
-use super::summary::{comparisons_intro, main_row_cells, mcnemar_text, paired_text, stats_cells};
-use super::table::Manifest;
 use crate::figures::PNG_SCALE;
 use crate::html::{STUDY_CSS, escape, page_end, page_start};
+use coxswain_studies::sweep::stats::{
+    MAIN_METRICS, Summary, fmt_num, metric_index, metric_info, metric_info_at,
+};
+use coxswain_studies::sweep::summary::{
+    comparisons_intro, main_row_cells, mcnemar_text, paired_text, stats_cells,
+};
+use coxswain_studies::sweep::table::Manifest;
 
 /// The self-contained report: the summary tables and the plots inlined as SVG.
 pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {

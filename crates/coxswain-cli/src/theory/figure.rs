@@ -16,7 +16,7 @@ use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
 use crate::figures::{FigureInfo, FigureWidth};
-use crate::theory::certificate::CertificateRun;
+use coxswain_studies::theory::certificate::CertificateRun;
 
 const INK: Rgb = Rgb::hex(0x282828);
 const GRID: Rgb = Rgb::hex(0xE1E1E1);

@@ -1,11 +1,5 @@
-//! What the paper's theory and its simulations support, measured on the runs: Theorem 1's
-//! certificate (SPEC §13) and the run without the finite-time terms ([`certificate`]), the
-//! convergence type of a logged error ([`convergence`]), settling at several bands and the time
-//! to a fraction of the initial error ([`bands`]), the figure of `V(t)` ([`figure`]) and the
-//! report's section ([`section`]).
+//! The theory's figure of `V(t)` ([`figure`]) and its report section ([`section`]), drawn from
+//! the measurements of [`coxswain_studies::theory`].
 
-pub mod bands;
-pub mod certificate;
-pub mod convergence;
 pub mod figure;
 pub mod section;

@@ -7,10 +7,10 @@ use std::fmt::Write as _;
 use serde_json::{Value, json};
 
 use crate::html::escape;
-use crate::output::{format_significant as fmt, json_number};
-use crate::theory::bands::Settling;
-use crate::theory::certificate::CertificateRun;
-use crate::theory::convergence::Convergence;
+use coxswain_studies::output::{format_significant as fmt, json_number};
+use coxswain_studies::theory::bands::Settling;
+use coxswain_studies::theory::certificate::CertificateRun;
+use coxswain_studies::theory::convergence::Convergence;
 
 /// The measures of one run's errors.
 #[derive(Debug, Clone)]

@@ -17,7 +17,6 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use super::journal::Evaluation;
 use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::data::PALETTE;
@@ -27,27 +26,11 @@ use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
+use coxswain_studies::tune::journal::Evaluation;
+use coxswain_studies::tune::outputs::Study;
 
 const INK: Rgb = Rgb::hex(0x282828);
 const GRID: Rgb = Rgb::hex(0xE1E1E1);
-
-/// What the figure shows besides the evaluations.
-#[derive(Debug, Clone)]
-pub struct Study<'a> {
-    /// The objective's expression.
-    pub objective: &'a str,
-    /// The objective's penalty per failed training run.
-    pub penalty: f64,
-    /// Training runs per candidate.
-    pub train_runs: usize,
-    /// The parameters' names, in the tune file's order.
-    pub names: Vec<String>,
-    /// Each evaluation's parameters in the optimizer's units (0 at the minimum, 1 at the
-    /// maximum), in `history`'s order.
-    pub units: Vec<Vec<f64>>,
-    /// The optimizer's step size σ of each generation, in the same units.
-    pub sigmas: Vec<f64>,
-}
 
 /// Draws the figure of `history` into `base`.svg/.png/.pdf, `width` wide; returns (title,
 /// caption, SVG).
@@ -167,7 +150,7 @@ fn panels(history: &[Evaluation], study: &Study<'_>) -> Vec<Panel> {
         title: format!(
             "(b) failed training runs, of {} (each adds {} to the objective)",
             study.train_runs,
-            crate::sweep::stats::fmt_num(Some(study.penalty))
+            coxswain_studies::sweep::stats::fmt_num(Some(study.penalty))
         ),
         axis: Axis::linear(0.0, study.train_runs.max(1) as f64, 3.0, "failed runs"),
         log: false,
@@ -266,7 +249,7 @@ fn convergence_scene(
          far{}. (b) Failed training runs. (c) The best candidate's parameters in the \
          optimizer's units and its step size σ.",
         history.len(),
-        crate::sweep::stats::fmt_num(Some(study.penalty)),
+        coxswain_studies::sweep::stats::fmt_num(Some(study.penalty)),
         if failed > 0 {
             format!(" ({failed} with no completed run have no metric)")
         } else {

@@ -1,26 +1,8 @@
-//! Robust gain tuning (`coxswain tune`, docs/tune.md): a controller's (or scenario's) number
-//! keys searched by CMA-ES to minimise an aggregate of metrics over drawn training conditions,
-//! then default and tuned compared on validation draws the search never saw.
-//!
-//! - [`mod@file`] reads the tune file (its sweep part through the sweep file reader) and
-//!   lists every key ([`TUNE_KEYS`]);
-//! - [`objective`] parses and evaluates the objective;
-//! - [`optimizer`] is the seeded ask/tell CMA-ES;
-//! - [`search`] evaluates candidates over the training draws and validates the best;
-//! - [`journal`] records each generation, so that `--resume` replays the search;
-//! - [`figure`] draws the convergence figure, [`report`] writes the other outputs;
-//! - [`command`] is the subcommand and [`run`], its library entry.
+//! `coxswain tune` (docs/tune.md): the command over [`coxswain_studies::tune`], with the
+//! convergence figure ([`figure`]) and the report ([`report`]).
 
 pub mod command;
 pub mod figure;
-pub mod file;
-pub mod journal;
-pub mod objective;
-pub mod optimizer;
 pub mod report;
-pub mod search;
 
-pub use command::{TuneArgs, TuneError, Tuned, run, tune_command};
-pub use file::{Scale, TUNE_KEYS, Tune, TuneFileError, TuneParam};
-pub use journal::Evaluation;
-pub use objective::{Objective, ObjectiveError};
+pub use command::{TuneArgs, tune_command};

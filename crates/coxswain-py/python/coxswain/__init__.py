@@ -137,9 +137,10 @@ def compare(
 
     Each item of ``controllers`` (a list, or one comma-separated ``str`` as on the command
     line) is a scheme name, ``"LABEL=FILE.toml"`` (a controller file), or a pair
-    ``(label, {controller keys})``. With ``out``, the CLI's files are written there (each
-    run's ``timeseries.csv`` and ``summary.json``, ``figures/``, ``metrics.md``,
-    ``metrics.json``, ``report.html``).
+    ``(label, {controller keys})``. With ``out``, the data files ``coxswain compare`` writes
+    are written there (each run's ``timeseries.csv`` and ``summary.json``, ``metrics.md``,
+    ``metrics.tex``, ``metrics.json``); the figures and ``report.html`` are the command
+    line's.
 
     Returns ``{"table": metrics.json as a dict, "markdown": metrics.md, "runs": {label:
     RunResult}, "out": out}``.
@@ -222,10 +223,10 @@ def tune(
     TOML text, or a dict of the same keys (a ``base`` given in text or a dict is relative to
     the working directory). The evaluations run on ``threads`` worker threads (default one
     per core), with the interpreter released. Without ``out`` nothing is written; with it,
-    the outputs of ``coxswain tune --out`` are written there (``best.toml``,
-    ``history.csv``, ``summary.json``, ``report.html``, the convergence figure,
-    ``validation/``), with the journal that ``resume=True`` continues and ``fresh=True``
-    discards. The same file gives the same result, bit for bit.
+    the data outputs of ``coxswain tune --out`` are written there (``best.toml``,
+    ``history.csv``, ``summary.json``, ``validation/``'s data files; the convergence figure
+    and ``report.html`` are the command line's), with the journal that ``resume=True``
+    continues and ``fresh=True`` discards. The same file gives the same result, bit for bit.
 
     Raises :class:`ScenarioError` (a ``ValueError``; every problem listed, naming the key)
     for a bad tune file, ``FileNotFoundError`` for a path that names no file.

@@ -3,7 +3,7 @@
 //! an output directory in use), 128 + the signal's number when stopped by a signal (130
 //! SIGINT, 143 SIGTERM, 129 SIGHUP), 141 when standard output was closed (a closed pipe).
 
-use crate::signals;
+use crate::stop;
 
 /// The exit code when standard output is a closed pipe: 128 + SIGPIPE (13), what a shell
 /// reports for a process ended by SIGPIPE.
@@ -44,18 +44,18 @@ impl Failure {
     }
 
     /// Stopped by a signal (exit code 128 + its number): which signal, and what was kept
-    /// ([`signals::kept_sentence`]).
+    /// ([`stop::kept_sentence`]).
     pub fn interrupted() -> Self {
         Self::interrupted_with("")
     }
 
     /// [`Failure::interrupted`] with a further sentence (e.g. how to resume a sweep).
     pub fn interrupted_with(note: &str) -> Self {
-        let sig = signals::received().unwrap_or(signal_hook::consts::SIGINT);
+        let sig = stop::received().unwrap_or(stop::SIGINT);
         let mut message = format!(
             "interrupted by {}: stopped at the next step; {}",
-            signals::name(sig),
-            signals::kept_sentence()
+            stop::name(sig),
+            stop::kept_sentence()
         );
         if !note.is_empty() {
             message.push_str("; ");

@@ -13,7 +13,7 @@ use coxswain::control::ftordcl::MAX_RBF_NODES;
 
 const INTRO: &str = "# Scenario files: every key, its default and its rule
 
-<!-- Generated from the key definitions (`coxswain_cli::scenario::docs`); do not edit by hand:
+<!-- Generated from the key definitions (`coxswain_studies::scenario::docs`); do not edit by hand:
 run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test docs` after changing a definition. -->
 
 A scenario is a TOML file. Every key is optional: a missing key takes the default below, which

@@ -71,7 +71,7 @@ impl PendingFile {
             )
         })?;
         self.committed = true;
-        crate::signals::record_kept(&self.target);
+        crate::stop::record_kept(&self.target);
         Ok(())
     }
 }

@@ -12,7 +12,9 @@ use rayon::prelude::*;
 use super::file::Tune;
 use super::journal::{Evaluation, number};
 use super::optimizer::Cmaes;
-use crate::signals;
+use crate::present::Present;
+use crate::progress::Progress;
+use crate::stop;
 use crate::sweep::file::{Sweep, Variant};
 use crate::sweep::stats::{Summary, summarize};
 use crate::sweep::table::Row;
@@ -41,7 +43,7 @@ pub fn evaluate(
         (0..candidates.len() * runs)
             .into_par_iter()
             .map(|j| {
-                if signals::stop_requested() {
+                if stop::stop_requested() {
                     return Row::failed(j % runs, String::new(), Vec::new(), "stopped".into());
                 }
                 let mut rows = sweeps[j / runs].run(j % runs);
@@ -49,7 +51,7 @@ pub fn evaluate(
             })
             .collect()
     });
-    if signals::stop_requested() {
+    if stop::stop_requested() {
         return None;
     }
     Some(
@@ -173,16 +175,16 @@ pub fn best(history: &[Evaluation]) -> &Evaluation {
 }
 
 /// Runs default and tuned (`values`) on the validation draws. With `dir`, writes what
-/// `coxswain sweep` writes for them there (runs.csv, summary, plots, report.html), in chunks
+/// a sweep writes for them there (runs.csv, the summary, and what `present` draws), in chunks
 /// of runs so that memory does not grow with the draws; without, summarises them in memory.
 /// `None` when a stop signal arrived. `progress` is told each validation draw done.
 pub fn validate(
     tune: &Tune,
     values: &[f64],
     dir: Option<&Path>,
-    width: Option<crate::figures::FigureWidth>,
+    present: &dyn Present,
     pool: &rayon::ThreadPool,
-    progress: &crate::progress::Progress,
+    progress: &Progress,
 ) -> anyhow::Result<Option<Summary>> {
     let sw = validation_sweep(tune, values);
     let manifest = sw.manifest(0, 1);
@@ -201,7 +203,7 @@ pub fn validate(
                     })
                     .collect()
             });
-            if signals::stop_requested() {
+            if stop::stop_requested() {
                 stopped = true;
                 anyhow::bail!("stopped");
             }
@@ -215,7 +217,7 @@ pub fn validate(
         Some(dir) => {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create {}", dir.display()))?;
-            write_outputs(dir, &manifest, true, width, |sink| feed(sink)).map(|(s, _)| s)
+            write_outputs(dir, &manifest, true, present, |sink| feed(sink)).map(|(s, _)| s)
         }
         None => {
             let mut all = Vec::new();

@@ -19,7 +19,7 @@ pub fn outputs_markdown() -> String {
     let mut out = String::from(
         "# Outputs: time-series columns and metrics
 
-<!-- Generated from the log schema and the metric definitions (`coxswain_cli::scenario::docs`);
+<!-- Generated from the log schema and the metric definitions (`coxswain_studies::scenario::docs`);
 do not edit by hand: run `COXSWAIN_BLESS=1 cargo test -p coxswain-cli --test docs`. -->
 
 ## `timeseries.csv`

@@ -50,7 +50,7 @@ pub struct RunOutcome {
     pub label: String,
     /// The fault that stopped the run, if any.
     pub error: Option<SimError>,
-    /// Whether the run was stopped by a signal ([`crate::signals`]).
+    /// Whether the run was stopped by a signal or a stop request ([`crate::stop`]).
     pub interrupted: bool,
     /// Steps simulated: the last good step's index `k` (the planned `N` for a completed run).
     pub steps: usize,
@@ -99,7 +99,7 @@ struct Watching<'a, O> {
 impl<O: StepObserver> StepObserver for Watching<'_, O> {
     #[inline(always)]
     fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        if crate::signals::stop_requested() {
+        if crate::stop::stop_requested() {
             return ControlFlow::Break(());
         }
         self.metrics.add(record);
@@ -179,7 +179,7 @@ pub fn execute_with<C: Controller + ?Sized, O: StepObserver>(
     let (rows, last) = (watch.rows, watch.last);
     let monitors = watch.monitors.into_iter().map(|(_, m)| m).collect();
     let interrupted =
-        matches!(result, Ok(Termination::Stopped { .. })) && crate::signals::stop_requested();
+        matches!(result, Ok(Termination::Stopped { .. })) && crate::stop::stop_requested();
     let kind = scenario.controller.kind();
     Ok(RunOutcome {
         scenario: scenario.name.clone(),

@@ -464,7 +464,7 @@ impl Sweep {
 pub struct SeedsError(pub String);
 
 /// A drawn scenario, checked; or why it breaks a rule.
-pub(super) fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, InvalidDraw> {
+pub fn checked_draw(s: Scenario) -> Result<scenario::CheckedScenario, InvalidDraw> {
     s.check().map_err(|problems| InvalidDraw { problems })
 }
 

@@ -13,7 +13,7 @@ use super::file::Sweep;
 use super::resume::ProgressLog;
 use super::table::{Manifest, Row};
 use crate::progress::Progress;
-use crate::signals;
+use crate::stop;
 
 /// How many runs per worker thread may be finished ahead of the first unwritten one.
 pub const WINDOW_PER_THREAD: usize = 64;
@@ -86,7 +86,7 @@ pub fn run_jobs(
                     {
                         let mut w = written.lock().unwrap_or_else(|e| e.into_inner());
                         while p >= *w + window
-                            && !signals::stop_requested()
+                            && !stop::stop_requested()
                             && !abort.load(Ordering::SeqCst)
                         {
                             // Woken by the writer, or every 50 ms to see a stop signal.
@@ -96,12 +96,12 @@ pub fn run_jobs(
                                 .unwrap_or_else(|e| e.into_inner().0);
                         }
                     }
-                    if signals::stop_requested() || abort.load(Ordering::SeqCst) {
+                    if stop::stop_requested() || abort.load(Ordering::SeqCst) {
                         return;
                     }
                     let rows = job(p);
                     // A run that saw the stop may be cut short: never record it.
-                    if signals::stop_requested() || tx.send((p, rows)).is_err() {
+                    if stop::stop_requested() || tx.send((p, rows)).is_err() {
                         return;
                     }
                 }
@@ -135,7 +135,7 @@ pub fn run_jobs(
                 *written.lock().unwrap_or_else(|e| e.into_inner()) = first;
                 advanced.notify_all();
             }
-            if signals::stop_requested() {
+            if stop::stop_requested() {
                 advanced.notify_all();
             }
         }

@@ -76,7 +76,7 @@ pub fn certify(
         Vec::with_capacity(capacity),
     );
     let mut error = None;
-    while !sim.is_finished() && !crate::signals::stop_requested() {
+    while !sim.is_finished() && !crate::stop::stop_requested() {
         monitor.start(sim.controller());
         let (k, time, values) = match sim.step() {
             Ok(r) => (r.k, r.t, step_values(&r)),
@@ -129,7 +129,7 @@ impl StepObserver for Errors {
         self.t.push(record.t);
         self.z_e.push(record.tracking.z_e);
         self.theta_e.push(record.tracking.theta_e);
-        if crate::signals::stop_requested() {
+        if crate::stop::stop_requested() {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())

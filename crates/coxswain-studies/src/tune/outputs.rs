@@ -1,0 +1,188 @@
+//! The data outputs of a tune: `best.toml` (a controller file), `history.csv` and
+//! `summary.json`, and what its figure and report are drawn from ([`Outcome`], [`Study`]).
+
+use std::fmt::Write as _;
+
+use serde_json::{Value, json};
+
+use super::file::{Scale, Tune};
+use super::journal::{Evaluation, number};
+use crate::output::json_number;
+use crate::scenario::controllers::INHERITED;
+use crate::sweep::stats::{MAIN_METRICS, Summary, fmt_num, metric_index};
+
+/// What the summary and report say about one run of the search.
+#[derive(Debug, Clone)]
+pub struct Outcome<'a> {
+    /// Every evaluation, in order.
+    pub history: &'a [Evaluation],
+    /// The best of them.
+    pub best: &'a Evaluation,
+    /// The defaults' objective and failures over the training draws.
+    pub default: (f64, usize),
+    /// The validation summary (variants `default`, `tuned`).
+    pub validation: &'a Summary,
+}
+
+/// `history.csv`: `index,generation,<parameters>,objective,failures`, one line per
+/// evaluation (numbers as shortest round-trip decimals, `inf` for an objective with no
+/// completed run).
+pub fn history_csv(tune: &Tune, history: &[Evaluation]) -> String {
+    let mut o = String::from("index,generation");
+    for p in &tune.params {
+        o.push(',');
+        o.push_str(p.key.name());
+    }
+    o.push_str(",objective,failures\n");
+    for e in history {
+        o.push_str(&e.line());
+        o.push('\n');
+    }
+    o
+}
+
+/// `best.toml`: the base scenario's controller with the tuned values, as a controller file
+/// (`scheme` and every key, as `coxswain compare --controllers NAME=FILE` reads it); the
+/// nominal inertia it takes from the plant is left out unless the scenario set it. Tuned
+/// parameters that are not controller keys are listed in comments.
+pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> String {
+    let s = tune.with_values(&best.values);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "# {}: tuned by `coxswain tune {}` (hash {}), evaluation {} of {}.",
+        tune.name, tune.file, tune.hash, best.index, tune.budget
+    );
+    let _ = writeln!(
+        o,
+        "# Objective {} over {} training draws (seed {}): {} with {} failed (defaults: {} with {} failed).",
+        tune.objective.text,
+        tune.train_runs(),
+        tune.sweep.seed,
+        fmt_num(Some(best.objective)),
+        best.failures,
+        fmt_num(Some(default.0)),
+        default.1
+    );
+    let _ = writeln!(
+        o,
+        "# A controller file: `coxswain compare SCENARIO --controllers tuned=best.toml`."
+    );
+    for (p, v) in tune.params.iter().zip(&best.values) {
+        if !p.key.name().starts_with("controller.") {
+            let _ = writeln!(
+                o,
+                "# Also tuned, a scenario key (set it in the scenario): {} = {}",
+                p.key.name(),
+                number(*v)
+            );
+        }
+    }
+    let _ = writeln!(o, "scheme = \"{}\"", s.controller.kind().scheme);
+    for line in s.controller.params().to_toml().lines() {
+        let key = line.split(" = ").next().unwrap_or("");
+        if INHERITED.contains(&key) && !s.controller.is_explicit(key) {
+            continue;
+        }
+        o.push_str(line);
+        o.push('\n');
+    }
+    o
+}
+
+/// A parameter scale's name in the tune file (`linear`, `log`).
+pub fn scale_name(s: Scale) -> &'static str {
+    match s {
+        Scale::Linear => "linear",
+        Scale::Log => "log",
+    }
+}
+
+/// `summary.json`.
+pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
+    let params: Vec<Value> = tune
+        .params
+        .iter()
+        .zip(&out.best.values)
+        .map(|(p, v)| {
+            json!({
+                "key": p.key.name(),
+                "min": p.min,
+                "max": p.max,
+                "scale": scale_name(p.scale),
+                "default": json_number(Some(p.default)),
+                "best": v,
+            })
+        })
+        .collect();
+    let variant = |i: usize| {
+        let v = &out.validation.variants[i];
+        let mut medians = serde_json::Map::new();
+        for key in MAIN_METRICS {
+            medians.insert(
+                key.into(),
+                json_number(v.stats[metric_index(key)].map(|s| s.median)),
+            );
+        }
+        json!({ "runs": v.runs, "failed": v.failed, "median": medians })
+    };
+    let mut win = serde_json::Map::new();
+    let mut ratio = serde_json::Map::new();
+    if let Some((_, _, stats)) = out.validation.pairs.first() {
+        for key in MAIN_METRICS {
+            let p = stats[metric_index(key)];
+            win.insert(key.into(), json_number(p.win_rate_b));
+            ratio.insert(key.into(), json_number(p.median_ratio));
+        }
+    }
+    json!({
+        "tune": tune.name,
+        "tune_file": tune.file,
+        "hash": tune.hash,
+        "coxswain": env!("CARGO_PKG_VERSION"),
+        "optimizer": "cmaes",
+        "seed": tune.seed,
+        "budget": tune.budget,
+        "population": tune.population,
+        "sigma0": tune.sigma0,
+        "objective": tune.objective.text,
+        "failure_penalty": tune.failure_penalty,
+        "train": { "runs": tune.train_runs(), "seed": tune.sweep.seed },
+        "validate": { "runs": tune.validate_runs, "seed": tune.validate_seed },
+        "parameters": params,
+        "best": {
+            "index": out.best.index,
+            "generation": out.best.generation,
+            "objective": json_number(Some(out.best.objective)),
+            "failures": out.best.failures,
+        },
+        "default_training": {
+            "objective": json_number(Some(out.default.0)),
+            "failures": out.default.1,
+        },
+        "validation": {
+            "default": variant(0),
+            "tuned": variant(1),
+            "win_rate_tuned": win,
+            "median_ratio_default_over_tuned": ratio,
+        },
+    })
+}
+
+/// What the convergence figure shows besides the evaluations.
+#[derive(Debug, Clone)]
+pub struct Study<'a> {
+    /// The objective's expression.
+    pub objective: &'a str,
+    /// The objective's penalty per failed training run.
+    pub penalty: f64,
+    /// Training runs per candidate.
+    pub train_runs: usize,
+    /// The parameters' names, in the tune file's order.
+    pub names: Vec<String>,
+    /// Each evaluation's parameters in the optimizer's units (0 at the minimum, 1 at the
+    /// maximum), in `history`'s order.
+    pub units: Vec<Vec<f64>>,
+    /// The optimizer's step size σ of each generation, in the same units.
+    pub sigmas: Vec<f64>,
+}
