@@ -17,14 +17,17 @@ use coxswain_studies::compare::{
     CompareOptions, ComparedRun, Comparison, Entry, compare, label_problems,
 };
 use coxswain_studies::failure::Failure;
+use coxswain_studies::output::{to_pretty, write_atomic};
 use coxswain_studies::progress::Progress;
 use coxswain_studies::rundir::{claim_out_dir, create_out_dir_named, kept_rows};
 use coxswain_studies::scenario::{self, CheckedScenario};
+use coxswain_studies::theory::certificate::{CertificateRun, certify};
 use coxswain_studies::{say, warn_line};
 
 use crate::figures::{
     FigureArgs, FigureInfo, FigureRun, FigureWidth, Naming, render_runs_steady, steady_window_stems,
 };
+use crate::theory::section::certificate_json;
 
 /// How a comparison names its figures.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -82,6 +85,9 @@ pub struct DrawOptions {
     pub report: bool,
     /// The scenario file, shown in the report.
     pub source: Option<ScenarioSource>,
+    /// Whether to compute Theorem 1's certificate of every run (FT-ORDCL and FT-NN; any other
+    /// controller has none), write `certificate.json` and give the report its section.
+    pub certificate: bool,
 }
 
 impl Default for DrawOptions {
@@ -92,6 +98,7 @@ impl Default for DrawOptions {
             figure_width: None,
             report: true,
             source: None,
+            certificate: false,
         }
     }
 }
@@ -104,6 +111,9 @@ pub struct CompareFigures {
     /// What the figures leave out and why (e.g. the steady-state figures of runs that all
     /// failed before the steady-state window), one sentence each, for the report.
     pub notes: Vec<String>,
+    /// With [`DrawOptions::certificate`]: each certified run's label and certificate, in the
+    /// runs' order.
+    pub certificates: Vec<(String, CertificateRun)>,
 }
 
 /// The work units of a comparison of `runs` runs of `steps` steps, its figures and, with
@@ -118,8 +128,9 @@ pub fn work(runs: usize, steps: usize, report: bool) -> u64 {
         }
 }
 
-/// [`compare`], then its figures into `OUT/figures/` and, with [`DrawOptions::report`],
-/// `report.html`; `options.progress` is advanced by the figures and the report too ([`work`]).
+/// [`compare`], then its figures into `OUT/figures/`, with [`DrawOptions::certificate`] every
+/// run's certificate (`certificate.json`), and with [`DrawOptions::report`] `report.html`;
+/// `options.progress` is advanced by the figures and the report too ([`work`]).
 pub fn compare_drawn(
     scenario: &CheckedScenario,
     entries: Vec<Entry>,
@@ -129,7 +140,7 @@ pub fn compare_drawn(
 ) -> Result<(Comparison, CompareFigures), Failure> {
     let comparison = compare(scenario, entries, out, options)?;
     let progress = options.progress.clone().unwrap_or_else(Progress::hidden);
-    let figures = draw_figures(
+    let mut figures = draw_figures(
         scenario,
         &comparison,
         out,
@@ -137,6 +148,9 @@ pub fn compare_drawn(
         draw,
         &progress,
     )?;
+    if draw.certificate {
+        figures.certificates = certificates(&comparison, out)?;
+    }
     if draw.report {
         report::write_compare_report(
             &comparison,
@@ -199,6 +213,7 @@ fn draw_figures(
     Ok(CompareFigures {
         figures,
         notes: figure_notes,
+        certificates: Vec::new(),
     })
 }
 
@@ -302,6 +317,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
             file: file.clone(),
             text,
         }),
+        certificate: args.certificate,
         ..DrawOptions::default()
     };
     let result = compare_drawn(&scenario, entries, &args.out, &options, &draw);
@@ -322,7 +338,7 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
         warn_line!("note: {note}");
     }
     if args.certificate {
-        certificate_section(&c, &args.out)?;
+        print_certificates(&figures.certificates)?;
     }
     say!(
         "compared {} controllers on {}: {} completed, {} failed; wrote {} ({} runs in {:.0} ms, \
@@ -343,25 +359,38 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     })
 }
 
-/// `compare --certificate`: every run's certificate (Theorem 1, SPEC §13), printed and
-/// written to `OUT/certificate.json` (`{label: certificate}`, the form of `reproduce`'s
-/// `metrics.json` `theory.case{N}.<scheme>.certificate`).
-fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Failure> {
-    use coxswain_studies::output::format_significant as fmt;
+/// Every run's certificate (Theorem 1, SPEC §13), each made from its scenario with the run's
+/// final weights standing for W*, written to `OUT/certificate.json` (`{label: certificate}`,
+/// the form of `reproduce`'s `metrics.json` `theory.case{N}.<scheme>.certificate`).
+fn certificates(c: &Comparison, out: &Path) -> Result<Vec<(String, CertificateRun)>, Failure> {
     let mut json = serde_json::Map::new();
-    say!("## Certificate (Theorem 1)\n");
+    let mut runs = Vec::new();
     for r in &c.runs {
-        let Some(run) =
-            coxswain_studies::theory::certificate::certify(&r.scenario, r.final_weights.as_ref())
-                .map_err(Failure::runtime)?
+        let Some(run) = certify(&r.scenario, r.final_weights.as_ref()).map_err(Failure::runtime)?
         else {
             continue;
         };
+        json.insert(r.label.clone(), certificate_json(&run));
+        runs.push((r.label.clone(), run));
+    }
+    write_atomic(
+        &out.join("certificate.json"),
+        &to_pretty(&serde_json::Value::Object(json)),
+    )
+    .map_err(Failure::runtime)?;
+    Ok(runs)
+}
+
+/// `compare --certificate`'s lines: each certified run's constants and verdict.
+fn print_certificates(certificates: &[(String, CertificateRun)]) -> Result<(), Failure> {
+    use coxswain_studies::output::format_significant as fmt;
+    say!("## Certificate (Theorem 1)\n");
+    for (label, run) in certificates {
         let cert = &run.certificate;
         let failures: Vec<&str> = cert.failures().map(|t| t.symbol).collect();
         say!(
             "- {}: a = {}, h = {}, b = {}; ϖ = {} (limit {}); {}",
-            r.label,
+            label,
             fmt(Some(cert.a)),
             fmt(Some(cert.h)),
             fmt(Some(cert.b)),
@@ -376,14 +405,6 @@ fn certificate_section(c: &Comparison, out: &std::path::Path) -> Result<(), Fail
                 _ => format!("premise fails: {} ≤ 0", failures.join(", ")),
             }
         );
-        json.insert(
-            r.label.clone(),
-            crate::theory::section::certificate_json(&run),
-        );
     }
-    coxswain_studies::output::write_atomic(
-        &out.join("certificate.json"),
-        &coxswain_studies::output::to_pretty(&serde_json::Value::Object(json)),
-    )
-    .map_err(Failure::runtime)
+    Ok(())
 }

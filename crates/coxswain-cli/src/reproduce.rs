@@ -318,6 +318,7 @@ pub fn reproduce_quiet_with(
                 figure_width: width,
                 report: false,
                 source: None,
+                certificate: false,
             };
             let (c, figures) = compare_drawn(&s, entries, out, &options, &draw)?;
             let theory = case_theory(case, &c, bands)?;

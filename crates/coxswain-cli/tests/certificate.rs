@@ -105,6 +105,33 @@ fn compare_prints_and_writes_the_certificate_of_each_entry() {
         let z0 = 500f64.sqrt() - 10.0;
         assert!(c["bounds"]["v0"].as_f64().unwrap() >= 0.5 * z0 * z0);
     }
+    // The report has the section: each entry's verdict and its premises' table, linked from
+    // the page's contents.
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("<section id=\"certificate\">"),
+        "no certificate section"
+    );
+    assert!(
+        html.contains("<a href=\"#certificate\">"),
+        "no link to the section"
+    );
+    for label in ["ft-ordcl", "ft-nn"] {
+        assert!(
+            html.contains(&format!(
+                "<p class=\"certificate\" data-run=\"{label}\"><b>{label}</b>: a premise fails."
+            )),
+            "{label}'s verdict not in the report"
+        );
+    }
+    assert_eq!(html.matches("<table class=\"premises\">").count(), 2);
+    // Without the flag, no section and no certificate.json.
+    let plain = dir.path().join("plain");
+    let o = coxswain(&["compare", &s, "--controllers", "ft-ordcl"], &plain);
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
+    let html = std::fs::read_to_string(plain.join("report.html")).unwrap();
+    assert!(!html.contains("id=\"certificate\""));
+    assert!(!plain.join("certificate.json").exists());
     // compare hands the certificate its run's final weights; made here from scratch (the run
     // made twice), the certificate is the same to the bit.
     let scenario = coxswain_studies::scenario::load(Path::new(&s)).unwrap();

@@ -14,6 +14,7 @@ use coxswain_studies::compare::table::MetricsTable;
 use super::{CompareFigures, ScenarioSource};
 use crate::html::{escape, page_end, page_start};
 use crate::report::{CSS, format_value, render_figure};
+use crate::theory::section::certificate_html;
 
 /// Writes the report of `comparison` and its `figures` to `path` atomically; `source` is the scenario file
 /// shown, if known.
@@ -65,9 +66,12 @@ fn render(
     );
     h.push_str(
         "<nav><ul>\n<li><a href=\"#metrics\">Metrics</a></li>\n<li><a href=\"#controllers\">\
-         Controllers</a></li>\n<li><a href=\"#scenario\">Scenario</a></li>\n<li><a \
-         href=\"#figures\">Figures</a></li>\n</ul></nav>\n</header>\n<main>\n",
+         Controllers</a></li>\n<li><a href=\"#scenario\">Scenario</a></li>\n",
     );
+    if !f.certificates.is_empty() {
+        h.push_str("<li><a href=\"#certificate\">Certificate</a></li>\n");
+    }
+    h.push_str("<li><a href=\"#figures\">Figures</a></li>\n</ul></nav>\n</header>\n<main>\n");
 
     h.push_str("<section id=\"metrics\">\n<h2>Metrics</h2>\n");
     h.push_str(
@@ -129,6 +133,21 @@ fn render(
         }
     }
     h.push_str("</section>\n");
+
+    if !f.certificates.is_empty() {
+        h.push_str(
+            "<section id=\"certificate\">\n<h2>Certificate (Theorem 1)</h2>\n<p>Theorem 1 \
+             (SPEC §13) bounds V̇ ≤ −aV − hV<sup>1/2</sup> + b (67) and concludes that V enters \
+             V ≤ b/(as) within T (70) when a &gt; 0 and h &gt; 0. The constants come from the \
+             gains and from bounds measured on each run, with the weights at the run’s end \
+             standing for the ideal weights W* (<code>certificate.json</code> holds every \
+             value).</p>\n",
+        );
+        for (label, run) in &f.certificates {
+            certificate_html(&mut h, label, label, run);
+        }
+        h.push_str("</section>\n");
+    }
 
     h.push_str("<section id=\"figures\">\n<h2>Figures</h2>\n");
     if f.figures.is_empty() {

@@ -113,6 +113,62 @@ fn time(t: Option<f64>) -> String {
     t.map_or("never".to_owned(), |t| format!("{} s", fmt(Some(t))))
 }
 
+/// One run's certificate as the reports show it: the verdict with its constants and bounds
+/// (`data-run` = `key`), then the table of the premises' terms.
+pub fn certificate_html(h: &mut String, key: &str, label: &str, c: &CertificateRun) {
+    let cert = &c.certificate;
+    let verdict = if cert.holds() {
+        "the premises hold"
+    } else {
+        "a premise fails"
+    };
+    let _ = writeln!(
+        h,
+        "<p class=\"certificate\" data-run=\"{}\"><b>{}</b>: {verdict}. a = {}, h = {}, \
+         b = {}; ϖ = {} against the limit √(ϑ/4) = {}; μ<sub>u</sub> = {}, \
+         μ<sub>r</sub> = {}; V(0) = {}, V at the end = {}{}.</p>",
+        escape(key),
+        escape(label),
+        fmt(Some(cert.a)),
+        fmt(Some(cert.h)),
+        fmt(Some(cert.b)),
+        fmt(Some(cert.bounds.phi_max[0])),
+        fmt(Some(cert.phi_limit[0])),
+        fmt(Some(cert.mu[0])),
+        fmt(Some(cert.mu[1])),
+        fmt(Some(cert.bounds.v0)),
+        fmt(c.v.last().copied()),
+        match &cert.bound {
+            Some(b) => format!(
+                "; V ≤ b/(as) = {} (|z_e| ≤ {} m) within T = {}",
+                fmt(Some(b.residual)),
+                fmt(Some(b.z_e_radius)),
+                time(b.settling_time)
+            ),
+            None => String::new(),
+        }
+    );
+    h.push_str(
+        "<table class=\"premises\">\n<thead><tr><th>term of a or h</th>\
+         <th class=\"num\">value</th><th>premise (&gt; 0)</th></tr></thead>\n<tbody>\n",
+    );
+    for (kind, t) in cert
+        .a_terms
+        .iter()
+        .map(|t| ("a", t))
+        .chain(cert.h_terms.iter().map(|t| ("h", t)))
+    {
+        let _ = writeln!(
+            h,
+            "<tr><td>{kind}: {}</td><td class=\"num\">{}</td><td>{}</td></tr>",
+            escape(t.symbol),
+            fmt(Some(t.value)),
+            if t.holds() { "holds" } else { "fails" }
+        );
+    }
+    h.push_str("</tbody>\n</table>\n");
+}
+
 /// The report's section: per case, the certificate of each scheme and the convergence table.
 pub fn render(cases: &[CaseTheory]) -> String {
     let mut h = String::new();
@@ -132,58 +188,9 @@ pub fn render(cases: &[CaseTheory]) -> String {
         let n = case.case;
         let _ = writeln!(h, "<h3 id=\"theory-case{n}\">Case {n}</h3>");
         for r in &case.runs {
-            let Some(c) = &r.certificate else { continue };
-            let cert = &c.certificate;
-            let verdict = if cert.holds() {
-                "the premises hold"
-            } else {
-                "a premise fails"
-            };
-            let _ = writeln!(
-                h,
-                "<p class=\"certificate\" data-run=\"{}\"><b>{}</b>: {verdict}. a = {}, h = {}, \
-                 b = {}; ϖ = {} against the limit √(ϑ/4) = {}; μ<sub>u</sub> = {}, \
-                 μ<sub>r</sub> = {}; V(0) = {}, V at the end = {}{}.</p>",
-                escape(&r.key),
-                escape(&r.label),
-                fmt(Some(cert.a)),
-                fmt(Some(cert.h)),
-                fmt(Some(cert.b)),
-                fmt(Some(cert.bounds.phi_max[0])),
-                fmt(Some(cert.phi_limit[0])),
-                fmt(Some(cert.mu[0])),
-                fmt(Some(cert.mu[1])),
-                fmt(Some(cert.bounds.v0)),
-                fmt(c.v.last().copied()),
-                match &cert.bound {
-                    Some(b) => format!(
-                        "; V ≤ b/(as) = {} (|z_e| ≤ {} m) within T = {}",
-                        fmt(Some(b.residual)),
-                        fmt(Some(b.z_e_radius)),
-                        time(b.settling_time)
-                    ),
-                    None => String::new(),
-                }
-            );
-            h.push_str(
-                "<table class=\"premises\">\n<thead><tr><th>term of a or h</th>\
-                 <th class=\"num\">value</th><th>premise (&gt; 0)</th></tr></thead>\n<tbody>\n",
-            );
-            for (kind, t) in cert
-                .a_terms
-                .iter()
-                .map(|t| ("a", t))
-                .chain(cert.h_terms.iter().map(|t| ("h", t)))
-            {
-                let _ = writeln!(
-                    h,
-                    "<tr><td>{kind}: {}</td><td class=\"num\">{}</td><td>{}</td></tr>",
-                    escape(t.symbol),
-                    fmt(Some(t.value)),
-                    if t.holds() { "holds" } else { "fails" }
-                );
+            if let Some(c) = &r.certificate {
+                certificate_html(&mut h, &r.key, &r.label, c);
             }
-            h.push_str("</tbody>\n</table>\n");
         }
         h.push_str(
             "<table class=\"convergence\">\n<thead><tr><th>run</th><th>z_e</th>\
