@@ -175,26 +175,32 @@ fn case_theory(case: u32, c: &Comparison, bands: &[f64]) -> Result<CaseTheory, F
             settling: settling(t, z, bands),
             certificate: None,
         };
-    let mut runs = c
-        .runs
-        .iter()
-        .map(|r| {
-            let tr = &r.trace;
-            let mut m = measures(
-                r.scenario.controller.kind().label,
-                r.scenario.controller.kind().scheme,
-                r.outcome.metrics.iae_z_e,
-                tr.col("t"),
-                tr.col("z_e"),
-                tr.col("theta_e"),
-            );
-            m.certificate =
-                certify(&r.scenario, r.final_weights.as_ref()).map_err(Failure::runtime)?;
-            Ok(m)
-        })
-        .collect::<Result<Vec<_>, Failure>>()?;
+    // The certificates' runs and the ablation are independent runs: in parallel.
     let ordcl = &c.runs[0].scenario;
-    let (outcome, errors) = ablation(ordcl)
+    let (runs, ablated) = rayon::join(
+        || {
+            c.runs
+                .par_iter()
+                .map(|r| {
+                    let tr = &r.trace;
+                    let mut m = measures(
+                        r.scenario.controller.kind().label,
+                        r.scenario.controller.kind().scheme,
+                        r.outcome.metrics.iae_z_e,
+                        tr.col("t"),
+                        tr.col("z_e"),
+                        tr.col("theta_e"),
+                    );
+                    m.certificate =
+                        certify(&r.scenario, r.final_weights.as_ref()).map_err(Failure::runtime)?;
+                    Ok(m)
+                })
+                .collect::<Result<Vec<_>, Failure>>()
+        },
+        || ablation(ordcl),
+    );
+    let mut runs = runs?;
+    let (outcome, errors) = ablated
         .map_err(Failure::runtime)?
         .context("FT-ORDCL's parameters")
         .map_err(Failure::runtime)?;
