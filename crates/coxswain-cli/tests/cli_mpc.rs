@@ -176,3 +176,70 @@ fn every_command_keeps_the_limits_it_took_from_the_actuator() {
     // No wall-clock time by default: the column is 0 and the run reproducible.
     assert!(column(&csv, "mpc_solve_time").iter().all(|t| *t == 0.0));
 }
+
+/// A period longer than the nominal model's shortest time constant is refused: the supply
+/// vessel's sway, m22 / d22 = 177.9e3 / 147e3 = 1.210 s (at T_s = 10 s one RK4 step of the
+/// prediction is past its stability limit, and the run ended in `mpc_cost is not finite`).
+#[test]
+fn a_period_beyond_the_models_time_constant_is_rejected() {
+    rejects(
+        "period = 10.0",
+        "period",
+        "10",
+        "must be at most 1.210 s, the nominal model's shortest time constant",
+    );
+    rejects("period = 1.5", "period", "1.5", "must be at most 1.210 s");
+}
+
+/// The MPC on CyberShip II (`scenarios/cs2-circle.toml`, 4650 times lighter than the supply
+/// vessel) with the supply vessel's limits: refused before anything is written, each default
+/// limit named with the key to set (it ended at 0.4 s in `mpc_cost is not finite (NaN)`).
+/// With the limits given it runs.
+#[test]
+fn on_cybership_ii_the_supply_vessels_limits_are_refused() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("scenarios/cs2-circle.toml"))
+        .unwrap()
+        .replace("duration = 200.0", "duration = 1.0");
+    let run_mpc = |text: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("cs2.toml");
+        std::fs::write(&file, text).unwrap();
+        let out = dir.path().join("out");
+        let o = Command::new(BIN)
+            .arg("run")
+            .arg(&file)
+            .args(["--controller", "mpc", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        (o, file, out.exists(), dir)
+    };
+    let (o, file, written, _dir) = run_mpc(&text);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!written, "--out must not be created on bad input");
+    for (key, value) in [
+        ("tau_u_min", "-300000"),
+        ("tau_u_max", "300000"),
+        ("tau_r_max", "5000000"),
+    ] {
+        let wanted = format!(
+            "error: {}: key `controller.{key}` = {value}: is the supply vessel's default",
+            file.display()
+        );
+        assert!(
+            err.lines().any(|l| l.starts_with(&wanted)
+                && l.contains("m11 = 25.8 kg")
+                && l.contains("set controller.tau_u_min, tau_u_max and tau_r_max")),
+            "no line {wanted:?} in:\n{err}"
+        );
+    }
+    // An [actuator]'s limits are limits given: FT-ORDCL's peaks on this circle are 9.6 N and
+    // 3.2 N·m, so twice those.
+    let (o, _, written, _dir) = run_mpc(&format!(
+        "{text}\n[actuator]\ntau_u_min = -20.0\ntau_u_max = 20.0\ntau_r_max = 6.5\n"
+    ));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(written);
+}

@@ -137,6 +137,58 @@ fn a_closed_loop_keeps_every_limit() {
     );
 }
 
+/// Case 1 for its 300 s with the defaults (`scenarios/case1-mpc.toml`'s values): the course
+/// term asks for the reference's course over ground, which the vessel keeps sailing astern as
+/// FT-ORDCL does (SPEC §11: the task's own equilibrium), so its predicted cost is far below
+/// the course term's maximum. (With a heading term `q_ψ (1 − cos(ψ − ψ_d))`, stationary at
+/// `π`, it also sailed astern, its cost ≈ 600 = N · 2 q_ψ, the maximum of that term.)
+#[test]
+fn case1_keeps_the_reference_course_far_below_the_course_terms_maximum() {
+    let params = MpcParams::default();
+    let vessel = Vessel::supply();
+    let plant = Plant::new(
+        vessel,
+        SinusoidalEnvironment::paper(PaperCase::Case1, vessel.spec()),
+    );
+    let mut mpc = Mpc::from_params(params, STEP).unwrap();
+    let mut state = PAPER_INITIAL_STATE;
+    let mut diag = vec![0.0; mpc.channels().len()];
+    let (mut sum_u, mut worst_course, mut worst_cost, mut n) = (0.0, 0.0_f64, 0.0_f64, 0);
+    for k in 0..=30_000 {
+        let t = k as f64 * STEP;
+        let out = mpc.step(&control_input(t, state), &mut diag).unwrap();
+        // The last 100 s: the metrics' steady window.
+        if t >= 200.0 {
+            let r = Circle::PAPER.sample(t);
+            let course = state.phi + state.v.atan2(state.u);
+            let wanted = r.y_d_dot.atan2(r.x_d_dot);
+            sum_u += state.u;
+            worst_course = worst_course.max((course - wanted).sin().abs());
+            worst_cost = worst_cost.max(diag[2]);
+            n += 1;
+        }
+        state = plant.rk4_step(t, &state, [out.tau_u, out.tau_r], STEP);
+    }
+    let mean_u = sum_u / n as f64;
+    // Astern at the reference's 200 m × 0.02 rad/s = 4 m/s, nearly all of it in surge.
+    assert!(mean_u < -3.5, "mean surge {mean_u} m/s over the last 100 s");
+    // The course over ground within 0.01 rad of the geometry's: the vessel sails z0 = 10 m
+    // off the desired point along its centre line, so on a circle of R = 200 m its course
+    // differs from the point's by atan(z0 / R) = 0.050 rad.
+    let offset = (10.0_f64 / 200.0).atan().sin();
+    assert!(
+        worst_course < offset + 0.01,
+        "course error: sin = {worst_course}"
+    );
+    // The old heading term's maximum, N · 2 q_ψ = 600, and the course term's at the
+    // reference's speed, N · ½ q_ψ π² ≈ 1480: the steady cost is below 1 % of either.
+    let old_ceiling = 2.0 * params.horizon as f64 * params.q_psi;
+    assert!(
+        worst_cost < 0.01 * old_ceiling,
+        "steady cost {worst_cost} against the heading term's maximum {old_ceiling}"
+    );
+}
+
 /// What one solve allocates once the solver is built (the first solve builds it): measured,
 /// and stated in docs/mpc.md; a held step allocates nothing.
 #[test]

@@ -27,6 +27,48 @@ impl Scenario {
         }
     }
 
+    /// The MPC's input limits default to the supply vessel's (±3e5 N, 5e6 N·m): on a nominal
+    /// model whose inertia is not within a factor of 2 of the supply vessel's they must be
+    /// given (by the file or an `[actuator]`), one line per limit missing. (On CyberShip II,
+    /// 4650 times lighter, the supply vessel's limits ended the run at 0.4 s in a non-finite
+    /// cost; limits scaled by the inertia ran without tracking: the tuning is the vessel's.)
+    fn mpc_limit_problems(&self, out: &mut Vec<Problem>) {
+        let Some(p) = self
+            .controller
+            .params_as::<coxswain::control::mpc::MpcParams>()
+        else {
+            return;
+        };
+        let supply = coxswain::vessel::VesselParams::SUPPLY_VESSEL;
+        let near = |v: f64, reference: f64| (0.5..=2.0).contains(&(v / reference));
+        if near(p.model.m11, supply.m11) && near(p.model.m33, supply.m33) {
+            return;
+        }
+        let world = self.world_defaults();
+        for (key, value) in [
+            ("tau_u_min", p.tau_u_min),
+            ("tau_u_max", p.tau_u_max),
+            ("tau_r_max", p.tau_r_max),
+        ] {
+            let from_actuator = world.iter().any(|(k, v)| *k == key && v.is_finite());
+            if !self.controller.is_explicit(key) && !from_actuator {
+                out.push(Problem {
+                    key: format!("controller.{key}"),
+                    value: number(value),
+                    rule: format!(
+                        "is the supply vessel's default (m11 = 120e3 kg, m33 = 636e5 kg·m²) and \
+                         the MPC's nominal model has m11 = {} kg, m33 = {} kg·m²: set \
+                         controller.tau_u_min, tau_u_max and tau_r_max (or an [actuator]'s \
+                         limits), and the weights r_u, r_r, s_u, s_r, for this vessel \
+                         (docs/mpc.md)",
+                        number(p.model.m11),
+                        number(p.model.m33)
+                    ),
+                });
+            }
+        }
+    }
+
     /// Every range and cross-field rule this scenario breaks.
     // `!(a > b)` is deliberate here: a NaN must break these rules, as it breaks `a > b`.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -108,6 +150,7 @@ impl Scenario {
         }
         push_all(&mut out, "controller", task);
         let step = if step_ok { self.step } else { 0.0 };
+        self.mpc_limit_problems(&mut out);
         let controller_problems = self.controller.params().violations(step);
         let controller_ok = controller_problems.is_empty();
         // The nominal m11, m33 default to the vessel's: a broken value there is reported once,

@@ -3,7 +3,7 @@
 //! Every period `T_s` (a whole number of controller steps `h`) the controller solves
 //!
 //! ```text
-//! minimise    Σ_{i=1..N} ‖p_i − p_d,i‖²_Q + q_ψ (1 − cos(ψ_i − ψ_d,i)) + ‖τ_i‖²_R + ‖Δτ_i‖²_S
+//! minimise    Σ_{i=1..N} ‖p_i − p_d,i‖²_Q + ½ q_ψ ρ_i² + ‖τ_i‖²_R + ‖Δτ_i‖²_S
 //! subject to  the discretised model, τ_min ≤ τ_i ≤ τ_max, |Δτ_i| ≤ ρ T_s
 //! ```
 //!
@@ -16,7 +16,13 @@
 //!   (`z0 = z_s − z_e` from the task's errors in the input); `ψ_d` is the reference's course
 //!   `atan2(ẏ_d, ẋ_d)`. The controller receives only the current reference sample; the
 //!   future `p_d,i`, `ψ_d,i` come from it at constant speed and turn rate
-//!   ([`model::ReferencePrediction`]: exact on the circle and the line).
+//!   ([`model::ReferencePrediction`]: exact on the circle and the line). The heading target is
+//!   weighed on the vessel's course over ground `χ = ψ + atan2(v, u)`, wrapped into
+//!   `[−π, π)`: `½ q_ψ ρ²`, `ρ = (V / V_d) wrap(χ − ψ_d)` (CONTROL §3's `q_ψ (1 − cos e)` to
+//!   fourth order at the reference's speed; unlike `1 − cos e`, not stationary at `π`). The
+//!   task holds ahead or astern (SPEC §11); in Case 1 the MPC sails astern, as FT-ORDCL does.
+//! - **The period** is at most the nominal model's shortest time constant
+//!   ([`MpcParams::longest_period`]).
 //! - **Model** ([`model`]): the diagonal `M`, `D` of (1d)–(1f) (keys `m11 … d33`, the
 //!   plant's by default in a scenario) with a constant input disturbance `d̂` estimated from
 //!   the last period's prediction error (offset-free MPC, `disturbance_gain`), one RK4 step per

@@ -189,6 +189,11 @@ impl ReferencePrediction {
         }
     }
 
+    /// The reference's speed `V = |ṗ_d|` (m/s).
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
     /// Whether the reference moves (a heading target exists).
     pub fn has_course(&self) -> bool {
         self.speed > REST_SPEED

@@ -22,7 +22,7 @@ pub struct MpcParams {
     pub control_horizon: i64,
     /// Position weight `Q = q_p I₂` (1/m²).
     pub q_p: f64,
-    /// Heading weight `q_ψ` of `q_ψ (1 − cos(ψ − ψ_d))` (1).
+    /// Course weight `q_ψ` of `½ q_ψ ρ²`, `ρ = (V / V_d) wrap(χ − ψ_d)` (1).
     pub q_psi: f64,
     /// Surge input weight `R₁₁` (1/N²).
     pub r_u: f64,
@@ -55,8 +55,8 @@ pub struct MpcParams {
 
 impl Default for MpcParams {
     /// The defaults of `docs/mpc.md`: `T_s = 0.1 s`, `N = 30`, `N_c = 10`, the supply vessel's
-    /// model, limits
-    /// about FT-ORDCL's unsaturated peaks in Case 1.
+    /// model, limits about FT-ORDCL's unsaturated peaks in Case 1 (a scenario on another
+    /// vessel must set the limits and weights: docs/mpc.md).
     fn default() -> Self {
         Self {
             period: 0.1,
@@ -110,7 +110,7 @@ const PARAMS: &[Param<MpcParams>] = &[
         period,
         "s",
         Rule::Positive,
-        "The MPC period T_s (CONTROL §3): the controller re-solves every T_s and holds its input in between; a whole number of steps."
+        "The MPC period T_s (CONTROL §3): the controller re-solves every T_s and holds its input in between; a whole number of steps, and at most the nominal model's shortest time constant min m_ii / d_ii (1.21 s for the supply vessel: the prediction takes one RK4 step per period)."
     ),
     Param {
         key: "horizon",
@@ -148,7 +148,7 @@ const PARAMS: &[Param<MpcParams>] = &[
         q_psi,
         "1",
         Rule::NonNegative,
-        "Heading weight q_ψ of q_ψ (1 − cos(ψ_i − ψ_d,i)), ψ_d the direction of the reference's velocity."
+        "Course weight q_ψ of ½ q_ψ ρ_i², ρ = (V / V_d) wrap(χ_i − ψ_d,i): the vessel's course over ground χ = ψ + atan2(v, u) against the reference's ψ_d, the error wrapped into [−π, π), at the reference's speed V_d CONTROL §3's heading term q_ψ (1 − cos e) to fourth order."
     ),
     number!(
         r_u,
@@ -329,7 +329,38 @@ impl MpcParams {
                 ),
             ));
         }
+        if let Some(limit) = self.longest_period()
+            && self.period.is_finite()
+            && self.period > limit
+            && !has(&out, "period")
+        {
+            out.push(Violation::new(
+                "period",
+                self.period,
+                format!(
+                    "must be at most {limit:.3} s, the nominal model's shortest time constant \
+                     min m_ii / d_ii (the prediction takes one RK4 step per period: a longer \
+                     step leaves RK4's accurate range, and past 2.8 time constants its stable one)"
+                ),
+            ));
+        }
         out
+    }
+
+    /// The longest period the prediction model allows: its shortest time constant
+    /// `min m_ii / d_ii` over the axes with damping (`None` when no axis has any, or the model
+    /// breaks its own rules). One RK4 step of `T_s` on `ν̇ = −(d/m) ν` is stable up to
+    /// `T_s d / m ≈ 2.785` and accurate well below; the supply vessel's sway, 1.21 s, is its
+    /// bound.
+    pub fn longest_period(&self) -> Option<f64> {
+        let m = &self.model;
+        [(m.m11, m.d11), (m.m22, m.d22), (m.m33, m.d33)]
+            .into_iter()
+            .filter(|&(mass, damping)| {
+                mass.is_finite() && mass > 0.0 && damping.is_finite() && damping > 0.0
+            })
+            .map(|(mass, damping)| mass / damping)
+            .reduce(f64::min)
     }
 
     /// Checks the parameters for controller period `step`: the only way to make a

@@ -18,8 +18,16 @@
 //!   behind the vessel on its centre line, the task's target, SPEC §4): linearised,
 //!   `c_i ≈ c̄_i + J_i S_i δτ` with `J_i = [[1, 0, z0 sin ψ̄], [0, 1, −z0 cos ψ̄]]`, exact in the
 //!   quadratic (Gauss–Newton);
-//! - heading, `q_ψ (1 − cos e_i)`, `e_i = ψ_i − ψ_d,i`: `1 − cos e = 2 sin²(e/2)` is a squared
-//!   residual, whose Gauss–Newton model is `sin ē δψ + ½ cos²(ē/2) δψ²` (convex for every ē);
+//! - course, `½ q_ψ ρ_i²` with `ρ = (V / V_d) wrap(χ − ψ_d)`: `χ = ψ + atan2(v, u)` the
+//!   vessel's course over ground, `V = |ν|` its speed, `ψ_d`, `V_d` the reference's course and
+//!   speed, the error wrapped into `[−π, π)`. At the reference's speed it is
+//!   `½ q_ψ wrap(χ − ψ_d)²`, CONTROL §3's `q_ψ (1 − cos e)` to fourth order, with a slope that
+//!   grows to `q_ψ π` at a reversed course (`1 − cos e` is stationary at `π`: a linearisation
+//!   there does not see its own maximum). Weighed on the course, not the heading: the task's
+//!   `z_e = θ_e = 0` holds sailing ahead or astern (SPEC §11), and a heading error of `π`
+//!   astern would sit at the term's maximum for good, a 3-s prediction being too short to turn
+//!   about. The factor `V / V_d` keeps `ρ`'s gradient bounded at rest,
+//!   `∇_(u,v) ρ = (ē t_χ + n_χ) / V_d`. Gauss–Newton in the linearised `ρ`;
 //! - input and rate, `‖τ_i‖²_R + ‖τ_i − τ_{i−1}‖²_S` with `τ_{−1}` the input held now: exact
 //!   (the last move's `R` counted `N − N_c + 1` times; a held move has no rate term).
 //!
@@ -34,7 +42,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT::NonnegativeConeT,
 };
 
-use super::model::{NominalModel, ReferencePrediction, State};
+use super::model::{NominalModel, REST_SPEED, ReferencePrediction, State};
 
 /// The weights of the cost, in physical units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -376,12 +384,14 @@ impl Qp {
             let (sn, cs) = s[2].sin_cos();
             let (pd, psi_d) = reference.at((i + 1) as f64 * period);
             let residual = [s[0] - z0 * cs - pd[0], s[1] - z0 * sn - pd[1]];
+            let (rho, [d_psi, d_u, d_v]) = course_residual(s, psi_d, reference.speed());
             for col in 0..cols {
                 let sc = sigma[col % 2];
                 let (sx, sy, sp) = (self.sens[col], self.sens[nv + col], self.sens[2 * nv + col]);
+                let (su, sv) = (self.sens[3 * nv + col], self.sens[4 * nv + col]);
                 self.rows[col] = (sx + z0 * sn * sp) * sc;
                 self.rows[nv + col] = (sy - z0 * cs * sp) * sc;
-                self.rows[2 * nv + col] = sp * sc;
+                self.rows[2 * nv + col] = (d_psi * sp + d_u * su + d_v * sv) * sc;
             }
             // The rows' values at the guess: G z̄.
             let dot = |row: &[f64]| -> f64 {
@@ -398,13 +408,9 @@ impl Qp {
                 terms[k] = (2.0 * w.q_p, 2.0 * w.q_p * (r - g_zbar));
             }
             if heading && w.q_psi > 0.0 {
-                let e = s[2] - psi_d;
-                let curvature = (0.5 * e).cos().powi(2);
                 let g_zbar = dot(&self.rows[2 * nv..3 * nv]);
-                terms[2] = (
-                    w.q_psi * curvature,
-                    w.q_psi * (e.sin() - curvature * g_zbar),
-                );
+                // ½ q_ψ ‖ρ̄ + G (z − z̄)‖²: Hessian q_ψ GᵀG, gradient q_ψ Gᵀ(ρ̄ − G z̄).
+                terms[2] = (w.q_psi, w.q_psi * (rho - g_zbar));
             }
             for (k, &(h, g)) in terms.iter().enumerate() {
                 if h == 0.0 && g == 0.0 {
@@ -446,7 +452,7 @@ impl Qp {
 
     /// The cost of CONTROL §3 of the moves `inputs` (`2 N_c`, the last held to the horizon)
     /// from `x0` on the (nonlinear) model, with
-    /// `previous` held now: `Σ q_p ‖c_i‖² + q_ψ (1 − cos e_i) + ‖τ_i‖²_R + ‖Δτ_i‖²_S`.
+    /// `previous` held now: `Σ q_p ‖c_i‖² + ½ q_ψ ρ_i² + ‖τ_i‖²_R + ‖Δτ_i‖²_S`.
     #[allow(clippy::too_many_arguments)]
     pub fn cost(
         &self,
@@ -471,7 +477,7 @@ impl Qp {
             let (cx, cy) = (x[0] - z0 * cs - pd[0], x[1] - z0 * sn - pd[1]);
             total += w.q_p * (cx * cx + cy * cy);
             if reference.has_course() {
-                total += w.q_psi * (1.0 - (x[2] - psi_d).cos());
+                total += 0.5 * w.q_psi * course_residual(&x, psi_d, reference.speed()).0.powi(2);
             }
             for c in 0..2 {
                 let d = tau[c] - last[c];
@@ -483,11 +489,69 @@ impl Qp {
     }
 }
 
+/// The course residual `ρ = (V / V_d) wrap(χ − ψ_d)` of state `s` (course `χ = ψ + atan2(v, u)`,
+/// speed `V = |(u, v)|`) against course `psi_d` at speed `v_d > 0`, and its gradient
+/// `(∂ρ/∂ψ, ∂ρ/∂u, ∂ρ/∂v)`. At rest `ρ = 0` and the gradient is the limit of a start along the
+/// bow (`χ = ψ`).
+pub fn course_residual(s: &State, psi_d: f64, v_d: f64) -> (f64, [f64; 3]) {
+    let (u, v) = (s[3], s[4]);
+    let speed = u.hypot(v);
+    if speed <= REST_SPEED {
+        let e = wrap(s[2] - psi_d);
+        return (0.0, [0.0, e / v_d, 1.0 / v_d]);
+    }
+    let e = wrap(s[2] + v.atan2(u) - psi_d);
+    let k = speed * v_d;
+    (
+        speed / v_d * e,
+        [speed / v_d, (e * u - v) / k, (e * v + u) / k],
+    )
+}
+
+/// An angle wrapped into `[−π, π)`: the course error the cost weighs.
+pub fn wrap(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    (angle + PI).rem_euclid(TAU) - PI
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::reference::{Circle, Reference};
     use crate::vessel::VesselParams;
+
+    /// The course residual's gradient against central differences, ahead, astern (a course
+    /// error near π, where `1 − cos` would be flat) and sideways.
+    #[test]
+    fn the_course_residual_gradient_matches_central_differences() {
+        for s in [
+            [0.0, 0.0, 0.3, 3.5, -0.4, 0.0],
+            [0.0, 0.0, 3.0, -4.0, 0.2, 0.0],
+            [0.0, 0.0, -1.0, 0.1, 2.0, 0.0],
+        ] {
+            let (psi_d, v_d) = (0.2, 4.0);
+            let (rho, grad) = course_residual(&s, psi_d, v_d);
+            for (g, i) in grad.iter().zip([2, 3, 4]) {
+                let d = 1e-6;
+                let (mut plus, mut minus) = (s, s);
+                plus[i] += d;
+                minus[i] -= d;
+                let fd = (course_residual(&plus, psi_d, v_d).0
+                    - course_residual(&minus, psi_d, v_d).0)
+                    / (2.0 * d);
+                // O(d²) truncation and 1e-16 / 1e-6 rounding: 1e-8 of the unit-size entries.
+                assert!((fd - g).abs() < 1e-8, "state {s:?}, ∂ρ/∂x{i}: {g} vs {fd}");
+            }
+            // |ρ| = (V / V_d) |wrap(χ − ψ_d)|: astern (χ = 3.0 + atan2(0.2, −4) ≈ 6.09 ≡ −0.19)
+            // the course is 0.39 rad off at 4.005 m/s, |ρ| ≈ 0.39.
+            let course = s[2] + s[4].atan2(s[3]);
+            let speed = s[3].hypot(s[4]);
+            assert!((rho.abs() - speed / v_d * wrap(course - psi_d).abs()).abs() < 1e-15);
+        }
+        // A reversed course is not stationary: the slope in ψ is V / V_d there.
+        let (_, grad) = course_residual(&[0.0, 0.0, 0.2 + 3.1, 4.0, 0.0, 0.0], 0.2, 4.0);
+        assert!((grad[0] - 1.0).abs() < 1e-15);
+    }
 
     const LIMITS: Limits = Limits {
         min: [-3e5, -5e6],
