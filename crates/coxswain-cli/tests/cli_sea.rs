@@ -37,8 +37,8 @@ fn bad_sea_values_are_all_named_and_nothing_is_written() {
     let err = stderr(&o);
     for (key, rule) in [
         ("sea.state", "must be an integer from 0 to 9"),
-        ("waves.hs", "must be finite and >= 0"),
-        ("waves.tp", "must be finite and > 0"),
+        ("waves.hs", "must be from 0 to 20 ("),
+        ("waves.tp", "must be from 0.1 to 30 ("),
         ("waves.gamma", "must be in [1, 7]"),
         ("waves.components", "must be an integer from 1 to 4096"),
     ] {
@@ -47,6 +47,79 @@ fn bad_sea_values_are_all_named_and_nothing_is_written() {
             "no line for {key} ({rule}):\n{err}"
         );
     }
+}
+
+/// Finite but absurd values: each key refused by its physical range, named with the value and
+/// where the range comes from (exit 2, nothing written), before anything runs.
+#[test]
+fn absurd_finite_sea_values_are_named_by_their_ranges() {
+    for (table, key, value, rule) in [
+        (
+            "waves",
+            "hs",
+            "1e300",
+            "must be from 0 to 20 (the largest significant wave height recorded",
+        ),
+        ("waves", "hs", "20.5", "must be from 0 to 20 ("),
+        ("waves", "tp", "1e300", "must be from 0.1 to 30 ("),
+        ("waves", "tp", "0.05", "must be from 0.1 to 30 ("),
+        (
+            "wind",
+            "speed",
+            "1e300",
+            "must be from 0 to 100 (the strongest sustained wind measured",
+        ),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let (o, out) = run(
+            dir.path(),
+            &scenario(5.0, &format!("[{table}]\n{key} = {value}\n")),
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{table}.{key} = {value}: {err}");
+        assert!(!out.exists(), "--out must not be created on bad input");
+        assert!(
+            err.lines()
+                .any(|l| l.contains(&format!("`{table}.{key}` = {value}: {rule}"))),
+            "no line for {table}.{key} = {value} ({rule}):\n{err}"
+        );
+    }
+}
+
+/// A sea's size is bounded before it runs: 4096 frequencies in 64 directions (each within its
+/// own key's range) would hold 262,144 components of 11,680 B, 2.9 GiB; the refusal names
+/// both keys and says what the sea would take.
+#[test]
+fn a_sea_too_large_to_hold_is_refused_with_its_cost() {
+    let dir = tempfile::tempdir().unwrap();
+    let (o, out) = run(
+        dir.path(),
+        &scenario(
+            5.0,
+            "[waves]\nhs = 1.0\ncomponents = 4096\nspreading = 64\n",
+        ),
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(!out.exists(), "--out must not be created on bad input");
+    // 262,144 × 11,680 B = 2920 MiB; the limit 16,384 × 11,680 B = 183 MiB (rounded).
+    assert!(
+        err.lines().any(|l| l.contains("`waves.components` = 4096")
+            && l.contains("waves.spreading = 64 is 262144 wave components")
+            && l.contains("2920 MiB")
+            && l.contains("at most 16384 (183 MiB)")),
+        "{err}"
+    );
+    // At the limit it runs: 4096 × 4.
+    let dir = tempfile::tempdir().unwrap();
+    let (o, _) = run(
+        dir.path(),
+        &scenario(
+            0.05,
+            "[waves]\nhs = 1.0\ncomponents = 4096\nspreading = 4\n",
+        ),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]

@@ -154,6 +154,16 @@ pub enum Rule {
     NonNegative,
     /// > 0, `inf` allowed (a bound that may be switched off).
     PositiveOrInf,
+    /// Finite and from `min` to `max`, a physical range, with where it comes from.
+    Range {
+        /// The smallest allowed value.
+        min: f64,
+        /// The largest allowed value.
+        max: f64,
+        /// Where the range comes from (a clause: `the largest significant wave height
+        /// recorded, 19 m`).
+        source: &'static str,
+    },
     /// An integer from `min` to `max`.
     IntegerRange {
         /// The smallest allowed value.
@@ -172,6 +182,9 @@ impl Rule {
             Self::Positive => "must be finite and > 0".into(),
             Self::NonNegative => "must be finite and >= 0".into(),
             Self::PositiveOrInf => "must be > 0 (inf for no bound)".into(),
+            Self::Range { min, max, source } => {
+                format!("must be from {} to {} ({source})", show(*min), show(*max))
+            }
             Self::IntegerRange { min, max } => format!("must be an integer from {min} to {max}"),
         }
     }
@@ -186,6 +199,7 @@ impl Rule {
             Self::Positive => v.is_finite() && v > 0.0,
             Self::NonNegative => v.is_finite() && v >= 0.0,
             Self::PositiveOrInf => v > 0.0,
+            Self::Range { min, max, .. } => v.is_finite() && v >= *min && v <= *max,
             Self::IntegerRange { min, max } => v >= *min as f64 && v <= *max as f64,
         }
     }

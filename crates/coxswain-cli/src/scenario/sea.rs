@@ -9,6 +9,7 @@
 
 use coxswain::environment::presets::{BEAUFORT, SEA_STATES};
 use coxswain::environment::rao::HullDimensions;
+use coxswain::environment::waves::BYTES_PER_COMPONENT;
 use coxswain::environment::wind::{VESSEL_TYPES, WindGeometry};
 use coxswain::environment::{Sea, Waves, Wind, WindSpec};
 use coxswain::params::{Field, Param, Rule};
@@ -128,17 +129,42 @@ const SEED: Rule = Rule::IntegerRange {
     max: i64::MAX,
 };
 
+/// `wind.speed`'s range: calm to above the strongest sustained wind measured at sea.
+pub const WIND_SPEED: Rule = Rule::Range {
+    min: 0.0,
+    max: 100.0,
+    source: "the strongest sustained wind measured at sea is about 95 m/s, Hurricane Patricia in 2015; Beaufort 12 begins at 32.7 m/s",
+};
+
+/// `waves.hs`'s range: calm to above the largest significant wave height recorded.
+pub const WAVE_HS: Rule = Rule::Range {
+    min: 0.0,
+    max: 20.0,
+    source: "the largest significant wave height recorded is 19 m, a North Atlantic buoy in 2013; WMO sea state 9 begins at 14 m",
+};
+
+/// `waves.tp`'s range: from the shortest gravity wave to the longest swell.
+pub const WAVE_TP: Rule = Rule::Range {
+    min: 0.1,
+    max: 30.0,
+    source: "a 0.1-s wave is 1.6 cm long (g T² / 2π), the capillary limit of gravity waves; the longest swells recorded peak at 25-30 s",
+};
+
+/// The most wave components a sea may have, `components × spreading`: each takes
+/// [`BYTES_PER_COMPONENT`] of tables (about 180 MiB at the limit).
+pub const MAX_WAVE_COMPONENTS: i64 = 16_384;
+
 /// The `[wind]` keys (besides `gust`, a string).
 pub static WIND_KEYS: &[Key] = &[
-    opt_number!(wind: WindConfig, "speed", "m/s", Rule::NonNegative, Some(("wind_speed", How::Replace)), "Mean wind speed V_w at 10 m (WORLD §7); a [sea] beaufort preset sets it unless given.", speed),
+    opt_number!(wind: WindConfig, "speed", "m/s", WIND_SPEED, Some(("wind_speed", How::Replace)), "Mean wind speed V_w at 10 m (WORLD §7); a [sea] beaufort preset sets it unless given.", speed),
     opt_number!(wind: WindConfig, "direction", "rad", Rule::Finite, Some(("wind_direction", How::Replace)), "Direction β_w the wind blows to, from the x axis towards y (as the current's).", direction),
     opt_integer!(wind: WindConfig, "seed", SEED, "Seed of the gusts' realisation (ChaCha8, stream 1): the same seed gives the same run, bit for bit.", seed),
 ];
 
 /// The `[waves]` keys (besides `spectrum`, a string).
 pub static WAVE_KEYS: &[Key] = &[
-    opt_number!(waves: WaveConfig, "hs", "m", Rule::NonNegative, Some(("wave_hs", How::Replace)), "Significant wave height H_s (WORLD §8); a [sea] state preset sets it unless given.", hs),
-    opt_number!(waves: WaveConfig, "tp", "s", Rule::Positive, Some(("wave_tp", How::Replace)), "Peak period T_p; a [sea] state preset sets it unless given.", tp),
+    opt_number!(waves: WaveConfig, "hs", "m", WAVE_HS, Some(("wave_hs", How::Replace)), "Significant wave height H_s (WORLD §8); a [sea] state preset sets it unless given.", hs),
+    opt_number!(waves: WaveConfig, "tp", "s", WAVE_TP, Some(("wave_tp", How::Replace)), "Peak period T_p; a [sea] state preset sets it unless given.", tp),
     opt_number!(waves: WaveConfig, "gamma", "", Rule::Finite, None, "JONSWAP's peak enhancement γ, in [1, 7] (WORLD §8).", gamma),
     Key {
         param: Param {
@@ -350,6 +376,25 @@ impl Scenario {
                 "waves.gamma",
                 number(w.gamma),
                 "must be in [1, 7] (WORLD §8)",
+            );
+        }
+        if let Some(w) = &self.waves
+            && (1..=4096).contains(&w.components)
+            && (1..=64).contains(&w.spreading)
+            && w.components * w.spreading > MAX_WAVE_COMPONENTS
+        {
+            let n = w.components * w.spreading;
+            let mib = |n: i64| (n as f64 * BYTES_PER_COMPONENT as f64 / (1 << 20) as f64).round();
+            problem(
+                out,
+                "waves.components",
+                w.components.to_string(),
+                &format!(
+                    "times waves.spreading = {} is {n} wave components, which would take {} MiB ({BYTES_PER_COMPONENT} B each); components × spreading must be at most {MAX_WAVE_COMPONENTS} ({} MiB)",
+                    w.spreading,
+                    mib(n),
+                    mib(MAX_WAVE_COMPONENTS)
+                ),
             );
         }
         if let Some(g) = &self.vessel_sea.wind {

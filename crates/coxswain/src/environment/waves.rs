@@ -237,6 +237,14 @@ struct Chain {
     velocity: (f64, f64),
 }
 
+/// What one wave component costs in memory (bytes): the component, its wave numbers,
+/// rotation, phasor and loads (10 numbers), and its load table over the [`HEADING_BINS`]
+/// relative headings with the table's slopes (`2 × 10 × HEADING_BINS` numbers). A sea of
+/// `N M` components takes about `N M` times this (`Waves::heap_bytes`, within the padding
+/// to an even count).
+pub const BYTES_PER_COMPONENT: usize =
+    std::mem::size_of::<WaveComponent>() + 8 * (2 + 2 + 2 + 10 + 2 * 10 * HEADING_BINS);
+
 /// The waves as a [`ForceTerm`].
 #[derive(Debug, Clone)]
 pub struct Waves {
@@ -275,6 +283,21 @@ pub struct Waves {
 }
 
 impl Waves {
+    /// The bytes its components and tables hold on the heap ([`BYTES_PER_COMPONENT`] each).
+    pub fn heap_bytes(&self) -> usize {
+        let numbers = self.kx.len()
+            + self.ky.len()
+            + self.rot.iter().map(Vec::len).sum::<usize>()
+            + self.table.len()
+            + self.slopes.len()
+            + self.loads.iter().map(Vec::len).sum::<usize>()
+            + self.re.len()
+            + self.im.len();
+        self.components.len() * std::mem::size_of::<WaveComponent>()
+            + 8 * numbers
+            + self.groups.len() * std::mem::size_of::<(f64, usize, usize)>()
+    }
+
     /// The waves of `spec` with the force RAOs and drift of `hull`: a hull's main dimensions
     /// (the box approximations) or a vessel's own table.
     pub fn new(spec: &WaveSpec, hull: &dyn RaoSource) -> Self {
@@ -701,5 +724,32 @@ impl ForceTerm for Waves {
 
     fn clone_box(&self) -> Box<dyn ForceTerm> {
         Box::new(self.clone())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::environment::rao::HullDimensions;
+
+    /// The stated cost per component is what a sea holds: 64 components (an even count, no
+    /// padding) in 4 directions take 256 × [`BYTES_PER_COMPONENT`] plus the 4 directions'
+    /// entries.
+    #[test]
+    fn a_sea_holds_its_stated_bytes_per_component() {
+        let spec = WaveSpec {
+            hs: 2.0,
+            components: 64,
+            spreading: 4,
+            ..WaveSpec::default()
+        };
+        let hull = HullDimensions {
+            length: 76.2,
+            beam: 18.8,
+            draft: 6.0,
+        };
+        let waves = Waves::new(&spec, &hull);
+        let groups = 4 * std::mem::size_of::<(f64, usize, usize)>();
+        assert_eq!(waves.heap_bytes(), 256 * BYTES_PER_COMPONENT + groups);
     }
 }
