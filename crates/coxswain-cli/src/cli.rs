@@ -15,14 +15,28 @@ pub use crate::rundir::{claim_out_dir, create_out_dir, run_to_dir, run_to_dir_wi
 use crate::scenario::controllers;
 use crate::{signals, warn_line};
 
-/// Simulate, compare and reproduce trajectory-tracking controllers for underactuated marine
-/// surface vessels (FT-ORDCL, FT-NN, PID and your own).
+/// The command line: `--help` opens with [`tagline`].
 #[derive(Debug, Parser)]
-#[command(name = "coxswain", version)]
+#[command(name = "coxswain", version, about = tagline(), long_about = None)]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// What `coxswain --help` says first: the tool and its registered tracking controllers (the
+/// open-loop schedule, which tracks nothing, aside), from the scheme registry.
+pub fn tagline() -> String {
+    let labels: Vec<&str> = controllers::CONTROLLERS
+        .iter()
+        .filter(|k| k.scheme != "open-loop")
+        .map(|k| k.label)
+        .collect();
+    format!(
+        "Simulate, compare and reproduce trajectory-tracking controllers for underactuated \
+         marine surface vessels ({} and your own).",
+        labels.join(", ")
+    )
 }
 
 /// The registered schemes, for `--controller`.

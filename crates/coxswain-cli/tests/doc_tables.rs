@@ -625,3 +625,65 @@ fn the_manual_controller_table_is_what_the_runs_print() {
         check_row(row, 2, &columns, &metrics, "docs/manual.md");
     }
 }
+
+/// The manual's command synopsis (the `text` block after "## Command line") is the command
+/// line: a line `coxswain NAME …` for every subcommand, naming each of its long flags, and
+/// the `run` line's `--controller` list is the scheme registry; `--help` opens with the
+/// tagline that names every registered tracking controller.
+#[test]
+fn the_manual_synopsis_and_the_tagline_are_the_command_line() {
+    use clap::CommandFactory;
+    let manual = std::fs::read_to_string(repo().join("docs/manual.md")).unwrap();
+    let section = manual.split("\n## Command line\n").nth(1).unwrap();
+    let block = section
+        .split("```text\n")
+        .nth(1)
+        .and_then(|b| b.split("\n```").next())
+        .expect("the synopsis block");
+    let cli = coxswain_cli::cli::Cli::command();
+    let mut missing = Vec::new();
+    for sub in cli.get_subcommands() {
+        let name = sub.get_name();
+        let lines: Vec<&str> = block
+            .lines()
+            .filter(|l| l.starts_with(&format!("coxswain {name} ")))
+            .collect();
+        if lines.is_empty() {
+            missing.push(format!("no line for `coxswain {name}`"));
+            continue;
+        }
+        for arg in sub.get_arguments() {
+            let Some(long) = arg.get_long().filter(|_| !arg.is_hide_set()) else {
+                continue;
+            };
+            if !lines.iter().any(|l| l.contains(&format!("--{long}"))) {
+                missing.push(format!("`coxswain {name}` lacks --{long}"));
+            }
+        }
+    }
+    let schemes: Vec<&str> = coxswain_cli::scenario::controllers::CONTROLLERS
+        .iter()
+        .map(|k| k.scheme)
+        .collect();
+    let listed = format!("[--controller {}]", schemes.join("|"));
+    if !block.contains(&listed) {
+        missing.push(format!("the run line does not list {listed}"));
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/manual.md's synopsis: {missing:#?}"
+    );
+    // `--help`'s first line is the tagline, with every tracking controller's label.
+    let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    let first = help.lines().next().unwrap_or("");
+    assert_eq!(first, coxswain_cli::cli::tagline());
+    for kind in coxswain_cli::scenario::controllers::CONTROLLERS {
+        if kind.scheme != "open-loop" {
+            assert!(first.contains(kind.label), "{first:?} lacks {}", kind.label);
+        }
+    }
+}
