@@ -427,6 +427,9 @@ fn run_one(
     if let Some(a) = &p.scenario.actuator {
         trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
     }
+    if let Some(w) = &p.scenario.waves {
+        trace.set_wave_spec(w.spec());
+    }
     if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
         trace.set_failed_at(t);
     }

@@ -2,6 +2,7 @@
 
 use std::ops::ControlFlow;
 
+use coxswain::environment::WaveSpec;
 use coxswain::log::LogSchema;
 use coxswain::sim::{StepObserver, StepRecord};
 
@@ -18,6 +19,8 @@ pub struct Trace {
     input_limits: Option<[(f64, f64); 2]>,
     /// The time of the last good step of a run that failed.
     failed_at: Option<f64>,
+    /// The sea the run's waves realise, when it had waves.
+    wave_spec: Option<WaveSpec>,
 }
 
 impl Trace {
@@ -35,6 +38,7 @@ impl Trace {
             names,
             input_limits: None,
             failed_at: None,
+            wave_spec: None,
         }
     }
 
@@ -58,6 +62,17 @@ impl Trace {
     /// The time of a failed run's last good step.
     pub fn failed_at(&self) -> Option<f64> {
         self.failed_at
+    }
+
+    /// Records the waves the run met (WORLD §8), whose target spectrum the sea figure draws
+    /// beside the realised elevation's.
+    pub fn set_wave_spec(&mut self, spec: WaveSpec) {
+        self.wave_spec = Some(spec);
+    }
+
+    /// The waves' spec, if recorded.
+    pub fn wave_spec(&self) -> Option<&WaveSpec> {
+        self.wave_spec.as_ref()
     }
 
     /// An empty trace with the columns of `schema`.

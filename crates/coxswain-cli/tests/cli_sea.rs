@@ -260,8 +260,50 @@ fn the_sea_figure_is_drawn_at_sea_and_only_there() {
     let figure = &report[start..start + report[start..].find("</figure>").unwrap()];
     assert!(
         figure.contains("figures/sea.svg")
-            && figure.contains("wave elevation ζ and the wind and wave loads X, Y, N"),
+            && figure.contains(
+                "wave elevation ζ, the wind and wave loads X, Y, N, the spectrum of ζ and the sway v"
+            ),
         "{figure}"
+    );
+    // The caption relates 4·std(ζ) to the target: the target H_s (sea state 4: 1.875 m), and
+    // the record's standard error in a Gaussian sea of that spectrum, 4√m₀ √(τ_c / (2T)) for
+    // this 30-s record (to the rounding of the numbers shown); then each run's realised
+    // spectrum, whose area is its record's variance below the panel's upper end: at most all
+    // of it (Parseval), and within 1 % of it (the vessel's speed moves the rest of the
+    // elevation's variance to encounter frequencies above 4 ω_p).
+    let number_after = |before: &str, after: &str| -> f64 {
+        figure
+            .split(before)
+            .nth(1)
+            .and_then(|s| s.split(after).next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("the caption states {before:?}: {figure}"))
+    };
+    assert!(figure.contains("The target H_s = 1.875 m"), "{figure}");
+    assert_eq!(number_after("A record T = ", " s long"), 30.0);
+    let se = number_after("standard error of ", " m (");
+    let band_hs = number_after("4√m₀ = ", " m in the band");
+    let tau_c = number_after("m₀² = ", " s (T/τ_c");
+    let expected = band_hs * (tau_c / 60.0).sqrt();
+    assert!(
+        (se / expected - 1.0).abs() < 2e-3,
+        "{se} against {expected}"
+    );
+    let held = figure
+        .split("variance below ω = ")
+        .nth(1)
+        .and_then(|s| s.split(" of each record").next())
+        .expect("the caption states the realised curves' areas");
+    let shares: Vec<f64> = held
+        .replace(" and ", ",")
+        .split([',', ':'])
+        .filter_map(|s| s.trim().strip_suffix(" %"))
+        .filter_map(|s| s.rsplit(' ').next()?.parse().ok())
+        .collect();
+    assert_eq!(shares.len(), 2, "{held}");
+    assert!(
+        shares.iter().all(|s| (99.0..=100.0).contains(s)),
+        "{held} {figure}"
     );
     // Both runs logged the sea: neither is named as left out.
     assert!(!figure.contains("Not shown"), "{figure}");

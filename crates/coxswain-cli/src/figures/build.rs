@@ -50,13 +50,13 @@ pub(crate) fn build(
         Kind::Velocities => velocities(&s),
         Kind::Nis => nis(&s)?,
         Kind::Sea => {
-            let (caption, panels) = sea_panels(runs, (s.full, s.zoom), (s.left, s.right))?;
+            let (caption, panels, extras) = sea_panels(runs, (s.full, s.zoom), (s.left, s.right))?;
             Body {
                 caption,
-                rows: 4,
+                rows: 5,
                 col_fracs: s.two_cols.clone(),
                 panels,
-                extras: Vec::new(),
+                extras,
             }
         }
     };

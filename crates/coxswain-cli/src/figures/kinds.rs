@@ -119,7 +119,7 @@ impl Kind {
             Kind::Paths => (1, 0.72),
             Kind::Velocities => (3, 0.21),
             Kind::Nis => (1, 0.3),
-            Kind::Sea => (4, 0.18),
+            Kind::Sea => (5, 0.18),
             Kind::Declared(i) => (declared(i).panels.len(), 0.26),
             _ => (2, 0.26),
         }
@@ -133,6 +133,7 @@ impl Kind {
             Kind::Paths => labels.extend(["desired path", "vessel outline", "desired point"]),
             Kind::Du => labels.push("true D_u"),
             Kind::Dr => labels.push("true D_r"),
+            Kind::Sea => labels.push("target spectrum"),
             _ => {}
         }
         labels
@@ -180,7 +181,9 @@ impl Kind {
             Kind::Inputs => "control inputs τ_u and τ_r",
             Kind::Velocities => "body-frame velocities u, v and r",
             Kind::Nis => "navigation filter consistency: NIS and its 95 % χ² bounds",
-            Kind::Sea => "wave elevation ζ and the wind and wave loads X, Y, N",
+            Kind::Sea => {
+                "wave elevation ζ, the wind and wave loads X, Y, N, the spectrum of ζ and the sway v"
+            }
         }
     }
 }

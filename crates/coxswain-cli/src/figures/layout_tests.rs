@@ -240,8 +240,9 @@ fn sea_figure_lays_out_at_every_paper_width() {
     // The figure is there to be checked: built for runs at sea, at every width.
     for width in widths() {
         let fig = build(Kind::Sea, &Runs::new(&runs), &naming, width).expect("the sea figure");
-        assert_eq!(fig.panels.len(), 8);
+        assert_eq!(fig.panels.len(), 10);
         assert!(fig.panels.iter().all(|p| p.has_runs()));
+        assert!(fig.legend.iter().any(|e| e.label == "target spectrum"));
     }
     check_all(&runs, &naming, "at sea");
     check_all(
@@ -252,6 +253,60 @@ fn sea_figure_lays_out_at_every_paper_width() {
     // Not for runs without the sea's columns.
     let calm_only = Runs::new(&runs[3..]);
     assert!(build(Kind::Sea, &calm_only, &naming, None).is_none());
+}
+
+/// The sea figure's spectrum panel (i): the target under the runs, and each run's realised
+/// curve, whose area is its record's variance of ζ within 1 %: the synthetic elevation's two
+/// lines (0.7 and 1.1 rad/s, 33 and 53 bins of 2π/300 s) leak about 1/(π² d) of their power
+/// past a bin d away, so some 0.3 % below the first bin and 0.1 % past the panel's upper end
+/// 4 ω_p = 2.79 rad/s; bands of 3 bins leave at most two bins out at the top. The sway panel
+/// (j) draws v. The caption states the target H_s and a 300-s record's standard error.
+#[test]
+fn the_sea_figure_s_spectrum_holds_the_record_s_variance() {
+    use super::draw::{REFERENCE, RUN};
+    let ordcl = at_sea(&synthetic_trace("ft-ordcl", 1e-3, 3001));
+    let nn = at_sea(&synthetic_trace("ft-nn", 1e-1, 3001));
+    let runs = [
+        FigureRun {
+            label: "ft-ordcl",
+            trace: &ordcl,
+        },
+        FigureRun {
+            label: "ft-nn",
+            trace: &nn,
+        },
+    ];
+    let naming = Naming::Plain { subject: None };
+    let fig = build(Kind::Sea, &Runs::new(&runs), &naming, None).unwrap();
+    let spectrum = &fig.panels[8];
+    assert!(spectrum.caption.starts_with("(i) spectrum of ζ"));
+    assert_eq!(spectrum.x.label, "ω [rad/s]");
+    assert_eq!(spectrum.series[0].class, REFERENCE);
+    let zeta = ordcl.col("wave_zeta");
+    let mean = zeta.iter().sum::<f64>() / zeta.len() as f64;
+    let variance = zeta.iter().map(|z| (z - mean).powi(2)).sum::<f64>() / zeta.len() as f64;
+    let realised: Vec<_> = spectrum.series.iter().filter(|s| s.class == RUN).collect();
+    assert_eq!(realised.len(), 2);
+    for s in realised {
+        let steps = &s.segments[0];
+        let area: f64 = steps.chunks(2).map(|p| (p[1].0 - p[0].0) * p[0].1).sum();
+        assert!(
+            (area / variance - 1.0).abs() < 0.01,
+            "{area} against {variance}"
+        );
+    }
+    assert_eq!(fig.panels[9].caption, "(j) sway velocity v, whole run");
+    assert!(
+        fig.caption.contains("The target H_s = 1.875 m"),
+        "{}",
+        fig.caption
+    );
+    assert!(
+        fig.caption
+            .contains("A record T = 300 s long estimates H_s with a standard error of"),
+        "{}",
+        fig.caption
+    );
 }
 
 #[test]

@@ -12,7 +12,7 @@
 //! `scene` (the SVG writer), `axes` (ranges, ticks, labels), `data` (the runs and their
 //! samples), `draw` (the layout of a figure into a scene), `kinds` (the kinds of figure, their
 //! sizes and naming), `panels` (the panels the figures are made of), `setting` (what a kind's
-//! figure is drawn against), `bodies`, `nis` and `sea` (each kind's caption and panels), `build` (a figure: its kind's body and what every figure
+//! figure is drawn against), `bodies`, `nis` and `sea` (each kind's caption and panels; `sea_spectrum` the sea figure's spectral numbers), `build` (a figure: its kind's body and what every figure
 //! shares), `render` (SVG → PNG and PDF), and this one, which draws a set of runs' figures in parallel. `size` (the
 //! printed width, `--figure-width`) stands apart, used by `kinds` and by the sweep's plots.
 
@@ -32,6 +32,7 @@ mod place;
 pub(crate) mod render;
 pub(crate) mod scene;
 mod sea;
+mod sea_spectrum;
 mod setting;
 pub mod size;
 

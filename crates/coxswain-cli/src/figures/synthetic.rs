@@ -103,7 +103,8 @@ pub(crate) fn without_estimates(trace: Trace) -> Trace {
 /// `trace` at sea: its columns and the sea's seven (WORLD §7, §8) of the supply vessel's order
 /// of size in a moderate sea (docs/world.md: H_s ≈ 1.9 m, T_p ≈ 9 s): an elevation of two
 /// swells (0.7 and 1.1 rad/s), wave loads oscillating with them about a small drift, and wind
-/// loads varying slowly with the relative wind angle, plus a gust.
+/// loads varying slowly with the relative wind angle, plus a gust; its recorded target sea the
+/// JONSWAP spectrum of H_s = 1.875 m, T_p = 9 s.
 pub(crate) fn at_sea(trace: &Trace) -> Trace {
     let mut names: Vec<&'static str> = trace.names().to_vec();
     names.extend(super::sea::SEA_COLUMNS);
@@ -124,5 +125,11 @@ pub(crate) fn at_sea(trace: &Trace) -> Trace {
         ];
         out.push_row(trace.names().iter().map(|n| trace.col(n)[k]).chain(sea));
     }
+    // The sea state the figure draws as the target (docs/world.md's code 4 at T_p = 9 s).
+    out.set_wave_spec(coxswain::environment::WaveSpec {
+        hs: 1.875,
+        tp: 9.0,
+        ..Default::default()
+    });
     out
 }
