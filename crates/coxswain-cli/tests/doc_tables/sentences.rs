@@ -120,9 +120,9 @@ pub fn realistic(s10: &Value, s11: &Value, drift: &mut Drift) {
         drift,
         doc,
         "knows the limits by construction and fails {} and {} runs on the raw, noisy \
-         measurement (54 and 57 with every input free: the blocked plan follows the noise \
-         less), {} and {} on the filter's estimate (`mpc-ekf`), where it tracks best of all: \
-         median IAE of z_e {} and {} m·s",
+         measurement (46 and 57 with every input free: the blocked plan follows the noise \
+         less), {} and {} on the filter's estimate (`mpc-ekf`), where it tracks as the PID on \
+         the filter does: median IAE of z_e {} and {} m·s",
         &mpc,
     );
 }
