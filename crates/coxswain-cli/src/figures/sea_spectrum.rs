@@ -295,4 +295,42 @@ mod tests {
             r.standard_error
         );
     }
+
+    /// The simulator's sea is a sum of 64 components of fixed amplitudes (random phases and
+    /// frequencies, `realise`), not a Gaussian sea: at a fixed point its 300-s records scatter
+    /// less than the formula says (docs/world.md: about 0.11 m against 0.199 m over 400 seeds).
+    /// Checked: below three quarters of it, and centred on the realisations' own H_s within
+    /// a standard error of the mean (0.11 / √400 ≈ 0.006 m, three of them 0.02 m).
+    #[test]
+    fn the_simulated_sea_scatters_less_than_a_gaussian_one() {
+        let r = record(&sea4(1), 300.0);
+        let (n, dt) = (3001, 0.1);
+        let (mut records, mut own) = (Vec::new(), Vec::new());
+        for seed in 0..400 {
+            let spec = sea4(seed);
+            let components = realise(&spec);
+            let z: Vec<f64> = (0..n)
+                .map(|i| {
+                    let t = dt * i as f64;
+                    components
+                        .iter()
+                        .map(|c| c.amplitude * (c.omega * t + c.phase).cos())
+                        .sum()
+                })
+                .collect();
+            let mean = z.iter().sum::<f64>() / n as f64;
+            let var = z.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n as f64;
+            records.push(4.0 * var.sqrt());
+            own.push(record(&spec, 300.0).realised_hs);
+        }
+        let mean = records.iter().sum::<f64>() / 400.0;
+        let spread = (records.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / 399.0).sqrt();
+        let own_mean = own.iter().sum::<f64>() / 400.0;
+        assert!(
+            spread < 0.75 * r.standard_error,
+            "{spread} against {}",
+            r.standard_error
+        );
+        assert!((mean - own_mean).abs() < 0.02, "{mean} against {own_mean}");
+    }
 }
