@@ -234,22 +234,30 @@ fn spectrum_panel(runs: &Runs<'_>, target: Option<&WaveSpec>, full: (f64, f64)) 
             spec.components * spec.spreading,
             std::f64::consts::TAU / spec.tp,
         ));
-    } else {
-        text.push_str(" Bottom left (i): the elevation's spectrum");
+        if bins.is_some() {
+            text.push_str(" and each run's realised one:");
+        }
+    } else if bins.is_some() {
+        text.push_str(" Bottom left (i): each run's realised spectrum of the elevation:");
     }
     if let Some((k, width)) = bins {
         text.push_str(&format!(
-            " and each run's realised one: the periodogram of wave_zeta over the whole run, \
+            " the periodogram of wave_zeta over the whole run, \
              averaged over bands of {k} bins ({width:.3} rad/s; {} degrees of freedom each). \
              The elevation is met at the moving vessel, so the realised spectrum lies at the \
              encounter frequency ω − (ω²/g) U cos(β_wave − χ) (U the speed over ground, χ the \
-             course): moved and spread by the vessel's speed and heading. The area under a \
-             realised curve is the record's variance below ω = {upper:.2} rad/s: {}",
+             course): moved and spread by the vessel's speed and heading.",
             2 * k,
-            super::setting::join_labels(&held.iter().map(String::as_str).collect::<Vec<_>>()),
         ));
-        text.push_str(" of each record's variance.");
-    } else {
+        if !held.is_empty() {
+            let held: Vec<&str> = held.iter().map(String::as_str).collect();
+            text.push_str(&format!(
+                " The area under a realised curve is the record's variance below \
+                 ω = {upper:.2} rad/s: {} of each record's variance.",
+                super::setting::join_labels(&held),
+            ));
+        }
+    } else if target.is_some() {
         text.push('.');
     }
     text.push_str(" Bottom right (j): the sway velocity v over the whole run.");

@@ -46,8 +46,8 @@ impl Periodogram {
 
 /// The periodogram of `zeta` sampled at the uniformly spaced times `t` (at least 16 samples,
 /// steps equal to 10⁻⁶ of a step), averaged over bands of `K` bins, `K` the whole number of
-/// bins nearest to `band` rad/s (at least one), every band whose upper edge lies at or below
-/// `omega_hi` and below the Nyquist frequency; `None` for a record too short or not uniform.
+/// bins nearest to `band` rad/s (at least one): the whole bands of the bins `ω_j ≤ omega_hi`
+/// below the Nyquist frequency; `None` for a record too short or not uniform.
 pub(crate) fn periodogram(
     t: &[f64],
     zeta: &[f64],
