@@ -11,10 +11,16 @@
 //! table (the MPC with and without move blocking, the PID, FT-ORDCL) and the manual's
 //! controller table (PID, FT-ORDCL, FT-NN on both cases), against each run's `summary.json`.
 //!
+//! The navigation filter's tables on the noisy Case 1 (docs/navigation.md's and the manual's:
+//! each run's end, the time of a divergence among it, and its metrics) are checked in
+//! `doc_tables/navigation.rs`.
+//!
 //! The long studies' tables (`sweeps/realistic.toml` and `sweeps/sea.toml` at both their
 //! seeds, the two tuning studies of `tune/`) are checked in `doc_tables/studies.rs`, with what
 //! they cost.
 
+#[path = "doc_tables/navigation.rs"]
+mod navigation;
 #[path = "doc_tables/sentences.rs"]
 mod sentences;
 #[path = "doc_tables/studies.rs"]
