@@ -11,10 +11,16 @@
 //! table (the MPC with and without move blocking, the PID, FT-ORDCL) and the manual's
 //! controller table (PID, FT-ORDCL, FT-NN on both cases), against each run's `summary.json`.
 //!
+//! The navigation filter's tables on the noisy Case 1 (docs/navigation.md's and the manual's:
+//! each run's end, the time of a divergence among it, and its metrics) are checked in
+//! `doc_tables/navigation.rs`.
+//!
 //! The long studies' tables (`sweeps/realistic.toml` and `sweeps/sea.toml` at both their
 //! seeds, the two tuning studies of `tune/`) are checked in `doc_tables/studies.rs`, with what
 //! they cost.
 
+#[path = "doc_tables/navigation.rs"]
+mod navigation;
 #[path = "doc_tables/sentences.rs"]
 mod sentences;
 #[path = "doc_tables/studies.rs"]
@@ -623,5 +629,67 @@ fn the_manual_controller_table_is_what_the_runs_print() {
         let scenario = scenarios.join(format!("case{}.toml", row[0]));
         let metrics = run_metrics(&scenario, Some(scheme));
         check_row(row, 2, &columns, &metrics, "docs/manual.md");
+    }
+}
+
+/// The manual's command synopsis (the `text` block after "## Command line") is the command
+/// line: a line `coxswain NAME …` for every subcommand, naming each of its long flags, and
+/// the `run` line's `--controller` list is the scheme registry; `--help` opens with the
+/// tagline that names every registered tracking controller.
+#[test]
+fn the_manual_synopsis_and_the_tagline_are_the_command_line() {
+    use clap::CommandFactory;
+    let manual = std::fs::read_to_string(repo().join("docs/manual.md")).unwrap();
+    let section = manual.split("\n## Command line\n").nth(1).unwrap();
+    let block = section
+        .split("```text\n")
+        .nth(1)
+        .and_then(|b| b.split("\n```").next())
+        .expect("the synopsis block");
+    let cli = coxswain_cli::cli::Cli::command();
+    let mut missing = Vec::new();
+    for sub in cli.get_subcommands() {
+        let name = sub.get_name();
+        let lines: Vec<&str> = block
+            .lines()
+            .filter(|l| l.starts_with(&format!("coxswain {name} ")))
+            .collect();
+        if lines.is_empty() {
+            missing.push(format!("no line for `coxswain {name}`"));
+            continue;
+        }
+        for arg in sub.get_arguments() {
+            let Some(long) = arg.get_long().filter(|_| !arg.is_hide_set()) else {
+                continue;
+            };
+            if !lines.iter().any(|l| l.contains(&format!("--{long}"))) {
+                missing.push(format!("`coxswain {name}` lacks --{long}"));
+            }
+        }
+    }
+    let schemes: Vec<&str> = coxswain_studies::scenario::controllers::CONTROLLERS
+        .iter()
+        .map(|k| k.scheme)
+        .collect();
+    let listed = format!("[--controller {}]", schemes.join("|"));
+    if !block.contains(&listed) {
+        missing.push(format!("the run line does not list {listed}"));
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/manual.md's synopsis: {missing:#?}"
+    );
+    // `--help`'s first line is the tagline, with every tracking controller's label.
+    let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    let first = help.lines().next().unwrap_or("");
+    assert_eq!(first, coxswain_cli::cli::tagline());
+    for kind in coxswain_studies::scenario::controllers::CONTROLLERS {
+        if kind.scheme != "open-loop" {
+            assert!(first.contains(kind.label), "{first:?} lacks {}", kind.label);
+        }
     }
 }
