@@ -17,6 +17,47 @@ pub struct DivergenceLimits {
     pub max_tau_r: f64,
 }
 
+/// Which bound of [`DivergenceLimits`] a quantity passed (a [`SimError::Divergence`]'s
+/// quantity).
+///
+/// [`SimError::Divergence`]: super::SimError::Divergence
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Bound {
+    /// `|u|` past [`DivergenceLimits::max_speed`].
+    Surge,
+    /// `|v|` past [`DivergenceLimits::max_speed`].
+    Sway,
+    /// `|r|` past [`DivergenceLimits::max_yaw_rate`].
+    YawRate,
+    /// The distance from the desired point past [`DivergenceLimits::max_distance`].
+    Distance,
+    /// `|τ_u|` past [`DivergenceLimits::max_tau_u`].
+    TauU,
+    /// `|τ_r|` past [`DivergenceLimits::max_tau_r`].
+    TauR,
+}
+
+impl Bound {
+    /// The quantity's name, as fault messages print it: `u`, `v`, `r`, `distance to the
+    /// desired point`, `tau_u`, `tau_r`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Surge => "u",
+            Self::Sway => "v",
+            Self::YawRate => "r",
+            Self::Distance => "distance to the desired point",
+            Self::TauU => "tau_u",
+            Self::TauR => "tau_r",
+        }
+    }
+}
+
+impl std::fmt::Display for Bound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 impl Default for DivergenceLimits {
     /// 100 m/s, 10 rad/s, 100 km, 10⁹ N, 10¹² N·m: far beyond anything a surface vessel
     /// does (the reference runs stay below 10 m/s, 0.1 rad/s, 200 m, 10⁷ N and 10⁹ N·m).

@@ -18,13 +18,15 @@
 //!   ([`crate::integrate::sin_cos_near`]).
 
 mod config;
+mod failure;
 mod observe;
 mod plant;
 mod record;
 mod sea_step;
 mod stepper;
 
-pub use config::{DivergenceLimits, SimConfig};
+pub use config::{Bound, DivergenceLimits, SimConfig};
+pub use failure::{FailureKind, RunFailure};
 pub use plant::Plant;
 pub use record::{Decimate, Discard, SimError, StepObserver, StepRecord, Termination};
 pub use stepper::{Simulation, simulate};

@@ -2,6 +2,7 @@
 
 use std::ops::ControlFlow;
 
+use super::config::Bound;
 use crate::actuator::ActuatorSample;
 use crate::control::{ControlError, ControlOutput};
 use crate::environment::SeaSample;
@@ -122,8 +123,8 @@ pub enum SimError {
         /// Time (s).
         t: f64,
         /// Which quantity.
-        quantity: &'static str,
-        /// Its value.
+        quantity: Bound,
+        /// Its magnitude.
         value: f64,
         /// The bound it passed.
         bound: f64,

@@ -9,7 +9,7 @@ use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
 
-use super::config::{DivergenceLimits, SimConfig};
+use super::config::{Bound, DivergenceLimits, SimConfig};
 use super::observe::observe;
 use super::plant::Plant;
 use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
@@ -67,14 +67,10 @@ fn diagnose_limits(
         dx.hypot(dy)
     };
     for (quantity, value, bound) in [
-        ("u", s.u, limits.max_speed),
-        ("v", s.v, limits.max_speed),
-        ("r", s.r, limits.max_yaw_rate),
-        (
-            "distance to the desired point",
-            distance,
-            limits.max_distance,
-        ),
+        (Bound::Surge, s.u, limits.max_speed),
+        (Bound::Sway, s.v, limits.max_speed),
+        (Bound::YawRate, s.r, limits.max_yaw_rate),
+        (Bound::Distance, distance, limits.max_distance),
     ] {
         if value.abs() > bound {
             return Err(SimError::Divergence {
@@ -740,11 +736,11 @@ fn diagnose_output<C: Controller + ?Sized>(
     limits: &DivergenceLimits,
 ) -> Result<(), SimError> {
     for (quantity, value, bound) in [
-        ("tau_u", output.tau_u, limits.max_tau_u),
-        ("tau_r", output.tau_r, limits.max_tau_r),
+        (Bound::TauU, output.tau_u, limits.max_tau_u),
+        (Bound::TauR, output.tau_r, limits.max_tau_r),
     ] {
         if !value.is_finite() {
-            return Err(ControlError::non_finite(t, quantity, value, state).into());
+            return Err(ControlError::non_finite(t, quantity.name(), value, state).into());
         }
         if value.abs() > bound {
             return Err(SimError::Divergence {
