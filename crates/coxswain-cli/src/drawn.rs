@@ -1,4 +1,4 @@
-//! The command line's [`Present`]: a sweep's box plots and `report.html`, a tune's
+//! The command line's [`Present`]: a sweep's box plots, failure figures and `report.html`, a tune's
 //! convergence figure and `report.html`.
 
 use std::path::Path;
@@ -12,7 +12,7 @@ use coxswain_studies::tune::Tune;
 use coxswain_studies::tune::outputs::{Outcome, Study};
 
 use crate::figures::FigureWidth;
-use crate::sweep::{plot, report};
+use crate::sweep::{factors_plot, plot, report};
 use crate::tune::{figure, report as tune_report};
 
 /// Figures `width` wide (`None`: each its default) and the HTML reports.
@@ -33,9 +33,11 @@ impl Present for Drawn {
     fn sweep(&self, dir: &Path, manifest: &Manifest, summary: &Summary) -> anyhow::Result<()> {
         let plots = plot::render_all(&dir.join("plots"), summary, self.width)
             .context("drawing the sweep plots")?;
+        let failure_plots = factors_plot::render_failures(&dir.join("plots"), summary, self.width)
+            .context("drawing the sweep's failure figures")?;
         write_atomic(
             &dir.join("report.html"),
-            report::report_html(manifest, summary, &plots).as_bytes(),
+            report::report_html(manifest, summary, &plots, &failure_plots).as_bytes(),
         )
     }
 

@@ -394,7 +394,8 @@ fn run_sweep(sw: &Sweep, workers: usize) -> Option<Vec<cli_sweep::table::Row>> {
 }
 
 /// `runs.csv`'s columns: `run`, `variant`, `status`, `error`, `steps`, the draws by key, the
-/// metrics (NaN where undefined or failed).
+/// metrics (NaN where undefined or failed), the failure columns (empty strings, and NaN for
+/// `failure_value` and `failure_time`, where the field is empty).
 fn rows_dict<'py>(
     py: Python<'py>,
     m: &cli_sweep::table::Manifest,
@@ -426,6 +427,25 @@ fn rows_dict<'py>(
             .collect();
         d.set_item(key, PyArray1::from_vec(py, col))?;
     }
+    d.set_item(
+        "failure_kind",
+        PyList::new(py, rows.iter().map(|r| r.failure.kind.as_str()))?,
+    )?;
+    d.set_item(
+        "failure_quantity",
+        PyList::new(py, rows.iter().map(|r| r.failure.quantity.as_str()))?,
+    )?;
+    let nan_when_empty = |f: fn(&cli_sweep::table::Row) -> Option<f64>| -> Vec<f64> {
+        rows.iter().map(|r| f(r).unwrap_or(f64::NAN)).collect()
+    };
+    d.set_item(
+        "failure_value",
+        PyArray1::from_vec(py, nan_when_empty(|r| r.failure.value)),
+    )?;
+    d.set_item(
+        "failure_time",
+        PyArray1::from_vec(py, nan_when_empty(|r| r.failure.time)),
+    )?;
     Ok(d)
 }
 

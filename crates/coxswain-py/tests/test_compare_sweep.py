@@ -69,4 +69,10 @@ def test_sweep_rows_are_runs_csv(cli: Path, tmp_path: Path) -> None:
     assert [r["variant"] for r in rows] == result["rows"]["variant"]
     for key in ("iae_z_e", "ss_max_abs_z_e", "disturbance_scale"):
         assert [float(r[key]) for r in rows] == list(result["rows"][key]), key
+    for key in ("failure_kind", "failure_quantity"):
+        assert [r[key] for r in rows] == result["rows"][key], key
+    for key in ("failure_value", "failure_time"):
+        want = [float(r[key]) if r[key] else None for r in rows]
+        got = [None if x != x else float(x) for x in result["rows"][key]]
+        assert got == want, key
     assert result["summary"] == json.loads((tmp_path / "cli" / "summary.json").read_text())

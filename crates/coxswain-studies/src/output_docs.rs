@@ -1,6 +1,6 @@
 //! The generated reference of the output files, `docs/outputs.md`: each scheme's time-series
-//! columns (from the log schema and the controllers' declared channels), `summary.json`'s keys
-//! and the metrics. Beside the writers it documents (`output.rs`), above the scenario reader
+//! columns (from the log schema and the controllers' declared channels), `summary.json`'s keys,
+//! the metrics, and a sweep's failure columns and kinds. Beside the writers it documents (`output.rs`), above the scenario reader
 //! whose registry it reads.
 
 use std::fmt::Write as _;
@@ -13,6 +13,7 @@ use coxswain::metrics::{METRICS, WORLD_METRICS};
 use crate::output::SUMMARY_KEYS;
 use crate::scenario::controllers::CONTROLLERS;
 use crate::scenario::docs::cell;
+use crate::sweep::failures::{FAILURE_COLUMNS, kind_docs};
 
 /// The text of `docs/outputs.md`: the time-series columns of each scheme and the metrics.
 pub fn outputs_markdown() -> String {
@@ -119,6 +120,22 @@ computed from the true state.
             cell(m.label),
             cell(m.doc)
         );
+    }
+    out.push_str(
+        "\n## Sweeps: `runs.csv`'s failure columns\n\nAfter every other column, empty for a \
+         completed run (docs/sweeps.md, \"Why runs fail\").\n\n| column | meaning |\n| --- | --- |\n",
+    );
+    for (name, doc) in FAILURE_COLUMNS {
+        let _ = writeln!(out, "| `{name}` | {} |", cell(doc));
+    }
+    out.push_str(
+        "\n### Failure kinds (`failure_kind`)\n\nThe first bound or check a run tripped; the \
+         simulator checks the state's bounds (finite, then `u`, `v`, `r`, the distance) before \
+         the controller's step, and its output (finite, then `tau_u`, `tau_r`) after.\n\n\
+         | kind | meaning |\n| --- | --- |\n",
+    );
+    for (kind, doc) in kind_docs() {
+        let _ = writeln!(out, "| `{kind}` | {} |", cell(doc));
     }
     out
 }

@@ -1,8 +1,12 @@
 //! `coxswain sweep` and `coxswain merge`: the commands over the sweeps of
-//! [`coxswain_studies::sweep`], and the sweep's figures ([`plot`]) and report ([`report`]).
+//! [`coxswain_studies::sweep`], and the sweep's figures ([`plot`]: the box plots;
+//! [`factors_plot`]: where each variant fails) and report ([`report`], with
+//! [`failures_report`]'s sections).
 //!
 //! This module holds the commands: it runs the indices, then writes the outputs.
 
+pub mod factors_plot;
+pub mod failures_report;
 pub mod plot;
 pub mod report;
 
@@ -312,7 +316,9 @@ fn rerun(sweep: &Sweep, k: usize, out: &Path) -> Result<ExitCode, Failure> {
     for (i, v) in sweep.variants.iter().enumerate() {
         let s = sweep.scenario(i, k, &draws);
         let row = match checked_draw(s) {
-            Err(e) => Row::failed(k, v.name.clone(), draws.clone(), e.to_string()),
+            Err(e) => {
+                Row::invalid_draw(k, v.name.clone(), draws.clone(), e.to_string(), &e.problems)
+            }
             Ok(s) => {
                 let dir = out.join(format!("run-{k}-{}", v.name));
                 create_out_dir(&dir)?;

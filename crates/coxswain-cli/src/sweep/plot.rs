@@ -10,7 +10,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use crate::figures::FigureWidth;
 use crate::figures::axes::{Axis, superscript};
 use crate::figures::fit::{fit, shorten};
 use crate::figures::font::cap_height;
@@ -18,6 +17,8 @@ use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
+use crate::figures::{FigureWidth, PNG_SCALE};
+use crate::html::escape;
 use coxswain_studies::sweep::stats::{
     MAIN_METRICS, Stats, Summary, fmt_num, metric_index, metric_info_at,
 };
@@ -58,6 +59,23 @@ pub struct PlotInfo {
     pub pdf_path: PathBuf,
     /// The printed width in CSS pixels (the SVG's `width`).
     pub width_px: u32,
+}
+
+impl PlotInfo {
+    /// The plot as the report shows it: the SVG inlined, its caption and its files.
+    pub fn html(&self) -> String {
+        format!(
+            "<figure id=\"{metric}\"><div style=\"max-width:{}px\">{}</div><figcaption><strong>{}.</strong> {} Files: \
+             <a href=\"plots/{metric}.svg\">SVG</a>, <a href=\"plots/{metric}.png\">PNG</a>, \
+             <a href=\"plots/{metric}.pdf\">PDF</a>.</figcaption></figure>\n",
+            // The plot fills the column, up to twice its print size (its PNG's pixels).
+            self.width_px * PNG_SCALE,
+            self.svg,
+            escape(&self.title),
+            escape(&self.caption),
+            metric = escape(&self.metric),
+        )
+    }
 }
 
 /// The value axis: its ticks with their labels, light grid lines, the 0–1 position of a value
@@ -500,6 +518,7 @@ mod tests {
                     runs: v.len() + 1,
                     failed: 1,
                     failed_runs: vec![v.len()],
+                    by_kind: Default::default(),
                     stats,
                     beyond,
                     ranked: vec![None; coxswain::metrics::METRICS.len()],
@@ -514,6 +533,8 @@ mod tests {
             baseline: 0,
             all_pairs: false,
             seeds: vec![1],
+            factors: Vec::new(),
+            vary: Vec::new(),
         }
     }
 

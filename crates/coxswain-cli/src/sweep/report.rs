@@ -1,23 +1,30 @@
 //! The sweep's self-contained `report.html`: the study, per variant its failures with their
 //! Clopper–Pearson interval and the main metrics (completed runs, and every run with the
-//! failures ranked worst), the paired comparisons against the baseline (or every pair), the
-//! box plots inlined as SVG, and every metric's statistics.
+//! failures ranked worst), the failures by kind and where each variant fails (with its
+//! figures), the paired comparisons against the baseline (or every pair), the box plots
+//! inlined as SVG, and every metric's statistics.
 
 use std::fmt::Write as _;
 
+use super::failures_report::{factors_html, kind_table_html};
 use super::plot::PlotInfo;
-use crate::figures::PNG_SCALE;
 use crate::html::{STUDY_CSS, escape, page_end, page_start};
 use coxswain_studies::sweep::stats::{
     MAIN_METRICS, Summary, fmt_num, metric_index, metric_info, metric_info_at,
 };
 use coxswain_studies::sweep::summary::{
-    comparisons_intro, main_row_cells, mcnemar_text, paired_text, stats_cells,
+    comparisons_intro, factor_rows, main_row_cells, mcnemar_text, paired_text, stats_cells,
 };
 use coxswain_studies::sweep::table::Manifest;
 
-/// The self-contained report: the summary tables and the plots inlined as SVG.
-pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
+/// The self-contained report: the summary tables and the plots inlined as SVG (the box
+/// `plots`, and each failing variant's `failure_plots` after its table of where it fails).
+pub fn report_html(
+    m: &Manifest,
+    s: &Summary,
+    plots: &[PlotInfo],
+    failure_plots: &[(usize, PlotInfo)],
+) -> String {
     let mut o = String::new();
     page_start(
         &mut o,
@@ -79,6 +86,16 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
         o.push_str("</tr>\n");
     }
     o.push_str("</tbody></table>\n");
+    o.push_str(&kind_table_html(
+        s.variants.iter().map(|v| (v.name.as_str(), &v.by_kind)),
+    ));
+    o.push_str(&factors_html(&m.vary, m.bins, factor_rows(s), |i| {
+        failure_plots
+            .iter()
+            .filter(|(v, _)| *v == i)
+            .map(|(_, p)| p.html())
+            .collect()
+    }));
     if !s.pairs.is_empty() {
         let _ = write!(
             o,
@@ -136,18 +153,7 @@ pub fn report_html(m: &Manifest, s: &Summary, plots: &[PlotInfo]) -> String {
     }
     o.push_str("<h2>Distributions</h2>\n<p>Boxes: 25th–75th percentiles, thick line: median, whiskers: 5th and 95th percentiles, dots: runs outside them. Completed runs only; under each box its variant's failures with their 95 % interval.</p>\n");
     for p in plots {
-        let _ = writeln!(
-            o,
-            "<figure id=\"{metric}\"><div style=\"max-width:{}px\">{}</div><figcaption><strong>{}.</strong> {} Files: \
-             <a href=\"plots/{metric}.svg\">SVG</a>, <a href=\"plots/{metric}.png\">PNG</a>, \
-             <a href=\"plots/{metric}.pdf\">PDF</a>.</figcaption></figure>",
-            // The plot fills the column, up to twice its print size (its PNG's pixels).
-            p.width_px * PNG_SCALE,
-            p.svg,
-            escape(&p.title),
-            escape(&p.caption),
-            metric = escape(&p.metric),
-        );
+        o.push_str(&p.html());
     }
     o.push_str("<h2>Every metric</h2>\n<table><tr><th>variant</th><th>metric</th><th>n</th><th>mean</th><th>std</th><th>median</th><th>p5</th><th>p95</th></tr>\n");
     for v in &s.variants {

@@ -499,12 +499,10 @@ impl Envelope {
                 let s = self.sweep.scenario(i, draw, &values);
                 let name = self.sweep.variants[i].name.clone();
                 match s.check() {
-                    Err(problems) => Row::failed(
-                        p,
-                        name,
-                        values.clone(),
-                        InvalidDraw { problems }.to_string(),
-                    ),
+                    Err(problems) => {
+                        let e = InvalidDraw { problems };
+                        Row::invalid_draw(p, name, values.clone(), e.to_string(), &e.problems)
+                    }
                     Ok(s) => match runner::execute(&s, Discard) {
                         Ok(o) => Row::from_outcome(p, name, values.clone(), &o),
                         Err(e) => Row::failed(p, name, values.clone(), e.to_string()),

@@ -10,6 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
 use toml::{Table, Value};
 
+use super::factors::read_bins;
 use super::table::{Manifest, Row};
 use super::vary::VaryKey;
 use crate::runner;
@@ -90,6 +91,8 @@ pub struct Sweep {
     /// Whether every pair of variants is compared (`pairs = "all"`, or `--all-pairs`), not
     /// only each against the baseline.
     pub all_pairs: bool,
+    /// The quantile bins of each varied key's failure rate (`bins`, default 5).
+    pub bins: usize,
     /// What varies, in drawing order ([`VaryKey::all`] order, whatever the file order).
     pub vary: Vec<(VaryKey, Dist)>,
     /// The variants, in file order.
@@ -125,7 +128,7 @@ fn lines_of(e: impl std::fmt::Display) -> Vec<String> {
     e.to_string().split('\n').map(String::from).collect()
 }
 
-const TOP_KEYS: [&str; 10] = [
+const TOP_KEYS: [&str; 11] = [
     "name",
     "base",
     "runs",
@@ -133,6 +136,7 @@ const TOP_KEYS: [&str; 10] = [
     "replicates",
     "baseline",
     "pairs",
+    "bins",
     "base_overrides",
     "vary",
     "variants",
@@ -346,6 +350,7 @@ impl Sweep {
             seeds: (0..top.replicates).map(|r| seed.wrapping_add(r)).collect(),
             baseline,
             all_pairs: top.all_pairs,
+            bins: top.bins,
             vary,
             variants,
             hash,
@@ -423,7 +428,9 @@ impl Sweep {
                 let s = self.scenario(i, run, &draws);
                 let name = self.variants[i].name.clone();
                 match checked_draw(s) {
-                    Err(e) => Row::failed(run, name, draws.clone(), e.to_string()),
+                    Err(e) => {
+                        Row::invalid_draw(run, name, draws.clone(), e.to_string(), &e.problems)
+                    }
                     Ok(s) => match runner::execute(&s, Discard) {
                         Ok(o) => Row::from_outcome(run, name, draws.clone(), &o),
                         Err(e) => Row::failed(run, name, draws.clone(), e.to_string()),
@@ -454,6 +461,7 @@ impl Sweep {
             all_pairs: self.all_pairs,
             seeds: self.seeds.clone(),
             runs_per_seed: self.runs,
+            bins: self.bins,
         }
     }
 }
@@ -479,6 +487,7 @@ struct Top {
     replicates: u64,
     baseline: Option<String>,
     all_pairs: bool,
+    bins: usize,
     overrides: Table,
     vary_dists: Vec<(String, Dist)>,
     variant_tables: Vec<(String, Table)>,
@@ -549,6 +558,7 @@ impl Top {
                 false
             }
         };
+        let bins = read_bins(r, &mut t);
         let overrides = r.table(&mut t, "", "base_overrides");
         let vary_table = r.table(&mut t, "", "vary");
         let mut vary_table: Vec<(String, Value)> = vary_table.into_iter().collect();
@@ -613,6 +623,7 @@ impl Top {
             replicates,
             baseline,
             all_pairs,
+            bins,
             overrides,
             vary_dists,
             variant_tables,

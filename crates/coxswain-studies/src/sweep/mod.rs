@@ -13,12 +13,18 @@
 //! - [`table`] writes and reads `runs.csv` and `manifest.json`, [`merge`] checks shards;
 //! - [`stream`] runs a shard's indices in bounded memory into the progress log of [`resume`];
 //! - [`spill`], [`stats`] and [`compare`] summarise any number of runs in bounded memory
-//!   (with the statistics of [`crate::statistics`]), [`summary`] writes the summaries.
+//!   (with the statistics of [`crate::statistics`]), [`summary`] writes the summaries;
+//! - [`failures`] is why each run failed (`runs.csv`'s failure columns, the counts by kind),
+//!   [`factors`] where a sweep fails (per varied key the failure rate in quantile bins, the
+//!   keys ranked by their AUC), [`factors_summary`] that written out.
 //!
 //! This module writes a sweep's data files ([`write_outputs`]); its figures and report are a
 //! front end's ([`Present`]).
 
 pub mod compare;
+pub mod factors;
+pub mod factors_summary;
+pub mod failures;
 pub mod file;
 pub mod merge;
 pub mod resume;

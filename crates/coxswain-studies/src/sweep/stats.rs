@@ -10,6 +10,8 @@ use coxswain::metrics::METRICS;
 use std::path::Path;
 
 use super::compare::{PairStat, failure_test, pair_list, pair_stat};
+use super::factors::{FactorCollector, VariantFactors};
+use super::failures::KindCounts;
 use super::spill::{Column, IN_MEMORY, order_statistics, quantile_of, quantile_ranks};
 use super::table::{Manifest, Row};
 pub use crate::output::format_significant as fmt_num;
@@ -88,6 +90,8 @@ pub struct VariantSummary {
     pub failed: usize,
     /// The failed run indices.
     pub failed_runs: Vec<usize>,
+    /// The failed runs by kind (`failure_kind`).
+    pub by_kind: KindCounts,
     /// Per metric ([`METRICS`] order): the statistics over completed runs.
     pub stats: Vec<Option<Stats>>,
     /// Per metric: the values beyond the 5th and 95th percentiles, in run order (the dots of
@@ -130,6 +134,10 @@ pub struct Summary {
     pub all_pairs: bool,
     /// The seeds (one unless replicated).
     pub seeds: Vec<u64>,
+    /// Per variant: where it fails (the varied keys ranked, their quantile bins).
+    pub factors: Vec<VariantFactors>,
+    /// The varied keys (the manifest's `vary`), which the factors index.
+    pub vary: Vec<String>,
 }
 
 /// Computes the summary of `rows` (sorted by run then variant), in memory.
@@ -161,10 +169,13 @@ pub struct Summarizer {
     /// The run being gathered and its values (`variant * 16 + metric`).
     current: Option<usize>,
     pending: Vec<f64>,
+    /// The draws and failures for [`Summary::factors`].
+    factors: FactorCollector,
+    vary: Vec<String>,
 }
 
 impl Summarizer {
-    fn with_columns(m: &Manifest, columns: Vec<Column>) -> Self {
+    fn with_columns(m: &Manifest, columns: Vec<Column>, draws: Vec<Column>) -> Self {
         let nv = m.variants.len();
         Self {
             names: m.variants.clone(),
@@ -176,6 +187,7 @@ impl Summarizer {
                     runs: 0,
                     failed: 0,
                     failed_runs: Vec::new(),
+                    by_kind: KindCounts::default(),
                     stats: Vec::new(),
                     beyond: vec![Vec::new(); METRICS.len()],
                     ranked: Vec::new(),
@@ -189,13 +201,16 @@ impl Summarizer {
             columns,
             current: None,
             pending: vec![f64::NAN; nv * METRICS.len()],
+            factors: FactorCollector::new(&m.variants, draws, m.bins),
+            vary: m.vary.clone(),
         }
     }
 
     /// A summarizer keeping its columns in memory.
     pub fn in_memory(m: &Manifest) -> Self {
         let columns = METRICS.iter().map(|_| Column::Memory(Vec::new())).collect();
-        Self::with_columns(m, columns)
+        let draws = m.vary.iter().map(|_| Column::Memory(Vec::new())).collect();
+        Self::with_columns(m, columns, draws)
     }
 
     /// A summarizer spilling its columns to temporary files in `dir`.
@@ -204,7 +219,10 @@ impl Summarizer {
             .iter()
             .map(|d| Column::in_dir(dir, &format!("stats-{}", d.key)))
             .collect::<std::io::Result<_>>()?;
-        Ok(Self::with_columns(m, columns))
+        let draws = (0..m.vary.len())
+            .map(|k| Column::in_dir(dir, &format!("draws-{k}")))
+            .collect::<std::io::Result<_>>()?;
+        Ok(Self::with_columns(m, columns, draws))
     }
 
     fn flush_run(&mut self) -> std::io::Result<()> {
@@ -227,6 +245,7 @@ impl Summarizer {
         let Some(i) = self.names.iter().position(|v| *v == r.variant) else {
             return Ok(());
         };
+        self.factors.add(r)?;
         if self.current != Some(r.run) {
             self.flush_run()?;
             self.current = Some(r.run);
@@ -244,6 +263,7 @@ impl Summarizer {
             v.failed += 1;
             v.per_seed[seed].1 += 1;
             v.failed_runs.push(r.run);
+            v.by_kind.add(&r.failure.kind);
         }
         Ok(())
     }
@@ -298,6 +318,8 @@ impl Summarizer {
             baseline: self.baseline,
             all_pairs: self.all_pairs,
             seeds: self.seeds,
+            factors: self.factors.finish()?,
+            vary: self.vary,
         })
     }
 }

@@ -10,11 +10,14 @@ use std::fmt::Write as _;
 use serde_json::{Value, json};
 
 use super::compare::{PairStat, PairedTest};
+use super::factors::VariantFactors;
+use super::factors_summary::{factors_json, factors_md};
+use super::failures::kind_table_md;
 use super::stats::{
     MAIN_METRICS, Stats, Summary, VariantSummary, fmt_num, metric_index, metric_info,
     metric_info_at,
 };
-use super::table::Manifest;
+use super::table::{DEFAULT_BINS, Manifest};
 use crate::output::json_number;
 use crate::statistics::{McNemar, Ranked};
 
@@ -144,7 +147,8 @@ pub fn summary_json(m: &Manifest, s: &Summary) -> Value {
     let variants: Vec<Value> = s
         .variants
         .iter()
-        .map(|v| {
+        .enumerate()
+        .map(|(i, v)| {
             let mut metrics = serde_json::Map::new();
             for (((key, unit, _), st), ranked) in metric_info().zip(&v.stats).zip(&v.ranked) {
                 let mut value = match st {
@@ -173,6 +177,8 @@ pub fn summary_json(m: &Manifest, s: &Summary) -> Value {
                 "failed_runs": v.failed_runs,
                 "failure_rate": json_number((v.runs > 0).then(|| v.failed as f64 / v.runs as f64)),
                 "failure_ci95": interval.map_or(Value::Null, |i| json!([i.lo, i.hi])),
+                "failures_by_kind": v.by_kind.to_json(),
+                "where_it_fails": s.factors.get(i).map_or(Value::Null, |f| factors_json(&m.vary, f)),
                 "metrics": metrics,
             });
             if m.replicated() {
@@ -230,6 +236,9 @@ pub fn summary_json(m: &Manifest, s: &Summary) -> Value {
     if m.replicated() {
         out["seeds"] = json!(s.seeds);
         out["runs_per_seed"] = json!(m.runs_per_seed);
+    }
+    if m.bins != DEFAULT_BINS {
+        out["bins"] = json!(m.bins);
     }
     out
 }
@@ -448,7 +457,22 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
             failed.join("\n")
         );
     }
+    o.push_str(&kind_table_md(
+        s.variants.iter().map(|v| (v.name.as_str(), &v.by_kind)),
+    ));
+    o.push_str(&factors_md(&m.vary, m.bins, factor_rows(s)));
     o
+}
+
+/// Per variant: its name, failed runs, runs and factors (none for a summary without them),
+/// for the section "Where it fails" of `summary.md` and the report.
+pub fn factor_rows(
+    s: &Summary,
+) -> impl Iterator<Item = (&str, usize, usize, &VariantFactors)> + Clone {
+    s.variants
+        .iter()
+        .zip(&s.factors)
+        .map(|(v, f)| (v.name.as_str(), v.failed, v.runs, f))
 }
 
 /// A few lines for the terminal: per variant, its failures with their interval (and the

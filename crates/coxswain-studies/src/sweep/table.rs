@@ -7,8 +7,10 @@ use std::fmt::Write as _;
 use coxswain::metrics::METRICS;
 use serde_json::{Value, json};
 
+use super::failures::{FAILURE_COLUMNS, FailureCells};
 use crate::output::push_float;
 use crate::runner::RunOutcome;
+use crate::scenario::problem::Problem;
 
 /// One `(run, variant)` result: a line of `runs.csv`.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,10 +27,13 @@ pub struct Row {
     pub steps: usize,
     /// The 16 metrics in [`METRICS`] order; all `None` for a failed run.
     pub metrics: Vec<Option<f64>>,
+    /// Why it failed (empty for a completed run).
+    pub failure: FailureCells,
 }
 
 impl Row {
-    /// A row for a run that could not be done or failed before its end.
+    /// A row for a run that could not be done (kind `invalid_draw`, its rule unknown; a
+    /// fault's row is [`Row::from_outcome`]'s, a broken rule's [`Row::invalid_draw`]'s).
     pub fn failed(run: usize, variant: String, draws: Vec<f64>, error: String) -> Self {
         Self {
             run,
@@ -38,6 +43,22 @@ impl Row {
             error: error.replace(['\n', '\r', '\t'], " "),
             steps: 0,
             metrics: vec![None; METRICS.len()],
+            failure: FailureCells::invalid_draw(),
+        }
+    }
+
+    /// The row of a draw that broke `problems` (kind `invalid_draw`, naming the first rule),
+    /// with the message `error`.
+    pub fn invalid_draw(
+        run: usize,
+        variant: String,
+        draws: Vec<f64>,
+        error: String,
+        problems: &[Problem],
+    ) -> Self {
+        Self {
+            failure: FailureCells::of_invalid_draw(problems),
+            ..Self::failed(run, variant, draws, error)
         }
     }
 
@@ -46,6 +67,7 @@ impl Row {
         match &o.error {
             Some(e) => Self {
                 steps: o.steps,
+                failure: FailureCells::of_fault(e),
                 ..Self::failed(run, variant, draws, e.to_string())
             },
             None => Self {
@@ -59,6 +81,7 @@ impl Row {
                     .entries()
                     .map(|(_, v)| v.filter(|x| x.is_finite()))
                     .collect(),
+                failure: FailureCells::default(),
             },
         }
     }
@@ -77,6 +100,10 @@ impl Row {
         }
     }
 }
+
+/// The quantile bins of each varied key's failure rate without a `bins` key in the sweep
+/// file.
+pub const DEFAULT_BINS: usize = 5;
 
 /// What identifies a sweep and a shard of it (`manifest.json`).
 #[derive(Debug, Clone, PartialEq)]
@@ -110,6 +137,8 @@ pub struct Manifest {
     pub seeds: Vec<u64>,
     /// Runs per seed (`runs` when not replicated).
     pub runs_per_seed: usize,
+    /// The quantile bins of each varied key's failure rate (the sweep file's `bins`).
+    pub bins: usize,
 }
 
 impl Manifest {
@@ -133,8 +162,8 @@ impl Manifest {
 
     /// The JSON form: the keys of every sweep, then `baseline` when it is not the first
     /// variant, `pairs = "all"` when every pair is compared, and `seeds` with
-    /// `runs_per_seed` when replicated (absent otherwise, so that a sweep without them
-    /// writes what it always wrote).
+    /// `runs_per_seed` when replicated, and `bins` when not the default (absent otherwise,
+    /// so that a sweep without them writes what it always wrote).
     pub fn to_json(&self) -> Value {
         let mut v = self.base_json();
         let o = v.as_object_mut().expect("an object");
@@ -147,6 +176,9 @@ impl Manifest {
         if self.replicated() {
             o.insert("seeds".into(), json!(self.seeds));
             o.insert("runs_per_seed".into(), json!(self.runs_per_seed));
+        }
+        if self.bins != DEFAULT_BINS {
+            o.insert("bins".into(), json!(self.bins));
         }
         v
     }
@@ -209,6 +241,10 @@ impl Manifest {
             shard_count: shard.get("count")?.as_u64()? as usize,
             seeds,
             runs_per_seed,
+            bins: match v.get("bins") {
+                None => DEFAULT_BINS,
+                Some(b) => b.as_u64().filter(|&b| b >= 1)? as usize,
+            },
         })
     }
 
@@ -222,6 +258,7 @@ impl Manifest {
         cols.extend(self.vary.iter().map(String::as_str));
         cols.extend(["status", "error", "steps"]);
         cols.extend(METRICS.iter().map(|d| d.key));
+        cols.extend(FAILURE_COLUMNS.map(|(name, _)| name));
         cols.join(",")
     }
 }
@@ -270,6 +307,15 @@ fn push_row(out: &mut String, m: &Manifest, r: &Row) {
         if let Some(x) = v {
             push_float(out, &mut buf, *x);
         }
+    }
+    let f = &r.failure;
+    write!(out, ",{},{},", f.kind, quote(&f.quantity)).expect("writing to a String");
+    if let Some(x) = f.value {
+        push_float(out, &mut buf, x);
+    }
+    out.push(',');
+    if let Some(x) = f.time {
+        push_float(out, &mut buf, x);
     }
 }
 
@@ -350,7 +396,8 @@ pub fn parse_rows<'a>(
                 )));
             }
         }
-        if f.len() != 2 + nd + 3 + 16 {
+        let nm = METRICS.len();
+        if f.len() != 2 + nd + 3 + nm + FAILURE_COLUMNS.len() {
             return Err(bad("wrong number of fields"));
         }
         let num = |s: &str| -> Result<Option<f64>, MergeError> {
@@ -378,9 +425,11 @@ pub fn parse_rows<'a>(
         }
         let steps = f[4 + nd].parse().map_err(|_| bad("bad steps"))?;
         let mut metrics = vec![None; METRICS.len()];
-        for (slot, s) in metrics.iter_mut().zip(&f[5 + nd..]) {
+        for (slot, s) in metrics.iter_mut().zip(&f[5 + nd..5 + nd + nm]) {
             *slot = num(s)?;
         }
+        let failure = FailureCells::parse(&f[5 + nd + nm..], status == "completed")
+            .map_err(|e| bad(&e.to_string()))?;
         rows.push(Row {
             run,
             variant: f[1].clone(),
@@ -388,6 +437,7 @@ pub fn parse_rows<'a>(
             error,
             steps,
             metrics,
+            failure,
         });
     }
     Ok(rows)
