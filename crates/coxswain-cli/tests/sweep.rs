@@ -510,6 +510,47 @@ fn invalid_draws_and_divergences_are_counted_not_fatal() {
     let failed_rows = csv.lines().filter(|l| l.contains(",failed,")).count() as u64;
     assert_eq!(failed, failed_rows);
     assert!(failed_rows < 12, "some runs complete");
+    // Why: the failure columns come last; an invalid draw names its first broken rule's key
+    // and the drawn value (a negative mass), with no time; a completed run leaves them empty.
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.ends_with(",failure_kind,failure_quantity,failure_value,failure_time"),
+        "{header}"
+    );
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let tail = &f[f.len() - 4..];
+        if line.contains(",completed,") {
+            assert_eq!(tail, ["", "", "", ""], "{line}");
+        } else if line.contains(",failed,invalid draw:") {
+            assert_eq!(&tail[..2], ["invalid_draw", "vessel.m11"], "{line}");
+            assert!(tail[2].parse::<f64>().unwrap() <= 0.0, "{line}");
+            assert_eq!(tail[3], "", "{line}");
+        } else {
+            // A fault: a kind of the simulator's, at a time within the 20 s run.
+            assert!(!["", "invalid_draw"].contains(&tail[0]), "{line}");
+            let t: f64 = tail[3].parse().unwrap();
+            assert!((0.0..=20.0).contains(&t), "{line}");
+        }
+    }
+    let by_kind: u64 = summary["variants"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["failures_by_kind"]["invalid_draw"].as_u64().unwrap_or(0))
+        .sum();
+    assert_eq!(by_kind, invalid as u64);
+    // Where: the negative masses are the lowest m11 draws, so m11 ranks first, its AUC
+    // (a failed run's m11 above a completed run's) below one half.
+    for v in summary["variants"].as_array().unwrap() {
+        let top = &v["where_it_fails"][0];
+        assert_eq!(top["key"], "m11", "{v}");
+        assert!(top["auc"].as_f64().unwrap() < 0.5, "{v}");
+    }
+    let md = read(&out.join("summary.md"));
+    assert!(md.contains("\n## Failures by kind\n") && md.contains("\n## Where it fails\n"));
+    let html = read(&out.join("report.html"));
+    assert!(html.contains("id=\"failure-kinds\"") && html.contains("id=\"where-it-fails\""));
 }
 
 #[test]

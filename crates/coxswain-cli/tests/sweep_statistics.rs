@@ -260,7 +260,7 @@ fn replicates_are_the_single_seed_sweeps_side_by_side() {
 }
 
 #[test]
-fn bad_baseline_pairs_replicates_and_seeds_exit_2_and_write_nothing() {
+fn bad_baseline_pairs_replicates_bins_and_seeds_exit_2_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let cases = [
@@ -269,6 +269,7 @@ fn bad_baseline_pairs_replicates_and_seeds_exit_2_and_write_nothing() {
             "key `baseline` = \"mpc\": must be one of the variants: ft-ordcl, ft-nn, pid",
         ),
         ("replicates = 0", "key `replicates` = 0: must be >= 1"),
+        ("bins = 0", "key `bins` = 0: must be >= 1"),
         (
             "pairs = \"some\"",
             "key `pairs` = \"some\": must be \"baseline\"",
