@@ -69,7 +69,10 @@ fn frame(title: &str, x: Axis, y: Axis, width: FigureWidth, id: &str) -> Frame {
     let mut scene = Scene::scaled(w as u32, h as u32, px, id);
     let heading = fit(
         title,
-        &TextStyle::new(TITLE_FONT, INK).anchor(Anchor::Middle),
+        // Plain text: a variant's or key's `_` is not a subscript.
+        &TextStyle::new(TITLE_FONT, INK)
+            .anchor(Anchor::Middle)
+            .markup(Markup::Plain),
         w - 24.0,
         1,
         0.6,
@@ -126,7 +129,9 @@ fn frame(title: &str, x: Axis, y: Axis, width: FigureWidth, id: &str) -> Frame {
         f.scene
             .text(xx, top + ph + 8.0 + cap_height(TICK_FONT), &label, &centred);
     }
-    let axis_style = TextStyle::new(AXIS_FONT, INK).anchor(Anchor::Middle);
+    let axis_style = TextStyle::new(AXIS_FONT, INK)
+        .anchor(Anchor::Middle)
+        .markup(Markup::Plain);
     let x_title = fit(&f.x.title(), &axis_style, pw, 1, 0.7);
     f.scene
         .text(left + pw / 2.0, h - 12.0, &x_title.lines[0], &x_title.style);
@@ -393,7 +398,7 @@ mod tests {
 
     #[test]
     fn the_figures_are_drawn_for_variants_with_failures_only() {
-        let vary = vec!["a".to_string(), "b".to_string()];
+        let vary = vec!["a_x".to_string(), "b_y".to_string()];
         let f = factors();
         let none = VariantFactors::default();
         let plots = failure_figures(
@@ -413,6 +418,21 @@ mod tests {
                 .count()
         };
         assert_eq!(circles(&rate, "bins"), 5);
+        // The keys are named as written (an `_` is no subscript, which would split `b_y`
+        // into `b` and a subscript `y`): the rate's x axis (with its scale, `[×10⁶]`), the
+        // map's two axes.
+        let titled = |d: &roxmltree::Document, key: &str| {
+            d.descendants().filter(|n| n.has_tag_name("text")).any(|n| {
+                let text: String = n
+                    .descendants()
+                    .filter(|c| c.is_text())
+                    .filter_map(|c| c.text())
+                    .collect();
+                text == key || text.starts_with(&format!("{key} ["))
+            })
+        };
+        assert!(titled(&rate, "b_y"));
+        assert!(titled(&map, "b_y") && titled(&map, "a_x"));
         assert_eq!(
             (circles(&map, "failed"), circles(&map, "completed")),
             (16, 84)
