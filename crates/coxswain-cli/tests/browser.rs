@@ -4,7 +4,7 @@
 //! The reproduce test takes the report from `$COXSWAIN_REPORT_HTML` if set, otherwise it runs
 //! `coxswain reproduce --out <temp>` and uses `<temp>/report.html`; the compare test runs
 //! `coxswain compare scenarios/case1.toml --controllers ft-ordcl,ft-nn,pid`; the sweep test runs a
-//! small sweep of Case 1 (four 20-s runs, two variants). Each writes a small wrapper page
+//! small sweep of Case 1 (four 20-s runs, two variants, some draws invalid). Each writes a small wrapper page
 //! into a temporary folder that loads the report in an iframe (same origin for Chromium under
 //! `--allow-file-access-from-files`) and, once it has loaded, writes what it found into its own
 //! DOM, which `--dump-dom` prints: for every figure, whether its image is complete, its natural
@@ -491,7 +491,8 @@ fn sweep_report_displays_in_chromium() {
         format!(
             "base = {:?}\nruns = 4\nseed = 5\n[base_overrides]\nduration = 20.0\n\
              metrics = {{ steady_window = 5.0, transient = 5.0 }}\n[vary]\n\
-             disturbance_scale = {{ uniform = [0.5, 1.5] }}\n[variants]\n\
+             disturbance_scale = {{ uniform = [0.5, 1.5] }}\n\
+             m11 = {{ uniform = [-2.4e5, 2.4e5] }}\n[variants]\n\
              ft-ordcl = {{ scheme = \"ft-ordcl\" }}\nft-nn = {{ scheme = \"ft-nn\" }}\n",
             base.canonicalize().unwrap().display().to_string()
         ),
@@ -521,6 +522,13 @@ fn sweep_report_displays_in_chromium() {
         .collect();
     stems.sort_unstable();
     assert!(!stems.is_empty(), "no plots written");
+    // m11 uniform on [-2.4e5, 2.4e5]: seed 5's run 3 draws a negative mass (its uniform is
+    // 0.42), an invalid draw, so the report has its sections on why and where runs fail, and
+    // each variant its two failure figures.
+    assert!(
+        stems.contains(&"fail-ft-ordcl-rate".to_string()),
+        "{stems:?}"
+    );
     let report = out.join("report.html");
     let result = open_in_chromium(&chromium, &report, temp.path());
     let counts = &result["counts"];
