@@ -10,7 +10,7 @@ use anyhow::Result;
 use crate::figures::FigureWidth;
 use crate::figures::axes::Axis;
 use crate::figures::data::PALETTE;
-use crate::figures::fit::{fit, shorten, thin_ticks};
+use crate::figures::fit::{fit, shorten, thin_ticks, title_line};
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
@@ -93,21 +93,10 @@ pub(crate) fn envelope_scene(
     let crisp = |v: f64| v.floor() + 0.5;
     let mut scene = Scene::scaled(w as u32, h as u32, (width.px(), h_px), "envelope-");
 
-    let heading = fit(
-        &title,
-        &TextStyle::new(TITLE_FONT, INK)
-            .anchor(Anchor::Middle)
-            .markup(Markup::Plain),
-        w - 24.0,
-        1,
-        0.6,
-    );
-    scene.text(
-        w / 2.0,
-        14.0 + cap_height(TITLE_FONT),
-        &heading.lines[0],
-        &heading.style,
-    );
+    let heading = TextStyle::new(TITLE_FONT, INK)
+        .anchor(Anchor::Middle)
+        .markup(Markup::Plain);
+    title_line(&mut scene, &title, &heading, w);
 
     let grid = Stroke::solid(GRID, 1.0);
     let ink = Stroke::solid(INK, 1.0);

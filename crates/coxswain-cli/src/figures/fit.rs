@@ -4,7 +4,8 @@
 //! (the next coarser step, 1–2–5, until no two labels come closer than a gap).
 
 use super::axes::Axis;
-use super::scene::{TextStyle, text_width};
+use super::font::cap_height;
+use super::scene::{Scene, TextStyle, text_width};
 
 /// How far a text may shrink on one line before it is wrapped instead.
 const ONE_LINE_SCALE: f64 = 0.85;
@@ -166,6 +167,20 @@ pub(crate) fn thin_ticks(axis: &Axis, length: f64, extent: impl Fn(&str) -> f64,
         }
     }
     current
+}
+
+/// A study figure's title (the sweep's, the failures' and the envelope's plots): `title` in
+/// `style` (anchored at its middle) on one line across the figure's width `w` less 12 units a
+/// side, shrunk to no less than 0.6 of its size or shortened, its cap line 14 units from the
+/// top.
+pub(crate) fn title_line(scene: &mut Scene, title: &str, style: &TextStyle, w: f64) {
+    let heading = fit(title, style, w - 24.0, 1, 0.6);
+    scene.text(
+        w / 2.0,
+        14.0 + cap_height(style.size),
+        &heading.lines[0],
+        &heading.style,
+    );
 }
 
 #[cfg(test)]

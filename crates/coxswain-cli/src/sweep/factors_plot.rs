@@ -14,9 +14,8 @@ use coxswain_studies::sweep::stats::Summary;
 use super::plot::{PlotInfo, VARIANT_COLOURS};
 use crate::figures::FigureWidth;
 use crate::figures::axes::Axis;
-use crate::figures::fit::fit;
+use crate::figures::fit::{fit, title_line};
 use crate::figures::font::cap_height;
-use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
     Anchor, Markup, Rgb, Scene, Stroke, TextStyle, UNITS_PER_PX, text_width,
 };
@@ -67,22 +66,11 @@ fn frame(title: &str, x: Axis, y: Axis, width: FigureWidth, id: &str) -> Frame {
     let (left, right, top, bottom) = ((widest + 44.0).max(80.0), 24.0, 48.0, 70.0);
     let (pw, ph) = (w - left - right, h - top - bottom);
     let mut scene = Scene::scaled(w as u32, h as u32, px, id);
-    let heading = fit(
-        title,
-        // Plain text: a variant's or key's `_` is not a subscript.
-        &TextStyle::new(TITLE_FONT, INK)
-            .anchor(Anchor::Middle)
-            .markup(Markup::Plain),
-        w - 24.0,
-        1,
-        0.6,
-    );
-    scene.text(
-        w / 2.0,
-        14.0 + cap_height(TITLE_FONT),
-        &heading.lines[0],
-        &heading.style,
-    );
+    // Plain text: a variant's or key's `_` is not a subscript.
+    let heading = TextStyle::new(TITLE_FONT, INK)
+        .anchor(Anchor::Middle)
+        .markup(Markup::Plain);
+    title_line(&mut scene, title, &heading, w);
     let f = Frame {
         scene,
         x,
@@ -316,20 +304,7 @@ pub fn render_failures(
     );
     let mut out = Vec::new();
     for (i, slug, title, caption, svg) in figures {
-        let files = write_svg_png_pdf(&svg, &dir.join(&slug), &title)?;
-        out.push((
-            i,
-            PlotInfo {
-                metric: slug,
-                title,
-                caption,
-                svg,
-                svg_path: files.svg,
-                png_path: files.png,
-                pdf_path: files.pdf,
-                width_px: width.px(),
-            },
-        ));
+        out.push((i, PlotInfo::write(dir, &slug, title, caption, svg, width)?));
     }
     Ok(out)
 }

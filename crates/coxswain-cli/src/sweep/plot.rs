@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 use crate::figures::axes::{Axis, superscript};
-use crate::figures::fit::{fit, shorten};
+use crate::figures::fit::{fit, shorten, title_line};
 use crate::figures::font::cap_height;
 use crate::figures::render::write_svg_png_pdf;
 use crate::figures::scene::{
@@ -62,6 +62,29 @@ pub struct PlotInfo {
 }
 
 impl PlotInfo {
+    /// Writes the plot's `svg` as `dir/<stem>.{svg,png,pdf}` and describes it (`stem` is also
+    /// its `metric`, the report's anchor).
+    pub fn write(
+        dir: &Path,
+        stem: &str,
+        title: String,
+        caption: String,
+        svg: String,
+        width: FigureWidth,
+    ) -> Result<Self> {
+        let files = write_svg_png_pdf(&svg, &dir.join(stem), &title)?;
+        Ok(Self {
+            metric: stem.into(),
+            title,
+            caption,
+            svg,
+            svg_path: files.svg,
+            png_path: files.png,
+            pdf_path: files.pdf,
+            width_px: width.px(),
+        })
+    }
+
     /// The plot as the report shows it: the SVG inlined, its caption and its files.
     pub fn html(&self) -> String {
         format!(
@@ -341,13 +364,7 @@ fn box_scene(metric: &str, s: &Summary, width: FigureWidth) -> Option<(String, S
     let mut scene = Scene::scaled(w as u32, h as u32, px, &format!("{metric}-"));
     // The title shrinks, or is shortened, where the plot is too narrow for it.
     let heading = TextStyle::new(TITLE_FONT, INK).anchor(Anchor::Middle);
-    let heading = fit(&title, &heading, w - 24.0, 1, 0.6);
-    scene.text(
-        w / 2.0,
-        14.0 + cap_height(TITLE_FONT),
-        &heading.lines[0],
-        &heading.style,
-    );
+    title_line(&mut scene, &title, &heading, w);
     // Only the ticks whose labels have room (at least one label height apart).
     let tick_h = cap_height(TICK_FONT);
     let ticks: Vec<&(f64, String)> = {
@@ -472,17 +489,7 @@ pub fn render_all(dir: &Path, s: &Summary, width: Option<FigureWidth>) -> Result
         let Some((title, caption, svg)) = box_plot(metric, s, width) else {
             continue;
         };
-        let files = write_svg_png_pdf(&svg, &dir.join(metric), &title)?;
-        out.push(PlotInfo {
-            metric: metric.into(),
-            title,
-            caption,
-            svg,
-            svg_path: files.svg,
-            png_path: files.png,
-            pdf_path: files.pdf,
-            width_px: width.px(),
-        });
+        out.push(PlotInfo::write(dir, metric, title, caption, svg, width)?);
     }
     Ok(out)
 }

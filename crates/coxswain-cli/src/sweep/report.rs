@@ -10,10 +10,11 @@ use super::failures_report::{factors_html, kind_table_html};
 use super::plot::PlotInfo;
 use crate::html::{STUDY_CSS, escape, page_end, page_start};
 use coxswain_studies::sweep::stats::{
-    MAIN_METRICS, Summary, fmt_num, metric_index, metric_info, metric_info_at,
+    MAIN_METRICS, Summary, metric_index, metric_info, metric_info_at,
 };
 use coxswain_studies::sweep::summary::{
     comparisons_intro, factor_rows, main_row_cells, mcnemar_text, paired_text, stats_cells,
+    win_ratio_text,
 };
 use coxswain_studies::sweep::table::Manifest;
 
@@ -138,13 +139,10 @@ pub fn report_html(
                 escape(&m.variants[*b])
             );
             for key in MAIN_METRICS {
-                let p = stats[metric_index(key)];
                 let _ = write!(
                     o,
-                    "<td>{} / {}</td>",
-                    p.win_rate_a
-                        .map_or("–".into(), |x| format!("{:.1} %", 100.0 * x)),
-                    fmt_num(p.median_ratio)
+                    "<td>{}</td>",
+                    escape(&win_ratio_text(&stats[metric_index(key)]))
                 );
             }
             o.push_str("</tr>\n");

@@ -81,6 +81,17 @@ pub fn main_row_cells(m: &Manifest, v: &VariantSummary) -> Vec<String> {
     cells
 }
 
+/// A pair's win rate and median ratio as a cell: `A wins / ratio` (`62.0 % / 0.93`; `–` for a
+/// win rate without runs both completed), in `summary.md` and the report.
+pub fn win_ratio_text(p: &PairStat) -> String {
+    format!(
+        "{} / {}",
+        p.win_rate_a
+            .map_or("–".into(), |x| format!("{:.1} %", 100.0 * x)),
+        fmt_num(p.median_ratio)
+    )
+}
+
 /// A p value: three significant digits, `< 1e-300` below the smallest shown.
 pub fn p_text(p: Option<f64>) -> String {
     match p {
@@ -399,14 +410,7 @@ pub fn summary_md(m: &Manifest, s: &Summary) -> String {
         for (a, b, stats) in &s.pairs {
             let _ = write!(w, "| {} vs {} |", m.variants[*a], m.variants[*b]);
             for key in MAIN_METRICS {
-                let p = stats[metric_index(key)];
-                let _ = write!(
-                    w,
-                    " {} / {} |",
-                    p.win_rate_a
-                        .map_or("–".into(), |x| format!("{:.1} %", 100.0 * x)),
-                    fmt_num(p.median_ratio)
-                );
+                let _ = write!(w, " {} |", win_ratio_text(&stats[metric_index(key)]));
             }
             w.push('\n');
         }
