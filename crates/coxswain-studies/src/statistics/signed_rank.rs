@@ -79,8 +79,10 @@ pub fn null_pmf(n: usize) -> Vec<f64> {
     pmf
 }
 
-/// The signed-rank test of `x − y`.
-pub fn wilcoxon(x: &[f64], y: &[f64]) -> Result<SignedRank, StatsError> {
+/// The paired differences `x − y`, sorted: the input of the signed-rank test and of the
+/// Hodges–Lehmann estimate. Pairs of unequal length, or a difference that is not finite, are
+/// an error.
+pub fn sorted_differences(x: &[f64], y: &[f64]) -> Result<Vec<f64>, StatsError> {
     if x.len() != y.len() {
         return Err(StatsError::Lengths(x.len(), y.len()));
     }
@@ -93,7 +95,12 @@ pub fn wilcoxon(x: &[f64], y: &[f64]) -> Result<SignedRank, StatsError> {
         d.push(v);
     }
     d.sort_by(f64::total_cmp);
-    Ok(signed_rank_sorted(&d))
+    Ok(d)
+}
+
+/// The signed-rank test of `x − y`.
+pub fn wilcoxon(x: &[f64], y: &[f64]) -> Result<SignedRank, StatsError> {
+    Ok(signed_rank_sorted(&sorted_differences(x, y)?))
 }
 
 /// The signed-rank test of the differences `sorted` (ascending, finite).

@@ -15,7 +15,7 @@
 //! no memory beyond the sorted differences.
 
 use super::binomial::{Interval, Z_975};
-use super::signed_rank::null_pmf;
+use super::signed_rank::{null_pmf, sorted_differences};
 
 /// The most differences whose interval ranks come from the exact null distribution.
 pub const EXACT_RANKS_MAX: usize = 300;
@@ -134,20 +134,7 @@ pub fn hodges_lehmann(
     x: &[f64],
     y: &[f64],
 ) -> Result<Option<HodgesLehmann>, super::binomial::StatsError> {
-    use super::binomial::StatsError;
-    if x.len() != y.len() {
-        return Err(StatsError::Lengths(x.len(), y.len()));
-    }
-    let mut d = Vec::with_capacity(x.len());
-    for (i, (a, b)) in x.iter().zip(y).enumerate() {
-        let v = a - b;
-        if !v.is_finite() {
-            return Err(StatsError::NotFinite(v, i));
-        }
-        d.push(v);
-    }
-    d.sort_by(f64::total_cmp);
-    Ok(hodges_lehmann_sorted(&d))
+    Ok(hodges_lehmann_sorted(&sorted_differences(x, y)?))
 }
 
 #[cfg(test)]
