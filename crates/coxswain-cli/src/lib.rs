@@ -6,7 +6,6 @@ pub mod check;
 pub mod claims;
 pub mod cli;
 pub mod compare;
-pub mod drawn;
 pub mod envelope;
 pub mod figures;
 mod html;

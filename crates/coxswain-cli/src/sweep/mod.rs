@@ -5,6 +5,7 @@
 //!
 //! This module holds the commands: it runs the indices, then writes the outputs.
 
+pub mod drawn;
 pub mod factors_plot;
 pub mod failures_report;
 pub mod plot;
@@ -25,7 +26,7 @@ use coxswain_studies::sweep::table::{Manifest, Row, runs_csv};
 use coxswain_studies::sweep::{MAX_RUNS, Sweep, checked_draw, merge, summary, write_outputs};
 use coxswain_studies::{say, warn_line};
 
-use crate::drawn::Drawn;
+use drawn::DrawnSweep;
 
 /// `coxswain sweep` arguments.
 #[derive(Debug, clap::Args)]
@@ -250,7 +251,9 @@ pub fn sweep_command(args: &SweepArgs) -> Result<ExitCode, Failure> {
         &args.out,
         &manifest,
         count == 1,
-        &Drawn::new(args.figures.figure_width),
+        &DrawnSweep {
+            width: args.figures.figure_width,
+        },
         |f| log.for_each_run(&manifest, |rows| rows.into_iter().try_for_each(&mut *f)),
     )
     .map_err(Failure::runtime)?;
@@ -361,7 +364,9 @@ pub fn merge_command(args: &MergeArgs) -> Result<ExitCode, Failure> {
         &args.out,
         manifest,
         true,
-        &Drawn::new(args.figures.figure_width),
+        &DrawnSweep {
+            width: args.figures.figure_width,
+        },
         |f| shards.for_each_row(f),
     )
     .map_err(Failure::runtime)?;

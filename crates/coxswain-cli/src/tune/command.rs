@@ -14,7 +14,7 @@ use coxswain_studies::tune::journal::{JOURNAL, JournalError};
 use coxswain_studies::tune::{Tune, TuneError, run};
 use coxswain_studies::{say, warn_line};
 
-use crate::drawn::Drawn;
+use super::drawn::DrawnTune;
 
 /// `coxswain tune` arguments.
 #[derive(Debug, clap::Args)]
@@ -82,7 +82,9 @@ pub fn tune_command(args: &TuneArgs) -> Result<ExitCode, Failure> {
         args.threads.map(|t| t as usize),
         args.resume,
         args.fresh,
-        &Drawn::new(args.figures.figure_width),
+        &DrawnTune {
+            width: args.figures.figure_width,
+        },
         reporter(&tune),
     );
     let tuned = match result {

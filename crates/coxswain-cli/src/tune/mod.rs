@@ -2,6 +2,7 @@
 //! convergence figure ([`figure`]) and the report ([`report`]).
 
 pub mod command;
+pub mod drawn;
 pub mod figure;
 pub mod report;
 

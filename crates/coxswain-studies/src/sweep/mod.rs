@@ -19,7 +19,7 @@
 //!   keys ranked by their AUC), [`factors_summary`] that written out.
 //!
 //! This module writes a sweep's data files ([`write_outputs`]); its figures and report are a
-//! front end's ([`Present`]).
+//! front end's ([`SweepPresenter`]).
 
 pub mod compare;
 pub mod factors;
@@ -27,6 +27,7 @@ pub mod factors_summary;
 pub mod failures;
 pub mod file;
 pub mod merge;
+pub mod present;
 pub mod resume;
 pub mod spill;
 pub mod stats;
@@ -41,10 +42,10 @@ use std::path::Path;
 use anyhow::Context;
 
 use crate::output::{PendingFile, to_pretty, write_atomic};
-use crate::present::Present;
 pub use file::{
     Dist, InvalidDraw, SeedsError, Sweep, SweepFileError, Variant, checked_draw, fnv1a,
 };
+pub use present::SweepPresenter;
 use stats::{Summarizer, Summary};
 pub use table::MergeError;
 use table::{Manifest, Row, runs_csv};
@@ -69,7 +70,7 @@ pub fn write_all(
     dir: &Path,
     m: &Manifest,
     rows: &[Row],
-    present: &dyn Present,
+    present: &dyn SweepPresenter,
 ) -> anyhow::Result<()> {
     write_outputs(dir, m, true, present, |f| {
         rows.iter().cloned().try_for_each(&mut *f)
@@ -89,7 +90,7 @@ pub fn write_outputs(
     dir: &Path,
     m: &Manifest,
     whole: bool,
-    present: &dyn Present,
+    present: &dyn SweepPresenter,
     rows: impl FnOnce(RowSink<'_>) -> anyhow::Result<()>,
 ) -> anyhow::Result<(Option<Summary>, usize)> {
     let csv_path = dir.join("runs.csv");

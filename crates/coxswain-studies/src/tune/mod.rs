@@ -8,17 +8,19 @@
 //! - [`optimizer`] is the seeded ask/tell CMA-ES;
 //! - [`search`] evaluates candidates over the training draws and validates the best;
 //! - [`journal`] records each generation, so that `resume` replays the search;
-//! - [`outputs`] writes the data outputs, and [`mod@run`] is the library entry, [`fn@run`].
+//! - [`outputs`] writes the data outputs, [`present`] is what a front end draws beside them, and [`mod@run`] is the library entry, [`fn@run`].
 
 pub mod file;
 pub mod journal;
 pub mod objective;
 pub mod optimizer;
 pub mod outputs;
+pub mod present;
 pub mod run;
 pub mod search;
 
 pub use file::{Scale, TUNE_KEYS, Tune, TuneFileError, TuneParam};
 pub use journal::Evaluation;
 pub use objective::{Objective, ObjectiveError};
+pub use present::TunePresenter;
 pub use run::{TuneError, Tuned, run};

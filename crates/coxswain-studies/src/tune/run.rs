@@ -8,9 +8,9 @@ use anyhow::Context;
 use super::file::Tune;
 use super::journal::{Evaluation, JOURNAL, Journal};
 use super::outputs::{Outcome, Study, best_toml, history_csv, summary_json};
+use super::present::TunePresenter;
 use super::search::{Searched, best, evaluate, search, validate};
 use crate::output::{to_pretty, write_atomic};
-use crate::present::Present;
 use crate::progress::Progress;
 use crate::sweep::stats::Summary;
 use crate::warn_line;
@@ -73,7 +73,7 @@ pub fn run(
     threads: Option<usize>,
     resume: bool,
     fresh: bool,
-    present: &dyn Present,
+    present: &dyn TunePresenter,
     report: impl FnMut(usize, f64),
 ) -> Result<Tuned, TuneError> {
     let pool = pool(threads)?;

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use super::file::Tune;
 use super::journal::{Evaluation, number};
 use super::optimizer::Cmaes;
-use crate::present::Present;
+use super::present::TunePresenter;
 use crate::progress::Progress;
 use crate::stop;
 use crate::sweep::file::{Sweep, Variant};
@@ -182,7 +182,7 @@ pub fn validate(
     tune: &Tune,
     values: &[f64],
     dir: Option<&Path>,
-    present: &dyn Present,
+    present: &dyn TunePresenter,
     pool: &rayon::ThreadPool,
     progress: &Progress,
 ) -> anyhow::Result<Option<Summary>> {
