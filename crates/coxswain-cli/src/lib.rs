@@ -3,14 +3,12 @@
 //! studies) and the simulation library (`coxswain`).
 
 pub mod check;
-pub mod claims;
 pub mod cli;
 pub mod compare;
 pub mod envelope;
 pub mod figures;
 mod html;
 pub mod progress;
-pub mod report;
 pub mod reproduce;
 pub mod signals;
 pub mod sweep;

@@ -47,7 +47,7 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// Every place under `src` (a crate's source folder) outside `reproduce.rs` and `reproduce/`
+/// Every place under `src` (a crate's source folder) outside `reproduce/`
 /// where one of `names` stands as a word of its own (in code, a string or a comment), as
 /// `file:line: name`.
 fn mentions(src: &Path, names: &[&str]) -> Vec<String> {
@@ -58,11 +58,9 @@ fn mentions(src: &Path, names: &[&str]) -> Vec<String> {
     let mut out = Vec::new();
     for path in files {
         let rel = path.strip_prefix(src).unwrap();
-        // reproduce and its claims (claims.rs) check the paper's claims about FT-ORDCL's weights.
-        if rel.starts_with("reproduce")
-            || rel == Path::new("reproduce.rs")
-            || rel == Path::new("claims.rs")
-        {
+        // reproduce and its claims (reproduce/claims.rs) check the paper's claims about
+        // FT-ORDCL's weights.
+        if rel.starts_with("reproduce") {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
@@ -116,7 +114,7 @@ fn a_channel_named_in_figure_code_is_reported() {
         "figures/other.rs",
         "const A: &str = \"W_u_norm_2\"; // xW_u_norm\n",
     );
-    write("reproduce.rs", "const A: &str = \"W_u_norm\";\n");
+    write("reproduce/command.rs", "const A: &str = \"W_u_norm\";\n");
     write("reproduce/claims.rs", "const A: &str = \"W_r_norm\";\n");
     let found = mentions(src, &["W_u_norm", "W_r_norm"]);
     assert_eq!(

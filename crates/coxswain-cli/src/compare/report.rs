@@ -12,8 +12,9 @@ use coxswain_studies::compare::Comparison;
 use coxswain_studies::compare::table::MetricsTable;
 
 use super::{CompareFigures, ScenarioSource};
+use crate::figures::embed::render_figure;
+use crate::html::{RUNS_CSS, format_value};
 use crate::html::{escape, page_end, page_start};
-use crate::report::{CSS, format_value, render_figure};
 use crate::theory::section::certificate_html;
 
 /// Writes the report of `comparison` and its `figures` to `path` atomically; `source` is the scenario file
@@ -52,7 +53,7 @@ fn render(
             labels,
             env!("CARGO_PKG_VERSION")
         ),
-        &[CSS, EXTRA_CSS],
+        &[RUNS_CSS, EXTRA_CSS],
     );
     let _ = writeln!(
         h,

@@ -21,6 +21,7 @@ mod bodies;
 mod build;
 pub(crate) mod data;
 mod draw;
+pub(crate) mod embed;
 pub(crate) mod fit;
 pub(crate) mod font;
 mod kinds;

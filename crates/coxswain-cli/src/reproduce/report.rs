@@ -3,14 +3,14 @@
 //! scenario, the metrics table and the figures with their captions, and the paper's claims each
 //! marked confirmed or not with its evidence.
 
-use crate::html::{escape, page_end, page_start};
+use crate::figures::embed::render_figure;
+use crate::html::{RUNS_CSS, escape, format_value, page_end, page_start};
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
-use base64::Engine as _;
+use anyhow::{Context, Result};
 
-use crate::figures::{FigureInfo, PNG_SCALE};
+use crate::figures::FigureInfo;
 
 /// One row of a case's metrics table: one metric for both controllers.
 #[derive(Debug, Clone, PartialEq)]
@@ -133,50 +133,6 @@ pub fn write_report(input: &ReportInput, path: &Path) -> Result<()> {
     coxswain_studies::output::write_atomic(path, html.as_bytes())
 }
 
-/// The report pages' style sheet (inlined into each page).
-pub(crate) const CSS: &str = r#"
-:root { --ink: #1b1f24; --muted: #57606a; --line: #d0d7de; --soft: #f6f8fa;
-        --ordcl: #0072b2; --nn: #d55e00; --ok: #1a7f37; --ok-bg: #dafbe1; --no: #cf222e; --no-bg: #ffebe9; }
-* { box-sizing: border-box; }
-html { -webkit-text-size-adjust: 100%; }
-body { margin: 0; color: var(--ink); background: #fff;
-       font: 16px/1.55 system-ui, -apple-system, "Segoe UI", "DejaVu Sans", "Liberation Sans", Arial, sans-serif; }
-header, main, footer { max-width: 1180px; margin: 0 auto; padding: 0 24px; }
-header { padding-top: 32px; }
-nav { border-bottom: 1px solid var(--line); padding-bottom: 6px; }
-h1 { font-size: 1.9rem; line-height: 1.25; margin: 0 0 .4rem; }
-h2 { font-size: 1.45rem; margin: 2.4rem 0 .8rem; padding-bottom: .3rem; border-bottom: 1px solid var(--line); }
-h3 { font-size: 1.12rem; margin: 1.6rem 0 .6rem; }
-p { margin: .5rem 0; }
-.meta { color: var(--muted); margin: .2rem 0 .8rem; }
-nav ul { list-style: none; padding: 0; margin: .6rem 0 1rem; display: flex; flex-wrap: wrap; gap: .4rem 1.4rem; }
-a { color: #0969da; text-decoration: none; } a:hover { text-decoration: underline; }
-code, pre { font-family: ui-monospace, "DejaVu Sans Mono", "Liberation Mono", Menlo, Consolas, monospace; font-size: .9em; }
-pre { background: var(--soft); border: 1px solid var(--line); border-radius: 6px; padding: 12px 14px;
-      overflow: auto; max-height: 28rem; line-height: 1.4; }
-table { border-collapse: collapse; width: 100%; margin: .4rem 0 1rem; font-size: .95rem; }
-th, td { border-bottom: 1px solid var(--line); padding: 6px 10px; text-align: left; vertical-align: top; }
-thead th { background: var(--soft); border-bottom: 2px solid var(--line); white-space: nowrap; }
-tbody tr:nth-child(even) { background: #fbfcfd; }
-td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
-th.ordcl { color: var(--ordcl); } th.nn { color: var(--nn); }
-td.unit { color: var(--muted); white-space: nowrap; }
-.badge { display: inline-block; padding: 1px 9px; border-radius: 999px; font-size: .82rem; font-weight: 600; white-space: nowrap; }
-.badge.ok { color: var(--ok); background: var(--ok-bg); border: 1px solid #aceebb; }
-.badge.no { color: var(--no); background: var(--no-bg); border: 1px solid #ffcecb; }
-.badge.part { color: #7d4e00; background: #fff8c5; border: 1px solid #eac54f; }
-.claims td:first-child { width: 9.5rem; }
-.evidence { color: var(--muted); }
-figure { margin: 1.6rem 0 2.2rem; }
-figure img { display: block; box-sizing: border-box; width: 100%; height: auto; border: 1px solid var(--line); border-radius: 4px; background: #fff; }
-figcaption { margin-top: .55rem; color: var(--ink); font-size: .95rem; max-width: 62rem; }
-figcaption .fignum { font-weight: 700; }
-figcaption .files { color: var(--muted); white-space: nowrap; }
-.note { color: var(--muted); font-size: .9rem; }
-footer { margin-top: 3rem; padding-top: 12px; padding-bottom: 40px; border-top: 1px solid var(--line); color: var(--muted); font-size: .9rem; }
-sup { font-size: .75em; line-height: 0; }
-"#;
-
 fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
     let mut h = String::with_capacity(4 * 1024 * 1024);
     let version = escape(&input.version);
@@ -187,7 +143,7 @@ fn render_html(input: &ReportInput, base: &Path) -> Result<String> {
             "FT-ORDCL vs FT-NN — coxswain {} reproduction report",
             input.version
         ),
-        &[CSS],
+        &[RUNS_CSS],
     );
 
     // Header.
@@ -327,92 +283,6 @@ fn render_metrics(h: &mut String, metrics: &[MetricRow]) {
     );
 }
 
-/// Appends `fig` as a `<figure>` with its PNG inlined and links to its files relative to
-/// `base`, the page's folder.
-pub(crate) fn render_figure(h: &mut String, fig: &FigureInfo, base: &Path) -> Result<()> {
-    let png = std::fs::read(&fig.png_path)
-        .with_context(|| format!("reading the figure {}", fig.png_path.display()))?;
-    let Some((w, hgt)) = png_dimensions(&png) else {
-        bail!("{} is not a PNG file", fig.png_path.display());
-    };
-    let data = base64::engine::general_purpose::STANDARD.encode(&png);
-    let title = escape(&fig.title);
-    // The figure fills the column, up to one image pixel per CSS pixel (its print size is
-    // half that: the PNG has two pixels per CSS pixel); the width and height attributes, its
-    // print size, give the page its shape before it loads.
-    let (print_w, print_h) = (w / PNG_SCALE, hgt / PNG_SCALE);
-    let _ = write!(
-        h,
-        "<figure id=\"{}\" class=\"figure\">\n<img src=\"data:image/png;base64,{data}\" \
-         width=\"{print_w}\" height=\"{print_h}\" style=\"max-width:calc({w}px + 2px)\" \
-         alt=\"Figure {}: {title}\">\n<figcaption>\
-         <span class=\"fignum\">Figure {}.</span> <strong>{title}.</strong> {}",
-        escape(&fig.stem),
-        fig.number,
-        fig.number,
-        escape(&fig.caption)
-    );
-    let links: Vec<String> = [
-        (&fig.svg_path, "SVG"),
-        (&fig.png_path, "PNG"),
-        (&fig.pdf_path, "PDF"),
-    ]
-    .into_iter()
-    .filter_map(|(p, name)| {
-        relative_link(p, base).map(|href| format!("<a href=\"{}\">{name}</a>", escape(&href)))
-    })
-    .collect();
-    if !links.is_empty() {
-        let _ = write!(h, " <span class=\"files\">[{}]</span>", links.join(" · "));
-    }
-    h.push_str("</figcaption>\n</figure>\n");
-    Ok(())
-}
-
-/// A relative URL from the report's folder to `file`, if the file lies under it.
-fn relative_link(file: &Path, base: &Path) -> Option<String> {
-    let rel = if base.as_os_str().is_empty() {
-        file
-    } else {
-        file.strip_prefix(base).ok()?
-    };
-    if rel.is_absolute() {
-        return None;
-    }
-    let parts: Option<Vec<String>> = rel
-        .components()
-        .map(|c| match c {
-            std::path::Component::Normal(s) => s.to_str().map(percent_encode),
-            _ => None,
-        })
-        .collect();
-    let parts = parts?;
-    (!parts.is_empty()).then(|| parts.join("/"))
-}
-
-fn percent_encode(s: &str) -> String {
-    let mut out = String::new();
-    for b in s.bytes() {
-        if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
-            out.push(b as char);
-        } else {
-            let _ = write!(out, "%{b:02X}");
-        }
-    }
-    out
-}
-
-/// Width and height from a PNG's IHDR chunk.
-fn png_dimensions(bytes: &[u8]) -> Option<(u32, u32)> {
-    const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0D, 0x0A, 0x1A, 0x0A];
-    if bytes.len() < 24 || bytes[..8] != SIGNATURE || &bytes[12..16] != b"IHDR" {
-        return None;
-    }
-    let w = u32::from_be_bytes(bytes[16..20].try_into().ok()?);
-    let h = u32::from_be_bytes(bytes[20..24].try_into().ok()?);
-    Some((w, h))
-}
-
 /// `ordcl / nn` when both are finite and the quotient is finite.
 fn ratio(ordcl: Option<f64>, nn: Option<f64>) -> Option<f64> {
     match (ordcl, nn) {
@@ -423,52 +293,12 @@ fn ratio(ordcl: Option<f64>, nn: Option<f64>) -> Option<f64> {
     }
 }
 
-/// A value for the tables (HTML): "—" when missing, "∞"/"NaN" when not finite, otherwise
-/// [`format_number`].
-pub(crate) fn format_value(v: Option<f64>) -> String {
-    match v {
-        None => "—".to_owned(),
-        Some(v) if v.is_nan() => "NaN".to_owned(),
-        Some(v) if v.is_infinite() => if v > 0.0 { "∞" } else { "−∞" }.to_owned(),
-        Some(v) => format_number(v),
-    }
-}
-
-/// A finite number to 4 significant digits, as HTML: fixed notation for 10⁻³ ≤ |v| < 10⁵
-/// (e.g. `0.01235`, `12.35`, `12346`), otherwise `1.235×10<sup>−5</sup>`; minus signs are U+2212.
-fn format_number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_owned();
-    }
-    // Round to 4 significant digits first, so that the exponent is that of the rounded value.
-    let sci = format!("{v:.3e}");
-    let (mantissa, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exp: i32 = exp.parse().unwrap_or(0);
-    let text = if (-3..5).contains(&exp) {
-        let decimals = (3 - exp).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{mantissa}×10<sup>{exp}</sup>")
-    };
-    text.replace('-', "−")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::figures::render_case;
     use crate::figures::synthetic::synthetic_trace;
-
-    /// One palette: the report's column colours for FT-ORDCL and FT-NN are the figures' first
-    /// two run colours (`figures::data::PALETTE`), in which their curves are drawn.
-    #[test]
-    fn the_report_colours_are_the_figures_palette() {
-        use crate::figures::data::PALETTE;
-        for (var, colour) in [("--ordcl", PALETTE[0]), ("--nn", PALETTE[1])] {
-            let defined = format!("{var}: {};", colour.css());
-            assert!(CSS.contains(&defined), "the report's CSS lacks {defined}");
-        }
-    }
+    use base64::Engine as _;
 
     fn sample_metrics() -> Vec<MetricRow> {
         vec![
@@ -552,24 +382,6 @@ mod tests {
     }
 
     #[test]
-    fn numbers_are_formatted_readably() {
-        assert_eq!(format_number(12.3456), "12.35");
-        assert_eq!(format_number(0.012345), "0.01235");
-        assert_eq!(format_number(1234.56), "1235");
-        assert_eq!(format_number(12345.6), "12346");
-        assert_eq!(format_number(9.99996), "10.00");
-        assert_eq!(format_number(-0.5), "−0.5000");
-        assert_eq!(format_number(1.0e-3), "0.001000");
-        assert_eq!(format_number(1.234e-5), "1.234×10<sup>−5</sup>");
-        assert_eq!(format_number(3.2e6), "3.200×10<sup>6</sup>");
-        assert_eq!(format_number(99999.9), "1.000×10<sup>5</sup>");
-        assert_eq!(format_number(0.0), "0");
-        assert_eq!(format_value(None), "—");
-        assert_eq!(format_value(Some(f64::NAN)), "NaN");
-        assert_eq!(format_value(Some(f64::NEG_INFINITY)), "−∞");
-    }
-
-    #[test]
     fn ratio_is_undefined_without_both_finite_values() {
         assert_eq!(ratio(Some(1.0), Some(4.0)), Some(0.25));
         assert_eq!(ratio(Some(1.0), Some(0.0)), None);
@@ -578,11 +390,6 @@ mod tests {
         assert_eq!(ratio(Some(f64::NAN), Some(1.0)), None);
         assert_eq!(ratio(Some(1.0), Some(f64::INFINITY)), None);
         assert_eq!(ratio(Some(1e300), Some(1e-300)), None);
-    }
-
-    #[test]
-    fn text_is_escaped() {
-        assert_eq!(escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
     }
 
     #[test]
@@ -676,19 +483,5 @@ mod tests {
         };
         let err = write_report(&input, &dir.path().join("report.html")).unwrap_err();
         assert!(format!("{err:#}").contains("nope.png"), "{err:#}");
-    }
-
-    #[test]
-    fn links_are_relative_to_the_report() {
-        let base = Path::new("/out");
-        assert_eq!(
-            relative_link(Path::new("/out/figures/fig01-case1-paths.svg"), base).as_deref(),
-            Some("figures/fig01-case1-paths.svg")
-        );
-        assert_eq!(relative_link(Path::new("/elsewhere/a.svg"), base), None);
-        assert_eq!(
-            relative_link(Path::new("figures/a b.svg"), Path::new("")).as_deref(),
-            Some("figures/a%20b.svg")
-        );
     }
 }

@@ -1,7 +1,7 @@
 //! `coxswain reproduce`: the paper's two cases with both schemes, Figures 1–16 (the paper's
 //! twelve, the velocities, V(t) of Theorem 1), the metrics table (`metrics.md`,
 //! `metrics.json`, the terminal), the theory's measures ([`crate::theory`]), the claims
-//! ([`crate::claims`]) and `report.html`.
+//! ([`super::claims`]) and `report.html`.
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -12,9 +12,9 @@ use coxswain::metrics::METRICS;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
+use super::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::compare::{CompareFigures, DrawOptions, FigureNames, compare_drawn};
 use crate::figures::FigureWidth;
-use crate::report::{CaseSection, Claim, MetricRow, ReportInput, write_report};
 use crate::theory::figure::lyapunov_figure;
 use crate::theory::section::{CaseTheory, ErrorMeasures};
 use coxswain_studies::compare::table::{TexRow, latex_table, md_cell};
@@ -34,12 +34,12 @@ pub const CASE_FILES: [(u32, &str, &str); 2] = [
     (
         1,
         "scenarios/case1.toml",
-        include_str!("../../../scenarios/case1.toml"),
+        include_str!("../../../../scenarios/case1.toml"),
     ),
     (
         2,
         "scenarios/case2.toml",
-        include_str!("../../../scenarios/case2.toml"),
+        include_str!("../../../../scenarios/case2.toml"),
     ),
 ];
 
@@ -370,7 +370,7 @@ pub fn reproduce_quiet_with(
         };
         let rows = metric_rows(&a.outcome, &b.outcome);
         tables.push((case, rows.clone()));
-        all_claims.extend(crate::claims::claims(case, a, b, &theory));
+        all_claims.extend(super::claims::claims(case, a, b, &theory));
         let mut figures = drawn.figures;
         let runs: Vec<(&str, &CertificateRun)> = theory
             .runs

@@ -10,7 +10,7 @@ use coxswain::metrics::Metrics;
 use coxswain::reference::Reference;
 use serde_json::{Value, json};
 
-use crate::report::{Claim, Verdict};
+use super::report::{Claim, Verdict};
 use crate::theory::section::{CaseTheory, ErrorMeasures};
 use coxswain_studies::compare::ComparedRun;
 use coxswain_studies::output::{format_significant as fmt, json_number};
