@@ -3,7 +3,7 @@
 //! cubic through the nodes, against the direct sums (a `sin_cos` per component at the stage's
 //! own time and place), within the derived bound [`Waves::stage_error_bound`].
 
-use coxswain::environment::waves::PathBounds;
+use coxswain::environment::wave_bounds::PathBounds;
 use coxswain::environment::{ForceTerm, StagePoint, Waves};
 use coxswain::integrate::{RK4_STAGE_TIME, rk4_distinct_times};
 use coxswain::prelude::*;

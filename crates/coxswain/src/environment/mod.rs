@@ -21,7 +21,7 @@ pub mod rao_table;
 pub mod sea;
 pub mod sinusoidal;
 pub mod spectrum;
-mod wave_bounds;
+pub mod wave_bounds;
 pub mod waves;
 pub mod wind;
 mod wind_expansion;

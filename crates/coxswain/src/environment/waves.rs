@@ -50,7 +50,6 @@ pub use super::phasor::node_steps;
 use super::phasor::{F2, MAX_NODE_STEPS, REANCHOR_STEPS, SMALL_ANGLE, step_weights};
 use super::rao::{ComponentLoads, HEADING_BINS, RaoSource, component_table};
 use super::spectrum::{G, Spectrum};
-pub use super::wave_bounds::{PathBounds, node_chain_error_bound};
 
 /// How far the heading may move (rad) before the RAOs are taken at the heading again.
 pub const HEADING_TOLERANCE: f64 = 1e-3;
