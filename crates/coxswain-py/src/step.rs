@@ -452,6 +452,7 @@ impl PyController {
             measurement,
             reference,
             tracking,
+            path: None,
         };
         let output = inner
             .controller

@@ -51,6 +51,7 @@ fn control_input(
         measurement,
         reference: *reference,
         tracking: task.errors(&measurement, reference),
+        path: None,
     }
 }
 

@@ -64,7 +64,7 @@ pub mod prelude {
         FtOrdclParams, Scheme,
     };
     pub use crate::environment::{Environment, PaperCase, SinusoidalEnvironment};
-    pub use crate::guidance::{TrackingError, TrackingTask};
+    pub use crate::guidance::tracking::{TrackingError, TrackingTask};
     pub use crate::log::LogSchema;
     pub use crate::metrics::{Metrics, MetricsAccumulator, MetricsConfig};
     pub use crate::reference::{Circle, Reference, ReferenceSample};

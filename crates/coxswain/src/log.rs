@@ -7,7 +7,9 @@
 //!    then, for a run with a sensor model (WORLD §4), the measured state
 //!    `x_meas y_meas phi_meas u_meas v_meas r_meas`, and for a run with a navigation filter
 //!    (CONTROL §2) its estimate `x_hat y_hat phi_hat u_hat v_hat r_hat`, the bias forces
-//!    `b_u_hat b_v_hat b_r_hat` when it has them, and its consistency `nis nis_dof`;
+//!    `b_u_hat b_v_hat b_r_hat` when it has them, and its consistency `nis nis_dof`, and for a
+//!    run that follows a route (BOATS §4) `psi_ref x_e y_e psi_d r_d waypoint` with
+//!    `beta_hat` (ALOS) or `y_int` (ILOS);
 //! 2. the controller's [`ChannelGroup::Tracking`] channels (FT-ORDCL: `u_e r_e alpha_u alpha_r`);
 //! 3. the inputs `tau_u tau_r` (the command), then, for a run with an actuator (WORLD §3), the
 //!    applied input `tau_u_applied tau_r_applied`;
@@ -241,7 +243,91 @@ pub struct WorldColumns {
     pub wind: bool,
     /// Waves (WORLD §8): log `wave_zeta wave_X wave_Y wave_N` (block 6, after the wind's).
     pub waves: bool,
+    /// Path following (BOATS §4): log the route's errors and the guidance (block 1, after
+    /// the state's), with the law's own state for ILOS and ALOS.
+    pub path: Option<PathColumns>,
 }
+
+/// Which law a path-following run logs: its own state's column differs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PathColumns {
+    /// LOS: no state of its own.
+    Los,
+    /// ILOS: `y_int`.
+    Ilos,
+    /// ALOS: `beta_hat`.
+    Alos,
+}
+
+/// The path-following guidance's sample of `t_k` (BOATS §4).
+fn path(r: &StepRecord<'_>) -> crate::guidance::los::PathSample {
+    r.path.unwrap_or(crate::guidance::los::PathSample {
+        psi_ref: f64::NAN,
+        x_e: f64::NAN,
+        y_e: f64::NAN,
+        pi_h: f64::NAN,
+        adaptive: f64::NAN,
+        psi_d: f64::NAN,
+        r_d: f64::NAN,
+        waypoint: 0,
+    })
+}
+
+/// Block 1's path-following columns, for a run that follows a route (BOATS §4).
+pub const PATH_COLUMNS: &[Column] = &[
+    record(
+        "psi_ref",
+        "rad",
+        "The LOS law's commanded heading ψ_ref at t_k (BOATS §4), from the position the controller saw.",
+        |r| path(r).psi_ref,
+    ),
+    record(
+        "x_e",
+        "m",
+        "Along-track error x_e on the leg followed at t_k (before the step's waypoint switch).",
+        |r| path(r).x_e,
+    ),
+    record(
+        "y_e",
+        "m",
+        "Cross-track error y_e on the leg followed at t_k (positive to the leg's left, towards +y of a leg along +x).",
+        |r| path(r).y_e,
+    ),
+    record(
+        "psi_d",
+        "rad",
+        "The LOS observer's desired heading ψ_d after this step's update: what the autopilot steers to.",
+        |r| path(r).psi_d,
+    ),
+    record(
+        "r_d",
+        "rad/s",
+        "The LOS observer's desired yaw rate r_d after this step's update.",
+        |r| path(r).r_d,
+    ),
+    record(
+        "waypoint",
+        "1",
+        "The active waypoint after this step's switch, counted from 1 on the densified route: the leg from it to the next is followed.",
+        |r| path(r).waypoint as f64,
+    ),
+];
+
+/// ALOS's crab-angle estimate, for a path-following run with ALOS.
+pub const ALOS_COLUMN: Column = record(
+    "beta_hat",
+    "rad",
+    "ALOS's crab-angle estimate β̂ as ψ_ref used it at t_k (before its update).",
+    |r| path(r).adaptive,
+);
+
+/// ILOS's integral, for a path-following run with ILOS.
+pub const ILOS_COLUMN: Column = record(
+    "y_int",
+    "m·s",
+    "ILOS's integral state y_int as ψ_ref used it at t_k (before its update).",
+    |r| path(r).adaptive,
+);
 
 /// Block 3: the inputs.
 pub const INPUT_COLUMNS: &[Column] = &[
@@ -326,6 +412,14 @@ impl LogSchema {
                 columns.extend_from_slice(NAVIGATION_BIAS_COLUMNS);
             }
             columns.extend_from_slice(NAVIGATION_NIS_COLUMNS);
+        }
+        if let Some(law) = world.path {
+            columns.extend_from_slice(PATH_COLUMNS);
+            match law {
+                PathColumns::Los => {}
+                PathColumns::Ilos => columns.push(ILOS_COLUMN),
+                PathColumns::Alos => columns.push(ALOS_COLUMN),
+            }
         }
         columns.extend(diagnostic(ChannelGroup::Tracking));
         columns.extend_from_slice(INPUT_COLUMNS);

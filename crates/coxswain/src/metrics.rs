@@ -14,7 +14,9 @@
 //!
 //! and, only for a run whose world has the model they measure ([`WORLD_METRICS`]):
 //! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
-//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped.
+//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
+//! - `rms_y_e`, `max_abs_y_e`, `waypoints_reached`, `time_last_waypoint` (path following,
+//!   BOATS §4): the route's cross-track error from `t_transient` on, and the waypoints.
 //!
 //! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
 //! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
@@ -101,6 +103,15 @@ pub struct Metrics {
     pub time_saturated_u: Option<f64>,
     /// Time the saturation clipped `τ_r` (s); `None` for a run without an actuator.
     pub time_saturated_r: Option<f64>,
+    /// RMS of the cross-track error `y_e` after the transient (m); `None` for a run that
+    /// follows no route.
+    pub rms_y_e: Option<f64>,
+    /// `max |y_e|` after the transient (m); `None` for a run that follows no route.
+    pub max_abs_y_e: Option<f64>,
+    /// The waypoints reached (the switches of the route's active waypoint).
+    pub waypoints_reached: Option<f64>,
+    /// The time of the last switch (s), 0 when none.
+    pub time_last_waypoint: Option<f64>,
 }
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
@@ -252,6 +263,34 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         doc: "Only with an [actuator]: the same for τ_r and ±tau_r_max.",
         value: |m| m.time_saturated_r,
     },
+    MetricDef {
+        key: "rms_y_e",
+        unit: "m",
+        label: "RMS of y_e",
+        doc: "Only with a [route]: √(∫y_e² dt / span) of the route's cross-track error (BOATS §4) over the samples from `metrics.transient` on (0 with fewer than two).",
+        value: |m| m.rms_y_e,
+    },
+    MetricDef {
+        key: "max_abs_y_e",
+        unit: "m",
+        label: "max |y_e|",
+        doc: "Only with a [route]: max |y_e| over the samples from `metrics.transient` on (0 with none).",
+        value: |m| m.max_abs_y_e,
+    },
+    MetricDef {
+        key: "waypoints_reached",
+        unit: "1",
+        label: "waypoints reached",
+        doc: "Only with a [route]: how many times the active waypoint switched (d − x_e < R_switch) over the run, on the densified route; n − 1 when every leg's end was reached.",
+        value: |m| m.waypoints_reached,
+    },
+    MetricDef {
+        key: "time_last_waypoint",
+        unit: "s",
+        label: "time to the last waypoint reached",
+        doc: "Only with a [route]: the time of the last switch of the active waypoint (0 when none); divided by waypoints_reached, the mean time per leg.",
+        value: |m| m.time_last_waypoint,
+    },
 ];
 
 impl Metrics {
@@ -387,6 +426,18 @@ pub struct MetricsAccumulator {
     step: f64,
     /// Periods whose command was clipped, per input; `None` until a step with an actuator.
     saturated_periods: Option<[usize; 2]>,
+    /// The route's errors and waypoints; `None` until a step that follows a route.
+    path: Option<PathAccumulator>,
+}
+
+/// The path-following metrics being accumulated.
+#[derive(Debug, Clone, Copy)]
+struct PathAccumulator {
+    y_e_sq: Trapezoid,
+    max_abs_y_e: f64,
+    /// The active waypoint (from 1: a route starts at its first).
+    waypoint: usize,
+    last_switch: f64,
 }
 
 impl MetricsAccumulator {
@@ -414,6 +465,7 @@ impl MetricsAccumulator {
             last_step: steps,
             step,
             saturated_periods: None,
+            path: None,
         }
     }
 
@@ -460,6 +512,29 @@ impl MetricsAccumulator {
                 }
             }
         }
+        if let Some(sample) = &record.path {
+            self.add_path(record.k, t, sample);
+        }
+    }
+
+    /// Adds one step's path-following sample (out of line: a tracking run never calls it).
+    #[inline(never)]
+    fn add_path(&mut self, k: usize, t: f64, sample: &crate::guidance::los::PathSample) {
+        let acc = self.path.get_or_insert(PathAccumulator {
+            y_e_sq: Trapezoid::default(),
+            max_abs_y_e: 0.0,
+            waypoint: 1,
+            last_switch: 0.0,
+        });
+        if sample.waypoint != acc.waypoint {
+            acc.last_switch = t;
+            acc.waypoint = sample.waypoint;
+        }
+        if k >= self.transient_start {
+            let y = sample.y_e;
+            acc.y_e_sq.add(t, y * y);
+            acc.max_abs_y_e = acc.max_abs_y_e.max(y.abs());
+        }
     }
 
     /// The metrics of the steps added so far.
@@ -488,6 +563,10 @@ impl MetricsAccumulator {
             int_abs_tau_r: i[7],
             time_saturated_u: self.saturated_periods.map(|n| n[0] as f64 * self.step),
             time_saturated_r: self.saturated_periods.map(|n| n[1] as f64 * self.step),
+            rms_y_e: self.path.map(|p| rms(&p.y_e_sq).unwrap_or(0.0)),
+            max_abs_y_e: self.path.map(|p| p.max_abs_y_e),
+            waypoints_reached: self.path.map(|p| (p.waypoint - 1) as f64),
+            time_last_waypoint: self.path.map(|p| p.last_switch),
         }
     }
 }

@@ -138,6 +138,7 @@ fn the_real_world_paths_are_the_same_on_every_instruction_set() {
         navigation_bias: false,
         wind: true,
         waves: true,
+        path: None,
     };
     let rows = assert_same_bits("FT-ORDCL-AW, sensor, EKF, actuator, sea", world, || {
         let controller = FtOrdcl::from_params(

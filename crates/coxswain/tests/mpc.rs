@@ -31,6 +31,7 @@ fn control_input(t: f64, state: VesselState) -> ControlInput {
         measurement,
         reference,
         tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+        path: None,
     }
 }
 

@@ -203,6 +203,7 @@ fn initial_weights_and_observer_estimates_are_configurable() {
         measurement,
         reference,
         tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+        path: None,
     };
     let first_step = |c: &mut FtOrdcl| -> (ControlOutput, Vec<f64>) {
         let mut diagnostics = vec![f64::NAN; CHANNELS.len()];

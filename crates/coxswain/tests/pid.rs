@@ -96,6 +96,7 @@ fn input_at(t: f64, state: VesselState, reference: ReferenceSample) -> ControlIn
         measurement,
         reference,
         tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+        path: None,
     }
 }
 

@@ -110,6 +110,7 @@ fn control_input(
         measurement,
         reference: *reference,
         tracking: task.errors(&measurement, reference),
+        path: None,
     }
 }
 

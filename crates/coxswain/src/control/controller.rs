@@ -1,7 +1,8 @@
 //! The controller seam: [`Controller`], what it receives and returns, its declared diagnostic
 //! channels, its faults, and [`ControllerParams`] (a parameter set that builds a controller).
 
-use crate::guidance::{GuidanceError, TrackingError};
+use crate::guidance::los::PathSample;
+use crate::guidance::tracking::{GuidanceError, TrackingError};
 use crate::params::Parameters;
 use crate::params::Violation;
 use crate::reference::ReferenceSample;
@@ -18,6 +19,10 @@ pub struct ControlInput {
     pub reference: ReferenceSample,
     /// The tracking task's errors (2)–(5), (12) of the measurement.
     pub tracking: TrackingError,
+    /// The path-following guidance's sample of the measured position (BOATS §4: the route's
+    /// errors, `ψ_ref`, and the LOS observer's `ψ_d`, `r_d`), when the run follows a route;
+    /// `None` for trajectory tracking.
+    pub path: Option<PathSample>,
 }
 
 impl ControlInput {

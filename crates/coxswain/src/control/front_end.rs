@@ -25,7 +25,7 @@
 //! let measurement = Measurement::new(PAPER_INITIAL_STATE);
 //! let reference = Circle::PAPER.sample(0.0);
 //! let tracking = TrackingTask::PAPER.errors(&measurement, &reference);
-//! let input = ControlInput { t: 0.0, measurement, reference, tracking };
+//! let input = ControlInput { t: 0.0, measurement, reference, tracking, path: None };
 //! let s = front.evaluate(&input)?;
 //! // The filters start at α(0): the first derivative estimate is zero.
 //! assert_eq!((s.alpha_u_dot, s.alpha_r_dot), (0.0, 0.0));
@@ -36,7 +36,7 @@
 
 use crate::control::controller::{ControlError, ControlInput};
 use crate::control::filter::DerivativeFilter;
-use crate::guidance::VirtualControlGains;
+use crate::guidance::tracking::VirtualControlGains;
 use crate::params::Violation;
 
 /// What the front end gives a controller at `t_k`.

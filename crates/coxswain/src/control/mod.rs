@@ -12,6 +12,7 @@
 //! - [`ftordcl`]: FT-ORDCL and its baseline FT-NN (SPEC §5–9).
 //! - [`mpc`]: the MPC baseline of CONTROL §3 (`clarabel`).
 //! - [`pid`]: the PID baseline; [`open_loop`]: scheduled inputs (WORLD §6).
+//! - [`heading_autopilot`]: SIMotter's heading autopilot (BOATS §5), for path following.
 //! - [`front_end`]: the front end those controllers share (CONTROL §4): guidance (13), (28),
 //!   the α̇ filters ([`filter`], SPEC §9), `u_e`, `r_e`, and their rules between keys;
 //!   docs/tutorial-controller.md builds a controller on it.
@@ -25,16 +26,18 @@ mod controller;
 pub mod filter;
 pub mod front_end;
 pub mod ftordcl;
+pub mod heading_autopilot;
 pub mod mpc;
 pub mod open_loop;
 pub mod pid;
 
-pub use crate::guidance::smooth_sign;
+pub use crate::guidance::tracking::smooth_sign;
 pub use controller::{
     ANTI_WINDUP_CHANNELS, Channel, ChannelFigure, ChannelGroup, ChannelPanel, ControlError,
     ControlInput, ControlOutput, Controller, ControllerParams, InvalidParams,
     VIRTUAL_CONTROL_CHANNELS, Watch, checked_for_period,
 };
 pub use ftordcl::{FtOrdcl, FtOrdclParams, Scheme};
+pub use heading_autopilot::{HeadingAutopilot, HeadingAutopilotParams};
 pub use open_loop::{OpenLoop, OpenLoopParams};
 pub use pid::{Pid, PidParams};

@@ -48,7 +48,7 @@ use crate::control::controller::{
     Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, checked_for_period,
 };
 use crate::control::front_end::{FrontEnd, front_end_violations, key_violations};
-use crate::guidance::{VirtualControlGains, virtual_control_params};
+use crate::guidance::tracking::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
 use crate::params::{Param, Parameters, Rule};
 use crate::vessel::VesselParams;

@@ -1,6 +1,6 @@
 //! The timing and the divergence bounds of a run.
 
-use crate::guidance::TrackingTask;
+use crate::guidance::tracking::TrackingTask;
 
 /// Bounds beyond which a run is declared divergent before it overflows.
 #[derive(Debug, Clone, Copy, PartialEq)]

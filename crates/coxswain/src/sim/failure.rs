@@ -8,7 +8,7 @@
 use super::config::Bound;
 use super::record::SimError;
 use crate::control::ControlError;
-use crate::guidance::GuidanceError;
+use crate::guidance::tracking::GuidanceError;
 use crate::navigation::NavigationError;
 
 /// What stopped a run, by mechanism. The names ([`FailureKind::name`]) are stable: they are

@@ -1,7 +1,7 @@
 //! What the controller sees when a run has a sensor (WORLD §4) or a navigation filter
 //! (CONTROL §2): the stepper's observation stage, kept out of its hot path.
 
-use crate::guidance::{TrackingError, TrackingTask};
+use crate::guidance::tracking::{TrackingError, TrackingTask};
 use crate::navigation::{Ekf, NavigationError, NavigationSample};
 use crate::reference::ReferenceSample;
 use crate::sensor::Sensor;

@@ -6,7 +6,8 @@ use super::config::Bound;
 use crate::actuator::ActuatorSample;
 use crate::control::{ControlError, ControlOutput};
 use crate::environment::SeaSample;
-use crate::guidance::TrackingError;
+use crate::guidance::los::PathSample;
+use crate::guidance::tracking::TrackingError;
 use crate::navigation::{NavigationError, NavigationSample};
 use crate::reference::ReferenceSample;
 use crate::vessel::VesselState;
@@ -42,6 +43,9 @@ pub struct StepRecord<'a> {
     /// The sea's channels at `t_k` (wind, waves: their loads at RK4 stage 1), when the run
     /// has a sea.
     pub sea: Option<SeaSample>,
+    /// The path-following guidance's sample at `t_k` (BOATS §4), when the run follows a
+    /// route.
+    pub path: Option<PathSample>,
 }
 
 /// Receives every step of a run as it happens.

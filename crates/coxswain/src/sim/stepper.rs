@@ -3,7 +3,8 @@
 use crate::actuator::{Actuator, ActuatorSample};
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
-use crate::guidance::TrackingError;
+use crate::guidance::los::LosGuidance;
+use crate::guidance::tracking::TrackingError;
 use crate::navigation::Ekf;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
@@ -143,6 +144,8 @@ pub struct Simulation<E: Environment, R, C> {
     navigation: Option<Ekf>,
     /// The state-aware loads (wind, waves, a user's terms), if any.
     sea: Option<Box<Sea>>,
+    /// Path-following guidance (BOATS §4), if the run follows a route.
+    path: Option<LosGuidance>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -171,6 +174,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sensor: None,
             navigation: None,
             sea: None,
+            path: None,
         }
     }
 
@@ -226,6 +230,20 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         self
     }
 
+    /// The simulation following a route by `guidance` (BOATS §4), from its first waypoint:
+    /// each step it is stepped once from the position the controller sees, and its sample
+    /// reaches the controller ([`ControlInput::path`]) and the record.
+    pub fn with_path_following(mut self, mut guidance: LosGuidance) -> Self {
+        guidance.reset();
+        self.path = Some(guidance);
+        self
+    }
+
+    /// The path-following guidance, if any (its state: the active waypoint, β̂ or y_int).
+    pub fn path_following(&self) -> Option<&LosGuidance> {
+        self.path.as_ref()
+    }
+
     /// The navigation filter, if any.
     pub fn navigation(&self) -> Option<&Ekf> {
         self.navigation.as_ref()
@@ -258,6 +276,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         }
         if let Some(f) = &mut self.navigation {
             f.reset();
+        }
+        if let Some(g) = &mut self.path {
+            g.reset();
         }
         let h = self.integration_step();
         if let Some(sea) = &mut self.sea {
@@ -480,6 +501,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measurement: truth,
             reference,
             tracking,
+            path: None,
         };
         let (measured, navigation) = if self.sensor.is_none() && self.navigation.is_none() {
             (None, None)
@@ -497,6 +519,10 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             control_input.tracking = errors;
             (measured, navigation)
         };
+        if let Some(g) = &mut self.path {
+            let seen = &control_input.measurement.state;
+            control_input.path = Some(g.step(seen.x, seen.y, h));
+        }
         let output = match input {
             None => {
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
@@ -634,6 +660,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measured,
             navigation,
             sea,
+            path: control_input.path,
         }))
     }
 }

@@ -20,7 +20,7 @@ use crate::control::controller::{
     VIRTUAL_CONTROL_CHANNELS, Watch,
 };
 use crate::control::front_end::FrontEnd;
-use crate::guidance::smooth_sign;
+use crate::guidance::tracking::smooth_sign;
 use crate::params::Violation;
 use crate::rbf::RbfBasis;
 
@@ -640,7 +640,7 @@ impl Controller for FtOrdcl {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::guidance::TrackingTask;
+    use crate::guidance::tracking::TrackingTask;
     use crate::reference::{Circle, Reference};
     use crate::vessel::{Measurement, PAPER_INITIAL_STATE, VesselState};
 
@@ -681,6 +681,7 @@ mod tests {
                     measurement,
                     reference,
                     tracking: TrackingTask::PAPER.errors(&measurement, &reference),
+                    path: None,
                 };
                 let a = fixed.step(&input, &mut d_fixed).expect("a regular step");
                 let b = generic

@@ -4,7 +4,7 @@
 use crate::control::anti_windup::{AntiWindupParams, anti_windup_params};
 use crate::control::controller::{InvalidParams, checked_for_period};
 use crate::control::front_end::{front_end_violations, key_violations};
-use crate::guidance::{VirtualControlGains, virtual_control_params};
+use crate::guidance::tracking::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
 use crate::params::{Field, Param, Parameters, Rule};
 use crate::rbf::RbfParams;
