@@ -6,6 +6,7 @@
 use coxswain::actuator::InvalidActuator;
 use coxswain::control::{Controller, InvalidParams};
 use coxswain::environment::SinusoidalEnvironment;
+use coxswain::guidance::InvalidLos;
 use coxswain::navigation::InvalidEkf;
 use coxswain::reference::Reference;
 use coxswain::sensor::InvalidSensor;
@@ -37,6 +38,9 @@ pub enum SetupError {
     /// The navigation filter's data.
     #[error(transparent)]
     Navigation(#[from] InvalidEkf),
+    /// The path-following guidance's data.
+    #[error(transparent)]
+    PathFollowing(#[from] InvalidLos),
 }
 
 /// The scenario's true plant: the `[vessel]` in Fossen's form, the `[disturbance]`'s
@@ -59,7 +63,7 @@ pub fn controller(scenario: &CheckedScenario) -> Result<BuiltController, Invalid
 /// The scenario's closed loop with `reference` (the scenario's `[reference]`, owned or
 /// borrowed) and `controller`, at `k = 0` from its `[initial]` state: its plant, its timing,
 /// bounds and tracking task, and its `[actuator]` (WORLD §3), `[sensor]` (WORLD §4) and
-/// `[observer]` (CONTROL §2) when it has them.
+/// `[observer]` (CONTROL §2) and path following (`[route]`, BOATS §4) when it has them.
 pub fn simulation<R: Reference, C: Controller>(
     scenario: &CheckedScenario,
     reference: R,
@@ -106,6 +110,9 @@ pub fn simulation<R: Reference, C: Controller>(
     }
     if scenario.wind.is_some() || scenario.waves.is_some() {
         sim = sim.with_sea(scenario.sea());
+    }
+    if let Some(p) = &scenario.path {
+        sim = sim.with_path_following(p.spec().check()?);
     }
     Ok(sim)
 }

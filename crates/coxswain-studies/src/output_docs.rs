@@ -79,13 +79,17 @@ computed from the true state.
          right after `theta_e`; one with an `[actuator]` table has the applied input right after \
          `tau_r`; one with an `[observer]` table (the navigation filter, CONTROL §2, \
          docs/navigation.md) has the filter's estimate after the measured state, then the bias \
-         forces when it has bias states, then `nis nis_dof`, for every controller.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
+         forces when it has bias states, then `nis nis_dof`, for every controller. One that \
+         follows a route (`[route]`, BOATS §4, docs/path-following.md) has the route's errors \
+         and the guidance after those, with `beta_hat` (ALOS) or `y_int` (ILOS) last.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
     );
     for c in MEASURED_COLUMNS
         .iter()
         .chain(coxswain::log::NAVIGATION_COLUMNS)
         .chain(coxswain::log::NAVIGATION_BIAS_COLUMNS)
         .chain(coxswain::log::NAVIGATION_NIS_COLUMNS)
+        .chain(coxswain::log::PATH_COLUMNS)
+        .chain([&coxswain::log::ALOS_COLUMN, &coxswain::log::ILOS_COLUMN])
         .chain(APPLIED_COLUMNS)
     {
         let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));

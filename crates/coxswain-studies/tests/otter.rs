@@ -3,9 +3,12 @@
 //!
 //! The test values are otter.m's `F = τ_prop + τ_damp + τ_cf − C_RB ν_r − C_A ν_r`, with
 //! `τ_prop` from the propeller speeds. The propellers themselves are not a vessel-file model
-//! here, so `τ_prop` is computed in this file from BOATS §2's law: each speed saturated to
+//! here, so `τ_prop` is computed in this file from the propeller law: each speed saturated to
 //! `[n_min, n_max]`, `f = k± n |n|`, two fixed propellers at `l_y = ∓0.395 m`, so
 //! `τ_X = f1 + f2`, `τ_Y = 0`, `τ_N = −l_y1 f1 − l_y2 f2`.
+
+// The test values keep BOATS §1.3's seventeen digits as printed (each the nearest double).
+#![allow(clippy::excessive_precision)]
 
 use std::path::Path;
 
@@ -29,7 +32,7 @@ fn otter() -> (Vessel, scenario::CheckedScenario) {
     (vessel, checked)
 }
 
-/// BOATS §2's propeller law for the Otter: `(τ_X, τ_N)` from the shaft speeds (rad/s).
+/// The Otter's propeller law (MSS's otter.m): `(τ_X, τ_N)` from the shaft speeds (rad/s).
 fn propeller_forces(n: [f64; 2]) -> [f64; 2] {
     let g: f64 = 9.81;
     let (k_pos, k_neg): (f64, f64) = (0.01108, 0.006445);
@@ -101,13 +104,11 @@ fn the_otter_gives_otter_m_forces_at_the_test_values() {
         let tau = propeller_forces(tv.n);
         let internal = vessel.internal_forces(nu_r);
         let f = [internal[0] + tau[0], internal[1], internal[2] + tau[1]];
-        for i in 0..3 {
-            let e = relative(f[i], tv.forces[i]);
+        for (i, (got, want)) in f.iter().zip(tv.forces).enumerate() {
+            let e = relative(*got, want);
             assert!(
                 e <= 1e-12,
-                "test value {k}, row {i}: {} vs {} ({e:e})",
-                f[i],
-                tv.forces[i]
+                "test value {k}, row {i}: {got} vs {want} ({e:e})"
             );
         }
     }
@@ -156,14 +157,87 @@ fn the_otter_plant_accelerates_as_otter_m_in_the_current() {
             a_r[1] - r * u_c,
             a_r[2],
         ];
-        for i in 0..6 {
-            let e = relative(d[i], want[i]);
+        for (i, (got, want)) in d.iter().zip(want).enumerate() {
+            let e = relative(*got, want);
             assert!(
                 e <= 1e-12,
-                "test value {k}, component {i}: {} vs {} ({e:e})",
-                d[i],
-                want[i]
+                "test value {k}, component {i}: {got} vs {want} ({e:e})"
             );
         }
+    }
+}
+
+/// A number of the MSS reference file `tests/data/mss_simotter_alos.toml`.
+fn mss(table: &toml::Table, key: &str) -> f64 {
+    table[key]
+        .as_float()
+        .unwrap_or_else(|| panic!("{key} is not a number"))
+}
+
+/// `scenarios/otter-alos.toml` against MSS's own SIMotter run of the same case (Octave, the
+/// numbers kept as data). The scenario flies on generalised forces where MSS allocates to
+/// two propellers (clipped to their speed limits, with a 0.1 s shaft lag) on the 6-DOF
+/// otter.m; on this route the propellers never saturate, so the two tracks differ by the
+/// lag and by heave, roll and pitch alone. The targets: RMS |y_e| after 50 s within 2 % of
+/// MSS's (the issue's), and the same waypoints reached.
+#[test]
+fn otter_alos_follows_the_route_as_mss_does() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let data: toml::Table = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/mss_simotter_alos.toml"),
+    )
+    .unwrap()
+    .parse()
+    .unwrap();
+    let checked = scenario::load(&root.join("scenarios/otter-alos.toml")).unwrap();
+    let outcome = coxswain_studies::runner::execute(&checked, coxswain::sim::Discard).unwrap();
+    assert!(outcome.error.is_none(), "{:?}", outcome.error);
+    let m = &outcome.metrics;
+    // coxswain's RMS is the trapezoid rule over [50, 600] s: compared with MSS's samples by
+    // the same rule.
+    let rms = m.rms_y_e.unwrap();
+    let want = mss(&data, "rms_y_e_after_50_trapezoid");
+    assert!(
+        relative(rms, want) < 0.02,
+        "RMS |y_e| after 50 s: {rms} m against MSS's {want} m"
+    );
+    let max = m.max_abs_y_e.unwrap();
+    let want_max = mss(&data, "max_abs_y_e_after_50");
+    assert!(
+        relative(max, want_max) < 0.05,
+        "max |y_e| after 50 s: {max} m against MSS's {want_max} m"
+    );
+    // Waypoint 8 of the densified route is active at 600 s in both: 7 reached.
+    let final_waypoint = data["final_waypoint"].as_integer().unwrap() as f64;
+    assert_eq!(m.waypoints_reached, Some(final_waypoint - 1.0));
+    // The last switch within a second of MSS's (a second is 1.1 m along the leg at 1.1 m/s).
+    let switches = data["switch_times"].as_array().unwrap();
+    let last = switches.last().unwrap().as_float().unwrap();
+    let t_last = m.time_last_waypoint.unwrap();
+    assert!((t_last - last).abs() < 1.0, "{t_last} s against {last} s");
+    // And the final position within 1 m of MSS's (0.3 m along track after 600 s measured).
+    let (_, s) = outcome.last.unwrap();
+    let p = data["final_position"].as_array().unwrap();
+    let (x, y) = (p[0].as_float().unwrap(), p[1].as_float().unwrap());
+    let d = (s.x - x).hypot(s.y - y);
+    assert!(
+        d < 1.0,
+        "final position ({}, {}) is {d} m from MSS's",
+        s.x,
+        s.y
+    );
+    // docs/path-following.md quotes these numbers at the digits it shows.
+    let page = std::fs::read_to_string(root.join("docs/path-following.md")).unwrap();
+    for (what, shown) in [
+        ("RMS", format!("| {rms:.6} m |")),
+        ("MSS's RMS", format!("| {want:.6} m |")),
+        ("max", format!("| {max:.3} m |")),
+        ("MSS's max", format!("| {want_max:.3} m |")),
+        ("last switch", format!("| {t_last:.1} s |")),
+    ] {
+        assert!(
+            page.contains(&shown),
+            "docs/path-following.md does not show the {what} {shown}"
+        );
     }
 }

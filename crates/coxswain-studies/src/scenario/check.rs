@@ -7,7 +7,7 @@ use super::model::{CheckedScenario, Scenario};
 use super::problem::{Problem, number};
 use super::registry;
 use super::table_reader;
-use super::{actuator, observer, sensor};
+use super::{actuator, observer, path_following, sensor};
 
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a
@@ -143,6 +143,7 @@ impl Scenario {
             sensor::violations(self, self.step, &mut out);
         }
         observer::violations(self, &mut out);
+        path_following::violations(self, &mut out);
         push_all(&mut out, "reference", self.reference.params().violations());
         let mut task = Vec::new();
         for key in registry::CONTROLLER {

@@ -12,6 +12,7 @@ use std::fmt::Debug;
 use coxswain::Violation;
 use coxswain::actuator::ActuatorSpec;
 use coxswain::control::anti_windup::AntiWindupParams;
+use coxswain::control::heading_autopilot::HeadingAutopilotParams;
 use coxswain::control::mpc::MpcParams;
 use coxswain::control::open_loop::OpenLoopParams;
 use coxswain::control::pid::PidParams;
@@ -98,6 +99,7 @@ pub static CONTROLLERS: &[ControllerKind] = &[
     ControllerKind { fixed: &["k_wu", "k_wr"], defaults: || Box::new(Typed(FtOrdclParams::reference(Scheme::FtNn))), ..ControllerKind::of::<FtOrdclParams>("ft-nn", "FT-NN", "The paper's baseline: FT-ORDCL without the recorded-data term (k_wu = k_wr = 0).",) },
     ControllerKind::of::<PidParams>("pid", "PID", "The virtual controls (13), (28) with PI velocity loops and anti-windup: what the network and observer buy.",),
     ControllerKind::of::<MpcParams>("mpc", "MPC", "Tracking MPC on the nominal model with input limits and rates, solved by clarabel (CONTROL §3).",),
+    ControllerKind::of::<HeadingAutopilotParams>("heading-autopilot", "heading autopilot", "SIMotter's PID heading autopilot toward the path-following guidance's ψ_d, r_d (BOATS §5), with a constant surge force or a speed loop.",),
     ControllerKind::of::<OpenLoopParams>("open-loop", "open loop", "Piecewise-constant inputs from a schedule (WORLD §6), for manoeuvring tests; it ignores the measurement.",),
 ];
 

@@ -117,6 +117,12 @@ impl Scenario {
                 "sea" if present => {
                     self.sea_preset.get_or_insert_with(Default::default);
                 }
+                "route" if present => {
+                    self.path.get_or_insert_with(Default::default).route_given = true;
+                }
+                "guidance" if present => {
+                    self.path.get_or_insert_with(Default::default);
+                }
                 _ => {}
             }
             let mut known: Vec<&str> = names_of(list).collect();

@@ -22,6 +22,8 @@ mod first_pass;
 pub mod key_kind;
 mod model;
 pub mod observer;
+pub mod path_config;
+pub mod path_following;
 pub mod paths;
 pub mod problem;
 pub mod registry;

@@ -102,6 +102,8 @@ pub struct Scenario {
     pub waves: Option<super::sea_config::WaveConfig>,
     /// The presets of `[sea]` (applied to `wind` and `waves` as they are read).
     pub sea_preset: Option<super::sea_config::SeaPreset>,
+    /// Path following (`[route]`, `[guidance]`, BOATS §4); `None`: trajectory tracking.
+    pub path: Option<super::path_config::PathFollowingConfig>,
     /// The vessel's wind geometry and hull dimensions, as its file gives them.
     pub vessel_sea: super::sea_config::VesselSea,
 }
@@ -131,6 +133,7 @@ impl Default for Scenario {
             wind: None,
             waves: None,
             sea_preset: None,
+            path: None,
             vessel_sea: Default::default(),
         }
     }
@@ -236,6 +239,11 @@ impl Scenario {
             navigation_bias: self.observer.as_ref().is_some_and(|o| o.bias),
             wind: self.wind.is_some(),
             waves: self.waves.is_some(),
+            path: self.path.as_ref().map(|p| match p.law() {
+                Some(coxswain::guidance::LosLaw::Ilos { .. }) => coxswain::log::PathColumns::Ilos,
+                Some(coxswain::guidance::LosLaw::Alos { .. }) => coxswain::log::PathColumns::Alos,
+                _ => coxswain::log::PathColumns::Los,
+            }),
         }
     }
 

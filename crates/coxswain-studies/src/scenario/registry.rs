@@ -7,7 +7,7 @@ use coxswain::params::{Field, Param, Rule};
 
 pub use super::key_kind::{How, Key};
 use super::model::{MAX_PLANT_SUBSTEPS, Scenario};
-use super::{actuator, observer, sea, sensor};
+use super::{actuator, observer, path_following, sea, sensor};
 
 /// A number key of [`Scenario`]: `num!("key", unit, rule, doc, field path…)`.
 macro_rules! num {
@@ -444,7 +444,7 @@ pub static METRICS: &[Key] = &[
         "transient",
         "s",
         Rule::NonNegative,
-        "Start of the estimation-error RMS.",
+        "Start of the estimation-error RMS, and of the route's rms_y_e and max_abs_y_e (path following).",
         metrics.transient
     ),
 ];
@@ -530,6 +530,16 @@ pub static SECTIONS: &[(&str, &str, &[Key])] = &[
         "waves",
         "waves (WORLD §8; the table's presence configures it)",
         sea::WAVE_KEYS,
+    ),
+    (
+        "route",
+        "the route of path following (BOATS §4; the table's presence turns it on)",
+        path_following::ROUTE_KEYS,
+    ),
+    (
+        "guidance",
+        "path-following guidance: LOS, ILOS, ALOS and the LOS observer (BOATS §4)",
+        path_following::GUIDANCE_KEYS,
     ),
 ];
 

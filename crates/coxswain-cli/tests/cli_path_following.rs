@@ -1,0 +1,140 @@
+//! Path following (BOATS §4, §5) through the `coxswain` binary: `scenarios/otter-alos.toml`
+//! writes the route's columns and metrics; every bad `[route]` or `[guidance]` exits with
+//! code 2 on one line naming the key, the value and the rule, and writes nothing.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// `scenarios/otter-alos.toml` with `from` replaced by `to` (the vessel path made absolute,
+/// since the copy lives elsewhere).
+fn variant(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(repo().join("scenarios/otter-alos.toml")).unwrap();
+    assert!(text.contains(from), "{from}");
+    let vessel = repo().join("vessels/otter.toml").display().to_string();
+    text.replace("\"../vessels/otter.toml\"", &format!("{vessel:?}"))
+        .replace(from, to)
+}
+
+/// Runs `text` for `duration` s: exit code, stderr, and the output directory.
+fn run(text: &str, dir: &Path) -> (Option<i32>, String, PathBuf) {
+    let file = dir.join("s.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args([
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).into(),
+        out,
+    )
+}
+
+#[test]
+fn a_route_writes_its_columns_and_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    // 120 s: the first two legs of the densified route (the first switch is near 68 s).
+    let text = variant("duration = 600.0", "duration = 120.0");
+    let (code, err, out) = run(&text, dir.path());
+    assert_eq!(code, Some(0), "{err}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for col in [
+        "psi_ref",
+        "x_e",
+        "y_e",
+        "psi_d",
+        "r_d",
+        "waypoint",
+        "beta_hat",
+        "psi_tilde",
+        "z_psi",
+    ] {
+        assert!(header.contains(&col), "{col} not in {header:?}");
+    }
+    assert!(!header.contains(&"y_int"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m = &summary["metrics"];
+    // One switch by 120 s (waypoint 2 at (0, 100) is reached after about 68 s at 1.4 m/s).
+    assert_eq!(m["waypoints_reached"].as_f64(), Some(1.0));
+    let t = m["time_last_waypoint"].as_f64().unwrap();
+    assert!((60.0..80.0).contains(&t), "{t}");
+    // The cross-track error stays within the look-ahead distance.
+    let max = m["max_abs_y_e"].as_f64().unwrap();
+    assert!(max > 0.0 && max < 10.0, "{max}");
+    assert!(m["rms_y_e"].as_f64().unwrap() <= max);
+}
+
+#[test]
+fn a_trajectory_run_has_no_route_columns_or_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, err, out) = run(
+        &std::fs::read_to_string(repo().join("scenarios/case1.toml"))
+            .unwrap()
+            .replace("duration = 300.0", "duration = 1.0"),
+        dir.path(),
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(!csv.lines().next().unwrap().contains("y_e"));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(!summary.contains("rms_y_e") && !summary.contains("waypoints_reached"));
+}
+
+#[test]
+fn bad_routes_and_guidance_exit_2_naming_the_key_and_write_nothing() {
+    let route = "waypoints = [[0, 0], [0, 200], [150, 200], [150, -50], [-100, -50], [-100, 250], [200, 250]]";
+    let cases = [
+        (
+            route.to_string(),
+            "waypoints = [[0, 0]]".to_string(),
+            "key `route.waypoints` = 1: a route needs at least two waypoints",
+        ),
+        // Densified by 2, the shortest leg is 75 m (150 m halved).
+        (
+            "r_switch = 5.0".into(),
+            "r_switch = 80.0".into(),
+            "key `guidance.r_switch` = 80: must not exceed the shortest leg of the route",
+        ),
+        (
+            "delta = 10.0".into(),
+            "delta = 0.0".into(),
+            "key `guidance.delta` = 0: must be finite and > 0",
+        ),
+        (
+            "k_f = 0.3".into(),
+            "k_f = -0.3".into(),
+            "key `guidance.k_f` = -0.3: must be finite and > 0",
+        ),
+        (
+            "kind = \"alos\"".into(),
+            "kind = \"pure-pursuit\"".into(),
+            "key `guidance.kind` = \"pure-pursuit\": must be one of \"los\", \"ilos\", \"alos\"",
+        ),
+        (
+            format!("[route]\n{route}\ndensify = 2\n"),
+            String::new(),
+            "needs a [route] table",
+        ),
+    ];
+    for (from, to, want) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let (code, err, out) = run(&variant(&from, &to), dir.path());
+        assert_eq!(code, Some(2), "{want}: {err}");
+        assert!(err.contains(want), "{want} not in {err}");
+        assert!(!out.exists(), "{want}: an output was written");
+    }
+}
