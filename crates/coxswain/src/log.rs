@@ -9,8 +9,10 @@
 //!    (CONTROL §2) its estimate `x_hat y_hat phi_hat u_hat v_hat r_hat`, the bias forces
 //!    `b_u_hat b_v_hat b_r_hat` when it has them, and its consistency `nis nis_dof`;
 //! 2. the controller's [`ChannelGroup::Tracking`] channels (FT-ORDCL: `u_e r_e alpha_u alpha_r`);
-//! 3. the inputs `tau_u tau_r` (the command), then, for a run with an actuator (WORLD §3), the
-//!    applied input `tau_u_applied tau_r_applied`;
+//! 3. the inputs `tau_u tau_r` (the command), then, for a run with an actuator (WORLD §3) or
+//!    thrusters (BOATS §2, §3), the applied input `tau_u_applied tau_r_applied` (and
+//!    `tau_v_applied` for a thruster that pushes sideways), then each thruster's
+//!    `n_c_NAME n_NAME f_NAME` (`alpha_NAME` for an azimuth);
 //! 4. the lumped unknowns, each followed by the controller's estimate when it gives one:
 //!    `D_u [D_u_hat] D_r [D_r_hat]`;
 //! 5. the controller's [`ChannelGroup::Internal`] channels (FT-ORDCL: `W_u_norm W_r_norm E_u E_r`);
@@ -20,6 +22,8 @@
 //! For FT-ORDCL and FT-NN this is exactly the 25 columns of `timeseries.csv` since the first
 //! release. [`ChannelGroup::Monitor`] channels are not logged.
 
+use crate::actuator::intern::intern;
+use crate::actuator::thruster::{ThrusterKind, ThrusterSpec};
 use crate::control::{Channel, ChannelGroup, Controller};
 use crate::environment::LoadChannel;
 use crate::environment::waves::WAVE_CHANNELS;
@@ -37,6 +41,9 @@ enum Source {
     Diagnostic(usize),
     /// The sea's channel `i` (NaN in a record without a sea).
     Sea(usize),
+    /// Quantity `q` of [`THRUSTER_COLUMNS`] of thruster `i` (NaN in a record without
+    /// thrusters).
+    Thruster(usize, usize),
 }
 
 /// One logged column.
@@ -69,6 +76,10 @@ impl Column {
             Source::Estimate(i) => record.output.estimate.map_or(f64::NAN, |e| e[i]),
             Source::Diagnostic(i) => record.diagnostics[i],
             Source::Sea(i) => record.sea.map_or(f64::NAN, |s| s.values[i]),
+            Source::Thruster(i, q) => record.thrusters.map_or(f64::NAN, |t| {
+                let s = &t.samples[i];
+                [s.n_c, s.n, s.f, s.alpha][q]
+            }),
         }
     }
 }
@@ -215,14 +226,48 @@ pub const APPLIED_COLUMNS: &[Column] = &[
     record(
         "tau_u_applied",
         "N",
-        "Surge force applied to the plant at t_k (WORLD §3: saturated, rate-limited; with a lag its state at t_k, varying over the period).",
-        |r| r.actuator.map_or(r.output.tau_u, |a| a.applied[0]),
+        "Surge force applied to the plant at t_k (WORLD §3: saturated, rate-limited; with a lag its state at t_k, varying over the period; with thrusters, BOATS §3, what their held shaft speeds produce).",
+        |r| r.applied()[0],
     ),
     record(
         "tau_r_applied",
         "N·m",
         "Yaw moment applied to the plant at t_k.",
-        |r| r.actuator.map_or(r.output.tau_r, |a| a.applied[1]),
+        |r| r.applied()[1],
+    ),
+];
+
+/// The sway force the thrusters produce, for a vessel with a thruster that pushes sideways
+/// (a tunnel thruster or an azimuth; BOATS §2).
+pub const SWAY_APPLIED_COLUMN: Column = record(
+    "tau_v_applied",
+    "N",
+    "Sway force the thrusters' held shaft speeds and angles produce at t_k (BOATS §2; only for a vessel with a tunnel thruster or an azimuth).",
+    |r| r.thrusters.map_or(0.0, |t| t.applied[1]),
+);
+
+/// The columns of each thruster `NAME` (BOATS §2), after the applied input: the name
+/// pattern, the unit and what it is; the angle only for an azimuth.
+pub const THRUSTER_COLUMNS: [(&str, &str, &str); 4] = [
+    (
+        "n_c_NAME",
+        "rad/s",
+        "Shaft speed allocation commands for thruster NAME at t_k (BOATS §3), clipped to [n_min, n_max].",
+    ),
+    (
+        "n_NAME",
+        "rad/s",
+        "Shaft speed of thruster NAME held over the period from t_k (BOATS §2).",
+    ),
+    (
+        "f_NAME",
+        "N",
+        "Thrust of thruster NAME over the period from t_k: k_pos n|n| ahead, k_neg n|n| astern.",
+    ),
+    (
+        "alpha_NAME",
+        "rad",
+        "Angle of azimuth thruster NAME held over the period from t_k (only for an azimuth).",
     ),
 ];
 
@@ -352,6 +397,45 @@ impl LogSchema {
     pub fn with_sea_channels(mut self, channels: &[LoadChannel]) -> Self {
         self.columns.retain(|c| !matches!(c.source, Source::Sea(_)));
         self.add_sea_channels(channels);
+        self
+    }
+
+    /// The schema with the columns of the thrusters `thrusters` (BOATS §2, §3) after the
+    /// commanded input: the applied input (`tau_u_applied`, `tau_r_applied`, and
+    /// `tau_v_applied` when a thruster pushes sideways), then per thruster its
+    /// [`THRUSTER_COLUMNS`]. Without thrusters, the schema unchanged.
+    pub fn with_thrusters(mut self, thrusters: &[ThrusterSpec]) -> Self {
+        if thrusters.is_empty() {
+            return self;
+        }
+        let at = self
+            .index("tau_r_applied")
+            .or_else(|| self.index("tau_r"))
+            .map_or(self.columns.len(), |i| i + 1);
+        let mut block = Vec::new();
+        if self.index("tau_r_applied").is_none() {
+            block.extend_from_slice(APPLIED_COLUMNS);
+        }
+        if thrusters.iter().any(ThrusterSpec::has_sway) {
+            block.push(SWAY_APPLIED_COLUMN);
+        }
+        for (i, t) in thrusters.iter().enumerate() {
+            let azimuth = matches!(t.kind, ThrusterKind::Azimuth { .. });
+            for (q, (pattern, unit, doc)) in THRUSTER_COLUMNS.into_iter().enumerate() {
+                if q == 3 && !azimuth {
+                    continue;
+                }
+                block.push(Column {
+                    name: intern(&pattern.replace("NAME", t.name)),
+                    unit,
+                    doc,
+                    source: Source::Thruster(i, q),
+                });
+            }
+        }
+        let tail = self.columns.split_off(at);
+        self.columns.extend(block);
+        self.columns.extend(tail);
         self
     }
 

@@ -14,7 +14,9 @@
 //!
 //! and, only for a run whose world has the model they measure ([`WORLD_METRICS`]):
 //! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
-//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped.
+//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
+//! - `time_saturated_NAME` (a vessel's thruster `NAME`, BOATS §2, [`THRUSTER_METRIC`]): the
+//!   same for the periods in which allocation asked that thruster for its full thrust or more.
 //!
 //! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
 //! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
@@ -22,6 +24,7 @@
 
 use std::ops::ControlFlow;
 
+use crate::actuator::thrusters::{MAX_THRUSTERS, ThrusterRecord};
 use crate::params::Violation;
 use crate::sim::{StepObserver, StepRecord};
 
@@ -101,7 +104,19 @@ pub struct Metrics {
     pub time_saturated_u: Option<f64>,
     /// Time the saturation clipped `τ_r` (s); `None` for a run without an actuator.
     pub time_saturated_r: Option<f64>,
+    /// Per thruster (BOATS §2), in the vessel's order: the key `time_saturated_NAME` and the
+    /// time (s) allocation asked it for its full thrust or more; `None` past the last thruster.
+    pub time_saturated_thrusters: [Option<(&'static str, f64)>; MAX_THRUSTERS],
 }
+
+/// The metric of each thruster `NAME`, for the documentation: its key pattern, unit, label
+/// and definition.
+pub const THRUSTER_METRIC: (&str, &str, &str, &str) = (
+    "time_saturated_NAME",
+    "s",
+    "time NAME saturated",
+    "Only for a vessel with thrusters, one per thruster NAME: h times the number of periods [t_k, t_k+1), k < N, in which allocation commanded a speed at or beyond n_max or n_min (BOATS §2, §3: the thruster asked for its full thrust or more).",
+);
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
 /// where its value is in [`Metrics`]. Tables, JSON, docs and sweeps all read [`METRICS`].
@@ -271,11 +286,19 @@ impl Metrics {
     pub fn reported(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
         self.entries()
             .chain(self.world().map(|d| (d.key, (d.value)(self))))
+            .chain(self.thrusters().map(|(k, v)| (k, Some(v))))
+    }
+
+    /// `(time_saturated_NAME, time)` for each thruster of the run (none without thrusters).
+    pub fn thrusters(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        self.time_saturated_thrusters.iter().flatten().copied()
     }
 
     /// The value of the metric `key`, if it is a metric and defined.
     pub fn get(&self, key: &str) -> Option<f64> {
-        metric(key).and_then(|d| (d.value)(self))
+        metric(key)
+            .and_then(|d| (d.value)(self))
+            .or_else(|| self.thrusters().find(|(k, _)| *k == key).map(|(_, v)| v))
     }
 }
 
@@ -387,6 +410,8 @@ pub struct MetricsAccumulator {
     step: f64,
     /// Periods whose command was clipped, per input; `None` until a step with an actuator.
     saturated_periods: Option<[usize; 2]>,
+    /// Per thruster: its metric's key and its saturated periods; `None` past the last one.
+    thruster_periods: [Option<(&'static str, usize)>; MAX_THRUSTERS],
 }
 
 impl MetricsAccumulator {
@@ -414,6 +439,7 @@ impl MetricsAccumulator {
             last_step: steps,
             step,
             saturated_periods: None,
+            thruster_periods: [None; MAX_THRUSTERS],
         }
     }
 
@@ -460,6 +486,27 @@ impl MetricsAccumulator {
                 }
             }
         }
+        if let Some(thrusters) = record.thrusters {
+            self.add_thrusters(record.k, thrusters);
+        }
+    }
+
+    /// A step's thrusters: each one's saturated period counted (the keys named at the first).
+    #[cold]
+    #[inline(never)]
+    fn add_thrusters(&mut self, k: usize, thrusters: &ThrusterRecord) {
+        if self.thruster_periods[0].is_none() {
+            for (slot, name) in self.thruster_periods.iter_mut().zip(&thrusters.metric_keys) {
+                *slot = Some((name, 0));
+            }
+        }
+        if k < self.last_step {
+            for (slot, s) in self.thruster_periods.iter_mut().zip(&thrusters.samples) {
+                if let Some((_, n)) = slot {
+                    *n += usize::from(s.saturated);
+                }
+            }
+        }
     }
 
     /// The metrics of the steps added so far.
@@ -488,6 +535,9 @@ impl MetricsAccumulator {
             int_abs_tau_r: i[7],
             time_saturated_u: self.saturated_periods.map(|n| n[0] as f64 * self.step),
             time_saturated_r: self.saturated_periods.map(|n| n[1] as f64 * self.step),
+            time_saturated_thrusters: self
+                .thruster_periods
+                .map(|slot| slot.map(|(key, n)| (key, n as f64 * self.step))),
         }
     }
 }

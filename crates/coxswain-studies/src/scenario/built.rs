@@ -101,6 +101,13 @@ impl Controller for BuiltController {
             Self::Other(c) => c.reset(),
         }
     }
+
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        match self {
+            Self::FtOrdcl(c) => c.applied(tau_c, tau_applied),
+            Self::Other(c) => c.applied(tau_c, tau_applied),
+        }
+    }
 }
 
 #[cfg(test)]

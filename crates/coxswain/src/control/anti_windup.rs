@@ -32,7 +32,7 @@
 //! limit pass a command within them unchanged), so `Δτ = 0`, ξ stays exactly `0` and
 //! `e − 0 = e`: the run is bit-identical to the controller without the auxiliary system.
 
-use crate::actuator::{Actuator, ActuatorSpec};
+use crate::actuator::chain::{Actuator, ActuatorSpec};
 use crate::params::Violation;
 
 /// The anti-windup keys of a controller (CONTROL §1); the defaults are documented in
@@ -169,6 +169,8 @@ pub struct AntiWindup {
     /// `(1 − e^{−k_ξ h}) / (k_ξ m̂)` per channel.
     gain: [f64; 2],
     xi: [f64; 2],
+    /// The `Δτ` of the last [`AntiWindup::advance`].
+    last: [f64; 2],
 }
 
 impl AntiWindup {
@@ -191,6 +193,7 @@ impl AntiWindup {
             decay: [du, dr],
             gain: [gu, gr],
             xi: [0.0; 2],
+            last: [0.0; 2],
         })
     }
 
@@ -211,12 +214,25 @@ impl AntiWindup {
     #[inline]
     pub fn advance(&mut self, delta_tau: [f64; 2]) {
         self.xi = [0, 1].map(|j| self.decay[j] * self.xi[j] + self.gain[j] * delta_tau[j]);
+        self.last = delta_tau;
+    }
+
+    /// The last advance redone with the `Δτ = τ_applied − τ_c` the plant actually received
+    /// (BOATS §3: what allocation achieved) in place of the one the model predicted:
+    /// `ξ += (1 − e^{−k_ξ h}) / (k_ξ m̂) · (Δτ_actual − Δτ_model)`, the same `ξ` as an advance
+    /// with `Δτ_actual` (to rounding).
+    #[inline]
+    pub fn feed_applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        let actual = [tau_applied[0] - tau_c[0], tau_applied[1] - tau_c[1]];
+        self.xi = [0, 1].map(|j| self.xi[j] + self.gain[j] * (actual[j] - self.last[j]));
+        self.last = actual;
     }
 
     /// Back to `ξ = 0` and the actuator model at rest.
     pub fn reset(&mut self) {
         self.actuator.reset();
         self.xi = [0.0; 2];
+        self.last = [0.0; 2];
     }
 }
 
@@ -274,6 +290,32 @@ mod tests {
         let expected = -2.0 / (0.5 * 2.0) * (1.0 - (-0.5 * 0.1 * 40.0_f64).exp());
         assert!((aw.xi()[0] - expected).abs() < 1e-12, "{:?}", aw.xi());
         assert_eq!(aw.xi()[1], 0.0);
+    }
+
+    /// Fed what the plant received, ξ is the advance with `Δτ = τ_applied − τ_c`, whatever
+    /// the model predicted: here the model sees no limit crossed (Δτ = 0) while the thrusters
+    /// delivered 1.5 N less surge, so ξ_u = gain · (−1.5) after one period.
+    #[test]
+    fn fed_the_applied_input_xi_follows_what_the_plant_received() {
+        let mut aw = on(AntiWindupParams {
+            tau_u_max: 10.0,
+            ..AntiWindupParams::OFF
+        });
+        let tau_c = [4.0, 1.0];
+        let bar = aw.delivered(tau_c, 0.1);
+        aw.advance([bar[0] - tau_c[0], bar[1] - tau_c[1]]);
+        assert_eq!(aw.xi(), [0.0, 0.0]);
+        aw.feed_applied(tau_c, [2.5, 1.0]);
+        // gain = (1 − e^{−k h}) / (k m̂) with k = 1, h = 0.1, m̂11 = 2.
+        let gain = (1.0 - (-0.1_f64).exp()) / 2.0;
+        assert!((aw.xi()[0] - gain * -1.5).abs() < 1e-15, "{:?}", aw.xi());
+        assert_eq!(aw.xi()[1], 0.0);
+        // A second period: the decay of the corrected ξ plus the new Δτ.
+        let bar = aw.delivered(tau_c, 0.1);
+        aw.advance([bar[0] - tau_c[0], bar[1] - tau_c[1]]);
+        aw.feed_applied(tau_c, [2.5, 1.0]);
+        let expected = (-0.1_f64).exp() * gain * -1.5 + gain * -1.5;
+        assert!((aw.xi()[0] - expected).abs() < 1e-15, "{:?}", aw.xi());
     }
 
     #[test]

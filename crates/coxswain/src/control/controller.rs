@@ -308,6 +308,15 @@ pub trait Controller {
 
     /// Forgets everything learned and recorded, as at construction.
     fn reset(&mut self);
+
+    /// What the plant received for the command of the last [`Controller::step`]: `tau_c` the
+    /// command, `tau_applied` what the thrusters produced after allocation (BOATS §3). The
+    /// simulator calls it after each step of a vessel with thrusters, so that a controller's
+    /// anti-windup (CONTROL §1) is fed `τ_applied − τ_c`, whatever the allocator did, in place
+    /// of the difference its own model of the limits predicted. The default: nothing.
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        let _ = (tau_c, tau_applied);
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for Box<C> {
@@ -331,6 +340,10 @@ impl<C: Controller + ?Sized> Controller for Box<C> {
     fn reset(&mut self) {
         (**self).reset()
     }
+
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        (**self).applied(tau_c, tau_applied)
+    }
 }
 
 impl<C: Controller + ?Sized> Controller for &mut C {
@@ -353,6 +366,10 @@ impl<C: Controller + ?Sized> Controller for &mut C {
 
     fn reset(&mut self) {
         (**self).reset()
+    }
+
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        (**self).applied(tau_c, tau_applied)
     }
 }
 

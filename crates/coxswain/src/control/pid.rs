@@ -339,6 +339,12 @@ impl Controller for Pid {
         false
     }
 
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        if let Some(aw) = &mut self.anti_windup {
+            aw.feed_applied(tau_c, tau_applied);
+        }
+    }
+
     fn reset(&mut self) {
         self.front.reset();
         if let Some(aw) = &mut self.anti_windup {

@@ -24,6 +24,7 @@ mod plant;
 mod record;
 mod sea_step;
 mod stepper;
+mod thrust_step;
 
 pub use config::{Bound, DivergenceLimits, SimConfig};
 pub use failure::{FailureKind, RunFailure};

@@ -216,7 +216,7 @@ impl<E: Environment> Plant<E> {
 
     /// One RK4 step of length `h` from `(t, s)` with the input of each of the four stages
     /// given (`inputs[i]` at stage `i`): the plant's step under an actuator lag (WORLD §3,
-    /// [`Actuator::lag_step`](crate::actuator::Actuator::lag_step)), whose applied input varies
+    /// [`Actuator::lag_step`](crate::actuator::chain::Actuator::lag_step)), whose applied input varies
     /// within the step. With the same input at every stage it is [`Plant::rk4_step`].
     pub fn rk4_step_with_inputs(
         &self,

@@ -3,7 +3,8 @@
 use std::ops::ControlFlow;
 
 use super::config::Bound;
-use crate::actuator::ActuatorSample;
+use crate::actuator::chain::ActuatorSample;
+use crate::actuator::thrusters::ThrusterRecord;
 use crate::control::{ControlError, ControlOutput};
 use crate::environment::SeaSample;
 use crate::guidance::TrackingError;
@@ -42,6 +43,23 @@ pub struct StepRecord<'a> {
     /// The sea's channels at `t_k` (wind, waves: their loads at RK4 stage 1), when the run
     /// has a sea.
     pub sea: Option<SeaSample>,
+    /// What the thrusters did at `t_k` (BOATS §2, §3), when the vessel has them.
+    pub thrusters: Option<&'a ThrusterRecord>,
+}
+
+impl StepRecord<'_> {
+    /// The input `(τ_u, τ_r)` the plant received at `t_k`: the thrusters' (BOATS §3), else
+    /// the actuator's (WORLD §3), else the command.
+    #[inline]
+    pub fn applied(&self) -> [f64; 2] {
+        if let Some(t) = self.thrusters {
+            [t.applied[0], t.applied[2]]
+        } else if let Some(a) = self.actuator {
+            a.applied
+        } else {
+            [self.output.tau_u, self.output.tau_r]
+        }
+    }
 }
 
 /// Receives every step of a run as it happens.

@@ -1,7 +1,7 @@
 //! The plant's step in a sea: the state-aware loads ([`Sea`]) at each RK4 stage's own time
 //! and state, beside `τ_e` at the stage's time. A simulation without a sea never comes here.
 
-use crate::actuator::{Actuator, ActuatorSample};
+use crate::actuator::chain::{Actuator, ActuatorSample};
 use crate::environment::{Environment, Sea, StagePoint};
 use crate::integrate::{RK4_STAGE_TIME, rk4_distinct_times, rk4_staged, sin_cos_near};
 use crate::vessel::VesselState;

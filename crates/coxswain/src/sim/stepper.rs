@@ -1,6 +1,7 @@
 //! The steppable closed loop ([`Simulation`]) and the whole-run driver [`simulate`] built on it.
 
-use crate::actuator::{Actuator, ActuatorSample};
+use crate::actuator::chain::{Actuator, ActuatorSample};
+use crate::actuator::thrusters::Thrusters;
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
 use crate::guidance::TrackingError;
@@ -14,6 +15,7 @@ use super::observe::observe;
 use super::plant::Plant;
 use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
 use super::sea_step::sea_period;
+use super::thrust_step::thrust_period;
 
 /// The state against the divergence bounds: the step's check, which passes at once when
 /// every quantity is finite and well within its bound, and otherwise asks
@@ -143,6 +145,8 @@ pub struct Simulation<E: Environment, R, C> {
     navigation: Option<Ekf>,
     /// The state-aware loads (wind, waves, a user's terms), if any.
     sea: Option<Box<Sea>>,
+    /// The vessel's thrusters and their allocation (BOATS §2, §3), if any.
+    thrusters: Option<Box<Thrusters>>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -171,7 +175,26 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sensor: None,
             navigation: None,
             sea: None,
+            thrusters: None,
         }
+    }
+
+    /// The simulation with the vessel's thrusters `thrusters` (BOATS §2, §3; from rest)
+    /// between the controller and the plant: each period allocates the command, the plant
+    /// receives what the held shaft speeds produce (a sway force among it, held over the
+    /// period: with `plant_substeps = 1` or in a sea of one substep; the scenario reader
+    /// requires it for a thruster that pushes sideways), and the controller is told what it
+    /// received ([`Controller::applied`]). A run has thrusters or the actuator chain of WORLD
+    /// §3, not both (with both, the chain acts on the thrusters' output).
+    pub fn with_thrusters(mut self, mut thrusters: Thrusters) -> Self {
+        thrusters.reset();
+        self.thrusters = Some(Box::new(thrusters));
+        self
+    }
+
+    /// The thrusters, if any.
+    pub fn thrusters(&self) -> Option<&Thrusters> {
+        self.thrusters.as_deref()
     }
 
     /// The simulation with the plant in `sea` (wind, waves, a user's force terms; each RK4
@@ -251,6 +274,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         self.k = 0;
         self.fault = None;
         if let Some(a) = &mut self.actuator {
+            a.reset();
+        }
+        if let Some(a) = &mut self.thrusters {
             a.reset();
         }
         if let Some(s) = &mut self.sensor {
@@ -406,10 +432,12 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
         let record = self.advance(None, |r| StepRecord {
             diagnostics: &[],
+            thrusters: None,
             ..*r
         })?;
         Ok(StepRecord {
             diagnostics: &self.diagnostics,
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
             ..record
         })
     }
@@ -419,10 +447,15 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// not run: the record has no estimate and no diagnostics (an empty slice).
     #[allow(clippy::result_large_err)]
     #[inline]
-    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'static>, SimError> {
-        self.advance(Some(tau), |r| StepRecord {
+    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
+        let record = self.advance(Some(tau), |r| StepRecord {
             diagnostics: &[],
+            thrusters: None,
             ..*r
+        })?;
+        Ok(StepRecord {
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
+            ..record
         })
     }
 
@@ -528,8 +561,13 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             }
         };
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
-        let disturbances = self.stages.at_step(&self.plant.environment, t);
-        let tau = [output.tau_u, output.tau_r];
+        #[allow(unused_mut)] // mutated only with thrusters
+        let mut disturbances = self.stages.at_step(&self.plant.environment, t);
+        let mut tau = [output.tau_u, output.tau_r];
+        if let Some(thrusters) = &mut self.thrusters {
+            let controller = input.is_none().then_some(&mut self.controller);
+            tau = thrust_period(thrusters, controller, tau, &mut disturbances);
+        }
         let m = self.plant.vessel.mass();
         let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
         let (lumped, actuator, stage_inputs, sea) = if let Some(sea) = &mut self.sea {
@@ -634,6 +672,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measured,
             navigation,
             sea,
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
         }))
     }
 }

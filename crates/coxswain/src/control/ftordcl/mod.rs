@@ -439,6 +439,12 @@ impl Controller for FtOrdcl {
         true
     }
 
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        if let Some(aw) = &mut self.anti_windup {
+            aw.feed_applied(tau_c, tau_applied);
+        }
+    }
+
     fn reset(&mut self) {
         self.window = RecordedWindow::new(self.window.intervals(), self.basis.len());
         self.front.reset();

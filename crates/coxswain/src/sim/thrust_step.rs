@@ -1,0 +1,31 @@
+//! The thrusters' part of a period (BOATS §2, §3): the command allocated, what the held
+//! shaft speeds produce taken as the plant's input, and the controller told what it got. A
+//! simulation without thrusters never comes here.
+
+use crate::actuator::thrusters::Thrusters;
+use crate::control::Controller;
+
+/// The thrusters' period for the command `tau` (`τ_u`, `τ_r`): returns the input the plant
+/// receives (`τ_X`, `τ_N` of the held speeds) and adds their sway force `τ_Y` to the
+/// disturbance at the period's three stage times (a force held over the period, as the
+/// speeds are). `controller` (the acting controller, `None` for a caller's input) hears
+/// [`Controller::applied`].
+#[inline(never)]
+pub(super) fn thrust_period<C: Controller>(
+    thrusters: &mut Thrusters,
+    controller: Option<&mut C>,
+    tau: [f64; 2],
+    disturbances: &mut [[f64; 3]; 3],
+) -> [f64; 2] {
+    let applied = thrusters.step(tau);
+    let received = [applied[0], applied[2]];
+    if let Some(c) = controller {
+        c.applied(tau, received);
+    }
+    if applied[1] != 0.0 {
+        for d in disturbances.iter_mut() {
+            d[1] += applied[1];
+        }
+    }
+    received
+}
