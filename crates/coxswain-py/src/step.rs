@@ -159,7 +159,8 @@ impl PySimulation {
                 initial: s.initial,
                 row: Vec::with_capacity(own.len()),
                 own,
-                caller: LogSchema::with_world(&[], false, s.world_columns()),
+                caller: LogSchema::with_world(&[], false, s.world_columns())
+                    .with_thrusters(&s.thrusters),
                 by_caller: false,
                 fresh_metrics: metrics.clone(),
                 metrics,

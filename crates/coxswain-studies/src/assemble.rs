@@ -3,7 +3,7 @@
 //! their plant, actuator, sensor, reference and controller here, so a model the scenario gains
 //! reaches both.
 
-use coxswain::actuator::InvalidActuator;
+use coxswain::actuator::{InvalidActuator, InvalidThrusters};
 use coxswain::control::{Controller, InvalidParams};
 use coxswain::environment::SinusoidalEnvironment;
 use coxswain::navigation::InvalidEkf;
@@ -34,6 +34,9 @@ pub enum SetupError {
     /// The sensor's data.
     #[error(transparent)]
     Sensor(#[from] InvalidSensor),
+    /// The thrusters' data.
+    #[error(transparent)]
+    Thrusters(#[from] InvalidThrusters),
     /// The navigation filter's data.
     #[error(transparent)]
     Navigation(#[from] InvalidEkf),
@@ -97,6 +100,9 @@ pub fn simulation<R: Reference, C: Controller>(
     );
     if let Some(a) = actuator {
         sim = sim.with_actuator(a);
+    }
+    if let Some(set) = scenario.thruster_set() {
+        sim = sim.with_thrusters(set.check(config.step)?);
     }
     if let Some(s) = sensor {
         sim = sim.with_sensor(s);

@@ -538,6 +538,7 @@ mod tests {
                 measured: None,
                 navigation: None,
                 sea: None,
+                thrusters: None,
             };
             observer.observe(&record)?;
         }

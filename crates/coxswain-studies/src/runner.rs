@@ -124,6 +124,7 @@ pub fn log_schema<C: Controller + ?Sized>(scenario: &CheckedScenario, controller
         controller.estimates_unknowns(),
         scenario.world_columns(),
     )
+    .with_thrusters(&scenario.thrusters)
 }
 
 /// Runs `scenario` with the controller its `[controller]` table describes, streaming every

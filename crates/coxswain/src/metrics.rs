@@ -16,7 +16,7 @@
 //! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
 //!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
 //! - `time_saturated_NAME` (a vessel's thruster `NAME`, BOATS §2, [`THRUSTER_METRIC`]): the
-//!   same for the periods in which allocation asked that thruster for its full thrust or more.
+//!   same for the periods in which a limit cut what allocation asked of that thruster.
 //!
 //! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
 //! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
@@ -115,7 +115,7 @@ pub const THRUSTER_METRIC: (&str, &str, &str, &str) = (
     "time_saturated_NAME",
     "s",
     "time NAME saturated",
-    "Only for a vessel with thrusters, one per thruster NAME: h times the number of periods [t_k, t_k+1), k < N, in which allocation commanded a speed at or beyond n_max or n_min (BOATS §2, §3: the thruster asked for its full thrust or more).",
+    "Only for a vessel with thrusters, one per thruster NAME: h times the number of periods [t_k, t_k+1), k < N, in which a limit cut what allocation asked of it (BOATS §3): the pseudo-inverse's speed at or beyond n_min or n_max, the QP's thrust on a bound of what the shaft reaches in one period.",
 );
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and

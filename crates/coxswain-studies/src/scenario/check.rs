@@ -16,7 +16,9 @@ impl Scenario {
     /// values first.
     pub fn check(mut self) -> Result<CheckedScenario, Vec<Problem>> {
         // Anti-windup's limits default to the actuator's (CONTROL §1; ControllerConfig).
-        self.controller.take_actuator_limits(self.actuator.as_ref());
+        // With thrusters, from the box they span (BOATS §3).
+        let limits = self.actuator.or_else(|| self.thruster_limits());
+        self.controller.take_actuator_limits(limits.as_ref());
         let world = self.world_defaults();
         self.controller.follow(&world);
         let problems = self.violations();
@@ -138,6 +140,7 @@ impl Scenario {
                 );
             }
         }
+        self.thruster_violations(if step_ok { self.step } else { 0.0 }, &mut out);
         if step_ok {
             actuator::violations(self, self.integration_step(), &mut out);
             sensor::violations(self, self.step, &mut out);

@@ -132,6 +132,7 @@ impl Scenario {
                     "hull",
                     super::sea_rao::TABLE,
                     super::crossflow::TABLE,
+                    super::thrusters::THRUSTER_TABLE,
                 ]),
                 _ => {}
             }
@@ -140,6 +141,7 @@ impl Scenario {
                 self.apply_vessel_sea(r, &mut sub);
                 self.apply_force_rao(r, &mut sub);
                 self.apply_crossflow(r, &mut sub);
+                self.apply_thrusters(r, &mut sub);
             }
             r.apply(&mut sub, section, params_of(list), self);
             if *section == "vessel" {
@@ -154,7 +156,15 @@ impl Scenario {
                 }
             }
         }
-        top_known.extend(["reference", "controller"]);
+        top_known.extend([
+            "reference",
+            "controller",
+            super::thrusters::ALLOCATION_TABLE,
+        ]);
+        if t.contains_key(super::thrusters::ALLOCATION_TABLE) {
+            let sub = r.table(&mut t, "", super::thrusters::ALLOCATION_TABLE);
+            self.apply_allocation(r, sub);
+        }
         let sub = r.table(&mut t, "", "reference");
         self.apply_reference(r, sub);
         let sub = r.table(&mut t, "", "controller");

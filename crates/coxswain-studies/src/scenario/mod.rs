@@ -30,6 +30,7 @@ pub mod sea_config;
 pub mod sea_rao;
 pub mod sensor;
 pub mod table_reader;
+pub mod thrusters;
 pub mod vessel;
 pub mod world_settings;
 

@@ -104,6 +104,11 @@ pub struct Scenario {
     pub sea_preset: Option<super::sea_config::SeaPreset>,
     /// The vessel's wind geometry and hull dimensions, as its file gives them.
     pub vessel_sea: super::sea_config::VesselSea,
+    /// The vessel's thrusters (`[[thruster]]` of its file, BOATS §2); none: the vessel takes
+    /// `τ_u`, `τ_r` as they are.
+    pub thrusters: Vec<coxswain::actuator::ThrusterSpec>,
+    /// The thrust allocation (`[allocation]`, BOATS §3); `None`: the pseudo-inverse.
+    pub allocation: Option<coxswain::actuator::AllocationSpec>,
 }
 
 impl Default for Scenario {
@@ -132,6 +137,8 @@ impl Default for Scenario {
             waves: None,
             sea_preset: None,
             vessel_sea: Default::default(),
+            thrusters: Vec::new(),
+            allocation: None,
         }
     }
 }
@@ -174,7 +181,7 @@ impl Scenario {
             ("d22", spec.linear_damping[1][1]),
             ("d33", spec.linear_damping[2][2]),
         ];
-        if let Some(a) = &self.actuator {
+        if let Some(a) = self.actuator.or_else(|| self.thruster_limits()) {
             out.extend([
                 ("tau_u_min", a.tau_u_min),
                 ("tau_u_max", a.tau_u_max),
@@ -225,6 +232,7 @@ impl Scenario {
     pub fn log_schema(&self) -> coxswain::log::LogSchema {
         let p = self.controller.params();
         coxswain::log::LogSchema::with_world(p.channels(), p.estimates(), self.world_columns())
+            .with_thrusters(&self.thrusters)
     }
 
     /// Which world models' columns the time series has (WORLD §3, §4).

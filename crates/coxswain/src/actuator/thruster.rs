@@ -94,7 +94,8 @@ impl ThrusterSpec {
     /// `n` saturated to `[n_min, n_max]`.
     #[inline]
     pub fn saturate(&self, n: f64) -> f64 {
-        n.clamp(self.n_min, self.n_max)
+        // max then min, not clamp: a check may ask before the rules hold (n_min > n_max).
+        n.max(self.n_min).min(self.n_max)
     }
 
     /// The thrust of shaft speed `n` (saturated first): `k_pos n|n|` ahead, `k_neg n|n|`

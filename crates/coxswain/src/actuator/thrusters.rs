@@ -38,8 +38,9 @@ pub struct ThrusterSample {
     pub f: f64,
     /// An azimuth's angle over the period (rad; 0 for a fixed thruster).
     pub alpha: f64,
-    /// Whether allocation asked for the thruster's full thrust or more (its command at or
-    /// beyond a speed limit).
+    /// Whether a limit cut what allocation asked of the thruster: the pseudo-inverse's
+    /// speed lay at or beyond `n_min` or `n_max`; the QP's thrust lay on a bound (of what the
+    /// shaft reaches in one period, which is its full thrust once it is at its limit).
     pub saturated: bool,
 }
 
@@ -180,6 +181,7 @@ impl ThrusterSet {
             lo: vec![0.0; m],
             hi: vec![0.0; m],
             commands: vec![Command::default(); m],
+            cut: vec![false; m],
             record: ThrusterRecord {
                 applied: [0.0; 3],
                 samples: vec![ThrusterSample::default(); m],
@@ -213,6 +215,8 @@ pub struct Thrusters {
     hi: Vec<f64>,
     scratch: Vec<f64>,
     commands: Vec<Command>,
+    /// Whether a limit cut each thruster's request this period.
+    cut: Vec<bool>,
     record: ThrusterRecord,
     step: f64,
     qp_failures: usize,
@@ -286,15 +290,13 @@ impl Thrusters {
         let h = self.step;
         for i in 0..self.set.thrusters.len() {
             let t = &self.set.thrusters[i];
-            let raw = self.commands[i].n_c;
-            let margin = 1e-9 * t.n_max.abs().max(t.n_min.abs());
-            let n_c = t.saturate(raw);
+            let n_c = t.saturate(self.commands[i].n_c);
             self.record.samples[i] = ThrusterSample {
                 n_c,
                 n: self.n[i],
                 f: t.thrust(self.n[i]),
                 alpha: self.alpha[i],
-                saturated: raw >= t.n_max - margin || raw <= t.n_min + margin,
+                saturated: self.cut[i],
             };
             self.n[i] = t.shaft_step(self.n[i], n_c, self.z[i]);
             if let ThrusterKind::Azimuth { sector, rate, .. } = t.kind {
@@ -319,6 +321,10 @@ impl Thrusters {
             Allocator::PseudoInverse => {
                 self.pinv
                     .allocate(specs, tau, &mut self.scratch, &mut self.commands);
+                for ((cut, t), c) in self.cut.iter_mut().zip(specs).zip(&self.commands) {
+                    let margin = 1e-9 * t.n_max.abs().max(t.n_min.abs());
+                    *cut = c.n_c >= t.n_max - margin || c.n_c <= t.n_min + margin;
+                }
             }
             Allocator::Qp(qp) => {
                 // The bounds of what each shaft reaches in one period from its speed now.
@@ -337,6 +343,8 @@ impl Thrusters {
                     }
                 }
                 for (i, t) in specs.iter().enumerate() {
+                    let margin = 1e-9 * (self.hi[i] - self.lo[i]);
+                    self.cut[i] = f[i] >= self.hi[i] - margin || f[i] <= self.lo[i] + margin;
                     self.f_prev[i] = f[i];
                     self.commands[i] = Command {
                         n_c: t.speed_for(f[i]),

@@ -25,6 +25,7 @@ mod record;
 mod sea_step;
 mod stepper;
 mod thrust_step;
+mod thrusters;
 
 pub use config::{Bound, DivergenceLimits, SimConfig};
 pub use failure::{FailureKind, RunFailure};

@@ -145,8 +145,9 @@ pub struct Simulation<E: Environment, R, C> {
     navigation: Option<Ekf>,
     /// The state-aware loads (wind, waves, a user's terms), if any.
     sea: Option<Box<Sea>>,
-    /// The vessel's thrusters and their allocation (BOATS §2, §3), if any.
-    thrusters: Option<Box<Thrusters>>,
+    /// The vessel's thrusters and their allocation (BOATS §2, §3), if any
+    /// (`sim/thrusters.rs`).
+    pub(super) thrusters: Option<Box<Thrusters>>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -177,24 +178,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sea: None,
             thrusters: None,
         }
-    }
-
-    /// The simulation with the vessel's thrusters `thrusters` (BOATS §2, §3; from rest)
-    /// between the controller and the plant: each period allocates the command, the plant
-    /// receives what the held shaft speeds produce (a sway force among it, held over the
-    /// period: with `plant_substeps = 1` or in a sea of one substep; the scenario reader
-    /// requires it for a thruster that pushes sideways), and the controller is told what it
-    /// received ([`Controller::applied`]). A run has thrusters or the actuator chain of WORLD
-    /// §3, not both (with both, the chain acts on the thrusters' output).
-    pub fn with_thrusters(mut self, mut thrusters: Thrusters) -> Self {
-        thrusters.reset();
-        self.thrusters = Some(Box::new(thrusters));
-        self
-    }
-
-    /// The thrusters, if any.
-    pub fn thrusters(&self) -> Option<&Thrusters> {
-        self.thrusters.as_deref()
     }
 
     /// The simulation with the plant in `sea` (wind, waves, a user's force terms; each RK4
