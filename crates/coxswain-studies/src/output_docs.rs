@@ -91,6 +91,24 @@ computed from the true state.
         let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
     }
     out.push_str(
+        "\n### A vessel's thrusters' columns\n\nA vessel with `[[thruster]]` tables (BOATS §2, \
+         docs/thrusters.md) has the applied input right after `tau_r` (what the thrusters' held \
+         shaft speeds produce), `tau_v_applied` when a thruster pushes sideways, then for each \
+         thruster, in its file's order and named after it (`n_c_left`, `n_left`, `f_left`, …):\n\n\
+         | column | unit | meaning |\n| --- | --- | --- |\n",
+    );
+    let sway = &coxswain::log::SWAY_APPLIED_COLUMN;
+    let _ = writeln!(
+        out,
+        "| `{}` | {} | {} |",
+        sway.name,
+        cell(sway.unit),
+        cell(sway.doc)
+    );
+    for (name, unit, doc) in coxswain::log::THRUSTER_COLUMNS {
+        let _ = writeln!(out, "| `{name}` | {} | {} |", cell(unit), cell(doc));
+    }
+    out.push_str(
         "\n## Metrics (`summary.json` → `metrics`)\n\nDefined once (SPEC §12), the same for every \
          controller; integrals by the trapezoid rule over the samples `t_k = k h`. `null` when \
          undefined.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
@@ -121,6 +139,14 @@ computed from the true state.
             cell(m.doc)
         );
     }
+    let (key, unit, label, doc) = coxswain::metrics::THRUSTER_METRIC;
+    let _ = writeln!(
+        out,
+        "| `{key}` | {} | {} | {} (In `summary.json`.) |",
+        cell(unit),
+        cell(label),
+        cell(doc)
+    );
     out.push_str(
         "\n## Sweeps: `runs.csv`'s failure columns\n\nAfter every other column, empty for a \
          completed run (docs/sweeps.md, \"Why runs fail\").\n\n| column | meaning |\n| --- | --- |\n",

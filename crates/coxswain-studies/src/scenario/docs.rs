@@ -141,6 +141,48 @@ fn crossflow_rows(out: &mut String) {
     }
 }
 
+/// The `[[thruster]]` tables' and `[allocation]`'s prose and key rows (their keys are read
+/// apart from the registry: a thruster table repeats, and a kind decides its keys).
+fn thruster_rows(out: &mut String) {
+    use super::thrusters::{
+        ALLOCATION_KEYS, ALLOCATION_TABLE, THRUSTER_KEYS, THRUSTER_TABLE, THRUSTERS_DOC,
+    };
+    out.push_str(THRUSTERS_DOC);
+    out.push_str(
+        "
+| key | unit | meaning |
+| --- | --- | --- |
+",
+    );
+    for (key, unit, doc) in THRUSTER_KEYS {
+        let _ = writeln!(
+            out,
+            "| `{THRUSTER_TABLE}.{key}` | {} | {} |",
+            cell(unit),
+            cell(doc)
+        );
+    }
+    out.push_str(
+        "
+The scenario's `[allocation]` table (top level, beside `[controller]`):
+",
+    );
+    out.push_str(
+        "
+| key | unit | meaning |
+| --- | --- | --- |
+",
+    );
+    for (key, unit, doc) in ALLOCATION_KEYS {
+        let _ = writeln!(
+            out,
+            "| `{ALLOCATION_TABLE}.{key}` | {} | {} |",
+            cell(unit),
+            cell(doc)
+        );
+    }
+}
+
 /// The text of `docs/scenario.md`.
 pub fn scenario_markdown() -> String {
     let mut out = String::from(INTRO);
@@ -186,6 +228,7 @@ limits*).
                 );
             }
             crossflow_rows(&mut out);
+            thruster_rows(&mut out);
         }
         match *section {
             "initial" => out.push_str(STARTUP),
