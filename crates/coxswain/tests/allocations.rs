@@ -350,3 +350,82 @@ fn a_sea_allocates_nothing_per_step() {
         assert_eq!(n, 0, "{steps} steps: {n} allocations");
     }
 }
+
+/// A vessel with thrusters (BOATS §2, §3) allocates nothing per step with the pseudo-inverse;
+/// with the QP, whose buffers (clarabel's solver among them) are made at `check`, only what
+/// clarabel's solve allocates inside itself, at most one per step. CyberShip II with the
+/// Otter's two propellers (a test vessel), a command that saturates them, 10 and 25 s.
+#[test]
+fn thrusters_allocate_nothing_per_step_beyond_the_solvers_own() {
+    use coxswain::actuator::{AllocationSpec, ThrusterKind, ThrusterSet, ThrusterSpec};
+    use coxswain::control::{Channel, ControlError};
+    use coxswain::sim::Simulation;
+
+    struct Constant;
+    impl Controller for Constant {
+        fn channels(&self) -> &[Channel] {
+            &[]
+        }
+        fn step(&mut self, _: &ControlInput, _: &mut [f64]) -> Result<ControlOutput, ControlError> {
+            Ok(ControlOutput {
+                tau_u: 300.0,
+                tau_r: 20.0,
+                estimate: None,
+            })
+        }
+        fn reset(&mut self) {}
+    }
+    let propeller = |name, l_y| ThrusterSpec {
+        name,
+        kind: ThrusterKind::Propeller,
+        l_x: 0.0,
+        l_y,
+        k_pos: 0.01108,
+        k_neg: 0.006445,
+        n_min: -101.73666550381692,
+        n_max: 103.93086427398005,
+        time_constant: 0.1,
+    };
+    for allocation in [AllocationSpec::PSEUDO_INVERSE, AllocationSpec::QP] {
+        for steps in [1_000, 2_500] {
+            let config = SimConfig::new(steps as f64 * STEP, STEP);
+            let thrusters = ThrusterSet {
+                thrusters: vec![propeller("left", -0.395), propeller("right", 0.395)],
+                allocation,
+            }
+            .check(STEP)
+            .expect("valid thrusters");
+            let vessel = Vessel::cybership2();
+            let mut sim = Simulation::new(
+                Plant::new(vessel, SinusoidalEnvironment::NONE),
+                Circle::PAPER,
+                Constant,
+                VesselState::default(),
+                config,
+            )
+            .with_thrusters(thrusters);
+            let mut metrics =
+                MetricsAccumulator::new(&MetricsConfig::default(), STEP, config.steps);
+            let (n, end) = allocations_in(|| sim.run(&mut metrics).map_err(|e| e.time()));
+            assert_eq!(
+                end,
+                Ok(Termination::Completed {
+                    observed: steps + 1
+                })
+            );
+            // The QP's own buffers are made at `check`; clarabel's solve allocates once inside
+            // itself (its timers: each solve clears the last one's sub-timer maps and fills
+            // them again), one solve per step, plus once at the first solve: N + 1 solves,
+            // at most N + 2 allocations, whatever N.
+            match allocation.kind {
+                coxswain::actuator::AllocationKind::PseudoInverse => {
+                    assert_eq!(n, 0, "{steps} steps: {n} allocations")
+                }
+                coxswain::actuator::AllocationKind::Qp => {
+                    assert!(n <= steps + 2, "{steps} steps: {n} allocations")
+                }
+            }
+            assert_eq!(metrics.finish().thrusters().count(), 2);
+        }
+    }
+}
