@@ -146,7 +146,7 @@ fn every_anti_windup_is_fed_what_the_thrusters_delivered() {
                k_theta2 = 1.0\niota_theta = 0.3\nk_pu = 68.0\nk_iu = 85.0\nk_pr = 80.0\n\
                k_ir = 40.0\ni_max_u = 1.0\ni_max_r = 0.5\nt_f = 0.1\nanti_windup = true";
     let (c, _) = run(&scenario(&otter(), 0.05, 20.0, pid, ""));
-    let (m11, m33, h) = (85.281521009576395, 40.044921875, 0.05_f64);
+    let (m11, m33, h) = (85.281_521_009_576_4, 40.044921875, 0.05_f64);
     let decay = (-h).exp();
     let (gu, gr) = ((1.0 - decay) / m11, (1.0 - decay) / m33);
     let mut moved = 0;

@@ -121,21 +121,21 @@ impl ThrusterSet {
             ));
         }
         out.extend(self.allocation.violations().into_iter().map(|v| (None, v)));
-        if self.allocation.kind == AllocationKind::Qp {
-            if let Some(i) = self
-                .thrusters
-                .iter()
-                .position(|t| matches!(t.kind, ThrusterKind::Azimuth { .. }))
-            {
-                out.push((
-                    Some(i),
-                    Violation::new(
-                        "kind",
-                        f64::NAN,
-                        "\"azimuth\" is not available with allocation kind = \"qp\" (use \"pseudo-inverse\")",
-                    ),
-                ));
-            }
+        let azimuth = self
+            .thrusters
+            .iter()
+            .position(|t| matches!(t.kind, ThrusterKind::Azimuth { .. }));
+        if self.allocation.kind == AllocationKind::Qp
+            && let Some(i) = azimuth
+        {
+            out.push((
+                Some(i),
+                Violation::new(
+                    "kind",
+                    f64::NAN,
+                    "\"azimuth\" is not available with allocation kind = \"qp\" (use \"pseudo-inverse\")",
+                ),
+            ));
         }
         out
     }
