@@ -539,6 +539,7 @@ mod tests {
                 navigation: None,
                 sea: None,
                 path: None,
+                thrusters: None,
             };
             observer.observe(&record)?;
         }

@@ -175,11 +175,12 @@ fn mss(table: &toml::Table, key: &str) -> f64 {
 }
 
 /// `scenarios/otter-alos.toml` against MSS's own SIMotter run of the same case (Octave, the
-/// numbers kept as data). The scenario flies on generalised forces where MSS allocates to
-/// two propellers (clipped to their speed limits, with a 0.1 s shaft lag) on the 6-DOF
-/// otter.m; on this route the propellers never saturate, so the two tracks differ by the
-/// lag and by heave, roll and pitch alone. The targets: RMS |y_e| after 50 s within 2 % of
-/// MSS's (the issue's), and the same waypoints reached.
+/// numbers kept as data). Both fly the Otter through its two propellers (MSS's pseudo-inverse,
+/// the speed limits, the 0.1 s shaft lag); MSS integrates the 6-DOF otter.m, coxswain its
+/// surge, sway and yaw rows, so the two tracks differ by heave, roll and pitch alone. The
+/// targets: RMS |y_e| after 50 s within 2 % of MSS's (the issue's; measured 0.05 %), the same
+/// waypoints reached at the same step, no propeller saturated, and the position at 600 s
+/// within 0.1 m (measured 1.4 cm).
 #[test]
 fn otter_alos_follows_the_route_as_mss_does() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
@@ -210,18 +211,22 @@ fn otter_alos_follows_the_route_as_mss_does() {
     // Waypoint 8 of the densified route is active at 600 s in both: 7 reached.
     let final_waypoint = data["final_waypoint"].as_integer().unwrap() as f64;
     assert_eq!(m.waypoints_reached, Some(final_waypoint - 1.0));
-    // The last switch within a second of MSS's (a second is 1.1 m along the leg at 1.1 m/s).
+    // The last switch at MSS's step (half a step of slack for the times' rounding).
     let switches = data["switch_times"].as_array().unwrap();
     let last = switches.last().unwrap().as_float().unwrap();
     let t_last = m.time_last_waypoint.unwrap();
-    assert!((t_last - last).abs() < 1.0, "{t_last} s against {last} s");
-    // And the final position within 1 m of MSS's (0.3 m along track after 600 s measured).
+    assert!((t_last - last).abs() < 0.025, "{t_last} s against {last} s");
+    // On this route neither propeller reaches its speed limits.
+    let saturated: Vec<_> = m.time_saturated_thrusters.iter().flatten().collect();
+    assert_eq!(saturated.len(), 2, "{saturated:?}");
+    assert!(saturated.iter().all(|(_, t)| *t == 0.0), "{saturated:?}");
+    // And the final position within 0.1 m of MSS's.
     let (_, s) = outcome.last.unwrap();
     let p = data["final_position"].as_array().unwrap();
     let (x, y) = (p[0].as_float().unwrap(), p[1].as_float().unwrap());
     let d = (s.x - x).hypot(s.y - y);
     assert!(
-        d < 1.0,
+        d < 0.1,
         "final position ({}, {}) is {d} m from MSS's",
         s.x,
         s.y

@@ -17,6 +17,8 @@
 //!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
 //! - `rms_y_e`, `max_abs_y_e`, `waypoints_reached`, `time_last_waypoint` (path following,
 //!   BOATS §4): the route's cross-track error from `t_transient` on, and the waypoints.
+//! - `time_saturated_NAME` (a vessel's thruster `NAME`, BOATS §2, [`THRUSTER_METRIC`]): the
+//!   same for the periods in which a limit cut what allocation asked of that thruster.
 //!
 //! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
 //! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
@@ -24,6 +26,7 @@
 
 use std::ops::ControlFlow;
 
+use crate::actuator::thrusters::{MAX_THRUSTERS, ThrusterRecord};
 use crate::params::Violation;
 use crate::sim::{StepObserver, StepRecord};
 
@@ -112,7 +115,19 @@ pub struct Metrics {
     pub waypoints_reached: Option<f64>,
     /// The time of the last switch (s), 0 when none.
     pub time_last_waypoint: Option<f64>,
+    /// Per thruster (BOATS §2), in the vessel's order: the key `time_saturated_NAME` and the
+    /// time (s) allocation asked it for its full thrust or more; `None` past the last thruster.
+    pub time_saturated_thrusters: [Option<(&'static str, f64)>; MAX_THRUSTERS],
 }
+
+/// The metric of each thruster `NAME`, for the documentation: its key pattern, unit, label
+/// and definition.
+pub const THRUSTER_METRIC: (&str, &str, &str, &str) = (
+    "time_saturated_NAME",
+    "s",
+    "time NAME saturated",
+    "Only for a vessel with thrusters, one per thruster NAME: h times the number of periods [t_k, t_k+1), k < N, in which a limit cut what allocation asked of it (BOATS §3): the pseudo-inverse's speed at or beyond n_min or n_max, the QP's thrust on a bound of what the shaft reaches in one period.",
+);
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
 /// where its value is in [`Metrics`]. Tables, JSON, docs and sweeps all read [`METRICS`].
@@ -310,11 +325,19 @@ impl Metrics {
     pub fn reported(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
         self.entries()
             .chain(self.world().map(|d| (d.key, (d.value)(self))))
+            .chain(self.thrusters().map(|(k, v)| (k, Some(v))))
+    }
+
+    /// `(time_saturated_NAME, time)` for each thruster of the run (none without thrusters).
+    pub fn thrusters(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        self.time_saturated_thrusters.iter().flatten().copied()
     }
 
     /// The value of the metric `key`, if it is a metric and defined.
     pub fn get(&self, key: &str) -> Option<f64> {
-        metric(key).and_then(|d| (d.value)(self))
+        metric(key)
+            .and_then(|d| (d.value)(self))
+            .or_else(|| self.thrusters().find(|(k, _)| *k == key).map(|(_, v)| v))
     }
 }
 
@@ -428,6 +451,8 @@ pub struct MetricsAccumulator {
     saturated_periods: Option<[usize; 2]>,
     /// The route's errors and waypoints; `None` until a step that follows a route.
     path: Option<PathAccumulator>,
+    /// Per thruster: its metric's key and its saturated periods; `None` past the last one.
+    thruster_periods: [Option<(&'static str, usize)>; MAX_THRUSTERS],
 }
 
 /// The path-following metrics being accumulated.
@@ -466,6 +491,7 @@ impl MetricsAccumulator {
             step,
             saturated_periods: None,
             path: None,
+            thruster_periods: [None; MAX_THRUSTERS],
         }
     }
 
@@ -515,6 +541,9 @@ impl MetricsAccumulator {
         if let Some(sample) = &record.path {
             self.add_path(record.k, t, sample);
         }
+        if let Some(thrusters) = record.thrusters {
+            self.add_thrusters(record.k, thrusters);
+        }
     }
 
     /// Adds one step's path-following sample (out of line: a tracking run never calls it).
@@ -534,6 +563,24 @@ impl MetricsAccumulator {
             let y = sample.y_e;
             acc.y_e_sq.add(t, y * y);
             acc.max_abs_y_e = acc.max_abs_y_e.max(y.abs());
+        }
+    }
+
+    /// A step's thrusters: each one's saturated period counted (the keys named at the first).
+    #[cold]
+    #[inline(never)]
+    fn add_thrusters(&mut self, k: usize, thrusters: &ThrusterRecord) {
+        if self.thruster_periods[0].is_none() {
+            for (slot, name) in self.thruster_periods.iter_mut().zip(&thrusters.metric_keys) {
+                *slot = Some((name, 0));
+            }
+        }
+        if k < self.last_step {
+            for (slot, s) in self.thruster_periods.iter_mut().zip(&thrusters.samples) {
+                if let Some((_, n)) = slot {
+                    *n += usize::from(s.saturated);
+                }
+            }
         }
     }
 
@@ -567,6 +614,9 @@ impl MetricsAccumulator {
             max_abs_y_e: self.path.map(|p| p.max_abs_y_e),
             waypoints_reached: self.path.map(|p| (p.waypoint - 1) as f64),
             time_last_waypoint: self.path.map(|p| p.last_switch),
+            time_saturated_thrusters: self
+                .thruster_periods
+                .map(|slot| slot.map(|(key, n)| (key, n as f64 * self.step))),
         }
     }
 }

@@ -1,6 +1,9 @@
 //! What the controller sees when a run has a sensor (WORLD §4) or a navigation filter
-//! (CONTROL §2): the stepper's observation stage, kept out of its hot path.
+//! (CONTROL §2), or follows a route (BOATS §4): the stepper's observation stage, kept out of
+//! its hot path.
 
+use crate::control::ControlInput;
+use crate::guidance::los::LosGuidance;
 use crate::guidance::tracking::{TrackingError, TrackingTask};
 use crate::navigation::{Ekf, NavigationError, NavigationSample};
 use crate::reference::ReferenceSample;
@@ -52,5 +55,15 @@ pub(super) fn observe(
             let m = filter.measurement();
             Ok((m, task.errors(&m, &reference), measured, Some(sample)))
         }
+    }
+}
+
+/// The step's guidance: `guidance` stepped from the position in `input` (what the controller
+/// sees), its sample put in `input`; nothing without a route.
+#[inline(always)]
+pub(super) fn guide(guidance: &mut Option<LosGuidance>, input: &mut ControlInput, h: f64) {
+    if let Some(g) = guidance {
+        let seen = &input.measurement.state;
+        input.path = Some(g.step(seen.x, seen.y, h));
     }
 }

@@ -1,6 +1,7 @@
 //! The steppable closed loop ([`Simulation`]) and the whole-run driver [`simulate`] built on it.
 
-use crate::actuator::{Actuator, ActuatorSample};
+use crate::actuator::chain::{Actuator, ActuatorSample};
+use crate::actuator::thrusters::Thrusters;
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
 use crate::guidance::los::LosGuidance;
@@ -15,6 +16,7 @@ use super::observe::observe;
 use super::plant::Plant;
 use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
 use super::sea_step::sea_period;
+use super::thrust_step::thrust_period;
 
 /// The state against the divergence bounds: the step's check, which passes at once when
 /// every quantity is finite and well within its bound, and otherwise asks
@@ -144,8 +146,11 @@ pub struct Simulation<E: Environment, R, C> {
     navigation: Option<Ekf>,
     /// The state-aware loads (wind, waves, a user's terms), if any.
     sea: Option<Box<Sea>>,
-    /// Path-following guidance (BOATS §4), if the run follows a route.
-    path: Option<LosGuidance>,
+    /// Path-following guidance (BOATS §4), if the run follows a route (`sim/path.rs`).
+    pub(super) path: Option<LosGuidance>,
+    /// The vessel's thrusters and their allocation (BOATS §2, §3), if any
+    /// (`sim/thrusters.rs`).
+    pub(super) thrusters: Option<Box<Thrusters>>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -175,6 +180,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             navigation: None,
             sea: None,
             path: None,
+            thrusters: None,
         }
     }
 
@@ -230,20 +236,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         self
     }
 
-    /// The simulation following a route by `guidance` (BOATS §4), from its first waypoint:
-    /// each step it is stepped once from the position the controller sees, and its sample
-    /// reaches the controller ([`ControlInput::path`]) and the record.
-    pub fn with_path_following(mut self, mut guidance: LosGuidance) -> Self {
-        guidance.reset();
-        self.path = Some(guidance);
-        self
-    }
-
-    /// The path-following guidance, if any (its state: the active waypoint, β̂ or y_int).
-    pub fn path_following(&self) -> Option<&LosGuidance> {
-        self.path.as_ref()
-    }
-
     /// The navigation filter, if any.
     pub fn navigation(&self) -> Option<&Ekf> {
         self.navigation.as_ref()
@@ -271,15 +263,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         if let Some(a) = &mut self.actuator {
             a.reset();
         }
+        if let Some(a) = &mut self.thrusters {
+            a.reset();
+        }
         if let Some(s) = &mut self.sensor {
             s.reset();
         }
         if let Some(f) = &mut self.navigation {
             f.reset();
         }
-        if let Some(g) = &mut self.path {
-            g.reset();
-        }
+        self.path.iter_mut().for_each(LosGuidance::reset);
         let h = self.integration_step();
         if let Some(sea) = &mut self.sea {
             sea.start(h);
@@ -427,10 +420,12 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
         let record = self.advance(None, |r| StepRecord {
             diagnostics: &[],
+            thrusters: None,
             ..*r
         })?;
         Ok(StepRecord {
             diagnostics: &self.diagnostics,
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
             ..record
         })
     }
@@ -440,10 +435,15 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// not run: the record has no estimate and no diagnostics (an empty slice).
     #[allow(clippy::result_large_err)]
     #[inline]
-    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'static>, SimError> {
-        self.advance(Some(tau), |r| StepRecord {
+    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
+        let record = self.advance(Some(tau), |r| StepRecord {
             diagnostics: &[],
+            thrusters: None,
             ..*r
+        })?;
+        Ok(StepRecord {
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
+            ..record
         })
     }
 
@@ -519,10 +519,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             control_input.tracking = errors;
             (measured, navigation)
         };
-        if let Some(g) = &mut self.path {
-            let seen = &control_input.measurement.state;
-            control_input.path = Some(g.step(seen.x, seen.y, h));
-        }
+        super::observe::guide(&mut self.path, &mut control_input, h);
         let output = match input {
             None => {
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
@@ -554,8 +551,13 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             }
         };
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
-        let disturbances = self.stages.at_step(&self.plant.environment, t);
-        let tau = [output.tau_u, output.tau_r];
+        #[allow(unused_mut)] // mutated only with thrusters
+        let mut disturbances = self.stages.at_step(&self.plant.environment, t);
+        let mut tau = [output.tau_u, output.tau_r];
+        if let Some(thrusters) = &mut self.thrusters {
+            let controller = input.is_none().then_some(&mut self.controller);
+            tau = thrust_period(thrusters, controller, tau, &mut disturbances);
+        }
         let m = self.plant.vessel.mass();
         let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
         let (lumped, actuator, stage_inputs, sea) = if let Some(sea) = &mut self.sea {
@@ -661,6 +663,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             navigation,
             sea,
             path: control_input.path,
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
         }))
     }
 }
