@@ -196,7 +196,7 @@ fn bad_input_is_refused_with_every_problem() {
     let err = refused("ft-ordcl,lqr", dir.path());
     assert!(
         err.contains(
-            "--controllers \"lqr\": must be \"ft-ordcl\", \"ft-nn\", \"pid\", \"mpc\" or \"open-loop\""
+            "--controllers \"lqr\": must be \"ft-ordcl\", \"ft-nn\", \"pid\", \"mpc\", \"heading-autopilot\" or \"open-loop\""
         ),
         "{err}"
     );

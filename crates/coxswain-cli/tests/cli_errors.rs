@@ -196,7 +196,7 @@ fn bad_enumerations() {
         "[controller]\nscheme = \"lqr\"\n",
         "controller.scheme",
         "\"lqr\"",
-        "must be \"ft-ordcl\", \"ft-nn\", \"pid\", \"mpc\" or \"open-loop\"",
+        "must be \"ft-ordcl\", \"ft-nn\", \"pid\", \"mpc\", \"heading-autopilot\" or \"open-loop\"",
     );
 }
 
