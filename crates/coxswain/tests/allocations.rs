@@ -430,3 +430,63 @@ fn thrusters_allocate_nothing_per_step_beyond_the_solvers_own() {
         }
     }
 }
+
+/// A run that follows a route (BOATS §4: ALOS and its observer, stepped by the simulator)
+/// with the heading autopilot (BOATS §5) allocates nothing once built, whatever its length:
+/// the route is densified and stored at `check`, and a step only reads it.
+#[test]
+fn path_following_allocates_nothing_per_step() {
+    use coxswain::control::ControllerParams;
+    use coxswain::control::HeadingAutopilotParams;
+    use coxswain::guidance::{LosLaw, LosSpec};
+    use coxswain::sim::Simulation;
+
+    // The Otter's inertia (vessels/otter.toml) on a diagonal hull, a square route of 50 m legs.
+    let otter = VesselParams {
+        m11: 85.2815210095764,
+        m22: 162.5,
+        m33: 40.044921875,
+        d11: 77.55443234836703,
+        d22: 162.5,
+        d33: 40.044921875,
+    };
+    let route = LosSpec {
+        waypoints: vec![
+            [0.0, 0.0],
+            [50.0, 0.0],
+            [50.0, 50.0],
+            [0.0, 50.0],
+            [0.0, 0.0],
+        ],
+        densify: 2,
+        law: LosLaw::Alos { gamma: 0.001 },
+        delta: 10.0,
+        r_switch: 5.0,
+        k_f: 0.3,
+    };
+    let h = 0.05;
+    for steps in [1_000, 2_500] {
+        let config = SimConfig::new(steps as f64 * h, h);
+        let vessel = VesselSpec::diagonal(&otter).check().unwrap();
+        let controller = HeadingAutopilotParams::default().build(h).unwrap();
+        let mut sim = Simulation::new(
+            Plant::new(vessel, SinusoidalEnvironment::NONE),
+            Circle::PAPER,
+            controller,
+            VesselState::default(),
+            config,
+        )
+        .with_path_following(route.check().unwrap());
+        let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), h, config.steps);
+        let (n, end) = allocations_in(|| sim.run(&mut metrics).map_err(|e| e.time()));
+        assert_eq!(
+            end,
+            Ok(Termination::Completed {
+                observed: steps + 1
+            })
+        );
+        assert_eq!(n, 0, "{steps} steps: {n} allocations");
+        // 50 s at about 1.2 m/s (100 N against d11 = 77.6) reach the first waypoints.
+        assert!(metrics.finish().waypoints_reached.unwrap() >= 1.0);
+    }
+}
