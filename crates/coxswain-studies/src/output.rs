@@ -538,6 +538,8 @@ mod tests {
                 measured: None,
                 navigation: None,
                 sea: None,
+                path: None,
+                thrusters: None,
             };
             observer.observe(&record)?;
         }

@@ -79,16 +79,38 @@ computed from the true state.
          right after `theta_e`; one with an `[actuator]` table has the applied input right after \
          `tau_r`; one with an `[observer]` table (the navigation filter, CONTROL §2, \
          docs/navigation.md) has the filter's estimate after the measured state, then the bias \
-         forces when it has bias states, then `nis nis_dof`, for every controller.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
+         forces when it has bias states, then `nis nis_dof`, for every controller. One that \
+         follows a route (`[route]`, BOATS §4, docs/path-following.md) has the route's errors \
+         and the guidance after those, with `beta_hat` (ALOS) or `y_int` (ILOS) last.\n\n| column | unit | meaning |\n| --- | --- | --- |\n",
     );
     for c in MEASURED_COLUMNS
         .iter()
         .chain(coxswain::log::NAVIGATION_COLUMNS)
         .chain(coxswain::log::NAVIGATION_BIAS_COLUMNS)
         .chain(coxswain::log::NAVIGATION_NIS_COLUMNS)
+        .chain(coxswain::log::PATH_COLUMNS)
+        .chain([&coxswain::log::ALOS_COLUMN, &coxswain::log::ILOS_COLUMN])
         .chain(APPLIED_COLUMNS)
     {
         let _ = writeln!(out, "| `{}` | {} | {} |", c.name, cell(c.unit), cell(c.doc));
+    }
+    out.push_str(
+        "\n### A vessel's thrusters' columns\n\nA vessel with `[[thruster]]` tables (BOATS §2, \
+         docs/thrusters.md) has the applied input right after `tau_r` (what the thrusters' held \
+         shaft speeds produce), `tau_v_applied` when a thruster pushes sideways, then for each \
+         thruster, in its file's order and named after it (`n_c_left`, `n_left`, `f_left`, …):\n\n\
+         | column | unit | meaning |\n| --- | --- | --- |\n",
+    );
+    let sway = &coxswain::log::SWAY_APPLIED_COLUMN;
+    let _ = writeln!(
+        out,
+        "| `{}` | {} | {} |",
+        sway.name,
+        cell(sway.unit),
+        cell(sway.doc)
+    );
+    for (name, unit, doc) in coxswain::log::THRUSTER_COLUMNS {
+        let _ = writeln!(out, "| `{name}` | {} | {} |", cell(unit), cell(doc));
     }
     out.push_str(
         "\n## Metrics (`summary.json` → `metrics`)\n\nDefined once (SPEC §12), the same for every \
@@ -121,6 +143,14 @@ computed from the true state.
             cell(m.doc)
         );
     }
+    let (key, unit, label, doc) = coxswain::metrics::THRUSTER_METRIC;
+    let _ = writeln!(
+        out,
+        "| `{key}` | {} | {} | {} (In `summary.json`.) |",
+        cell(unit),
+        cell(label),
+        cell(doc)
+    );
     out.push_str(
         "\n## Sweeps: `runs.csv`'s failure columns\n\nAfter every other column, empty for a \
          completed run (docs/sweeps.md, \"Why runs fail\").\n\n| column | meaning |\n| --- | --- |\n",

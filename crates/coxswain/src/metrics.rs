@@ -14,7 +14,11 @@
 //!
 //! and, only for a run whose world has the model they measure ([`WORLD_METRICS`]):
 //! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
-//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped.
+//!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
+//! - `rms_y_e`, `max_abs_y_e`, `waypoints_reached`, `time_last_waypoint` (path following,
+//!   BOATS §4): the route's cross-track error from `t_transient` on, and the waypoints.
+//! - `time_saturated_NAME` (a vessel's thruster `NAME`, BOATS §2, [`THRUSTER_METRIC`]): the
+//!   same for the periods in which a limit cut what allocation asked of that thruster.
 //!
 //! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
 //! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
@@ -22,6 +26,7 @@
 
 use std::ops::ControlFlow;
 
+use crate::actuator::thrusters::{MAX_THRUSTERS, ThrusterRecord};
 use crate::params::Violation;
 use crate::sim::{StepObserver, StepRecord};
 
@@ -101,7 +106,28 @@ pub struct Metrics {
     pub time_saturated_u: Option<f64>,
     /// Time the saturation clipped `τ_r` (s); `None` for a run without an actuator.
     pub time_saturated_r: Option<f64>,
+    /// RMS of the cross-track error `y_e` after the transient (m); `None` for a run that
+    /// follows no route.
+    pub rms_y_e: Option<f64>,
+    /// `max |y_e|` after the transient (m); `None` for a run that follows no route.
+    pub max_abs_y_e: Option<f64>,
+    /// The waypoints reached (the switches of the route's active waypoint).
+    pub waypoints_reached: Option<f64>,
+    /// The time of the last switch (s), 0 when none.
+    pub time_last_waypoint: Option<f64>,
+    /// Per thruster (BOATS §2), in the vessel's order: the key `time_saturated_NAME` and the
+    /// time (s) allocation asked it for its full thrust or more; `None` past the last thruster.
+    pub time_saturated_thrusters: [Option<(&'static str, f64)>; MAX_THRUSTERS],
 }
+
+/// The metric of each thruster `NAME`, for the documentation: its key pattern, unit, label
+/// and definition.
+pub const THRUSTER_METRIC: (&str, &str, &str, &str) = (
+    "time_saturated_NAME",
+    "s",
+    "time NAME saturated",
+    "Only for a vessel with thrusters, one per thruster NAME: h times the number of periods [t_k, t_k+1), k < N, in which a limit cut what allocation asked of it (BOATS §3): the pseudo-inverse's speed at or beyond n_min or n_max, the QP's thrust on a bound of what the shaft reaches in one period.",
+);
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
 /// where its value is in [`Metrics`]. Tables, JSON, docs and sweeps all read [`METRICS`].
@@ -252,6 +278,34 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         doc: "Only with an [actuator]: the same for τ_r and ±tau_r_max.",
         value: |m| m.time_saturated_r,
     },
+    MetricDef {
+        key: "rms_y_e",
+        unit: "m",
+        label: "RMS of y_e",
+        doc: "Only with a [route]: √(∫y_e² dt / span) of the route's cross-track error (BOATS §4) over the samples from `metrics.transient` on (0 with fewer than two).",
+        value: |m| m.rms_y_e,
+    },
+    MetricDef {
+        key: "max_abs_y_e",
+        unit: "m",
+        label: "max |y_e|",
+        doc: "Only with a [route]: max |y_e| over the samples from `metrics.transient` on (0 with none).",
+        value: |m| m.max_abs_y_e,
+    },
+    MetricDef {
+        key: "waypoints_reached",
+        unit: "1",
+        label: "waypoints reached",
+        doc: "Only with a [route]: how many times the active waypoint switched (d − x_e < R_switch) over the run, on the densified route; n − 1 when every leg's end was reached.",
+        value: |m| m.waypoints_reached,
+    },
+    MetricDef {
+        key: "time_last_waypoint",
+        unit: "s",
+        label: "time to the last waypoint reached",
+        doc: "Only with a [route]: the time of the last switch of the active waypoint (0 when none); divided by waypoints_reached, the mean time per leg.",
+        value: |m| m.time_last_waypoint,
+    },
 ];
 
 impl Metrics {
@@ -271,11 +325,19 @@ impl Metrics {
     pub fn reported(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
         self.entries()
             .chain(self.world().map(|d| (d.key, (d.value)(self))))
+            .chain(self.thrusters().map(|(k, v)| (k, Some(v))))
+    }
+
+    /// `(time_saturated_NAME, time)` for each thruster of the run (none without thrusters).
+    pub fn thrusters(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
+        self.time_saturated_thrusters.iter().flatten().copied()
     }
 
     /// The value of the metric `key`, if it is a metric and defined.
     pub fn get(&self, key: &str) -> Option<f64> {
-        metric(key).and_then(|d| (d.value)(self))
+        metric(key)
+            .and_then(|d| (d.value)(self))
+            .or_else(|| self.thrusters().find(|(k, _)| *k == key).map(|(_, v)| v))
     }
 }
 
@@ -387,6 +449,20 @@ pub struct MetricsAccumulator {
     step: f64,
     /// Periods whose command was clipped, per input; `None` until a step with an actuator.
     saturated_periods: Option<[usize; 2]>,
+    /// The route's errors and waypoints; `None` until a step that follows a route.
+    path: Option<PathAccumulator>,
+    /// Per thruster: its metric's key and its saturated periods; `None` past the last one.
+    thruster_periods: [Option<(&'static str, usize)>; MAX_THRUSTERS],
+}
+
+/// The path-following metrics being accumulated.
+#[derive(Debug, Clone, Copy)]
+struct PathAccumulator {
+    y_e_sq: Trapezoid,
+    max_abs_y_e: f64,
+    /// The active waypoint (from 1: a route starts at its first).
+    waypoint: usize,
+    last_switch: f64,
 }
 
 impl MetricsAccumulator {
@@ -414,6 +490,8 @@ impl MetricsAccumulator {
             last_step: steps,
             step,
             saturated_periods: None,
+            path: None,
+            thruster_periods: [None; MAX_THRUSTERS],
         }
     }
 
@@ -460,6 +538,50 @@ impl MetricsAccumulator {
                 }
             }
         }
+        if let Some(sample) = &record.path {
+            self.add_path(record.k, t, sample);
+        }
+        if let Some(thrusters) = record.thrusters {
+            self.add_thrusters(record.k, thrusters);
+        }
+    }
+
+    /// Adds one step's path-following sample (out of line: a tracking run never calls it).
+    #[inline(never)]
+    fn add_path(&mut self, k: usize, t: f64, sample: &crate::guidance::los::PathSample) {
+        let acc = self.path.get_or_insert(PathAccumulator {
+            y_e_sq: Trapezoid::default(),
+            max_abs_y_e: 0.0,
+            waypoint: 1,
+            last_switch: 0.0,
+        });
+        if sample.waypoint != acc.waypoint {
+            acc.last_switch = t;
+            acc.waypoint = sample.waypoint;
+        }
+        if k >= self.transient_start {
+            let y = sample.y_e;
+            acc.y_e_sq.add(t, y * y);
+            acc.max_abs_y_e = acc.max_abs_y_e.max(y.abs());
+        }
+    }
+
+    /// A step's thrusters: each one's saturated period counted (the keys named at the first).
+    #[cold]
+    #[inline(never)]
+    fn add_thrusters(&mut self, k: usize, thrusters: &ThrusterRecord) {
+        if self.thruster_periods[0].is_none() {
+            for (slot, name) in self.thruster_periods.iter_mut().zip(&thrusters.metric_keys) {
+                *slot = Some((name, 0));
+            }
+        }
+        if k < self.last_step {
+            for (slot, s) in self.thruster_periods.iter_mut().zip(&thrusters.samples) {
+                if let Some((_, n)) = slot {
+                    *n += usize::from(s.saturated);
+                }
+            }
+        }
     }
 
     /// The metrics of the steps added so far.
@@ -488,6 +610,13 @@ impl MetricsAccumulator {
             int_abs_tau_r: i[7],
             time_saturated_u: self.saturated_periods.map(|n| n[0] as f64 * self.step),
             time_saturated_r: self.saturated_periods.map(|n| n[1] as f64 * self.step),
+            rms_y_e: self.path.map(|p| rms(&p.y_e_sq).unwrap_or(0.0)),
+            max_abs_y_e: self.path.map(|p| p.max_abs_y_e),
+            waypoints_reached: self.path.map(|p| (p.waypoint - 1) as f64),
+            time_last_waypoint: self.path.map(|p| p.last_switch),
+            time_saturated_thrusters: self
+                .thruster_periods
+                .map(|slot| slot.map(|(key, n)| (key, n as f64 * self.step))),
         }
     }
 }

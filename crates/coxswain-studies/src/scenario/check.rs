@@ -7,7 +7,7 @@ use super::model::{CheckedScenario, Scenario};
 use super::problem::{Problem, number};
 use super::registry;
 use super::table_reader;
-use super::{actuator, observer, sensor};
+use super::{actuator, observer, path_following, sensor};
 
 impl Scenario {
     /// The second pass: every range and cross-field rule; the only way to a
@@ -16,7 +16,9 @@ impl Scenario {
     /// values first.
     pub fn check(mut self) -> Result<CheckedScenario, Vec<Problem>> {
         // Anti-windup's limits default to the actuator's (CONTROL §1; ControllerConfig).
-        self.controller.take_actuator_limits(self.actuator.as_ref());
+        // With thrusters, from the box they span (BOATS §3).
+        let limits = self.actuator.or_else(|| self.thruster_limits());
+        self.controller.take_actuator_limits(limits.as_ref());
         let world = self.world_defaults();
         self.controller.follow(&world);
         let problems = self.violations();
@@ -138,11 +140,13 @@ impl Scenario {
                 );
             }
         }
+        self.thruster_violations(if step_ok { self.step } else { 0.0 }, &mut out);
         if step_ok {
             actuator::violations(self, self.integration_step(), &mut out);
             sensor::violations(self, self.step, &mut out);
         }
         observer::violations(self, &mut out);
+        path_following::violations(self, &mut out);
         push_all(&mut out, "reference", self.reference.params().violations());
         let mut task = Vec::new();
         for key in registry::CONTROLLER {

@@ -22,6 +22,8 @@ mod first_pass;
 pub mod key_kind;
 mod model;
 pub mod observer;
+pub mod path_config;
+pub mod path_following;
 pub mod paths;
 pub mod problem;
 pub mod registry;
@@ -30,6 +32,7 @@ pub mod sea_config;
 pub mod sea_rao;
 pub mod sensor;
 pub mod table_reader;
+pub mod thrusters;
 pub mod vessel;
 pub mod world_settings;
 

@@ -102,8 +102,15 @@ pub struct Scenario {
     pub waves: Option<super::sea_config::WaveConfig>,
     /// The presets of `[sea]` (applied to `wind` and `waves` as they are read).
     pub sea_preset: Option<super::sea_config::SeaPreset>,
+    /// Path following (`[route]`, `[guidance]`, BOATS §4); `None`: trajectory tracking.
+    pub path: Option<super::path_config::PathFollowingConfig>,
     /// The vessel's wind geometry and hull dimensions, as its file gives them.
     pub vessel_sea: super::sea_config::VesselSea,
+    /// The vessel's thrusters (`[[thruster]]` of its file, BOATS §2); none: the vessel takes
+    /// `τ_u`, `τ_r` as they are.
+    pub thrusters: Vec<coxswain::actuator::ThrusterSpec>,
+    /// The thrust allocation (`[allocation]`, BOATS §3); `None`: the pseudo-inverse.
+    pub allocation: Option<coxswain::actuator::AllocationSpec>,
 }
 
 impl Default for Scenario {
@@ -131,7 +138,10 @@ impl Default for Scenario {
             wind: None,
             waves: None,
             sea_preset: None,
+            path: None,
             vessel_sea: Default::default(),
+            thrusters: Vec::new(),
+            allocation: None,
         }
     }
 }
@@ -174,7 +184,7 @@ impl Scenario {
             ("d22", spec.linear_damping[1][1]),
             ("d33", spec.linear_damping[2][2]),
         ];
-        if let Some(a) = &self.actuator {
+        if let Some(a) = self.actuator.or_else(|| self.thruster_limits()) {
             out.extend([
                 ("tau_u_min", a.tau_u_min),
                 ("tau_u_max", a.tau_u_max),
@@ -225,6 +235,7 @@ impl Scenario {
     pub fn log_schema(&self) -> coxswain::log::LogSchema {
         let p = self.controller.params();
         coxswain::log::LogSchema::with_world(p.channels(), p.estimates(), self.world_columns())
+            .with_thrusters(&self.thrusters)
     }
 
     /// Which world models' columns the time series has (WORLD §3, §4).
@@ -236,6 +247,11 @@ impl Scenario {
             navigation_bias: self.observer.as_ref().is_some_and(|o| o.bias),
             wind: self.wind.is_some(),
             waves: self.waves.is_some(),
+            path: self.path.as_ref().map(|p| match p.law() {
+                Some(coxswain::guidance::LosLaw::Ilos { .. }) => coxswain::log::PathColumns::Ilos,
+                Some(coxswain::guidance::LosLaw::Alos { .. }) => coxswain::log::PathColumns::Alos,
+                _ => coxswain::log::PathColumns::Los,
+            }),
         }
     }
 

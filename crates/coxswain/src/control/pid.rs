@@ -48,7 +48,7 @@ use crate::control::controller::{
     Controller, ControllerParams, InvalidParams, VIRTUAL_CONTROL_CHANNELS, checked_for_period,
 };
 use crate::control::front_end::{FrontEnd, front_end_violations, key_violations};
-use crate::guidance::{VirtualControlGains, virtual_control_params};
+use crate::guidance::tracking::{VirtualControlGains, virtual_control_params};
 use crate::params::Violation;
 use crate::params::{Param, Parameters, Rule};
 use crate::vessel::VesselParams;
@@ -337,6 +337,12 @@ impl Controller for Pid {
     /// No: a PID models no unknowns (its integrators stand in for their mean, unnamed).
     fn estimates_unknowns(&self) -> bool {
         false
+    }
+
+    fn applied(&mut self, tau_c: [f64; 2], tau_applied: [f64; 2]) {
+        if let Some(aw) = &mut self.anti_windup {
+            aw.feed_applied(tau_c, tau_applied);
+        }
     }
 
     fn reset(&mut self) {

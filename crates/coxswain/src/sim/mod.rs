@@ -20,10 +20,13 @@
 mod config;
 mod failure;
 mod observe;
+mod path;
 mod plant;
 mod record;
 mod sea_step;
 mod stepper;
+mod thrust_step;
+mod thrusters;
 
 pub use config::{Bound, DivergenceLimits, SimConfig};
 pub use failure::{FailureKind, RunFailure};

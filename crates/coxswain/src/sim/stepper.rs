@@ -1,9 +1,11 @@
 //! The steppable closed loop ([`Simulation`]) and the whole-run driver [`simulate`] built on it.
 
-use crate::actuator::{Actuator, ActuatorSample};
+use crate::actuator::chain::{Actuator, ActuatorSample};
+use crate::actuator::thrusters::Thrusters;
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
-use crate::guidance::TrackingError;
+use crate::guidance::los::LosGuidance;
+use crate::guidance::tracking::TrackingError;
 use crate::navigation::Ekf;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
@@ -14,6 +16,7 @@ use super::observe::observe;
 use super::plant::Plant;
 use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
 use super::sea_step::sea_period;
+use super::thrust_step::thrust_period;
 
 /// The state against the divergence bounds: the step's check, which passes at once when
 /// every quantity is finite and well within its bound, and otherwise asks
@@ -143,6 +146,11 @@ pub struct Simulation<E: Environment, R, C> {
     navigation: Option<Ekf>,
     /// The state-aware loads (wind, waves, a user's terms), if any.
     sea: Option<Box<Sea>>,
+    /// Path-following guidance (BOATS §4), if the run follows a route (`sim/path.rs`).
+    pub(super) path: Option<LosGuidance>,
+    /// The vessel's thrusters and their allocation (BOATS §2, §3), if any
+    /// (`sim/thrusters.rs`).
+    pub(super) thrusters: Option<Box<Thrusters>>,
 }
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
@@ -171,6 +179,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sensor: None,
             navigation: None,
             sea: None,
+            path: None,
+            thrusters: None,
         }
     }
 
@@ -253,12 +263,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         if let Some(a) = &mut self.actuator {
             a.reset();
         }
+        if let Some(a) = &mut self.thrusters {
+            a.reset();
+        }
         if let Some(s) = &mut self.sensor {
             s.reset();
         }
         if let Some(f) = &mut self.navigation {
             f.reset();
         }
+        self.path.iter_mut().for_each(LosGuidance::reset);
         let h = self.integration_step();
         if let Some(sea) = &mut self.sea {
             sea.start(h);
@@ -406,10 +420,12 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
         let record = self.advance(None, |r| StepRecord {
             diagnostics: &[],
+            thrusters: None,
             ..*r
         })?;
         Ok(StepRecord {
             diagnostics: &self.diagnostics,
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
             ..record
         })
     }
@@ -419,10 +435,15 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// not run: the record has no estimate and no diagnostics (an empty slice).
     #[allow(clippy::result_large_err)]
     #[inline]
-    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'static>, SimError> {
-        self.advance(Some(tau), |r| StepRecord {
+    pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
+        let record = self.advance(Some(tau), |r| StepRecord {
             diagnostics: &[],
+            thrusters: None,
             ..*r
+        })?;
+        Ok(StepRecord {
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
+            ..record
         })
     }
 
@@ -480,6 +501,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measurement: truth,
             reference,
             tracking,
+            path: None,
         };
         let (measured, navigation) = if self.sensor.is_none() && self.navigation.is_none() {
             (None, None)
@@ -497,6 +519,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             control_input.tracking = errors;
             (measured, navigation)
         };
+        super::observe::guide(&mut self.path, &mut control_input, h);
         let output = match input {
             None => {
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
@@ -528,8 +551,13 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             }
         };
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
-        let disturbances = self.stages.at_step(&self.plant.environment, t);
-        let tau = [output.tau_u, output.tau_r];
+        #[allow(unused_mut)] // mutated only with thrusters
+        let mut disturbances = self.stages.at_step(&self.plant.environment, t);
+        let mut tau = [output.tau_u, output.tau_r];
+        if let Some(thrusters) = &mut self.thrusters {
+            let controller = input.is_none().then_some(&mut self.controller);
+            tau = thrust_period(thrusters, controller, tau, &mut disturbances);
+        }
         let m = self.plant.vessel.mass();
         let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
         let (lumped, actuator, stage_inputs, sea) = if let Some(sea) = &mut self.sea {
@@ -634,6 +662,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measured,
             navigation,
             sea,
+            path: control_input.path,
+            thrusters: self.thrusters.as_deref().map(Thrusters::record),
         }))
     }
 }
