@@ -353,3 +353,59 @@ fn allocation_and_actuator_rules_are_refused_naming_their_key() {
         ],
     );
 }
+
+/// A scenario writing its vessel inline gives it thrusters as `[[vessel.thruster]]` tables:
+/// CyberShip II with a propeller either side and a tunnel thruster forward, whose sway force
+/// has its own column (`tau_v_applied`). Asked for `τ_u = 4 N`, `τ_r = 0.5 N·m`, the
+/// pseudo-inverse of the three columns (1, 0, 0.2), (1, 0, −0.2), (0, 1, 0.5) gives the
+/// tunnel thruster f_y = 0 (no sway asked for) and the two propellers 2 ∓ 1.25 N, within their
+/// 119.7 N: the plant receives the command once the shafts have settled.
+#[test]
+fn an_inline_vessel_takes_thrusters_and_a_tunnel_thrusters_sway_is_logged() {
+    let propeller = |name: &str, l_y: f64| {
+        format!(
+            "[[vessel.thruster]]\nname = \"{name}\"\nkind = \"propeller\"\nl_y = {l_y}\n\
+             k_pos = 0.01108\nk_neg = 0.006445\nn_min = -101.73666550381692\n\
+             n_max = 103.93086427398005\nT_n = 0.1\n"
+        )
+    };
+    let tunnel = "[[vessel.thruster]]\nname = \"bow\"\nkind = \"tunnel\"\nl_x = 0.5\n\
+                  k_pos = 0.001\nk_neg = 0.001\nn_min = -100.0\nn_max = 100.0\n";
+    let vessel = format!(
+        "[vessel]\nmodel = \"cybership2\"\n{}{}{tunnel}",
+        propeller("port", -0.2),
+        propeller("starboard", 0.2)
+    );
+    let text = scenario("unused", 0.05, 3.0, &constant(4.0, 0.5), "")
+        .replace("vessel = \"unused\"\n", "")
+        .replace("[disturbance]", &format!("{vessel}\n[disturbance]"));
+    let (c, summary) = run(&text);
+    for name in [
+        "tau_v_applied",
+        "n_c_bow",
+        "n_bow",
+        "f_bow",
+        "n_port",
+        "f_starboard",
+    ] {
+        assert!(c.contains_key(name), "no column {name}");
+    }
+    let last = |name: &str| *c[name].last().unwrap();
+    assert!(
+        (last("tau_u_applied") - 4.0).abs() < 1e-9,
+        "{}",
+        last("tau_u_applied")
+    );
+    assert!(
+        (last("tau_r_applied") - 0.5).abs() < 1e-9,
+        "{}",
+        last("tau_r_applied")
+    );
+    assert!(last("tau_v_applied").abs() < 1e-12);
+    assert!(
+        (last("f_port") - (2.0 + 1.25)).abs() < 1e-9,
+        "{}",
+        last("f_port")
+    );
+    assert_eq!(summary["metrics"]["time_saturated_bow"].as_f64(), Some(0.0));
+}
