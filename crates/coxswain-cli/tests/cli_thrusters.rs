@@ -332,6 +332,19 @@ fn allocation_and_actuator_rules_are_refused_naming_their_key() {
         assert_eq!(lines.len(), 1, "{lines:#?}");
         has(&lines, &expect);
     }
+    // A tunnel thruster's sway force is held over the period: one plant substep.
+    let tunnel = boat("kind", "kind = \"tunnel\"");
+    let text = scenario("boat.toml", 0.05, 1.0, &constant(10.0, 0.0), "")
+        .replace("step = 0.05\n", "step = 0.05\nplant_substeps = 2\n");
+    let lines = rejected(&text, &tunnel);
+    assert_eq!(lines.len(), 1, "{lines:#?}");
+    has(
+        &lines,
+        &[
+            "key `plant_substeps` = 2",
+            "must be 1 for a vessel with a tunnel thruster",
+        ],
+    );
     // An azimuth with the QP.
     let azimuth = boat("kind", "kind = \"azimuth\"\nsector = [-1.0, 1.0]");
     let lines = rejected(
