@@ -269,6 +269,34 @@ impl<E: Environment> Plant<E> {
     }
 }
 
+/// The plant advanced over one controller period from `(t, state)` (whose `sin φ`, `cos φ`
+/// are `trig`) with the input `tau` held (zero-order hold): one RK4 step of `h`, `τ_e` at each
+/// stage's own time (`disturbances`), or `n > 1` RK4 steps of `h / n`. A function, not a
+/// closure, so that it is inlined into the step.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn held_step<E: Environment>(
+    plant: &Plant<E>,
+    state: &VesselState,
+    trig: (f64, f64),
+    tau: [f64; 2],
+    t: f64,
+    h: f64,
+    n: usize,
+    disturbances: &[[f64; 3]; 3],
+) -> VesselState {
+    if n <= 1 {
+        plant.rk4_step_with_heading_trig(state, trig.0, trig.1, tau, h, disturbances)
+    } else {
+        let dt = h / n as f64;
+        let mut s = *state;
+        for j in 0..n {
+            s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
+        }
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

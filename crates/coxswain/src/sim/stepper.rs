@@ -12,10 +12,9 @@ use crate::vessel::{Measurement, VesselState};
 
 use super::config::{Bound, DivergenceLimits, SimConfig};
 use super::observe::observe;
-use super::plant::Plant;
+use super::plant::{Plant, held_step};
 use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
 use super::sea_step::sea_period;
-use super::thrust_step::thrust_period;
 
 /// The state against the divergence bounds: the step's check, which passes at once when
 /// every quantity is finite and well within its bound, and otherwise asks
@@ -132,7 +131,7 @@ fn diagnose_limits(
 pub struct Simulation<E: Environment, R, C> {
     plant: Plant<E>,
     reference: R,
-    controller: C,
+    pub(super) controller: C,
     config: SimConfig,
     stages: E::Stages,
     /// The controller's diagnostics of the last step, one per channel it declares.
@@ -326,9 +325,15 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     #[inline(always)]
     #[allow(clippy::result_large_err)]
     fn run_steps<O: StepObserver>(&mut self, mut observer: O) -> Result<Termination, SimError> {
+        let thrust = self.thrusters.is_some();
         while !self.is_finished() {
             let k = self.k;
-            if self.step_into(&mut observer)?.is_break() {
+            let flow = if thrust {
+                self.advance::<true, _>(None, |r| observer.observe(r))?
+            } else {
+                self.advance::<false, _>(None, |r| observer.observe(r))?
+            };
+            if flow.is_break() {
                 return Ok(Termination::Stopped {
                     t: self.config.time(k),
                     observed: k + 1,
@@ -413,11 +418,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     #[allow(clippy::result_large_err)] // the error carries the state; a step returns `Ok`
     #[inline]
     pub fn step(&mut self) -> Result<StepRecord<'_>, SimError> {
-        let record = self.advance(None, |r| StepRecord {
+        let visit = |r: &StepRecord<'_>| StepRecord {
             diagnostics: &[],
             thrusters: None,
             ..*r
-        })?;
+        };
+        let record = if self.thrusters.is_some() {
+            self.advance::<true, _>(None, visit)?
+        } else {
+            self.advance::<false, _>(None, visit)?
+        };
         Ok(StepRecord {
             diagnostics: &self.diagnostics,
             thrusters: self.thrusters.as_deref().map(Thrusters::record),
@@ -431,11 +441,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     #[allow(clippy::result_large_err)]
     #[inline]
     pub fn step_with_input(&mut self, tau: [f64; 2]) -> Result<StepRecord<'_>, SimError> {
-        let record = self.advance(Some(tau), |r| StepRecord {
+        let visit = |r: &StepRecord<'_>| StepRecord {
             diagnostics: &[],
             thrusters: None,
             ..*r
-        })?;
+        };
+        let record = if self.thrusters.is_some() {
+            self.advance::<true, _>(Some(tau), visit)?
+        } else {
+            self.advance::<false, _>(Some(tau), visit)?
+        };
         Ok(StepRecord {
             thrusters: self.thrusters.as_deref().map(Thrusters::record),
             ..record
@@ -450,16 +465,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         &mut self,
         observer: &mut O,
     ) -> Result<std::ops::ControlFlow<()>, SimError> {
-        self.advance(
-            None,
-            #[inline(always)]
-            |r| observer.observe(r),
-        )
+        if self.thrusters.is_some() {
+            self.advance::<true, _>(None, |r| observer.observe(r))
+        } else {
+            self.advance::<false, _>(None, |r| observer.observe(r))
+        }
     }
 
     #[allow(clippy::result_large_err)]
     #[inline(always)]
-    fn advance<T>(
+    fn advance<const THRUST: bool, T>(
         &mut self,
         input: Option<[f64; 2]>,
         visit: impl FnOnce(&StepRecord<'_>) -> T,
@@ -544,13 +559,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             }
         };
         // τ_e at t_k (for the logged D_u, D_r and RK4 stage 1), t_k + h/2 and t_k + h.
-        #[allow(unused_mut)] // mutated only with thrusters
-        let mut disturbances = self.stages.at_step(&self.plant.environment, t);
-        let mut tau = [output.tau_u, output.tau_r];
-        if let Some(thrusters) = &mut self.thrusters {
-            let controller = input.is_none().then_some(&mut self.controller);
-            tau = thrust_period(thrusters, controller, tau, &mut disturbances);
-        }
+        let disturbances = self.stages.at_step(&self.plant.environment, t);
+        let tau = [output.tau_u, output.tau_r];
+        // With thrusters (BOATS §3), what they produce and their sway force (out of line).
+        // With thrusters (BOATS §3), what they produce and their sway force: compiled only
+        // into the steps of a run that has them (`THRUST`), out of line.
+        let (tau, disturbances) = if THRUST {
+            self.thrust_period(tau, input.is_none(), disturbances)
+        } else {
+            (tau, disturbances)
+        };
         let m = self.plant.vessel.mass();
         let nominal = self.config.nominal_inertia.unwrap_or([m[0][0], m[2][2]]);
         let (lumped, actuator, stage_inputs, sea) = if let Some(sea) = &mut self.sea {
@@ -657,34 +675,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sea,
             thrusters: self.thrusters.as_deref().map(Thrusters::record),
         }))
-    }
-}
-
-/// The plant advanced over one controller period from `(t, state)` (whose `sin φ`, `cos φ`
-/// are `trig`) with the input `tau` held (zero-order hold): one RK4 step of `h`, `τ_e` at each
-/// stage's own time (`disturbances`), or `n > 1` RK4 steps of `h / n`. A function, not a
-/// closure, so that it is inlined into the step.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn held_step<E: Environment>(
-    plant: &Plant<E>,
-    state: &VesselState,
-    trig: (f64, f64),
-    tau: [f64; 2],
-    t: f64,
-    h: f64,
-    n: usize,
-    disturbances: &[[f64; 3]; 3],
-) -> VesselState {
-    if n <= 1 {
-        plant.rk4_step_with_heading_trig(state, trig.0, trig.1, tau, h, disturbances)
-    } else {
-        let dt = h / n as f64;
-        let mut s = *state;
-        for j in 0..n {
-            s = plant.rk4_step(t + j as f64 * dt, &s, tau, dt);
-        }
-        s
     }
 }
 

@@ -6,17 +6,17 @@ use crate::actuator::thrusters::Thrusters;
 use crate::control::Controller;
 
 /// The thrusters' period for the command `tau` (`τ_u`, `τ_r`): returns the input the plant
-/// receives (`τ_X`, `τ_N` of the held speeds) and adds their sway force `τ_Y` to the
-/// disturbance at the period's three stage times (a force held over the period, as the
-/// speeds are). `controller` (the acting controller, `None` for a caller's input) hears
+/// receives (`τ_X`, `τ_N` of the held speeds) and the disturbance at the period's three stage
+/// times with their sway force `τ_Y` added (a force held over the period, as the speeds are).
+/// `controller` (the acting controller, `None` for a caller's input) hears
 /// [`Controller::applied`].
-#[inline(never)]
+#[inline]
 pub(super) fn thrust_period<C: Controller>(
     thrusters: &mut Thrusters,
     controller: Option<&mut C>,
     tau: [f64; 2],
-    disturbances: &mut [[f64; 3]; 3],
-) -> [f64; 2] {
+    mut disturbances: [[f64; 3]; 3],
+) -> ([f64; 2], [[f64; 3]; 3]) {
     let applied = thrusters.step(tau);
     let received = [applied[0], applied[2]];
     if let Some(c) = controller {
@@ -27,5 +27,5 @@ pub(super) fn thrust_period<C: Controller>(
             d[1] += applied[1];
         }
     }
-    received
+    (received, disturbances)
 }

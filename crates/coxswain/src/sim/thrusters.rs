@@ -6,6 +6,7 @@ use crate::environment::Environment;
 use crate::reference::Reference;
 
 use super::stepper::Simulation;
+use super::thrust_step::thrust_period;
 
 impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// The simulation with the vessel's thrusters `thrusters` (BOATS §2, §3; from rest)
@@ -24,5 +25,23 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     /// The thrusters, if any.
     pub fn thrusters(&self) -> Option<&Thrusters> {
         self.thrusters.as_deref()
+    }
+
+    /// The thrusters' part of a period ([`thrust_period`]) for the command `tau`, the
+    /// controller told what the plant received when it is the one acting. Cold and out of
+    /// line: a step without thrusters carries none of it.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn thrust_period(
+        &mut self,
+        tau: [f64; 2],
+        controlled: bool,
+        disturbances: [[f64; 3]; 3],
+    ) -> ([f64; 2], [[f64; 3]; 3]) {
+        let Some(thrusters) = self.thrusters.as_deref_mut() else {
+            return (tau, disturbances);
+        };
+        let controller = controlled.then_some(&mut self.controller);
+        thrust_period(thrusters, controller, tau, disturbances)
     }
 }
