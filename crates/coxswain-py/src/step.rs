@@ -453,6 +453,7 @@ impl PyController {
             measurement,
             reference,
             tracking,
+            path: None,
         };
         let output = inner
             .controller

@@ -15,6 +15,8 @@
 //! and, only for a run whose world has the model they measure ([`WORLD_METRICS`]):
 //! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
 //!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
+//! - `rms_y_e`, `max_abs_y_e`, `waypoints_reached`, `time_last_waypoint` (path following,
+//!   BOATS §4): the route's cross-track error from `t_transient` on, and the waypoints.
 //! - `time_saturated_NAME` (a vessel's thruster `NAME`, BOATS §2, [`THRUSTER_METRIC`]): the
 //!   same for the periods in which a limit cut what allocation asked of that thruster.
 //!
@@ -104,6 +106,15 @@ pub struct Metrics {
     pub time_saturated_u: Option<f64>,
     /// Time the saturation clipped `τ_r` (s); `None` for a run without an actuator.
     pub time_saturated_r: Option<f64>,
+    /// RMS of the cross-track error `y_e` after the transient (m); `None` for a run that
+    /// follows no route.
+    pub rms_y_e: Option<f64>,
+    /// `max |y_e|` after the transient (m); `None` for a run that follows no route.
+    pub max_abs_y_e: Option<f64>,
+    /// The waypoints reached (the switches of the route's active waypoint).
+    pub waypoints_reached: Option<f64>,
+    /// The time of the last switch (s), 0 when none.
+    pub time_last_waypoint: Option<f64>,
     /// Per thruster (BOATS §2), in the vessel's order: the key `time_saturated_NAME` and the
     /// time (s) allocation asked it for its full thrust or more; `None` past the last thruster.
     pub time_saturated_thrusters: [Option<(&'static str, f64)>; MAX_THRUSTERS],
@@ -267,6 +278,34 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         doc: "Only with an [actuator]: the same for τ_r and ±tau_r_max.",
         value: |m| m.time_saturated_r,
     },
+    MetricDef {
+        key: "rms_y_e",
+        unit: "m",
+        label: "RMS of y_e",
+        doc: "Only with a [route]: √(∫y_e² dt / span) of the route's cross-track error (BOATS §4) over the samples from `metrics.transient` on (0 with fewer than two).",
+        value: |m| m.rms_y_e,
+    },
+    MetricDef {
+        key: "max_abs_y_e",
+        unit: "m",
+        label: "max |y_e|",
+        doc: "Only with a [route]: max |y_e| over the samples from `metrics.transient` on (0 with none).",
+        value: |m| m.max_abs_y_e,
+    },
+    MetricDef {
+        key: "waypoints_reached",
+        unit: "1",
+        label: "waypoints reached",
+        doc: "Only with a [route]: how many times the active waypoint switched (d − x_e < R_switch) over the run, on the densified route; n − 1 when every leg's end was reached.",
+        value: |m| m.waypoints_reached,
+    },
+    MetricDef {
+        key: "time_last_waypoint",
+        unit: "s",
+        label: "time to the last waypoint reached",
+        doc: "Only with a [route]: the time of the last switch of the active waypoint (0 when none); divided by waypoints_reached, the mean time per leg.",
+        value: |m| m.time_last_waypoint,
+    },
 ];
 
 impl Metrics {
@@ -410,8 +449,20 @@ pub struct MetricsAccumulator {
     step: f64,
     /// Periods whose command was clipped, per input; `None` until a step with an actuator.
     saturated_periods: Option<[usize; 2]>,
+    /// The route's errors and waypoints; `None` until a step that follows a route.
+    path: Option<PathAccumulator>,
     /// Per thruster: its metric's key and its saturated periods; `None` past the last one.
     thruster_periods: [Option<(&'static str, usize)>; MAX_THRUSTERS],
+}
+
+/// The path-following metrics being accumulated.
+#[derive(Debug, Clone, Copy)]
+struct PathAccumulator {
+    y_e_sq: Trapezoid,
+    max_abs_y_e: f64,
+    /// The active waypoint (from 1: a route starts at its first).
+    waypoint: usize,
+    last_switch: f64,
 }
 
 impl MetricsAccumulator {
@@ -439,6 +490,7 @@ impl MetricsAccumulator {
             last_step: steps,
             step,
             saturated_periods: None,
+            path: None,
             thruster_periods: [None; MAX_THRUSTERS],
         }
     }
@@ -486,8 +538,31 @@ impl MetricsAccumulator {
                 }
             }
         }
+        if let Some(sample) = &record.path {
+            self.add_path(record.k, t, sample);
+        }
         if let Some(thrusters) = record.thrusters {
             self.add_thrusters(record.k, thrusters);
+        }
+    }
+
+    /// Adds one step's path-following sample (out of line: a tracking run never calls it).
+    #[inline(never)]
+    fn add_path(&mut self, k: usize, t: f64, sample: &crate::guidance::los::PathSample) {
+        let acc = self.path.get_or_insert(PathAccumulator {
+            y_e_sq: Trapezoid::default(),
+            max_abs_y_e: 0.0,
+            waypoint: 1,
+            last_switch: 0.0,
+        });
+        if sample.waypoint != acc.waypoint {
+            acc.last_switch = t;
+            acc.waypoint = sample.waypoint;
+        }
+        if k >= self.transient_start {
+            let y = sample.y_e;
+            acc.y_e_sq.add(t, y * y);
+            acc.max_abs_y_e = acc.max_abs_y_e.max(y.abs());
         }
     }
 
@@ -535,6 +610,10 @@ impl MetricsAccumulator {
             int_abs_tau_r: i[7],
             time_saturated_u: self.saturated_periods.map(|n| n[0] as f64 * self.step),
             time_saturated_r: self.saturated_periods.map(|n| n[1] as f64 * self.step),
+            rms_y_e: self.path.map(|p| rms(&p.y_e_sq).unwrap_or(0.0)),
+            max_abs_y_e: self.path.map(|p| p.max_abs_y_e),
+            waypoints_reached: self.path.map(|p| (p.waypoint - 1) as f64),
+            time_last_waypoint: self.path.map(|p| p.last_switch),
             time_saturated_thrusters: self
                 .thruster_periods
                 .map(|slot| slot.map(|(key, n)| (key, n as f64 * self.step))),

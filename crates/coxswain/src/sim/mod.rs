@@ -20,6 +20,7 @@
 mod config;
 mod failure;
 mod observe;
+mod path;
 mod plant;
 mod record;
 mod sea_step;

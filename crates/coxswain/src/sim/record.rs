@@ -7,7 +7,8 @@ use crate::actuator::chain::ActuatorSample;
 use crate::actuator::thrusters::ThrusterRecord;
 use crate::control::{ControlError, ControlOutput};
 use crate::environment::SeaSample;
-use crate::guidance::TrackingError;
+use crate::guidance::los::PathSample;
+use crate::guidance::tracking::TrackingError;
 use crate::navigation::{NavigationError, NavigationSample};
 use crate::reference::ReferenceSample;
 use crate::vessel::VesselState;
@@ -43,6 +44,9 @@ pub struct StepRecord<'a> {
     /// The sea's channels at `t_k` (wind, waves: their loads at RK4 stage 1), when the run
     /// has a sea.
     pub sea: Option<SeaSample>,
+    /// The path-following guidance's sample at `t_k` (BOATS §4), when the run follows a
+    /// route.
+    pub path: Option<PathSample>,
     /// What the thrusters did at `t_k` (BOATS §2, §3), when the vessel has them.
     pub thrusters: Option<&'a ThrusterRecord>,
 }

@@ -4,7 +4,8 @@ use crate::actuator::chain::{Actuator, ActuatorSample};
 use crate::actuator::thrusters::Thrusters;
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
-use crate::guidance::TrackingError;
+use crate::guidance::los::LosGuidance;
+use crate::guidance::tracking::TrackingError;
 use crate::navigation::Ekf;
 use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
@@ -144,6 +145,8 @@ pub struct Simulation<E: Environment, R, C> {
     navigation: Option<Ekf>,
     /// The state-aware loads (wind, waves, a user's terms), if any.
     sea: Option<Box<Sea>>,
+    /// Path-following guidance (BOATS §4), if the run follows a route (`sim/path.rs`).
+    pub(super) path: Option<LosGuidance>,
     /// The vessel's thrusters and their allocation (BOATS §2, §3), if any
     /// (`sim/thrusters.rs`).
     pub(super) thrusters: Option<Box<Thrusters>>,
@@ -175,6 +178,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             sensor: None,
             navigation: None,
             sea: None,
+            path: None,
             thrusters: None,
         }
     }
@@ -267,6 +271,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         if let Some(f) = &mut self.navigation {
             f.reset();
         }
+        self.path.iter_mut().for_each(LosGuidance::reset);
         let h = self.integration_step();
         if let Some(sea) = &mut self.sea {
             sea.start(h);
@@ -511,6 +516,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measurement: truth,
             reference,
             tracking,
+            path: None,
         };
         let (measured, navigation) = if self.sensor.is_none() && self.navigation.is_none() {
             (None, None)
@@ -528,6 +534,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             control_input.tracking = errors;
             (measured, navigation)
         };
+        super::observe::guide(&mut self.path, &mut control_input, h);
         let output = match input {
             None => {
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
@@ -673,6 +680,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             measured,
             navigation,
             sea,
+            path: control_input.path,
             thrusters: self.thrusters.as_deref().map(Thrusters::record),
         }))
     }
