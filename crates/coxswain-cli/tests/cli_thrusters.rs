@@ -422,3 +422,70 @@ fn an_inline_vessel_takes_thrusters_and_a_tunnel_thrusters_sway_is_logged() {
     );
     assert_eq!(summary["metrics"]["time_saturated_bow"].as_f64(), Some(0.0));
 }
+
+/// Mean of `x`² over the rows from `t0` on, square-rooted; and the largest |x| there.
+fn rms_and_max(t: &[f64], x: &[f64], t0: f64) -> (f64, f64) {
+    let tail: Vec<f64> = t
+        .iter()
+        .zip(x)
+        .filter(|(t, _)| **t >= t0)
+        .map(|(_, x)| *x)
+        .collect();
+    let rms = (tail.iter().map(|x| x * x).sum::<f64>() / tail.len() as f64).sqrt();
+    (rms, tail.iter().fold(0.0_f64, |m, x| m.max(x.abs())))
+}
+
+/// SIMotter's ALOS route with a surge demand the propellers cannot meet
+/// (`scenarios/otter-alos-qp.toml`: τ_X = 300 N against the 2 × 119.7 N they give at n_max):
+/// the QP, weighting yaw 100:1 over surge, gives up speed and keeps the heading; the
+/// pseudo-inverse clips both shafts at n_max, which leaves no yaw moment, and loses it. The
+/// measured heading errors ψ − ψ_d after the 50-s transient (docs/thrusters.md) are 0.19 rad RMS
+/// (QP) against 0.90 (pseudo-inverse); the bounds below sit between them with room for either
+/// to move by a third.
+#[test]
+fn under_saturation_the_qp_keeps_the_heading_the_pseudo_inverse_loses() {
+    let qp = std::fs::read_to_string(repo().join("scenarios/otter-alos-qp.toml")).unwrap();
+    let qp = qp.replace("\"../vessels/otter.toml\"", &format!("{:?}", otter()));
+    let i = qp
+        .find("\n[allocation]")
+        .expect("the scenario's [allocation] table");
+    let pinv = qp[..i].to_string();
+    let heading = |cols: &HashMap<String, Vec<f64>>| {
+        let e: Vec<f64> = cols["phi"]
+            .iter()
+            .zip(&cols["psi_d"])
+            .map(|(p, d)| {
+                (p - d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI
+            })
+            .collect();
+        rms_and_max(&cols["t"], &e, 50.0)
+    };
+    let (q_cols, q_sum) = run(&qp);
+    let (p_cols, p_sum) = run(&pinv);
+    let (q_rms, q_max) = heading(&q_cols);
+    let (p_rms, p_max) = heading(&p_cols);
+    assert!(
+        q_rms < 0.3 && q_max < std::f64::consts::FRAC_PI_2,
+        "QP: {q_rms} {q_max}"
+    );
+    assert!(
+        p_rms > 0.6 && p_max > std::f64::consts::FRAC_PI_2,
+        "pseudo-inverse: {p_rms} {p_max}"
+    );
+    // Both saturate for most of the run: the demand is above what the shafts give.
+    for s in [&q_sum, &p_sum] {
+        assert!(
+            s["metrics"]["time_saturated_left"].as_f64().unwrap() > 200.0,
+            "{s}"
+        );
+    }
+    // The route's errors follow: the QP stays near its route, the pseudo-inverse does not.
+    let y = |s: &serde_json::Value| s["metrics"]["rms_y_e"].as_f64().unwrap();
+    assert!(
+        y(&q_sum) < 2.0 && y(&p_sum) > 2.0 * y(&q_sum),
+        "{} {}",
+        y(&q_sum),
+        y(&p_sum)
+    );
+}
