@@ -1,5 +1,5 @@
 //! `coxswain tune`: the outputs, determinism (the same file gives the same bytes), resume
-//! after SIGINT to the uninterrupted result, an optimum the search must find, bad input, and
+//! after SIGINT to the uninterrupted result, bad input, and
 //! docs/tune.md's key table generated from the key list.
 
 use std::path::{Path, PathBuf};
@@ -231,50 +231,6 @@ fn resume_after_sigint_gives_the_uninterrupted_outputs() {
         assert_eq!(read(&whole.join(name)), read(&part.join(name)), "{name}");
     }
     assert!(!journal.exists());
-}
-
-/// The objective `mean(duration_s)`-like: the tracking error's integral grows with the run's
-/// duration (the integrand |z_e| is positive), so over `duration` ∈ [5, 50] s the optimum is
-/// the lower bound. The search must end within 10 % of the range of it.
-#[test]
-fn the_search_finds_a_bound_optimum() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("d.toml");
-    std::fs::write(
-        &path,
-        format!(
-            "base = \"{}\"\ntrain_runs = 2\ntrain_seed = 1\nvalidate_runs = 2\nvalidate_seed = 2\n\
-             budget = 60\nseed = 2\nobjective = \"mean(iae_z_e)\"\nfailure_penalty = 1e6\n\
-             [base_overrides]\nmetrics = {{ steady_window = 1.0, transient = 1.0 }}\n\
-             [vary]\ncurrent_speed = {{ uniform = [0.0, 0.5] }}\n\
-             [tune]\nduration = {{ min = 5.0, max = 50.0 }}\n",
-            case1()
-        ),
-    )
-    .unwrap();
-    let out = dir.path().join("out");
-    let o = coxswain(&[
-        "tune",
-        path.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let summary: serde_json::Value =
-        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
-    let best = summary["parameters"][0]["best"].as_f64().unwrap();
-    assert!(best < 5.0 + 4.5, "best duration {best}");
-    // And it beats the default (300 s, clamped to the bound 50 s, where the search starts).
-    let first: f64 = read(&out.join("history.csv"))
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .nth(3)
-        .unwrap()
-        .parse()
-        .unwrap();
-    assert!(summary["best"]["objective"].as_f64().unwrap() <= first);
 }
 
 #[test]

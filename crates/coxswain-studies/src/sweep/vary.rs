@@ -97,6 +97,30 @@ impl VaryKey {
         &self.name
     }
 
+    /// Whether it is a key of the controller family's own parameters (`controller.<key>`;
+    /// not the core `controller.z0`, the tracking task's).
+    pub fn is_controller_param(&self) -> bool {
+        matches!(self.target, Target::Controller(_))
+    }
+
+    /// The scenario table of a core key (`""` for the top level, `"actuator"`, …; `None` for
+    /// a controller or path key).
+    pub fn section(&self) -> Option<&'static str> {
+        let Target::Core(key) = self.target else {
+            return None;
+        };
+        // By content: a table of keys may be a `const`, so the same key can sit at two
+        // addresses.
+        let same = |k: &Key| {
+            k.param.key == key.param.key
+                && k.param.doc == key.param.doc
+                && k.vary.map(|v| v.0) == key.vary.map(|v| v.0)
+        };
+        registry::all()
+            .find(|(_, k)| same(k))
+            .map(|(section, _)| section)
+    }
+
     /// Whether a value replaces the scenario's (not a scale or shift of it).
     pub fn replaces(&self) -> bool {
         matches!(self.how, How::Replace)

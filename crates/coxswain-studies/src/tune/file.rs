@@ -10,6 +10,7 @@ use std::path::Path;
 
 use toml::{Table, Value};
 
+use super::designer::refusal;
 use super::objective::Objective;
 use super::optimizer::default_population;
 use crate::scenario::problem::number as shown;
@@ -84,7 +85,13 @@ pub const TUNE_KEYS: &[TuneKey] = &[
         key: "tune",
         type_name: "table",
         default: "required",
-        doc: "The parameters, at least one: `KEY = { min = a, max = b, scale = \"linear\" }`; KEY is a `[vary]` name that replaces a value (`controller.k_pu`, `reference.radius`, …), not drawn in `[vary]`.",
+        doc: "The parameters, at least one: `KEY = { min = a, max = b, scale = \"linear\" }`; KEY is a key of the controller (`controller.k_pu`, …) or of the navigation filter (`observer.q_u`, …), as its `[vary]` name, not drawn in `[vary]`; the task, the plant, the conditions and the scoring are refused (see `co_design`).",
+    },
+    TuneKey {
+        key: "co_design",
+        type_name: "boolean",
+        default: "false",
+        doc: "Whether the actuator's keys (`actuator.tau_u_max`, …) may be tuned with the gains: a study that sizes the actuator. Without it only the controller's keys (`controller.<key>`) and the navigation filter's (`observer.<key>`) are tunable.",
     },
     TuneKey {
         key: "tune.KEY.min",
@@ -229,6 +236,8 @@ pub struct Tune {
     pub population: usize,
     /// The initial step size in the unit box.
     pub sigma0: f64,
+    /// Whether the actuator's keys may be tuned (`co_design`).
+    pub co_design: bool,
     /// FNV-1a 64 of the coxswain version, the tune file and the training sweep's hash.
     pub hash: String,
 }
@@ -448,6 +457,18 @@ impl Tune {
                 None
             }
         };
+        let co_design = match t.remove("co_design") {
+            None => false,
+            Some(Value::Boolean(b)) => b,
+            Some(other) => {
+                r.problem(
+                    "co_design".into(),
+                    other.to_string(),
+                    "must be true or false",
+                );
+                false
+            }
+        };
         let tune_table = r.table(&mut t, "", "tune");
         let raw = read_params(&mut r, tune_table, text);
         if raw.is_empty() && !r.problems.iter().any(|p| p.key.starts_with("tune")) {
@@ -489,10 +510,10 @@ impl Tune {
         let mut params = Vec::new();
         for p in raw {
             let key = format!("tune.{}", p.name);
-            let Some(k) = offered.iter().find(|k| k.name() == p.name && k.replaces()) else {
+            let Some(k) = offered.iter().find(|k| k.name() == p.name) else {
                 let names: Vec<&str> = offered
                     .iter()
-                    .filter(|k| k.replaces())
+                    .filter(|k| k.replaces() && refusal(k, co_design).is_none())
                     .map(VaryKey::name)
                     .collect();
                 problems.push(Problem::new(
@@ -502,6 +523,18 @@ impl Tune {
                 ));
                 continue;
             };
+            if let Some(why) = refusal(k, co_design) {
+                problems.push(Problem::new(&key, String::new(), why));
+                continue;
+            }
+            if !k.replaces() {
+                problems.push(Problem::new(
+                    &key,
+                    String::new(),
+                    "is a scale or shift of the plant, a condition, not a design choice",
+                ));
+                continue;
+            }
             if sweep.vary.iter().any(|(v, _)| v.name() == p.name) {
                 problems.push(Problem::new(
                     &key,
@@ -585,6 +618,7 @@ impl Tune {
             seed: opt_seed.expect("no problem"),
             population,
             sigma0,
+            co_design,
             hash,
         })
     }

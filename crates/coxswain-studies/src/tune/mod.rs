@@ -2,6 +2,7 @@
 //! CMA-ES to minimise an aggregate of metrics over drawn training conditions, then default and
 //! tuned compared on validation draws the search never saw.
 //!
+//! - [`designer`] says which keys may be tuned (the designer's, not the conditions');
 //! - [`mod@file`] reads the tune file (its sweep part through the sweep file reader) and
 //!   lists every key ([`TUNE_KEYS`]);
 //! - [`objective`] parses and evaluates the objective;
@@ -10,6 +11,7 @@
 //! - [`journal`] records each generation, so that `resume` replays the search;
 //! - [`outputs`] writes the data outputs, and [`mod@run`] is the library entry, [`fn@run`].
 
+pub mod designer;
 pub mod file;
 pub mod journal;
 pub mod objective;

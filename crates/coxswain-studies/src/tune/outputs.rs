@@ -8,7 +8,7 @@ use serde_json::{Value, json};
 use super::file::{Scale, Tune};
 use super::journal::{Evaluation, number};
 use crate::output::json_number;
-use crate::scenario::controllers::INHERITED;
+use crate::scenario::controllers::{FROM_ACTUATOR, INHERITED};
 use crate::sweep::stats::{MAIN_METRICS, Summary, fmt_num, metric_index};
 
 /// What the summary and report say about one run of the search.
@@ -43,8 +43,10 @@ pub fn history_csv(tune: &Tune, history: &[Evaluation]) -> String {
 
 /// `best.toml`: the base scenario's controller with the tuned values, as a controller file
 /// (`scheme` and every key, as `coxswain compare --controllers NAME=FILE` reads it); the
-/// nominal inertia it takes from the plant is left out unless the scenario set it. Tuned
-/// parameters that are not controller keys are listed in comments.
+/// keys that follow the scenario's world (the nominal inertia, the model's damping, the
+/// actuator's limits) are left out unless the scenario set them or they were tuned, so that
+/// the file takes them from the scenario it is used with (no `inf` limit). Tuned parameters
+/// that are not controller keys are listed in comments.
 pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> String {
     let s = tune.with_values(&best.values);
     let mut o = String::new();
@@ -79,9 +81,18 @@ pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> Strin
         }
     }
     let _ = writeln!(o, "scheme = \"{}\"", s.controller.kind().scheme);
+    // The keys that follow the scenario's world (the nominal inertia, the model's damping,
+    // the limits anti-windup and the MPC take from the actuator) are left to the scenario
+    // the file is used with, unless the base scenario set them or they were tuned.
+    let world = s.world_defaults();
+    let follows = |key: &str| {
+        INHERITED.contains(&key)
+            || FROM_ACTUATOR.contains(&key)
+            || world.iter().any(|(k, _)| *k == key)
+    };
     for line in s.controller.params().to_toml().lines() {
         let key = line.split(" = ").next().unwrap_or("");
-        if INHERITED.contains(&key) && !s.controller.is_explicit(key) {
+        if follows(key) && !s.controller.is_explicit(key) {
             continue;
         }
         o.push_str(line);

@@ -1,0 +1,223 @@
+//! `coxswain tune`'s contracts with the designer: only the controller's and the navigation
+//! filter's keys are tuned (the task, the plant, the conditions and the scoring refused,
+//! exit 2, nothing written; the actuator with `co_design = true`), and `best.toml` works as
+//! written in `compare`, `run` and `sweep` on the shipped scenarios it fits.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+mod common;
+
+use common::{BIN, shipped_scenario, stderr};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
+}
+
+fn scenario_path(name: &str) -> String {
+    root()
+        .join(format!("scenarios/{name}.toml"))
+        .display()
+        .to_string()
+}
+
+fn coxswain(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().unwrap()
+}
+
+/// A tune file on `base` (a shipped scenario's name) cut to 10-s runs with a drawn current:
+/// 2 training and 2 validation draws, `top` lines at the top level, `overrides` in
+/// `[base_overrides]`, `tune` as the `[tune]` table.
+fn tune_text(base: &str, top: &str, overrides: &str, tune: &str) -> String {
+    format!(
+        "base = \"{}\"\ntrain_runs = 2\ntrain_seed = 1\nvalidate_runs = 2\nvalidate_seed = 2\n\
+         budget = 6\nseed = 3\nobjective = \"mean(iae_z_e)\"\nfailure_penalty = 1e4\n{top}\n\
+         [base_overrides]\nduration = 10.0\nmetrics = {{ steady_window = 2.5, transient = 2.5 }}\n\
+         {overrides}\n[vary]\ncurrent_speed = {{ uniform = [0.0, 0.5] }}\n[tune]\n{tune}\n",
+        scenario_path(base)
+    )
+}
+
+/// `coxswain check` of a tune file `text`: the output.
+fn check(dir: &Path, name: &str, text: &str) -> Output {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    coxswain(&["check", path.to_str().unwrap()])
+}
+
+/// The keys of the issue's list (the run's set-up, the plant, the conditions, the scoring, the
+/// task) are refused naming the key, exit 2, and `tune --out` writes nothing; the actuator's
+/// limit is refused without `co_design` and accepted with it; the navigation filter's keys and
+/// the controller's are accepted.
+#[test]
+fn only_the_designers_keys_are_tunable() {
+    let dir = tempfile::tempdir().unwrap();
+    let refused: [(&str, &str); 10] = [
+        ("duration", "the task"),
+        ("step", "the task"),
+        ("m11", "the conditions or the plant"),
+        ("wave_hs", "the conditions or the plant"),
+        ("current_direction", "the conditions or the plant"),
+        ("sensor.noise_scale", "the conditions or the plant"),
+        ("metrics.steady_window", "the scoring"),
+        ("limits.max_tau_u", "the scoring"),
+        ("reference.angular_rate", "the task"),
+        ("controller.z0", "the task"),
+    ];
+    for (i, (key, what)) in refused.iter().enumerate() {
+        let text = tune_text(
+            "case1-saturated-aw-ekf",
+            "",
+            "",
+            &format!("{key} = {{ min = 0.5, max = 2.0 }}"),
+        );
+        let path = dir.path().join(format!("refused{i}.toml"));
+        std::fs::write(&path, &text).unwrap();
+        let out = dir.path().join(format!("out{i}"));
+        let o = coxswain(&[
+            "tune",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{key}: {err}");
+        let lines: Vec<&str> = err.lines().collect();
+        assert_eq!(lines.len(), 1, "{key}: {err}");
+        assert!(lines[0].contains(&format!("`tune.{key}`")), "{key}: {err}");
+        assert!(lines[0].contains(what), "{key}: {err}");
+        assert!(lines[0].contains("not a design choice"), "{key}: {err}");
+        assert!(lines[0].contains(path.to_str().unwrap()), "{err}");
+        assert!(!out.exists(), "{key}: wrote {}", out.display());
+    }
+    let limit = "actuator.tau_u_max = { min = 1.0e5, max = 3.0e5 }";
+    let o = check(
+        dir.path(),
+        "no-co-design",
+        &tune_text("case1-saturated-aw-ekf", "", "", limit),
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`tune.actuator.tau_u_max`") && err.contains("co_design = true"),
+        "{err}"
+    );
+    for (name, top, tune) in [
+        ("co-design", "co_design = true", limit),
+        (
+            "observer",
+            "",
+            "observer.q_u = { min = 1e-4, max = 1e-1, scale = \"log\" }",
+        ),
+        (
+            "controller",
+            "",
+            "controller.k_u2 = { min = 6.5e2, max = 6.5e4, scale = \"log\" }",
+        ),
+    ] {
+        let o = check(
+            dir.path(),
+            name,
+            &tune_text("case1-saturated-aw-ekf", top, "", tune),
+        );
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+    }
+}
+
+/// The TOML of `best.toml` without its comments, as a sweep variant's table or a scenario's
+/// `[controller]` takes it.
+fn best_lines(best: &str) -> String {
+    best.lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// FT-ORDCL with anti-windup on the navigation filter, tuned on `case1-saturated-aw-ekf`: its
+/// `best.toml` has no infinite line and no limit (the tuner tuned none: the limits come from
+/// the scenario's `[actuator]`), and runs as written in `compare` on both shipped scenarios
+/// with anti-windup and an actuator, in `run` as the scenario's `[controller]`, and in `sweep`
+/// as a variant.
+#[test]
+fn best_toml_runs_as_written_in_compare_run_and_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("aw.toml");
+    std::fs::write(
+        &path,
+        tune_text(
+            "case1-saturated-aw-ekf",
+            "",
+            "",
+            "controller.k_u2 = { min = 6.5e2, max = 6.5e4, scale = \"log\" }\n\
+             controller.k_xi_u = { min = 0.1, max = 10.0, scale = \"log\" }",
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("tuned");
+    let o = coxswain(&[
+        "tune",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let best_path = out.join("best.toml");
+    let best = std::fs::read_to_string(&best_path).unwrap();
+    let body = best_lines(&best);
+    assert!(!body.contains("inf"), "{best}");
+    for key in ["tau_u_min", "tau_u_max", "tau_r_max", "rate_u", "rate_r"] {
+        assert!(
+            !body.lines().any(|l| l.starts_with(&format!("{key} ="))),
+            "{key} in {best}"
+        );
+    }
+    assert!(body.contains("anti_windup = true"), "{best}");
+    assert!(body.lines().any(|l| l.starts_with("k_u2 = ")), "{best}");
+
+    for scenario in ["case1-saturated-aw-ekf", "case1-saturated-aw"] {
+        let cmp = dir.path().join(format!("cmp-{scenario}"));
+        let o = coxswain(&[
+            "compare",
+            &scenario_path(scenario),
+            "--controllers",
+            &format!("tuned={}", best_path.display()),
+            "--out",
+            cmp.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{scenario}: {}", stderr(&o));
+        assert!(cmp.join("tuned/summary.json").is_file(), "{scenario}");
+    }
+
+    // `run`: the shipped scenario with best.toml as its [controller] (the task's z0 kept).
+    let shipped = shipped_scenario("case1-saturated-aw-ekf", 10.0, "");
+    let cut = shipped.find("[controller]").unwrap();
+    let rest = &shipped[cut..];
+    let after = rest.find("\n[actuator]").unwrap();
+    let text = format!(
+        "{}[controller]\nz0 = 10.0\n{body}{}",
+        &shipped[..cut],
+        &rest[after..]
+    );
+    let run_dir = dir.path().join("run");
+    std::fs::create_dir(&run_dir).unwrap();
+    let (o, run_out) = common::run_text(&run_dir, "tuned.toml", &text);
+    assert!(o.status.success(), "{text}\n{}", stderr(&o));
+    assert!(run_out.join("summary.json").is_file());
+
+    // `sweep`: best.toml as a variant beside the defaults.
+    let sweep = format!(
+        "base = \"{}\"\nruns = 2\nseed = 4\n[base_overrides]\nduration = 10.0\n\
+         [vary]\ncurrent_speed = {{ uniform = [0.0, 0.5] }}\n\
+         [variants]\ndefault = {{}}\n[variants.tuned]\n{body}",
+        scenario_path("case1-saturated-aw-ekf")
+    );
+    let sweep_dir = dir.path().join("sweep");
+    std::fs::create_dir(&sweep_dir).unwrap();
+    let (o, sweep_out) = common::sweep_text(&sweep_dir, "s.toml", &sweep);
+    assert!(o.status.success(), "{sweep}\n{}", stderr(&o));
+    let runs = std::fs::read_to_string(sweep_out.join("runs.csv")).unwrap();
+    assert_eq!(runs.lines().filter(|l| l.contains("tuned")).count(), 2);
+}
