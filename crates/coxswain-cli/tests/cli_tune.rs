@@ -221,3 +221,153 @@ fn best_toml_runs_as_written_in_compare_run_and_sweep() {
     let runs = std::fs::read_to_string(sweep_out.join("runs.csv")).unwrap();
     assert_eq!(runs.lines().filter(|l| l.contains("tuned")).count(), 2);
 }
+
+/// A PID tune file on Case 1 cut to 10-s runs (3 training draws, 2 validation draws), with
+/// `top` lines at the top level and `overrides` in `[base_overrides]`.
+fn pid_text(top: &str, overrides: &str) -> String {
+    tune_text(
+        "case1",
+        top,
+        &format!("controller = {{ scheme = \"pid\" }}\n{overrides}"),
+        "controller.k_pu = { min = 9.6e3, max = 9.6e5, scale = \"log\" }\n\
+         controller.k_pr = { min = 1.27e6, max = 1.27e8, scale = \"log\" }",
+    )
+}
+
+/// `coxswain tune` of `text` into `DIR/NAME`: the output and the directory.
+fn tune(dir: &Path, name: &str, text: &str) -> (Output, PathBuf) {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    let out = dir.join(name);
+    let o = coxswain(&[
+        "tune",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    (o, out)
+}
+
+fn summary(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// The chance constraint's bad input: ε outside (0, 1), a CVaR level outside (0, 1), too
+/// few certification draws to ever certify, a missing or reused certification seed, a
+/// certification key without ε: one line naming the key, exit 2, nothing written.
+#[test]
+fn chance_constraint_bad_input_names_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &str); 9] = [
+        ("epsilon = 0.0\ncertify_seed = 9", "epsilon", "> 0 and < 1"),
+        ("epsilon = 1.0\ncertify_seed = 9", "epsilon", "> 0 and < 1"),
+        ("epsilon = -0.5\ncertify_seed = 9", "epsilon", "> 0 and < 1"),
+        // 1 − 0.05^(1/58) = 0.0503 > 5 %: 58 draws without a failure cannot certify 5 %.
+        (
+            "epsilon = 0.05\ncertify_seed = 9\ncertify_runs = 58",
+            "certify_runs",
+            "at least 59",
+        ),
+        ("epsilon = 0.05", "certify_seed", "is required"),
+        (
+            "epsilon = 0.05\ncertify_seed = 1",
+            "certify_seed",
+            "must differ",
+        ),
+        (
+            "epsilon = 0.05\ncertify_seed = 2",
+            "certify_seed",
+            "must differ",
+        ),
+        ("certify_runs = 100", "certify_runs", "needs `epsilon`"),
+        (
+            "epsilon = 0.05\ncertify_seed = 9\ncertify_candidates = 0",
+            "certify_candidates",
+            "1 to 1000",
+        ),
+    ];
+    for (i, (top, key, rule)) in cases.iter().enumerate() {
+        let (o, out) = tune(dir.path(), &format!("bad{i}"), &pid_text(top, ""));
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{top}: {err}");
+        assert_eq!(err.lines().count(), 1, "{top}: {err}");
+        assert!(
+            err.contains(&format!("`{key}`")) && err.contains(rule),
+            "{top}: {err}"
+        );
+        assert!(!out.exists(), "{top}: wrote {}", out.display());
+    }
+    let text = pid_text("", "").replace("mean(iae_z_e)", "cvar(iae_z_e, 1.0)");
+    let (o, out) = tune(dir.path(), "cvar", &text);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`objective`") && err.contains("0 < level < 1"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}
+
+/// A chance-constrained tune that can be met: PID on 10-s runs of Case 1 with a current of at
+/// most 0.5 m/s and no actuator, sensor or filter (nothing in 10 s to diverge on), ε = 10 %,
+/// a CVaR objective. Without `certify_runs` it certifies on the fewest draws that can,
+/// ⌈ln 0.05 / ln 0.9⌉ = ⌈28.43⌉ = 29; with no failure among them the bound is
+/// 1 − 0.05^(1/29), and the certificate is in summary.json, best.toml and the output.
+#[test]
+fn a_met_chance_constraint_is_certified_on_fresh_draws() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = pid_text("epsilon = 0.1\ncertify_seed = 7", "")
+        .replace("mean(iae_z_e)", "cvar(iae_z_e, 0.9)");
+    let (o, out) = tune(dir.path(), "met", &text);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    let c = &s["certificate"];
+    assert_eq!(c["runs"], 29, "{c}");
+    assert_eq!(c["seed"], 7);
+    assert_eq!(c["met"], true, "{c}");
+    assert_eq!(c["failures"], 0, "{c}");
+    assert_eq!(c["draws"], 29, "{c}");
+    let bound = c["upper_bound"].as_f64().unwrap();
+    assert!(
+        (bound - (1.0 - 0.05f64.powf(1.0 / 29.0))).abs() < 1e-12,
+        "{bound}"
+    );
+    assert!(bound <= 0.1);
+    // The winner is the certified candidate, and the validation ran it.
+    assert_eq!(s["best"]["index"], c["index"]);
+    let best = std::fs::read_to_string(out.join("best.toml")).unwrap();
+    assert!(best.contains("Certificate met"), "{best}");
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.contains("Certificate met"), "{printed}");
+    // The validation's failure test and its verdict.
+    let f = &s["validation"]["failures"];
+    assert!(f["mcnemar_p"].as_f64().is_some(), "{f}");
+    assert!(
+        ["better", "not distinguishable", "worse"].contains(&f["verdict"].as_str().unwrap()),
+        "{f}"
+    );
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(report.contains("<h2>Certificate</h2>"), "report");
+}
+
+/// A constraint no candidate can meet: a divergence bound of 1 N on |τ_u| (below any
+/// command the PID gives at the start) fails every run. The race drops each candidate at its
+/// first decision, after one chunk of 16 draws (29 draws allow no failure at ε = 10 %), and
+/// the certificate says it is not met.
+#[test]
+fn an_unmet_chance_constraint_is_reported_not_certified() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = pid_text(
+        "epsilon = 0.1\ncertify_seed = 7",
+        "limits = { max_tau_u = 1.0 }",
+    );
+    let (o, out) = tune(dir.path(), "unmet", &text);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c = summary(&out)["certificate"].clone();
+    assert_eq!(c["met"], false, "{c}");
+    assert_eq!(c["most_failures_allowed"], 0, "{c}");
+    assert_eq!(c["draws"], 16, "{c}");
+    assert_eq!(c["failures"], 16, "{c}");
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.contains("Certificate NOT met"), "{printed}");
+}

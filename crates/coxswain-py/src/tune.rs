@@ -165,6 +165,7 @@ pub fn tune<'py>(
         best,
         default: tuned.default,
         validation: &tuned.validation,
+        certificate: tuned.certificate.as_ref(),
     };
     let summary = summary_json(&tune, &outcome).to_string();
     d.set_item(

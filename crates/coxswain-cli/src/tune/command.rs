@@ -10,7 +10,9 @@ use std::process::ExitCode;
 use coxswain_studies::failure::Failure;
 use coxswain_studies::rundir::claim_out_dir;
 use coxswain_studies::sweep::stats::fmt_num;
+use coxswain_studies::sweep::summary::p_text;
 use coxswain_studies::tune::journal::{JOURNAL, JournalError};
+use coxswain_studies::tune::outputs::{certificate_text, verdict};
 use coxswain_studies::tune::{Tune, TuneError, run};
 use coxswain_studies::{say, warn_line};
 
@@ -117,11 +119,26 @@ pub fn tune_command(args: &TuneArgs) -> Result<ExitCode, Failure> {
         best.index,
         args.out.display()
     );
-    say!(
-        "validation ({} draws): failed default {} / tuned {}",
-        tune.validate_runs,
-        v[0].failed,
-        v[1].failed
-    );
+    if let Some(c) = &tuned.certificate {
+        say!("{}", certificate_text(c));
+    }
+    match tuned.validation.failure_tests.first() {
+        Some(t) => say!(
+            "validation ({} draws): failed default {} / tuned {}; paired, only default {} / only tuned {}, McNemar p {}: {}",
+            tune.validate_runs,
+            v[0].failed,
+            v[1].failed,
+            t.b,
+            t.c,
+            p_text(Some(t.p)),
+            verdict(t)
+        ),
+        None => say!(
+            "validation ({} draws): failed default {} / tuned {}",
+            tune.validate_runs,
+            v[0].failed,
+            v[1].failed
+        ),
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -4,8 +4,10 @@
 use std::fmt::Write as _;
 
 use coxswain_studies::sweep::stats::{MAIN_METRICS, fmt_num, metric_index, metric_info_at};
+use coxswain_studies::sweep::summary::p_text;
 use coxswain_studies::tune::Tune;
-use coxswain_studies::tune::outputs::{Outcome, scale_name};
+use coxswain_studies::tune::chance::upper_bound;
+use coxswain_studies::tune::outputs::{Outcome, certificate_text, scale_name, verdict};
 
 use crate::html::{STUDY_CSS, escape, page_end, page_start};
 
@@ -58,12 +60,60 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
         out.best.failures,
         out.best.index
     );
+    if let Some(c) = out.certificate {
+        let _ = writeln!(
+            o,
+            "<h2>Certificate</h2>\n<p><b>{}</b></p>\n<table><thead><tr><th>evaluation</th><th>certification draws run</th><th>failed</th><th>one-sided 95 % upper bound</th><th>certified</th></tr></thead><tbody>",
+            escape(&certificate_text(c))
+        );
+        for r in &c.raced {
+            let _ = writeln!(
+                o,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                r.index,
+                r.draws,
+                r.failures,
+                fmt_num(Some(upper_bound(r.failures as u64, r.draws as u64))),
+                if r.certified { "yes" } else { "no" }
+            );
+        }
+        let _ = writeln!(
+            o,
+            "</tbody></table>\n<p>The race: the search's best candidates by training objective, in that order, each dropped once its failures exceed the {} that {} draws allow with the bound at most ε = {}; the first to finish within them is the winner.</p>",
+            c.most_failures
+                .map_or_else(|| "none".into(), |m| m.to_string()),
+            c.chance.certify_runs,
+            fmt_num(Some(c.chance.epsilon))
+        );
+    }
     o.push_str("<h2>Validation: default against tuned</h2>\n<table class=\"validation\"><thead><tr><th>metric</th><th>default: median</th><th>tuned: median</th><th>tuned wins (paired)</th><th>median of default/tuned (paired)</th></tr></thead><tbody>\n");
     let v = &out.validation.variants;
+    let rate = |i: usize| {
+        v[i].failure_interval().map_or(String::new(), |c| {
+            format!(
+                " (95 % CI {} – {} %)",
+                fmt_num(Some(100.0 * c.lo)),
+                fmt_num(Some(100.0 * c.hi))
+            )
+        })
+    };
+    let test = out.validation.failure_tests.first();
     let _ = writeln!(
         o,
-        "<tr><td>failed runs</td><td>{} of {}</td><td>{} of {}</td><td></td><td></td></tr>",
-        v[0].failed, v[0].runs, v[1].failed, v[1].runs
+        "<tr><td>failed runs</td><td>{} of {}{}</td><td>{} of {}{}</td><td>{}</td><td></td></tr>",
+        v[0].failed,
+        v[0].runs,
+        rate(0),
+        v[1].failed,
+        v[1].runs,
+        rate(1),
+        test.map_or(String::new(), |t| format!(
+            "{}: only default failed {}, only tuned {}, McNemar p {}",
+            verdict(t),
+            t.b,
+            t.c,
+            p_text(Some(t.p))
+        ))
     );
     for key in MAIN_METRICS {
         let k = metric_index(key);

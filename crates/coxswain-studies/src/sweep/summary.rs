@@ -126,7 +126,10 @@ pub fn mcnemar_text(t: &McNemar) -> String {
     format!("{} / {}, p {}", t.b, t.c, p_text(Some(t.p)))
 }
 
-fn paired_json(t: Option<&PairedTest>) -> Value {
+/// A paired test in `summary.json`: the differences, the Hodges–Lehmann estimate of A − B
+/// and its 95 % interval, the Wilcoxon test (`null` without one); a sweep's and a tune's
+/// validation's.
+pub fn paired_json(t: Option<&PairedTest>) -> Value {
     match t {
         None => Value::Null,
         Some(t) => {

@@ -3,166 +3,22 @@
 //! ([`Sweep::from_str`]) with `runs = train_runs` and `seed = train_seed`; the rest is the
 //! tuning: the parameters and their bounds, the objective, the optimizer, the budget.
 //!
-//! Every key is listed once in [`TUNE_KEYS`], from which docs/tune.md's key table is
+//! Every key is listed once in [`TUNE_KEYS`](super::keys::TUNE_KEYS), from which docs/tune.md's key table is
 //! generated (and checked by tests/tune.rs).
 
 use std::path::Path;
 
 use toml::{Table, Value};
 
+use super::chance::{Chance, fewest_draws};
 use super::designer::refusal;
+use super::keys::{TUNE_KEYS, top_keys};
 use super::objective::Objective;
 use super::optimizer::default_population;
 use crate::scenario::problem::number as shown;
 use crate::scenario::{Problem, Reader, Scenario, ScenarioError};
 use crate::sweep::file::{Sweep, fnv1a};
 use crate::sweep::vary::VaryKey;
-
-/// One key of a tune file: its name, type, default and meaning (docs/tune.md's table).
-#[derive(Debug, Clone, Copy)]
-pub struct TuneKey {
-    /// The key (`tune.<parameter>` stands for each parameter's table).
-    pub key: &'static str,
-    /// The TOML type.
-    pub type_name: &'static str,
-    /// The default, or `required`.
-    pub default: &'static str,
-    /// What it means, and its rule.
-    pub doc: &'static str,
-}
-
-/// Every key of a tune file.
-pub const TUNE_KEYS: &[TuneKey] = &[
-    TuneKey {
-        key: "name",
-        type_name: "string",
-        default: "the file stem",
-        doc: "The study's name (in the outputs).",
-    },
-    TuneKey {
-        key: "base",
-        type_name: "string",
-        default: "required",
-        doc: "The base scenario file, relative to the tune file's directory; as a sweep's `base`.",
-    },
-    TuneKey {
-        key: "base_overrides",
-        type_name: "table",
-        default: "none",
-        doc: "Scenario keys applied on top of the base file; as a sweep's `[base_overrides]`.",
-    },
-    TuneKey {
-        key: "vary",
-        type_name: "table",
-        default: "none",
-        doc: "What each draw varies, `KEY = { uniform = [a, b] }` and the other distributions; as a sweep's `[vary]` (docs/sweeps.md).",
-    },
-    TuneKey {
-        key: "train_runs",
-        type_name: "integer",
-        default: "required",
-        doc: "Training draws: every evaluation runs the candidate on draws 0..train_runs. 1 to 100000.",
-    },
-    TuneKey {
-        key: "train_seed",
-        type_name: "integer",
-        default: "required",
-        doc: "The training draws' seed (ChaCha8 seeded with it, stream k for draw k, as a sweep's `seed`). >= 0.",
-    },
-    TuneKey {
-        key: "validate_runs",
-        type_name: "integer",
-        default: "required",
-        doc: "Validation draws: default and tuned are compared on draws 0..validate_runs of the validation seed. 1 to 1000000.",
-    },
-    TuneKey {
-        key: "validate_seed",
-        type_name: "integer",
-        default: "required",
-        doc: "The validation draws' seed. >= 0 and not `train_seed`: the two sets of draws come from differently keyed ChaCha generators, so no validation draw repeats a training draw's values.",
-    },
-    TuneKey {
-        key: "tune",
-        type_name: "table",
-        default: "required",
-        doc: "The parameters, at least one: `KEY = { min = a, max = b, scale = \"linear\" }`; KEY is a key of the controller (`controller.k_pu`, …) or of the navigation filter (`observer.q_u`, …), as its `[vary]` name, not drawn in `[vary]`; the task, the plant, the conditions and the scoring are refused (see `co_design`).",
-    },
-    TuneKey {
-        key: "co_design",
-        type_name: "boolean",
-        default: "false",
-        doc: "Whether the actuator's keys (`actuator.tau_u_max`, …) may be tuned with the gains: a study that sizes the actuator. Without it only the controller's keys (`controller.<key>`) and the navigation filter's (`observer.<key>`) are tunable.",
-    },
-    TuneKey {
-        key: "tune.KEY.min",
-        type_name: "number",
-        default: "required",
-        doc: "The lower bound (finite; the base scenario with it must pass the scenario's rules).",
-    },
-    TuneKey {
-        key: "tune.KEY.max",
-        type_name: "number",
-        default: "required",
-        doc: "The upper bound (finite, > min; the base scenario with it must pass the scenario's rules).",
-    },
-    TuneKey {
-        key: "tune.KEY.scale",
-        type_name: "string",
-        default: "\"linear\"",
-        doc: "`\"linear\"` or `\"log\"` (searched in ln KEY; then min > 0).",
-    },
-    TuneKey {
-        key: "objective",
-        type_name: "string",
-        default: "required",
-        doc: "What is minimised over the training draws: a sum of weighted aggregates of metrics, e.g. `mean(iae_z_e)`, `quantile(ss_max_abs_z_e, 0.9) + 0.5 * mean(iae_theta_e)` (grammar below).",
-    },
-    TuneKey {
-        key: "failure_penalty",
-        type_name: "number",
-        default: "required",
-        doc: "Added to the objective per failed training run (a fault, or a candidate that breaks a scenario rule). Finite, >= 0, in the objective's unit.",
-    },
-    TuneKey {
-        key: "optimizer",
-        type_name: "string",
-        default: "\"cmaes\"",
-        doc: "The optimizer: `\"cmaes\"` (the only one).",
-    },
-    TuneKey {
-        key: "budget",
-        type_name: "integer",
-        default: "required",
-        doc: "Evaluations (candidates), each over every training draw. >= population, <= 1000000.",
-    },
-    TuneKey {
-        key: "seed",
-        type_name: "integer",
-        default: "0",
-        doc: "The optimizer's seed (its ChaCha8 generator). >= 0. The same file gives the same result, byte for byte.",
-    },
-    TuneKey {
-        key: "population",
-        type_name: "integer",
-        default: "4 + floor(3 ln n)",
-        doc: "Candidates per generation λ (n = the number of parameters). 2 to budget.",
-    },
-    TuneKey {
-        key: "sigma0",
-        type_name: "number",
-        default: "0.3",
-        doc: "The initial step size, as a fraction of each parameter's range (in its scale). > 0, <= 1.",
-    },
-];
-
-/// The top-level keys a tune file may have.
-fn top_keys() -> Vec<&'static str> {
-    TUNE_KEYS
-        .iter()
-        .map(|k| k.key)
-        .filter(|k| !k.contains('.'))
-        .collect()
-}
 
 /// How a parameter is searched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -238,6 +94,8 @@ pub struct Tune {
     pub sigma0: f64,
     /// Whether the actuator's keys may be tuned (`co_design`).
     pub co_design: bool,
+    /// The chance constraint and its certification (`epsilon`), if any.
+    pub chance: Option<Chance>,
     /// FNV-1a 64 of the coxswain version, the tune file and the training sweep's hash.
     pub hash: String,
 }
@@ -317,6 +175,101 @@ fn seed(r: &mut Reader, t: &mut Table, key: &str, required: bool) -> Option<u64>
         }
         None => (!required).then_some(0),
     }
+}
+
+/// The chance constraint's keys (`epsilon`, `certify_*`): `None` without `epsilon` (then the
+/// `certify_*` keys are problems).
+fn read_chance(
+    r: &mut Reader,
+    t: &mut Table,
+    train_seed: Option<u64>,
+    validate_seed: Option<u64>,
+) -> Option<Chance> {
+    let epsilon = r.number(t, "", "epsilon");
+    let runs = r.integer(t, "", "certify_runs");
+    let seed = r.integer(t, "", "certify_seed");
+    let candidates = r.integer(t, "", "certify_candidates");
+    let Some(epsilon) = epsilon else {
+        for (key, v) in [
+            ("certify_runs", runs),
+            ("certify_seed", seed),
+            ("certify_candidates", candidates),
+        ] {
+            if let Some(v) = v {
+                r.problem(
+                    key.into(),
+                    v.to_string(),
+                    "needs `epsilon`, the chance constraint it certifies",
+                );
+            }
+        }
+        return None;
+    };
+    if !(epsilon > 0.0 && epsilon < 1.0) {
+        r.problem(
+            "epsilon".into(),
+            shown(epsilon),
+            "must be > 0 and < 1: the largest failure probability allowed",
+        );
+        return None;
+    }
+    let fewest = fewest_draws(epsilon);
+    let runs = match runs {
+        None => Some(fewest as usize),
+        Some(n) if n as u64 >= fewest && n <= 1_000_000 => Some(n as usize),
+        Some(n) => {
+            r.problem(
+                "certify_runs".into(),
+                n.to_string(),
+                format!(
+                    "must be at least {fewest} (the fewest draws whose Clopper–Pearson one-sided 95 % bound with no failure is <= epsilon = {}) and at most 1000000",
+                    shown(epsilon)
+                ),
+            );
+            None
+        }
+    };
+    let seed = match seed {
+        None => {
+            r.problem(
+                "certify_seed".into(),
+                String::new(),
+                "is required with `epsilon`: the seed of the certification draws",
+            );
+            None
+        }
+        Some(s) if s < 0 => {
+            r.problem("certify_seed".into(), s.to_string(), "must be >= 0");
+            None
+        }
+        Some(s) if Some(s as u64) == train_seed || Some(s as u64) == validate_seed => {
+            r.problem(
+                "certify_seed".into(),
+                s.to_string(),
+                "must differ from train_seed and validate_seed: the winner is certified on draws the search and the validation never see",
+            );
+            None
+        }
+        Some(s) => Some(s as u64),
+    };
+    let candidates = match candidates {
+        None => Some(5),
+        Some(c) if (1..=1000).contains(&c) => Some(c as usize),
+        Some(c) => {
+            r.problem(
+                "certify_candidates".into(),
+                c.to_string(),
+                "must be 1 to 1000",
+            );
+            None
+        }
+    };
+    Some(Chance {
+        epsilon,
+        certify_runs: runs?,
+        certify_seed: seed?,
+        candidates: candidates?,
+    })
 }
 
 struct RawParam {
@@ -469,6 +422,7 @@ impl Tune {
                 false
             }
         };
+        let chance = read_chance(&mut r, &mut t, train_seed, validate_seed);
         let tune_table = r.table(&mut t, "", "tune");
         let raw = read_params(&mut r, tune_table, text);
         if raw.is_empty() && !r.problems.iter().any(|p| p.key.starts_with("tune")) {
@@ -619,6 +573,7 @@ impl Tune {
             population,
             sigma0,
             co_design,
+            chance,
             hash,
         })
     }

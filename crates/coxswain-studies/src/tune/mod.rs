@@ -2,25 +2,29 @@
 //! CMA-ES to minimise an aggregate of metrics over drawn training conditions, then default and
 //! tuned compared on validation draws the search never saw.
 //!
+//! - [`chance`] is the chance constraint P(fail) ≤ ε and the winner's certification race;
 //! - [`designer`] says which keys may be tuned (the designer's, not the conditions');
 //! - [`mod@file`] reads the tune file (its sweep part through the sweep file reader) and
-//!   lists every key ([`TUNE_KEYS`]);
+//!   checks it against [`keys`], which lists every key ([`TUNE_KEYS`]);
 //! - [`objective`] parses and evaluates the objective;
 //! - [`optimizer`] is the seeded ask/tell CMA-ES;
 //! - [`search`] evaluates candidates over the training draws and validates the best;
 //! - [`journal`] records each generation, so that `resume` replays the search;
 //! - [`outputs`] writes the data outputs, and [`mod@run`] is the library entry, [`fn@run`].
 
+pub mod chance;
 pub mod designer;
 pub mod file;
 pub mod journal;
+pub mod keys;
 pub mod objective;
 pub mod optimizer;
 pub mod outputs;
 pub mod run;
 pub mod search;
 
-pub use file::{Scale, TUNE_KEYS, Tune, TuneFileError, TuneParam};
+pub use file::{Scale, Tune, TuneFileError, TuneParam};
 pub use journal::Evaluation;
+pub use keys::TUNE_KEYS;
 pub use objective::{Objective, ObjectiveError};
 pub use run::{TuneError, Tuned, run};

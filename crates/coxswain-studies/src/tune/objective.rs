@@ -6,6 +6,7 @@
 //! term      := [number "*"] aggregate
 //! aggregate := ("mean" | "median" | "max" | "min") "(" metric ")"
 //!            | "quantile" "(" metric "," number ")"      (0 ≤ p ≤ 1)
+//!            | "cvar" "(" metric "," number ")"          (0 < β < 1)
 //! metric    := a key of coxswain::metrics::METRICS (docs/outputs.md)
 //! ```
 //!
@@ -29,6 +30,19 @@ pub enum Aggregate {
     Min,
     /// The type-7 quantile `p` (as the sweep statistics compute it).
     Quantile(f64),
+    /// The conditional value at risk at level `β` (0 < β < 1): the mean of the worst
+    /// `⌈(1 − β) n⌉` of the `n` values (the largest: metrics are costs), the tail beyond the
+    /// `β` quantile (Rockafellar and Uryasev's CVaR of the empirical distribution, with the
+    /// tail rounded up to whole runs).
+    Cvar(f64),
+}
+
+/// The CVaR at level `beta` of `values` (sorted here): the mean of the `⌈(1 − β) n⌉` largest.
+pub fn cvar(values: &mut [f64], beta: f64) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    let tail = (((1.0 - beta) * n as f64).ceil() as usize).clamp(1, n);
+    values[n - tail..].iter().sum::<f64>() / tail as f64
 }
 
 /// One term `weight · aggregate(metric)`.
@@ -165,11 +179,14 @@ impl Parser<'_> {
             "max" => Aggregate::Max,
             "min" => Aggregate::Min,
             "quantile" => Aggregate::Quantile(0.0),
-            "" => return self.fail("expected an aggregate (mean, median, max, min, quantile)"),
+            "cvar" => Aggregate::Cvar(0.0),
+            "" => {
+                return self.fail("expected an aggregate (mean, median, max, min, quantile, cvar)");
+            }
             other => {
                 self.at = at;
                 return self.fail(format!(
-                    "unknown aggregate `{other}` (expected mean, median, max, min or quantile)"
+                    "unknown aggregate `{other}` (expected mean, median, max, min, quantile or cvar)"
                 ));
             }
         };
@@ -185,14 +202,26 @@ impl Parser<'_> {
                 keys.join(", ")
             ));
         };
-        let aggregate = if let Aggregate::Quantile(_) = aggregate {
-            self.expect(',')?;
-            match self.number() {
-                Some(p) if (0.0..=1.0).contains(&p) => Aggregate::Quantile(p),
-                _ => return self.fail("expected a quantile p with 0 <= p <= 1"),
+        let aggregate = match aggregate {
+            Aggregate::Quantile(_) => {
+                self.expect(',')?;
+                match self.number() {
+                    Some(p) if (0.0..=1.0).contains(&p) => Aggregate::Quantile(p),
+                    _ => return self.fail("expected a quantile p with 0 <= p <= 1"),
+                }
             }
-        } else {
-            aggregate
+            Aggregate::Cvar(_) => {
+                self.expect(',')?;
+                match self.number() {
+                    Some(b) if b > 0.0 && b < 1.0 => Aggregate::Cvar(b),
+                    _ => {
+                        return self.fail(
+                            "expected a CVaR level with 0 < level < 1 (0.9: the mean of the worst 10 %)",
+                        );
+                    }
+                }
+            }
+            other => other,
         };
         self.expect(')')?;
         Ok(Term {
@@ -254,6 +283,7 @@ impl Objective {
                     };
                     quantile(&v, p)
                 }
+                Aggregate::Cvar(beta) => cvar(&mut v, beta),
             };
             total += t.weight * a;
         }
@@ -349,6 +379,15 @@ mod tests {
         assert_eq!(f("median(iae_z_e)"), 22.5);
         assert!((f("quantile(iae_z_e, 0.9)") - 23.7).abs() < 1e-12);
         assert_eq!(f("max(iae_z_e) - 0.5 * min(iae_z_e)"), 23.5);
+        // CVaR 0.5 of 4 values: the mean of the worst ⌈0.5 · 4⌉ = 2, (3 + 4) / 2; at 0.9 the
+        // worst ⌈0.4⌉ = 1, 4; at 0.6 the worst ⌈1.6⌉ = 2 again.
+        assert_eq!(f("cvar(iae_z_e, 0.5)"), 23.5);
+        assert_eq!(f("cvar(iae_z_e, 0.9)"), 24.0);
+        assert_eq!(f("cvar(iae_z_e, 0.6)"), 23.5);
+        for bad in ["cvar(iae_z_e, 1)", "cvar(iae_z_e, 0)", "cvar(iae_z_e, 1.5)"] {
+            let e = Objective::parse(bad).unwrap_err();
+            assert!(e.what.contains("0 < level < 1"), "{bad}: {e}");
+        }
         let none = Objective::parse("mean(iae_z_e)")
             .unwrap()
             .value(|_| vec![], 4, 1.0);

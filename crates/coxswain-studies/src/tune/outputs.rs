@@ -5,11 +5,14 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
+use super::chance::{Certificate, upper_bound};
 use super::file::{Scale, Tune};
 use super::journal::{Evaluation, number};
 use crate::output::json_number;
 use crate::scenario::controllers::{FROM_ACTUATOR, INHERITED};
+use crate::statistics::McNemar;
 use crate::sweep::stats::{MAIN_METRICS, Summary, fmt_num, metric_index};
+use crate::sweep::summary::paired_json;
 
 /// What the summary and report say about one run of the search.
 #[derive(Debug, Clone)]
@@ -22,6 +25,8 @@ pub struct Outcome<'a> {
     pub default: (f64, usize),
     /// The validation summary (variants `default`, `tuned`).
     pub validation: &'a Summary,
+    /// The winner's certificate (with a chance constraint).
+    pub certificate: Option<&'a Certificate>,
 }
 
 /// `history.csv`: `index,generation,<parameters>,objective,failures`, one line per
@@ -47,7 +52,12 @@ pub fn history_csv(tune: &Tune, history: &[Evaluation]) -> String {
 /// actuator's limits) are left out unless the scenario set them or they were tuned, so that
 /// the file takes them from the scenario it is used with (no `inf` limit). Tuned parameters
 /// that are not controller keys are listed in comments.
-pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> String {
+pub fn best_toml(
+    tune: &Tune,
+    best: &Evaluation,
+    default: (f64, usize),
+    certificate: Option<&Certificate>,
+) -> String {
     let s = tune.with_values(&best.values);
     let mut o = String::new();
     let _ = writeln!(
@@ -66,6 +76,9 @@ pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> Strin
         fmt_num(Some(default.0)),
         default.1
     );
+    if let Some(c) = certificate {
+        let _ = writeln!(o, "# {}", certificate_text(c));
+    }
     let _ = writeln!(
         o,
         "# A controller file: `coxswain compare SCENARIO --controllers tuned=best.toml`."
@@ -99,6 +112,81 @@ pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> Strin
         o.push('\n');
     }
     o
+}
+
+/// The validation's verdict on the failures from the exact McNemar test of default (A)
+/// against tuned (B) at 5 %: `better` when the tuned gains fail significantly less often
+/// (fewer draws only they fail than only the defaults fail), `worse` when more, else `not
+/// distinguishable`.
+pub fn verdict(t: &McNemar) -> &'static str {
+    match (t.p < 0.05, t.c.cmp(&t.b)) {
+        (true, std::cmp::Ordering::Less) => "better",
+        (true, std::cmp::Ordering::Greater) => "worse",
+        _ => "not distinguishable",
+    }
+}
+
+/// The certificate in one sentence: met or not, the winner's failures, draws, bound and ε.
+pub fn certificate_text(c: &Certificate) -> String {
+    let w = &c.raced[c.winner];
+    format!(
+        "Certificate {}: P(fail) <= {} {} by evaluation {}: {} failed of {} fresh draws (seed {}), Clopper–Pearson one-sided 95 % upper bound {}{}",
+        if c.met() { "met" } else { "NOT met" },
+        number(c.chance.epsilon),
+        if c.met() {
+            "certified"
+        } else {
+            "not certified"
+        },
+        w.index,
+        w.failures,
+        w.draws,
+        c.chance.certify_seed,
+        fmt_num(Some(c.bound())),
+        if c.met() {
+            String::new()
+        } else {
+            format!(
+                " (the {} candidates raced all exceed the {} failures {} draws allow)",
+                c.raced.len(),
+                c.most_failures
+                    .map_or_else(|| "no".into(), |m| m.to_string()),
+                c.chance.certify_runs
+            )
+        }
+    )
+}
+
+/// `summary.json`'s `certificate`: the constraint, the winner's counts and bound, the race.
+pub fn certificate_json(c: &Certificate) -> Value {
+    let w = &c.raced[c.winner];
+    let raced: Vec<Value> = c
+        .raced
+        .iter()
+        .map(|r| {
+            json!({
+                "index": r.index,
+                "draws": r.draws,
+                "failures": r.failures,
+                "certified": r.certified,
+                "upper_bound": json_number(Some(upper_bound(r.failures as u64, r.draws as u64))),
+            })
+        })
+        .collect();
+    json!({
+        "epsilon": c.chance.epsilon,
+        "confidence": 0.95,
+        "method": "Clopper–Pearson one-sided upper bound",
+        "met": c.met(),
+        "seed": c.chance.certify_seed,
+        "runs": c.chance.certify_runs,
+        "most_failures_allowed": c.most_failures,
+        "index": w.index,
+        "draws": w.draws,
+        "failures": w.failures,
+        "upper_bound": json_number(Some(c.bound())),
+        "raced": raced,
+    })
 }
 
 /// A parameter scale's name in the tune file (`linear`, `log`).
@@ -135,18 +223,35 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
                 json_number(v.stats[metric_index(key)].map(|s| s.median)),
             );
         }
-        json!({ "runs": v.runs, "failed": v.failed, "median": medians })
+        let ci = v
+            .failure_interval()
+            .map_or(Value::Null, |i| json!([i.lo, i.hi]));
+        json!({ "runs": v.runs, "failed": v.failed, "failure_rate_ci95": ci, "median": medians })
     };
     let mut win = serde_json::Map::new();
     let mut ratio = serde_json::Map::new();
+    let mut paired = serde_json::Map::new();
     if let Some((_, _, stats)) = out.validation.pairs.first() {
         for key in MAIN_METRICS {
             let p = stats[metric_index(key)];
             win.insert(key.into(), json_number(p.win_rate_b));
             ratio.insert(key.into(), json_number(p.median_ratio));
+            paired.insert(key.into(), paired_json(p.test.as_ref()));
         }
     }
-    json!({
+    let failures = out
+        .validation
+        .failure_tests
+        .first()
+        .map_or(Value::Null, |t| {
+            json!({
+                "default_only": t.b,
+                "tuned_only": t.c,
+                "mcnemar_p": t.p,
+                "verdict": verdict(t),
+            })
+        });
+    let mut summary = json!({
         "tune": tune.name,
         "tune_file": tune.file,
         "hash": tune.hash,
@@ -176,8 +281,14 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
             "tuned": variant(1),
             "win_rate_tuned": win,
             "median_ratio_default_over_tuned": ratio,
+            "failures": failures,
+            "paired_default_minus_tuned": paired,
         },
-    })
+    });
+    if let (Some(c), Value::Object(map)) = (out.certificate, &mut summary) {
+        map.insert("certificate".into(), certificate_json(c));
+    }
+    summary
 }
 
 /// What the convergence figure shows besides the evaluations.

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use anyhow::Context;
 
+use super::chance::{Certificate, certify};
 use super::file::Tune;
 use super::journal::{Evaluation, JOURNAL, Journal};
 use super::outputs::{Outcome, Study, best_toml, history_csv, summary_json};
@@ -26,6 +27,8 @@ pub struct Tuned {
     pub default: (f64, usize),
     /// Default against tuned on the validation draws.
     pub validation: Summary,
+    /// The winner's certificate (with a chance constraint).
+    pub certificate: Option<Certificate>,
 }
 
 /// Why [`run`] did not finish.
@@ -120,7 +123,29 @@ pub fn run(
         Searched::Complete(h, sigmas) => (h, sigmas),
         Searched::Interrupted(done) => return Err(TuneError::Interrupted { done }),
     };
-    let best_eval = best(&history).clone();
+    // Under a chance constraint the winner is the first candidate of the certification race
+    // that is certified (else the search's best, uncertified).
+    let certificate = match &tune.chance {
+        None => None,
+        Some(chance) => {
+            warn_line!(
+                "{}: certifying P(fail) <= {} on {} fresh draws (seed {})",
+                tune.name,
+                chance.epsilon,
+                chance.certify_runs,
+                chance.certify_seed
+            );
+            Some(
+                certify(tune, chance, &history, &pool).ok_or(TuneError::Interrupted {
+                    done: history.len(),
+                })?,
+            )
+        }
+    };
+    let best_eval = match &certificate {
+        Some(c) => history[c.raced[c.winner].index].clone(),
+        None => best(&history).clone(),
+    };
     let defaults: Vec<f64> = tune.params.iter().map(|p| p.default).collect();
     let default = evaluate(tune, &[defaults], &pool)
         .ok_or(TuneError::Interrupted {
@@ -157,6 +182,7 @@ pub fn run(
         best: &best_eval,
         default,
         validation: &validation,
+        certificate: certificate.as_ref(),
     };
     if let Some(dir) = out {
         let study = Study {
@@ -191,7 +217,7 @@ pub fn run(
         present.tune(dir, tune, &outcome, &study)?;
         write_atomic(
             &dir.join("best.toml"),
-            best_toml(tune, &best_eval, default).as_bytes(),
+            best_toml(tune, &best_eval, default, certificate.as_ref()).as_bytes(),
         )?;
         if let Some(j) = journal {
             let path = j.path().to_path_buf();
@@ -205,5 +231,6 @@ pub fn run(
         history,
         default,
         validation,
+        certificate,
     })
 }

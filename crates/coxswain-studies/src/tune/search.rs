@@ -58,6 +58,11 @@ pub fn evaluate(
         rows.chunks(runs)
             .map(|rows| {
                 let failures = rows.iter().filter(|r| !r.completed()).count();
+                // Under a chance constraint the failures it allows pay nothing.
+                let paid = match &tune.chance {
+                    Some(c) => failures.saturating_sub(c.allowed(runs)),
+                    None => failures,
+                };
                 let objective = tune.objective.value(
                     |m| {
                         rows.iter()
@@ -65,7 +70,7 @@ pub fn evaluate(
                             .filter_map(|r| r.metrics[m])
                             .collect()
                     },
-                    failures,
+                    paid,
                     tune.failure_penalty,
                 );
                 (objective, failures)
