@@ -371,3 +371,61 @@ fn an_unmet_chance_constraint_is_reported_not_certified() {
     let printed = String::from_utf8_lossy(&o.stdout);
     assert!(printed.contains("Certificate NOT met"), "{printed}");
 }
+
+/// The evaluations of `history.csv` without the index and generation: the parameters, the
+/// objective and the failures.
+fn evaluations(out: &Path) -> Vec<String> {
+    std::fs::read_to_string(out.join("history.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.splitn(3, ',').nth(2).unwrap().to_owned())
+        .collect()
+}
+
+/// Plain restarts: 2 runs of a 12-evaluation budget at population 6 (4 + ⌊3 ln 2⌋ for 2
+/// parameters) are one generation each; the second is exactly a fresh study with the next
+/// seed, its generation numbered after the first's; the summary gives each run's best and
+/// their spread, whose lowest is the study's best. `restarts = 0` is refused.
+#[test]
+fn restarts_are_independent_runs_with_the_next_seeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = pid_text("restarts = 2", "").replace("budget = 6", "budget = 12");
+    let (o, out) = tune(dir.path(), "two", &two);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let next = pid_text("", "").replace("seed = 3", "seed = 4");
+    let (o, single) = tune(dir.path(), "single", &next);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (evaluations(&out), evaluations(&single));
+    assert_eq!(a.len(), 12);
+    assert_eq!(a[6..], b[..], "the second run is the study with seed 4");
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let generations: Vec<&str> = history
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(generations, [["0"; 6], ["1"; 6]].concat());
+    let s = summary(&out);
+    let r = &s["restarts"];
+    assert_eq!(r["count"], 2, "{r}");
+    assert_eq!(r["runs"][1]["seed"], 4, "{r}");
+    assert_eq!(r["runs"][1]["evaluations"], serde_json::json!([6, 12]));
+    let lo = r["best_objective_spread"][0].as_f64().unwrap();
+    let hi = r["best_objective_spread"][1].as_f64().unwrap();
+    assert!(lo <= hi);
+    assert_eq!(lo, s["best"]["objective"].as_f64().unwrap());
+    // Without restarts the summary has no such entry.
+    assert!(summary(&single).get("restarts").is_none());
+
+    for (name, top, rule) in [
+        ("zero", "restarts = 0", "must be 1 to 100"),
+        ("thin", "restarts = 2", "at least one generation"),
+    ] {
+        let (o, out) = tune(dir.path(), name, &pid_text(top, ""));
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("`restarts`") && err.contains(rule), "{err}");
+        assert!(!out.exists());
+    }
+}

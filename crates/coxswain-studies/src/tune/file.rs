@@ -92,6 +92,8 @@ pub struct Tune {
     pub population: usize,
     /// The initial step size in the unit box.
     pub sigma0: f64,
+    /// Independent optimizer runs sharing the budget (`restarts`, 1 for one run).
+    pub restarts: usize,
     /// Whether the actuator's keys may be tuned (`co_design`).
     pub co_design: bool,
     /// The chance constraint and its certification (`epsilon`), if any.
@@ -353,6 +355,18 @@ impl Tune {
             }
             None => None,
         };
+        let restarts = match r.integer(&mut t, "", "restarts") {
+            None => Some(1),
+            Some(n) if (1..=100).contains(&n) => Some(n as usize),
+            Some(n) => {
+                r.problem(
+                    "restarts".into(),
+                    n.to_string(),
+                    "must be 1 to 100: the optimizer runs (1 is a single run, no restart)",
+                );
+                None
+            }
+        };
         let sigma0 = match r.number(&mut t, "", "sigma0") {
             Some(s) if s > 0.0 && s <= 1.0 => s,
             Some(s) => {
@@ -551,6 +565,18 @@ impl Tune {
                 ),
             ));
         }
+        if let (Some(b), Some(n)) = (budget, restarts)
+            && b >= population
+            && b / n < population
+        {
+            problems.push(Problem::new(
+                "restarts",
+                n.to_string(),
+                format!(
+                    "must leave each optimizer run at least one generation: budget {b} / {n} runs is below the population {population}"
+                ),
+            ));
+        }
         if !problems.is_empty() {
             return Err(lines(problems));
         }
@@ -572,6 +598,7 @@ impl Tune {
             seed: opt_seed.expect("no problem"),
             population,
             sigma0,
+            restarts: restarts.expect("no problem"),
             co_design,
             chance,
             hash,

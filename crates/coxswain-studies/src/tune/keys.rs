@@ -149,6 +149,12 @@ pub const TUNE_KEYS: &[TuneKey] = &[
         doc: "The optimizer's seed (its ChaCha8 generator). >= 0. The same file gives the same result, byte for byte.",
     },
     TuneKey {
+        key: "restarts",
+        type_name: "integer",
+        default: "1",
+        doc: "Independent optimizer runs sharing the budget (plain restarts: each from the base scenario's values with `sigma0`, seeds `seed`, `seed + 1`, …; floor(budget / restarts / population) whole generations each, the last taking the rest). The best is the best of all; the summary gives each run's best. 1 to 100, each run at least one generation.",
+    },
+    TuneKey {
         key: "population",
         type_name: "integer",
         default: "4 + floor(3 ln n)",

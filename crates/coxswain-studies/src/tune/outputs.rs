@@ -8,6 +8,7 @@ use serde_json::{Value, json};
 use super::chance::{Certificate, upper_bound};
 use super::file::{Scale, Tune};
 use super::journal::{Evaluation, number};
+use super::search::restart_ends;
 use crate::output::json_number;
 use crate::scenario::controllers::{FROM_ACTUATOR, INHERITED};
 use crate::statistics::McNemar;
@@ -112,6 +113,37 @@ pub fn best_toml(
         o.push('\n');
     }
     o
+}
+
+/// `summary.json`'s `restarts`: each optimizer run's seed, evaluations and best (index,
+/// objective, failures), and the spread of those bests (lowest, highest).
+pub fn restarts_json(tune: &Tune, history: &[Evaluation]) -> Value {
+    let mut start = 0;
+    let mut runs = Vec::new();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (r, end) in restart_ends(tune).into_iter().enumerate() {
+        let part = &history[start.min(history.len())..end.min(history.len())];
+        if let Some(b) = part
+            .iter()
+            .reduce(|a, b| if b.objective < a.objective { b } else { a })
+        {
+            lo = lo.min(b.objective);
+            hi = hi.max(b.objective);
+            runs.push(json!({
+                "seed": tune.seed.wrapping_add(r as u64),
+                "evaluations": [start, end],
+                "best_index": b.index,
+                "best_objective": json_number(Some(b.objective)),
+                "best_failures": b.failures,
+            }));
+        }
+        start = end;
+    }
+    json!({
+        "count": tune.restarts,
+        "runs": runs,
+        "best_objective_spread": [json_number(Some(lo)), json_number(Some(hi))],
+    })
 }
 
 /// The validation's verdict on the failures from the exact McNemar test of default (A)
@@ -287,6 +319,9 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
     });
     if let (Some(c), Value::Object(map)) = (out.certificate, &mut summary) {
         map.insert("certificate".into(), certificate_json(c));
+    }
+    if let (true, Value::Object(map)) = (tune.restarts > 1, &mut summary) {
+        map.insert("restarts".into(), restarts_json(tune, out.history));
     }
     summary
 }

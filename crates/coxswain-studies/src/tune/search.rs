@@ -101,15 +101,29 @@ pub fn search(
     mut progress: impl FnMut(usize, f64),
 ) -> anyhow::Result<Searched> {
     let mean: Vec<f64> = tune.params.iter().map(|p| p.unit(p.default)).collect();
-    let mut es = Cmaes::new(mean, tune.sigma0, tune.population, tune.seed);
+    let ends = restart_ends(tune);
+    let mut restart = 0;
+    let mut es = Cmaes::new(mean.clone(), tune.sigma0, tune.population, tune.seed);
+    let mut offset = 0;
     let mut history: Vec<Evaluation> = Vec::with_capacity(tune.budget);
     let mut best = f64::INFINITY;
     let mut sigmas = Vec::new();
     while history.len() < tune.budget {
-        let generation = es.generation();
+        if history.len() == ends[restart] {
+            // A plain restart: the same start and step size, the next seed.
+            restart += 1;
+            offset += es.generation();
+            es = Cmaes::new(
+                mean.clone(),
+                tune.sigma0,
+                tune.population,
+                tune.seed.wrapping_add(restart as u64),
+            );
+        }
+        let generation = offset + es.generation();
         sigmas.push(es.sigma());
         let units = es.ask();
-        let count = units.len().min(tune.budget - history.len());
+        let count = units.len().min(ends[restart] - history.len());
         let values: Vec<Vec<f64>> = units[..count]
             .iter()
             .map(|u| {
@@ -169,6 +183,16 @@ pub fn search(
         }
     }
     Ok(Searched::Complete(history, sigmas))
+}
+
+/// Where each optimizer run of `tune` ends (cumulative evaluations): `restarts` runs of
+/// whole generations, `⌊budget / restarts / λ⌋ λ` evaluations each, the last taking the rest.
+pub fn restart_ends(tune: &Tune) -> Vec<usize> {
+    let r = tune.restarts.max(1);
+    let each = tune.budget / r / tune.population * tune.population;
+    let mut ends: Vec<usize> = (1..r).map(|i| i * each).collect();
+    ends.push(tune.budget);
+    ends
 }
 
 /// The best evaluation: the lowest objective, the first of equals.
