@@ -429,3 +429,92 @@ fn restarts_are_independent_runs_with_the_next_seeds() {
         assert!(!out.exists());
     }
 }
+
+/// The failures column of `history.csv`, one per evaluation.
+fn failures(out: &Path) -> Vec<String> {
+    std::fs::read_to_string(out.join("history.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().to_owned())
+        .collect()
+}
+
+/// Margins: a constraint past which every run lies (|θ_e| ≤ 1e-9 rad, while Case 1 starts
+/// with a heading error) makes every training run of every evaluation a failure; a penalty
+/// whose limit no run reaches (|θ_e| of 1000 rad, against the few radians a 10-s run can
+/// turn) adds nothing, so the history is the plain study's, byte for byte; a margin on a
+/// column the run does not have is refused naming it.
+#[test]
+fn margins_count_near_failures_and_name_missing_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let (o, plain) = tune(dir.path(), "plain", &pid_text("", ""));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let tight = pid_text("[margins]\nmax_abs_theta_e = { limit = 1e-9 }", "");
+    let (o, out) = tune(dir.path(), "tight", &tight);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        failures(&out).iter().all(|f| f == "2"),
+        "{:?}",
+        failures(&out)
+    );
+    let loose = pid_text(
+        "[margins]\nmax_abs_theta_e = { limit = 1000.0, weight = 5.0 }",
+        "",
+    );
+    let (o, out) = tune(dir.path(), "loose", &loose);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("history.csv")).unwrap(),
+        std::fs::read_to_string(plain.join("history.csv")).unwrap()
+    );
+    for (name, margin, key, rule) in [
+        (
+            "nosat",
+            "time_saturated_u = { limit = 1.0 }",
+            "margins.time_saturated_u",
+            "no [actuator]",
+        ),
+        (
+            "unknown",
+            "max_abs_z_e = { limit = 1.0 }",
+            "margins.max_abs_z_e",
+            "unknown margin",
+        ),
+        (
+            "negative",
+            "max_abs_theta_e = { limit = -1.0 }",
+            "margins.max_abs_theta_e.limit",
+            "> 0",
+        ),
+    ] {
+        let text = pid_text(&format!("[margins]\n{margin}"), "");
+        let (o, out) = tune(dir.path(), name, &text);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains(&format!("`{key}`")) && err.contains(rule),
+            "{err}"
+        );
+        assert!(!out.exists());
+    }
+    // The MPC declares no α_u: a margin on it is refused, naming the column.
+    let mpc = pid_text("[margins]\npeak_abs_alpha_u = { limit = 5.0 }", "")
+        .replace("scheme = \"pid\"", "scheme = \"mpc\"")
+        .replace(
+            "controller.k_pu = { min = 9.6e3, max = 9.6e5, scale = \"log\" }",
+            "controller.q_psi = { min = 1.0, max = 100.0, scale = \"log\" }",
+        )
+        .replace(
+            "controller.k_pr = { min = 1.27e6, max = 1.27e8, scale = \"log\" }",
+            "controller.q_p = { min = 0.1, max = 10.0, scale = \"log\" }",
+        );
+    let (o, out) = tune(dir.path(), "mpc", &mpc);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`margins.peak_abs_alpha_u`") && err.contains("no column alpha_u"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}

@@ -4,7 +4,7 @@
 //! with that seed draws them): its Clopper–Pearson one-sided 95 % upper bound on the failure
 //! rate must be at most ε.
 //!
-//! The certification is a race: the best candidates of the search (by training objective,
+//! The certification is a race ([`certify`](super::certify::certify)): the best candidates of the search (by training objective,
 //! at most `certify_candidates`) are run in that order, in chunks of [`CHUNK`] draws; a
 //! candidate is dropped as soon as its failures exceed the most that `certify_runs` draws can
 //! hold with the bound at most ε ([`most_failures`]), so that no draw is spent once its outcome
@@ -15,13 +15,8 @@
 //! interval ([`clopper_pearson_at`]): for 0 failures in `n` draws it is `1 − 0.05^(1/n)`, so
 //! ε = 5 % needs at least 59 draws ([`fewest_draws`]).
 
-use rayon::prelude::*;
-
-use super::file::Tune;
 use super::journal::Evaluation;
 use crate::statistics::binomial::clopper_pearson_at;
-use crate::stop;
-use crate::sweep::file::Variant;
 
 /// Certification draws run between two decisions of the race (fixed, so that the draws run
 /// and the result do not depend on the thread count).
@@ -136,69 +131,6 @@ pub fn contenders(history: &[Evaluation], chance: &Chance) -> Vec<usize> {
         out.push(0);
     }
     out
-}
-
-/// Runs the certification race of `tune` (which has a chance constraint) over `history`;
-/// `None` when a stop signal arrived.
-pub fn certify(
-    tune: &Tune,
-    chance: &Chance,
-    history: &[Evaluation],
-    pool: &rayon::ThreadPool,
-) -> Option<Certificate> {
-    let n = chance.certify_runs;
-    let most = most_failures(chance.epsilon, n as u64);
-    let mut raced = Vec::new();
-    let mut winner = None;
-    for index in contenders(history, chance) {
-        let mut sw = tune.sweep.clone();
-        sw.seed = chance.certify_seed;
-        sw.seeds = vec![chance.certify_seed];
-        sw.runs = n;
-        sw.variants = vec![Variant {
-            name: "candidate".into(),
-            scenario: tune.with_values(&history[index].values),
-        }];
-        let (mut draws, mut failures) = (0, 0);
-        let mut out = false;
-        while draws < n && !out {
-            let end = (draws + CHUNK).min(n);
-            let failed: usize = pool.install(|| {
-                (draws..end)
-                    .into_par_iter()
-                    .map(|k| {
-                        if stop::stop_requested() {
-                            return 0;
-                        }
-                        usize::from(!sw.run(k).swap_remove(0).completed())
-                    })
-                    .sum()
-            });
-            if stop::stop_requested() {
-                return None;
-            }
-            draws = end;
-            failures += failed;
-            out = most.is_none_or(|m| failures as u64 > m);
-        }
-        let certified = !out;
-        raced.push(Raced {
-            index,
-            draws,
-            failures,
-            certified,
-        });
-        if certified {
-            winner = Some(raced.len() - 1);
-            break;
-        }
-    }
-    Some(Certificate {
-        chance: *chance,
-        most_failures: most,
-        raced,
-        winner: winner.unwrap_or(0),
-    })
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ use toml::{Table, Value};
 use super::chance::{Chance, fewest_draws};
 use super::designer::refusal;
 use super::keys::{TUNE_KEYS, top_keys};
+use super::margins::Margins;
 use super::objective::Objective;
 use super::optimizer::default_population;
 use crate::scenario::problem::number as shown;
@@ -98,6 +99,8 @@ pub struct Tune {
     pub co_design: bool,
     /// The chance constraint and its certification (`epsilon`), if any.
     pub chance: Option<Chance>,
+    /// The margins (`[margins]`; none by default).
+    pub margins: Margins,
     /// FNV-1a 64 of the coxswain version, the tune file and the training sweep's hash.
     pub hash: String,
 }
@@ -437,6 +440,7 @@ impl Tune {
             }
         };
         let chance = read_chance(&mut r, &mut t, train_seed, validate_seed);
+        let margins_table = r.table(&mut t, "", "margins");
         let tune_table = r.table(&mut t, "", "tune");
         let raw = read_params(&mut r, tune_table, text);
         if raw.is_empty() && !r.problems.iter().any(|p| p.key.starts_with("tune")) {
@@ -474,6 +478,7 @@ impl Tune {
             }
         };
         let base: &Scenario = &sweep.variants[0].scenario;
+        let margins = Margins::read(margins_table, base, &mut problems);
         let offered = VaryKey::all(base);
         let mut params = Vec::new();
         for p in raw {
@@ -601,8 +606,19 @@ impl Tune {
             restarts: restarts.expect("no problem"),
             co_design,
             chance,
+            margins,
             hash,
         })
+    }
+
+    /// Where each optimizer run ends (cumulative evaluations): `restarts` runs of whole
+    /// generations, `⌊budget / restarts / λ⌋ λ` evaluations each, the last taking the rest.
+    pub fn restart_ends(&self) -> Vec<usize> {
+        let r = self.restarts.max(1);
+        let each = self.budget / r / self.population * self.population;
+        let mut ends: Vec<usize> = (1..r).map(|i| i * each).collect();
+        ends.push(self.budget);
+        ends
     }
 
     /// The training runs per evaluation.

@@ -131,6 +131,12 @@ pub const TUNE_KEYS: &[TuneKey] = &[
         doc: "With `epsilon`: the most candidates the certification race runs, best training objective first. 1 to 1000.",
     },
     TuneKey {
+        key: "margins",
+        type_name: "table",
+        default: "none",
+        doc: "Margins, `KEY = { limit = x }` (a constraint: a training run past the limit counts as failed) or `KEY = { limit = x, weight = w }` (a penalty: w times the mean excess over the limit added to the objective); KEY is `max_abs_theta_e` (default limit π/2), `time_saturated_u`, `time_saturated_r` (with an [actuator]) or `peak_abs_alpha_u` (a controller with the alpha_u column). Limits and weights finite and > 0.",
+    },
+    TuneKey {
         key: "optimizer",
         type_name: "string",
         default: "\"cmaes\"",

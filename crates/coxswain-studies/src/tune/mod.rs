@@ -2,21 +2,25 @@
 //! CMA-ES to minimise an aggregate of metrics over drawn training conditions, then default and
 //! tuned compared on validation draws the search never saw.
 //!
-//! - [`chance`] is the chance constraint P(fail) ≤ ε and the winner's certification race;
+//! - [`chance`] is the chance constraint P(fail) ≤ ε and its certificate, [`certify`] the
+//!   winner's certification race;
 //! - [`designer`] says which keys may be tuned (the designer's, not the conditions');
 //! - [`mod@file`] reads the tune file (its sweep part through the sweep file reader) and
 //!   checks it against [`keys`], which lists every key ([`TUNE_KEYS`]);
+//! - [`margins`] measures how near a run came to failing (constraints or penalties);
 //! - [`objective`] parses and evaluates the objective;
 //! - [`optimizer`] is the seeded ask/tell CMA-ES;
 //! - [`search`] evaluates candidates over the training draws and validates the best;
 //! - [`journal`] records each generation, so that `resume` replays the search;
 //! - [`outputs`] writes the data outputs, and [`mod@run`] is the library entry, [`fn@run`].
 
+pub mod certify;
 pub mod chance;
 pub mod designer;
 pub mod file;
 pub mod journal;
 pub mod keys;
+pub mod margins;
 pub mod objective;
 pub mod optimizer;
 pub mod outputs;

@@ -8,7 +8,6 @@ use serde_json::{Value, json};
 use super::chance::{Certificate, upper_bound};
 use super::file::{Scale, Tune};
 use super::journal::{Evaluation, number};
-use super::search::restart_ends;
 use crate::output::json_number;
 use crate::scenario::controllers::{FROM_ACTUATOR, INHERITED};
 use crate::statistics::McNemar;
@@ -121,7 +120,7 @@ pub fn restarts_json(tune: &Tune, history: &[Evaluation]) -> Value {
     let mut start = 0;
     let mut runs = Vec::new();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (r, end) in restart_ends(tune).into_iter().enumerate() {
+    for (r, end) in tune.restart_ends().into_iter().enumerate() {
         let part = &history[start.min(history.len())..end.min(history.len())];
         if let Some(b) = part
             .iter()

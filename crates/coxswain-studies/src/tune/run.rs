@@ -5,7 +5,8 @@ use std::path::Path;
 
 use anyhow::Context;
 
-use super::chance::{Certificate, certify};
+use super::certify::certify;
+use super::chance::Certificate;
 use super::file::Tune;
 use super::journal::{Evaluation, JOURNAL, Journal};
 use super::outputs::{Outcome, Study, best_toml, history_csv, summary_json};

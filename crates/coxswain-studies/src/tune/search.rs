@@ -39,15 +39,15 @@ pub fn evaluate(
             sw
         })
         .collect();
-    let rows: Vec<Row> = pool.install(|| {
+    let rows: Vec<(Row, Vec<f64>)> = pool.install(|| {
         (0..candidates.len() * runs)
             .into_par_iter()
             .map(|j| {
                 if stop::stop_requested() {
-                    return Row::failed(j % runs, String::new(), Vec::new(), "stopped".into());
+                    let row = Row::failed(j % runs, String::new(), Vec::new(), "stopped".into());
+                    return (row, Vec::new());
                 }
-                let mut rows = sweeps[j / runs].run(j % runs);
-                rows.swap_remove(0)
+                training_run(tune, &sweeps[j / runs], j % runs)
             })
             .collect()
     });
@@ -57,26 +57,36 @@ pub fn evaluate(
     Some(
         rows.chunks(runs)
             .map(|rows| {
-                let failures = rows.iter().filter(|r| !r.completed()).count();
+                // A run past a constraint margin counts as failed.
+                let ok = |(r, v): &&(Row, Vec<f64>)| r.completed() && !tune.margins.violated(v);
+                let failures = rows.iter().filter(|x| !ok(x)).count();
+                let margins: Vec<&[f64]> =
+                    rows.iter().filter(ok).map(|(_, v)| v.as_slice()).collect();
+                let rows: Vec<&Row> = rows.iter().filter(ok).map(|(r, _)| r).collect();
                 // Under a chance constraint the failures it allows pay nothing.
                 let paid = match &tune.chance {
                     Some(c) => failures.saturating_sub(c.allowed(runs)),
                     None => failures,
                 };
                 let objective = tune.objective.value(
-                    |m| {
-                        rows.iter()
-                            .filter(|r| r.completed())
-                            .filter_map(|r| r.metrics[m])
-                            .collect()
-                    },
+                    |m| rows.iter().filter_map(|r| r.metrics[m]).collect(),
                     paid,
                     tune.failure_penalty,
-                );
+                ) + tune.margins.penalty(&margins);
                 (objective, failures)
             })
             .collect(),
     )
+}
+
+/// Training draw `run` of `sweep` (one variant): the sweep's own run without margins (bit
+/// for bit), else with the margins' observer; the row and the margins' values.
+pub fn training_run(tune: &Tune, sweep: &Sweep, run: usize) -> (Row, Vec<f64>) {
+    if tune.margins.is_empty() {
+        (sweep.run(run).swap_remove(0), Vec::new())
+    } else {
+        tune.margins.run(sweep, run)
+    }
 }
 
 /// How a search ended.
@@ -101,7 +111,7 @@ pub fn search(
     mut progress: impl FnMut(usize, f64),
 ) -> anyhow::Result<Searched> {
     let mean: Vec<f64> = tune.params.iter().map(|p| p.unit(p.default)).collect();
-    let ends = restart_ends(tune);
+    let ends = tune.restart_ends();
     let mut restart = 0;
     let mut es = Cmaes::new(mean.clone(), tune.sigma0, tune.population, tune.seed);
     let mut offset = 0;
@@ -183,16 +193,6 @@ pub fn search(
         }
     }
     Ok(Searched::Complete(history, sigmas))
-}
-
-/// Where each optimizer run of `tune` ends (cumulative evaluations): `restarts` runs of
-/// whole generations, `⌊budget / restarts / λ⌋ λ` evaluations each, the last taking the rest.
-pub fn restart_ends(tune: &Tune) -> Vec<usize> {
-    let r = tune.restarts.max(1);
-    let each = tune.budget / r / tune.population * tune.population;
-    let mut ends: Vec<usize> = (1..r).map(|i| i * each).collect();
-    ends.push(tune.budget);
-    ends
 }
 
 /// The best evaluation: the lowest objective, the first of equals.
