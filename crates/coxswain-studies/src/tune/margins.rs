@@ -95,6 +95,9 @@ impl Margins {
     /// controller's channels and its actuator), recording problems under `margins.KEY`.
     pub fn read(table: Table, base: &Scenario, problems: &mut Vec<Problem>) -> Self {
         let mut out = Self::default();
+        if table.is_empty() {
+            return out;
+        }
         let mut entries: Vec<(String, Value)> = table.into_iter().collect();
         entries.sort_by_key(|(k, _)| MARGIN_KEYS.iter().position(|(m, _)| m == k));
         let channels: Vec<&'static str> = base
