@@ -3,159 +3,23 @@
 //! ([`Sweep::from_str`]) with `runs = train_runs` and `seed = train_seed`; the rest is the
 //! tuning: the parameters and their bounds, the objective, the optimizer, the budget.
 //!
-//! Every key is listed once in [`TUNE_KEYS`], from which docs/tune.md's key table is
+//! Every key is listed once in [`TUNE_KEYS`](super::keys::TUNE_KEYS), from which docs/tune.md's key table is
 //! generated (and checked by tests/tune.rs).
 
 use std::path::Path;
 
 use toml::{Table, Value};
 
+use super::chance::{Chance, fewest_draws};
+use super::designer::refusal;
+use super::keys::{TUNE_KEYS, top_keys};
+use super::margins::Margins;
 use super::objective::Objective;
 use super::optimizer::default_population;
 use crate::scenario::problem::number as shown;
 use crate::scenario::{Problem, Reader, Scenario, ScenarioError};
 use crate::sweep::file::{Sweep, fnv1a};
 use crate::sweep::vary::VaryKey;
-
-/// One key of a tune file: its name, type, default and meaning (docs/tune.md's table).
-#[derive(Debug, Clone, Copy)]
-pub struct TuneKey {
-    /// The key (`tune.<parameter>` stands for each parameter's table).
-    pub key: &'static str,
-    /// The TOML type.
-    pub type_name: &'static str,
-    /// The default, or `required`.
-    pub default: &'static str,
-    /// What it means, and its rule.
-    pub doc: &'static str,
-}
-
-/// Every key of a tune file.
-pub const TUNE_KEYS: &[TuneKey] = &[
-    TuneKey {
-        key: "name",
-        type_name: "string",
-        default: "the file stem",
-        doc: "The study's name (in the outputs).",
-    },
-    TuneKey {
-        key: "base",
-        type_name: "string",
-        default: "required",
-        doc: "The base scenario file, relative to the tune file's directory; as a sweep's `base`.",
-    },
-    TuneKey {
-        key: "base_overrides",
-        type_name: "table",
-        default: "none",
-        doc: "Scenario keys applied on top of the base file; as a sweep's `[base_overrides]`.",
-    },
-    TuneKey {
-        key: "vary",
-        type_name: "table",
-        default: "none",
-        doc: "What each draw varies, `KEY = { uniform = [a, b] }` and the other distributions; as a sweep's `[vary]` (docs/sweeps.md).",
-    },
-    TuneKey {
-        key: "train_runs",
-        type_name: "integer",
-        default: "required",
-        doc: "Training draws: every evaluation runs the candidate on draws 0..train_runs. 1 to 100000.",
-    },
-    TuneKey {
-        key: "train_seed",
-        type_name: "integer",
-        default: "required",
-        doc: "The training draws' seed (ChaCha8 seeded with it, stream k for draw k, as a sweep's `seed`). >= 0.",
-    },
-    TuneKey {
-        key: "validate_runs",
-        type_name: "integer",
-        default: "required",
-        doc: "Validation draws: default and tuned are compared on draws 0..validate_runs of the validation seed. 1 to 1000000.",
-    },
-    TuneKey {
-        key: "validate_seed",
-        type_name: "integer",
-        default: "required",
-        doc: "The validation draws' seed. >= 0 and not `train_seed`: the two sets of draws come from differently keyed ChaCha generators, so no validation draw repeats a training draw's values.",
-    },
-    TuneKey {
-        key: "tune",
-        type_name: "table",
-        default: "required",
-        doc: "The parameters, at least one: `KEY = { min = a, max = b, scale = \"linear\" }`; KEY is a `[vary]` name that replaces a value (`controller.k_pu`, `reference.radius`, …), not drawn in `[vary]`.",
-    },
-    TuneKey {
-        key: "tune.KEY.min",
-        type_name: "number",
-        default: "required",
-        doc: "The lower bound (finite; the base scenario with it must pass the scenario's rules).",
-    },
-    TuneKey {
-        key: "tune.KEY.max",
-        type_name: "number",
-        default: "required",
-        doc: "The upper bound (finite, > min; the base scenario with it must pass the scenario's rules).",
-    },
-    TuneKey {
-        key: "tune.KEY.scale",
-        type_name: "string",
-        default: "\"linear\"",
-        doc: "`\"linear\"` or `\"log\"` (searched in ln KEY; then min > 0).",
-    },
-    TuneKey {
-        key: "objective",
-        type_name: "string",
-        default: "required",
-        doc: "What is minimised over the training draws: a sum of weighted aggregates of metrics, e.g. `mean(iae_z_e)`, `quantile(ss_max_abs_z_e, 0.9) + 0.5 * mean(iae_theta_e)` (grammar below).",
-    },
-    TuneKey {
-        key: "failure_penalty",
-        type_name: "number",
-        default: "required",
-        doc: "Added to the objective per failed training run (a fault, or a candidate that breaks a scenario rule). Finite, >= 0, in the objective's unit.",
-    },
-    TuneKey {
-        key: "optimizer",
-        type_name: "string",
-        default: "\"cmaes\"",
-        doc: "The optimizer: `\"cmaes\"` (the only one).",
-    },
-    TuneKey {
-        key: "budget",
-        type_name: "integer",
-        default: "required",
-        doc: "Evaluations (candidates), each over every training draw. >= population, <= 1000000.",
-    },
-    TuneKey {
-        key: "seed",
-        type_name: "integer",
-        default: "0",
-        doc: "The optimizer's seed (its ChaCha8 generator). >= 0. The same file gives the same result, byte for byte.",
-    },
-    TuneKey {
-        key: "population",
-        type_name: "integer",
-        default: "4 + floor(3 ln n)",
-        doc: "Candidates per generation λ (n = the number of parameters). 2 to budget.",
-    },
-    TuneKey {
-        key: "sigma0",
-        type_name: "number",
-        default: "0.3",
-        doc: "The initial step size, as a fraction of each parameter's range (in its scale). > 0, <= 1.",
-    },
-];
-
-/// The top-level keys a tune file may have.
-fn top_keys() -> Vec<&'static str> {
-    TUNE_KEYS
-        .iter()
-        .map(|k| k.key)
-        .filter(|k| !k.contains('.'))
-        .collect()
-}
 
 /// How a parameter is searched.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -229,6 +93,14 @@ pub struct Tune {
     pub population: usize,
     /// The initial step size in the unit box.
     pub sigma0: f64,
+    /// Independent optimizer runs sharing the budget (`restarts`, 1 for one run).
+    pub restarts: usize,
+    /// Whether the actuator's keys may be tuned (`co_design`).
+    pub co_design: bool,
+    /// The chance constraint and its certification (`epsilon`), if any.
+    pub chance: Option<Chance>,
+    /// The margins (`[margins]`; none by default).
+    pub margins: Margins,
     /// FNV-1a 64 of the coxswain version, the tune file and the training sweep's hash.
     pub hash: String,
 }
@@ -308,6 +180,101 @@ fn seed(r: &mut Reader, t: &mut Table, key: &str, required: bool) -> Option<u64>
         }
         None => (!required).then_some(0),
     }
+}
+
+/// The chance constraint's keys (`epsilon`, `certify_*`): `None` without `epsilon` (then the
+/// `certify_*` keys are problems).
+fn read_chance(
+    r: &mut Reader,
+    t: &mut Table,
+    train_seed: Option<u64>,
+    validate_seed: Option<u64>,
+) -> Option<Chance> {
+    let epsilon = r.number(t, "", "epsilon");
+    let runs = r.integer(t, "", "certify_runs");
+    let seed = r.integer(t, "", "certify_seed");
+    let candidates = r.integer(t, "", "certify_candidates");
+    let Some(epsilon) = epsilon else {
+        for (key, v) in [
+            ("certify_runs", runs),
+            ("certify_seed", seed),
+            ("certify_candidates", candidates),
+        ] {
+            if let Some(v) = v {
+                r.problem(
+                    key.into(),
+                    v.to_string(),
+                    "needs `epsilon`, the chance constraint it certifies",
+                );
+            }
+        }
+        return None;
+    };
+    if !(epsilon > 0.0 && epsilon < 1.0) {
+        r.problem(
+            "epsilon".into(),
+            shown(epsilon),
+            "must be > 0 and < 1: the largest failure probability allowed",
+        );
+        return None;
+    }
+    let fewest = fewest_draws(epsilon);
+    let runs = match runs {
+        None => Some(fewest as usize),
+        Some(n) if n as u64 >= fewest && n <= 1_000_000 => Some(n as usize),
+        Some(n) => {
+            r.problem(
+                "certify_runs".into(),
+                n.to_string(),
+                format!(
+                    "must be at least {fewest} (the fewest draws whose Clopper–Pearson one-sided 95 % bound with no failure is <= epsilon = {}) and at most 1000000",
+                    shown(epsilon)
+                ),
+            );
+            None
+        }
+    };
+    let seed = match seed {
+        None => {
+            r.problem(
+                "certify_seed".into(),
+                String::new(),
+                "is required with `epsilon`: the seed of the certification draws",
+            );
+            None
+        }
+        Some(s) if s < 0 => {
+            r.problem("certify_seed".into(), s.to_string(), "must be >= 0");
+            None
+        }
+        Some(s) if Some(s as u64) == train_seed || Some(s as u64) == validate_seed => {
+            r.problem(
+                "certify_seed".into(),
+                s.to_string(),
+                "must differ from train_seed and validate_seed: the winner is certified on draws the search and the validation never see",
+            );
+            None
+        }
+        Some(s) => Some(s as u64),
+    };
+    let candidates = match candidates {
+        None => Some(5),
+        Some(c) if (1..=1000).contains(&c) => Some(c as usize),
+        Some(c) => {
+            r.problem(
+                "certify_candidates".into(),
+                c.to_string(),
+                "must be 1 to 1000",
+            );
+            None
+        }
+    };
+    Some(Chance {
+        epsilon,
+        certify_runs: runs?,
+        certify_seed: seed?,
+        candidates: candidates?,
+    })
 }
 
 struct RawParam {
@@ -391,6 +358,18 @@ impl Tune {
             }
             None => None,
         };
+        let restarts = match r.integer(&mut t, "", "restarts") {
+            None => Some(1),
+            Some(n) if (1..=100).contains(&n) => Some(n as usize),
+            Some(n) => {
+                r.problem(
+                    "restarts".into(),
+                    n.to_string(),
+                    "must be 1 to 100: the optimizer runs (1 is a single run, no restart)",
+                );
+                None
+            }
+        };
         let sigma0 = match r.number(&mut t, "", "sigma0") {
             Some(s) if s > 0.0 && s <= 1.0 => s,
             Some(s) => {
@@ -448,6 +427,20 @@ impl Tune {
                 None
             }
         };
+        let co_design = match t.remove("co_design") {
+            None => false,
+            Some(Value::Boolean(b)) => b,
+            Some(other) => {
+                r.problem(
+                    "co_design".into(),
+                    other.to_string(),
+                    "must be true or false",
+                );
+                false
+            }
+        };
+        let chance = read_chance(&mut r, &mut t, train_seed, validate_seed);
+        let margins_table = r.table(&mut t, "", "margins");
         let tune_table = r.table(&mut t, "", "tune");
         let raw = read_params(&mut r, tune_table, text);
         if raw.is_empty() && !r.problems.iter().any(|p| p.key.starts_with("tune")) {
@@ -485,14 +478,15 @@ impl Tune {
             }
         };
         let base: &Scenario = &sweep.variants[0].scenario;
+        let margins = Margins::read(margins_table, base, &mut problems);
         let offered = VaryKey::all(base);
         let mut params = Vec::new();
         for p in raw {
             let key = format!("tune.{}", p.name);
-            let Some(k) = offered.iter().find(|k| k.name() == p.name && k.replaces()) else {
+            let Some(k) = offered.iter().find(|k| k.name() == p.name) else {
                 let names: Vec<&str> = offered
                     .iter()
-                    .filter(|k| k.replaces())
+                    .filter(|k| k.replaces() && refusal(k, co_design).is_none())
                     .map(VaryKey::name)
                     .collect();
                 problems.push(Problem::new(
@@ -502,6 +496,18 @@ impl Tune {
                 ));
                 continue;
             };
+            if let Some(why) = refusal(k, co_design) {
+                problems.push(Problem::new(&key, String::new(), why));
+                continue;
+            }
+            if !k.replaces() {
+                problems.push(Problem::new(
+                    &key,
+                    String::new(),
+                    "is a scale or shift of the plant, a condition, not a design choice",
+                ));
+                continue;
+            }
             if sweep.vary.iter().any(|(v, _)| v.name() == p.name) {
                 problems.push(Problem::new(
                     &key,
@@ -564,6 +570,18 @@ impl Tune {
                 ),
             ));
         }
+        if let (Some(b), Some(n)) = (budget, restarts)
+            && b >= population
+            && b / n < population
+        {
+            problems.push(Problem::new(
+                "restarts",
+                n.to_string(),
+                format!(
+                    "must leave each optimizer run at least one generation: budget {b} / {n} runs is below the population {population}"
+                ),
+            ));
+        }
         if !problems.is_empty() {
             return Err(lines(problems));
         }
@@ -585,8 +603,22 @@ impl Tune {
             seed: opt_seed.expect("no problem"),
             population,
             sigma0,
+            restarts: restarts.expect("no problem"),
+            co_design,
+            chance,
+            margins,
             hash,
         })
+    }
+
+    /// Where each optimizer run ends (cumulative evaluations): `restarts` runs of whole
+    /// generations, `⌊budget / restarts / λ⌋ λ` evaluations each, the last taking the rest.
+    pub fn restart_ends(&self) -> Vec<usize> {
+        let r = self.restarts.max(1);
+        let each = self.budget / r / self.population * self.population;
+        let mut ends: Vec<usize> = (1..r).map(|i| i * each).collect();
+        ends.push(self.budget);
+        ends
     }
 
     /// The training runs per evaluation.

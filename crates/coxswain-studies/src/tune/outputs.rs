@@ -5,11 +5,14 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
+use super::chance::{Certificate, upper_bound};
 use super::file::{Scale, Tune};
 use super::journal::{Evaluation, number};
 use crate::output::json_number;
-use crate::scenario::controllers::INHERITED;
+use crate::scenario::controllers::{FROM_ACTUATOR, INHERITED};
+use crate::statistics::McNemar;
 use crate::sweep::stats::{MAIN_METRICS, Summary, fmt_num, metric_index};
+use crate::sweep::summary::paired_json;
 
 /// What the summary and report say about one run of the search.
 #[derive(Debug, Clone)]
@@ -22,6 +25,8 @@ pub struct Outcome<'a> {
     pub default: (f64, usize),
     /// The validation summary (variants `default`, `tuned`).
     pub validation: &'a Summary,
+    /// The winner's certificate (with a chance constraint).
+    pub certificate: Option<&'a Certificate>,
 }
 
 /// `history.csv`: `index,generation,<parameters>,objective,failures`, one line per
@@ -43,9 +48,16 @@ pub fn history_csv(tune: &Tune, history: &[Evaluation]) -> String {
 
 /// `best.toml`: the base scenario's controller with the tuned values, as a controller file
 /// (`scheme` and every key, as `coxswain compare --controllers NAME=FILE` reads it); the
-/// nominal inertia it takes from the plant is left out unless the scenario set it. Tuned
-/// parameters that are not controller keys are listed in comments.
-pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> String {
+/// keys that follow the scenario's world (the nominal inertia, the model's damping, the
+/// actuator's limits) are left out unless the scenario set them or they were tuned, so that
+/// the file takes them from the scenario it is used with (no `inf` limit). Tuned parameters
+/// that are not controller keys are listed in comments.
+pub fn best_toml(
+    tune: &Tune,
+    best: &Evaluation,
+    default: (f64, usize),
+    certificate: Option<&Certificate>,
+) -> String {
     let s = tune.with_values(&best.values);
     let mut o = String::new();
     let _ = writeln!(
@@ -64,6 +76,9 @@ pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> Strin
         fmt_num(Some(default.0)),
         default.1
     );
+    if let Some(c) = certificate {
+        let _ = writeln!(o, "# {}", certificate_text(c));
+    }
     let _ = writeln!(
         o,
         "# A controller file: `coxswain compare SCENARIO --controllers tuned=best.toml`."
@@ -79,15 +94,130 @@ pub fn best_toml(tune: &Tune, best: &Evaluation, default: (f64, usize)) -> Strin
         }
     }
     let _ = writeln!(o, "scheme = \"{}\"", s.controller.kind().scheme);
+    // The keys that follow the scenario's world (the nominal inertia, the model's damping,
+    // the limits anti-windup and the MPC take from the actuator) are left to the scenario
+    // the file is used with, unless the base scenario set them or they were tuned.
+    let world = s.world_defaults();
+    let follows = |key: &str| {
+        INHERITED.contains(&key)
+            || FROM_ACTUATOR.contains(&key)
+            || world.iter().any(|(k, _)| *k == key)
+    };
     for line in s.controller.params().to_toml().lines() {
         let key = line.split(" = ").next().unwrap_or("");
-        if INHERITED.contains(&key) && !s.controller.is_explicit(key) {
+        if follows(key) && !s.controller.is_explicit(key) {
             continue;
         }
         o.push_str(line);
         o.push('\n');
     }
     o
+}
+
+/// `summary.json`'s `restarts`: each optimizer run's seed, evaluations and best (index,
+/// objective, failures), and the spread of those bests (lowest, highest).
+pub fn restarts_json(tune: &Tune, history: &[Evaluation]) -> Value {
+    let mut start = 0;
+    let mut runs = Vec::new();
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (r, end) in tune.restart_ends().into_iter().enumerate() {
+        let part = &history[start.min(history.len())..end.min(history.len())];
+        if let Some(b) = part
+            .iter()
+            .reduce(|a, b| if b.objective < a.objective { b } else { a })
+        {
+            lo = lo.min(b.objective);
+            hi = hi.max(b.objective);
+            runs.push(json!({
+                "seed": tune.seed.wrapping_add(r as u64),
+                "evaluations": [start, end],
+                "best_index": b.index,
+                "best_objective": json_number(Some(b.objective)),
+                "best_failures": b.failures,
+            }));
+        }
+        start = end;
+    }
+    json!({
+        "count": tune.restarts,
+        "runs": runs,
+        "best_objective_spread": [json_number(Some(lo)), json_number(Some(hi))],
+    })
+}
+
+/// The validation's verdict on the failures from the exact McNemar test of default (A)
+/// against tuned (B) at 5 %: `better` when the tuned gains fail significantly less often
+/// (fewer draws only they fail than only the defaults fail), `worse` when more, else `not
+/// distinguishable`.
+pub fn verdict(t: &McNemar) -> &'static str {
+    match (t.p < 0.05, t.c.cmp(&t.b)) {
+        (true, std::cmp::Ordering::Less) => "better",
+        (true, std::cmp::Ordering::Greater) => "worse",
+        _ => "not distinguishable",
+    }
+}
+
+/// The certificate in one sentence: met or not, the winner's failures, draws, bound and ε.
+pub fn certificate_text(c: &Certificate) -> String {
+    let w = &c.raced[c.winner];
+    format!(
+        "Certificate {}: P(fail) <= {} {} by evaluation {}: {} failed of {} fresh draws (seed {}), Clopper–Pearson one-sided 95 % upper bound {}{}",
+        if c.met() { "met" } else { "NOT met" },
+        number(c.chance.epsilon),
+        if c.met() {
+            "certified"
+        } else {
+            "not certified"
+        },
+        w.index,
+        w.failures,
+        w.draws,
+        c.chance.certify_seed,
+        fmt_num(Some(c.bound())),
+        if c.met() {
+            String::new()
+        } else {
+            format!(
+                " (the {} candidates raced all exceed the {} failures {} draws allow)",
+                c.raced.len(),
+                c.most_failures
+                    .map_or_else(|| "no".into(), |m| m.to_string()),
+                c.chance.certify_runs
+            )
+        }
+    )
+}
+
+/// `summary.json`'s `certificate`: the constraint, the winner's counts and bound, the race.
+pub fn certificate_json(c: &Certificate) -> Value {
+    let w = &c.raced[c.winner];
+    let raced: Vec<Value> = c
+        .raced
+        .iter()
+        .map(|r| {
+            json!({
+                "index": r.index,
+                "draws": r.draws,
+                "failures": r.failures,
+                "certified": r.certified,
+                "upper_bound": json_number(Some(upper_bound(r.failures as u64, r.draws as u64))),
+            })
+        })
+        .collect();
+    json!({
+        "epsilon": c.chance.epsilon,
+        "confidence": 0.95,
+        "method": "Clopper–Pearson one-sided upper bound",
+        "met": c.met(),
+        "seed": c.chance.certify_seed,
+        "runs": c.chance.certify_runs,
+        "most_failures_allowed": c.most_failures,
+        "index": w.index,
+        "draws": w.draws,
+        "failures": w.failures,
+        "upper_bound": json_number(Some(c.bound())),
+        "raced": raced,
+    })
 }
 
 /// A parameter scale's name in the tune file (`linear`, `log`).
@@ -124,18 +254,35 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
                 json_number(v.stats[metric_index(key)].map(|s| s.median)),
             );
         }
-        json!({ "runs": v.runs, "failed": v.failed, "median": medians })
+        let ci = v
+            .failure_interval()
+            .map_or(Value::Null, |i| json!([i.lo, i.hi]));
+        json!({ "runs": v.runs, "failed": v.failed, "failure_rate_ci95": ci, "median": medians })
     };
     let mut win = serde_json::Map::new();
     let mut ratio = serde_json::Map::new();
+    let mut paired = serde_json::Map::new();
     if let Some((_, _, stats)) = out.validation.pairs.first() {
         for key in MAIN_METRICS {
             let p = stats[metric_index(key)];
             win.insert(key.into(), json_number(p.win_rate_b));
             ratio.insert(key.into(), json_number(p.median_ratio));
+            paired.insert(key.into(), paired_json(p.test.as_ref()));
         }
     }
-    json!({
+    let failures = out
+        .validation
+        .failure_tests
+        .first()
+        .map_or(Value::Null, |t| {
+            json!({
+                "default_only": t.b,
+                "tuned_only": t.c,
+                "mcnemar_p": t.p,
+                "verdict": verdict(t),
+            })
+        });
+    let mut summary = json!({
         "tune": tune.name,
         "tune_file": tune.file,
         "hash": tune.hash,
@@ -165,8 +312,17 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
             "tuned": variant(1),
             "win_rate_tuned": win,
             "median_ratio_default_over_tuned": ratio,
+            "failures": failures,
+            "paired_default_minus_tuned": paired,
         },
-    })
+    });
+    if let (Some(c), Value::Object(map)) = (out.certificate, &mut summary) {
+        map.insert("certificate".into(), certificate_json(c));
+    }
+    if let (true, Value::Object(map)) = (tune.restarts > 1, &mut summary) {
+        map.insert("restarts".into(), restarts_json(tune, out.history));
+    }
+    summary
 }
 
 /// What the convergence figure shows besides the evaluations.
