@@ -5,10 +5,10 @@
 //!   names a file of the repository, and every `#fragment` a heading of its target (slugs as
 //!   GitHub and mdBook make them: lower case, letters, digits, `-` and `_` kept, spaces to `-`,
 //!   everything else dropped; a repeated heading gets `-1`, `-2`, …);
-//! - every `{{#include FILE:ANCHOR}}` names a file and an `ANCHOR:`/`ANCHOR_END:` pair in it,
-//!   and links are checked in the page as mdBook assembles it, with its includes;
+//! - no page of `docs/` includes another (`{{#include …}}`): each topic has one page, and the
+//!   book shows no text twice;
 //! - `docs/SUMMARY.md` lists every page of `docs/` exactly once, and nothing else;
-//! - every code block of a page that rustdoc runs (`README.md`, `docs/manual.md`,
+//! - every code block of a page that rustdoc runs (`docs/library.md`,
 //!   `docs/tutorial-controller.md`: the `*Doctests` items of `crates/coxswain/src/lib.rs`) is
 //!   fenced with its language (```` ```text ````, ```` ```sh ````, …), none indented, so that
 //!   rustdoc compiles only their ```` ```rust ```` blocks;
@@ -94,73 +94,22 @@ fn options() -> Options {
         | Options::ENABLE_TASKLISTS
 }
 
-/// The lines of `text` between `<!-- ANCHOR: name -->` and `<!-- ANCHOR_END: name -->`, without
-/// any anchor line (as mdBook includes them).
-fn anchored(text: &str, name: &str) -> Option<String> {
-    let start = format!("ANCHOR: {name} ");
-    let end = format!("ANCHOR_END: {name} ");
-    let is_anchor = |l: &str| l.contains("ANCHOR: ") || l.contains("ANCHOR_END: ");
-    let mut lines = text.lines();
-    lines.by_ref().find(|l| l.contains(&start))?;
-    let mut out = String::new();
-    for line in lines {
-        if line.contains(&end) {
-            return Some(out);
-        }
-        if !is_anchor(line) {
-            out.push_str(line);
-            out.push('\n');
+#[test]
+fn no_page_includes_another() {
+    let mut problems = Vec::new();
+    for page in docs_pages() {
+        for (n, line) in read(&page).lines().enumerate() {
+            if line.contains("{{#include") || line.contains("{{#rustdoc_include") {
+                problems.push(format!(
+                    "{}:{}: `{}`: a page links to the page that owns a topic, never includes it",
+                    page.display(),
+                    n + 1,
+                    line.trim()
+                ));
+            }
         }
     }
-    None
-}
-
-/// `page` as mdBook assembles it (a page of `docs/`): each `{{#include FILE}}` or `{{#include FILE:ANCHOR}}`
-/// replaced by what it names (problems pushed to `problems`).
-fn assembled(page: &Path, problems: &mut Vec<String>) -> String {
-    let text = read(page);
-    if !page.starts_with("docs") {
-        return text; // not a page of the book: mdBook never reads it
-    }
-    let mut out = String::new();
-    let mut rest = text.as_str();
-    while let Some(at) = rest.find("{{#include ") {
-        out.push_str(&rest[..at]);
-        let after = &rest[at + "{{#include ".len()..];
-        let Some(close) = after.find("}}") else {
-            problems.push(format!("{}: an unclosed {{{{#include", page.display()));
-            break;
-        };
-        let spec = after[..close].trim();
-        rest = &after[close + 2..];
-        let (file, anchor) = match spec.split_once(':') {
-            Some((f, a)) => (f, Some(a)),
-            None => (spec, None),
-        };
-        let target = normalise(&page.parent().unwrap().join(file));
-        let Some(included) = target
-            .as_ref()
-            .and_then(|t| std::fs::read_to_string(root().join(t)).ok())
-        else {
-            problems.push(format!(
-                "{}: {{{{#include {spec}}}}}: no file {file}",
-                page.display()
-            ));
-            continue;
-        };
-        match anchor {
-            None => out.push_str(&included),
-            Some(a) => match anchored(&included, a) {
-                Some(part) => out.push_str(&part),
-                None => problems.push(format!(
-                    "{}: {{{{#include {spec}}}}}: {file} has no ANCHOR: {a} … ANCHOR_END: {a}",
-                    page.display()
-                )),
-            },
-        }
-    }
-    out.push_str(rest);
-    out
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
 /// A heading's anchor, as GitHub and mdBook derive it from the heading's text.
@@ -223,7 +172,7 @@ fn every_relative_link_and_fragment_resolves() {
     let mut anchor_cache: BTreeMap<PathBuf, BTreeSet<String>> = BTreeMap::new();
     let mut checked = 0;
     for page in linked_pages() {
-        let text = assembled(&page, &mut problems);
+        let text = read(&page);
         for dest in links(&text) {
             if dest.contains("://") || dest.starts_with("mailto:") {
                 continue;
@@ -246,10 +195,9 @@ fn every_relative_link_and_fragment_resolves() {
             if target.extension().is_none_or(|e| e != "md") {
                 continue; // a line anchor of a source file, which no page defines
             }
-            let known = anchor_cache.entry(target.clone()).or_insert_with(|| {
-                let mut ignored = Vec::new();
-                anchors(&assembled(&target, &mut ignored))
-            });
+            let known = anchor_cache
+                .entry(target.clone())
+                .or_insert_with(|| anchors(&read(&target)));
             if !known.contains(fragment) {
                 problems.push(format!(
                     "{}: link `{dest}`: {} has no heading with the anchor #{fragment}",
@@ -265,9 +213,9 @@ fn every_relative_link_and_fragment_resolves() {
         problems.len(),
         problems.join("\n")
     );
-    // SUMMARY.md's 20 chapters, the README's 47 relative links and the manual's 22 alone make
-    // 89: the walk saw every page.
-    assert!(checked >= 89, "only {checked} relative links found");
+    // SUMMARY.md's 27 chapters and the README's 36 relative links (its two images among them)
+    // alone make 63: the walk saw every page.
+    assert!(checked >= 63, "only {checked} relative links found");
 }
 
 #[test]
@@ -465,8 +413,8 @@ fn code_blocks_name_their_language_and_commands_parse() {
     let mut problems = Vec::new();
     let mut commands = 0;
     let doctested = doctested_pages();
-    // The pages rustdoc runs include the README and the tutorial at least.
-    assert!(doctested.len() >= 3, "{doctested:?}");
+    // The pages rustdoc runs: the library's page and the tutorial at least.
+    assert!(doctested.len() >= 2, "{doctested:?}");
     let mut pages = docs_pages();
     pages.push("README.md".into());
     for page in pages {
@@ -569,9 +517,6 @@ fn the_checks_themselves() {
     assert!(Cli::try_parse_from(["coxswain", "run", "s.toml", "--out", "o"]).is_ok());
     assert!(Cli::try_parse_from(["coxswain", "run", "s.toml"]).is_err());
     assert!(Cli::try_parse_from(["coxswain", "run", "s.toml", "--out", "o", "--nope"]).is_err());
-    let text = "x\n<!-- ANCHOR: a -->\none\n<!-- ANCHOR: b -->\ntwo\n<!-- ANCHOR_END: a -->\n";
-    assert_eq!(anchored(text, "a").as_deref(), Some("one\ntwo\n"));
-    assert_eq!(anchored(text, "b"), None);
 }
 
 /// What the CLI's reader of its kind says of a ```` ```toml ```` block (see the module's doc):
@@ -628,8 +573,8 @@ fn toml_blocks_are_files_the_cli_reads() {
         }
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
-    // The manual's scenario and controller file, sweeps.md's sweep file, tune.md's tune file,
-    // envelope.md's envelope file.
+    // scenarios.md's scenario, comparing.md's controller file, sweeps.md's sweep file,
+    // tune.md's tune file, envelope.md's envelope file.
     assert_eq!(
         kinds,
         [

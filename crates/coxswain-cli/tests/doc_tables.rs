@@ -4,15 +4,14 @@
 //! compared with the sweep's `summary.json` at the digits the table shows (within half a unit
 //! of its last digit).
 //!
-//! README's table of the reproduction (Case 1), and its sentence on Case 2, are checked against
-//! `coxswain reproduce`'s `metrics.json` the same way.
+//! docs/reproduction.md's table of the reproduction (Case 1), its sentence on Case 2 and its
+//! list of the claims are checked against `coxswain reproduce`'s `metrics.json` the same way.
 //!
 //! The single-run tables are checked against the runs that make them: docs/mpc.md's Case-1
-//! table (the MPC with and without move blocking, the PID, FT-ORDCL) and the manual's
-//! controller table (PID, FT-ORDCL, FT-NN on both cases), against each run's `summary.json`.
+//! table (the MPC with and without move blocking, the PID, FT-ORDCL) and docs/controllers.md's
+//! measured table (PID, FT-ORDCL, FT-NN on both cases), against each run's `summary.json`.
 //!
-//! The navigation filter's tables on the noisy Case 1 (docs/navigation.md's and the manual's:
-//! each run's end, the time of a divergence among it, and its metrics) are checked in
+//! The navigation filter's table on the noisy Case 1 (docs/navigation.md's: each run's end, the time of a divergence among it, and its metrics) are checked in
 //! `doc_tables/navigation.rs`.
 //!
 //! The long studies' tables (`sweeps/realistic.toml` and `sweeps/sea.toml` at both their
@@ -325,11 +324,6 @@ fn the_case1_robustness_tables_are_what_the_sweep_prints() {
     let tables = tables_after("docs/sweeps.md", "### `sweeps/case1-robustness.toml`");
     assert!(check_variants(&tables[0], &summary, "docs/sweeps.md") >= 2 * 9);
     assert!(check_pairs(&tables[1], &summary, "docs/sweeps.md") >= 8);
-    let tables = tables_after(
-        "docs/manual.md",
-        "`sweeps/case1-robustness.toml` has 200 draws",
-    );
-    assert!(check_variants(&tables[0], &summary, "docs/manual.md") >= 2 * 7);
 }
 
 #[test]
@@ -338,8 +332,6 @@ fn the_ablation_tables_are_what_the_sweep_prints() {
     let tables = tables_after("docs/sweeps.md", "### `sweeps/ablation.toml`");
     assert!(check_variants(&tables[0], &summary, "docs/sweeps.md") >= 4 * 9);
     assert!(check_pairs(&tables[1], &summary, "docs/sweeps.md") >= 6 * 8);
-    let tables = tables_after("docs/manual.md", "`sweeps/ablation.toml` (200 draws");
-    assert!(check_variants(&tables[0], &summary, "docs/manual.md") >= 4 * 4);
 }
 
 #[test]
@@ -352,7 +344,7 @@ fn numbers_agree_at_the_digits_shown() {
 }
 
 #[test]
-fn the_readme_reproduction_table_is_what_reproduce_prints() {
+fn the_reproduction_table_is_what_reproduce_prints() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
@@ -365,7 +357,7 @@ fn the_readme_reproduction_table_is_what_reproduce_prints() {
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
     // The sentence on Case 2 below the table.
     let shown = shown_in(
-        "README.md",
+        REPRODUCTION,
         "steady max |z_e| is {} m against {} m, and the RMS D_u error is {} N against {} N",
     );
     let case2 = [
@@ -379,14 +371,14 @@ fn the_readme_reproduction_table_is_what_reproduce_prints() {
         let value = metrics["case2"][key][column].as_f64().unwrap();
         assert!(
             agrees(s, value),
-            "README Case 2 {key} {column}: the text shows {s}, reproduce gives {value}"
+            "{REPRODUCTION} Case 2 {key} {column}: the text shows {s}, reproduce gives {value}"
         );
     }
-    readme_claims(&metrics);
-    let tables = tables_after("README.md", "## What the reproduction shows");
+    claims(&metrics);
+    let tables = tables_after(REPRODUCTION, "## The metrics and the claims");
     let table = &tables[0];
     assert_eq!(table[0], ["Case 1", "FT-ORDCL", "FT-NN", "ratio"]);
-    // The rows' metrics, in the README's order.
+    // The rows' metrics, in the table's order.
     let keys = [
         ("IAE of z_e", "iae_z_e"),
         ("steady-state max |z_e|", "ss_max_abs_z_e"),
@@ -404,15 +396,18 @@ fn the_readme_reproduction_table_is_what_reproduce_prints() {
             let value = m[column].as_f64().unwrap();
             assert!(
                 agrees(shown, value),
-                "README {label} {column}: the table shows {shown}, reproduce gives {value}"
+                "{REPRODUCTION} {label} {column}: the table shows {shown}, reproduce gives {value}"
             );
         }
     }
 }
 
-/// The README's list of the claims: its verdicts are `metrics.json`'s, and each number is
-/// what `reproduce` measured (Case 1).
-fn readme_claims(metrics: &Value) {
+/// The page of the reproduction's results.
+const REPRODUCTION: &str = "docs/reproduction.md";
+
+/// docs/reproduction.md's list of the claims: its verdicts are `metrics.json`'s, and each
+/// number is what `reproduce` measured (Case 1).
+fn claims(metrics: &Value) {
     let theory = &metrics["theory"]["case1"];
     let (ordcl, nn, ablated) = (
         &theory["ft-ordcl"],
@@ -468,13 +463,13 @@ fn readme_claims(metrics: &Value) {
         ),
     ];
     for (template, values) in checks {
-        let shown = shown_in("README.md", template);
+        let shown = shown_in(REPRODUCTION, template);
         assert_eq!(shown.len(), values.len(), "{template}");
         for (s, v) in shown.iter().zip(values) {
             let s = s.replace('−', "-");
             assert!(
                 agrees(&s, v),
-                "README {template:?}: the text shows {s}, reproduce gives {v}"
+                "{REPRODUCTION} {template:?}: the text shows {s}, reproduce gives {v}"
             );
         }
     }
@@ -603,14 +598,16 @@ fn the_mpc_table_is_what_the_runs_print() {
 }
 
 #[test]
-fn the_manual_controller_table_is_what_the_runs_print() {
+fn the_controller_table_is_what_the_runs_print() {
     let scenarios = repo().join("scenarios");
-    let tables = tables_after("docs/manual.md", "## Controllers");
-    // The first table lists the schemes; the second is the measured one.
+    let tables = tables_after(
+        "docs/controllers.md",
+        "## The PID baseline against FT-ORDCL and FT-NN",
+    );
     let table = tables
         .iter()
         .find(|t| t[0][0] == "case")
-        .expect("the manual's measured controller table");
+        .expect("docs/controllers.md's measured table");
     assert_eq!(table.len(), 1 + 6, "{table:?}");
     let columns: [&[&str]; 5] = [
         &["ss_max_abs_z_e"],
@@ -628,20 +625,19 @@ fn the_manual_controller_table_is_what_the_runs_print() {
         };
         let scenario = scenarios.join(format!("case{}.toml", row[0]));
         let metrics = run_metrics(&scenario, Some(scheme));
-        check_row(row, 2, &columns, &metrics, "docs/manual.md");
+        check_row(row, 2, &columns, &metrics, "docs/controllers.md");
     }
 }
 
-/// The manual's command synopsis (the `text` block after "## Command line") is the command
-/// line: a line `coxswain NAME …` for every subcommand, naming each of its long flags, and
-/// the `run` line's `--controller` list is the scheme registry; `--help` opens with the
+/// docs/cli.md's command synopsis (the page's first `text` block) is the command line: a
+/// line `coxswain NAME …` for every subcommand, naming each of its long flags, and the `run`
+/// line's `--controller` list is the scheme registry; `--help` opens with the
 /// tagline that names every registered tracking controller.
 #[test]
-fn the_manual_synopsis_and_the_tagline_are_the_command_line() {
+fn the_synopsis_and_the_tagline_are_the_command_line() {
     use clap::CommandFactory;
-    let manual = std::fs::read_to_string(repo().join("docs/manual.md")).unwrap();
-    let section = manual.split("\n## Command line\n").nth(1).unwrap();
-    let block = section
+    let page = std::fs::read_to_string(repo().join("docs/cli.md")).unwrap();
+    let block = page
         .split("```text\n")
         .nth(1)
         .and_then(|b| b.split("\n```").next())
@@ -675,10 +671,7 @@ fn the_manual_synopsis_and_the_tagline_are_the_command_line() {
     if !block.contains(&listed) {
         missing.push(format!("the run line does not list {listed}"));
     }
-    assert!(
-        missing.is_empty(),
-        "docs/manual.md's synopsis: {missing:#?}"
-    );
+    assert!(missing.is_empty(), "docs/cli.md's synopsis: {missing:#?}");
     // `--help`'s first line is the tagline, with every tracking controller's label.
     let o = Command::new(env!("CARGO_BIN_EXE_coxswain"))
         .arg("--help")

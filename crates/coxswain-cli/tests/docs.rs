@@ -88,20 +88,22 @@ fn generated_tables_have_consistent_rows() {
     }
 }
 
-/// The hand-written lists of controllers follow the registry: the manual's controller table
-/// has a row per registered scheme (and none for a scheme that is not registered), and
+/// The hand-written lists of controllers follow the registry: docs/controllers.md's table of
+/// schemes has a row per registered scheme (and none for a scheme that is not registered), and
 /// `compare --help` names every scheme.
 #[test]
 fn controller_lists_follow_the_registry() {
     use coxswain_studies::scenario::controllers::CONTROLLERS;
-    let manual =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/manual.md"))
-            .unwrap();
-    let section = manual
-        .split("\n## Controllers\n")
+    let page = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/controllers.md"),
+    )
+    .unwrap();
+    // The table of schemes: the page's first table (the measured one follows it).
+    let section = page
+        .split("\n| scheme |")
         .nth(1)
-        .and_then(|s| s.split("\n## ").next())
-        .expect("the manual has a Controllers section");
+        .and_then(|s| s.split("\n\n").next())
+        .expect("docs/controllers.md has a table of schemes");
     let rows: Vec<&str> = section
         .lines()
         .filter_map(|l| l.strip_prefix("| `"))
@@ -110,7 +112,7 @@ fn controller_lists_follow_the_registry() {
     let registered: Vec<&str> = CONTROLLERS.iter().map(|k| k.scheme).collect();
     assert_eq!(
         rows, registered,
-        "docs/manual.md's controller table against the registry (same schemes, same order)"
+        "docs/controllers.md's table of schemes against the registry (same schemes, same order)"
     );
     let mut cli = <coxswain_cli::cli::Cli as clap::CommandFactory>::command();
     let help = cli

@@ -1,6 +1,7 @@
-"""The package's and the repository's README examples, and every Python block of the guide (docs/*.md), run as
-written (from the repository's root, where their paths point), so that what a newcomer copies works. A guide block that
-cannot run on its own (a fragment, or one that needs what CI does not have) is fenced ```python no-run```; none is now."""
+"""The package README's examples and every Python block of the guide (docs/*.md) run as written (from the
+repository's root, where their paths point), so that what a newcomer copies works. The repository's README links into
+the guide and holds no example of its own. A guide block that cannot run on its own (a fragment, or one that needs what
+CI does not have) is fenced ```python no-run```; none is now."""
 
 from __future__ import annotations
 
@@ -14,7 +15,6 @@ import coxswain
 
 READMES = [
     Path(__file__).resolve().parents[1] / "README.md",  # the package's
-    Path(__file__).resolve().parents[3] / "README.md",  # the repository's
 ]
 
 
@@ -35,8 +35,9 @@ def guide_blocks() -> list:
 
 
 def test_the_guide_has_python_blocks() -> None:
-    # The manual's Python section has one at least; a guide page that only includes it has none of its own.
-    assert any(name == "manual.md" for name, _ in guide_blocks())
+    # The Python chapter has one at least, and so has the tuning chapter's Python section.
+    names = {name for name, _ in guide_blocks()}
+    assert {"python.md", "tune.md"} <= names, names
 
 
 @pytest.mark.parametrize("index", range(len(guide_blocks())))

@@ -63,7 +63,7 @@ def test_controller_override_and_log_every(cli: Path, tmp_path: Path, scheme: st
 
 def test_fault_keeps_finite_rows(cli: Path, tmp_path: Path) -> None:
     """h = 0.02 with τ_d = 0.1 breaks the weight update's stability bound at t = 0.06 s
-    (docs/manual.md, Numerical faults): a failed result, no exception, only the finite rows."""
+    (docs/cli.md, Numerical faults): a failed result, no exception, only the finite rows."""
     path = tmp_path / "unstable.toml"
     path.write_text('duration = 10.0\nstep = 0.02\n[controller]\ntau_d = 0.1\n')
     done = cli_run(cli, path, tmp_path / "out")

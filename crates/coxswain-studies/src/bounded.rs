@@ -5,7 +5,7 @@
 //! that gives its size (or "more than N bytes" for a file whose size is not known up front,
 //! such as a pipe or a device) and the limit.
 //!
-//! The limits (docs/manual.md, "Input limits"):
+//! The limits (docs/scenarios.md, "Input limits"):
 //!
 //! | what | limit | why |
 //! |---|---|---|

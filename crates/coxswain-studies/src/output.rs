@@ -96,7 +96,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
 /// beside a `timeseries.csv` that is not forced to disk either (a rename onto a free name does
 /// not wait for it, [`PendingFile::commit`]). A run is recomputed, not resumed, so nothing
 /// relies on either surviving a power loss, and forcing the small file alone bought no
-/// consistency: it cost some 0.6 ms of a run's process (docs/manual.md, "Performance").
+/// consistency: it cost some 0.6 ms of a run's process (docs/performance.md, "The command line's step and process").
 pub fn write_atomic_unsynced(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     write_file(path, bytes, false)
 }

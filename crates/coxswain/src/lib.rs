@@ -49,11 +49,6 @@ pub use params::Violation;
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
 
-/// The repository README's Rust example, compiled and run as a doctest (only from a checkout
-/// of the repository: the published crate carries its own README).
-#[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-pub struct RepositoryReadmeDoctests;
 pub use vessel::PAPER_INITIAL_STATE;
 
 /// The types most programs need.
@@ -80,7 +75,7 @@ pub mod prelude {
 #[doc = include_str!("../../../docs/tutorial-controller.md")]
 pub struct TutorialDoctests;
 
-/// docs/manual.md, whose Rust block ("Using the library") runs as a doctest.
+/// docs/library.md, whose Rust block (the library's closed loop, end to end) runs as a doctest.
 #[cfg(doctest)]
-#[doc = include_str!("../../../docs/manual.md")]
-pub struct ManualDoctests;
+#[doc = include_str!("../../../docs/library.md")]
+pub struct LibraryDoctests;

@@ -228,7 +228,7 @@ fn actuators_and_sensors_allocate_nothing_per_step() {
 
     // Limits above FT-ORDCL's unsaturated peaks (2.8e5 N, 4.7e6 N·m), a rate limit and a lag
     // well within its dynamics. With the noise as well FT-ORDCL diverges after about 30 s
-    // (docs/manual.md, "Actuators and sensors"): the runs here stop at 10 and 25 s.
+    // (docs/control.md, "Without a remedy: limits and noise"): the runs here stop at 10 and 25 s.
     let actuator = ActuatorSpec {
         tau_u_min: -4.0e5,
         tau_u_max: 4.0e5,

@@ -1,6 +1,6 @@
 //! SPEC §2's surge uncertainty f_u = +0.2·d11|u|u adds thrust: the supply vessel's net surge
 //! drag d11·u·(1 − 0.2|u|) peaks at u = 2.5 m/s and vanishes at 5 m/s, so a constant thrust has
-//! a stable equilibrium and an unstable one above it (docs/manual.md, "Robustness studies"). These
+//! a stable equilibrium and an unstable one above it (docs/sweeps.md, "Results of the shipped sweeps"). These
 //! tests hold the plant to that arithmetic.
 
 use coxswain::environment::SinusoidalEnvironment;

@@ -1,7 +1,7 @@
 //! The figures `compare` draws of real runs lay out at every width a paper asks for: no text
 //! leaves its panel or the figure and no two texts overlap (tick labels, axis and panel
 //! titles, legend entries, the paths' time labels, which also touch no path). Checked on the
-//! comparisons the README and the manual show: the paper's case with the two schemes and the
+//! comparisons the guide shows: the paper's case with the two schemes and the
 //! PID, the saturated case (two runs fail), the noisy case with a navigation filter (the NIS
 //! figure) and the sea (the sea's figure).
 

@@ -1,5 +1,5 @@
-//! The navigation filter's results on Case 1 with GNSS-grade noise (docs/navigation.md's table
-//! and the manual's shorter one), checked against the runs that make them: each row's end
+//! The navigation filter's results on Case 1 with GNSS-grade noise (docs/navigation.md's
+//! table), checked against the runs that make them: each row's end
 //! (completed, or the time of its divergence and the bound it broke) and its metrics.
 
 use std::path::{Path, PathBuf};
@@ -156,21 +156,4 @@ fn the_noisy_case_tables_are_what_the_runs_print() {
         &["iae_z_e", "ss_max_abs_z_e", "ss_max_abs_theta_e"],
         doc,
     );
-
-    let doc = "docs/manual.md";
-    let tables = tables_after(
-        doc,
-        "`[observer] kind = \"ekf\"` puts an extended Kalman filter",
-    );
-    let table = &tables[0];
-    assert_eq!(
-        table[0],
-        [
-            "FT-ORDCL, Case 1, GNSS-grade noise",
-            "end",
-            "steady max |z_e|"
-        ]
-    );
-    assert_eq!(table.len(), 1 + 3, "{doc}: {table:?}");
-    check_table(table, 1, &["ss_max_abs_z_e"], doc);
 }

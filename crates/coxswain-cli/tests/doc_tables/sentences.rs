@@ -41,26 +41,10 @@ fn median(summary: &Value, name: &str, metric: &str, unit: f64) -> (String, Is) 
     (what, Is::Value(value, unit))
 }
 
-/// The realistic study's sentences: docs/control.md's on the remedies, the MPC and the PID, the
-/// manual's and docs/mpc.md's.
+/// The realistic study's sentences: docs/control.md's on the remedies, the MPC and the PID, and
+/// docs/mpc.md's.
 pub fn realistic(s10: &Value, s11: &Value, drift: &mut Drift) {
     let iae = "iae_z_e";
-    check(
-        drift,
-        "docs/manual.md",
-        "the filter cuts FT-ORDCL's failures from {} to {} and PID's from {} to {} \
-         (seed 11, not tuned on: {} → {}, {} → {})",
-        &[
-            failed(s10, "ft-ordcl"),
-            failed(s10, "ft-ordcl-ekf"),
-            failed(s10, "pid"),
-            failed(s10, "pid-ekf"),
-            failed(s11, "ft-ordcl"),
-            failed(s11, "ft-ordcl-ekf"),
-            failed(s11, "pid"),
-            failed(s11, "pid-ekf"),
-        ],
-    );
     // The MPC's failures and tracking, as docs/mpc.md and docs/control.md both state them.
     let mpc = [
         failed(s10, "mpc"),
@@ -253,18 +237,6 @@ pub fn tune(study: &str, summary: &Value, drift: &mut Drift) {
             (
                 "tuned wins on ss_max_abs_z_e (%)".into(),
                 Is::Value(lower, 1.0),
-            ),
-        ],
-    );
-    check(
-        drift,
-        "docs/manual.md",
-        "beat the defaults on every paired draw, at {} failures and a {} % larger steady error",
-        &[
-            failed("tuned"),
-            (
-                "tuned ss_max_abs_z_e over default's, % larger".into(),
-                Is::Value(larger, 1.0),
             ),
         ],
     );

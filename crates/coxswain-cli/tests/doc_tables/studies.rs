@@ -7,8 +7,8 @@
 //! `base` path made absolute, as the copy lives in a temporary directory).
 //!
 //! The tables are compared number by number at the digits they show, as the other tables of
-//! this file; the result sentences around them (README's on the sea study, docs/tune.md's tuned
-//! gains here, the rest in `sentences.rs`) through a template of their text, the numbers in it
+//! this file; the result sentences around them (docs/tune.md's tuned gains here, the rest in
+//! `sentences.rs`) through a template of their text, the numbers in it
 //! read where the template has `{}`.
 //!
 //! Nothing of these tables is left out. Measured cost (the test build, which writes the same
@@ -236,16 +236,17 @@ fn the_paper_plant_tables_are_what_the_stress_test_prints() {
     );
     assert_eq!(names.len(), 5);
 
-    // The manual: median [p5, p95] at seed 10, and the failures by drawn condition.
+    // docs/control.md's schemes without a remedy: median [p5, p95] at seed 10, and the
+    // failures by drawn condition.
     let anchor = "`coxswain sweep sweeps/paper-plant.toml --out paper-plant`, median [p5, p95]";
-    let tables = tables_after("docs/manual.md", anchor);
+    let tables = tables_after("docs/control.md", anchor);
     check_failures_by_condition(&tables[1], &runs10, &mut drift);
     sentences::realistic(&s10, &s11, &mut drift);
     drift.finish();
-    assert!(check_variants(&tables[0], &s10, "docs/manual.md") >= 3 * (1 + 4 * 3));
+    assert!(check_variants(&tables[0], &s10, "docs/control.md") >= 3 * (1 + 4 * 3));
 }
 
-/// The manual's "Failures by drawn condition" table: per bin of a drawn key and per variant,
+/// docs/control.md's "Failures by drawn condition" table: per bin of a drawn key and per variant,
 /// the failed runs and the runs in the bin, counted in seed 10's `runs.csv`.
 fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Drift) {
     let (header, rows) = csv_rows(csv);
@@ -267,7 +268,7 @@ fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Dri
     assert_eq!(table[0], ["condition", "ft-ordcl", "ft-nn", "pid"]);
     assert_eq!(table.len(), 1 + bins.len(), "{table:?}");
     for (row, (label, (key, inside))) in table[1..].iter().zip(bins) {
-        assert!(row[0].starts_with(label), "docs/manual.md: {row:?}");
+        assert!(row[0].starts_with(label), "docs/control.md: {row:?}");
         for (cell, name) in row[1..].iter().zip(&table[0][1..]) {
             let runs: Vec<&Vec<&str>> = rows
                 .iter()
@@ -277,13 +278,13 @@ fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Dri
             let (f, n) = cell.split_once(" / ").unwrap();
             let what = format!("{label}, {name}");
             drift.count(
-                "docs/manual.md",
+                "docs/control.md",
                 &format!("{what}: failed"),
                 f,
                 Some(failed as u64),
             );
             drift.count(
-                "docs/manual.md",
+                "docs/control.md",
                 &format!("{what}: runs"),
                 n,
                 Some(runs.len() as u64),
@@ -292,7 +293,7 @@ fn check_failures_by_condition(table: &[Vec<String>], csv: &str, drift: &mut Dri
     }
 }
 
-/// README's table of the realistic study on the physical plant: `sweeps/realistic.toml` as
+/// docs/control.md's table of the realistic study on the physical plant: `sweeps/realistic.toml` as
 /// shipped (100 draws on each of its three seeds), every variant's pooled failures with their
 /// exact interval, the per-seed counts, and the median IAE of z_e over the completed runs and
 /// with the failed runs ranked worst.
@@ -307,7 +308,7 @@ fn the_physical_realistic_table_is_what_the_sweep_prints() {
         .collect();
     assert_eq!(seeds, [10, 11, 12], "the shipped seeds");
     let mut drift = Drift::default();
-    let doc = "README.md";
+    let doc = "docs/control.md";
     let tables = tables_after(doc, "On `sweeps/realistic.toml` (the physical plant");
     let table = &tables[0];
     assert_eq!(
@@ -359,7 +360,6 @@ fn the_physical_realistic_table_is_what_the_sweep_prints() {
 fn the_sea_tables_are_what_the_sweep_prints() {
     let [(s21, runs21), (s22, runs22)] = sweep_at_seeds("sea", 21, 22);
     let both = [&s21, &s22];
-    let ss = "ss_max_abs_z_e";
     let mut drift = Drift::default();
     let tables = tables_after("docs/world.md", "### The sea study (`sweeps/sea.toml`)");
     let names = check_seed_table(
@@ -379,38 +379,6 @@ fn the_sea_tables_are_what_the_sweep_prints() {
         &mut drift,
     );
     assert_eq!(names, variant_names(&s21));
-
-    // README's sentence on the study.
-    let failed = shown_in(
-        "README.md",
-        "FT-ORDCL fails {} / {} runs (FT-NN {} / {}, PID {} / {};",
-    );
-    for (pair, name) in failed.chunks(2).zip(["ft-ordcl", "ft-nn", "pid"]) {
-        for (shown, seed) in pair.iter().zip(both) {
-            let what = format!("{name} failed, seed {}", seed["seed"]);
-            drift.count(
-                "README.md",
-                &what,
-                shown,
-                variant(seed, name)["failed"].as_u64(),
-            );
-        }
-    }
-    let steady = shown_in(
-        "README.md",
-        "its median steady max \\|z_e\\| is {} cm (FT-NN {} m, PID {} m)",
-    );
-    for ((shown, name), unit) in steady
-        .iter()
-        .zip(["ft-ordcl", "ft-nn", "pid"])
-        .zip([0.01, 1.0, 1.0])
-    {
-        let value = variant(&s21, name)["metrics"][ss]["median"]
-            .as_f64()
-            .unwrap();
-        let what = format!("{name}'s median {ss}, seed 21");
-        drift.number("README.md", &what, shown, value, unit);
-    }
     sentences::sea(&s21, [&runs21, &runs22], &mut drift);
     drift.finish();
 }
@@ -512,8 +480,8 @@ fn check_tune_row(
     }
 }
 
-/// Checks one study's rows in docs/tune.md's and the manual's tables (every column) and in
-/// README's (failures and median IAE), and its tuned gains as docs/tune.md lists them: for each
+/// Checks one study's row in docs/tune.md's table (every column) and its tuned gains as
+/// docs/tune.md lists them: for each
 /// of `gains` (the parameter's key and how the page names it), `NAME DEFAULT → BEST`, the list
 /// ending in `end`.
 fn check_tune(
@@ -532,14 +500,9 @@ fn check_tune(
         Wins("iae_z_e"),
         Objective,
     ];
-    for (doc, anchor) in [
-        ("docs/tune.md", "## Shipped studies"),
-        (
-            "docs/manual.md",
-            "Shipped studies on `sweeps/paper-plant.toml`'s conditions",
-        ),
-    ] {
-        let table = &tables_after(doc, anchor)[0];
+    {
+        let doc = "docs/tune.md";
+        let table = &tables_after(doc, "## Shipped studies")[0];
         assert_eq!(
             table[0],
             [
@@ -554,24 +517,6 @@ fn check_tune(
         );
         check_tune_row(table, study, name, &full, summary, doc, drift);
     }
-    let table = &tables_after("README.md", "## Tuning")[0];
-    assert_eq!(
-        table[0],
-        [
-            "study, 100 validation draws",
-            "failed, default → tuned",
-            "median IAE z_e (m·s)"
-        ]
-    );
-    check_tune_row(
-        table,
-        study,
-        name,
-        &[Failed, Median("iae_z_e")],
-        summary,
-        "README.md",
-        drift,
-    );
 
     let template: Vec<String> = gains
         .iter()

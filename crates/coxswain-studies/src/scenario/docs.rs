@@ -150,7 +150,7 @@ pub fn scenario_markdown() -> String {
 A file sets at least one key: one with none (empty, or comments only) is refused, since an
 empty or truncated file is rarely meant as the default run. A scenario file is read whole and
 may have at most {}, a vessel file (which may hold a force-RAO table) {}; a larger one is
-refused with its size and the limit, before anything is read past it (docs/manual.md, *Input
+refused with its size and the limit, before anything is read past it (docs/scenarios.md, *Input
 limits*).
 ",
         crate::bounded::show_limit(crate::bounded::TOML_LIMIT),

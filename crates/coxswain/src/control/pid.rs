@@ -39,7 +39,7 @@
 //! # Measured
 //!
 //! The closed loop's metrics against FT-ORDCL's and FT-NN's on both cases, and what they
-//! mean, are in docs/manual.md ("Controllers"), where they are kept with the other measured
+//! mean, are in docs/controllers.md, where they are kept with the other measured
 //! results.
 
 use crate::control::anti_windup::{AntiWindup, AntiWindupParams, anti_windup_params};
