@@ -8,7 +8,8 @@
 //! the measurement are the most. Wall time: criterion runs one configuration after another,
 //! and on a shared machine the drift between them is larger than the difference;
 //! `world_cost.rs` measures the ratio in pairs instead (+20 % with the noise at every step,
-//! +10 to +14 % at 10 Hz; docs/world.md). The `noise_draw` group times one draw alone.
+//! +10 to +14 % at 10 Hz; docs/performance.md, "What the world models cost per step"). The
+//! `noise_draw` group times one draw alone.
 //!
 //! `cargo bench -p coxswain --bench world` (add `-- --quick` for a short run). Each run
 //! starts from `Simulation::reset`, so the iterations time stepping only.
