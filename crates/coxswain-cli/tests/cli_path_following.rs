@@ -138,3 +138,67 @@ fn bad_routes_and_guidance_exit_2_naming_the_key_and_write_nothing() {
         assert!(!out.exists(), "{want}: an output was written");
     }
 }
+
+/// The printed summary of a path-following run scores the route (its metrics as summary.json
+/// has them), not the tracking task's z_e, θ_e, whose point at rest means nothing here; a
+/// trajectory-tracking run prints z_e, θ_e and no route.
+#[test]
+fn the_printed_summary_scores_the_route_or_the_tracking_task() {
+    let dir = tempfile::tempdir().unwrap();
+    let print = |text: &str, name: &str| {
+        let file = dir.path().join(format!("{name}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = dir.path().join(name);
+        let o = Command::new(BIN)
+            .args([
+                "run",
+                file.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        (String::from_utf8(o.stdout).unwrap(), summary)
+    };
+    let (route, summary) = print(&variant("duration = 600.0", "duration = 120.0"), "route");
+    assert!(
+        !route.contains("z_e") && !route.contains("theta_e"),
+        "{route}"
+    );
+    let line = |label: &str| {
+        route
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("no {label} in {route}"))
+            .to_owned()
+    };
+    assert_eq!(
+        line("waypoints reached").split_whitespace().last(),
+        Some("1")
+    );
+    let rms = summary["metrics"]["rms_y_e"].as_f64().unwrap();
+    let printed: f64 = line("RMS of y_e")
+        .split_whitespace()
+        .nth(3)
+        .unwrap()
+        .parse()
+        .unwrap();
+    // Four significant digits.
+    assert!(
+        (printed - rms).abs() <= 5e-4 * rms,
+        "{printed} against {rms}"
+    );
+    assert!(line("last waypoint at").ends_with(" s"));
+    let case1 = std::fs::read_to_string(repo().join("scenarios/case1.toml"))
+        .unwrap()
+        .replace("duration = 300.0", "duration = 1.0");
+    let (tracking, _) = print(&case1, "tracking");
+    assert!(
+        tracking.contains("z_e") && !tracking.contains("y_e"),
+        "{tracking}"
+    );
+}

@@ -302,6 +302,23 @@ pub fn print_summary(o: &RunOutcome) -> Result<(), Failure> {
     let row = |label: &str, a: String, b: String| {
         crate::failure::write_stdout(format_args!("  {label:<24}{a:<20}{b}\n"))
     };
+    if let (Some(rms), Some(max)) = (m.rms_y_e, m.max_abs_y_e) {
+        // Path following (BOATS §4) is scored on the route's errors, not on the tracking
+        // task's z_e, θ_e (whose point at rest means nothing here).
+        let one = |label: &str, a: String| {
+            crate::failure::write_stdout(format_args!("  {label:<24}{a}\n"))
+        };
+        one("", "route".into())?;
+        one("RMS of y_e", fmt_opt(Some(rms), "m", "—"))?;
+        one("max |y_e|", fmt_opt(Some(max), "m", "—"))?;
+        one(
+            "waypoints reached",
+            m.waypoints_reached
+                .map_or_else(|| "—".to_owned(), |w| format!("{w:.0}")),
+        )?;
+        one("last waypoint at", fmt_opt(m.time_last_waypoint, "s", "—"))?;
+        return print_inputs(m);
+    }
     row("", "z_e".into(), "theta_e".into())?;
     row(
         "IAE",
@@ -318,6 +335,14 @@ pub fn print_summary(o: &RunOutcome) -> Result<(), Failure> {
         fmt_opt(m.settling_time_z_e, "s", "never"),
         fmt_opt(m.settling_time_theta_e, "s", "never"),
     )?;
+    print_inputs(m)
+}
+
+/// The summary's rows of the inputs: the estimation error and the inputs' size.
+fn print_inputs(m: &coxswain::metrics::Metrics) -> Result<(), Failure> {
+    let row = |label: &str, a: String, b: String| {
+        crate::failure::write_stdout(format_args!("  {label:<24}{a:<20}{b}\n"))
+    };
     row("", "surge".into(), "yaw".into())?;
     row(
         "RMS of D - D_hat",
