@@ -3,7 +3,7 @@
 //! ([`Sweep::from_str`]) with `runs = train_runs` and `seed = train_seed`; the rest is the
 //! tuning: the parameters and their bounds, the objective, the optimizer, the budget.
 //!
-//! Every key is listed once in [`TUNE_KEYS`](super::keys::TUNE_KEYS), from which docs/tune.md's key table is
+//! Every key is listed once in [`TUNE_KEYS`], from which docs/tune.md's key table is
 //! generated (and checked by tests/tune.rs).
 
 use std::path::Path;
