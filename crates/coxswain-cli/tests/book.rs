@@ -213,9 +213,9 @@ fn every_relative_link_and_fragment_resolves() {
         problems.len(),
         problems.join("\n")
     );
-    // SUMMARY.md's 27 chapters and the README's 36 relative links (its two images among them)
-    // alone make 63: the walk saw every page.
-    assert!(checked >= 63, "only {checked} relative links found");
+    // SUMMARY.md's 29 chapters and the README's 38 relative links (its two images among them)
+    // alone make 67: the walk saw every page.
+    assert!(checked >= 67, "only {checked} relative links found");
 }
 
 #[test]
