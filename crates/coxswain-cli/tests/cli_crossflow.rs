@@ -10,6 +10,10 @@ use std::process::{Command, Output};
 use coxswain::vessel::{CrossFlowSpec, DragCoefficient, VesselParams, VesselSpec};
 use coxswain_studies::scenario;
 
+mod common;
+
+use common::has_line as has;
+
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 
 fn repo() -> PathBuf {
@@ -170,43 +174,16 @@ fn sway_from_6_m_s_escapes_with_the_papers_f_and_decays_with_the_crossflow_drag(
 /// Runs a scenario on the vessel file `body` (written beside it); asserts exit 2 and that
 /// nothing was written, and returns the problem lines.
 fn rejected(body: &str) -> Vec<String> {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bad.toml");
-    std::fs::write(
-        &file,
+    let lines = common::rejected_run(
+        BIN,
         "vessel = \"boat.toml\"\n[disturbance]\nuncertainty_scale = 0\n",
-    )
-    .unwrap();
-    std::fs::write(dir.path().join("boat.toml"), body).unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
-    assert!(!out.exists(), "output written for bad input");
-    let prefix = format!("error: {}: ", file.display());
-    let lines: Vec<String> = stderr
-        .lines()
-        .filter(|l| l.starts_with(&prefix))
-        .map(str::to_string)
-        .collect();
+        &[("boat.toml", body)],
+    );
     assert!(
         lines.iter().all(|l| l.contains("boat.toml")),
         "a line without the vessel file: {lines:#?}"
     );
     lines
-}
-
-fn has(lines: &[String], parts: &[&str]) {
-    assert!(
-        lines.iter().any(|l| parts.iter().all(|p| l.contains(p))),
-        "no line with {parts:?} in {lines:#?}"
-    );
 }
 
 /// The supply vessel's file with `table` as its `[crossflow]`.

@@ -7,6 +7,10 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+
+use common::has_line as has;
+
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 
 fn repo() -> PathBuf {
@@ -172,34 +176,7 @@ fn every_anti_windup_is_fed_what_the_thrusters_delivered() {
 /// Runs `text` (a scenario in a directory with the vessel file `boat.toml` = `body`) and
 /// expects it refused: exit 2, nothing written; the error lines.
 fn rejected(text: &str, body: &str) -> Vec<String> {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("s.toml");
-    std::fs::write(&file, text).unwrap();
-    std::fs::write(dir.path().join("boat.toml"), body).unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
-    assert!(!out.exists(), "output written for bad input");
-    let prefix = format!("error: {}: ", file.display());
-    stderr
-        .lines()
-        .filter(|l| l.starts_with(&prefix))
-        .map(str::to_string)
-        .collect()
-}
-
-fn has(lines: &[String], parts: &[&str]) {
-    assert!(
-        lines.iter().any(|l| parts.iter().all(|p| l.contains(p))),
-        "no line with {parts:?} in {lines:#?}"
-    );
+    common::rejected_run(BIN, text, &[("boat.toml", body)])
 }
 
 /// The Otter's file with its second propeller's `key = value` line replaced by `line` (or

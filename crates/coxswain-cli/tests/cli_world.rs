@@ -3,7 +3,11 @@
 //! names every problem (key, value, rule) and writes nothing.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+
+mod common;
+
+use common::has_line as has;
 
 use coxswain::vessel::VesselSpec;
 use coxswain_studies::scenario;
@@ -17,36 +21,7 @@ fn repo() -> PathBuf {
 /// Runs `text` as a scenario in a fresh directory (with `files` beside it); asserts exit 2 and
 /// that nothing was written, and returns the problem lines.
 fn rejected(text: &str, files: &[(&str, &str)]) -> Vec<String> {
-    let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bad.toml");
-    std::fs::write(&file, text).unwrap();
-    for (name, body) in files {
-        std::fs::write(dir.path().join(name), body).unwrap();
-    }
-    let out = dir.path().join("out");
-    let o: Output = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
-    assert!(!out.exists(), "output written for bad input");
-    let prefix = format!("error: {}: ", file.display());
-    stderr
-        .lines()
-        .filter(|l| l.starts_with(&prefix))
-        .map(str::to_string)
-        .collect()
-}
-
-fn has(lines: &[String], parts: &[&str]) {
-    assert!(
-        lines.iter().any(|l| parts.iter().all(|p| l.contains(p))),
-        "no line with {parts:?} in {lines:#?}"
-    );
+    common::rejected_run(BIN, text, files)
 }
 
 #[test]

@@ -193,3 +193,40 @@ fn command_text(
 pub fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Runs `text` as a scenario `bad.toml` in a fresh directory, with `files` (name, body) beside
+/// it, through the binary `bin`; asserts exit 2 and that nothing was written, and returns the
+/// problem lines (those naming the scenario file).
+pub fn rejected_run(bin: &str, text: &str, files: &[(&str, &str)]) -> Vec<String> {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, text).unwrap();
+    for (name, body) in files {
+        std::fs::write(dir.path().join(name), body).unwrap();
+    }
+    let out = dir.path().join("out");
+    let o = std::process::Command::new(bin)
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
+    assert!(!out.exists(), "output written for bad input");
+    let prefix = format!("error: {}: ", file.display());
+    stderr
+        .lines()
+        .filter(|l| l.starts_with(&prefix))
+        .map(str::to_string)
+        .collect()
+}
+
+/// Asserts that one of `lines` contains every one of `parts`.
+pub fn has_line(lines: &[String], parts: &[&str]) {
+    assert!(
+        lines.iter().any(|l| parts.iter().all(|p| l.contains(p))),
+        "no line with {parts:?} in {lines:#?}"
+    );
+}
