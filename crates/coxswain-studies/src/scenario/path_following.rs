@@ -72,7 +72,11 @@ macro_rules! guidance {
                 doc: $doc,
                 rule: $rule,
                 field: Field::Number {
-                    get: |s| s.path.clone().unwrap_or_default().$field,
+                    get: |s| {
+                        s.path
+                            .as_ref()
+                            .map_or_else(|| PathFollowingConfig::default().$field, |p| p.$field)
+                    },
                     set: |s, v| config(s).$field = v,
                 },
             },
