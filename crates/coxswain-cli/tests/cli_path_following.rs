@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_coxswain");
 
 fn repo() -> PathBuf {
@@ -21,25 +23,10 @@ fn variant(from: &str, to: &str) -> String {
         .replace(from, to)
 }
 
-/// Runs `text` for `duration` s: exit code, stderr, and the output directory.
+/// Runs `text`: exit code, stderr, and the output directory.
 fn run(text: &str, dir: &Path) -> (Option<i32>, String, PathBuf) {
-    let file = dir.join("s.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join("out");
-    let o = Command::new(BIN)
-        .args([
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    (
-        o.status.code(),
-        String::from_utf8_lossy(&o.stderr).into(),
-        out,
-    )
+    let (o, out) = common::run_text(dir, "s.toml", text);
+    (o.status.code(), common::stderr(&o), out)
 }
 
 #[test]
