@@ -10,7 +10,7 @@
 //!   step observers ([`trace`], [`output`]'s CSV), [`rundir`] into an output directory (locked
 //!   by [`lock`], its leftovers cleaned by [`stale`]);
 //! - studies: [`compare`], [`sweep`], [`tune`], [`envelope`] and [`theory`], with the
-//!   statistics of [`statistics`];
+//!   statistics of [`statistics`], the long ones resumable through one [`journal`];
 //! - the front ends' hooks: what they draw ([`present`]), their progress display
 //!   ([`progress`]) and stop requests ([`stop`]); [`failure`] is the error every study ends
 //!   with, carrying its exit code.
@@ -21,6 +21,7 @@ pub mod compare;
 pub mod envelope;
 pub mod failure;
 pub mod file_kind;
+pub mod journal;
 pub mod lock;
 pub mod output;
 pub mod output_docs;

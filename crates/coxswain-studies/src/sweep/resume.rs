@@ -6,21 +6,20 @@
 //! while the previous batch is being synced go in the next one), so a line in the log is a
 //! finished run. Started again on the same directory, the sweep checks the first line, drops
 //! an incomplete last line, and continues after the last recorded run; `--fresh` deletes the
-//! log first. The log is removed once every output is written.
+//! log first. The log is removed once every output is written. The file's mechanics (header,
+//! whole lines, `fsync`, the cut line) are [`crate::journal`]'s, shared with the tune journal.
 
-use std::fs::{File, OpenOptions};
-use std::io::{BufReader, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use super::table::{Manifest, Row, parse_rows, runs_csv_line};
+use super::table::{Manifest, MergeError, Row, parse_rows, runs_csv_line};
+use crate::journal::{Journal, OpenError};
 
 /// The log's name inside the output directory.
 pub const PROGRESS_LOG: &str = "progress.log";
 
 /// An open progress log.
 pub struct ProgressLog {
-    file: File,
-    path: PathBuf,
+    journal: Journal,
     /// Runs recorded.
     pub done: usize,
 }
@@ -79,72 +78,30 @@ impl ProgressLog {
     pub fn open(dir: &Path, m: &Manifest, fresh: bool) -> Result<Self, ResumeError> {
         let path = dir.join(PROGRESS_LOG);
         let shown = path.display().to_string();
-        let io = |source| ResumeError::Io {
-            path: shown.clone(),
-            source,
-        };
-        if fresh {
-            match std::fs::remove_file(&path) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(io(e)),
-                _ => {}
-            }
-        }
         let expected = header(m);
         let mut done = 0usize;
-        let mut keep = 0u64;
-        match File::open(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(io(e)),
-            Ok(f) => {
-                let mut r = BufReader::new(f);
-                let mut line = String::new();
-                let mut number = 0usize;
-                loop {
-                    line.clear();
-                    let n =
-                        crate::bounded::read_line(&mut r, &mut line, "progress log").map_err(io)?;
-                    if n == 0 || !line.ends_with('\n') {
-                        break; // the end, or a line cut short by a death: dropped
-                    }
-                    number += 1;
-                    let text = &line[..line.len() - 1];
-                    if number == 1 {
-                        if text != expected {
-                            return Err(ResumeError::Mismatch {
-                                path: shown,
-                                found: text.into(),
-                                expected,
-                            });
-                        }
-                    } else {
-                        parse_rows(m, text.split('\t'), number, &shown).map_err(|e| {
-                            ResumeError::Damaged {
-                                path: shown.clone(),
-                                line: number,
-                                what: e.to_string(),
-                            }
-                        })?;
-                        done += 1;
-                    }
-                    keep += n as u64;
-                }
-            }
-        }
-        let mut file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)
-            .map_err(io)?;
-        if keep == 0 {
-            file.set_len(0).map_err(io)?;
-            file.write_all(format!("{expected}\n").as_bytes())
-                .and_then(|()| file.sync_data())
-                .map_err(io)?;
-        } else {
-            // Drop an incomplete last line before appending.
-            file.set_len(keep).map_err(io)?;
-        }
-        Ok(Self { file, path, done })
+        let journal = Journal::open(path, &expected, fresh, "progress log", |number, text, _| {
+            parse_rows(m, text.split('\t'), number, &shown)?;
+            done += 1;
+            Ok::<_, MergeError>(())
+        })
+        .map_err(|e| match e {
+            OpenError::Mismatch { found } => ResumeError::Mismatch {
+                path: shown.clone(),
+                found,
+                expected,
+            },
+            OpenError::Record { line, error } => ResumeError::Damaged {
+                path: shown.clone(),
+                line,
+                what: error.to_string(),
+            },
+            OpenError::Io(source) => ResumeError::Io {
+                path: shown.clone(),
+                source,
+            },
+        })?;
+        Ok(Self { journal, done })
     }
 
     /// The log's line for one run's rows.
@@ -160,15 +117,14 @@ impl ProgressLog {
 
     /// Appends `lines` (whole lines of [`ProgressLog::line`]) and syncs them to disk.
     pub fn append(&mut self, lines: &str, runs: usize) -> std::io::Result<()> {
-        self.file.write_all(lines.as_bytes())?;
-        self.file.sync_data()?;
+        self.journal.append(lines)?;
         self.done += runs;
         Ok(())
     }
 
     /// The log file.
     pub fn path(&self) -> &Path {
-        &self.path
+        self.journal.path()
     }
 
     /// Calls `f` on every recorded run's rows, in order (a fresh read of the file).
@@ -177,16 +133,9 @@ impl ProgressLog {
         m: &Manifest,
         mut f: impl FnMut(Vec<Row>) -> anyhow::Result<()>,
     ) -> anyhow::Result<()> {
-        let shown = self.path.display().to_string();
-        let mut r = BufReader::with_capacity(1 << 16, File::open(&self.path)?);
-        let mut line = String::new();
-        crate::bounded::read_line(&mut r, &mut line, "progress log")?;
-        loop {
-            if crate::bounded::read_line(&mut r, &mut line, "progress log")? == 0 {
-                return Ok(());
-            }
-            let text = line.trim_end_matches('\n');
-            f(parse_rows(m, text.split('\t'), 0, &shown)?)?;
-        }
+        let shown = self.path().display().to_string();
+        self.journal.for_each_record("progress log", |text| {
+            f(parse_rows(m, text.split('\t'), 0, &shown)?)
+        })
     }
 }

@@ -7,11 +7,13 @@
 //! its state depends on nothing but the objective values told), each is checked against the
 //! journal's parameters, written as shortest round-trip decimals, and the journaled objective
 //! is told instead of running the candidate again. An incomplete generation is dropped and
-//! evaluated anew. The journal is removed once every output is written.
+//! evaluated anew. The journal is removed once every output is written. The file's mechanics
+//! (header, whole lines, `fsync`, the cut line) are [`crate::journal`]'s, shared with the
+//! sweep's progress log.
 
-use std::fs::{File, OpenOptions};
-use std::io::{BufReader, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use crate::journal::OpenError;
 
 /// The journal's name inside the output directory.
 pub const JOURNAL: &str = "tune.journal";
@@ -111,11 +113,9 @@ pub enum JournalError {
 
 /// An open journal.
 pub struct Journal {
-    file: File,
-    path: PathBuf,
+    journal: crate::journal::Journal,
     /// The byte length after each recorded evaluation (to drop an incomplete generation).
     ends: Vec<u64>,
-    header_len: u64,
 }
 
 impl Journal {
@@ -130,100 +130,49 @@ impl Journal {
     ) -> Result<(Self, Vec<Evaluation>), JournalError> {
         let path = dir.join(JOURNAL);
         let shown = path.display().to_string();
-        let io = |source| JournalError::Io {
-            path: shown.clone(),
-            source,
-        };
-        if fresh {
-            match std::fs::remove_file(&path) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(io(e)),
-                _ => {}
-            }
+        if !fresh && !resume && path.exists() {
+            return Err(JournalError::Exists { path: shown });
         }
         let mut found = Vec::new();
         let mut ends = Vec::new();
-        let mut keep = 0u64;
-        let mut header_len = 0u64;
-        match File::open(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(io(e)),
-            Ok(f) => {
-                if !resume {
-                    return Err(JournalError::Exists { path: shown });
-                }
-                let mut r = BufReader::new(f);
-                let mut line = String::new();
-                let mut number = 0usize;
-                loop {
-                    line.clear();
-                    let len =
-                        crate::bounded::read_line(&mut r, &mut line, "tune journal").map_err(io)?;
-                    if len == 0 || !line.ends_with('\n') {
-                        break; // the end, or a line cut short: dropped
-                    }
-                    number += 1;
-                    let text = &line[..line.len() - 1];
-                    keep += len as u64;
-                    if number == 1 {
-                        if text != header {
-                            return Err(JournalError::Mismatch {
-                                path: shown,
-                                found: text.into(),
-                                expected: header.into(),
-                            });
-                        }
-                        header_len = keep;
-                        continue;
-                    }
-                    let e = Evaluation::parse(text, n)
-                        .filter(|e| e.index == found.len())
-                        .ok_or_else(|| JournalError::Damaged {
-                            path: shown.clone(),
-                            line: number,
-                            what: format!("expected evaluation {}", found.len()),
-                        })?;
-                    found.push(e);
-                    ends.push(keep);
-                }
+        let journal = crate::journal::Journal::open(path, header, fresh, "tune journal", {
+            |_, text, end| {
+                let e = Evaluation::parse(text, n)
+                    .filter(|e| e.index == found.len())
+                    .ok_or_else(|| format!("expected evaluation {}", found.len()))?;
+                found.push(e);
+                ends.push(end);
+                Ok::<_, String>(())
             }
-        }
-        let mut file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)
-            .map_err(io)?;
-        if header_len == 0 {
-            file.set_len(0).map_err(io)?;
-            file.write_all(format!("{header}\n").as_bytes())
-                .and_then(|()| file.sync_data())
-                .map_err(io)?;
-            header_len = header.len() as u64 + 1;
-            found.clear();
-            ends.clear();
-        } else {
-            file.set_len(keep).map_err(io)?;
-        }
-        Ok((
-            Self {
-                file,
-                path,
-                ends,
-                header_len,
+        })
+        .map_err(|e| match e {
+            OpenError::Mismatch { found } => JournalError::Mismatch {
+                path: shown.clone(),
+                found,
+                expected: header.into(),
             },
-            found,
-        ))
+            OpenError::Record { line, error } => JournalError::Damaged {
+                path: shown.clone(),
+                line,
+                what: error,
+            },
+            OpenError::Io(source) => JournalError::Io {
+                path: shown.clone(),
+                source,
+            },
+        })?;
+        Ok((Self { journal, ends }, found))
     }
 
     /// Keeps the first `n` recorded evaluations only.
     pub fn truncate(&mut self, n: usize) -> std::io::Result<()> {
         let len = if n == 0 {
-            self.header_len
+            self.journal.header_len()
         } else {
             self.ends[n - 1]
         };
         self.ends.truncate(n);
-        self.file.set_len(len)?;
-        self.file.sync_data()
+        self.journal.truncate(len)
     }
 
     /// Appends one generation's evaluations and syncs them to disk.
@@ -233,13 +182,19 @@ impl Journal {
             text.push_str(&e.line());
             text.push('\n');
         }
-        self.file.write_all(text.as_bytes())?;
-        self.file.sync_data()
+        self.journal.append(&text)?;
+        // What `truncate` needs: the end of each evaluation appended.
+        let mut end = self.journal.len() - text.len() as u64;
+        for line in text.split_inclusive('\n') {
+            end += line.len() as u64;
+            self.ends.push(end);
+        }
+        Ok(())
     }
 
     /// The journal file.
     pub fn path(&self) -> &Path {
-        &self.path
+        self.journal.path()
     }
 }
 
