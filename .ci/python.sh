@@ -15,6 +15,12 @@ pip="$work/venv/bin/pip"
 start=$SECONDS
 "$pip" wheel --quiet --no-deps --wheel-dir "$work/wheels" ./crates/coxswain-py
 echo "wheel built in $((SECONDS - start)) s: $(ls "$work/wheels")"
+# Kept for .ci/ros.sh when COXSWAIN_WHEEL_DIR names a folder (only this build's wheel in it).
+if [ -n "${COXSWAIN_WHEEL_DIR:-}" ]; then
+    mkdir -p "$COXSWAIN_WHEEL_DIR"
+    rm -f "$COXSWAIN_WHEEL_DIR"/coxswain-*.whl
+    cp "$work"/wheels/coxswain-*.whl "$COXSWAIN_WHEEL_DIR"/
+fi
 # One abi3 wheel for every CPython >= 3.9, and an sdist: both with metadata PyPI accepts.
 case "$(ls "$work/wheels")" in
     *-abi3-*.whl) ;;

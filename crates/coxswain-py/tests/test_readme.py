@@ -1,7 +1,7 @@
 """The package README's examples and every Python block of the guide (docs/*.md) run as written (from the
 repository's root, where their paths point), so that what a newcomer copies works. The repository's README links into
 the guide and holds no example of its own. A guide block that cannot run on its own (a fragment, or one that needs what
-CI does not have) is fenced ```python no-run```; none is now."""
+this venv does not have) is fenced ```python no-run```: the ROS 2 chapter's, which needs ROS 2 and a controller node."""
 
 from __future__ import annotations
 

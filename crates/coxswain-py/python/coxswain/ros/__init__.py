@@ -1,0 +1,32 @@
+"""ROS 2 nodes for software-in-the-loop (``pip install 'coxswain[ros]'``; docs/ros2.md).
+
+- :class:`PlantNode`: a scenario's simulator publishing the vessel's odometry
+  (``nav_msgs/Odometry``), the reference and ``/clock`` (``rosgraph_msgs/Clock``), stepping on
+  commands (``geometry_msgs/WrenchStamped``), lock-stepped on simulated time
+  (:meth:`PlantNode.run_lockstep`) or free-running at the wall clock's rate
+  (:meth:`PlantNode.run_realtime`, which reports late steps and the loop's latency);
+- :class:`ControllerNode`: any of coxswain's controllers answering each odometry with a
+  command and its diagnostics;
+- ``python -m coxswain.ros plant|controller|sil SCENARIO``: the nodes as commands.
+
+The message layouts are :mod:`coxswain.ros.messages`'. ROS 2's ``rclpy`` and message
+packages are imported when a node is made (or a topic name checked), not before: without them
+that raises ``ImportError`` naming the extra, and ``import coxswain`` never imports them.
+"""
+
+from __future__ import annotations
+
+from ._deps import EXTRA
+from .controller import REFERENCES, ControllerNode
+from .plant import LockstepResult, PlantNode, RealtimeReport
+from .topics import Topics
+
+__all__ = [
+    "EXTRA",
+    "REFERENCES",
+    "ControllerNode",
+    "LockstepResult",
+    "PlantNode",
+    "RealtimeReport",
+    "Topics",
+]

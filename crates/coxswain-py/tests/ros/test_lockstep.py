@@ -1,0 +1,61 @@
+"""Lock-stepped over DDS on loopback, the plant and the controller nodes reproduce the
+in-process closed loop of Case 1 bit for bit: every value crosses as a float64 that CDR carries
+unchanged, the controller's time is the simulator's own `t_k = k h` (from the stamp's step
+index), its reference is the one the simulator sampled, and the heading, the one value sent in
+another form (a quaternion), is recovered exactly (`messages.yaw_quaternion`). The runs are
+shorter than Case 1's 300 s (docs/ros2.md gives the exchange's rate): the first 1000 steps,
+t = 0 to 9.99 s, in which FT-ORDCL takes the vessel from its offset start into the turn."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import coxswain
+from ros_helpers import CASE1, controller_process, stop
+
+pytestmark = pytest.mark.ros
+
+STEPS = 1000
+
+
+def test_lockstep_reproduces_the_in_process_run() -> None:
+    from coxswain.ros import PlantNode
+
+    whole = coxswain.run(CASE1)
+    child = controller_process(str(CASE1))
+    try:
+        with PlantNode(CASE1) as plant:
+            result = plant.run_lockstep(STEPS)
+    finally:
+        stop(child)
+    assert result.status == "completed" and result.steps == STEPS
+    print(f"lock-step: {result.steps} steps in {result.seconds:.1f} s "
+          f"({result.steps_per_second:.0f} steps/s)")
+    # The rows of a step with the caller's input: the simulator's columns, every one of them
+    # the in-process run's, bit for bit (the state, the inputs, the errors, the unknowns).
+    assert {"x", "y", "phi", "u", "v", "r", "tau_u", "tau_r"} <= set(result.columns)
+    for name, values in result.columns.items():
+        assert np.array_equal(values, whole.columns[name][:STEPS]), name
+
+
+def test_sil_command_with_the_scenarios_own_path() -> None:
+    """`python -m coxswain.ros sil` (the plant here, the controller in a child process taking
+    the reference from its own scenario's path): the last state of 200 steps is the
+    in-process run's, bit for bit (JSON carries a double's shortest round-trip text)."""
+    steps = 200
+    out = subprocess.run(
+        [sys.executable, "-m", "coxswain.ros", "sil", str(CASE1), "--steps", str(steps),
+         "--reference-source", "scenario"],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["mode"] == "lockstep" and report["steps"] == steps
+    whole = coxswain.run(CASE1)
+    for name, value in report["final_state"].items():
+        assert value == whole.columns[name][steps - 1], name
