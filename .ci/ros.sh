@@ -26,8 +26,11 @@ echo "wheel: $wheel"
 "$pip" install --quiet "$wheel[ros]" pytest
 echo "installed in $((SECONDS - start)) s"
 cd crates/coxswain-py
-# `unshare -n`: a new network namespace, whose loopback starts down.
+# `unshare -n`: a new network namespace, whose loopback starts down. Shared memory (which Fast
+# DDS also uses between processes of one host) is not in a network namespace: a domain of this
+# run's own keeps another run's nodes on the same machine apart.
+domain=$(( $$ % 200 + 1 ))
 unshare -n sh -c 'ip link set lo up && exec "$@"' sh \
-    env ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST COXSWAIN_REQUIRE_ROS=1 \
+    env ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID="$domain" COXSWAIN_REQUIRE_ROS=1 \
     "$work/venv/bin/python" -m pytest -q tests/ros
 echo "ros.sh: $((SECONDS - start)) s"

@@ -117,6 +117,11 @@ class ControllerNode:
             reference = None
             if self.reference == "topic":
                 if k not in self._references:
+                    if any(j > k for j in self._references):
+                        # References come in order: this step's was lost (published before
+                        # the subscription matched), and the step is skipped.
+                        del self._odometry[k]
+                        continue
                     return
                 reference = self._references.pop(k)
             state = self._odometry.pop(k)

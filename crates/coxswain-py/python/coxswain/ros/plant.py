@@ -98,6 +98,11 @@ class PlantNode:
         self._command = self.node.create_subscription(
             msg("geometry_msgs", "WrenchStamped"), t.command, self._on_command, qos
         )
+        if "x_meas" in self.sim.columns:
+            self.node.get_logger().warning(
+                "the odometry is the vessel's true state: the scenario's [sensor] (and "
+                "[observer]) act in-process only (docs/ros2.md)"
+            )
         self._commands: Dict[int, Tuple[Tuple[float, float], float]] = {}
         self._latest: Tuple[int, Tuple[float, float]] = (-1, (0.0, 0.0))
         self._published: Dict[int, float] = {}
