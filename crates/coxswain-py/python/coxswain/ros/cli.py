@@ -65,7 +65,7 @@ def _topic_args(a: argparse.Namespace) -> List[str]:
     return out
 
 
-def _plant(a: argparse.Namespace, child: Optional[subprocess.Popen] = None) -> int:
+def _plant(a: argparse.Namespace) -> int:
     from .plant import PlantNode
 
     with PlantNode(a.scenario, _topics(a)) as node:
@@ -107,7 +107,7 @@ def _sil(a: argparse.Namespace) -> int:
         cmd += ["--controller", a.controller]
     child = subprocess.Popen(cmd, env=os.environ.copy())
     try:
-        return _plant(a, child)
+        return _plant(a)
     finally:
         child.terminate()
         child.wait(timeout=10)
