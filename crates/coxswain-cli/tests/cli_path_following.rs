@@ -63,6 +63,100 @@ fn a_route_writes_its_columns_and_metrics() {
     let max = m["max_abs_y_e"].as_f64().unwrap();
     assert!(max > 0.0 && max < 10.0, "{max}");
     assert!(m["rms_y_e"].as_f64().unwrap() <= max);
+    // Scored on the route: none of the tracking task's z_e, θ_e metrics.
+    for d in coxswain::metrics::METRICS {
+        assert_eq!(m.get(d.key).is_none(), d.scores_task, "{}", d.key);
+    }
+    // One leg per switch, the first from t = 0: the legs' times add up to the last switch's.
+    let legs: Vec<f64> = m["time_per_leg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(legs, [t]);
+    assert_eq!(m["mean_time_per_leg"].as_f64(), Some(t));
+    assert_eq!(m["max_time_per_leg"].as_f64(), Some(t));
+}
+
+/// Over 300 s several legs are flown: `time_per_leg` lists one time per waypoint reached, the
+/// differences of the switch times, so they add up to the last switch's time; the mean is
+/// that time over the waypoints, the max the largest.
+#[test]
+fn time_per_leg_lists_the_legs_between_switches() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, err, out) = run(&variant("duration = 600.0", "duration = 300.0"), dir.path());
+    assert_eq!(code, Some(0), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m = &summary["metrics"];
+    let legs: Vec<f64> = m["time_per_leg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let reached = m["waypoints_reached"].as_f64().unwrap();
+    assert!(reached >= 3.0, "{reached}");
+    assert_eq!(legs.len() as f64, reached);
+    assert!(legs.iter().all(|t| *t > 0.0), "{legs:?}");
+    let last = m["time_last_waypoint"].as_f64().unwrap();
+    let total: f64 = legs.iter().sum();
+    // A telescoping sum of times on the 0.05 s grid: equal to rounding.
+    assert!((total - last).abs() < 1e-9, "{total} against {last}");
+    let mean = m["mean_time_per_leg"].as_f64().unwrap();
+    assert!((mean - last / reached).abs() < 1e-12, "{mean}");
+    let max = legs.iter().copied().fold(0.0, f64::max);
+    assert_eq!(m["max_time_per_leg"].as_f64(), Some(max));
+}
+
+/// `compare`'s tables of a path-following run list the route's metrics (the same values as
+/// `run`'s summary.json) and none of the tracking task's z_e, θ_e.
+#[test]
+fn compare_tables_score_the_route() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    std::fs::write(&file, variant("duration = 600.0", "duration = 120.0")).unwrap();
+    let out = dir.path().join("cmp");
+    let o = Command::new(BIN)
+        .args([
+            "compare",
+            file.to_str().unwrap(),
+            "--controllers",
+            "heading-autopilot",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    let metrics = &table["metrics"];
+    for d in coxswain::metrics::METRICS {
+        assert_eq!(metrics.get(d.key).is_none(), d.scores_task, "{}", d.key);
+    }
+    let run_dir = tempfile::tempdir().unwrap();
+    let (_, run_out) = common::run_text(
+        run_dir.path(),
+        "s.toml",
+        &variant("duration = 600.0", "duration = 120.0"),
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_out.join("summary.json")).unwrap())
+            .unwrap();
+    for d in coxswain::metrics::ROUTE_METRICS {
+        assert_eq!(
+            metrics[d.key]["values"][0], summary["metrics"][d.key],
+            "{}",
+            d.key
+        );
+    }
+    let md = std::fs::read_to_string(out.join("metrics.md")).unwrap();
+    assert!(
+        md.contains("`mean_time_per_leg`") && !md.contains("z_e"),
+        "{md}"
+    );
 }
 
 #[test]

@@ -409,6 +409,13 @@ pub fn metrics_json(outcome: &RunOutcome) -> Value {
     for (key, value) in outcome.metrics.reported() {
         m.insert(key.to_string(), json_number(value));
     }
+    if outcome.metrics.follows_route() {
+        let legs = outcome.leg_times.iter().map(|t| json_number(Some(*t)));
+        m.insert(
+            coxswain::metrics::LEG_TIMES_METRIC.0.to_owned(),
+            Value::Array(legs.collect()),
+        );
+    }
     Value::Object(m)
 }
 

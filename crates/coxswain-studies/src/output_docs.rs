@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use coxswain::control::{ChannelGroup, Controller};
 use coxswain::log::LogSchema;
 use coxswain::log::{APPLIED_COLUMNS, MEASURED_COLUMNS};
-use coxswain::metrics::{METRICS, WORLD_METRICS};
+use coxswain::metrics::{METRICS, ROUTE_METRICS, WORLD_METRICS};
 
 use crate::output::SUMMARY_KEYS;
 use crate::scenario::controllers::CONTROLLERS;
@@ -146,9 +146,41 @@ computed from the true state.
     let (key, unit, label, doc) = coxswain::metrics::THRUSTER_METRIC;
     let _ = writeln!(
         out,
-        "| `{key}` | {} | {} | {} (In `summary.json`.) |",
+        "| `{key}` | {} | {} | {} |",
         cell(unit),
         cell(label),
+        cell(doc)
+    );
+    out.push_str(
+        "\n### Path following's metrics\n\nA run that follows a `[route]` (BOATS §4) is scored on \
+         the route's errors: it reports these (after the metrics above, `null` where undefined) \
+         and leaves out the metrics above that score the tracking task's `z_e` and `θ_e` (",
+    );
+    let task: Vec<String> = METRICS
+        .iter()
+        .filter(|m| m.scores_task)
+        .map(|m| format!("`{}`", m.key))
+        .collect();
+    out.push_str(&task.join(", "));
+    out.push_str(
+        "), whose point at rest means nothing there. A run that follows no route has none of \
+         them.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
+    );
+    for m in ROUTE_METRICS {
+        let _ = writeln!(
+            out,
+            "| `{}` | {} | {} | {} |",
+            m.key,
+            cell(m.unit),
+            cell(m.label),
+            cell(m.doc)
+        );
+    }
+    let (key, unit, doc) = coxswain::metrics::LEG_TIMES_METRIC;
+    let _ = writeln!(
+        out,
+        "| `{key}` | {} | time per leg | {} (In `summary.json`.) |",
+        cell(unit),
         cell(doc)
     );
     out.push_str(

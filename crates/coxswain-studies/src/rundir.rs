@@ -317,6 +317,14 @@ pub fn print_summary(o: &RunOutcome) -> Result<(), Failure> {
                 .map_or_else(|| "—".to_owned(), |w| format!("{w:.0}")),
         )?;
         one("last waypoint at", fmt_opt(m.time_last_waypoint, "s", "—"))?;
+        one(
+            "time per leg",
+            format!(
+                "mean {}, max {}",
+                fmt_opt(m.mean_time_per_leg, "s", "—"),
+                fmt_opt(m.max_time_per_leg, "s", "—")
+            ),
+        )?;
         return print_inputs(m);
     }
     row("", "z_e".into(), "theta_e".into())?;

@@ -60,6 +60,9 @@ pub struct RunOutcome {
     pub rows: usize,
     /// Metrics over the observed steps.
     pub metrics: Metrics,
+    /// Each leg's time (s) of a run that follows a route, in order
+    /// ([`MetricsAccumulator::leg_times`]); empty otherwise.
+    pub leg_times: Vec<f64>,
     /// The last good (observed) step's time and state.
     pub last: Option<(f64, VesselState)>,
     /// The controller's watched channels.
@@ -168,6 +171,9 @@ pub fn execute_with<C: Controller + ?Sized, O: StepObserver>(
         })
         .collect();
     let mut metrics = MetricsAccumulator::new(&scenario.metrics, config.step, config.steps);
+    if let Some(p) = &scenario.path {
+        metrics = metrics.with_route(p.spec().route().len());
+    }
     let mut watch = Watching {
         inner: observer,
         metrics: &mut metrics,
@@ -191,6 +197,7 @@ pub fn execute_with<C: Controller + ?Sized, O: StepObserver>(
         steps: rows.saturating_sub(1),
         rows,
         metrics: metrics.finish(),
+        leg_times: metrics.leg_times().collect(),
         last,
         monitors,
         schema,

@@ -15,14 +15,19 @@
 //! and, only for a run whose world has the model they measure ([`WORLD_METRICS`]):
 //! - `time_saturated_*` (an actuator, WORLD §3): `h` times the number of periods
 //!   `[t_k, t_{k+1})`, `k < N`, whose command the saturation clipped;
-//! - `rms_y_e`, `max_abs_y_e`, `waypoints_reached`, `time_last_waypoint` (path following,
-//!   BOATS §4): the route's cross-track error from `t_transient` on, and the waypoints.
 //! - `time_saturated_NAME` (a vessel's thruster `NAME`, BOATS §2, [`THRUSTER_METRIC`]): the
-//!   same for the periods in which a limit cut what allocation asked of that thruster.
+//!   same for the periods in which a limit cut what allocation asked of that thruster;
 //!
-//! A metric of [`METRICS`] is always reported (`null` when undefined for the run); one of
-//! [`WORLD_METRICS`] is left out of a run without its model (not `null`: absent), so the
-//! outputs of a run in the paper's ideal world are those of the first release.
+//! and, only for a run that follows a route ([`ROUTE_METRICS`], BOATS §4): `rms_y_e`,
+//! `max_abs_y_e` (the route's cross-track error from `t_transient` on), `waypoints_reached`,
+//! `time_last_waypoint`, and the legs' times, `mean_time_per_leg`, `max_time_per_leg` (each
+//! leg's in [`MetricsAccumulator::leg_times`]).
+//!
+//! A metric of [`METRICS`] is always reported (`null` when undefined for the run), except that
+//! a run that follows a route leaves out those that score the tracking task's `z_e`, `θ_e`
+//! ([`MetricDef::scores_task`]): its point at rest means nothing there. One of
+//! [`WORLD_METRICS`] or [`ROUTE_METRICS`] is left out of a run without its model (not `null`:
+//! absent), so the outputs of a run in the paper's ideal world are those of the first release.
 
 use std::ops::ControlFlow;
 
@@ -115,6 +120,11 @@ pub struct Metrics {
     pub waypoints_reached: Option<f64>,
     /// The time of the last switch (s), 0 when none.
     pub time_last_waypoint: Option<f64>,
+    /// The mean time per leg (s): between reaching successive waypoints, the first leg's from
+    /// the start; `None` when no waypoint was reached or for a run that follows no route.
+    pub mean_time_per_leg: Option<f64>,
+    /// The longest leg's time (s); `None` as [`Metrics::mean_time_per_leg`].
+    pub max_time_per_leg: Option<f64>,
     /// Per thruster (BOATS §2), in the vessel's order: the key `time_saturated_NAME` and the
     /// time (s) allocation asked it for its full thrust or more; `None` past the last thruster.
     pub time_saturated_thrusters: [Option<(&'static str, f64)>; MAX_THRUSTERS],
@@ -127,6 +137,14 @@ pub const THRUSTER_METRIC: (&str, &str, &str, &str) = (
     "s",
     "time NAME saturated",
     "Only for a vessel with thrusters, one per thruster NAME: h times the number of periods [t_k, t_k+1), k < N, in which a limit cut what allocation asked of it (BOATS §3): the pseudo-inverse's speed at or beyond n_min or n_max, the QP's thrust on a bound of what the shaft reaches in one period.",
+);
+
+/// The list of a run that follows a route (BOATS §4), in `summary.json`'s `metrics`: its key,
+/// unit and definition ([`MetricsAccumulator::leg_times`]).
+pub const LEG_TIMES_METRIC: (&str, &str, &str) = (
+    "time_per_leg",
+    "s",
+    "Only with a [route]: a list, each leg's time in order, between reaching successive waypoints (the first leg's from the start of the run); empty when no waypoint was reached. Its mean and largest are mean_time_per_leg and max_time_per_leg.",
 );
 
 /// One metric, defined once: its key (the `summary.json` key), unit, label, meaning, and
@@ -143,6 +161,9 @@ pub struct MetricDef {
     pub doc: &'static str,
     /// The value in a [`Metrics`] (`None` when undefined for the run).
     pub value: fn(&Metrics) -> Option<f64>,
+    /// Whether it scores the tracking task's errors `z_e`, `θ_e` (SPEC §12): a run that
+    /// follows a route (BOATS §4) is scored on the route's errors instead and leaves these out.
+    pub scores_task: bool,
 }
 
 /// Every metric, in report order.
@@ -153,6 +174,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "IAE of z_e",
         doc: "∫|z_e| dt over the run (trapezoid rule).",
         value: |m| Some(m.iae_z_e),
+        scores_task: true,
     },
     MetricDef {
         key: "ise_z_e",
@@ -160,6 +182,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "ISE of z_e",
         doc: "∫z_e² dt over the run.",
         value: |m| Some(m.ise_z_e),
+        scores_task: true,
     },
     MetricDef {
         key: "itae_z_e",
@@ -167,6 +190,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "ITAE of z_e",
         doc: "∫t|z_e| dt over the run.",
         value: |m| Some(m.itae_z_e),
+        scores_task: true,
     },
     MetricDef {
         key: "iae_theta_e",
@@ -174,6 +198,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "IAE of θ_e",
         doc: "∫|θ_e| dt over the run.",
         value: |m| Some(m.iae_theta_e),
+        scores_task: true,
     },
     MetricDef {
         key: "ise_theta_e",
@@ -181,6 +206,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "ISE of θ_e",
         doc: "∫θ_e² dt over the run.",
         value: |m| Some(m.ise_theta_e),
+        scores_task: true,
     },
     MetricDef {
         key: "itae_theta_e",
@@ -188,6 +214,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "ITAE of θ_e",
         doc: "∫t|θ_e| dt over the run.",
         value: |m| Some(m.itae_theta_e),
+        scores_task: true,
     },
     MetricDef {
         key: "ss_max_abs_z_e",
@@ -195,6 +222,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "steady-state max |z_e|",
         doc: "max |z_e| over the steady-state window, the last `metrics.steady_window` seconds (the whole run when shorter).",
         value: |m| m.ss_max_abs_z_e,
+        scores_task: true,
     },
     MetricDef {
         key: "ss_max_abs_theta_e",
@@ -202,6 +230,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "steady-state max |θ_e|",
         doc: "max |θ_e| over the steady-state window.",
         value: |m| m.ss_max_abs_theta_e,
+        scores_task: true,
     },
     MetricDef {
         key: "settling_time_z_e",
@@ -209,6 +238,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "settling time of z_e",
         doc: "The first sample time after which |z_e| stays within `metrics.settle_band_z_e`; null when the last sample is outside.",
         value: |m| m.settling_time_z_e,
+        scores_task: true,
     },
     MetricDef {
         key: "settling_time_theta_e",
@@ -216,6 +246,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "settling time of θ_e",
         doc: "The same for |θ_e| and `metrics.settle_band_theta_e`.",
         value: |m| m.settling_time_theta_e,
+        scores_task: true,
     },
     MetricDef {
         key: "rms_D_u_error",
@@ -223,6 +254,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "RMS of D_u − D̂_u",
         doc: "√(∫(D_u − D̂_u)² dt / span) over the samples from `metrics.transient` on; null for a controller that gives no estimate, or with fewer than two samples.",
         value: |m| m.rms_D_u_error,
+        scores_task: false,
     },
     MetricDef {
         key: "rms_D_r_error",
@@ -230,6 +262,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "RMS of D_r − D̂_r",
         doc: "The same for D_r − D̂_r.",
         value: |m| m.rms_D_r_error,
+        scores_task: false,
     },
     MetricDef {
         key: "max_abs_tau_u",
@@ -237,6 +270,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "max |τ_u|",
         doc: "max |τ_u| over the run.",
         value: |m| Some(m.max_abs_tau_u),
+        scores_task: false,
     },
     MetricDef {
         key: "max_abs_tau_r",
@@ -244,6 +278,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "max |τ_r|",
         doc: "max |τ_r| over the run.",
         value: |m| Some(m.max_abs_tau_r),
+        scores_task: false,
     },
     MetricDef {
         key: "int_abs_tau_u",
@@ -251,6 +286,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "∫|τ_u| dt",
         doc: "∫|τ_u| dt over the run.",
         value: |m| Some(m.int_abs_tau_u),
+        scores_task: false,
     },
     MetricDef {
         key: "int_abs_tau_r",
@@ -258,6 +294,7 @@ pub const METRICS: &[MetricDef] = &[
         label: "∫|τ_r| dt",
         doc: "∫|τ_r| dt over the run.",
         value: |m| Some(m.int_abs_tau_r),
+        scores_task: false,
     },
 ];
 
@@ -270,6 +307,7 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         label: "time τ_u saturated",
         doc: "Only with an [actuator]: h times the number of periods [t_k, t_k+1), k < N, whose command τ_u lay outside [tau_u_min, tau_u_max] (WORLD §3).",
         value: |m| m.time_saturated_u,
+        scores_task: false,
     },
     MetricDef {
         key: "time_saturated_r",
@@ -277,13 +315,21 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         label: "time τ_r saturated",
         doc: "Only with an [actuator]: the same for τ_r and ±tau_r_max.",
         value: |m| m.time_saturated_r,
+        scores_task: false,
     },
+];
+
+/// The metrics of a run that follows a route (BOATS §4), in report order: reported only for
+/// such a run (then `null` where undefined, as a leg's time before the first waypoint is
+/// reached), and left out otherwise.
+pub const ROUTE_METRICS: &[MetricDef] = &[
     MetricDef {
         key: "rms_y_e",
         unit: "m",
         label: "RMS of y_e",
         doc: "Only with a [route]: √(∫y_e² dt / span) of the route's cross-track error (BOATS §4) over the samples from `metrics.transient` on (0 with fewer than two).",
         value: |m| m.rms_y_e,
+        scores_task: false,
     },
     MetricDef {
         key: "max_abs_y_e",
@@ -291,6 +337,7 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         label: "max |y_e|",
         doc: "Only with a [route]: max |y_e| over the samples from `metrics.transient` on (0 with none).",
         value: |m| m.max_abs_y_e,
+        scores_task: false,
     },
     MetricDef {
         key: "waypoints_reached",
@@ -298,6 +345,7 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         label: "waypoints reached",
         doc: "Only with a [route]: how many times the active waypoint switched (d − x_e < R_switch) over the run, on the densified route; n − 1 when every leg's end was reached.",
         value: |m| m.waypoints_reached,
+        scores_task: false,
     },
     MetricDef {
         key: "time_last_waypoint",
@@ -305,6 +353,23 @@ pub const WORLD_METRICS: &[MetricDef] = &[
         label: "time to the last waypoint reached",
         doc: "Only with a [route]: the time of the last switch of the active waypoint (0 when none); divided by waypoints_reached, the mean time per leg.",
         value: |m| m.time_last_waypoint,
+        scores_task: false,
+    },
+    MetricDef {
+        key: "mean_time_per_leg",
+        unit: "s",
+        label: "mean time per leg",
+        doc: "Only with a [route]: the mean of the legs' times, a leg's time being the time between reaching successive waypoints (the first leg's from the start of the run); null when no waypoint was reached. summary.json lists every leg's time in `time_per_leg`.",
+        value: |m| m.mean_time_per_leg,
+        scores_task: false,
+    },
+    MetricDef {
+        key: "max_time_per_leg",
+        unit: "s",
+        label: "max time per leg",
+        doc: "Only with a [route]: the longest of the legs' times; null when no waypoint was reached.",
+        value: |m| m.max_time_per_leg,
+        scores_task: false,
     },
 ];
 
@@ -320,11 +385,29 @@ impl Metrics {
         WORLD_METRICS.iter().filter(|d| (d.value)(self).is_some())
     }
 
-    /// `(key, value)` for every metric this run reports: [`Metrics::entries`], then those of
-    /// [`Metrics::world`] (`summary.json`'s `metrics`).
+    /// Whether the run followed a route (BOATS §4): it is then scored on [`ROUTE_METRICS`]
+    /// and not on the tracking task's errors.
+    pub fn follows_route(&self) -> bool {
+        self.rms_y_e.is_some()
+    }
+
+    /// The metrics this run is scored on, in report order: those of [`METRICS`] (without the
+    /// ones that score the tracking task when the run follows a route), those of
+    /// [`Metrics::world`], then [`ROUTE_METRICS`] when it follows a route.
+    pub fn scored(&self) -> impl Iterator<Item = &'static MetricDef> + '_ {
+        let route = self.follows_route();
+        METRICS
+            .iter()
+            .filter(move |d| !(route && d.scores_task))
+            .chain(self.world())
+            .chain(ROUTE_METRICS.iter().filter(move |_| route))
+    }
+
+    /// `(key, value)` for every metric this run reports: [`Metrics::scored`], then each
+    /// thruster's (`summary.json`'s `metrics`).
     pub fn reported(&self) -> impl Iterator<Item = (&'static str, Option<f64>)> + '_ {
-        self.entries()
-            .chain(self.world().map(|d| (d.key, (d.value)(self))))
+        self.scored()
+            .map(|d| (d.key, (d.value)(self)))
             .chain(self.thrusters().map(|(k, v)| (k, Some(v))))
     }
 
@@ -341,9 +424,14 @@ impl Metrics {
     }
 }
 
-/// The definition of the metric `key` (of [`METRICS`] or [`WORLD_METRICS`]).
+/// The definition of the metric `key` (of [`METRICS`], [`WORLD_METRICS`] or
+/// [`ROUTE_METRICS`]).
 pub fn metric(key: &str) -> Option<&'static MetricDef> {
-    METRICS.iter().chain(WORLD_METRICS).find(|d| d.key == key)
+    METRICS
+        .iter()
+        .chain(WORLD_METRICS)
+        .chain(ROUTE_METRICS)
+        .find(|d| d.key == key)
 }
 
 /// Streaming trapezoid integral of a sampled signal.
@@ -453,6 +541,9 @@ pub struct MetricsAccumulator {
     path: Option<PathAccumulator>,
     /// Per thruster: its metric's key and its saturated periods; `None` past the last one.
     thruster_periods: [Option<(&'static str, usize)>; MAX_THRUSTERS],
+    /// The times at which the route's active waypoint switched, in order (sized by
+    /// [`MetricsAccumulator::with_route`], so that a step pushes without allocating).
+    switches: Vec<f64>,
 }
 
 /// The path-following metrics being accumulated.
@@ -463,6 +554,8 @@ struct PathAccumulator {
     /// The active waypoint (from 1: a route starts at its first).
     waypoint: usize,
     last_switch: f64,
+    /// The time of the first step that followed the route, where its first leg starts.
+    start: f64,
 }
 
 impl MetricsAccumulator {
@@ -492,7 +585,28 @@ impl MetricsAccumulator {
             saturated_periods: None,
             path: None,
             thruster_periods: [None; MAX_THRUSTERS],
+            switches: Vec::new(),
         }
+    }
+
+    /// The accumulator sized for a route of `waypoints` waypoints (densified): the active
+    /// waypoint switches at most `waypoints − 1` times, and room for as many switch times is
+    /// reserved now, so that no step allocates.
+    pub fn with_route(mut self, waypoints: usize) -> Self {
+        self.switches.reserve_exact(waypoints.saturating_sub(1));
+        self
+    }
+
+    /// Each leg's time (s) so far: between reaching successive waypoints, the first leg's
+    /// from the run's start; empty for a run that follows no route (`summary.json`'s
+    /// `time_per_leg`).
+    pub fn leg_times(&self) -> impl Iterator<Item = f64> + '_ {
+        let start = self.path.map_or(0.0, |p| p.start);
+        let starts = std::iter::once(start).chain(self.switches.iter().copied());
+        self.switches
+            .iter()
+            .zip(starts)
+            .map(|(end, start)| end - start)
     }
 
     /// Adds one step. (Inlined always: a simulation's loop calls it at every step, and a call
@@ -554,10 +668,12 @@ impl MetricsAccumulator {
             max_abs_y_e: 0.0,
             waypoint: 1,
             last_switch: 0.0,
+            start: t,
         });
         if sample.waypoint != acc.waypoint {
             acc.last_switch = t;
             acc.waypoint = sample.waypoint;
+            self.switches.push(t);
         }
         if k >= self.transient_start {
             let y = sample.y_e;
@@ -614,6 +730,11 @@ impl MetricsAccumulator {
             max_abs_y_e: self.path.map(|p| p.max_abs_y_e),
             waypoints_reached: self.path.map(|p| (p.waypoint - 1) as f64),
             time_last_waypoint: self.path.map(|p| p.last_switch),
+            mean_time_per_leg: self
+                .path
+                .filter(|_| !self.switches.is_empty())
+                .map(|p| (p.last_switch - p.start) / self.switches.len() as f64),
+            max_time_per_leg: self.leg_times().reduce(f64::max),
             time_saturated_thrusters: self
                 .thruster_periods
                 .map(|slot| slot.map(|(key, n)| (key, n as f64 * self.step))),

@@ -477,7 +477,10 @@ fn path_following_allocates_nothing_per_step() {
             config,
         )
         .with_path_following(route.check().unwrap());
-        let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), h, config.steps);
+        // Sized for the route's switches, as the runner sizes it: the legs' times are kept
+        // without allocating.
+        let mut metrics = MetricsAccumulator::new(&MetricsConfig::default(), h, config.steps)
+            .with_route(route.route().len());
         let (n, end) = allocations_in(|| sim.run(&mut metrics).map_err(|e| e.time()));
         assert_eq!(
             end,
@@ -488,5 +491,9 @@ fn path_following_allocates_nothing_per_step() {
         assert_eq!(n, 0, "{steps} steps: {n} allocations");
         // 50 s at about 1.2 m/s (100 N against d11 = 77.6) reach the first waypoints.
         assert!(metrics.finish().waypoints_reached.unwrap() >= 1.0);
+        assert_eq!(
+            metrics.leg_times().count() as f64,
+            metrics.finish().waypoints_reached.unwrap()
+        );
     }
 }

@@ -3,7 +3,10 @@
 //! (`metrics.md`, the terminal), JSON (`metrics.json`) and a LaTeX booktabs table
 //! (`metrics.tex`, which `reproduce` writes too, with [`latex_table`]).
 
-use coxswain::metrics::{METRICS, Metrics, WORLD_METRICS};
+use coxswain::actuator::intern::intern;
+use coxswain::metrics::{
+    METRICS, MetricDef, Metrics, ROUTE_METRICS, THRUSTER_METRIC, WORLD_METRICS,
+};
 use serde_json::{Value, json};
 
 use crate::output::{format_significant, json_number};
@@ -42,8 +45,35 @@ pub struct MetricsTable {
     /// The controllers' labels, in order (at least one).
     pub labels: Vec<String>,
     /// One line per metric of [`METRICS`], in that order, then one per metric of
-    /// [`WORLD_METRICS`] that a run has.
+    /// [`WORLD_METRICS`] that a run has, then [`ROUTE_METRICS`] when a run follows a route
+    /// (a metric no run is scored on is left out: [`Metrics::scored`]), then one per thruster
+    /// of the runs' vessels (`time_saturated_NAME`).
     pub lines: Vec<MetricLine>,
+}
+
+/// One line per thruster metric `time_saturated_NAME` (BOATS §2, [`THRUSTER_METRIC`]) any of
+/// `metrics` has, in the order the runs first name them: `None` for a run whose vessel has no
+/// such thruster.
+fn thruster_lines(metrics: &[&Metrics]) -> Vec<MetricLine> {
+    let (pattern, unit, label, _) = THRUSTER_METRIC;
+    let key_pattern = pattern.replace("NAME", "");
+    let mut keys: Vec<&'static str> = Vec::new();
+    for (key, _) in metrics.iter().flat_map(|m| m.thrusters()) {
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    keys.into_iter()
+        .map(|key| {
+            let name = key.strip_prefix(key_pattern.as_str()).unwrap_or(key);
+            MetricLine {
+                key,
+                label: intern(&label.replace("NAME", name)),
+                unit,
+                values: metrics.iter().map(|m| m.get(key)).collect(),
+            }
+        })
+        .collect()
 }
 
 /// `a / b` when both are defined and finite, `b` is not zero and the quotient is finite.
@@ -65,19 +95,25 @@ pub fn md_cell(text: &str) -> String {
 impl MetricsTable {
     /// The table of `metrics`, one per label, in order.
     pub fn new(scenario: &str, labels: Vec<String>, metrics: &[&Metrics]) -> Self {
-        // The world models' metrics (WORLD_METRICS) only where a run has the model.
-        let world = WORLD_METRICS
-            .iter()
-            .filter(|d| metrics.iter().any(|m| (d.value)(m).is_some()));
+        // The world models' metrics (WORLD_METRICS) only where a run has the model; a line
+        // is kept where some run is scored on it, and its value is shown only for those runs
+        // (a run that follows a route is not scored on the tracking task's z_e, θ_e).
+        let scored = |d: &MetricDef, m: &Metrics| m.scored().any(|s| s.key == d.key);
         let lines = METRICS
             .iter()
-            .chain(world)
+            .chain(WORLD_METRICS)
+            .chain(ROUTE_METRICS)
+            .filter(|d| metrics.iter().any(|m| scored(d, m)))
             .map(|d| MetricLine {
                 key: d.key,
                 label: d.label,
                 unit: d.unit,
-                values: metrics.iter().map(|m| m.get(d.key)).collect(),
+                values: metrics
+                    .iter()
+                    .map(|m| m.get(d.key).filter(|_| scored(d, m)))
+                    .collect(),
             })
+            .chain(thruster_lines(metrics))
             .collect();
         Self {
             scenario: scenario.to_owned(),
