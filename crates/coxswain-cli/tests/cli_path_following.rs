@@ -283,3 +283,54 @@ fn the_printed_summary_scores_the_route_or_the_tracking_task() {
         "{tracking}"
     );
 }
+
+/// `scenarios/otter-wind-waves.toml`, SIMotter's route at sea (sea state 2–3, Beaufort 4):
+/// the sea's columns are logged, the realised elevation's 4·std(ζ) is the scenario's
+/// H_s = 0.5 m within the record's sampling error, and ALOS still flies the route: the
+/// cross-track error stays inside the look-ahead distance Δ = 10 m, larger than in calm water
+/// (`otter-alos`'s 1.46 m RMS, docs/path-following.md), and most waypoints are reached.
+#[test]
+fn the_otter_flies_its_route_in_wind_and_waves() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo().join("scenarios/otter-wind-waves.toml"))
+        .unwrap()
+        .replace(
+            "\"../vessels/otter.toml\"",
+            &format!(
+                "{:?}",
+                repo().join("vessels/otter.toml").display().to_string()
+            ),
+        );
+    let (code, err, out) = run(&text, dir.path());
+    assert_eq!(code, Some(0), "{err}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for col in ["wave_zeta", "wave_X", "wind_X", "wind_Y", "y_e", "beta_hat"] {
+        assert!(header.contains(&col), "{col} not in {header:?}");
+    }
+    let zeta_at = header.iter().position(|c| *c == "wave_zeta").unwrap();
+    let zeta: Vec<f64> = lines
+        .map(|l| l.split(',').nth(zeta_at).unwrap().parse().unwrap())
+        .collect();
+    let mean = zeta.iter().sum::<f64>() / zeta.len() as f64;
+    let var = zeta.iter().map(|z| (z - mean).powi(2)).sum::<f64>() / zeta.len() as f64;
+    let hs = 4.0 * var.sqrt();
+    // A 600-s record of a sea peaking at 3.5 s holds some 170 wave periods: its H_s estimate
+    // has a standard error of a few per cent, and the moving boat meets the waves at
+    // encounter frequencies; 20 % is several standard errors.
+    assert!((hs - 0.5).abs() < 0.1, "4·std(ζ) = {hs}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m = &summary["metrics"];
+    let (rms, max) = (
+        m["rms_y_e"].as_f64().unwrap(),
+        m["max_abs_y_e"].as_f64().unwrap(),
+    );
+    assert!(max < 10.0, "max |y_e| = {max} m: beyond Δ");
+    assert!(rms > 1.463 && rms <= max, "RMS y_e = {rms} m");
+    // Calm water reaches 7 of the 12 in 600 s; the sea slows the boat by at most a leg or two.
+    let reached = m["waypoints_reached"].as_f64().unwrap();
+    assert!((5.0..=7.0).contains(&reached), "{reached}");
+    assert!(m.get("iae_z_e").is_none());
+}
