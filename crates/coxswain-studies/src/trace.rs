@@ -21,6 +21,11 @@ pub struct Trace {
     failed_at: Option<f64>,
     /// The sea the run's waves realise, when it had waves.
     wave_spec: Option<WaveSpec>,
+    /// The route the run followed (its waypoints as given, BOATS §4), when it had one.
+    route: Vec<[f64; 2]>,
+    /// Each thruster's name and shaft-speed limits `n_min`, `n_max` (BOATS §2), in the
+    /// vessel's order.
+    thruster_limits: Vec<(&'static str, f64, f64)>,
 }
 
 impl Trace {
@@ -39,6 +44,8 @@ impl Trace {
             input_limits: None,
             failed_at: None,
             wave_spec: None,
+            route: Vec::new(),
+            thruster_limits: Vec::new(),
         }
     }
 
@@ -73,6 +80,27 @@ impl Trace {
     /// The waves' spec, if recorded.
     pub fn wave_spec(&self) -> Option<&WaveSpec> {
         self.wave_spec.as_ref()
+    }
+
+    /// Records the route's waypoints (BOATS §4), which the route figure draws under the track.
+    pub fn set_route(&mut self, waypoints: Vec<[f64; 2]>) {
+        self.route = waypoints;
+    }
+
+    /// The route's waypoints; empty for a run that followed none.
+    pub fn route(&self) -> &[[f64; 2]] {
+        &self.route
+    }
+
+    /// Records each thruster's name and shaft-speed limits `(name, n_min, n_max)` (BOATS §2),
+    /// which the thrusters' figure draws beside the shaft speeds.
+    pub fn set_thruster_limits(&mut self, limits: Vec<(&'static str, f64, f64)>) {
+        self.thruster_limits = limits;
+    }
+
+    /// Each thruster's `(name, n_min, n_max)`; empty for a vessel without thrusters.
+    pub fn thruster_limits(&self) -> &[(&'static str, f64, f64)] {
+        &self.thruster_limits
     }
 
     /// An empty trace with the columns of `schema`.

@@ -318,6 +318,22 @@ fn path(r: &StepRecord<'_>) -> crate::guidance::los::PathSample {
     })
 }
 
+/// The route's cross-track error (BOATS §4), one of [`PATH_COLUMNS`].
+pub const Y_E_COLUMN: Column = record(
+    "y_e",
+    "m",
+    "Cross-track error y_e on the leg followed at t_k (positive to the leg's left, towards +y of a leg along +x).",
+    |r| path(r).y_e,
+);
+
+/// The LOS observer's desired heading (BOATS §4), one of [`PATH_COLUMNS`].
+pub const PSI_D_COLUMN: Column = record(
+    "psi_d",
+    "rad",
+    "The LOS observer's desired heading ψ_d after this step's update: what the autopilot steers to.",
+    |r| path(r).psi_d,
+);
+
 /// Block 1's path-following columns, for a run that follows a route (BOATS §4).
 pub const PATH_COLUMNS: &[Column] = &[
     record(
@@ -332,18 +348,8 @@ pub const PATH_COLUMNS: &[Column] = &[
         "Along-track error x_e on the leg followed at t_k (before the step's waypoint switch).",
         |r| path(r).x_e,
     ),
-    record(
-        "y_e",
-        "m",
-        "Cross-track error y_e on the leg followed at t_k (positive to the leg's left, towards +y of a leg along +x).",
-        |r| path(r).y_e,
-    ),
-    record(
-        "psi_d",
-        "rad",
-        "The LOS observer's desired heading ψ_d after this step's update: what the autopilot steers to.",
-        |r| path(r).psi_d,
-    ),
+    Y_E_COLUMN,
+    PSI_D_COLUMN,
     record(
         "r_d",
         "rad/s",

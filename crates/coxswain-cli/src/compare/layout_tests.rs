@@ -3,7 +3,8 @@
 //! titles, legend entries, the paths' time labels, which also touch no path). Checked on the
 //! comparisons the guide shows: the paper's case with the two schemes and the
 //! PID, the saturated case (two runs fail), the noisy case with a navigation filter (the NIS
-//! figure) and the sea (the sea's figure).
+//! figure), the sea (the sea's figure) and the Otter's route (the route's and the
+//! thrusters' figures).
 
 use std::path::Path;
 
@@ -58,4 +59,10 @@ fn compare_figures_of_real_runs_lay_out_at_every_paper_width() {
     assert!(stems.iter().any(|s| s == "nis"), "{stems:?}");
     let stems = check_comparison("case1-sea4.toml", &["ft-ordcl", "mpc"]);
     assert!(stems.iter().any(|s| s == "sea"), "{stems:?}");
+    // The Otter on its route, through its two propellers (BOATS §2, §4): the route's map,
+    // its errors and the shaft speeds; the tracking task's runs above have none of them.
+    let stems = check_comparison("otter-alos.toml", &["heading-autopilot"]);
+    for stem in ["route", "route-errors", "thrusters"] {
+        assert!(stems.iter().any(|s| s == stem), "{stem}: {stems:?}");
+    }
 }

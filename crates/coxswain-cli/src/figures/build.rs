@@ -8,6 +8,7 @@ use super::data::Runs;
 use super::draw::{Figure, LegendEntry, Panel, Symbol};
 use super::kinds::{self, Kind, Naming};
 use super::nis::nis;
+use super::route::{route_errors, route_map, thrusters};
 use super::scene::Markup;
 use super::sea::sea_panels;
 use super::setting::{Body, Setting, join_labels};
@@ -49,6 +50,9 @@ pub(crate) fn build(
         Kind::Inputs => inputs(&s),
         Kind::Velocities => velocities(&s),
         Kind::Nis => nis(&s)?,
+        Kind::Route => route_map(&s)?,
+        Kind::RouteErrors => route_errors(&s)?,
+        Kind::Thrusters => thrusters(&s)?,
         Kind::Sea => {
             let (caption, panels, extras) = sea_panels(runs, (s.full, s.zoom), (s.left, s.right))?;
             Body {

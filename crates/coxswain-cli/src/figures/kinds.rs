@@ -54,6 +54,15 @@ pub(crate) enum Kind {
     /// The wave elevation and the wind and wave loads (WORLD §7, §8), drawn only for runs at
     /// sea.
     Sea,
+    /// The route and the track on a north-east map (BOATS §4), drawn only for runs that
+    /// follow a route.
+    Route,
+    /// The cross-track error y_e and the heading against ψ_d (BOATS §4), drawn only for runs
+    /// that follow a route.
+    RouteErrors,
+    /// The thrusters' shaft speeds with their limits (BOATS §2), drawn only for runs of a
+    /// vessel with thrusters.
+    Thrusters,
 }
 
 /// The figures the registered controllers declare, each once, in registry order.
@@ -65,6 +74,7 @@ static KINDS: LazyLock<Vec<Kind>> = LazyLock::new(|| {
     let mut kinds = vec![Kind::Paths, Kind::Errors, Kind::Du, Kind::Dr];
     kinds.extend((0..DECLARED.len()).map(Kind::Declared));
     kinds.extend([Kind::Inputs, Kind::Velocities, Kind::Nis, Kind::Sea]);
+    kinds.extend([Kind::Route, Kind::RouteErrors, Kind::Thrusters]);
     kinds
 });
 
@@ -91,6 +101,9 @@ impl Kind {
             Kind::Velocities => "velocities",
             Kind::Nis => "nis",
             Kind::Sea => "sea",
+            Kind::Route => "route",
+            Kind::RouteErrors => "route-errors",
+            Kind::Thrusters => "thrusters",
         }
     }
 
@@ -98,7 +111,7 @@ impl Kind {
     /// time series (side-by-side panels, long panel captions, or a long title).
     pub(crate) fn default_width(self) -> FigureWidth {
         match self {
-            Kind::Paths => FigureWidth::SINGLE_COLUMN,
+            Kind::Paths | Kind::Route => FigureWidth::SINGLE_COLUMN,
             _ => FigureWidth::DOUBLE_COLUMN,
         }
     }
@@ -117,6 +130,9 @@ impl Kind {
     fn grid(self) -> (usize, f64) {
         match self {
             Kind::Paths => (1, 0.72),
+            Kind::Route => (1, 1.0),
+            // The Otter's two propellers; a vessel with more gets lower panels.
+            Kind::Thrusters => (2, 0.22),
             Kind::Velocities => (3, 0.21),
             Kind::Nis => (1, 0.3),
             Kind::Sea => (5, 0.18),
@@ -134,6 +150,8 @@ impl Kind {
             Kind::Du => labels.push("true D_u"),
             Kind::Dr => labels.push("true D_r"),
             Kind::Sea => labels.push("target spectrum"),
+            Kind::Route => labels.extend(["route", "waypoint"]),
+            Kind::Thrusters => labels.push("n_min, n_max"),
             _ => {}
         }
         labels
@@ -148,7 +166,7 @@ impl Kind {
             units_w,
             &self.nominal_legend(),
             (rows, self.columns()),
-            self != Kind::Paths,
+            !matches!(self, Kind::Paths | Kind::Route),
             ratio,
         );
         // Even pixel counts, so that the drawing units (1.5 per pixel) are whole.
@@ -184,6 +202,9 @@ impl Kind {
             Kind::Sea => {
                 "wave elevation ζ, the wind and wave loads X, Y, N, the spectrum of ζ and the sway v"
             }
+            Kind::Route => "route and track, north-east",
+            Kind::RouteErrors => "cross-track error y_e and heading ψ against ψ_d",
+            Kind::Thrusters => "thruster shaft speeds and their limits",
         }
     }
 }

@@ -31,6 +31,7 @@ mod panels;
 mod pdf_order;
 mod place;
 pub(crate) mod render;
+mod route;
 pub(crate) mod scene;
 mod sea;
 mod sea_spectrum;

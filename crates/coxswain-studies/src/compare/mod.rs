@@ -299,6 +299,11 @@ fn run_one(
     if let Some(w) = &p.scenario.waves {
         trace.set_wave_spec(w.spec());
     }
+    if let Some(route) = &p.scenario.path {
+        trace.set_route(route.waypoints.clone());
+    }
+    let thrusters = p.scenario.thrusters.iter();
+    trace.set_thruster_limits(thrusters.map(|t| (t.name, t.n_min, t.n_max)).collect());
     if let (Some(_), Some((t, _))) = (&outcome.error, outcome.last) {
         trace.set_failed_at(t);
     }
