@@ -84,6 +84,25 @@ fn unset(name: &'static str) -> ThrusterSpec {
     }
 }
 
+/// A thruster table's single-number keys, which a sweep can vary as
+/// `vessel.thruster.NAME.KEY` ([`thruster_number`]).
+pub const THRUSTER_NUMBERS: [&str; 7] = ["l_x", "l_y", "k_pos", "k_neg", "n_min", "n_max", "T_n"];
+
+/// The value of the single-number key `key` of a thruster ([`THRUSTER_NUMBERS`]), to read or
+/// set; `None` for any other key.
+pub fn thruster_number<'a>(spec: &'a mut ThrusterSpec, key: &str) -> Option<&'a mut f64> {
+    Some(match key {
+        "l_x" => &mut spec.l_x,
+        "l_y" => &mut spec.l_y,
+        "k_pos" => &mut spec.k_pos,
+        "k_neg" => &mut spec.k_neg,
+        "n_min" => &mut spec.n_min,
+        "n_max" => &mut spec.n_max,
+        "T_n" => &mut spec.time_constant,
+        _ => return None,
+    })
+}
+
 /// The key a thruster's problem is named under: `vessel.thruster.NAME.KEY`, or by its index
 /// when it has no name.
 fn thruster_key(spec: Option<&ThrusterSpec>, index: usize, key: &str) -> String {
@@ -147,16 +166,11 @@ impl Scenario {
             let prefix = prefix.trim_end_matches('.').to_string();
             let kind = r.string(&mut sub, &prefix, "kind");
             let mut sector = None;
-            for (key, slot) in [
-                ("l_x", &mut spec.l_x),
-                ("l_y", &mut spec.l_y),
-                ("k_pos", &mut spec.k_pos),
-                ("k_neg", &mut spec.k_neg),
-                ("n_min", &mut spec.n_min),
-                ("n_max", &mut spec.n_max),
-                ("T_n", &mut spec.time_constant),
-            ] {
-                if let Some(v) = r.number(&mut sub, &prefix, key) {
+            for key in THRUSTER_NUMBERS {
+                if let (Some(v), Some(slot)) = (
+                    r.number(&mut sub, &prefix, key),
+                    thruster_number(&mut spec, key),
+                ) {
                     *slot = v;
                 }
             }

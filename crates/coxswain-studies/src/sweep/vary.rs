@@ -1,6 +1,7 @@
 //! What a sweep can vary: every number key of the scenario registry, by its short `[vary]`
 //! name where it has one (`disturbance_scale`, `m11`, `initial.x`, …, the names of the first
-//! release) and by its dotted key otherwise (`reference.radius`, `controller.k_z1`, …).
+//! release) and by its dotted key otherwise (`reference.radius`, `controller.k_z1`, …), and
+//! each number of the vessel's thrusters as `vessel.thruster.NAME.KEY` (`n_max`, `k_pos`, …).
 //!
 //! Values are drawn in a fixed order whatever the file's order: the short-named keys in
 //! registry order (disturbance, vessel, initial state), then the others in registry order.
@@ -9,6 +10,7 @@ use coxswain::params::Field;
 
 use crate::scenario::Scenario;
 use crate::scenario::registry::{self, How, Key};
+use crate::scenario::thrusters::{THRUSTER_NUMBERS, THRUSTER_TABLE, thruster_number};
 
 /// Where a varied value goes.
 #[derive(Debug, Clone, Copy)]
@@ -20,6 +22,9 @@ enum Target {
     Controller(&'static str),
     /// A number key of the path (`reference.<key>`).
     Reference(&'static str),
+    /// A number key of the vessel's thruster with this index (`vessel.thruster.NAME.<key>`,
+    /// BOATS §2; the vessel file's `[[thruster]]`).
+    Thruster(usize, &'static str),
 }
 
 /// One quantity a sweep varies.
@@ -84,6 +89,15 @@ impl VaryKey {
                 );
             }
         }
+        for (i, t) in base.thrusters.iter().enumerate() {
+            for key in THRUSTER_NUMBERS {
+                push(
+                    format!("vessel.{THRUSTER_TABLE}.{}.{key}", t.name),
+                    Target::Thruster(i, key),
+                    How::Replace,
+                );
+            }
+        }
         out
     }
 
@@ -103,11 +117,13 @@ impl VaryKey {
         matches!(self.target, Target::Controller(_))
     }
 
-    /// The scenario table of a core key (`""` for the top level, `"actuator"`, …; `None` for
-    /// a controller or path key).
+    /// The scenario table of a core key (`""` for the top level, `"actuator"`, …; `"vessel"`
+    /// for a thruster's key, which its file gives; `None` for a controller or path key).
     pub fn section(&self) -> Option<&'static str> {
-        let Target::Core(key) = self.target else {
-            return None;
+        let key = match self.target {
+            Target::Core(key) => key,
+            Target::Thruster(..) => return Some("vessel"),
+            _ => return None,
         };
         // By content: a table of keys may be a `const`, so the same key can sit at two
         // addresses.
@@ -149,6 +165,10 @@ impl VaryKey {
             },
             Target::Controller(k) => s.controller.params().number(k),
             Target::Reference(k) => s.reference.params().number(k),
+            Target::Thruster(i, k) => {
+                let mut spec = *s.thrusters.get(i)?;
+                thruster_number(&mut spec, k).map(|v| *v)
+            }
         }
     }
 
@@ -175,6 +195,41 @@ impl VaryKey {
             Target::Reference(k) => {
                 s.reference.params_mut().set_number(k, new);
             }
+            Target::Thruster(i, k) => {
+                if let Some(v) = s.thrusters.get_mut(i).and_then(|t| thruster_number(t, k)) {
+                    *v = new;
+                }
+            }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Otter's thrusters (vessels/otter.toml) offer their numbers by name: a value drawn
+    /// for `vessel.thruster.left.n_max` replaces that thruster's limit and no other, and the
+    /// key belongs to the plant (the vessel), not the task.
+    #[test]
+    fn thruster_keys_vary_their_thruster() {
+        let file = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../scenarios/otter-alos.toml"
+        );
+        let text = std::fs::read_to_string(file).unwrap();
+        let dir = std::path::Path::new(file).parent().unwrap();
+        let mut s = crate::scenario::parse_in(&text, "otter-alos", dir).unwrap();
+        let right = s.thrusters[1];
+        let key = VaryKey::from_name("vessel.thruster.left.n_max", &s).unwrap();
+        assert_eq!(key.base_value(&s), s.thrusters[0].n_max);
+        assert_eq!(key.section(), Some("vessel"));
+        key.apply(&mut s, 50.0);
+        assert_eq!(s.thrusters[0].n_max, 50.0);
+        assert_eq!(s.thrusters[1], right);
+        for k in THRUSTER_NUMBERS {
+            assert!(VaryKey::from_name(&format!("vessel.thruster.right.{k}"), &s).is_some());
+        }
+        assert!(VaryKey::from_name("vessel.thruster.middle.n_max", &s).is_none());
     }
 }
