@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Python package's tests: build the wheel from crates/coxswain-py (pip runs maturin, the
 # PEP 517 backend, which it fetches into an isolated build environment), install it into a
-# fresh venv with pytest, gymnasium, control, scipy, numpy, matplotlib, pandas and mypy, and run
+# fresh venv with pytest, gymnasium, control, scipy, numpy, matplotlib, pandas, mypy and mcap, and run
 # pytest over crates/coxswain-py/tests/ (which also runs examples/python/ and compares with the
 # `coxswain` binary, built by cargo when `cargo test` has not built it already).
 set -euo pipefail
@@ -23,6 +23,6 @@ esac
 "$pip" install --quiet maturin twine
 "$work/venv/bin/maturin" sdist --manifest-path crates/coxswain-py/Cargo.toml --out "$work/sdist"
 "$work/venv/bin/twine" check --strict "$work"/wheels/coxswain-*.whl "$work"/sdist/coxswain-*.tar.gz
-"$pip" install --quiet "$work"/wheels/coxswain-*.whl pytest gymnasium control scipy matplotlib pandas mypy
+"$pip" install --quiet "$work"/wheels/coxswain-*.whl pytest gymnasium control scipy matplotlib pandas mypy mcap
 cd crates/coxswain-py
 MPLBACKEND=Agg "$work/venv/bin/python" -m pytest -q tests

@@ -10,7 +10,7 @@ use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
 
 pub use coxswain_studies::failure::Failure;
-use coxswain_studies::rundir::run_command;
+use coxswain_studies::rundir::{RunRequest, run_command};
 pub use coxswain_studies::rundir::{
     claim_out_dir, create_out_dir, run_to_dir, run_to_dir_with, with_scheme,
 };
@@ -51,7 +51,8 @@ fn scheme_parser() -> PossibleValuesParser {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run one scenario file; write DIR/timeseries.csv and DIR/summary.json.
+    /// Run one scenario file; write DIR/timeseries.csv and DIR/summary.json (and, with
+    /// --record, an MCAP recording).
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
@@ -64,6 +65,9 @@ pub enum Command {
         /// Keep every K-th row of the time series (metrics still use every step).
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
         log_every: u64,
+        /// The recording (`--record`, `--force`).
+        #[command(flatten)]
+        record: crate::record::RecordArgs,
     },
     /// Check files without running them: scenarios, sweep, tune, envelope, controller and
     /// vessel files, told apart by their top-level keys (first match: `train_runs` a tune
@@ -140,7 +144,17 @@ pub fn dispatch(cli: Cli) -> Result<ExitCode, Failure> {
             controller,
             out,
             log_every,
-        } => run_command(&scenario, controller.as_deref(), &out, log_every as usize),
+            record,
+        } => run_command(
+            &scenario,
+            controller.as_deref(),
+            &out,
+            &RunRequest {
+                log_every: log_every as usize,
+                record: record.record.as_deref(),
+                force: record.force,
+            },
+        ),
         Command::Check { scenarios } => crate::check::check_command(&scenarios),
         Command::Compare(args) => crate::compare::compare_command(&args),
         Command::Reproduce {

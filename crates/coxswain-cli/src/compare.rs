@@ -19,6 +19,7 @@ use coxswain_studies::compare::{
 use coxswain_studies::failure::Failure;
 use coxswain_studies::output::{to_pretty, write_atomic};
 use coxswain_studies::progress::Progress;
+use coxswain_studies::record::file::{RecordNames, check_target};
 use coxswain_studies::rundir::{claim_out_dir, create_out_dir_named, kept_rows};
 use coxswain_studies::scenario::{self, CheckedScenario};
 use coxswain_studies::theory::certificate::{CertificateRun, certify};
@@ -254,6 +255,9 @@ pub struct CompareArgs {
     /// after the table and written to certificate.json.
     #[arg(long)]
     pub certificate: bool,
+    /// The recording of every run into one MCAP file (`--record`, `--force`).
+    #[command(flatten)]
+    pub record: crate::record::RecordArgs,
 }
 
 /// `coxswain compare`: checks the scenario and every entry (all problems at once, nothing
@@ -300,6 +304,11 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
             )
         }));
     }
+    if let Some(record) = &args.record.record
+        && let Err(f) = check_target(record, args.record.force, RecordNames::CLI)
+    {
+        problems.push(f.message);
+    }
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
@@ -309,6 +318,8 @@ pub fn compare_command(args: &CompareArgs) -> Result<ExitCode, Failure> {
     let options = CompareOptions {
         log_every: args.log_every as usize,
         progress: Some(bar.clone()),
+        record: args.record.record.clone(),
+        force: args.record.force,
         ..CompareOptions::default()
     };
     let draw = DrawOptions {

@@ -9,6 +9,7 @@ pub mod envelope;
 pub mod figures;
 mod html;
 pub mod progress;
+pub mod record;
 pub mod reproduce;
 pub mod signals;
 pub mod sweep;

@@ -9,7 +9,9 @@ use std::path::PathBuf;
 use coxswain::log::LogSchema;
 use coxswain::sim::{Decimate, StepObserver, StepRecord};
 use coxswain_studies::compare::{self as cli_compare, ArgNames, CompareOptions, Entry};
+use coxswain_studies::failure::Failure;
 use coxswain_studies::present::DataOnly;
+use coxswain_studies::record::file::{RecordNames, Recording, RunTopics, check_target};
 use coxswain_studies::runner::{self, RunOutcome};
 use coxswain_studies::scenario::{CheckedScenario, Problem, ScenarioError as CliScenarioError};
 use coxswain_studies::sweep::{self as cli_sweep, Sweep, stats, summary};
@@ -117,19 +119,30 @@ fn setup_error(e: impl std::fmt::Display) -> PyErr {
 }
 
 /// Runs `scenario` (a path, TOML text or a dict) with its controller or `controller`, keeping
-/// every `log_every`-th row; returns the fields of a `RunResult`.
+/// every `log_every`-th row (and recording them into the MCAP file `record`, replacing an
+/// existing one with `force`); returns the fields of a `RunResult`.
 #[pyfunction]
-#[pyo3(signature = (scenario, controller=None, log_every=1))]
+#[pyo3(signature = (scenario, controller=None, log_every=1, record=None, force=false))]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     controller: Option<&Bound<'py, PyAny>>,
     log_every: usize,
+    record: Option<PathBuf>,
+    force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let log_every = check_log_every(log_every)?;
     let (s, source) = input::scenario(py, scenario)?;
     let s = input::with_controller(py, s, controller, &source)?;
-    let (outcome, columns) = py.detach(|| execute_columns(&s, log_every));
+    let (outcome, columns) = match &record {
+        None => py.detach(|| execute_columns(&s, log_every)),
+        Some(path) => {
+            check_target(path, force, RECORD_NAMES)
+                .map_err(|f| failure_error(py, &source.file, &f.message))?;
+            py.detach(|| execute_recorded(&s, log_every, path))
+                .map_err(|f| PyRuntimeError::new_err(f.message))?
+        }
+    };
     let outcome = outcome.map_err(setup_error)?;
     let names = columns.schema.names().collect();
     let units = columns.schema.columns().iter().map(|c| c.unit).collect();
@@ -159,11 +172,61 @@ fn execute_columns(
     (outcome, columns)
 }
 
+/// [`execute_columns`], recording the kept rows into `path` too (placed when the run ends,
+/// also when it failed; removed when the run could not be set up).
+fn execute_recorded(
+    s: &CheckedScenario,
+    log_every: usize,
+    path: &std::path::Path,
+) -> Result<
+    (
+        Result<RunOutcome, coxswain_studies::assemble::SetupError>,
+        Columns,
+    ),
+    Failure,
+> {
+    let topics = RunTopics {
+        label: None,
+        scenario: s,
+        schema: s.log_schema(),
+        log_every,
+    };
+    let (recording, recorders) = Recording::create(path, vec![topics]).map_err(Failure::runtime)?;
+    let mut recorder = recorders.into_iter().next().expect("one run, one recorder");
+    let rows = s.sim_config().steps / log_every + 1;
+    let mut columns = Columns::new(s.log_schema(), rows);
+    let outcome = runner::execute(
+        s,
+        (
+            Decimate {
+                every: log_every,
+                inner: &mut columns,
+            },
+            Decimate {
+                every: log_every,
+                inner: &mut recorder,
+            },
+        ),
+    );
+    recorder.finish();
+    if outcome.is_ok() {
+        recording.finish().map_err(Failure::runtime)?;
+    }
+    Ok((outcome, columns))
+}
+
 /// How `coxswain.compare`'s bad-input messages name its arguments.
 const PYTHON_NAMES: ArgNames = ArgNames {
     controllers: "controllers",
     log_every: "log_every",
     out: "out",
+    record: RECORD_NAMES,
+};
+
+/// How `run`'s and `compare`'s bad-input messages name the recording's arguments.
+const RECORD_NAMES: RecordNames = RecordNames {
+    record: "record",
+    force: "force=True",
 };
 
 /// A unique scratch directory for a comparison without `out`.
@@ -225,13 +288,15 @@ fn trace_dict<'py>(py: Python<'py>, o: &RunOutcome, trace: &Trace) -> PyResult<B
 /// Returns `{"table": metrics.json, "markdown": metrics.md, "runs": {label: RunResult fields},
 /// "out": out or None}`.
 #[pyfunction]
-#[pyo3(signature = (scenario, controllers, log_every=1, out=None))]
+#[pyo3(signature = (scenario, controllers, log_every=1, out=None, record=None, force=false))]
 pub fn compare<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     controllers: &Bound<'py, PyAny>,
     log_every: usize,
     out: Option<PathBuf>,
+    record: Option<PathBuf>,
+    force: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (s, source) = input::scenario(py, scenario)?;
     let items: Vec<Bound<'py, PyAny>> = if let Ok(text) = controllers.extract::<String>() {
@@ -272,6 +337,8 @@ pub fn compare<'py>(
     let options = CompareOptions {
         log_every: check_log_every(log_every)?,
         names: PYTHON_NAMES,
+        record,
+        force,
         ..CompareOptions::default()
     };
     let result = py.detach(|| cli_compare::compare(&s, entries, &dir, &options));

@@ -7,7 +7,7 @@
 //!   checks), the sweep, tune and envelope files ([`sweep::file`], [`tune::file`],
 //!   [`envelope::file`]), every read bounded ([`bounded`]) and recognised ([`file_kind`]);
 //! - a run: [`assemble`] builds the simulation of a checked scenario, [`runner`] runs it into
-//!   step observers ([`trace`], [`output`]'s CSV), [`rundir`] into an output directory (locked
+//!   step observers ([`trace`], [`output`]'s CSV, [`record`]'s MCAP), [`rundir`] into an output directory (locked
 //!   by [`lock`], its leftovers cleaned by [`stale`]);
 //! - studies: [`compare`], [`sweep`], [`tune`], [`envelope`] and [`theory`], with the
 //!   statistics of [`statistics`];
@@ -26,6 +26,7 @@ pub mod output;
 pub mod output_docs;
 pub mod present;
 pub mod progress;
+pub mod record;
 pub mod rundir;
 pub mod runner;
 pub mod scenario;

@@ -12,6 +12,7 @@ use coxswain::control::Controller;
 use crate::failure::Failure;
 use crate::lock::OutLock;
 use crate::output::{open_csv, summary_json, to_pretty, write_atomic_unsynced};
+use crate::record::file::{RecordNames, Recording, RunTopics, check_target};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::controllers::with_controller;
 use crate::scenario::{self, CheckedScenario, controllers};
@@ -165,22 +166,42 @@ pub fn with_scheme(
     })
 }
 
+/// What `coxswain run` is asked to do besides its directory: the row decimation and the
+/// recording.
+#[derive(Debug, Clone, Default)]
+pub struct RunRequest<'a> {
+    /// Keep every `log_every`-th row (≥ 1).
+    pub log_every: usize,
+    /// Record the run into this MCAP file (`--record`).
+    pub record: Option<&'a Path>,
+    /// Replace an existing recording (`--force`).
+    pub force: bool,
+}
+
 /// `coxswain run`: runs the scenario file at `path` (with `scheme` instead of its own when
-/// given) into `out`, keeping every `log_every`-th row, and prints its summary.
+/// given) into `out`, keeping every `log_every`-th row (and recording it with `--record`),
+/// and prints its summary.
 pub fn run_command(
     path: &Path,
     scheme: Option<&str>,
     out: &Path,
-    log_every: usize,
+    request: &RunRequest<'_>,
 ) -> Result<ExitCode, Failure> {
+    let log_every = request.log_every;
     let mut scenario = scenario::load(path).map_err(Failure::input)?;
     if let Some(name) = scheme {
         scenario = with_scheme(scenario, name, &path.display().to_string())?;
     }
+    if let Some(record) = request.record {
+        check_target(record, request.force, RecordNames::CLI)?;
+    }
     let _lock = claim_out_dir(out, "--out")?;
     let steps = scenario.sim_config().steps as u64 + 1;
     let progress = crate::progress::Progress::new("run", steps, "steps");
-    let outcome = run_to_dir(&scenario, out, log_every, progress.steps());
+    let outcome = match request.record {
+        None => run_to_dir(&scenario, out, log_every, progress.steps()),
+        Some(record) => run_to_dir_recorded(&scenario, out, log_every, record, progress.steps()),
+    };
     progress.finish();
     let outcome = outcome?;
     print_summary(&outcome)?;
@@ -227,6 +248,49 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
     with_controller!(&mut controller, |c| run_to_dir_with(
         scenario, c, None, out, log_every, extra
     ))
+}
+
+/// [`run_to_dir`], recording the logged rows into the MCAP file `record` (checked by
+/// [`check_target`]) too, placed when the run's other files are.
+pub fn run_to_dir_recorded<O: coxswain::sim::StepObserver>(
+    scenario: &CheckedScenario,
+    out: &Path,
+    log_every: usize,
+    record: &Path,
+    extra: O,
+) -> Result<RunOutcome, Failure> {
+    let mut controller = scenario
+        .controller
+        .params()
+        .build(scenario.sim_config().step)
+        .map_err(Failure::input)?;
+    let schema = runner::log_schema(scenario, &controller);
+    let topics = RunTopics {
+        label: None,
+        scenario,
+        schema,
+        log_every,
+    };
+    let (recording, recorders) =
+        Recording::create(record, vec![topics]).map_err(Failure::runtime)?;
+    let mut recorder = recorders.into_iter().next().expect("one run, one recorder");
+    let outcome = with_controller!(&mut controller, |c| run_to_dir_with(
+        scenario,
+        c,
+        None,
+        out,
+        log_every,
+        (
+            extra,
+            coxswain::sim::Decimate {
+                every: log_every,
+                inner: &mut recorder,
+            }
+        )
+    ))?;
+    recorder.finish();
+    recording.finish().map_err(Failure::runtime)?;
+    Ok(outcome)
 }
 
 /// [`run_to_dir`] with `controller` instead of the scenario's own: the CSV's columns are the

@@ -109,6 +109,8 @@ def run(
     scenario: ScenarioLike,
     controller: ControllerLike = None,
     log_every: int = 1,
+    record: Optional[Union[str, "os.PathLike[str]"]] = None,
+    force: bool = False,
 ) -> RunResult:
     """Runs ``scenario`` as ``coxswain run`` does.
 
@@ -117,11 +119,22 @@ def run(
     tables). ``controller`` is ``None`` (the scenario's ``[controller]``), a scheme name
     (any of ``--controller``'s, e.g. ``"ft-ordcl"`` or ``"mpc"``) or a dict of
     ``[controller]`` keys layered on the scenario's. ``log_every`` keeps every K-th row.
+    With ``record``, the kept rows are also recorded into that MCAP file for Foxglove or
+    Lichtblick, as ``coxswain run --record`` does (``force=True`` replaces an existing file).
 
-    Raises :class:`ScenarioError` (every problem listed) for a bad scenario. The interpreter
-    is released while the run simulates: runs in several threads run in parallel.
+    Raises :class:`ScenarioError` (every problem listed) for a bad scenario or recording
+    path. The interpreter is released while the run simulates: runs in several threads run
+    in parallel.
     """
-    return RunResult._from(_coxswain.run(scenario, controller, log_every))
+    return RunResult._from(
+        _coxswain.run(
+            scenario,
+            controller,
+            log_every,
+            None if record is None else os.fspath(record),
+            force,
+        )
+    )
 
 
 ControllerItem = Union[str, Tuple[str, Mapping[str, Any]]]
@@ -132,6 +145,8 @@ def compare(
     controllers: Union[str, Sequence[ControllerItem]],
     log_every: int = 1,
     out: Optional[Union[str, "os.PathLike[str]"]] = None,
+    record: Optional[Union[str, "os.PathLike[str]"]] = None,
+    force: bool = False,
 ) -> Dict[str, Any]:
     """Runs ``scenario`` under every controller, in parallel, as ``coxswain compare`` does.
 
@@ -140,13 +155,19 @@ def compare(
     ``(label, {controller keys})``. With ``out``, the data files ``coxswain compare`` writes
     are written there (each run's ``timeseries.csv`` and ``summary.json``, ``metrics.md``,
     ``metrics.tex``, ``metrics.json``); the figures and ``report.html`` are the command
-    line's.
+    line's. With ``record``, every run is recorded into that one MCAP file, each under
+    ``/<label>/``, as ``coxswain compare --record`` does.
 
     Returns ``{"table": metrics.json as a dict, "markdown": metrics.md, "runs": {label:
     RunResult}, "out": out}``.
     """
     d = _coxswain.compare(
-        scenario, controllers, log_every, None if out is None else os.fspath(out)
+        scenario,
+        controllers,
+        log_every,
+        None if out is None else os.fspath(out),
+        None if record is None else os.fspath(record),
+        force,
     )
     d["runs"] = {label: RunResult._from(r) for label, r in d["runs"].items()}
     return d

@@ -20,13 +20,19 @@ class ScenarioError(ValueError):
 class SimulationFault(RuntimeError): ...
 
 def run(
-    scenario: _Scenario, controller: _ControllerArg = ..., log_every: int = ...
+    scenario: _Scenario,
+    controller: _ControllerArg = ...,
+    log_every: int = ...,
+    record: Optional[str] = ...,
+    force: bool = ...,
 ) -> Dict[str, Any]: ...
 def compare(
     scenario: _Scenario,
     controllers: Union[str, Sequence[Union[str, Tuple[str, Mapping[str, Any]]]]],
     log_every: int = ...,
     out: Optional[str] = ...,
+    record: Optional[str] = ...,
+    force: bool = ...,
 ) -> Dict[str, Any]: ...
 def sweep(
     path: Union[str, os.PathLike[str]],

@@ -17,6 +17,8 @@ use rayon::prelude::*;
 use crate::failure::Failure;
 use crate::output::{to_pretty, write_atomic};
 use crate::progress::Progress;
+use crate::record::file::{RecordNames, Recording, RunTopics, check_target};
+use crate::record::observer::RunRecorder;
 use crate::rundir::{check_free_space_for, create_out_dir_named, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::CheckedScenario;
@@ -43,6 +45,11 @@ pub struct CompareOptions {
     /// How errors name the arguments: `--controllers`, `--log-every` and `--out` by
     /// default; another front end passes its own (Python: `controllers`, `log_every`, `out`).
     pub names: ArgNames,
+    /// Record every run into this one MCAP file, each run's topics under `/<label>/`
+    /// (docs/foxglove.md).
+    pub record: Option<PathBuf>,
+    /// Replace an existing recording.
+    pub force: bool,
 }
 
 /// The names bad-input messages give a comparison's arguments.
@@ -54,6 +61,8 @@ pub struct ArgNames {
     pub log_every: &'static str,
     /// The output directory.
     pub out: &'static str,
+    /// The recording and what replaces an existing one.
+    pub record: RecordNames,
 }
 
 impl ArgNames {
@@ -62,6 +71,7 @@ impl ArgNames {
         controllers: entry::CLI_CONTROLLERS,
         log_every: "--log-every",
         out: "--out",
+        record: RecordNames::CLI,
     };
 }
 
@@ -74,6 +84,8 @@ impl Default for CompareOptions {
             summary_files: true,
             progress: None,
             names: ArgNames::CLI,
+            record: None,
+            force: false,
         }
     }
 }
@@ -160,6 +172,11 @@ pub fn compare(
             Err(e) => problems.push(format!("{e:#}")),
         }
     }
+    if let Some(record) = &options.record
+        && let Err(f) = check_target(record, options.force, names.record)
+    {
+        problems.push(f.message);
+    }
     if !problems.is_empty() {
         return Err(Failure::input(problems.join("\n")));
     }
@@ -190,15 +207,36 @@ pub fn compare(
     create_out_dir_named(out, names.out)?;
     let started = Instant::now();
     let progress = options.progress.clone().unwrap_or_else(Progress::hidden);
+    let (recording, recorders) = match &options.record {
+        Some(path) => {
+            let topics = prepared
+                .iter()
+                .map(|p| RunTopics {
+                    label: Some(&p.label),
+                    scenario: &p.scenario,
+                    schema: runner::log_schema(&p.scenario, &p.controller),
+                    log_every: options.log_every,
+                })
+                .collect();
+            let (recording, recorders) =
+                Recording::create(path, topics).map_err(Failure::runtime)?;
+            (Some(recording), recorders.into_iter().map(Some).collect())
+        }
+        None => (None, prepared.iter().map(|_| None).collect::<Vec<_>>()),
+    };
     let runs: Vec<Result<ComparedRun, Failure>> = prepared
         .into_par_iter()
-        .map(|p| run_one(p, out, options, &progress))
+        .zip(recorders)
+        .map(|(p, recorder)| run_one(p, recorder, out, options, &progress))
         .collect();
     if stop::stop_requested() {
         // Every run has stopped: say what the finished ones kept.
         return Err(Failure::interrupted());
     }
     let runs = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
+    if let Some(recording) = recording {
+        recording.finish().map_err(Failure::runtime)?;
+    }
     let simulation_seconds = started.elapsed().as_secs_f64();
 
     let comparison = Comparison {
@@ -275,6 +313,7 @@ fn prepare(scenario: &CheckedScenario, entry: Entry) -> anyhow::Result<Prepared>
 
 fn run_one(
     mut p: Prepared,
+    recorder: Option<RunRecorder>,
     out: &Path,
     options: &CompareOptions,
     progress: &Progress,
@@ -285,14 +324,33 @@ fn run_one(
     let mut trace = Trace::for_schema(p.scenario.name.clone(), p.label.clone(), &schema);
     let collector = TraceCollector::new(&mut trace, schema);
     let name = p.custom.then_some(p.label.as_str());
-    let outcome = with_controller!(&mut p.controller, |c| run_to_dir_with(
-        &p.scenario,
-        c,
-        name,
-        &dir,
-        options.log_every,
-        (collector, progress.steps()),
-    ))?;
+    // Without a recording, the recorder is not in the loop at all.
+    let outcome = match recorder {
+        None => with_controller!(&mut p.controller, |c| run_to_dir_with(
+            &p.scenario,
+            c,
+            name,
+            &dir,
+            options.log_every,
+            (collector, progress.steps()),
+        ))?,
+        Some(mut recorder) => {
+            let recorded = coxswain::sim::Decimate {
+                every: options.log_every,
+                inner: &mut recorder,
+            };
+            let outcome = with_controller!(&mut p.controller, |c| run_to_dir_with(
+                &p.scenario,
+                c,
+                name,
+                &dir,
+                options.log_every,
+                (collector, progress.steps(), recorded),
+            ))?;
+            recorder.finish();
+            outcome
+        }
+    };
     if let Some(a) = &p.scenario.actuator {
         trace.set_input_limits([(a.tau_u_min, a.tau_u_max), (-a.tau_r_max, a.tau_r_max)]);
     }
