@@ -312,27 +312,32 @@ fn a_bad_recording_path_is_refused_before_anything_is_written() {
         &["run".as_ref()][..],
         &["compare".as_ref(), "--controllers".as_ref(), "pid".as_ref()][..],
     ] {
-        let with = |record: &Path| {
+        fn with<'a>(
+            command: &[&'a std::ffi::OsStr],
+            scenario: &'a Path,
+            out: &'a Path,
+            record: &'a Path,
+        ) -> Vec<&'a std::ffi::OsStr> {
             let mut a: Vec<&std::ffi::OsStr> = command.to_vec();
             a.extend([
-                os(&scenario),
+                os(scenario),
                 "--out".as_ref(),
-                os(&out),
+                os(out),
                 "--record".as_ref(),
                 os(record),
             ]);
             a
-        };
+        }
         let keep = ["s.toml", "old.mcap"];
         refused(
             d,
-            &with(&missing),
+            &with(command, &scenario, &out, &missing),
             &["--record", &missing.display().to_string(), "does not exist"],
             &keep,
         );
         refused(
             d,
-            &with(&existing),
+            &with(command, &scenario, &out, &existing),
             &[
                 "--record",
                 &existing.display().to_string(),
@@ -343,7 +348,7 @@ fn a_bad_recording_path_is_refused_before_anything_is_written() {
         );
         refused(
             d,
-            &with(&wrong),
+            &with(command, &scenario, &out, &wrong),
             &["--record", &wrong.display().to_string(), ".mcap"],
             &keep,
         );
