@@ -132,7 +132,7 @@ pub fn tune<'py>(
             });
         }
     };
-    let best = &tuned.history[tuned.best];
+    let best = &tuned.winner;
     let d = PyDict::new(py);
     d.set_item("name", &tune.name)?;
     let names: Vec<&str> = tune.params.iter().map(|p| p.key.name()).collect();
@@ -159,7 +159,12 @@ pub fn tune<'py>(
     }
     d.set_item("best", best_values)?;
     d.set_item("best_objective", best.objective)?;
-    d.set_item("best_index", best.index)?;
+    // The defaults may win the certification race: then there is no evaluation index.
+    if best.index < tuned.history.len() {
+        d.set_item("best_index", best.index)?;
+    } else {
+        d.set_item("best_index", py.None())?;
+    }
     let outcome = Outcome {
         history: &tuned.history,
         best,

@@ -109,16 +109,21 @@ pub fn tune_command(args: &TuneArgs) -> Result<ExitCode, Failure> {
         }
     };
     let elapsed = start.elapsed().as_secs_f64();
-    let best = &tuned.history[tuned.best];
+    let best = &tuned.winner;
+    let which = if best.index == tuned.history.len() {
+        "the defaults".to_owned()
+    } else {
+        format!("evaluation {}", best.index)
+    };
     let v = &tuned.validation.variants;
     say!(
-        "{}: {} evaluations x {} training runs in {elapsed:.1} s; best objective {} (defaults {}), evaluation {} -> {}",
+        "{}: {} evaluations x {} training runs in {elapsed:.1} s; best objective {} (defaults {}), {} -> {}",
         tune.name,
         tune.budget,
         tune.train_runs(),
         fmt_num(Some(best.objective)),
         fmt_num(Some(tuned.default.0)),
-        best.index,
+        which,
         args.out.display()
     );
     if let Some(c) = &tuned.certificate {

@@ -7,7 +7,7 @@ use coxswain_studies::sweep::stats::{MAIN_METRICS, fmt_num, metric_index, metric
 use coxswain_studies::sweep::summary::p_text;
 use coxswain_studies::tune::Tune;
 use coxswain_studies::tune::chance::upper_bound;
-use coxswain_studies::tune::outputs::{Outcome, certificate_text, scale_name, verdict};
+use coxswain_studies::tune::outputs::{Outcome, certificate_text, raced_name, scale_name, verdict};
 
 use crate::html::{STUDY_CSS, escape, page_end, page_start};
 
@@ -52,13 +52,17 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
     }
     let _ = writeln!(
         o,
-        "</tbody></table>\n<p>Training objective: defaults {} ({} failed of {}), tuned {} ({} failed; evaluation {}).</p>",
+        "</tbody></table>\n<p>Training objective: defaults {} ({} failed of {}), tuned {} ({} failed; {}).</p>",
         fmt_num(Some(out.default.0)),
         out.default.1,
         tune.train_runs(),
         fmt_num(Some(out.best.objective)),
         out.best.failures,
-        out.best.index
+        if out.best.index == out.history.len() {
+            "the defaults".to_owned()
+        } else {
+            format!("evaluation {}", out.best.index)
+        }
     );
     if let Some(c) = out.certificate {
         let _ = writeln!(
@@ -70,7 +74,7 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
             let _ = writeln!(
                 o,
                 "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                r.index,
+                escape(&raced_name(r)),
                 r.draws,
                 r.failures,
                 fmt_num(Some(upper_bound(r.failures as u64, r.draws as u64))),
@@ -79,7 +83,7 @@ pub fn report_html(tune: &Tune, out: &Outcome<'_>, figure: (&str, &str, &str)) -
         }
         let _ = writeln!(
             o,
-            "</tbody></table>\n<p>The race: the search's best candidates by training objective, in that order, each dropped once its failures exceed the {} that {} draws allow with the bound at most ε = {}; the first to finish within them is the winner.</p>",
+            "</tbody></table>\n<p>The race: the search's best candidates and the defaults by training objective, in that order, each dropped once its failures exceed the {} that {} draws allow with the bound at most ε = {}; the first to finish within them is the winner.</p>",
             c.most_failures
                 .map_or_else(|| "none".into(), |m| m.to_string()),
             c.chance.certify_runs,

@@ -181,7 +181,9 @@ class TuneResult:
     parameter, ``objective``, ``failures``), in its order, to a 1-D array: one entry per
     evaluation of the budget (int64 for the counts, float64 for the values; ``inf`` for an
     objective with no completed run). ``best`` maps each parameter's key to its tuned value,
-    ``best_objective`` and ``best_index`` are the best evaluation's. ``summary`` is
+    ``best_objective`` and ``best_index`` are the best evaluation's (``best_index`` is
+    ``None`` when the defaults won a chance-constrained tune's certification race, their
+    certificate in ``summary["certificate"]``). ``summary`` is
     ``summary.json`` (the defaults, the validation). ``paths`` maps each file written (with
     ``out``) to its path; it is empty without ``out``.
     """
@@ -191,7 +193,7 @@ class TuneResult:
     history: Dict[str, np.ndarray]
     best: Dict[str, float]
     best_objective: float
-    best_index: int
+    best_index: Optional[int]
     summary: Dict[str, Any]
     paths: Dict[str, str]
 

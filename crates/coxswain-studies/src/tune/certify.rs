@@ -12,19 +12,33 @@ use super::search::training_run;
 use crate::stop;
 use crate::sweep::file::Variant;
 
-/// Runs the certification race of `tune` (which has a chance constraint) over `history`;
-/// `None` when a stop signal arrived.
+/// Runs the certification race of `tune` (which has a chance constraint) over `history` and
+/// the defaults (`defaults`: the base scenario's values, as an evaluation whose index is
+/// `history.len()`); `None` when a stop signal arrived. The defaults always enter the race,
+/// at their place by training objective among the search's contenders: if they certify
+/// before any better-scoring candidate, they are the winner.
 pub fn certify(
     tune: &Tune,
     chance: &Chance,
     history: &[Evaluation],
+    defaults: &Evaluation,
     pool: &rayon::ThreadPool,
 ) -> Option<Certificate> {
     let n = chance.certify_runs;
     let most = most_failures(chance.epsilon, n as u64);
     let mut raced = Vec::new();
     let mut winner = None;
-    for index in contenders(history, chance) {
+    let mut all = history.to_vec();
+    all.push(defaults.clone());
+    let mut order = contenders(history, chance);
+    order.retain(|&i| history[i].values != defaults.values);
+    let at = order
+        .iter()
+        .position(|&i| history[i].objective.total_cmp(&defaults.objective).is_gt())
+        .unwrap_or(order.len());
+    order.insert(at, history.len());
+    let history = &all;
+    for index in order {
         let mut sw = tune.sweep.clone();
         sw.seed = chance.certify_seed;
         sw.seeds = vec![chance.certify_seed];
@@ -59,6 +73,7 @@ pub fn certify(
         let certified = !out;
         raced.push(Raced {
             index,
+            defaults: index == history.len() - 1,
             draws,
             failures,
             certified,
@@ -68,10 +83,14 @@ pub fn certify(
             break;
         }
     }
+    // Uncertified, the winner is the search's best (the defaults only when alone).
+    let winner = winner
+        .or_else(|| raced.iter().position(|r| !r.defaults))
+        .unwrap_or(0);
     Some(Certificate {
         chance: *chance,
         most_failures: most,
         raced,
-        winner: winner.unwrap_or(0),
+        winner,
     })
 }

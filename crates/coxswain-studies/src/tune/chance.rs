@@ -70,8 +70,10 @@ pub fn most_failures(epsilon: f64, n: u64) -> Option<u64> {
 /// One candidate of the certification race.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Raced {
-    /// Its index in the history.
+    /// Its index in the history (the history's length for the defaults).
     pub index: usize,
+    /// Whether it is the defaults (the base scenario's values).
+    pub defaults: bool,
     /// The certification draws it ran (all of them when certified).
     pub draws: usize,
     /// Its failures on them.
@@ -89,7 +91,7 @@ pub struct Certificate {
     pub most_failures: Option<u64>,
     /// The candidates raced, in order.
     pub raced: Vec<Raced>,
-    /// The winner's position in `raced`: the certified one, else the first (the search's best).
+    /// The winner's position in `raced`: the certified one, else the search's best.
     pub winner: usize,
 }
 

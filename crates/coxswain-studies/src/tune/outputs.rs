@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
-use super::chance::{Certificate, upper_bound};
+use super::chance::{Certificate, Raced, upper_bound};
 use super::file::{Scale, Tune};
 use super::journal::{Evaluation, number};
 use crate::output::json_number;
@@ -60,10 +60,16 @@ pub fn best_toml(
 ) -> String {
     let s = tune.with_values(&best.values);
     let mut o = String::new();
+    let which = match certificate {
+        Some(c) if c.raced[c.winner].defaults => {
+            "the defaults, certified before every tuned candidate".to_owned()
+        }
+        _ => format!("evaluation {} of {}", best.index, tune.budget),
+    };
     let _ = writeln!(
         o,
-        "# {}: tuned by `coxswain tune {}` (hash {}), evaluation {} of {}.",
-        tune.name, tune.file, tune.hash, best.index, tune.budget
+        "# {}: tuned by `coxswain tune {}` (hash {}), {which}.",
+        tune.name, tune.file, tune.hash
     );
     let _ = writeln!(
         o,
@@ -161,7 +167,7 @@ pub fn verdict(t: &McNemar) -> &'static str {
 pub fn certificate_text(c: &Certificate) -> String {
     let w = &c.raced[c.winner];
     format!(
-        "Certificate {}: P(fail) <= {} {} by evaluation {}: {} failed of {} fresh draws (seed {}), Clopper–Pearson one-sided 95 % upper bound {}{}",
+        "Certificate {}: P(fail) <= {} {} by {}: {} failed of {} fresh draws (seed {}), Clopper–Pearson one-sided 95 % upper bound {}{}",
         if c.met() { "met" } else { "NOT met" },
         number(c.chance.epsilon),
         if c.met() {
@@ -169,7 +175,7 @@ pub fn certificate_text(c: &Certificate) -> String {
         } else {
             "not certified"
         },
-        w.index,
+        raced_name(w),
         w.failures,
         w.draws,
         c.chance.certify_seed,
@@ -188,6 +194,25 @@ pub fn certificate_text(c: &Certificate) -> String {
     )
 }
 
+/// A raced candidate as the outputs name it: `evaluation N`, or `the defaults (the base
+/// scenario's values)`.
+pub fn raced_name(r: &Raced) -> String {
+    if r.defaults {
+        "the defaults (the base scenario's values)".into()
+    } else {
+        format!("evaluation {}", r.index)
+    }
+}
+
+/// A raced candidate's `index` in `summary.json`: its evaluation, `null` for the defaults.
+fn raced_index(r: &Raced) -> Value {
+    if r.defaults {
+        Value::Null
+    } else {
+        json!(r.index)
+    }
+}
+
 /// `summary.json`'s `certificate`: the constraint, the winner's counts and bound, the race.
 pub fn certificate_json(c: &Certificate) -> Value {
     let w = &c.raced[c.winner];
@@ -196,7 +221,8 @@ pub fn certificate_json(c: &Certificate) -> Value {
         .iter()
         .map(|r| {
             json!({
-                "index": r.index,
+                "index": raced_index(r),
+                "defaults": r.defaults,
                 "draws": r.draws,
                 "failures": r.failures,
                 "certified": r.certified,
@@ -212,7 +238,8 @@ pub fn certificate_json(c: &Certificate) -> Value {
         "seed": c.chance.certify_seed,
         "runs": c.chance.certify_runs,
         "most_failures_allowed": c.most_failures,
-        "index": w.index,
+        "index": raced_index(w),
+        "defaults": w.defaults,
         "draws": w.draws,
         "failures": w.failures,
         "upper_bound": json_number(Some(c.bound())),
@@ -318,6 +345,15 @@ pub fn summary_json(tune: &Tune, out: &Outcome<'_>) -> Value {
     });
     if let (Some(c), Value::Object(map)) = (out.certificate, &mut summary) {
         map.insert("certificate".into(), certificate_json(c));
+        // The defaults may win the race: then they are the best, with no evaluation.
+        let w = &c.raced[c.winner];
+        if let Some(Value::Object(best)) = map.get_mut("best") {
+            best.insert("defaults".into(), json!(w.defaults));
+            if w.defaults {
+                best.insert("index".into(), Value::Null);
+                best.insert("generation".into(), Value::Null);
+            }
+        }
     }
     if let (true, Value::Object(map)) = (tune.restarts > 1, &mut summary) {
         map.insert("restarts".into(), restarts_json(tune, out.history));

@@ -22,8 +22,12 @@ use crate::warn_line;
 pub struct Tuned {
     /// Every evaluation, in order.
     pub history: Vec<Evaluation>,
-    /// The best evaluation's index in `history`.
+    /// The winner's index in `history` (`history.len()` when the defaults won the
+    /// certification race).
     pub best: usize,
+    /// The winner: the best evaluation (under a chance constraint the certified one, which
+    /// may be the defaults).
+    pub winner: Evaluation,
     /// The defaults' objective and failures over the training draws.
     pub default: (f64, usize),
     /// Default against tuned on the validation draws.
@@ -124,8 +128,21 @@ pub fn run(
         Searched::Complete(h, sigmas) => (h, sigmas),
         Searched::Interrupted(done) => return Err(TuneError::Interrupted { done }),
     };
+    let defaults: Vec<f64> = tune.params.iter().map(|p| p.default).collect();
+    let default = evaluate(tune, std::slice::from_ref(&defaults), &pool)
+        .ok_or(TuneError::Interrupted {
+            done: history.len(),
+        })?
+        .remove(0);
+    let default_eval = Evaluation {
+        index: history.len(),
+        generation: 0,
+        values: defaults,
+        objective: default.0,
+        failures: default.1,
+    };
     // Under a chance constraint the winner is the first candidate of the certification race
-    // that is certified (else the search's best, uncertified).
+    // that is certified, the defaults among them (else the search's best, uncertified).
     let certificate = match &tune.chance {
         None => None,
         Some(chance) => {
@@ -136,23 +153,18 @@ pub fn run(
                 chance.certify_runs,
                 chance.certify_seed
             );
-            Some(
-                certify(tune, chance, &history, &pool).ok_or(TuneError::Interrupted {
+            Some(certify(tune, chance, &history, &default_eval, &pool).ok_or(
+                TuneError::Interrupted {
                     done: history.len(),
-                })?,
-            )
+                },
+            )?)
         }
     };
     let best_eval = match &certificate {
+        Some(c) if c.raced[c.winner].defaults => default_eval.clone(),
         Some(c) => history[c.raced[c.winner].index].clone(),
         None => best(&history).clone(),
     };
-    let defaults: Vec<f64> = tune.params.iter().map(|p| p.default).collect();
-    let default = evaluate(tune, &[defaults], &pool)
-        .ok_or(TuneError::Interrupted {
-            done: history.len(),
-        })?
-        .remove(0);
     // The validation runs default and tuned on fresh draws: as long as many evaluations, so
     // its progress is shown as the search's is.
     warn_line!(
@@ -229,6 +241,7 @@ pub fn run(
     }
     Ok(Tuned {
         best: best_eval.index,
+        winner: best_eval.clone(),
         history,
         default,
         validation,
