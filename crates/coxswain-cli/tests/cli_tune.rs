@@ -518,3 +518,154 @@ fn margins_count_near_failures_and_name_missing_columns() {
     );
     assert!(!out.exists());
 }
+
+/// Hard-corner sampling's bad input: a factor that is not drawn, a stratum with no draws,
+/// counts that do not sum to `train_runs`, weights that do not sum to 1 or are negative,
+/// edges that do not span the drawn range: one line naming the key, exit 2, nothing written.
+/// (The drawn factor of `tune_text` is `current_speed = { uniform = [0.0, 0.5] }`, and
+/// `train_runs = 2`.)
+#[test]
+fn strata_bad_input_names_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let cs = "factor = \"current_speed\"\nedges = [0.0, 0.25, 0.5]";
+    let cases: [(String, &str, &str); 7] = [
+        (
+            "factor = \"actuator.tau_r_max\"\nedges = [0.0, 1.0, 2.0]\nruns = [1, 1]".into(),
+            "strata.factor",
+            "is not a drawn key",
+        ),
+        (
+            format!("{cs}\nruns = [2, 0]"),
+            "strata.runs",
+            "has no draws",
+        ),
+        (
+            format!("{cs}\nruns = [1, 2]"),
+            "strata.runs",
+            "must sum to train_runs = 2",
+        ),
+        (
+            format!("{cs}\nruns = [1, 1]\nweights = [0.5, 0.6]"),
+            "strata.weights",
+            "must sum to 1",
+        ),
+        (
+            format!("{cs}\nruns = [1, 1]\nweights = [1.5, -0.5]"),
+            "strata.weights",
+            ">= 0",
+        ),
+        (
+            "factor = \"current_speed\"\nedges = [0.0, 0.6, 0.5]\nruns = [1, 1]".into(),
+            "strata.edges",
+            "must increase",
+        ),
+        (
+            "factor = \"current_speed\"\nedges = [0.1, 0.25, 0.5]\nruns = [1, 1]".into(),
+            "strata.edges",
+            "from the drawn range's 0",
+        ),
+    ];
+    for (i, (strata, key, rule)) in cases.iter().enumerate() {
+        let text = pid_text(&format!("[strata]\n{strata}"), "");
+        let (o, out) = tune(dir.path(), &format!("strata{i}"), &text);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{strata}: {err}");
+        assert_eq!(err.lines().count(), 1, "{strata}: {err}");
+        assert!(
+            err.contains(&format!("`{key}`")) && err.contains(rule),
+            "{strata}: {err}"
+        );
+        assert!(!out.exists(), "{strata}: wrote {}", out.display());
+    }
+}
+
+/// The `default` rows of `validation/runs.csv` (the draws and the defaults' metrics).
+fn default_rows(out: &Path) -> Vec<String> {
+    std::fs::read_to_string(out.join("validation/runs.csv"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.contains(",default,"))
+        .map(String::from)
+        .collect()
+}
+
+/// Strata change the training draws only: with the current stratified (one draw in each half
+/// of its range, as likely as each other), the search sees other draws (history.csv differs),
+/// while the certification and the validation draw the true distribution: the defaults'
+/// validation rows are those of the same study without strata, byte for byte.
+#[test]
+fn strata_train_on_the_corners_and_validate_on_the_true_draws() {
+    let dir = tempfile::tempdir().unwrap();
+    let top = "epsilon = 0.1\ncertify_seed = 7";
+    let plain = pid_text(top, "");
+    let strata = pid_text(
+        &format!(
+            "{top}\n[strata]\nfactor = \"current_speed\"\nedges = [0.0, 0.25, 0.5]\nruns = [1, 1]"
+        ),
+        "",
+    );
+    let (o, a) = tune(dir.path(), "plain", &plain);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (o, b) = tune(dir.path(), "strata", &strata);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(
+        evaluations(&a),
+        evaluations(&b),
+        "the training draws differ"
+    );
+    let rows = default_rows(&a);
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows, default_rows(&b), "the validation draws are the same");
+    assert_eq!(summary(&b)["certificate"]["runs"], 29);
+}
+
+/// The defaults enter the certification race: with the surge gain searched 10 to 100 times
+/// below the PID's default k_pu = 9.6e4 (the defaults lie outside the box, so no candidate
+/// is them), the defaults score best on the training draws (checked here, not assumed), 10-s
+/// runs fail nothing, and the defaults are certified first: the tuner returns them and says
+/// so (summary.json's `best.defaults`, best.toml's first line, the printed certificate).
+#[test]
+fn certified_defaults_that_score_best_are_returned() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = tune_text(
+        "case1",
+        "epsilon = 0.1\ncertify_seed = 7",
+        "controller = { scheme = \"pid\" }",
+        "controller.k_pu = { min = 9.6e2, max = 9.6e3, scale = \"log\" }",
+    );
+    let (o, out) = tune(dir.path(), "defaults", &text);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&out);
+    let default = s["default_training"]["objective"].as_f64().unwrap();
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    let header: Vec<&str> = history.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "objective").unwrap();
+    for line in history.lines().skip(1) {
+        let objective: f64 = line.split(',').nth(col).unwrap().parse().unwrap();
+        assert!(default < objective, "the defaults score best: {line}");
+    }
+    let c = &s["certificate"];
+    assert_eq!(c["met"], true, "{c}");
+    assert_eq!(c["defaults"], true, "{c}");
+    assert_eq!(c["raced"][0]["defaults"], true, "{c}");
+    assert_eq!(
+        c["raced"].as_array().unwrap().len(),
+        1,
+        "the race stops there"
+    );
+    assert_eq!(s["best"]["defaults"], true);
+    assert!(s["best"]["index"].is_null());
+    assert_eq!(s["parameters"][0]["best"], s["parameters"][0]["default"]);
+    let best = std::fs::read_to_string(out.join("best.toml")).unwrap();
+    assert!(
+        best.lines().next().unwrap().contains("the defaults"),
+        "{best}"
+    );
+    let k_pu = best
+        .lines()
+        .find_map(|l| l.strip_prefix("k_pu = "))
+        .expect("best.toml's k_pu");
+    assert_eq!(k_pu.parse::<f64>().unwrap(), 9.6e4, "{best}");
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.contains("certified by the defaults"), "{printed}");
+}

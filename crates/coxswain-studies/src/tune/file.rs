@@ -16,6 +16,7 @@ use super::keys::{TUNE_KEYS, top_keys};
 use super::margins::Margins;
 use super::objective::Objective;
 use super::optimizer::default_population;
+use super::strata::Strata;
 use crate::scenario::problem::number as shown;
 use crate::scenario::{Problem, Reader, Scenario, ScenarioError};
 use crate::sweep::file::{Sweep, fnv1a};
@@ -101,6 +102,8 @@ pub struct Tune {
     pub chance: Option<Chance>,
     /// The margins (`[margins]`; none by default).
     pub margins: Margins,
+    /// The training draws' stratification (`[strata]`; none by default).
+    pub strata: Option<Strata>,
     /// FNV-1a 64 of the coxswain version, the tune file and the training sweep's hash.
     pub hash: String,
 }
@@ -441,6 +444,7 @@ impl Tune {
         };
         let chance = read_chance(&mut r, &mut t, train_seed, validate_seed);
         let margins_table = r.table(&mut t, "", "margins");
+        let strata_table = r.table(&mut t, "", "strata");
         let tune_table = r.table(&mut t, "", "tune");
         let raw = read_params(&mut r, tune_table, text);
         if raw.is_empty() && !r.problems.iter().any(|p| p.key.starts_with("tune")) {
@@ -479,6 +483,7 @@ impl Tune {
         };
         let base: &Scenario = &sweep.variants[0].scenario;
         let margins = Margins::read(margins_table, base, &mut problems);
+        let strata = Strata::read(strata_table, &sweep, train_runs.unwrap_or(1), &mut problems);
         let offered = VaryKey::all(base);
         let mut params = Vec::new();
         for p in raw {
@@ -607,6 +612,7 @@ impl Tune {
             co_design,
             chance,
             margins,
+            strata,
             hash,
         })
     }

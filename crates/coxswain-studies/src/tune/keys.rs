@@ -137,6 +137,36 @@ pub const TUNE_KEYS: &[TuneKey] = &[
         doc: "Margins, `KEY = { limit = x }` (a constraint: a training run past the limit counts as failed) or `KEY = { limit = x, weight = w }` (a penalty: w times the mean excess over the limit added to the objective); KEY is `max_abs_theta_e` (default limit π/2), `time_saturated_u`, `time_saturated_r` (with an [actuator]) or `peak_abs_alpha_u` (a controller with the alpha_u column). Limits and weights finite and > 0.",
     },
     TuneKey {
+        key: "strata",
+        type_name: "table",
+        default: "none",
+        doc: "Hard-corner sampling: the training draws stratified over one drawn factor, `{ factor = KEY, edges = [a, …, b], runs = [n0, …], weights = [w0, …] }`. Training only: the certification and the validation draw the true distribution.",
+    },
+    TuneKey {
+        key: "strata.factor",
+        type_name: "string",
+        default: "required",
+        doc: "The stratified factor: a key drawn in `[vary]` with `uniform = [a, b]`.",
+    },
+    TuneKey {
+        key: "strata.edges",
+        type_name: "array of numbers",
+        default: "required",
+        doc: "The strata's edges, increasing from the drawn range's a to its b, at least one between: stratum h is edges[h] to edges[h + 1], where the factor is drawn uniformly.",
+    },
+    TuneKey {
+        key: "strata.runs",
+        type_name: "array of integers",
+        default: "required",
+        doc: "The training draws of each stratum, in order (draws 0..runs[0] are the first's): each >= 1, summing to `train_runs`.",
+    },
+    TuneKey {
+        key: "strata.weights",
+        type_name: "array of numbers",
+        default: "each stratum's mass, (edges[h + 1] - edges[h]) / (b - a)",
+        doc: "Each stratum's probability in the estimates (a training run of stratum h weighs weights[h] / runs[h]): each >= 0, summing to 1.",
+    },
+    TuneKey {
         key: "optimizer",
         type_name: "string",
         default: "\"cmaes\"",

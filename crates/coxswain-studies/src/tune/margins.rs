@@ -267,6 +267,27 @@ impl Margins {
             .sum()
     }
 
+    /// [`Margins::penalty`] over weighted runs (stratified training draws): per margin,
+    /// `weight` times the weighted mean excess over its limit.
+    pub fn weighted_penalty(&self, values: &[(&[f64], f64)]) -> f64 {
+        let total: f64 = values.iter().map(|v| v.1).sum();
+        if values.is_empty() || total <= 0.0 {
+            return 0.0;
+        }
+        self.list
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.weight.map(|w| (i, m.limit, w)))
+            .map(|(i, limit, w)| {
+                let excess: f64 = values
+                    .iter()
+                    .map(|(v, k)| k * (v[i] - limit).max(0.0))
+                    .sum();
+                w * excess / total
+            })
+            .sum()
+    }
+
     /// The value shown for a margin's limit.
     pub fn limit_text(m: &Margin) -> String {
         shown(m.limit)

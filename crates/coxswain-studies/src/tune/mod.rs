@@ -8,6 +8,7 @@
 //! - [`mod@file`] reads the tune file (its sweep part through the sweep file reader) and
 //!   checks it against [`keys`], which lists every key ([`TUNE_KEYS`]);
 //! - [`margins`] measures how near a run came to failing (constraints or penalties);
+//! - [`strata`] stratifies the training draws over a drawn factor (hard-corner sampling);
 //! - [`objective`] parses and evaluates the objective;
 //! - [`optimizer`] is the seeded ask/tell CMA-ES;
 //! - [`search`] evaluates candidates over the training draws and validates the best;
@@ -27,6 +28,7 @@ pub mod outputs;
 pub mod present;
 pub mod run;
 pub mod search;
+pub mod strata;
 
 pub use file::{Scale, Tune, TuneFileError, TuneParam};
 pub use journal::Evaluation;

@@ -289,6 +289,37 @@ impl Objective {
         }
         total + penalty * failures as f64
     }
+
+    /// The objective's value over weighted runs (stratified training draws,
+    /// [`super::strata`]): each term over `values(metric)` (each completed run's value and
+    /// weight), the aggregates those of the weighted empirical distribution (mean, quantile,
+    /// CVaR; max and min as unweighted), plus `penalty · failures` (`failures` a weighted
+    /// count, the failures an unweighted sample at that rate would show).
+    pub fn weighted_value(
+        &self,
+        mut values: impl FnMut(usize) -> Vec<(f64, f64)>,
+        failures: f64,
+        penalty: f64,
+    ) -> f64 {
+        use super::strata::{weighted_cvar, weighted_mean, weighted_quantile};
+        let mut total = 0.0;
+        for t in &self.terms {
+            let mut v = values(t.metric);
+            if v.is_empty() {
+                return f64::INFINITY;
+            }
+            let a = match t.aggregate {
+                Aggregate::Mean => weighted_mean(&v),
+                Aggregate::Max => v.iter().map(|x| x.0).fold(f64::NEG_INFINITY, f64::max),
+                Aggregate::Min => v.iter().map(|x| x.0).fold(f64::INFINITY, f64::min),
+                Aggregate::Median => weighted_quantile(&mut v, 0.5),
+                Aggregate::Quantile(p) => weighted_quantile(&mut v, p),
+                Aggregate::Cvar(beta) => weighted_cvar(&mut v, beta),
+            };
+            total += t.weight * a;
+        }
+        total + penalty * failures
+    }
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ use super::file::Tune;
 use super::journal::{Evaluation, number};
 use super::optimizer::Cmaes;
 use super::present::TunePresenter;
+use super::strata::Strata;
 use crate::progress::Progress;
 use crate::stop;
 use crate::sweep::file::{Sweep, Variant};
@@ -39,6 +40,14 @@ pub fn evaluate(
             sw
         })
         .collect();
+    // With strata, each candidate's sweep once per stratum (the factor drawn in it).
+    let strata: Vec<Vec<Sweep>> = match &tune.strata {
+        None => Vec::new(),
+        Some(st) => sweeps
+            .iter()
+            .map(|sw| (0..st.runs.len()).map(|h| st.sweep(sw, h)).collect())
+            .collect(),
+    };
     let rows: Vec<(Row, Vec<f64>)> = pool.install(|| {
         (0..candidates.len() * runs)
             .into_par_iter()
@@ -47,7 +56,11 @@ pub fn evaluate(
                     let row = Row::failed(j % runs, String::new(), Vec::new(), "stopped".into());
                     return (row, Vec::new());
                 }
-                training_run(tune, &sweeps[j / runs], j % runs)
+                let (c, k) = (j / runs, j % runs);
+                match &tune.strata {
+                    None => training_run(tune, &sweeps[c], k),
+                    Some(st) => training_run(tune, &strata[c][st.stratum(k)], k),
+                }
             })
             .collect()
     });
@@ -60,6 +73,9 @@ pub fn evaluate(
                 // A run past a constraint margin counts as failed.
                 let ok = |(r, v): &&(Row, Vec<f64>)| r.completed() && !tune.margins.violated(v);
                 let failures = rows.iter().filter(|x| !ok(x)).count();
+                if let Some(st) = &tune.strata {
+                    return (stratified(tune, st, rows, &ok), failures);
+                }
                 let margins: Vec<&[f64]> =
                     rows.iter().filter(ok).map(|(_, v)| v.as_slice()).collect();
                 let rows: Vec<&Row> = rows.iter().filter(ok).map(|(r, _)| r).collect();
@@ -77,6 +93,50 @@ pub fn evaluate(
             })
             .collect(),
     )
+}
+
+/// A candidate's objective over its stratified training `rows` (in draw order; `ok`: the
+/// run completed within its constraint margins): each run weighs its stratum's
+/// `weight / runs`, and the failures a chance constraint allows are compared with the
+/// weighted failure count `n · Σ_failed weight`.
+fn stratified(
+    tune: &Tune,
+    st: &Strata,
+    rows: &[(Row, Vec<f64>)],
+    ok: &dyn Fn(&&(Row, Vec<f64>)) -> bool,
+) -> f64 {
+    let n = rows.len();
+    let rate: f64 = (0..n)
+        .filter(|&k| !ok(&&rows[k]))
+        .map(|k| st.weight(k))
+        .sum();
+    let weighted = rate * n as f64;
+    let paid = match &tune.chance {
+        // Within a rounding error of the allowance counts as the allowance.
+        Some(c) => {
+            let allowed = c.allowed(n) as f64;
+            if weighted <= allowed + 1e-9 {
+                0.0
+            } else {
+                weighted - allowed
+            }
+        }
+        None => weighted,
+    };
+    let kept: Vec<usize> = (0..n).filter(|&k| ok(&&rows[k])).collect();
+    let margins: Vec<(&[f64], f64)> = kept
+        .iter()
+        .map(|&k| (rows[k].1.as_slice(), st.weight(k)))
+        .collect();
+    tune.objective.weighted_value(
+        |m| {
+            kept.iter()
+                .filter_map(|&k| rows[k].0.metrics[m].map(|x| (x, st.weight(k))))
+                .collect()
+        },
+        paid,
+        tune.failure_penalty,
+    ) + tune.margins.weighted_penalty(&margins)
 }
 
 /// Training draw `run` of `sweep` (one variant): the sweep's own run without margins (bit
