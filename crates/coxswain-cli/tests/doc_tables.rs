@@ -15,8 +15,8 @@
 //! `doc_tables/navigation.rs`.
 //!
 //! The long studies' tables (`sweeps/realistic.toml` and `sweeps/sea.toml` at both their
-//! seeds, the two tuning studies of `tune/`) are checked in `doc_tables/studies.rs`, with what
-//! they cost.
+//! seeds, the chance-constrained tunes of PID-AW + EKF and FT-ORDCL-AW + EKF on the physical
+//! plant) are checked in `doc_tables/studies.rs`, with what they cost.
 
 #[path = "doc_tables/navigation.rs"]
 mod navigation;

@@ -1,6 +1,6 @@
 //! The result sentences around the long studies' tables (what fails, how often, which runs),
-//! read through a template of their text (`shown_in`) and compared with the same sweeps' and
-//! tunes' outputs that `studies.rs` checks the tables against.
+//! read through a template of their text (`shown_in`) and compared with the same sweeps'
+//! outputs that `studies.rs` checks the tables against.
 
 use serde_json::Value;
 
@@ -187,56 +187,6 @@ pub fn sea(s21: &Value, runs: [&str; 2], drift: &mut Drift) {
             (
                 "pid's over ft-ordcl's".into(),
                 Is::Value(m("pid") / m("ft-ordcl"), 1.0),
-            ),
-        ],
-    );
-}
-
-/// docs/tune.md's sentences on the two studies' validation: failures (of 100 draws, in percent
-/// for the PID) and FT-ORDCL's steady error, tuned against default.
-pub fn tune(study: &str, summary: &Value, drift: &mut Drift) {
-    let doc = "docs/tune.md";
-    let v = &summary["validation"];
-    let failed = |which: &str| {
-        let what = format!("{study} validation failures, {which}");
-        (what, Is::Count(v[which]["failed"].as_u64()))
-    };
-    assert_eq!(v["default"]["runs"].as_u64(), Some(100));
-    assert_eq!(v["tuned"]["runs"].as_u64(), Some(100));
-    if study == "PID" {
-        // Of 100 draws: the count is the percentage.
-        check(
-            drift,
-            doc,
-            "PID's defaults break down on {} % of the drawn conditions (mostly the weakest \
-             actuator limits); its tuned gains fail on {} %",
-            &[failed("default"), failed("tuned")],
-        );
-        return;
-    }
-    let ss = |which: &str| v[which]["median"]["ss_max_abs_z_e"].as_f64().unwrap();
-    let larger = 100.0 * (ss("tuned") / ss("default") - 1.0);
-    let lower = 100.0 * v["win_rate_tuned"]["ss_max_abs_z_e"].as_f64().unwrap();
-    check(
-        drift,
-        doc,
-        "already fails only {} validation draw in 100 with its default gains",
-        &[failed("default")],
-    );
-    check(
-        drift,
-        doc,
-        "estimation errors, but fail {} draws and their steady max |z_e| is {} % larger (lower \
-         on {} % of the pairs)",
-        &[
-            failed("tuned"),
-            (
-                "tuned ss_max_abs_z_e over default's, % larger".into(),
-                Is::Value(larger, 1.0),
-            ),
-            (
-                "tuned wins on ss_max_abs_z_e (%)".into(),
-                Is::Value(lower, 1.0),
             ),
         ],
     );

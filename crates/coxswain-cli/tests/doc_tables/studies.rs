@@ -1,25 +1,25 @@
 //! The tables of the long studies, checked against the commands that make them, each at its
 //! shipped parameters: `sweeps/realistic.toml` (100 draws × 11 variants, the MPC's two among
 //! them) at its seed 10 and at seed 11, `sweeps/sea.toml` (60 draws × 3 variants) at its seed 21
-//! and at seed 22, `tune/pid-realistic.toml` and `tune/ftordcl-aw-realistic.toml` (200
-//! evaluations × 20 training draws and 2 × 100 validation runs each). The second seed of a sweep
-//! is what its page says it is: a copy of the shipped file with only `seed` changed (and its
-//! `base` path made absolute, as the copy lives in a temporary directory).
+//! and at seed 22, and the chance-constrained tunes on the physical plant
+//! `tune/pid-aw-ekf-physical.toml` and `tune/ftordcl-aw-ekf-physical.toml` (30 evaluations ×
+//! 16 stratified training draws, the certification race, 2 × 300 validation runs each). The
+//! second seed of a sweep is what its page says it is: a copy of the shipped file with only
+//! `seed` changed (and its `base` path made absolute, as the copy lives in a temporary
+//! directory). The MPC's tune (`tune/mpc-physical.toml`, some 760 s of CPU in the release
+//! build) is not re-run: its row is dated on its page as measured by its command.
 //!
 //! The tables are compared number by number at the digits they show, as the other tables of
-//! this file; the result sentences around them (docs/tune.md's tuned gains here, the rest in
-//! `sentences.rs`) through a template of their text, the numbers in it
-//! read where the template has `{}`.
+//! this file; the result sentences around the sweeps' tables through a template of their text
+//! (`sentences.rs`), the numbers in it read where the template has `{}`.
 //!
-//! Nothing of these tables is left out. Measured cost (the test build, which writes the same
-//! numbers as the release build; user time on the shared 2-core machine, December 2026): the
-//! realistic sweep 218 s at seed 10 and 254 s at seed 11, of which (measured apart, seed 10)
-//! the nine variants without the MPC take 45 s and the two MPC variants 181 s (a QP every
-//! 0.1 s, 0.9 s a run); the sea sweep 6 s per seed; the PID tune 47 s; the FT-ORDCL tune 397 s
-//! (FT-ORDCL's networks and the filter's covariance update in each of its 4,200 runs). Some
-//! 930 s of CPU, 7.7 minutes of two cores; the four tests run together took 1065 s of CPU at a
-//! load of 5 to 9. The MPC variants at seed 11 (about 180 s of CPU) are the first to leave out
-//! if CI needs the time.
+//! Measured cost (the test build, which writes the same numbers as the release build; user
+//! time on the shared 2-core machine, December 2026): the realistic sweep 218 s at seed 10 and
+//! 254 s at seed 11, of which (measured apart, seed 10) the nine variants without the MPC take
+//! 45 s and the two MPC variants 181 s (a QP every 0.1 s, 0.9 s a run); the sea sweep 6 s per
+//! seed; the physical PID tune 91 s and the physical FT-ORDCL tune 106 s at a load of 12 to 16
+//! (they replaced the paper plant's two tunes, 47 s and 397 s). The MPC variants at seed 11 (about 180 s of
+//! CPU) are the first to leave out if CI needs the time.
 
 use std::process::Command;
 
@@ -27,8 +27,7 @@ use serde_json::Value;
 
 use super::sentences;
 use super::{
-    Drift, check_variants, csv_rows, name_of, repo, shown_in, sweep, sweep_file, tables_after,
-    variant,
+    Drift, check_variants, csv_rows, name_of, repo, sweep, sweep_file, tables_after, variant,
 };
 
 /// The shipped sweep `sweeps/NAME.toml` at its own seed `shipped` and at `other` (a copy of the
@@ -398,210 +397,177 @@ fn tune(name: &str) -> Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }
 
-/// What a column of a tune table shows, default → tuned: the validation failures, a metric's
-/// validation median, the tuned gains' paired win rate on a metric (one value, in percent), the
-/// training objective (the defaults', the best evaluation's).
-#[derive(Clone, Copy)]
-enum TuneCol {
-    Failed,
-    Median(&'static str),
-    Wins(&'static str),
-    Objective,
+/// `a → b` split at the arrow.
+fn arrow<'a>(doc: &str, cell: &'a str) -> (&'a str, &'a str) {
+    cell.split_once(" → ")
+        .unwrap_or_else(|| panic!("{doc}: `a → b`, not {cell:?}"))
 }
 
-/// Checks the row of `table` whose study cell starts with `study` (and names `tune/NAME.toml`)
-/// against the tune's `summary`.
-fn check_tune_row(
-    table: &[Vec<String>],
-    study: &str,
-    name: &str,
-    cols: &[TuneCol],
-    summary: &Value,
-    doc: &str,
-    drift: &mut Drift,
-) {
+/// A number as the page prints it, with the minus sign `−` of its text.
+fn minus(shown: &str) -> String {
+    shown.trim().replace('−', "-")
+}
+
+/// Checks the row of docs/tune.md's table of the chance-constrained studies on the physical
+/// plant whose study cell is `study` against `summary`, every column:
+///
+/// - the certificate, `met: evaluation 22, 0 of 59 draws, bound 4.95 %` (or `not met`, or
+///   `the defaults` for the winner), anything after a `;` a comment;
+/// - the validation failures with their Clopper–Pearson intervals, `58 (15.0–24.3 %) → 15 (…)`;
+/// - McNemar, `43 / 0, p 2.3e-13, better`;
+/// - the median IAE of z_e, `137 → 557`;
+/// - the Hodges–Lehmann estimate of default − tuned and its interval, `−428 (−480, −379)`.
+fn check_physical_row(table: &[Vec<String>], study: &str, summary: &Value, drift: &mut Drift) {
+    let doc = "docs/tune.md";
     let row = table[1..]
         .iter()
-        .find(|r| r[0].starts_with(study))
+        .find(|r| r[0] == study)
         .unwrap_or_else(|| panic!("{doc}: no row {study}"));
-    assert!(
-        row[0].contains(&format!("`tune/{name}.toml`")),
-        "{doc}: {row:?}"
-    );
-    assert_eq!(row.len(), 1 + cols.len(), "{doc}: {row:?}");
-    let v = &summary["validation"];
-    for (cell, col) in row[1..].iter().zip(cols) {
-        // A cell may go on after its numbers (`115 → 410: survival bought with tracking`).
-        let cell = cell.split(':').next().unwrap();
-        let arrow = || {
-            cell.split_once(" → ")
-                .unwrap_or_else(|| panic!("{doc}: {cell}"))
-        };
-        match *col {
-            TuneCol::Failed => {
-                let (d, t) = arrow();
-                let what = format!("{study} validation failures");
-                drift.count(
-                    doc,
-                    &format!("{what}, default"),
-                    d,
-                    v["default"]["failed"].as_u64(),
-                );
-                drift.count(
-                    doc,
-                    &format!("{what}, tuned"),
-                    t,
-                    v["tuned"]["failed"].as_u64(),
-                );
-            }
-            TuneCol::Median(metric) => {
-                let (d, t) = arrow();
-                for (shown, variant) in [(d, "default"), (t, "tuned")] {
-                    let value = v[variant]["median"][metric].as_f64().unwrap();
-                    let what = format!("{study} median {metric}, {variant}");
-                    drift.number(doc, &what, shown, value, 1.0);
-                }
-            }
-            TuneCol::Wins(metric) => {
-                let shown = cell.trim_end_matches('%').trim();
-                let value = 100.0 * v["win_rate_tuned"][metric].as_f64().unwrap();
-                let what = format!("{study} tuned wins on {metric} (%)");
-                drift.number(doc, &what, shown, value, 1.0);
-            }
-            TuneCol::Objective => {
-                let (d, t) = arrow();
-                let default = summary["default_training"]["objective"].as_f64().unwrap();
-                let best = summary["best"]["objective"].as_f64().unwrap();
-                let what = format!("{study} training objective");
-                drift.number(doc, &format!("{what}, default"), d, default, 1.0);
-                drift.number(doc, &format!("{what}, tuned"), t, best, 1.0);
-            }
+    assert_eq!(row.len(), 6, "{doc}: {row:?}");
+    let (c, v) = (&summary["certificate"], &summary["validation"]);
+    assert_eq!(v["default"]["runs"].as_u64(), Some(300), "{study}");
+
+    // The certificate.
+    let cell = row[1].split(';').next().unwrap().replace('*', "");
+    let (met, rest) = cell.split_once(": ").expect("`met: …` or `not met: …`");
+    let shown_met = match met {
+        "met" => true,
+        "not met" => false,
+        _ => panic!("{doc}: {study}: {cell:?}"),
+    };
+    if Some(shown_met) != c["met"].as_bool() {
+        drift.0.push(format!(
+            "{doc}: {study} certificate shown as {met}, the command gives met = {}",
+            c["met"]
+        ));
+    }
+    let parts: Vec<&str> = rest.split(", ").collect();
+    assert_eq!(parts.len(), 3, "{doc}: {study}: {cell:?}");
+    let winner = if c["defaults"].as_bool() == Some(true) {
+        "the defaults".to_owned()
+    } else {
+        format!("evaluation {}", c["index"])
+    };
+    if parts[0] != winner {
+        drift.0.push(format!(
+            "{doc}: {study} certificate's winner shown as {}, the command gives {winner}",
+            parts[0]
+        ));
+    }
+    let (k, n) = parts[1]
+        .trim_end_matches(" draws")
+        .split_once(" of ")
+        .unwrap_or_else(|| panic!("{doc}: `k of n draws`, not {:?}", parts[1]));
+    let what = format!("{study} certificate");
+    drift.count(doc, &format!("{what}: failed"), k, c["failures"].as_u64());
+    drift.count(doc, &format!("{what}: draws"), n, c["draws"].as_u64());
+    let bound = parts[2]
+        .strip_prefix("bound ")
+        .and_then(|b| b.strip_suffix(" %"))
+        .unwrap_or_else(|| panic!("{doc}: `bound b %`, not {:?}", parts[2]));
+    let value = c["upper_bound"].as_f64().unwrap();
+    drift.number(doc, &format!("{what}: bound (%)"), bound, value, 0.01);
+
+    // The validation failures and their intervals.
+    let (d, t) = arrow(doc, &row[2]);
+    for (shown, which) in [(d, "default"), (t, "tuned")] {
+        let (count, interval) = shown
+            .trim()
+            .split_once(" (")
+            .unwrap_or_else(|| panic!("{doc}: `k (lo–hi %)`, not {shown:?}"));
+        let what = format!("{study} validation failures, {which}");
+        drift.count(doc, &what, count, v[which]["failed"].as_u64());
+        let (lo, hi) = interval
+            .trim_end_matches(')')
+            .trim_end_matches(" %")
+            .split_once('–')
+            .unwrap_or_else(|| panic!("{doc}: an interval lo–hi %, not {interval:?}"));
+        let ci = &v[which]["failure_rate_ci95"];
+        for (s, i, end) in [(lo, 0, "low"), (hi, 1, "high")] {
+            let x = ci[i].as_f64().unwrap();
+            drift.number(doc, &format!("{what}, 95 % CI {end} (%)"), s, x, 0.01);
         }
+    }
+
+    // McNemar.
+    let f = &v["failures"];
+    let parts: Vec<&str> = row[3].split(", ").collect();
+    assert_eq!(parts.len(), 3, "{doc}: {study}: {:?}", row[3]);
+    let (b, only_tuned) = parts[0].split_once(" / ").unwrap();
+    drift.count(
+        doc,
+        &format!("{study} only default"),
+        b,
+        f["default_only"].as_u64(),
+    );
+    let what = format!("{study} only tuned");
+    drift.count(doc, &what, only_tuned, f["tuned_only"].as_u64());
+    let p = parts[1].strip_prefix("p ").expect("`p x`");
+    let what = format!("{study} McNemar p");
+    drift.number(doc, &what, p, f["mcnemar_p"].as_f64().unwrap(), 1.0);
+    if Some(parts[2]) != f["verdict"].as_str() {
+        drift.0.push(format!(
+            "{doc}: {study} verdict shown as {}, the command gives {}",
+            parts[2], f["verdict"]
+        ));
+    }
+
+    // The median IAE of z_e.
+    let (d, t) = arrow(doc, &row[4]);
+    for (shown, which) in [(d, "default"), (t, "tuned")] {
+        let value = v[which]["median"]["iae_z_e"].as_f64().unwrap();
+        let what = format!("{study} median iae_z_e, {which}");
+        drift.number(doc, &what, shown, value, 1.0);
+    }
+
+    // Hodges–Lehmann, default − tuned, and its interval.
+    let hl = &v["paired_default_minus_tuned"]["iae_z_e"];
+    let (estimate, interval) = row[5].split_once(" (").expect("`x (lo, hi)`");
+    let (lo, hi) = interval.trim_end_matches(')').split_once(", ").unwrap();
+    let what = format!("{study} Hodges–Lehmann");
+    let x = hl["hodges_lehmann"].as_f64().unwrap();
+    drift.number(doc, &what, &minus(estimate), x, 1.0);
+    for (s, i, end) in [(lo, 0, "low"), (hi, 1, "high")] {
+        let x = hl["ci95"][i].as_f64().unwrap();
+        drift.number(doc, &format!("{what}, 95 % CI {end}"), &minus(s), x, 1.0);
     }
 }
 
-/// Checks one study's row in docs/tune.md's table (every column) and its tuned gains as
-/// docs/tune.md lists them: for each
-/// of `gains` (the parameter's key and how the page names it), `NAME DEFAULT → BEST`, the list
-/// ending in `end`.
-fn check_tune(
-    study: &str,
-    name: &str,
-    gains: &[(&str, &str)],
-    end: &str,
-    summary: &Value,
-    drift: &mut Drift,
-) {
-    use TuneCol::{Failed, Median, Objective, Wins};
-    let full = [
-        Failed,
-        Median("iae_z_e"),
-        Median("ss_max_abs_z_e"),
-        Wins("iae_z_e"),
-        Objective,
-    ];
-    {
-        let doc = "docs/tune.md";
-        let table = &tables_after(doc, "## Shipped studies")[0];
-        assert_eq!(
-            table[0],
-            [
-                "study",
-                "validation failures (of 100), default → tuned",
-                "median iae_z_e [m·s]",
-                "median ss_max_abs_z_e [m]",
-                "tuned wins on iae_z_e (paired)",
-                "training objective",
-            ],
-            "{doc}"
-        );
-        check_tune_row(table, study, name, &full, summary, doc, drift);
-    }
-
-    let template: Vec<String> = gains
-        .iter()
-        .map(|(_, n)| format!("{n} {{}} → {{}}"))
-        .collect();
-    let template = format!("{study} {}{end}", template.join(", "));
-    let shown = shown_in("docs/tune.md", &template);
-    let parameters = summary["parameters"].as_array().unwrap();
-    for (pair, (key, _)) in shown.chunks(2).zip(gains) {
-        let p = parameters
-            .iter()
-            .find(|p| p["key"] == *key)
-            .unwrap_or_else(|| panic!("no parameter {key}"));
-        for (shown, which) in pair.iter().zip(["default", "best"]) {
-            let value = p[which].as_f64().unwrap();
-            drift.number(
-                "docs/tune.md",
-                &format!("{key}, {which}"),
-                shown,
-                value,
-                1.0,
-            );
-        }
-    }
+/// The table of docs/tune.md's physical studies, its header and the row of `study` (made by
+/// `tune/NAME.toml`).
+fn check_physical(study: &str, name: &str) {
+    let summary = tune(name);
+    let doc = "docs/tune.md";
+    let tables = tables_after(doc, "### Chance-constrained studies on the physical plant");
+    let table = &tables[0];
     assert_eq!(
-        shown.len(),
-        2 * parameters.len(),
-        "docs/tune.md: every tuned gain"
+        table[0],
+        [
+            "study",
+            "certificate (ε = 5 %): winner, failed of draws, bound",
+            "validation failures of 300, default → tuned (95 % CI)",
+            "McNemar: only default / only tuned, p, verdict",
+            "median iae_z_e [m·s], default → tuned",
+            "Hodges–Lehmann default − tuned [m·s] (95 % CI)",
+        ],
+        "{doc}: the header"
     );
-}
-
-#[test]
-fn the_pid_tune_tables_are_what_the_tune_prints() {
-    let summary = tune("pid-realistic");
-    let gains = [
-        ("controller.k_pu", "k_pu"),
-        ("controller.k_iu", "k_iu"),
-        ("controller.k_pr", "k_pr"),
-        ("controller.k_ir", "k_ir"),
-    ];
+    let text = std::fs::read_to_string(repo().join(doc)).unwrap();
+    assert!(
+        text.contains(&format!("`tune/{name}.toml`")),
+        "{doc} names tune/{name}.toml"
+    );
     let mut drift = Drift::default();
-    check_tune("PID", "pid-realistic", &gains, ";", &summary, &mut drift);
-    sentences::tune("PID", &summary, &mut drift);
+    check_physical_row(table, study, &summary, &mut drift);
     drift.finish();
 }
 
 #[test]
-fn the_ftordcl_tune_tables_are_what_the_tune_prints() {
-    let summary = tune("ftordcl-aw-realistic");
-    let gains = [
-        ("controller.k_z2", "k_z2"),
-        ("controller.k_theta2", "k_θ2"),
-        ("controller.k_u2", "k_u2"),
-        ("controller.k_r2", "k_r2"),
-        ("controller.gamma_u", "γ_u"),
-        ("controller.gamma_r", "γ_r"),
-        ("controller.k_xi_u", "k_ξ,u"),
-        ("controller.k_xi_r", "k_ξ,r"),
-    ];
-    let mut drift = Drift::default();
-    let study = "FT-ORDCL-AW + EKF";
-    check_tune(
-        study,
-        "ftordcl-aw-realistic",
-        &gains,
-        ".",
-        &summary,
-        &mut drift,
-    );
-    sentences::tune(study, &summary, &mut drift);
-    // docs/tune.md's sentence on the tuned medians.
-    let shown = shown_in(
-        "docs/tune.md",
-        "the tuned gains halve its median IAE of z_e ({} → {} m·s, θ_e {} → {} rad·s)",
-    );
-    let v = &summary["validation"];
-    for (s, (variant, metric)) in shown.iter().zip([
-        ("default", "iae_z_e"),
-        ("tuned", "iae_z_e"),
-        ("default", "iae_theta_e"),
-        ("tuned", "iae_theta_e"),
-    ]) {
-        let value = v[variant]["median"][metric].as_f64().unwrap();
-        let what = format!("{study} median {metric}, {variant}");
-        drift.number("docs/tune.md", &what, s, value, 1.0);
-    }
-    drift.finish();
+fn the_physical_pid_tune_row_is_what_the_tune_prints() {
+    check_physical("PID-AW + EKF", "pid-aw-ekf-physical");
+}
+
+#[test]
+fn the_physical_ftordcl_tune_row_is_what_the_tune_prints() {
+    check_physical("FT-ORDCL-AW + EKF", "ftordcl-aw-ekf-physical");
 }
