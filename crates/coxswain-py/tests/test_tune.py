@@ -150,3 +150,48 @@ def test_resume_continues_the_journal(tmp_path: Path) -> None:
     journal.write_text(header + "\n")
     again = coxswain.tune(study(), out=partial, fresh=True)
     assert np.array_equal(again.history["objective"], full.history["objective"])
+
+
+def chance_study() -> Dict[str, Any]:
+    """The small study under the chance constraint P(fail) <= 10 %, a CVaR objective: with
+    ``epsilon = 0.1`` the fewest certification draws are ceil(ln 0.05 / ln 0.9) = 29, and
+    4-s runs of Case 1 with a current of at most 0.5 m/s have nothing to fail on, so the
+    winner is certified with 0 failures of 29 and the bound 1 - 0.05 ** (1 / 29)."""
+    d = study()
+    d.update({"objective": "cvar(iae_z_e, 0.9)", "epsilon": 0.1, "certify_seed": 7})
+    return d
+
+
+def test_the_chance_constrained_objective_and_its_certificate() -> None:
+    r = coxswain.tune(chance_study(), threads=2)
+    c = r.summary["certificate"]
+    assert c["epsilon"] == 0.1
+    assert c["runs"] == 29 and c["seed"] == 7
+    assert c["met"] is True
+    assert c["failures"] == 0 and c["draws"] == 29
+    assert c["upper_bound"] == pytest.approx(1 - 0.05 ** (1 / 29), rel=1e-12)
+    assert r.summary["objective"] == "cvar(iae_z_e, 0.9)"
+    # The winner is the certified candidate (an evaluation, or the defaults).
+    if c["defaults"]:
+        assert r.best_index is None
+    else:
+        assert r.best_index == c["index"]
+        assert r.best_objective == r.history["objective"][r.best_index]
+
+
+@pytest.mark.parametrize(
+    "key, value, rule",
+    [
+        ("epsilon", 0.0, "> 0 and < 1"),
+        ("epsilon", 1.5, "> 0 and < 1"),
+        ("objective", "cvar(iae_z_e, 1.0)", "0 < level < 1"),
+        ("objective", "median(iae_z_e) + cvar(iae_z_e, 0.0)", "0 < level < 1"),
+    ],
+)
+def test_a_bad_chance_constraint_raises_the_typed_error(key: str, value: Any, rule: str) -> None:
+    d = chance_study()
+    d[key] = value
+    with pytest.raises(coxswain.ScenarioError) as e:
+        coxswain.tune(d)
+    assert f"`{key}`" in str(e.value) and rule in str(e.value)
+    assert isinstance(e.value, ValueError)
