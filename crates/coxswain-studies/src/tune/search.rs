@@ -95,16 +95,14 @@ pub fn evaluate(
     )
 }
 
+/// A training run: its row and its margins' values.
+type Training = (Row, Vec<f64>);
+
 /// A candidate's objective over its stratified training `rows` (in draw order; `ok`: the
 /// run completed within its constraint margins): each run weighs its stratum's
 /// `weight / runs`, and the failures a chance constraint allows are compared with the
 /// weighted failure count `n · Σ_failed weight`.
-fn stratified(
-    tune: &Tune,
-    st: &Strata,
-    rows: &[(Row, Vec<f64>)],
-    ok: &dyn Fn(&&(Row, Vec<f64>)) -> bool,
-) -> f64 {
+fn stratified(tune: &Tune, st: &Strata, rows: &[Training], ok: &dyn Fn(&&Training) -> bool) -> f64 {
     let n = rows.len();
     let rate: f64 = (0..n)
         .filter(|&k| !ok(&&rows[k]))
