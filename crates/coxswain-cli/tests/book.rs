@@ -213,9 +213,9 @@ fn every_relative_link_and_fragment_resolves() {
         problems.len(),
         problems.join("\n")
     );
-    // SUMMARY.md's 30 chapters and the README's 39 relative links (its two images among them)
-    // alone make 69: the walk saw every page.
-    assert!(checked >= 69, "only {checked} relative links found");
+    // SUMMARY.md's 31 chapters and the README's 40 relative links (its two images among them)
+    // alone make 71: the walk saw every page.
+    assert!(checked >= 71, "only {checked} relative links found");
 }
 
 #[test]

@@ -6,7 +6,7 @@
 //! - [`cdr`]: the binary messages and their definitions;
 //! - [`scene`]: the scene's entities and the world frame (z-up);
 //! - [`observer`]: [`RunRecorder`], a run's step observer;
-//! - [`file`]: [`Recording`], the file and its writer thread, and [`check_target`], the
+//! - [`mod@file`]: [`Recording`], the file and its writer thread, and [`check_target`], the
 //!   path's rules.
 
 pub mod cdr;
