@@ -8,12 +8,24 @@ use std::fmt::Write as _;
 use coxswain::control::{ChannelGroup, Controller};
 use coxswain::log::LogSchema;
 use coxswain::log::{APPLIED_COLUMNS, MEASURED_COLUMNS};
-use coxswain::metrics::{METRICS, ROUTE_METRICS, WORLD_METRICS};
+use coxswain::metrics::{METRICS, MetricDef, ROUTE_METRICS, WORLD_METRICS};
 
 use crate::output::SUMMARY_KEYS;
 use crate::scenario::controllers::CONTROLLERS;
 use crate::scenario::docs::cell;
 use crate::sweep::failures::{FAILURE_COLUMNS, kind_docs};
+
+/// One metric's row of a metrics table: key, unit, label, definition.
+fn metric_row(out: &mut String, m: &MetricDef) {
+    let _ = writeln!(
+        out,
+        "| `{}` | {} | {} | {} |",
+        m.key,
+        cell(m.unit),
+        cell(m.label),
+        cell(m.doc)
+    );
+}
 
 /// The text of `docs/outputs.md`: the time-series columns of each scheme and the metrics.
 pub fn outputs_markdown() -> String {
@@ -118,14 +130,7 @@ computed from the true state.
          undefined.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
     );
     for m in METRICS {
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} |",
-            m.key,
-            cell(m.unit),
-            cell(m.label),
-            cell(m.doc)
-        );
+        metric_row(&mut out, m);
     }
     out.push_str(
         "\n### The world models' metrics\n\nReported (after the metrics above, in `summary.json`, \
@@ -134,14 +139,7 @@ computed from the true state.
          | --- | --- | --- | --- |\n",
     );
     for m in WORLD_METRICS {
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} |",
-            m.key,
-            cell(m.unit),
-            cell(m.label),
-            cell(m.doc)
-        );
+        metric_row(&mut out, m);
     }
     let (key, unit, label, doc) = coxswain::metrics::THRUSTER_METRIC;
     let _ = writeln!(
@@ -167,14 +165,7 @@ computed from the true state.
          them.\n\n| key | unit | label | definition |\n| --- | --- | --- | --- |\n",
     );
     for m in ROUTE_METRICS {
-        let _ = writeln!(
-            out,
-            "| `{}` | {} | {} | {} |",
-            m.key,
-            cell(m.unit),
-            cell(m.label),
-            cell(m.doc)
-        );
+        metric_row(&mut out, m);
     }
     let (key, unit, doc) = coxswain::metrics::LEG_TIMES_METRIC;
     let _ = writeln!(

@@ -240,11 +240,7 @@ pub fn run_to_dir<O: coxswain::sim::StepObserver>(
     log_every: usize,
     extra: O,
 ) -> Result<RunOutcome, Failure> {
-    let mut controller = scenario
-        .controller
-        .params()
-        .build(scenario.sim_config().step)
-        .map_err(Failure::input)?;
+    let mut controller = crate::assemble::controller(scenario).map_err(Failure::input)?;
     with_controller!(&mut controller, |c| run_to_dir_with(
         scenario, c, None, out, log_every, extra
     ))
@@ -259,11 +255,7 @@ pub fn run_to_dir_recorded<O: coxswain::sim::StepObserver>(
     record: &Path,
     extra: O,
 ) -> Result<RunOutcome, Failure> {
-    let mut controller = scenario
-        .controller
-        .params()
-        .build(scenario.sim_config().step)
-        .map_err(Failure::input)?;
+    let mut controller = crate::assemble::controller(scenario).map_err(Failure::input)?;
     let schema = runner::log_schema(scenario, &controller);
     let topics = RunTopics {
         label: None,
