@@ -5,7 +5,6 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 mod common;
 
@@ -42,16 +41,7 @@ fn constant(tau_u: f64, tau_r: f64) -> String {
 /// Runs `text`; the time series by column and `summary.json`.
 fn run(text: &str) -> (HashMap<String, Vec<f64>>, serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("s.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.path().join("out");
-    let o = Command::new(BIN)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let (o, out) = common::run_text(dir.path(), "s.toml", text);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let mut lines = csv.lines();

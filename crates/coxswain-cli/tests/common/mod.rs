@@ -156,7 +156,7 @@ pub fn run_text(
     file: &str,
     text: &str,
 ) -> (std::process::Output, std::path::PathBuf) {
-    command_text("run", dir, file, text)
+    command_text(BIN, "run", dir, file, text)
 }
 
 /// `coxswain sweep DIR/FILE --out DIR/out` of the sweep file `text` written to `DIR/FILE`:
@@ -166,11 +166,12 @@ pub fn sweep_text(
     file: &str,
     text: &str,
 ) -> (std::process::Output, std::path::PathBuf) {
-    command_text("sweep", dir, file, text)
+    command_text(BIN, "sweep", dir, file, text)
 }
 
-/// `coxswain COMMAND DIR/FILE --out DIR/out` of `text` written to `DIR/FILE`.
+/// `BIN COMMAND DIR/FILE --out DIR/out` of `text` written to `DIR/FILE`.
 fn command_text(
+    bin: &str,
     command: &str,
     dir: &std::path::Path,
     file: &str,
@@ -179,7 +180,7 @@ fn command_text(
     let path = dir.join(file);
     std::fs::write(&path, text).unwrap();
     let out = dir.join("out");
-    let o = std::process::Command::new(BIN)
+    let o = std::process::Command::new(bin)
         .arg(command)
         .arg(&path)
         .arg("--out")
@@ -199,19 +200,11 @@ pub fn stderr(o: &std::process::Output) -> String {
 /// problem lines (those naming the scenario file).
 pub fn rejected_run(bin: &str, text: &str, files: &[(&str, &str)]) -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("bad.toml");
-    std::fs::write(&file, text).unwrap();
     for (name, body) in files {
         std::fs::write(dir.path().join(name), body).unwrap();
     }
-    let out = dir.path().join("out");
-    let o = std::process::Command::new(bin)
-        .arg("run")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let (o, out) = command_text(bin, "run", dir.path(), "bad.toml", text);
+    let file = dir.path().join("bad.toml");
     let stderr = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
     assert!(!out.exists(), "output written for bad input");
