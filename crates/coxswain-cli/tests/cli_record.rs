@@ -21,18 +21,7 @@ fn os(s: &Path) -> &std::ffi::OsStr {
 
 /// The CSV's header and rows, each value parsed back from its shortest round-trip text.
 fn csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (header, rows)
+    common::csv_columns(&std::fs::read_to_string(path).unwrap())
 }
 
 /// One message as read back: topic, schema name and encoding, sequence, times, bytes.

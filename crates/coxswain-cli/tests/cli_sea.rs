@@ -395,20 +395,6 @@ fn sea4_frequencies() -> (coxswain::environment::WaveSpec, Vec<f64>) {
     (spec, f)
 }
 
-fn columns(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let mut lines = csv.lines();
-    let names = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (names, rows)
-}
-
 #[test]
 fn a_force_rao_table_of_the_box_values_reproduces_the_box_run() {
     let (_, freqs) = sea4_frequencies();
@@ -426,7 +412,10 @@ fn a_force_rao_table_of_the_box_values_reproduces_the_box_run() {
     let (o, out) = run(boxed.path(), &sea4_on_file(20.0));
     assert!(o.status.success(), "{}", stderr(&o));
     let with_box = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let ((names, a), (_, b)) = (columns(&with_table), columns(&with_box));
+    let ((names, a), (_, b)) = (
+        common::csv_columns(&with_table),
+        common::csv_columns(&with_box),
+    );
     assert_eq!(a.len(), 2001);
     // The table holds the box's values at the components' own frequencies and the waves' own
     // heading bins: nothing is interpolated, and amplitude and phase back to re and im cost a
@@ -460,7 +449,8 @@ fn the_waves_use_the_vessel_file_table() {
     .unwrap();
     let (o, out) = run(dir.path(), &sea4_on_file(1.0));
     assert!(o.status.success(), "{}", stderr(&o));
-    let (names, rows) = columns(&std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
+    let (names, rows) =
+        common::csv_columns(&std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
     let hull = HullDimensions {
         length: 32.0,
         beam: 7.0,

@@ -190,6 +190,21 @@ fn command_text(
     (o, out)
 }
 
+/// A CSV text's header and rows, each value parsed back from its shortest round-trip text.
+pub fn csv_columns(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = csv.lines();
+    let names = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (names, rows)
+}
+
 /// A process's standard error, as text.
 pub fn stderr(o: &std::process::Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
