@@ -135,7 +135,7 @@ pub fn run<'py>(
     let (s, source) = input::scenario(py, scenario)?;
     let s = input::with_controller(py, s, controller, &source)?;
     let (outcome, columns) = match &record {
-        None => py.detach(|| execute_columns(&s, log_every)),
+        None => py.detach(|| execute_columns(&s, log_every, coxswain::sim::Discard)),
         Some(path) => {
             check_target(path, force, RECORD_NAMES)
                 .map_err(|f| failure_error(py, &source.file, &f.message))?;
@@ -153,9 +153,11 @@ pub fn run<'py>(
     Ok(d)
 }
 
-fn execute_columns(
+/// Runs `s`, keeping every `log_every`-th row in [`Columns`]; `extra` sees every step too.
+fn execute_columns<O: StepObserver>(
     s: &CheckedScenario,
     log_every: usize,
+    extra: O,
 ) -> (
     Result<RunOutcome, coxswain_studies::assemble::SetupError>,
     Columns,
@@ -164,10 +166,13 @@ fn execute_columns(
     let mut columns = Columns::new(s.log_schema(), rows);
     let outcome = runner::execute(
         s,
-        Decimate {
-            every: log_every,
-            inner: &mut columns,
-        },
+        (
+            Decimate {
+                every: log_every,
+                inner: &mut columns,
+            },
+            extra,
+        ),
     );
     (outcome, columns)
 }
@@ -193,20 +198,13 @@ fn execute_recorded(
     };
     let (recording, recorders) = Recording::create(path, vec![topics]).map_err(Failure::runtime)?;
     let mut recorder = recorders.into_iter().next().expect("one run, one recorder");
-    let rows = s.sim_config().steps / log_every + 1;
-    let mut columns = Columns::new(s.log_schema(), rows);
-    let outcome = runner::execute(
+    let (outcome, columns) = execute_columns(
         s,
-        (
-            Decimate {
-                every: log_every,
-                inner: &mut columns,
-            },
-            Decimate {
-                every: log_every,
-                inner: &mut recorder,
-            },
-        ),
+        log_every,
+        Decimate {
+            every: log_every,
+            inner: &mut recorder,
+        },
     );
     recorder.finish();
     if outcome.is_ok() {
