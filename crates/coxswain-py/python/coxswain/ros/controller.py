@@ -8,7 +8,8 @@ from typing import Any, Dict, List, Optional
 
 from .. import Controller, ScenarioError, Simulation
 from . import messages
-from ._deps import msg, ros
+from ._deps import msg
+from ._node import OwnNode
 from .topics import Topics
 
 REFERENCES = ("topic", "scenario", "none")
@@ -41,7 +42,7 @@ def check_reference(scheme: str, reference: str, scenario: Any) -> None:
         )
 
 
-class ControllerNode:
+class ControllerNode(OwnNode):
     """The controller of ``scenario`` (``controller``: a scheme name or a dict of
     ``[controller]`` keys, as ``coxswain.Controller`` takes them) as a ROS 2 node named
     ``name``. It answers each odometry stamped ``t_k`` with one command stamped ``t_k``, the
@@ -69,12 +70,7 @@ class ControllerNode:
         self._references: Dict[int, List[float]] = {}
         self._phi: Optional[float] = None
         self._answered: Optional[tuple] = None
-        rclpy = ros()["rclpy"]
-        self._context = rclpy.Context()
-        rclpy.init(context=self._context)
-        self.node = rclpy.create_node(name, context=self._context)
-        self._executor = ros()["rclpy.executors"].SingleThreadedExecutor(context=self._context)
-        self._executor.add_node(self.node)
+        self._start(name)
         qos = messages.qos()
         t = self.topics
         self._command = self.node.create_publisher(
@@ -155,15 +151,3 @@ class ControllerNode:
     def spin_once(self, timeout: float = 0.1) -> None:
         """Takes at most one message, waiting up to ``timeout`` seconds."""
         self._executor.spin_once(timeout_sec=timeout)
-
-    def close(self) -> None:
-        """Destroys the node and shuts its context down."""
-        self._executor.shutdown()
-        self.node.destroy_node()
-        self._context.try_shutdown()
-
-    def __enter__(self) -> "ControllerNode":
-        return self
-
-    def __exit__(self, *_: Any) -> None:
-        self.close()

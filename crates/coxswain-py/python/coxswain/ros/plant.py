@@ -13,7 +13,8 @@ import numpy as np
 
 from .. import ScenarioError, Simulation, SimulationFault
 from . import messages
-from ._deps import msg, ros
+from ._deps import msg
+from ._node import OwnNode
 from .topics import Topics
 
 
@@ -68,7 +69,7 @@ class RealtimeReport:
         return d
 
 
-class PlantNode:
+class PlantNode(OwnNode):
     """The simulator of ``scenario`` (a path, TOML text or a dict) as a ROS 2 node named
     ``name``, on ``topics``. The odometry is the vessel's true state (a scenario's
     ``[sensor]`` and ``[observer]`` stay in-process: docs/ros2.md). Bad topic names are a
@@ -82,12 +83,7 @@ class PlantNode:
     ) -> None:
         self.topics = topics.checked()
         self.sim = Simulation(scenario)
-        rclpy = ros()["rclpy"]
-        self._context = rclpy.Context()
-        rclpy.init(context=self._context)
-        self.node = rclpy.create_node(name, context=self._context)
-        self._executor = ros()["rclpy.executors"].SingleThreadedExecutor(context=self._context)
-        self._executor.add_node(self.node)
+        self._start(name)
         qos = messages.qos()
         t = self.topics
         self._clock = self.node.create_publisher(msg("rosgraph_msgs", "Clock"), t.clock, qos)
@@ -232,15 +228,3 @@ class PlantNode:
             rate_hz=n / elapsed if elapsed > 0 else float("inf"),
             latencies_ms=latencies,
         )
-
-    def close(self) -> None:
-        """Destroys the node and shuts its context down."""
-        self._executor.shutdown()
-        self.node.destroy_node()
-        self._context.try_shutdown()
-
-    def __enter__(self) -> "PlantNode":
-        return self
-
-    def __exit__(self, *_: Any) -> None:
-        self.close()
