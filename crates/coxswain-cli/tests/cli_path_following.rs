@@ -157,6 +157,26 @@ fn compare_tables_score_the_route() {
         md.contains("`mean_time_per_leg`") && !md.contains("z_e"),
         "{md}"
     );
+    // The figures: the route's, and not the tracking task's paths and errors (whose desired
+    // point a route run does not steer toward).
+    let svgs = svg_stems(&out);
+    let has = |stem: &str| svgs.iter().any(|s| s == stem);
+    assert!(has("route") && has("route-errors"), "{svgs:?}");
+    assert!(!has("paths") && !has("errors"), "{svgs:?}");
+}
+
+/// The stems of every SVG file under `dir`.
+fn svg_stems(dir: &std::path::Path) -> Vec<String> {
+    let mut stems = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            stems.extend(svg_stems(&path));
+        } else if path.extension().is_some_and(|e| e == "svg") {
+            stems.push(path.file_stem().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    stems
 }
 
 #[test]

@@ -33,13 +33,19 @@ fn whole_run_only(panels: &mut Vec<Panel>, rows: usize, columns: usize) -> (usiz
     (panels.len(), vec![1.0])
 }
 
-/// Builds the figure of `kind`, or `None` if no run has any of its signals.
+/// Builds the figure of `kind`, or `None` if no run has any of its signals. The tracking
+/// task's figures (`paths`, `errors`) are not drawn for a set of runs that all follow a
+/// route: their desired point is not what such a run steers toward (BOATS §4), and the
+/// `route` and `route-errors` figures show what it does.
 pub(crate) fn build(
     kind: Kind,
     runs: &Runs<'_>,
     naming: &Naming,
     width: Option<FigureWidth>,
 ) -> Option<Figure> {
+    if matches!(kind, Kind::Paths | Kind::Errors) && all_follow_routes(runs) {
+        return None;
+    }
     let (size, px) = kind.size(width);
     let s = Setting::new(kind, runs, naming, size.0);
     let body = match kind {
@@ -65,6 +71,11 @@ pub(crate) fn build(
         }
     };
     finish(kind, &s, naming, (size, px), body)
+}
+
+/// Whether every run of the set follows a route (its trace holds two waypoints or more).
+fn all_follow_routes(runs: &Runs<'_>) -> bool {
+    !runs.runs.is_empty() && runs.runs.iter().all(|r| r.trace.route().len() >= 2)
 }
 
 /// The figure of `kind` with `body`: the runs none of its panels shows named in the caption
