@@ -251,6 +251,16 @@ impl PySimulation {
         Ok(array6(py, &s))
     }
 
+    /// The sensor's measurement of the state at `t` (WORLD §4: delayed, sampled, biased and
+    /// noisy as the scenario's `[sensor]` says), `[x, y, phi, u, v, r]`: the very sample the
+    /// next step's controller sees. `None` for a scenario without `[sensor]`. Reading it
+    /// changes no number of the run.
+    #[getter]
+    fn measurement<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray1<f64>>>> {
+        let measured = self.lock()?.sim.measure();
+        Ok(measured.map(|m| array6(py, &m)))
+    }
+
     /// The tracking task's errors of the state at `t` (SPEC (2)–(5)): `z_e`, `theta_e`, `z_s`,
     /// `x_e`, `y_e`.
     #[getter]

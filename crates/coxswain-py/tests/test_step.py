@@ -101,6 +101,35 @@ def test_wrapped_controller_against_the_rust_plant_is_the_whole_run() -> None:
     assert controller.diagnostics["u_e"] == whole.columns["u_e"][-1]
 
 
+def test_measurement_is_what_the_controller_sees() -> None:
+    """`measurement` is the sensor's sample of the state at `t`, the one the next step's
+    controller sees: the wrapped controller stepped on it in a Python loop gives the noisy
+    closed loop `run` simulates (scenarios/case1-noisy.toml: GNSS-grade noise). Reading it
+    twice changes nothing; without `[sensor]` it is `None`."""
+    scenario = SCENARIOS / "case1-noisy.toml"
+    whole = coxswain.run(scenario)
+    controller = coxswain.Controller(scenario)
+    sim = coxswain.Simulation(scenario)
+    assert coxswain.Simulation(CASE1).measurement is None
+
+    def tau(s: coxswain.Simulation):
+        seen = s.measurement
+        assert np.array_equal(seen, s.measurement)
+        return controller.step(s.t, seen)
+
+    stepped = rows_of_steps(sim, tau)
+    # The first step's measurement, of the same initial state, is the same sample exactly.
+    for name in ("x_meas", "y_meas", "phi_meas", "u_meas", "v_meas", "r_meas"):
+        assert stepped[name][0] == whole.columns[name][0], name
+    # The controller builds the measured heading's sin and cos with `sin_cos`, the simulator's
+    # sensor by a Taylor step from the true heading's (agreeing to about an ulp), so the loops
+    # agree to rounding, not bit for bit: 1e-9 of each column's scale over the 30,000 steps.
+    for name, values in stepped.items():
+        reference = whole.columns[name]
+        scale = max(1.0, float(np.max(np.abs(reference))))
+        assert np.max(np.abs(values - reference)) <= 1e-9 * scale, name
+
+
 def test_state_reference_and_errors() -> None:
     """At t = 0: the scenario's initial state, the circle's desired point (SPEC §3:
     x_d = 200 sin(0.02 t), y_d = 200 cos(0.02 t), so (0, 200) with velocity (4, 0) m/s), and

@@ -245,3 +245,52 @@ fn the_controller_sees_only_the_measurement() {
         }
     }
 }
+
+/// `measure` gives the measurement the next step's controller sees, ahead of the step, and
+/// asking for it (twice, at every step) changes no number of the run: a delayed, sampled,
+/// biased, noisy sensor's run with `measure` called before each step is the run without,
+/// bit for bit, and each step's measured state is what `measure` returned for it.
+#[test]
+fn measuring_ahead_of_the_step_is_the_steps_own_measurement() {
+    let spec = SensorSpec {
+        delay: 3,
+        sample_every: 2,
+        bias: [0.2, -0.1, 0.005, 0.0, 0.01, 0.0],
+        ..gnss(11)
+    };
+    let plain = run(Some(spec), 5.0);
+    let mut sim = Simulation::new(
+        supply_plant(PaperCase::Case1),
+        Circle::PAPER,
+        ftordcl(),
+        PAPER_INITIAL_STATE,
+        SimConfig::new(5.0, STEP),
+    )
+    .with_sensor(spec.check().unwrap());
+    let world = WorldColumns {
+        actuator: false,
+        sensor: true,
+        ..WorldColumns::default()
+    };
+    let mut rows = Rows {
+        schema: LogSchema::with_world(sim.controller().channels(), true, world),
+        rows: Vec::new(),
+    };
+    while !sim.is_finished() {
+        let ahead = sim.measure().unwrap();
+        assert_eq!(sim.measure(), Some(ahead), "asked again at k = {}", sim.k());
+        let record = sim.step().unwrap();
+        assert_eq!(record.measured, Some(ahead), "k = {}", record.k);
+        let _ = rows.observe(&record);
+    }
+    assert_eq!(bits(&rows), bits(&plain));
+    // Without a sensor there is nothing to measure.
+    let mut bare = Simulation::new(
+        supply_plant(PaperCase::Case1),
+        Circle::PAPER,
+        ftordcl(),
+        PAPER_INITIAL_STATE,
+        SimConfig::new(1.0, STEP),
+    );
+    assert_eq!(bare.measure(), None);
+}

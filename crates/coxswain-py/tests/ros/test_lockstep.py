@@ -59,3 +59,31 @@ def test_sil_command_with_the_scenarios_own_path() -> None:
     whole = coxswain.run(CASE1)
     for name, value in report["final_state"].items():
         assert value == whole.columns[name][steps - 1], name
+
+
+def test_lockstep_with_a_sensor_publishes_the_measurement() -> None:
+    """With a `[sensor]` (scenarios/case1-noisy.toml, GNSS-grade noise) the plant publishes
+    the sensor's measurement as the odometry, the sample the in-process controller sees: the
+    first 500 steps reproduce the in-process noisy run. The controller node builds the
+    measured heading's sin and cos with `sin_cos`, the in-process sensor by a Taylor step from
+    the true heading's (to about an ulp), so the runs agree to rounding: 1e-9 of each
+    column's scale, the issue's bound."""
+    from coxswain.ros import PlantNode
+
+    noisy = CASE1.parent / "case1-noisy.toml"
+    steps = 500
+    whole = coxswain.run(noisy)
+    child = controller_process(str(noisy))
+    try:
+        with PlantNode(noisy) as plant:
+            result = plant.run_lockstep(steps)
+    finally:
+        stop(child)
+    assert result.status == "completed" and result.steps == steps
+    assert "x_meas" in result.columns
+    for name, values in result.columns.items():
+        reference = whole.columns[name][:steps]
+        scale = max(1.0, float(np.max(np.abs(reference))))
+        assert np.max(np.abs(values - reference)) <= 1e-9 * scale, name
+    # The measurement is not the truth: the odometry carried noise.
+    assert not np.array_equal(result.columns["x_meas"], result.columns["x"])

@@ -378,6 +378,16 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             .errors(&measurement, &self.reference_sample())
     }
 
+    /// The sensor's measurement `y_k` of the true state at [`Simulation::t`] (WORLD §4: its
+    /// delay, sampling, bias and noise), ahead of the step that uses it; `None` without a
+    /// sensor. The next step's controller sees this very sample: the sensor repeats a step's
+    /// measurement when asked again for the same step, so asking changes no number of the run.
+    /// What a plant that publishes its measurement before it is commanded needs.
+    pub fn measure(&mut self) -> Option<VesselState> {
+        let (k, truth) = (self.k, Measurement::new(self.state));
+        self.sensor.as_mut().map(|s| s.measure(k, &truth).state)
+    }
+
     /// Whether the steps `k = 0..=N` of the configured horizon have all been taken.
     pub fn is_finished(&self) -> bool {
         self.k > self.config.steps

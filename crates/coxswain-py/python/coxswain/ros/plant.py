@@ -1,6 +1,7 @@
-"""The plant node: a scenario's simulator (its vessel, sea, current, actuators) publishing the
-vessel's odometry, the reference and ``/clock``, and stepping on the controller's commands,
-lock-stepped on simulated time or free-running at the wall clock's rate (docs/ros2.md)."""
+"""The plant node: a scenario's simulator (its vessel, sea, current, actuators, sensor)
+publishing the vessel's odometry (measured, with a sensor), the reference and ``/clock``, and
+stepping on the controller's commands, lock-stepped on simulated time or free-running at the
+wall clock's rate (docs/ros2.md)."""
 
 from __future__ import annotations
 
@@ -71,9 +72,10 @@ class RealtimeReport:
 
 class PlantNode(OwnNode):
     """The simulator of ``scenario`` (a path, TOML text or a dict) as a ROS 2 node named
-    ``name``, on ``topics``. The odometry is the vessel's true state (a scenario's
-    ``[sensor]`` and ``[observer]`` stay in-process: docs/ros2.md). Bad topic names are a
-    ``ScenarioError`` before the node exists."""
+    ``name``, on ``topics``. The odometry is the vessel's true state, or with a ``[sensor]``
+    in the scenario the sensor's measurement of it (delayed, sampled, biased, noisy: the very
+    sample the in-process controller sees); a scenario's ``[observer]`` stays in-process
+    (docs/ros2.md). Bad topic names are a ``ScenarioError`` before the node exists."""
 
     def __init__(
         self,
@@ -94,10 +96,10 @@ class PlantNode(OwnNode):
         self._command = self.node.create_subscription(
             msg("geometry_msgs", "WrenchStamped"), t.command, self._on_command, qos
         )
-        if "x_meas" in self.sim.columns:
+        if "x_hat" in self.sim.columns:
             self.node.get_logger().warning(
-                "the odometry is the vessel's true state: the scenario's [sensor] (and "
-                "[observer]) act in-process only (docs/ros2.md)"
+                "the scenario's [observer] acts in-process only: the odometry is the sensor's "
+                "measurement, and a controller node sees it unfiltered (docs/ros2.md)"
             )
         self._commands: Dict[int, Tuple[Tuple[float, float], float]] = {}
         self._latest: Tuple[int, Tuple[float, float]] = (-1, (0.0, 0.0))
@@ -116,7 +118,9 @@ class PlantNode(OwnNode):
         self._clock.publish(messages.clock(ns))
         self._reference.publish(messages.reference(self.sim.t, self.sim.reference))
         self._published[k] = time.monotonic()
-        self._odometry.publish(messages.odometry(self.sim.state, ns))
+        measured = self.sim.measurement
+        state = self.sim.state if measured is None else measured
+        self._odometry.publish(messages.odometry(state, ns))
 
     def wait_for_controller(self, timeout: float = 30.0) -> None:
         """Waits until a node subscribes to the odometry and one publishes commands;
