@@ -353,4 +353,27 @@ fn the_otter_flies_its_route_in_wind_and_waves() {
     let reached = m["waypoints_reached"].as_f64().unwrap();
     assert!((5.0..=7.0).contains(&reached), "{reached}");
     assert!(m.get("iae_z_e").is_none());
+    // docs/path-following.md's at-sea column is this run, to the digits it prints.
+    let doc = std::fs::read_to_string(repo().join("docs/path-following.md")).unwrap();
+    let section = &doc[doc.find("## At sea").expect("an At sea section")..];
+    let at_sea = |row: &str| -> String {
+        let line = section
+            .lines()
+            .find(|l| l.starts_with(&format!("| {row} |")))
+            .unwrap_or_else(|| panic!("no row {row} in docs/path-following.md"));
+        let cell = line
+            .trim_end_matches('|')
+            .rsplit('|')
+            .next()
+            .unwrap()
+            .trim();
+        cell.trim_end_matches(" m")
+            .trim_end_matches(" s")
+            .to_owned()
+    };
+    let shown = |key: &str, digits: usize| format!("{:.*}", digits, m[key].as_f64().unwrap());
+    assert_eq!(at_sea(r"RMS \|y_e\|"), shown("rms_y_e", 3));
+    assert_eq!(at_sea(r"max \|y_e\|"), shown("max_abs_y_e", 3));
+    assert_eq!(at_sea("waypoints reached"), shown("waypoints_reached", 0));
+    assert_eq!(at_sea("mean time per leg"), shown("mean_time_per_leg", 2));
 }

@@ -7,7 +7,9 @@
   (:meth:`PlantNode.run_realtime`, which reports late steps and the loop's latency);
 - :class:`ControllerNode`: any of coxswain's controllers answering each odometry with a
   command and its diagnostics;
-- ``python -m coxswain.ros plant|controller|sil SCENARIO``: the nodes as commands.
+- ``python -m coxswain.ros plant|controller|sil SCENARIO``: the nodes as commands;
+- :data:`LAUNCH_FILE`: the two as a ROS 2 launch description (``ros2 launch``, for a ROS 2
+  installation with ``launch_ros``).
 
 The message layouts are :mod:`coxswain.ros.messages`'. ROS 2's ``rclpy`` and message
 packages are imported when a node is made (or a topic name checked), not before: without them
@@ -16,13 +18,20 @@ that raises ``ImportError`` naming the extra, and ``import coxswain`` never impo
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from ._deps import EXTRA
 from .controller import REFERENCES, ControllerNode
 from .plant import LockstepResult, PlantNode, RealtimeReport
 from .topics import Topics
 
+#: The launch description of the plant and a controller node (``sil.launch.py``, beside this
+#: module): ``ros2 launch LAUNCH_FILE scenario:=FILE [mode:=…] [controller:=…]``.
+LAUNCH_FILE = Path(__file__).with_name("sil.launch.py")
+
 __all__ = [
     "EXTRA",
+    "LAUNCH_FILE",
     "REFERENCES",
     "ControllerNode",
     "LockstepResult",
