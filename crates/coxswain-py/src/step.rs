@@ -7,6 +7,7 @@ use std::sync::{Mutex, MutexGuard};
 
 use coxswain::control::{ControlInput, ControlOutput, Controller};
 use coxswain::guidance::TrackingTask;
+use coxswain::guidance::los::PathSample;
 use coxswain::log::LogSchema;
 use coxswain::metrics::MetricsAccumulator;
 use coxswain::reference::{Reference, ReferenceSample};
@@ -29,6 +30,60 @@ pyo3::create_exception!(
     PyRuntimeError,
     "A numerical fault of the simulator or the controller (singularity, non-finite value, divergence, unstable weight update): the message names the time, the quantity and the state."
 );
+
+/// The names of a path-following sample's values (BOATS §4), in order: `Simulation.guidance`'s
+/// keys and those `Controller.step` takes as its `path`.
+pub(crate) const PATH_FIELDS: [&str; 8] = [
+    "psi_ref", "x_e", "y_e", "pi_h", "adaptive", "psi_d", "r_d", "waypoint",
+];
+
+/// A path sample's values in [`PATH_FIELDS`] order (the waypoint as a number).
+fn path_values(p: &PathSample) -> [f64; 8] {
+    [
+        p.psi_ref,
+        p.x_e,
+        p.y_e,
+        p.pi_h,
+        p.adaptive,
+        p.psi_d,
+        p.r_d,
+        p.waypoint as f64,
+    ]
+}
+
+/// The path sample of `path`, a dict with every key of [`PATH_FIELDS`]: finite values and a
+/// waypoint that is a whole number of at least 1; a `ValueError` naming the key otherwise.
+fn path_of(path: &Bound<'_, PyAny>) -> PyResult<PathSample> {
+    let d = path
+        .cast::<PyDict>()
+        .map_err(|_| PyValueError::new_err("path: must be a dict of the guidance's values"))?;
+    let mut v = [0.0; 8];
+    for (slot, name) in v.iter_mut().zip(PATH_FIELDS) {
+        let item = d.get_item(name)?.ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "path: no {name:?}; a path sample has {}",
+                PATH_FIELDS.join(", ")
+            ))
+        })?;
+        *slot = item.extract::<f64>()?;
+    }
+    let [psi_ref, x_e, y_e, pi_h, adaptive, psi_d, r_d, waypoint] = finite("path", v)?;
+    if waypoint < 1.0 || waypoint.fract() != 0.0 {
+        return Err(PyValueError::new_err(format!(
+            "path: waypoint = {waypoint}: must be a whole number of at least 1"
+        )));
+    }
+    Ok(PathSample {
+        psi_ref,
+        x_e,
+        y_e,
+        pi_h,
+        adaptive,
+        psi_d,
+        r_d,
+        waypoint: waypoint as usize,
+    })
+}
 
 /// The scenario's controller as the registry builds it (FT-ORDCL by value).
 pub(crate) type Built = coxswain_studies::scenario::controllers::BuiltController;
@@ -261,6 +316,23 @@ impl PySimulation {
         Ok(measured.map(|m| array6(py, &m)))
     }
 
+    /// The path-following guidance's sample of the step at `t` (BOATS §4: `psi_ref`, `x_e`,
+    /// `y_e`, `pi_h`, `adaptive`, `psi_d`, `r_d`, `waypoint`), stepped from the position the
+    /// controller will see and kept for that step: the very sample its controller gets.
+    /// `None` without a `[route]`, and with an `[observer]` (whose estimate, which the guidance
+    /// is stepped from, exists only inside the step). Reading it changes no number of the run.
+    #[getter]
+    fn guidance<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(sample) = self.lock()?.sim.guide_ahead() else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        for (name, value) in PATH_FIELDS.iter().zip(path_values(&sample)) {
+            d.set_item(*name, value)?;
+        }
+        Ok(Some(d))
+    }
+
     /// The tracking task's errors of the state at `t` (SPEC (2)–(5)): `z_e`, `theta_e`, `z_s`,
     /// `x_e`, `y_e`.
     #[getter]
@@ -444,15 +516,24 @@ impl PyController {
 
     /// The inputs `(tau_u, tau_r)` (N, N·m) at time `t` for the measured `state`
     /// (`x, y, phi, u, v, r`) and the desired point `reference` (`x_d, y_d, x_d_dot, y_d_dot,
-    /// x_d_ddot, y_d_ddot`; by default the scenario's path at `t`). Call it once per period
-    /// `h`, in order: the controller advances its own state by `h`. Raises `SimulationFault`
-    /// on a numerical fault (a singularity of the guidance, a non-finite value), `ValueError`
-    /// for a non-finite argument.
-    #[pyo3(signature = (t, state, reference=None))]
-    fn step(&self, t: f64, state: [f64; 6], reference: Option<[f64; 6]>) -> PyResult<(f64, f64)> {
+    /// x_d_ddot, y_d_ddot`; by default the scenario's path at `t`) and, for path following,
+    /// the guidance's sample `path` (a dict of `Simulation.guidance`'s keys; what
+    /// `heading-autopilot` steers by). Call it once per period `h`, in order: the controller
+    /// advances its own state by `h`. Raises `SimulationFault` on a numerical fault (a
+    /// singularity of the guidance, a non-finite value), `ValueError` for a non-finite
+    /// argument or a path sample without one of its keys.
+    #[pyo3(signature = (t, state, reference=None, path=None))]
+    fn step(
+        &self,
+        t: f64,
+        state: [f64; 6],
+        reference: Option<[f64; 6]>,
+        path: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(f64, f64)> {
         let [t] = finite("t", [t])?;
         let state = finite("state", state)?;
         let reference = reference.map(|v| finite("reference", v)).transpose()?;
+        let path = path.map(path_of).transpose()?;
         let mut g = self.inner.lock().map_err(poisoned)?;
         let inner = &mut *g;
         let reference = reference.map_or_else(|| inner.reference.sample(t), reference_of);
@@ -463,7 +544,7 @@ impl PyController {
             measurement,
             reference,
             tracking,
-            path: None,
+            path,
         };
         let output = inner
             .controller

@@ -130,6 +130,47 @@ def test_measurement_is_what_the_controller_sees() -> None:
         assert np.max(np.abs(values - reference)) <= 1e-9 * scale, name
 
 
+def test_guidance_is_what_the_path_follower_steers_by() -> None:
+    """`guidance` is the route's guidance sample of the step at `t`, the one the step's
+    controller gets: the wrapped heading autopilot stepped on it (and on the state) in a
+    Python loop gives `run`'s path-following closed loop of scenarios/otter-alos.toml (the
+    Otter, its propellers, ALOS) bit for bit. Reading it twice changes nothing; without a
+    `[route]` it is `None`."""
+    scenario = SCENARIOS / "otter-alos.toml"
+    whole = coxswain.run(scenario)
+    controller = coxswain.Controller(scenario)
+    assert controller.scheme == "heading-autopilot"
+    sim = coxswain.Simulation(scenario)
+    assert coxswain.Simulation(CASE1).guidance is None
+    waypoints = []
+
+    def tau(s: coxswain.Simulation):
+        path = s.guidance
+        assert path == s.guidance
+        waypoints.append(path["waypoint"])
+        return controller.step(s.t, s.state, None, path)
+
+    stepped = rows_of_steps(sim, tau)
+    for name, values in stepped.items():
+        assert np.array_equal(values, whole.columns[name]), name
+    assert np.array_equal(np.array(waypoints), whole.columns["waypoint"])
+    assert waypoints[-1] > waypoints[0]
+
+
+def test_a_bad_path_sample_is_a_value_error() -> None:
+    controller = coxswain.Controller(SCENARIOS / "otter-alos.toml")
+    good = coxswain.Simulation(SCENARIOS / "otter-alos.toml").guidance
+    state = [0.0] * 6
+    for bad, message in [
+        ({k: v for k, v in good.items() if k != "psi_d"}, "no 'psi_d'"),
+        ({**good, "r_d": float("nan")}, "path"),
+        ({**good, "waypoint": 0.5}, "waypoint = 0.5"),
+        ([1.0] * 8, "must be a dict"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            controller.step(0.0, state, None, bad)
+
+
 def test_state_reference_and_errors() -> None:
     """At t = 0: the scenario's initial state, the circle's desired point (SPEC §3:
     x_d = 200 sin(0.02 t), y_d = 200 cos(0.02 t), so (0, 200) with velocity (4, 0) m/s), and

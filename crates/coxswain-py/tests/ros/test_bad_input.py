@@ -39,9 +39,24 @@ def test_a_scheme_without_its_reference() -> None:
 
     with pytest.raises(coxswain.ScenarioError, match="ft-ordcl tracks a reference"):
         ControllerNode(CASE1, reference="none")
-    # Path following: the guidance's psi_d and r_d are the simulator's, on no topic.
-    with pytest.raises(coxswain.ScenarioError, match=r"^\[guidance\]"):
-        ControllerNode(REPO / "scenarios" / "otter-alos.toml")
+    # Path following: the guidance comes from the plant, with the reference, and from
+    # nowhere else.
+    route = REPO / "scenarios" / "otter-alos.toml"
+    with pytest.raises(coxswain.ScenarioError, match=r"follows a route \(\[guidance\]\)"):
+        ControllerNode(route, reference="scenario")
+
+
+def test_a_route_with_a_navigation_filter() -> None:
+    """The guidance of a run with `[observer]` is stepped from the filter's estimate, which
+    exists only inside a step: the plant cannot publish it ahead, and refuses."""
+    from coxswain.ros import PlantNode
+
+    text = (REPO / "scenarios" / "otter-alos.toml").read_text().replace(
+        '"../vessels/otter.toml"', repr(str(REPO / "vessels" / "otter.toml")).replace("'", '"')
+    )
+    text += '\n[sensor]\nnoise_x = 0.5\nnoise_y = 0.5\n\n[observer]\nkind = "ekf"\n'
+    with pytest.raises(coxswain.ScenarioError, match=r"^\[guidance\] with \[observer\]"):
+        PlantNode(text)
 
 
 def odometry_with(field: str, value: float):

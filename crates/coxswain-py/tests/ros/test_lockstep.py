@@ -87,3 +87,26 @@ def test_lockstep_with_a_sensor_publishes_the_measurement() -> None:
         assert np.max(np.abs(values - reference)) <= 1e-9 * scale, name
     # The measurement is not the truth: the odometry carried noise.
     assert not np.array_equal(result.columns["x_meas"], result.columns["x"])
+
+
+def test_lockstep_follows_a_route_with_the_plants_guidance() -> None:
+    """scenarios/otter-alos.toml (the Otter, its two propellers, SIMotter's ALOS route): the
+    plant publishes the guidance's sample with the reference, the controller node's heading
+    autopilot steers by it, and the first 1200 steps (60 s, past the first waypoint's switch)
+    are the in-process run's, bit for bit."""
+    from coxswain.ros import PlantNode
+
+    route = CASE1.parent / "otter-alos.toml"
+    steps = 1200
+    whole = coxswain.run(route)
+    child = controller_process(str(route))
+    try:
+        with PlantNode(route) as plant:
+            result = plant.run_lockstep(steps)
+    finally:
+        stop(child)
+    assert result.status == "completed" and result.steps == steps
+    assert {"psi_d", "r_d", "waypoint", "n_left", "n_right"} <= set(result.columns)
+    for name, values in result.columns.items():
+        assert np.array_equal(values, whole.columns[name][:steps]), name
+    assert result.columns["waypoint"][-1] > result.columns["waypoint"][0]

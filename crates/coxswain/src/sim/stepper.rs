@@ -4,7 +4,7 @@ use crate::actuator::chain::{Actuator, ActuatorSample};
 use crate::actuator::thrusters::Thrusters;
 use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
-use crate::guidance::los::LosGuidance;
+use crate::guidance::los::{LosGuidance, PathSample};
 use crate::guidance::tracking::TrackingError;
 use crate::navigation::Ekf;
 use crate::reference::{Reference, ReferenceSample};
@@ -147,6 +147,8 @@ pub struct Simulation<E: Environment, R, C> {
     sea: Option<Box<Sea>>,
     /// Path-following guidance (BOATS §4), if the run follows a route (`sim/path.rs`).
     pub(super) path: Option<LosGuidance>,
+    /// The guidance's sample of step `k`, taken ahead of the step (`sim/path.rs`).
+    pub(super) guided: Option<(usize, PathSample)>,
     /// The vessel's thrusters and their allocation (BOATS §2, §3), if any
     /// (`sim/thrusters.rs`).
     pub(super) thrusters: Option<Box<Thrusters>>,
@@ -179,6 +181,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             navigation: None,
             sea: None,
             path: None,
+            guided: None,
             thrusters: None,
         }
     }
@@ -272,6 +275,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             f.reset();
         }
         self.path.iter_mut().for_each(LosGuidance::reset);
+        self.guided = None;
         let h = self.integration_step();
         if let Some(sea) = &mut self.sea {
             sea.start(h);
@@ -544,7 +548,13 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             control_input.tracking = errors;
             (measured, navigation)
         };
-        super::observe::guide(&mut self.path, &mut control_input, h);
+        if self.path.is_some() {
+            // The sample taken ahead of this step (`sim/path.rs`), else the step's own.
+            match self.guided.take() {
+                Some((j, sample)) if j == k => control_input.path = Some(sample),
+                _ => super::observe::guide(&mut self.path, &mut control_input, h),
+            }
+        }
         let output = match input {
             None => {
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));

@@ -4,7 +4,7 @@ diagnostics (docs/ros2.md)."""
 
 from __future__ import annotations
 
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 from .. import Controller, ScenarioError, Simulation
 from . import messages
@@ -22,9 +22,9 @@ _WITHOUT_REFERENCE = ("open-loop",)
 
 def check_reference(scheme: str, reference: str, scenario: Any) -> None:
     """A ``ScenarioError`` when the controller cannot have the reference its scheme needs:
-    an unknown source, ``none`` for a scheme that tracks a reference, or a scenario whose
-    ``[guidance]`` (path following) the simulator computes between the measurement and the
-    controller, which no topic carries."""
+    an unknown source, ``none`` for a scheme that tracks a reference, or another source than
+    the topic for a scenario with ``[guidance]`` (path following), whose guidance the plant
+    computes from the position the controller sees and publishes with the reference."""
     if reference not in REFERENCES:
         raise ScenarioError(
             f"--reference-source = {reference!r}: must be one of {', '.join(REFERENCES)}"
@@ -34,11 +34,11 @@ def check_reference(scheme: str, reference: str, scenario: Any) -> None:
             f"--reference-source = none: the scheme {scheme} tracks a reference; give it the "
             "reference topic (topic) or its scenario's path (scenario)"
         )
-    if "psi_d" in Simulation(scenario).columns:
+    if reference != "topic" and "psi_d" in Simulation(scenario).columns:
         raise ScenarioError(
-            f"[guidance]: the scheme {scheme} follows the path-following guidance's psi_d and "
-            "r_d, which the simulator computes and no topic carries; run the scenario "
-            "in-process (coxswain.Simulation)"
+            f"--reference-source = {reference}: the scenario follows a route ([guidance]), whose "
+            "guidance the plant computes and publishes with the reference: take the reference "
+            "topic (topic)"
         )
 
 
@@ -67,7 +67,7 @@ class ControllerNode(OwnNode):
         self.published = 0
         self._dt = self.controller.dt
         self._odometry: Dict[int, List[float]] = {}
-        self._references: Dict[int, List[float]] = {}
+        self._references: Dict[int, Tuple[List[float], Optional[Dict[str, float]]]] = {}
         self._phi: Optional[float] = None
         self._answered: Optional[tuple] = None
         self._start(name)
@@ -101,8 +101,8 @@ class ControllerNode(OwnNode):
 
     def on_reference(self, m: Any) -> None:
         """Takes a reference message (the subscription's callback)."""
-        t, values = messages.reference_of(m, self.topics.reference)
-        self._references[round(t / self._dt)] = values
+        t, values, guidance = messages.reference_of(m, self.topics.reference)
+        self._references[round(t / self._dt)] = (values, guidance)
         self._answer()
 
     def _answer(self) -> None:
@@ -110,7 +110,7 @@ class ControllerNode(OwnNode):
             if self._answered is not None and k <= self._answered[0]:
                 del self._odometry[k]
                 continue
-            reference = None
+            reference = guidance = None
             if self.reference == "topic":
                 if k not in self._references:
                     if any(j > k for j in self._references):
@@ -119,10 +119,10 @@ class ControllerNode(OwnNode):
                         del self._odometry[k]
                         continue
                     return
-                reference = self._references.pop(k)
+                reference, guidance = self._references.pop(k)
             state = self._odometry.pop(k)
             t = k * self._dt
-            tau = self.controller.step(t, state, reference)
+            tau = self.controller.step(t, state, reference, guidance)
             names = list(self.controller.channels)
             values = list(self.controller.diagnostics.values())
             estimate = self.controller.estimate

@@ -6,7 +6,9 @@ conversions to and from the simulator's arrays (docs/ros2.md).
   ``phi`` (``z = sin(phi/2)``, ``w = cos(phi/2)``); ``twist.twist`` is body-frame
   (``base_link``): ``linear.x = u``, ``linear.y = v``, ``angular.z = r``.
 - reference, ``std_msgs/Float64MultiArray``: one dimension labelled :data:`REFERENCE_LABEL`,
-  ``data = [t, x_d, y_d, x_d_dot, y_d_dot, x_d_ddot, y_d_ddot]``.
+  ``data = [t, x_d, y_d, x_d_dot, y_d_dot, x_d_ddot, y_d_ddot]``; for path following the
+  guidance's sample follows (labelled :data:`GUIDED_REFERENCE_LABEL`, 15 values: ``psi_ref,
+  x_e, y_e, pi_h, adaptive, psi_d, r_d, waypoint``, ``Simulation.guidance``).
 - command, ``geometry_msgs/WrenchStamped``: ``wrench.force.x = tau_u`` (N),
   ``wrench.torque.z = tau_r`` (N·m), ``header.stamp`` the stamp of the odometry it answers.
 - diagnostics, ``std_msgs/Float64MultiArray``: one dimension whose label is the names of the
@@ -17,7 +19,7 @@ conversions to and from the simulator's arrays (docs/ros2.md).
 from __future__ import annotations
 
 import math
-from typing import List, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from .. import ScenarioError
 from ._deps import msg, ros
@@ -25,6 +27,11 @@ from ._deps import msg, ros
 REFERENCE_FIELDS = ("t", "x_d", "y_d", "x_d_dot", "y_d_dot", "x_d_ddot", "y_d_ddot")
 REFERENCE_LABEL = ",".join(REFERENCE_FIELDS)
 """The label of the reference message's one dimension: the names of its seven values."""
+
+GUIDANCE_FIELDS = ("psi_ref", "x_e", "y_e", "pi_h", "adaptive", "psi_d", "r_d", "waypoint")
+GUIDED_REFERENCE_LABEL = ",".join(REFERENCE_FIELDS + GUIDANCE_FIELDS)
+"""The label of a path-following run's reference message: the reference's seven values, then
+the guidance's eight."""
 
 MAP_FRAME = "map"
 BODY_FRAME = "base_link"
@@ -144,23 +151,31 @@ def yaw_quaternion(phi: float) -> Tuple[float, float]:
     return z, w
 
 
-def reference(t: float, sample: dict):
+def reference(t: float, sample: dict, guidance: Optional[dict] = None):
     """The reference message of the desired point ``sample`` (``Simulation.reference``) at
-    ``t``."""
-    return _array(REFERENCE_LABEL, [t] + [float(sample[k]) for k in REFERENCE_FIELDS[1:]])
+    ``t``, with the path-following ``guidance`` (``Simulation.guidance``) when given."""
+    values = [t] + [float(sample[k]) for k in REFERENCE_FIELDS[1:]]
+    if guidance is None:
+        return _array(REFERENCE_LABEL, values)
+    return _array(GUIDED_REFERENCE_LABEL, values + [float(guidance[k]) for k in GUIDANCE_FIELDS])
 
 
-def reference_of(m, topic: str) -> Tuple[float, List[float]]:
-    """``(t, [x_d, y_d, x_d_dot, y_d_dot, x_d_ddot, y_d_ddot])`` of a reference message; a
-    :class:`ScenarioError` for another layout or a non-finite value."""
+def reference_of(m, topic: str) -> Tuple[float, List[float], Optional[Dict[str, float]]]:
+    """``(t, [x_d, y_d, x_d_dot, y_d_dot, x_d_ddot, y_d_ddot], guidance)`` of a reference
+    message, ``guidance`` the path-following sample (a dict of :data:`GUIDANCE_FIELDS`) or
+    ``None``; a :class:`ScenarioError` for another layout or a non-finite value."""
     values = list(m.data)
-    if len(values) != len(REFERENCE_FIELDS):
+    sizes = (len(REFERENCE_FIELDS), len(REFERENCE_FIELDS) + len(GUIDANCE_FIELDS))
+    if len(values) not in sizes:
         raise ScenarioError(
-            f"{topic}: {len(values)} values: the reference has {len(REFERENCE_FIELDS)} "
-            f"({REFERENCE_LABEL})"
+            f"{topic}: {len(values)} values: the reference has {sizes[0]} ({REFERENCE_LABEL}), "
+            f"or {sizes[1]} with path following ({GUIDED_REFERENCE_LABEL})"
         )
-    _finite(topic, list(zip(REFERENCE_FIELDS, values)))
-    return values[0], values[1:]
+    fields = REFERENCE_FIELDS + GUIDANCE_FIELDS[: len(values) - sizes[0]]
+    _finite(topic, list(zip(fields, values)))
+    n = sizes[0]
+    guidance = dict(zip(GUIDANCE_FIELDS, values[n:])) if len(values) > n else None
+    return values[0], values[1:n], guidance
 
 
 def _array(label: str, values: Sequence[float]):

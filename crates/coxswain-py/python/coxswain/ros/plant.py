@@ -96,6 +96,12 @@ class PlantNode(OwnNode):
         self._command = self.node.create_subscription(
             msg("geometry_msgs", "WrenchStamped"), t.command, self._on_command, qos
         )
+        if "x_hat" in self.sim.columns and "psi_d" in self.sim.columns:
+            raise ScenarioError(
+                "[guidance] with [observer]: the route's guidance is stepped from the "
+                "navigation filter's estimate, which exists only inside a step, so the plant "
+                "cannot publish it ahead of the command; run the scenario in-process"
+            )
         if "x_hat" in self.sim.columns:
             self.node.get_logger().warning(
                 "the scenario's [observer] acts in-process only: the odometry is the sensor's "
@@ -116,7 +122,8 @@ class PlantNode(OwnNode):
     def _publish(self, k: int) -> None:
         ns = messages.stamp_ns(k, self.sim.dt)
         self._clock.publish(messages.clock(ns))
-        self._reference.publish(messages.reference(self.sim.t, self.sim.reference))
+        reference = messages.reference(self.sim.t, self.sim.reference, self.sim.guidance)
+        self._reference.publish(reference)
         self._published[k] = time.monotonic()
         measured = self.sim.measurement
         state = self.sim.state if measured is None else measured
