@@ -162,7 +162,7 @@ def test_a_bad_path_sample_is_a_value_error() -> None:
     good = coxswain.Simulation(SCENARIOS / "otter-alos.toml").guidance
     state = [0.0] * 6
     for bad, message in [
-        ({k: v for k, v in good.items() if k != "psi_d"}, "no 'psi_d'"),
+        ({k: v for k, v in good.items() if k != "psi_d"}, 'path: no "psi_d"'),
         ({**good, "r_d": float("nan")}, "path"),
         ({**good, "waypoint": 0.5}, "waypoint = 0.5"),
         ([1.0] * 8, "must be a dict"),

@@ -92,12 +92,12 @@ def test_lockstep_with_a_sensor_publishes_the_measurement() -> None:
 def test_lockstep_follows_a_route_with_the_plants_guidance() -> None:
     """scenarios/otter-alos.toml (the Otter, its two propellers, SIMotter's ALOS route): the
     plant publishes the guidance's sample with the reference, the controller node's heading
-    autopilot steers by it, and the first 1200 steps (60 s, past the first waypoint's switch)
+    autopilot steers by it, and the first 2000 steps (100 s, past the first waypoint's switch)
     are the in-process run's, bit for bit."""
     from coxswain.ros import PlantNode
 
     route = CASE1.parent / "otter-alos.toml"
-    steps = 1200
+    steps = 2000
     whole = coxswain.run(route)
     child = controller_process(str(route))
     try:
