@@ -431,6 +431,72 @@ fn thrusters_allocate_nothing_per_step_beyond_the_solvers_own() {
     }
 }
 
+/// Commanded shaft speeds (`Simulation::step_with_shaft_speeds`) take the place of the
+/// allocation, so not even the QP's solver runs: nothing is allocated per step, whatever the
+/// number of steps. CyberShip II with the Otter's two propellers, as above, set for the QP.
+#[test]
+fn commanded_shaft_speeds_allocate_nothing_per_step() {
+    use coxswain::actuator::{AllocationSpec, ThrusterKind, ThrusterSet, ThrusterSpec};
+    use coxswain::control::{Channel, ControlError};
+    use coxswain::sim::Simulation;
+
+    struct Idle;
+    impl Controller for Idle {
+        fn channels(&self) -> &[Channel] {
+            &[]
+        }
+        fn step(&mut self, _: &ControlInput, _: &mut [f64]) -> Result<ControlOutput, ControlError> {
+            Ok(ControlOutput {
+                tau_u: 0.0,
+                tau_r: 0.0,
+                estimate: None,
+            })
+        }
+        fn reset(&mut self) {}
+    }
+    let propeller = |name, l_y| ThrusterSpec {
+        name,
+        kind: ThrusterKind::Propeller,
+        l_x: 0.0,
+        l_y,
+        k_pos: 0.01108,
+        k_neg: 0.006445,
+        n_min: -101.73666550381692,
+        n_max: 103.93086427398005,
+        time_constant: 0.1,
+    };
+    for steps in [1_000, 2_500] {
+        let config = SimConfig::new(steps as f64 * STEP, STEP);
+        let thrusters = ThrusterSet {
+            thrusters: vec![propeller("left", -0.395), propeller("right", 0.395)],
+            allocation: AllocationSpec::QP,
+        }
+        .check(STEP)
+        .expect("valid thrusters");
+        let mut sim = Simulation::new(
+            Plant::new(Vessel::cybership2(), SinusoidalEnvironment::NONE),
+            Circle::PAPER,
+            Idle,
+            VesselState::default(),
+            config,
+        )
+        .with_thrusters(thrusters);
+        // Beyond the limits on one shaft, within them on the other.
+        let n_c = [150.0, -40.0];
+        // A refusal or a fault ends the loop with the index of the step it met.
+        let (n, end) = allocations_in(|| {
+            for _ in 0..=steps {
+                if sim.step_with_shaft_speeds(&n_c).is_err() {
+                    return Err(sim.k());
+                }
+            }
+            Ok(sim.k())
+        });
+        assert_eq!(end, Ok(steps + 1));
+        assert_eq!(n, 0, "{steps} steps: {n} allocations");
+    }
+}
+
 /// A run that follows a route (BOATS §4: ALOS and its observer, stepped by the simulator)
 /// with the heading autopilot (BOATS §5) allocates nothing once built, whatever its length:
 /// the route is densified and stored at `check`, and a step only reads it.

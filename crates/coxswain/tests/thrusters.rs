@@ -9,7 +9,7 @@ use coxswain::actuator::{
 use coxswain::control::{Channel, ControlError, ControlInput, ControlOutput, Controller};
 use coxswain::environment::SinusoidalEnvironment;
 use coxswain::reference::Circle;
-use coxswain::sim::{Plant, SimConfig, Simulation};
+use coxswain::sim::{Plant, ShaftSpeedError, SimConfig, SimError, Simulation};
 use coxswain::vessel::{Vessel, VesselState};
 use proptest::prelude::*;
 
@@ -341,4 +341,192 @@ fn a_run_applies_what_the_thrusters_produce_and_tells_the_controller() {
     let last = applied.last().unwrap();
     assert!((last[0] - 2.0 * f_max).abs() < 1e-6 * f_max, "{last:?}");
     assert!(last[1].abs() < 1e-9, "{last:?}");
+}
+
+/// The Otter's propeller constants of BOATS §2, as [`otter_propeller`] has them.
+const K_POS: f64 = 0.01108;
+const K_NEG: f64 = 0.006445;
+const N_MIN: f64 = -101.73666550381692;
+const N_MAX: f64 = 103.93086427398005;
+
+/// BOATS §2's thrust `k± n |n|`.
+fn thrust(n: f64) -> f64 {
+    if n > 0.0 {
+        K_POS * n * n
+    } else {
+        K_NEG * n * n.abs()
+    }
+}
+
+/// CyberShip II with the Otter's propellers (as above) and a controller that must not act.
+fn commanded_sim() -> Simulation<SinusoidalEnvironment, Circle, Constant> {
+    let plant = Plant::new(Vessel::cybership2(), SinusoidalEnvironment::NONE);
+    let controller = Constant {
+        tau: [300.0, 20.0],
+        heard: Vec::new(),
+    };
+    Simulation::new(
+        plant,
+        Circle::PAPER,
+        controller,
+        VesselState::default(),
+        SimConfig::new(10.0, 0.05),
+    )
+    .with_thrusters(otter(AllocationSpec::QP, 0.05))
+}
+
+/// Commanded shaft speeds take the place of the controller and of the allocation (here the
+/// QP, which would ask for other speeds): the shaft step `n ← n + z (n_c − n)` with
+/// z = h / T_n = 0.05 / 0.1 = 0.5 gives, from `n_0`, the speed `n_k = n_c + (n_0 − n_c) 0.5^k`
+/// held over period k, and the plant receives that speed's thrust `k± n|n|` on each arm
+/// (τ_X = f_l + f_r, τ_N = −l_y,l f_l − l_y,r f_r = 0.395 (f_l − f_r)). Two phases: from rest
+/// towards (60, −40) rad/s, inside the limits, for 40 periods (0.5^40 ≈ 1e-12 from them),
+/// then from there towards (−30, 80) rad/s: the closed form with n_0 ≠ 0.
+#[test]
+fn commanded_shaft_speeds_follow_the_shaft_lag_and_produce_their_thrust() {
+    let mut sim = commanded_sim();
+    let mut start = [0.0, 0.0];
+    for n_c in [[60.0, -40.0], [-30.0, 80.0]] {
+        for k in 0..40 {
+            let r = sim.step_with_shaft_speeds(&n_c).unwrap();
+            let t = r.thrusters.expect("a record with thrusters");
+            let mut f = [0.0; 2];
+            for i in 0..2 {
+                let n_k = n_c[i] + (start[i] - n_c[i]) * 0.5_f64.powi(k);
+                let s = t.samples[i];
+                assert!(
+                    (s.n - n_k).abs() < 1e-12 * 100.0,
+                    "k = {k}, {i}: {} vs {n_k}",
+                    s.n
+                );
+                assert_eq!(s.n_c, n_c[i]);
+                assert!(!s.saturated);
+                // k± n|n| ≤ 120 N: the speed's error of 1e-10 gives < 1e-9 N.
+                f[i] = thrust(n_k);
+                assert!(
+                    (s.f - f[i]).abs() < 1e-9,
+                    "k = {k}, {i}: {} vs {}",
+                    s.f,
+                    f[i]
+                );
+            }
+            let tau = [f[0] + f[1], 0.395 * (f[0] - f[1])];
+            assert!(
+                (r.output.tau_u - tau[0]).abs() < 1e-9,
+                "{:?} vs {tau:?}",
+                r.output
+            );
+            assert!(
+                (r.output.tau_r - tau[1]).abs() < 1e-9,
+                "{:?} vs {tau:?}",
+                r.output
+            );
+            assert_eq!(r.applied(), [r.output.tau_u, r.output.tau_r]);
+            assert!(r.output.estimate.is_none() && r.diagnostics.is_empty());
+        }
+        // After 40 periods the speed is n_c to 0.5^40 · 140 rad/s ≈ 1.3e-10 rad/s.
+        let held = sim.thrusters().unwrap().speeds().to_vec();
+        for i in 0..2 {
+            assert!((held[i] - n_c[i]).abs() < 1e-9, "{held:?} vs {n_c:?}");
+            assert!((thrust(held[i]) - thrust(n_c[i])).abs() < 1e-8);
+        }
+        start = n_c;
+    }
+    // The controller neither acted nor heard of an applied input.
+    assert!(sim.controller().heard.is_empty());
+    assert_eq!(sim.k(), 80);
+}
+
+/// A command beyond the speed limits is clipped to them, as an allocation's is, and marked
+/// saturated: held long enough, each shaft sits at its limit and gives f_max = k_pos n_max²
+/// ahead (119.7 N) or f_min = −k_neg n_min² astern (−66.7 N).
+#[test]
+fn commanded_shaft_speeds_beyond_the_limits_are_clipped_and_saturated() {
+    let mut sim = commanded_sim();
+    let n_c = [1000.0, -1000.0];
+    for _ in 0..60 {
+        let r = sim.step_with_shaft_speeds(&n_c).unwrap();
+        let t = r.thrusters.unwrap();
+        assert_eq!([t.samples[0].n_c, t.samples[1].n_c], [N_MAX, N_MIN]);
+        assert!(t.samples.iter().all(|s| s.saturated));
+    }
+    let r = sim.step_with_shaft_speeds(&n_c).unwrap();
+    let t = r.thrusters.unwrap();
+    let (f_max, f_min) = (K_POS * N_MAX * N_MAX, -K_NEG * N_MIN * N_MIN);
+    assert!(
+        (t.samples[0].f - f_max).abs() < 1e-9 * f_max,
+        "{:?}",
+        t.samples
+    );
+    assert!(
+        (t.samples[1].f - f_min).abs() < 1e-9 * f_max,
+        "{:?}",
+        t.samples
+    );
+}
+
+/// Without thrusters, with not one speed per thruster, or with a NaN, the step is refused with
+/// its typed error and nothing moves (k stays 0); the fault of a step is its own variant.
+#[test]
+fn a_step_with_shaft_speeds_refuses_what_it_cannot_command() {
+    let plant = Plant::new(Vessel::cybership2(), SinusoidalEnvironment::NONE);
+    let controller = Constant {
+        tau: [0.0, 0.0],
+        heard: Vec::new(),
+    };
+    let config = SimConfig::new(1.0, 0.05);
+    let mut bare = Simulation::new(
+        plant,
+        Circle::PAPER,
+        controller,
+        VesselState::default(),
+        config,
+    );
+    assert_eq!(
+        bare.step_with_shaft_speeds(&[10.0, 10.0]).unwrap_err(),
+        ShaftSpeedError::NoThrusters
+    );
+    assert_eq!(bare.k(), 0);
+    let mut sim = commanded_sim();
+    assert_eq!(
+        sim.step_with_shaft_speeds(&[10.0]).unwrap_err(),
+        ShaftSpeedError::Length {
+            expected: 2,
+            got: 1
+        }
+    );
+    let e = sim.step_with_shaft_speeds(&[10.0, f64::NAN]).unwrap_err();
+    assert!(matches!(e, ShaftSpeedError::NonFinite { index: 1, value } if value.is_nan()));
+    assert!(e.to_string().starts_with("n_c[1] = NaN"), "{e}");
+    assert_eq!(sim.k(), 0);
+    assert_eq!(sim.thrusters().unwrap().speeds(), &[0.0, 0.0]);
+    // The produced τ is checked against the input bounds as a controller's output is: with
+    // max_tau_u = 50 N and both shafts commanded 100 rad/s, period 0 holds n = 0 (τ_X = 0)
+    // and period 1 n = 50 rad/s, τ_X = 2 k_pos 50² = 55.4 N > 50 N: a divergence at t = h,
+    // returned again by the next step.
+    let probe = commanded_sim();
+    let mut config = *probe.config();
+    config.limits.max_tau_u = 50.0;
+    let mut tight = Simulation::new(
+        *probe.plant(),
+        Circle::PAPER,
+        Constant {
+            tau: [0.0, 0.0],
+            heard: Vec::new(),
+        },
+        VesselState::default(),
+        config,
+    )
+    .with_thrusters(otter(AllocationSpec::QP, 0.05));
+    tight.step_with_shaft_speeds(&[100.0, 100.0]).unwrap();
+    let fault = tight.step_with_shaft_speeds(&[100.0, 100.0]).unwrap_err();
+    let ShaftSpeedError::Fault(SimError::Divergence { t, value, .. }) = &fault else {
+        panic!("{fault:?}");
+    };
+    assert_eq!(*t, 0.05);
+    assert!((value - 2.0 * K_POS * 2500.0).abs() < 1e-9, "{value}");
+    assert_eq!(
+        tight.step_with_shaft_speeds(&[0.0, 0.0]).unwrap_err(),
+        fault
+    );
 }

@@ -285,6 +285,33 @@ impl Thrusters {
     pub fn step(&mut self, tau_c: [f64; 2]) -> [f64; 3] {
         let tau = [tau_c[0], 0.0, tau_c[1]];
         self.allocate(tau);
+        self.hold_and_move()
+    }
+
+    /// One period of commanded shaft speeds `n_c`, one per thruster in the set's order (the
+    /// caller checks the count and that each is finite), in place of allocation: each is
+    /// clipped to `[n_min, n_max]` as an allocation's is, and marked saturated when it lies at
+    /// or beyond a limit; an azimuth's angle is held. Records what the held speeds produce
+    /// and moves the shafts towards the commands, as [`Thrusters::step`] does. Returns
+    /// `τ_applied = (τ_X, τ_Y, τ_N)` over the period.
+    pub(crate) fn step_speeds(&mut self, n_c: &[f64]) -> [f64; 3] {
+        let specs = &self.set.thrusters;
+        for (i, (t, &n)) in specs.iter().zip(n_c).enumerate() {
+            let margin = 1e-9 * t.n_max.abs().max(t.n_min.abs());
+            self.cut[i] = n >= t.n_max - margin || n <= t.n_min + margin;
+            // The QP's smoothing term starts from what was commanded, should τ steps follow.
+            self.f_prev[i] = t.thrust(n);
+            self.commands[i] = Command {
+                n_c: n,
+                alpha_c: self.alpha[i],
+            };
+        }
+        self.hold_and_move()
+    }
+
+    /// The period after the commands are set: records what the held speeds produce, then
+    /// moves the shafts and angles towards their commands. Returns `τ_applied`.
+    fn hold_and_move(&mut self) -> [f64; 3] {
         let applied = self.produced();
         self.record.applied = applied;
         let h = self.step;

@@ -17,12 +17,14 @@
 //!   controller and RK4 stage 1; the later stages rotate them by their small heading increment
 //!   ([`crate::integrate::sin_cos_near`]).
 
+mod checks;
 mod config;
 mod failure;
 mod observe;
 mod path;
 mod plant;
 mod record;
+mod run;
 mod sea_step;
 mod stepper;
 mod thrust_step;
@@ -32,4 +34,6 @@ pub use config::{Bound, DivergenceLimits, SimConfig};
 pub use failure::{FailureKind, RunFailure};
 pub use plant::Plant;
 pub use record::{Decimate, Discard, SimError, StepObserver, StepRecord, Termination};
-pub use stepper::{Simulation, simulate};
+pub use run::simulate;
+pub use stepper::Simulation;
+pub use thrusters::ShaftSpeedError;

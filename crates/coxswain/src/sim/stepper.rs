@@ -1,8 +1,12 @@
-//! The steppable closed loop ([`Simulation`]) and the whole-run driver [`simulate`] built on it.
+//! The steppable closed loop, [`Simulation`]: its construction, its world models, its state and
+//! its one step (`advance`), which every step method and whole run ([`simulate`], in
+//! `sim/run.rs`) goes through.
+//!
+//! [`simulate`]: super::simulate
 
 use crate::actuator::chain::{Actuator, ActuatorSample};
 use crate::actuator::thrusters::Thrusters;
-use crate::control::{ControlError, ControlInput, ControlOutput, Controller};
+use crate::control::{ControlInput, ControlOutput, Controller};
 use crate::environment::{Environment, Sea, StageDisturbances};
 use crate::guidance::los::LosGuidance;
 use crate::guidance::tracking::TrackingError;
@@ -11,80 +15,23 @@ use crate::reference::{Reference, ReferenceSample};
 use crate::sensor::Sensor;
 use crate::vessel::{Measurement, VesselState};
 
-use super::config::{Bound, DivergenceLimits, SimConfig};
+use super::checks::{check_limits, check_output};
+use super::config::SimConfig;
 use super::observe::observe;
 use super::plant::{Plant, held_step};
-use super::record::{SimError, StepObserver, StepRecord, Termination, finite_lumped};
+use super::record::{SimError, StepObserver, StepRecord, finite_lumped};
 use super::sea_step::sea_period;
 
-/// The state against the divergence bounds: the step's check, which passes at once when
-/// every quantity is finite and well within its bound, and otherwise asks
-/// [`diagnose_limits`], whose verdict it is.
-// `SimError` is large (its `ControlError` carries the state); a step returns `Ok(())`.
-#[allow(clippy::result_large_err)]
-#[inline(always)]
-fn check_limits(
-    t: f64,
-    s: &VesselState,
-    reference: &ReferenceSample,
-    limits: &DivergenceLimits,
-) -> Result<(), SimError> {
-    let (dx, dy) = (s.x - reference.x_d, s.y - reference.y_d);
-    let bound = limits.max_distance;
-    // Each comparison is false for a NaN, so a NaN anywhere takes the full check; `&` (not
-    // `&&`): one branch for all of them.
-    let clear = s.is_finite()
-        & (s.u.abs() <= limits.max_speed)
-        & (s.v.abs() <= limits.max_speed)
-        & (s.r.abs() <= limits.max_yaw_rate)
-        & (bound >= 0.0)
-        & (dx * dx + dy * dy <= 0.25 * (bound * bound));
-    if clear {
-        Ok(())
-    } else {
-        diagnose_limits(t, s, reference, limits)
-    }
-}
-
-/// The divergence check in full, naming the first quantity out of bounds.
-#[allow(clippy::result_large_err)]
-#[cold]
-#[inline(never)]
-fn diagnose_limits(
-    t: f64,
-    s: &VesselState,
-    reference: &ReferenceSample,
-    limits: &DivergenceLimits,
-) -> Result<(), SimError> {
-    if !s.is_finite() {
-        return Err(SimError::NonFiniteState { t, state: *s });
-    }
-    let (dx, dy) = (s.x - reference.x_d, s.y - reference.y_d);
-    // `hypot` only when the distance may be near its bound: below half of it (by the squares,
-    // with a margin far beyond their rounding) the check passes whatever `hypot` returns.
-    let bound = limits.max_distance;
-    let distance = if bound >= 0.0 && dx * dx + dy * dy <= 0.25 * (bound * bound) {
-        0.0
-    } else {
-        dx.hypot(dy)
-    };
-    for (quantity, value, bound) in [
-        (Bound::Surge, s.u, limits.max_speed),
-        (Bound::Sway, s.v, limits.max_speed),
-        (Bound::YawRate, s.r, limits.max_yaw_rate),
-        (Bound::Distance, distance, limits.max_distance),
-    ] {
-        if value.abs() > bound {
-            return Err(SimError::Divergence {
-                t,
-                quantity,
-                value: value.abs(),
-                bound,
-                state: *s,
-            });
-        }
-    }
-    Ok(())
+/// What acts in a step in the controller's place.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Acting<'a> {
+    /// The scenario's controller.
+    Controller,
+    /// The caller's `τ = (τ_u, τ_r)` ([`Simulation::step_with_input`]).
+    Input([f64; 2]),
+    /// The caller's commanded shaft speeds, one per thruster, checked
+    /// ([`Simulation::step_with_shaft_speeds`]).
+    ShaftSpeeds(&'a [f64]),
 }
 
 /// The closed loop as a stepper (argmin's executor, rapier's explicit `step`): it owns the
@@ -107,6 +54,11 @@ fn diagnose_limits(
 /// plant ([`Actuator::lag_step`]), so each RK4 stage sees its own applied input. Without them a
 /// step is SPEC §9's, bit for bit.
 ///
+/// With a vessel's thrusters ([`Simulation::with_thrusters`], BOATS §2, §3) the command is
+/// allocated to shaft speeds and the plant receives what the held speeds produce; a caller may
+/// command the shafts itself ([`Simulation::step_with_shaft_speeds`]), in the place of both the
+/// controller and the allocation.
+///
 /// After construction nothing of the run is kept but the state: a step's record is the
 /// caller's to stream ([`simulate`] hands each to a [`StepObserver`]). The horizon
 /// `config.steps` is where [`simulate`] stops ([`Simulation::is_finished`]); a stepper may go
@@ -128,6 +80,8 @@ fn diagnose_limits(
 /// assert_eq!(sim.k(), 101);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// [`simulate`]: super::simulate
 #[derive(Debug, Clone)]
 pub struct Simulation<E: Environment, R, C> {
     plant: Plant<E>,
@@ -287,69 +241,6 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         self.reset(initial);
     }
 
-    /// Steps from [`Simulation::k`] to the end of the configured horizon, streaming each
-    /// step's record to `observer` (what [`simulate`] does from `k = 0`). Returns how the run
-    /// ended, or the fault that stopped it; the observer has then seen every step before it.
-    ///
-    /// On an x86-64 CPU with AVX2 the loop runs as code compiled for AVX2 (chosen at run
-    /// time), elsewhere as [`Simulation::run_portable`]. The two compile the same Rust
-    /// operations in the same order, with no fused multiply-add and no reassociation (neither
-    /// is permitted without an explicit request, and none is made), so IEEE 754 gives them the
-    /// same result to the bit: the same scenario writes the same bytes on any x86-64 machine.
-    /// The AVX2 code is faster (the step's node passes and the plant's stages are inlined
-    /// into it, with AVX2's three-operand forms and wider vectors; docs/performance.md);
-    /// `tests/dispatch.rs` checks the bit identity on every path of the step.
-    #[allow(clippy::result_large_err)] // once per run
-    pub fn run<O: StepObserver>(&mut self, observer: O) -> Result<Termination, SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if crate::isa::has_avx2() {
-            // SAFETY: the CPU has AVX2, the only feature `run_avx2` is compiled for.
-            return unsafe { self.run_avx2(observer) };
-        }
-        self.run_steps(observer)
-    }
-
-    /// [`Simulation::run`] compiled for the baseline instruction set only (x86-64's SSE2), on
-    /// any CPU: what `run` does on a CPU without AVX2, to the bit the same records and result.
-    #[allow(clippy::result_large_err)] // once per run
-    pub fn run_portable<O: StepObserver>(&mut self, observer: O) -> Result<Termination, SimError> {
-        self.run_steps(observer)
-    }
-
-    /// [`Simulation::run`]'s loop compiled for AVX2 (and without FMA: see
-    /// [`Simulation::run`]). The hot callees are `#[inline(always)]` so that they are compiled
-    /// into it, not called in their baseline form.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    #[allow(clippy::result_large_err)]
-    fn run_avx2<O: StepObserver>(&mut self, observer: O) -> Result<Termination, SimError> {
-        self.run_steps(observer)
-    }
-
-    /// The steps of [`Simulation::run`].
-    #[inline(always)]
-    #[allow(clippy::result_large_err)]
-    fn run_steps<O: StepObserver>(&mut self, mut observer: O) -> Result<Termination, SimError> {
-        let thrust = self.thrusters.is_some();
-        while !self.is_finished() {
-            let k = self.k;
-            let flow = if thrust {
-                self.advance::<true, _>(None, |r| observer.observe(r))?
-            } else {
-                self.advance::<false, _>(None, |r| observer.observe(r))?
-            };
-            if flow.is_break() {
-                return Ok(Termination::Stopped {
-                    t: self.config.time(k),
-                    observed: k + 1,
-                });
-            }
-        }
-        Ok(Termination::Completed {
-            observed: self.config.steps + 1,
-        })
-    }
-
     /// The index `k` of the next step.
     pub fn k(&self) -> usize {
         self.k
@@ -429,9 +320,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             ..*r
         };
         let record = if self.thrusters.is_some() {
-            self.advance::<true, _>(None, visit)?
+            self.advance::<true, _>(Acting::Controller, visit)?
         } else {
-            self.advance::<false, _>(None, visit)?
+            self.advance::<false, _>(Acting::Controller, visit)?
         };
         Ok(StepRecord {
             diagnostics: &self.diagnostics,
@@ -452,9 +343,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             ..*r
         };
         let record = if self.thrusters.is_some() {
-            self.advance::<true, _>(Some(tau), visit)?
+            self.advance::<true, _>(Acting::Input(tau), visit)?
         } else {
-            self.advance::<false, _>(Some(tau), visit)?
+            self.advance::<false, _>(Acting::Input(tau), visit)?
         };
         Ok(StepRecord {
             thrusters: self.thrusters.as_deref().map(Thrusters::record),
@@ -463,7 +354,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
     }
 
     /// [`Simulation::step`] with the record handed to `observer` where it is made (no copy of
-    /// it is returned): what [`simulate`] steps by.
+    /// it is returned): what [`simulate`](super::simulate) steps by.
     #[allow(clippy::result_large_err)]
     #[inline]
     pub fn step_into<O: StepObserver + ?Sized>(
@@ -471,17 +362,20 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         observer: &mut O,
     ) -> Result<std::ops::ControlFlow<()>, SimError> {
         if self.thrusters.is_some() {
-            self.advance::<true, _>(None, |r| observer.observe(r))
+            self.advance::<true, _>(Acting::Controller, |r| observer.observe(r))
         } else {
-            self.advance::<false, _>(None, |r| observer.observe(r))
+            self.advance::<false, _>(Acting::Controller, |r| observer.observe(r))
         }
     }
 
+    /// The step every step method and whole run goes through, with `acting` in the
+    /// controller's place; `THRUST`: whether the run has thrusters (the thrusters' part is
+    /// compiled only into the steps of a run that has them).
     #[allow(clippy::result_large_err)]
     #[inline(always)]
-    fn advance<const THRUST: bool, T>(
+    pub(super) fn advance<const THRUST: bool, T>(
         &mut self,
-        input: Option<[f64; 2]>,
+        acting: Acting<'_>,
         visit: impl FnOnce(&StepRecord<'_>) -> T,
     ) -> Result<T, SimError> {
         if let Some(fault) = &self.fault {
@@ -535,8 +429,8 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             (measured, navigation)
         };
         super::observe::guide(&mut self.path, &mut control_input, h);
-        let output = match input {
-            None => {
+        let output = match acting {
+            Acting::Controller => {
                 let output = check!(self.controller.step(&control_input, &mut self.diagnostics));
                 check!(check_output(
                     t,
@@ -548,7 +442,13 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
                 ));
                 output
             }
-            Some([tau_u, tau_r]) => {
+            Acting::Input(_) | Acting::ShaftSpeeds(_) => {
+                let [tau_u, tau_r] = match acting {
+                    Acting::Input(tau) => tau,
+                    // What the thrusters' held speeds produce (`τ_X`, `τ_N`): what the plant
+                    // receives over the period.
+                    _ => self.held_thrust(),
+                };
                 let output = ControlOutput {
                     tau_u,
                     tau_r,
@@ -572,7 +472,7 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
         // With thrusters (BOATS §3), what they produce and their sway force: compiled only
         // into the steps of a run that has them (`THRUST`), out of line.
         let (tau, disturbances) = if THRUST {
-            self.thrust_period(tau, input.is_none(), disturbances)
+            self.thrust_period(tau, acting, disturbances)
         } else {
             (tau, disturbances)
         };
@@ -672,9 +572,9 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             tracking,
             output,
             lumped,
-            diagnostics: match input {
-                None => &self.diagnostics,
-                Some(_) => &[],
+            diagnostics: match acting {
+                Acting::Controller => &self.diagnostics,
+                _ => &[],
             },
             actuator,
             measured,
@@ -684,107 +584,4 @@ impl<E: Environment, R: Reference, C: Controller> Simulation<E, R, C> {
             thrusters: self.thrusters.as_deref().map(Thrusters::record),
         }))
     }
-}
-
-/// Runs the closed loop from `initial` for `config.steps` steps, streaming each step
-/// (`k = 0..=N`) to `observer`: a [`Simulation`] stepped to its horizon. Returns how the run
-/// ended, or the fault that stopped it; the observer has then seen every step before the
-/// fault.
-///
-/// The controller's diagnostics are written into one buffer sized once, before the first step;
-/// every value of them, the inputs and the estimate is checked to be finite before the step is
-/// observed.
-#[allow(clippy::result_large_err)] // a public signature: once per run, not per step
-pub fn simulate<E, R, C, O>(
-    plant: &Plant<E>,
-    reference: &R,
-    controller: &mut C,
-    initial: VesselState,
-    config: &SimConfig,
-    observer: O,
-) -> Result<Termination, SimError>
-where
-    E: Environment + Clone,
-    R: Reference + ?Sized,
-    C: Controller + ?Sized,
-    O: StepObserver,
-{
-    Simulation::new(plant.clone(), reference, controller, initial, *config).run(observer)
-}
-
-/// The inputs' bounds, and that everything the controller returned is finite: passes at once
-/// when all is well, and otherwise asks [`diagnose_output`], whose verdict it is.
-#[allow(clippy::result_large_err)]
-#[inline(always)]
-fn check_output<C: Controller + ?Sized>(
-    t: f64,
-    state: &VesselState,
-    output: &ControlOutput,
-    diagnostics: &[f64],
-    controller: &C,
-    limits: &DivergenceLimits,
-) -> Result<(), SimError> {
-    // A comparison with a NaN is false, and an infinite input exceeds any finite bound or is
-    // caught by `is_finite`; `&`, not `&&`: one branch for all of it.
-    let estimate_finite = output
-        .estimate
-        .is_none_or(|e| e[0].is_finite() & e[1].is_finite());
-    let diagnostics_finite = diagnostics.iter().fold(true, |ok, v| ok & v.is_finite());
-    let clear = output.tau_u.is_finite()
-        & output.tau_r.is_finite()
-        & (output.tau_u.abs() <= limits.max_tau_u)
-        & (output.tau_r.abs() <= limits.max_tau_r)
-        & estimate_finite
-        & diagnostics_finite;
-    if clear {
-        Ok(())
-    } else {
-        diagnose_output(t, state, output, diagnostics, controller, limits)
-    }
-}
-
-/// The output check in full, naming the first quantity at fault.
-#[allow(clippy::result_large_err)]
-#[cold]
-#[inline(never)]
-fn diagnose_output<C: Controller + ?Sized>(
-    t: f64,
-    state: &VesselState,
-    output: &ControlOutput,
-    diagnostics: &[f64],
-    controller: &C,
-    limits: &DivergenceLimits,
-) -> Result<(), SimError> {
-    for (quantity, value, bound) in [
-        (Bound::TauU, output.tau_u, limits.max_tau_u),
-        (Bound::TauR, output.tau_r, limits.max_tau_r),
-    ] {
-        if !value.is_finite() {
-            return Err(ControlError::non_finite(t, quantity.name(), value, state).into());
-        }
-        if value.abs() > bound {
-            return Err(SimError::Divergence {
-                t,
-                quantity,
-                value: value.abs(),
-                bound,
-                state: *state,
-            });
-        }
-    }
-    if let Some(estimate) = output.estimate {
-        for (quantity, value) in [("D_u_hat", estimate[0]), ("D_r_hat", estimate[1])] {
-            if !value.is_finite() {
-                return Err(ControlError::non_finite(t, quantity, value, state).into());
-            }
-        }
-    }
-    if let Some(i) = diagnostics.iter().position(|v| !v.is_finite()) {
-        let name = controller
-            .channels()
-            .get(i)
-            .map_or("a diagnostic", |c| c.name);
-        return Err(ControlError::non_finite(t, name, diagnostics[i], state).into());
-    }
-    Ok(())
 }
