@@ -3,10 +3,13 @@
 //! simulations split across worker threads. It is the core of `coxswain.gym.TrackingVecEnv`
 //! and does per environment exactly what `coxswain.gym.TrackingEnv.step` does through
 //! `Simulation` (the action clipped to [-1, 1] and scaled, held for `action_repeat` steps,
-//! the observation clipped to its bounds, the reward), so that the two agree bit for bit.
+//! the observation clipped to its bounds, the reward), so that the two agree bit for bit; with
+//! `actions = "shaft-speeds"` an action is one number per thruster, mapped onto its speed
+//! range as `TrackingEnv` maps it.
 
 use std::sync::Mutex;
 
+use coxswain::actuator::thrusters::MAX_THRUSTERS;
 use coxswain_studies::scenario::CheckedScenario;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
@@ -27,9 +30,19 @@ pub const MAX_NUM_ENVS: usize = 65_536;
 /// The estimate the refusal of [`MAX_NUM_ENVS`] quotes.
 pub const ENV_BYTES: u64 = 13_000;
 
+/// The shaft-speed actions' ranges: thruster `i`'s `[n_min, n_max]` as `lo[i]`, `hi[i]`.
+#[derive(Debug, Clone, Copy)]
+struct Shafts {
+    count: usize,
+    lo: [f64; MAX_THRUSTERS],
+    hi: [f64; MAX_THRUSTERS],
+}
+
 /// How actions become inputs and steps become rewards (`TrackingEnv`'s arguments).
 #[derive(Debug, Clone, Copy)]
 struct Task {
+    /// With `actions = "shaft-speeds"`: the thrusters' speed ranges.
+    shafts: Option<Shafts>,
     tau_limits: [f64; 2],
     repeat: usize,
     w_theta: f64,
@@ -61,25 +74,51 @@ fn observe(sim: &ScenarioSimulation<Built>, task: &Task) -> [f64; 5] {
 }
 
 /// `TrackingEnv.step` of one environment: the action `a` clipped to [-1, 1], scaled to
-/// `(tau_u, tau_r)` and held for up to `repeat` steps (fewer at a fault or at the horizon);
-/// the reward `-(z_e² + w_theta θ_e² + w_effort |a|²) - fault_penalty [fault]`.
-fn step_one(sim: &mut ScenarioSimulation<Built>, a: [f64; 2], task: &Task) -> Outcome {
-    let a = [a[0].clamp(-1.0, 1.0), a[1].clamp(-1.0, 1.0)];
-    let tau = [a[0] * task.tau_limits[0], a[1] * task.tau_limits[1]];
+/// `(tau_u, tau_r)` (or, with shaft-speed actions, mapped onto each thruster's
+/// `[n_min, n_max]`: `n_c = n_min + (a + 1) (n_max - n_min) / 2`) and held for up to `repeat`
+/// steps (fewer at a fault or at the horizon); the reward
+/// `-(z_e² + w_theta θ_e² + w_effort |a|²) - fault_penalty [fault]`.
+fn step_one(sim: &mut ScenarioSimulation<Built>, a: &[f64; MAX_THRUSTERS], task: &Task) -> Outcome {
     let mut fault = None;
-    for _ in 0..task.repeat {
-        if sim.is_finished() {
-            break;
+    let effort = match &task.shafts {
+        None => {
+            let a = [a[0].clamp(-1.0, 1.0), a[1].clamp(-1.0, 1.0)];
+            let tau = [a[0] * task.tau_limits[0], a[1] * task.tau_limits[1]];
+            for _ in 0..task.repeat {
+                if sim.is_finished() {
+                    break;
+                }
+                if let Err(e) = sim.step_with_input(tau) {
+                    fault = Some(e.to_string());
+                    break;
+                }
+            }
+            a[0] * a[0] + a[1] * a[1]
         }
-        if let Err(e) = sim.step_with_input(tau) {
-            fault = Some(e.to_string());
-            break;
+        Some(shafts) => {
+            let m = shafts.count;
+            let mut n_c = [0.0; MAX_THRUSTERS];
+            let mut effort = 0.0;
+            for i in 0..m {
+                let x = a[i].clamp(-1.0, 1.0);
+                let (lo, hi) = (shafts.lo[i], shafts.hi[i]);
+                n_c[i] = lo + (x + 1.0) * (0.5 * (hi - lo));
+                effort += x * x;
+            }
+            for _ in 0..task.repeat {
+                if sim.is_finished() {
+                    break;
+                }
+                if let Err(e) = sim.step_with_shaft_speeds(&n_c[..m]) {
+                    fault = Some(e.to_string());
+                    break;
+                }
+            }
+            effort
         }
-    }
+    };
     let obs = observe(sim, task);
-    let mut reward = -(obs[0] * obs[0]
-        + task.w_theta * (obs[1] * obs[1])
-        + task.w_effort * (a[0] * a[0] + a[1] * a[1]));
+    let mut reward = -(obs[0] * obs[0] + task.w_theta * (obs[1] * obs[1]) + task.w_effort * effort);
     let terminated = fault.is_some();
     if terminated {
         reward -= task.fault_penalty;
@@ -131,11 +170,13 @@ impl PyTrackingBatch {
 #[pymethods]
 impl PyTrackingBatch {
     /// `TrackingBatch(scenario, num_envs, tau_limits, action_repeat, w_theta, w_effort,
-    /// fault_penalty, low, high, threads=None)`: `num_envs` closed loops of `scenario` at
-    /// `k = 0` (the arguments as `TrackingEnv` checks them; `low`, `high` the observation's
-    /// bounds), stepped on `threads` worker threads (default one per core).
+    /// fault_penalty, low, high, threads=None, actions="tau")`: `num_envs` closed loops of
+    /// `scenario` at `k = 0` (the arguments as `TrackingEnv` checks them; `low`, `high` the
+    /// observation's bounds), stepped on `threads` worker threads (default one per core);
+    /// `actions`: `"tau"` (two per environment) or `"shaft-speeds"` (one per thruster; a
+    /// scenario without thrusters is a `ValueError`).
     #[new]
-    #[pyo3(signature = (scenario, num_envs, tau_limits, action_repeat, w_theta, w_effort, fault_penalty, low, high, threads=None))]
+    #[pyo3(signature = (scenario, num_envs, tau_limits, action_repeat, w_theta, w_effort, fault_penalty, low, high, threads=None, actions="tau"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -149,7 +190,13 @@ impl PyTrackingBatch {
         low: [f64; 5],
         high: [f64; 5],
         threads: Option<&Bound<'_, PyAny>>,
+        actions: &str,
     ) -> PyResult<Self> {
+        if actions != "tau" && actions != "shaft-speeds" {
+            return Err(PyValueError::new_err(format!(
+                "actions = {actions:?}: must be \"tau\" or \"shaft-speeds\""
+            )));
+        }
         let num_envs = count("num_envs", num_envs, 1)?;
         if num_envs > MAX_NUM_ENVS {
             return Err(PyValueError::new_err(format!(
@@ -172,6 +219,25 @@ impl PyTrackingBatch {
         }
         let (s, _) = input::scenario(py, scenario)?;
         let sims = Self::build(&s, num_envs)?;
+        let shafts = if actions == "tau" {
+            None
+        } else {
+            let Some(thrusters) = sims.first().and_then(|sim| sim.thrusters()) else {
+                return Err(PyValueError::new_err(
+                    "actions = \"shaft-speeds\": the scenario's vessel has no thrusters (a vessel file with [[thruster]] tables has)",
+                ));
+            };
+            let mut shafts = Shafts {
+                count: thrusters.specs().len(),
+                lo: [0.0; MAX_THRUSTERS],
+                hi: [0.0; MAX_THRUSTERS],
+            };
+            for (i, t) in thrusters.specs().iter().enumerate() {
+                shafts.lo[i] = t.n_min;
+                shafts.hi[i] = t.n_max;
+            }
+            Some(shafts)
+        };
         let threads = threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, usize::from))
             .min(num_envs);
@@ -187,6 +253,7 @@ impl PyTrackingBatch {
                 outcomes: vec![Outcome::default(); num_envs],
             }),
             task: Task {
+                shafts,
                 tau_limits,
                 repeat: action_repeat,
                 w_theta,
@@ -246,7 +313,8 @@ impl PyTrackingBatch {
     }
 
     /// One `TrackingEnv.step` of every environment whose `active` entry is true, with its
-    /// row of `actions` (`(num_envs, 2)`, finite where active), the interpreter released and
+    /// row of `actions` (`(num_envs, width)`, `width` 2 or one per thruster, finite where
+    /// active), the interpreter released and
     /// the environments split across the worker threads. Returns `(obs (num_envs, 5),
     /// reward, terminated, truncated, faults)`: an inactive environment is not stepped (reward
     /// 0, both flags false); `faults` lists `(index, message)` of the environments a fault
@@ -265,23 +333,27 @@ impl PyTrackingBatch {
         Vec<(usize, String)>,
     )> {
         let n = self.inner.lock().map_err(poisoned)?.sims.len();
+        let width = self.task.shafts.map_or(2, |s| s.count);
         let actions = actions.as_array();
         let active = active.as_array();
-        if actions.shape() != [n, 2] || active.len() != n {
+        if actions.shape() != [n, width] || active.len() != n {
             return Err(PyValueError::new_err(format!(
-                "actions: need shape ({n}, 2) and active ({n},), not {:?} and ({},)",
+                "actions: need shape ({n}, {width}) and active ({n},), not {:?} and ({},)",
                 actions.shape(),
                 active.len()
             )));
         }
-        let mut work: Vec<Option<[f64; 2]>> = Vec::with_capacity(n);
+        let mut work: Vec<Option<[f64; MAX_THRUSTERS]>> = Vec::with_capacity(n);
         for (i, (row, &on)) in actions.rows().into_iter().zip(active.iter()).enumerate() {
             if !on {
                 work.push(None);
                 continue;
             }
-            let a = [row[0], row[1]];
-            if let Some(j) = a.iter().position(|x| !x.is_finite()) {
+            let mut a = [0.0; MAX_THRUSTERS];
+            for (x, v) in a.iter_mut().zip(row.iter()) {
+                *x = *v;
+            }
+            if let Some(j) = a[..width].iter().position(|x| !x.is_finite()) {
                 return Err(PyValueError::new_err(format!(
                     "actions[{i}, {j}] = {}: must be finite",
                     a[j]
@@ -303,7 +375,7 @@ impl PyTrackingBatch {
                     .with_min_len(chunk)
                     .for_each(|((sim, out), a)| {
                         *out = match a {
-                            Some(a) => step_one(sim, *a, &task),
+                            Some(a) => step_one(sim, a, &task),
                             None => Outcome {
                                 obs: observe(sim, &task),
                                 ..Outcome::default()

@@ -77,6 +77,15 @@ fn outcome_dict<'py>(
     for (key, value) in o.metrics.reported() {
         metrics.set_item(key, value.filter(|x| x.is_finite()))?;
     }
+    if o.metrics.follows_route() {
+        // summary.json's list of the legs' times (its `metrics_json`).
+        let legs: Vec<Option<f64>> = o
+            .leg_times
+            .iter()
+            .map(|t| t.is_finite().then_some(*t))
+            .collect();
+        metrics.set_item(coxswain::metrics::LEG_TIMES_METRIC.0, legs)?;
+    }
     d.set_item("metrics", metrics)?;
     let columns = PyDict::new(py);
     let unit_map = PyDict::new(py);

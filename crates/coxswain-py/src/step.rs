@@ -10,7 +10,7 @@ use coxswain::guidance::TrackingTask;
 use coxswain::log::LogSchema;
 use coxswain::metrics::MetricsAccumulator;
 use coxswain::reference::{Reference, ReferenceSample};
-use coxswain::sim::StepRecord;
+use coxswain::sim::{ShaftSpeedError, StepRecord};
 use coxswain::vessel::{Measurement, VesselState};
 use coxswain_studies::assemble::{self, ScenarioEnvironment};
 use coxswain_studies::runner;
@@ -195,16 +195,30 @@ impl PySimulation {
         Ok(())
     }
 
-    /// One step at `t_k`: with `tau=None` the scenario's controller acts; with
+    /// One step at `t_k`: with neither argument the scenario's controller acts; with
     /// `tau=(tau_u, tau_r)` (N, N·m) the caller is the controller, the input held over
-    /// `[t_k, t_k + h)`. Raises `SimulationFault` on a numerical fault (and on every step
-    /// after it until `reset`), `RuntimeError` past the horizon, `ValueError` for a
-    /// non-finite `tau` (before stepping).
-    #[pyo3(signature = (tau=None))]
-    fn step(&self, tau: Option<[f64; 2]>) -> PyResult<()> {
+    /// `[t_k, t_k + h)`; with `shaft_speeds` (rad/s, one per thruster in the vessel file's
+    /// order, see `thrusters()`) the caller commands the shafts in the place of the
+    /// controller and the allocation: each speed clipped to its `[n_min, n_max]`, each shaft
+    /// following its command by its lag, the plant receiving what the held speeds produce.
+    /// Raises `SimulationFault` on a numerical fault (and on every step after it until
+    /// `reset`), `RuntimeError` past the horizon, `ValueError` (before stepping) for a
+    /// non-finite `tau` or `shaft_speeds`, for both given, for `shaft_speeds` of another
+    /// length than the thrusters or on a vessel without thrusters.
+    #[pyo3(signature = (tau=None, shaft_speeds=None))]
+    fn step(&self, tau: Option<[f64; 2]>, shaft_speeds: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
         let tau = tau.map(|v| finite("tau", v)).transpose()?;
+        let shaft_speeds = shaft_speeds.map(speeds_of).transpose()?;
+        if tau.is_some() && shaft_speeds.is_some() {
+            return Err(PyValueError::new_err(
+                "tau, shaft_speeds: give one of them (or neither, for the scenario's controller)",
+            ));
+        }
         let mut g = self.lock()?;
         let inner = &mut *g;
+        if let Some(n_c) = &shaft_speeds {
+            check_speeds(&inner.sim, n_c)?;
+        }
         if inner.sim.is_finished() {
             return Err(PyRuntimeError::new_err(format!(
                 "the simulation has taken its {} steps (t = {} s): call reset()",
@@ -212,24 +226,55 @@ impl PySimulation {
                 self.duration
             )));
         }
-        let result = match tau {
-            None => inner.sim.step(),
-            Some(tau) => inner.sim.step_with_input(tau),
+        let fault = |e: coxswain::sim::SimError| SimulationFault::new_err(e.to_string());
+        let result = match (tau, &shaft_speeds) {
+            (None, None) => inner.sim.step().map_err(fault),
+            (Some(tau), _) => inner.sim.step_with_input(tau).map_err(fault),
+            (None, Some(n_c)) => inner.sim.step_with_shaft_speeds(n_c).map_err(|e| match e {
+                ShaftSpeedError::Fault(e) => fault(e),
+                // `check_speeds` has refused the others, each in the argument's words.
+                other => PyValueError::new_err(format!("shaft_speeds: {other}")),
+            }),
         };
-        match result {
-            Ok(record) => {
-                inner.metrics.add(&record);
-                inner.by_caller = tau.is_some();
-                let schema = if inner.by_caller {
-                    &inner.caller
-                } else {
-                    &inner.own
-                };
-                Inner::keep(&mut inner.row, schema, &record);
-                Ok(())
-            }
-            Err(e) => Err(SimulationFault::new_err(e.to_string())),
-        }
+        let record = result?;
+        inner.metrics.add(&record);
+        inner.by_caller = tau.is_some() || shaft_speeds.is_some();
+        let schema = if inner.by_caller {
+            &inner.caller
+        } else {
+            &inner.own
+        };
+        Inner::keep(&mut inner.row, schema, &record);
+        Ok(())
+    }
+
+    /// The vessel's thrusters in the vessel file's order (`shaft_speeds`' order), each a dict:
+    /// `name`, `kind` (`propeller`, `tunnel` or `azimuth`), `n_min`, `n_max` (rad/s),
+    /// `k_pos`, `k_neg` (N·s²), `T_n` (s). Empty for a vessel without thrusters.
+    fn thrusters<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let g = self.lock()?;
+        let Some(thrusters) = g.sim.thrusters() else {
+            return Ok(Vec::new());
+        };
+        thrusters
+            .specs()
+            .iter()
+            .map(|t| {
+                let d = PyDict::new(py);
+                d.set_item("name", t.name)?;
+                d.set_item("kind", t.kind.name())?;
+                for (k, v) in [
+                    ("n_min", t.n_min),
+                    ("n_max", t.n_max),
+                    ("k_pos", t.k_pos),
+                    ("k_neg", t.k_neg),
+                    ("T_n", t.time_constant),
+                ] {
+                    d.set_item(k, v)?;
+                }
+                Ok(d)
+            })
+            .collect()
     }
 
     /// The time `t_k = k h` of the next step (s).
@@ -299,12 +344,22 @@ impl PySimulation {
         Ok(self.lock()?.own.names().collect())
     }
 
-    /// The metrics of the steps taken since the last reset (`summary.json`'s `metrics`).
+    /// The metrics of the steps taken since the last reset (`summary.json`'s `metrics`; a
+    /// route's `time_per_leg` a list).
     fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let m = self.lock()?.metrics.finish();
+        let g = self.lock()?;
+        let m = g.metrics.finish();
         let d = PyDict::new(py);
         for (key, value) in m.reported() {
             d.set_item(key, value.filter(|x| x.is_finite()))?;
+        }
+        if m.follows_route() {
+            let legs: Vec<Option<f64>> = g
+                .metrics
+                .leg_times()
+                .map(|t| t.is_finite().then_some(t))
+                .collect();
+            d.set_item(coxswain::metrics::LEG_TIMES_METRIC.0, legs)?;
         }
         Ok(d)
     }
@@ -380,6 +435,61 @@ impl PySimulation {
         }
         Ok(d)
     }
+}
+
+/// The numbers of `arg`, the Python argument `shaft_speeds` (a list, a tuple, a numpy array:
+/// any iterable of numbers); a `TypeError` naming the argument otherwise.
+fn speeds_of(arg: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let not_numbers = || {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "shaft_speeds: need a sequence of numbers (rad/s), not {}",
+            arg.get_type()
+                .name()
+                .map_or_else(|_| "this".to_owned(), |n| n.to_string())
+        ))
+    };
+    if arg.is_instance_of::<pyo3::types::PyString>() {
+        return Err(not_numbers());
+    }
+    arg.try_iter()
+        .map_err(|_| not_numbers())?
+        .map(|x| {
+            x.and_then(|x| x.extract::<f64>())
+                .map_err(|_| not_numbers())
+        })
+        .collect()
+}
+
+/// `n_c`, the Python argument `shaft_speeds`, when the simulation has thrusters, one speed per
+/// thruster and every speed finite; a `ValueError` naming the argument otherwise.
+pub(crate) fn check_speeds<E, R, C>(
+    sim: &coxswain::sim::Simulation<E, R, C>,
+    n_c: &[f64],
+) -> PyResult<()>
+where
+    E: coxswain::environment::Environment,
+    R: Reference,
+    C: Controller,
+{
+    let Some(thrusters) = sim.thrusters() else {
+        return Err(PyValueError::new_err(
+            "shaft_speeds: the scenario's vessel has no thrusters (a vessel file with [[thruster]] tables has)",
+        ));
+    };
+    let m = thrusters.specs().len();
+    if n_c.len() != m {
+        return Err(PyValueError::new_err(format!(
+            "shaft_speeds: {} values for the vessel's {m} thrusters (one per thruster, in the vessel file's order)",
+            n_c.len()
+        )));
+    }
+    if let Some(i) = n_c.iter().position(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "shaft_speeds[{i}] = {}: must be finite (rad/s)",
+            n_c[i]
+        )));
+    }
+    Ok(())
 }
 
 struct ControllerInner {

@@ -61,7 +61,8 @@ class RunResult:
 
     ``columns`` maps each ``timeseries.csv`` column name, in the CSV's order, to a 1-D float64
     array (every ``log_every``-th row; the metrics use every step). ``metrics`` is
-    ``summary.json``'s ``metrics`` (``None`` where undefined). ``status`` is ``"completed"``
+    ``summary.json``'s ``metrics`` (``None`` where undefined; a route's ``time_per_leg`` is a
+    list of floats, each leg's time). ``status`` is ``"completed"``
     or ``"failed"``; ``error`` is the fault's message or ``None``.
     """
 
@@ -71,7 +72,7 @@ class RunResult:
     error: Optional[str]
     steps: int
     rows: int
-    metrics: Dict[str, Optional[float]]
+    metrics: Dict[str, Any]
     columns: Dict[str, np.ndarray]
     units: Dict[str, str]
     last_state: Optional[Dict[str, float]] = None

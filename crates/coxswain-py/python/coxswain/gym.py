@@ -24,14 +24,23 @@ reference path, tracking task and divergence bounds are the simulator's, exactly
 ``[limits]`` (beyond them the simulator stops the run as divergent), and an observation is
 clipped to them.
 
-**Action** (float32, shape ``(2,)``, in ``[-1, 1]``; clipped to it, a non-finite entry is a
-``ValueError``): the normalised inputs;
-``tau_u = a[0] * tau_limits[0]`` (N), ``tau_r = a[1] * tau_limits[1]`` (N·m), held for
-``action_repeat`` simulator steps of ``h``. The default limits, ``(4e5 N, 1.5e7 N·m)``, are
-above the peaks the built-in controllers ask for on Case 1 (2.8e5 N and 4.7e6 N·m for FT-ORDCL,
-3.4e5 N and 1.3e7 N·m for the PID).
+**Action** (float32, in ``[-1, 1]``; clipped to it, a non-finite entry is a ``ValueError``),
+held for ``action_repeat`` simulator steps of ``h``. With ``actions="tau"`` (the default),
+shape ``(2,)``: the normalised inputs;
+``tau_u = a[0] * tau_limits[0]`` (N), ``tau_r = a[1] * tau_limits[1]`` (N·m). The default limits,
+``(4e5 N, 1.5e7 N·m)``, are above the peaks the built-in controllers ask for on Case 1 (2.8e5 N
+and 4.7e6 N·m for FT-ORDCL, 3.4e5 N and 1.3e7 N·m for the PID).
 
-**Reward** per step: ``-(z_e**2 + w_theta * theta_e**2 + w_effort * (a[0]**2 + a[1]**2))``
+With ``actions="shaft-speeds"``, for a vessel with thrusters (``vessels/otter.toml``'s two
+propellers), shape ``(m,)``, one entry per thruster in the vessel file's order
+(``Simulation.thrusters()``): each mapped linearly onto its thruster's speed range,
+``n_c = n_min + (a + 1) * (n_max - n_min) / 2`` (rad/s; ``-1`` is ``n_min``, ``1`` is ``n_max``),
+commanded to the shaft in the place of the controller and the thrust allocation
+(``Simulation.step(shaft_speeds=...)``): each shaft follows its command by its lag and the plant
+receives what the speeds produce. ``tau_limits`` plays no part. A scenario without thrusters is
+a ``ValueError``. The id ``coxswain/TrackingShaftSpeeds-v0`` makes this mode.
+
+**Reward** per step: ``-(z_e**2 + w_theta * theta_e**2 + w_effort * sum(a**2))``
 with the observation after the step (``z_e`` in m, ``theta_e`` in rad; defaults
 ``w_theta = 100``, so that 0.1 rad costs as much as 1 m, and ``w_effort = 0.01``). A step that
 meets a fault adds ``-fault_penalty`` (default 1000).
@@ -74,9 +83,13 @@ from gymnasium.vector.utils import batch_space
 
 from . import Simulation, SimulationFault, _coxswain
 
-__all__ = ["TrackingEnv", "TrackingVecEnv", "ENV_ID"]
+__all__ = ["TrackingEnv", "TrackingVecEnv", "ENV_ID", "SHAFT_SPEEDS_ENV_ID"]
 
 ENV_ID = "coxswain/Tracking-v0"
+# TrackingEnv with actions="shaft-speeds" (see the module's documentation).
+SHAFT_SPEEDS_ENV_ID = "coxswain/TrackingShaftSpeeds-v0"
+
+_ACTION_MODES = ("tau", "shaft-speeds")
 
 # Above the built-in controllers' peaks on Case 1 (see the module's documentation).
 _DEFAULT_TAU_LIMITS = (4.0e5, 1.5e7)
@@ -104,6 +117,25 @@ def _bounds(sim: Simulation) -> Tuple[np.ndarray, np.ndarray]:
     )
     low = np.array([-z0, -math.pi, -high[2], -high[3], -high[4]])
     return low, high
+
+
+def _shaft_ranges(sim: Simulation, actions: str) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """The thrusters' speed ranges ``(n_min, n_max)`` for ``actions="shaft-speeds"`` (``None``
+    for ``"tau"``); a ``ValueError`` for another mode or a vessel without thrusters."""
+    if actions not in _ACTION_MODES:
+        raise ValueError(f"actions = {actions!r}: must be 'tau' or 'shaft-speeds'")
+    if actions == "tau":
+        return None
+    thrusters = sim.thrusters()
+    if not thrusters:
+        raise ValueError(
+            "actions = 'shaft-speeds': the scenario's vessel has no thrusters "
+            "(a vessel file with [[thruster]] tables has, e.g. vessels/otter.toml)"
+        )
+    return (
+        np.array([t["n_min"] for t in thrusters], dtype=np.float64),
+        np.array([t["n_max"] for t in thrusters], dtype=np.float64),
+    )
 
 
 def _check_arguments(
@@ -145,6 +177,7 @@ class TrackingEnv(gymnasium.Env):
         fault_penalty: float = 1000.0,
         initial_noise: Sequence[float] = (0.0,) * 6,
         render_mode: Optional[str] = None,
+        actions: str = "tau",
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r}: must be None or 'rgb_array'")
@@ -152,6 +185,8 @@ class TrackingEnv(gymnasium.Env):
             raise ValueError("action_repeat: must be at least 1")
         _check_arguments(tau_limits, w_theta, w_effort, fault_penalty, initial_noise)
         self.sim = Simulation({} if scenario is None else scenario)
+        self._shafts = _shaft_ranges(self.sim, actions)
+        self.actions = actions
         self.render_mode = render_mode
         self.tau_limits = np.array(tau_limits, dtype=np.float64)
         self.action_repeat = int(action_repeat)
@@ -162,7 +197,8 @@ class TrackingEnv(gymnasium.Env):
         low, high = _bounds(self.sim)
         self._low, self._high = low, high
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        width = 2 if self._shafts is None else len(self._shafts[0])
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(width,), dtype=np.float32)
         self._initial = self.sim.state.copy()
         self._trail: list = []
         self._done = False
@@ -199,26 +235,38 @@ class TrackingEnv(gymnasium.Env):
         if self._done:
             raise RuntimeError("the episode has ended: call reset()")
         a = np.asarray(action, dtype=np.float64)
-        if a.shape != (2,) or not np.all(np.isfinite(a)):
-            raise ValueError(f"action {action!r}: must be two finite numbers (in [-1, 1])")
+        width = self.action_space.shape[0]
+        if a.shape != (width,) or not np.all(np.isfinite(a)):
+            raise ValueError(f"action {action!r}: must be {width} finite numbers (in [-1, 1])")
         a = np.clip(a, -1.0, 1.0)
-        tau = (float(a[0] * self.tau_limits[0]), float(a[1] * self.tau_limits[1]))
+        if self._shafts is None:
+            tau = (float(a[0] * self.tau_limits[0]), float(a[1] * self.tau_limits[1]))
+            command: Dict[str, Any] = {"tau": tau}
+            effort = float(a[0] * a[0] + a[1] * a[1])
+        else:
+            # n_c = n_min + (a + 1) (n_max - n_min) / 2, and the effort summed in order:
+            # the same operations as TrackingVecEnv's native step.
+            n_min, n_max = self._shafts
+            speeds = [
+                float(lo + (x + 1.0) * (0.5 * (hi - lo)))
+                for x, lo, hi in zip(a.tolist(), n_min.tolist(), n_max.tolist())
+            ]
+            command = {"shaft_speeds": speeds}
+            effort = 0.0
+            for x in a.tolist():
+                effort += x * x
         fault: Optional[str] = None
         for _ in range(self.action_repeat):
             if self.sim.finished:
                 break
             try:
-                self.sim.step(tau)
+                self.sim.step(**command)
             except SimulationFault as e:
                 fault = str(e)
                 break
         obs = self._observation()
         # Products, not powers: the same operations as TrackingVecEnv's native step.
-        reward = -(
-            obs[0] * obs[0]
-            + self.w_theta * (obs[1] * obs[1])
-            + self.w_effort * float(a[0] * a[0] + a[1] * a[1])
-        )
+        reward = -(obs[0] * obs[0] + self.w_theta * (obs[1] * obs[1]) + self.w_effort * effort)
         terminated = fault is not None
         if terminated:
             reward -= self.fault_penalty
@@ -279,8 +327,9 @@ class TrackingVecEnv(VectorEnv):
     simulations split across ``threads`` worker threads (default one per core).
 
     The arguments, observation, action, reward and episode end are :class:`TrackingEnv`'s
-    (without rendering); ``actions`` has shape ``(num_envs, 2)``, the observations
-    ``(num_envs, 5)``. Environment ``i`` is the single environment seeded ``seed + i`` by
+    (without rendering, with ``actions="tau"`` or ``"shaft-speeds"`` as there); a step's
+    ``actions`` have shape ``(num_envs, 2)``, or ``(num_envs, m)`` for ``m`` thrusters with
+    shaft-speed actions, the observations ``(num_envs, 5)``. Environment ``i`` is the single environment seeded ``seed + i`` by
     ``reset(seed=seed)`` (or ``seed[i]`` for a list), bit for bit. Autoreset is gymnasium's
     ``NEXT_STEP`` mode (as ``SyncVectorEnv``'s): the step after an episode ends resets that
     environment (from its own generator, as ``reset()`` without a seed) and returns its first
@@ -307,6 +356,7 @@ class TrackingVecEnv(VectorEnv):
         initial_noise: Sequence[float] = (0.0,) * 6,
         threads: Optional[int] = None,
         render_mode: Optional[str] = None,
+        actions: str = "tau",
     ) -> None:
         if render_mode is not None:
             raise ValueError(f"render_mode {render_mode!r}: TrackingVecEnv does not render")
@@ -317,6 +367,8 @@ class TrackingVecEnv(VectorEnv):
         _check_arguments(tau_limits, w_theta, w_effort, fault_penalty, initial_noise)
         scenario = {} if scenario is None else scenario
         probe = Simulation(scenario)
+        shafts = _shaft_ranges(probe, actions)
+        self.actions = actions
         low, high = _bounds(probe)
         self._initial = probe.state.copy()
         self.num_envs = int(num_envs)
@@ -330,9 +382,11 @@ class TrackingVecEnv(VectorEnv):
         self._batch = _coxswain.TrackingBatch(
             scenario, self.num_envs, tuple(self.tau_limits), self.action_repeat,
             self.w_theta, self.w_effort, self.fault_penalty, tuple(low), tuple(high), threads,
+            actions,
         )
         self.single_observation_space = spaces.Box(low=low, high=high, dtype=np.float64)
-        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        width = 2 if shafts is None else len(shafts[0])
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(width,), dtype=np.float32)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._rngs: list = [None] * self.num_envs
@@ -381,8 +435,9 @@ class TrackingVecEnv(VectorEnv):
         if not self._reset_once:
             raise ResetNeeded("step() before reset(): call reset() first (the Gymnasium API)")
         a = np.asarray(actions, dtype=np.float64)
-        if a.shape != (self.num_envs, 2):
-            raise ValueError(f"actions: need shape ({self.num_envs}, 2), not {a.shape}")
+        width = self.single_action_space.shape[0]
+        if a.shape != (self.num_envs, width):
+            raise ValueError(f"actions: need shape ({self.num_envs}, {width}), not {a.shape}")
         ending = np.flatnonzero(self._autoreset)
         if ending.size:
             self._reset_envs(ending)
@@ -407,6 +462,13 @@ def _register() -> None:
             id=ENV_ID,
             entry_point="coxswain.gym:TrackingEnv",
             vector_entry_point="coxswain.gym:TrackingVecEnv",
+        )
+    if SHAFT_SPEEDS_ENV_ID not in gymnasium.registry:
+        gymnasium.register(
+            id=SHAFT_SPEEDS_ENV_ID,
+            entry_point="coxswain.gym:TrackingEnv",
+            vector_entry_point="coxswain.gym:TrackingVecEnv",
+            kwargs={"actions": "shaft-speeds"},
         )
 
 
