@@ -46,12 +46,12 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
         FileKind::Envelope => coxswain_studies::envelope::Envelope::load(path)
             .map(|e| {
                 format!(
-                    "{shown}: ok (envelope file {}, {} levels of {} x {} draws x {} variants of {})",
+                    "{shown}: ok (envelope file {}, {} levels of {} x {} draws x {} of {})",
                     e.name,
                     e.levels.len(),
                     e.key.name(),
                     e.draws,
-                    e.variants.len(),
+                    variants(e.variants.len()),
                     e.sweep.file
                 )
             })
@@ -59,7 +59,7 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
         FileKind::Sweep => coxswain_studies::sweep::Sweep::load(path)
             .map(|s| {
                 format!(
-                    "{shown}: ok (sweep file {}, {} runs{} x {} variants of {})",
+                    "{shown}: ok (sweep file {}, {} runs{} x {} of {})",
                     s.name,
                     s.runs,
                     if s.seeds.len() > 1 {
@@ -67,7 +67,7 @@ fn check_text(path: &Path, shown: &str, text: &str) -> Result<String, FileProble
                     } else {
                         String::new()
                     },
-                    s.variants.len().max(1),
+                    variants(s.variants.len().max(1)),
                     s.base_file.display()
                 )
             })
@@ -153,5 +153,14 @@ pub fn check_command(files: &[std::path::PathBuf]) -> Result<ExitCode, Failure> 
         Ok(ExitCode::SUCCESS)
     } else {
         Err(Failure::input(problems.join("\n")))
+    }
+}
+
+/// `n` variants, in words: "1 variant", "3 variants".
+fn variants(n: usize) -> String {
+    if n == 1 {
+        "1 variant".to_owned()
+    } else {
+        format!("{n} variants")
     }
 }
