@@ -28,6 +28,7 @@ pub mod output_docs;
 pub mod present;
 pub mod progress;
 pub mod record;
+pub mod rows;
 pub mod rundir;
 pub mod runner;
 pub mod scenario;

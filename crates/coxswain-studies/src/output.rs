@@ -13,6 +13,7 @@ use coxswain::log::LogSchema;
 use coxswain::sim::{StepObserver, StepRecord};
 use serde_json::{Value, json};
 
+use crate::rows::RowObserver;
 use crate::runner::RunOutcome;
 
 /// A file being written under a temporary name next to its final path. Dropped without
@@ -369,15 +370,44 @@ fn write_chunks<W: Write>(
     Ok(out)
 }
 
-impl<W: Write + Send + 'static> StepObserver for ThreadedCsvWriter<W> {
+impl<W: Write + Send + 'static> ThreadedCsvWriter<W> {
+    /// Sends the chunk once it is full; `Break` when the writer thread has stopped.
     #[inline]
-    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
-        self.values.extend(self.schema.values(record));
+    fn row_added(&mut self) -> ControlFlow<()> {
         if self.values.len() < self.chunk_len || self.send_chunk() {
             ControlFlow::Continue(())
         } else {
             ControlFlow::Break(())
         }
+    }
+}
+
+impl<W: Write + Send + 'static> StepObserver for ThreadedCsvWriter<W> {
+    #[inline]
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        self.values.extend(self.schema.values(record));
+        self.row_added()
+    }
+}
+
+/// The CSV writer as its run's source of rows: each kept step's row is computed once, into
+/// the CSV's chunk, and handed from there to `rows` (a recording) before the chunk may go to
+/// the writer thread. Without row observers (`()`) it is the CSV writer alone, step for step.
+pub struct CsvRows<W: Write + Send + 'static, R> {
+    /// The CSV writer.
+    pub csv: ThreadedCsvWriter<W>,
+    /// The row observers.
+    pub rows: R,
+}
+
+impl<W: Write + Send + 'static, R: RowObserver> StepObserver for CsvRows<W, R> {
+    #[inline]
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        let csv = &mut self.csv;
+        let start = csv.values.len();
+        csv.values.extend(csv.schema.values(record));
+        self.rows.observe_row(record, &csv.values[start..])?;
+        csv.row_added()
     }
 }
 
@@ -557,6 +587,25 @@ mod tests {
         LogSchema::new(CHANNELS, true)
     }
 
+    /// Every row, back to back, as bits (a non-finite value compares by its bits): handed to
+    /// it as a row observer, or computed from the schema as a step observer.
+    #[derive(Default)]
+    struct Rows(Vec<u64>);
+
+    impl RowObserver for Rows {
+        fn observe_row(&mut self, _: &StepRecord<'_>, row: &[f64]) -> ControlFlow<()> {
+            self.0.extend(row.iter().map(|v| v.to_bits()));
+            ControlFlow::Continue(())
+        }
+    }
+
+    impl StepObserver for Rows {
+        fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+            self.0.extend(schema().values(record).map(f64::to_bits));
+            ControlFlow::Continue(())
+        }
+    }
+
     fn written_in_thread(steps: usize, rows: usize, in_flight: usize) -> Vec<u8> {
         let mut csv = ThreadedCsvWriter::with_bounds(Vec::new(), schema(), rows, in_flight)
             .expect("a writer thread");
@@ -584,6 +633,21 @@ mod tests {
             let got = written_in_thread(steps, rows, in_flight);
             assert!(got == want, "{rows} rows per chunk, {in_flight} in flight");
         }
+        // As its run's source of rows (the form `run` uses with a recording), the writer
+        // writes the same bytes, and hands on every row as the schema computes it.
+        let mut both = CsvRows {
+            csv: ThreadedCsvWriter::new(Vec::new(), schema()).expect("a writer thread"),
+            rows: Rows::default(),
+        };
+        assert!(feed(&mut both, steps).is_continue());
+        assert!(both.csv.finish().expect("written to memory") == want);
+        let mut computed = Rows::default();
+        assert!(feed(&mut computed, steps).is_continue());
+        assert_eq!(both.rows.0.len(), steps * schema().len());
+        assert!(
+            both.rows.0 == computed.0,
+            "the rows as computed, bit for bit"
+        );
         let header = text.lines().next().expect("a header");
         assert_eq!(
             written_in_thread(0, 5, 1),

@@ -11,8 +11,9 @@ use coxswain::control::Controller;
 
 use crate::failure::Failure;
 use crate::lock::OutLock;
-use crate::output::{open_csv, summary_json, to_pretty, write_atomic_unsynced};
+use crate::output::{CsvRows, open_csv, summary_json, to_pretty, write_atomic_unsynced};
 use crate::record::file::{RecordNames, Recording, RunTopics, check_target};
+use crate::rows::RowObserver;
 use crate::runner::{self, RunOutcome};
 use crate::scenario::controllers::with_controller;
 use crate::scenario::{self, CheckedScenario, controllers};
@@ -266,19 +267,14 @@ pub fn run_to_dir_recorded<O: coxswain::sim::StepObserver>(
     let (recording, recorders) =
         Recording::create(record, vec![topics]).map_err(Failure::runtime)?;
     let mut recorder = recorders.into_iter().next().expect("one run, one recorder");
-    let outcome = with_controller!(&mut controller, |c| run_to_dir_with(
+    let outcome = with_controller!(&mut controller, |c| run_to_dir_rows(
         scenario,
         c,
         None,
         out,
         log_every,
-        (
-            extra,
-            coxswain::sim::Decimate {
-                every: log_every,
-                inner: &mut recorder,
-            }
-        )
+        extra,
+        &mut recorder
     ))?;
     recorder.finish();
     recording.finish().map_err(Failure::runtime)?;
@@ -296,6 +292,20 @@ pub fn run_to_dir_with<C: Controller + ?Sized, O: coxswain::sim::StepObserver>(
     log_every: usize,
     extra: O,
 ) -> Result<RunOutcome, Failure> {
+    run_to_dir_rows(scenario, controller, name, out, log_every, extra, ())
+}
+
+/// [`run_to_dir_with`], handing each logged row to `rows` too: the row the CSV writes,
+/// computed once for both ([`CsvRows`]).
+pub fn run_to_dir_rows<C: Controller + ?Sized, O: coxswain::sim::StepObserver, R: RowObserver>(
+    scenario: &CheckedScenario,
+    controller: &mut C,
+    name: Option<&str>,
+    out: &Path,
+    log_every: usize,
+    extra: O,
+    rows: R,
+) -> Result<RunOutcome, Failure> {
     let csv_path = out.join("timeseries.csv");
     let schema = runner::log_schema(scenario, controller);
     check_free_space(
@@ -308,7 +318,7 @@ pub fn run_to_dir_with<C: Controller + ?Sized, O: coxswain::sim::StepObserver>(
     let mut csv = coxswain::sim::Decimate {
         every: log_every,
         inner: Counted {
-            inner: csv,
+            inner: CsvRows { csv, rows },
             rows: 0,
         },
     };
@@ -324,6 +334,7 @@ pub fn run_to_dir_with<C: Controller + ?Sized, O: coxswain::sim::StepObserver>(
     }
     csv.inner
         .inner
+        .csv
         .finish()
         .with_context(|| format!("cannot write {}", csv_path.display()))
         .map_err(Failure::runtime)?;

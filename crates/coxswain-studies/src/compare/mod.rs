@@ -19,7 +19,7 @@ use crate::output::{to_pretty, write_atomic};
 use crate::progress::Progress;
 use crate::record::file::{RecordNames, Recording, RunTopics, check_target};
 use crate::record::observer::RunRecorder;
-use crate::rundir::{check_free_space_for, create_out_dir_named, run_to_dir_with};
+use crate::rundir::{check_free_space_for, create_out_dir_named, run_to_dir_rows, run_to_dir_with};
 use crate::runner::{self, RunOutcome};
 use crate::scenario::CheckedScenario;
 use crate::scenario::controllers::{BuiltController, with_controller};
@@ -335,17 +335,14 @@ fn run_one(
             (collector, progress.steps()),
         ))?,
         Some(mut recorder) => {
-            let recorded = coxswain::sim::Decimate {
-                every: options.log_every,
-                inner: &mut recorder,
-            };
-            let outcome = with_controller!(&mut p.controller, |c| run_to_dir_with(
+            let outcome = with_controller!(&mut p.controller, |c| run_to_dir_rows(
                 &p.scenario,
                 c,
                 name,
                 &dir,
                 options.log_every,
-                (collector, progress.steps(), recorded),
+                (collector, progress.steps()),
+                &mut recorder,
             ))?;
             recorder.finish();
             outcome

@@ -85,11 +85,6 @@ impl<'a> Cdr<'a> {
         self.out.extend_from_slice(&v.to_le_bytes());
     }
 
-    fn f64(&mut self, v: f64) {
-        self.align(8);
-        self.out.extend_from_slice(&v.to_le_bytes());
-    }
-
     /// A string: its length with the terminating NUL, its bytes, the NUL.
     fn string(&mut self, s: &str) {
         self.u32(s.len() as u32 + 1);
@@ -103,29 +98,51 @@ pub fn sec_nsec(ns: u64) -> (u32, u32) {
     ((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
 }
 
-/// Appends the CDR message of a [`FRAME_TRANSFORM`] at `ns` from `parent` to `child`: the
-/// child's origin at `translation` in the parent frame, rotated by `yaw` (rad) about the
-/// parent's z axis.
-pub fn push_frame_transform(
-    out: &mut Vec<u8>,
-    ns: u64,
-    parent: &str,
-    child: &str,
-    translation: [f64; 3],
-    yaw: f64,
-) {
-    let mut m = Cdr::new(out);
-    let (sec, nanosec) = sec_nsec(ns);
-    m.u32(sec);
-    m.u32(nanosec);
-    m.string(parent);
-    m.string(child);
-    for v in translation {
-        m.f64(v);
+/// The [`FRAME_TRANSFORM`] messages from one frame to another: the two frames' names are
+/// encoded once, and each message copies them between its time and its pose.
+#[derive(Debug, Clone)]
+pub struct FrameTransforms {
+    /// The CDR of the parent's and the child's names, from offset 8 (after the time) to the
+    /// translation's first `float64`, padding included: the same at every message, since the
+    /// time before them always takes 8 bytes.
+    frames: Vec<u8>,
+}
+
+impl FrameTransforms {
+    /// The transforms from `parent` to `child`.
+    pub fn new(parent: &str, child: &str) -> Self {
+        let mut out = Vec::new();
+        let mut m = Cdr::new(&mut out);
+        m.u32(0);
+        m.u32(0);
+        m.string(parent);
+        m.string(child);
+        m.align(8);
+        let frames = out[HEADER.len() + 8..].to_vec();
+        Self { frames }
     }
-    let (s, c) = (0.5 * yaw).sin_cos();
-    for v in [0.0, 0.0, s, c] {
-        m.f64(v);
+
+    /// Appends the message at `ns`: the child's origin at `translation` in the parent frame,
+    /// rotated by `yaw` (rad) about the parent's z axis.
+    #[inline]
+    pub fn push(&self, out: &mut Vec<u8>, ns: u64, translation: [f64; 3], yaw: f64) {
+        let (sec, nanosec) = sec_nsec(ns);
+        let (s, c) = (0.5 * yaw).sin_cos();
+        out.extend_from_slice(&HEADER);
+        out.extend_from_slice(&sec.to_le_bytes());
+        out.extend_from_slice(&nanosec.to_le_bytes());
+        out.extend_from_slice(&self.frames);
+        for v in [
+            translation[0],
+            translation[1],
+            translation[2],
+            0.0,
+            0.0,
+            s,
+            c,
+        ] {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
     }
 }
 
@@ -136,14 +153,7 @@ mod tests {
     #[test]
     fn a_frame_transform_is_laid_out_as_cdr_aligns_it() {
         let mut out = Vec::new();
-        push_frame_transform(
-            &mut out,
-            1_500_000_000,
-            "world",
-            "vessel",
-            [1.0, 2.0, 0.0],
-            0.0,
-        );
+        FrameTransforms::new("world", "vessel").push(&mut out, 1_500_000_000, [1.0, 2.0, 0.0], 0.0);
         // After the 4-byte header (offsets from its end): sec at 0, nanosec at 4, the length
         // of "world" (6 with its NUL) at 8 and its bytes at 12..18, padded to 20; the length
         // of "vessel" (7) at 20 and its bytes at 24..31, padded to 32; 7 float64 at 32..88.
@@ -160,6 +170,38 @@ mod tests {
             [f(0), f(1), f(2), f(3), f(4), f(5), f(6)],
             [1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 1.0]
         );
+    }
+
+    #[test]
+    fn frame_names_of_any_length_keep_the_pose_aligned() {
+        // The parent "w": its length at 8, its 2 bytes (with the NUL) at 12..14, padded to 16;
+        // the child's length at 16 and its n + 1 bytes at 20..21 + n; the translation starts
+        // at the next multiple of 8: the message's length is 4 + that + 56, whatever the time.
+        for n in 1..=9 {
+            let child = "c".repeat(n);
+            let transforms = FrameTransforms::new("w", &child);
+            for ns in [0, 999_999_999, 12_345_000_000_000] {
+                let mut out = vec![7];
+                transforms.push(&mut out, ns, [1.0, -2.0, 0.5], 1.0);
+                let end = 21 + n;
+                let start = end.div_ceil(8) * 8;
+                assert_eq!(out.len(), 1 + 4 + start + 56);
+                let body = &out[5..];
+                assert_eq!(&body[8..12], &2u32.to_le_bytes());
+                assert_eq!(&body[12..14], b"w\0");
+                assert_eq!(&body[16..20], &((n + 1) as u32).to_le_bytes());
+                assert_eq!(&body[20..end - 1], child.as_bytes());
+                assert!(body[end - 1..start].iter().all(|&b| b == 0));
+                let f = |i: usize| {
+                    f64::from_le_bytes(body[start + 8 * i..start + 8 + 8 * i].try_into().unwrap())
+                };
+                // The yaw of 1 rad is the quaternion (0, 0, sin ½, cos ½).
+                assert_eq!(
+                    [f(0), f(1), f(2), f(3), f(4), f(5), f(6)],
+                    [1.0, -2.0, 0.5, 0.0, 0.0, 0.5f64.sin(), 0.5f64.cos()]
+                );
+            }
+        }
     }
 
     #[test]

@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{self, Receiver};
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 
 use anyhow::Context;
@@ -26,7 +26,7 @@ use crate::scenario::CheckedScenario;
 pub const EXTENSION: &str = "mcap";
 
 /// Batches that may wait for the writer thread; beyond, a run waits for it.
-const BATCHES_IN_FLIGHT: usize = 8;
+const BATCHES_IN_FLIGHT: usize = 4;
 
 /// How bad-input messages name the recording's arguments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,7 +111,12 @@ impl Recording {
         runs: Vec<RunTopics<'_>>,
     ) -> anyhow::Result<(Self, Vec<RunRecorder>)> {
         let (pending, file) = PendingFile::create(path)?;
+        // No CRC of each chunk nor of the data section: the format makes both optional (a zero
+        // says "not computed", and readers then skip the check), and computing them hashed
+        // every message's bytes twice more on the writer thread. The summary's CRC stays.
         let options = WriteOptions::new()
+            .calculate_chunk_crcs(false)
+            .calculate_data_section_crc(false)
             .compression(None)
             .profile("")
             .library(concat!("coxswain ", env!("CARGO_PKG_VERSION")));
@@ -130,6 +135,7 @@ impl Recording {
             .with_context(context)?;
         let (sender, batches) = mpsc::sync_channel::<Batch>(BATCHES_IN_FLIGHT);
         let mut recorders = Vec::with_capacity(runs.len());
+        let mut returns = Vec::with_capacity(runs.len());
         let mut labels = Vec::new();
         for (i, run) in runs.into_iter().enumerate() {
             let prefix = run.label.map_or(String::new(), |l| format!("/{l}"));
@@ -154,8 +160,10 @@ impl Recording {
                 track: channel(scene, "track", "json")?,
             };
             labels.push(run.label.unwrap_or(&run.scenario.name).to_owned());
+            let (back, empty) = mpsc::channel::<Batch>();
+            returns.push(back);
             recorders.push(RunRecorder::new(
-                sender.clone(),
+                (sender.clone(), empty),
                 channels,
                 run.label,
                 i,
@@ -179,7 +187,7 @@ impl Recording {
         let shown = path.display().to_string();
         let worker = std::thread::Builder::new()
             .name("mcap writer".into())
-            .spawn(move || write_batches(writer, &batches, &shown))
+            .spawn(move || write_batches(writer, &batches, &returns, &shown))
             .context("cannot start the recording's writer thread")?;
         Ok((
             Self {
@@ -207,10 +215,12 @@ impl Recording {
     }
 }
 
-/// The writer thread: every batch's messages in order, then the file's summary.
+/// The writer thread: every batch's messages in order, each batch sent back to its run's
+/// recorder once written, then the file's summary.
 fn write_batches(
     mut writer: Writer<BufWriter<File>>,
     batches: &Receiver<Batch>,
+    returns: &[Sender<Batch>],
     path: &str,
 ) -> anyhow::Result<BufWriter<File>> {
     let context = || format!("cannot write {path}");
@@ -228,6 +238,8 @@ fn write_batches(
                 .with_context(context)?;
             start = m.end;
         }
+        // A recorder that has finished takes no batch back: it is dropped.
+        let _ = returns[batch.run].send(batch);
     }
     writer.finish().with_context(context)?;
     Ok(writer.into_inner())

@@ -2,19 +2,25 @@
 //! (its columns, its pose, the growing track; the hull and the reference path at the first
 //! row) and hands them to the recording's writer thread in batches.
 
+use std::fmt::Write as _;
 use std::ops::ControlFlow;
-use std::sync::mpsc::SyncSender;
+use std::sync::mpsc::{Receiver, SyncSender};
 
 use coxswain::log::LogSchema;
 use coxswain::reference::Reference;
 use coxswain::sim::{StepObserver, StepRecord};
 
-use super::cdr::{push_frame_transform, push_row};
-use super::scene::{DEFAULT_HULL, Line, WORLD, enu, hull_outline, line_entity, yaw};
+use super::cdr::{FrameTransforms, push_row};
+use super::scene::{DEFAULT_HULL, Line, Style, WORLD, enu, hull_outline, push_line_entity, yaw};
+use crate::rows::RowObserver;
 use crate::scenario::CheckedScenario;
 
-/// Bytes a batch gathers before it goes to the writer thread.
-const BATCH_BYTES: usize = 1 << 16;
+/// Bytes a batch gathers before it goes to the writer thread (a wake-up of the writer per
+/// 256 KiB; the writer sends each batch back, so that a run allocates a few, however long).
+const BATCH_BYTES: usize = 1 << 18;
+
+/// Room past [`BATCH_BYTES`] for the messages of the row that fills a batch.
+const BATCH_SLACK: usize = 1 << 14;
 
 /// Simulated seconds between two points of the track (or every logged row, when the log is
 /// sparser), and points per track segment: a segment, one entity of the `track` topic, is
@@ -46,9 +52,11 @@ pub struct Indexed {
     pub end: usize,
 }
 
-/// Encoded messages on their way to the writer thread.
+/// Encoded messages on their way to the writer thread, and back to their run's recorder.
 #[derive(Debug, Default)]
 pub struct Batch {
+    /// The run whose recorder filled it (its index in the recording).
+    pub run: usize,
     /// The messages' bytes, back to back.
     pub bytes: Vec<u8>,
     /// The messages.
@@ -70,16 +78,20 @@ pub struct Channels {
     pub track: u16,
 }
 
-/// Records a run's logged rows into a [`Recording`](super::file::Recording): put it behind
-/// the same [`Decimate`](coxswain::sim::Decimate) as the CSV, so that it sees the rows the
-/// CSV keeps, and call [`RunRecorder::finish`] after the run.
+/// Records a run's logged rows into a [`Recording`](super::file::Recording): a row observer
+/// beside the CSV writer (`rundir::run_to_dir_rows`), so that it sees the rows the CSV keeps
+/// and copies their values, or a step observer behind the same
+/// [`Decimate`](coxswain::sim::Decimate) as the CSV; call [`RunRecorder::finish`] after the run.
 pub struct RunRecorder {
     sender: Option<SyncSender<Batch>>,
+    empty: Receiver<Batch>,
     channels: Channels,
     sequences: [u32; 5],
     schema: LogSchema,
     batch: Batch,
     child: String,
+    transforms: FrameTransforms,
+    track_id: String,
     hull: Vec<[f64; 3]>,
     reference: Vec<[f64; 3]>,
     colour: [f64; 4],
@@ -99,7 +111,7 @@ pub fn nanoseconds(t: f64) -> u64 {
 impl RunRecorder {
     /// A recorder of the run `index` (labelled `label` in a comparison) of `scenario`.
     pub(super) fn new(
-        sender: SyncSender<Batch>,
+        (sender, empty): (SyncSender<Batch>, Receiver<Batch>),
         channels: Channels,
         label: Option<&str>,
         index: usize,
@@ -109,13 +121,21 @@ impl RunRecorder {
     ) -> Self {
         let (length, beam) = scenario.hull().map_or(DEFAULT_HULL, |h| (h.length, h.beam));
         let row_seconds = scenario.step * log_every.max(1) as f64;
+        let child = label.map_or("vessel".to_owned(), |l| format!("{l}/vessel"));
         Self {
             sender: Some(sender),
+            empty,
             channels,
             sequences: [0; 5],
             schema,
-            batch: Batch::default(),
-            child: label.map_or("vessel".to_owned(), |l| format!("{l}/vessel")),
+            batch: Batch {
+                run: index,
+                bytes: Vec::with_capacity(BATCH_BYTES + BATCH_SLACK),
+                index: Vec::new(),
+            },
+            transforms: FrameTransforms::new(WORLD, &child),
+            child,
+            track_id: String::new(),
             hull: hull_outline(length, beam),
             reference: reference_points(scenario),
             colour: TRACK_COLOURS[index % TRACK_COLOURS.len()],
@@ -145,14 +165,19 @@ impl RunRecorder {
         let Some(sender) = &self.sender else {
             return false;
         };
-        let messages = self.batch.index.len();
-        let batch = std::mem::replace(
-            &mut self.batch,
-            Batch {
-                bytes: Vec::with_capacity(BATCH_BYTES + 4096),
-                index: Vec::with_capacity(messages),
+        let next = match self.empty.try_recv() {
+            Ok(mut used) => {
+                used.bytes.clear();
+                used.index.clear();
+                used
+            }
+            Err(_) => Batch {
+                run: self.batch.run,
+                bytes: Vec::with_capacity(BATCH_BYTES + BATCH_SLACK),
+                index: Vec::with_capacity(self.batch.index.len()),
             },
-        );
+        };
+        let batch = std::mem::replace(&mut self.batch, next);
         if sender.send(batch).is_err() {
             self.sender = None;
             return false;
@@ -162,9 +187,21 @@ impl RunRecorder {
 
     fn push_track_segment(&mut self, time: u64) {
         self.segments += 1;
-        let id = format!("track-{}", self.segments);
-        let bytes = line_entity(time, WORLD, &id, Line::Strip, &self.track, self.colour, 2.0);
-        self.batch.bytes.extend_from_slice(&bytes);
+        self.track_id.clear();
+        write!(self.track_id, "track-{}", self.segments).expect("a String takes any text");
+        let style = Style {
+            line: Line::Strip,
+            color: self.colour,
+            thickness: 2.0,
+        };
+        push_line_entity(
+            &mut self.batch.bytes,
+            time,
+            WORLD,
+            &self.track_id,
+            &self.track,
+            style,
+        );
         self.close(4, self.channels.track, time);
         let last = *self.track.last().expect("a segment has points");
         self.track.clear();
@@ -201,44 +238,49 @@ fn reference_points(scenario: &CheckedScenario) -> Vec<[f64; 3]> {
         .collect()
 }
 
-impl StepObserver for RunRecorder {
-    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+impl RunRecorder {
+    /// Records the step `record`, whose row is `row` (`None`: computed here).
+    #[inline]
+    fn record(&mut self, record: &StepRecord<'_>, row: Option<&[f64]>) -> ControlFlow<()> {
         let time = nanoseconds(record.t);
         if self.rows == 0 {
-            let hull = line_entity(
+            let hull = Style {
+                line: Line::Loop,
+                color: [0.2, 0.3, 0.4, 1.0],
+                thickness: 3.0,
+            };
+            push_line_entity(
+                &mut self.batch.bytes,
                 time,
                 &self.child,
                 "hull",
-                Line::Loop,
                 &self.hull,
-                [0.2, 0.3, 0.4, 1.0],
-                3.0,
+                hull,
             );
-            self.batch.bytes.extend_from_slice(&hull);
             self.close(2, self.channels.hull, time);
-            let path = line_entity(
+            let path = Style {
+                line: Line::Strip,
+                color: [0.5, 0.5, 0.5, 1.0],
+                thickness: 1.5,
+            };
+            push_line_entity(
+                &mut self.batch.bytes,
                 time,
                 WORLD,
                 "reference",
-                Line::Strip,
                 &self.reference,
-                [0.5, 0.5, 0.5, 1.0],
-                1.5,
+                path,
             );
-            self.batch.bytes.extend_from_slice(&path);
             self.close(3, self.channels.reference, time);
         }
-        push_row(&mut self.batch.bytes, self.schema.values(record));
+        match row {
+            Some(row) => push_row(&mut self.batch.bytes, row.iter().copied()),
+            None => push_row(&mut self.batch.bytes, self.schema.values(record)),
+        }
         self.close(0, self.channels.log, time);
         let s = &record.state;
-        push_frame_transform(
-            &mut self.batch.bytes,
-            time,
-            WORLD,
-            &self.child,
-            enu(s.x, s.y),
-            yaw(s.phi),
-        );
+        self.transforms
+            .push(&mut self.batch.bytes, time, enu(s.x, s.y), yaw(s.phi));
         self.close(1, self.channels.pose, time);
         if self.rows.is_multiple_of(self.track_every) {
             self.track.push(enu(s.x, s.y));
@@ -252,5 +294,22 @@ impl StepObserver for RunRecorder {
             return ControlFlow::Break(());
         }
         ControlFlow::Continue(())
+    }
+}
+
+/// A recorder on its own computes each row's values.
+impl StepObserver for RunRecorder {
+    #[inline]
+    fn observe(&mut self, record: &StepRecord<'_>) -> ControlFlow<()> {
+        self.record(record, None)
+    }
+}
+
+/// Beside the CSV writer (`output::CsvRows`), a recorder copies the row the CSV writes (the same
+/// columns: its schema's).
+impl RowObserver for RunRecorder {
+    #[inline]
+    fn observe_row(&mut self, record: &StepRecord<'_>, row: &[f64]) -> ControlFlow<()> {
+        self.record(record, Some(row))
     }
 }
