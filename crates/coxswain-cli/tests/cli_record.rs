@@ -194,6 +194,16 @@ fn a_recorded_run_reads_back_with_every_column_at_the_csvs_times() {
         ["/hull", "/log", "/pose", "/reference", "/track"]
     );
     check_run(&topics, "", &out.join("timeseries.csv"));
+    // Without the optional CRCs of the chunks and the data section, the summary a seeking
+    // reader starts from is there: its statistics count every message, and every chunk has
+    // its index.
+    let bytes = std::fs::read(&record).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("a summary");
+    let messages = topics.values().map(Vec::len).sum::<usize>();
+    let stats = summary.stats.as_ref().expect("statistics");
+    assert_eq!(stats.message_count, messages as u64);
+    assert_eq!(stats.chunk_count as usize, summary.chunk_indexes.len());
+    assert!(!summary.chunk_indexes.is_empty());
     // One hull and one reference path, at t = 0.
     assert_eq!((topics["/hull"].len(), topics["/reference"].len()), (1, 1));
     assert_eq!(topics["/hull"][0].log_time, 0);
