@@ -12,6 +12,7 @@ use coxswain::environment::StageDisturbances;
 use coxswain::prelude::*;
 use coxswain::sim::Discard;
 
+mod common;
 mod counting;
 #[path = "../benches/common/sea4.rs"]
 mod sea4;
@@ -358,7 +359,7 @@ fn a_sea_allocates_nothing_per_step() {
 /// Otter's two propellers (a test vessel), a command that saturates them, 10 and 25 s.
 #[test]
 fn thrusters_allocate_nothing_per_step_beyond_the_solvers_own() {
-    use coxswain::actuator::{AllocationSpec, ThrusterKind, ThrusterSet, ThrusterSpec};
+    use coxswain::actuator::{AllocationSpec, ThrusterSet};
     use coxswain::control::{Channel, ControlError};
     use coxswain::sim::Simulation;
 
@@ -376,17 +377,7 @@ fn thrusters_allocate_nothing_per_step_beyond_the_solvers_own() {
         }
         fn reset(&mut self) {}
     }
-    let propeller = |name, l_y| ThrusterSpec {
-        name,
-        kind: ThrusterKind::Propeller,
-        l_x: 0.0,
-        l_y,
-        k_pos: 0.01108,
-        k_neg: 0.006445,
-        n_min: -101.73666550381692,
-        n_max: 103.93086427398005,
-        time_constant: 0.1,
-    };
+    let propeller = common::otter_propeller;
     for allocation in [AllocationSpec::PSEUDO_INVERSE, AllocationSpec::QP] {
         for steps in [1_000, 2_500] {
             let config = SimConfig::new(steps as f64 * STEP, STEP);
@@ -436,7 +427,7 @@ fn thrusters_allocate_nothing_per_step_beyond_the_solvers_own() {
 /// number of steps. CyberShip II with the Otter's two propellers, as above, set for the QP.
 #[test]
 fn commanded_shaft_speeds_allocate_nothing_per_step() {
-    use coxswain::actuator::{AllocationSpec, ThrusterKind, ThrusterSet, ThrusterSpec};
+    use coxswain::actuator::{AllocationSpec, ThrusterSet};
     use coxswain::control::{Channel, ControlError};
     use coxswain::sim::Simulation;
 
@@ -454,17 +445,7 @@ fn commanded_shaft_speeds_allocate_nothing_per_step() {
         }
         fn reset(&mut self) {}
     }
-    let propeller = |name, l_y| ThrusterSpec {
-        name,
-        kind: ThrusterKind::Propeller,
-        l_x: 0.0,
-        l_y,
-        k_pos: 0.01108,
-        k_neg: 0.006445,
-        n_min: -101.73666550381692,
-        n_max: 103.93086427398005,
-        time_constant: 0.1,
-    };
+    let propeller = common::otter_propeller;
     for steps in [1_000, 2_500] {
         let config = SimConfig::new(steps as f64 * STEP, STEP);
         let thrusters = ThrusterSet {
@@ -508,14 +489,7 @@ fn path_following_allocates_nothing_per_step() {
     use coxswain::sim::Simulation;
 
     // The Otter's inertia (vessels/otter.toml) on a diagonal hull, a square route of 50 m legs.
-    let otter = VesselParams {
-        m11: 85.2815210095764,
-        m22: 162.5,
-        m33: 40.044921875,
-        d11: 77.55443234836703,
-        d22: 162.5,
-        d33: 40.044921875,
-    };
+    let otter = common::otter_inertia();
     let route = LosSpec {
         waypoints: vec![
             [0.0, 0.0],

@@ -2,6 +2,8 @@
 //! what a plant that publishes the guidance before it is commanded needs. The sample is the
 //! step's own, and asking for it (twice, at every step) changes no number of the run.
 
+mod common;
+
 use coxswain::control::{ControllerParams, HeadingAutopilotParams};
 use coxswain::guidance::{LosLaw, LosSpec};
 use coxswain::navigation::EkfSpec;
@@ -16,14 +18,7 @@ const H: f64 = 0.05;
 fn otter()
 -> Simulation<SinusoidalEnvironment, Circle, coxswain::control::heading_autopilot::HeadingAutopilot>
 {
-    let otter = VesselParams {
-        m11: 85.2815210095764,
-        m22: 162.5,
-        m33: 40.044921875,
-        d11: 77.55443234836703,
-        d22: 162.5,
-        d33: 40.044921875,
-    };
+    let otter = common::otter_inertia();
     let route = LosSpec {
         waypoints: vec![[0.0, 0.0], [50.0, 0.0], [50.0, 50.0], [0.0, 50.0]],
         densify: 2,

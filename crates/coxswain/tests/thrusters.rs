@@ -2,6 +2,9 @@
 //! enumeration, the Otter's propellers under both allocators, the shaft dynamics in a run, and
 //! every anti-windup fed what the plant received.
 
+mod common;
+
+use common::otter_propeller;
 use coxswain::actuator::allocation::ThrustQp;
 use coxswain::actuator::{
     AllocationKind, AllocationSpec, ThrusterKind, ThrusterSet, ThrusterSpec, Thrusters,
@@ -12,21 +15,6 @@ use coxswain::reference::Circle;
 use coxswain::sim::{Plant, ShaftSpeedError, SimConfig, SimError, Simulation};
 use coxswain::vessel::{Vessel, VesselState};
 use proptest::prelude::*;
-
-/// The Otter's propeller (BOATS §2) at `l_y`.
-fn otter_propeller(name: &'static str, l_y: f64) -> ThrusterSpec {
-    ThrusterSpec {
-        name,
-        kind: ThrusterKind::Propeller,
-        l_x: 0.0,
-        l_y,
-        k_pos: 0.01108,
-        k_neg: 0.006445,
-        n_min: -101.73666550381692,
-        n_max: 103.93086427398005,
-        time_constant: 0.1,
-    }
-}
 
 /// The Otter's two propellers, left at l_y = −0.395 m and right at +0.395 m.
 fn otter(allocation: AllocationSpec, step: f64) -> Thrusters {

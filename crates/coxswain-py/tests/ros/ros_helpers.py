@@ -19,3 +19,16 @@ def controller_process(*args: str) -> subprocess.Popen:
 def stop(child: subprocess.Popen) -> None:
     child.terminate()
     child.wait(timeout=30)
+
+
+def lockstep(scenario: Path, steps: int):
+    """The first ``steps`` steps of ``scenario`` lock-stepped: the plant node here, the
+    controller node of the same scenario in a child process; the plant's ``LockstepResult``."""
+    from coxswain.ros import PlantNode
+
+    child = controller_process(str(scenario))
+    try:
+        with PlantNode(scenario) as plant:
+            return plant.run_lockstep(steps)
+    finally:
+        stop(child)

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import coxswain
-from ros_helpers import CASE1, controller_process, stop
+from ros_helpers import CASE1, lockstep
 
 pytestmark = pytest.mark.ros
 
@@ -24,15 +24,8 @@ STEPS = 1000
 
 
 def test_lockstep_reproduces_the_in_process_run() -> None:
-    from coxswain.ros import PlantNode
-
     whole = coxswain.run(CASE1)
-    child = controller_process(str(CASE1))
-    try:
-        with PlantNode(CASE1) as plant:
-            result = plant.run_lockstep(STEPS)
-    finally:
-        stop(child)
+    result = lockstep(CASE1, STEPS)
     assert result.status == "completed" and result.steps == STEPS
     print(f"lock-step: {result.steps} steps in {result.seconds:.1f} s "
           f"({result.steps_per_second:.0f} steps/s)")
@@ -68,17 +61,10 @@ def test_lockstep_with_a_sensor_publishes_the_measurement() -> None:
     measured heading's sin and cos with `sin_cos`, the in-process sensor by a Taylor step from
     the true heading's (to about an ulp), so the runs agree to rounding: 1e-9 of each
     column's scale, the issue's bound."""
-    from coxswain.ros import PlantNode
-
     noisy = CASE1.parent / "case1-noisy.toml"
     steps = 500
     whole = coxswain.run(noisy)
-    child = controller_process(str(noisy))
-    try:
-        with PlantNode(noisy) as plant:
-            result = plant.run_lockstep(steps)
-    finally:
-        stop(child)
+    result = lockstep(noisy, steps)
     assert result.status == "completed" and result.steps == steps
     assert "x_meas" in result.columns
     for name, values in result.columns.items():
@@ -94,17 +80,10 @@ def test_lockstep_follows_a_route_with_the_plants_guidance() -> None:
     plant publishes the guidance's sample with the reference, the controller node's heading
     autopilot steers by it, and the first 2000 steps (100 s, past the first waypoint's switch)
     are the in-process run's, bit for bit."""
-    from coxswain.ros import PlantNode
-
     route = CASE1.parent / "otter-alos.toml"
     steps = 2000
     whole = coxswain.run(route)
-    child = controller_process(str(route))
-    try:
-        with PlantNode(route) as plant:
-            result = plant.run_lockstep(steps)
-    finally:
-        stop(child)
+    result = lockstep(route, steps)
     assert result.status == "completed" and result.steps == steps
     assert {"psi_d", "r_d", "waypoint", "n_left", "n_right"} <= set(result.columns)
     for name, values in result.columns.items():

@@ -5,7 +5,7 @@ pub mod independent;
 
 use std::ops::ControlFlow;
 
-use coxswain::actuator::ActuatorSpec;
+use coxswain::actuator::{ActuatorSpec, ThrusterKind, ThrusterSpec};
 use coxswain::control::anti_windup::AntiWindupParams;
 use coxswain::control::{ControlOutput, Controller};
 use coxswain::environment::{PaperCase, SinusoidalEnvironment};
@@ -13,7 +13,7 @@ use coxswain::guidance::TrackingError;
 use coxswain::log::LogSchema;
 use coxswain::reference::ReferenceSample;
 use coxswain::sim::{Plant, StepObserver, StepRecord};
-use coxswain::vessel::{Vessel, VesselState};
+use coxswain::vessel::{Vessel, VesselParams, VesselState};
 
 /// Anti-windup on, the controller believing in the limits and rates of `spec`.
 pub fn anti_windup_on(spec: &ActuatorSpec) -> AntiWindupParams {
@@ -143,5 +143,33 @@ impl StepObserver for Keep {
             diagnostics: r.diagnostics.to_vec(),
         });
         ControlFlow::Continue(())
+    }
+}
+
+/// The Otter's propeller (BOATS §2) named `name` at `l_y` (m, starboard positive).
+pub fn otter_propeller(name: &'static str, l_y: f64) -> ThrusterSpec {
+    ThrusterSpec {
+        name,
+        kind: ThrusterKind::Propeller,
+        l_x: 0.0,
+        l_y,
+        k_pos: 0.01108,
+        k_neg: 0.006445,
+        n_min: -101.73666550381692,
+        n_max: 103.93086427398005,
+        time_constant: 0.1,
+    }
+}
+
+/// The Otter's inertia (vessels/otter.toml) on a diagonal hull: the test vessel of the path
+/// following tests.
+pub fn otter_inertia() -> VesselParams {
+    VesselParams {
+        m11: 85.2815210095764,
+        m22: 162.5,
+        m33: 40.044921875,
+        d11: 77.55443234836703,
+        d22: 162.5,
+        d33: 40.044921875,
     }
 }
