@@ -383,10 +383,20 @@ fn the_shipped_envelope_file_checks() {
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("of actuator.tau_r_max"), "{stdout}");
     assert!(stdout.contains("x 3 variants"), "{stdout}");
-    // The PID's study over the top of the range: one variant, said so.
-    let f = root().join("sweeps/envelope-yaw-pid.toml");
-    let o = coxswain(&["check", f.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(stdout.contains("x 200 draws x 1 variant of"), "{stdout}");
+    // The one-variant studies (the PID's over the top of the range, the finer ones): one
+    // variant, said so.
+    for (file, draws) in [
+        ("envelope-yaw-pid", 200),
+        ("envelope-yaw-pid-fine", 3000),
+        ("envelope-yaw-ftordcl-fine", 3200),
+    ] {
+        let f = root().join(format!("sweeps/{file}.toml"));
+        let o = coxswain(&["check", f.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains(&format!("x {draws} draws x 1 variant of")),
+            "{stdout}"
+        );
+    }
 }
