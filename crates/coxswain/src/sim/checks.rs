@@ -65,15 +65,28 @@ fn diagnose_limits(
         (Bound::YawRate, s.r, limits.max_yaw_rate),
         (Bound::Distance, distance, limits.max_distance),
     ] {
-        if value.abs() > bound {
-            return Err(SimError::Divergence {
-                t,
-                quantity,
-                value: value.abs(),
-                bound,
-                state: *s,
-            });
-        }
+        beyond(t, quantity, value, bound, s)?;
+    }
+    Ok(())
+}
+
+/// `value` against its `bound`: the divergence of `quantity`, if `|value|` exceeds it.
+#[allow(clippy::result_large_err)]
+fn beyond(
+    t: f64,
+    quantity: Bound,
+    value: f64,
+    bound: f64,
+    state: &VesselState,
+) -> Result<(), SimError> {
+    if value.abs() > bound {
+        return Err(SimError::Divergence {
+            t,
+            quantity,
+            value: value.abs(),
+            bound,
+            state: *state,
+        });
     }
     Ok(())
 }
@@ -128,15 +141,7 @@ fn diagnose_output<C: Controller + ?Sized>(
         if !value.is_finite() {
             return Err(ControlError::non_finite(t, quantity.name(), value, state).into());
         }
-        if value.abs() > bound {
-            return Err(SimError::Divergence {
-                t,
-                quantity,
-                value: value.abs(),
-                bound,
-                state: *state,
-            });
-        }
+        beyond(t, quantity, value, bound, state)?;
     }
     if let Some(estimate) = output.estimate {
         for (quantity, value) in [("D_u_hat", estimate[0]), ("D_r_hat", estimate[1])] {
